@@ -1,0 +1,97 @@
+"""`omniwheel`: the command line, a thin layer over `omniwheel.pipeline`."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+from . import __version__
+from .errors import OmniwheelError, SpecError
+
+EXIT_OK, EXIT_BAD_INPUT = 0, 2
+
+
+def _spec_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--spec", metavar="FILE", help="TOML spec file (default: the APR wheel)")
+    p.add_argument("--set", metavar="KEY=VALUE", action="append", default=[], dest="overrides",
+                   help="override one key, e.g. --set rollers.big.length=67.5 (repeatable)")
+
+
+def parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(
+        prog="omniwheel",
+        description="Parametric CAD, manufacturing and verification of omnidirectional wheels. "
+                    "Defaults: the 300 mm wheel of the Assistant Personal Robot (APR).")
+    ap.add_argument("--version", action="version", version=f"omniwheel {__version__}")
+    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    p = sub.add_parser("spec", help="print the spec as TOML (loads back to the same spec)")
+    _spec_args(p)
+
+    p = sub.add_parser("build", help="build the wheel's parts and write them to DIR")
+    _spec_args(p)
+    p.add_argument("--out", metavar="DIR", default="out", help="output folder (default: ./out); "
+                   "an existing one is replaced only when the build has succeeded")
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    try:
+        return _run(args)
+    except OmniwheelError as exc:
+        print(f"omniwheel: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("omniwheel: interrupted; nothing written", file=sys.stderr)
+        return 130
+
+
+def _run(args: argparse.Namespace) -> int:
+    from .wheel.spec import load_spec, spec_to_toml
+
+    spec = load_spec(args.spec, args.overrides)
+    if args.command == "spec":
+        sys.stdout.write(spec_to_toml(spec))
+        return EXIT_OK
+
+    from . import pipeline
+
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise SpecError("--out", str(out), "exists and is not a folder")
+    say = (lambda _m: None) if args.quiet else (lambda m: print(f"  .. {m}", file=sys.stderr))
+    result = pipeline.build(spec, progress=say)
+    written = pipeline.write(result, out, progress=say)
+    if not args.quiet:
+        print(summary(result, written))
+    return EXIT_OK
+
+
+def summary(result, out_dir: Path) -> str:
+    lay = result.layout
+    rows = [("part", "number", "qty", "triangles", "volume mm3", "exact mm3", "error", "watertight")]
+    for p in result.parts:
+        rows.append((p.name, p.part_number, str(p.quantity), str(len(p.mesh.faces)),
+                     f"{p.volume_mm3:.1f}", f"{p.exact_volume_mm3:.1f}", f"{100 * p.volume_error:+.3f}%",
+                     "yes" if p.mesh.is_watertight else "NO"))
+    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
+    lines = ["  ".join(c.ljust(w) if i == 0 else c.rjust(w) for i, (c, w) in enumerate(zip(r, widths)))
+             for r in rows]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    lines += [
+        "",
+        f"rim gap     {lay.rim_gap_mm:.3f} mm ({math.degrees(lay.rim_gap_rad):.4f} deg)  "
+        "metal end edges, chord on the metal envelope (the paper's 2.5 mm)",
+        f"running gap {lay.running_gap_mm:.3f} mm ({math.degrees(lay.running_gap_rad):.4f} deg)  "
+        "where the covered surfaces leave the running circle, fillets included",
+        f"written to  {out_dir}",
+    ]
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,52 @@
+"""Tessellation to a chordal tolerance, and the bridge from manifold3d to trimesh.
+
+Every curved surface is cut into segments whose sagitta (the largest distance
+between a chord and its arc) is at most the spec's `mesh.tolerance`: a finer
+tolerance costs triangles linearly in 1/sqrt(tolerance), a coarser one shows as
+facets in the contact trace.  Vertices lie on the exact surface (inscribed).
+"""
+
+from __future__ import annotations
+
+import math
+
+import manifold3d as m3
+import numpy as np
+import trimesh
+
+
+def chord_step(radius: float, tolerance: float) -> float:
+    """Largest angle (rad) whose chord on a circle of `radius` deviates <= tolerance."""
+    if tolerance >= radius:
+        return math.pi / 2
+    return 2.0 * math.acos(1.0 - tolerance / radius)
+
+
+def circle_segments(radius: float, tolerance: float, multiple: int = 4) -> int:
+    """Segments of a full circle for the tolerance, rounded up to a multiple of 4
+    so that the tessellation keeps the quarter symmetry of the part."""
+    n = math.ceil(2 * math.pi / chord_step(radius, tolerance))
+    return max(multiple * math.ceil(n / multiple), 8)
+
+
+def arc_points(centre: tuple[float, float], radius: float, a0: float, a1: float,
+               tolerance: float, include_start: bool = True) -> np.ndarray:
+    """Points on an arc from angle a0 to a1 (either direction), chords within tolerance."""
+    n = max(1, math.ceil(abs(a1 - a0) / chord_step(radius, tolerance)))
+    t = np.linspace(a0, a1, n + 1)
+    if not include_start:
+        t = t[1:]
+    return np.column_stack([centre[0] + radius * np.cos(t), centre[1] + radius * np.sin(t)])
+
+
+def to_trimesh(solid: m3.Manifold) -> trimesh.Trimesh:
+    """A trimesh view of a manifold, vertices merged as manifold keeps them."""
+    mesh = solid.to_mesh()
+    return trimesh.Trimesh(vertices=np.asarray(mesh.vert_properties[:, :3], dtype=np.float64),
+                           faces=np.asarray(mesh.tri_verts, dtype=np.int64), process=False)
+
+
+def polygon_area(points: np.ndarray) -> float:
+    """Signed area (shoelace): positive when counter-clockwise."""
+    x, y = points[:, 0], points[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))

@@ -1,0 +1,27 @@
+"""A part as the shop and the checks see it: one unique solid with its identity."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import trimesh
+
+
+@dataclass(frozen=True)
+class Part:
+    name: str  # file stem, e.g. "roller_big"
+    part_number: str  # e.g. "OW-101"
+    title: str  # what a person calls it
+    material: str
+    quantity: int  # how many one wheel needs
+    mesh: trimesh.Trimesh  # in the part's own frame, mm
+    exact_volume_mm3: float  # from the exact geometry, not the mesh
+
+    @property
+    def volume_mm3(self) -> float:
+        return float(self.mesh.volume)
+
+    @property
+    def volume_error(self) -> float:
+        """Relative difference of the mesh volume from the exact one."""
+        return self.volume_mm3 / self.exact_volume_mm3 - 1.0

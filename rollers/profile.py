@@ -1,0 +1,81 @@
+"""The roller's turning profile: the exact barrel arc with its end-edge fillets.
+
+In the roller's half-plane (x along the axis from its middle, r from the axis)
+the barrel is an arc of the envelope radius R centred at (0, -d), the wheel
+centre; each end edge is rounded by a fillet of radius f tangent to the end
+plane and to that arc.  A lathe turns it as one arc and two fillets.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..meshing import arc_points
+from ..wheel import geometry as g
+
+
+@dataclass(frozen=True)
+class BarrelCurve:
+    envelope_radius: float  # R
+    axis_distance: float  # d
+    half_length: float  # L / 2
+    fillet: float  # f, 0 for sharp edges
+
+    @property
+    def fillet_centre(self) -> tuple[float, float]:
+        """(x, r) of the right-hand fillet's centre; the left one is mirrored."""
+        return g.fillet_centre(self.envelope_radius, self.axis_distance, self.half_length, self.fillet)
+
+    @property
+    def tangent_x(self) -> float:
+        """Axial position where the barrel arc hands over to the fillet."""
+        xc, _ = self.fillet_centre
+        return self.envelope_radius * xc / (self.envelope_radius - self.fillet)
+
+    @property
+    def end_radius(self) -> float:
+        """Radius where the profile meets the end plane (the end face's rim)."""
+        return self.fillet_centre[1]
+
+    @property
+    def max_radius(self) -> float:
+        return self.envelope_radius - self.axis_distance
+
+    def radius(self, x: np.ndarray | float) -> np.ndarray:
+        """Exact profile radius r(x) for |x| <= L/2."""
+        x = np.abs(np.asarray(x, dtype=float))
+        R, d = self.envelope_radius, self.axis_distance
+        xc, rc = self.fillet_centre
+        on_arc = np.sqrt(np.maximum(R * R - x * x, 0.0)) - d
+        if self.fillet == 0:
+            return on_arc
+        on_fillet = rc + np.sqrt(np.maximum(self.fillet**2 - (x - xc) ** 2, 0.0))
+        return np.where(x <= self.tangent_x, on_arc, on_fillet)
+
+    def points(self, tolerance: float) -> np.ndarray:
+        """(x, r) points from x = -L/2 to +L/2 on the exact profile, chords within tolerance."""
+        R, d, f = self.envelope_radius, self.axis_distance, self.fillet
+        xc, rc = self.fillet_centre
+        right = math.atan2(rc + d, xc)  # direction of the right tangent point from the wheel centre
+        left = math.pi - right
+        barrel = arc_points((0.0, -d), R, left, right, tolerance)
+        if f == 0:
+            return barrel
+        lf = arc_points((-xc, rc), f, math.pi, left, tolerance)
+        rf = arc_points((xc, rc), f, right, 0.0, tolerance)
+        return np.vstack([lf, barrel[1:], rf[1:]])
+
+    def swept_volume(self) -> float:
+        """Volume of the solid of revolution under the profile, to machine precision
+        (Gauss-Legendre over each smooth piece)."""
+        xg, wg = np.polynomial.legendre.leggauss(64)
+        h, xt = self.half_length, self.tangent_x
+        pieces = [(-xt, xt)] if self.fillet == 0 else [(-h, -xt), (-xt, xt), (xt, h)]
+        total = 0.0
+        for a, b in pieces:
+            x = 0.5 * (b - a) * xg + 0.5 * (a + b)
+            total += 0.5 * (b - a) * float(np.dot(wg, math.pi * self.radius(x) ** 2))
+        return total

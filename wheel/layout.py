@@ -1,0 +1,196 @@
+"""The layout: every derived fact of the wheel, computed once from the spec.
+
+Generators, checks and exporters read the layout; none of them recomputes a
+span, an axis or a gap.
+
+Wheel frame (all outputs use it): origin at the wheel centre, +z along the
+wheel's axis, the mid-plane z = 0.  Roller 0 is a big roller centred on +x;
+indices run counter-clockwise about +z, even indices big, odd indices small,
+roller i centred at angle i * 180deg / pairs.  A roller's axis direction is the
+counter-clockwise tangent at its centre.  Junction j lies between rollers j and
+j + 1 (mod 2 * pairs); its frame has its origin where the two roller axes meet,
+x radially outward, z the wheel axis, y = z x x (counter-clockwise).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import geometry as g
+from .spec import Spec
+
+Vec3 = tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class RollerPlacement:
+    index: int
+    kind: str  # "big" or "small"
+    angle_rad: float  # direction of the roller's centre from the wheel centre
+    centre_mm: Vec3
+    axis: Vec3  # unit vector along the roller's axis (counter-clockwise tangent)
+    radial: Vec3  # unit vector from the wheel centre through the roller's centre
+    axis_distance_mm: float
+    length_mm: float
+    metal_diameter_mm: float  # largest diameter of the metal barrel
+    running_diameter_mm: float  # largest diameter over the cover
+    half_span_rad: float  # half the angle between its metal end edges on the metal envelope
+    running_half_angle_rad: float  # half the angle its running surface lies on the 300 mm circle
+
+    def rotation(self) -> np.ndarray:
+        """3x3 matrix taking roller-local coordinates (x radial, y = -wheel z,
+        z along the axis) to the wheel frame."""
+        return np.column_stack([self.radial, (0.0, 0.0, -1.0), self.axis])
+
+    def pose(self) -> np.ndarray:
+        """4x4 homogeneous transform roller-local -> wheel frame."""
+        T = np.eye(4)
+        T[:3, :3] = self.rotation()
+        T[:3, 3] = self.centre_mm
+        return T
+
+
+@dataclass(frozen=True)
+class Junction:
+    index: int
+    rollers: tuple[int, int]  # (lower-angle roller, higher-angle roller)
+    hand: int  # +1: big roller on the -y side (big -> small), -1: mirrored
+    origin_mm: Vec3  # where the two roller axes meet
+    x_axis: Vec3
+    y_axis: Vec3
+    z_axis: Vec3
+    axis_angle_rad: float  # angle between the two roller axes
+
+    def pose(self) -> np.ndarray:
+        T = np.eye(4)
+        T[:3, :3] = np.column_stack([self.x_axis, self.y_axis, self.z_axis])
+        T[:3, 3] = self.origin_mm
+        return T
+
+
+@dataclass(frozen=True)
+class Layout:
+    spec: Spec
+    running_radius_mm: float  # radius of the envelope of the covered rollers
+    metal_radius_mm: float  # radius of the envelope of the metal barrels
+    pitch_rad: float  # angle between neighbouring rollers' centres
+    rollers: tuple[RollerPlacement, ...]
+    junctions: tuple[Junction, ...]
+    rim_gap_mm: float  # metal end edge to metal end edge, chord on the metal envelope (the paper's 2.5 mm)
+    rim_gap_rad: float
+    running_gap_mm: float  # where the covered surfaces leave the running circle, fillets included
+    running_gap_rad: float
+
+    def roller(self, kind: str) -> RollerPlacement:
+        """The first roller of a kind (all of a kind are alike but for their pose)."""
+        return next(r for r in self.rollers if r.kind == kind)
+
+    def to_dict(self) -> dict:
+        def r6(v):
+            return [round(float(c), 6) for c in v]
+
+        return {
+            "units": "mm, rad, deg",
+            "frame": {
+                "origin": "wheel centre",
+                "z": "wheel axis; mid-plane z = 0",
+                "roller_0": "big roller centred on +x",
+                "indices": "counter-clockwise about +z; even big, odd small",
+                "roller_axis": "counter-clockwise tangent at the roller centre",
+                "junction_j": "between rollers j and j+1; origin where their axes meet; x radial, y = z cross x",
+            },
+            "running_radius_mm": self.running_radius_mm,
+            "metal_radius_mm": self.metal_radius_mm,
+            "pitch_deg": math.degrees(self.pitch_rad),
+            "rim_gap_mm": self.rim_gap_mm,
+            "rim_gap_deg": math.degrees(self.rim_gap_rad),
+            "rim_gap_note": "between the metal rollers' sharp end edges, chord on the metal envelope",
+            "running_gap_mm": self.running_gap_mm,
+            "running_gap_deg": math.degrees(self.running_gap_rad),
+            "running_gap_note": "where the covered running surfaces (fillets included) leave the running circle, chord",
+            "rollers": [
+                {
+                    "index": r.index,
+                    "type": r.kind,
+                    "angle_deg": math.degrees(r.angle_rad),
+                    "centre_mm": r6(r.centre_mm),
+                    "axis": r6(r.axis),
+                    "axis_distance_mm": r.axis_distance_mm,
+                    "length_mm": r.length_mm,
+                    "metal_diameter_mm": r.metal_diameter_mm,
+                    "running_diameter_mm": r.running_diameter_mm,
+                    "span_deg": math.degrees(2 * r.half_span_rad),
+                    "running_span_deg": math.degrees(2 * r.running_half_angle_rad),
+                }
+                for r in self.rollers
+            ],
+            "junctions": [
+                {
+                    "index": j.index,
+                    "rollers": list(j.rollers),
+                    "hand": j.hand,
+                    "origin_mm": r6(j.origin_mm),
+                    "x_axis": r6(j.x_axis),
+                    "y_axis": r6(j.y_axis),
+                    "z_axis": r6(j.z_axis),
+                    "axis_angle_deg": math.degrees(j.axis_angle_rad),
+                }
+                for j in self.junctions
+            ],
+        }
+
+
+def compute_layout(spec: Spec) -> Layout:
+    R = spec.wheel.diameter / 2.0
+    Rm = R - spec.wheel.cover
+    n = 2 * spec.wheel.pairs
+    pitch = 2 * math.pi / n
+    f = spec.rollers.edge_fillet
+    dims = {"big": spec.rollers.big, "small": spec.rollers.small}
+
+    rollers = []
+    for i in range(n):
+        kind = "big" if i % 2 == 0 else "small"
+        r = dims[kind]
+        a = i * pitch
+        d = g.axis_distance(Rm, r.diameter)
+        radial = (math.cos(a), math.sin(a), 0.0)
+        rollers.append(RollerPlacement(
+            index=i, kind=kind, angle_rad=a,
+            centre_mm=(d * radial[0], d * radial[1], 0.0),
+            axis=(-math.sin(a), math.cos(a), 0.0), radial=radial,
+            axis_distance_mm=d, length_mm=r.length,
+            metal_diameter_mm=r.diameter,
+            running_diameter_mm=2 * (R - d),
+            half_span_rad=g.half_span(r.length, Rm),
+            running_half_angle_rad=g.surface_half_angle(r.length, R, f),
+        ))
+
+    junctions = []
+    for j in range(n):
+        a, b = rollers[j], rollers[(j + 1) % n]
+        # both axes are the lines p . radial = axis distance: solve the 2x2
+        A = np.array([a.radial[:2], b.radial[:2]])
+        p = np.linalg.solve(A, [a.axis_distance_mm, b.axis_distance_mm])
+        x = p / np.linalg.norm(p)
+        junctions.append(Junction(
+            index=j, rollers=(a.index, b.index), hand=1 if a.kind == "big" else -1,
+            origin_mm=(float(p[0]), float(p[1]), 0.0),
+            x_axis=(float(x[0]), float(x[1]), 0.0),
+            y_axis=(float(-x[1]), float(x[0]), 0.0),
+            z_axis=(0.0, 0.0, 1.0),
+            axis_angle_rad=pitch,
+        ))
+
+    big, small = rollers[0], rollers[1]
+    rim_gap = pitch - big.half_span_rad - small.half_span_rad
+    run_gap = pitch - big.running_half_angle_rad - small.running_half_angle_rad
+    return Layout(
+        spec=spec, running_radius_mm=R, metal_radius_mm=Rm, pitch_rad=pitch,
+        rollers=tuple(rollers), junctions=tuple(junctions),
+        rim_gap_mm=g.chord(rim_gap, Rm), rim_gap_rad=rim_gap,
+        running_gap_mm=g.chord(run_gap, R), running_gap_rad=run_gap,
+    )

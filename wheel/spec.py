@@ -1,0 +1,318 @@
+"""The wheel spec: one frozen, typed parameter model with the APR wheel's defaults.
+
+A spec is loaded from TOML or a dict, overridden by dotted `key=value` pairs and
+printed back as TOML that loads to the same spec.  Every value is checked on the
+way in, first on its own (type, range) and then against the others (a roller
+that does not fit its share of the circle, a cup wider than the roller's end);
+each refusal is one `SpecError` naming the key, the value and what is allowed.
+
+Lengths are millimetres.  The defaults are the paper's (Sensors 2016, 16, 1658)
+where it gives a number, and a feasible design choice where it does not.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+from dataclasses import dataclass, field, fields, is_dataclass
+from pathlib import Path
+from typing import Any, Mapping
+
+from ..errors import SpecError
+from . import geometry as g
+
+
+@dataclass(frozen=True)
+class Bound:
+    """The allowed interval of a number, and how to say it."""
+
+    lo: float | None = None
+    lo_open: bool = False
+    hi: float | None = None
+    hi_open: bool = False
+
+    def admits(self, v: float) -> bool:
+        if self.lo is not None and (v <= self.lo if self.lo_open else v < self.lo):
+            return False
+        if self.hi is not None and (v >= self.hi if self.hi_open else v > self.hi):
+            return False
+        return True
+
+    def describe(self) -> str:
+        parts = []
+        if self.lo is not None:
+            parts.append(f"{'>' if self.lo_open else '>='} {self.lo:g}")
+        if self.hi is not None:
+            parts.append(f"{'<' if self.hi_open else '<='} {self.hi:g}")
+        return " and ".join(parts)
+
+
+POSITIVE = Bound(lo=0.0, lo_open=True, hi=1e5)
+NON_NEGATIVE = Bound(lo=0.0, hi=1e5)
+
+
+def param(default: Any, doc: str, unit: str = "mm", bound: Bound | None = POSITIVE) -> Any:
+    return field(default=default, metadata={"doc": doc, "unit": unit, "bound": bound})
+
+
+@dataclass(frozen=True)
+class WheelSpec:
+    diameter: float = param(300.0, "outer diameter of the running surface, cover included")
+    width: float = param(46.0, "axial width of the wheel")
+    cover: float = param(0.8, "thickness of the adherent plastic cover on every roller", bound=Bound(lo=0.0, hi=5.0))
+    pairs: int = param(7, "number of big + small roller pairs", unit="", bound=Bound(lo=3, hi=60))
+
+
+@dataclass(frozen=True)
+class BigRollerSpec:
+    diameter: float = param(44.48, "largest diameter of the metal barrel")
+    length: float = param(67.5, "length of the roller between its end planes")
+    cup_radius: float = param(16.75, "radius of the recess at each end that houses the small roller's end")
+    cup_depth: float = param(14.0, "depth of that recess (0: no cup)", bound=NON_NEGATIVE)
+
+
+@dataclass(frozen=True)
+class SmallRollerSpec:
+    diameter: float = param(26.52, "largest diameter of the metal barrel")
+    length: float = param(60.5, "length of the roller between its end planes")
+
+
+@dataclass(frozen=True)
+class RollersSpec:
+    big: BigRollerSpec = field(default_factory=BigRollerSpec)
+    small: SmallRollerSpec = field(default_factory=SmallRollerSpec)
+    edge_fillet: float = param(0.5, "radius of the fillet on every roller's end edges (0: sharp)", bound=NON_NEGATIVE)
+
+
+@dataclass(frozen=True)
+class AxleSpec:
+    diameter: float = param(5.0, "diameter of the roller axles and of the rollers' bores")
+
+
+@dataclass(frozen=True)
+class BracketSpec:
+    thickness: float = param(8.0, "thickness of the laser-cut roller bracket plate")
+    clearance: float = param(0.5, "least running clearance between a rotating and a fixed part")
+
+
+@dataclass(frozen=True)
+class MeshSpec:
+    tolerance: float = param(0.002, "chordal deviation of every tessellated surface (vertices on the surface)",
+                             bound=Bound(lo=1e-4, hi=1.0))
+
+
+@dataclass(frozen=True)
+class Spec:
+    wheel: WheelSpec = field(default_factory=WheelSpec)
+    rollers: RollersSpec = field(default_factory=RollersSpec)
+    axle: AxleSpec = field(default_factory=AxleSpec)
+    bracket: BracketSpec = field(default_factory=BracketSpec)
+    mesh: MeshSpec = field(default_factory=MeshSpec)
+
+    def get(self, key: str) -> Any:
+        """The value at a dotted key, e.g. ``spec.get("rollers.big.length")``."""
+        node: Any = self
+        for name in key.split("."):
+            node = getattr(node, name)
+        return node
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+    def replace(self, **dotted: Any) -> "Spec":
+        """A new, validated spec with some dotted keys changed (use '__' for '.')."""
+        data = self.to_dict()
+        for key, value in dotted.items():
+            _assign(data, key.replace("__", "."), value)
+        return spec_from_dict(data)
+
+
+# --- loading ---------------------------------------------------------------
+
+def spec_from_dict(data: Mapping[str, Any]) -> Spec:
+    """Build and validate a spec from nested tables; missing keys take defaults."""
+    spec = _build(Spec, data, "")
+    _check_geometry(spec)
+    return spec
+
+
+def load_spec(path: str | Path | None = None, overrides: list[str] | tuple[str, ...] = ()) -> Spec:
+    """Load a spec from a TOML file (or the defaults) and apply `key=value` overrides."""
+    data: dict[str, Any] = {}
+    if path is not None:
+        data = read_toml(path)
+    for item in overrides:
+        key, value = parse_override(item)
+        _assign(data, key, value)
+    return spec_from_dict(data)
+
+
+def read_toml(path: str | Path) -> dict[str, Any]:
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SpecError("--spec", str(path), f"cannot be read ({exc.__class__.__name__}: {exc.strerror or exc})") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise SpecError("--spec", str(path), f"is not valid TOML ({exc})") from None
+    except RecursionError:
+        raise SpecError("--spec", str(path), "is nested too deeply to be a spec") from None
+
+
+def parse_override(item: str) -> tuple[str, Any]:
+    """`rollers.big.length=70` -> ("rollers.big.length", 70); values are TOML values,
+    and a value that is not one is taken as a string."""
+    key, sep, raw = item.partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise SpecError("--set", item, "must be KEY=VALUE with a dotted key, e.g. rollers.big.length=67.5")
+    raw = raw.strip()
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return key, value
+
+
+def _assign(data: dict[str, Any], key: str, value: Any) -> None:
+    names = key.split(".")
+    node = data
+    for i, name in enumerate(names[:-1]):
+        child = node.setdefault(name, {})
+        if not isinstance(child, dict):
+            raise SpecError(".".join(names[: i + 1]), child, "is a value, not a table")
+        node = child
+    node[names[-1]] = value
+
+
+def _build(cls: type, data: Any, prefix: str) -> Any:
+    if not isinstance(data, Mapping):
+        raise SpecError(prefix.rstrip(".") or "spec", data, "must be a table of keys")
+    known = {f.name: f for f in fields(cls)}
+    for key in data:
+        if key not in known:
+            allowed = ", ".join(prefix + k for k in known)
+            raise SpecError(prefix + str(key), data[key], f"unknown key; allowed here: {allowed}")
+    values = {}
+    for f in fields(cls):
+        key = prefix + f.name
+        default = f.default_factory() if f.default is dataclasses.MISSING else f.default
+        if is_dataclass(default):
+            values[f.name] = _build(type(default), data.get(f.name, {}), key + ".")
+        elif f.name in data:
+            values[f.name] = _coerce(key, data[f.name], type(default), f.metadata["bound"])
+        else:
+            values[f.name] = default
+    return cls(**values)
+
+
+def _coerce(key: str, value: Any, kind: type, bound: Bound | None) -> Any:
+    if kind is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise SpecError(key, value, f"must be a number ({bound.describe()})" if bound else "must be a number")
+        if not math.isfinite(value):
+            raise SpecError(key, value, "must be a finite number")
+        value = float(value)
+    elif kind is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise SpecError(key, value, f"must be a whole number ({bound.describe()})" if bound else "must be a whole number")
+    elif not isinstance(value, kind):
+        raise SpecError(key, value, f"must be a {kind.__name__}")
+    if bound is not None and not bound.admits(value):
+        raise SpecError(key, value, f"must be {bound.describe()}")
+    return value
+
+
+# --- relations between values ---------------------------------------------
+
+def _check_geometry(s: Spec) -> None:
+    """Refuse specs whose values do not fit together, naming the key to change."""
+    R = s.wheel.diameter / 2.0
+    cover = s.wheel.cover
+    if cover >= R / 4:
+        raise SpecError("wheel.cover", cover, f"must be < {R / 4:g} mm, a quarter of the wheel radius")
+    Rm = R - cover
+    rollers = {"big": s.rollers.big, "small": s.rollers.small}
+    for kind, r in rollers.items():
+        if r.diameter >= Rm:
+            raise SpecError(f"rollers.{kind}.diameter", r.diameter,
+                            f"must be < {Rm:g} mm, the metal envelope radius (the axle would pass the wheel centre)")
+        if r.diameter > s.wheel.width:
+            raise SpecError(f"rollers.{kind}.diameter", r.diameter,
+                            f"must be <= {s.wheel.width:g} mm, the wheel width (wheel.width)")
+        if r.length >= 2 * Rm:
+            raise SpecError(f"rollers.{kind}.length", r.length, f"must be < {2 * Rm:g} mm, the metal envelope diameter")
+    pitch = math.pi / s.wheel.pairs
+    small_half = g.half_span(s.rollers.small.length, Rm)
+    if small_half >= pitch:
+        most = 2 * Rm * math.sin(pitch)
+        raise SpecError("rollers.small.length", s.rollers.small.length,
+                        f"must be < {most:.3f} mm: with {s.wheel.pairs} pairs each junction is "
+                        f"{math.degrees(pitch):.3f} deg from the next")
+    room = pitch - small_half
+    most_big = 2 * Rm * math.sin(room)
+    if s.rollers.big.length >= most_big:
+        raise SpecError("rollers.big.length", s.rollers.big.length,
+                        f"must be < {most_big:.3f} mm, the share of the circle the small roller "
+                        f"({s.rollers.small.length:g} mm) leaves at a pitch of {math.degrees(pitch):.3f} deg")
+
+    f = s.rollers.edge_fillet
+    bore = s.axle.diameter / 2.0
+    big = s.rollers.big
+    cup_r = big.cup_radius if big.cup_depth > 0 else 0.0
+    for kind, r in rollers.items():
+        d = g.axis_distance(Rm, r.diameter)
+        end_r = g.barrel_radius(r.length / 2, Rm, d)
+        inner = max(bore, cup_r) if kind == "big" else bore
+        if kind == "big" and big.cup_depth > 0:
+            if big.cup_radius <= bore:
+                raise SpecError("rollers.big.cup_radius", big.cup_radius,
+                                f"must be > {bore:g} mm, the bore radius (axle.diameter / 2)")
+            if big.cup_radius >= end_r - f:
+                raise SpecError("rollers.big.cup_radius", big.cup_radius,
+                                f"must be < {end_r - f:.3f} mm, the radius of the big roller's end face "
+                                f"({end_r:.3f} mm) less the edge fillet")
+        elif bore >= end_r - f:
+            raise SpecError("axle.diameter", s.axle.diameter,
+                            f"must be < {2 * (end_r - f):.3f} mm, the diameter of the {kind} roller's end face less its fillets")
+        if 2 * f >= end_r - inner or f >= r.length / 4:
+            most = min((end_r - inner) / 2, r.length / 4)
+            raise SpecError("rollers.edge_fillet", f,
+                            f"must be < {most:.3f} mm so that the {kind} roller keeps a flat end face")
+    if big.cup_depth >= big.length / 2 - f:
+        raise SpecError("rollers.big.cup_depth", big.cup_depth,
+                        f"must be < {big.length / 2 - f:.3f} mm: the cups at both ends must not meet")
+
+
+# --- writing ---------------------------------------------------------------
+
+def spec_to_toml(spec: Spec) -> str:
+    """TOML text of the whole spec, with each key's meaning and unit as a comment."""
+    lines: list[str] = ["# omniwheel spec (lengths in mm)"]
+
+    def emit(obj: Any, prefix: str) -> None:
+        scalars = [f for f in fields(obj) if not is_dataclass(getattr(obj, f.name))]
+        tables = [f for f in fields(obj) if is_dataclass(getattr(obj, f.name))]
+        if scalars:
+            if prefix:
+                lines.extend(["", f"[{prefix}]"])
+            for f in scalars:
+                value = getattr(obj, f.name)
+                unit = f" [{f.metadata['unit']}]" if f.metadata.get("unit") else ""
+                lines.append(f"{f.name} = {_toml_value(value)}  # {f.metadata['doc']}{unit}")
+        for f in tables:
+            emit(getattr(obj, f.name), f"{prefix}.{f.name}" if prefix else f.name)
+
+    emit(spec, "")
+    return "\n".join(lines) + "\n"
+
+
+def _toml_value(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, float)):
+        return repr(value)
+    return '"' + str(value).replace("\\", "\\\\").replace('"', '\\"') + '"'
