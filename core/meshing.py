@@ -1,9 +1,10 @@
 """Tessellation to a chordal tolerance, and the bridge from manifold3d to trimesh.
 
-Every curved surface is cut into segments whose sagitta (the largest distance
-between a chord and its arc) is at most the spec's `mesh.tolerance`: a finer
-tolerance costs triangles linearly in 1/sqrt(tolerance), a coarser one shows as
-facets in the contact trace.  Vertices lie on the exact surface (inscribed).
+Every curved edge is cut into chords whose sagitta (the largest distance
+between a chord and its arc) keeps the surface within the spec's
+`mesh.tolerance` of the exact one.  Triangles grow as 1/tolerance (1/sqrt of it
+in each direction); a coarser mesh shows as facets in the contact trace and as
+a smaller volume, since vertices lie on the exact surface (inscribed).
 """
 
 from __future__ import annotations

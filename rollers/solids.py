@@ -97,7 +97,8 @@ class RollerSolids:
 
 def roller_solids(layout: Layout, kind: str) -> RollerSolids:
     design = roller_design(layout, kind)
-    tol = layout.spec.mesh.tolerance
+    # inside a facet the profile's sagitta and the revolution's add up: give each half
+    tol = layout.spec.mesh.tolerance / 2
     segments = circle_segments(design.running.max_radius, tol)
     metal = revolve(design.metal_outline(tol), segments)
     cover = revolve(design.cover_outline(tol), segments) if design.has_cover else None

@@ -49,6 +49,7 @@ class Bound:
 
 
 POSITIVE = Bound(lo=0.0, lo_open=True, hi=1e5)
+MIN_RIM = 1.0  # mm of metal a turned end face keeps round a cup or a bore
 NON_NEGATIVE = Bound(lo=0.0, hi=1e5)
 
 
@@ -98,7 +99,7 @@ class BracketSpec:
 
 @dataclass(frozen=True)
 class MeshSpec:
-    tolerance: float = param(0.002, "chordal deviation of every tessellated surface (vertices on the surface)",
+    tolerance: float = param(0.004, "largest deviation of a tessellated surface from the exact one (vertices on it)",
                              bound=Bound(lo=1e-4, hi=1.0))
 
 
@@ -153,7 +154,7 @@ def read_toml(path: str | Path) -> dict[str, Any]:
     try:
         text = p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
-        raise SpecError("--spec", str(path), f"cannot be read ({exc.__class__.__name__}: {exc.strerror or exc})") from None
+        raise SpecError("--spec", str(path), f"cannot be read ({exc.__class__.__name__}: {getattr(exc, 'strerror', None) or exc})") from None
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -250,8 +251,8 @@ def _check_geometry(s: Spec) -> None:
     if small_half >= pitch:
         most = 2 * Rm * math.sin(pitch)
         raise SpecError("rollers.small.length", s.rollers.small.length,
-                        f"must be < {most:.3f} mm: with {s.wheel.pairs} pairs each junction is "
-                        f"{math.degrees(pitch):.3f} deg from the next")
+                        f"must be < {most:.3f} mm, or it would cover a whole pitch of the circle "
+                        f"({math.degrees(pitch):.3f} deg with {s.wheel.pairs} pairs)")
     room = pitch - small_half
     most_big = 2 * Rm * math.sin(room)
     if s.rollers.big.length >= most_big:
@@ -262,26 +263,30 @@ def _check_geometry(s: Spec) -> None:
     f = s.rollers.edge_fillet
     bore = s.axle.diameter / 2.0
     big = s.rollers.big
-    cup_r = big.cup_radius if big.cup_depth > 0 else 0.0
+    has_cup = big.cup_depth > 0
     for kind, r in rollers.items():
         d = g.axis_distance(Rm, r.diameter)
-        end_r = g.barrel_radius(r.length / 2, Rm, d)
-        inner = max(bore, cup_r) if kind == "big" else bore
-        if kind == "big" and big.cup_depth > 0:
+        end_r = g.barrel_radius(r.length / 2, Rm, d)  # rim of the sharp-edged end face
+        if kind == "big" and has_cup:
             if big.cup_radius <= bore:
                 raise SpecError("rollers.big.cup_radius", big.cup_radius,
                                 f"must be > {bore:g} mm, the bore radius (axle.diameter / 2)")
-            if big.cup_radius >= end_r - f:
+            if big.cup_radius > end_r - MIN_RIM:
                 raise SpecError("rollers.big.cup_radius", big.cup_radius,
-                                f"must be < {end_r - f:.3f} mm, the radius of the big roller's end face "
-                                f"({end_r:.3f} mm) less the edge fillet")
-        elif bore >= end_r - f:
-            raise SpecError("axle.diameter", s.axle.diameter,
-                            f"must be < {2 * (end_r - f):.3f} mm, the diameter of the {kind} roller's end face less its fillets")
-        if 2 * f >= end_r - inner or f >= r.length / 4:
-            most = min((end_r - inner) / 2, r.length / 4)
+                                f"must be <= {end_r - MIN_RIM:.3f} mm: the big roller's end face has radius "
+                                f"{end_r:.3f} mm and its rim needs {MIN_RIM:g} mm of metal")
+            inner = big.cup_radius
+        else:
+            inner = bore
+            if bore > end_r - MIN_RIM:
+                raise SpecError("axle.diameter", s.axle.diameter,
+                                f"must be <= {2 * (end_r - MIN_RIM):.3f} mm: the {kind} roller's end face has "
+                                f"radius {end_r:.3f} mm and needs {MIN_RIM:g} mm of metal round the bore")
+        most = min((end_r - inner) / 2, r.length / 4)
+        if f >= most:
             raise SpecError("rollers.edge_fillet", f,
-                            f"must be < {most:.3f} mm so that the {kind} roller keeps a flat end face")
+                            f"must be < {most:.3f} mm so that the {kind} roller keeps a flat end face "
+                            f"(ring from {inner:g} to {end_r:.3f} mm)")
     if big.cup_depth >= big.length / 2 - f:
         raise SpecError("rollers.big.cup_depth", big.cup_depth,
                         f"must be < {big.length / 2 - f:.3f} mm: the cups at both ends must not meet")

@@ -1,0 +1,108 @@
+"""The command line end to end, through the installed console script."""
+
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+import trimesh
+from reference import swept_volume
+
+from omniwheel.cli import main
+
+
+def run(*args, cwd=None):
+    return subprocess.run(["omniwheel", *args], capture_output=True, text=True, cwd=cwd)
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    out = tmp_path_factory.mktemp("cli") / "out"
+    r = run("build", "--out", str(out))
+    return r, out
+
+
+def test_build_writes_layout_and_parts(built):
+    r, out = built
+    assert r.returncode == 0, r.stderr
+    assert "rim gap" in r.stdout and "running gap" in r.stdout
+    doc = json.loads((out / "layout.json").read_text())
+    lay = doc["layout"]
+    Rm = 149.2
+    gamma = math.pi / 7 - math.asin(33.75 / Rm) - math.asin(30.25 / Rm)
+    assert abs(lay["rim_gap_mm"] - 2 * Rm * math.sin(gamma / 2)) < 0.01
+    assert lay["rim_gap_mm"] <= 2.5
+    assert len(lay["rollers"]) == 14 and len(lay["junctions"]) == 14
+    assert [x["type"] for x in lay["rollers"][:3]] == ["big", "small", "big"]
+    assert doc["spec"]["wheel"]["diameter"] == 300.0
+    names = sorted(p.name for p in (out / "parts").iterdir())
+    assert names == ["roller_big.stl", "roller_big_cover.stl", "roller_small.stl", "roller_small_cover.stl"]
+    assert (out / "rollers.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert not any(p.name.endswith(".partial") for p in out.parent.iterdir())
+
+
+def test_stl_read_back_by_trimesh_has_the_exact_volume(built):
+    _, out = built
+    mesh = trimesh.load(out / "parts" / "roller_small.stl", file_type="stl")
+    assert mesh.is_watertight
+    d = 149.2 - 13.26
+    exact = swept_volume(149.2, d, 30.25, 0.5) - math.pi * 2.5**2 * 60.5
+    assert mesh.volume == pytest.approx(exact, rel=1e-3)
+    header = (out / "parts" / "roller_small.stl").read_bytes()[:80]
+    assert b"units=mm" in header
+
+
+def test_builds_are_byte_identical(built, tmp_path):
+    _, out = built
+    again = tmp_path / "again"
+    assert main(["build", "--quiet", "--out", str(again)]) == 0
+    for f in sorted(p for p in out.rglob("*") if p.is_file()):
+        assert f.read_bytes() == (again / f.relative_to(out)).read_bytes(), f.name
+
+
+def test_bad_spec_exits_2_names_the_key_and_writes_nothing(tmp_path):
+    out = tmp_path / "o"
+    r = run("build", "--set", "rollers.big.length=80", "--out", str(out))
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "rollers.big.length = 80" in lines[0]
+    assert "Traceback" not in r.stderr
+    assert not out.exists()
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_bad_spec_file_exits_2(tmp_path):
+    f = tmp_path / "s.toml"
+    f.write_text("[wheel]\ndiameter = 'big'\n")
+    r = run("spec", "--spec", str(f))
+    assert r.returncode == 2 and "wheel.diameter = 'big'" in r.stderr
+    r = run("spec", "--spec", str(tmp_path / "none.toml"))
+    assert r.returncode == 2 and "--spec" in r.stderr
+
+
+def test_existing_output_is_kept_on_failure_and_replaced_on_success(tmp_path):
+    out = tmp_path / "o"
+    out.mkdir()
+    (out / "old.txt").write_text("old")
+    assert main(["build", "--quiet", "--out", str(out), "--set", "wheel.pairs=1"]) == 2
+    assert (out / "old.txt").read_text() == "old"
+    assert main(["build", "--quiet", "--out", str(out), "--set", "mesh.tolerance=0.05"]) == 0
+    assert not (out / "old.txt").exists() and (out / "layout.json").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["o"]
+
+
+def test_spec_prints_toml_that_loads_back(tmp_path):
+    r = run("spec", "--set", "wheel.pairs=8", "--set", "rollers.big.length=58", "--set", "rollers.small.length=52")
+    assert r.returncode == 0
+    f = tmp_path / "s.toml"
+    f.write_text(r.stdout)
+    again = run("spec", "--spec", str(f))
+    assert again.returncode == 0 and again.stdout == r.stdout
+
+
+def test_help_and_module_entry():
+    r = run("--help")
+    assert r.returncode == 0 and "build" in r.stdout and "spec" in r.stdout
+    r = subprocess.run([sys.executable, "-m", "omniwheel.cli", "build", "--help"], capture_output=True, text=True)
+    assert r.returncode == 0 and "--out" in r.stdout

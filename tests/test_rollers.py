@@ -1,0 +1,132 @@
+"""Roller solids against the exact geometry: volumes, closure, sizes, deviation."""
+
+import math
+
+import numpy as np
+import pytest
+from reference import OTHER_SPECS, profile, swept_volume, winding_number
+
+from omniwheel.pipeline import build
+from omniwheel.wheel import load_spec
+
+CASES = {"default": [], **OTHER_SPECS}
+
+
+@pytest.fixture(params=list(CASES), scope="module")
+def result(request, default_build):
+    if request.param == "default":
+        return default_build
+    return build(load_spec(overrides=CASES[request.param]))
+
+
+def _dims(spec, kind):
+    R = spec.wheel.diameter / 2
+    r = getattr(spec.rollers, kind)
+    d = R - spec.wheel.cover - r.diameter / 2
+    return R, R - spec.wheel.cover, d, r.length / 2, spec.rollers.edge_fillet
+
+
+def exact_volumes(spec, kind):
+    """(metal, cover) volume: integral of pi r^2 dx less bore and cups."""
+    R, Rm, d, h, f = _dims(spec, kind)
+    rb = spec.axle.diameter / 2
+    metal = swept_volume(Rm, d, h, f)
+    if kind == "big" and spec.rollers.big.cup_depth > 0:
+        c, depth = spec.rollers.big.cup_radius, spec.rollers.big.cup_depth
+        metal -= math.pi * rb**2 * (2 * h - 2 * depth) + 2 * math.pi * c**2 * depth
+    else:
+        metal -= math.pi * rb**2 * 2 * h
+    cover = swept_volume(R, d, h, f) - swept_volume(Rm, d, h, f)
+    return metal, cover
+
+
+@pytest.mark.parametrize("kind", ["big", "small"])
+def test_volumes_within_0p1_percent_of_exact(result, kind):
+    metal, cover = exact_volumes(result.spec, kind)
+    assert result.part(f"roller_{kind}").volume_mm3 == pytest.approx(metal, rel=1e-3)
+    assert result.part(f"roller_{kind}_cover").volume_mm3 == pytest.approx(cover, rel=1e-3)
+    # and the code's own exact figure is the integral to machine precision
+    assert result.part(f"roller_{kind}").exact_volume_mm3 == pytest.approx(metal, rel=1e-9)
+    assert result.part(f"roller_{kind}_cover").exact_volume_mm3 == pytest.approx(cover, rel=1e-9)
+
+
+def test_every_part_is_a_closed_oriented_manifold(result):
+    for p in result.parts:
+        m = p.mesh
+        assert m.is_watertight, p.name
+        assert m.is_winding_consistent, p.name
+        assert m.volume > 0, p.name
+        # each roller and each sleeve is a ring: one handle, Euler characteristic 0
+        assert m.euler_number == 0, p.name
+        assert len(m.split(only_watertight=False)) == 1, p.name
+
+
+@pytest.mark.parametrize("kind", ["big", "small"])
+def test_bounding_boxes(result, kind):
+    R, Rm, d, h, f = _dims(result.spec, kind)
+    tol = result.spec.mesh.tolerance
+    for name, outer in ((f"roller_{kind}", Rm - d), (f"roller_{kind}_cover", R - d)):
+        lo, hi = result.part(name).mesh.bounds
+        assert hi[2] - lo[2] == pytest.approx(2 * h, abs=1e-4)
+        assert hi[:2] == pytest.approx([outer, outer], abs=tol + 1e-5)
+        assert lo[:2] == pytest.approx([-outer, -outer], abs=tol + 1e-5)
+
+
+@pytest.mark.parametrize("kind", ["big", "small"])
+def test_running_surface_within_tolerance_of_the_exact_barrel(result, kind):
+    """Sample every facet (centroid and edge midpoints) of the cover's outside on
+    the barrel arc and measure its distance to the exact surface of revolution."""
+    R, Rm, d, h, f = _dims(result.spec, kind)
+    _, xt = profile(R, d, h, f)
+    m = result.part(f"roller_{kind}_cover").mesh
+    tri = m.vertices[m.faces]
+    samples = np.concatenate([tri.mean(axis=1), (tri[:, 0] + tri[:, 1]) / 2, (tri[:, 1] + tri[:, 2]) / 2])
+    x, rho = samples[:, 2], np.hypot(samples[:, 0], samples[:, 1])
+    outside = (np.abs(x) < xt - 0.05) & (rho > Rm - d + 0.4)
+    dev = R - np.hypot(x[outside], rho[outside] + d)  # distance to the arc about the wheel centre
+    tol = result.spec.mesh.tolerance
+    assert outside.sum() > 1000
+    assert dev.min() >= -1e-5  # never outside the exact surface
+    assert dev.max() <= tol * 1.0001
+    assert dev.max() >= tol * 0.25  # and the tolerance is used, not wasted
+
+
+def test_placed_running_surfaces_stay_inside_the_wheel_sphere(result):
+    """The barrel is the wheel circle revolved about the axis, so every point of
+    a placed roller is within R of the wheel centre and the widest reach R."""
+    R = result.spec.wheel.diameter / 2
+    tol = result.spec.mesh.tolerance
+    for placement in result.layout.rollers[:2]:
+        mesh = result.part(f"roller_{placement.kind}_cover").mesh
+        v = mesh.vertices @ placement.rotation().T + placement.centre_mm
+        reach = np.linalg.norm(v, axis=1)
+        assert reach.max() <= R + 1e-5
+        assert reach.max() >= R - tol
+
+
+def test_big_roller_has_cups_the_small_has_none(default_build):
+    spec = default_build.spec
+    big = default_build.part("roller_big").mesh
+    h = spec.rollers.big.length / 2
+    c = spec.rollers.big.cup_radius
+    depth = spec.rollers.big.cup_depth
+    # a point inside the cup is outside the metal; just past the cup bottom it is inside
+    probe = np.array([[c * 0.7, 0, h - depth / 2], [c * 0.7, 0, h - depth - 0.5],
+                      [c * 0.7, 0, -(h - depth / 2)], [c * 0.7, 0, -(h - depth - 0.5)]])
+    inside = winding_number(big.vertices, big.faces, probe) > 0.5
+    assert inside.tolist() == [False, True, False, True]
+    small = default_build.part("roller_small").mesh
+    hs = spec.rollers.small.length / 2
+    assert winding_number(small.vertices, small.faces, [[spec.axle.diameter, 0, hs - 0.5]])[0] > 0.5
+
+
+def test_tessellation_follows_the_tolerance():
+    coarse = build(load_spec(overrides=["mesh.tolerance=0.04"]))
+    fine = build(load_spec(overrides=["mesh.tolerance=0.01"]))
+    n_coarse = len(coarse.part("roller_big").mesh.faces)
+    n_fine = len(fine.part("roller_big").mesh.faces)
+    # triangles scale as 1/tolerance: 4x finer tolerance gives about 4x the triangles
+    assert 3.0 < n_fine / n_coarse < 5.0
+    err_c = abs(coarse.part("roller_big").volume_error)
+    err_f = abs(fine.part("roller_big").volume_error)
+    assert 3.0 < err_c / err_f < 5.0  # inscribed mesh: volume error proportional to tolerance

@@ -1,0 +1,133 @@
+"""The spec: defaults from the paper, every kind of refusal, TOML round trip."""
+
+import math
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from omniwheel import SpecError
+from omniwheel.wheel import Spec, load_spec, spec_from_dict, spec_to_toml
+from omniwheel.wheel.spec import read_toml
+
+
+def test_defaults_are_the_papers():
+    s = load_spec()
+    assert (s.wheel.diameter, s.wheel.width, s.wheel.cover, s.wheel.pairs) == (300, 46, 0.8, 7)
+    assert (s.rollers.big.diameter, s.rollers.big.length) == (44.48, 67.5)
+    assert (s.rollers.small.diameter, s.rollers.small.length) == (26.52, 60.5)
+    assert s.bracket.thickness == 8
+    assert s.mesh.tolerance <= 0.01
+    assert s.rollers.big.cup_depth > 0 and s.rollers.big.cup_radius > 0
+
+
+def test_spec_is_frozen():
+    s = load_spec()
+    with pytest.raises(Exception):
+        s.wheel.diameter = 10  # type: ignore[misc]
+
+
+def test_overrides_dotted_and_repeatable():
+    s = load_spec(overrides=["rollers.big.length=66", "wheel.cover = 0.5", "rollers.big.length=65"])
+    assert s.rollers.big.length == 65.0 and isinstance(s.rollers.big.length, float)
+    assert s.wheel.cover == 0.5
+
+
+def test_toml_file_and_overrides(tmp_path):
+    f = tmp_path / "w.toml"
+    f.write_text("[wheel]\npairs = 8\n[rollers.big]\nlength = 58\n[rollers.small]\nlength = 52\n")
+    s = load_spec(f, ["rollers.small.length=50"])
+    assert (s.wheel.pairs, s.rollers.big.length, s.rollers.small.length) == (8, 58.0, 50.0)
+
+
+@pytest.mark.parametrize("overrides, key, words", [
+    (["wheel.diameter=abc"], "wheel.diameter", "number"),
+    (["wheel.diameter=true"], "wheel.diameter", "number"),
+    (["wheel.pairs=7.5"], "wheel.pairs", "whole number"),
+    (["wheel.pairs=2"], "wheel.pairs", ">= 3"),
+    (["wheel.diameter=-300"], "wheel.diameter", "> 0"),
+    (["rollers.big.length=0"], "rollers.big.length", "> 0"),
+    (["wheel.diameter=nan"], "wheel.diameter", "finite"),
+    (["wheel.diameter=inf"], "wheel.diameter", "finite"),
+    (["wheel.diameter=1e300"], "wheel.diameter", "<="),
+    (["rollers.big.length=80"], "rollers.big.length", "share of the circle"),
+    (["rollers.small.length=130"], "rollers.small.length", "pitch"),
+    (["rollers.big.diameter=47"], "rollers.big.diameter", "wheel width"),
+    (["rollers.big.cup_radius=18"], "rollers.big.cup_radius", "end face"),
+    (["rollers.big.cup_depth=40"], "rollers.big.cup_depth", "must not meet"),
+    (["rollers.big.cup_radius=2"], "rollers.big.cup_radius", "bore radius"),
+    (["axle.diameter=30"], "axle.diameter", "end face"),
+    (["rollers.edge_fillet=5"], "rollers.edge_fillet", "flat end face"),
+    (["rollers.big.colour=1"], "rollers.big.colour", "unknown key"),
+    (["wheel=3"], "wheel", "table"),
+    (["wheel.diameter.x=3"], "wheel.diameter", "must be a number"),
+    (["wheel.diameter=3", "wheel.diameter.x=3"], "wheel.diameter", "not a table"),
+    (["nonsense"], "--set", "KEY=VALUE"),
+])
+def test_each_refusal_names_key_value_and_what_is_allowed(overrides, key, words):
+    with pytest.raises(SpecError) as e:
+        load_spec(overrides=overrides)
+    assert e.value.key == key
+    msg = str(e.value)
+    assert msg.startswith(f"spec error: {key} = ")
+    assert words in msg
+
+
+def test_longest_allowed_big_roller_is_the_closed_form():
+    """Just under the limit builds, just over is refused: the limit is where the gap closes."""
+    Rm, n = 149.2, 14
+    limit = 2 * Rm * math.sin(2 * math.pi / n - math.asin(30.25 / Rm))
+    load_spec(overrides=[f"rollers.big.length={limit - 1e-6}", "rollers.big.cup_depth=10"])
+    with pytest.raises(SpecError):
+        load_spec(overrides=[f"rollers.big.length={limit + 1e-6}"])
+
+
+def test_bad_toml_files(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[wheel\ndiameter = 3")
+    with pytest.raises(SpecError, match="not valid TOML"):
+        read_toml(bad)
+    with pytest.raises(SpecError, match="cannot be read"):
+        read_toml(tmp_path / "missing.toml")
+    binary = tmp_path / "bin.toml"
+    binary.write_bytes(b"\xff\xfe\x00\x01")
+    with pytest.raises(SpecError, match="cannot be read"):
+        read_toml(binary)
+    deep = tmp_path / "deep.toml"
+    deep.write_text("[wheel.a.b.c.d.e.f]\nx = 1\n")
+    with pytest.raises(SpecError) as e:
+        load_spec(deep)
+    assert e.value.key == "wheel.a"
+
+
+def test_printed_toml_loads_back_to_the_same_spec():
+    s = load_spec(overrides=["wheel.pairs=8", "rollers.big.length=58", "rollers.small.length=51.25",
+                             "mesh.tolerance=0.0035"])
+    import tomllib
+
+    again = spec_from_dict(tomllib.loads(spec_to_toml(s)))
+    assert again == s
+
+
+@settings(max_examples=60, deadline=None)
+@given(cover=st.floats(0.0, 2.0), big_len=st.floats(40.0, 68.0), small_len=st.floats(30.0, 60.0),
+       tol=st.floats(1e-4, 1.0), fillet=st.floats(0.0, 0.9))
+def test_round_trip_of_random_valid_specs(cover, big_len, small_len, tol, fillet):
+    import tomllib
+
+    try:
+        s = spec_from_dict({"wheel": {"cover": cover}, "rollers": {
+            "edge_fillet": fillet, "big": {"length": big_len}, "small": {"length": small_len}},
+            "mesh": {"tolerance": tol}})
+    except SpecError:
+        return
+    assert spec_from_dict(tomllib.loads(spec_to_toml(s))) == s
+
+
+def test_get_and_replace():
+    s = Spec()
+    assert s.get("rollers.big.diameter") == 44.48
+    t = s.replace(rollers__big__length=60.0)
+    assert t.rollers.big.length == 60.0 and s.rollers.big.length == 67.5
+    with pytest.raises(SpecError):
+        s.replace(rollers__big__length=-1.0)
