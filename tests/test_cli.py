@@ -2,8 +2,10 @@
 
 import json
 import math
+import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 import trimesh
@@ -12,8 +14,12 @@ from reference import swept_volume
 from omniwheel.cli import main
 
 
+# the console script installed beside this interpreter (its venv need not be on PATH)
+SCRIPT = shutil.which("omniwheel", path=str(Path(sys.executable).parent)) or "omniwheel"
+
+
 def run(*args, cwd=None):
-    return subprocess.run(["omniwheel", *args], capture_output=True, text=True, cwd=cwd)
+    return subprocess.run([SCRIPT, *args], capture_output=True, text=True, cwd=cwd)
 
 
 @pytest.fixture(scope="module")
