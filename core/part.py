@@ -13,9 +13,11 @@ class Part:
     part_number: str  # e.g. "OW-101"
     title: str  # what a person calls it
     material: str
+    density_g_cm3: float
     quantity: int  # how many one wheel needs
     mesh: trimesh.Trimesh  # in the part's own frame, mm
-    exact_volume_mm3: float  # from the exact geometry, not the mesh
+    exact_volume_mm3: float  # from the exact geometry where there is one, else the mesh's
+    stock: str = ""  # what the shop starts from
 
     @property
     def volume_mm3(self) -> float:
@@ -25,3 +27,7 @@ class Part:
     def volume_error(self) -> float:
         """Relative difference of the mesh volume from the exact one."""
         return self.volume_mm3 / self.exact_volume_mm3 - 1.0
+
+    @property
+    def mass_kg(self) -> float:
+        return self.exact_volume_mm3 * self.density_g_cm3 * 1e-6

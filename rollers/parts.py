@@ -2,28 +2,40 @@
 
 from __future__ import annotations
 
+import math
+
 from ..meshing import to_trimesh
 from ..part import Part
 from ..wheel.layout import Layout
-from .solids import roller_solids
+from .solids import RollerSolids
 
 PART_NUMBERS = {"big": "OW-101", "small": "OW-102", "big_cover": "OW-111", "small_cover": "OW-112"}
 
 
-def roller_parts(layout: Layout) -> list[Part]:
+def bar_stock(diameter: float, length: float) -> str:
+    """Round bar a lathe starts from: the next 5 mm size with 2 mm to turn off, 5 mm to part off."""
+    bar = 5 * math.ceil((diameter + 2) / 5)
+    return f"aluminium round bar D{bar:g} x {math.ceil(length + 5):g} mm"
+
+
+def roller_parts(layout: Layout, solids: dict[str, RollerSolids]) -> list[Part]:
     parts = []
-    pairs = layout.spec.wheel.pairs
+    spec = layout.spec
+    pairs = spec.wheel.pairs
     for kind in ("big", "small"):
-        solids = roller_solids(layout, kind)
+        rs = solids[kind]
+        placement = layout.roller(kind)
         parts.append(Part(
             name=f"roller_{kind}", part_number=PART_NUMBERS[kind],
             title=f"{kind} roller, turned barrel", material="aluminium 6082",
-            quantity=pairs, mesh=to_trimesh(solids.metal),
-            exact_volume_mm3=solids.design.metal_volume()))
-        if solids.cover is not None:
+            density_g_cm3=spec.materials.aluminium_density, quantity=pairs,
+            mesh=to_trimesh(rs.metal), exact_volume_mm3=rs.design.metal_volume(),
+            stock=bar_stock(placement.metal_diameter_mm, placement.length_mm)))
+        if rs.cover is not None:
             parts.append(Part(
                 name=f"roller_{kind}_cover", part_number=PART_NUMBERS[f"{kind}_cover"],
-                title=f"{kind} roller cover sleeve, {layout.spec.wheel.cover:g} mm",
-                material="polyurethane", quantity=pairs, mesh=to_trimesh(solids.cover),
-                exact_volume_mm3=solids.design.cover_volume()))
+                title=f"{kind} roller cover sleeve, {spec.wheel.cover:g} mm",
+                material="polyurethane", density_g_cm3=spec.materials.cover_density, quantity=pairs,
+                mesh=to_trimesh(rs.cover), exact_volume_mm3=rs.design.cover_volume(),
+                stock=f"{spec.wheel.cover:g} mm adherent plastic on the barrel"))
     return parts

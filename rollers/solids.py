@@ -37,15 +37,20 @@ class RollerDesign:
 
     def metal_outline(self, tolerance: float) -> np.ndarray:
         """Closed (x, r) polygon of the metal's half-section: barrel, end faces, cups, bore."""
+        return np.vstack([self.metal.points(tolerance), self._inner(self.length / 2)])
+
+    def body_outline(self, tolerance: float) -> np.ndarray:
+        """Closed (x, r) polygon of the whole covered roller (metal and cover as
+        one body): the space it occupies however it spins."""
         h = self.length / 2
-        top = self.metal.points(tolerance)
+        return np.vstack([self.running.points(tolerance), self._inner(h)])
+
+    def _inner(self, h: float) -> list[tuple[float, float]]:
         if self.cup_depth > 0:
-            inner = [(h, self.cup_radius), (h - self.cup_depth, self.cup_radius),
-                     (h - self.cup_depth, self.bore_radius), (-h + self.cup_depth, self.bore_radius),
-                     (-h + self.cup_depth, self.cup_radius), (-h, self.cup_radius)]
-        else:
-            inner = [(h, self.bore_radius), (-h, self.bore_radius)]
-        return np.vstack([top, inner])
+            return [(h, self.cup_radius), (h - self.cup_depth, self.cup_radius),
+                    (h - self.cup_depth, self.bore_radius), (-h + self.cup_depth, self.bore_radius),
+                    (-h + self.cup_depth, self.cup_radius), (-h, self.cup_radius)]
+        return [(h, self.bore_radius), (-h, self.bore_radius)]
 
     def cover_outline(self, tolerance: float) -> np.ndarray:
         """Closed (x, r) polygon of the cover sleeve: running surface out, barrel back."""
@@ -92,6 +97,7 @@ class RollerSolids:
     design: RollerDesign
     metal: m3.Manifold
     cover: m3.Manifold | None
+    body: m3.Manifold  # metal and cover as one: what the spinning roller occupies
     segments: int  # facets around the axis
 
 
@@ -102,4 +108,5 @@ def roller_solids(layout: Layout, kind: str) -> RollerSolids:
     segments = circle_segments(design.running.max_radius, tol)
     metal = revolve(design.metal_outline(tol), segments)
     cover = revolve(design.cover_outline(tol), segments) if design.has_cover else None
-    return RollerSolids(design=design, metal=metal, cover=cover, segments=segments)
+    body = revolve(design.body_outline(tol), segments)
+    return RollerSolids(design=design, metal=metal, cover=cover, body=body, segments=segments)

@@ -70,7 +70,7 @@ class BigRollerSpec:
     diameter: float = param(44.48, "largest diameter of the metal barrel")
     length: float = param(67.5, "length of the roller between its end planes")
     cup_radius: float = param(16.75, "radius of the recess at each end that houses the small roller's end")
-    cup_depth: float = param(14.0, "depth of that recess (0: no cup)", bound=NON_NEGATIVE)
+    cup_depth: float = param(15.5, "depth of that recess (0: no cup)", bound=NON_NEGATIVE)
 
 
 @dataclass(frozen=True)
@@ -95,6 +95,24 @@ class AxleSpec:
 class BracketSpec:
     thickness: float = param(8.0, "thickness of the laser-cut roller bracket plate")
     clearance: float = param(0.5, "least running clearance between a rotating and a fixed part")
+    engagement: float = param(6.0, "depth an axle end enters its seat in the bracket")
+    wall: float = param(1.5, "least metal round an axle seat")
+    base_length: float = param(22.0, "radial length of the bracket base clamped between the hub plates")
+    base_width: float = param(16.0, "width of the bracket base")
+
+
+@dataclass(frozen=True)
+class HubSpec:
+    plate_thickness: float = param(3.0, "thickness of each of the two hub side plates")
+    bore_diameter: float = param(12.0, "motor shaft bore at the hub centre")
+    bolt_diameter: float = param(4.5, "clearance hole of the bolts through hub plates and bracket bases (M4)")
+
+
+@dataclass(frozen=True)
+class MaterialsSpec:
+    aluminium_density: float = param(2.70, "rollers, brackets and hub plates", unit="g/cm3")
+    cover_density: float = param(1.20, "roller cover (polyurethane)", unit="g/cm3")
+    axle_density: float = param(7.90, "axles (stainless steel)", unit="g/cm3")
 
 
 @dataclass(frozen=True)
@@ -109,6 +127,8 @@ class Spec:
     rollers: RollersSpec = field(default_factory=RollersSpec)
     axle: AxleSpec = field(default_factory=AxleSpec)
     bracket: BracketSpec = field(default_factory=BracketSpec)
+    hub: HubSpec = field(default_factory=HubSpec)
+    materials: MaterialsSpec = field(default_factory=MaterialsSpec)
     mesh: MeshSpec = field(default_factory=MeshSpec)
 
     def get(self, key: str) -> Any:

@@ -1,0 +1,244 @@
+"""The roller bracket: one laser-cut plate per junction, derived from free space.
+
+The plate lies in the wheel's mid-plane, `bracket.thickness` thick.  The room
+it may use is the mid-plane less the shadow of the spinning rollers inside the
+plate's slab (|z| <= t/2 + clearance), grown by the clearance.  Its outline is a
+designed envelope -- the convex hull of the base clamped between the hub
+plates and of both axle seats -- less that blocked region, keeping the piece
+that holds the base.  Any spec then gives either a plate or a `DesignError`
+naming the constraint that fails and its numbers.
+
+Everything here is in the frame of junction 0 (see `omniwheel.wheel.layout`):
+origin where the two roller axes meet, x radial, z the wheel axis.  The big
+roller is on the -y side.  Odd junctions are the mirror image, which is the
+same plate turned over (rotated 180 deg about x).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import manifold3d as m3
+import numpy as np
+
+from ..errors import DesignError
+from ..meshing import circle_segments
+from ..rollers.solids import RollerSolids
+from ..wheel.layout import Junction, Layout
+
+TURN_OVER = np.diag([1.0, -1.0, -1.0, 1.0])  # 180 deg about the junction's x axis
+ENVELOPE_MARGINS = (0.0, 3.0, 6.0, 9.0, 12.0, 16.0, 20.0)  # mm
+
+
+@dataclass(frozen=True)
+class Seat:
+    """A blind hole drilled into the plate's edge along a roller's axis."""
+
+    kind: str  # "big" or "small": whose axle it holds
+    roller: int  # index of the roller at junction 0
+    mouth: tuple[float, float]  # where the hole opens, on the plate's face (junction frame, mm)
+    direction: tuple[float, float]  # unit vector into the plate along the roller's axis
+    diameter: float
+    depth: float
+
+    @property
+    def tip(self) -> tuple[float, float]:
+        return (self.mouth[0] + self.depth * self.direction[0], self.mouth[1] + self.depth * self.direction[1])
+
+
+@dataclass(frozen=True)
+class BracketDesign:
+    junction: Junction
+    outline: m3.CrossSection  # the plate's outline with its bolt holes, junction frame
+    seats: tuple[Seat, ...]
+    bolt_holes: tuple[tuple[float, float], ...]  # centres (junction frame)
+    bolt_diameter: float
+    thickness: float
+    walls_mm: dict[str, float]  # least metal round each seat, measured in the plate's plane
+    blocked: m3.CrossSection  # the shadow of the rollers grown by the clearance (for pictures)
+
+    @property
+    def area_mm2(self) -> float:
+        return self.outline.area()
+
+
+def design_clearance(layout: Layout) -> float:
+    """The running clearance plus the mesh tolerance: meshes are inscribed, so a
+    design at exactly the clearance could measure a hair under it."""
+    return layout.spec.bracket.clearance + layout.spec.mesh.tolerance
+
+
+def _to_junction(layout: Layout, j: Junction) -> np.ndarray:
+    return np.linalg.inv(j.pose())
+
+
+def junction_seats(layout: Layout, j: Junction) -> tuple[Seat, ...]:
+    """The two seats at a junction, in that junction's frame."""
+    s = layout.spec
+    T = _to_junction(layout, j)
+    seats = []
+    for index, side in ((j.rollers[0], +1.0), (j.rollers[1], -1.0)):
+        r = layout.rollers[index]
+        h = r.length_mm / 2
+        has_cup = r.kind == "big" and s.rollers.big.cup_depth > 0
+        face = h - s.rollers.big.cup_depth if has_cup else h
+        mouth_local = side * (face + design_clearance(layout))
+        P = T @ r.pose()
+        mouth = P @ [0.0, 0.0, mouth_local, 1.0]
+        direction = P[:3, :3] @ [0.0, 0.0, side]
+        seats.append(Seat(kind=r.kind, roller=index, mouth=(float(mouth[0]), float(mouth[1])),
+                          direction=(float(direction[0]), float(direction[1])),
+                          diameter=s.axle.diameter, depth=s.bracket.engagement))
+    return tuple(seats)
+
+
+def blocked_region(layout: Layout, j: Junction, rollers: dict[str, RollerSolids]) -> m3.CrossSection:
+    """Shadow on the mid-plane of every spinning roller inside the plate's slab, grown by the clearance."""
+    s = layout.spec
+    c = design_clearance(layout)
+    half = s.bracket.thickness / 2 + c
+    T = _to_junction(layout, j)
+    reach = 4 * layout.running_radius_mm
+    slab = m3.Manifold.cube([reach, reach, 2 * half]).translate([-reach / 2, -reach / 2, -half])
+    near = []
+    origin = np.array(j.origin_mm)
+    for r in layout.rollers:
+        if np.linalg.norm(np.array(r.centre_mm) - origin) > r.length_mm + 60:
+            continue  # too far from this junction to matter
+        body = rollers[r.kind].body.transform((T @ r.pose())[:3, :])
+        near.append(body ^ slab)
+    shadow = m3.CrossSection.batch_boolean([b.project() for b in near], m3.OpType.Add)
+    segs = circle_segments(max(c, 0.1), s.mesh.tolerance)
+    return shadow.offset(c, m3.JoinType.Round, circular_segments=segs)
+
+
+def design_bracket(layout: Layout, rollers: dict[str, RollerSolids], junction: int = 0) -> BracketDesign:
+    s = layout.spec
+    from .hub import hub_design  # the hub's radius fixes where the base is clamped
+
+    j = layout.junctions[junction]
+    hub = hub_design(layout)
+    seats = junction_seats(layout, j)
+    blocked = blocked_region(layout, j, rollers)
+
+    # the base: a rectangle along the junction's bisector, under the hub plates
+    T = _to_junction(layout, j)
+    bis = hub.bracket_angle(junction)
+    u = T[:3, :3] @ [math.cos(bis), math.sin(bis), 0.0]
+    v = np.array([-u[1], u[0]])
+    u = u[:2]
+    w = (T @ [0.0, 0.0, 0.0, 1.0])[:2]  # wheel centre
+    r_out, r_in = hub.plate_radius, hub.plate_radius - s.bracket.base_length
+    half_w = s.bracket.base_width / 2
+    base = [w + r * u + k * half_w * v for r in (r_in, r_out) for k in (-1, 1)]
+
+    rb = s.axle.diameter / 2
+    pad = rb + s.bracket.wall + 1.0
+    ring = [(pad * math.cos(t), pad * math.sin(t)) for t in np.linspace(0, 2 * math.pi, 32, endpoint=False)]
+    pts = list(base)
+    for seat in seats:
+        for p in (seat.mouth, seat.tip):
+            pts += [(p[0] + dx, p[1] + dy) for dx, dy in ring]
+    hull = m3.CrossSection.hull_points(np.array(pts, dtype=float))
+    rim = m3.CrossSection.circle(layout.metal_radius_mm - design_clearance(layout),
+                                 circle_segments(layout.metal_radius_mm, s.mesh.tolerance)).translate(tuple(w))
+    base_centre = w + (r_in + r_out) / 2 * u
+    holes = [_seat_rectangle(seat) for seat in seats]
+
+    # Grow the envelope until the free space joins the base to both seats: the
+    # path may have to go round a cup's rim.
+    for margin in ENVELOPE_MARGINS:
+        envelope = hull.offset(margin, m3.JoinType.Round, circular_segments=64) if margin else hull
+        free = (envelope - blocked) ^ rim
+        pieces = [p for p in free.decompose() if _contains(p, base_centre)]
+        if not pieces:
+            raise DesignError("bracket base", f"the rollers leave no room for the {s.bracket.base_width:g} mm base "
+                              f"at radius {r_in:.1f}-{r_out:.1f} mm")
+        plate = pieces[0]
+        outside = [(hole - plate).area() for hole in holes]
+        if all(o <= 1e-6 * hole.area() for o, hole in zip(outside, holes)):
+            break
+    else:
+        worst = int(np.argmax(outside))
+        seat = seats[worst]
+        raise DesignError(f"{seat.kind}-axle seat",
+                          f"no path from the hub reaches the seat: {outside[worst]:.2f} mm2 of the "
+                          f"{seat.diameter:g} x {seat.depth:g} mm hole lies outside the free space the rollers "
+                          f"leave at {s.bracket.clearance:g} mm clearance")
+
+    walls = {seat.kind: _seat_wall(plate, seat) for seat in seats}
+    walls["plate faces"] = (s.bracket.thickness - s.axle.diameter) / 2
+    for name, wall in walls.items():
+        if wall < s.bracket.wall - 1e-9:
+            label = "seat wall to the plate faces" if name == "plate faces" else f"{name}-axle seat"
+            raise DesignError(label, f"needs {s.bracket.wall:g} mm wall, has {wall:.2f} mm")
+
+    bolts = tuple((float(p[0]), float(p[1])) for p in (w + r * u for r in hub.bolt_radii))
+    bd = s.hub.bolt_diameter
+    if bd + 2 * s.bracket.wall > s.bracket.base_width:
+        raise DesignError("bracket base", f"a {bd:g} mm bolt hole needs a base {bd + 2 * s.bracket.wall:g} mm wide, "
+                          f"bracket.base_width is {s.bracket.base_width:g} mm")
+    segs = circle_segments(bd / 2, s.mesh.tolerance)
+    bolt_holes = m3.CrossSection.batch_boolean(
+        [m3.CrossSection.circle(bd / 2, segs).translate(p) for p in bolts], m3.OpType.Add)
+    outline = plate - bolt_holes
+    return BracketDesign(junction=j, outline=outline, seats=seats, bolt_holes=bolts, bolt_diameter=bd,
+                         thickness=s.bracket.thickness, walls_mm=walls, blocked=blocked)
+
+
+def bracket_solid(design: BracketDesign, tolerance: float) -> m3.Manifold:
+    """The plate extruded about the mid-plane, with both seats drilled along the roller axes."""
+    t = design.thickness
+    plate = design.outline.extrude(t).translate([0, 0, -t / 2])
+    drills = []
+    for seat in design.seats:
+        segs = circle_segments(seat.diameter / 2, tolerance / 2)
+        lead = 1.0  # start the drill outside the face so the hole opens cleanly
+        drill = m3.Manifold.cylinder(seat.depth + lead, seat.diameter / 2, seat.diameter / 2, segs)
+        d = np.array([*seat.direction, 0.0])
+        ez = np.array([0.0, 0.0, 1.0])
+        start = np.array([*seat.mouth, 0.0]) - lead * d
+        # the drill's own z becomes the hole axis d; (ez, d x ez, d) is right-handed
+        drills.append(drill.transform(np.column_stack([ez, np.cross(d, ez), d, start])))
+    return plate - m3.Manifold.batch_boolean(drills, m3.OpType.Add)
+
+
+def _seat_rectangle(seat: Seat) -> m3.CrossSection:
+    d = np.array(seat.direction)
+    n = np.array([-d[1], d[0]]) * seat.diameter / 2
+    m, t = np.array(seat.mouth), np.array(seat.tip)
+    return m3.CrossSection([np.array([m - n, t - n, t + n, m + n])])
+
+
+def _seat_wall(plate: m3.CrossSection, seat: Seat) -> float:
+    """Least distance from the hole (a slot from mouth to tip) to the plate's edge,
+    the mouth's own face excepted."""
+    pts = _boundary_points(plate, step=0.02)
+    d = np.array(seat.direction)
+    rel = pts - np.array(seat.mouth)
+    s = rel @ d
+    lateral = np.abs(rel @ np.array([-d[1], d[0]]))
+    ahead = s > 1e-3  # boundary in front of the mouth plane
+    beside = np.maximum(lateral - seat.diameter / 2, 0.0)
+    # the hole is flat-bottomed: beside it the wall is lateral, past its bottom it is the
+    # distance to the bottom's rectangle edge
+    dist = np.where(s <= seat.depth, lateral - seat.diameter / 2, np.hypot(s - seat.depth, beside))
+    return float(dist[ahead].min())
+
+
+def _boundary_points(cs: m3.CrossSection, step: float) -> np.ndarray:
+    out = []
+    for poly in cs.to_polygons():
+        p = np.asarray(poly)
+        q = np.roll(p, -1, axis=0)
+        for a, b in zip(p, q):
+            n = max(1, int(math.ceil(np.linalg.norm(b - a) / step)))
+            t = np.linspace(0, 1, n, endpoint=False)[:, None]
+            out.append(a + t * (b - a))
+    return np.vstack(out)
+
+
+def _contains(cs: m3.CrossSection, p: np.ndarray) -> bool:
+    probe = m3.CrossSection.square([0.02, 0.02], center=True).translate(tuple(p))
+    return (probe ^ cs).area() > 0.5 * probe.area()
