@@ -50,7 +50,8 @@ class Seat:
 @dataclass(frozen=True)
 class BracketDesign:
     junction: Junction
-    outline: m3.CrossSection  # the plate's outline with its bolt holes, junction frame
+    plate: m3.CrossSection  # the plate's outline before the bolt holes, junction frame
+    outline: m3.CrossSection  # with its bolt holes
     seats: tuple[Seat, ...]
     bolt_holes: tuple[tuple[float, float], ...]  # centres (junction frame)
     bolt_diameter: float
@@ -183,7 +184,7 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerSolids], junction: i
     bolt_holes = m3.CrossSection.batch_boolean(
         [m3.CrossSection.circle(bd / 2, segs).translate(p) for p in bolts], m3.OpType.Add)
     outline = plate - bolt_holes
-    return BracketDesign(junction=j, outline=outline, seats=seats, bolt_holes=bolts, bolt_diameter=bd,
+    return BracketDesign(junction=j, plate=plate, outline=outline, seats=seats, bolt_holes=bolts, bolt_diameter=bd,
                          thickness=s.bracket.thickness, walls_mm=walls, blocked=blocked)
 
 

@@ -129,7 +129,7 @@ def check_interference(bodies: tuple[Body, ...], clearance: float) -> Interferen
         if d <= 0:
             overlap = (_manifold(a.mesh, a.pose) ^ _manifold(b.mesh, b.pose)).volume()
             d = 0.0
-        passed = d > 0 and d >= limit - 1e-9
+        passed = bool(d > 0 and d >= limit - 1e-9)
         results.append(PairResult(a.name, b.name, rule, float(d), limit, overlap,
                                   tuple(float(x) for x in res.nearest_points[0]),
                                   tuple(float(x) for x in res.nearest_points[1]), "fcl", passed))
@@ -139,4 +139,4 @@ def check_interference(bodies: tuple[Body, ...], clearance: float) -> Interferen
 def _fit(a: Body, b: Body) -> PairResult:
     overlap = (_manifold(a.mesh, a.pose) ^ _manifold(b.mesh, b.pose)).volume()
     allowed = FIT_OVERLAP * min(a.mesh.volume, b.mesh.volume)
-    return PairResult(a.name, b.name, "fit", 0.0, 0.0, float(overlap), None, None, "boolean", overlap <= allowed)
+    return PairResult(a.name, b.name, "fit", 0.0, 0.0, float(overlap), None, None, "boolean", bool(overlap <= allowed))

@@ -11,8 +11,12 @@ import tempfile
 from pathlib import Path
 from typing import Callable, TYPE_CHECKING
 
-from .pictures import rollers_png
+from .dxf import bracket_dxf, hub_dxf, turning_profile_dxf
+from .gltf import glb_bytes
+from .pictures import bracket_png, rollers_png, wheel_png
 from .stl import stl_bytes
+from .tables import bom_csv, drilling_csv
+from .threemf import threemf_bytes
 
 if TYPE_CHECKING:
     from ..pipeline import BuildResult
@@ -28,6 +32,30 @@ def layout_json(result: "BuildResult") -> str:
     return json.dumps(doc, indent=2) + "\n"
 
 
+def assembly_json(result: "BuildResult") -> str:
+    """Every placed part with its pose and mass properties, the wheel's totals,
+    and every pair the interference check measured."""
+    asm = result.assembly
+    wheel = asm.mass_properties()
+    doc = {
+        "units": {"pose": "mm (4x4, part frame to wheel frame)", "mass": "kg", "com": "m", "inertia": "kg m^2"},
+        "wheel": {**wheel.to_dict(), "paper_mass_kg": PAPER_WHEEL_MASS_KG},
+        "hub": {"plate_radius_mm": result.structure.hub.plate_radius,
+                "nearest_roller_at_plate_face_mm": result.structure.hub.nearest_roller_mm},
+        "bracket": {"area_mm2": result.structure.bracket.area_mm2, "seat_walls_mm": result.structure.bracket.walls_mm},
+        "axles": {k: {"diameter_mm": a.diameter, "length_mm": a.length} for k, a in result.structure.axles.items()},
+        "placements": [{"name": pl.name, "part": pl.part.name, "part_number": pl.part.part_number,
+                        "material": pl.part.material, "body": pl.body,
+                        "pose": [[round(float(c), 9) for c in row] for row in pl.pose],
+                        **asm.placement_mass(pl).to_dict()} for pl in asm.placements],
+        "interference": result.interference.to_dict(),
+    }
+    return json.dumps(doc, indent=1) + "\n"
+
+
+PAPER_WHEEL_MASS_KG = 2.6
+
+
 def write_outputs(result: "BuildResult", out_dir: Path,
                   progress: Callable[[str], None] | None = None) -> Path:
     say = progress or (lambda _msg: None)
@@ -35,19 +63,39 @@ def write_outputs(result: "BuildResult", out_dir: Path,
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     stage = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", suffix=".partial", dir=out_dir.parent))
     try:
-        (stage / "parts").mkdir()
-        say("writing layout.json")
-        (stage / "layout.json").write_text(layout_json(result), encoding="utf-8")
-        for p in result.parts:
-            say(f"writing parts/{p.name}.stl")
-            (stage / "parts" / f"{p.name}.stl").write_bytes(stl_bytes(p.mesh, p.name))
-        say("rendering rollers.png")
-        (stage / "rollers.png").write_bytes(rollers_png(result))
+        for name, make in _files(result):
+            say(f"writing {name}")
+            path = stage / name
+            path.parent.mkdir(parents=True, exist_ok=True)
+            data = make()
+            path.write_bytes(data if isinstance(data, bytes) else data.encode("utf-8"))
         _replace_dir(stage, out_dir)
     except BaseException:
         shutil.rmtree(stage, ignore_errors=True)
         raise
     return out_dir
+
+
+def _files(result: "BuildResult"):
+    """(relative path, function making its bytes), in the order they are written."""
+    asm = result.assembly
+    st = result.structure
+    num = {p.name: p.part_number for p in result.parts}
+    yield "layout.json", lambda: layout_json(result)
+    yield "assembly.json", lambda: assembly_json(result)
+    for p in result.parts:
+        yield f"parts/{p.name}.stl", (lambda p=p: stl_bytes(p.mesh, p.name))
+    yield "assembly.3mf", lambda: threemf_bytes(asm)
+    yield "assembly.glb", lambda: glb_bytes(asm)
+    yield "dxf/bracket.dxf", lambda: bracket_dxf(st.bracket, num["bracket"])
+    yield "dxf/hub_plate.dxf", lambda: hub_dxf(st.hub, num["hub_plate"])
+    for kind, rs in result.rollers.items():
+        yield f"dxf/roller_{kind}_profile.dxf", (lambda rs=rs, k=kind: turning_profile_dxf(rs.design, num[f"roller_{k}"]))
+    yield "dxf/bracket_drilling.csv", lambda: drilling_csv(result)
+    yield "parts.csv", lambda: bom_csv(result)
+    yield "rollers.png", lambda: rollers_png(result)
+    yield "wheel.png", lambda: wheel_png(result)
+    yield "bracket.png", lambda: bracket_png(result)
 
 
 def _replace_dir(stage: Path, target: Path) -> None:

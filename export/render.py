@@ -20,13 +20,11 @@ from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 _LIGHT = np.array([0.35, -0.55, 0.75])
 
 
-def _shade(mesh: trimesh.Trimesh, rgb: Sequence[float], view_dir: np.ndarray) -> np.ndarray:
+def _shade(mesh: trimesh.Trimesh, rgb: Sequence[float], view_dir: np.ndarray) -> np.ndarray:  # noqa: ARG001
     n = mesh.face_normals
     light = _LIGHT / np.linalg.norm(_LIGHT)
     lambert = np.clip(n @ light, 0.0, 1.0)
-    facing = n @ view_dir
     k = 0.35 + 0.65 * lambert
-    k = np.where(facing < 0, k * 0.6, k)
     return np.clip(np.asarray(rgb)[None, :] * k[:, None], 0, 1)
 
 
@@ -41,8 +39,9 @@ def render_png(items: Sequence[tuple[trimesh.Trimesh, Sequence[float]]], title: 
     view_dir = np.array([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)])
     tris, colours = [], []
     for mesh, rgb in items:
-        tris.append(mesh.vertices[mesh.faces])
-        colours.append(_shade(mesh, rgb, view_dir))
+        front = mesh.face_normals @ view_dir > 0  # closed meshes: back faces are hidden anyway
+        tris.append(mesh.vertices[mesh.faces[front]])
+        colours.append(_shade(mesh, rgb, view_dir)[front])
     tri = np.concatenate(tris)
     col = np.concatenate(colours)
     # painter's order: far triangles first

@@ -1,0 +1,142 @@
+"""DXF for the laser and the lathe (ezdxf, R2010, millimetres).
+
+Laser-cut plates: closed outlines on layer CUT, round holes as true circles,
+the part number on layer ENGRAVE.  Turning profiles: the half-section of each
+roller with the barrel as one true arc (an LWPOLYLINE bulge), the fillets as
+arcs, on layer PROFILE, the axis on layer CENTER.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+
+import ezdxf
+import numpy as np
+from ezdxf import units
+
+from ..bracket.hub import HubDesign
+from ..bracket.plate import BracketDesign
+from ..rollers.solids import RollerDesign
+
+LAYERS = {"CUT": 1, "ENGRAVE": 5, "PROFILE": 7, "CENTER": 3, "NOTES": 8}
+
+
+def _new_doc() -> ezdxf.document.Drawing:
+    doc = ezdxf.new("R2010", setup=True)
+    doc.units = units.MM
+    doc.header["$INSUNITS"] = units.MM
+    doc.header["$MEASUREMENT"] = 1  # metric
+    for name, colour in LAYERS.items():
+        doc.layers.add(name, color=colour)
+    return doc
+
+
+def _to_bytes(doc: ezdxf.document.Drawing) -> bytes:
+    auditor = doc.audit()
+    if auditor.has_errors:
+        raise RuntimeError(f"DXF audit found {len(auditor.errors)} errors")
+    stream = io.StringIO()
+    doc.write(stream)
+    return stream.getvalue().encode("utf-8")
+
+
+def _fix_header(doc: ezdxf.document.Drawing) -> None:
+    """Same spec, same bytes: pin the header's time stamps and fingerprints."""
+    for key in ("$TDCREATE", "$TDUPDATE", "$TDUCREATE", "$TDUUPDATE"):
+        doc.header[key] = 2451545.0
+    for key in ("$FINGERPRINTGUID", "$VERSIONGUID"):
+        doc.header[key] = "{00000000-0000-0000-0000-000000000000}"
+
+
+def plate_dxf(contours: list[np.ndarray], circles: list[tuple[tuple[float, float], float]],
+              label: str, label_at: tuple[float, float], label_height: float = 3.0) -> bytes:
+    """A laser-cut plate: polygon contours and true circles on CUT, a label on ENGRAVE."""
+    doc = _new_doc()
+    _fix_header(doc)
+    msp = doc.modelspace()
+    for c in contours:
+        msp.add_lwpolyline([(float(x), float(y)) for x, y in c], close=True, dxfattribs={"layer": "CUT"})
+    for (x, y), r in circles:
+        msp.add_circle((float(x), float(y)), float(r), dxfattribs={"layer": "CUT"})
+    msp.add_text(label, height=label_height, dxfattribs={"layer": "ENGRAVE"}).set_placement(
+        label_at, align=ezdxf.enums.TextEntityAlignment.MIDDLE_CENTER)
+    return _to_bytes(doc)
+
+
+def bracket_dxf(design: BracketDesign, part_number: str) -> bytes:
+    label_at = tuple(np.mean(design.bolt_holes, axis=0) + [0.0, 0.0])
+    contours = [np.asarray(p) for p in design.plate.to_polygons()]
+    circles = [(c, design.bolt_diameter / 2) for c in design.bolt_holes]
+    # engrave between the bolt holes, where the base is widest
+    return plate_dxf(contours, circles, part_number, label_at, label_height=2.5)
+
+
+def hub_dxf(hub: HubDesign, part_number: str) -> bytes:
+    circles = [((0.0, 0.0), hub.plate_radius), ((0.0, 0.0), hub.bore_diameter / 2)]
+    circles += [(tuple(c), hub.bolt_diameter / 2) for c in hub.bolt_centres()]
+    label_at = (0.0, hub.bore_diameter / 2 + 8.0)
+    return plate_dxf([], circles, part_number, label_at, label_height=5.0)
+
+
+def _bulge(centre: tuple[float, float], a: tuple[float, float], b: tuple[float, float], ccw: bool) -> float:
+    """Bulge of the arc from a to b about centre: tan(theta / 4), negative when clockwise."""
+    t0 = math.atan2(a[1] - centre[1], a[0] - centre[0])
+    t1 = math.atan2(b[1] - centre[1], b[0] - centre[0])
+    sweep = (t1 - t0) % (2 * math.pi)
+    if not ccw:
+        sweep = sweep - 2 * math.pi
+    return math.tan(sweep / 4)
+
+
+def profile_vertices(design: RollerDesign) -> list[tuple[float, float, float]]:
+    """(x, r, bulge) of the metal half-section, closed, barrel as one arc.
+
+    x runs along the roller's axis from its middle, r from the axis.  The
+    barrel arc has radius R (the metal envelope) about (0, -d): the lathe
+    turns it with the tool's centre on that circle.
+    """
+    m = design.metal
+    h, f = design.length / 2, m.fillet
+    R, d = m.envelope_radius, m.axis_distance
+    xc, rc = m.fillet_centre
+    xt = m.tangent_x
+    rt = math.sqrt(R * R - xt * xt) - d
+    barrel = _bulge((0.0, -d), (-xt, rt), (xt, rt), ccw=False)
+    inner_r = design.cup_radius if design.cup_depth > 0 else design.bore_radius
+    v: list[tuple[float, float, float]] = [(-h, inner_r, 0.0)]
+    if f > 0:
+        v.append((-h, rc, _bulge((-xc, rc), (-h, rc), (-xt, rt), ccw=False)))
+        v.append((-xt, rt, barrel))
+        v.append((xt, rt, _bulge((xc, rc), (xt, rt), (h, rc), ccw=False)))
+        v.append((h, rc, 0.0))
+    else:
+        v.append((-h, rt, barrel))
+        v.append((h, rt, 0.0))
+    if design.cup_depth > 0:
+        k = h - design.cup_depth
+        v += [(h, inner_r, 0.0), (k, inner_r, 0.0), (k, design.bore_radius, 0.0),
+              (-k, design.bore_radius, 0.0), (-k, inner_r, 0.0)]
+    else:
+        v += [(h, design.bore_radius, 0.0), (-h, design.bore_radius, 0.0)]
+    return v
+
+
+def turning_profile_dxf(design: RollerDesign, part_number: str) -> bytes:
+    doc = _new_doc()
+    _fix_header(doc)
+    msp = doc.modelspace()
+    msp.add_lwpolyline(profile_vertices(design), format="xyb", close=True, dxfattribs={"layer": "PROFILE"})
+    h = design.length / 2
+    msp.add_line((-h - 5, 0.0), (h + 5, 0.0), dxfattribs={"layer": "CENTER"})
+    m = design.metal
+    notes = [f"{part_number} {design.kind} roller, turned aluminium, half-section (x along the axis, r radial)",
+             f"barrel: one arc R{m.envelope_radius:g} centred {m.axis_distance:.3f} below the axis, "
+             f"max D{2 * m.max_radius:.2f}",
+             f"end fillets R{m.fillet:g}; length {design.length:g}; bore D{2 * design.bore_radius:g} through"]
+    if design.cup_depth > 0:
+        notes.append(f"cups at both ends: D{2 * design.cup_radius:g} x {design.cup_depth:g} deep, flat bottom")
+    for i, text in enumerate(notes):
+        msp.add_text(text, height=1.5, dxfattribs={"layer": "NOTES"}).set_placement(
+            (-h, -6.0 - 2.5 * i))
+    return _to_bytes(doc)

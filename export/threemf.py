@@ -1,0 +1,72 @@
+"""3MF (3D Manufacturing Format) of the assembly, millimetres.
+
+Each unique part is one mesh object; each placed part is a named component
+object referencing it with its pose, so slicers list parts by name and the
+meshes are stored once.  Written by hand rather than through trimesh so that
+the file is byte-identical from run to run (no random UUIDs).
+"""
+
+from __future__ import annotations
+
+import io
+import zipfile
+
+import numpy as np
+
+from ..wheel.assembly import Assembly
+
+_CONTENT_TYPES = (
+    '<?xml version="1.0" encoding="UTF-8"?>\n'
+    '<Types xmlns="http://schemas.openxmlformats.org/package/2006/content-types">'
+    '<Default Extension="rels" ContentType="application/vnd.openxmlformats-package.relationships+xml"/>'
+    '<Default Extension="model" ContentType="application/vnd.ms-package.3dmanufacturing-3dmodel+xml"/>'
+    "</Types>\n")
+_RELS = (
+    '<?xml version="1.0" encoding="UTF-8"?>\n'
+    '<Relationships xmlns="http://schemas.openxmlformats.org/package/2006/relationships">'
+    '<Relationship Target="/3D/3dmodel.model" Id="rel0" '
+    'Type="http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel"/>'
+    "</Relationships>\n")
+
+
+def _mesh_xml(vertices: np.ndarray, faces: np.ndarray) -> str:
+    v = "".join(f'<vertex x="{x:.6f}" y="{y:.6f}" z="{z:.6f}"/>' for x, y, z in vertices.tolist())
+    t = "".join(f'<triangle v1="{a}" v2="{b}" v3="{c}"/>' for a, b, c in faces.tolist())
+    return f"<mesh><vertices>{v}</vertices><triangles>{t}</triangles></mesh>"
+
+
+def _transform(pose: np.ndarray) -> str:
+    # 3MF stores the 3x4 affine row-major as m00 m01 m02 m10 ... m32 (row vectors, translation last)
+    m = pose[:3, :3].T
+    vals = [*m[0], *m[1], *m[2], *pose[:3, 3]]
+    return " ".join(f"{x:.9g}" for x in vals)
+
+
+def threemf_bytes(assembly: Assembly) -> bytes:
+    objects = []
+    ids = {}
+    for i, part in enumerate(assembly.parts, start=1):
+        ids[part.name] = i
+        objects.append(f'<object id="{i}" name="{part.part_number} {part.name}" type="model">'
+                       f"{_mesh_xml(part.mesh.vertices, part.mesh.faces)}</object>")
+    items = []
+    next_id = len(assembly.parts) + 1
+    for pl in assembly.placements:
+        objects.append(f'<object id="{next_id}" name="{pl.name}" type="model"><components>'
+                       f'<component objectid="{ids[pl.part.name]}" transform="{_transform(pl.pose)}"/>'
+                       "</components></object>")
+        items.append(f'<item objectid="{next_id}"/>')
+        next_id += 1
+    model = ('<?xml version="1.0" encoding="UTF-8"?>\n'
+             '<model unit="millimeter" xml:lang="en-US" '
+             'xmlns="http://schemas.microsoft.com/3dmanufacturing/core/2015/02">'
+             '<metadata name="Application">omniwheel</metadata>'
+             f"<resources>{''.join(objects)}</resources><build>{''.join(items)}</build></model>\n")
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as z:
+        for name, text in (("[Content_Types].xml", _CONTENT_TYPES), ("_rels/.rels", _RELS),
+                           ("3D/3dmodel.model", model)):
+            info = zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0))
+            info.compress_type = zipfile.ZIP_DEFLATED
+            z.writestr(info, text)
+    return buf.getvalue()
