@@ -168,6 +168,9 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerSolids], junction: i
                           f"{seat.diameter:g} x {seat.depth:g} mm hole lies outside the free space the rollers "
                           f"leave at {s.bracket.clearance:g} mm clearance")
 
+    # booleans of offset outlines leave vertices nanometres apart, which float32
+    # files (STL, 3MF) would fold together: drop what deviates less than 0.1 um
+    plate = plate.simplify(1e-4)
     walls = {seat.kind: _seat_wall(plate, seat) for seat in seats}
     walls["plate faces"] = (s.bracket.thickness - s.axle.diameter) / 2
     for name, wall in walls.items():

@@ -48,8 +48,11 @@ class PairResult:
         if self.rule == "fit":
             return f"{self.a} / {self.b}: fit, overlap {self.overlap_mm3:.3f} mm3"
         where = "" if self.point_a is None else " at ({:.2f}, {:.2f}, {:.2f})".format(*self.point_a)
+        needs = f"needs >= {self.limit_mm:g} mm" if self.limit_mm > 0 else "must not touch"
+        if self.overlap_mm3 > 0:
+            return f"{self.a} / {self.b}: overlap {self.overlap_mm3:.1f} mm3 near{where[3:]} ({needs})"
         bound = ">= " if self.method == "aabb" else ""
-        return f"{self.a} / {self.b}: {bound}{self.distance_mm:.3f} mm{where} (needs >= {self.limit_mm:g})"
+        return f"{self.a} / {self.b}: {bound}{self.distance_mm:.3f} mm{where} ({needs})"
 
 
 @dataclass(frozen=True)

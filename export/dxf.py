@@ -8,6 +8,7 @@ arcs, on layer PROFILE, the axis on layer CENTER.
 
 from __future__ import annotations
 
+import contextlib
 import io
 import math
 
@@ -22,6 +23,19 @@ from ..rollers.solids import RollerDesign
 LAYERS = {"CUT": 1, "ENGRAVE": 5, "PROFILE": 7, "CENTER": 3, "NOTES": 8}
 
 
+@contextlib.contextmanager
+def _fixed_metadata():
+    """ezdxf stamps the time and fresh GUIDs into a drawing when it creates and
+    saves it, unless its fixed-metadata option is on: a rebuild of the same
+    spec must give the same bytes."""
+    before = ezdxf.options.write_fixed_meta_data_for_testing
+    ezdxf.options.write_fixed_meta_data_for_testing = True
+    try:
+        yield
+    finally:
+        ezdxf.options.write_fixed_meta_data_for_testing = before
+
+
 def _new_doc() -> ezdxf.document.Drawing:
     doc = ezdxf.new("R2010", setup=True)
     doc.units = units.MM
@@ -33,27 +47,27 @@ def _new_doc() -> ezdxf.document.Drawing:
 
 
 def _to_bytes(doc: ezdxf.document.Drawing) -> bytes:
+    """Audited DXF text.  ezdxf orders the CLASSES section by a set of names:
+    registering them sorted first makes that order the same on every run."""
     auditor = doc.audit()
     if auditor.has_errors:
         raise RuntimeError(f"DXF audit found {len(auditor.errors)} errors")
+    for name in sorted(doc.entitydb.dxf_types_in_use()):
+        doc.classes.add_class(name)
     stream = io.StringIO()
     doc.write(stream)
     return stream.getvalue().encode("utf-8")
 
 
-def _fix_header(doc: ezdxf.document.Drawing) -> None:
-    """Same spec, same bytes: pin the header's time stamps and fingerprints."""
-    for key in ("$TDCREATE", "$TDUPDATE", "$TDUCREATE", "$TDUUPDATE"):
-        doc.header[key] = 2451545.0
-    for key in ("$FINGERPRINTGUID", "$VERSIONGUID"):
-        doc.header[key] = "{00000000-0000-0000-0000-000000000000}"
-
-
 def plate_dxf(contours: list[np.ndarray], circles: list[tuple[tuple[float, float], float]],
               label: str, label_at: tuple[float, float], label_height: float = 3.0) -> bytes:
     """A laser-cut plate: polygon contours and true circles on CUT, a label on ENGRAVE."""
+    with _fixed_metadata():
+        return _plate_dxf(contours, circles, label, label_at, label_height)
+
+
+def _plate_dxf(contours, circles, label, label_at, label_height) -> bytes:
     doc = _new_doc()
-    _fix_header(doc)
     msp = doc.modelspace()
     for c in contours:
         msp.add_lwpolyline([(float(x), float(y)) for x, y in c], close=True, dxfattribs={"layer": "CUT"})
@@ -123,8 +137,12 @@ def profile_vertices(design: RollerDesign) -> list[tuple[float, float, float]]:
 
 
 def turning_profile_dxf(design: RollerDesign, part_number: str) -> bytes:
+    with _fixed_metadata():
+        return _turning_profile_dxf(design, part_number)
+
+
+def _turning_profile_dxf(design: RollerDesign, part_number: str) -> bytes:
     doc = _new_doc()
-    _fix_header(doc)
     msp = doc.modelspace()
     msp.add_lwpolyline(profile_vertices(design), format="xyb", close=True, dxfattribs={"layer": "PROFILE"})
     h = design.length / 2

@@ -14,8 +14,8 @@ from scipy import integrate, optimize
 # three specs beside the default: (overrides, description)
 OTHER_SPECS = {
     "w250_p6": ["wheel.diameter=250", "wheel.pairs=6", "wheel.width=40",
-                "rollers.big.diameter=38", "rollers.big.length=64", "rollers.big.cup_radius=13.5",
-                "rollers.big.cup_depth=12", "rollers.small.diameter=22", "rollers.small.length=55"],
+                "rollers.big.diameter=38", "rollers.big.length=60", "rollers.big.cup_radius=14",
+                "rollers.big.cup_depth=12", "rollers.small.diameter=22", "rollers.small.length=50"],
     "w300_p8_sharp": ["wheel.pairs=8", "wheel.cover=1.2", "rollers.edge_fillet=0",
                       "rollers.big.length=58", "rollers.small.length=52"],
     "w200_p5": ["wheel.diameter=200", "wheel.pairs=5", "wheel.width=36", "axle.diameter=4",

@@ -1,22 +1,37 @@
 """Roller solids against the exact geometry: volumes, closure, sizes, deviation."""
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 import pytest
 from reference import OTHER_SPECS, profile, swept_volume, winding_number
 
 from omniwheel.pipeline import build
-from omniwheel.wheel import load_spec
+from omniwheel.rollers import roller_solids
+from omniwheel.rollers.parts import roller_parts
+from omniwheel.wheel import compute_layout, load_spec
 
 CASES = {"default": [], **OTHER_SPECS}
 
 
+@dataclass
+class Rollers:
+    """The roller stage alone: a spec whose brackets cannot be built still has rollers."""
+
+    spec: object
+    layout: object
+    parts: list
+
+    def part(self, name):
+        return next(p for p in self.parts if p.name == name)
+
+
 @pytest.fixture(params=list(CASES), scope="module")
-def result(request, default_build):
-    if request.param == "default":
-        return default_build
-    return build(load_spec(overrides=CASES[request.param]))
+def result(request):
+    layout = compute_layout(load_spec(overrides=CASES[request.param]))
+    solids = {k: roller_solids(layout, k) for k in ("big", "small")}
+    return Rollers(layout.spec, layout, roller_parts(layout, solids))
 
 
 def _dims(spec, kind):

@@ -1,0 +1,176 @@
+"""Every written file read back by an independent reader."""
+
+import csv
+import io
+import math
+import zipfile
+
+import ezdxf
+import numpy as np
+import pytest
+import trimesh
+from reference import profile
+
+from omniwheel.pipeline import write
+
+
+@pytest.fixture(scope="module")
+def out(default_build, tmp_path_factory):
+    return write(default_build, tmp_path_factory.mktemp("exports") / "out")
+
+
+def test_every_part_stl_is_watertight_and_in_mm(out, default_build):
+    names = sorted(p.name for p in default_build.parts)
+    assert sorted(f.stem for f in (out / "parts").glob("*.stl")) == names
+    for name in names:
+        mesh = trimesh.load(out / "parts" / f"{name}.stl", file_type="stl")
+        assert mesh.is_watertight, name
+        assert mesh.volume == pytest.approx(default_build.part(name).volume_mm3, rel=1e-5)
+
+
+def test_3mf_has_named_parts_in_mm_placed_where_the_layout_says(out, default_build):
+    import xml.etree.ElementTree as ET
+
+    with zipfile.ZipFile(out / "assembly.3mf") as z:
+        root = ET.fromstring(z.read("3D/3dmodel.model"))
+    ns = {"m": "http://schemas.microsoft.com/3dmanufacturing/core/2015/02"}
+    assert root.get("unit") == "millimeter"
+    objects = {o.get("id"): o for o in root.find("m:resources", ns)}
+    items = root.find("m:build", ns)
+    named = {objects[i.get("objectid")].get("name"): objects[i.get("objectid")] for i in items}
+    assert len(named) == len(default_build.assembly.placements)
+    assert {"roller_big_00", "roller_small_cover_13", "bracket_07", "hub_plate_b", "axle_05"} <= set(named)
+    # roller 2's cover, placed by its component transform, reaches the running circle
+    comp = named["roller_big_cover_02"].find("m:components/m:component", ns)
+    m = np.array([float(x) for x in comp.get("transform").split()]).reshape(4, 3)
+    mesh = objects[comp.get("objectid")].find("m:mesh", ns)
+    v = np.array([[float(e.get(k)) for k in "xyz"] for e in mesh.find("m:vertices", ns)])
+    placed = np.c_[v, np.ones(len(v))] @ m  # 3MF: row vectors times the 4x3 matrix
+    a = 2 * math.pi * 2 / 14
+    assert np.max(placed[:, :2] @ [math.cos(a), math.sin(a)]) == pytest.approx(150.0, abs=0.01)
+    # and trimesh, an independent reader, loads the whole assembly at 300 mm
+    scene = trimesh.load(out / "assembly.3mf", file_type="3mf")
+    lo, hi = scene.bounds
+    assert hi[0] - lo[0] == pytest.approx(300.0, abs=0.01)
+    assert len(scene.graph.nodes_geometry) == len(default_build.assembly.placements)
+
+
+def test_glb_loads_in_metres_y_up(out):
+    scene = trimesh.load(out / "assembly.glb", file_type="glb")
+    lo, hi = scene.bounds
+    # glTF: metres, +Y up; the wheel axis (mm +z) is glTF +y, so the wheel's disc spans x and z
+    assert hi[0] - lo[0] == pytest.approx(0.300, abs=0.001)
+    assert hi[2] - lo[2] == pytest.approx(0.300, abs=0.001)
+    assert hi[1] - lo[1] < 0.05
+
+
+def _lwpolyline_area(points_bulges) -> float:
+    """Signed area of a closed LWPOLYLINE with bulges: polygon plus circular segments."""
+    pts = [(x, y) for x, y, *_ in points_bulges]
+    bulges = [b for *_, b in points_bulges]
+    area = 0.0
+    for (x0, y0), (x1, y1), b in zip(pts, pts[1:] + pts[:1], bulges):
+        area += 0.5 * (x0 * y1 - x1 * y0)
+        if b:
+            theta = 4 * math.atan(b)
+            c = math.hypot(x1 - x0, y1 - y0)
+            r = c / (2 * math.sin(abs(theta) / 2))
+            area += 0.5 * r * r * (theta - math.sin(theta))  # segment area, signed with the bulge
+    return area
+
+
+def test_bracket_dxf_is_clean_and_its_area_is_the_mesh_volume_over_thickness(out, default_build):
+    doc = ezdxf.readfile(out / "dxf" / "bracket.dxf")
+    assert doc.dxfversion == "AC1024"  # R2010
+    assert doc.header["$INSUNITS"] == 4  # millimetres
+    assert not doc.audit().has_errors
+    msp = doc.modelspace()
+    outlines = [e for e in msp.query("LWPOLYLINE") if e.dxf.layer == "CUT"]
+    circles = [e for e in msp.query("CIRCLE") if e.dxf.layer == "CUT"]
+    texts = [e for e in msp.query("TEXT") if e.dxf.layer == "ENGRAVE"]
+    assert outlines and all(e.closed for e in outlines)
+    assert len(circles) == 2 and texts[0].dxf.text == default_build.part("bracket").part_number
+    area = abs(sum(_lwpolyline_area(e.get_points("xyb")) for e in outlines)) - sum(
+        math.pi * c.dxf.radius**2 for c in circles)
+    s = default_build.spec
+    drilled = sum(math.pi * (seat.diameter / 2) ** 2 * seat.depth for seat in default_build.structure.bracket.seats)
+    mesh = default_build.part("bracket").mesh
+    assert area == pytest.approx((mesh.volume + drilled) / s.bracket.thickness, rel=5e-3)
+
+
+def test_hub_plate_dxf(out, default_build):
+    doc = ezdxf.readfile(out / "dxf" / "hub_plate.dxf")
+    assert not doc.audit().has_errors and doc.header["$INSUNITS"] == 4
+    radii = sorted(c.dxf.radius for c in doc.modelspace().query("CIRCLE"))
+    hub = default_build.structure.hub
+    assert radii[-1] == pytest.approx(hub.plate_radius)
+    assert radii.count(hub.bolt_diameter / 2) == 28
+    # bolt circle matches the brackets' holes: every bracket hole, placed, is a plate hole
+    centres = np.array([(c.dxf.center.x, c.dxf.center.y) for c in doc.modelspace().query("CIRCLE")
+                        if c.dxf.radius < 3])
+    pose = default_build.assembly.body("bracket_03").pose
+    for x, y in default_build.structure.bracket.bolt_holes:
+        p = (pose @ [x, y, 0, 1])[:2]
+        assert np.min(np.linalg.norm(centres - p, axis=1)) < 1e-6
+
+
+@pytest.mark.parametrize("kind", ["big", "small"])
+def test_turning_profile_is_one_true_arc_and_the_right_area(out, default_build, kind):
+    doc = ezdxf.readfile(out / "dxf" / f"roller_{kind}_profile.dxf")
+    assert not doc.audit().has_errors and doc.header["$INSUNITS"] == 4
+    (poly,) = [e for e in doc.modelspace().query("LWPOLYLINE") if e.dxf.layer == "PROFILE"]
+    pts = list(poly.get_points("xyb"))
+    s = default_build.spec
+    roller = getattr(s.rollers, kind)
+    Rm = 149.2
+    radii = []
+    for (x0, y0, b), (x1, y1, _) in zip(pts, pts[1:] + pts[:1]):
+        if b:
+            radii.append(math.hypot(x1 - x0, y1 - y0) / (2 * math.sin(abs(2 * math.atan(b)))))
+    assert sum(abs(r - Rm) < 1e-6 for r in radii) == 1  # the barrel: one arc of the envelope radius
+    assert sorted(radii)[0] == pytest.approx(s.rollers.edge_fillet)
+    d = Rm - roller.diameter / 2
+    h = roller.length / 2
+    r, xt = profile(Rm, d, h, s.rollers.edge_fillet)
+    from scipy import integrate
+
+    outer, _ = integrate.quad(r, -h, h, points=[-xt, xt], limit=200)
+    rb = s.axle.diameter / 2
+    if kind == "big":
+        inner = 2 * s.rollers.big.cup_depth * s.rollers.big.cup_radius + (2 * h - 2 * s.rollers.big.cup_depth) * rb
+    else:
+        inner = 2 * h * rb
+    assert abs(_lwpolyline_area(pts)) == pytest.approx(outer - inner, rel=1e-9)
+
+
+def test_bill_of_materials(out, default_build):
+    rows = list(csv.DictReader(io.StringIO((out / "parts.csv").read_text())))
+    qty = {r["name"]: int(r["quantity"]) for r in rows}
+    assert qty == {"roller_big": 7, "roller_big_cover": 7, "roller_small": 7, "roller_small_cover": 7,
+                   "bracket": 14, "hub_plate": 2, "axle_big": 7, "axle_small": 7, "bolt": 28}
+    assert len({r["part_number"] for r in rows}) == len(rows)
+    total = sum(float(r["mass_total_g"]) for r in rows if r["mass_total_g"])
+    assert total / 1000 == pytest.approx(default_build.assembly.mass_properties().mass_kg, rel=1e-3)
+
+
+def test_drilling_table(out, default_build):
+    rows = list(csv.DictReader(io.StringIO((out / "dxf" / "bracket_drilling.csv").read_text())))
+    edge = [r for r in rows if r["hole"].startswith("E")]
+    assert len(edge) == 2 and {r["holds"] for r in edge} == {"big roller axle", "small roller axle"}
+    for r in edge:
+        x, y = float(r["x_mm"]), float(r["y_mm"])
+        dx, dy = float(r["dir_x"]), float(r["dir_y"])
+        assert math.hypot(dx, dy) == pytest.approx(1.0, abs=1e-6)
+        assert abs(x * dy - y * dx) < 1e-3  # the hole's axis passes through the frame origin
+        assert math.degrees(math.atan2(dy, dx)) == pytest.approx(float(r["angle_deg"]), abs=1e-3)
+        assert float(r["diameter_mm"]) == default_build.spec.axle.diameter
+        assert float(r["depth_mm"]) == default_build.spec.bracket.engagement
+    # the two edge holes meet at the pitch angle (alternate roller axes)
+    (a, b) = [(float(r["dir_x"]), float(r["dir_y"])) for r in edge]
+    angle = math.degrees(math.acos(abs(a[0] * b[0] + a[1] * b[1])))
+    assert angle == pytest.approx(180 / 7, abs=1e-3)
+
+
+def test_pictures_are_pngs(out):
+    for name in ("rollers.png", "wheel.png", "bracket.png"):
+        assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
