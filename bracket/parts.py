@@ -27,7 +27,7 @@ class StructureDesign:
 
 def design_structure(layout: Layout, rollers: dict[str, RollerSolids]) -> StructureDesign:
     return StructureDesign(bracket=design_bracket(layout, rollers, 0), hub=hub_design(layout),
-                           axles={k: axle_design(layout, k) for k in ("big", "small")})
+                           axles={k: axle_design(layout, k, rollers[k].segments) for k in ("big", "small")})
 
 
 def structure_parts(layout: Layout, design: StructureDesign) -> list[Part]:
@@ -52,7 +52,7 @@ def structure_parts(layout: Layout, design: StructureDesign) -> list[Part]:
                    f"{math.ceil(2 * design.hub.plate_radius + 4)} x {math.ceil(2 * design.hub.plate_radius + 4)} mm"),
     ]
     for kind, axle in design.axles.items():
-        mesh = to_trimesh(axle.solid(tol))
+        mesh = to_trimesh(axle.solid())
         parts.append(Part(
             name=f"axle_{kind}", part_number=PART_NUMBERS[f"axle_{kind}"],
             title=f"{kind} roller axle D{axle.diameter:g} x {axle.length:.2f} mm", material="stainless steel 1.4305",
