@@ -35,7 +35,7 @@ def structure_parts(layout: Layout, design: StructureDesign) -> list[Part]:
     tol = s.mesh.tolerance
     al = s.materials.aluminium_density
     n = len(layout.rollers)
-    bracket = to_trimesh(bracket_solid(design.bracket, tol))
+    bracket = to_trimesh(bracket_solid(design.bracket))
     lo, hi = bracket.bounds
     hub = to_trimesh(hub_plate_solid(design.hub, tol))
     parts = [

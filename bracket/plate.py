@@ -41,6 +41,7 @@ class Seat:
     direction: tuple[float, float]  # unit vector into the plate along the roller's axis
     diameter: float
     depth: float
+    segments: int  # facets round the hole: the same as the axle's, so that the two meshes coincide
 
     @property
     def tip(self) -> tuple[float, float]:
@@ -74,7 +75,7 @@ def _to_junction(layout: Layout, j: Junction) -> np.ndarray:
     return np.linalg.inv(j.pose())
 
 
-def junction_seats(layout: Layout, j: Junction) -> tuple[Seat, ...]:
+def junction_seats(layout: Layout, j: Junction, rollers: dict[str, RollerSolids]) -> tuple[Seat, ...]:
     """The two seats at a junction, in that junction's frame."""
     s = layout.spec
     T = _to_junction(layout, j)
@@ -90,7 +91,8 @@ def junction_seats(layout: Layout, j: Junction) -> tuple[Seat, ...]:
         direction = P[:3, :3] @ [0.0, 0.0, side]
         seats.append(Seat(kind=r.kind, roller=index, mouth=(float(mouth[0]), float(mouth[1])),
                           direction=(float(direction[0]), float(direction[1])),
-                          diameter=s.axle.diameter, depth=s.bracket.engagement))
+                          diameter=s.axle.diameter, depth=s.bracket.engagement,
+                          segments=rollers[r.kind].segments))
     return tuple(seats)
 
 
@@ -120,7 +122,7 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerSolids], junction: i
 
     j = layout.junctions[junction]
     hub = hub_design(layout)
-    seats = junction_seats(layout, j)
+    seats = junction_seats(layout, j, rollers)
     blocked = blocked_region(layout, j, rollers)
 
     # the base: a rectangle along the junction's bisector, under the hub plates
@@ -191,15 +193,14 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerSolids], junction: i
                          thickness=s.bracket.thickness, walls_mm=walls, blocked=blocked)
 
 
-def bracket_solid(design: BracketDesign, tolerance: float) -> m3.Manifold:
+def bracket_solid(design: BracketDesign) -> m3.Manifold:
     """The plate extruded about the mid-plane, with both seats drilled along the roller axes."""
     t = design.thickness
     plate = design.outline.extrude(t).translate([0, 0, -t / 2])
     drills = []
     for seat in design.seats:
-        segs = circle_segments(seat.diameter / 2, tolerance / 2)
         lead = 1.0  # start the drill outside the face so the hole opens cleanly
-        drill = m3.Manifold.cylinder(seat.depth + lead, seat.diameter / 2, seat.diameter / 2, segs)
+        drill = m3.Manifold.cylinder(seat.depth + lead, seat.diameter / 2, seat.diameter / 2, seat.segments)
         d = np.array([*seat.direction, 0.0])
         ez = np.array([0.0, 0.0, 1.0])
         start = np.array([*seat.mouth, 0.0]) - lead * d
