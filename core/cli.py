@@ -88,9 +88,20 @@ def summary(result, out_dir: Path) -> str:
         "metal end edges, chord on the metal envelope (the paper's 2.5 mm)",
         f"running gap {lay.running_gap_mm:.3f} mm ({math.degrees(lay.running_gap_rad):.4f} deg)  "
         "where the covered surfaces leave the running circle, fillets included",
+        f"wheel mass  {result.assembly.mass_properties().mass_kg:.3f} kg (the paper's wheel: 2.6 kg)",
+        _clearance_line(result),
         f"written to  {out_dir}",
     ]
     return "\n".join(lines)
+
+
+def _clearance_line(result) -> str:
+    rep = result.interference
+    least = rep.least("clearance")
+    fits = [p for p in rep.pairs if p.rule == "fit"]
+    return (f"clearance   {least.distance_mm:.3f} mm least, {least.a} / {least.b} (limit "
+            f"{result.spec.bracket.clearance:g} mm); {len(rep.pairs)} pairs, {len(fits)} designed fits, "
+            f"{'all pass' if rep.passed else f'{len(rep.failures)} FAIL'}")
 
 
 if __name__ == "__main__":
