@@ -10,7 +10,7 @@ from pathlib import Path
 from . import __version__
 from .errors import OmniwheelError, SpecError
 
-EXIT_OK, EXIT_BAD_INPUT = 0, 2
+EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
 
 def _spec_args(p: argparse.ArgumentParser) -> None:
@@ -34,6 +34,14 @@ def parser() -> argparse.ArgumentParser:
     _spec_args(p)
     p.add_argument("--out", metavar="DIR", default="out", help="output folder (default: ./out); "
                    "an existing one is replaced only when the build has succeeded")
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+
+    p = sub.add_parser("check", help="run every check and write report.json and report.html to DIR; "
+                       "exit 0 when all pass, 1 when one fails, 2 for bad input")
+    _spec_args(p)
+    p.add_argument("--out", metavar="DIR", default="report", help="report folder (default: ./report)")
+    p.add_argument("--speed", metavar="SPEED", help="wheel speed for the vibration figures, e.g. 45rpm or "
+                   "0.7m/s (default: checks.wheel_speed_rpm)")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
     return ap
 
@@ -64,11 +72,53 @@ def _run(args: argparse.Namespace) -> int:
     if out.exists() and not out.is_dir():
         raise SpecError("--out", str(out), "exists and is not a folder")
     say = (lambda _m: None) if args.quiet else (lambda m: print(f"  .. {m}", file=sys.stderr))
-    result = pipeline.build(spec, progress=say)
-    written = pipeline.write(result, out, progress=say)
+    if args.command == "check":
+        if args.speed:
+            spec = spec.replace(checks__wheel_speed_rpm=_parse_speed(args.speed, spec))
+        result = pipeline.build(spec, progress=say, strict=False)
+        written = pipeline.write_report(result, out, progress=say)
+    else:
+        result = pipeline.build(spec, progress=say)
+        written = pipeline.write(result, out, progress=say)
     if not args.quiet:
-        print(summary(result, written))
-    return EXIT_OK
+        if args.command == "build":
+            print(summary(result, written))
+            print()
+        print(check_table(result.report))
+        print(f"report in   {written / 'report.html'}")
+    for c in result.report.failures:
+        print(f"omniwheel: check failed: {c.name} = {c.value:g} {c.unit} (limit {c.limit})", file=sys.stderr)
+    return EXIT_OK if result.report.passed else EXIT_CHECK_FAILED
+
+
+def _parse_speed(text: str, spec) -> float:
+    """'45rpm' or '0.7m/s' -> rpm (m/s through the nominal running radius)."""
+    t = text.strip().lower().replace(" ", "")
+    try:
+        if t.endswith("rpm"):
+            rpm = float(t[:-3])
+        elif t.endswith("m/s"):
+            rpm = float(t[:-3]) / (spec.wheel.diameter / 2 * 1e-3) * 60 / (2 * math.pi)
+        else:
+            raise ValueError
+    except ValueError:
+        raise SpecError("--speed", text, "must be a number followed by rpm or m/s, e.g. 45rpm or 0.7m/s") from None
+    if not (math.isfinite(rpm) and rpm > 0):
+        raise SpecError("--speed", text, "must be a positive, finite speed")
+    return rpm
+
+
+def check_table(report) -> str:
+    rows = [("check", "value", "unit", "limit", "")]
+    for c in report.checks:
+        rows.append((c.name, f"{c.value:.6g}", c.unit, c.limit or "", "" if c.limit is None else
+                     ("pass" if c.passed else "FAIL")))
+    widths = [max(len(r[i]) for r in rows) for i in range(5)]
+    lines = ["  ".join(cell.rjust(w) if i == 1 else cell.ljust(w) for i, (cell, w) in enumerate(zip(r, widths)))
+             for r in rows]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    verdict = "all checks pass" if report.passed else f"{len(report.failures)} check(s) FAIL"
+    return "\n".join(lines + [verdict])
 
 
 def summary(result, out_dir: Path) -> str:

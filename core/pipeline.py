@@ -12,6 +12,7 @@ from typing import Callable
 
 from .bracket.parts import StructureDesign, design_structure, structure_parts
 from .checks.interference import InterferenceReport, check_interference
+from .checks.report import CheckReport, run_checks
 from .part import Part
 from .rollers.parts import roller_parts
 from .rollers.solids import RollerSolids, roller_solids
@@ -30,6 +31,7 @@ class BuildResult:
     structure: StructureDesign
     assembly: Assembly
     interference: InterferenceReport
+    report: CheckReport
 
     @property
     def parts(self) -> tuple[Part, ...]:
@@ -39,8 +41,12 @@ class BuildResult:
         return self.assembly.part(name)
 
 
-def build(spec: Spec, progress: Progress | None = None) -> BuildResult:
-    """Build and check the whole wheel; a `DesignError` names what cannot be built."""
+def build(spec: Spec, progress: Progress | None = None, strict: bool = True) -> BuildResult:
+    """Build and check the whole wheel; a `DesignError` names what cannot be built.
+
+    With strict=False an interference between the assembled parts is reported
+    as a failing check instead of raised (rollers that interpenetrate each
+    other leave no bracket to design and are always raised)."""
     say = progress or (lambda _msg: None)
     say("layout")
     layout = compute_layout(spec)
@@ -55,10 +61,12 @@ def build(spec: Spec, progress: Progress | None = None) -> BuildResult:
     parts += structure_parts(layout, structure)
     assembly = build_assembly(layout, parts, ring)
     say(f"interference over all pairs of {len(assembly.bodies)} bodies")
-    report = check_interference(assembly.bodies, spec.bracket.clearance)
-    report.raise_if_failed()
+    interference = check_interference(assembly.bodies, spec.bracket.clearance)
+    if strict:
+        interference.raise_if_failed()
+    report = run_checks(layout, assembly, interference, progress=say)
     return BuildResult(spec=spec, layout=layout, rollers=rollers, structure=structure,
-                       assembly=assembly, interference=report)
+                       assembly=assembly, interference=interference, report=report)
 
 
 def write(result: BuildResult, out_dir: str | Path, progress: Progress | None = None) -> Path:
@@ -66,3 +74,10 @@ def write(result: BuildResult, out_dir: str | Path, progress: Progress | None = 
     from .export.outputs import write_outputs
 
     return write_outputs(result, Path(out_dir), progress)
+
+
+def write_report(result: BuildResult, out_dir: str | Path, progress: Progress | None = None) -> Path:
+    """Write the check report alone (report.json, report.html, its plots)."""
+    from .export.outputs import REPORT_FILES, write_outputs
+
+    return write_outputs(result, Path(out_dir), progress, only=REPORT_FILES)

@@ -14,6 +14,8 @@ from typing import Callable, TYPE_CHECKING
 from .dxf import bracket_dxf, hub_dxf, turning_profile_dxf
 from .gltf import glb_bytes
 from .pictures import bracket_png, rollers_png, wheel_png
+from .plots import contact_png, height_png, spectrum_png, tolerance_png
+from .report import PLOTS, report_html, report_json
 from .stl import stl_bytes
 from .tables import bom_csv, drilling_csv
 from .threemf import threemf_bytes
@@ -56,14 +58,20 @@ def assembly_json(result: "BuildResult") -> str:
 PAPER_WHEEL_MASS_KG = 2.6
 
 
-def write_outputs(result: "BuildResult", out_dir: Path,
-                  progress: Callable[[str], None] | None = None) -> Path:
+REPORT_FILES = ("report.json", "report.html", *(name for name, _ in PLOTS))
+
+
+def write_outputs(result: "BuildResult", out_dir: Path, progress: Callable[[str], None] | None = None,
+                  only: tuple[str, ...] | None = None) -> Path:
+    """Write every file (or only the named ones) of a build into out_dir."""
     say = progress or (lambda _msg: None)
     out_dir = out_dir.resolve()
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     stage = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", suffix=".partial", dir=out_dir.parent))
     try:
         for name, make in _files(result):
+            if only is not None and name not in only:
+                continue
             say(f"writing {name}")
             path = stage / name
             path.parent.mkdir(parents=True, exist_ok=True)
@@ -93,6 +101,10 @@ def _files(result: "BuildResult"):
         yield f"dxf/roller_{kind}_profile.dxf", (lambda rs=rs, k=kind: turning_profile_dxf(rs.design, num[f"roller_{k}"]))
     yield "dxf/bracket_drilling.csv", lambda: drilling_csv(result)
     yield "parts.csv", lambda: bom_csv(result)
+    yield "report.json", lambda: report_json(result)
+    yield "report.html", lambda: report_html(result)
+    for (name, _), make in zip(PLOTS, (height_png, contact_png, spectrum_png, tolerance_png)):
+        yield name, (lambda make=make: make(result))
     yield "rollers.png", lambda: rollers_png(result)
     yield "wheel.png", lambda: wheel_png(result)
     yield "bracket.png", lambda: bracket_png(result)

@@ -116,3 +116,31 @@ def test_help_and_module_entry():
     assert r.returncode == 0 and "build" in r.stdout and "spec" in r.stdout
     r = subprocess.run([sys.executable, "-m", "omniwheel.cli", "build", "--help"], capture_output=True, text=True)
     assert r.returncode == 0 and "--out" in r.stdout
+
+
+def test_check_passes_on_the_default_and_writes_the_report(tmp_path):
+    out = tmp_path / "rep"
+    r = run("check", "--out", str(out), "--speed", "0.5m/s")
+    assert r.returncode == 0, r.stderr
+    assert "all checks pass" in r.stdout and "rim_gap" in r.stdout and "ripple_p99" in r.stdout
+    doc = json.loads((out / "report.json").read_text())
+    fundamental = next(c for c in doc["checks"] if c["name"] == "fundamental")["value"]
+    rpm = 0.5 / 0.150 * 60 / (2 * math.pi)
+    assert fundamental == pytest.approx(14 * rpm / 60)
+    assert (out / "report.html").exists()
+
+
+def test_check_exits_1_naming_the_broken_limit(tmp_path):
+    r = run("check", "--quiet", "--out", str(tmp_path / "r"), "--set", "checks.max_ripple_um=5")
+    assert r.returncode == 1
+    assert r.stdout == ""
+    assert "check failed: ripple" in r.stderr
+    doc = json.loads((tmp_path / "r" / "report.json").read_text())
+    assert [c["name"] for c in doc["checks"] if not c["passed"]] == ["ripple"]
+
+
+def test_check_exits_2_on_bad_input(tmp_path):
+    for args in (["--set", "wheel.pairs=x"], ["--speed", "fast"], ["--speed", "-3rpm"]):
+        r = run("check", "--out", str(tmp_path / "r"), *args)
+        assert r.returncode == 2 and "Traceback" not in r.stderr, args
+        assert not (tmp_path / "r").exists()

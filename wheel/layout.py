@@ -83,6 +83,7 @@ class Layout:
     rim_gap_rad: float
     running_gap_mm: float  # where the covered surfaces leave the running circle, fillets included
     running_gap_rad: float
+    running_gap_sharp_rad: float  # the same with sharp edges: the running surfaces' end planes
 
     def roller(self, kind: str) -> RollerPlacement:
         """The first roller of a kind (all of a kind are alike but for their pose)."""
@@ -193,4 +194,5 @@ def compute_layout(spec: Spec) -> Layout:
         rollers=tuple(rollers), junctions=tuple(junctions),
         rim_gap_mm=g.chord(rim_gap, Rm), rim_gap_rad=rim_gap,
         running_gap_mm=g.chord(run_gap, R), running_gap_rad=run_gap,
+        running_gap_sharp_rad=pitch - g.half_span(big.length_mm, R) - g.half_span(small.length_mm, R),
     )

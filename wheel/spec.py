@@ -116,6 +116,28 @@ class MaterialsSpec:
 
 
 @dataclass(frozen=True)
+class ChecksSpec:
+    max_rim_gap: float = param(2.5, "largest metal rim gap (the paper's 2.5 mm)")
+    max_running_gap: float = param(4.0, "largest gap of the covered running surfaces, fillets included")
+    max_ripple_um: float = param(15.0, "largest peak-to-peak ripple of the wheel centre, nominal", unit="um")
+    max_ripple_p99_um: float = param(150.0, "largest 99th-percentile ripple over the tolerances", unit="um")
+    max_lateral_offset: float = param(0.01, "largest sideways excursion of the contact from the mid-plane",
+                                      bound=NON_NEGATIVE)
+    wheel_speed_rpm: float = param(45.0, "wheel speed the vibration is reported at (the paper's 62 % PWM)",
+                                   unit="rpm")
+    trace_step_deg: float = param(0.01, "angular step of the contact trace", unit="deg", bound=Bound(lo=1e-4, hi=1.0))
+
+
+@dataclass(frozen=True)
+class TolerancesSpec:
+    roller_diameter: float = param(0.02, "turned diameter of a roller, +/- (3 sigma)", bound=NON_NEGATIVE)
+    axis_position: float = param(0.02, "radial position of a roller's axis, +/- (3 sigma)", bound=NON_NEGATIVE)
+    cover_thickness: float = param(0.05, "cover thickness, +/- (3 sigma)", bound=NON_NEGATIVE)
+    samples: int = param(10000, "Monte Carlo samples", unit="", bound=Bound(lo=10, hi=1_000_000))
+    seed: int = param(1, "random seed: the same seed gives the same samples", unit="", bound=Bound(lo=0, hi=2**32 - 1))
+
+
+@dataclass(frozen=True)
 class MeshSpec:
     tolerance: float = param(0.004, "largest deviation of a tessellated surface from the exact one (vertices on it)",
                              bound=Bound(lo=1e-4, hi=1.0))
@@ -129,6 +151,8 @@ class Spec:
     bracket: BracketSpec = field(default_factory=BracketSpec)
     hub: HubSpec = field(default_factory=HubSpec)
     materials: MaterialsSpec = field(default_factory=MaterialsSpec)
+    checks: ChecksSpec = field(default_factory=ChecksSpec)
+    tolerances: TolerancesSpec = field(default_factory=TolerancesSpec)
     mesh: MeshSpec = field(default_factory=MeshSpec)
 
     def get(self, key: str) -> Any:

@@ -1,0 +1,151 @@
+"""Contact trace of a rigid wheel on a flat floor, from the exact geometry.
+
+The floor direction in the wheel frame is psi; the wheel centre's height is
+the support function of the covered rollers in that direction, h(psi).  Each
+roller is a solid of revolution whose axis lies in the wheel plane, so its
+support in an in-plane direction making angle alpha with its radial direction
+is reached in the wheel plane, on its profile:
+
+- on the barrel (|alpha| <= beta, beta the angle where the fillet begins):
+  h = R, the running circle, touching at x = R sin(alpha);
+- beyond it, on the fillet of radius f centred at (xc, rc) in the roller's
+  half-plane: h = xc |sin a| + (rc + d) cos a + f (f = 0: the sharp edge).
+
+h(psi) is the largest roller support; between two rollers it dips to where
+the two cross, which is found exactly (bisection), not on the grid.  The
+contact stays in the wheel plane: a single-plane wheel has no lateral motion.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..wheel.layout import Layout
+
+
+@dataclass(frozen=True)
+class SupportModel:
+    """Per-roller arrays of what the support function needs (mm, rad)."""
+
+    R: float
+    theta: np.ndarray  # roller centre angles
+    d: np.ndarray  # axis distances
+    half: np.ndarray  # half lengths
+    f: float  # fillet radius
+    xc: np.ndarray  # fillet centre, axial
+    rc: np.ndarray  # fillet centre, radial from the axis
+    beta: np.ndarray  # |alpha| up to which the barrel carries the contact
+
+    @classmethod
+    def from_layout(cls, layout: Layout, fillet: float | None = None) -> "SupportModel":
+        """The covered running surfaces; `fillet` overrides the spec's (0: sharp reference)."""
+        R = layout.running_radius_mm
+        f = layout.spec.rollers.edge_fillet if fillet is None else fillet
+        theta = np.array([r.angle_rad for r in layout.rollers])
+        d = np.array([r.axis_distance_mm for r in layout.rollers])
+        half = np.array([r.length_mm / 2 for r in layout.rollers])
+        xc = half - f
+        rc = np.sqrt((R - f) ** 2 - xc**2) - d
+        beta = np.arcsin(xc / (R - f))
+        return cls(R=R, theta=theta, d=d, half=half, f=f, xc=xc, rc=rc, beta=beta)
+
+    def alpha(self, psi: np.ndarray) -> np.ndarray:
+        """(n_psi, n_rollers) angle of the floor direction from each roller's radial direction."""
+        a = np.asarray(psi)[..., None] - self.theta
+        return (a + math.pi) % (2 * math.pi) - math.pi
+
+    def roller_support(self, alpha: np.ndarray) -> np.ndarray:
+        """Each roller's support in direction alpha (same shape as alpha, rollers last)."""
+        s, c = np.abs(np.sin(alpha)), np.cos(alpha)
+        edge = self.xc * s + (self.rc + self.d) * c + self.f
+        h = np.where(np.abs(alpha) <= self.beta, self.R, edge)
+        return np.where(c > 0, h, -np.inf)
+
+    def contact_x(self, alpha: np.ndarray, roller: np.ndarray) -> np.ndarray:
+        """Axial position of the contact point on the given rollers, from their middles."""
+        on_barrel = self.R * np.sin(alpha)
+        on_fillet = np.sign(alpha) * (self.xc[roller] + self.f * np.abs(np.sin(alpha)))
+        return np.where(np.abs(alpha) <= self.beta[roller], on_barrel, on_fillet)
+
+
+@dataclass(frozen=True)
+class Transition:
+    psi_rad: float  # floor direction where the contact passes from one roller to the next
+    rollers: tuple[int, int]
+    height_mm: float  # wheel-centre height there: the bottom of the dip
+
+
+@dataclass(frozen=True)
+class ContactTrace:
+    psi_rad: np.ndarray  # floor direction in the wheel frame, one revolution
+    height_mm: np.ndarray  # wheel-centre height above the floor
+    roller: np.ndarray  # index of the roller in contact
+    contact_x_mm: np.ndarray  # where along that roller (from its middle)
+    lateral_mm: np.ndarray  # contact's offset from the mid-plane (0: the contact is where the
+    # plane through the roller's axis and the floor normal, the wheel plane, meets its profile)
+    transitions: tuple[Transition, ...]
+    shared_deg: float  # total angle over which a second roller is within 1 um of the contact
+
+    @property
+    def h_max(self) -> float:
+        return max(float(self.height_mm.max()), max(t.height_mm for t in self.transitions))
+
+    @property
+    def h_min(self) -> float:
+        return min(float(self.height_mm.min()), min(t.height_mm for t in self.transitions))
+
+    @property
+    def ripple_mm(self) -> float:
+        return self.h_max - self.h_min
+
+
+def contact_trace(model: SupportModel, step_deg: float = 0.01) -> ContactTrace:
+    n = int(round(360.0 / step_deg))
+    psi = np.arange(n) * (2 * math.pi / n)
+    a = model.alpha(psi)
+    h_all = model.roller_support(a)
+    winner = np.argmax(h_all, axis=1)
+    rows = np.arange(n)
+    h = h_all[rows, winner]
+    x = model.contact_x(a[rows, winner], winner)
+    part = np.partition(h_all, -2, axis=1)
+    shared = (part[:, -1] - part[:, -2]) < 1e-3 * 1e-3  # 1 um in mm
+    changes = np.nonzero(winner != np.roll(winner, 1))[0]
+    transitions = tuple(_refine(model, psi[(i - 1) % n], psi[i], int(winner[(i - 1) % n]), int(winner[i]), n)
+                        for i in changes)
+    return ContactTrace(psi_rad=psi, height_mm=h, roller=winner, contact_x_mm=x,
+                        lateral_mm=np.zeros(n), transitions=transitions,
+                        shared_deg=float(shared.sum() * step_deg))
+
+
+def _refine(model: SupportModel, p0: float, p1: float, i: int, j: int, n: int) -> Transition:
+    """Bisect h_i = h_j between two grid points (the crossing is the bottom of the dip)."""
+    if p1 < p0:
+        p1 += 2 * math.pi
+    lo, hi = p0, p1
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        hs = model.roller_support(model.alpha(np.array([mid])))[0]
+        if hs[i] >= hs[j]:
+            lo = mid
+        else:
+            hi = mid
+    psi = 0.5 * (lo + hi)
+    hs = model.roller_support(model.alpha(np.array([psi])))[0]
+    return Transition(psi_rad=psi % (2 * math.pi), rollers=(i, j), height_mm=float(max(hs[i], hs[j])))
+
+
+def mesh_trace(points: np.ndarray, psi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Wheel-centre height and the contact's offset from the mid-plane, from mesh
+    vertices (wheel frame, mm): a polytope's support is reached at a vertex."""
+    d = np.column_stack([np.cos(psi), np.sin(psi)])
+    height, lateral = np.empty(len(psi)), np.empty(len(psi))
+    for k in range(0, len(psi), 1000):
+        proj = d[k:k + 1000] @ points[:, :2].T
+        best = np.argmax(proj, axis=1)
+        height[k:k + 1000] = proj[np.arange(len(best)), best]
+        lateral[k:k + 1000] = points[best, 2]
+    return height, lateral

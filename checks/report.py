@@ -1,0 +1,157 @@
+"""Every check the project has, as one list of {name, value, unit, limit, passed}.
+
+Limits are spec keys (`checks.*`, `bracket.clearance`); rows without a limit
+are measurements a reader needs beside the verdicts (the sharp-edge reference,
+what faceting adds, the rolling radius, frequencies).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from typing import Callable
+
+import numpy as np
+
+from ..wheel.assembly import Assembly
+from ..wheel.layout import Layout
+from .contact import ContactTrace, SupportModel, contact_trace, mesh_trace
+from .interference import InterferenceReport
+from .tolerance import ToleranceResult, tolerance_ripple
+from .vibration import Vibration, vibration
+
+
+@dataclass(frozen=True)
+class Check:
+    name: str
+    value: float
+    unit: str
+    limit: str | None  # e.g. "<= 2.5"; None for a measurement without a verdict
+    passed: bool
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class CheckReport:
+    checks: tuple[Check, ...]
+    trace: ContactTrace
+    sharp: ContactTrace  # the same wheel with sharp roller edges, for reference
+    mesh_height_mm: np.ndarray  # h(psi) on the exported cover meshes, same grid as trace
+    vibration: Vibration
+    tolerance: ToleranceResult
+
+    @property
+    def passed(self) -> bool:
+        return all(c.passed for c in self.checks)
+
+    @property
+    def failures(self) -> tuple[Check, ...]:
+        return tuple(c for c in self.checks if not c.passed)
+
+    def check(self, name: str) -> Check:
+        return next(c for c in self.checks if c.name == name)
+
+    def to_dict(self) -> dict:
+        return {"passed": self.passed, "checks": [asdict(c) for c in self.checks]}
+
+
+def _at_most(name, value, unit, limit, note=""):
+    return Check(name, float(value), unit, f"<= {limit:g}", bool(value <= limit + 1e-12), note)
+
+
+def _at_least(name, value, unit, limit, note=""):
+    return Check(name, float(value), unit, f">= {limit:g}", bool(value >= limit - 1e-12), note)
+
+
+def _info(name, value, unit, note=""):
+    return Check(name, float(value), unit, None, True, note)
+
+
+def cover_points_near_floor(assembly: Assembly, reach_mm: float) -> np.ndarray:
+    """Vertices (wheel frame) of the placed cover meshes at least reach_mm from the
+    wheel centre: no other vertex can touch a floor that the wheel stands on at
+    that height or higher."""
+    pts = []
+    for pl in assembly.placements:
+        if pl.part.name.endswith("_cover"):
+            v = pl.part.mesh.vertices @ pl.pose[:3, :3].T + pl.pose[:3, 3]
+            pts.append(v[np.linalg.norm(v, axis=1) >= reach_mm])
+    return np.vstack(pts)
+
+
+def run_checks(layout: Layout, assembly: Assembly, interference: InterferenceReport,
+               progress: Callable[[str], None] | None = None) -> CheckReport:
+    say = progress or (lambda _m: None)
+    s = layout.spec
+    c = s.checks
+    checks: list[Check] = [
+        _at_most("rim_gap", layout.rim_gap_mm, "mm", c.max_rim_gap,
+                 "metal end edges, chord on the metal envelope (the paper's 2.5 mm)"),
+        _at_most("running_gap", layout.running_gap_mm, "mm", c.max_running_gap,
+                 "where the covered surfaces leave the running circle, fillets included"),
+    ]
+    least = interference.least("clearance")
+    checks.append(_at_least("running_clearance", least.distance_mm, "mm", s.bracket.clearance,
+                            f"least roller-to-fixed-part distance: {least.a} / {least.b}"))
+    apart = interference.least("apart")
+    checks.append(Check("interference", float(len(interference.failures)), "pairs", "= 0",
+                        interference.passed,
+                        "; ".join(p.describe() for p in interference.failures[:3])
+                        or f"{len(interference.pairs)} pairs, least of the rest {apart.distance_mm:.3f} mm"))
+
+    say(f"contact trace at {c.trace_step_deg:g} deg")
+    model = SupportModel.from_layout(layout)
+    trace = contact_trace(model, c.trace_step_deg)
+    sharp = contact_trace(SupportModel.from_layout(layout, fillet=0.0), c.trace_step_deg)
+    fixed_reach = max(float(np.linalg.norm((pl.part.mesh.vertices @ pl.pose[:3, :3].T)[:, :2]
+                                           + pl.pose[:2, 3], axis=1).max())
+                      for pl in assembly.placements if not pl.body.startswith("roller"))
+    checks.append(_at_least("contact_margin", trace.h_min - fixed_reach, "mm", 0.0,
+                            "lowest wheel-centre height less the farthest reach of any fixed part: "
+                            "the floor only ever touches a roller's cover"))
+    n = len(layout.rollers)
+    checks.append(Check("transitions_per_rev", float(len(trace.transitions)), "", f"= {n}",
+                        len(trace.transitions) == n, "contact passes from roller to roller"))
+    # the mesh stands no higher than the exact surface less the tolerance
+    near = cover_points_near_floor(assembly, trace.h_min - 2 * s.mesh.tolerance)
+    mesh_h, mesh_lateral = mesh_trace(near, trace.psi_rad)
+    lateral = max(float(np.abs(trace.lateral_mm).max()), float(np.abs(mesh_lateral).max()))
+    checks.append(_at_most("lateral_offset", lateral, "mm", c.max_lateral_offset,
+                           "single-plane wheel: the contact stays in the mid-plane (exact and on the mesh)"))
+    checks.append(_at_most("ripple", trace.ripple_mm * 1000, "um", c.max_ripple_um,
+                           "peak-to-peak wheel-centre height, exact geometry with fillets"))
+    checks.append(_info("ripple_sharp_edges", sharp.ripple_mm * 1000, "um",
+                        f"the same wheel with sharp edges; closed form R(1 - cos(g/2)) = "
+                        f"{layout.running_radius_mm * (1 - math.cos(layout.running_gap_sharp_rad / 2)) * 1000:.4f} um"))
+    mesh_ripple = (mesh_h.max() - mesh_h.min()) * 1000
+    checks.append(_info("ripple_mesh", mesh_ripple, "um",
+                        f"on the exported cover meshes; faceting adds {mesh_ripple - trace.ripple_mm * 1000:+.4f} um, "
+                        f"largest height difference {np.abs(mesh_h - trace.height_mm).max() * 1000:.4f} um"))
+
+    say("vibration")
+    vib = vibration(model, trace, c.wheel_speed_rpm)
+    checks += [
+        _info("rolling_radius_mean", vib.rolling_radius_mean_mm, "mm", "distance per revolution / 2 pi"),
+        _info("rolling_radius_min", vib.rolling_radius_min_mm, "mm"),
+        _info("rolling_radius_max", vib.rolling_radius_max_mm, "mm"),
+        _info("ripple_rms", vib.ripple_rms_um, "um"),
+        _info("fundamental", vib.fundamental_hz, "Hz",
+              f"{vib.transitions_per_rev} transitions per revolution at {c.wheel_speed_rpm:g} rpm "
+              f"({vib.ground_speed_m_s:.3f} m/s)"),
+        _info("velocity_jump", vib.velocity_jump_mm_s, "mm/s", "vertical velocity step at a transition"),
+        _info("pivot_acceleration", vib.pivot_acceleration_m_s2, "m/s2",
+              "downward while the contact rolls over a fillet: omega^2 (R - f)"),
+    ]
+
+    t = s.tolerances
+    say(f"tolerances: {t.samples} samples")
+    tol = tolerance_ripple(model, trace, t.roller_diameter, t.axis_position, t.cover_thickness, t.samples, t.seed)
+    checks += [
+        _info("ripple_p50", tol.percentile(50), "um", f"{t.samples} samples, seed {t.seed}, "
+              f"radial sigma {tol.sigma_um:.2f} um per roller"),
+        _info("ripple_p95", tol.percentile(95), "um"),
+        _at_most("ripple_p99", tol.percentile(99), "um", c.max_ripple_p99_um),
+        _info("wheel_mass", assembly.mass_properties().mass_kg, "kg", "the paper's wheel: 2.6 kg"),
+    ]
+    return CheckReport(checks=tuple(checks), trace=trace, sharp=sharp, mesh_height_mm=mesh_h,
+                       vibration=vib, tolerance=tol)
