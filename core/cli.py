@@ -36,6 +36,14 @@ def parser() -> argparse.ArgumentParser:
                    "an existing one is replaced only when the build has succeeded")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
+    p = sub.add_parser("export", help="write one group of files: 'sim' writes DIR/sim (MJCF, URDF, SDF, "
+                       "ROS 2 controller YAML, collision hulls, wheel.json)")
+    p.add_argument("what", choices=["sim"], help="what to export")
+    _spec_args(p)
+    p.add_argument("--out", metavar="DIR", default="out", help="output folder (default: ./out); files go "
+                   "under DIR/sim")
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+
     p = sub.add_parser("check", help="run every check and write report.json and report.html to DIR; "
                        "exit 0 when all pass, 1 when one fails, 2 for bad input")
     _spec_args(p)
@@ -72,6 +80,12 @@ def _run(args: argparse.Namespace) -> int:
     if out.exists() and not out.is_dir():
         raise SpecError("--out", str(out), "exists and is not a folder")
     say = (lambda _m: None) if args.quiet else (lambda m: print(f"  .. {m}", file=sys.stderr))
+    if args.command == "export":
+        result = pipeline.build(spec, progress=say)
+        written = pipeline.write_sim(result, out, progress=say)
+        if not args.quiet:
+            print(f"simulator descriptions in {written}")
+        return EXIT_OK
     if args.command == "check":
         if args.speed:
             spec = spec.replace(checks__wheel_speed_rpm=_parse_speed(args.speed, spec))

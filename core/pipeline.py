@@ -81,3 +81,11 @@ def write_report(result: BuildResult, out_dir: str | Path, progress: Progress | 
     from .export.outputs import REPORT_FILES, write_outputs
 
     return write_outputs(result, Path(out_dir), progress, only=REPORT_FILES)
+
+
+def write_sim(result: BuildResult, out_dir: str | Path, progress: Progress | None = None) -> Path:
+    """Write the simulator descriptions alone into out_dir/sim, replacing that
+    folder only and leaving the rest of out_dir as it is."""
+    from .export.outputs import SIM_FOLDER, write_outputs
+
+    return write_outputs(result, Path(out_dir) / SIM_FOLDER.rstrip("/"), progress, subfolder=SIM_FOLDER)

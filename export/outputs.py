@@ -19,6 +19,7 @@ from .report import PLOTS, report_html, report_json
 from .stl import stl_bytes
 from .tables import bom_csv, drilling_csv
 from .threemf import threemf_bytes
+from ..sim.files import sim_files
 
 if TYPE_CHECKING:
     from ..pipeline import BuildResult
@@ -59,21 +60,23 @@ PAPER_WHEEL_MASS_KG = 2.6
 
 
 REPORT_FILES = ("report.json", "report.html", *(name for name, _ in PLOTS))
+SIM_FOLDER = "sim/"
 
 
 def write_outputs(result: "BuildResult", out_dir: Path, progress: Callable[[str], None] | None = None,
-                  only: tuple[str, ...] | None = None) -> Path:
-    """Write every file (or only the named ones) of a build into out_dir."""
+                  only: tuple[str, ...] | None = None, subfolder: str = "") -> Path:
+    """Write every file of a build into out_dir; or only the named ones; or only
+    those under `subfolder` ("sim/"), into out_dir as that folder."""
     say = progress or (lambda _msg: None)
     out_dir = out_dir.resolve()
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     stage = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", suffix=".partial", dir=out_dir.parent))
     try:
         for name, make in _files(result):
-            if only is not None and name not in only:
+            if (only is not None and name not in only) or not name.startswith(subfolder):
                 continue
             say(f"writing {name}")
-            path = stage / name
+            path = stage / name[len(subfolder):]
             path.parent.mkdir(parents=True, exist_ok=True)
             data = make()
             path.write_bytes(data if isinstance(data, bytes) else data.encode("utf-8"))
@@ -105,6 +108,7 @@ def _files(result: "BuildResult"):
     yield "report.html", lambda: report_html(result)
     for (name, _), make in zip(PLOTS, (height_png, contact_png, spectrum_png, tolerance_png)):
         yield name, (lambda make=make: make(result))
+    yield from sim_files(result)
     yield "rollers.png", lambda: rollers_png(result)
     yield "wheel.png", lambda: wheel_png(result)
     yield "bracket.png", lambda: bracket_png(result)

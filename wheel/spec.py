@@ -138,6 +138,22 @@ class TolerancesSpec:
 
 
 @dataclass(frozen=True)
+class BaseSpec:
+    radius: float = param(220.0, "robot centre to each wheel centre (the paper's R)")
+    robot_mass: float = param(35.0, "mass of the whole robot, three wheels included", unit="kg")
+    com_height: float = param(150.0, "height of the robot's centre of mass above the floor")
+
+
+@dataclass(frozen=True)
+class SimSpec:
+    hull_tolerance: float = param(0.05, "largest deviation of a roller's collision hull from the exact barrel",
+                                  bound=Bound(lo=1e-3, hi=5.0))
+    max_hull_vertices: int = param(0, "cap on a roller hull's vertices for engines that limit them (0: none)",
+                                   unit="", bound=Bound(lo=0, hi=100000))
+    friction: float = param(1.0, "sliding friction of a roller's cover on the floor", unit="")
+
+
+@dataclass(frozen=True)
 class MeshSpec:
     tolerance: float = param(0.004, "largest deviation of a tessellated surface from the exact one (vertices on it)",
                              bound=Bound(lo=1e-4, hi=1.0))
@@ -153,6 +169,8 @@ class Spec:
     materials: MaterialsSpec = field(default_factory=MaterialsSpec)
     checks: ChecksSpec = field(default_factory=ChecksSpec)
     tolerances: TolerancesSpec = field(default_factory=TolerancesSpec)
+    base: BaseSpec = field(default_factory=BaseSpec)
+    sim: SimSpec = field(default_factory=SimSpec)
     mesh: MeshSpec = field(default_factory=MeshSpec)
 
     def get(self, key: str) -> Any:
@@ -331,6 +349,10 @@ def _check_geometry(s: Spec) -> None:
             raise SpecError("rollers.edge_fillet", f,
                             f"must be < {most:.3f} mm so that the {kind} roller keeps a flat end face "
                             f"(ring from {inner:g} to {end_r:.3f} mm)")
+    if s.sim.max_hull_vertices and s.sim.max_hull_vertices < 16:
+        raise SpecError("sim.max_hull_vertices", s.sim.max_hull_vertices, "must be 0 (no cap) or at least 16")
+    if s.base.radius <= R:
+        raise SpecError("base.radius", s.base.radius, f"must be > {R:g} mm, the wheel radius, or the wheels would meet")
     if big.cup_depth >= big.length / 2 - f:
         raise SpecError("rollers.big.cup_depth", big.cup_depth,
                         f"must be < {big.length / 2 - f:.3f} mm: the cups at both ends must not meet")

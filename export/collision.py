@@ -1,0 +1,163 @@
+"""The collision model: what a physics engine needs of the wheel, in SI units.
+
+Each roller collides by one convex mesh of its running surface.  A barrel is
+convex (its profile r(x) is concave), so the revolved running surface is its
+own hull: the hull is exact up to its tessellation, whose largest deviation
+from the exact barrel is `sim.hull_tolerance` (inscribed) and is measured here.
+Engines that cap hull vertices get a coarser tessellation, and the deviation
+that costs.  Hub and brackets are visuals that do not collide.  Every body's
+mass, centre of mass and inertia come from the parts' exact volumes.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+import trimesh
+
+from ..errors import SpecError
+from ..meshing import circle_segments, to_trimesh
+from ..rollers.solids import revolve
+from ..wheel.assembly import Placement
+
+if TYPE_CHECKING:
+    from ..pipeline import BuildResult
+
+
+@dataclass(frozen=True)
+class BodyInertia:
+    mass_kg: float
+    com_m: tuple[float, float, float]  # in the body's own frame
+    inertia_kg_m2: tuple[tuple[float, float, float], ...]  # about the com, body axes
+
+    @property
+    def diag(self) -> tuple[float, float, float]:
+        return tuple(self.inertia_kg_m2[i][i] for i in range(3))
+
+
+@dataclass(frozen=True)
+class RollerCollision:
+    kind: str
+    hull_m: trimesh.Trimesh  # roller frame, metres
+    tolerance_mm: float  # tessellation asked for
+    deviation_mm: float  # measured largest distance of the hull inside the exact barrel
+    capped: bool
+    cylinder: dict  # primitive fallbacks, metres
+    capsule: dict
+    inertia: BodyInertia
+
+
+@dataclass(frozen=True)
+class CollisionModel:
+    rollers: dict[str, RollerCollision]
+    hub_visual_m: trimesh.Trimesh  # brackets, hub plates, axles, wheel frame, metres
+    hub_inertia: BodyInertia  # the wheel without its rollers, wheel frame
+    wheel_mass_kg: float
+
+
+def _inertia(result: "BuildResult", parts: list[str], pose_of=None) -> BodyInertia:
+    asm = result.assembly
+    if pose_of is None:  # the parts at their own frames (a roller and its cover)
+        placements = tuple(Placement(n, asm.part(n), np.eye(4), "x") for n in parts)
+    else:
+        placements = tuple(pl for pl in asm.placements if pose_of(pl))
+    mp = asm.mass_properties(placements)
+    return BodyInertia(mp.mass_kg, tuple(float(c) for c in mp.com_m),
+                       tuple(tuple(float(c) for c in row) for row in mp.inertia_kg_m2))
+
+
+def _hull(design, tolerance_mm: float) -> trimesh.Trimesh:
+    """Solid barrel of the running surface (cups and bore filled), chords within tolerance."""
+    h = design.length / 2
+    outline = np.vstack([design.running.points(tolerance_mm / 2), [(h, 0.0), (-h, 0.0)]])
+    segments = circle_segments(design.running.max_radius, tolerance_mm / 2)
+    return to_trimesh(revolve(outline, segments))
+
+
+def hull_deviation(mesh_mm: trimesh.Trimesh, curve) -> float:
+    """Largest distance (mm) from the exact running surface to the mesh, sampled at
+    every facet's centroid and edge midpoints (the mesh is inscribed: it lies inside)."""
+    tri = mesh_mm.vertices[mesh_mm.faces]
+    pts = np.concatenate([tri.mean(axis=1), (tri[:, 0] + tri[:, 1]) / 2, (tri[:, 1] + tri[:, 2]) / 2,
+                          (tri[:, 2] + tri[:, 0]) / 2])
+    x, rho = np.abs(pts[:, 2]), np.hypot(pts[:, 0], pts[:, 1])
+    R, d = curve.envelope_radius, curve.axis_distance
+    xc, rc = curve.fillet_centre
+    on_arc = x <= curve.tangent_x
+    dev = np.where(on_arc, R - np.hypot(x, rho + d), curve.fillet - np.hypot(x - xc, rho - rc))
+    side = (x < curve.half_length - 1e-6) & (rho > 0.5 * curve.end_radius)  # the curved surface only
+    return float(dev[side].max())
+
+
+def collision_model(result: "BuildResult") -> CollisionModel:
+    s = result.spec
+    rollers = {}
+    for kind, rs in result.rollers.items():
+        tol = s.sim.hull_tolerance
+        hull = _hull(rs.design, tol)
+        capped = False
+        while s.sim.max_hull_vertices and len(hull.vertices) > s.sim.max_hull_vertices:
+            coarser = _hull(rs.design, tol * 1.25)
+            if len(coarser.vertices) >= len(hull.vertices) and tol > rs.design.running.max_radius:
+                raise SpecError("sim.max_hull_vertices", s.sim.max_hull_vertices,
+                                f"cannot be met: the coarsest hull of the {kind} roller has "
+                                f"{len(hull.vertices)} vertices")
+            tol *= 1.25
+            hull = coarser
+            capped = True
+        dev = hull_deviation(hull, rs.design.running)
+        r0, h = rs.design.running.max_radius, rs.design.length / 2
+        xs = np.linspace(-h, h, 2001)
+        barrel = rs.design.running.radius(xs)
+        cap_half = max(h - r0, 0.0)
+        capsule_r = np.where(np.abs(xs) <= cap_half, r0, np.sqrt(np.maximum(r0**2 - (np.abs(xs) - cap_half) ** 2, 0)))
+        hull_m = hull.copy()
+        hull_m.apply_scale(1e-3)
+        rollers[kind] = RollerCollision(
+            kind=kind, hull_m=hull_m, tolerance_mm=tol, deviation_mm=dev, capped=capped,
+            cylinder={"radius_m": r0 * 1e-3, "half_length_m": h * 1e-3,
+                      "largest_excess_mm": float((r0 - barrel).max())},
+            capsule={"radius_m": r0 * 1e-3, "half_length_m": cap_half * 1e-3,
+                     "largest_excess_mm": float((capsule_r - barrel).max()),
+                     "largest_shortfall_mm": float((barrel - capsule_r).max())},
+            inertia=_inertia(result, [p.name for p in result.parts if p.name.startswith(f"roller_{kind}")]))
+    fixed = [pl for pl in result.assembly.placements if not pl.body.startswith("roller")]
+    visual = trimesh.util.concatenate([pl.part.mesh.copy().apply_transform(pl.pose) for pl in fixed])
+    visual.apply_scale(1e-3)
+    hub = _inertia(result, [], pose_of=lambda pl: not pl.body.startswith("roller"))
+    return CollisionModel(rollers=rollers, hub_visual_m=visual, hub_inertia=hub,
+                          wheel_mass_kg=result.assembly.mass_properties().mass_kg)
+
+
+def wheel_json(result: "BuildResult", model: CollisionModel) -> dict:
+    """What kinematics and simulators need of one wheel, SI units, wheel frame."""
+    lay = result.layout
+    v = result.report.vibration
+    return {
+        "units": "m, kg, rad (gaps also in mm)",
+        "frame": {"origin": "wheel centre", "z": "wheel axis", "roller_0": "big roller centred on +x",
+                  "indices": "counter-clockwise about +z; even big, odd small"},
+        "rolling_radius_m": {"mean": v.rolling_radius_mean_mm * 1e-3, "min": v.rolling_radius_min_mm * 1e-3,
+                             "max": v.rolling_radius_max_mm * 1e-3,
+                             "note": "mean of the wheel-centre height over a revolution (contact trace)"},
+        "running_radius_m": lay.running_radius_mm * 1e-3,
+        "width_m": lay.spec.wheel.width * 1e-3,
+        "rim_gap_mm": lay.rim_gap_mm, "running_gap_mm": lay.running_gap_mm,
+        "mass_kg": model.wheel_mass_kg,
+        "hub": {"mass_kg": model.hub_inertia.mass_kg, "com_m": model.hub_inertia.com_m,
+                "inertia_kg_m2": model.hub_inertia.inertia_kg_m2, "visual": "meshes/wheel_hub_visual.stl"},
+        "roller_types": {k: {"mass_kg": c.inertia.mass_kg, "com_m": c.inertia.com_m,
+                             "inertia_kg_m2": c.inertia.inertia_kg_m2,
+                             "collision": {"obj": f"meshes/roller_{k}_hull.obj", "stl": f"meshes/roller_{k}_hull.stl",
+                                           "vertices": len(c.hull_m.vertices), "tolerance_mm": c.tolerance_mm,
+                                           "deviation_mm": c.deviation_mm, "capped": c.capped},
+                             "cylinder": c.cylinder, "capsule": c.capsule}
+                         for k, c in model.rollers.items()},
+        "rollers": [{"index": r.index, "type": r.kind, "centre_m": [c * 1e-3 for c in r.centre_mm],
+                     "axis": list(r.axis), "radial": list(r.radial),
+                     "span_rad": 2 * r.half_span_rad, "running_span_rad": 2 * r.running_half_angle_rad}
+                    for r in lay.rollers],
+    }

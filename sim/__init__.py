@@ -1,0 +1,1 @@
+"""Simulator descriptions of the wheel and the three-wheel base (MJCF, URDF, SDF, ROS 2)."""

@@ -1,0 +1,105 @@
+"""The three-wheel base as simulators see it: bodies, joints and frames in SI units.
+
+Robot frame (REP 103): x forward, y left, z up, origin on the floor below the
+robot's centre.  Wheel i sits at angle p_i (wheel 1 +60 deg front-left,
+wheel 2 -60 deg front-right, wheel 3 180 deg back), `base.radius` from the
+centre, its centre at the wheel's running radius above the floor.  Each
+wheel's own frame is the wheel frame of the CAD (z its axis): here z points
+radially outward, as ROS 2's omni_wheel_drive_controller expects, and x
+points up, so roller 0 starts on top.  A positive wheel-joint velocity then
+drives the robot clockwise about its centre: the rim speed of the kinematics
+(`omniwheel.kinematics`, counter-clockwise positive) is -joint velocity x
+rolling radius.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..errors import DesignError
+from ..export.collision import BodyInertia, CollisionModel
+from ..kinematics.base import WHEEL_ANGLES_DEG, BaseGeometry
+
+if TYPE_CHECKING:
+    from ..pipeline import BuildResult
+
+
+@dataclass(frozen=True)
+class RollerJoint:
+    name: str  # e.g. "wheel_1_roller_03"
+    kind: str
+    pos_m: tuple[float, float, float]  # in the wheel frame
+    rotation: np.ndarray  # roller frame -> wheel frame (z: the roller's axis)
+
+
+@dataclass(frozen=True)
+class WheelMount:
+    name: str  # "wheel_1"
+    angle_rad: float  # position angle about the robot centre
+    pos_m: tuple[float, float, float]  # wheel centre in the robot frame
+    rotation: np.ndarray  # wheel frame -> robot frame (z radially outward, x up)
+
+
+@dataclass(frozen=True)
+class BaseDescription:
+    name: str
+    geometry: BaseGeometry
+    wheel_radius_m: float  # the rolling radius: the contact trace's mean height
+    running_radius_m: float
+    wheels: tuple[WheelMount, ...]
+    rollers: tuple[RollerJoint, ...]  # one wheel's rollers (the same in every wheel)
+    body: BodyInertia  # the robot without its wheels, robot frame
+    body_radius_m: float
+    collision: CollisionModel
+    friction: float
+
+    def joint_velocity(self, rim_speed_m_s: np.ndarray) -> np.ndarray:
+        """Wheel-joint velocities (rad/s) for rim speeds of the kinematics (wheels 1, 2, 3)."""
+        return -np.asarray(rim_speed_m_s) / self.wheel_radius_m
+
+
+def base_description(result: "BuildResult", collision: CollisionModel) -> BaseDescription:
+    s = result.spec
+    lay = result.layout
+    R = s.base.radius * 1e-3
+    r_roll = result.report.vibration.rolling_radius_mean_mm * 1e-3
+    wheels = []
+    for i, deg in enumerate(WHEEL_ANGLES_DEG, start=1):
+        p = math.radians(deg)
+        z = np.array([math.cos(p), math.sin(p), 0.0])
+        x = np.array([0.0, 0.0, 1.0])
+        wheels.append(WheelMount(f"wheel_{i}", p, (R * math.cos(p), R * math.sin(p), r_roll),
+                                 np.column_stack([x, np.cross(z, x), z])))
+    rollers = tuple(RollerJoint(f"roller_{r.index:02d}", r.kind, tuple(c * 1e-3 for c in r.centre_mm), r.rotation())
+                    for r in lay.rollers)
+    body_mass = s.base.robot_mass - 3 * collision.wheel_mass_kg
+    if body_mass <= 0:
+        raise DesignError("base mass", f"base.robot_mass {s.base.robot_mass:g} kg is not more than its three "
+                          f"wheels ({3 * collision.wheel_mass_kg:.2f} kg)")
+    # the body as a solid cylinder of the base's footprint, its centre at the spec's height
+    radius = R + lay.running_radius_mm * 1e-3 * 0.2
+    height = 2 * s.base.com_height * 1e-3
+    ixx = body_mass * (3 * radius**2 + height**2) / 12
+    izz = body_mass * radius**2 / 2
+    body = BodyInertia(body_mass, (0.0, 0.0, s.base.com_height * 1e-3),
+                       ((ixx, 0.0, 0.0), (0.0, ixx, 0.0), (0.0, 0.0, izz)))
+    return BaseDescription(name="omniwheel_apr_base", geometry=BaseGeometry(R), wheel_radius_m=r_roll,
+                           running_radius_m=lay.running_radius_mm * 1e-3, wheels=tuple(wheels),
+                           rollers=rollers, body=body, body_radius_m=radius, collision=collision,
+                           friction=s.sim.friction)
+
+
+def rpy(R: np.ndarray) -> tuple[float, float, float]:
+    """Roll, pitch, yaw (URDF/SDF: R = Rz(yaw) Ry(pitch) Rx(roll)) of a rotation matrix."""
+    pitch = math.asin(max(-1.0, min(1.0, -R[2, 0])))
+    if abs(R[2, 0]) < 1 - 1e-12:
+        roll = math.atan2(R[2, 1], R[2, 2])
+        yaw = math.atan2(R[1, 0], R[0, 0])
+    else:  # gimbal lock: put it all in yaw
+        roll = 0.0
+        yaw = math.atan2(-R[0, 1], R[1, 1])
+    return roll, pitch, yaw

@@ -1,0 +1,79 @@
+"""The README written into DIR/sim: a model directory is documentation."""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+from .mjcf import KV, TORQUE
+from .model import BaseDescription
+
+if TYPE_CHECKING:
+    from ..pipeline import BuildResult
+
+
+def sim_readme(d: BaseDescription, result: "BuildResult") -> str:
+    rows = "\n".join(
+        f"| {k} | {len(c.hull_m.vertices)} | {c.deviation_mm:.4f} mm{' (capped)' if c.capped else ''} | "
+        f"{c.inertia.mass_kg * 1000:.1f} g | r {c.cylinder['radius_m'] * 1000:.2f}, half-length "
+        f"{c.cylinder['half_length_m'] * 1000:.2f} mm (up to {c.cylinder['largest_excess_mm']:.2f} mm proud) |"
+        for k, c in d.collision.rollers.items())
+    wheels = "\n".join(f"| {w.name} | {math.degrees(w.angle_rad):+.0f} deg | "
+                       f"({w.pos_m[0]:.4f}, {w.pos_m[1]:.4f}, {w.pos_m[2]:.4f}) m |" for w in d.wheels)
+    return f"""# {d.name}: simulator descriptions
+
+Made by omniwheel from the same spec as the CAD files. SI units throughout.
+
+| file | for |
+| --- | --- |
+| `scene.xml` | MuJoCo: the base on a floor (includes `base.xml`) |
+| `base.xml` | MuJoCo (MJCF): the base alone, a free body |
+| `wheel_rig.xml` | MuJoCo: one wheel on a carriage, for measuring its rolling radius |
+| `base.urdf` | URDF (ROS): continuous joints for wheels and rollers |
+| `base.sdf` | SDF 1.9 (Gazebo): the same bodies and joints |
+| `omni_wheel_drive_controller.yaml` | ROS 2 ros2_control parameters matching the model |
+| `wheel.json` | what kinematics code needs of one wheel: rolling radius, width, roller poses, spans, gaps |
+| `meshes/roller_*_hull.stl`, `.obj` | each roller's convex collision hull, metres |
+| `meshes/wheel_hub_visual.stl` | brackets, hub plates and axles: visual only |
+
+## Frames
+
+Robot frame (REP 103): x forward, y left, z up, origin on the floor under the
+robot's centre. Each wheel's frame is the CAD's wheel frame with z (its axis)
+pointing radially outward and x up; roller 0 is the big roller on top. Roller
+frames have z along the roller's axis.
+
+| wheel | angle | centre |
+| --- | --- | --- |
+{wheels}
+
+A positive wheel-joint velocity drives the robot clockwise about its centre
+(the ROS 2 controller's convention for outward axes). The rim speeds of the
+paper's inverse model (counter-clockwise positive) map to joint velocities as
+`-v / {d.wheel_radius_m:.7f}` rad/s.
+
+## Modelling choices
+
+- Every roller is a body with a hinge on its own axis and one convex mesh geom.
+  A barrel is convex, so its hull is exact up to tessellation: the deviation
+  below is measured against the exact barrel. Hulls are not capped
+  (MuJoCo's `maxhullvert` is left unlimited): a cap of 8-32 vertices spoils
+  the rolling.
+- Rollers collide only with the floor, never with each other
+  (`contype 2 / conaffinity 1` against the floor's `1 / 2`).
+- Hub, brackets, axles and the body are visuals that do not collide.
+- Inertials are explicit: rollers (aluminium barrel and cover) and the wheel
+  hub (brackets, hub plates, axles) from the parts' exact volumes; the body is
+  the rest of the robot's {result.spec.base.robot_mass:g} kg
+  ({d.body.mass_kg:.2f} kg), a solid cylinder with its centre of mass
+  {result.spec.base.com_height:g} mm above the floor.
+- Wheel hinges have velocity actuators (kv {KV:g} N m s/rad, {TORQUE:g} N m limit):
+  they stand in for the paper's PI speed loop.
+- wheel_radius = {d.wheel_radius_m:.7f} m is the mean wheel-centre height of the
+  contact trace (the running circle is {d.running_radius_m:.4f} m): a wrong
+  wheel_radius makes a robot drift.
+
+| roller | hull vertices | deviation | mass | cylinder fallback |
+| --- | --- | --- | --- | --- |
+{rows}
+"""

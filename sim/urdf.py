@@ -1,0 +1,48 @@
+"""URDF of the base: continuous joints for the wheels and every roller, SI units,
+REP 103 axes (x forward, y left, z up).  Mesh paths are relative to the file."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .model import BaseDescription, rpy
+
+
+def _origin(pos, R) -> str:
+    r, p, y = rpy(R)
+    return f'<origin xyz="{pos[0]:.12g} {pos[1]:.12g} {pos[2]:.12g}" rpy="{r:.12g} {p:.12g} {y:.12g}"/>'
+
+
+def _inertial(b) -> str:
+    I = np.array(b.inertia_kg_m2)
+    return (f'<inertial><origin xyz="{b.com_m[0]:.9g} {b.com_m[1]:.9g} {b.com_m[2]:.9g}" rpy="0 0 0"/>'
+            f'<mass value="{b.mass_kg:.9g}"/><inertia ixx="{I[0, 0]:.9g}" ixy="{I[0, 1]:.9g}" ixz="{I[0, 2]:.9g}" '
+            f'iyy="{I[1, 1]:.9g}" iyz="{I[1, 2]:.9g}" izz="{I[2, 2]:.9g}"/></inertial>')
+
+
+def base_urdf(d: BaseDescription) -> str:
+    eye = np.eye(3)
+    out = ['<?xml version="1.0"?>', f'<robot name="{d.name}">',
+           '  <material name="cover"><color rgba="0.85 0.45 0.2 1"/></material>',
+           '  <material name="aluminium"><color rgba="0.72 0.75 0.8 1"/></material>',
+           f'  <link name="base_link">{_inertial(d.body)}',
+           f'    <visual>{_origin((0, 0, 2 * d.running_radius_m + 0.01), eye)}<geometry>'
+           f'<cylinder radius="{d.body_radius_m:.6g}" length="0.02"/></geometry></visual>',
+           "  </link>"]
+    for w in d.wheels:
+        out += [f'  <link name="{w.name}">{_inertial(d.collision.hub_inertia)}',
+                '    <visual><geometry><mesh filename="meshes/wheel_hub_visual.stl"/></geometry>'
+                '<material name="aluminium"/></visual>',
+                "  </link>",
+                f'  <joint name="{w.name}_joint" type="continuous"><parent link="base_link"/>'
+                f'<child link="{w.name}"/>{_origin(w.pos_m, w.rotation)}<axis xyz="0 0 1"/></joint>']
+        for r in d.rollers:
+            mesh = f'<geometry><mesh filename="meshes/roller_{r.kind}_hull.stl"/></geometry>'
+            name = f"{w.name}_{r.name}"
+            out += [f'  <link name="{name}">{_inertial(d.collision.rollers[r.kind].inertia)}',
+                    f'    <visual>{mesh}<material name="cover"/></visual><collision>{mesh}</collision>',
+                    "  </link>",
+                    f'  <joint name="{name}_joint" type="continuous"><parent link="{w.name}"/>'
+                    f'<child link="{name}"/>{_origin(r.pos_m, r.rotation)}<axis xyz="0 0 1"/></joint>']
+    out += ["</robot>", ""]
+    return "\n".join(out)
