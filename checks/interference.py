@@ -7,8 +7,10 @@ roller angle.  Rules per pair:
 - a spinning roller and a fixed part: at least `bracket.clearance` apart;
 - two rollers, or two fixed parts that are not joined: not touching (> 0);
 - parts joined by design (an axle in its bore and its two seats, a bracket
-  between the hub plates): their meshes may share surfaces but not volume --
-  the overlap (manifold boolean) must stay under 0.1 % of the smaller part.
+  between the hub plates) may share surfaces but not volume: an axle shrunk
+  by 1 um all round must touch neither its roller nor its brackets (fcl);
+  parts whose boxes meet only in a face share no volume; any other joint's
+  overlap (manifold boolean) must stay under 0.1 % of the smaller part.
 
 Pairs whose bounding boxes are farther apart than `FAR_MM` are not measured
 with fcl: the box distance is a lower bound and is reported as such.
@@ -46,6 +48,8 @@ class PairResult:
 
     def describe(self) -> str:
         if self.rule == "fit":
+            if self.method == "probe":
+                return f"{self.a} / {self.b}: fit, {'overlaps deeper than 1 um' if not self.passed else 'no overlap'}"
             return f"{self.a} / {self.b}: fit, overlap {self.overlap_mm3:.3f} mm3"
         where = "" if self.point_a is None else " at ({:.2f}, {:.2f}, {:.2f})".format(*self.point_a)
         needs = f"needs >= {self.limit_mm:g} mm" if self.limit_mm > 0 else "must not touch"
@@ -84,18 +88,74 @@ class InterferenceReport:
         return {"passed": self.passed, "pairs": [p.__dict__ for p in self.pairs]}
 
 
-def _bvh(mesh: trimesh.Trimesh) -> fcl.BVHModel:
-    model = fcl.BVHModel()
-    model.beginModel(len(mesh.vertices), len(mesh.faces))
-    model.addSubModel(np.asarray(mesh.vertices, dtype=np.float64), np.asarray(mesh.faces, dtype=np.int32))
-    model.endModel()
-    return model
+class Measurer:
+    """Measures pairs of meshes at a relative pose, each distinct question once.
 
+    The wheel repeats itself every two roller pitches, so most pairs are the
+    same two meshes at the same relative pose as another pair: their answer is
+    the same, and is looked up rather than measured again (the nearest points
+    are kept in the first body's frame and placed for each pair).  BVHs and
+    manifolds are built once per mesh.  One Measurer may serve several checks
+    (the rollers alone, then the whole assembly).
+    """
 
-def _manifold(mesh: trimesh.Trimesh, pose: np.ndarray) -> m3.Manifold:
-    solid = m3.Manifold(m3.Mesh(vert_properties=np.asarray(mesh.vertices, dtype=np.float32),
-                                tri_verts=np.asarray(mesh.faces, dtype=np.uint32)))
-    return solid.transform(pose[:3, :])
+    def __init__(self) -> None:
+        self._bvh: dict[int, fcl.BVHModel] = {}
+        self._solid: dict[int, m3.Manifold] = {}
+        self._answers: dict[tuple, tuple] = {}
+
+    def _key(self, kind: str, a: Body, b: Body, rel: np.ndarray) -> tuple:
+        return (kind, id(a.mesh), id(b.mesh), np.round(rel[:3], 7).tobytes())
+
+    def bvh(self, mesh: trimesh.Trimesh) -> fcl.BVHModel:
+        if id(mesh) not in self._bvh:
+            model = fcl.BVHModel()
+            model.beginModel(len(mesh.vertices), len(mesh.faces))
+            model.addSubModel(np.asarray(mesh.vertices, dtype=np.float64), np.asarray(mesh.faces, dtype=np.int32))
+            model.endModel()
+            self._bvh[id(mesh)] = model
+        return self._bvh[id(mesh)]
+
+    def solid(self, mesh: trimesh.Trimesh) -> m3.Manifold:
+        if id(mesh) not in self._solid:
+            self._solid[id(mesh)] = m3.Manifold(m3.Mesh(vert_properties=np.asarray(mesh.vertices, dtype=np.float32),
+                                                        tri_verts=np.asarray(mesh.faces, dtype=np.uint32)))
+        return self._solid[id(mesh)]
+
+    def overlap(self, a: Body, b: Body) -> float:
+        """Volume the two bodies share (manifold boolean)."""
+        rel = np.linalg.inv(a.pose) @ b.pose
+        key = self._key("overlap", a, b, rel)
+        if key not in self._answers:
+            self._answers[key] = ((self.solid(a.mesh) ^ self.solid(b.mesh).transform(rel[:3, :])).volume(),)
+        return self._answers[key][0]
+
+    def touches(self, probe: trimesh.Trimesh, a: Body, b: Body) -> bool:
+        """Whether `probe` (a's shrunk stand-in, at a's pose) collides with b."""
+        rel = np.linalg.inv(a.pose) @ b.pose
+        key = ("touch", id(probe), id(b.mesh), np.round(rel[:3], 7).tobytes())
+        if key not in self._answers:
+            res = fcl.CollisionResult()
+            fcl.collide(fcl.CollisionObject(self.bvh(probe), fcl.Transform()),
+                        fcl.CollisionObject(self.bvh(b.mesh), fcl.Transform(rel[:3, :3], rel[:3, 3])),
+                        fcl.CollisionRequest(), res)
+            self._answers[key] = (bool(res.is_collision),)
+        return self._answers[key][0]
+
+    def distance(self, a: Body, b: Body) -> tuple[float, np.ndarray, np.ndarray]:
+        """Least distance (0 when touching or overlapping) and nearest points, wheel frame."""
+        rel = np.linalg.inv(a.pose) @ b.pose
+        key = self._key("distance", a, b, rel)
+        if key not in self._answers:
+            request = fcl.DistanceRequest(enable_nearest_points=True, enable_signed_distance=True)
+            res = fcl.DistanceResult()
+            d = fcl.distance(fcl.CollisionObject(self.bvh(a.mesh), fcl.Transform()),
+                             fcl.CollisionObject(self.bvh(b.mesh), fcl.Transform(rel[:3, :3], rel[:3, 3])),
+                             request, res)
+            self._answers[key] = (max(float(d), 0.0), np.array(res.nearest_points[0]), np.array(res.nearest_points[1]))
+        d, pa, pb = self._answers[key]
+        R, t = a.pose[:3, :3], a.pose[:3, 3]
+        return d, R @ pa + t, R @ pb + t
 
 
 def _aabb(mesh: trimesh.Trimesh, pose: np.ndarray) -> np.ndarray:
@@ -103,43 +163,40 @@ def _aabb(mesh: trimesh.Trimesh, pose: np.ndarray) -> np.ndarray:
     return np.array([v.min(axis=0), v.max(axis=0)])
 
 
-def check_interference(bodies: tuple[Body, ...], clearance: float) -> InterferenceReport:
+def check_interference(bodies: tuple[Body, ...], clearance: float,
+                       measurer: Measurer | None = None) -> InterferenceReport:
     """Measure every pair of bodies; `clearance` is what a roller must keep from a fixed part."""
-    models: dict[int, fcl.BVHModel] = {}
-    objects, boxes = {}, {}
-    for b in bodies:
-        key = id(b.mesh)
-        if key not in models:
-            models[key] = _bvh(b.mesh)
-        objects[b.name] = fcl.CollisionObject(models[key], fcl.Transform(b.pose[:3, :3], b.pose[:3, 3]))
-        boxes[b.name] = _aabb(b.mesh, b.pose)
-
+    m = measurer or Measurer()
+    boxes = {b.name: _aabb(b.mesh, b.pose) for b in bodies}
     results = []
     for a, b in itertools.combinations(bodies, 2):
+        lo = np.maximum(boxes[a.name][0], boxes[b.name][0])
+        hi = np.minimum(boxes[a.name][1], boxes[b.name][1])
         if b.name in a.fits or a.name in b.fits:
-            results.append(_fit(a, b))
+            results.append(_fit(m, a, b, hi - lo))
             continue
         rule, limit = ("clearance", clearance) if a.moving != b.moving else ("apart", 0.0)
-        gap = np.maximum(0.0, np.maximum(boxes[a.name][0] - boxes[b.name][1], boxes[b.name][0] - boxes[a.name][1]))
-        box_distance = float(np.linalg.norm(gap))
+        box_distance = float(np.linalg.norm(np.maximum(0.0, lo - hi)))
         if box_distance > max(FAR_MM, limit + 1.0):
             results.append(PairResult(a.name, b.name, rule, box_distance, limit, 0.0, None, None, "aabb", True))
             continue
-        request = fcl.DistanceRequest(enable_nearest_points=True, enable_signed_distance=True)
-        res = fcl.DistanceResult()
-        d = fcl.distance(objects[a.name], objects[b.name], request, res)
-        overlap = 0.0
-        if d <= 0:
-            overlap = (_manifold(a.mesh, a.pose) ^ _manifold(b.mesh, b.pose)).volume()
-            d = 0.0
-        passed = bool(d > 0 and d >= limit - 1e-9)
-        results.append(PairResult(a.name, b.name, rule, float(d), limit, overlap,
-                                  tuple(float(x) for x in res.nearest_points[0]),
-                                  tuple(float(x) for x in res.nearest_points[1]), "fcl", passed))
+        d, pa, pb = m.distance(a, b)
+        overlap = m.overlap(a, b) if d <= 0 else 0.0
+        results.append(PairResult(a.name, b.name, rule, d, limit, float(overlap),
+                                  tuple(float(x) for x in pa), tuple(float(x) for x in pb), "fcl",
+                                  bool(d > 0 and d >= limit - 1e-9)))
     return InterferenceReport(tuple(sorted(results, key=lambda p: (p.passed, p.distance_mm))))
 
 
-def _fit(a: Body, b: Body) -> PairResult:
-    overlap = (_manifold(a.mesh, a.pose) ^ _manifold(b.mesh, b.pose)).volume()
+def _fit(m: Measurer, a: Body, b: Body, box_overlap: np.ndarray) -> PairResult:
+    """Parts joined by design share surfaces but no volume."""
+    if not np.all(box_overlap > 1e-9):  # boxes meeting in a face (plates) or apart share no volume
+        return PairResult(a.name, b.name, "fit", 0.0, 0.0, 0.0, None, None, "aabb", True)
+    for probe_body, other in ((a, b), (b, a)):
+        if probe_body.probe is not None:  # an axle: shrunk by a micrometre it must touch nothing
+            touching = m.touches(probe_body.probe, probe_body, other)
+            return PairResult(a.name, b.name, "fit", 0.0, 0.0, 0.0, None, None, "probe", not touching)
+    overlap = m.overlap(a, b)
     allowed = FIT_OVERLAP * min(a.mesh.volume, b.mesh.volume)
-    return PairResult(a.name, b.name, "fit", 0.0, 0.0, float(overlap), None, None, "boolean", bool(overlap <= allowed))
+    return PairResult(a.name, b.name, "fit", 0.0, 0.0, float(overlap), None, None, "boolean",
+                      bool(overlap <= allowed))

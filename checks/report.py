@@ -79,11 +79,37 @@ def cover_points_near_floor(assembly: Assembly, reach_mm: float) -> np.ndarray:
     return np.vstack(pts)
 
 
+@dataclass(frozen=True)
+class ContactAnalysis:
+    """What the exact geometry alone says about rolling: it needs the layout and
+    nothing else, so it can run beside the parts being built."""
+
+    trace: ContactTrace
+    sharp: ContactTrace
+    vibration: Vibration
+    tolerance: ToleranceResult
+
+
+def analyse_contact(layout: Layout) -> ContactAnalysis:
+    c, t = layout.spec.checks, layout.spec.tolerances
+    model = SupportModel.from_layout(layout)
+    trace = contact_trace(model, c.trace_step_deg)
+    sharp = contact_trace(SupportModel.from_layout(layout, fillet=0.0), c.trace_step_deg)
+    vib = vibration(model, trace, c.wheel_speed_rpm)
+    tol = tolerance_ripple(model, trace, t.roller_diameter, t.axis_position, t.cover_thickness, t.samples, t.seed)
+    return ContactAnalysis(trace=trace, sharp=sharp, vibration=vib, tolerance=tol)
+
+
 def run_checks(layout: Layout, assembly: Assembly, interference: InterferenceReport,
+               contact: ContactAnalysis | None = None,
                progress: Callable[[str], None] | None = None) -> CheckReport:
     say = progress or (lambda _m: None)
     s = layout.spec
     c = s.checks
+    if contact is None:
+        say(f"contact trace at {c.trace_step_deg:g} deg, vibration, {s.tolerances.samples} tolerance samples")
+        contact = analyse_contact(layout)
+    trace, sharp, vib, tol = contact.trace, contact.sharp, contact.vibration, contact.tolerance
     checks: list[Check] = [
         _at_most("rim_gap", layout.rim_gap_mm, "mm", c.max_rim_gap,
                  "metal end edges, chord on the metal envelope (the paper's 2.5 mm)"),
@@ -99,10 +125,6 @@ def run_checks(layout: Layout, assembly: Assembly, interference: InterferenceRep
                         "; ".join(p.describe() for p in interference.failures[:3])
                         or f"{len(interference.pairs)} pairs, least of the rest {apart.distance_mm:.3f} mm"))
 
-    say(f"contact trace at {c.trace_step_deg:g} deg")
-    model = SupportModel.from_layout(layout)
-    trace = contact_trace(model, c.trace_step_deg)
-    sharp = contact_trace(SupportModel.from_layout(layout, fillet=0.0), c.trace_step_deg)
     fixed_reach = max(float(np.linalg.norm((pl.part.mesh.vertices @ pl.pose[:3, :3].T)[:, :2]
                                            + pl.pose[:2, 3], axis=1).max())
                       for pl in assembly.placements if not pl.body.startswith("roller"))
@@ -128,8 +150,6 @@ def run_checks(layout: Layout, assembly: Assembly, interference: InterferenceRep
                         f"on the exported cover meshes; faceting adds {mesh_ripple - trace.ripple_mm * 1000:+.4f} um, "
                         f"largest height difference {np.abs(mesh_h - trace.height_mm).max() * 1000:.4f} um"))
 
-    say("vibration")
-    vib = vibration(model, trace, c.wheel_speed_rpm)
     checks += [
         _info("rolling_radius_mean", vib.rolling_radius_mean_mm, "mm", "distance per revolution / 2 pi"),
         _info("rolling_radius_min", vib.rolling_radius_min_mm, "mm"),
@@ -144,8 +164,6 @@ def run_checks(layout: Layout, assembly: Assembly, interference: InterferenceRep
     ]
 
     t = s.tolerances
-    say(f"tolerances: {t.samples} samples")
-    tol = tolerance_ripple(model, trace, t.roller_diameter, t.axis_position, t.cover_thickness, t.samples, t.seed)
     checks += [
         _info("ripple_p50", tol.percentile(50), "um", f"{t.samples} samples, seed {t.seed}, "
               f"radial sigma {tol.sigma_um:.2f} um per roller"),

@@ -60,7 +60,7 @@ def ripple_for_offsets(model: SupportModel, trace: ContactTrace, delta: np.ndarr
     hi = np.broadcast_to(centres + span, (m, len(centres))).copy()
     i, j = pairs[:, 0], pairs[:, 1]
     di, dj = delta[:, i], delta[:, j]
-    for _ in range(48):
+    for _ in range(32):  # 4 deg / 2^32: the crossing to 1e-11 rad, its height to 1e-8 mm
         mid = 0.5 * (lo + hi)
         ai = (mid - model.theta[i] + math.pi) % (2 * math.pi) - math.pi
         aj = (mid - model.theta[j] + math.pi) % (2 * math.pi) - math.pi

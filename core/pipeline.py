@@ -11,8 +11,9 @@ from pathlib import Path
 from typing import Callable
 
 from .bracket.parts import StructureDesign, design_structure, structure_parts
-from .checks.interference import InterferenceReport, check_interference
-from .checks.report import CheckReport, run_checks
+from .checks.interference import InterferenceReport, Measurer, check_interference
+from .checks.report import CheckReport, analyse_contact, run_checks
+from .parallel import beside
 from .part import Part
 from .rollers.parts import roller_parts
 from .rollers.solids import RollerSolids, roller_solids
@@ -50,21 +51,25 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True) -> 
     say = progress or (lambda _msg: None)
     say("layout")
     layout = compute_layout(spec)
+    # the contact trace, vibration and tolerance analysis need the layout alone
+    contact = beside(analyse_contact, layout)
     say("rollers")
     rollers = {kind: roller_solids(layout, kind) for kind in ("big", "small")}
     parts = roller_parts(layout, rollers)
     ring = roller_bodies(layout, rollers)
     say("interference between the rollers")
-    check_interference(ring, spec.bracket.clearance).raise_if_failed()
+    measurer = Measurer()  # the ring's answers serve the whole assembly's check again
+    check_interference(ring, spec.bracket.clearance, measurer).raise_if_failed()
     say("brackets, hub plates, axles")
     structure = design_structure(layout, rollers)
     parts += structure_parts(layout, structure)
     assembly = build_assembly(layout, parts, ring)
     say(f"interference over all pairs of {len(assembly.bodies)} bodies")
-    interference = check_interference(assembly.bodies, spec.bracket.clearance)
+    interference = check_interference(assembly.bodies, spec.bracket.clearance, measurer)
     if strict:
         interference.raise_if_failed()
-    report = run_checks(layout, assembly, interference, progress=say)
+    say(f"contact trace at {spec.checks.trace_step_deg:g} deg, vibration, {spec.tolerances.samples} tolerance samples")
+    report = run_checks(layout, assembly, interference, contact.result(), progress=say)
     return BuildResult(spec=spec, layout=layout, rollers=rollers, structure=structure,
                        assembly=assembly, interference=interference, report=report)
 

@@ -4,6 +4,7 @@ existing output folder is replaced only by a finished one."""
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import shutil
@@ -11,9 +12,10 @@ import tempfile
 from pathlib import Path
 from typing import Callable, TYPE_CHECKING
 
+from ..parallel import Forked
 from .dxf import bracket_dxf, hub_dxf, turning_profile_dxf
 from .gltf import glb_bytes
-from .pictures import bracket_png, rollers_png, wheel_png
+from .pictures import Picture, bracket_scene, preview_solids, rollers_scene, wheel_scene
 from .plots import contact_png, height_png, spectrum_png, tolerance_png
 from .report import PLOTS, report_html, report_json
 from .stl import stl_bytes
@@ -61,6 +63,7 @@ PAPER_WHEEL_MASS_KG = 2.6
 
 REPORT_FILES = ("report.json", "report.html", *(name for name, _ in PLOTS))
 SIM_FOLDER = "sim/"
+PART_PICTURES = ("rollers.png", "wheel.png", "bracket.png")
 
 
 def write_outputs(result: "BuildResult", out_dir: Path, progress: Callable[[str], None] | None = None,
@@ -72,19 +75,35 @@ def write_outputs(result: "BuildResult", out_dir: Path, progress: Callable[[str]
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     stage = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", suffix=".partial", dir=out_dir.parent))
     try:
-        for name, make in _files(result):
-            if (only is not None and name not in only) or not name.startswith(subfolder):
-                continue
-            say(f"writing {name}")
-            path = stage / name[len(subfolder):]
-            path.parent.mkdir(parents=True, exist_ok=True)
-            data = make()
-            path.write_bytes(data if isinstance(data, bytes) else data.encode("utf-8"))
+        chosen = [(name, make) for name, make in _files(result)
+                  if (only is None or name in only) and name.startswith(subfolder)]
+        # pictures are drawn in two forked workers while this process writes the
+        # other files: drawing is most of the time a build spends writing
+        parts_pics = [f for f in chosen if f[0] in PART_PICTURES]
+        plots = [f for f in chosen if f[0].endswith(".png") and f[0] not in PART_PICTURES]
+        for _, picture in parts_pics:
+            picture.prepare()  # the geometry here; only the drawing goes to a worker
+        workers = [Forked(lambda files=files: _write(files, stage, subfolder, lambda _m: None))
+                   for files in (parts_pics, plots) if files]
+        _write([f for f in chosen if not f[0].endswith(".png")], stage, subfolder, say)
+        if parts_pics or plots:
+            say(f"drawing {len(parts_pics) + len(plots)} pictures")
+        for w in workers:
+            w.join()
         _replace_dir(stage, out_dir)
     except BaseException:
         shutil.rmtree(stage, ignore_errors=True)
         raise
     return out_dir
+
+
+def _write(files, stage: Path, subfolder: str, say) -> None:
+    for name, make in files:
+        say(f"writing {name}")
+        path = stage / name[len(subfolder):]
+        path.parent.mkdir(parents=True, exist_ok=True)
+        data = make()
+        path.write_bytes(data if isinstance(data, bytes) else data.encode("utf-8"))
 
 
 def _files(result: "BuildResult"):
@@ -109,9 +128,10 @@ def _files(result: "BuildResult"):
     for (name, _), make in zip(PLOTS, (height_png, contact_png, spectrum_png, tolerance_png)):
         yield name, (lambda make=make: make(result))
     yield from sim_files(result)
-    yield "rollers.png", lambda: rollers_png(result)
-    yield "wheel.png", lambda: wheel_png(result)
-    yield "bracket.png", lambda: bracket_png(result)
+    preview = functools.cache(lambda: preview_solids(result))
+    yield "rollers.png", Picture(lambda: rollers_scene(result, preview()))
+    yield "wheel.png", Picture(lambda: wheel_scene(result, preview()))
+    yield "bracket.png", Picture(lambda: bracket_scene(result, preview()))
 
 
 def _replace_dir(stage: Path, target: Path) -> None:

@@ -1,8 +1,15 @@
-"""The pictures a build writes beside its files."""
+"""The pictures a build writes beside its files.
+
+Each picture is a `Scene`: its geometry (cut-aways and trims are manifold
+booleans) is made first, in the build's own process; drawing it needs only
+numpy and matplotlib, so it may be done by a forked worker (manifold's thread
+pool must not be touched after a fork).
+"""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 import manifold3d as m3
 import numpy as np
@@ -27,35 +34,48 @@ def cutaway(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
     return to_trimesh(solid - quarter)
 
 
-def rollers_png(result: "BuildResult") -> bytes:
+@dataclass
+class Scene:
+    items: list  # (mesh, rgb)
+    options: dict[str, Any] = field(default_factory=dict)
+
+    def png(self) -> bytes:
+        return render_png(self.items, **self.options)
+
+
+def rollers_scene(result: "BuildResult", preview: dict) -> Scene:
     """Both roller kinds, covered, cut open a quarter, standing on their axes."""
     items, labels = [], []
     offset = 0.0
     for kind in ("big", "small"):
-        metal = result.part(f"roller_{kind}").mesh
+        metal = to_trimesh(preview[kind].metal)
         names = [(metal, ALUMINIUM)]
-        cover_name = f"roller_{kind}_cover"
-        if any(p.name == cover_name for p in result.parts):
-            names.append((result.part(cover_name).mesh, COVER))
+        if preview[kind].cover is not None:
+            names.append((to_trimesh(preview[kind].cover), COVER))
         for mesh, rgb in names:
             m = cutaway(mesh)
             m.apply_translation([0, offset, 0])
             items.append((m, rgb))
         labels.append(((0, offset, -metal.bounds[1][2] - 8), f"{kind}: {result.layout.roller(kind).metal_diameter_mm:g} x {result.layout.roller(kind).length_mm:g} mm"))
         offset += metal.extents[0] / 2 + 40
-    return render_png(items, title="omniwheel rollers (aluminium, cover sleeve), quarter cut away",
-                      elev=15, azim=-35, labels=labels)
+    return Scene(items, dict(title="omniwheel rollers (aluminium, cover sleeve), quarter cut away",
+                             elev=15, azim=-35, labels=labels))
 
 
-PREVIEW_TOLERANCE = 0.05  # mm: pictures do not need the shop's tessellation
+PREVIEW_TOLERANCE = 0.1  # mm: pictures do not need the shop's tessellation
 
 
-def _preview_rollers(result: "BuildResult") -> dict[str, trimesh.Trimesh]:
+def preview_solids(result: "BuildResult") -> dict:
+    """The rollers again at the preview tolerance (revolving is cheap; drawing is not)."""
     from ..rollers.solids import roller_solids
     from ..wheel.layout import compute_layout
 
     coarse = compute_layout(result.spec.replace(mesh__tolerance=max(PREVIEW_TOLERANCE, result.spec.mesh.tolerance)))
-    return {k: to_trimesh(roller_solids(coarse, k).body) for k in ("big", "small")}
+    return {k: roller_solids(coarse, k) for k in ("big", "small")}
+
+
+def _bodies(preview: dict) -> dict[str, trimesh.Trimesh]:
+    return {k: to_trimesh(s.body) for k, s in preview.items()}
 
 
 def _placed(mesh: trimesh.Trimesh, pose: np.ndarray) -> trimesh.Trimesh:
@@ -64,27 +84,25 @@ def _placed(mesh: trimesh.Trimesh, pose: np.ndarray) -> trimesh.Trimesh:
     return m
 
 
-def wheel_png(result: "BuildResult") -> bytes:
+def wheel_scene(result: "BuildResult", preview: dict) -> Scene:
     """The assembled wheel: covered rollers, brackets, hub plates."""
-    rollers = _preview_rollers(result)
+    rollers = _bodies(preview)
     items = [(_placed(rollers[r.kind], r.pose()), COVER) for r in result.layout.rollers]
     for pl in result.assembly.placements:
         if pl.part.name in ("bracket", "hub_plate"):
             items.append((_placed(pl.part.mesh, pl.pose), ALUMINIUM))
     lay = result.layout
-    return render_png(items, title=f"omniwheel: {2 * lay.running_radius_mm:g} mm wheel, "
-                      f"{len(lay.rollers)} rollers, mass {result.assembly.mass_properties().mass_kg:.2f} kg",
-                      elev=35, azim=-60, size_px=(900, 800), zoom=1.25)
+    return Scene(items, dict(title=f"omniwheel: {2 * lay.running_radius_mm:g} mm wheel, {len(lay.rollers)} "
+                             f"rollers, mass {result.assembly.mass_properties().mass_kg:.2f} kg",
+                             elev=35, azim=-60, size_px=(900, 800), zoom=1.25))
 
 
-def bracket_png(result: "BuildResult") -> bytes:
+def bracket_scene(result: "BuildResult", preview: dict) -> Scene:
     """Junction 0 seen from above the wheel: the bracket between the lower halves
     of its two rollers, the axles in their seats."""
-    import manifold3d as m3
-
     j = result.layout.junctions[0]
     to_j = np.linalg.inv(j.pose())
-    rollers = _preview_rollers(result)
+    rollers = _bodies(preview)
     items = []
     for i in j.rollers:
         r = result.layout.rollers[i]
@@ -94,5 +112,21 @@ def bracket_png(result: "BuildResult") -> bytes:
         items.append((to_trimesh(solid.trim_by_plane((0.0, 0.0, -1.0), 0.0)), COVER))
         items.append((_placed(result.part(f"axle_{r.kind}").mesh, to_j @ r.pose()), (0.45, 0.45, 0.5)))
     items.append((result.part("bracket").mesh, ALUMINIUM))
-    return render_png(items, title="roller bracket in its place (junction 0, rollers cut at the mid-plane)",
-                      elev=60, azim=-100, size_px=(900, 800), zoom=1.1)
+    return Scene(items, dict(title="roller bracket in its place (junction 0, rollers cut at the mid-plane)",
+                             elev=60, azim=-100, size_px=(900, 800), zoom=1.1))
+
+
+class Picture:
+    """A picture to write: its scene is made by prepare() (here), drawn by calling it."""
+
+    def __init__(self, make_scene) -> None:
+        self._make_scene = make_scene
+        self._scene: Scene | None = None
+
+    def prepare(self) -> None:
+        if self._scene is None:
+            self._scene = self._make_scene()
+
+    def __call__(self) -> bytes:
+        self.prepare()
+        return self._scene.png()

@@ -6,11 +6,9 @@ import io
 import math
 from typing import TYPE_CHECKING
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from .render import pyplot
 
 if TYPE_CHECKING:
     from ..pipeline import BuildResult
@@ -19,31 +17,43 @@ if TYPE_CHECKING:
 def _png(fig) -> bytes:
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=100, metadata={"Software": None})
-    plt.close(fig)
+    pyplot().close(fig)
     return buf.getvalue()
+
+
+def _envelope(x: np.ndarray, y: np.ndarray, bins: int):
+    """Per-bin minimum and maximum, so that a decimated line keeps every dip."""
+    n = len(x) // bins * bins
+    xb = x[:n].reshape(bins, -1).mean(axis=1)
+    yb = y[:n].reshape(bins, -1)
+    return (xb, yb.min(axis=1)), (xb, yb.max(axis=1))
 
 
 def height_png(result: "BuildResult") -> bytes:
     rep = result.report
     R = result.layout.running_radius_mm
     deg = np.degrees(rep.trace.psi_rad)
-    fig, (a, b) = plt.subplots(2, 1, figsize=(10, 7))
+    t = rep.trace.transitions[0]
+    c = math.degrees(t.psi_rad)
+    zoom = np.abs(deg - c) <= 1.5
+    fig, (a, b) = pyplot().subplots(2, 1, figsize=(10, 7))
+    series = (("exact, fillets", rep.trace.height_mm, "-", 1.2), ("exported mesh", rep.mesh_height_mm, "--", 0.8),
+              ("sharp edges (reference)", rep.sharp.height_mm, ":", 0.8))
+    for label, h, ls, lw in series:
+        lo, hi = _envelope(deg, (h - R) * 1000, 2000)  # a revolution has more samples than pixels
+        a.fill_between(lo[0], lo[1], hi[1], lw=lw, ls=ls, label=label, alpha=0.6)
+        b.plot(deg[zoom], (h[zoom] - R) * 1000, lw=lw, ls=ls, label=label)
     for ax in (a, b):
-        ax.plot(deg, (rep.trace.height_mm - R) * 1000, lw=1.2, label="exact, fillets")
-        ax.plot(deg, (rep.mesh_height_mm - R) * 1000, lw=0.8, ls="--", label="exported mesh")
-        ax.plot(deg, (rep.sharp.height_mm - R) * 1000, lw=0.8, ls=":", label="sharp edges (reference)")
         ax.set_ylabel("wheel centre height - R  [um]")
         ax.grid(lw=0.3)
     a.set_title(f"Wheel-centre height over one revolution: ripple {rep.trace.ripple_mm * 1000:.2f} um, "
                 f"{len(rep.trace.transitions)} transitions")
     a.set_xlim(0, 360)
     a.legend(loc="lower right", fontsize=8)
-    t = rep.trace.transitions[0]
-    c = math.degrees(t.psi_rad)
     b.set_xlim(c - 1.5, c + 1.5)
     b.set_xlabel("floor direction in the wheel frame  [deg]")
     b.set_title(f"zoom on the transition from roller {t.rollers[0]} to roller {t.rollers[1]}")
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.12, top=0.9, hspace=0.35)
     return _png(fig)
 
 
@@ -51,17 +61,21 @@ def contact_png(result: "BuildResult") -> bytes:
     tr = result.report.trace
     kinds = np.array([r.kind for r in result.layout.rollers])[tr.roller]
     deg = np.degrees(tr.psi_rad)
-    fig, ax = plt.subplots(figsize=(10, 4))
-    for kind, colour in (("big", "tab:blue"), ("small", "tab:orange")):
-        m = kinds == kind
-        ax.scatter(deg[m], tr.contact_x_mm[m], s=0.3, c=colour, label=f"{kind} roller")
+    fig, ax = pyplot().subplots(figsize=(10, 4))
+    starts = np.r_[0, np.nonzero(tr.roller[1:] != tr.roller[:-1])[0] + 1, len(deg)]
+    labelled = set()
+    for s0, s1 in zip(starts[:-1], starts[1:]):  # one line per stretch on one roller
+        kind = kinds[s0]
+        ax.plot(deg[s0:s1], tr.contact_x_mm[s0:s1], lw=1.5, color="tab:blue" if kind == "big" else "tab:orange",
+                label=None if kind in labelled else f"{kind} roller")
+        labelled.add(kind)
     ax.set_xlim(0, 360)
     ax.set_xlabel("floor direction in the wheel frame  [deg]")
     ax.set_ylabel("contact along the roller  [mm]")
     ax.set_title("Contact trace: where along which roller the floor touches (lateral offset 0 throughout)")
-    ax.legend(markerscale=20, fontsize=8)
+    ax.legend(fontsize=8)
     ax.grid(lw=0.3)
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.12, top=0.9, hspace=0.35)
     return _png(fig)
 
 
@@ -70,21 +84,21 @@ def spectrum_png(result: "BuildResult") -> bytes:
     k0 = v.transitions_per_rev
     top = min(len(v.spectrum_um) - 1, 12 * k0)
     order = v.spectrum_order[1:top + 1]
-    fig, ax = plt.subplots(figsize=(10, 4))
+    fig, ax = pyplot().subplots(figsize=(10, 4))
     ax.vlines(order * v.speed_rpm / 60, 0, v.spectrum_um[1:top + 1], lw=1.0)
     ax.set_xlabel(f"frequency at {v.speed_rpm:g} rpm ({v.ground_speed_m_s:.2f} m/s)  [Hz]")
     ax.set_ylabel("amplitude  [um]")
     ax.set_title(f"Spectrum of the wheel-centre height: fundamental {v.fundamental_hz:.2f} Hz "
                  f"({k0} per revolution) and its harmonics")
     ax.grid(lw=0.3)
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.12, top=0.9, hspace=0.35)
     return _png(fig)
 
 
 def tolerance_png(result: "BuildResult") -> bytes:
     tol = result.report.tolerance
     limit = result.spec.checks.max_ripple_p99_um
-    fig, ax = plt.subplots(figsize=(10, 4))
+    fig, ax = pyplot().subplots(figsize=(10, 4))
     ax.hist(tol.ripple_um, bins=80, color="tab:gray")
     for q, style in ((50, "-"), (95, "--"), (99, ":")):
         v = tol.percentile(q)
@@ -97,5 +111,5 @@ def tolerance_png(result: "BuildResult") -> bytes:
     ax.set_title(f"Ripple over the tolerances: {tol.samples} wheels, seed {tol.seed}")
     ax.legend(fontsize=8)
     ax.grid(lw=0.3)
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.12, top=0.9, hspace=0.35)
     return _png(fig)

@@ -9,15 +9,21 @@ from __future__ import annotations
 import io
 from typing import Sequence
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import trimesh  # noqa: E402
-from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
+import numpy as np
+import trimesh
 
 _LIGHT = np.array([0.35, -0.55, 0.75])
+
+
+def pyplot():
+    """matplotlib.pyplot on the headless Agg backend, imported when a picture is
+    drawn (it costs a quarter of a second to import)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
 
 
 def _shade(mesh: trimesh.Trimesh, rgb: Sequence[float], view_dir: np.ndarray) -> np.ndarray:  # noqa: ARG001
@@ -32,6 +38,8 @@ def render_png(items: Sequence[tuple[trimesh.Trimesh, Sequence[float]]], title: 
                elev: float = 20.0, azim: float = -60.0, size_px: tuple[int, int] = (1000, 700),
                labels: Sequence[tuple[Sequence[float], str]] = (), zoom: float = 1.3) -> bytes:
     """PNG bytes of the meshes (each with an RGB colour) seen from (elev, azim) degrees."""
+    plt = pyplot()
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
     dpi = 100
     fig = plt.figure(figsize=(size_px[0] / dpi, size_px[1] / dpi), dpi=dpi)
     ax = fig.add_subplot(projection="3d", computed_zorder=False)

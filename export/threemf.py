@@ -30,8 +30,9 @@ _RELS = (
 
 
 def _mesh_xml(vertices: np.ndarray, faces: np.ndarray) -> str:
-    v = "".join(f'<vertex x="{x:.6f}" y="{y:.6f}" z="{z:.6f}"/>' for x, y, z in vertices.tolist())
-    t = "".join(f'<triangle v1="{a}" v2="{b}" v3="{c}"/>' for a, b, c in faces.tolist())
+    # one %-format over the whole array: the formatting loop runs in C
+    v = ('<vertex x="%.6f" y="%.6f" z="%.6f"/>' * len(vertices)) % tuple(vertices.ravel().tolist())
+    t = ('<triangle v1="%d" v2="%d" v3="%d"/>' * len(faces)) % tuple(faces.ravel().tolist())
     return f"<mesh><vertices>{v}</vertices><triangles>{t}</triangles></mesh>"
 
 
@@ -63,7 +64,7 @@ def threemf_bytes(assembly: Assembly) -> bytes:
              '<metadata name="Application">omniwheel</metadata>'
              f"<resources>{''.join(objects)}</resources><build>{''.join(items)}</build></model>\n")
     buf = io.BytesIO()
-    with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as z:
+    with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED, compresslevel=1) as z:
         for name, text in (("[Content_Types].xml", _CONTENT_TYPES), ("_rels/.rels", _RELS),
                            ("3D/3dmodel.model", model)):
             info = zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0))

@@ -38,6 +38,7 @@ class Body:
     mesh: trimesh.Trimesh  # what the checks measure, in the body's own frame
     pose: np.ndarray
     fits: frozenset[str]  # bodies it touches by design
+    probe: trimesh.Trimesh | None = None  # the body shrunk by FIT_PROBE_MM: touching nothing proves its fits
 
 
 @dataclass(frozen=True)
@@ -96,6 +97,18 @@ class Assembly:
         return self.mass_properties((placement,))
 
 
+FIT_PROBE_MM = 1e-3
+
+
+def _shrunk_cylinder(mesh: trimesh.Trimesh, by: float) -> trimesh.Trimesh:
+    """A cylinder along z centred on its frame, shrunk by `by` all round (its
+    vertices stay on the smaller cylinder: same facets, scaled)."""
+    r, length = mesh.extents[0] / 2, mesh.extents[2]
+    probe = mesh.copy()
+    probe.apply_scale([(r - by) / r, (r - by) / r, (length - 2 * by) / length])
+    return probe
+
+
 def _translate(z: float) -> np.ndarray:
     T = np.eye(4)
     T[2, 3] = z
@@ -115,6 +128,7 @@ def build_assembly(layout: Layout, parts: list[Part], rollers: tuple[Body, ...])
     n = len(layout.rollers)
     placements: list[Placement] = []
     bodies: list[Body] = list(rollers)
+    probes: dict[str, trimesh.Trimesh] = {}
 
     for r in layout.rollers:
         body = f"roller_{r.index:02d}"
@@ -127,7 +141,8 @@ def build_assembly(layout: Layout, parts: list[Part], rollers: tuple[Body, ...])
         aname = f"axle_{r.index:02d}"
         placements.append(Placement(aname, axle, pose, aname))
         ends = {f"bracket_{r.index:02d}", f"bracket_{(r.index - 1) % n:02d}"}
-        bodies.append(Body(aname, "axle", False, axle.mesh, pose, frozenset({body} | ends)))
+        bodies.append(Body(aname, "axle", False, axle.mesh, pose, frozenset({body} | ends),
+                           probe=probes.setdefault(r.kind, _shrunk_cylinder(axle.mesh, FIT_PROBE_MM))))
 
     bracket = by_name["bracket"]
     for j in layout.junctions:

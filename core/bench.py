@@ -1,0 +1,125 @@
+"""`omniwheel bench`: time every stage, check and export at three mesh tolerances.
+
+Prints a table (triangles, wall time, peak memory) and the budgets for the APR
+default.  Wall times are the best of `repeat` runs; peak memory is what
+tracemalloc sees allocated by Python and numpy during the stage (manifold's
+and fcl's own C++ memory is not in it; the process's peak RSS is printed
+at the end).
+"""
+
+from __future__ import annotations
+
+import math
+import resource
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import tracemalloc
+from pathlib import Path
+from typing import Any, Callable
+
+from . import pipeline
+from .checks.interference import Measurer, check_interference
+from .checks.report import analyse_contact, cover_points_near_floor
+from .checks.contact import SupportModel, contact_trace, mesh_trace
+from .checks.tolerance import tolerance_ripple
+from .wheel.spec import Spec
+
+TOLERANCES = (0.01, 0.004, 0.002)
+BUDGETS = {  # stage: seconds, for the APR default
+    "build + checks + exports (in process)": 3.0,
+    "omniwheel build (command, wall)": 3.0,
+    "interference, all pairs": 0.2,
+    "contact trace at 0.01 deg": 0.2,
+    "tolerances, 10000 samples": 5.0,
+}
+
+
+def _measure(fn: Callable[[], Any], repeat: int) -> tuple[float, float, Any]:
+    best, peak, out = math.inf, 0.0, None
+    for _ in range(repeat):
+        tracemalloc.start()
+        t = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t)
+        peak = max(peak, tracemalloc.get_traced_memory()[1])
+        tracemalloc.stop()
+    return best, peak / 2**20, out
+
+
+def run_bench(spec: Spec, repeat: int = 3, say: Callable[[str], None] = lambda _m: None,
+              command: bool = True) -> tuple[list[tuple], list[tuple]]:
+    rows: list[tuple] = []  # (tolerance, stage, triangles, seconds, MiB)
+    budget_rows: list[tuple] = []
+    for tol in TOLERANCES:
+        s = spec.replace(mesh__tolerance=tol)
+        say(f"mesh.tolerance = {tol:g} mm")
+        t, mem, result = _measure(lambda: pipeline.build(s), 1)
+        tris = sum(len(p.mesh.faces) for p in result.parts)
+        placed = sum(len(pl.part.mesh.faces) for pl in result.assembly.placements)
+        rows.append((tol, "build: parts, assembly, every check", tris, t, mem))
+        bodies = result.assembly.bodies
+        t_int, mem_int, _ = _measure(lambda: check_interference(bodies, s.bracket.clearance, Measurer()), repeat)
+        rows.append((tol, "interference, all pairs (fresh, BVHs included)", placed, t_int, mem_int))
+        model = SupportModel.from_layout(result.layout)
+        t_tr, mem_tr, trace = _measure(lambda: contact_trace(model, 0.01), repeat)
+        rows.append((tol, "contact trace at 0.01 deg (exact)", 0, t_tr, mem_tr))
+        near = cover_points_near_floor(result.assembly, trace.h_min - 2 * tol)
+        t_mt, mem_mt, _ = _measure(lambda: mesh_trace(near, trace.psi_rad), repeat)
+        rows.append((tol, "contact trace on the mesh", placed, t_mt, mem_mt))
+        t_mc, mem_mc, _ = _measure(lambda: tolerance_ripple(model, trace, 0.02, 0.02, 0.05, 10000, 1), repeat)
+        rows.append((tol, "tolerances, 10000 samples", 0, t_mc, mem_mc))
+        t_ca, mem_ca, _ = _measure(lambda: analyse_contact(result.layout), 1)
+        rows.append((tol, "contact analysis (traces, vibration, tolerances)", 0, t_ca, mem_ca))
+        from .export.outputs import _files
+
+        for name, make in _files(result):
+            if name.startswith("sim/meshes") or name.endswith(".obj"):
+                continue
+            t_f, mem_f, _ = _measure(make, 1)
+            rows.append((tol, f"export {name}", 0, t_f, mem_f))
+        out = Path(tempfile.mkdtemp(prefix="omniwheel-bench-"))
+        try:
+            t_all, mem_all, _ = _measure(lambda: pipeline.write(pipeline.build(s), out / "o"), 1)
+            rows.append((tol, "build + checks + exports (in process)", tris, t_all, mem_all))
+            if tol == spec.mesh.tolerance:
+                budget_rows += [("build + checks + exports (in process)", t_all),
+                                ("interference, all pairs", t_int),
+                                ("contact trace at 0.01 deg", t_tr),
+                                ("tolerances, 10000 samples", t_mc)]
+                if command:
+                    exe = shutil.which("omniwheel") or sys.argv[0]
+                    t0 = time.perf_counter()
+                    subprocess.run([exe, "build", "--quiet", "--out", str(out / "c"),
+                                    "--set", f"mesh.tolerance={tol}"], check=True)
+                    wall = time.perf_counter() - t0
+                    rows.append((tol, "omniwheel build (command, wall)", tris, wall, float("nan")))
+                    budget_rows.append(("omniwheel build (command, wall)", wall))
+        finally:
+            shutil.rmtree(out, ignore_errors=True)
+    return rows, budget_rows
+
+
+def growth(rows: list[tuple]) -> float:
+    """Exponent b of time ~ triangles^b for the full in-process build, across the tolerances."""
+    pts = [(r[2], r[3]) for r in rows if r[1] == "build + checks + exports (in process)"]
+    (n0, t0), (n1, t1) = pts[0], pts[-1]
+    return math.log(t1 / t0) / math.log(n1 / n0)
+
+
+def format_tables(rows: list[tuple], budgets: list[tuple]) -> str:
+    lines = ["| tolerance mm | stage | triangles | seconds | peak MiB (Python) |", "| --- | --- | --- | --- | --- |"]
+    for tol, stage, tris, t, mem in rows:
+        lines.append(f"| {tol:g} | {stage} | {tris if tris else ''} | {t:.3f} | "
+                     f"{'' if math.isnan(mem) else f'{mem:.1f}'} |")
+    lines += ["", "| budget (APR default) | measured s | limit s | |", "| --- | --- | --- | --- |"]
+    for name, t in budgets:
+        limit = BUDGETS[name]
+        lines.append(f"| {name} | {t:.3f} | {limit:g} | {'met' if t <= limit else 'MISSED'} |")
+    lines.append("")
+    lines.append(f"time grows as triangles^{growth(rows):.2f} across the tolerances (full build)")
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    lines.append(f"peak RSS of the benchmark process: {rss:.0f} MiB")
+    return "\n".join(lines)
