@@ -68,12 +68,14 @@ def _info(name, value, unit, note=""):
 
 
 def cover_points_near_floor(assembly: Assembly, reach_mm: float) -> np.ndarray:
-    """Vertices (wheel frame) of the placed cover meshes at least reach_mm from the
-    wheel centre: no other vertex can touch a floor that the wheel stands on at
-    that height or higher."""
+    """Vertices (wheel frame) of the placed running surfaces -- the covers, or the
+    barrels of a wheel without covers -- at least reach_mm from the wheel centre:
+    no other vertex can touch a floor that the wheel stands on at that height."""
+    covered = any(pl.part.name.endswith("_cover") for pl in assembly.placements)
     pts = []
     for pl in assembly.placements:
-        if pl.part.name.endswith("_cover"):
+        running = pl.part.name.endswith("_cover") if covered else pl.part.name in ("roller_big", "roller_small")
+        if running:
             v = pl.part.mesh.vertices @ pl.pose[:3, :3].T + pl.pose[:3, 3]
             pts.append(v[np.linalg.norm(v, axis=1) >= reach_mm])
     return np.vstack(pts)

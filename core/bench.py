@@ -2,9 +2,10 @@
 
 Prints a table (triangles, wall time, peak memory) and the budgets for the APR
 default.  Wall times are the best of `repeat` runs; peak memory is what
-tracemalloc sees allocated by Python and numpy during the stage (manifold's
-and fcl's own C++ memory is not in it; the process's peak RSS is printed
-at the end).
+tracemalloc sees allocated by Python and numpy during one more, traced run of
+the stage (manifold's and fcl's own C++ memory is not in it; the process's
+peak RSS is printed at the end).  Composite stages, which run partly in
+forked workers, are timed only.
 """
 
 from __future__ import annotations
@@ -37,16 +38,21 @@ BUDGETS = {  # stage: seconds, for the APR default
 }
 
 
-def _measure(fn: Callable[[], Any], repeat: int) -> tuple[float, float, Any]:
-    best, peak, out = math.inf, 0.0, None
+def _measure(fn: Callable[[], Any], repeat: int, memory: bool = True) -> tuple[float, float, Any]:
+    """Best wall time of `repeat` untraced runs, then one run under tracemalloc for
+    the peak (tracing slows Python code several times: never time it)."""
+    best, out = math.inf, None
     for _ in range(repeat):
-        tracemalloc.start()
         t = time.perf_counter()
         out = fn()
         best = min(best, time.perf_counter() - t)
-        peak = max(peak, tracemalloc.get_traced_memory()[1])
+    peak = float("nan")
+    if memory:
+        tracemalloc.start()
+        fn()
+        peak = tracemalloc.get_traced_memory()[1] / 2**20
         tracemalloc.stop()
-    return best, peak / 2**20, out
+    return best, peak, out
 
 
 def run_bench(spec: Spec, repeat: int = 3, say: Callable[[str], None] = lambda _m: None,
@@ -56,7 +62,7 @@ def run_bench(spec: Spec, repeat: int = 3, say: Callable[[str], None] = lambda _
     for tol in TOLERANCES:
         s = spec.replace(mesh__tolerance=tol)
         say(f"mesh.tolerance = {tol:g} mm")
-        t, mem, result = _measure(lambda: pipeline.build(s), 1)
+        t, mem, result = _measure(lambda: pipeline.build(s), 1, memory=False)
         tris = sum(len(p.mesh.faces) for p in result.parts)
         placed = sum(len(pl.part.mesh.faces) for pl in result.assembly.placements)
         rows.append((tol, "build: parts, assembly, every check", tris, t, mem))
@@ -71,7 +77,7 @@ def run_bench(spec: Spec, repeat: int = 3, say: Callable[[str], None] = lambda _
         rows.append((tol, "contact trace on the mesh", placed, t_mt, mem_mt))
         t_mc, mem_mc, _ = _measure(lambda: tolerance_ripple(model, trace, 0.02, 0.02, 0.05, 10000, 1), repeat)
         rows.append((tol, "tolerances, 10000 samples", 0, t_mc, mem_mc))
-        t_ca, mem_ca, _ = _measure(lambda: analyse_contact(result.layout), 1)
+        t_ca, mem_ca, _ = _measure(lambda: analyse_contact(result.layout), 1, memory=False)
         rows.append((tol, "contact analysis (traces, vibration, tolerances)", 0, t_ca, mem_ca))
         from .export.outputs import _files
 
@@ -82,7 +88,7 @@ def run_bench(spec: Spec, repeat: int = 3, say: Callable[[str], None] = lambda _
             rows.append((tol, f"export {name}", 0, t_f, mem_f))
         out = Path(tempfile.mkdtemp(prefix="omniwheel-bench-"))
         try:
-            t_all, mem_all, _ = _measure(lambda: pipeline.write(pipeline.build(s), out / "o"), 1)
+            t_all, mem_all, _ = _measure(lambda: pipeline.write(pipeline.build(s), out / "o"), 1, memory=False)
             rows.append((tol, "build + checks + exports (in process)", tris, t_all, mem_all))
             if tol == spec.mesh.tolerance:
                 budget_rows += [("build + checks + exports (in process)", t_all),

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
 from pathlib import Path
 
 from . import __version__
 from .errors import OmniwheelError, SpecError
 
-EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 
 
 def _spec_args(p: argparse.ArgumentParser) -> None:
@@ -35,6 +36,12 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="DIR", default="out", help="output folder (default: ./out); "
                    "an existing one is replaced only when the build has succeeded")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+
+    p = sub.add_parser("bench", help="time every stage, check and export at three mesh tolerances; print the "
+                       "table and the speed budgets")
+    _spec_args(p)
+    p.add_argument("--repeat", type=int, default=3, metavar="N", help="best of N runs for the fast stages")
+    p.add_argument("--quiet", action="store_true", help="print only the tables")
 
     p = sub.add_parser("export", help="write one group of files: 'sim' writes DIR/sim (MJCF, URDF, SDF, "
                        "ROS 2 controller YAML, collision hulls, wheel.json)")
@@ -64,6 +71,12 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("omniwheel: interrupted; nothing written", file=sys.stderr)
         return 130
+    except Exception as exc:  # a bug, not bad input: one line, the traceback on request
+        if os.environ.get("OMNIWHEEL_DEBUG"):
+            raise
+        print(f"omniwheel: internal error ({exc.__class__.__name__}: {exc}); nothing written. "
+              "Set OMNIWHEEL_DEBUG=1 to see where.", file=sys.stderr)
+        return EXIT_INTERNAL
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -75,6 +88,16 @@ def _run(args: argparse.Namespace) -> int:
         return EXIT_OK
 
     from . import pipeline
+
+    if args.command == "bench":
+        from .bench import format_tables, run_bench
+
+        if args.repeat < 1:
+            raise SpecError("--repeat", args.repeat, "must be a whole number >= 1")
+        say = (lambda _m: None) if args.quiet else (lambda m: print(f"  .. {m}", file=sys.stderr))
+        rows, budgets = run_bench(spec, repeat=args.repeat, say=say)
+        print(format_tables(rows, budgets))
+        return EXIT_OK
 
     out = Path(args.out)
     if out.exists() and not out.is_dir():
