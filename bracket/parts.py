@@ -40,7 +40,7 @@ def structure_parts(layout: Layout, design: StructureDesign) -> list[Part]:
     hub = to_trimesh(hub_plate_solid(design.hub, tol))
     parts = [
         Part(name="bracket", part_number=PART_NUMBERS["bracket"],
-             title=f"roller bracket, laser cut, 2 edge holes (alternate junctions turned over)",
+             title="roller bracket, laser cut, 2 edge holes (alternate junctions turned over)",
              material="aluminium 6082", density_g_cm3=al, quantity=n, mesh=bracket,
              exact_volume_mm3=float(bracket.volume),
              stock=f"{s.bracket.thickness:g} mm aluminium plate, blank {math.ceil(hi[0] - lo[0] + 4)} x "

@@ -14,6 +14,16 @@ from .errors import OmniwheelError, SpecError
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 
 
+def _command(sub, name: str, help: str, out: str | None = None, out_help: str = "") -> argparse.ArgumentParser:
+    """A subcommand taking a spec (--spec, --set), --quiet, and an output folder if `out`."""
+    p = sub.add_parser(name, help=help)
+    _spec_args(p)
+    if out is not None:
+        p.add_argument("--out", metavar="DIR", default=out, help=f"output folder (default: ./{out}){out_help}")
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors and results asked for")
+    return p
+
+
 def _spec_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--spec", metavar="FILE", help="TOML spec file (default: the APR wheel)")
     p.add_argument("--set", metavar="KEY=VALUE", action="append", default=[], dest="overrides",
@@ -28,36 +38,20 @@ def parser() -> argparse.ArgumentParser:
     ap.add_argument("--version", action="version", version=f"omniwheel {__version__}")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
-    p = sub.add_parser("spec", help="print the spec as TOML (loads back to the same spec)")
-    _spec_args(p)
-
-    p = sub.add_parser("build", help="build the wheel's parts and write them to DIR")
-    _spec_args(p)
-    p.add_argument("--out", metavar="DIR", default="out", help="output folder (default: ./out); "
-                   "an existing one is replaced only when the build has succeeded")
-    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
-
-    p = sub.add_parser("bench", help="time every stage, check and export at three mesh tolerances; print the "
-                       "table and the speed budgets")
-    _spec_args(p)
+    sub.add_parser("spec", help="print the spec as TOML (loads back to the same spec)")
+    _spec_args(sub.choices["spec"])
+    _command(sub, "build", "build the wheel, check it and write every file to DIR", out="out",
+             out_help="; an existing one is replaced only when the build has succeeded")
+    p = _command(sub, "bench", "time every stage, check and export at three mesh tolerances; print the "
+                 "table and the speed budgets")
     p.add_argument("--repeat", type=int, default=3, metavar="N", help="best of N runs for the fast stages")
-    p.add_argument("--quiet", action="store_true", help="print only the tables")
-
-    p = sub.add_parser("export", help="write one group of files: 'sim' writes DIR/sim (MJCF, URDF, SDF, "
-                       "ROS 2 controller YAML, collision hulls, wheel.json)")
+    p = _command(sub, "export", "write one group of files: 'sim' writes DIR/sim (MJCF, URDF, SDF, ROS 2 "
+                 "controller YAML, collision hulls, wheel.json), replacing only that folder", out="out")
     p.add_argument("what", choices=["sim"], help="what to export")
-    _spec_args(p)
-    p.add_argument("--out", metavar="DIR", default="out", help="output folder (default: ./out); files go "
-                   "under DIR/sim")
-    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
-
-    p = sub.add_parser("check", help="run every check and write report.json and report.html to DIR; "
-                       "exit 0 when all pass, 1 when one fails, 2 for bad input")
-    _spec_args(p)
-    p.add_argument("--out", metavar="DIR", default="report", help="report folder (default: ./report)")
+    p = _command(sub, "check", "run every check and write report.json and report.html to DIR; exit 0 when "
+                 "all pass, 1 when one fails, 2 for bad input", out="report")
     p.add_argument("--speed", metavar="SPEED", help="wheel speed for the vibration figures, e.g. 45rpm or "
                    "0.7m/s (default: checks.wheel_speed_rpm)")
-    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
     return ap
 
 

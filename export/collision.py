@@ -11,7 +11,6 @@ mass, centre of mass and inertia come from the parts' exact volumes.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 

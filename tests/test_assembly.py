@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from reference import OTHER_SPECS, fillet_centre, profile
+from reference import OTHER_SPECS, profile
 
 from omniwheel import DesignError
 from omniwheel.bracket.plate import design_bracket
