@@ -7,3 +7,14 @@ from omniwheel.wheel import load_spec
 @pytest.fixture(scope="session")
 def default_build():
     return build(load_spec())
+
+
+# CI runs the property tests on a fixed sequence of examples, so that a landing
+# never depends on the luck of a draw; elsewhere they explore anew each run.
+import os  # noqa: E402
+
+from hypothesis import settings  # noqa: E402
+
+settings.register_profile("ci", derandomize=True, print_blob=True)
+if os.environ.get("CI"):
+    settings.load_profile("ci")

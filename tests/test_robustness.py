@@ -31,6 +31,20 @@ KEYS = ["wheel.diameter", "wheel.width", "wheel.cover", "wheel.pairs", "rollers.
         "nonsense.key", "wheel.nonsense", "rollers.big.colour"]
 
 
+def _keys(obj, prefix=""):
+    import dataclasses
+
+    for f in dataclasses.fields(obj):
+        value = getattr(obj, f.name)
+        if dataclasses.is_dataclass(value):
+            yield from _keys(value, f"{prefix}{f.name}.")
+        else:
+            yield prefix + f.name
+
+
+SPEC_KEYS = set(_keys(spec_from_dict({})))
+
+
 def _nested(flat: dict) -> dict:
     out: dict = {}
     for key, value in flat.items():
@@ -48,8 +62,9 @@ def test_any_spec_values_load_or_name_the_key(flat):
     try:
         spec_from_dict(_nested(flat))
     except SpecError as e:
-        assert e.key in str(e)
-        assert any(e.key == k or e.key.startswith(k.split(".")[0]) for k in flat) or e.key.startswith("rollers")
+        assert str(e).startswith(f"spec error: {e.key} = ")
+        # the key named is a real key of the spec, or one the input gave
+        assert e.key in SPEC_KEYS or any(k == e.key or k.startswith(e.key + ".") for k in flat)
 
 
 # near and beyond the valid region, around the APR wheel, coarse meshes to keep each build short

@@ -53,6 +53,7 @@ def test_toml_file_and_overrides(tmp_path):
     (["rollers.big.length=80"], "rollers.big.length", "share of the circle"),
     (["rollers.small.length=130"], "rollers.small.length", "pitch"),
     (["rollers.big.diameter=47"], "rollers.big.diameter", "wheel width"),
+    (["rollers.small.diameter=1"], "rollers.small.diameter", "end face"),
     (["rollers.big.cup_radius=18"], "rollers.big.cup_radius", "end face"),
     (["rollers.big.cup_depth=40"], "rollers.big.cup_depth", "must not meet"),
     (["rollers.big.cup_radius=2"], "rollers.big.cup_radius", "bore radius"),

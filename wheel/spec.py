@@ -329,6 +329,12 @@ def _check_geometry(s: Spec) -> None:
     for kind, r in rollers.items():
         d = g.axis_distance(Rm, r.diameter)
         end_r = g.barrel_radius(r.length / 2, Rm, d)  # rim of the sharp-edged end face
+        need = 2 * MIN_RIM
+        if end_r < need:  # the barrel curves in so fast that its ends close up
+            least = 2 * (need + Rm - math.sqrt(Rm**2 - (r.length / 2) ** 2))
+            raise SpecError(f"rollers.{kind}.diameter", r.diameter,
+                            f"must be >= {least:.3f} mm for a {r.length:g} mm long barrel: its end face would "
+                            f"have radius {end_r:.3f} mm, less than {need:g} mm")
         if kind == "big" and has_cup:
             if big.cup_radius <= bore:
                 raise SpecError("rollers.big.cup_radius", big.cup_radius,
