@@ -58,6 +58,8 @@ class BracketDesign:
     bolt_diameter: float
     thickness: float
     walls_mm: dict[str, float]  # least metal round each seat, measured in the plate's plane
+    label_at: tuple[float, float]  # where the part number is engraved: across the base's inner end
+    label_angle_deg: float
     blocked: m3.CrossSection  # the shadow of the rollers grown by the clearance (for pictures)
 
     @property
@@ -189,7 +191,10 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerSolids], junction: i
     bolt_holes = m3.CrossSection.batch_boolean(
         [m3.CrossSection.circle(bd / 2, segs).translate(p) for p in bolts], m3.OpType.Add)
     outline = plate - bolt_holes
-    return BracketDesign(junction=j, plate=plate, outline=outline, seats=seats, bolt_holes=bolts, bolt_diameter=bd,
+    label_at = w + (r_in + 1.7) * u
+    return BracketDesign(junction=j, plate=plate, outline=outline,
+                         label_at=(float(label_at[0]), float(label_at[1])),
+                         label_angle_deg=math.degrees(math.atan2(v[1], v[0])), seats=seats, bolt_holes=bolts, bolt_diameter=bd,
                          thickness=s.bracket.thickness, walls_mm=walls, blocked=blocked)
 
 

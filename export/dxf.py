@@ -60,30 +60,30 @@ def _to_bytes(doc: ezdxf.document.Drawing) -> bytes:
 
 
 def plate_dxf(contours: list[np.ndarray], circles: list[tuple[tuple[float, float], float]],
-              label: str, label_at: tuple[float, float], label_height: float = 3.0) -> bytes:
+              label: str, label_at: tuple[float, float], label_height: float = 3.0,
+              label_angle_deg: float = 0.0) -> bytes:
     """A laser-cut plate: polygon contours and true circles on CUT, a label on ENGRAVE."""
     with _fixed_metadata():
-        return _plate_dxf(contours, circles, label, label_at, label_height)
+        return _plate_dxf(contours, circles, label, label_at, label_height, label_angle_deg)
 
 
-def _plate_dxf(contours, circles, label, label_at, label_height) -> bytes:
+def _plate_dxf(contours, circles, label, label_at, label_height, label_angle_deg) -> bytes:
     doc = _new_doc()
     msp = doc.modelspace()
     for c in contours:
         msp.add_lwpolyline([(float(x), float(y)) for x, y in c], close=True, dxfattribs={"layer": "CUT"})
     for (x, y), r in circles:
         msp.add_circle((float(x), float(y)), float(r), dxfattribs={"layer": "CUT"})
-    msp.add_text(label, height=label_height, dxfattribs={"layer": "ENGRAVE"}).set_placement(
+    msp.add_text(label, height=label_height, rotation=label_angle_deg, dxfattribs={"layer": "ENGRAVE"}).set_placement(
         label_at, align=ezdxf.enums.TextEntityAlignment.MIDDLE_CENTER)
     return _to_bytes(doc)
 
 
 def bracket_dxf(design: BracketDesign, part_number: str) -> bytes:
-    label_at = tuple(np.mean(design.bolt_holes, axis=0) + [0.0, 0.0])
     contours = [np.asarray(p) for p in design.plate.to_polygons()]
     circles = [(c, design.bolt_diameter / 2) for c in design.bolt_holes]
-    # engrave between the bolt holes, where the base is widest
-    return plate_dxf(contours, circles, part_number, label_at, label_height=2.5)
+    return plate_dxf(contours, circles, part_number, design.label_at, label_height=1.8,
+                     label_angle_deg=design.label_angle_deg)
 
 
 def hub_dxf(hub: HubDesign, part_number: str) -> bytes:
