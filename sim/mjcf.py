@@ -32,9 +32,9 @@ def _inertial(b, pos=None) -> str:
     return f'<inertial pos="{_v(b.com_m if pos is None else pos)}" mass="{b.mass_kg:.9g}" fullinertia="{full}"/>'
 
 
-def base_mjcf(d: BaseDescription) -> str:
-    rollers = d.collision.rollers
-    lines = [f'<mujoco model="{d.name}">',
+def _header(d: BaseDescription, model: str) -> list[str]:
+    """Compiler, options, the roller and visual defaults, and the mesh assets."""
+    lines = [f'<mujoco model="{model}">',
              '  <compiler angle="radian" meshdir="meshes"/>',
              '  <option timestep="0.001" integrator="implicitfast"/>',
              "  <default>",
@@ -46,37 +46,52 @@ def base_mjcf(d: BaseDescription) -> str:
              '    <default class="visual"><geom contype="0" conaffinity="0" group="1" density="0"/></default>',
              "  </default>",
              "  <asset>"]
-    for kind in rollers:
-        lines.append(f'    <mesh name="roller_{kind}" file="roller_{kind}_hull.stl"/>')
+    lines += [f'    <mesh name="roller_{kind}" file="roller_{kind}_hull.stl"/>' for kind in d.collision.rollers]
     lines += ['    <mesh name="wheel_hub" file="wheel_hub_visual.stl"/>',
               '    <material name="cover" rgba="0.85 0.45 0.2 1"/>',
               '    <material name="aluminium" rgba="0.72 0.75 0.8 1"/>',
-              "  </asset>",
-              "  <worldbody>",
-              '    <body name="base_link" pos="0 0 0.002">',
-              "      <freejoint/>",
-              f"      {_inertial(d.body)}",
-              f'      <geom class="visual" type="cylinder" size="{d.body_radius_m:.6g} 0.01" '
-              f'pos="0 0 {2 * d.running_radius_m + 0.01:.6g}" rgba="0.3 0.3 0.35 1"/>']
+              "  </asset>"]
+    return lines
+
+
+def _wheel(d: BaseDescription, name: str, placement: str, indent: str) -> list[str]:
+    """One wheel body: its hinge, the hub's inertial and visual, and every roller on its hinge."""
+    lines = [f'{indent}<body name="{name}" {placement}>',
+             f'{indent}  <joint name="{name}_joint" type="hinge" axis="0 0 1" damping="0.01"/>',
+             f"{indent}  {_inertial(d.collision.hub_inertia)}",
+             f'{indent}  <geom class="visual" type="mesh" mesh="wheel_hub" material="aluminium"/>']
+    for r in d.rollers:
+        lines += [f'{indent}  <body name="{name}_{r.name}" pos="{_v(r.pos_m)}" xyaxes="{_xyaxes(r.rotation)}">',
+                  f'{indent}    <joint name="{name}_{r.name}_joint" class="roller"/>',
+                  f"{indent}    {_inertial(d.collision.rollers[r.kind].inertia)}",
+                  f'{indent}    <geom class="roller" mesh="roller_{r.kind}" material="cover"/>',
+                  f"{indent}  </body>"]
+    return lines + [f"{indent}</body>"]
+
+
+def _motor(name: str, joint: str) -> str:
+    return (f'    <velocity name="{name}" joint="{joint}" kv="{KV:g}" forcerange="{-TORQUE:g} {TORQUE:g}" '
+            'forcelimited="true"/>')
+
+
+def _floor(d: BaseDescription, size: str) -> str:
+    return (f'    <geom name="floor" type="plane" size="{size}" contype="1" conaffinity="2" condim="3" '
+            f'friction="{d.friction:g} 0.005 0.0001" rgba="0.8 0.8 0.8 1"/>')
+
+
+def base_mjcf(d: BaseDescription) -> str:
+    lines = _header(d, d.name) + [
+        "  <worldbody>",
+        '    <body name="base_link" pos="0 0 0.002">',
+        "      <freejoint/>",
+        f"      {_inertial(d.body)}",
+        f'      <geom class="visual" type="cylinder" size="{d.body_radius_m:.6g} 0.01" '
+        f'pos="0 0 {2 * d.running_radius_m + 0.01:.6g}" rgba="0.3 0.3 0.35 1"/>']
     for w in d.wheels:
-        lines.append(f'      <body name="{w.name}" pos="{_v(w.pos_m)}" xyaxes="{_xyaxes(w.rotation)}">')
-        lines.append(f'        <joint name="{w.name}_joint" type="hinge" axis="0 0 1" damping="0.01"/>')
-        lines.append(f"        {_inertial(d.collision.hub_inertia)}")
-        lines.append('        <geom class="visual" type="mesh" mesh="wheel_hub" material="aluminium"/>')
-        for r in d.rollers:
-            c = rollers[r.kind].inertia
-            lines.append(f'        <body name="{w.name}_{r.name}" pos="{_v(r.pos_m)}" xyaxes="{_xyaxes(r.rotation)}">')
-            lines.append(f'          <joint name="{w.name}_{r.name}_joint" class="roller"/>')
-            lines.append(f"          {_inertial(c)}")
-            lines.append(f'          <geom class="roller" mesh="roller_{r.kind}" material="cover"/>')
-            lines.append("        </body>")
-        lines.append("      </body>")
+        lines += _wheel(d, w.name, f'pos="{_v(w.pos_m)}" xyaxes="{_xyaxes(w.rotation)}"', "      ")
     lines += ["    </body>", "  </worldbody>", "  <actuator>"]
-    for w in d.wheels:
-        lines.append(f'    <velocity name="{w.name}_motor" joint="{w.name}_joint" kv="{KV:g}" '
-                     f'forcerange="{-TORQUE:g} {TORQUE:g}" forcelimited="true"/>')
-    lines += ["  </actuator>", "</mujoco>", ""]
-    return "\n".join(lines)
+    lines += [_motor(f"{w.name}_motor", f"{w.name}_joint") for w in d.wheels]
+    return "\n".join(lines + ["  </actuator>", "</mujoco>", ""])
 
 
 def scene_mjcf(d: BaseDescription) -> str:
@@ -86,43 +101,23 @@ def scene_mjcf(d: BaseDescription) -> str:
         '  <visual><headlight diffuse="0.6 0.6 0.6" ambient="0.3 0.3 0.3"/></visual>',
         "  <worldbody>",
         '    <light pos="0 0 3" dir="0 0 -1" directional="true"/>',
-        '    <geom name="floor" type="plane" size="10 10 0.1" contype="1" conaffinity="2" condim="3" '
-        f'friction="{d.friction:g} 0.005 0.0001" rgba="0.8 0.8 0.8 1"/>',
+        _floor(d, "10 10 0.1"),
         "  </worldbody>",
         "</mujoco>", ""])
 
 
 def wheel_test_rig_mjcf(d: BaseDescription, load_kg: float) -> str:
     """One wheel on a carriage that may slide along x and rise and fall, its axis
-    along world y, carrying load_kg: for measuring the rolling radius."""
-    rollers = d.collision.rollers
-    rig = np.column_stack([[1.0, 0, 0], [0, 0, 1.0], [0, -1.0, 0]])  # wheel z (axis) along world -y
-    lines = ['<mujoco model="omniwheel_wheel_rig">',
-             '  <compiler angle="radian" meshdir="meshes"/>',
-             '  <option timestep="0.001" integrator="implicitfast"/>',
-             "  <asset>"]
-    for kind in rollers:
-        lines.append(f'    <mesh name="roller_{kind}" file="roller_{kind}_hull.stl"/>')
-    lines += ["  </asset>", "  <worldbody>",
-              '    <geom name="floor" type="plane" size="50 5 0.1" contype="1" conaffinity="2" condim="3" '
-              f'friction="{d.friction:g} 0.005 0.0001"/>',
-              f'    <body name="carriage" pos="0 0 {d.running_radius_m + 0.002:.6g}">',
-              '      <joint name="slide_x" type="slide" axis="1 0 0"/>',
-              '      <joint name="slide_z" type="slide" axis="0 0 1"/>',
-              f'      <inertial pos="0 0 0" mass="{load_kg:.6g}" diaginertia="0.1 0.1 0.1"/>',
-              f'      <body name="wheel" xyaxes="{_xyaxes(rig)}">',
-              '        <joint name="wheel_joint" type="hinge" axis="0 0 1" damping="0.01"/>',
-              f"        {_inertial(d.collision.hub_inertia)}"]
-    for r in d.rollers:
-        c = rollers[r.kind].inertia
-        lines += [f'        <body name="{r.name}" pos="{_v(r.pos_m)}" xyaxes="{_xyaxes(r.rotation)}">',
-                  f'          <joint name="{r.name}_joint" type="hinge" axis="0 0 1" damping="1e-4" armature="1e-6"/>',
-                  f"          {_inertial(c)}",
-                  f'          <geom type="mesh" mesh="roller_{r.kind}" contype="2" conaffinity="1" condim="3" '
-                  f'friction="{d.friction:g} 0.005 0.0001" solref="0.004 1" solimp="0.95 0.99 0.001"/>',
-                  "        </body>"]
-    lines += ["      </body>", "    </body>", "  </worldbody>", "  <actuator>",
-              f'    <velocity name="motor" joint="wheel_joint" kv="{KV:g}" forcerange="{-TORQUE:g} {TORQUE:g}" '
-              'forcelimited="true"/>',
+    along world -y, carrying load_kg: for measuring the rolling radius."""
+    rig = np.column_stack([[1.0, 0, 0], [0, 0, 1.0], [0, -1.0, 0]])  # wheel z (its axis) along world -y
+    lines = _header(d, "omniwheel_wheel_rig") + [
+        "  <worldbody>",
+        _floor(d, "50 5 0.1"),
+        f'    <body name="carriage" pos="0 0 {d.running_radius_m + 0.002:.6g}">',
+        '      <joint name="slide_x" type="slide" axis="1 0 0"/>',
+        '      <joint name="slide_z" type="slide" axis="0 0 1"/>',
+        f'      <inertial pos="0 0 0" mass="{load_kg:.6g}" diaginertia="0.1 0.1 0.1"/>']
+    lines += _wheel(d, "wheel", f'xyaxes="{_xyaxes(rig)}"', "      ")
+    lines += ["    </body>", "  </worldbody>", "  <actuator>", _motor("motor", "wheel_joint"),
               "  </actuator>", "</mujoco>", ""]
     return "\n".join(lines)
