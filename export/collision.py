@@ -36,6 +36,12 @@ class BodyInertia:
     def diag(self) -> tuple[float, float, float]:
         return tuple(self.inertia_kg_m2[i][i] for i in range(3))
 
+    @property
+    def components(self) -> dict[str, float]:
+        """The tensor's six independent entries, named as URDF, SDF and MJCF name them."""
+        I = self.inertia_kg_m2
+        return {"ixx": I[0][0], "ixy": I[0][1], "ixz": I[0][2], "iyy": I[1][1], "iyz": I[1][2], "izz": I[2][2]}
+
 
 @dataclass(frozen=True)
 class RollerCollision:
@@ -70,8 +76,7 @@ def _inertia(result: "BuildResult", parts: list[str], pose_of=None) -> BodyInert
 
 def _hull(design, tolerance_mm: float) -> trimesh.Trimesh:
     """Solid barrel of the running surface (cups and bore filled), chords within tolerance."""
-    h = design.length / 2
-    outline = np.vstack([design.running.points(tolerance_mm / 2), [(h, 0.0), (-h, 0.0)]])
+    outline = design.barrel_outline(tolerance_mm / 2)
     segments = circle_segments(design.running.max_radius, tolerance_mm / 2)
     return to_trimesh(revolve(outline, segments))
 

@@ -45,6 +45,12 @@ class RollerDesign:
         h = self.length / 2
         return np.vstack([self.running.points(tolerance), self._inner(h)])
 
+    def barrel_outline(self, tolerance: float) -> np.ndarray:
+        """Closed (x, r) polygon of the running surface as a solid barrel (cups and bore
+        filled): convex, the collision hull a simulator needs."""
+        h = self.length / 2
+        return np.vstack([self.running.points(tolerance), [(h, 0.0), (-h, 0.0)]])
+
     def _inner(self, h: float) -> list[tuple[float, float]]:
         if self.cup_depth > 0:
             return [(h, self.cup_radius), (h - self.cup_depth, self.cup_radius),

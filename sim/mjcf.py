@@ -26,10 +26,10 @@ def _xyaxes(R: np.ndarray) -> str:
     return _v(np.concatenate([R[:, 0], R[:, 1]]))
 
 
-def _inertial(b, pos=None) -> str:
-    I = np.array(b.inertia_kg_m2)
-    full = f"{I[0, 0]:.9g} {I[1, 1]:.9g} {I[2, 2]:.9g} {I[0, 1]:.9g} {I[0, 2]:.9g} {I[1, 2]:.9g}"
-    return f'<inertial pos="{_v(b.com_m if pos is None else pos)}" mass="{b.mass_kg:.9g}" fullinertia="{full}"/>'
+def _inertial(b) -> str:
+    c = b.components
+    full = " ".join(f"{c[k]:.9g}" for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz"))  # MJCF's order
+    return f'<inertial pos="{_v(b.com_m)}" mass="{b.mass_kg:.9g}" fullinertia="{full}"/>'
 
 
 def _header(d: BaseDescription, model: str) -> list[str]:

@@ -93,6 +93,11 @@ def base_description(result: "BuildResult", collision: CollisionModel) -> BaseDe
                            friction=s.sim.friction)
 
 
+def pose6(pos, R: np.ndarray) -> str:
+    """'x y z roll pitch yaw' as URDF origins and SDF poses write it."""
+    return " ".join(f"{v:.12g}" for v in (*pos, *rpy(R)))
+
+
 def rpy(R: np.ndarray) -> tuple[float, float, float]:
     """Roll, pitch, yaw (URDF/SDF: R = Rz(yaw) Ry(pitch) Rx(roll)) of a rotation matrix."""
     pitch = math.asin(max(-1.0, min(1.0, -R[2, 0])))

@@ -5,20 +5,17 @@ from __future__ import annotations
 
 import numpy as np
 
-from .model import BaseDescription, rpy
+from .model import BaseDescription, pose6
 
 
 def _pose(pos, R, rel: str | None = None) -> str:
-    r, p, y = rpy(R)
     attr = f' relative_to="{rel}"' if rel else ""
-    return f"<pose{attr}>{pos[0]:.12g} {pos[1]:.12g} {pos[2]:.12g} {r:.12g} {p:.12g} {y:.12g}</pose>"
+    return f"<pose{attr}>{pose6(pos, R)}</pose>"
 
 
 def _inertial(b) -> str:
-    I = np.array(b.inertia_kg_m2)
-    return (f"<inertial>{_pose(b.com_m, np.eye(3))}<mass>{b.mass_kg:.9g}</mass><inertia>"
-            f"<ixx>{I[0, 0]:.9g}</ixx><ixy>{I[0, 1]:.9g}</ixy><ixz>{I[0, 2]:.9g}</ixz>"
-            f"<iyy>{I[1, 1]:.9g}</iyy><iyz>{I[1, 2]:.9g}</iyz><izz>{I[2, 2]:.9g}</izz></inertia></inertial>")
+    inertia = "".join(f"<{k}>{v:.9g}</{k}>" for k, v in b.components.items())
+    return f"<inertial>{_pose(b.com_m, np.eye(3))}<mass>{b.mass_kg:.9g}</mass><inertia>{inertia}</inertia></inertial>"
 
 
 def base_sdf(d: BaseDescription) -> str:

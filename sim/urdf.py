@@ -5,19 +5,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from .model import BaseDescription, rpy
+from .model import BaseDescription, pose6
 
 
 def _origin(pos, R) -> str:
-    r, p, y = rpy(R)
-    return f'<origin xyz="{pos[0]:.12g} {pos[1]:.12g} {pos[2]:.12g}" rpy="{r:.12g} {p:.12g} {y:.12g}"/>'
+    v = pose6(pos, R).split()
+    return f'<origin xyz="{" ".join(v[:3])}" rpy="{" ".join(v[3:])}"/>'
 
 
 def _inertial(b) -> str:
-    I = np.array(b.inertia_kg_m2)
-    return (f'<inertial><origin xyz="{b.com_m[0]:.9g} {b.com_m[1]:.9g} {b.com_m[2]:.9g}" rpy="0 0 0"/>'
-            f'<mass value="{b.mass_kg:.9g}"/><inertia ixx="{I[0, 0]:.9g}" ixy="{I[0, 1]:.9g}" ixz="{I[0, 2]:.9g}" '
-            f'iyy="{I[1, 1]:.9g}" iyz="{I[1, 2]:.9g}" izz="{I[2, 2]:.9g}"/></inertial>')
+    inertia = " ".join(f'{k}="{v:.9g}"' for k, v in b.components.items())
+    return (f'<inertial>{_origin(b.com_m, np.eye(3))}'
+            f'<mass value="{b.mass_kg:.9g}"/><inertia {inertia}/></inertial>')
 
 
 def base_urdf(d: BaseDescription) -> str:
