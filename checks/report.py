@@ -104,7 +104,9 @@ def analyse_contact(layout: Layout) -> ContactAnalysis:
 
 def run_checks(layout: Layout, assembly: Assembly, interference: InterferenceReport,
                contact: ContactAnalysis | None = None,
-               progress: Callable[[str], None] | None = None) -> CheckReport:
+               progress: Callable[[str], None] | None = None, unbuilt: str | None = None) -> CheckReport:
+    """Every check; `unbuilt` says why the fixed parts could not be designed (the
+    assembly is then the rollers alone, and the checks that need them are left out)."""
     say = progress or (lambda _m: None)
     s = layout.spec
     c = s.checks
@@ -118,21 +120,26 @@ def run_checks(layout: Layout, assembly: Assembly, interference: InterferenceRep
         _at_most("running_gap", layout.running_gap_mm, "mm", c.max_running_gap,
                  "where the covered surfaces leave the running circle, fillets included"),
     ]
+    if unbuilt is not None:
+        checks.append(Check("structure", 1.0, "errors", "= 0", False, unbuilt))
     least = interference.least("clearance")
-    checks.append(_at_least("running_clearance", least.distance_mm, "mm", s.bracket.clearance,
-                            f"least roller-to-fixed-part distance: {least.a} / {least.b}"))
+    if least is not None:
+        checks.append(_at_least("running_clearance", least.distance_mm, "mm", s.bracket.clearance,
+                                f"least roller-to-fixed-part distance: {least.a} / {least.b}"))
     apart = interference.least("apart")
+    rest = f", least of the rest {apart.distance_mm:.3f} mm" if apart is not None else ""
     checks.append(Check("interference", float(len(interference.failures)), "pairs", "= 0",
                         interference.passed,
                         "; ".join(p.describe() for p in interference.failures[:3])
-                        or f"{len(interference.pairs)} pairs, least of the rest {apart.distance_mm:.3f} mm"))
+                        or f"{len(interference.pairs)} pairs{rest}"))
 
-    fixed_reach = max(float(np.linalg.norm((pl.part.mesh.vertices @ pl.pose[:3, :3].T)[:, :2]
-                                           + pl.pose[:2, 3], axis=1).max())
-                      for pl in assembly.placements if not pl.body.startswith("roller"))
-    checks.append(_at_least("contact_margin", trace.h_min - fixed_reach, "mm", 0.0,
-                            "lowest wheel-centre height less the farthest reach of any fixed part: "
-                            "the floor only ever touches a roller's cover"))
+    fixed = [pl for pl in assembly.placements if not pl.body.startswith("roller")]
+    if fixed:
+        fixed_reach = max(float(np.linalg.norm((pl.part.mesh.vertices @ pl.pose[:3, :3].T)[:, :2]
+                                               + pl.pose[:2, 3], axis=1).max()) for pl in fixed)
+        checks.append(_at_least("contact_margin", trace.h_min - fixed_reach, "mm", 0.0,
+                                "lowest wheel-centre height less the farthest reach of any fixed part: "
+                                "the floor only ever touches a roller's cover"))
     n = len(layout.rollers)
     checks.append(Check("transitions_per_rev", float(len(trace.transitions)), "", f"= {n}",
                         len(trace.transitions) == n, "contact passes from roller to roller"))

@@ -5,11 +5,13 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import signal
 import sys
+import warnings
 from pathlib import Path
 
-from . import __version__
-from .errors import OmniwheelError, SpecError
+from . import __version__, interrupts, parallel
+from .errors import OmniwheelError, SpecError, printable
 
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 
@@ -41,12 +43,13 @@ def parser() -> argparse.ArgumentParser:
     sub.add_parser("spec", help="print the spec as TOML (loads back to the same spec)")
     _spec_args(sub.choices["spec"])
     _command(sub, "build", "build the wheel, check it and write every file to DIR", out="out",
-             out_help="; an existing one is replaced only when the build has succeeded")
+             out_help="; it must be new, empty, or one omniwheel wrote, and only omniwheel's own files "
+                      "in it are replaced, once the build has succeeded")
     p = _command(sub, "bench", "time every stage, check and export at three mesh tolerances; print the "
                  "table and the speed budgets")
     p.add_argument("--repeat", type=int, default=3, metavar="N", help="best of N runs for the fast stages")
     p = _command(sub, "export", "write one group of files: 'sim' writes DIR/sim (MJCF, URDF, SDF, ROS 2 "
-                 "controller YAML, collision hulls, wheel.json), replacing only that folder", out="out")
+                 "controller YAML, collision hulls, wheel.json), replacing only omniwheel's files there", out="out")
     p.add_argument("what", choices=["sim"], help="what to export")
     p = _command(sub, "check", "run every check and write report.json and report.html to DIR; exit 0 when "
                  "all pass, 1 when one fails, 2 for bad input", out="report")
@@ -56,24 +59,47 @@ def parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = parser().parse_args(argv)
+    interrupts.install()  # first: an interrupt from here on is never lost
+    state = _State()
     try:
-        return _run(args)
+        args = parser().parse_args(argv)
+        if getattr(args, "quiet", False):
+            warnings.simplefilter("ignore")  # numerical warnings are not results
+        return _run(args, state)
+    except KeyboardInterrupt as exc:
+        signum = getattr(exc, "signum", signal.SIGINT)
+        print(f"omniwheel: interrupted by {signal.Signals(signum).name}; {state.outcome()}", file=sys.stderr)
+        return 128 + signum
     except OmniwheelError as exc:
         print(f"omniwheel: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
-        print("omniwheel: interrupted; nothing written", file=sys.stderr)
-        return 130
     except Exception as exc:  # a bug, not bad input: one line, the traceback on request
         if os.environ.get("OMNIWHEEL_DEBUG"):
             raise
-        print(f"omniwheel: internal error ({exc.__class__.__name__}: {exc}); nothing written. "
-              "Set OMNIWHEEL_DEBUG=1 to see where.", file=sys.stderr)
+        print(f"omniwheel: internal error ({exc.__class__.__name__}: {printable(str(exc), 200)}); "
+              f"{state.outcome()}. Set OMNIWHEEL_DEBUG=1 to see where.", file=sys.stderr)
         return EXIT_INTERNAL
+    finally:
+        parallel.stop_all()
 
 
-def _run(args: argparse.Namespace) -> int:
+class _State:
+    """What a run has done to its output folder, so that a message about an
+    interrupt or an error can say truthfully what the folder now holds."""
+
+    def __init__(self) -> None:
+        self.folder = None
+
+    def outcome(self) -> str:
+        f = self.folder
+        if f is None:
+            return "nothing written"
+        if f.committed:
+            return f"{f.given} holds the complete new files (the interrupt came as they were put in place)"
+        return f"nothing written: {f.given} is as it was"
+
+
+def _run(args: argparse.Namespace, state: _State) -> int:
     from .wheel.spec import load_spec, spec_to_toml
 
     spec = load_spec(args.spec, args.overrides)
@@ -83,34 +109,36 @@ def _run(args: argparse.Namespace) -> int:
 
     from . import pipeline
 
+    interrupts.checkpoint()  # a library may have swallowed an interrupt while it was imported
+    say = (lambda _m: None) if args.quiet else (lambda m: print(f"  .. {m}", file=sys.stderr))
     if args.command == "bench":
         from .bench import format_tables, run_bench
 
         if args.repeat < 1:
             raise SpecError("--repeat", args.repeat, "must be a whole number >= 1")
-        say = (lambda _m: None) if args.quiet else (lambda m: print(f"  .. {m}", file=sys.stderr))
         rows, budgets = run_bench(spec, repeat=args.repeat, say=say)
         print(format_tables(rows, budgets))
         return EXIT_OK
 
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise SpecError("--out", str(out), "exists and is not a folder")
-    say = (lambda _m: None) if args.quiet else (lambda m: print(f"  .. {m}", file=sys.stderr))
-    if args.command == "export":
-        result = pipeline.build(spec, progress=say)
-        written = pipeline.write_sim(result, out, progress=say)
-        if not args.quiet:
-            print(f"simulator descriptions in {written}")
-        return EXIT_OK
-    if args.command == "check":
-        if args.speed:
-            spec = spec.replace(checks__wheel_speed_rpm=_parse_speed(args.speed, spec))
-        result = pipeline.build(spec, progress=say, strict=False)
-        written = pipeline.write_report(result, out, progress=say)
-    else:
-        result = pipeline.build(spec, progress=say)
-        written = pipeline.write(result, out, progress=say)
+    if args.command == "check" and args.speed is not None:
+        spec = spec.replace(checks__wheel_speed_rpm=_parse_speed(args.speed, spec))
+    scope = {"export": pipeline.sim_scope, "check": pipeline.report_scope}.get(args.command, pipeline.everything)
+    with pipeline.output_folder(args.out, scope) as folder:  # refused here, before any work
+        state.folder = folder
+        if args.command == "export":
+            result = pipeline.build(spec, progress=say)
+            written = pipeline.write_sim(result, folder, progress=say)
+            interrupts.checkpoint()
+            if not args.quiet:
+                print(f"simulator descriptions in {written}")
+            return EXIT_OK
+        if args.command == "check":
+            result = pipeline.build(spec, progress=say, strict=False)
+            written = pipeline.write_report(result, folder, progress=say)
+        else:
+            result = pipeline.build(spec, progress=say)
+            written = pipeline.write(result, folder, progress=say)
+    interrupts.checkpoint()
     if not args.quiet:
         if args.command == "build":
             print(summary(result, written))
@@ -124,8 +152,13 @@ def _run(args: argparse.Namespace) -> int:
 
 def _parse_speed(text: str, spec) -> float:
     """'45rpm' or '0.7m/s' -> rpm (m/s through the nominal running radius)."""
+    from .wheel.spec import SPEED_RPM
+
+    allowed = "must be a number followed by rpm or m/s, e.g. 45rpm or 0.7m/s"
     t = text.strip().lower().replace(" ", "")
     try:
+        if len(t) > 40:
+            raise ValueError
         if t.endswith("rpm"):
             rpm = float(t[:-3])
         elif t.endswith("m/s"):
@@ -133,9 +166,10 @@ def _parse_speed(text: str, spec) -> float:
         else:
             raise ValueError
     except ValueError:
-        raise SpecError("--speed", text, "must be a number followed by rpm or m/s, e.g. 45rpm or 0.7m/s") from None
-    if not (math.isfinite(rpm) and rpm > 0):
-        raise SpecError("--speed", text, "must be a positive, finite speed")
+        raise SpecError("--speed", text, allowed) from None
+    if not (math.isfinite(rpm) and SPEED_RPM.admits(rpm)):
+        raise SpecError("--speed", text, f"must be a finite speed of {SPEED_RPM.describe()} rpm "
+                                          f"({rpm:g} rpm given)")
     return rpm
 
 

@@ -1,8 +1,16 @@
-"""The two ways a run can refuse to go on, each carrying what a user needs to fix it."""
+"""The ways a run can refuse to go on, each carrying what a user needs to fix it.
+
+Every message is one line: whatever a user typed (a key, a value, a path) is
+shown shortened and with its control characters escaped, so that no input can
+break the line, forge further output or drive the terminal.
+"""
 
 from __future__ import annotations
 
+import reprlib
 from typing import Any
+
+SHOWN_CHARS = 60  # longest echo of a user's input in a message
 
 
 class OmniwheelError(Exception):
@@ -16,7 +24,7 @@ class SpecError(OmniwheelError, ValueError):
         self.key = key
         self.value = value
         self.allowed = allowed
-        super().__init__(f"spec error: {key} = {_show(value)}: {allowed}")
+        super().__init__(f"spec error: {printable(key)} = {show(value)}: {allowed}")
 
 
 class DesignError(OmniwheelError):
@@ -28,10 +36,48 @@ class DesignError(OmniwheelError):
         super().__init__(f"design error: {constraint}: {detail}")
 
 
-def _show(value: Any) -> str:
+class OutputError(OmniwheelError):
+    """An output folder the program may not or cannot write: names it and why."""
+
+    def __init__(self, path: Any, reason: str, option: str = "--out"):
+        self.path = path
+        self.reason = reason
+        super().__init__(f"{option} '{printable(str(path), 200)}': {reason}")
+
+
+def printable(text: str, limit: int = SHOWN_CHARS) -> str:
+    """`text` with control and other unprintable characters escaped, cut to about `limit`."""
+    out = []
+    for ch in text[: limit + 1]:
+        out.append(ch if ch.isprintable() else ch.encode("unicode_escape").decode("ascii"))
+    shown = "".join(out)
+    if len(text) > limit:
+        shown = shown[:limit] + f"... ({len(text)} characters)"
+    return shown
+
+
+def show(value: Any) -> str:
+    """A value as a message shows it: numbers short, strings quoted and escaped,
+    anything long cut, and no value too big to print (an integer of thousands of
+    digits, a table nested thousands deep) can fail the message itself."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
     if isinstance(value, float):
         return f"{value:g}"
+    if isinstance(value, int):
+        if abs(value) >= 10**SHOWN_CHARS:
+            return f"an integer of {value.bit_length()} bits"
+        return str(value)
     if isinstance(value, str):
-        return repr(value)
-    text = repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
+        return "'" + printable(value) + "'"
+    return printable(_SHORT.repr(value))
+
+
+def _short_repr() -> reprlib.Repr:
+    r = reprlib.Repr()
+    r.maxlevel, r.maxdict, r.maxlist, r.maxtuple, r.maxstring, r.maxother = 2, 3, 4, 4, SHOWN_CHARS, SHOWN_CHARS
+    r.repr_int = lambda x, level: show(x)  # reprlib would print the whole number first
+    return r
+
+
+_SHORT = _short_repr()

@@ -1,89 +1,152 @@
 """Work that can run beside the main line of a build, on the machine's second core.
 
-Forked worker processes share the parent's memory as it was at the fork, so
-they need no pickling of their inputs; only their results come back.  Where
-fork is not available, or OMNIWHEEL_SERIAL is set, everything runs in order
-in this process: the results are the same either way.  Workers must not use
-manifold3d or python-fcl: their thread pools do not survive a fork.
+A worker is a forked child: it shares the parent's memory as it was at the
+fork, so nothing is pickled but its result, which comes back through a pipe.
+Where fork is not available, or OMNIWHEEL_SERIAL is set, everything runs in
+order in this process: the results are the same either way.  Workers must not
+use manifold3d or python-fcl: their thread pools do not survive a fork.
+
+A worker never outlives its parent and never answers a signal meant for it:
+it ignores SIGINT and SIGHUP (the parent stops it), dies on SIGTERM, and the
+kernel kills it when the parent dies (PR_SET_PDEATHSIG), so no caller is left
+waiting on a pipe that a stray child still holds open.
 """
 
 from __future__ import annotations
 
-import multiprocessing as mp
+import ctypes
 import os
-from concurrent.futures import ProcessPoolExecutor
+import pickle
+import select
+import signal
+import sys
+import time
 from typing import Any, Callable
 
+from .interrupts import SIGNALS
+
 WORKER_TIMEOUT_S = 120.0  # far beyond any worker's work: past it, the work is redone in this process
+_PR_SET_PDEATHSIG = 1
+
+_live: dict[int, "Worker"] = {}
 
 
 def can_fork() -> bool:
-    return "fork" in mp.get_all_start_methods() and not os.environ.get("OMNIWHEEL_SERIAL")
+    return hasattr(os, "fork") and sys.platform != "darwin" and not os.environ.get("OMNIWHEEL_SERIAL")
 
 
-class Beside:
-    """fn(*args) started in a forked worker (its arguments pickled, its result
-    sent back); result() waits, and computes it here if the worker fails or hangs."""
+class Worker:
+    """fn(*args) running in a forked child; result() waits for it, and computes
+    it here instead if the child fails or hangs (the answer does not depend on
+    where it is computed)."""
 
     def __init__(self, fn: Callable[..., Any], *args: Any) -> None:
         self._fn, self._args = fn, args
-        self._pool = None
-        if can_fork():
-            self._pool = ProcessPoolExecutor(max_workers=1, mp_context=mp.get_context("fork"))
-            self._future = self._pool.submit(fn, *args)
+        self.pid: int | None = None
+        self._fd = -1
+        if not can_fork():
+            return
+        parent = os.getpid()
+        read, write = os.pipe()
+        held = signal.pthread_sigmask(signal.SIG_BLOCK, SIGNALS)  # no handler of ours may run in the child
+        try:
+            pid = os.fork()
+            if pid == 0:  # the child: never returns
+                os.close(read)
+                _child(fn, args, write, parent, held)
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, held)
+        os.close(write)
+        self.pid, self._fd = pid, read
+        _live[pid] = self
 
     def result(self, timeout: float = WORKER_TIMEOUT_S) -> Any:
-        if self._pool is None:
+        if self.pid is None:
             return self._fn(*self._args)
-        try:
-            return self._future.result(timeout)
-        except Exception:  # a broken or hung worker: the answer does not depend on where it is computed
-            return self._fn(*self._args)
-        finally:
-            self._pool.shutdown(wait=False, cancel_futures=True)
+        data = self._read(timeout)
+        self._reap()
+        if data:
+            try:
+                status, value = pickle.loads(data)
+            except Exception:
+                status, value = "broken", None
+            if status == "ok":
+                return value
+        return self._fn(*self._args)
 
-
-def beside(fn: Callable[..., Any], *args: Any) -> Beside:
-    """Start fn(*args) on the other core (or later, here) and return a handle to its result."""
-    return Beside(fn, *args)
-
-
-class Forked:
-    """fn() running in a forked child that inherits everything (nothing is pickled
-    but a failure's message); join() waits and raises if the child failed."""
-
-    def __init__(self, fn: Callable[[], None]) -> None:
-        self._fn = fn
-        self._proc = None
-        if can_fork():
-            ctx = mp.get_context("fork")
-            self._recv, send = ctx.Pipe(duplex=False)
-            self._proc = ctx.Process(target=self._child, args=(send,), daemon=True)
-            self._proc.start()
-            send.close()
-
-    def _child(self, send) -> None:
-        try:
-            self._fn()
-            send.send(None)
-        except BaseException as exc:  # report, then fail the child
-            send.send(f"{exc.__class__.__name__}: {exc}")
-            raise SystemExit(1)
-
-    def join(self, timeout: float = WORKER_TIMEOUT_S) -> None:
-        """Wait for the child; if it fails or hangs, do the work here instead."""
-        if self._proc is None:
-            self._fn()
+    def kill(self) -> None:
+        """Stop the child at once and reap it."""
+        if self.pid is None:
             return
-        message = "no answer"
         try:
-            if self._recv.poll(timeout):
-                message = self._recv.recv()
-        except EOFError:
-            message = "worker died"
-        self._proc.join(1.0)
-        if message is not None or self._proc.exitcode != 0:
-            if self._proc.is_alive():
-                self._proc.kill()
-                self._proc.join()
-            self._fn()
+            os.kill(self.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        self._reap()
+
+    def _read(self, timeout: float) -> bytes:
+        chunks, deadline = [], time.monotonic() + timeout
+        while True:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                self.kill()
+                return b""
+            ready, _, _ = select.select([self._fd], [], [], min(left, 1.0))
+            if ready:
+                chunk = os.read(self._fd, 1 << 20)
+                if not chunk:
+                    return b"".join(chunks)
+                chunks.append(chunk)
+
+    def _reap(self) -> None:
+        if self.pid is None:
+            return
+        try:
+            os.waitpid(self.pid, 0)
+        except ChildProcessError:
+            pass
+        if self._fd >= 0:
+            os.close(self._fd)
+            self._fd = -1
+        _live.pop(self.pid, None)
+        self.pid = None
+
+
+def _child(fn: Callable[..., Any], args: tuple, write: int, parent: int, held) -> None:
+    code = 1
+    try:
+        for s in SIGNALS:
+            signal.signal(s, signal.SIG_DFL if s == signal.SIGTERM else signal.SIG_IGN)
+        _die_with_parent(parent)
+        signal.pthread_sigmask(signal.SIG_SETMASK, held)
+        try:
+            payload = pickle.dumps(("ok", fn(*args)), protocol=pickle.HIGHEST_PROTOCOL)
+        except BaseException as exc:  # report, and let the parent do the work
+            payload = pickle.dumps(("error", f"{exc.__class__.__name__}: {exc}"))
+        view = memoryview(payload)
+        while view:
+            view = view[os.write(write, view):]
+        code = 0
+    finally:
+        os._exit(code)  # no parent's atexit, finaliser or cleanup may run here
+
+
+def _die_with_parent(parent: int) -> None:
+    if sys.platform.startswith("linux"):
+        try:
+            ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() != parent:  # the parent died before the line above
+        os._exit(1)
+
+
+def beside(fn: Callable[..., Any], *args: Any) -> Worker:
+    """Start fn(*args) on the other core (or later, here) and return a handle to its result."""
+    return Worker(fn, *args)
+
+
+def stop_all() -> None:
+    """Kill every worker still running (an interrupted run stops its children first)."""
+    for worker in list(_live.values()):
+        worker.kill()

@@ -1,23 +1,30 @@
 """The pipeline as a small public API: spec -> layout -> parts -> assembly -> checks.
 
 `build(spec)` makes everything in memory and writes nothing; `write(result, dir)`
-writes it atomically.  The command line is a thin layer over these two.
+puts it in place at once, touching nothing in dir that omniwheel did not write.
+The command line is a thin layer over these.
 """
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
 from .bracket.parts import StructureDesign, design_structure, structure_parts
+from .checks.integrity import assert_sound_parts
 from .checks.interference import InterferenceReport, Measurer, check_interference
+from .export.scopes import SIM_FOLDER, report_scope, sim_scope
 from .checks.report import CheckReport, analyse_contact, run_checks
+from .errors import DesignError
+from .interrupts import checkpoint
+from .outdir import OutputFolder, Scope, everything
 from .parallel import beside
 from .part import Part
 from .rollers.parts import roller_parts
 from .rollers.solids import RollerSolids, roller_solids
-from .wheel.assembly import Assembly, build_assembly, roller_bodies
+from .wheel.assembly import Assembly, build_assembly, ring_assembly, roller_bodies
 from .wheel.layout import Layout, compute_layout
 from .wheel.spec import Spec
 
@@ -29,7 +36,7 @@ class BuildResult:
     spec: Spec
     layout: Layout
     rollers: dict[str, RollerSolids]
-    structure: StructureDesign
+    structure: StructureDesign | None  # None when `check` met a design that leaves no room for it
     assembly: Assembly
     interference: InterferenceReport
     report: CheckReport
@@ -45,52 +52,108 @@ class BuildResult:
 def build(spec: Spec, progress: Progress | None = None, strict: bool = True) -> BuildResult:
     """Build and check the whole wheel; a `DesignError` names what cannot be built.
 
-    With strict=False an interference between the assembled parts is reported
-    as a failing check instead of raised (rollers that interpenetrate each
-    other leave no bracket to design and are always raised)."""
-    say = progress or (lambda _msg: None)
+    With strict=False (what `omniwheel check` runs) a design that cannot be
+    built is reported rather than raised: interference between any parts is a
+    failing check, and rollers that interpenetrate each other, or brackets that
+    cannot be designed, leave a wheel of rollers alone whose report says why."""
+    say = _progress(progress)
     say("layout")
     layout = compute_layout(spec)
     # the contact trace, vibration and tolerance analysis need the layout alone
     contact = beside(analyse_contact, layout)
-    say("rollers")
-    rollers = {kind: roller_solids(layout, kind) for kind in ("big", "small")}
-    parts = roller_parts(layout, rollers)
-    ring = roller_bodies(layout, rollers)
-    say("interference between the rollers")
-    measurer = Measurer()  # the ring's answers serve the whole assembly's check again
-    check_interference(ring, spec.bracket.clearance, measurer).raise_if_failed()
-    say("brackets, hub plates, axles")
-    structure = design_structure(layout, rollers)
-    parts += structure_parts(layout, structure)
-    assembly = build_assembly(layout, parts, ring)
-    say(f"interference over all pairs of {len(assembly.bodies)} bodies")
-    interference = check_interference(assembly.bodies, spec.bracket.clearance, measurer)
-    if strict:
-        interference.raise_if_failed()
-    say(f"contact trace at {spec.checks.trace_step_deg:g} deg, vibration, {spec.tolerances.samples} tolerance samples")
-    report = run_checks(layout, assembly, interference, contact.result(), progress=say)
+    try:
+        say("rollers")
+        rollers = {kind: roller_solids(layout, kind) for kind in ("big", "small")}
+        parts = roller_parts(layout, rollers)
+        ring = roller_bodies(layout, rollers)
+        say("interference between the rollers")
+        measurer = Measurer()  # the ring's answers serve the whole assembly's check again
+        interference = check_interference(ring, spec.bracket.clearance, measurer)
+        structure, unbuilt = None, None
+        if not interference.passed:
+            if strict:
+                interference.raise_if_failed()
+            unbuilt = "not designed: the rollers interpenetrate, so no bracket can be placed between them"
+        else:
+            say("brackets, hub plates, axles")
+            try:
+                structure = design_structure(layout, rollers)
+            except DesignError as exc:
+                if strict:
+                    raise
+                unbuilt = str(exc)
+        if structure is None:
+            assembly = ring_assembly(layout, parts, ring)
+        else:
+            parts += structure_parts(layout, structure)
+            assembly = build_assembly(layout, parts, ring)
+            say(f"interference over all pairs of {len(assembly.bodies)} bodies")
+            interference = check_interference(assembly.bodies, spec.bracket.clearance, measurer)
+            if strict:
+                interference.raise_if_failed()
+        assert_sound_parts(assembly)
+        say(f"contact trace at {spec.checks.trace_step_deg:g} deg, vibration, "
+            f"{spec.tolerances.samples} tolerance samples")
+        report = run_checks(layout, assembly, interference, contact.result(), progress=say, unbuilt=unbuilt)
+    except BaseException:
+        contact.kill()
+        raise
     return BuildResult(spec=spec, layout=layout, rollers=rollers, structure=structure,
                        assembly=assembly, interference=interference, report=report)
 
 
-def write(result: BuildResult, out_dir: str | Path, progress: Progress | None = None) -> Path:
-    """Write every output into out_dir, replacing it only once all is written."""
+def _progress(progress: Progress | None) -> Progress:
+    """Progress messages double as the places where a swallowed interrupt is raised again."""
+    def say(message: str) -> None:
+        checkpoint()
+        if progress:
+            progress(message)
+    return say
+
+
+def output_folder(out_dir: str | Path | OutputFolder, scope: Scope = everything) -> OutputFolder:
+    """The output folder, checked and locked before any work (see `omniwheel.outdir`):
+    it must be new, empty, or hold nothing but what omniwheel wrote."""
+    return out_dir if isinstance(out_dir, OutputFolder) else OutputFolder.open(out_dir, scope)
+
+
+def write(result: BuildResult, out_dir: str | Path | OutputFolder, progress: Progress | None = None) -> Path:
+    """Write every output into out_dir, replacing only omniwheel's own files there,
+    and those only once all the new ones are made."""
     from .export.outputs import write_outputs
 
-    return write_outputs(result, Path(out_dir), progress)
+    if result.structure is None:
+        raise DesignError("structure", result.report.check("structure").note)
+    return _into(out_dir, everything, lambda folder: write_outputs(result, folder, _progress(progress)))
 
 
-def write_report(result: BuildResult, out_dir: str | Path, progress: Progress | None = None) -> Path:
-    """Write the check report alone (report.json, report.html, its plots)."""
-    from .export.outputs import REPORT_FILES, write_outputs
+def write_report(result: BuildResult, out_dir: str | Path | OutputFolder, progress: Progress | None = None) -> Path:
+    """Write the check report alone (report.json, report.html, its plots), leaving
+    every other file in out_dir as it is."""
+    from .export.outputs import write_outputs
 
-    return write_outputs(result, Path(out_dir), progress, only=REPORT_FILES)
+    return _into(out_dir, report_scope, lambda folder: write_outputs(result, folder, _progress(progress)))
 
 
-def write_sim(result: BuildResult, out_dir: str | Path, progress: Progress | None = None) -> Path:
-    """Write the simulator descriptions alone into out_dir/sim, replacing that
-    folder only and leaving the rest of out_dir as it is."""
-    from .export.outputs import SIM_FOLDER, write_outputs
+def write_sim(result: BuildResult, out_dir: str | Path | OutputFolder, progress: Progress | None = None) -> Path:
+    """Write the simulator descriptions alone into out_dir/sim, replacing only
+    omniwheel's files there and leaving the rest of out_dir as it is."""
+    from .export.outputs import write_outputs
 
-    return write_outputs(result, Path(out_dir) / SIM_FOLDER.rstrip("/"), progress, subfolder=SIM_FOLDER)
+    if result.structure is None:
+        raise DesignError("structure", result.report.check("structure").note)
+    _into(out_dir, sim_scope, lambda folder: write_outputs(result, folder, _progress(progress)))
+    return Path(output_path(out_dir)) / SIM_FOLDER.rstrip("/")
+
+
+def output_path(out_dir: str | Path | OutputFolder) -> Path:
+    return out_dir.path if isinstance(out_dir, OutputFolder) else Path(os.path.realpath(out_dir))
+
+
+def _into(out_dir, scope: Scope, work: Callable[[OutputFolder], Path]) -> Path:
+    if isinstance(out_dir, OutputFolder):
+        if out_dir.scope is not scope:
+            raise ValueError("the output folder was opened for another command's files")
+        return work(out_dir)
+    with OutputFolder.open(out_dir, scope) as folder:
+        return work(folder)

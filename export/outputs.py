@@ -1,18 +1,19 @@
-"""Everything `omniwheel build` writes, staged in a sibling folder and moved into
-place only when complete, so that a failed run leaves no partial output and an
-existing output folder is replaced only by a finished one."""
+"""Everything `omniwheel build` writes, made in the output folder's staging
+folder and put in place only when complete (see `omniwheel.outdir`), so that a
+failed run leaves no partial output and replaces nothing but its own files."""
 
 from __future__ import annotations
 
 import functools
 import json
-import os
-import shutil
-import tempfile
 from pathlib import Path
 from typing import Callable, TYPE_CHECKING
 
-from ..parallel import Forked
+from ..checks.integrity import assert_sound_file
+from ..errors import OutputError
+from ..interrupts import checkpoint
+from ..outdir import Entry, OutputFolder
+from ..parallel import beside
 from .dxf import bracket_dxf, hub_dxf, turning_profile_dxf
 from .gltf import glb_bytes
 from .pictures import Picture, bracket_scene, preview_solids, rollers_scene, wheel_scene
@@ -61,49 +62,56 @@ def assembly_json(result: "BuildResult") -> str:
 PAPER_WHEEL_MASS_KG = 2.6
 
 
-REPORT_FILES = ("report.json", "report.html", *(name for name, _ in PLOTS))
-SIM_FOLDER = "sim/"
 PART_PICTURES = ("rollers.png", "wheel.png", "bracket.png")
 
 
-def write_outputs(result: "BuildResult", out_dir: Path, progress: Callable[[str], None] | None = None,
-                  only: tuple[str, ...] | None = None, subfolder: str = "") -> Path:
-    """Write every file of a build into out_dir; or only the named ones; or only
-    those under `subfolder` ("sim/"), into out_dir as that folder."""
+def write_outputs(result: "BuildResult", folder: OutputFolder,
+                  progress: Callable[[str], None] | None = None) -> Path:
+    """Write the files of a build that the folder was opened for (its scope), and
+    put them in place only once every one of them is made and sound."""
     say = progress or (lambda _msg: None)
-    out_dir = out_dir.resolve()
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", suffix=".partial", dir=out_dir.parent))
+    stage = folder.stage()
+    chosen = [(name, make) for name, make in _files(result) if folder.scope(name)]
+    # pictures are drawn in two forked workers while this process writes the
+    # other files: drawing is most of the time a build spends writing
+    parts_pics = [f for f in chosen if f[0] in PART_PICTURES]
+    plots = [f for f in chosen if f[0].endswith(".png") and f[0] not in PART_PICTURES]
+    for _, picture in parts_pics:
+        picture.prepare()  # the geometry here; only the drawing goes to a worker
+    workers = [beside(_write, files, stage, None) for files in (parts_pics, plots) if files]
     try:
-        chosen = [(name, make) for name, make in _files(result)
-                  if (only is None or name in only) and name.startswith(subfolder)]
-        # pictures are drawn in two forked workers while this process writes the
-        # other files: drawing is most of the time a build spends writing
-        parts_pics = [f for f in chosen if f[0] in PART_PICTURES]
-        plots = [f for f in chosen if f[0].endswith(".png") and f[0] not in PART_PICTURES]
-        for _, picture in parts_pics:
-            picture.prepare()  # the geometry here; only the drawing goes to a worker
-        workers = [Forked(lambda files=files: _write(files, stage, subfolder, lambda _m: None))
-                   for files in (parts_pics, plots) if files]
-        _write([f for f in chosen if not f[0].endswith(".png")], stage, subfolder, say)
+        written = _write([f for f in chosen if not f[0].endswith(".png")], stage, say)
         if parts_pics or plots:
             say(f"drawing {len(parts_pics) + len(plots)} pictures")
         for w in workers:
-            w.join()
-        _replace_dir(stage, out_dir)
+            written.update(w.result())
     except BaseException:
-        shutil.rmtree(stage, ignore_errors=True)
+        for w in workers:
+            w.kill()  # before the staging folder goes: no worker may write into it after
         raise
-    return out_dir
+    checkpoint()
+    say(f"putting {len(written)} files in place")
+    folder.commit(written)
+    return folder.path
 
 
-def _write(files, stage: Path, subfolder: str, say) -> None:
+def _write(files, stage: Path, say) -> dict[str, Entry]:
+    written = {}
     for name, make in files:
-        say(f"writing {name}")
-        path = stage / name[len(subfolder):]
+        if say:
+            say(f"writing {name}")
+        path = stage / name
         path.parent.mkdir(parents=True, exist_ok=True)
         data = make()
-        path.write_bytes(data if isinstance(data, bytes) else data.encode("utf-8"))
+        data = data if isinstance(data, bytes) else data.encode("utf-8")
+        assert_sound_file(name, data)
+        try:
+            path.write_bytes(data)
+        except OSError as exc:
+            raise OutputError(stage.parent.parent, f"cannot write {name}: {exc.strerror or exc}; nothing was "
+                              "changed") from None
+        written[name] = Entry.of(data)
+    return written
 
 
 def _files(result: "BuildResult"):
@@ -133,13 +141,3 @@ def _files(result: "BuildResult"):
     yield "wheel.png", Picture(lambda: wheel_scene(result, preview()))
     yield "bracket.png", Picture(lambda: bracket_scene(result, preview()))
 
-
-def _replace_dir(stage: Path, target: Path) -> None:
-    os.chmod(stage, 0o755)
-    if target.exists():
-        old = target.with_name(f".{target.name}.old-{os.getpid()}")
-        os.rename(target, old)
-        os.rename(stage, target)
-        shutil.rmtree(old, ignore_errors=True)
-    else:
-        os.rename(stage, target)

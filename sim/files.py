@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import json
 from typing import TYPE_CHECKING, Callable, Iterator
 
@@ -28,18 +29,20 @@ def sim_files(result: "BuildResult") -> Iterator[tuple[str, Callable[[], bytes |
     from .sdf import base_sdf
     from .urdf import base_urdf
 
-    model = collision_model(result)
-    d = base_description(result, model)
+    # made on first use, so that listing the files costs nothing
+    model = functools.cache(lambda: collision_model(result))
+    desc = functools.cache(lambda: base_description(result, model()))
     load = result.spec.base.robot_mass / 3
-    for kind, c in model.rollers.items():
-        yield f"sim/meshes/roller_{kind}_hull.stl", (lambda c=c, k=kind: stl_bytes(c.hull_m, f"roller_{k}_hull m"))
-        yield f"sim/meshes/roller_{kind}_hull.obj", (lambda c=c: _obj(c.hull_m))
-    yield "sim/meshes/wheel_hub_visual.stl", lambda: stl_bytes(model.hub_visual_m, "wheel_hub_visual m")
-    yield "sim/wheel.json", lambda: json.dumps(wheel_json(result, model), indent=2) + "\n"
-    yield "sim/base.xml", lambda: base_mjcf(d)
-    yield "sim/scene.xml", lambda: scene_mjcf(d)
-    yield "sim/wheel_rig.xml", lambda: wheel_test_rig_mjcf(d, load)
-    yield "sim/base.urdf", lambda: base_urdf(d)
-    yield "sim/base.sdf", lambda: base_sdf(d)
-    yield "sim/omni_wheel_drive_controller.yaml", lambda: ros_controller_yaml(d)
-    yield "sim/README.md", lambda: sim_readme(d, result)
+    for kind in ("big", "small"):
+        yield f"sim/meshes/roller_{kind}_hull.stl", (lambda k=kind: stl_bytes(model().rollers[k].hull_m,
+                                                                             f"roller_{k}_hull m"))
+        yield f"sim/meshes/roller_{kind}_hull.obj", (lambda k=kind: _obj(model().rollers[k].hull_m))
+    yield "sim/meshes/wheel_hub_visual.stl", lambda: stl_bytes(model().hub_visual_m, "wheel_hub_visual m")
+    yield "sim/wheel.json", lambda: json.dumps(wheel_json(result, model()), indent=2) + "\n"
+    yield "sim/base.xml", lambda: base_mjcf(desc())
+    yield "sim/scene.xml", lambda: scene_mjcf(desc())
+    yield "sim/wheel_rig.xml", lambda: wheel_test_rig_mjcf(desc(), load)
+    yield "sim/base.urdf", lambda: base_urdf(desc())
+    yield "sim/base.sdf", lambda: base_sdf(desc())
+    yield "sim/omni_wheel_drive_controller.yaml", lambda: ros_controller_yaml(desc())
+    yield "sim/README.md", lambda: sim_readme(desc(), result)

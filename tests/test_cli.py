@@ -91,15 +91,16 @@ def test_bad_spec_file_exits_2(tmp_path):
     assert r.returncode == 2 and "--spec" in r.stderr
 
 
-def test_existing_output_is_kept_on_failure_and_replaced_on_success(tmp_path):
+def test_an_own_output_folder_is_kept_on_failure_and_replaced_on_success(tmp_path):
     out = tmp_path / "o"
-    out.mkdir()
-    (out / "old.txt").write_text("old")
-    assert main(["build", "--quiet", "--out", str(out), "--set", "wheel.pairs=1"]) == 2
-    assert (out / "old.txt").read_text() == "old"
     assert main(["build", "--quiet", "--out", str(out), "--set", "mesh.tolerance=0.05"]) == 0
-    assert not (out / "old.txt").exists() and (out / "layout.json").exists()
+    before = {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    assert main(["build", "--quiet", "--out", str(out), "--set", "bracket.thickness=1"]) == 2  # a design error
+    assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
+    assert main(["build", "--quiet", "--out", str(out), "--set", "mesh.tolerance=0.04"]) == 0
+    assert (out / "parts" / "roller_big.stl").read_bytes() != before[out / "parts" / "roller_big.stl"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["o"]
+    assert sorted(p.name for p in (out / ".omniwheel").iterdir()) == ["manifest.json"]
 
 
 def test_spec_prints_toml_that_loads_back(tmp_path):

@@ -45,8 +45,14 @@ def test_toml_file_and_overrides(tmp_path):
     (["wheel.diameter=true"], "wheel.diameter", "number"),
     (["wheel.pairs=7.5"], "wheel.pairs", "whole number"),
     (["wheel.pairs=2"], "wheel.pairs", ">= 3"),
-    (["wheel.diameter=-300"], "wheel.diameter", "> 0"),
-    (["rollers.big.length=0"], "rollers.big.length", "> 0"),
+    (["wheel.diameter=-300"], "wheel.diameter", ">= 10"),
+    (["rollers.big.length=0"], "rollers.big.length", ">= 1"),
+    (["wheel.cover=1e-9"], "wheel.cover", "0 or >= 0.05"),
+    (["axle.diameter=1e-300"], "axle.diameter", ">= 1"),
+    (["hub.plate_thickness=1e-100"], "hub.plate_thickness", ">= 0.05"),
+    (["wheel.diameter=" + "9" * 400], "wheel.diameter", "at most 40 digits"),
+    (["wheel.diameter=" + "9" * 39], "wheel.diameter", "<= 10000"),
+    (["wheel.pairs=" + "9" * 39], "wheel.pairs", "<= 60"),
     (["wheel.diameter=nan"], "wheel.diameter", "finite"),
     (["wheel.diameter=inf"], "wheel.diameter", "finite"),
     (["wheel.diameter=1e300"], "wheel.diameter", "<="),
@@ -92,7 +98,7 @@ def test_bad_toml_files(tmp_path):
         read_toml(tmp_path / "missing.toml")
     binary = tmp_path / "bin.toml"
     binary.write_bytes(b"\xff\xfe\x00\x01")
-    with pytest.raises(SpecError, match="cannot be read"):
+    with pytest.raises(SpecError, match="not UTF-8"):
         read_toml(binary)
     deep = tmp_path / "deep.toml"
     deep.write_text("[wheel.a.b.c.d.e.f]\nx = 1\n")

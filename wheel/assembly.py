@@ -122,6 +122,18 @@ def roller_bodies(layout: Layout, rollers: dict[str, RollerSolids]) -> tuple[Bod
                       frozenset({f"axle_{r.index:02d}"})) for r in layout.rollers)
 
 
+def ring_assembly(layout: Layout, parts: list[Part], rollers: tuple[Body, ...]) -> Assembly:
+    """The rollers alone, placed: what a report can still measure of a design
+    that leaves no room for brackets."""
+    by_name = {p.name: p for p in parts}
+    placements = []
+    for r in layout.rollers:
+        for name in (f"roller_{r.kind}", f"roller_{r.kind}_cover"):
+            if name in by_name:
+                placements.append(Placement(f"{name}_{r.index:02d}", by_name[name], r.pose(), f"roller_{r.index:02d}"))
+    return Assembly(layout=layout, parts=tuple(parts), placements=tuple(placements), bodies=tuple(rollers))
+
+
 def build_assembly(layout: Layout, parts: list[Part], rollers: tuple[Body, ...]) -> Assembly:
     """Place every part; `rollers` are the ring's bodies from `roller_bodies`."""
     by_name = {p.name: p for p in parts}

@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
+import stat
 import tomllib
 from dataclasses import dataclass, field, fields, is_dataclass
 from pathlib import Path
@@ -31,8 +33,11 @@ class Bound:
     lo_open: bool = False
     hi: float | None = None
     hi_open: bool = False
+    zero: bool = False  # 0 is allowed too, meaning "none" (no cover, no cup, a sharp edge)
 
     def admits(self, v: float) -> bool:
+        if self.zero and v == 0:
+            return True
         if self.lo is not None and (v <= self.lo if self.lo_open else v < self.lo):
             return False
         if self.hi is not None and (v >= self.hi if self.hi_open else v > self.hi):
@@ -45,12 +50,23 @@ class Bound:
             parts.append(f"{'>' if self.lo_open else '>='} {self.lo:g}")
         if self.hi is not None:
             parts.append(f"{'<' if self.hi_open else '<='} {self.hi:g}")
-        return " and ".join(parts)
+        text = " and ".join(parts)
+        return f"0 or {text}" if self.zero else text
 
 
 POSITIVE = Bound(lo=0.0, lo_open=True, hi=1e5)
 MIN_RIM = 1.0  # mm of metal a turned end face keeps round a cup or a bore
 NON_NEGATIVE = Bound(lo=0.0, hi=1e5)
+# The thinnest feature a part may have (a sleeve, a plate, a fillet, a hole), in
+# mm: far below anything a shop makes, yet far above what a mesh file holds round
+# a wheel of this size, so that no part is ever written empty or flat.
+MIN_FEATURE = 0.05
+FEATURE = Bound(lo=MIN_FEATURE, hi=1e5)
+FEATURE_OR_NONE = Bound(lo=MIN_FEATURE, hi=1e5, zero=True)
+MIN_SIZE = 1.0  # mm: the least diameter or length of a roller, an axle, a bore
+SIZE = Bound(lo=MIN_SIZE, hi=1e5)
+DENSITY = Bound(lo=0.01, hi=25.0)  # g/cm3: from foams to the densest metals
+SPEED_RPM = Bound(lo=0.01, hi=1e4)
 
 
 def param(default: Any, doc: str, unit: str = "mm", bound: Bound | None = POSITIVE) -> Any:
@@ -59,60 +75,65 @@ def param(default: Any, doc: str, unit: str = "mm", bound: Bound | None = POSITI
 
 @dataclass(frozen=True)
 class WheelSpec:
-    diameter: float = param(300.0, "outer diameter of the running surface, cover included")
-    width: float = param(46.0, "axial width of the wheel")
-    cover: float = param(0.8, "thickness of the adherent plastic cover on every roller", bound=Bound(lo=0.0, hi=5.0))
+    diameter: float = param(300.0, "outer diameter of the running surface, cover included",
+                            bound=Bound(lo=10.0, hi=1e4))
+    width: float = param(46.0, "axial width of the wheel", bound=SIZE)
+    cover: float = param(0.8, "thickness of the adherent plastic cover on every roller (0: none)",
+                         bound=Bound(lo=MIN_FEATURE, hi=5.0, zero=True))
     pairs: int = param(7, "number of big + small roller pairs", unit="", bound=Bound(lo=3, hi=60))
 
 
 @dataclass(frozen=True)
 class BigRollerSpec:
-    diameter: float = param(44.48, "largest diameter of the metal barrel")
-    length: float = param(67.5, "length of the roller between its end planes")
-    cup_radius: float = param(16.75, "radius of the recess at each end that houses the small roller's end")
-    cup_depth: float = param(15.5, "depth of that recess (0: no cup)", bound=NON_NEGATIVE)
+    diameter: float = param(44.48, "largest diameter of the metal barrel", bound=SIZE)
+    length: float = param(67.5, "length of the roller between its end planes", bound=SIZE)
+    cup_radius: float = param(16.75, "radius of the recess at each end that houses the small roller's end",
+                              bound=SIZE)
+    cup_depth: float = param(15.5, "depth of that recess (0: no cup)", bound=FEATURE_OR_NONE)
 
 
 @dataclass(frozen=True)
 class SmallRollerSpec:
-    diameter: float = param(26.52, "largest diameter of the metal barrel")
-    length: float = param(60.5, "length of the roller between its end planes")
+    diameter: float = param(26.52, "largest diameter of the metal barrel", bound=SIZE)
+    length: float = param(60.5, "length of the roller between its end planes", bound=SIZE)
 
 
 @dataclass(frozen=True)
 class RollersSpec:
     big: BigRollerSpec = field(default_factory=BigRollerSpec)
     small: SmallRollerSpec = field(default_factory=SmallRollerSpec)
-    edge_fillet: float = param(0.5, "radius of the fillet on every roller's end edges (0: sharp)", bound=NON_NEGATIVE)
+    edge_fillet: float = param(0.5, "radius of the fillet on every roller's end edges (0: sharp)",
+                               bound=FEATURE_OR_NONE)
 
 
 @dataclass(frozen=True)
 class AxleSpec:
-    diameter: float = param(5.0, "diameter of the roller axles and of the rollers' bores")
+    diameter: float = param(5.0, "diameter of the roller axles and of the rollers' bores", bound=SIZE)
 
 
 @dataclass(frozen=True)
 class BracketSpec:
-    thickness: float = param(8.0, "thickness of the laser-cut roller bracket plate")
-    clearance: float = param(0.5, "least running clearance between a rotating and a fixed part")
-    engagement: float = param(6.0, "depth an axle end enters its seat in the bracket")
-    wall: float = param(1.5, "least metal round an axle seat")
-    base_length: float = param(22.0, "radial length of the bracket base clamped between the hub plates")
-    base_width: float = param(16.0, "width of the bracket base")
+    thickness: float = param(8.0, "thickness of the laser-cut roller bracket plate", bound=SIZE)
+    clearance: float = param(0.5, "least running clearance between a rotating and a fixed part", bound=FEATURE)
+    engagement: float = param(6.0, "depth an axle end enters its seat in the bracket", bound=FEATURE)
+    wall: float = param(1.5, "least metal round an axle seat", bound=FEATURE)
+    base_length: float = param(22.0, "radial length of the bracket base clamped between the hub plates", bound=SIZE)
+    base_width: float = param(16.0, "width of the bracket base", bound=SIZE)
 
 
 @dataclass(frozen=True)
 class HubSpec:
-    plate_thickness: float = param(3.0, "thickness of each of the two hub side plates")
-    bore_diameter: float = param(12.0, "motor shaft bore at the hub centre")
-    bolt_diameter: float = param(4.5, "clearance hole of the bolts through hub plates and bracket bases (M4)")
+    plate_thickness: float = param(3.0, "thickness of each of the two hub side plates", bound=FEATURE)
+    bore_diameter: float = param(12.0, "motor shaft bore at the hub centre", bound=SIZE)
+    bolt_diameter: float = param(4.5, "clearance hole of the bolts through hub plates and bracket bases (M4)",
+                                 bound=SIZE)
 
 
 @dataclass(frozen=True)
 class MaterialsSpec:
-    aluminium_density: float = param(2.70, "rollers, brackets and hub plates", unit="g/cm3")
-    cover_density: float = param(1.20, "roller cover (polyurethane)", unit="g/cm3")
-    axle_density: float = param(7.90, "axles (stainless steel)", unit="g/cm3")
+    aluminium_density: float = param(2.70, "rollers, brackets and hub plates", unit="g/cm3", bound=DENSITY)
+    cover_density: float = param(1.20, "roller cover (polyurethane)", unit="g/cm3", bound=DENSITY)
+    axle_density: float = param(7.90, "axles (stainless steel)", unit="g/cm3", bound=DENSITY)
 
 
 @dataclass(frozen=True)
@@ -124,7 +145,7 @@ class ChecksSpec:
     max_lateral_offset: float = param(0.01, "largest sideways excursion of the contact from the mid-plane",
                                       bound=NON_NEGATIVE)
     wheel_speed_rpm: float = param(45.0, "wheel speed the vibration is reported at (the paper's 62 % PWM)",
-                                   unit="rpm")
+                                   unit="rpm", bound=SPEED_RPM)
     trace_step_deg: float = param(0.01, "angular step of the contact trace", unit="deg", bound=Bound(lo=1e-4, hi=1.0))
 
 
@@ -140,8 +161,9 @@ class TolerancesSpec:
 @dataclass(frozen=True)
 class BaseSpec:
     radius: float = param(220.0, "robot centre to each wheel centre (the paper's R)")
-    robot_mass: float = param(35.0, "mass of the whole robot, three wheels included", unit="kg")
-    com_height: float = param(150.0, "height of the robot's centre of mass above the floor")
+    robot_mass: float = param(35.0, "mass of the whole robot, three wheels included", unit="kg",
+                              bound=Bound(lo=0.1, hi=1e4))
+    com_height: float = param(150.0, "height of the robot's centre of mass above the floor", bound=SIZE)
 
 
 @dataclass(frozen=True)
@@ -150,7 +172,8 @@ class SimSpec:
                                   bound=Bound(lo=1e-3, hi=5.0))
     max_hull_vertices: int = param(0, "cap on a roller hull's vertices for engines that limit them (0: none)",
                                    unit="", bound=Bound(lo=0, hi=100000))
-    friction: float = param(1.0, "sliding friction of a roller's cover on the floor", unit="")
+    friction: float = param(1.0, "sliding friction of a roller's cover on the floor", unit="",
+                            bound=Bound(lo=0.01, hi=10.0))
 
 
 @dataclass(frozen=True)
@@ -211,18 +234,83 @@ def load_spec(path: str | Path | None = None, overrides: list[str] | tuple[str, 
     return spec_from_dict(data)
 
 
+MAX_SPEC_BYTES = 1 << 20  # a spec is a page of text; anything larger is not one
+MAX_KEY_PARTS = 8  # the deepest key is three parts (rollers.big.length)
+MAX_KEY_CHARS = 100
+MAX_VALUE_CHARS = 200
+MAX_DIGITS = 40  # no number a spec holds needs more digits than this
+
+
 def read_toml(path: str | Path) -> dict[str, Any]:
-    p = Path(path)
+    """The tables of a TOML spec file, refusing anything that is not a small text
+    file before it is parsed: a device, a pipe, a folder, a huge file, a key
+    nested so deep or a number so long that the parser itself would choke."""
+    name = str(path)
     try:
-        text = p.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SpecError("--spec", str(path), f"cannot be read ({exc.__class__.__name__}: {getattr(exc, 'strerror', None) or exc})") from None
+        fd = os.open(name, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
+    except OSError as exc:
+        raise SpecError("--spec", name, f"cannot be read ({exc.strerror or exc})") from None
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            raise SpecError("--spec", name, "is not a regular file")
+        if st.st_size > MAX_SPEC_BYTES:
+            raise SpecError("--spec", name, f"is {st.st_size} bytes; a spec file must be at most "
+                                           f"{MAX_SPEC_BYTES} bytes (1 MiB)")
+        with os.fdopen(os.dup(fd), "rb") as f:
+            raw = f.read(MAX_SPEC_BYTES + 1)
+    except OSError as exc:
+        raise SpecError("--spec", name, f"cannot be read ({exc.strerror or exc})") from None
+    finally:
+        os.close(fd)
+    if len(raw) > MAX_SPEC_BYTES:
+        raise SpecError("--spec", name, f"grew past {MAX_SPEC_BYTES} bytes while it was read")
+    try:
+        text = raw.decode("utf-8-sig")  # a byte-order mark is harmless
+    except UnicodeDecodeError as exc:
+        raise SpecError("--spec", name, f"is not UTF-8 text (byte {exc.start})") from None
+    _prescan(text, name)
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise SpecError("--spec", str(path), f"is not valid TOML ({exc})") from None
-    except RecursionError:
-        raise SpecError("--spec", str(path), "is nested too deeply to be a spec") from None
+        raise SpecError("--spec", name, f"is not valid TOML ({exc})") from None
+    except (RecursionError, MemoryError):
+        raise SpecError("--spec", name, "is nested too deeply to be a spec") from None
+    except ValueError as exc:  # e.g. a number past the interpreter's digit limit
+        raise SpecError("--spec", name, f"holds a value no spec can hold ({exc})") from None
+
+
+def _prescan(text: str, name: str) -> None:
+    """Refuse, in one linear pass, the two inputs the TOML parser handles badly:
+    dotted keys of thousands of parts (its memory grows with their square) and
+    integers of thousands of digits.  Named by the key on that line."""
+    table = ""
+    for number, line in enumerate(text.splitlines(), 1):
+        stripped = line.strip()
+        if stripped.startswith("[") and not stripped.startswith("[["):
+            header = stripped.strip("[]").split("#")[0].strip()
+            if header.count(".") < MAX_KEY_PARTS:
+                table = header
+        dots = run = longest = 0
+        quote = ""
+        for i, ch in enumerate(line):
+            if quote:
+                quote = "" if ch == quote else quote
+            elif ch in "\"'":
+                quote = ch
+            elif ch == "#":
+                break
+            elif ch == "." and not (0 < i < len(line) - 1 and line[i - 1].isdigit() and line[i + 1].isdigit()):
+                dots += 1
+            run = run + 1 if ch.isdigit() else 0
+            longest = max(longest, run)
+        key = stripped.split("=")[0].strip(" []")
+        where = f"{table}.{key}" if table and "=" in stripped else key
+        if dots >= MAX_KEY_PARTS:
+            raise SpecError(where, f"line {number}", f"a key has at most {MAX_KEY_PARTS} dotted parts")
+        if longest > MAX_DIGITS:
+            raise SpecError(where, f"a number of {longest} digits (line {number})",
+                            f"must be a number of at most {MAX_DIGITS} digits")
 
 
 def parse_override(item: str) -> tuple[str, Any]:
@@ -232,16 +320,28 @@ def parse_override(item: str) -> tuple[str, Any]:
     key = key.strip()
     if not sep or not key:
         raise SpecError("--set", item, "must be KEY=VALUE with a dotted key, e.g. rollers.big.length=67.5")
+    if len(key) > MAX_KEY_CHARS or key.count(".") >= MAX_KEY_PARTS:
+        raise SpecError("--set", item, f"the key must have at most {MAX_KEY_PARTS} dotted parts "
+                                       f"and {MAX_KEY_CHARS} characters")
+    if any(not part.strip() for part in key.split(".")):
+        raise SpecError("--set", item, "the key has an empty part; write it like rollers.big.length")
     raw = raw.strip()
+    digits = raw.lstrip("+-").replace("_", "")
+    if digits.isdigit() and len(digits) > MAX_DIGITS:
+        raise SpecError(key, f"a number of {len(digits)} digits", f"must be a number of at most {MAX_DIGITS} digits")
+    if len(raw) > MAX_VALUE_CHARS:
+        raise SpecError(key, raw, f"a value has at most {MAX_VALUE_CHARS} characters")
     try:
         value = tomllib.loads(f"v = {raw}")["v"]
     except tomllib.TOMLDecodeError:
         value = raw
+    except (RecursionError, MemoryError, ValueError):
+        raise SpecError(key, raw, "is not a value a spec can hold") from None
     return key, value
 
 
 def _assign(data: dict[str, Any], key: str, value: Any) -> None:
-    names = key.split(".")
+    names = [n.strip() for n in key.split(".")]
     node = data
     for i, name in enumerate(names[:-1]):
         child = node.setdefault(name, {})
@@ -276,9 +376,14 @@ def _coerce(key: str, value: Any, kind: type, bound: Bound | None) -> Any:
     if kind is float:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise SpecError(key, value, f"must be a number ({bound.describe()})" if bound else "must be a number")
+        if isinstance(value, int) and bound is not None and not bound.admits(value):
+            raise SpecError(key, value, f"must be {bound.describe()}")  # before float() can overflow
+        try:
+            value = float(value)
+        except OverflowError:
+            raise SpecError(key, value, "must be a number a float can hold") from None
         if not math.isfinite(value):
             raise SpecError(key, value, "must be a finite number")
-        value = float(value)
     elif kind is int:
         if isinstance(value, bool) or not isinstance(value, int):
             raise SpecError(key, value, f"must be a whole number ({bound.describe()})" if bound else "must be a whole number")

@@ -1,0 +1,564 @@
+"""Output folders: the program deletes or replaces only what it wrote itself.
+
+Every folder the program writes holds `.omniwheel/manifest.json`, the size and
+SHA-256 of each file it wrote there.  A run may use a folder that does not
+exist, is empty, or holds nothing but files its manifest lists, unchanged;
+anything else (a user's file, a file changed since, a symbolic link, another
+file system mounted inside) makes it refuse before any work, touching nothing.
+
+A run holds an advisory lock on the folder from before its build until its
+files are in place, so two runs never write one folder at once.  Files are
+made in a staging folder inside `.omniwheel/` and moved into place by rename,
+with interrupts held, after a manifest that lists both the old and the new
+files: an interrupted or killed run leaves the folder as it was or complete,
+and a staging folder that a killed run left is removed by the next run.  Every
+deletion goes through file descriptors opened without following symbolic
+links and is confined to the folder's own file system.
+"""
+
+from __future__ import annotations
+
+import errno
+import fcntl
+import hashlib
+import json
+import os
+import stat
+import time
+from dataclasses import dataclass, field
+from pathlib import Path, PurePosixPath
+from typing import Callable
+
+from .errors import OutputError, printable
+from .interrupts import deferred
+
+META = ".omniwheel"
+MANIFEST = "manifest.json"
+LOCK = "lock"
+STAGE = "stage-"
+FORMAT = 1
+MAX_MANIFEST_BYTES = 16 << 20
+SHOWN_ENTRIES = 4
+
+Scope = Callable[[str], bool]  # which of a folder's files a command writes (relative POSIX paths)
+
+
+def everything(_rel: str) -> bool:
+    return True
+
+
+@dataclass(frozen=True)
+class Entry:
+    size: int
+    sha256: str
+
+    @classmethod
+    def of(cls, data: bytes) -> "Entry":
+        return cls(len(data), hashlib.sha256(data).hexdigest())
+
+
+@dataclass
+class Manifest:
+    files: dict[str, Entry] = field(default_factory=dict)
+    pending: dict[str, Entry] = field(default_factory=dict)  # a commit under way: these may be present too
+
+    def owns(self, rel: str) -> tuple[Entry, ...]:
+        return tuple(e for e in (self.files.get(rel), self.pending.get(rel)) if e is not None)
+
+    def folders(self) -> set[str]:
+        out = set()
+        for rel in (*self.files, *self.pending):
+            parts = rel.split("/")[:-1]
+            out.update("/".join(parts[: i + 1]) for i in range(len(parts)))
+        return out
+
+    def to_json(self) -> bytes:
+        doc = {"program": "omniwheel", "format": FORMAT,
+               "note": "the files omniwheel wrote in this folder; it replaces or deletes nothing else",
+               "files": {k: vars(v) for k, v in sorted(self.files.items())}}
+        if self.pending:
+            doc["pending"] = {k: vars(v) for k, v in sorted(self.pending.items())}
+        return (json.dumps(doc, indent=1) + "\n").encode()
+
+    @classmethod
+    def from_json(cls, data: bytes) -> "Manifest | None":
+        """The manifest, or None when it is not one this program wrote."""
+        try:
+            doc = json.loads(data)
+            if doc.get("program") != "omniwheel" or doc.get("format") != FORMAT:
+                return None
+            tables = [{_checked_rel(k): Entry(int(v["size"]), str(v["sha256"])) for k, v in doc.get(t, {}).items()}
+                      for t in ("files", "pending")]
+        except (ValueError, TypeError, KeyError, AttributeError):
+            return None
+        return cls(*tables)
+
+
+def _checked_rel(rel: str) -> str:
+    p = PurePosixPath(rel)
+    if (not rel or p.is_absolute() or any(part in ("", ".", "..") for part in rel.split("/"))
+            or p.parts[0] == META or "\0" in rel):
+        raise ValueError(rel)
+    return rel
+
+
+class OutputFolder:
+    """An output folder held for one run: checked, locked, staged, committed, released.
+
+    Use as a context manager around the build and the writing:
+
+        with OutputFolder.open("out") as folder:
+            stage = folder.stage()
+            ... write files under stage ...
+            folder.commit(written)
+    """
+
+    def __init__(self, given: str, target: Path, scope: Scope, created: list[Path]):
+        self.given = given  # as the user wrote it, for messages
+        self.path = target  # the real path of the folder
+        self.scope = scope
+        self._created = created  # folders this run made, outermost first
+        self._fd = -1
+        self._meta_fd = -1
+        self._lock_fd = -1
+        self._made_meta = False
+        self._stage: str | None = None
+        self.committed = False
+        self.manifest = Manifest()
+
+    # --- opening -----------------------------------------------------------
+
+    @classmethod
+    def open(cls, given: str | os.PathLike, scope: Scope = everything) -> "OutputFolder":
+        """Check, create if missing, and lock the folder; refuse with an `OutputError` before any work."""
+        text = os.fspath(given)
+        if isinstance(text, bytes):
+            text = os.fsdecode(text)
+        if not text.strip():
+            raise OutputError(text, "must name a folder (it is empty)")
+        if "\0" in text:
+            raise OutputError(text, "holds a NUL character")
+        try:
+            target = Path(os.path.realpath(text))
+        except (OSError, ValueError) as exc:
+            raise OutputError(text, _why(exc)) from None
+        created = _make_folders(text, target)
+        folder = cls(text, target, scope, created)
+        try:
+            folder._open()
+        except BaseException:
+            folder._release(remove_created=True)
+            raise
+        return folder
+
+    def _open(self) -> None:
+        try:
+            self._fd = os.open(self.path, os.O_RDONLY | os.O_DIRECTORY | os.O_CLOEXEC)
+        except OSError as exc:
+            raise OutputError(self.given, _why(exc)) from None
+        self._dev = os.fstat(self._fd).st_dev
+        try:
+            self._refuse_busy()
+            self._refuse_foreign(self._read_manifest())  # before the folder is touched at all
+            try:
+                os.mkdir(META, 0o755, dir_fd=self._fd)
+                self._made_meta = True
+            except FileExistsError:
+                pass
+            self._meta_fd = _open_dir(self._fd, META, self._dev)
+            self._lock()
+            # under the lock: what another run may have changed meanwhile
+            self.manifest = self._read_manifest()
+            self._refuse_foreign(self.manifest)
+            self._remove_stale_stages()
+        except OSError as exc:
+            raise OutputError(self.given, _why(exc)) from None
+
+    def _refuse_busy(self) -> None:
+        """Refuse a folder another run holds, without creating anything in it."""
+        try:
+            meta = _open_dir(self._fd, META, self._dev)
+        except OSError:
+            return
+        try:
+            fd = os.open(LOCK, os.O_RDONLY | os.O_NOFOLLOW | os.O_CLOEXEC, dir_fd=meta)
+        except OSError:
+            return
+        finally:
+            os.close(meta)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+        except BlockingIOError:
+            self._busy(fd)
+        finally:
+            os.close(fd)
+
+    def _busy(self, fd: int) -> None:
+        holder = os.pread(fd, 32, 0).decode("ascii", "replace").strip()
+        raise OutputError(self.given, f"another omniwheel run{f' (pid {holder})' if holder.isdigit() else ''}"
+                          " is writing this folder; wait for it to end or choose another folder")
+
+    def _lock(self) -> None:
+        for _ in range(8):
+            fd = os.open(LOCK, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW | os.O_CLOEXEC, 0o644, dir_fd=self._meta_fd)
+            if not _flock(fd):
+                try:
+                    self._busy(fd)
+                finally:
+                    os.close(fd)
+            try:  # the lock file may have been removed by the run that held it: lock the one in place
+                same = os.fstat(fd).st_ino == os.stat(LOCK, dir_fd=self._meta_fd, follow_symlinks=False).st_ino
+            except FileNotFoundError:
+                same = False
+            if same:
+                os.ftruncate(fd, 0)
+                os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+                self._lock_fd = fd
+                return
+            os.close(fd)
+        raise OutputError(self.given, "its lock keeps changing hands; try again")
+
+    # --- what is whose --------------------------------------------------------
+
+    def _read_manifest(self) -> Manifest:
+        try:
+            meta = _open_dir(self._fd, META, self._dev)
+        except FileNotFoundError:
+            return Manifest()
+        except OSError:
+            return Manifest(files={}, pending={})  # not ours to read: the scan names it
+        try:
+            fd = os.open(MANIFEST, os.O_RDONLY | os.O_NOFOLLOW | os.O_CLOEXEC, dir_fd=meta)
+        except OSError:
+            return Manifest()
+        finally:
+            os.close(meta)
+        try:
+            if not stat.S_ISREG(os.fstat(fd).st_mode):
+                return Manifest()
+            data = os.read(fd, MAX_MANIFEST_BYTES + 1)
+        finally:
+            os.close(fd)
+        return Manifest.from_json(data) or Manifest()
+
+    def foreign(self, manifest: Manifest) -> list[str]:
+        """Every entry of the folder that this program did not write, as a user would name it."""
+        found: list[str] = []
+        _scan(self._fd, "", manifest, manifest.folders(), self._dev, found)
+        return found
+
+    def _refuse_foreign(self, manifest: Manifest) -> None:
+        found = self.foreign(manifest)
+        if not found:
+            return
+        shown = ", ".join(found[:SHOWN_ENTRIES])
+        more = f" and {len(found) - SHOWN_ENTRIES} more" if len(found) > SHOWN_ENTRIES else ""
+        hint = ""
+        if not manifest.files and not manifest.pending and ({"layout.json", "report.json"} & set(found)):
+            hint = " (an older omniwheel wrote no manifest: move or delete that folder yourself)"
+        raise OutputError(self.given, f"holds what omniwheel did not write: {shown}{more}{hint}; "
+                          "nothing was changed. Give a new or empty folder, or one omniwheel wrote")
+
+    def _remove_stale_stages(self) -> None:
+        for entry in os.scandir(self._meta_fd):
+            if entry.name.startswith(STAGE) and entry.is_dir(follow_symlinks=False):
+                _remove_tree(self._meta_fd, entry.name, self._dev)
+
+    # --- staging and commit ----------------------------------------------------
+
+    def stage(self) -> Path:
+        """A fresh staging folder inside the output folder (same file system), for the new files."""
+        if self._stage is None:
+            name = f"{STAGE}{os.getpid()}-{os.urandom(4).hex()}"
+            os.mkdir(name, 0o755, dir_fd=self._meta_fd)
+            self._stage = name
+        return self.path / META / self._stage
+
+    def commit(self, written: dict[str, Entry]) -> None:
+        """Put the staged files in place and drop this command's files that the
+        new run did not write again; the manifest stays true at every step."""
+        if self._stage is None:
+            raise RuntimeError("nothing staged")
+        for rel in written:
+            _checked_rel(rel)
+            if not self.scope(rel):
+                raise RuntimeError(f"{rel} is outside this command's files")
+        with deferred():
+            # whatever appeared while the build ran is the user's, and stops the commit
+            self.manifest = self._read_manifest()
+            self._refuse_foreign(self.manifest)
+            old = self.manifest
+            self._write_manifest(Manifest(files=dict(old.files), pending=dict(written)))
+            stage_fd = _open_dir(self._meta_fd, self._stage, self._dev)
+            try:
+                for rel in sorted(written):
+                    src = _open_parent(stage_fd, rel, self._dev, create=False)
+                    dst = _open_parent(self._fd, rel, self._dev, create=True)
+                    try:
+                        os.replace(rel.rsplit("/", 1)[-1], rel.rsplit("/", 1)[-1], src_dir_fd=src, dst_dir_fd=dst)
+                    finally:
+                        os.close(src)
+                        os.close(dst)
+            finally:
+                os.close(stage_fd)
+            dropped = [rel for rel in old.files if self.scope(rel) and rel not in written]
+            for rel in dropped:
+                _remove_file(self._fd, rel, self._dev)
+            files = {k: v for k, v in old.files.items() if not self.scope(k)}
+            files.update(written)
+            self._write_manifest(Manifest(files=files))
+            self.manifest = Manifest(files=files)
+            for rel in sorted(dropped, key=lambda r: -r.count("/")):
+                _remove_empty_parents(self._fd, rel, self.manifest.folders())
+            _remove_tree(self._meta_fd, self._stage, self._dev)
+            self._stage = None
+            self.committed = True
+
+    def _write_manifest(self, manifest: Manifest) -> None:
+        tmp = f"{MANIFEST}.tmp"
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_NOFOLLOW | os.O_CLOEXEC, 0o644,
+                     dir_fd=self._meta_fd)
+        try:
+            data = manifest.to_json()
+            view = memoryview(data)
+            while view:
+                view = view[os.write(fd, view):]
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+        os.replace(tmp, MANIFEST, src_dir_fd=self._meta_fd, dst_dir_fd=self._meta_fd)
+
+    # --- release -----------------------------------------------------------------
+
+    def __enter__(self) -> "OutputFolder":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Remove the staging folder and the lock; a run that wrote nothing leaves
+        the folder as it found it (a folder it made itself is removed again)."""
+        with deferred(raise_after=False):
+            self._release(remove_created=not self.committed)
+
+    def _release(self, remove_created: bool) -> None:
+        if self._meta_fd >= 0:
+            if self._stage is not None:
+                _ignore(_remove_tree, self._meta_fd, self._stage, self._dev)
+                self._stage = None
+            if self._lock_fd >= 0:
+                _ignore(os.unlink, LOCK, dir_fd=self._meta_fd)  # while still holding it
+            if self._made_meta and not self.committed:
+                _ignore(os.unlink, f"{MANIFEST}.tmp", dir_fd=self._meta_fd)
+            os.close(self._meta_fd)
+            self._meta_fd = -1
+            if self._made_meta and not self.committed:
+                _ignore(os.rmdir, META, dir_fd=self._fd)
+        if self._lock_fd >= 0:
+            os.close(self._lock_fd)
+            self._lock_fd = -1
+        if self._fd >= 0:
+            os.close(self._fd)
+            self._fd = -1
+        if remove_created:
+            for p in reversed(self._created):
+                _ignore(os.rmdir, p)  # only ever empty: rmdir refuses anything else
+            self._created = []
+
+
+# --- helpers: all by descriptor, never following a link, never leaving the file system
+
+def _why(exc: OSError | ValueError) -> str:
+    if isinstance(exc, OSError):
+        reasons = {errno.EROFS: "is on a read-only file system", errno.EACCES: "may not be written (permission denied)",
+                   errno.EPERM: "may not be written (operation not permitted)", errno.ENAMETOOLONG: "the name is too long",
+                   errno.ELOOP: "runs into a loop of symbolic links", errno.ENOTDIR: "a part of it is a file, not a folder",
+                   errno.ENOSPC: "its file system is full", errno.EDQUOT: "its disk quota is used up"}
+        return reasons.get(exc.errno, exc.strerror or str(exc))
+    return str(exc)
+
+
+def _make_folders(text: str, target: Path) -> list[Path]:
+    """Create the missing folders up to target; name the first problem on the way."""
+    missing: list[Path] = []
+    p = target
+    while True:
+        try:
+            st = os.stat(p)
+        except FileNotFoundError:
+            missing.append(p)
+            if p.parent == p:
+                raise OutputError(text, "has no existing folder above it") from None
+            p = p.parent
+            continue
+        except OSError as exc:
+            raise OutputError(text, _why(exc)) from None
+        if not stat.S_ISDIR(st.st_mode):
+            what = "exists and is not a folder" if p == target else f"{printable(str(p), 40)!s} is a file, not a folder"
+            raise OutputError(text, what)
+        break
+    created: list[Path] = []
+    try:
+        for q in reversed(missing):
+            os.mkdir(q, 0o777)
+            created.append(q)
+    except FileExistsError:
+        pass  # made meanwhile by someone else: the checks that follow decide
+    except OSError as exc:
+        for q in reversed(created):
+            _ignore(os.rmdir, q)
+        raise OutputError(text, _why(exc)) from None
+    return created
+
+
+def _flock(fd: int, tries: int = 10) -> bool:
+    """The exclusive lock, allowing a moment for another run that only looks at it."""
+    for i in range(tries):
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            return True
+        except BlockingIOError:
+            if i + 1 < tries:
+                time.sleep(0.02)
+    return False
+
+
+def _open_dir(parent_fd: int, name: str, dev: int) -> int:
+    fd = os.open(name, os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC, dir_fd=parent_fd)
+    if os.fstat(fd).st_dev != dev:
+        os.close(fd)
+        raise OSError(errno.EXDEV, "another file system", name)
+    return fd
+
+
+def _open_parent(root_fd: int, rel: str, dev: int, create: bool) -> int:
+    """A descriptor of rel's folder, walking down from root_fd one real folder at a time."""
+    fd = os.dup(root_fd)
+    for part in rel.split("/")[:-1]:
+        if create:
+            try:
+                os.mkdir(part, 0o755, dir_fd=fd)
+            except FileExistsError:
+                pass
+        try:
+            child = _open_dir(fd, part, dev)
+        finally:
+            os.close(fd)
+        fd = child
+    return fd
+
+
+def _remove_file(root_fd: int, rel: str, dev: int) -> None:
+    try:
+        parent = _open_parent(root_fd, rel, dev, create=False)
+    except FileNotFoundError:
+        return
+    try:
+        name = rel.rsplit("/", 1)[-1]
+        st = os.stat(name, dir_fd=parent, follow_symlinks=False)
+        if stat.S_ISREG(st.st_mode):
+            os.unlink(name, dir_fd=parent)
+    except FileNotFoundError:
+        pass
+    finally:
+        os.close(parent)
+
+
+def _remove_empty_parents(root_fd: int, rel: str, keep: set[str]) -> None:
+    parts = rel.split("/")[:-1]
+    while parts:
+        folder = "/".join(parts)
+        if folder in keep:
+            return
+        try:
+            os.rmdir(folder, dir_fd=root_fd)
+        except OSError:
+            return
+        parts.pop()
+
+
+def _remove_tree(parent_fd: int, name: str, dev: int) -> None:
+    """Remove a folder this program made (a staging folder), links removed but never followed."""
+    try:
+        fd = _open_dir(parent_fd, name, dev)
+    except FileNotFoundError:
+        return
+    try:
+        for entry in list(os.scandir(fd)):
+            if entry.is_dir(follow_symlinks=False):
+                _remove_tree(fd, entry.name, dev)
+            else:
+                os.unlink(entry.name, dir_fd=fd)
+    finally:
+        os.close(fd)
+    os.rmdir(name, dir_fd=parent_fd)
+
+
+def _scan(fd: int, prefix: str, manifest: Manifest, folders: set[str], dev: int, found: list[str]) -> None:
+    for entry in sorted(os.scandir(fd), key=lambda e: e.name):
+        rel = prefix + entry.name
+        shown = printable(rel, 40)
+        try:
+            st = entry.stat(follow_symlinks=False)
+        except FileNotFoundError:
+            continue
+        if not prefix and entry.name == META:
+            if stat.S_ISDIR(st.st_mode) and st.st_dev == dev:
+                _scan_meta(fd, found, dev)
+            else:
+                found.append(f"{shown} (not omniwheel's own folder)")
+        elif stat.S_ISLNK(st.st_mode):
+            found.append(f"{shown} (a symbolic link)")
+        elif stat.S_ISDIR(st.st_mode):
+            if st.st_dev != dev:
+                found.append(f"{shown}/ (another file system)")
+            elif rel in folders:
+                sub = _open_dir(fd, entry.name, dev)
+                try:
+                    _scan(sub, rel + "/", manifest, folders, dev, found)
+                finally:
+                    os.close(sub)
+            else:
+                found.append(shown + "/")
+        elif stat.S_ISREG(st.st_mode):
+            owned = manifest.owns(rel)
+            if not owned:
+                found.append(shown)
+            elif not any(e.size == st.st_size for e in owned) or _sha256(fd, entry.name) not in {e.sha256 for e in owned}:
+                found.append(f"{shown} (changed since omniwheel wrote it)")
+        else:
+            found.append(f"{shown} (not a regular file)")
+
+
+def _scan_meta(fd: int, found: list[str], dev: int) -> None:
+    meta = _open_dir(fd, META, dev)
+    try:
+        for entry in os.scandir(meta):
+            regular = entry.is_file(follow_symlinks=False)
+            if entry.name in (MANIFEST, LOCK, f"{MANIFEST}.tmp") and regular:
+                continue
+            if entry.name.startswith(STAGE) and entry.is_dir(follow_symlinks=False):
+                continue
+            found.append(printable(f"{META}/{entry.name}", 40))
+    finally:
+        os.close(meta)
+
+
+def _sha256(dir_fd: int, name: str) -> str:
+    h = hashlib.sha256()
+    fd = os.open(name, os.O_RDONLY | os.O_NOFOLLOW | os.O_CLOEXEC, dir_fd=dir_fd)
+    try:
+        while chunk := os.read(fd, 1 << 20):
+            h.update(chunk)
+    finally:
+        os.close(fd)
+    return h.hexdigest()
+
+
+def _ignore(fn, *args, **kwargs) -> None:
+    try:
+        fn(*args, **kwargs)
+    except OSError:
+        pass
+

@@ -1,0 +1,19 @@
+"""Which files of an output folder each command writes: a command replaces or
+deletes its own files and no others (`omniwheel.outdir` keeps that true)."""
+
+from __future__ import annotations
+
+from .report import PLOTS
+
+REPORT_FILES = ("report.json", "report.html", *(name for name, _ in PLOTS))
+SIM_FOLDER = "sim/"
+
+
+def report_scope(rel: str) -> bool:
+    """The files `omniwheel check` writes."""
+    return rel in REPORT_FILES
+
+
+def sim_scope(rel: str) -> bool:
+    """The files `omniwheel export sim` writes."""
+    return rel.startswith(SIM_FOLDER)
