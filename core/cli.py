@@ -32,8 +32,16 @@ def _spec_args(p: argparse.ArgumentParser) -> None:
                    help="override one key, e.g. --set rollers.big.length=67.5 (repeatable)")
 
 
+class _Parser(argparse.ArgumentParser):
+    """Usage errors in one line, like every other refusal (exit 2)."""
+
+    def error(self, message: str):
+        sys.stderr.write(f"omniwheel: {printable(message, 300)} (see '{self.prog} --help')\n")
+        sys.exit(EXIT_BAD_INPUT)
+
+
 def parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(
+    ap = _Parser(
         prog="omniwheel",
         description="Parametric CAD, manufacturing and verification of omnidirectional wheels. "
                     "Defaults: the 300 mm wheel of the Assistant Personal Robot (APR).")
@@ -58,8 +66,24 @@ def parser() -> argparse.ArgumentParser:
     return ap
 
 
+def console() -> None:
+    """The `omniwheel` command: main(), then an exit that no late signal can turn
+    into a traceback (the files and the messages are done by then)."""
+    interrupts.install()
+    code = main()
+    interrupts.hold()
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    except (OSError, ValueError):  # a closed pipe: the exit code still tells
+        code = code or EXIT_INTERNAL
+    # every file is closed and every worker reaped; the interpreter's own
+    # teardown would restore the default handlers and could be killed half-way
+    os._exit(code)
+
+
 def main(argv: list[str] | None = None) -> int:
-    interrupts.install()  # first: an interrupt from here on is never lost
+    previous = interrupts.install()  # first: an interrupt from here on is never lost
     state = _State()
     try:
         args = parser().parse_args(argv)
@@ -81,6 +105,7 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_INTERNAL
     finally:
         parallel.stop_all()
+        interrupts.restore(previous)
 
 
 class _State:
@@ -220,4 +245,4 @@ def _clearance_line(result) -> str:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    console()

@@ -47,14 +47,32 @@ def _handler(signum: int, _frame) -> None:
         raise Interrupted(signum)
 
 
-def install() -> None:
-    """Route the three signals through `_handler` (main thread only; the command line does this first)."""
+def install() -> dict:
+    """Route the three signals through `_handler` (main thread only; the command
+    line does this first) and return the handlers they had, for `restore`."""
     global _installed
     if threading.current_thread() is not threading.main_thread():
-        return
-    for s in SIGNALS:
-        signal.signal(s, _handler)
+        return {}
+    previous = {s: signal.signal(s, _handler) for s in SIGNALS}
     _installed = True
+    return previous
+
+
+def restore(previous: dict) -> None:
+    """Give the signals back the handlers `install` found (a caller of main() in
+    its own process gets its own handling back)."""
+    global _installed
+    for s, h in previous.items():
+        if h is not _handler:
+            signal.signal(s, h)
+            _installed = False
+    reset()
+
+
+def hold() -> None:
+    """From now on a signal is only remembered: the process is about to exit with its own code."""
+    global _deferring
+    _deferring += 1
 
 
 def received() -> int | None:

@@ -1,0 +1,539 @@
+"""The user's files are sacred: no --out, interrupt or concurrent run makes the
+program delete or alter a file it did not write.  Every test works in its own
+temporary folders and compares them byte for byte before and after."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from omniwheel import interrupts
+from omniwheel.interrupts import Interrupted
+from omniwheel.outdir import META, Entry, OutputFolder
+
+SCRIPT = shutil.which("omniwheel", path=str(Path(sys.executable).parent)) or "omniwheel"
+FAST = ["--set", "mesh.tolerance=0.05", "--set", "tolerances.samples=200", "--set", "checks.trace_step_deg=0.05"]
+
+
+def run(*args, cwd=None, timeout=120):
+    return subprocess.run([SCRIPT, *args], capture_output=True, text=True, cwd=cwd, timeout=timeout)
+
+
+def snapshot(root: Path) -> dict:
+    """Everything under root as it is on disk: files by content and mode, links by target, folders."""
+    out = {}
+    for dirpath, dirs, files in os.walk(root):
+        for name in dirs + files:
+            p = Path(dirpath) / name
+            rel = str(p.relative_to(root))
+            st = p.lstat()
+            if p.is_symlink():
+                out[rel] = ("link", os.readlink(p))
+            elif p.is_dir():
+                out[rel] = ("dir", st.st_mode)
+            else:
+                out[rel] = ("file", st.st_mode, p.read_bytes())
+    return out
+
+
+def one_line_refusal(r, *words):
+    assert r.returncode == 2, (r.returncode, r.stderr)
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("omniwheel: "), r.stderr
+    assert "Traceback" not in r.stderr
+    for w in words:
+        assert w in lines[0], (w, lines[0])
+    return lines[0]
+
+
+def manifest_is_true(out: Path) -> dict:
+    """The manifest lists exactly the files outside .omniwheel/, each with its true hash."""
+    doc = json.loads((out / META / "manifest.json").read_text())
+    assert "pending" not in doc
+    on_disk = {str(p.relative_to(out)) for p in out.rglob("*") if p.is_file() and META not in p.parts}
+    assert on_disk == set(doc["files"])
+    for rel, e in doc["files"].items():
+        data = (out / rel).read_bytes()
+        assert len(data) == e["size"] and hashlib.sha256(data).hexdigest() == e["sha256"], rel
+    assert sorted(p.name for p in (out / META).iterdir()) == ["manifest.json"]  # no lock, no stage left
+    return doc["files"]
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    """A finished build folder, copied by the tests that change one."""
+    out = tmp_path_factory.mktemp("own") / "out"
+    r = run("build", "--quiet", "--out", str(out), *FAST)
+    assert r.returncode == 0, r.stderr
+    return out
+
+
+def copy_of(built: Path, where: Path) -> Path:
+    dst = where / "out"
+    shutil.copytree(built, dst, symlinks=True)
+    return dst
+
+
+# --- 1. ownership of output folders --------------------------------------------------
+
+def test_a_folder_of_user_files_survives_byte_for_byte(tmp_path):
+    out = tmp_path / "thesis"
+    (out / "chapters").mkdir(parents=True)
+    (out / "thesis.tex").write_text("\\chapter{Omni wheels}\n")
+    (out / "chapters" / "one.tex").write_text("text\n")
+    (out / ".hidden").write_bytes(b"\x00\x01")
+    (out / "layout.json").write_text("{}")  # a name the build writes, but not a file it wrote
+    before = snapshot(out)
+    line = one_line_refusal(run("build", "--out", str(out), *FAST), str(out), "did not write", "thesis.tex")
+    assert "and" in line or "chapters/" in line
+    assert snapshot(out) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["thesis"]
+
+
+def test_out_dot_in_a_git_clone_refuses_and_touches_nothing(tmp_path):
+    repo = tmp_path / "repo"
+    repo.mkdir()
+    subprocess.run(["git", "init", "-q", str(repo)], check=True)
+    (repo / "notes.md").write_text("uncommitted work\n")
+    before = snapshot(repo)
+    one_line_refusal(run("build", "--out", ".", *FAST, cwd=repo), ".git/", "notes.md")
+    one_line_refusal(run("check", "--out", ".", *FAST, cwd=repo), ".git/")
+    one_line_refusal(run("export", "sim", "--out", ".", *FAST, cwd=repo), ".git/")
+    assert snapshot(repo) == before
+
+
+def test_empty_and_parent_paths_refuse(tmp_path):
+    sub = tmp_path / "sub"
+    sub.mkdir()
+    (tmp_path / "mine.txt").write_text("mine")
+    before = snapshot(tmp_path)
+    one_line_refusal(run("build", "--out", "", *FAST, cwd=sub), "--out ''", "empty")
+    one_line_refusal(run("build", "--out", "..", *FAST, cwd=sub), "mine.txt")
+    one_line_refusal(run("build", "--out", "sub/..", *FAST, cwd=tmp_path), "mine.txt")
+    assert snapshot(tmp_path) == before
+
+
+def test_the_spec_file_inside_the_output_folder_survives(tmp_path):
+    out = tmp_path / "work"
+    out.mkdir()
+    spec = out / "wheel.toml"
+    spec.write_text(run("spec").stdout)
+    before = snapshot(out)
+    one_line_refusal(run("build", "--spec", str(spec), "--out", str(out), *FAST), "wheel.toml")
+    assert snapshot(out) == before
+
+
+def test_a_changed_file_in_an_own_folder_makes_it_foreign(built, tmp_path):
+    out = copy_of(built, tmp_path)
+    with (out / "parts.csv").open("a") as f:
+        f.write("my own line\n")
+    before = snapshot(out)
+    one_line_refusal(run("build", "--out", str(out), *FAST), "parts.csv (changed since omniwheel wrote it)")
+    assert snapshot(out) == before
+
+
+def test_symbolic_links_are_never_followed(built, tmp_path):
+    victim = tmp_path / "victim"
+    victim.mkdir()
+    (victim / "precious.txt").write_text("keep me")
+    out = copy_of(built, tmp_path)
+    (out / "parts" / "link").symlink_to(victim)
+    (out / "file_link").symlink_to(victim / "precious.txt")
+    before, victim_before = snapshot(out), snapshot(victim)
+    one_line_refusal(run("build", "--out", str(out), *FAST), "a symbolic link")
+    assert snapshot(out) == before and snapshot(victim) == victim_before
+
+
+def test_a_damaged_manifest_cannot_point_outside_the_folder(built, tmp_path):
+    victim = tmp_path / "victim.txt"
+    victim.write_text("keep me")
+    out = copy_of(built, tmp_path)
+    doc = json.loads((out / META / "manifest.json").read_text())
+    doc["files"]["../victim.txt"] = {"size": 7, "sha256": hashlib.sha256(b"keep me").hexdigest()}
+    (out / META / "manifest.json").write_text(json.dumps(doc))
+    before = snapshot(tmp_path)
+    one_line_refusal(run("build", "--out", str(out), *FAST), "did not write")
+    assert snapshot(tmp_path) == before
+
+
+def test_an_output_folder_that_is_a_link_is_written_in_place(tmp_path):
+    real = tmp_path / "real"
+    real.mkdir()
+    link = tmp_path / "link"
+    link.symlink_to(real)
+    r = run("build", "--quiet", "--out", str(link), *FAST)
+    assert r.returncode == 0, r.stderr
+    assert link.is_symlink() and os.readlink(link) == str(real)
+    manifest_is_true(real)
+
+
+@pytest.fixture
+def mount(tmp_path):
+    """A tmpfs mounted at a path the test names, where this machine lets a test mount one."""
+    mounted = []
+
+    def make(where: Path, *options: str) -> Path:
+        where.mkdir(parents=True, exist_ok=True)
+        opts = ",".join(("size=64m", *options))
+        r = subprocess.run(["mount", "-t", "tmpfs", "-o", opts, "tmpfs", str(where)], capture_output=True)
+        if r.returncode != 0:
+            pytest.skip(f"cannot mount a tmpfs here: {r.stderr.decode().strip()}")
+        mounted.append(where)
+        return where
+
+    yield make
+    for where in reversed(mounted):
+        subprocess.run(["umount", "-l", str(where)], capture_output=True)
+
+
+def test_another_file_system_inside_the_folder_is_never_entered(built, tmp_path, mount):
+    out = copy_of(built, tmp_path)
+    inside = mount(out / "sim" / "mnt")
+    (inside / "data.bin").write_bytes(b"other disk")
+    before = snapshot(out)
+    one_line_refusal(run("build", "--out", str(out), *FAST), "another file system")
+    assert snapshot(out) == before
+
+
+def test_a_full_disk_is_one_line_and_leaves_the_folder_as_it_was(built, tmp_path, mount):
+    disk = mount(tmp_path / "small", "size=8m")
+    out = disk / "out"
+    shutil.copytree(built, out, symlinks=True)
+    before = snapshot(out)
+    one_line_refusal(run("build", "--quiet", "--out", str(out), *FAST, "--set", "mesh.tolerance=0.01"), "No space left")
+    assert snapshot(out) == before
+
+
+def test_an_empty_mount_point_is_an_output_folder_like_any_other(tmp_path, mount):
+    where = mount(tmp_path / "stick")
+    r = run("build", "--quiet", "--out", str(where), *FAST)
+    assert r.returncode == 0, r.stderr
+    manifest_is_true(where)
+
+
+# --- 2. commands that write part of a folder; concurrent runs ------------------------------
+
+def test_check_and_export_replace_only_their_own_files(built, tmp_path):
+    out = copy_of(built, tmp_path)
+    files = manifest_is_true(out)
+    before = snapshot(out)
+    r = run("check", "--quiet", "--out", str(out), *FAST, "--set", "checks.max_ripple_um=5")
+    assert r.returncode == 1
+    after = snapshot(out)
+    changed = {k for k in before if before[k] != after.get(k)} - {f"{META}/manifest.json"}
+    assert changed and all(k.startswith("report") for k in changed), changed
+    assert manifest_is_true(out).keys() == files.keys()
+    r = run("export", "sim", "--quiet", "--out", str(out), *FAST, "--set", "sim.friction=0.8")
+    assert r.returncode == 0, r.stderr
+    again = snapshot(out)
+    changed = {k for k in after if after[k] != again.get(k)} - {f"{META}/manifest.json"}
+    assert changed and all(k.startswith("sim/") for k in changed), changed
+    manifest_is_true(out)
+
+
+def test_a_commit_drops_the_commands_old_files_and_only_those(tmp_path):
+    out = tmp_path / "o"
+    everything = lambda rel: True  # noqa: E731
+    with OutputFolder.open(out, everything) as folder:
+        stage = folder.stage()
+        (stage / "a").mkdir()
+        for rel in ("a/one.txt", "two.txt"):
+            (stage / rel).write_text(rel)
+        folder.commit({rel: Entry.of(rel.encode()) for rel in ("a/one.txt", "two.txt")})
+    assert manifest_is_true(out).keys() == {"a/one.txt", "two.txt"}
+    with OutputFolder.open(out, everything) as folder:
+        (folder.stage() / "three.txt").write_text("three")
+        folder.commit({"three.txt": Entry.of(b"three")})
+    assert manifest_is_true(out).keys() == {"three.txt"}
+    assert not (out / "a").exists()  # the folder it made and emptied goes too
+
+
+def _start(args, out):
+    """A build running in the background, its progress lines readable."""
+    return subprocess.Popen([SCRIPT, *args, "--out", str(out), *FAST], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+
+
+def _wait_for(proc, words: str, timeout: float = 60) -> None:
+    deadline = time.monotonic() + timeout
+    for line in proc.stderr:
+        if words in line:
+            return
+        assert time.monotonic() < deadline, f"no {words!r} in time"
+    raise AssertionError(f"the run ended before {words!r}")
+
+
+def test_every_command_refuses_a_folder_another_run_holds(built, tmp_path):
+    out = copy_of(built, tmp_path)
+    with OutputFolder.open(out):  # the lock a run holds from before its build until its files are in place
+        before = snapshot(out)
+        for args in (["build"], ["check"], ["export", "sim"]):
+            one_line_refusal(run(*args, "--out", str(out), *FAST), "another omniwheel run", f"pid {os.getpid()}")
+        assert snapshot(out) == before
+    manifest_is_true(out)
+
+
+def test_a_check_beside_a_running_build_refuses_and_the_build_completes(tmp_path):
+    out = tmp_path / "o"
+    first = subprocess.Popen([SCRIPT, "build", "--out", str(out)], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)  # the default mesh: a few seconds
+    _wait_for(first, "rollers")
+    one_line_refusal(run("check", "--out", str(out), *FAST), "another omniwheel run", f"pid {first.pid}")
+    first.communicate(timeout=120)
+    assert first.returncode == 0
+    manifest_is_true(out)
+
+
+# --- 3. interrupts ---------------------------------------------------------------------------
+
+PHASES = ["rollers", "brackets, hub plates, axles", "contact trace", "writing parts/bracket.stl", "drawing"]
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP], ids=lambda s: s.name)
+def test_an_interrupted_rebuild_leaves_the_old_folder_and_no_leftovers(built, tmp_path, sig):
+    out = copy_of(built, tmp_path)
+    before = snapshot(out)
+    for phase in PHASES:
+        proc = _start(["build", "--set", "wheel.cover=0.7"], out)
+        _wait_for(proc, phase)
+        proc.send_signal(sig)
+        _, err = proc.communicate(timeout=30)
+        assert proc.returncode == 128 + sig, (phase, err)
+        last = err.strip().splitlines()[-1]
+        assert last == f"omniwheel: interrupted by {sig.name}; nothing written: {out} is as it was", phase
+        assert snapshot(out) == before, phase
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+
+
+def test_an_interrupted_first_build_leaves_no_folder(tmp_path):
+    for phase in ("layout", "contact trace", "drawing"):
+        proc = _start(["build"], tmp_path / "new" / "out")
+        _wait_for(proc, phase)
+        proc.send_signal(signal.SIGINT)
+        proc.communicate(timeout=30)
+        assert proc.returncode == 130
+        assert list(tmp_path.iterdir()) == [], phase  # the folders it made are gone again
+
+
+def test_a_signal_during_the_commit_waits_for_it_to_finish(tmp_path, monkeypatch):
+    """The renames that put a build in place are never cut: the signal is raised after them."""
+    out = tmp_path / "o"
+    names = [f"f{i}.txt" for i in range(5)]
+    folder = OutputFolder.open(out)
+    stage = folder.stage()
+    for n in names:
+        (stage / n).write_text(n)
+    real_replace, calls = os.replace, []
+
+    def replace_with_a_signal(*a, **k):
+        calls.append(a)
+        if len(calls) == 2:
+            os.kill(os.getpid(), signal.SIGINT)  # lands in the middle of the renames
+        return real_replace(*a, **k)
+
+    monkeypatch.setattr(os, "replace", replace_with_a_signal)
+    previous = interrupts.install()
+    try:
+        with pytest.raises(Interrupted):
+            try:
+                folder.commit({n: Entry.of(n.encode()) for n in names})
+            finally:
+                folder.close()
+    finally:
+        interrupts.restore(previous)
+    assert folder.committed
+    assert manifest_is_true(out).keys() == set(names)
+
+
+def test_an_interrupt_a_library_swallowed_is_raised_again(tmp_path):
+    from omniwheel.pipeline import build
+    from omniwheel.wheel import load_spec
+
+    previous = interrupts.install()
+    try:
+        try:  # what a library that catches BaseException round its imports does
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.5)
+        except BaseException:
+            pass
+        with pytest.raises(Interrupted):
+            build(load_spec(overrides=["mesh.tolerance=0.05"]))
+    finally:
+        interrupts.restore(previous)
+
+
+def test_a_killed_run_leaves_a_stage_the_next_run_removes(built, tmp_path):
+    out = copy_of(built, tmp_path)
+    proc = _start(["build", "--set", "wheel.cover=0.7"], out)
+    _wait_for(proc, "drawing")  # the picture workers are running
+    proc.kill()
+    proc.communicate(timeout=10)  # returns: no worker outlives its parent holding the pipes
+    assert any(p.name.startswith("stage-") for p in (out / META).iterdir())
+    r = run("build", "--quiet", "--out", str(out), *FAST)
+    assert r.returncode == 0, r.stderr
+    manifest_is_true(out)
+
+
+def test_terminate_then_communicate_returns_with_workers_running(tmp_path):
+    proc = _start(["build"], tmp_path / "o")
+    _wait_for(proc, "drawing")
+    proc.terminate()
+    _, err = proc.communicate(timeout=10)
+    assert proc.returncode == 128 + signal.SIGTERM
+    assert not (tmp_path / "o").exists()
+
+
+# --- 4. hostile input ---------------------------------------------------------------------
+
+@pytest.mark.parametrize("make, words", [
+    (lambda d: "/dev/zero", "not a regular file"),
+    (lambda d: str(d), "not a regular file"),
+    (lambda d: _file(d, b"# padding\n" * 120_000), "at most 1048576 bytes"),
+    (lambda d: _file(d, ("a" + ".a" * 100_000 + " = 1\n").encode()), "at most 8 dotted parts"),
+    (lambda d: _file(d, ("[wheel]\npairs = " + "9" * 5000 + "\n").encode()), "wheel.pairs"),
+    (lambda d: _file(d, ("[wheel]\ndiameter = " + "1" * 400 + "\n").encode()), "wheel.diameter"),
+    (lambda d: _file(d, b"[wheel]\ndiameter = 1e999\n"), "finite"),
+    (lambda d: _file(d, b"x = " + b"[" * 5000 + b"]" * 5000 + b"\n"), "nested too deeply"),
+])
+def test_hostile_spec_files_are_refused_in_one_line(tmp_path, make, words):
+    r = run("build", "--spec", make(tmp_path), "--out", str(tmp_path / "o"), timeout=60)
+    one_line_refusal(r, words)
+    assert not (tmp_path / "o").exists()
+
+
+def _file(d: Path, data: bytes) -> str:
+    p = d / "spec.toml"
+    p.write_bytes(data)
+    return str(p)
+
+
+def test_a_byte_order_mark_is_accepted(tmp_path):
+    f = tmp_path / "bom.toml"
+    f.write_bytes(b"\xef\xbb\xbf[wheel]\npairs = 7\n")
+    r = run("spec", "--spec", str(f))
+    assert r.returncode == 0, r.stderr
+
+
+@pytest.mark.parametrize("item, words", [
+    ("a" + ".a" * 10_000 + "=1", "at most 8 dotted parts"),
+    ("wheel.diameter=" + "9" * 5000, "wheel.diameter"),
+    ("wheel.pairs=" + "9" * 30, "wheel.pairs"),
+    ("wheel.diameter=" + "[" * 3000 + "]" * 3000, "wheel.diameter"),
+    ("wheel.pairs\x1b[2J\n=3", "\\x1b[2J"),
+    ("wheel.diameter=\x1b[31mred\nspec error: forged", "\\x1b[31m"),
+])
+def test_hostile_overrides_cannot_break_the_line(item, words):
+    r = run("spec", "--set", item, timeout=60)
+    line = one_line_refusal(r, words)
+    assert "\x1b" not in r.stderr and len(line) < 400
+
+
+@pytest.mark.parametrize("speed", ["", "fast", "1e999rpm", "nanrpm", "-3rpm", "0rpm", "1e9m/s", "x" * 500])
+def test_bad_speeds_name_the_speed_option(tmp_path, speed):
+    r = run("check", "--out", str(tmp_path / "r"), f"--speed={speed}")
+    line = one_line_refusal(r, "--speed")
+    assert len(line) < 300
+    assert not (tmp_path / "r").exists()
+
+
+# --- 5. nothing broken is written; 6. output path errors; 7. check on a broken design ---------
+
+SMALLEST = ["wheel.cover=0.05", "rollers.big.cup_depth=0.05", "rollers.edge_fillet=0.05", "axle.diameter=1",
+            "bracket.clearance=0.05", "bracket.engagement=0.05", "bracket.wall=0.05", "bracket.base_length=1",
+            "bracket.base_width=1", "hub.plate_thickness=0.05", "hub.bore_diameter=1", "hub.bolt_diameter=1",
+            "bracket.thickness=1", "materials.cover_density=0.01", "base.robot_mass=0.1"]
+
+
+@pytest.mark.parametrize("item", SMALLEST)
+def test_each_smallest_allowed_value_builds_sound_parts_or_names_its_constraint(item):
+    from omniwheel import DesignError
+    from omniwheel.checks.integrity import assert_sound_parts
+    from omniwheel.pipeline import build
+    from omniwheel.wheel import load_spec
+
+    spec = load_spec(overrides=[item, "mesh.tolerance=0.05", "tolerances.samples=100", "checks.trace_step_deg=0.1"])
+    try:
+        result = build(spec)
+    except DesignError as e:
+        assert e.constraint and ("mm" in e.detail or "wall" in e.detail), str(e)
+        return
+    assert_sound_parts(result.assembly)  # the gate, again: it would have raised inside build
+    for p in result.parts:
+        assert len(p.mesh.faces) > 0 and p.mesh.is_watertight and p.mesh.volume > 0, p.name
+
+
+def test_the_file_gate_refuses_empty_meshes_and_non_numbers():
+    from omniwheel import DesignError
+    from omniwheel.checks.integrity import assert_sound_file
+
+    with pytest.raises(DesignError, match="0 triangles"):
+        assert_sound_file("parts/x.stl", b"\0" * 84)
+    with pytest.raises(DesignError, match="line 2"):
+        assert_sound_file("sim/base.xml", b"<a>\n<b mass='nan'/>\n")
+    with pytest.raises(DesignError, match="-Infinity"):
+        assert_sound_file("assembly.json", b'{"x": -Infinity, "y": -inf}')
+    assert_sound_file("sim/README.md", b"information about infinite and nano things: 1e-9")
+
+
+@pytest.mark.parametrize("make, words", [
+    (lambda d: _touch(d / "file") + "/sub", "a part of it is a file"),
+    (lambda d: _touch(d / "file"), "exists and is not a folder"),
+    (lambda d: str(d / ("n" * 300)), "too long"),
+    (lambda d: _loop(d) + "/x", "loop of symbolic links"),
+])
+def test_output_path_errors_are_one_line_before_any_work(tmp_path, make, words):
+    out = make(tmp_path)
+    before = snapshot(tmp_path)
+    r = run("build", "--out", out, *FAST)  # not quiet: any progress line would show work began
+    one_line_refusal(r, words)
+    assert snapshot(tmp_path) == before
+
+
+def test_a_read_only_file_system_is_refused_before_any_work(tmp_path, mount):
+    ro = mount(tmp_path / "ro", "ro")
+    one_line_refusal(run("build", "--out", str(ro / "out"), *FAST), "read-only")
+    one_line_refusal(run("build", "--out", str(ro), *FAST), "read-only")
+
+
+def _touch(p: Path) -> str:
+    p.write_text("x")
+    return str(p)
+
+
+def _loop(d: Path) -> str:
+    (d / "a").symlink_to(d / "b")
+    (d / "b").symlink_to(d / "a")
+    return str(d / "a")
+
+
+def test_check_on_interpenetrating_rollers_reports_and_exits_1(tmp_path):
+    out = tmp_path / "r"
+    r = run("check", "--quiet", "--out", str(out), *FAST, "--set", "rollers.big.cup_depth=0")
+    assert r.returncode == 1, r.stderr
+    assert "check failed: interference" in r.stderr
+    doc = json.loads((out / "report.json").read_text())
+    failing = {c["name"]: c for c in doc["checks"] if not c["passed"]}
+    assert failing["interference"]["value"] == 14  # every junction of 7 pairs
+    assert "roller_00 / roller_01" in failing["interference"]["note"]
+    assert "structure" in failing
+    assert "interference" in (out / "report.html").read_text()
+    manifest_is_true(out)
+
+
+def test_usage_errors_are_one_line():
+    for args in (["build", "--bogus"], ["check", "--speed"], ["nonsense"], ["export"]):
+        one_line_refusal(run(*args), "--help")
+
+
+def test_quiet_prints_nothing_on_a_good_build(tmp_path):
+    r = run("build", "--quiet", "--out", str(tmp_path / "o"), *FAST)
+    assert r.returncode == 0 and r.stdout == "" and r.stderr == ""
