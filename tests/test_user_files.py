@@ -122,6 +122,17 @@ def test_empty_and_parent_paths_refuse(tmp_path):
     assert snapshot(tmp_path) == before
 
 
+def test_the_default_output_folders_follow_the_same_rules(tmp_path):
+    for name in ("out", "report"):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "mine.txt").write_text("mine")
+    before = snapshot(tmp_path)
+    one_line_refusal(run("build", *FAST, cwd=tmp_path), "--out 'out'", "mine.txt")
+    one_line_refusal(run("export", "sim", *FAST, cwd=tmp_path), "--out 'out'", "mine.txt")
+    one_line_refusal(run("check", *FAST, cwd=tmp_path), "--out 'report'", "mine.txt")
+    assert snapshot(tmp_path) == before
+
+
 def test_the_spec_file_inside_the_output_folder_survives(tmp_path):
     out = tmp_path / "work"
     out.mkdir()
@@ -322,6 +333,21 @@ def test_an_interrupted_first_build_leaves_no_folder(tmp_path):
         proc.communicate(timeout=30)
         assert proc.returncode == 130
         assert list(tmp_path.iterdir()) == [], phase  # the folders it made are gone again
+
+
+def test_an_interrupt_in_the_first_second_never_becomes_a_build(tmp_path):
+    """Imports take most of the first second, and a library that catches BaseException
+    round an import would swallow a plain KeyboardInterrupt there."""
+    for i, delay in enumerate((0.05, 0.15, 0.3, 0.45, 0.6, 0.8)):
+        out = tmp_path / f"o{i}"
+        proc = subprocess.Popen([SCRIPT, "build", "--quiet", "--out", str(out), *FAST], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)
+        time.sleep(delay)
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=30)
+        # -SIGINT: the signal came before the program's first line ran (the interpreter's default)
+        assert proc.returncode in (130, -signal.SIGINT), (delay, proc.returncode, err)
+        assert not out.exists(), delay
 
 
 def test_a_signal_during_the_commit_waits_for_it_to_finish(tmp_path, monkeypatch):
