@@ -75,10 +75,6 @@ def hold() -> None:
     _deferring += 1
 
 
-def received() -> int | None:
-    return _received
-
-
 def checkpoint() -> None:
     """Raise the interrupt that arrived while someone else was holding it."""
     if _received is not None and not _deferring:

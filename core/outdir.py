@@ -525,7 +525,7 @@ def _scan(fd: int, prefix: str, manifest: Manifest, folders: set[str], dev: int,
             owned = manifest.owns(rel)
             if not owned:
                 found.append(shown)
-            elif not any(e.size == st.st_size for e in owned) or _sha256(fd, entry.name) not in {e.sha256 for e in owned}:
+            elif not any(e.size == st.st_size for e in owned) or _sha256(fd, entry.name, st) not in {e.sha256 for e in owned}:
                 found.append(f"{shown} (changed since omniwheel wrote it)")
         else:
             found.append(f"{shown} (not a regular file)")
@@ -545,7 +545,13 @@ def _scan_meta(fd: int, found: list[str], dev: int) -> None:
         os.close(meta)
 
 
-def _sha256(dir_fd: int, name: str) -> str:
+_hashes: dict[tuple, str] = {}  # a file unchanged since it was hashed (its ctime cannot be set) is not read again
+
+
+def _sha256(dir_fd: int, name: str, st: os.stat_result) -> str:
+    key = (st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns)
+    if key in _hashes:
+        return _hashes[key]
     h = hashlib.sha256()
     fd = os.open(name, os.O_RDONLY | os.O_NOFOLLOW | os.O_CLOEXEC, dir_fd=dir_fd)
     try:
@@ -553,7 +559,8 @@ def _sha256(dir_fd: int, name: str) -> str:
             h.update(chunk)
     finally:
         os.close(fd)
-    return h.hexdigest()
+    _hashes[key] = h.hexdigest()
+    return _hashes[key]
 
 
 def _ignore(fn, *args, **kwargs) -> None:

@@ -15,9 +15,9 @@ from typing import Callable
 from .bracket.parts import StructureDesign, design_structure, structure_parts
 from .checks.integrity import assert_sound_parts
 from .checks.interference import InterferenceReport, Measurer, check_interference
-from .export.scopes import SIM_FOLDER, report_scope, sim_scope
 from .checks.report import CheckReport, analyse_contact, run_checks
 from .errors import DesignError
+from .export.scopes import SIM_FOLDER, report_scope, sim_scope
 from .interrupts import checkpoint
 from .outdir import OutputFolder, Scope, everything
 from .parallel import beside
