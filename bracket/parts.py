@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
 
 from ..meshing import to_trimesh
 from ..part import Part
@@ -11,7 +14,10 @@ from ..rollers.solids import RollerSolids
 from ..wheel.layout import Layout
 from .axles import AxleDesign, axle_design
 from .hub import HubDesign, hub_design, hub_plate_solid
-from .plate import BracketDesign, bracket_solid, design_bracket
+from .plate import TURN_OVER, BracketDesign, bracket_solid, design_bracket
+
+if TYPE_CHECKING:
+    from ..rollers.clearance import Prism
 
 PART_NUMBERS = {"bracket": "OW-201", "hub_plate": "OW-202", "axle_big": "OW-301", "axle_small": "OW-302"}
 
@@ -60,3 +66,23 @@ def structure_parts(layout: Layout, design: StructureDesign) -> list[Part]:
             exact_volume_mm3=math.pi * (axle.diameter / 2) ** 2 * axle.length,
             stock=f"stainless rod D{axle.diameter:g} h8, cut to {axle.length:.2f} mm"))
     return parts
+
+
+def structure_prisms(layout: Layout, design: StructureDesign) -> dict[str, Prism]:
+    """The exact shapes of the plates, by placement name, for the exact clearance:
+    each bracket's designed outline and the hub plates' true circles."""
+    from ..rollers.clearance import Prism
+
+    t = layout.spec.bracket.thickness
+    polygons = tuple(np.asarray(p, dtype=float) for p in design.bracket.outline.to_polygons())
+    out = {}
+    for j in layout.junctions:
+        pose = j.pose() if j.hand > 0 else j.pose() @ TURN_OVER
+        out[f"bracket_{j.index:02d}"] = Prism(polygons, (), pose, (-t / 2, t / 2))
+    hub = design.hub
+    circles = ((0.0, 0.0, hub.plate_radius), (0.0, 0.0, hub.bore_diameter / 2),
+               *((float(x), float(y), hub.bolt_diameter / 2) for x, y in hub.bolt_centres()))
+    pt = hub.plate_thickness
+    out["hub_plate_a"] = Prism((), circles, np.eye(4), (t / 2, t / 2 + pt))
+    out["hub_plate_b"] = Prism((), circles, np.eye(4), (-t / 2 - pt, -t / 2))
+    return out

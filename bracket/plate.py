@@ -67,10 +67,18 @@ class BracketDesign:
         return self.outline.area()
 
 
+OUTLINE_SIMPLIFY_MM = 1e-4  # the outline's vertices may move this far when it is simplified
+
+
 def design_clearance(layout: Layout) -> float:
-    """The running clearance plus the mesh tolerance: meshes are inscribed, so a
-    design at exactly the clearance could measure a hair under it."""
-    return layout.spec.bracket.clearance + layout.spec.mesh.tolerance
+    """The clearance the outline is designed at.  The free space is found on the
+    rollers' meshes, which lie up to the mesh tolerance inside the exact
+    surfaces; the round offset that grows it is cut in chords within the
+    tolerance again; simplifying the outline moves it by OUTLINE_SIMPLIFY_MM.
+    Designed at the clearance plus all three, the exact clearance keeps the
+    limit by construction (and `omniwheel.checks.clearance` proves it)."""
+    s = layout.spec
+    return s.bracket.clearance + 2 * s.mesh.tolerance + OUTLINE_SIMPLIFY_MM
 
 
 def _to_junction(layout: Layout, j: Junction) -> np.ndarray:
@@ -174,7 +182,7 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerSolids], junction: i
 
     # booleans of offset outlines leave vertices nanometres apart, which float32
     # files (STL, 3MF) would fold together: drop what deviates less than 0.1 um
-    plate = plate.simplify(1e-4)
+    plate = plate.simplify(OUTLINE_SIMPLIFY_MM)
     walls = {seat.kind: _seat_wall(plate, seat) for seat in seats}
     walls["plate faces"] = (s.bracket.thickness - s.axle.diameter) / 2
     for name, wall in walls.items():

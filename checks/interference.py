@@ -164,8 +164,9 @@ def _aabb(mesh: trimesh.Trimesh, pose: np.ndarray) -> np.ndarray:
 
 
 def check_interference(bodies: tuple[Body, ...], clearance: float,
-                       measurer: Measurer | None = None) -> InterferenceReport:
-    """Measure every pair of bodies; `clearance` is what a roller must keep from a fixed part."""
+                       measurer: Measurer | None = None, slack: float = 0.0) -> InterferenceReport:
+    """Measure every pair of bodies; `clearance` is what a roller must keep from a fixed part,
+    on the meshes within `slack` (their tolerance: the exact clearance is the verdict)."""
     m = measurer or Measurer()
     boxes = {b.name: _aabb(b.mesh, b.pose) for b in bodies}
     results = []
@@ -184,7 +185,7 @@ def check_interference(bodies: tuple[Body, ...], clearance: float,
         overlap = m.overlap(a, b) if d <= 0 else 0.0
         results.append(PairResult(a.name, b.name, rule, d, limit, float(overlap),
                                   tuple(float(x) for x in pa), tuple(float(x) for x in pb), "fcl",
-                                  bool(d > 0 and d >= limit - 1e-9)))
+                                  bool(d > 0 and d >= limit - slack - 1e-9)))
     return InterferenceReport(tuple(sorted(results, key=lambda p: (p.passed, p.distance_mm))))
 
 

@@ -16,6 +16,7 @@ import numpy as np
 from ..wheel.assembly import Assembly
 from ..wheel.layout import Layout
 from .contact import ContactTrace, SupportModel, contact_trace, mesh_trace
+from .clearance import ExactClearance
 from .interference import InterferenceReport
 from .tolerance import ToleranceResult, tolerance_ripple
 from .vibration import Vibration, vibration
@@ -67,6 +68,26 @@ def _info(name, value, unit, note=""):
     return Check(name, float(value), unit, None, True, note)
 
 
+def _mesh_disagreement(interference: InterferenceReport, exact: ExactClearance) -> tuple[float, str] | None:
+    """The largest difference, mesh less exact, over the pairs both methods measured.
+    A mesh lies within the tolerance of its exact surface (inside it where the
+    surface is convex, outside in a cup), and so do both parts of a pair."""
+    exact_pairs = {(p.roller, p.part): p.distance_mm for p in exact.pairs if p.method == "exact"}
+    worst = None
+    for p in interference.pairs:
+        if p.rule != "clearance" or p.method != "fcl":
+            continue
+        key = (p.a, p.b) if p.a.startswith("roller") else (p.b, p.a)
+        if key in exact_pairs and exact_pairs[key] < REPORT_REACH_MM:
+            diff = p.distance_mm - exact_pairs[key]
+            if worst is None or abs(diff) > abs(worst[0]):
+                worst = (diff, f"{key[0]} / {key[1]}")
+    return worst
+
+
+REPORT_REACH_MM = 5.0  # pairs nearer than this are compared; farther ones decide nothing
+
+
 def cover_points_near_floor(assembly: Assembly, reach_mm: float) -> np.ndarray:
     """Vertices (wheel frame) of the placed running surfaces -- the covers, or the
     barrels of a wheel without covers -- at least reach_mm from the wheel centre:
@@ -104,9 +125,12 @@ def analyse_contact(layout: Layout) -> ContactAnalysis:
 
 def run_checks(layout: Layout, assembly: Assembly, interference: InterferenceReport,
                contact: ContactAnalysis | None = None,
-               progress: Callable[[str], None] | None = None, unbuilt: str | None = None) -> CheckReport:
+               progress: Callable[[str], None] | None = None, unbuilt: str | None = None,
+               exact: ExactClearance | None = None) -> CheckReport:
     """Every check; `unbuilt` says why the fixed parts could not be designed (the
-    assembly is then the rollers alone, and the checks that need them are left out)."""
+    assembly is then the rollers alone, and the checks that need them are left out);
+    `exact` is the running clearance on the exact geometry, which the verdict reads
+    (the meshes' is the second method beside it)."""
     say = progress or (lambda _m: None)
     s = layout.spec
     c = s.checks
@@ -122,10 +146,20 @@ def run_checks(layout: Layout, assembly: Assembly, interference: InterferenceRep
     ]
     if unbuilt is not None:
         checks.append(Check("structure", 1.0, "errors", "= 0", False, unbuilt))
-    least = interference.least("clearance")
-    if least is not None:
+    least = interference.least("clearance", ("roller", "bracket")) or interference.least("clearance")
+    if exact is not None:
+        e = exact.least()
+        checks.append(_at_least("running_clearance", e.distance_mm, "mm", s.bracket.clearance,
+                                f"exact solids of revolution against the plate outlines: {e.roller} / {e.part}"))
+        worst = _mesh_disagreement(interference, exact)
+        if worst is not None:
+            diff, pair = worst
+            checks.append(_at_most("running_clearance_mesh", abs(diff) * 1000, "um", 2 * s.mesh.tolerance * 1000,
+                                   f"the meshes (fcl) against the exact geometry: largest difference "
+                                   f"{diff * 1000:+.3f} um at {pair}; least on the meshes {least.distance_mm:.6f} mm"))
+    elif least is not None:
         checks.append(_at_least("running_clearance", least.distance_mm, "mm", s.bracket.clearance,
-                                f"least roller-to-fixed-part distance: {least.a} / {least.b}"))
+                                f"least roller-to-fixed-part distance on the meshes: {least.a} / {least.b}"))
     apart = interference.least("apart")
     rest = f", least of the rest {apart.distance_mm:.3f} mm" if apart is not None else ""
     checks.append(Check("interference", float(len(interference.failures)), "pairs", "= 0",

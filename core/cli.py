@@ -237,11 +237,16 @@ def summary(result, out_dir: Path) -> str:
 
 def _clearance_line(result) -> str:
     rep = result.interference
-    least = rep.least("clearance")
     fits = [p for p in rep.pairs if p.rule == "fit"]
-    return (f"clearance   {least.distance_mm:.3f} mm least, {least.a} / {least.b} (limit "
-            f"{result.spec.bracket.clearance:g} mm); {len(rep.pairs)} pairs, {len(fits)} designed fits, "
-            f"{'all pass' if rep.passed else f'{len(rep.failures)} FAIL'}")
+    verdict = "all pass" if rep.passed else f"{len(rep.failures)} FAIL"
+    if result.clearance is None:
+        least = rep.least("clearance")
+        return (f"clearance   {least.distance_mm:.3f} mm least on the meshes, {least.a} / {least.b}; "
+                f"{len(rep.pairs)} pairs, {len(fits)} designed fits, {verdict}")
+    e = result.clearance.least()
+    return (f"clearance   {e.distance_mm:.4f} mm least, exact, {e.roller} / {e.part} (limit "
+            f"{result.spec.bracket.clearance:g} mm); on the meshes {len(rep.pairs)} pairs, "
+            f"{len(fits)} designed fits, {verdict}")
 
 
 if __name__ == "__main__":

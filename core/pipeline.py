@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Callable
 
 from .bracket.parts import StructureDesign, design_structure, structure_parts
+from .checks.clearance import ExactClearance, exact_clearance
 from .checks.integrity import assert_sound_parts
 from .checks.interference import InterferenceReport, Measurer, check_interference
 from .checks.report import CheckReport, analyse_contact, run_checks
@@ -39,6 +40,7 @@ class BuildResult:
     structure: StructureDesign | None  # None when `check` met a design that leaves no room for it
     assembly: Assembly
     interference: InterferenceReport
+    clearance: ExactClearance | None  # the running clearance on the exact geometry (None without a structure)
     report: CheckReport
 
     @property
@@ -68,8 +70,8 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True) -> 
         ring = roller_bodies(layout, rollers)
         say("interference between the rollers")
         measurer = Measurer()  # the ring's answers serve the whole assembly's check again
-        interference = check_interference(ring, spec.bracket.clearance, measurer)
-        structure, unbuilt = None, None
+        interference = check_interference(ring, spec.bracket.clearance, measurer, spec.mesh.tolerance)
+        structure, unbuilt, exact = None, None, None
         if not interference.passed:
             if strict:
                 interference.raise_if_failed()
@@ -88,18 +90,21 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True) -> 
             parts += structure_parts(layout, structure)
             assembly = build_assembly(layout, parts, ring)
             say(f"interference over all pairs of {len(assembly.bodies)} bodies")
-            interference = check_interference(assembly.bodies, spec.bracket.clearance, measurer)
+            interference = check_interference(assembly.bodies, spec.bracket.clearance, measurer, spec.mesh.tolerance)
             if strict:
                 interference.raise_if_failed()
+            say("running clearance on the exact geometry")
+            exact = exact_clearance(layout, rollers, structure)
         assert_sound_parts(assembly)
         say(f"contact trace at {spec.checks.trace_step_deg:g} deg, vibration, "
             f"{spec.tolerances.samples} tolerance samples")
-        report = run_checks(layout, assembly, interference, contact.result(), progress=say, unbuilt=unbuilt)
+        report = run_checks(layout, assembly, interference, contact.result(), progress=say, unbuilt=unbuilt,
+                            exact=exact)
     except BaseException:
         contact.kill()
         raise
     return BuildResult(spec=spec, layout=layout, rollers=rollers, structure=structure,
-                       assembly=assembly, interference=interference, report=report)
+                       assembly=assembly, interference=interference, clearance=exact, report=report)
 
 
 def _progress(progress: Progress | None) -> Progress:

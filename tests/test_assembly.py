@@ -103,7 +103,7 @@ def test_seats_lie_on_the_roller_axes_and_axes_meet_at_the_origin(default_build)
 
 def test_axle_lengths(default_build):
     s = default_build.spec
-    c = s.bracket.clearance + s.mesh.tolerance
+    c = s.bracket.clearance + 2 * s.mesh.tolerance + 1e-4  # designed past the limit by what meshes and outlines lose
     axles = default_build.structure.axles
     assert axles["big"].length == pytest.approx(2 * (67.5 / 2 - s.rollers.big.cup_depth + c + s.bracket.engagement))
     assert axles["small"].length == pytest.approx(60.5 + 2 * (c + s.bracket.engagement))
