@@ -18,6 +18,8 @@ from ..errors import DesignError
 from ..meshing import circle_segments
 from ..wheel.layout import Layout
 
+EDGE_DISTANCE = 1.5  # a bolt hole's centre keeps this many hole diameters from every edge
+
 
 @dataclass(frozen=True)
 class HubDesign:
@@ -45,7 +47,12 @@ def hub_design(layout: Layout) -> HubDesign:
                   for r in layout.rollers[:2])
     radius = math.floor((nearest - s.bracket.clearance - s.mesh.tolerance) * 10) / 10
     base = s.bracket.base_length
-    bolts = (radius - 0.25 * base, radius - 0.75 * base)
+    edge = EDGE_DISTANCE * s.hub.bolt_diameter  # from each end of the base, and from the plates' rim
+    bolts = (radius - edge, radius - base + edge)
+    least = s.hub.bolt_diameter + max(1.0, s.bracket.thickness / 2)  # centre to centre: a hole and a web
+    if bolts[0] - bolts[1] < least - 1e-9:
+        raise DesignError("bracket base", f"two {s.hub.bolt_diameter:g} mm bolts {EDGE_DISTANCE:g} diameters from "
+                          f"its ends need bracket.base_length >= {2 * edge + least:.2f} mm, it is {base:g} mm")
     inner = bolts[1] - s.hub.bolt_diameter / 2 - s.bracket.wall
     if inner <= s.hub.bore_diameter / 2 + s.bracket.wall:
         raise DesignError("hub plate", f"the plates must stay inside radius {radius:.1f} mm to clear the rollers, "

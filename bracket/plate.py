@@ -25,6 +25,7 @@ import numpy as np
 from ..errors import DesignError
 from ..meshing import circle_segments
 from ..rollers.solids import RollerSolids
+from .outline import least_web
 from ..wheel.layout import Junction, Layout
 
 TURN_OVER = np.diag([1.0, -1.0, -1.0, 1.0])  # 180 deg about the junction's x axis
@@ -70,15 +71,28 @@ class BracketDesign:
 OUTLINE_SIMPLIFY_MM = 1e-4  # the outline's vertices may move this far when it is simplified
 
 
+LEAST_SEGMENT_MM = 0.1  # no outline segment shorter than this
+BLOCKED_SIMPLIFY_MM = 0.005  # the rollers' shadow is simplified this far: chords of 0.14 mm on 0.5 mm
+MERGE_MM = 0.01  # a short segment in a dent of the outline is merged if the outline moves no further
+OPENING_SEGMENTS = 64  # round corners of the sliver removal: chords of 0.2 mm on a 2 mm radius
+
+
+def least_feature(thickness: float) -> float:
+    """Least web and least slot a laser cuts cleanly in a plate this thick: half the
+    thickness, and never under 1 mm."""
+    return max(1.0, thickness / 2)
+
+
 def design_clearance(layout: Layout) -> float:
     """The clearance the outline is designed at.  The free space is found on the
     rollers' meshes, which lie up to the mesh tolerance inside the exact
     surfaces; the round offset that grows it is cut in chords within the
-    tolerance again; simplifying the outline moves it by OUTLINE_SIMPLIFY_MM.
-    Designed at the clearance plus all three, the exact clearance keeps the
+    tolerance again; simplifying the shadow and the outline and merging short
+    segments move them by BLOCKED_SIMPLIFY_MM, OUTLINE_SIMPLIFY_MM and MERGE_MM.
+    Designed at the clearance plus all of these, the exact clearance keeps the
     limit by construction (and `omniwheel.checks.clearance` proves it)."""
     s = layout.spec
-    return s.bracket.clearance + 2 * s.mesh.tolerance + OUTLINE_SIMPLIFY_MM
+    return s.bracket.clearance + 2 * s.mesh.tolerance + OUTLINE_SIMPLIFY_MM + BLOCKED_SIMPLIFY_MM + MERGE_MM
 
 
 def _to_junction(layout: Layout, j: Junction) -> np.ndarray:
@@ -123,7 +137,10 @@ def blocked_region(layout: Layout, j: Junction, rollers: dict[str, RollerSolids]
         near.append(body ^ slab)
     shadow = m3.CrossSection.batch_boolean([b.project() for b in near], m3.OpType.Add)
     segs = circle_segments(max(c, 0.1), s.mesh.tolerance)
-    return shadow.offset(c, m3.JoinType.Round, circular_segments=segs)
+    # simplified (edges long enough to cut) it may lose BLOCKED_SIMPLIFY_MM, which
+    # the design clearance holds in reserve
+    grown = shadow.offset(c, m3.JoinType.Round, circular_segments=segs)
+    return grown.simplify(BLOCKED_SIMPLIFY_MM)
 
 
 def design_bracket(layout: Layout, rollers: dict[str, RollerSolids], junction: int = 0) -> BracketDesign:
@@ -168,11 +185,17 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerSolids], junction: i
         if not pieces:
             raise DesignError("bracket base", f"the rollers leave no room for the {s.bracket.base_width:g} mm base "
                               f"at radius {r_in:.1f}-{r_out:.1f} mm")
-        plate = pieces[0]
-        outside = [(hole - plate).area() for hole in holes]
-        if all(o <= 1e-6 * hole.area() for o, hole in zip(outside, holes)):
+        need = least_feature(s.bracket.thickness)
+        plate = _open(pieces[0], need / 2, base_centre, [_seat_rectangle(seat, s.bracket.wall) for seat in seats])
+        outside = [(hole - plate).area() for hole in holes] if plate is not None else [h.area() for h in holes]
+        web = least_web(plate, need) if plate is not None else 0.0
+        # a short neck survives the opening: a wider envelope goes round it
+        if all(o <= 1e-6 * hole.area() for o, hole in zip(outside, holes)) and web >= need:
             break
     else:
+        if all(o <= 1e-6 * hole.area() for o, hole in zip(outside, holes)):
+            raise DesignError("bracket web", f"the free space between the rollers leaves a web of {web:.2f} mm, "
+                              f"narrower than the {need:g} mm a laser cuts cleanly in {s.bracket.thickness:g} mm plate")
         worst = int(np.argmax(outside))
         seat = seats[worst]
         raise DesignError(f"{seat.kind}-axle seat",
@@ -181,8 +204,9 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerSolids], junction: i
                           f"leave at {s.bracket.clearance:g} mm clearance")
 
     # booleans of offset outlines leave vertices nanometres apart, which float32
-    # files (STL, 3MF) would fold together: drop what deviates less than 0.1 um
-    plate = plate.simplify(OUTLINE_SIMPLIFY_MM)
+    # files (STL, 3MF) would fold together: drop what deviates less than 0.1 um,
+    # then every segment too short for a cutting machine's controller
+    plate = _without_short_segments(plate.simplify(OUTLINE_SIMPLIFY_MM), LEAST_SEGMENT_MM)
     walls = {seat.kind: _seat_wall(plate, seat) for seat in seats}
     walls["plate faces"] = (s.bracket.thickness - s.axle.diameter) / 2
     for name, wall in walls.items():
@@ -222,10 +246,55 @@ def bracket_solid(design: BracketDesign) -> m3.Manifold:
     return plate - m3.Manifold.batch_boolean(drills, m3.OpType.Add)
 
 
-def _seat_rectangle(seat: Seat) -> m3.CrossSection:
+def _open(plate: m3.CrossSection, radius: float, keep: np.ndarray,
+          pads: list[m3.CrossSection]) -> m3.CrossSection | None:
+    """The plate less every web narrower than 2 radius (a morphological opening),
+    never larger than it was, the metal round each seat (`pads`) kept whole so
+    that its face stays flat; the piece that holds `keep` (the base), or None."""
+    opened = plate.offset(-radius, m3.JoinType.Round, circular_segments=OPENING_SEGMENTS).offset(
+        radius, m3.JoinType.Round, circular_segments=OPENING_SEGMENTS)
+    opened = (opened + m3.CrossSection.batch_boolean(pads, m3.OpType.Add)) ^ plate
+    pieces = [p for p in opened.decompose() if _contains(p, keep)]
+    return pieces[0] if pieces else None
+
+
+def _without_short_segments(cs: m3.CrossSection, least: float) -> m3.CrossSection:
+    """The outline with no segment shorter than `least`: a short segment loses its
+    end at a convex corner (cutting a sliver of material off, never adding any),
+    or at a dent no deeper than MERGE_MM; vertices closer than a nanometre are merged."""
+    loops = []
+    for poly in cs.to_polygons():
+        p = [tuple(v) for v in np.asarray(poly, dtype=float)]
+        changed = True
+        while changed and len(p) > 3:
+            changed = False
+            for i in range(len(p)):
+                a, b = np.array(p[i]), np.array(p[(i + 1) % len(p)])
+                if np.linalg.norm(b - a) >= least:
+                    continue
+                for k in ((i + 1) % len(p), i):  # try to drop either end
+                    prev, here, nxt = (np.array(p[(k - 1) % len(p)]), np.array(p[k]),
+                                       np.array(p[(k + 1) % len(p)]))
+                    turn = (here[0] - prev[0]) * (nxt[1] - here[1]) - (here[1] - prev[1]) * (nxt[0] - here[0])
+                    chord = nxt - prev
+                    dent = abs(turn) / max(float(np.linalg.norm(chord)), 1e-12)  # how far the chord passes the vertex
+                    # material on the left: a left turn is convex, and dropping it only cuts a sliver
+                    # off; a shallow dent may be filled by as much as the design clearance reserves
+                    if turn >= 0 or dent <= MERGE_MM or np.linalg.norm(b - a) < 1e-6:
+                        del p[k]
+                        changed = True
+                        break
+                if changed:
+                    break
+        loops.append(np.array(p))
+    return m3.CrossSection(loops, m3.FillRule.Positive)
+
+
+def _seat_rectangle(seat: Seat, wall: float = 0.0) -> m3.CrossSection:
+    """The hole's section in the plate's plane, grown by `wall` beside it and past its tip."""
     d = np.array(seat.direction)
-    n = np.array([-d[1], d[0]]) * seat.diameter / 2
-    m, t = np.array(seat.mouth), np.array(seat.tip)
+    n = np.array([-d[1], d[0]]) * (seat.diameter / 2 + wall)
+    m, t = np.array(seat.mouth), np.array(seat.tip) + wall * d
     return m3.CrossSection([np.array([m - n, t - n, t + n, m + n])])
 
 

@@ -126,11 +126,12 @@ def analyse_contact(layout: Layout) -> ContactAnalysis:
 def run_checks(layout: Layout, assembly: Assembly, interference: InterferenceReport,
                contact: ContactAnalysis | None = None,
                progress: Callable[[str], None] | None = None, unbuilt: str | None = None,
-               exact: ExactClearance | None = None) -> CheckReport:
+               exact: ExactClearance | None = None, extra: list[Check] | None = None) -> CheckReport:
     """Every check; `unbuilt` says why the fixed parts could not be designed (the
     assembly is then the rollers alone, and the checks that need them are left out);
     `exact` is the running clearance on the exact geometry, which the verdict reads
-    (the meshes' is the second method beside it)."""
+    (the meshes' is the second method beside it); `extra` are checks measured
+    elsewhere (manufacturability), listed after these."""
     say = progress or (lambda _m: None)
     s = layout.spec
     c = s.checks
@@ -214,5 +215,6 @@ def run_checks(layout: Layout, assembly: Assembly, interference: InterferenceRep
         _at_most("ripple_p99", tol.percentile(99), "um", c.max_ripple_p99_um),
         _info("wheel_mass", assembly.mass_properties().mass_kg, "kg", "the paper's wheel: 2.6 kg"),
     ]
+    checks += extra or []
     return CheckReport(checks=tuple(checks), trace=trace, sharp=sharp, mesh_height_mm=mesh_h,
                        vibration=vib, tolerance=tol)

@@ -15,6 +15,7 @@ from typing import Callable
 from .bracket.parts import StructureDesign, design_structure, structure_parts
 from .checks.clearance import ExactClearance, exact_clearance
 from .checks.integrity import assert_sound_parts
+from .checks.manufacture import manufacturability_checks
 from .checks.interference import InterferenceReport, Measurer, check_interference
 from .checks.report import CheckReport, analyse_contact, run_checks
 from .errors import DesignError
@@ -71,7 +72,7 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True) -> 
         say("interference between the rollers")
         measurer = Measurer()  # the ring's answers serve the whole assembly's check again
         interference = check_interference(ring, spec.bracket.clearance, measurer, spec.mesh.tolerance)
-        structure, unbuilt, exact = None, None, None
+        structure, unbuilt, exact, extra = None, None, None, []
         if not interference.passed:
             if strict:
                 interference.raise_if_failed()
@@ -95,11 +96,12 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True) -> 
                 interference.raise_if_failed()
             say("running clearance on the exact geometry")
             exact = exact_clearance(layout, rollers, structure)
+            extra = manufacturability_checks(layout, structure, rollers)
         assert_sound_parts(assembly)
         say(f"contact trace at {spec.checks.trace_step_deg:g} deg, vibration, "
             f"{spec.tolerances.samples} tolerance samples")
         report = run_checks(layout, assembly, interference, contact.result(), progress=say, unbuilt=unbuilt,
-                            exact=exact)
+                            exact=exact, extra=extra)
     except BaseException:
         contact.kill()
         raise

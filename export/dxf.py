@@ -1,7 +1,9 @@
 """DXF for the laser and the lathe (ezdxf, R2010, millimetres).
 
 Laser-cut plates: closed outlines on layer CUT, round holes as true circles,
-the part number on layer ENGRAVE.  Turning profiles: the half-section of each
+the part number on layer ENGRAVE.  Holes smaller than the plate is thick are
+not laser cut: their finished circle is on layer DRILL and their centre is
+marked on ENGRAVE (a pilot mark), to be drilled or reamed to size.  Turning profiles: the half-section of each
 roller with the barrel as one true arc (an LWPOLYLINE bulge), the fillets as
 arcs, on layer PROFILE, the axis on layer CENTER.
 """
@@ -20,7 +22,8 @@ from ..bracket.hub import HubDesign
 from ..bracket.plate import BracketDesign
 from ..rollers.solids import RollerDesign
 
-LAYERS = {"CUT": 1, "ENGRAVE": 5, "PROFILE": 7, "CENTER": 3, "NOTES": 8}
+LAYERS = {"CUT": 1, "ENGRAVE": 5, "DRILL": 4, "PROFILE": 7, "CENTER": 3, "NOTES": 8}
+PILOT_MARK_MM = 1.0  # half the length of each arm of a drilled hole's centre cross
 
 
 @contextlib.contextmanager
@@ -61,19 +64,32 @@ def _to_bytes(doc: ezdxf.document.Drawing) -> bytes:
 
 def plate_dxf(contours: list[np.ndarray], circles: list[tuple[tuple[float, float], float]],
               label: str, label_at: tuple[float, float], label_height: float = 3.0,
-              label_angle_deg: float = 0.0) -> bytes:
-    """A laser-cut plate: polygon contours and true circles on CUT, a label on ENGRAVE."""
+              label_angle_deg: float = 0.0, thickness: float = 0.0) -> bytes:
+    """A laser-cut plate: polygon contours and true circles on CUT (circles under
+    `thickness` in diameter on DRILL, with a pilot mark), a label on ENGRAVE."""
     with _fixed_metadata():
-        return _plate_dxf(contours, circles, label, label_at, label_height, label_angle_deg)
+        return _plate_dxf(contours, circles, label, label_at, label_height, label_angle_deg, thickness)
 
 
-def _plate_dxf(contours, circles, label, label_at, label_height, label_angle_deg) -> bytes:
+def laser_cuts(diameter: float, thickness: float) -> bool:
+    """A laser cuts a round hole cleanly only when it is at least as wide as the plate is thick."""
+    return diameter >= thickness
+
+
+def _plate_dxf(contours, circles, label, label_at, label_height, label_angle_deg, thickness) -> bytes:
     doc = _new_doc()
     msp = doc.modelspace()
     for c in contours:
         msp.add_lwpolyline([(float(x), float(y)) for x, y in c], close=True, dxfattribs={"layer": "CUT"})
     for (x, y), r in circles:
-        msp.add_circle((float(x), float(y)), float(r), dxfattribs={"layer": "CUT"})
+        x, y, r = float(x), float(y), float(r)
+        if laser_cuts(2 * r, thickness):
+            msp.add_circle((x, y), r, dxfattribs={"layer": "CUT"})
+        else:
+            msp.add_circle((x, y), r, dxfattribs={"layer": "DRILL"})
+            m = PILOT_MARK_MM
+            msp.add_line((x - m, y), (x + m, y), dxfattribs={"layer": "ENGRAVE"})
+            msp.add_line((x, y - m), (x, y + m), dxfattribs={"layer": "ENGRAVE"})
     msp.add_text(label, height=label_height, rotation=label_angle_deg, dxfattribs={"layer": "ENGRAVE"}).set_placement(
         label_at, align=ezdxf.enums.TextEntityAlignment.MIDDLE_CENTER)
     return _to_bytes(doc)
@@ -83,14 +99,14 @@ def bracket_dxf(design: BracketDesign, part_number: str) -> bytes:
     contours = [np.asarray(p) for p in design.plate.to_polygons()]
     circles = [(c, design.bolt_diameter / 2) for c in design.bolt_holes]
     return plate_dxf(contours, circles, part_number, design.label_at, label_height=1.8,
-                     label_angle_deg=design.label_angle_deg)
+                     label_angle_deg=design.label_angle_deg, thickness=design.thickness)
 
 
 def hub_dxf(hub: HubDesign, part_number: str) -> bytes:
     circles = [((0.0, 0.0), hub.plate_radius), ((0.0, 0.0), hub.bore_diameter / 2)]
     circles += [(tuple(c), hub.bolt_diameter / 2) for c in hub.bolt_centres()]
     label_at = (0.0, hub.bore_diameter / 2 + 8.0)
-    return plate_dxf([], circles, part_number, label_at, label_height=5.0)
+    return plate_dxf([], circles, part_number, label_at, label_height=5.0, thickness=hub.plate_thickness)
 
 
 def _bulge(centre: tuple[float, float], a: tuple[float, float], b: tuple[float, float], ccw: bool) -> float:

@@ -7,6 +7,8 @@ import io
 import math
 from typing import TYPE_CHECKING
 
+from .dxf import laser_cuts
+
 if TYPE_CHECKING:
     from ..pipeline import BuildResult
 
@@ -44,7 +46,9 @@ def drilling_csv(result: "BuildResult") -> bytes:
         rows.append([f"E{i}", f"{seat.kind} roller axle", f"{seat.mouth[0]:.3f}", f"{seat.mouth[1]:.3f}", "0.000",
                      f"{seat.direction[0]:.6f}", f"{seat.direction[1]:.6f}", "0.000000", f"{ang:.3f}",
                      f"{seat.diameter:g}", f"{seat.depth:g}", "blind, into the plate edge, flat bottom"])
+    cut = "through (laser cut)" if laser_cuts(d.bolt_diameter, d.thickness) else \
+        "through: laser pilot, drill/ream to size (under the plate thickness)"
     for i, (x, y) in enumerate(d.bolt_holes, start=1):
         rows.append([f"B{i}", "hub bolt", f"{x:.3f}", f"{y:.3f}", f"{d.thickness / 2:.3f}", "0", "0", "-1", "",
-                     f"{d.bolt_diameter:g}", f"{d.thickness:g}", "through (laser cut)"])
+                     f"{d.bolt_diameter:g}", f"{d.thickness:g}", cut])
     return _csv(rows)

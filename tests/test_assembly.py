@@ -102,8 +102,11 @@ def test_seats_lie_on_the_roller_axes_and_axes_meet_at_the_origin(default_build)
 
 
 def test_axle_lengths(default_build):
+    from omniwheel.bracket.plate import design_clearance
+
     s = default_build.spec
-    c = s.bracket.clearance + 2 * s.mesh.tolerance + 1e-4  # designed past the limit by what meshes and outlines lose
+    c = design_clearance(default_build.layout)  # where the seats open: past the limit by what meshes and outlines lose
+    assert s.bracket.clearance + 2 * s.mesh.tolerance < c < s.bracket.clearance + 0.05
     axles = default_build.structure.axles
     assert axles["big"].length == pytest.approx(2 * (67.5 / 2 - s.rollers.big.cup_depth + c + s.bracket.engagement))
     assert axles["small"].length == pytest.approx(60.5 + 2 * (c + s.bracket.engagement))

@@ -86,10 +86,21 @@ def test_bracket_dxf_is_clean_and_its_area_is_the_mesh_volume_over_thickness(out
     assert not doc.audit().has_errors
     msp = doc.modelspace()
     outlines = [e for e in msp.query("LWPOLYLINE") if e.dxf.layer == "CUT"]
-    circles = [e for e in msp.query("CIRCLE") if e.dxf.layer == "CUT"]
+    # the 4.5 mm bolt holes are under the 8 mm plate's thickness: drilled, not cut, their centres marked
+    assert not [e for e in msp.query("CIRCLE") if e.dxf.layer == "CUT"]
+    circles = [e for e in msp.query("CIRCLE") if e.dxf.layer == "DRILL"]
+    marks = [e for e in msp.query("LINE") if e.dxf.layer == "ENGRAVE"]
+    assert len(marks) == 2 * len(circles)
+    for c in circles:  # each cross meets at its hole's centre
+        mids = [((m.dxf.start.x + m.dxf.end.x) / 2, (m.dxf.start.y + m.dxf.end.y) / 2) for m in marks]
+        assert sum(math.dist(p, (c.dxf.center.x, c.dxf.center.y)) < 1e-9 for p in mids) == 2
     texts = [e for e in msp.query("TEXT") if e.dxf.layer == "ENGRAVE"]
     assert outlines and all(e.closed for e in outlines)
     assert len(circles) == 2 and texts[0].dxf.text == default_build.part("bracket").part_number
+    # every straight segment of the cut outline is long enough for the machine's controller
+    for e in outlines:
+        pts = np.array([(x, y) for x, y, *_ in e.get_points("xyb")])
+        assert np.linalg.norm(np.roll(pts, -1, axis=0) - pts, axis=1).min() >= 0.1
     area = abs(sum(_lwpolyline_area(e.get_points("xyb")) for e in outlines)) - sum(
         math.pi * c.dxf.radius**2 for c in circles)
     s = default_build.spec
@@ -165,6 +176,8 @@ def test_drilling_table(out, default_build):
         assert math.degrees(math.atan2(dy, dx)) == pytest.approx(float(r["angle_deg"]), abs=1e-3)
         assert float(r["diameter_mm"]) == default_build.spec.axle.diameter
         assert float(r["depth_mm"]) == default_build.spec.bracket.engagement
+    bolts = [r for r in rows if r["hole"].startswith("B")]
+    assert bolts and all("drill/ream to size" in r["kind"] for r in bolts)  # 4.5 mm in 8 mm plate
     # the two edge holes meet at the pitch angle (alternate roller axes)
     (a, b) = [(float(r["dir_x"]), float(r["dir_y"])) for r in edge]
     angle = math.degrees(math.acos(abs(a[0] * b[0] + a[1] * b[1])))

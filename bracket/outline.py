@@ -1,0 +1,128 @@
+"""Measures of a plate's outline that the design and the manufacturability
+checks share: its narrowest web and its narrowest slot, exact on its segments."""
+
+from __future__ import annotations
+
+import math
+
+import manifold3d as m3
+import numpy as np
+
+
+def least_web(cs: m3.CrossSection, reach: float) -> float:
+    """The narrowest web of the plate: the least distance between two points of
+    its outline whose midpoint lies inside it, on different loops (a hole and an
+    edge) or far apart along one loop (more than pi * reach, so that the two
+    sides of an ordinary corner do not count)."""
+    return _least_across(cs, reach, inside=True, outer_only=False)
+
+
+def least_slot(cs: m3.CrossSection, reach: float) -> float:
+    """The narrowest slot: the same across the outside of the outer outline."""
+    return _least_across(cs, reach, inside=False, outer_only=True)
+
+
+def _least_across(cs: m3.CrossSection, reach: float, inside: bool, outer_only: bool) -> float:
+    """Exact on the outline's segments: for every pair of segments on different
+    loops, or far apart along one, the least distance between them (in the plane
+    two segments that do not cross are nearest at an end of one of them), kept
+    when the midpoint of their nearest points lies inside (a web) or outside (a
+    slot) the plate.  A plate with neither reports its largest extent."""
+    polys = [np.asarray(p, dtype=float) for p in cs.to_polygons()]
+    outer = max(polys, key=lambda p: abs(_area(p)))
+    loops = [outer] if outer_only else polys
+    a = np.vstack(loops)
+    b = np.vstack([np.roll(p, -1, axis=0) for p in loops])
+    loop = np.concatenate([np.full(len(p), k) for k, p in enumerate(loops)])
+    length = np.linalg.norm(b - a, axis=1)
+    start = np.concatenate([np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.roll(p, -1, axis=0) - p,
+                                                                          axis=1))[:-1]]) for p in loops])
+    total = np.concatenate([np.full(len(p), np.linalg.norm(np.roll(p, -1, axis=0) - p, axis=1).sum())
+                            for p in loops])
+    mid_s = start + length / 2
+    lo, hi = outer.min(axis=0), outer.max(axis=0)
+    best = float(np.linalg.norm(hi - lo))
+    n = len(a)
+    for i0 in range(0, n, 256):
+        i = np.arange(i0, min(n, i0 + 256))[:, None]
+        j = np.arange(n)[None, :]
+        sep = np.abs(mid_s[i] - mid_s[j])
+        sep = np.minimum(sep, total[i] - sep) - (length[i] + length[j]) / 2
+        far = (loop[i] != loop[j]) | (sep > math.pi * reach)
+        ii, jj = np.nonzero(far)
+        ii = ii + i0
+        d, p, q = _segment_distance(a[ii], b[ii], a[jj], b[jj])
+        keep = d < best
+        if not keep.any():
+            continue
+        d, p, q = d[keep], p[keep], q[keep]
+        order = np.argsort(d, kind="stable")
+        for batch in range(0, len(order), 4096):  # nearest first: the first that counts is this block's least
+            k = order[batch:batch + 4096]
+            mid = (p[k] + q[k]) / 2
+            off = _off_boundary(a, b, mid)  # a midpoint on the outline itself is neither
+            hit = np.flatnonzero((_inside_all(polys, mid) == inside) & off)
+            if hit.size:
+                best = min(best, float(d[k[hit[0]]]))
+                break
+    return best
+
+
+def _off_boundary(a: np.ndarray, b: np.ndarray, x: np.ndarray, eps: float = 1e-6) -> np.ndarray:
+    """Which points lie farther than eps from every segment a[i] -> b[i]."""
+    e = b - a
+    t = np.clip(((x[:, None, :] - a[None]) * e[None]).sum(axis=2) / np.maximum((e * e).sum(axis=1), 1e-300),
+                0.0, 1.0)
+    near = np.linalg.norm(a[None] + t[:, :, None] * e[None] - x[:, None, :], axis=2).min(axis=1)
+    return near > eps
+
+
+def _segment_distance(a1, b1, a2, b2):
+    """Least distance between 2D segments that do not cross, and the nearest points on each."""
+    def to_segment(x, a, b):
+        e = b - a
+        t = np.clip(((x - a) * e).sum(axis=1) / np.maximum((e * e).sum(axis=1), 1e-300), 0.0, 1.0)
+        y = a + t[:, None] * e
+        return np.linalg.norm(x - y, axis=1), y
+
+    cands = []
+    for x, a, b, first in ((a1, a2, b2, True), (b1, a2, b2, True), (a2, a1, b1, False), (b2, a1, b1, False)):
+        d, y = to_segment(x, a, b)
+        cands.append((d, x, y) if first else (d, y, x))
+    d = np.stack([c[0] for c in cands])
+    k = np.argmin(d, axis=0)
+    rows = np.arange(len(k))
+    p = np.stack([c[1] for c in cands])[k, rows]
+    q = np.stack([c[2] for c in cands])[k, rows]
+    # parallel segments side by side are nearest all along their overlap: witness its middle,
+    # not a corner (whose midpoint would lie on the outline)
+    e1, e2 = b1 - a1, b2 - a2
+    n1 = np.maximum((e1 * e1).sum(axis=1), 1e-300)
+    cross = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+    t2a = ((a2 - a1) * e1).sum(axis=1) / n1
+    t2b = ((b2 - a1) * e1).sum(axis=1) / n1
+    t0 = np.clip(np.minimum(t2a, t2b), 0, 1)
+    t1 = np.clip(np.maximum(t2a, t2b), 0, 1)
+    par = (np.abs(cross) <= 1e-12 * np.sqrt(n1 * (e2 * e2).sum(axis=1))) & (t1 > t0)
+    if par.any():
+        pm = a1[par] + ((t0[par] + t1[par]) / 2)[:, None] * e1[par]
+        _, qm = to_segment(pm, a2[par], b2[par])
+        p[par], q[par] = pm, qm
+    return d[k, rows], p, q
+
+
+def _area(p: np.ndarray) -> float:
+    return 0.5 * float(np.dot(p[:, 0], np.roll(p[:, 1], -1)) - np.dot(p[:, 1], np.roll(p[:, 0], -1)))
+
+
+def _inside_all(polys: list[np.ndarray], x: np.ndarray) -> np.ndarray:
+    """Even-odd over every loop, for points (n, 2): inside the plate, outside its holes."""
+    n = np.zeros(len(x), dtype=int)
+    for p in polys:
+        q = np.roll(p, -1, axis=0)
+        straddle = (p[None, :, 1] > x[:, None, 1]) != (q[None, :, 1] > x[:, None, 1])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xs = p[None, :, 0] + (x[:, None, 1] - p[None, :, 1]) * (q[None, :, 0] - p[None, :, 0]) / (
+                q[None, :, 1] - p[None, :, 1])
+        n += np.count_nonzero(straddle & (xs > x[:, None, 0]), axis=1)
+    return n % 2 == 1

@@ -1,0 +1,80 @@
+"""Manufacturability rules as checks, each measured on the designed parts.
+
+- a laser-cut plate's least web and least slot are at least max(1 mm, t/2);
+- a bolt hole's centre keeps 1.5 hole diameters from every edge;
+- no segment of a cut outline is shorter than 0.1 mm;
+- a turned roller keeps 1 mm of metal round its bore and its cups.
+
+Holes under the plate's thickness are not laser cut: the DXF marks their
+centres and the drilling table says to drill or ream them to size.
+"""
+
+from __future__ import annotations
+
+import manifold3d as m3
+import numpy as np
+
+from ..bracket.hub import EDGE_DISTANCE
+from ..bracket.outline import least_slot, least_web
+from ..bracket.parts import StructureDesign
+from ..bracket.plate import LEAST_SEGMENT_MM, least_feature
+from ..rollers.solids import RollerSolids
+from ..wheel.layout import Layout
+from ..wheel.spec import MIN_RIM
+from .report import Check, _at_least
+
+
+def manufacturability_checks(layout: Layout, structure: StructureDesign,
+                             rollers: dict[str, RollerSolids]) -> list[Check]:
+    s = layout.spec
+    b = structure.bracket
+    need = least_feature(s.bracket.thickness)
+    web = least_web(b.outline, need)
+    checks = [
+        _at_least("bracket_least_web", web, "mm", need,
+                  f"narrowest material between two edges (or an edge and a hole); max(1 mm, t/2) for "
+                  f"{s.bracket.thickness:g} mm plate"),
+        _at_least("bracket_least_slot", least_slot(b.plate, need), "mm", need,
+                  "narrowest opening between two parts of the outline, across the outside"),
+        _at_least("bolt_edge_distance", bolt_edge_ratio(structure), "d", EDGE_DISTANCE,
+                  "least distance from a bolt hole's centre to an edge of the bracket or hub plate, in hole diameters"),
+        _at_least("laser_least_segment", least_segment(b.plate), "mm", LEAST_SEGMENT_MM,
+                  "shortest straight segment of the bracket's cut outline (holes are true circles)"),
+        _at_least("roller_least_wall", roller_wall(rollers), "mm", MIN_RIM,
+                  "least metal round a turned roller's bore and cups, at its end faces"),
+    ]
+    return checks
+
+
+def bolt_edge_ratio(structure: StructureDesign) -> float:
+    b, hub = structure.bracket, structure.hub
+    outer = [np.asarray(p, dtype=float) for p in b.plate.to_polygons()]
+    ratios = []
+    for c in b.bolt_holes:
+        ratios.append(min(_distance_to_polygon(np.array(c), p) for p in outer) / b.bolt_diameter)
+    for c in hub.bolt_centres():
+        r = float(np.linalg.norm(c))
+        ratios.append(min(hub.plate_radius - r, r - hub.bore_diameter / 2) / hub.bolt_diameter)
+    return min(ratios)
+
+
+def least_segment(cs: m3.CrossSection) -> float:
+    lengths = [np.linalg.norm(np.roll(p, -1, axis=0) - p, axis=1) for p in
+               (np.asarray(q, dtype=float) for q in cs.to_polygons())]
+    return float(np.concatenate(lengths).min())
+
+
+def roller_wall(rollers: dict[str, RollerSolids]) -> float:
+    walls = []
+    for rs in rollers.values():
+        d = rs.design
+        inner = d.cup_radius if d.cup_depth > 0 else d.bore_radius
+        walls.append(d.metal.end_radius - inner)  # the flat ring of the end face
+    return min(walls)
+
+
+def _distance_to_polygon(x: np.ndarray, p: np.ndarray) -> float:
+    q = np.roll(p, -1, axis=0)
+    e = q - p
+    t = np.clip(((x - p) * e).sum(axis=1) / (e * e).sum(axis=1), 0, 1)
+    return float(np.linalg.norm(p + t[:, None] * e - x, axis=1).min())

@@ -1,0 +1,55 @@
+"""Manufacturability rules against shapes measured by hand, and on the default wheel."""
+
+import math
+
+import manifold3d as m3
+import pytest
+
+from omniwheel.bracket.outline import least_slot, least_web
+
+
+def _rect(x0, y0, x1, y1):
+    return m3.CrossSection.square([x1 - x0, y1 - y0]).translate((x0, y0))
+
+
+def test_the_web_of_a_dumbbell_is_its_neck():
+    shape = _rect(0, 0, 20, 20) + _rect(20, 8.5, 30, 11.5) + _rect(30, 0, 50, 20)  # a 3 mm neck, 10 long
+    assert least_web(shape, 2.0) == pytest.approx(3.0, abs=1e-9)
+
+
+def test_the_web_beside_a_hole():
+    plate = _rect(0, 0, 40, 20) - m3.CrossSection.circle(3, 256).translate((10, 10))
+    # the hole's polygon is inscribed in its circle: its nearest vertex to the edge is at radius 3
+    assert least_web(plate, 2.0) == pytest.approx(10 - 3, abs=1e-6)
+
+
+def test_a_corner_is_not_a_web():
+    assert least_web(_rect(0, 0, 30, 10), 2.0) == pytest.approx(10.0)
+    assert least_slot(_rect(0, 0, 30, 10), 2.0) == pytest.approx(math.hypot(30, 10))  # nothing to cut
+
+
+def test_the_slot_of_a_fork():
+    fork = _rect(0, 0, 30, 20) - _rect(10, 9, 30, 11)  # a 2 mm slot, 20 deep
+    assert least_slot(fork, 2.0) == pytest.approx(2.0, abs=1e-9)
+    assert least_web(fork, 2.0) == pytest.approx(9.0, abs=1e-9)
+
+
+def test_the_default_wheel_passes_every_rule(default_build):
+    r = default_build
+    names = ["bracket_least_web", "bracket_least_slot", "bolt_edge_distance", "laser_least_segment",
+             "roller_least_wall"]
+    for n in names:
+        assert r.report.check(n).passed, r.report.check(n)
+    # by hand: the hub's outer bolts sit 1.5 diameters inside the plates' rim
+    hub = r.structure.hub
+    assert (hub.plate_radius - hub.bolt_radii[0]) / hub.bolt_diameter == pytest.approx(1.5)
+    # the big roller's end face keeps the ring between its cup and its fillet
+    big = r.rollers["big"].design
+    assert r.report.check("roller_least_wall").value <= big.metal.end_radius - big.cup_radius + 1e-12
+
+
+def test_no_knife_edge_at_the_finger_tip(default_build):
+    """The plate is opened by half its least web: no sliver is left anywhere."""
+    b = default_build.structure.bracket
+    need = max(1.0, b.thickness / 2)
+    assert least_web(b.plate, need) >= need - 1e-9
