@@ -30,6 +30,8 @@ from ..wheel.layout import Junction, Layout
 
 TURN_OVER = np.diag([1.0, -1.0, -1.0, 1.0])  # 180 deg about the junction's x axis
 ENVELOPE_MARGINS = (0.0, 3.0, 6.0, 9.0, 12.0, 16.0, 20.0)  # mm
+MARGIN_STEP = 0.5  # mm: how finely the least envelope is searched
+MAX_NECK_STEPS = 24
 
 
 @dataclass(frozen=True)
@@ -176,32 +178,54 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerSolids], junction: i
     base_centre = w + (r_in + r_out) / 2 * u
     holes = [_seat_rectangle(seat) for seat in seats]
 
-    # Grow the envelope until the free space joins the base to both seats: the
-    # path may have to go round a cup's rim.
-    for margin in ENVELOPE_MARGINS:
+    # Grow the envelope until the free space joins the base to both seats (the
+    # path may have to go round a cup's rim), as little as will do: coarse
+    # steps, then halving; then on, in small steps, past any neck narrower than
+    # the least web (an opening keeps a short neck).
+    need = least_feature(s.bracket.thickness)
+    pads = [_seat_rectangle(seat, s.bracket.wall) for seat in seats]
+
+    def trial(margin: float):
         envelope = hull.offset(margin, m3.JoinType.Round, circular_segments=64) if margin else hull
         free = (envelope - blocked) ^ rim
         pieces = [p for p in free.decompose() if _contains(p, base_centre)]
         if not pieces:
             raise DesignError("bracket base", f"the rollers leave no room for the {s.bracket.base_width:g} mm base "
                               f"at radius {r_in:.1f}-{r_out:.1f} mm")
-        need = least_feature(s.bracket.thickness)
-        plate = _open(pieces[0], need / 2, base_centre, [_seat_rectangle(seat, s.bracket.wall) for seat in seats])
+        plate = _open(pieces[0], need / 2, base_centre, pads)
         outside = [(hole - plate).area() for hole in holes] if plate is not None else [h.area() for h in holes]
-        web = least_web(plate, need) if plate is not None else 0.0
-        # a short neck survives the opening: a wider envelope goes round it
-        if all(o <= 1e-6 * hole.area() for o, hole in zip(outside, holes)) and web >= need:
+        return plate, outside, all(o <= 1e-6 * hole.area() for o, hole in zip(outside, holes))
+
+    below = None
+    for margin in ENVELOPE_MARGINS:
+        plate, outside, reaches = trial(margin)
+        if reaches:
             break
+        below = margin
     else:
-        if all(o <= 1e-6 * hole.area() for o, hole in zip(outside, holes)):
-            raise DesignError("bracket web", f"the free space between the rollers leaves a web of {web:.2f} mm, "
-                              f"narrower than the {need:g} mm a laser cuts cleanly in {s.bracket.thickness:g} mm plate")
         worst = int(np.argmax(outside))
         seat = seats[worst]
         raise DesignError(f"{seat.kind}-axle seat",
                           f"no path from the hub reaches the seat: {outside[worst]:.2f} mm2 of the "
                           f"{seat.diameter:g} x {seat.depth:g} mm hole lies outside the free space the rollers "
                           f"leave at {s.bracket.clearance:g} mm clearance")
+    if below is not None:
+        lo, hi = below, margin
+        while hi - lo > MARGIN_STEP / 2:
+            mid = (lo + hi) / 2
+            p, _, ok = trial(mid)
+            lo, hi, plate = (lo, mid, p) if ok else (mid, hi, plate)
+        margin = hi
+    for _ in range(MAX_NECK_STEPS):
+        web = least_web(plate, need)
+        if web >= need:
+            break
+        margin += MARGIN_STEP
+        wider, _, ok = trial(margin)
+        plate = wider if ok else plate
+    else:
+        raise DesignError("bracket web", f"the free space between the rollers leaves a web of {web:.2f} mm, "
+                          f"narrower than the {need:g} mm a laser cuts cleanly in {s.bracket.thickness:g} mm plate")
 
     # booleans of offset outlines leave vertices nanometres apart, which float32
     # files (STL, 3MF) would fold together: drop what deviates less than 0.1 um,
