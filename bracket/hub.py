@@ -4,6 +4,10 @@ The plates lie outside the brackets' slab (|z| > t/2).  A spinning roller's
 surface at height z = t/2 comes closest to the wheel axis at the roller's
 middle, at d - sqrt(r0^2 - (t/2)^2) (d its axis distance, r0 its largest
 covered radius): the plates stop the clearance short of the nearest of those.
+
+The motor drives the hub through its bore: a DIN 6885 form A parallel key in
+a keyway cut in both plates (the default: a 12 mm geared-motor output shaft
+with a 4 x 4 key), or a D-flat on the shaft met by a flat in the bore.
 """
 
 from __future__ import annotations
@@ -15,10 +19,37 @@ import manifold3d as m3
 import numpy as np
 
 from ..errors import DesignError
-from ..meshing import circle_segments
+from ..meshing import chord_step, circle_segments
 from ..wheel.layout import Layout
 
 EDGE_DISTANCE = 1.5  # a bolt hole's centre keeps this many hole diameters from every edge
+
+# DIN 6885-1 parallel keys: shaft over, shaft up to, key width b, key height h,
+# keyway depth in the shaft t1 and in the hub t2 (mm)
+DIN6885 = ((6, 8, 2, 2, 1.2, 1.0), (8, 10, 3, 3, 1.8, 1.4), (10, 12, 4, 4, 2.5, 1.8), (12, 17, 5, 5, 3.0, 2.3),
+           (17, 22, 6, 6, 3.5, 2.8), (22, 30, 8, 7, 4.0, 3.3))
+KEY_LENGTHS = (6, 8, 10, 12, 14, 16, 18, 20, 22, 25, 28, 32, 36, 40, 45, 50)  # DIN 6885 standard lengths
+
+
+@dataclass(frozen=True)
+class Key:
+    width: float  # b
+    height: float  # h
+    shaft_depth: float  # t1
+    hub_depth: float  # t2: the keyway reaches bore/2 + t2 from the centre
+    length: float
+
+    @property
+    def designation(self) -> str:
+        return f"DIN 6885 A {self.width:g} x {self.height:g} x {self.length:g}"
+
+
+def din6885_key(shaft: float, length: float) -> Key:
+    """The key for a shaft diameter, at the shortest standard length that spans `length`."""
+    for lo, hi, b, h, t1, t2 in DIN6885:
+        if lo < shaft <= hi:
+            return Key(b, h, t1, t2, next((L for L in KEY_LENGTHS if L >= length), KEY_LENGTHS[-1]))
+    raise ValueError(f"DIN 6885 keys here cover shafts over {DIN6885[0][0]} up to {DIN6885[-1][1]} mm")
 
 
 @dataclass(frozen=True)
@@ -31,9 +62,46 @@ class HubDesign:
     bracket_angles: tuple[float, ...]  # rad, the bisector of each junction's rollers
     z_faces: tuple[float, float]  # inner faces of the two plates (the brackets' faces)
     nearest_roller_mm: float  # in-plane radius of the nearest roller point at a plate face
+    drive: str  # "key" or "flat"
+    key: Key | None  # the parallel key, for drive = "key"
+    flat_depth: float  # for drive = "flat"
 
     def bracket_angle(self, junction: int) -> float:
         return self.bracket_angles[junction]
+
+    def bore_arc(self) -> tuple[float, float, list[tuple[float, float]]]:
+        """The bore's circular part, counter-clockwise from angle a0 to a1 (round
+        the bottom), and the straight sides that close it from its end to its start:
+        the keyway's walls and top, or nothing (a flat closes along its chord)."""
+        r = self.bore_diameter / 2
+        if self.drive == "key":
+            half, top = self.key.width / 2, r + self.key.hub_depth
+            start = math.atan2(math.sqrt(r * r - half * half), half)  # where the keyway's walls meet the circle
+            straight = [(half, top), (-half, top)]
+        else:
+            y = r - self.flat_depth
+            start = math.atan2(y, math.sqrt(r * r - y * y))  # the flat's ends
+            straight = []
+        return math.pi - start, 2 * math.pi + start, straight
+
+    def bore_outline(self, tolerance: float) -> np.ndarray:
+        """The bore as a counter-clockwise polygon, its keyway or flat towards +y:
+        the arc in chords within tolerance (vertices on it), the straight sides exact."""
+        r = self.bore_diameter / 2
+        a0, a1, straight = self.bore_arc()
+        n = max(8, math.ceil((a1 - a0) / chord_step(r, tolerance)))
+        arc = np.linspace(a0, a1, n + 1)
+        return np.array([(r * math.cos(t), r * math.sin(t)) for t in arc] + straight, dtype=float)
+
+    def bore_area(self) -> float:
+        """The bore's exact area: the circle and, for a key, the keyway beyond it; for a flat, less the cap."""
+        r = self.bore_diameter / 2
+        if self.drive == "key":
+            a = self.key.width / 2
+            under = a * math.sqrt(r * r - a * a) + r * r * math.asin(a / r)  # the circle's part of the keyway
+            return math.pi * r * r + 2 * a * (r + self.key.hub_depth) - under
+        y = r - self.flat_depth
+        return math.pi * r * r - (r * r * math.acos(y / r) - y * math.sqrt(r * r - y * y))
 
     def bolt_centres(self) -> np.ndarray:
         """(n, 2) centres of every bolt hole in the wheel frame."""
@@ -60,16 +128,19 @@ def hub_design(layout: Layout) -> HubDesign:
                           f"{s.hub.bore_diameter:g} mm bore")
     n = len(layout.rollers)
     angles = tuple((2 * j + 1) * math.pi / n for j in range(n))
+    key = None
+    if s.hub.drive == "key":  # one key through both plates and the gap between them
+        key = din6885_key(s.hub.bore_diameter, 2 * s.hub.plate_thickness + s.bracket.thickness)
     return HubDesign(plate_radius=radius, plate_thickness=s.hub.plate_thickness,
                      bore_diameter=s.hub.bore_diameter, bolt_diameter=s.hub.bolt_diameter,
                      bolt_radii=bolts, bracket_angles=angles, z_faces=(half, -half),
-                     nearest_roller_mm=nearest)
+                     nearest_roller_mm=nearest, drive=s.hub.drive, key=key, flat_depth=s.hub.flat_depth)
 
 
 def hub_outline(hub: HubDesign, tolerance: float) -> m3.CrossSection:
     """The plate's outline with its bore and bolt holes, wheel frame."""
     disc = m3.CrossSection.circle(hub.plate_radius, circle_segments(hub.plate_radius, tolerance))
-    holes = [m3.CrossSection.circle(hub.bore_diameter / 2, circle_segments(hub.bore_diameter / 2, tolerance))]
+    holes = [m3.CrossSection([hub.bore_outline(tolerance)])]
     segs = circle_segments(hub.bolt_diameter / 2, tolerance)
     holes += [m3.CrossSection.circle(hub.bolt_diameter / 2, segs).translate(tuple(c)) for c in hub.bolt_centres()]
     return disc - m3.CrossSection.batch_boolean(holes, m3.OpType.Add)

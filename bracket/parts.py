@@ -52,7 +52,10 @@ def structure_parts(layout: Layout, design: StructureDesign) -> list[Part]:
              stock=f"{s.bracket.thickness:g} mm aluminium plate, blank {math.ceil(hi[0] - lo[0] + 4)} x "
                    f"{math.ceil(hi[1] - lo[1] + 4)} mm"),
         Part(name="hub_plate", part_number=PART_NUMBERS["hub_plate"],
-             title="hub side plate, laser cut", material="aluminium 6082", density_g_cm3=al, quantity=2,
+             title=(f"hub side plate, laser cut, D{design.hub.bore_diameter:g} bore with a {design.hub.key.width:g} JS9 "
+                    f"keyway {design.hub.key.hub_depth:g} deep (DIN 6885)" if design.hub.key else
+                    f"hub side plate, laser cut, D{design.hub.bore_diameter:g} bore with a "
+                    f"{design.hub.flat_depth:g} mm flat"), material="aluminium 6082", density_g_cm3=al, quantity=2,
              mesh=hub, exact_volume_mm3=float(hub.volume),
              stock=f"{s.hub.plate_thickness:g} mm aluminium plate, blank "
                    f"{math.ceil(2 * design.hub.plate_radius + 4)} x {math.ceil(2 * design.hub.plate_radius + 4)} mm"),
@@ -80,9 +83,10 @@ def structure_prisms(layout: Layout, design: StructureDesign) -> dict[str, Prism
         pose = j.pose() if j.hand > 0 else j.pose() @ TURN_OVER
         out[f"bracket_{j.index:02d}"] = Prism(polygons, (), pose, (-t / 2, t / 2))
     hub = design.hub
-    circles = ((0.0, 0.0, hub.plate_radius), (0.0, 0.0, hub.bore_diameter / 2),
-               *((float(x), float(y), hub.bolt_diameter / 2) for x, y in hub.bolt_centres()))
+    circles = ((0.0, 0.0, hub.plate_radius), *((float(x), float(y), hub.bolt_diameter / 2)
+                                               for x, y in hub.bolt_centres()))
+    bore = (hub.bore_outline(layout.spec.mesh.tolerance),)  # far from every roller: its chords cannot matter
     pt = hub.plate_thickness
-    out["hub_plate_a"] = Prism((), circles, np.eye(4), (t / 2, t / 2 + pt))
-    out["hub_plate_b"] = Prism((), circles, np.eye(4), (-t / 2 - pt, -t / 2))
+    out["hub_plate_a"] = Prism(bore, circles, np.eye(4), (t / 2, t / 2 + pt))
+    out["hub_plate_b"] = Prism(bore, circles, np.eye(4), (-t / 2 - pt, -t / 2))
     return out

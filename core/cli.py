@@ -91,13 +91,15 @@ def main(argv: list[str] | None = None) -> int:
             warnings.simplefilter("ignore")  # numerical warnings are not results
         return _run(args, state)
     except KeyboardInterrupt as exc:
-        signum = getattr(exc, "signum", signal.SIGINT)
-        print(f"omniwheel: interrupted by {signal.Signals(signum).name}; {state.outcome()}", file=sys.stderr)
-        return 128 + signum
+        return _interrupted(getattr(exc, "signum", signal.SIGINT), state)
     except OmniwheelError as exc:
+        if interrupts.received():  # the error came of the interrupt (a file cut short, say)
+            return _interrupted(interrupts.received(), state)
         print(f"omniwheel: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except Exception as exc:  # a bug, not bad input: one line, the traceback on request
+        if interrupts.received():  # e.g. a library that turned the interrupt into an ImportError
+            return _interrupted(interrupts.received(), state)
         if os.environ.get("OMNIWHEEL_DEBUG"):
             raise
         print(f"omniwheel: internal error ({exc.__class__.__name__}: {printable(str(exc), 200)}); "
@@ -106,6 +108,11 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         parallel.stop_all()
         interrupts.restore(previous)
+
+
+def _interrupted(signum: int, state: "_State") -> int:
+    print(f"omniwheel: interrupted by {signal.Signals(signum).name}; {state.outcome()}", file=sys.stderr)
+    return 128 + signum
 
 
 class _State:

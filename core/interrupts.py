@@ -75,6 +75,11 @@ def hold() -> None:
     _deferring += 1
 
 
+def received() -> int | None:
+    """The signal that came, if one did (a library may have turned it into another error)."""
+    return _received
+
+
 def checkpoint() -> None:
     """Raise the interrupt that arrived while someone else was holding it."""
     if _received is not None and not _deferring:

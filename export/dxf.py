@@ -76,11 +76,14 @@ def laser_cuts(diameter: float, thickness: float) -> bool:
     return diameter >= thickness
 
 
-def _plate_dxf(contours, circles, label, label_at, label_height, label_angle_deg, thickness) -> bytes:
+def _plate_dxf(contours, circles, label, label_at, label_height, label_angle_deg, thickness,
+               bulged=()) -> bytes:
     doc = _new_doc()
     msp = doc.modelspace()
     for c in contours:
         msp.add_lwpolyline([(float(x), float(y)) for x, y in c], close=True, dxfattribs={"layer": "CUT"})
+    for c in bulged:  # contours with true arcs: (x, y, bulge) vertices
+        msp.add_lwpolyline(c, format="xyb", close=True, dxfattribs={"layer": "CUT"})
     for (x, y), r in circles:
         x, y, r = float(x), float(y), float(r)
         if laser_cuts(2 * r, thickness):
@@ -103,10 +106,20 @@ def bracket_dxf(design: BracketDesign, part_number: str) -> bytes:
 
 
 def hub_dxf(hub: HubDesign, part_number: str) -> bytes:
-    circles = [((0.0, 0.0), hub.plate_radius), ((0.0, 0.0), hub.bore_diameter / 2)]
+    circles = [((0.0, 0.0), hub.plate_radius)]
     circles += [(tuple(c), hub.bolt_diameter / 2) for c in hub.bolt_centres()]
     label_at = (0.0, hub.bore_diameter / 2 + 8.0)
-    return plate_dxf([], circles, part_number, label_at, label_height=5.0, thickness=hub.plate_thickness)
+    with _fixed_metadata():
+        return _plate_dxf([], circles, part_number, label_at, 5.0, 0.0, hub.plate_thickness,
+                          bulged=[bore_vertices(hub)])
+
+
+def bore_vertices(hub: HubDesign) -> list[tuple[float, float, float]]:
+    """The keyed (or flat) bore as (x, y, bulge): one true arc round the bottom, straight sides."""
+    r = hub.bore_diameter / 2
+    a0, a1, straight = hub.bore_arc()
+    start, end = (r * math.cos(a0), r * math.sin(a0)), (r * math.cos(a1), r * math.sin(a1))
+    return [(start[0], start[1], math.tan((a1 - a0) / 4)), (end[0], end[1], 0.0)] + [(x, y, 0.0) for x, y in straight]
 
 
 def _bulge(centre: tuple[float, float], a: tuple[float, float], b: tuple[float, float], ccw: bool) -> float:

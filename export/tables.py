@@ -31,6 +31,11 @@ def bom_csv(result: "BuildResult") -> bytes:
     size = f"M{math.floor(s.hub.bolt_diameter)}"
     rows.append(["OW-901", "bolt", f"socket head cap screw {size} x {length}, ISO 4762, with nut ISO 4032",
                  n_bolts, "steel 8.8", "purchased", "", ""])
+    key = result.structure.hub.key
+    if key is not None:
+        rows.append(["OW-902", "key", f"parallel key {key.designation}, for the D{s.hub.bore_diameter:g} motor shaft "
+                     f"(shaft keyway {key.shaft_depth:g} deep, hub keyway {key.hub_depth:g})", 1, "steel C45+C",
+                     "purchased", "", ""])  # purchased, like the bolts: not in the modelled mass
     return _csv(rows)
 
 

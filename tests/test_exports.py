@@ -115,7 +115,13 @@ def test_hub_plate_dxf(out, default_build):
     radii = sorted(c.dxf.radius for c in doc.modelspace().query("CIRCLE"))
     hub = default_build.structure.hub
     assert radii[-1] == pytest.approx(hub.plate_radius)
-    assert radii.count(hub.bolt_diameter / 2) == 28
+    assert radii.count(hub.bolt_diameter / 2) == 28 and len(radii) == 29
+    # the keyed bore: one closed contour, its round part one true arc; its area by hand:
+    # the circle, and the 4 mm keyway reaching 1.8 mm past it (DIN 6885 for a 12 mm shaft)
+    (bore,) = doc.modelspace().query("LWPOLYLINE")
+    r, a, t2 = 6.0, 2.0, 1.8
+    by_hand = math.pi * r * r + 2 * a * (r + t2) - (a * math.sqrt(r * r - a * a) + r * r * math.asin(a / r))
+    assert bore.closed and abs(_lwpolyline_area(bore.get_points("xyb"))) == pytest.approx(by_hand, rel=1e-12)
     # bolt circle matches the brackets' holes: every bracket hole, placed, is a plate hole
     centres = np.array([(c.dxf.center.x, c.dxf.center.y) for c in doc.modelspace().query("CIRCLE")
                         if c.dxf.radius < 3])
@@ -158,7 +164,9 @@ def test_bill_of_materials(out, default_build):
     rows = list(csv.DictReader(io.StringIO((out / "parts.csv").read_text())))
     qty = {r["name"]: int(r["quantity"]) for r in rows}
     assert qty == {"roller_big": 7, "roller_big_cover": 7, "roller_small": 7, "roller_small_cover": 7,
-                   "bracket": 14, "hub_plate": 2, "axle_big": 7, "axle_small": 7, "bolt": 28}
+                   "bracket": 14, "hub_plate": 2, "axle_big": 7, "axle_small": 7, "bolt": 28, "key": 1}
+    key = next(r for r in rows if r["name"] == "key")
+    assert "DIN 6885 A 4 x 4 x 14" in key["description"]  # the 12 mm shaft's key, through both plates
     assert len({r["part_number"] for r in rows}) == len(rows)
     total = sum(float(r["mass_total_g"]) for r in rows if r["mass_total_g"])
     assert total / 1000 == pytest.approx(default_build.assembly.mass_properties().mass_kg, rel=1e-3)

@@ -53,3 +53,33 @@ def test_no_knife_edge_at_the_finger_tip(default_build):
     b = default_build.structure.bracket
     need = max(1.0, b.thickness / 2)
     assert least_web(b.plate, need) >= need - 1e-9
+
+
+@pytest.mark.parametrize("drive", ["key", "flat"])
+def test_the_hub_plate_is_its_disc_less_its_holes_and_its_driven_bore(drive):
+    from omniwheel.bracket.hub import hub_design, hub_plate_solid
+    from omniwheel.meshing import to_trimesh
+    from omniwheel.wheel import compute_layout, load_spec
+
+    lay = compute_layout(load_spec(overrides=[f"hub.drive={drive}", "mesh.tolerance=0.001"]))
+    hub = hub_design(lay)
+    r, b = hub.bore_diameter / 2, 2.0
+    if drive == "key":  # DIN 6885: a 12 mm shaft takes a 4 x 4 key, the hub's keyway 1.8 deep
+        assert (hub.key.width, hub.key.height, hub.key.hub_depth, hub.key.length) == (4, 4, 1.8, 14)
+        bore = math.pi * r * r + 2 * b * (r + 1.8) - (b * math.sqrt(r * r - b * b) + r * r * math.asin(b / r))
+    else:  # a 1 mm flat: the circle less its cap
+        y = r - hub.flat_depth
+        bore = math.pi * r * r - (r * r * math.acos(y / r) - y * math.sqrt(r * r - y * y))
+    area = math.pi * hub.plate_radius**2 - 28 * math.pi * (hub.bolt_diameter / 2) ** 2 - bore
+    mesh = to_trimesh(hub_plate_solid(hub, 0.001))
+    # the mesh's circles are inscribed polygons within the tolerance: a little more plate, never less
+    assert mesh.volume / hub.plate_thickness == pytest.approx(area, rel=2e-5)
+
+
+def test_a_bore_no_din_key_fits_is_refused():
+    from omniwheel import SpecError
+    from omniwheel.wheel import load_spec
+
+    with pytest.raises(SpecError, match="DIN 6885"):
+        load_spec(overrides=["hub.bore_diameter=40"])
+    load_spec(overrides=["hub.bore_diameter=40", "hub.drive=flat"])

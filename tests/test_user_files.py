@@ -475,7 +475,8 @@ def test_bad_speeds_name_the_speed_option(tmp_path, speed):
 
 SMALLEST = ["wheel.cover=0.05", "rollers.big.cup_depth=0.05", "rollers.edge_fillet=0.05", "axle.diameter=1",
             "bracket.clearance=0.05", "bracket.engagement=0.05", "bracket.wall=0.05", "bracket.base_length=1",
-            "bracket.base_width=1", "hub.plate_thickness=0.05", "hub.bore_diameter=1", "hub.bolt_diameter=1",
+            "bracket.base_width=1", "hub.plate_thickness=0.05", "hub.bore_diameter=6.001",
+            "hub.drive=flat hub.bore_diameter=1 hub.flat_depth=0.05", "hub.bolt_diameter=1",
             "bracket.thickness=1", "materials.cover_density=0.01", "base.robot_mass=0.1"]
 
 
@@ -486,7 +487,8 @@ def test_each_smallest_allowed_value_builds_sound_parts_or_names_its_constraint(
     from omniwheel.pipeline import build
     from omniwheel.wheel import load_spec
 
-    spec = load_spec(overrides=[item, "mesh.tolerance=0.05", "tolerances.samples=100", "checks.trace_step_deg=0.1"])
+    spec = load_spec(overrides=[*item.split(), "mesh.tolerance=0.05", "tolerances.samples=100",
+                                "checks.trace_step_deg=0.1"])
     try:
         result = build(spec)
     except DesignError as e:

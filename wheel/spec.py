@@ -69,8 +69,9 @@ DENSITY = Bound(lo=0.01, hi=25.0)  # g/cm3: from foams to the densest metals
 SPEED_RPM = Bound(lo=0.01, hi=1e4)
 
 
-def param(default: Any, doc: str, unit: str = "mm", bound: Bound | None = POSITIVE) -> Any:
-    return field(default=default, metadata={"doc": doc, "unit": unit, "bound": bound})
+def param(default: Any, doc: str, unit: str = "mm", bound: Bound | None = POSITIVE,
+          choices: tuple[str, ...] = ()) -> Any:
+    return field(default=default, metadata={"doc": doc, "unit": unit, "bound": bound, "choices": choices})
 
 
 @dataclass(frozen=True)
@@ -127,6 +128,9 @@ class HubSpec:
     bore_diameter: float = param(12.0, "motor shaft bore at the hub centre", bound=SIZE)
     bolt_diameter: float = param(4.5, "clearance hole of the bolts through hub plates and bracket bases (M4)",
                                  bound=SIZE)
+    drive: str = param("key", "how the motor shaft drives the hub: a DIN 6885 parallel key, or a D-flat",
+                       unit="", bound=None, choices=("key", "flat"))
+    flat_depth: float = param(1.0, "depth of the shaft's flat (hub.drive = flat)", bound=FEATURE)
 
 
 @dataclass(frozen=True)
@@ -366,13 +370,13 @@ def _build(cls: type, data: Any, prefix: str) -> Any:
         if is_dataclass(default):
             values[f.name] = _build(type(default), data.get(f.name, {}), key + ".")
         elif f.name in data:
-            values[f.name] = _coerce(key, data[f.name], type(default), f.metadata["bound"])
+            values[f.name] = _coerce(key, data[f.name], type(default), f.metadata["bound"], f.metadata["choices"])
         else:
             values[f.name] = default
     return cls(**values)
 
 
-def _coerce(key: str, value: Any, kind: type, bound: Bound | None) -> Any:
+def _coerce(key: str, value: Any, kind: type, bound: Bound | None, choices: tuple[str, ...] = ()) -> Any:
     if kind is float:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise SpecError(key, value, f"must be a number ({bound.describe()})" if bound else "must be a number")
@@ -388,7 +392,9 @@ def _coerce(key: str, value: Any, kind: type, bound: Bound | None) -> Any:
         if isinstance(value, bool) or not isinstance(value, int):
             raise SpecError(key, value, f"must be a whole number ({bound.describe()})" if bound else "must be a whole number")
     elif not isinstance(value, kind):
-        raise SpecError(key, value, f"must be a {kind.__name__}")
+        raise SpecError(key, value, f"must be one of {', '.join(choices)}" if choices else f"must be a {kind.__name__}")
+    if choices and value not in choices:
+        raise SpecError(key, value, f"must be one of {', '.join(choices)}")
     if bound is not None and not bound.admits(value):
         raise SpecError(key, value, f"must be {bound.describe()}")
     return value
@@ -460,6 +466,12 @@ def _check_geometry(s: Spec) -> None:
             raise SpecError("rollers.edge_fillet", f,
                             f"must be < {most:.3f} mm so that the {kind} roller keeps a flat end face "
                             f"(ring from {inner:g} to {end_r:.3f} mm)")
+    bore = s.hub.bore_diameter
+    if s.hub.drive == "key" and not 6 < bore <= 30:
+        raise SpecError("hub.bore_diameter", bore, "must be over 6 and at most 30 mm for a DIN 6885 key "
+                        "(or set hub.drive = flat)")
+    if s.hub.drive == "flat" and s.hub.flat_depth > bore / 4:
+        raise SpecError("hub.flat_depth", s.hub.flat_depth, f"must be <= {bore / 4:g} mm, a quarter of the bore")
     if s.sim.max_hull_vertices and s.sim.max_hull_vertices < 16:
         raise SpecError("sim.max_hull_vertices", s.sim.max_hull_vertices, "must be 0 (no cap) or at least 16")
     if s.base.radius <= R:
