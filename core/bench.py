@@ -22,7 +22,10 @@ from pathlib import Path
 from typing import Any, Callable
 
 from . import pipeline
+from .bracket.parts import design_structure
+from .checks.clearance import exact_clearance
 from .checks.interference import Measurer, check_interference
+from .checks.manufacture import manufacturability_checks
 from .checks.report import analyse_contact, cover_points_near_floor
 from .checks.contact import SupportModel, contact_trace, mesh_trace
 from .checks.tolerance import tolerance_ripple
@@ -79,6 +82,13 @@ def run_bench(spec: Spec, repeat: int = 3, say: Callable[[str], None] = lambda _
         rows.append((tol, "tolerances, 10000 samples", 0, t_mc, mem_mc))
         t_ca, mem_ca, _ = _measure(lambda: analyse_contact(result.layout), 1, memory=False)
         rows.append((tol, "contact analysis (traces, vibration, tolerances)", 0, t_ca, mem_ca))
+        t_st, mem_st, _ = _measure(lambda: design_structure(result.layout, result.rollers), repeat)
+        rows.append((tol, "brackets and hub designed (least envelope, web search)", 0, t_st, mem_st))
+        t_ex, mem_ex, _ = _measure(lambda: exact_clearance(result.layout, result.rollers, result.structure), repeat)
+        rows.append((tol, "running clearance, exact", 0, t_ex, mem_ex))
+        t_mf, mem_mf, _ = _measure(lambda: manufacturability_checks(result.layout, result.structure, result.rollers),
+                                   repeat)
+        rows.append((tol, "manufacturability checks", 0, t_mf, mem_mf))
         from .export.outputs import _files
 
         for name, make in _files(result):

@@ -127,7 +127,7 @@ class _State:
         if f is None:
             return "nothing written"
         if f.committed:
-            return f"{f.given} holds the complete new files (the interrupt came as they were put in place)"
+            return f"{f.given} holds the complete new files (they were in place before it stopped)"
         return f"nothing written: {f.given} is as it was"
 
 
