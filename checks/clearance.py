@@ -19,6 +19,7 @@ from ..rollers.solids import RollerSolids
 from ..wheel.layout import Layout
 
 REACH_MM = 5.0  # pairs whose bounding spheres are farther apart than this are reported by that bound
+LOOP_REACH_MM = 40.0  # a plate's loops farther than this from a roller do not tell its pairs apart
 
 
 @dataclass(frozen=True)
@@ -62,14 +63,46 @@ def exact_clearance(layout: Layout, rollers: dict[str, RollerSolids], structure:
             if gap > REACH_MM:
                 pairs.append(ExactPair(body, name, gap, None, "bound"))
                 continue
-            key = (r.kind, prism.z, _relative(np.linalg.inv(pose) @ prism.pose, prism))
-            if key not in seen:
-                near = plate_clearance(meridians[r.kind], pose, prism)
-                seen[key] = (near.distance_mm, np.linalg.inv(pose) @ np.append(near.point, 1.0))
+            # loops far from this roller (a hub plate's bore) are left out of the key;
+            # an answer found for a pair alike in every near loop holds if it is nearer
+            # than the far loops can be
+            near_loops, far_bound = _near_loops(prism, centre, radius)
+            key = (r.kind, prism.z, _relative(np.linalg.inv(pose) @ prism.pose, near_loops))
+            if key not in seen or seen[key][0] > far_bound:
+                found = plate_clearance(meridians[r.kind], pose, prism)
+                seen[key] = (found.distance_mm, np.linalg.inv(pose) @ np.append(found.point, 1.0))
             d, local = seen[key]
             point = (pose @ local)[:3]
             pairs.append(ExactPair(body, name, d, tuple(float(c) for c in point), "exact"))
     return ExactClearance(tuple(sorted(pairs, key=lambda p: p.distance_mm)))
+
+
+def _near_loops(prism: Prism, centre: np.ndarray, radius: float) -> tuple[Prism, float]:
+    """The plate with only its loops within LOOP_REACH_MM of a roller's bounding
+    sphere, and a lower bound on the distance from the roller to every loop left out."""
+    def gap(xy: np.ndarray) -> float:  # sphere to the loop's box (in the plate's plane, over its heights)
+        lo, hi = xy.min(axis=0), xy.max(axis=0)
+        flip = 1.0 if prism.pose[2, 2] > 0 else -1.0
+        local = np.linalg.inv(prism.pose) @ np.append(centre, 1.0)
+        c2, cz = local[:2], local[2] * flip
+        d2 = np.maximum(np.maximum(lo - c2, c2 - hi), 0.0)
+        dz = max(prism.z[0] - cz, cz - prism.z[1], 0.0)
+        return float(np.hypot(np.linalg.norm(d2), dz)) - radius
+
+    polys, circles, far = [], [], np.inf
+    for p in prism.polygons:
+        g = gap(p)
+        if g <= LOOP_REACH_MM:
+            polys.append(p)
+        else:
+            far = min(far, g)
+    for cx, cy, rr in prism.circles:
+        g = gap(np.array([[cx - rr, cy - rr], [cx + rr, cy + rr]]))
+        if g <= LOOP_REACH_MM:
+            circles.append((cx, cy, rr))
+        else:
+            far = min(far, g)
+    return Prism(tuple(polys), tuple(circles), prism.pose, prism.z), far
 
 
 def _relative(to_roller: np.ndarray, prism: Prism) -> bytes:
