@@ -128,6 +128,8 @@ class _State:
             return "nothing written"
         if f.committed:
             return f"{f.given} holds the complete new files (they were in place before it stopped)"
+        if f.partial:
+            return f"{f.given} holds some new files beside old ones, all listed in its manifest: run again"
         return f"nothing written: {f.given} is as it was"
 
 

@@ -124,6 +124,7 @@ class OutputFolder:
         self._made_meta = False
         self._stage: str | None = None
         self.committed = False
+        self.partial = False  # a commit that failed half-way: old and new files side by side
         self.manifest = Manifest()
 
     # --- opening -----------------------------------------------------------
@@ -289,6 +290,7 @@ class OutputFolder:
             self._refuse_foreign(self.manifest)
             old = self.manifest
             self._write_manifest(Manifest(files=dict(old.files), pending=dict(written)))
+            self.partial = True  # until the last step below: the manifest lists old and new
             stage_fd = _open_dir(self._meta_fd, self._stage, self._dev)
             try:
                 for rel in sorted(written):
@@ -308,11 +310,11 @@ class OutputFolder:
             files.update(written)
             self._write_manifest(Manifest(files=files))
             self.manifest = Manifest(files=files)
+            self.committed, self.partial = True, False  # complete from here on; what follows tidies up
             for rel in sorted(dropped, key=lambda r: -r.count("/")):
                 _remove_empty_parents(self._fd, rel, self.manifest.folders())
             _remove_tree(self._meta_fd, self._stage, self._dev)
             self._stage = None
-            self.committed = True
 
     def _write_manifest(self, manifest: Manifest) -> None:
         tmp = f"{MANIFEST}.tmp"

@@ -380,6 +380,40 @@ def test_a_signal_during_the_commit_waits_for_it_to_finish(tmp_path, monkeypatch
     assert manifest_is_true(out).keys() == set(names)
 
 
+def test_a_commit_cut_half_way_leaves_a_folder_the_next_run_owns(tmp_path, monkeypatch):
+    """A commit that fails after some renames (as kill -9 would leave it): old and new
+    files side by side, every one listed in the manifest, and the next run takes it."""
+    out = tmp_path / "o"
+    with OutputFolder.open(out) as folder:
+        for n in ("a.txt", "b.txt", "c.txt"):
+            (folder.stage() / n).write_text("old " + n)
+        folder.commit({n: Entry.of(("old " + n).encode()) for n in ("a.txt", "b.txt", "c.txt")})
+    real_replace, calls = os.replace, []
+
+    def failing_replace(*a, **k):
+        calls.append(a)
+        if len(calls) == 3:  # the manifest's rename, a.txt, then b.txt fails
+            raise OSError(5, "Input/output error")
+        return real_replace(*a, **k)
+
+    folder = OutputFolder.open(out)
+    for n in ("a.txt", "b.txt", "c.txt"):
+        (folder.stage() / n).write_text("new " + n)
+    monkeypatch.setattr(os, "replace", failing_replace)
+    with pytest.raises(OSError):
+        folder.commit({n: Entry.of(("new " + n).encode()) for n in ("a.txt", "b.txt", "c.txt")})
+    monkeypatch.setattr(os, "replace", real_replace)
+    folder.close()
+    assert folder.partial and not folder.committed
+    assert (out / "a.txt").read_text() == "new a.txt" and (out / "b.txt").read_text() == "old b.txt"
+    with OutputFolder.open(out) as again:  # nothing foreign: old and new are both omniwheel's
+        for n in ("a.txt", "b.txt", "c.txt"):
+            (again.stage() / n).write_text("new " + n)
+        again.commit({n: Entry.of(("new " + n).encode()) for n in ("a.txt", "b.txt", "c.txt")})
+    assert all((out / n).read_text() == "new " + n for n in ("a.txt", "b.txt", "c.txt"))
+    manifest_is_true(out)
+
+
 def test_an_interrupt_a_library_swallowed_is_raised_again(tmp_path):
     from omniwheel.pipeline import build
     from omniwheel.wheel import load_spec
