@@ -21,6 +21,7 @@ import numpy as np
 from ..errors import DesignError
 from ..meshing import chord_step, circle_segments
 from ..wheel.layout import Layout
+from .outline import least_feature
 
 EDGE_DISTANCE = 1.5  # a bolt hole's centre keeps this many hole diameters from every edge
 
@@ -117,7 +118,7 @@ def hub_design(layout: Layout) -> HubDesign:
     base = s.bracket.base_length
     edge = EDGE_DISTANCE * s.hub.bolt_diameter  # from each end of the base, and from the plates' rim
     bolts = (radius - edge, radius - base + edge)
-    least = s.hub.bolt_diameter + max(1.0, s.bracket.thickness / 2)  # centre to centre: a hole and a web
+    least = s.hub.bolt_diameter + least_feature(s.bracket.thickness)  # centre to centre: a hole and a web
     if bolts[0] - bolts[1] < least - 1e-9:
         raise DesignError("bracket base", f"two {s.hub.bolt_diameter:g} mm bolts {EDGE_DISTANCE:g} diameters from "
                           f"its ends need bracket.base_length >= {2 * edge + least:.2f} mm, it is {base:g} mm")

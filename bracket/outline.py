@@ -1,5 +1,6 @@
-"""Measures of a plate's outline that the design and the manufacturability
-checks share: its narrowest web and its narrowest slot, exact on its segments."""
+"""A laser-cut plate's rules and the measures of its outline that the design and
+the manufacturability checks share: its narrowest web and its narrowest slot,
+exact on its segments."""
 
 from __future__ import annotations
 
@@ -7,6 +8,19 @@ import math
 
 import manifold3d as m3
 import numpy as np
+
+from ..meshing import inside_loops, polygon_area
+
+
+def least_feature(thickness: float) -> float:
+    """Least web and least slot a laser cuts cleanly in a plate this thick: half the
+    thickness, and never under 1 mm."""
+    return max(1.0, thickness / 2)
+
+
+def laser_cuts(diameter: float, thickness: float) -> bool:
+    """A laser cuts a round hole cleanly only when it is at least as wide as the plate is thick."""
+    return diameter >= thickness
 
 
 def least_web(cs: m3.CrossSection, reach: float) -> float:
@@ -29,7 +43,7 @@ def _least_across(cs: m3.CrossSection, reach: float, inside: bool, outer_only: b
     when the midpoint of their nearest points lies inside (a web) or outside (a
     slot) the plate.  A plate with neither reports its largest extent."""
     polys = [np.asarray(p, dtype=float) for p in cs.to_polygons()]
-    outer = max(polys, key=lambda p: abs(_area(p)))
+    outer = max(polys, key=lambda p: abs(polygon_area(p)))
     loops = [outer] if outer_only else polys
     a = np.vstack(loops)
     b = np.vstack([np.roll(p, -1, axis=0) for p in loops])
@@ -61,7 +75,7 @@ def _least_across(cs: m3.CrossSection, reach: float, inside: bool, outer_only: b
             k = order[batch:batch + 4096]
             mid = (p[k] + q[k]) / 2
             off = _off_boundary(a, b, mid)  # a midpoint on the outline itself is neither
-            hit = np.flatnonzero((_inside_all(polys, mid) == inside) & off)
+            hit = np.flatnonzero((inside_loops(mid, polys) == inside) & off)
             if hit.size:
                 best = min(best, float(d[k[hit[0]]]))
                 break
@@ -109,20 +123,3 @@ def _segment_distance(a1, b1, a2, b2):
         _, qm = to_segment(pm, a2[par], b2[par])
         p[par], q[par] = pm, qm
     return d[k, rows], p, q
-
-
-def _area(p: np.ndarray) -> float:
-    return 0.5 * float(np.dot(p[:, 0], np.roll(p[:, 1], -1)) - np.dot(p[:, 1], np.roll(p[:, 0], -1)))
-
-
-def _inside_all(polys: list[np.ndarray], x: np.ndarray) -> np.ndarray:
-    """Even-odd over every loop, for points (n, 2): inside the plate, outside its holes."""
-    n = np.zeros(len(x), dtype=int)
-    for p in polys:
-        q = np.roll(p, -1, axis=0)
-        straddle = (p[None, :, 1] > x[:, None, 1]) != (q[None, :, 1] > x[:, None, 1])
-        with np.errstate(divide="ignore", invalid="ignore"):
-            xs = p[None, :, 0] + (x[:, None, 1] - p[None, :, 1]) * (q[None, :, 0] - p[None, :, 0]) / (
-                q[None, :, 1] - p[None, :, 1])
-        n += np.count_nonzero(straddle & (xs > x[:, None, 0]), axis=1)
-    return n % 2 == 1

@@ -25,7 +25,7 @@ import numpy as np
 from ..errors import DesignError
 from ..meshing import circle_segments
 from ..rollers.solids import RollerSolids
-from .outline import least_web
+from .outline import least_feature, least_web
 from ..wheel.layout import Junction, Layout
 
 TURN_OVER = np.diag([1.0, -1.0, -1.0, 1.0])  # 180 deg about the junction's x axis
@@ -77,12 +77,6 @@ LEAST_SEGMENT_MM = 0.1  # no outline segment shorter than this
 BLOCKED_SIMPLIFY_MM = 0.005  # the rollers' shadow is simplified this far: chords of 0.14 mm on 0.5 mm
 MERGE_MM = 0.01  # a short segment in a dent of the outline is merged if the outline moves no further
 OPENING_SEGMENTS = 64  # round corners of the sliver removal: chords of 0.2 mm on a 2 mm radius
-
-
-def least_feature(thickness: float) -> float:
-    """Least web and least slot a laser cuts cleanly in a plate this thick: half the
-    thickness, and never under 1 mm."""
-    return max(1.0, thickness / 2)
 
 
 def design_clearance(layout: Layout) -> float:

@@ -15,9 +15,9 @@ import manifold3d as m3
 import numpy as np
 
 from ..bracket.hub import EDGE_DISTANCE
-from ..bracket.outline import least_slot, least_web
+from ..bracket.outline import least_feature, least_slot, least_web
 from ..bracket.parts import StructureDesign
-from ..bracket.plate import LEAST_SEGMENT_MM, least_feature
+from ..bracket.plate import LEAST_SEGMENT_MM
 from ..rollers.solids import RollerSolids
 from ..wheel.layout import Layout
 from ..wheel.spec import MIN_RIM

@@ -47,6 +47,24 @@ def to_trimesh(solid: m3.Manifold) -> trimesh.Trimesh:
                            faces=np.asarray(mesh.tri_verts, dtype=np.int64), process=False)
 
 
+def inside_loops(points: np.ndarray, polygons=(), circles=()) -> np.ndarray:
+    """Which of the points (n, 2) lie inside a region bounded by closed polygons
+    ((k, 2), last point not repeated) and circles ((cx, cy, r)): the even-odd rule,
+    so loops inside loops are holes."""
+    x = np.atleast_2d(np.asarray(points, dtype=float))
+    n = np.zeros(len(x), dtype=int)
+    for p in polygons:
+        q = np.roll(p, -1, axis=0)
+        straddle = (p[None, :, 1] > x[:, None, 1]) != (q[None, :, 1] > x[:, None, 1])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xs = p[None, :, 0] + (x[:, None, 1] - p[None, :, 1]) * (q[None, :, 0] - p[None, :, 0]) / (
+                q[None, :, 1] - p[None, :, 1])
+        n += np.count_nonzero(straddle & (xs > x[:, None, 0]), axis=1)
+    for cx, cy, r in circles:
+        n += ((x[:, 0] - cx) ** 2 + (x[:, 1] - cy) ** 2 < r * r).astype(int)
+    return n % 2 == 1
+
+
 def polygon_area(points: np.ndarray) -> float:
     """Signed area (shoelace): positive when counter-clockwise."""
     x, y = points[:, 0], points[:, 1]

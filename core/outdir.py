@@ -224,10 +224,8 @@ class OutputFolder:
     def _read_manifest(self) -> Manifest:
         try:
             meta = _open_dir(self._fd, META, self._dev)
-        except FileNotFoundError:
+        except OSError:  # none, or not ours to read: the scan names what is there
             return Manifest()
-        except OSError:
-            return Manifest(files={}, pending={})  # not ours to read: the scan names it
         try:
             fd = os.open(MANIFEST, os.O_RDONLY | os.O_NOFOLLOW | os.O_CLOEXEC, dir_fd=meta)
         except OSError:

@@ -7,7 +7,6 @@ The command line is a thin layer over these.
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -149,12 +148,8 @@ def write_sim(result: BuildResult, out_dir: str | Path | OutputFolder, progress:
 
     if result.structure is None:
         raise DesignError("structure", result.report.check("structure").note)
-    _into(out_dir, sim_scope, lambda folder: write_outputs(result, folder, _progress(progress)))
-    return Path(output_path(out_dir)) / SIM_FOLDER.rstrip("/")
-
-
-def output_path(out_dir: str | Path | OutputFolder) -> Path:
-    return out_dir.path if isinstance(out_dir, OutputFolder) else Path(os.path.realpath(out_dir))
+    folder = _into(out_dir, sim_scope, lambda folder: write_outputs(result, folder, _progress(progress)))
+    return folder / SIM_FOLDER.rstrip("/")
 
 
 def _into(out_dir, scope: Scope, work: Callable[[OutputFolder], Path]) -> Path:

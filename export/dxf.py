@@ -19,6 +19,7 @@ import numpy as np
 from ezdxf import units
 
 from ..bracket.hub import HubDesign
+from ..bracket.outline import laser_cuts
 from ..bracket.plate import BracketDesign
 from ..rollers.solids import RollerDesign
 
@@ -64,25 +65,21 @@ def _to_bytes(doc: ezdxf.document.Drawing) -> bytes:
 
 def plate_dxf(contours: list[np.ndarray], circles: list[tuple[tuple[float, float], float]],
               label: str, label_at: tuple[float, float], label_height: float = 3.0,
-              label_angle_deg: float = 0.0, thickness: float = 0.0) -> bytes:
-    """A laser-cut plate: polygon contours and true circles on CUT (circles under
-    `thickness` in diameter on DRILL, with a pilot mark), a label on ENGRAVE."""
+              label_angle_deg: float = 0.0, thickness: float = 0.0,
+              bulged: tuple[list[tuple[float, float, float]], ...] = ()) -> bytes:
+    """A laser-cut plate: polygon contours, contours with true arcs ((x, y, bulge)
+    vertices) and true circles on CUT (circles under `thickness` in diameter on
+    DRILL, with a pilot mark), a label on ENGRAVE."""
     with _fixed_metadata():
-        return _plate_dxf(contours, circles, label, label_at, label_height, label_angle_deg, thickness)
+        return _plate_dxf(contours, circles, label, label_at, label_height, label_angle_deg, thickness, bulged)
 
 
-def laser_cuts(diameter: float, thickness: float) -> bool:
-    """A laser cuts a round hole cleanly only when it is at least as wide as the plate is thick."""
-    return diameter >= thickness
-
-
-def _plate_dxf(contours, circles, label, label_at, label_height, label_angle_deg, thickness,
-               bulged=()) -> bytes:
+def _plate_dxf(contours, circles, label, label_at, label_height, label_angle_deg, thickness, bulged) -> bytes:
     doc = _new_doc()
     msp = doc.modelspace()
     for c in contours:
         msp.add_lwpolyline([(float(x), float(y)) for x, y in c], close=True, dxfattribs={"layer": "CUT"})
-    for c in bulged:  # contours with true arcs: (x, y, bulge) vertices
+    for c in bulged:
         msp.add_lwpolyline(c, format="xyb", close=True, dxfattribs={"layer": "CUT"})
     for (x, y), r in circles:
         x, y, r = float(x), float(y), float(r)
@@ -109,9 +106,8 @@ def hub_dxf(hub: HubDesign, part_number: str) -> bytes:
     circles = [((0.0, 0.0), hub.plate_radius)]
     circles += [(tuple(c), hub.bolt_diameter / 2) for c in hub.bolt_centres()]
     label_at = (0.0, hub.bore_diameter / 2 + 8.0)
-    with _fixed_metadata():
-        return _plate_dxf([], circles, part_number, label_at, 5.0, 0.0, hub.plate_thickness,
-                          bulged=[bore_vertices(hub)])
+    return plate_dxf([], circles, part_number, label_at, label_height=5.0, thickness=hub.plate_thickness,
+                     bulged=(bore_vertices(hub),))
 
 
 def bore_vertices(hub: HubDesign) -> list[tuple[float, float, float]]:

@@ -7,7 +7,7 @@ import io
 import math
 from typing import TYPE_CHECKING
 
-from .dxf import laser_cuts
+from ..bracket.outline import laser_cuts
 
 if TYPE_CHECKING:
     from ..pipeline import BuildResult

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..meshing import inside_loops
 from .solids import RollerDesign
 
 TOLERANCE_MM = 1e-5  # the minimum found is within this (10 nm) of the true one
@@ -261,21 +262,6 @@ def _inside_intervals(plate: Prism, a: np.ndarray, u: np.ndarray, roller_length:
     cuts = sorted(cuts)
     out = []
     for lo, hi in zip(cuts[:-1], cuts[1:]):
-        if hi - lo > 1e-12 and _inside(plate, a + (lo + hi) / 2 * u):
+        if hi - lo > 1e-12 and inside_loops(a + (lo + hi) / 2 * u, plate.polygons, plate.circles)[0]:
             out.append((lo, hi))
     return out
-
-
-def _inside(plate: Prism, p: np.ndarray) -> bool:
-    """Even-odd rule over every loop of the outline."""
-    crossings = 0
-    for loop in plate.polygons:
-        q = np.roll(loop, -1, axis=0)
-        y0, y1 = loop[:, 1], q[:, 1]
-        straddle = (y0 > p[1]) != (y1 > p[1])
-        with np.errstate(divide="ignore", invalid="ignore"):
-            xs = loop[:, 0] + (p[1] - y0) * (q[:, 0] - loop[:, 0]) / (y1 - y0)
-        crossings += int(np.count_nonzero(straddle & (xs > p[0])))
-    for cx, cy, r in plate.circles:
-        crossings += int((p[0] - cx) ** 2 + (p[1] - cy) ** 2 < r * r)
-    return crossings % 2 == 1

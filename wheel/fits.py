@@ -88,7 +88,8 @@ def limits(tolerance_class: str, size: float) -> tuple[float, float]:
 
 def bearing_bore(d: float) -> tuple[float, float]:
     """ISO 492 normal class: the mean bore deviation (upper, lower), mm."""
-    return next(t for bound, t in _BORE if d <= bound)[0] / 1000, next(t for bound, t in _BORE if d <= bound)[1] / 1000
+    t = next(t for bound, t in _BORE if d <= bound)
+    return t[0] / 1000, t[1] / 1000
 
 
 def bearing_outside(D: float) -> tuple[float, float]:
