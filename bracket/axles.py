@@ -1,32 +1,82 @@
-"""Roller axles: each runs through its roller's bore and ends in a seat of the
-bracket at either end, `bracket.engagement` deep past the clearance gap."""
+"""What a roller turns on: its axle (or a split axle's two pins), its bearings
+and spacers, as solids in the roller's own frame (z along its axis, its
+middle at the origin).  Sizes and places come from `omniwheel.wheel.rotation`;
+every solid is revolved with the roller's own facets, so that a bearing and its
+seat, an axle and its bore, coincide facet for facet."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import manifold3d as m3
+import numpy as np
 
+from ..rollers.solids import revolve
 from ..wheel.layout import Layout
-from .plate import design_clearance
+from ..wheel.rotation import RotationDesign, rotation_design
 
 
 @dataclass(frozen=True)
 class AxleDesign:
     kind: str
-    diameter: float
-    length: float  # tip to tip
-    segments: int  # facets round it: the same as its roller's bore, so the two meshes coincide
+    rotation: RotationDesign
+    segments: int  # facets round it: the same as its roller's, so that the meshes coincide
+
+    @property
+    def diameter(self) -> float:
+        return self.rotation.axle_diameter
+
+    @property
+    def split(self) -> bool:
+        return self.rotation.split
+
+    @property
+    def length(self) -> float:
+        """A solid axle tip to tip, or one pin collar to tip."""
+        r = self.rotation
+        return r.pin.length if r.pin else r.axle_length
 
     def solid(self) -> m3.Manifold:
-        """Along local z, centred on the roller's middle (the roller's own frame)."""
-        r = self.diameter / 2
-        return m3.Manifold.cylinder(self.length, r, r, self.segments, center=True)
+        """A solid axle centred on its frame, or a pin in its own frame: the
+        collar's inner face at z = 0, the tip at +length."""
+        r = self.rotation
+        rad = self.diameter / 2
+        if r.pin is None:
+            return m3.Manifold.cylinder(self.length, rad, rad, self.segments, center=True)
+        p = r.pin
+        outline = np.array([(0.0, 0.0), (0.0, p.collar_diameter / 2), (p.collar_length, p.collar_diameter / 2),
+                            (p.collar_length, rad), (p.length, rad), (p.length, 0.0)])
+        return revolve(outline, self.segments)
+
+    def pin_placements(self) -> tuple[tuple[float, int], ...]:
+        """(roller-local z of the pin's frame origin, +1 or -1 along the roller's axis) of both pins."""
+        p = self.rotation.pin
+        start = p.inner - p.collar_length
+        return ((start, 1), (-start, -1))
+
+    def spacer_solid(self) -> m3.Manifold:
+        """A spacer in its own frame: its face against the inner ring at z = 0, the rest in z > 0."""
+        sp = self.rotation.spacer
+        return revolve(np.array([(0.0, sp.bore / 2), (0.0, sp.outside / 2), (sp.thickness, sp.outside / 2),
+                                 (sp.thickness, sp.bore / 2)]), self.segments)
+
+    def bearing_solid(self) -> m3.Manifold | None:
+        """A bearing as its envelope ring, in its own frame: its outer face at z = 0, the rest in z < 0."""
+        b = self.rotation.bearing
+        if b is None:
+            return None
+        return revolve(np.array([(-b.B, b.d / 2), (-b.B, b.D / 2), (0.0, b.D / 2), (0.0, b.d / 2)]), self.segments)
+
+    def end_poses(self) -> tuple[np.ndarray, np.ndarray]:
+        """Roller-local frames of the two ends: origin on the end face the bearing
+        sits in, z pointing out of the roller (the left end turned over)."""
+        x = self.rotation.face_x
+        right = np.eye(4)
+        right[2, 3] = x
+        left = np.diag([1.0, -1.0, -1.0, 1.0])
+        left[2, 3] = -x
+        return right, left
 
 
 def axle_design(layout: Layout, kind: str, segments: int) -> AxleDesign:
-    s = layout.spec
-    r = layout.roller(kind)
-    face = r.length_mm / 2 - (s.rollers.big.cup_depth if kind == "big" else 0.0)
-    reach = face + design_clearance(layout) + s.bracket.engagement
-    return AxleDesign(kind=kind, diameter=s.axle.diameter, length=2 * reach, segments=segments)
+    return AxleDesign(kind=kind, rotation=rotation_design(layout, kind), segments=segments)

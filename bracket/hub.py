@@ -3,7 +3,9 @@
 The plates lie outside the brackets' slab (|z| > t/2).  A spinning roller's
 surface at height z = t/2 comes closest to the wheel axis at the roller's
 middle, at d - sqrt(r0^2 - (t/2)^2) (d its axis distance, r0 its largest
-covered radius): the plates stop the clearance short of the nearest of those.
+covered radius); the plates' rim edge, at that height, must keep the clearance
+c from the barrel all round, which holds for a rim radius up to
+d - sqrt((r0 + c)^2 - (t/2)^2).
 
 The motor drives the hub through its bore: a DIN 6885 form A parallel key in
 a keyway cut in both plates (the default: a 12 mm geared-motor output shaft
@@ -13,7 +15,8 @@ with a 4 x 4 key), or a D-flat on the shaft met by a flat in the bore.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import manifold3d as m3
 import numpy as np
@@ -22,6 +25,9 @@ from ..errors import DesignError
 from ..meshing import chord_step, circle_segments
 from ..wheel.layout import Layout
 from .outline import least_feature
+
+if TYPE_CHECKING:
+    from .boss import BossDesign
 
 EDGE_DISTANCE = 1.5  # a bolt hole's centre keeps this many hole diameters from every edge
 
@@ -59,13 +65,16 @@ class HubDesign:
     plate_thickness: float
     bore_diameter: float
     bolt_diameter: float
-    bolt_radii: tuple[float, float]  # radii of the two bolts of every bracket base
+    dowel_diameter: float
+    bolt_radii: tuple[float, float]  # radii of the two holes of every bracket base: the dowel's, the bolt's
     bracket_angles: tuple[float, ...]  # rad, the bisector of each junction's rollers
     z_faces: tuple[float, float]  # inner faces of the two plates (the brackets' faces)
     nearest_roller_mm: float  # in-plane radius of the nearest roller point at a plate face
     drive: str  # "key" or "flat"
     key: Key | None  # the parallel key, for drive = "key"
     flat_depth: float  # for drive = "flat"
+    boss: "BossDesign | None" = None  # the steel boss that carries the key (see omniwheel.bracket.boss)
+    windows: tuple[float, float, int, float] | None = None  # lightening: inner and outer radius, spokes, width
 
     def bracket_angle(self, junction: int) -> float:
         return self.bracket_angles[junction]
@@ -104,9 +113,25 @@ class HubDesign:
         y = r - self.flat_depth
         return math.pi * r * r - (r * r * math.acos(y / r) - y * math.sqrt(r * r - y * y))
 
+    @property
+    def hole_diameters(self) -> tuple[float, float]:
+        """The two holes of a bracket base, as `bolt_radii`: the dowel's (reamed H7), the bolt's."""
+        return (self.dowel_diameter, self.bolt_diameter)
+
     def bolt_centres(self) -> np.ndarray:
-        """(n, 2) centres of every bolt hole in the wheel frame."""
+        """(n, 2) centres of every hole through the plate round the bracket bases, wheel frame,
+        in the order of `hole_diameters` for each base."""
         return np.array([(r * math.cos(a), r * math.sin(a)) for a in self.bracket_angles for r in self.bolt_radii])
+
+    def hole_circles(self) -> list[tuple[float, float, float]]:
+        """(x, y, diameter) of every base hole."""
+        ds = self.hole_diameters * len(self.bracket_angles)
+        return [(float(x), float(y), d) for (x, y), d in zip(self.bolt_centres(), ds)]
+
+    def all_holes(self) -> list[tuple[float, float, float]]:
+        """(x, y, diameter) of every round hole through a plate: the bases' and the boss's bolts."""
+        boss = [] if self.boss is None else [(x, y, self.boss.bolt_diameter) for x, y in self.boss.bolt_centres()]
+        return self.hole_circles() + boss
 
 
 def hub_design(layout: Layout) -> HubDesign:
@@ -114,7 +139,11 @@ def hub_design(layout: Layout) -> HubDesign:
     half = s.bracket.thickness / 2
     nearest = min(r.axis_distance_mm - math.sqrt((r.running_diameter_mm / 2) ** 2 - half**2)
                   for r in layout.rollers[:2])
-    radius = math.floor((nearest - s.bracket.clearance - s.mesh.tolerance) * 10) / 10
+    # the plate's rim edge at z = t/2 keeps the clearance from the barrel below it too: a point
+    # at distance rho from the roller's axis is rho - r0 from its barrel (the arc about the wheel centre)
+    keep = s.bracket.clearance + s.mesh.tolerance
+    radius = math.floor(min(r.axis_distance_mm - math.sqrt((r.running_diameter_mm / 2 + keep) ** 2 - half**2)
+                            for r in layout.rollers[:2]) * 10) / 10
     base = s.bracket.base_length
     edge = EDGE_DISTANCE * s.hub.bolt_diameter  # from each end of the base, and from the plates' rim
     bolts = (radius - edge, radius - base + edge)
@@ -130,20 +159,66 @@ def hub_design(layout: Layout) -> HubDesign:
     n = len(layout.rollers)
     angles = tuple((2 * j + 1) * math.pi / n for j in range(n))
     key = None
-    if s.hub.drive == "key":  # one key through both plates and the gap between them
+    if s.hub.drive == "key":  # its length is the boss's, below
         key = din6885_key(s.hub.bore_diameter, 2 * s.hub.plate_thickness + s.bracket.thickness)
-    return HubDesign(plate_radius=radius, plate_thickness=s.hub.plate_thickness,
-                     bore_diameter=s.hub.bore_diameter, bolt_diameter=s.hub.bolt_diameter,
-                     bolt_radii=bolts, bracket_angles=angles, z_faces=(half, -half),
-                     nearest_roller_mm=nearest, drive=s.hub.drive, key=key, flat_depth=s.hub.flat_depth)
+    hub = HubDesign(plate_radius=radius, plate_thickness=s.hub.plate_thickness,
+                    bore_diameter=s.hub.bore_diameter, bolt_diameter=s.hub.bolt_diameter,
+                    dowel_diameter=s.hub.dowel_diameter,
+                    bolt_radii=bolts, bracket_angles=angles, z_faces=(half, -half),
+                    nearest_roller_mm=nearest, drive=s.hub.drive, key=key, flat_depth=s.hub.flat_depth)
+    from .boss import boss_design  # the boss reads the hub's bore
+
+    boss = boss_design(hub, design_torque(layout), s.checks.safety_factor, s.mesh.tolerance, s.bracket.thickness)
+    if boss is not None:
+        hub = replace(hub, key=replace(key, length=boss.length), boss=boss)
+    return replace(hub, windows=_windows(hub, s))
+
+
+def _windows(hub: HubDesign, s) -> tuple[float, float, int, float] | None:
+    """Where the plates are lightened: an annulus from past the boss's bolts (or the bore)
+    to short of the bracket bases' inner ends, a web's width from each, less the spokes."""
+    if not s.hub.spokes:
+        return None
+    web = max(least_feature(s.hub.plate_thickness), 1.5 * s.hub.bolt_diameter)
+    inner = (hub.boss.bolt_circle + 1.5 * hub.boss.bolt_diameter if hub.boss is not None
+             else hub.bore_diameter / 2 + s.hub.flat_depth + 1.5 * s.hub.bolt_diameter) + web
+    outer = hub.plate_radius - s.bracket.base_length - web
+    if outer - inner < 2 * web:
+        return None  # no room worth cutting
+    return (inner, outer, s.hub.spokes, s.hub.spoke_width)
+
+
+def window_outline(hub: HubDesign, tolerance: float) -> m3.CrossSection | None:
+    """The lightening windows: the annulus less the spokes, corners rounded by a web's radius."""
+    if hub.windows is None:
+        return None
+    inner, outer, n, width = hub.windows
+    segs = circle_segments(outer, tolerance)
+    ring = m3.CrossSection.circle(outer, segs) - m3.CrossSection.circle(inner, circle_segments(inner, tolerance))
+    spokes = [m3.CrossSection.square([outer + 2, width], center=True).translate((outer / 2 + 1, 0.0)).rotate(
+        360.0 * k / n + 180.0 / n) for k in range(n)]
+    windows = ring - m3.CrossSection.batch_boolean(spokes, m3.OpType.Add)
+    r = min(3.0, (outer - inner) / 4)
+    return windows.offset(-r, m3.JoinType.Round, circular_segments=circle_segments(r, tolerance)).offset(
+        r, m3.JoinType.Round, circular_segments=circle_segments(r, tolerance))
+
+
+def design_torque(layout: Layout) -> float:
+    """The torque the drive must carry, N mm: the floor's grip (sim.friction) under the
+    wheel's dynamic load (checks.dynamic_factor times its share of the robot's weight)."""
+    s = layout.spec
+    return s.sim.friction * s.checks.dynamic_factor * s.base.robot_mass * 9.81 / 3 * layout.running_radius_mm
 
 
 def hub_outline(hub: HubDesign, tolerance: float) -> m3.CrossSection:
-    """The plate's outline with its bore and bolt holes, wheel frame."""
+    """The plate's outline with its bore, bolt holes and lightening windows, wheel frame."""
     disc = m3.CrossSection.circle(hub.plate_radius, circle_segments(hub.plate_radius, tolerance))
     holes = [m3.CrossSection([hub.bore_outline(tolerance)])]
-    segs = circle_segments(hub.bolt_diameter / 2, tolerance)
-    holes += [m3.CrossSection.circle(hub.bolt_diameter / 2, segs).translate(tuple(c)) for c in hub.bolt_centres()]
+    holes += [m3.CrossSection.circle(d / 2, circle_segments(d / 2, tolerance)).translate((x, y))
+              for x, y, d in hub.all_holes()]
+    windows = window_outline(hub, tolerance)
+    if windows is not None:
+        holes.append(windows)
     return disc - m3.CrossSection.batch_boolean(holes, m3.OpType.Add)
 
 

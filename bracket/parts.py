@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -13,13 +13,18 @@ from ..part import Part
 from ..rollers.solids import RollerSolids
 from ..wheel.layout import Layout
 from .axles import AxleDesign, axle_design
+from .fasteners import fasteners
+from ..wheel.materials import BRACKET_MATERIALS
 from .hub import HubDesign, hub_design, hub_plate_solid
 from .plate import TURN_OVER, BracketDesign, bracket_solid, design_bracket
 
 if TYPE_CHECKING:
     from ..rollers.clearance import Prism
 
-PART_NUMBERS = {"bracket": "OW-201", "hub_plate": "OW-202", "axle_big": "OW-301", "axle_small": "OW-302"}
+PART_NUMBERS = {"bracket": "OW-201", "hub_plate": "OW-202", "axle_big": "OW-301", "axle_small": "OW-302",
+                "pin_small": "OW-303", "spacer_big": "OW-401", "spacer_small": "OW-402", "bearing": "OW-501",
+                "bolt": "OW-901", "dowel": "OW-903", "nut": "OW-905", "boss": "OW-203", "boss_bolt": "OW-906",
+                "boss_spacer": "OW-404"}
 
 
 @dataclass(frozen=True)
@@ -40,6 +45,8 @@ def structure_parts(layout: Layout, design: StructureDesign) -> list[Part]:
     s = layout.spec
     tol = s.mesh.tolerance
     al = s.materials.aluminium_density
+    bracket_material = BRACKET_MATERIALS[s.materials.bracket]
+    bracket_density = al if s.materials.bracket == "aluminium" else bracket_material.density_g_cm3
     n = len(layout.rollers)
     bracket = to_trimesh(bracket_solid(design.bracket))
     lo, hi = bracket.bounds
@@ -47,7 +54,7 @@ def structure_parts(layout: Layout, design: StructureDesign) -> list[Part]:
     parts = [
         Part(name="bracket", part_number=PART_NUMBERS["bracket"],
              title="roller bracket, laser cut, 2 edge holes (alternate junctions turned over)",
-             material="aluminium 6082", density_g_cm3=al, quantity=n, mesh=bracket,
+             material=bracket_material.name, density_g_cm3=bracket_density, quantity=n, mesh=bracket,
              exact_volume_mm3=float(bracket.volume),
              stock=f"{s.bracket.thickness:g} mm aluminium plate, blank {math.ceil(hi[0] - lo[0] + 4)} x "
                    f"{math.ceil(hi[1] - lo[1] + 4)} mm"),
@@ -61,14 +68,98 @@ def structure_parts(layout: Layout, design: StructureDesign) -> list[Part]:
                    f"{math.ceil(2 * design.hub.plate_radius + 4)} x {math.ceil(2 * design.hub.plate_radius + 4)} mm"),
     ]
     for kind, axle in design.axles.items():
-        mesh = to_trimesh(axle.solid())
-        parts.append(Part(
+        parts += _turning_parts(layout, kind, axle)
+    return parts + _fastener_parts(layout) + _boss_parts(layout, design.hub)
+
+
+def _boss_parts(layout: Layout, hub: HubDesign) -> list[Part]:
+    boss = hub.boss
+    if boss is None:
+        return []
+    tol = layout.spec.mesh.tolerance
+    f = fasteners(layout.spec)
+    length = next(L for L in (20, 25, 30, 35, 40, 45, 50, 60)
+                  if L >= boss.flange + 2 * hub.plate_thickness + boss.spacer_length + f.nut[1] + 2)
+    bolt = replace(f, bolt_length=float(length))
+    out = []
+    for name, solid, title, material, density in (
+            ("boss", boss.solid(tol), f"hub boss, turned: D{boss.sleeve_diameter:g} sleeve, D{boss.flange_diameter:g} "
+             f"x {boss.flange:g} flange, {boss.length:g} long, bore D{hub.bore_diameter:g} H7 with the {hub.key.width:g} "
+             f"JS9 keyway", "steel S355", 7.85),
+            ("boss_bolt", bolt.bolt_solid(tol), f"socket head cap screw {bolt.bolt_designation}, boss to both plates",
+             "steel 8.8", 7.85),
+            ("boss_spacer", boss.spacer_solid(tol), f"spacer tube D{boss.bolt_diameter:g} x D{boss.spacer_outside:g} x "
+             f"{boss.spacer_length:g} between the plates", "aluminium 6082", layout.spec.materials.aluminium_density)):
+        mesh = to_trimesh(solid)
+        out.append(Part(name=name, part_number=PART_NUMBERS[name], title=title, material=material,
+                        density_g_cm3=density, quantity=1 if name == "boss" else len(boss.bolt_angles), mesh=mesh,
+                        exact_volume_mm3=float(mesh.volume), stock="steel bar, turned" if name == "boss" else
+                        ("purchased" if name == "boss_bolt" else "aluminium tube, cut")))
+    return out
+
+
+def _fastener_parts(layout: Layout) -> list[Part]:
+    s = layout.spec
+    f = fasteners(s)
+    tol = s.mesh.tolerance
+    n = len(layout.junctions)
+    boss_bolts = 4 if layout.spec.hub.drive == "key" else 0
+    out = []
+    for name, solid, title, material in (
+            ("bolt", f.bolt_solid(tol), f"socket head cap screw {f.bolt_designation}, clamps a bracket base",
+             "steel 8.8"),
+            ("nut", f.nut_solid(tol), f"hexagon nut ISO 4032 M{f.size}", "steel 8"),
+            ("dowel", f.dowel_solid(tol), f"dowel pin {f.dowel_designation}: locates a bracket base in both hub "
+             f"plates (holes reamed {f.dowel_diameter:g} H7)", "steel, hardened")):
+        mesh = to_trimesh(solid)
+        out.append(Part(name=name, part_number=PART_NUMBERS[name], title=title, material=material,
+                        density_g_cm3=7.85, quantity=n + (boss_bolts if name == "nut" else 0), mesh=mesh,
+                        exact_volume_mm3=float(mesh.volume), stock="purchased"))
+    return out
+
+
+def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
+    """A roller's axle (or pins), spacers and, once per wheel, its bearing."""
+    s = layout.spec
+    r = axle.rotation
+    pairs = s.wheel.pairs
+    steel = "stainless steel 1.4305"
+    out = []
+    mesh = to_trimesh(axle.solid())
+    if r.pin is None:
+        out.append(Part(
             name=f"axle_{kind}", part_number=PART_NUMBERS[f"axle_{kind}"],
-            title=f"{kind} roller axle D{axle.diameter:g} x {axle.length:.2f} mm", material="stainless steel 1.4305",
-            density_g_cm3=s.materials.axle_density, quantity=s.wheel.pairs, mesh=mesh,
-            exact_volume_mm3=math.pi * (axle.diameter / 2) ** 2 * axle.length,
-            stock=f"stainless rod D{axle.diameter:g} h8, cut to {axle.length:.2f} mm"))
-    return parts
+            title=f"{kind} roller axle D{s.axle.diameter:g} g6 x {r.axle_length:.2f} mm", material=steel,
+            density_g_cm3=s.materials.axle_density, quantity=pairs, mesh=mesh,
+            exact_volume_mm3=math.pi * (axle.diameter / 2) ** 2 * r.axle_length,
+            stock=f"stainless rod D{s.axle.diameter:g} h8, cut to {r.axle_length:.2f} +/-0.05 mm, ends faced"))
+    else:
+        p = r.pin
+        volume = math.pi * ((p.collar_diameter / 2) ** 2 * p.collar_length
+                            + (axle.diameter / 2) ** 2 * (p.length - p.collar_length))
+        out.append(Part(
+            name=f"pin_{kind}", part_number=PART_NUMBERS[f"pin_{kind}"],
+            title=f"{kind} roller axle pin D{s.axle.diameter:g} g6 x {p.length:.2f} mm, collar "
+                  f"D{p.collar_diameter:g} x {p.collar_length:g}", material=steel,
+            density_g_cm3=s.materials.axle_density, quantity=2 * pairs, mesh=mesh, exact_volume_mm3=volume,
+            stock=f"stainless rod D{p.collar_diameter + 1:g}, turned"))
+    sp = r.spacer
+    out.append(Part(
+        name=f"spacer_{kind}", part_number=PART_NUMBERS[f"spacer_{kind}"],
+        title=f"spacer D{sp.bore:g} x D{sp.outside:g} x {sp.thickness:.2f} mm ({kind} roller)", material=steel,
+        density_g_cm3=s.materials.axle_density, quantity=2 * pairs, mesh=to_trimesh(axle.spacer_solid()),
+        exact_volume_mm3=math.pi * ((sp.outside / 2) ** 2 - (sp.bore / 2) ** 2) * sp.thickness,
+        stock=f"stainless shim, ground to {sp.thickness:.2f} +/-0.01 mm"))
+    b = r.bearing
+    if b is not None and kind == "small":  # one bearing part serves both kinds of roller
+        ring = to_trimesh(axle.bearing_solid())
+        out.append(Part(
+            name="bearing", part_number=PART_NUMBERS["bearing"],
+            title=f"deep groove ball bearing {b.name} ({b.designation}), {b.d:g} x {b.D:g} x {b.B:g} mm",
+            material="bearing steel", density_g_cm3=7.8, quantity=4 * pairs, mesh=ring,
+            exact_volume_mm3=math.pi * ((b.D / 2) ** 2 - (b.d / 2) ** 2) * b.B, stock="purchased",
+            catalogue_mass_kg=b.mass_kg))
+    return out
 
 
 def structure_prisms(layout: Layout, design: StructureDesign) -> dict[str, Prism]:
@@ -83,8 +174,7 @@ def structure_prisms(layout: Layout, design: StructureDesign) -> dict[str, Prism
         pose = j.pose() if j.hand > 0 else j.pose() @ TURN_OVER
         out[f"bracket_{j.index:02d}"] = Prism(polygons, (), pose, (-t / 2, t / 2))
     hub = design.hub
-    circles = ((0.0, 0.0, hub.plate_radius), *((float(x), float(y), hub.bolt_diameter / 2)
-                                               for x, y in hub.bolt_centres()))
+    circles = ((0.0, 0.0, hub.plate_radius), *((x, y, d / 2) for x, y, d in hub.all_holes()))
     bore = (hub.bore_outline(layout.spec.mesh.tolerance),)  # far from every roller: its chords cannot matter
     pt = hub.plate_thickness
     out["hub_plate_a"] = Prism(bore, circles, np.eye(4), (t / 2, t / 2 + pt))

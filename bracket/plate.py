@@ -26,12 +26,16 @@ from ..errors import DesignError
 from ..meshing import circle_segments
 from ..rollers.solids import RollerSolids
 from .outline import least_feature, least_web
-from ..wheel.layout import Junction, Layout
+from .strength import finger_stress
+from ..wheel.materials import ALUMINIUM_6082_T6
+from ..wheel.rotation import rotation_design
+from ..wheel.layout import BLOCKED_SIMPLIFY_MM, MERGE_MM, OUTLINE_SIMPLIFY_MM, Junction, Layout, design_clearance
 
 TURN_OVER = np.diag([1.0, -1.0, -1.0, 1.0])  # 180 deg about the junction's x axis
 ENVELOPE_MARGINS = (0.0, 3.0, 6.0, 9.0, 12.0, 16.0, 20.0)  # mm
 MARGIN_STEP = 0.5  # mm: how finely the least envelope is searched
 MAX_NECK_STEPS = 24
+STRENGTH_GRID_MM = 1.0  # the grid the growing outline's strength is found on (the check uses 0.5 mm)
 
 
 @dataclass(frozen=True)
@@ -42,9 +46,10 @@ class Seat:
     roller: int  # index of the roller at junction 0
     mouth: tuple[float, float]  # where the hole opens, on the plate's face (junction frame, mm)
     direction: tuple[float, float]  # unit vector into the plate along the roller's axis
-    diameter: float
+    diameter: float  # nominal (its fit: omniwheel.wheel.rotation.SEAT_FIT)
     depth: float
     segments: int  # facets round the hole: the same as the axle's, so that the two meshes coincide
+    bore: float  # as modelled: the middle of its fit's limits
 
     @property
     def tip(self) -> tuple[float, float]:
@@ -57,7 +62,8 @@ class BracketDesign:
     plate: m3.CrossSection  # the plate's outline before the bolt holes, junction frame
     outline: m3.CrossSection  # with its bolt holes
     seats: tuple[Seat, ...]
-    bolt_holes: tuple[tuple[float, float], ...]  # centres (junction frame)
+    bolt_holes: tuple[tuple[float, float], ...]  # centres of the base's holes (junction frame): dowel, bolt
+    hole_diameters: tuple[float, ...]  # of each of `bolt_holes`
     bolt_diameter: float
     thickness: float
     walls_mm: dict[str, float]  # least metal round each seat, measured in the plate's plane
@@ -70,25 +76,8 @@ class BracketDesign:
         return self.outline.area()
 
 
-OUTLINE_SIMPLIFY_MM = 1e-4  # the outline's vertices may move this far when it is simplified
-
-
 LEAST_SEGMENT_MM = 0.1  # no outline segment shorter than this
-BLOCKED_SIMPLIFY_MM = 0.005  # the rollers' shadow is simplified this far: chords of 0.14 mm on 0.5 mm
-MERGE_MM = 0.01  # a short segment in a dent of the outline is merged if the outline moves no further
 OPENING_SEGMENTS = 64  # round corners of the sliver removal: chords of 0.2 mm on a 2 mm radius
-
-
-def design_clearance(layout: Layout) -> float:
-    """The clearance the outline is designed at.  The free space is found on the
-    rollers' meshes, which lie up to the mesh tolerance inside the exact
-    surfaces; the round offset that grows it is cut in chords within the
-    tolerance again; simplifying the shadow and the outline and merging short
-    segments move them by BLOCKED_SIMPLIFY_MM, OUTLINE_SIMPLIFY_MM and MERGE_MM.
-    Designed at the clearance plus all of these, the exact clearance keeps the
-    limit by construction (and `omniwheel.checks.clearance` proves it)."""
-    s = layout.spec
-    return s.bracket.clearance + 2 * s.mesh.tolerance + OUTLINE_SIMPLIFY_MM + BLOCKED_SIMPLIFY_MM + MERGE_MM
 
 
 def _to_junction(layout: Layout, j: Junction) -> np.ndarray:
@@ -112,7 +101,7 @@ def junction_seats(layout: Layout, j: Junction, rollers: dict[str, RollerSolids]
         seats.append(Seat(kind=r.kind, roller=index, mouth=(float(mouth[0]), float(mouth[1])),
                           direction=(float(direction[0]), float(direction[1])),
                           diameter=s.axle.diameter, depth=s.bracket.engagement,
-                          segments=rollers[r.kind].segments))
+                          segments=rollers[r.kind].segments, bore=rotation_design(layout, r.kind).seat_diameter))
     return tuple(seats)
 
 
@@ -129,7 +118,7 @@ def blocked_region(layout: Layout, j: Junction, rollers: dict[str, RollerSolids]
     for r in layout.rollers:
         if np.linalg.norm(np.array(r.centre_mm) - origin) > r.length_mm + 60:
             continue  # too far from this junction to matter
-        body = rollers[r.kind].body.transform((T @ r.pose())[:3, :])
+        body = rollers[r.kind].envelope.transform((T @ r.pose())[:3, :])
         near.append(body ^ slab)
     shadow = m3.CrossSection.batch_boolean([b.project() for b in near], m3.OpType.Add)
     segs = circle_segments(max(c, 0.1), s.mesh.tolerance)
@@ -220,6 +209,22 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerSolids], junction: i
     else:
         raise DesignError("bracket web", f"the free space between the rollers leaves a web of {web:.2f} mm, "
                           f"narrower than the {need:g} mm a laser cuts cleanly in {s.bracket.thickness:g} mm plate")
+    # then on until the plate, as a cantilever from each seat to its base, is strong enough in
+    # aluminium (the material it is drawn for; the strength checks measure the spec's material)
+    allowed = _allowed_finger_stress(layout)
+    W, mu = s.base.robot_mass * 9.81 / 3, s.sim.friction
+    for _ in range(MAX_NECK_STEPS):
+        sigma, _, _ = finger_stress(layout, plate, seats, j, hub, s.bracket.thickness, W, mu, step=STRENGTH_GRID_MM)
+        if sigma <= allowed:
+            break
+        margin += MARGIN_STEP
+        wider, _, ok = trial(margin)
+        if ok:
+            plate = wider
+    web = least_web(plate, need)
+    if web < need:
+        raise DesignError("bracket web", f"grown to hold its load, the plate leaves a web of {web:.2f} mm, "
+                          f"narrower than the {need:g} mm a laser cuts cleanly in {s.bracket.thickness:g} mm plate")
 
     # booleans of offset outlines leave vertices nanometres apart, which float32
     # files (STL, 3MF) would fold together: drop what deviates less than 0.1 um,
@@ -233,19 +238,30 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerSolids], junction: i
             raise DesignError(label, f"needs {s.bracket.wall:g} mm wall, has {wall:.2f} mm")
 
     bolts = tuple((float(p[0]), float(p[1])) for p in (w + r * u for r in hub.bolt_radii))
-    bd = s.hub.bolt_diameter
+    bd = max(hub.hole_diameters)
     if bd + 2 * s.bracket.wall > s.bracket.base_width:
         raise DesignError("bracket base", f"a {bd:g} mm bolt hole needs a base {bd + 2 * s.bracket.wall:g} mm wide, "
                           f"bracket.base_width is {s.bracket.base_width:g} mm")
-    segs = circle_segments(bd / 2, s.mesh.tolerance)
     bolt_holes = m3.CrossSection.batch_boolean(
-        [m3.CrossSection.circle(bd / 2, segs).translate(p) for p in bolts], m3.OpType.Add)
+        [m3.CrossSection.circle(d / 2, circle_segments(d / 2, s.mesh.tolerance)).translate(p)
+         for p, d in zip(bolts, hub.hole_diameters)], m3.OpType.Add)
     outline = plate - bolt_holes
     label_at = w + (r_in + 1.7) * u
     return BracketDesign(junction=j, plate=plate, outline=outline,
                          label_at=(float(label_at[0]), float(label_at[1])),
-                         label_angle_deg=math.degrees(math.atan2(v[1], v[0])), seats=seats, bolt_holes=bolts, bolt_diameter=bd,
+                         label_angle_deg=math.degrees(math.atan2(v[1], v[0])), seats=seats, bolt_holes=bolts,
+                         hole_diameters=hub.hole_diameters, bolt_diameter=s.hub.bolt_diameter,
                          thickness=s.bracket.thickness, walls_mm=walls, blocked=blocked)
+
+
+def _allowed_finger_stress(layout: Layout) -> float:
+    """The most a finger may carry under the rolling load W, MPa: yield over the safety
+    factor at the dynamic load, and the Goodman line for a stress from 0 to it."""
+    c = layout.spec.checks
+    m = ALUMINIUM_6082_T6
+    static = m.yield_mpa / (c.safety_factor * c.dynamic_factor)
+    fatigue = 2 / (c.safety_factor * (1 / m.fatigue_mpa + 1 / m.tensile_mpa))
+    return min(static, fatigue)
 
 
 def bracket_solid(design: BracketDesign) -> m3.Manifold:
@@ -255,7 +271,7 @@ def bracket_solid(design: BracketDesign) -> m3.Manifold:
     drills = []
     for seat in design.seats:
         lead = 1.0  # start the drill outside the face so the hole opens cleanly
-        drill = m3.Manifold.cylinder(seat.depth + lead, seat.diameter / 2, seat.diameter / 2, seat.segments)
+        drill = m3.Manifold.cylinder(seat.depth + lead, seat.bore / 2, seat.bore / 2, seat.segments)
         d = np.array([*seat.direction, 0.0])
         ez = np.array([0.0, 0.0, 1.0])
         start = np.array([*seat.mouth, 0.0]) - lead * d

@@ -105,7 +105,7 @@ class Measurer:
         self._answers: dict[tuple, tuple] = {}
 
     def _key(self, kind: str, a: Body, b: Body, rel: np.ndarray) -> tuple:
-        return (kind, id(a.mesh), id(b.mesh), np.round(rel[:3], 7).tobytes())
+        return (kind, id(a.mesh), id(b.mesh), (np.round(rel[:3], 7) + 0.0).tobytes())
 
     def bvh(self, mesh: trimesh.Trimesh) -> fcl.BVHModel:
         if id(mesh) not in self._bvh:
@@ -133,7 +133,7 @@ class Measurer:
     def touches(self, probe: trimesh.Trimesh, a: Body, b: Body) -> bool:
         """Whether `probe` (a's shrunk stand-in, at a's pose) collides with b."""
         rel = np.linalg.inv(a.pose) @ b.pose
-        key = ("touch", id(probe), id(b.mesh), np.round(rel[:3], 7).tobytes())
+        key = ("touch", id(probe), id(b.mesh), (np.round(rel[:3], 7) + 0.0).tobytes())
         if key not in self._answers:
             res = fcl.CollisionResult()
             fcl.collide(fcl.CollisionObject(self.bvh(probe), fcl.Transform()),

@@ -11,6 +11,8 @@ centres and the drilling table says to drill or ream them to size.
 
 from __future__ import annotations
 
+import math
+
 import manifold3d as m3
 import numpy as np
 
@@ -41,7 +43,7 @@ def manufacturability_checks(layout: Layout, structure: StructureDesign,
         _at_least("laser_least_segment", least_segment(b.plate), "mm", LEAST_SEGMENT_MM,
                   "shortest straight segment of the bracket's cut outline (holes are true circles)"),
         _at_least("roller_least_wall", roller_wall(rollers), "mm", MIN_RIM,
-                  "least metal round a turned roller's bore and cups, at its end faces"),
+                  "least metal of a turned roller round its cups, bearing seats and relief bore"),
     ]
     return checks
 
@@ -50,11 +52,11 @@ def bolt_edge_ratio(structure: StructureDesign) -> float:
     b, hub = structure.bracket, structure.hub
     outer = [np.asarray(p, dtype=float) for p in b.plate.to_polygons()]
     ratios = []
-    for c in b.bolt_holes:
-        ratios.append(min(_distance_to_polygon(np.array(c), p) for p in outer) / b.bolt_diameter)
-    for c in hub.bolt_centres():
-        r = float(np.linalg.norm(c))
-        ratios.append(min(hub.plate_radius - r, r - hub.bore_diameter / 2) / hub.bolt_diameter)
+    for c, d in zip(b.bolt_holes, b.hole_diameters):
+        ratios.append(min(_distance_to_polygon(np.array(c), p) for p in outer) / d)
+    for x, y, d in hub.all_holes():
+        r = math.hypot(x, y)
+        ratios.append(min(hub.plate_radius - r, r - hub.bore_diameter / 2) / d)
     return min(ratios)
 
 
@@ -65,11 +67,18 @@ def least_segment(cs: m3.CrossSection) -> float:
 
 
 def roller_wall(rollers: dict[str, RollerSolids]) -> float:
+    """The least metal of a turned roller: round its cups, its bearing seats and its
+    relief bore (the profile's radius falls towards the ends, so each is least at
+    its outer end), and the cup floor's ring round a seat."""
     walls = []
     for rs in rollers.values():
         d = rs.design
-        inner = d.cup_radius if d.cup_depth > 0 else d.bore_radius
-        walls.append(d.metal.end_radius - inner)  # the flat ring of the end face
+        xf, dep = d.seat_x, d.seat_depth
+        walls.append(d.metal.end_radius - d.inner_points()[0][1])  # the end face's flat ring
+        walls.append(float(d.metal.radius(xf)) - d.seat_radius)
+        walls.append(float(d.metal.radius(xf - dep)) - d.relief_radius)
+        if d.cup_depth > 0:
+            walls.append(d.cup_radius - d.seat_radius)
     return min(walls)
 
 

@@ -68,6 +68,24 @@ def _info(name, value, unit, note=""):
     return Check(name, float(value), unit, None, True, note)
 
 
+PAPER_MASS_KG = 2.6
+MASS_GROUPS = (("rollers", ("roller_",)), ("brackets", ("bracket",)), ("hub plates and boss", ("hub_plate", "boss")),
+               ("bearings", ("bearing",)), ("axles, pins, spacers, fasteners", ("axle", "pin", "spacer", "bolt",
+                                                                                  "nut", "dowel")))
+
+
+def _mass_note(assembly: Assembly) -> str:
+    """Where the wheel's mass is, beside the paper's 2.6 kg: bearings and fasteners included."""
+    total = assembly.mass_properties().mass_kg
+    shares = []
+    for label, prefixes in MASS_GROUPS:
+        m = sum(p.mass_kg * p.quantity for p in assembly.parts if p.name.startswith(prefixes)
+                and not (label != "hub plates and boss" and p.name.startswith("boss")))
+        shares.append(f"{label} {m:.3f}")
+    return (f"the paper's wheel: {PAPER_MASS_KG:g} kg ({100 * (total / PAPER_MASS_KG - 1):+.1f} %); "
+            + ", ".join(shares) + " kg, covers included")
+
+
 def _mesh_disagreement(interference: InterferenceReport, exact: ExactClearance) -> tuple[float, str] | None:
     """The largest difference, mesh less exact, over the pairs both methods measured.
     A mesh lies within the tolerance of its exact surface (inside it where the
@@ -213,7 +231,7 @@ def run_checks(layout: Layout, assembly: Assembly, interference: InterferenceRep
               f"radial sigma {tol.sigma_um:.2f} um per roller"),
         _info("ripple_p95", tol.percentile(95), "um"),
         _at_most("ripple_p99", tol.percentile(99), "um", c.max_ripple_p99_um),
-        _info("wheel_mass", assembly.mass_properties().mass_kg, "kg", "the paper's wheel: 2.6 kg"),
+        _info("wheel_mass", assembly.mass_properties().mass_kg, "kg", _mass_note(assembly)),
     ]
     checks += extra or []
     return CheckReport(checks=tuple(checks), trace=trace, sharp=sharp, mesh_height_mm=mesh_h,

@@ -18,6 +18,7 @@ class Part:
     mesh: trimesh.Trimesh  # in the part's own frame, mm
     exact_volume_mm3: float  # from the exact geometry where there is one, else the mesh's
     stock: str = ""  # what the shop starts from
+    catalogue_mass_kg: float | None = None  # a bought part's mass from its maker (its mesh is an envelope)
 
     @property
     def volume_mm3(self) -> float:
@@ -30,4 +31,6 @@ class Part:
 
     @property
     def mass_kg(self) -> float:
+        if self.catalogue_mass_kg is not None:
+            return self.catalogue_mass_kg
         return self.exact_volume_mm3 * self.density_g_cm3 * 1e-6

@@ -12,11 +12,14 @@ from pathlib import Path
 from typing import Callable
 
 from .bracket.parts import StructureDesign, design_structure, structure_parts
+from .checks.axial import axial_checks
 from .checks.clearance import ExactClearance, exact_clearance
 from .checks.integrity import assert_sound_parts
 from .checks.manufacture import manufacturability_checks
 from .checks.interference import InterferenceReport, Measurer, check_interference
 from .checks.report import CheckReport, analyse_contact, run_checks
+from .checks.sequence import AssemblySequence, prove, sequence_check
+from .checks.strength import strength_checks
 from .errors import DesignError
 from .export.scopes import SIM_FOLDER, report_scope, sim_scope
 from .interrupts import checkpoint
@@ -42,6 +45,7 @@ class BuildResult:
     interference: InterferenceReport
     clearance: ExactClearance | None  # the running clearance on the exact geometry (None without a structure)
     report: CheckReport
+    sequence: AssemblySequence | None = None  # the proved assembly sequence (None without a structure)
 
     @property
     def parts(self) -> tuple[Part, ...]:
@@ -63,6 +67,8 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True) -> 
     layout = compute_layout(spec)
     # the contact trace, vibration and tolerance analysis need the layout alone
     contact = beside(analyse_contact, layout)
+    workers = [contact]
+    proof = None
     try:
         say("rollers")
         rollers = {kind: roller_solids(layout, kind) for kind in ("big", "small")}
@@ -71,7 +77,7 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True) -> 
         say("interference between the rollers")
         measurer = Measurer()  # the ring's answers serve the whole assembly's check again
         interference = check_interference(ring, spec.bracket.clearance, measurer, spec.mesh.tolerance)
-        structure, unbuilt, exact, extra = None, None, None, []
+        structure, unbuilt, exact, extra, sequence = None, None, None, [], None
         if not interference.passed:
             if strict:
                 interference.raise_if_failed()
@@ -93,19 +99,31 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True) -> 
             interference = check_interference(assembly.bodies, spec.bracket.clearance, measurer, spec.mesh.tolerance)
             if strict:
                 interference.raise_if_failed()
+            # the assembly sequence is swept on the other core while this one does the rest
+            proof = beside(prove, assembly, measurer)
+            workers.append(proof)
             say("running clearance on the exact geometry")
             exact = exact_clearance(layout, rollers, structure)
-            extra = manufacturability_checks(layout, structure, rollers)
+            say("manufacturability, axial play, strength")
+            extra = (manufacturability_checks(layout, structure, rollers) + axial_checks(structure, assembly)
+                     + strength_checks(layout, structure))
         assert_sound_parts(assembly)
         say(f"contact trace at {spec.checks.trace_step_deg:g} deg, vibration, "
             f"{spec.tolerances.samples} tolerance samples")
+        report_extra = extra
+        if proof is not None:
+            sequence = proof.result()
+            say(f"assembly sequence: {len(sequence.steps)} moves swept")
+            report_extra = extra + [sequence_check(sequence)]
         report = run_checks(layout, assembly, interference, contact.result(), progress=say, unbuilt=unbuilt,
-                            exact=exact, extra=extra)
+                            exact=exact, extra=report_extra)
     except BaseException:
-        contact.kill()
+        for w in workers:
+            w.kill()
         raise
     return BuildResult(spec=spec, layout=layout, rollers=rollers, structure=structure,
-                       assembly=assembly, interference=interference, clearance=exact, report=report)
+                       assembly=assembly, interference=interference, clearance=exact, report=report,
+                       sequence=sequence)
 
 
 def _progress(progress: Progress | None) -> Progress:

@@ -63,6 +63,9 @@ class CollisionModel:
     wheel_mass_kg: float
 
 
+VISUAL_PARTS = ("bracket", "hub_plate", "boss", "axle_big", "pin_small")
+
+
 def _inertia(result: "BuildResult", parts: list[str], pose_of=None) -> BodyInertia:
     asm = result.assembly
     if pose_of is None:  # the parts at their own frames (a roller and its cover)
@@ -128,8 +131,10 @@ def collision_model(result: "BuildResult") -> CollisionModel:
                      "largest_excess_mm": float((capsule_r - barrel).max()),
                      "largest_shortfall_mm": float((barrel - capsule_r).max())},
             inertia=_inertia(result, [p.name for p in result.parts if p.name.startswith(f"roller_{kind}")]))
-    fixed = [pl for pl in result.assembly.placements if not pl.body.startswith("roller")]
-    visual = trimesh.util.concatenate([pl.part.mesh.copy().apply_transform(pl.pose) for pl in fixed])
+    # what a viewer shows of the hub: the plates, the brackets, the boss (the bearings, pins and fasteners
+    # inside would take the mesh past what simulators read, MuJoCo's 200000 faces, and are not seen)
+    shown = [pl for pl in result.assembly.placements if pl.part.name in VISUAL_PARTS]
+    visual = trimesh.util.concatenate([pl.part.mesh.copy().apply_transform(pl.pose) for pl in shown])
     visual.apply_scale(1e-3)
     hub = _inertia(result, [], pose_of=lambda pl: not pl.body.startswith("roller"))
     return CollisionModel(rollers=rollers, hub_visual_m=visual, hub_inertia=hub,

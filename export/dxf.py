@@ -66,15 +66,18 @@ def _to_bytes(doc: ezdxf.document.Drawing) -> bytes:
 def plate_dxf(contours: list[np.ndarray], circles: list[tuple[tuple[float, float], float]],
               label: str, label_at: tuple[float, float], label_height: float = 3.0,
               label_angle_deg: float = 0.0, thickness: float = 0.0,
-              bulged: tuple[list[tuple[float, float, float]], ...] = ()) -> bytes:
+              bulged: tuple[list[tuple[float, float, float]], ...] = (),
+              reamed: tuple[tuple[float, float], ...] = ()) -> bytes:
     """A laser-cut plate: polygon contours, contours with true arcs ((x, y, bulge)
-    vertices) and true circles on CUT (circles under `thickness` in diameter on
-    DRILL, with a pilot mark), a label on ENGRAVE."""
+    vertices) and true circles on CUT (circles under `thickness` in diameter, and
+    `reamed` ones at any size, on DRILL with a pilot mark), a label on ENGRAVE."""
     with _fixed_metadata():
-        return _plate_dxf(contours, circles, label, label_at, label_height, label_angle_deg, thickness, bulged)
+        return _plate_dxf(contours, circles, label, label_at, label_height, label_angle_deg, thickness, bulged,
+                          reamed)
 
 
-def _plate_dxf(contours, circles, label, label_at, label_height, label_angle_deg, thickness, bulged) -> bytes:
+def _plate_dxf(contours, circles, label, label_at, label_height, label_angle_deg, thickness, bulged,
+               reamed=()) -> bytes:
     doc = _new_doc()
     msp = doc.modelspace()
     for c in contours:
@@ -83,7 +86,7 @@ def _plate_dxf(contours, circles, label, label_at, label_height, label_angle_deg
         msp.add_lwpolyline(c, format="xyb", close=True, dxfattribs={"layer": "CUT"})
     for (x, y), r in circles:
         x, y, r = float(x), float(y), float(r)
-        if laser_cuts(2 * r, thickness):
+        if laser_cuts(2 * r, thickness) and not any(math.hypot(x - a, y - b) < 1e-9 for a, b in reamed):
             msp.add_circle((x, y), r, dxfattribs={"layer": "CUT"})
         else:
             msp.add_circle((x, y), r, dxfattribs={"layer": "DRILL"})
@@ -97,17 +100,19 @@ def _plate_dxf(contours, circles, label, label_at, label_height, label_angle_deg
 
 def bracket_dxf(design: BracketDesign, part_number: str) -> bytes:
     contours = [np.asarray(p) for p in design.plate.to_polygons()]
-    circles = [(c, design.bolt_diameter / 2) for c in design.bolt_holes]
+    circles = [(c, d / 2) for c, d in zip(design.bolt_holes, design.hole_diameters)]
     return plate_dxf(contours, circles, part_number, design.label_at, label_height=1.8,
-                     label_angle_deg=design.label_angle_deg, thickness=design.thickness)
+                     label_angle_deg=design.label_angle_deg, thickness=design.thickness,
+                     reamed=(tuple(design.bolt_holes[0]),))
 
 
 def hub_dxf(hub: HubDesign, part_number: str) -> bytes:
     circles = [((0.0, 0.0), hub.plate_radius)]
-    circles += [(tuple(c), hub.bolt_diameter / 2) for c in hub.bolt_centres()]
+    circles += [((cx, cy), d / 2) for cx, cy, d in hub.all_holes()]
     label_at = (0.0, hub.bore_diameter / 2 + 8.0)
+    dowels = tuple((float(cx), float(cy)) for cx, cy in hub.bolt_centres()[0::2])  # every base's first hole
     return plate_dxf([], circles, part_number, label_at, label_height=5.0, thickness=hub.plate_thickness,
-                     bulged=(bore_vertices(hub),))
+                     bulged=(bore_vertices(hub),), reamed=dowels)
 
 
 def bore_vertices(hub: HubDesign) -> list[tuple[float, float, float]]:
@@ -142,8 +147,8 @@ def profile_vertices(design: RollerDesign) -> list[tuple[float, float, float]]:
     xt = m.tangent_x
     rt = math.sqrt(R * R - xt * xt) - d
     barrel = _bulge((0.0, -d), (-xt, rt), (xt, rt), ccw=False)
-    inner_r = design.cup_radius if design.cup_depth > 0 else design.bore_radius
-    v: list[tuple[float, float, float]] = [(-h, inner_r, 0.0)]
+    inner = design.inner_points()
+    v: list[tuple[float, float, float]] = [(*inner[-1], 0.0)]
     if f > 0:
         v.append((-h, rc, _bulge((-xc, rc), (-h, rc), (-xt, rt), ccw=False)))
         v.append((-xt, rt, barrel))
@@ -152,12 +157,7 @@ def profile_vertices(design: RollerDesign) -> list[tuple[float, float, float]]:
     else:
         v.append((-h, rt, barrel))
         v.append((h, rt, 0.0))
-    if design.cup_depth > 0:
-        k = h - design.cup_depth
-        v += [(h, inner_r, 0.0), (k, inner_r, 0.0), (k, design.bore_radius, 0.0),
-              (-k, design.bore_radius, 0.0), (-k, inner_r, 0.0)]
-    else:
-        v += [(h, design.bore_radius, 0.0), (-h, design.bore_radius, 0.0)]
+    v += [(x, r, 0.0) for x, r in inner[:-1]]
     return v
 
 
@@ -176,7 +176,9 @@ def _turning_profile_dxf(design: RollerDesign, part_number: str) -> bytes:
     notes = [f"{part_number} {design.kind} roller, turned aluminium, half-section (x along the axis, r radial)",
              f"barrel: one arc R{m.envelope_radius:g} centred {m.axis_distance:.3f} below the axis, "
              f"max D{2 * m.max_radius:.2f}",
-             f"end fillets R{m.fillet:g}; length {design.length:g}; bore D{2 * design.bore_radius:g} through"]
+             f"end fillets R{m.fillet:g}; length {design.length:g}; relief bore D{2 * design.relief_radius:g}",
+             f"bearing seats: D{2 * design.seat_radius:g} x {design.seat_depth:g} deep at both "
+             f"{'cup floors' if design.cup_depth > 0 else 'end faces'}"]
     if design.cup_depth > 0:
         notes.append(f"cups at both ends: D{2 * design.cup_radius:g} x {design.cup_depth:g} deep, flat bottom")
     for i, text in enumerate(notes):

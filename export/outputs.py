@@ -16,7 +16,8 @@ from ..outdir import Entry, OutputFolder
 from ..parallel import beside
 from .dxf import bracket_dxf, hub_dxf, turning_profile_dxf
 from .gltf import glb_bytes
-from .pictures import Picture, bracket_scene, preview_solids, rollers_scene, wheel_scene
+from .assembly_doc import assembly_md, steps_json
+from .pictures import Picture, bracket_scene, exploded_scene, group_scene, preview_solids, rollers_scene, wheel_scene
 from .plots import contact_png, height_png, spectrum_png, tolerance_png
 from .report import PLOTS, report_html, report_json
 from .stl import stl_bytes
@@ -49,7 +50,9 @@ def assembly_json(result: "BuildResult") -> str:
         "hub": {"plate_radius_mm": result.structure.hub.plate_radius,
                 "nearest_roller_at_plate_face_mm": result.structure.hub.nearest_roller_mm},
         "bracket": {"area_mm2": result.structure.bracket.area_mm2, "seat_walls_mm": result.structure.bracket.walls_mm},
-        "axles": {k: {"diameter_mm": a.diameter, "length_mm": a.length} for k, a in result.structure.axles.items()},
+        "axles": {k: {"diameter_mm": a.diameter, "length_mm": a.length, "split": a.split}
+                  for k, a in result.structure.axles.items()},
+        "rotation": {k: rotation_dict(a.rotation) for k, a in result.structure.axles.items()},
         "placements": [{"name": pl.name, "part": pl.part.name, "part_number": pl.part.part_number,
                         "material": pl.part.material, "body": pl.body,
                         "pose": [[round(float(c), 9) for c in row] for row in pl.pose],
@@ -62,7 +65,21 @@ def assembly_json(result: "BuildResult") -> str:
 PAPER_WHEEL_MASS_KG = 2.6
 
 
-PART_PICTURES = ("rollers.png", "wheel.png", "bracket.png")
+def rotation_dict(r) -> dict:
+    """A roller's bearing, spacer, fits and axial chains, as assembly.json holds them."""
+    b = r.bearing
+    return {"bearing": None if b is None else {"name": b.name, "designation": b.designation, "d_mm": b.d,
+                                               "D_mm": b.D, "B_mm": b.B, "C_kN": b.C_kN, "C0_kN": b.C0_kN},
+            "seat": {"face_x_mm": r.face_x, "diameter_mm": 2 * r.seat_radius, "depth_mm": r.seat_depth,
+                     "relief_diameter_mm": 2 * r.relief_radius},
+            "spacer": {"bore_mm": r.spacer.bore, "outside_mm": r.spacer.outside, "thickness_mm": r.spacer.thickness},
+            "face_gap_mm": r.face_gap,
+            "fits": [f.to_dict() for f in r.fits],
+            "chains": [c.to_dict() for c in (r.play, r.face_clearance, r.axle_float)]}
+
+
+PART_PICTURES = ("rollers.png", "wheel.png", "bracket.png", "assembly_exploded.png",
+                 *(f"assembly_{k}.png" for k in range(1, 10)))
 
 
 def write_outputs(result: "BuildResult", folder: OutputFolder,
@@ -140,4 +157,11 @@ def _files(result: "BuildResult"):
     yield "rollers.png", Picture(lambda: rollers_scene(result, preview()))
     yield "wheel.png", Picture(lambda: wheel_scene(result, preview()))
     yield "bracket.png", Picture(lambda: bracket_scene(result, preview()))
+    if result.sequence is not None:
+        yield "assembly_steps.json", lambda: steps_json(result)
+        yield "assembly.md", lambda: assembly_md(result)
+        yield "assembly_exploded.png", Picture(lambda: exploded_scene(result, preview()))
+        groups = list(dict.fromkeys(s.move.group for s in result.sequence.steps))
+        for k, g in enumerate(groups, start=1):
+            yield f"assembly_{k}.png", Picture(lambda g=g: group_scene(result, preview(), g))
 

@@ -23,6 +23,7 @@ if TYPE_CHECKING:
 
 ALUMINIUM = (0.72, 0.75, 0.80)
 COVER = (0.85, 0.45, 0.20)
+STEEL = (0.45, 0.45, 0.50)
 
 
 def cutaway(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
@@ -110,9 +111,13 @@ def bracket_scene(result: "BuildResult", preview: dict) -> Scene:
         solid = m3.Manifold(m3.Mesh(vert_properties=np.asarray(m.vertices, dtype=np.float32),
                                     tri_verts=np.asarray(m.faces, dtype=np.uint32)))
         items.append((to_trimesh(solid.trim_by_plane((0.0, 0.0, -1.0), 0.0)), COVER))
-        items.append((_placed(result.part(f"axle_{r.kind}").mesh, to_j @ r.pose()), (0.45, 0.45, 0.5)))
+    for b in result.assembly.bodies:  # what turns the rollers: axles or pins, bearings, spacers
+        if b.kind in ("axle", "pin", "bearing", "spacer") and any(b.name.startswith(f"{b.kind}_{i:02d}")
+                                                                   for i in j.rollers):
+            items.append((_placed(b.mesh, to_j @ b.pose), STEEL))
     items.append((result.part("bracket").mesh, ALUMINIUM))
-    return Scene(items, dict(title="roller bracket in its place (junction 0, rollers cut at the mid-plane)",
+    return Scene(items, dict(title="roller bracket in its place (junction 0, rollers cut at the mid-plane; "
+                                   "bearings, spacers and axles in grey)",
                              elev=60, azim=-100, size_px=(900, 800), zoom=1.1))
 
 
@@ -130,3 +135,68 @@ class Picture:
     def __call__(self) -> bytes:
         self.prepare()
         return self._scene.png()
+
+
+def _preview_meshes(result: "BuildResult", preview: dict) -> dict[str, tuple[trimesh.Trimesh, tuple]]:
+    """Per body: the mesh to draw (rollers at the preview tolerance) and its colour."""
+    rollers = _bodies(preview)
+    kinds = {f"roller_{r.index:02d}": r.kind for r in result.layout.rollers}
+    out = {}
+    for b in result.assembly.bodies:
+        if b.kind == "roller":
+            out[b.name] = (rollers[kinds[b.name]], COVER)
+        else:
+            out[b.name] = (b.mesh, ALUMINIUM if b.kind in ("bracket", "hub_plate") else STEEL)
+    return out
+
+
+def exploded_scene(result: "BuildResult", preview: dict) -> Scene:
+    """Every part drawn where the assembly sequence brings it from (the paper's Fig. 7)."""
+    from .assembly_doc import exploded_offsets
+
+    meshes = _preview_meshes(result, preview)
+    offsets = exploded_offsets(result, scale=1.0)
+    items = []
+    for b in result.assembly.bodies:
+        pose = b.pose.copy()
+        pose[:3, 3] += offsets.get(b.name, np.zeros(3))
+        mesh, rgb = meshes[b.name]
+        items.append((_placed(mesh, pose), rgb))
+    return Scene(items, dict(title="exploded view: each part where the assembly sequence brings it from",
+                             elev=30, azim=-60, size_px=(1000, 900), zoom=1.2))
+
+
+def group_scene(result: "BuildResult", preview: dict, group: str) -> Scene:
+    """The parts in place once a group of steps is done, one example of the group's
+    moves drawn at its start (a sub-assembly on the bench, a module, a roller)."""
+    seq = result.sequence
+    steps = [s for s in seq.steps if s.move.group == group]
+    first = min(s.number for s in steps)
+    done = {n for s in seq.steps if s.number < first for n in s.move.moving}
+    meshes = _preview_meshes(result, preview)
+    bench = "bench" in group
+    example = steps[0].move.moving
+    # the first example's bodies: on the bench, the one sub-assembly they build; else everything so far
+    related = [s for s in steps if set(s.move.moving) & set(example) or
+               (bench and any(n.startswith(("roller_" + example[0].split("_")[1]), ) for n in s.move.against))]
+    show = set(done) if not bench else set()
+    lifted: dict[str, np.ndarray] = {}
+    for s in (related if bench else steps):
+        show |= set(s.move.moving) | (set(s.move.against) if bench else set())
+    k = 0
+    for s in steps:  # the group's first move of each part drawn at its start
+        for n in s.move.moving:
+            if n not in lifted and (bench and n in show or not bench and k < 12):
+                lifted[n] = -s.move.travel * np.asarray(s.move.direction)
+        k += 1
+    if not bench:
+        lifted = {n: v for n, v in lifted.items() if n in set(steps[0].move.moving)}
+    items = []
+    for name in sorted(show):
+        body = result.assembly.body(name)
+        pose = body.pose.copy()
+        pose[:3, 3] += lifted.get(name, np.zeros(3))
+        mesh, rgb = meshes[name]
+        items.append((_placed(mesh, pose), rgb))
+    return Scene(items, dict(title=f"assembly, {group}: the first move drawn at its start", elev=30, azim=-60,
+                             size_px=(900, 800), zoom=1.2))

@@ -25,12 +25,13 @@ def bom_csv(result: "BuildResult") -> bytes:
     for p in result.parts:
         rows.append([p.part_number, p.name, p.title, p.quantity, p.material, p.stock,
                      f"{1000 * p.mass_kg:.1f}", f"{1000 * p.mass_kg * p.quantity:.1f}"])
-    n_bolts = 2 * len(result.layout.junctions)
-    grip = 2 * s.hub.plate_thickness + s.bracket.thickness
-    length = 5 * math.ceil((grip + 0.8 * s.hub.bolt_diameter + 2) / 5)
-    size = f"M{math.floor(s.hub.bolt_diameter)}"
-    rows.append(["OW-901", "bolt", f"socket head cap screw {size} x {length}, ISO 4762, with nut ISO 4032",
-                 n_bolts, "steel 8.8", "purchased", "", ""])
+    small = result.structure.axles["small"].rotation
+    if small.pin is not None:
+        p = small.pin
+        free = 2 * (p.inner - p.collar_length) + 2 * p.travel + 4
+        rows.append(["OW-904", "pin_spring", f"compression spring, stainless, outside D{2 * small.relief_radius - 1:g} "
+                     f"or less, free length {free:.0f} mm or more: pushes a small roller's two axle pins apart "
+                     f"into their seats", result.spec.wheel.pairs, "stainless spring steel 1.4310", "purchased", "", ""])
     key = result.structure.hub.key
     if key is not None:
         rows.append(["OW-902", "key", f"parallel key {key.designation}, for the D{s.hub.bore_diameter:g} motor shaft "
@@ -45,15 +46,21 @@ def drilling_csv(result: "BuildResult") -> bytes:
     and the bolt holes through the plate."""
     d = result.structure.bracket
     rows = [["hole", "holds", "x_mm", "y_mm", "z_mm", "dir_x", "dir_y", "dir_z", "angle_deg",
-             "diameter_mm", "depth_mm", "kind"]]
+             "diameter_mm", "fit", "depth_mm", "kind"]]
     for i, seat in enumerate(d.seats, start=1):
         ang = math.degrees(math.atan2(seat.direction[1], seat.direction[0]))
         rows.append([f"E{i}", f"{seat.kind} roller axle", f"{seat.mouth[0]:.3f}", f"{seat.mouth[1]:.3f}", "0.000",
                      f"{seat.direction[0]:.6f}", f"{seat.direction[1]:.6f}", "0.000000", f"{ang:.3f}",
-                     f"{seat.diameter:g}", f"{seat.depth:g}", "blind, into the plate edge, flat bottom"])
-    cut = "through (laser cut)" if laser_cuts(d.bolt_diameter, d.thickness) else \
-        "through: laser pilot, drill/ream to size (under the plate thickness)"
-    for i, (x, y) in enumerate(d.bolt_holes, start=1):
-        rows.append([f"B{i}", "hub bolt", f"{x:.3f}", f"{y:.3f}", f"{d.thickness / 2:.3f}", "0", "0", "-1", "",
-                     f"{d.bolt_diameter:g}", f"{d.thickness:g}", cut])
+                     f"{seat.diameter:g}", "H7", f"{seat.depth:g}",
+                     "blind, into the plate edge, flat bottom; seat face spot-faced +/-0.02 from the dowel hole"])
+    for i, ((x, y), dia) in enumerate(zip(d.bolt_holes, d.hole_diameters), start=1):
+        dowel = i == 1
+        if dowel:
+            cut = f"through: laser pilot, drill and ream {dia:g} H7"
+        else:
+            cut = "through (laser cut)" if laser_cuts(dia, d.thickness) else \
+                "through: laser pilot, drill/ream to size (under the plate thickness)"
+        rows.append([f"B{i}", "locating dowel" if dowel else "hub bolt", f"{x:.3f}", f"{y:.3f}",
+                     f"{d.thickness / 2:.3f}", "0", "0", "-1", "", f"{dia:g}", "H7" if dowel else "",
+                     f"{d.thickness:g}", cut])
     return _csv(rows)

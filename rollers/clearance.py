@@ -55,21 +55,17 @@ class Meridian:
             end_r = run.end_radius
             right = math.atan2(end_r + d, h)
             arcs.append((0.0, -d, R, right, math.pi - right))
-        bore = design.bore_radius
-        if design.cup_depth > 0:
-            cr, floor = design.cup_radius, h - design.cup_depth
-            for s in (1.0, -1.0):
-                segs += [(s * h, cr, s * h, end_r), (s * floor, cr, s * h, cr), (s * floor, bore, s * floor, cr)]
-            segs.append((-floor, bore, floor, bore))
-        else:
-            segs += [(h, bore, h, end_r), (-h, bore, -h, end_r), (-h, bore, h, bore)]
+        inner = design.inner_points()
+        for s in (1.0, -1.0):
+            segs.append((s * h, inner[0][1], s * h, end_r))  # the end face's flat ring
+        segs += [(x0, r0, x1, r1) for (x0, r0), (x1, r1) in zip(inner, inner[1:])]
         return cls(design, np.array(arcs, dtype=float), np.array(segs, dtype=float))
 
     def inside(self, x: np.ndarray, rho: np.ndarray) -> np.ndarray:
         d = self.design
         h = d.length / 2
         ax = np.abs(x)
-        inner = np.where((d.cup_depth > 0) & (ax > h - d.cup_depth), d.cup_radius, d.bore_radius)
+        inner = d.inner_radius(ax)
         return (ax <= h) & (rho >= inner) & (rho <= d.running.radius(np.minimum(ax, h)))
 
     def distance(self, x: np.ndarray, rho: np.ndarray) -> np.ndarray:

@@ -16,6 +16,7 @@ import numpy as np
 
 from ..meshing import circle_segments, polygon_area
 from ..wheel.layout import Layout
+from ..wheel.rotation import rotation_design
 from .profile import BarrelCurve
 
 
@@ -27,9 +28,12 @@ class RollerDesign:
     length: float
     metal: BarrelCurve  # profile of the aluminium barrel (metal envelope)
     running: BarrelCurve  # profile of the covered running surface
-    bore_radius: float
     cup_radius: float  # 0 when there is no cup
     cup_depth: float
+    seat_x: float  # the end face the bearing seats open in (the cup floor when there is a cup)
+    seat_radius: float  # the bearing's housing (a plain bore's land)
+    seat_depth: float
+    relief_radius: float  # the bore between the two seats
 
     @property
     def has_cover(self) -> bool:
@@ -45,6 +49,19 @@ class RollerDesign:
         h = self.length / 2
         return np.vstack([self.running.points(tolerance), self._inner(h)])
 
+    def envelope_outline(self, tolerance: float) -> np.ndarray:
+        """Closed (x, r) polygon of the space no fixed part may enter: the covered
+        roller with what turns inside it (bearings, the axle's run), open only
+        where its cups are."""
+        h = self.length / 2
+        if self.cup_depth > 0:
+            xf = self.seat_x
+            inner = [(h, self.cup_radius), (xf, self.cup_radius), (xf, 0.0), (-xf, 0.0), (-xf, self.cup_radius),
+                     (-h, self.cup_radius)]
+        else:
+            inner = [(h, 0.0), (-h, 0.0)]
+        return np.vstack([self.running.points(tolerance), inner])
+
     def barrel_outline(self, tolerance: float) -> np.ndarray:
         """Closed (x, r) polygon of the running surface as a solid barrel (cups and bore
         filled): convex, the collision hull a simulator needs."""
@@ -52,11 +69,21 @@ class RollerDesign:
         return np.vstack([self.running.points(tolerance), [(h, 0.0), (-h, 0.0)]])
 
     def _inner(self, h: float) -> list[tuple[float, float]]:
+        return self.inner_points()
+
+    def inner_points(self) -> list[tuple[float, float]]:
+        """The metal's inside, (x, r) from the right-hand end face to the left-hand one:
+        cup, bearing seat, relief bore and back."""
+        h, xf, dep = self.length / 2, self.seat_x, self.seat_depth
+        right = [(xf, self.seat_radius), (xf - dep, self.seat_radius), (xf - dep, self.relief_radius)]
         if self.cup_depth > 0:
-            return [(h, self.cup_radius), (h - self.cup_depth, self.cup_radius),
-                    (h - self.cup_depth, self.bore_radius), (-h + self.cup_depth, self.bore_radius),
-                    (-h + self.cup_depth, self.cup_radius), (-h, self.cup_radius)]
-        return [(h, self.bore_radius), (-h, self.bore_radius)]
+            right = [(h, self.cup_radius), (xf, self.cup_radius)] + right
+        return right + [(-x, r) for x, r in reversed(right)]
+
+    def inner_radius(self, ax: np.ndarray) -> np.ndarray:
+        """Radius of the metal's inside at |x| = ax (inside the roller's length)."""
+        r = np.where(ax > self.seat_x - self.seat_depth, self.seat_radius, self.relief_radius)
+        return np.where(ax > self.seat_x, self.cup_radius, r) if self.cup_depth > 0 else r
 
     def cover_outline(self, tolerance: float) -> np.ndarray:
         """Closed (x, r) polygon of the cover sleeve: running surface out, barrel back."""
@@ -64,9 +91,9 @@ class RollerDesign:
 
     def metal_volume(self) -> float:
         """Exact volume of the aluminium part (swept profile less bore and cups)."""
-        bore_len = self.length - 2 * self.cup_depth
-        return (self.metal.swept_volume() - math.pi * self.bore_radius**2 * bore_len
-                - 2 * math.pi * self.cup_radius**2 * self.cup_depth)
+        relief_len = 2 * (self.seat_x - self.seat_depth)
+        return (self.metal.swept_volume() - 2 * math.pi * self.cup_radius**2 * self.cup_depth
+                - 2 * math.pi * self.seat_radius**2 * self.seat_depth - math.pi * self.relief_radius**2 * relief_len)
 
     def cover_volume(self) -> float:
         return self.running.swept_volume() - self.metal.swept_volume()
@@ -80,13 +107,15 @@ def roller_design(layout: Layout, kind: str) -> RollerDesign:
     d = placement.axis_distance_mm
     big = spec.rollers.big
     has_cup = kind == "big" and big.cup_depth > 0
+    rotation = rotation_design(layout, kind)
     return RollerDesign(
         kind=kind, length=placement.length_mm,
         metal=BarrelCurve(layout.metal_radius_mm, d, h, f),
         running=BarrelCurve(layout.running_radius_mm, d, h, f),
-        bore_radius=spec.axle.diameter / 2,
         cup_radius=big.cup_radius if has_cup else 0.0,
         cup_depth=big.cup_depth if has_cup else 0.0,
+        seat_x=rotation.face_x, seat_radius=rotation.seat_radius, seat_depth=rotation.seat_depth,
+        relief_radius=rotation.relief_radius,
     )
 
 
@@ -104,6 +133,7 @@ class RollerSolids:
     metal: m3.Manifold
     cover: m3.Manifold | None
     body: m3.Manifold  # metal and cover as one: what the spinning roller occupies
+    envelope: m3.Manifold  # the body with its bore filled: where no bracket may go
     segments: int  # facets around the axis
 
 
@@ -115,4 +145,5 @@ def roller_solids(layout: Layout, kind: str) -> RollerSolids:
     metal = revolve(design.metal_outline(tol), segments)
     cover = revolve(design.cover_outline(tol), segments) if design.has_cover else None
     body = revolve(design.body_outline(tol), segments)
-    return RollerSolids(design=design, metal=metal, cover=cover, body=body, segments=segments)
+    envelope = revolve(design.envelope_outline(tol), segments)
+    return RollerSolids(design=design, metal=metal, cover=cover, body=body, envelope=envelope, segments=segments)

@@ -15,14 +15,24 @@ from omniwheel.wheel import load_spec
 def test_default_assembly_has_no_interference(default_build):
     rep = default_build.interference
     assert rep.passed, [p.describe() for p in rep.failures]
+    bodies = default_build.assembly.bodies
+    # 14 rollers and their 28 bearings turn; every other body is fixed to the wheel
+    moving = [b for b in bodies if b.moving]
+    assert len(moving) == 14 + 28
+    fixed = len(bodies) - len(moving)
+    # joined by design: per roller, each bearing in the roller, on its spacer and on the axle (or its
+    # pin), and the axle's two ends (or the two pins) in their brackets; per junction, the bracket between
+    # the two plates, the dowel in the bracket and both plates, the bolt's head on plate a and its nut,
+    # the nut on plate b; the boss on plate a, and each of its 4 bolts: its head on the boss, its nut, the nut
+    # on plate b, the spacer tube round it between the plates
+    fits = [p for p in rep.pairs if p.rule == "fit"]
+    assert len(fits) == 14 * (2 * 3 + 2) + 14 * (2 + 3 + 3) + 1 + 4 * 5
+    # every turning body against every fixed one, but for a bearing's own spacer and axle (or pin)
     clear = [p for p in rep.pairs if p.rule == "clearance"]
-    # every roller against every fixed part: 14 x (14 axles - own + 14 brackets + 2 plates)
-    assert len(clear) == 14 * (13 + 14 + 2)
+    assert len(clear) == len(moving) * fixed - 28 * 2
     assert min(p.distance_mm for p in clear) >= 0.5
     measured = [p for p in clear if p.method == "fcl"]
     assert len(measured) >= 14 * 3  # at least each roller against its two brackets and a hub plate
-    fits = [p for p in rep.pairs if p.rule == "fit"]
-    assert len(fits) == 14 * 3 + 14 * 2  # axle in bore and two seats; bracket between two plates
 
 
 def _roller_distance(points_wheel, placement, spec):
@@ -108,8 +118,15 @@ def test_axle_lengths(default_build):
     c = design_clearance(default_build.layout)  # where the seats open: past the limit by what meshes and outlines lose
     assert s.bracket.clearance + 2 * s.mesh.tolerance < c < s.bracket.clearance + 0.05
     axles = default_build.structure.axles
-    assert axles["big"].length == pytest.approx(2 * (67.5 / 2 - s.rollers.big.cup_depth + c + s.bracket.engagement))
-    assert axles["small"].length == pytest.approx(60.5 + 2 * (c + s.bracket.engagement))
+    # the big axle: from seat bottom to seat bottom (cup floor + gap + engagement each side), less 0.3 mm
+    # of float, cut to 0.01 mm
+    bottoms = 2 * (67.5 / 2 - s.rollers.big.cup_depth + c + s.bracket.engagement)
+    assert axles["big"].length == pytest.approx(math.floor((bottoms - 0.3) * 100) / 100)
+    # the small axle is split: each pin from its collar (1 mm, behind the 625's 5 mm inner ring) to its tip,
+    # 0.15 mm short of its seat's bottom
+    assert axles["small"].split
+    tip = 60.5 / 2 + c + s.bracket.engagement - 0.15
+    assert axles["small"].length == pytest.approx(tip - (60.5 / 2 - 5.0) + 1.0)
 
 
 def test_mass_properties_against_integrals(default_build):
@@ -121,8 +138,10 @@ def test_mass_properties_against_integrals(default_build):
     Rm, d, h, f = 149.2, 149.2 - 22.24, 33.75, s.rollers.edge_fillet
     r, xt = profile(Rm, d, h, f)
     outer, _ = integrate.quad(lambda x: r(x) ** 4, -h, h, points=[-xt, xt], limit=200)
-    cup, depth, rb = s.rollers.big.cup_radius, s.rollers.big.cup_depth, s.axle.diameter / 2
-    inner = 2 * depth * cup**4 + (2 * h - 2 * depth) * rb**4
+    cup, depth = s.rollers.big.cup_radius, s.rollers.big.cup_depth
+    design = default_build.rollers["big"].design  # bearing seats in the cup floors, a relief bore between
+    seat, relief, width = design.seat_radius, design.relief_radius, design.seat_depth
+    inner = 2 * depth * cup**4 + 2 * width * seat**4 + (2 * h - 2 * depth - 2 * width) * relief**4
     rho = s.materials.aluminium_density * 1e-6  # kg / mm^3
     exact = rho * math.pi / 2 * (outer - inner) * 1e-6  # kg m^2
     pl = next(p for p in asm.placements if p.name == "roller_big_00")
@@ -132,7 +151,8 @@ def test_mass_properties_against_integrals(default_build):
     # the wheel: mass is the parts list's sum, centre on the axis, symmetric about it
     wheel = asm.mass_properties()
     assert wheel.mass_kg == pytest.approx(sum(p.mass_kg * p.quantity for p in asm.parts), rel=1e-12)
-    assert np.linalg.norm(wheel.com_m) < 1e-6
+    assert np.linalg.norm(wheel.com_m[:2]) < 1e-5  # the keyway in the plates and the boss
+    assert 0 < wheel.com_m[2] < 1e-3  # the boss on plate a, the bolts' heads above the mid-plane
     assert wheel.inertia_kg_m2[0, 0] == pytest.approx(wheel.inertia_kg_m2[1, 1], rel=1e-3)
     assert 2.0 < wheel.mass_kg < 3.5  # the paper's wheel weighs 2.6 kg
 

@@ -34,15 +34,16 @@ def test_meridian_distance_against_closed_forms(layout):
         run = d.running
         top = run.max_radius
         assert m.distance(np.array([0.0]), np.array([top + 1.25]))[0] == pytest.approx(1.25, abs=1e-12)
-        assert m.distance(np.array([3.0]), np.array([5.0]))[0] == 0.0  # inside the metal
-        assert m.distance(np.array([0.0]), np.array([d.bore_radius / 2]))[0] == pytest.approx(d.bore_radius / 2)
+        assert m.distance(np.array([3.0]), np.array([d.relief_radius + 1.0]))[0] == 0.0  # inside the metal
+        # in the relief bore, on the axis: the bore's radius away
+        assert m.distance(np.array([0.0]), np.array([d.relief_radius / 2]))[0] == pytest.approx(d.relief_radius / 2)
         xc, rc = run.fillet_centre
         f = run.fillet
         q = np.array([xc, rc]) + (f + 0.7) * np.array([math.cos(0.6), math.sin(0.6)])  # out from the fillet
         assert m.distance(q[:1], q[1:])[0] == pytest.approx(0.7, abs=1e-12)
         # past the end face, level with its middle
         h = d.length / 2
-        inner = d.cup_radius if d.cup_depth else d.bore_radius
+        inner = d.cup_radius if d.cup_depth else d.seat_radius
         mid = (inner + rc) / 2
         assert m.distance(np.array([h + 0.3]), np.array([mid]))[0] == pytest.approx(0.3, abs=1e-12)
     big = roller_design(layout, "big")
@@ -50,7 +51,7 @@ def test_meridian_distance_against_closed_forms(layout):
     h = big.length / 2
     floor = h - big.cup_depth
     # in the cup, nearer the floor than the wall: the floor's distance
-    assert m.distance(np.array([floor + 0.4]), np.array([(big.bore_radius + big.cup_radius) / 2]))[0] == \
+    assert m.distance(np.array([floor + 0.4]), np.array([(big.seat_radius + big.cup_radius) / 2]))[0] == \
         pytest.approx(0.4, abs=1e-12)
 
 

@@ -43,10 +43,13 @@ def test_build_writes_layout_and_parts(built):
     assert [x["type"] for x in lay["rollers"][:3]] == ["big", "small", "big"]
     assert doc["spec"]["wheel"]["diameter"] == 300.0
     names = sorted(p.name for p in (out / "parts").iterdir())
-    assert names == ["axle_big.stl", "axle_small.stl", "bracket.stl", "hub_plate.stl", "roller_big.stl",
-                     "roller_big_cover.stl", "roller_small.stl", "roller_small_cover.stl"]
+    assert names == ["axle_big.stl", "bearing.stl", "bolt.stl", "boss.stl", "boss_bolt.stl", "boss_spacer.stl",
+                     "bracket.stl", "dowel.stl", "hub_plate.stl",
+                     "nut.stl", "pin_small.stl", "roller_big.stl", "roller_big_cover.stl", "roller_small.stl",
+                     "roller_small_cover.stl", "spacer_big.stl", "spacer_small.stl"]
     for f in ("assembly.3mf", "assembly.glb", "assembly.json", "parts.csv", "dxf/bracket.dxf",
-              "dxf/hub_plate.dxf", "dxf/roller_big_profile.dxf", "dxf/bracket_drilling.csv"):
+              "dxf/hub_plate.dxf", "dxf/roller_big_profile.dxf", "dxf/bracket_drilling.csv",
+              "assembly_steps.json", "assembly.md", "assembly_exploded.png"):
         assert (out / f).stat().st_size > 0, f
     assert (out / "rollers.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert not any(p.name.endswith(".partial") for p in out.parent.iterdir())
@@ -57,7 +60,8 @@ def test_stl_read_back_by_trimesh_has_the_exact_volume(built):
     mesh = trimesh.load(out / "parts" / "roller_small.stl", file_type="stl")
     assert mesh.is_watertight
     d = 149.2 - 13.26
-    exact = swept_volume(149.2, d, 30.25, 0.5) - math.pi * 2.5**2 * 60.5  # no cups on the small roller
+    # no cups on the small roller: a 625's seat (16 x 5) in each end face, a 12 mm relief bore between
+    exact = swept_volume(149.2, d, 30.25, 0.5) - 2 * math.pi * 8.0**2 * 5.0 - math.pi * 6.0**2 * (60.5 - 10.0)
     assert mesh.volume == pytest.approx(exact, rel=1e-3)
     header = (out / "parts" / "roller_small.stl").read_bytes()[:80]
     assert b"units=mm" in header

@@ -39,7 +39,8 @@ def test_3mf_has_named_parts_in_mm_placed_where_the_layout_says(out, default_bui
     items = root.find("m:build", ns)
     named = {objects[i.get("objectid")].get("name"): objects[i.get("objectid")] for i in items}
     assert len(named) == len(default_build.assembly.placements)
-    assert {"roller_big_00", "roller_small_cover_13", "bracket_07", "hub_plate_b", "axle_05"} <= set(named)
+    assert {"roller_big_00", "roller_small_cover_13", "bracket_07", "hub_plate_b", "axle_04", "pin_05_a",
+            "bearing_05_b", "bolt_03"} <= set(named)
     # roller 2's cover, placed by its component transform, reaches the running circle
     comp = named["roller_big_cover_02"].find("m:components/m:component", ns)
     m = np.array([float(x) for x in comp.get("transform").split()]).reshape(4, 3)
@@ -55,13 +56,15 @@ def test_3mf_has_named_parts_in_mm_placed_where_the_layout_says(out, default_bui
     assert len(scene.graph.nodes_geometry) == len(default_build.assembly.placements)
 
 
-def test_glb_loads_in_metres_y_up(out):
+def test_glb_loads_in_metres_y_up(out, default_build):
     scene = trimesh.load(out / "assembly.glb", file_type="glb")
     lo, hi = scene.bounds
     # glTF: metres, +Y up; the wheel axis (mm +z) is glTF +y, so the wheel's disc spans x and z
     assert hi[0] - lo[0] == pytest.approx(0.300, abs=0.001)
     assert hi[2] - lo[2] == pytest.approx(0.300, abs=0.001)
-    assert hi[1] - lo[1] < 0.05
+    # across the wheel: the rollers' 46 mm, and the boss standing out on plate a's side
+    big = default_build.layout.roller("big").running_diameter_mm / 2000
+    assert hi[1] - lo[1] == pytest.approx(big + 0.007 + 0.025, abs=1e-6)
 
 
 def _lwpolyline_area(points_bulges) -> float:
@@ -115,7 +118,12 @@ def test_hub_plate_dxf(out, default_build):
     radii = sorted(c.dxf.radius for c in doc.modelspace().query("CIRCLE"))
     hub = default_build.structure.hub
     assert radii[-1] == pytest.approx(hub.plate_radius)
-    assert radii.count(hub.bolt_diameter / 2) == 28 and len(radii) == 29
+    # per bracket base a bolt hole and a dowel hole, the dowels' reamed: drilled, not cut
+    # and the boss's 4 bolts
+    assert radii.count(hub.bolt_diameter / 2) == 14 + 4 and radii.count(hub.dowel_diameter / 2) == 14
+    assert len(radii) == 33
+    drilled = [c for c in doc.modelspace().query("CIRCLE") if c.dxf.layer == "DRILL"]
+    assert sorted(c.dxf.radius for c in drilled) == [hub.dowel_diameter / 2] * 14
     # the keyed bore: one closed contour, its round part one true arc; its area by hand:
     # the circle, and the 4 mm keyway reaching 1.8 mm past it (DIN 6885 for a 12 mm shaft)
     (bore,) = doc.modelspace().query("LWPOLYLINE")
@@ -152,11 +160,10 @@ def test_turning_profile_is_one_true_arc_and_the_right_area(out, default_build, 
     from scipy import integrate
 
     outer, _ = integrate.quad(r, -h, h, points=[-xt, xt], limit=200)
-    rb = s.axle.diameter / 2
-    if kind == "big":
-        inner = 2 * s.rollers.big.cup_depth * s.rollers.big.cup_radius + (2 * h - 2 * s.rollers.big.cup_depth) * rb
-    else:
-        inner = 2 * h * rb
+    design = default_build.rollers[kind].design  # the bearing seats and the relief bore between them
+    seat, relief, width = design.seat_radius, design.relief_radius, design.seat_depth
+    cup = s.rollers.big.cup_depth if kind == "big" else 0.0
+    inner = 2 * cup * s.rollers.big.cup_radius + 2 * width * seat + (2 * h - 2 * cup - 2 * width) * relief
     assert abs(_lwpolyline_area(pts)) == pytest.approx(outer - inner, rel=1e-9)
 
 
@@ -164,9 +171,13 @@ def test_bill_of_materials(out, default_build):
     rows = list(csv.DictReader(io.StringIO((out / "parts.csv").read_text())))
     qty = {r["name"]: int(r["quantity"]) for r in rows}
     assert qty == {"roller_big": 7, "roller_big_cover": 7, "roller_small": 7, "roller_small_cover": 7,
-                   "bracket": 14, "hub_plate": 2, "axle_big": 7, "axle_small": 7, "bolt": 28, "key": 1}
+                   "bracket": 14, "hub_plate": 2, "axle_big": 7, "pin_small": 14, "pin_spring": 7,
+                   "spacer_big": 14, "spacer_small": 14, "bearing": 28, "bolt": 14, "nut": 14 + 4, "dowel": 14,
+                   "boss": 1, "boss_bolt": 4, "boss_spacer": 4, "key": 1}
+    bearing = next(r for r in rows if r["name"] == "bearing")
+    assert "625" in bearing["description"] and float(bearing["mass_each_g"]) == pytest.approx(5.0)  # SKF's 5 g
     key = next(r for r in rows if r["name"] == "key")
-    assert "DIN 6885 A 4 x 4 x 14" in key["description"]  # the 12 mm shaft's key, through both plates
+    assert "DIN 6885 A 4 x 4 x 25" in key["description"]  # the 12 mm shaft's key, as long as the boss
     assert len({r["part_number"] for r in rows}) == len(rows)
     total = sum(float(r["mass_total_g"]) for r in rows if r["mass_total_g"])
     assert total / 1000 == pytest.approx(default_build.assembly.mass_properties().mass_kg, rel=1e-3)
@@ -184,8 +195,10 @@ def test_drilling_table(out, default_build):
         assert math.degrees(math.atan2(dy, dx)) == pytest.approx(float(r["angle_deg"]), abs=1e-3)
         assert float(r["diameter_mm"]) == default_build.spec.axle.diameter
         assert float(r["depth_mm"]) == default_build.spec.bracket.engagement
-    bolts = [r for r in rows if r["hole"].startswith("B")]
-    assert bolts and all("drill/ream to size" in r["kind"] for r in bolts)  # 4.5 mm in 8 mm plate
+    assert all(r["fit"] == "H7" for r in edge)
+    dowel, bolt = [r for r in rows if r["hole"].startswith("B")]
+    assert "ream 4 H7" in dowel["kind"] and dowel["fit"] == "H7"  # the locating dowel's hole
+    assert "drill/ream to size" in bolt["kind"]  # 4.5 mm in 8 mm plate
     # the two edge holes meet at the pitch angle (alternate roller axes)
     (a, b) = [(float(r["dir_x"]), float(r["dir_y"])) for r in edge]
     angle = math.degrees(math.acos(abs(a[0] * b[0] + a[1] * b[1])))

@@ -61,16 +61,23 @@ def test_the_hub_plate_is_its_disc_less_its_holes_and_its_driven_bore(drive):
     from omniwheel.meshing import to_trimesh
     from omniwheel.wheel import compute_layout, load_spec
 
-    lay = compute_layout(load_spec(overrides=[f"hub.drive={drive}", "mesh.tolerance=0.001"]))
+    lay = compute_layout(load_spec(overrides=[f"hub.drive={drive}", "mesh.tolerance=0.001", "hub.spokes=0"]))
     hub = hub_design(lay)
     r, b = hub.bore_diameter / 2, 2.0
     if drive == "key":  # DIN 6885: a 12 mm shaft takes a 4 x 4 key, the hub's keyway 1.8 deep
-        assert (hub.key.width, hub.key.height, hub.key.hub_depth, hub.key.length) == (4, 4, 1.8, 14)
+        # as long as the boss needs it: 2 T / (d (h - t1) p) at T = mu 2.5 (35 kg g / 3) 150 mm and p = 0.9 x 355
+        # MPa / 1.5, the next DIN length up
+        T = 1.0 * 2.5 * 35 * 9.81 / 3 * 150.0
+        need = 2 * T / (12 * (4 - 2.5) * 0.9 * 355 / 1.5)
+        assert 22 < need < 25
+        assert (hub.key.width, hub.key.height, hub.key.hub_depth, hub.key.length) == (4, 4, 1.8, 25)
         bore = math.pi * r * r + 2 * b * (r + 1.8) - (b * math.sqrt(r * r - b * b) + r * r * math.asin(b / r))
     else:  # a 1 mm flat: the circle less its cap
         y = r - hub.flat_depth
         bore = math.pi * r * r - (r * r * math.acos(y / r) - y * math.sqrt(r * r - y * y))
-    area = math.pi * hub.plate_radius**2 - 28 * math.pi * (hub.bolt_diameter / 2) ** 2 - bore
+    # per bracket base a 4 mm dowel hole and a 4.5 mm bolt hole; for the key, the boss's 4 bolts
+    bolts = 4 if drive == "key" else 0
+    area = math.pi * hub.plate_radius**2 - 14 * math.pi * (2.0**2 + 2.25**2) - bolts * math.pi * 2.25**2 - bore
     mesh = to_trimesh(hub_plate_solid(hub, 0.001))
     # the mesh's circles are inscribed polygons within the tolerance: a little more plate, never less
     assert mesh.volume / hub.plate_thickness == pytest.approx(area, rel=2e-5)
@@ -83,3 +90,21 @@ def test_a_bore_no_din_key_fits_is_refused():
     with pytest.raises(SpecError, match="DIN 6885"):
         load_spec(overrides=["hub.bore_diameter=40"])
     load_spec(overrides=["hub.bore_diameter=40", "hub.drive=flat"])
+
+
+def test_the_hub_plate_windows_leave_the_spokes():
+    from omniwheel.bracket.hub import hub_design, window_outline
+    from omniwheel.wheel import compute_layout, load_spec
+
+    hub = hub_design(compute_layout(load_spec(overrides=["mesh.tolerance=0.001"])))
+    inner, outer, n, width = hub.windows
+    assert n == 7 and width == 8.0
+    # the annulus less n straight spokes (each the width times the annulus' depth, less the sliver its ends
+    # leave off the circles), less the rounding of every window's four corners (3 mm radius)
+    spoke = width * (outer - inner) + width**3 / 24 * (1 / inner - 1 / outer)  # ends: chords off arcs
+    corners = 4 * n * (1 - math.pi / 4) * 3.0**2
+    by_hand = math.pi * (outer**2 - inner**2) - n * spoke - corners
+    assert window_outline(hub, 0.001).area() == pytest.approx(by_hand, rel=2e-3)
+    # clear of the boss's bolts and of the bracket bases by a web each
+    assert inner >= hub.boss.bolt_circle + 1.5 * hub.boss.bolt_diameter
+    assert outer <= hub.plate_radius - load_spec().bracket.base_length

@@ -22,6 +22,7 @@ class Rollers:
     spec: object
     layout: object
     parts: list
+    rollers: dict
 
     def part(self, name):
         return next(p for p in self.parts if p.name == name)
@@ -31,7 +32,7 @@ class Rollers:
 def result(request):
     layout = compute_layout(load_spec(overrides=CASES[request.param]))
     solids = {k: roller_solids(layout, k) for k in ("big", "small")}
-    return Rollers(layout.spec, layout, roller_parts(layout, solids))
+    return Rollers(layout.spec, layout, roller_parts(layout, solids), solids)
 
 
 def _dims(spec, kind):
@@ -41,23 +42,24 @@ def _dims(spec, kind):
     return R, R - spec.wheel.cover, d, r.length / 2, spec.rollers.edge_fillet
 
 
-def exact_volumes(spec, kind):
-    """(metal, cover) volume: integral of pi r^2 dx less bore and cups."""
+def exact_volumes(spec, kind, design):
+    """(metal, cover) volume: integral of pi r^2 dx less the cups, the bearing seats
+    and the relief bore between them (their sizes as the design states them)."""
     R, Rm, d, h, f = _dims(spec, kind)
-    rb = spec.axle.diameter / 2
     metal = swept_volume(Rm, d, h, f)
-    if kind == "big" and spec.rollers.big.cup_depth > 0:
-        c, depth = spec.rollers.big.cup_radius, spec.rollers.big.cup_depth
-        metal -= math.pi * rb**2 * (2 * h - 2 * depth) + 2 * math.pi * c**2 * depth
-    else:
-        metal -= math.pi * rb**2 * 2 * h
+    depth = spec.rollers.big.cup_depth if kind == "big" else 0.0
+    if depth > 0:
+        metal -= 2 * math.pi * spec.rollers.big.cup_radius**2 * depth
+    face = h - depth
+    seat = design.seat_depth
+    metal -= 2 * math.pi * design.seat_radius**2 * seat + math.pi * design.relief_radius**2 * 2 * (face - seat)
     cover = swept_volume(R, d, h, f) - swept_volume(Rm, d, h, f)
     return metal, cover
 
 
 @pytest.mark.parametrize("kind", ["big", "small"])
 def test_volumes_within_0p1_percent_of_exact(result, kind):
-    metal, cover = exact_volumes(result.spec, kind)
+    metal, cover = exact_volumes(result.spec, kind, result.rollers[kind].design)
     assert result.part(f"roller_{kind}").volume_mm3 == pytest.approx(metal, rel=1e-3)
     assert result.part(f"roller_{kind}_cover").volume_mm3 == pytest.approx(cover, rel=1e-3)
     # and the code's own exact figure is the integral to machine precision
@@ -132,7 +134,9 @@ def test_big_roller_has_cups_the_small_has_none(default_build):
     assert inside.tolist() == [False, True, False, True]
     small = default_build.part("roller_small").mesh
     hs = spec.rollers.small.length / 2
-    assert winding_number(small.vertices, small.faces, [[spec.axle.diameter, 0, hs - 0.5]])[0] > 0.5
+    seat = default_build.rollers["small"].design.seat_radius  # the bearing seat's wall, just inside the end face
+    assert winding_number(small.vertices, small.faces, [[seat + 0.5, 0, hs - 0.5]])[0] > 0.5
+    assert winding_number(small.vertices, small.faces, [[seat - 0.5, 0, hs - 0.5]])[0] < 0.5
 
 
 def test_tessellation_follows_the_tolerance():

@@ -79,7 +79,10 @@ def test_roller_inertia_is_the_integral(wheel, default_build):
     h = 30.25
     rm, xt = profile(149.2, d, h, f)
     rr, xr = profile(R, d, h, f)
-    metal = integrate.quad(lambda x: rm(x) ** 4, -h, h, points=[-xt, xt], limit=200)[0] - 2 * h * 2.5**4
+    design = default_build.rollers["small"].design  # bearing seats at the ends, a relief bore between
+    seat, relief, depth = design.seat_radius, design.relief_radius, design.seat_depth
+    metal = (integrate.quad(lambda x: rm(x) ** 4, -h, h, points=[-xt, xt], limit=200)[0]
+             - 2 * depth * seat**4 - (2 * h - 2 * depth) * relief**4)
     cover = integrate.quad(lambda x: rr(x) ** 4 - rm(x) ** 4, -h, h, points=[-xt, xt, -xr, xr], limit=200)[0]
     Izz = math.pi / 2 * (s.materials.aluminium_density * metal + s.materials.cover_density * cover) * 1e-12
     assert wheel["roller_types"]["small"]["inertia_kg_m2"][2][2] == pytest.approx(Izz, rel=2e-3)

@@ -216,7 +216,8 @@ def test_another_file_system_inside_the_folder_is_never_entered(built, tmp_path,
 
 
 def test_a_full_disk_is_one_line_and_leaves_the_folder_as_it_was(built, tmp_path, mount):
-    disk = mount(tmp_path / "small", "size=8m")
+    size = sum(f.stat().st_size for f in built.rglob("*") if f.is_file())
+    disk = mount(tmp_path / "small", f"size={size * 3 // 2 // 1024 + 1}k")  # the folder fits; a finer rebuild not
     out = disk / "out"
     shutil.copytree(built, out, symlinks=True)
     before = snapshot(out)
@@ -510,7 +511,7 @@ def test_bad_speeds_name_the_speed_option(tmp_path, speed):
 SMALLEST = ["wheel.cover=0.05", "rollers.big.cup_depth=0.05", "rollers.edge_fillet=0.05", "axle.diameter=1",
             "bracket.clearance=0.05", "bracket.engagement=0.05", "bracket.wall=0.05", "bracket.base_length=1",
             "bracket.base_width=1", "hub.plate_thickness=0.05", "hub.bore_diameter=6.001",
-            "hub.drive=flat hub.bore_diameter=1 hub.flat_depth=0.05", "hub.bolt_diameter=1",
+            "hub.drive=flat hub.bore_diameter=1 hub.flat_depth=0.05", "hub.bolt_diameter=3.2",
             "bracket.thickness=1", "materials.cover_density=0.01", "base.robot_mass=0.1"]
 
 

@@ -9,7 +9,7 @@ the hub plates).  Poses map a part's own frame to the wheel frame, in mm.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import numpy as np
@@ -100,13 +100,112 @@ class Assembly:
 FIT_PROBE_MM = 1e-3
 
 
-def _shrunk_cylinder(mesh: trimesh.Trimesh, by: float) -> trimesh.Trimesh:
-    """A cylinder along z centred on its frame, shrunk by `by` all round (its
-    vertices stay on the smaller cylinder: same facets, scaled)."""
-    r, length = mesh.extents[0] / 2, mesh.extents[2]
+def _shrunk(mesh: trimesh.Trimesh, by: float) -> trimesh.Trimesh:
+    """The part with every vertex moved `by` inwards along its normal: each
+    face, an end or a collar's shoulder as much as a round side, lies at least
+    about by / 2 inside the part's surface."""
     probe = mesh.copy()
-    probe.apply_scale([(r - by) / r, (r - by) / r, (length - 2 * by) / length])
+    probe.vertices = mesh.vertices - by * mesh.vertex_normals
     return probe
+
+
+def _turning_bodies(layout: Layout, i: int, kind: str, pose: np.ndarray, by_name: dict[str, Part],
+                    probes: dict[str, trimesh.Trimesh], n: int) -> tuple[list[Placement], list[Body]]:
+    """Roller i's bearings, spacers and axle (or pins), placed and joined: each end
+    'a' (+z of the roller, towards bracket i) and 'b' (towards bracket i - 1)."""
+    roller = f"roller_{i:02d}"
+    ends = {"a": f"bracket_{i:02d}", "b": f"bracket_{(i - 1) % n:02d}"}
+    bearing = by_name.get("bearing")
+    spacer = by_name[f"spacer_{kind}"]
+    placements, bodies = [], []
+    pin = by_name.get(f"pin_{kind}")
+    right, left = _end_frames(layout, kind)
+    holders: dict[str, str] = {}  # end -> the body that carries the inner ring there
+    if pin is None:
+        axle = by_name[f"axle_{kind}"]
+        name = f"axle_{i:02d}"
+        placements.append(Placement(name, axle, pose, name))
+        holders = {"a": name, "b": name}
+        axle_fits = set(ends.values()) | ({roller} if bearing is None else set())
+        bodies.append(Body(name, "axle", False, axle.mesh, pose, frozenset(axle_fits),
+                           probe=probes.setdefault(axle.name, _shrunk(axle.mesh, FIT_PROBE_MM))))
+    for end, frame in (("a", right), ("b", left)):
+        at = pose @ frame
+        if pin is not None:
+            name = f"pin_{i:02d}_{end}"
+            pin_pose = at @ _translate(-layout_pin_offset(layout, kind))
+            placements.append(Placement(name, pin, pin_pose, name))
+            holders[end] = name
+            bodies.append(Body(name, "pin", False, pin.mesh, pin_pose,
+                               frozenset({ends[end]} | ({roller} if bearing is None else set())),
+                               probe=probes.setdefault(pin.name, _shrunk(pin.mesh, FIT_PROBE_MM))))
+        sname = f"spacer_{i:02d}_{end}"
+        placements.append(Placement(sname, spacer, at, sname))
+        if bearing is not None:
+            bname = f"bearing_{i:02d}_{end}"
+            placements.append(Placement(bname, bearing, at, bname))
+            bodies.append(Body(bname, "bearing", True, bearing.mesh, at, frozenset({roller, holders[end], sname})))
+            bodies.append(Body(sname, "spacer", False, spacer.mesh, at, frozenset({bname})))
+        else:
+            bodies.append(Body(sname, "spacer", False, spacer.mesh, at, frozenset({roller})))
+    return placements, bodies
+
+
+def _fastener_bodies(layout: Layout, by_name: dict[str, Part], placements: list[Placement]) -> list[Body]:
+    """Per bracket base: its dowel through both plates, its bolt from plate a's side, the nut on plate b."""
+    from ..bracket.hub import hub_design
+
+    s = layout.spec
+    face = s.bracket.thickness / 2 + s.hub.plate_thickness
+    centres = hub_design(layout).bolt_centres()
+    bodies = []
+    for j in layout.junctions:
+        bracket = f"bracket_{j.index:02d}"
+        (dx, dy), (bx, by) = centres[2 * j.index], centres[2 * j.index + 1]
+        for name, part, pose, fits in (
+                (f"dowel_{j.index:02d}", by_name["dowel"], _at(dx, dy, 0.0), {bracket, "hub_plate_a", "hub_plate_b"}),
+                (f"bolt_{j.index:02d}", by_name["bolt"], _at(bx, by, face), {"hub_plate_a", f"nut_{j.index:02d}"}),
+                (f"nut_{j.index:02d}", by_name["nut"], _at(bx, by, -face), {"hub_plate_b", f"bolt_{j.index:02d}"})):
+            placements.append(Placement(name, part, pose, name))
+            bodies.append(Body(name, part.name, False, part.mesh, pose, frozenset(fits)))
+    boss = hub_design(layout).boss
+    if boss is not None:  # on plate a, four bolts through both plates, a tube between them round each
+        placements.append(Placement("boss", by_name["boss"], _at(0.0, 0.0, face), "boss"))
+        bodies.append(Body("boss", "boss", False, by_name["boss"].mesh, _at(0.0, 0.0, face),
+                           frozenset({"hub_plate_a"})))
+        for k, (x, y) in enumerate(boss.bolt_centres()):
+            bolt, nut, tube = f"boss_bolt_{k}", f"boss_nut_{k}", f"boss_spacer_{k}"
+            for name, part, pose, fits in (
+                    (tube, by_name["boss_spacer"], _at(x, y, 0.0), {"hub_plate_a", "hub_plate_b"}),
+                    (bolt, by_name["boss_bolt"], _at(x, y, face + boss.flange), {"boss", nut}),
+                    (nut, by_name["nut"], _at(x, y, -face), {"hub_plate_b", bolt})):
+                placements.append(Placement(name, part, pose, name))
+                bodies.append(Body(name, name.rsplit("_", 1)[0], False, part.mesh, pose, frozenset(fits)))
+    return bodies
+
+
+def _at(x: float, y: float, z: float) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, 3] = (x, y, z)
+    return T
+
+
+def _end_frames(layout: Layout, kind: str) -> tuple[np.ndarray, np.ndarray]:
+    """Roller-local frames of the two end faces the bearings sit in, z out of the roller."""
+    from .rotation import rotation_design
+
+    x = rotation_design(layout, kind).face_x
+    right = _translate(x)
+    left = np.diag([1.0, -1.0, -1.0, 1.0]) @ _translate(x)
+    return right, left
+
+
+def layout_pin_offset(layout: Layout, kind: str) -> float:
+    """How far a pin's own frame (its collar's inner end) lies inside the end face frame."""
+    from .rotation import rotation_design
+
+    r = rotation_design(layout, kind)
+    return r.face_x - (r.pin.inner - r.pin.collar_length)
 
 
 def _translate(z: float) -> np.ndarray:
@@ -118,8 +217,8 @@ def _translate(z: float) -> np.ndarray:
 def roller_bodies(layout: Layout, rollers: dict[str, RollerSolids]) -> tuple[Body, ...]:
     """The ring of spinning rollers, each measured by its covered body."""
     mesh = {k: to_trimesh(rs.body) for k, rs in rollers.items()}
-    return tuple(Body(f"roller_{r.index:02d}", "roller", True, mesh[r.kind], r.pose(),
-                      frozenset({f"axle_{r.index:02d}"})) for r in layout.rollers)
+    return tuple(Body(f"roller_{r.index:02d}", "roller", True, mesh[r.kind], r.pose(), frozenset())
+                 for r in layout.rollers)
 
 
 def ring_assembly(layout: Layout, parts: list[Part], rollers: tuple[Body, ...]) -> Assembly:
@@ -149,22 +248,26 @@ def build_assembly(layout: Layout, parts: list[Part], rollers: tuple[Body, ...])
         cover = by_name.get(f"roller_{r.kind}_cover")
         if cover is not None:
             placements.append(Placement(f"roller_{r.kind}_cover_{r.index:02d}", cover, pose, body))
-        axle = by_name[f"axle_{r.kind}"]
-        aname = f"axle_{r.index:02d}"
-        placements.append(Placement(aname, axle, pose, aname))
-        ends = {f"bracket_{r.index:02d}", f"bracket_{(r.index - 1) % n:02d}"}
-        bodies.append(Body(aname, "axle", False, axle.mesh, pose, frozenset({body} | ends),
-                           probe=probes.setdefault(r.kind, _shrunk_cylinder(axle.mesh, FIT_PROBE_MM))))
+        placements_, bodies_ = _turning_bodies(layout, r.index, r.kind, pose, by_name, probes, n)
+        placements += placements_
+        bodies += bodies_
+    rollers_fits = {b.name: set() for b in bodies if b.kind == "roller"}
+    for b in bodies:
+        for other in b.fits:
+            if other in rollers_fits:
+                rollers_fits[other].add(b.name)
+    bodies = [replace(b, fits=b.fits | rollers_fits[b.name]) if b.name in rollers_fits else b for b in bodies]
 
     bracket = by_name["bracket"]
     for j in layout.junctions:
         pose = j.pose() if j.hand > 0 else j.pose() @ TURN_OVER
         name = f"bracket_{j.index:02d}"
         placements.append(Placement(name, bracket, pose, name))
-        axles = {f"axle_{i:02d}" for i in j.rollers}
+        held = {b.name for b in bodies if b.kind in ("axle", "pin") and name in b.fits}
         bodies.append(Body(name, "bracket", False, bracket.mesh, pose,
-                           frozenset(axles | {"hub_plate_a", "hub_plate_b"})))
+                           frozenset(held | {"hub_plate_a", "hub_plate_b"})))
 
+    bodies += _fastener_bodies(layout, by_name, placements)
     hub = by_name["hub_plate"]
     t = layout.spec.bracket.thickness
     brackets = {f"bracket_{j:02d}" for j in range(n)}

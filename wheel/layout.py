@@ -24,6 +24,12 @@ from .spec import Spec
 
 Vec3 = tuple[float, float, float]
 
+# What deriving the bracket's outline from the rollers' meshes may lose, each
+# held in reserve by the design clearance (see `design_clearance`)
+OUTLINE_SIMPLIFY_MM = 1e-4  # the outline's vertices may move this far when it is simplified
+BLOCKED_SIMPLIFY_MM = 0.005  # the rollers' shadow is simplified this far: chords of 0.14 mm on 0.5 mm
+MERGE_MM = 0.01  # a short segment in a dent of the outline is merged if the outline moves no further
+
 
 @dataclass(frozen=True)
 class RollerPlacement:
@@ -196,3 +202,16 @@ def compute_layout(spec: Spec) -> Layout:
         running_gap_mm=g.chord(run_gap, R), running_gap_rad=run_gap,
         running_gap_sharp_rad=pitch - g.half_span(big.length_mm, R) - g.half_span(small.length_mm, R),
     )
+
+
+def design_clearance(layout: Layout) -> float:
+    """The clearance the brackets are designed at, and the gap from a roller's
+    end face to its bracket's seat face.  The free space is found on the
+    rollers' meshes, which lie up to the mesh tolerance inside the exact
+    surfaces; the round offset that grows it is cut in chords within the
+    tolerance again; simplifying the shadow and the outline and merging short
+    segments move them by BLOCKED_SIMPLIFY_MM, OUTLINE_SIMPLIFY_MM and MERGE_MM.
+    Designed at the clearance plus all of these, the exact clearance keeps the
+    limit by construction (and `omniwheel.checks.clearance` proves it)."""
+    s = layout.spec
+    return s.bracket.clearance + 2 * s.mesh.tolerance + OUTLINE_SIMPLIFY_MM + BLOCKED_SIMPLIFY_MM + MERGE_MM

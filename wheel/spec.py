@@ -23,6 +23,7 @@ from typing import Any, Mapping
 
 from ..errors import SpecError
 from . import geometry as g
+from .bearings import CATALOGUE
 
 
 @dataclass(frozen=True)
@@ -109,7 +110,20 @@ class RollersSpec:
 
 @dataclass(frozen=True)
 class AxleSpec:
-    diameter: float = param(5.0, "diameter of the roller axles and of the rollers' bores", bound=SIZE)
+    diameter: float = param(5.0, "diameter of the roller axles (and of the bearings' bores)", bound=SIZE)
+    small: str = param("split", "the small roller's axle: two pins a spring inside the roller pushes into their "
+                       "seats, so that the ring closes (split), or one rod (solid: the last roller cannot go in)",
+                       unit="", bound=None, choices=("split", "solid"))
+
+
+@dataclass(frozen=True)
+class BearingsSpec:
+    type: str = param("auto", "the ball bearing at each roller end (omniwheel.wheel.bearings); auto: the "
+                      "largest static rating that fits the axle with 1 mm of metal round its seat (the APR: 625), "
+                      "or a plain bore when none fits; plain: the roller's bore runs on the axle", unit="",
+                      bound=None, choices=("auto", *CATALOGUE, "plain"))
+    axial_play: float = param(0.02, "least axial play of each roller between its brackets' faces, at the worst "
+                              "case of every tolerance in its chain", bound=Bound(lo=0.0, lo_open=True, hi=2.0))
 
 
 @dataclass(frozen=True)
@@ -127,10 +141,15 @@ class HubSpec:
     plate_thickness: float = param(3.0, "thickness of each of the two hub side plates", bound=FEATURE)
     bore_diameter: float = param(12.0, "motor shaft bore at the hub centre", bound=SIZE)
     bolt_diameter: float = param(4.5, "clearance hole of the bolts through hub plates and bracket bases (M4)",
-                                 bound=SIZE)
+                                 bound=Bound(lo=3.2, hi=1e5))  # ISO 273's fine hole for M3, the least bolt modelled
+    dowel_diameter: float = param(4.0, "dowel pin (ISO 8734, m6 in reamed H7 holes) that locates each bracket "
+                                  "base in both hub plates", bound=SIZE)
     drive: str = param("key", "how the motor shaft drives the hub: a DIN 6885 parallel key, or a D-flat",
                        unit="", bound=None, choices=("key", "flat"))
     flat_depth: float = param(1.0, "depth of the shaft's flat (hub.drive = flat)", bound=FEATURE)
+    spokes: int = param(7, "spokes the hub plates are lightened to, between the boss and the bracket bases "
+                        "(0: solid plates)", unit="", bound=Bound(lo=3, hi=60, zero=True))
+    spoke_width: float = param(8.0, "width of each spoke", bound=SIZE)
 
 
 @dataclass(frozen=True)
@@ -138,6 +157,9 @@ class MaterialsSpec:
     aluminium_density: float = param(2.70, "rollers, brackets and hub plates", unit="g/cm3", bound=DENSITY)
     cover_density: float = param(1.20, "roller cover (polyurethane)", unit="g/cm3", bound=DENSITY)
     axle_density: float = param(7.90, "axles (stainless steel)", unit="g/cm3", bound=DENSITY)
+    bracket: str = param("aluminium", "the roller brackets: laser-cut aluminium 6082-T6, or printed ABS (the "
+                         "paper's first prototype, whose brackets broke in fatigue)", unit="", bound=None,
+                         choices=("aluminium", "abs"))
 
 
 @dataclass(frozen=True)
@@ -151,6 +173,12 @@ class ChecksSpec:
     wheel_speed_rpm: float = param(45.0, "wheel speed the vibration is reported at (the paper's 62 % PWM)",
                                    unit="rpm", bound=SPEED_RPM)
     trace_step_deg: float = param(0.01, "angular step of the contact trace", unit="deg", bound=Bound(lo=1e-4, hi=1.0))
+    dynamic_factor: float = param(2.5, "the wheel's load in the strength checks, in times its share of the robot's "
+                                  "weight: kerbs, steps and sills at walking speed", unit="",
+                                  bound=Bound(lo=1.0, hi=20.0))
+    safety_factor: float = param(1.5, "least safety factor of every strength check, against yield under the "
+                                 "dynamic load and against fatigue under the rolling load", unit="",
+                                 bound=Bound(lo=1.0, hi=10.0))
 
 
 @dataclass(frozen=True)
@@ -191,6 +219,7 @@ class Spec:
     wheel: WheelSpec = field(default_factory=WheelSpec)
     rollers: RollersSpec = field(default_factory=RollersSpec)
     axle: AxleSpec = field(default_factory=AxleSpec)
+    bearings: BearingsSpec = field(default_factory=BearingsSpec)
     bracket: BracketSpec = field(default_factory=BracketSpec)
     hub: HubSpec = field(default_factory=HubSpec)
     materials: MaterialsSpec = field(default_factory=MaterialsSpec)
@@ -466,6 +495,10 @@ def _check_geometry(s: Spec) -> None:
             raise SpecError("rollers.edge_fillet", f,
                             f"must be < {most:.3f} mm so that the {kind} roller keeps a flat end face "
                             f"(ring from {inner:g} to {end_r:.3f} mm)")
+    _check_bearings(s)
+    if s.hub.dowel_diameter >= s.hub.bolt_diameter + 2:
+        raise SpecError("hub.dowel_diameter", s.hub.dowel_diameter,
+                        f"must be < {s.hub.bolt_diameter + 2:g} mm: it shares the bracket base with the bolt")
     bore = s.hub.bore_diameter
     if s.hub.drive == "key" and not 6 < bore <= 30:
         raise SpecError("hub.bore_diameter", bore, "must be over 6 and at most 30 mm for a DIN 6885 key "
@@ -479,6 +512,50 @@ def _check_geometry(s: Spec) -> None:
     if big.cup_depth >= big.length / 2 - f:
         raise SpecError("rollers.big.cup_depth", big.cup_depth,
                         f"must be < {big.length / 2 - f:.3f} mm: the cups at both ends must not meet")
+
+
+def seat_room(s: Spec) -> tuple[float, str]:
+    """The largest radius a bearing seat may have, and where that is decided:
+    every seat keeps MIN_RIM of metal round it in its roller's end face (the big
+    roller's cup floor when it has cups)."""
+    Rm = s.wheel.diameter / 2 - s.wheel.cover
+    big = s.rollers.big
+    rooms = []
+    for kind, r in (("small", s.rollers.small), ("big", big)):
+        end_r = g.barrel_radius(r.length / 2, Rm, g.axis_distance(Rm, r.diameter))
+        cupped = kind == "big" and big.cup_depth > 0
+        rooms.append(((big.cup_radius if cupped else end_r) - MIN_RIM,
+                      f"the {kind} roller's {'cup floor' if cupped else 'end face'}"))
+    return min(rooms)
+
+
+def resolve_bearing(s: Spec):
+    """The catalogue bearing the spec asks for; for "auto" the one with the largest
+    static rating that fits the axle and its seats; None for a plain bore (and for
+    "auto" when no catalogued bearing fits)."""
+    if s.bearings.type == "plain":
+        return None
+    room, _ = seat_room(s)
+    if s.bearings.type != "auto":
+        return CATALOGUE[s.bearings.type]
+    fitting = [b for b in CATALOGUE.values() if b.d == s.axle.diameter and b.D / 2 <= room]
+    return max(fitting, key=lambda b: (b.C0_kN, -b.D), default=None)
+
+
+def _check_bearings(s: Spec) -> None:
+    """A bearing asked for by name must fit the axle and sit in the roller's end with metal round it."""
+    if s.bearings.type in ("plain", "auto"):
+        return
+    b = CATALOGUE[s.bearings.type]
+    if b.d != s.axle.diameter:
+        raise SpecError("bearings.type", s.bearings.type,
+                        f"has a {b.d:g} mm bore and axle.diameter is {s.axle.diameter:g} mm: choose a bearing with "
+                        f"that bore, auto or plain (the catalogue's bearings all have {b.d:g} mm bores)")
+    room, where = seat_room(s)
+    if b.D / 2 > room:
+        raise SpecError("bearings.type", s.bearings.type,
+                        f"is {b.D:g} mm across; {where} leaves room for a seat of at most {2 * room:.3f} mm "
+                        f"with {MIN_RIM:g} mm of metal round it: choose a smaller bearing, auto or plain")
 
 
 # --- writing ---------------------------------------------------------------

@@ -1,0 +1,91 @@
+"""The hub boss: a turned steel flanged sleeve on hub plate a's outer face that
+carries the motor's key.
+
+The two 3 mm hub plates alone give a key 6 mm of bearing: at the floor's
+grip under the dynamic load that is several times what aluminium takes.  The
+boss gives the key the length its pressure needs in steel (DIN 6892's simple
+method: p = 2 T / (d (h - t1) L) against 0.9 of the yield), and hands the
+torque to the plates through four bolts that pass both plates with a spacer
+tube between them, so that the plates are not pulled together where nothing
+holds them apart.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import manifold3d as m3
+import numpy as np
+
+from ..meshing import circle_segments
+from .hub import KEY_LENGTHS, HubDesign
+
+BOSS_YIELD_MPA = 355.0  # S355 (EN 10025-2), turned
+KEY_PRESSURE_FRACTION = 0.9  # of the hub's yield
+FLANGE_MM = 5.0
+WALL_OVER_KEYWAY_MM = 3.0
+BOLTS = 4
+
+
+@dataclass(frozen=True)
+class BossDesign:
+    bore_outline: np.ndarray  # the bore (with its keyway or flat), counter-clockwise, wheel frame
+    sleeve_diameter: float
+    flange_diameter: float
+    flange: float  # thickness
+    length: float  # flange and sleeve, along z: the key's bearing length
+    bolt_circle: float  # radius
+    bolt_angles: tuple[float, ...]  # rad
+    bolt_diameter: float  # clearance holes, as the plates'
+    z0: float  # plate a's outer face, where the flange sits
+    spacer_outside: float  # the tubes between the plates round each boss bolt
+    spacer_length: float
+
+    def bolt_centres(self) -> list[tuple[float, float]]:
+        return [(self.bolt_circle * math.cos(a), self.bolt_circle * math.sin(a)) for a in self.bolt_angles]
+
+    def solid(self, tolerance: float) -> m3.Manifold:
+        """Its own frame: the flange's face on z = 0 against the plate, the sleeve in z > 0."""
+        rf, rs = self.flange_diameter / 2, self.sleeve_diameter / 2
+        flange = m3.Manifold.cylinder(self.flange, rf, rf, circle_segments(rf, tolerance))
+        sleeve = m3.Manifold.cylinder(self.length, rs, rs, circle_segments(rs, tolerance))
+        bore = m3.CrossSection([self.bore_outline]).extrude(self.length + 2).translate([0, 0, -1])
+        r = self.bolt_diameter / 2
+        holes = [m3.Manifold.cylinder(self.flange + 2, r, r, circle_segments(r, tolerance)).translate([x, y, -1])
+                 for x, y in self.bolt_centres()]
+        return (flange + sleeve) - bore - m3.Manifold.batch_boolean(holes, m3.OpType.Add)
+
+    def spacer_solid(self, tolerance: float) -> m3.Manifold:
+        """A tube, its own frame: centred on z = 0 (the mid-plane), along z."""
+        ro, ri = self.spacer_outside / 2, self.bolt_diameter / 2
+        n = circle_segments(ro, tolerance)
+        return (m3.Manifold.cylinder(self.spacer_length, ro, ro, n, center=True)
+                - m3.Manifold.cylinder(self.spacer_length + 2, ri, ri, circle_segments(ri, tolerance), center=True))
+
+
+def boss_design(hub: HubDesign, torque_nmm: float, safety: float, tolerance: float,
+                bracket_thickness: float) -> BossDesign | None:
+    """The boss for the hub's drive at a design torque (N mm); None when the drive has no key."""
+    if hub.key is None:
+        return None
+    k = hub.key
+    d = hub.bore_diameter
+    allowed = KEY_PRESSURE_FRACTION * BOSS_YIELD_MPA / safety
+    need = 2 * torque_nmm / (d * (k.height - k.shaft_depth) * allowed)
+    length = float(next((L for L in KEY_LENGTHS if L >= max(need, FLANGE_MM + 5)), KEY_LENGTHS[-1]))
+    sleeve = d + 2 * (k.hub_depth + WALL_OVER_KEYWAY_MM)
+    bolt_r = sleeve / 2 + 1.5 * hub.bolt_diameter / 2 + 1.0
+    bolt_r = max(bolt_r, d / 2 + 1.5 * hub.bolt_diameter)  # 1.5 hole diameters from the plates' bore
+    flange = 2 * (bolt_r + 1.5 * hub.bolt_diameter)
+    return BossDesign(bore_outline=hub.bore_outline(tolerance), sleeve_diameter=sleeve, flange_diameter=flange,
+                      flange=FLANGE_MM, length=length, bolt_circle=bolt_r,
+                      bolt_angles=tuple(math.pi / 4 + i * math.pi / 2 for i in range(BOLTS)),
+                      bolt_diameter=hub.bolt_diameter, z0=bracket_thickness / 2 + hub.plate_thickness,
+                      spacer_outside=hub.bolt_diameter + 3.0, spacer_length=bracket_thickness)
+
+
+def key_pressure(hub: HubDesign, boss: BossDesign, torque_nmm: float) -> float:
+    """The key's bearing pressure on the boss's keyway, MPa."""
+    k = hub.key
+    return 2 * torque_nmm / (hub.bore_diameter * (k.height - k.shaft_depth) * boss.length)

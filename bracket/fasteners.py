@@ -1,0 +1,85 @@
+"""The hub's bought fasteners, modelled for their mass and for the assembly
+proof: per bracket base one dowel pin (ISO 8734) that locates it in both hub
+plates, and one socket head cap screw (ISO 4762) with its nut (ISO 4032) that
+clamps it.  Sizes are the standards' nominal ones for the metric size the
+spec's clearance hole implies (4.5 mm: M4); the thread is modelled as a plain
+shank at its mean major diameter, so that it sits in its hole with the real
+clearance."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import manifold3d as m3
+
+from ..meshing import circle_segments
+from ..wheel.spec import Spec
+
+# ISO 4762 head (diameter, height) and ISO 4032 nut (width across flats, height), and the
+# 6g major diameter's mean, by metric size
+HEADS = {3: (5.5, 3.0), 4: (7.0, 4.0), 5: (8.5, 5.0), 6: (10.0, 6.0), 8: (13.0, 8.0)}
+NUTS = {3: (5.5, 2.4), 4: (7.0, 3.2), 5: (8.0, 4.7), 6: (10.0, 5.2), 8: (13.0, 6.8)}
+MEAN_MAJOR = {3: 2.90, 4: 3.905, 5: 4.89, 6: 5.87, 8: 7.86}
+# ISO 273 clearance holes (fine, medium, coarse) by metric size
+CLEARANCE = {3: (3.2, 3.4, 3.6), 4: (4.3, 4.5, 4.8), 5: (5.3, 5.5, 5.8), 6: (6.4, 6.6, 7.0), 8: (8.4, 9.0, 10.0)}
+STANDARD_LENGTHS = (8, 10, 12, 16, 20, 25, 30, 35, 40, 45, 50)
+DOWEL_LENGTHS = (8, 10, 12, 14, 16, 18, 20, 24, 26, 28, 30)
+
+
+@dataclass(frozen=True)
+class Fasteners:
+    size: int  # metric thread, e.g. 4 for M4
+    bolt_length: float
+    head: tuple[float, float]
+    nut: tuple[float, float]
+    shank: float  # modelled diameter
+    dowel_diameter: float
+    dowel_length: float
+    grip: float  # what the bolt clamps: both plates and the bracket
+
+    @property
+    def bolt_designation(self) -> str:
+        return f"ISO 4762 M{self.size} x {self.bolt_length:g}"
+
+    @property
+    def dowel_designation(self) -> str:
+        return f"ISO 8734 {self.dowel_diameter:g} m6 x {self.dowel_length:g}"
+
+    def bolt_solid(self, tolerance: float) -> m3.Manifold:
+        """Head on z = 0 facing +z, shank along -z (its own frame: the head's bearing face at the origin)."""
+        hd, hh = self.head
+        head = m3.Manifold.cylinder(hh, hd / 2, hd / 2, circle_segments(hd / 2, tolerance))
+        r = self.shank / 2
+        shank = m3.Manifold.cylinder(self.bolt_length, r, r, circle_segments(r, tolerance)).translate(
+            [0, 0, -self.bolt_length])
+        return head + shank
+
+    def nut_solid(self, tolerance: float) -> m3.Manifold:
+        """Bearing face on z = 0, the rest in z < 0."""
+        s, m = self.nut
+        hexagon = m3.CrossSection.circle(s / math.sqrt(3), 6)  # across flats s: corners at s / sqrt(3)
+        hole = m3.CrossSection.circle(self.shank / 2, circle_segments(self.shank / 2, tolerance))
+        return (hexagon - hole).extrude(m).translate([0, 0, -m])
+
+    def dowel_solid(self, tolerance: float) -> m3.Manifold:
+        """Centred on its frame, along z.  Its facets' corners lie on the circle that
+        the holes' facets touch (the holes are polygons inscribed in the true
+        circle, at whatever angle their plate lies): it fills its holes without
+        overlapping them however they are turned, within the mesh tolerance."""
+        r = self.dowel_diameter / 2
+        n = circle_segments(r, tolerance)
+        inner = r * math.cos(math.pi / n)
+        return m3.Manifold.cylinder(self.dowel_length, inner, inner, n, center=True)
+
+
+def fasteners(spec: Spec) -> Fasteners:
+    hole = spec.hub.bolt_diameter
+    size = max((m for m, holes in CLEARANCE.items() if holes[0] <= hole + 1e-9), default=min(CLEARANCE))
+    grip = 2 * spec.hub.plate_thickness + spec.bracket.thickness
+    nut = NUTS[size]
+    need = grip + nut[1] + 2 * 1.0  # two threads' pitch past the nut, roughly
+    length = next((L for L in STANDARD_LENGTHS if L >= need), math.ceil(need / 5) * 5)
+    dowel = next((L for L in DOWEL_LENGTHS if L >= grip - 1e-9), math.ceil(grip))
+    return Fasteners(size=size, bolt_length=float(length), head=HEADS[size], nut=nut, shank=MEAN_MAJOR[size],
+                     dowel_diameter=spec.hub.dowel_diameter, dowel_length=float(min(dowel, grip)), grip=grip)

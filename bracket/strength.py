@@ -1,0 +1,165 @@
+"""The bracket as a cantilever: the stress at the worst section of the way
+from each axle seat to the base the hub plates clamp.
+
+The way is found through the plate's middle (a shortest path on a grid of
+points inside it, each step costed by its length over the square of its
+distance from the edges), and the plate is cut across it every half
+millimetre; each cut's chord carries the seat's load as a moment, a normal
+and a shear force, and the von Mises stress of the three is taken.  Nominal
+stresses: the safety factor asked for holds the notches.  The bracket's
+outline is grown until this holds (`omniwheel.bracket.plate`), and the
+strength checks report it (`omniwheel.checks.strength`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..wheel.layout import Layout
+
+CUT_STEP_MM = 0.5
+
+
+def seat_loads(layout: Layout, junction, seats, load: float, mu: float) -> list[np.ndarray]:
+    """Per seat, the force (junction frame, N) its axle puts on it: half the roller's
+    load towards the wheel centre, and half its traction along the roller's axis."""
+    to_j = np.linalg.inv(junction.pose())
+    out = []
+    for seat in seats:
+        T = to_j @ layout.rollers[seat.roller].pose()
+        radial, axis = T[:2, 0], T[:2, 2]
+        out.append(-(load / 2) * radial + mu * (load / 2) * axis * np.sign(axis @ np.asarray(seat.direction)))
+    return out
+
+
+def clamp_point(layout: Layout, junction, hub) -> np.ndarray:
+    """Where the hub plates' rim grips the bracket base, junction frame."""
+    to_j = np.linalg.inv(junction.pose())
+    w = (to_j @ [0.0, 0.0, 0.0, 1.0])[:2]
+    bis = hub.bracket_angle(junction.index)
+    u = (to_j[:3, :3] @ [math.cos(bis), math.sin(bis), 0.0])[:2]
+    return w + hub.plate_radius * u
+
+
+def finger_stress(layout: Layout, plate, seats, junction, hub, thickness: float, load: float, mu: float,
+                  step: float = CUT_STEP_MM) -> tuple[float, float, str]:
+    """(von Mises stress MPa, distance from the seat along the way mm, which seat)
+    at the worst cut of either seat's finger under `load` N on its roller."""
+    polys = [np.asarray(p, dtype=float) for p in plate.to_polygons()]
+    clamp = clamp_point(layout, junction, hub)
+    worst = (0.0, 0.0, "")
+    for seat, force in zip(seats, seat_loads(layout, junction, seats, load, mu)):
+        p = np.asarray(seat.mouth) + seat.depth / 2 * np.asarray(seat.direction)
+        path = _medial_path(polys, p, clamp, step)
+        if path is None:
+            continue
+        along = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
+        tangent = np.gradient(path, axis=0)
+        for q, s_along, tan in zip(path, along, tangent):
+            if s_along < seat.diameter:  # round the hole itself the seat wall check holds
+                continue
+            n = tan / max(float(np.linalg.norm(tan)), 1e-12)
+            c = np.array([-n[1], n[0]])
+            chord = _chord(polys, q, c)
+            if chord is None:
+                continue
+            a, b = chord
+            width = b - a
+            centre = q + (a + b) / 2 * c
+            arm = p - centre
+            moment = abs(arm[0] * force[1] - arm[1] * force[0])
+            normal, shear = abs(force @ n), abs(force @ c)
+            sigma = moment / (thickness * width**2 / 6) + normal / (thickness * width)
+            tau = 1.5 * shear / (thickness * width)
+            vm = math.hypot(sigma, math.sqrt(3) * tau)
+            if vm > worst[0]:
+                worst = (vm, float(s_along), seat.kind)
+    return worst
+
+
+def _medial_path(polys: list[np.ndarray], start: np.ndarray, end: np.ndarray,
+                 h: float = CUT_STEP_MM) -> np.ndarray | None:
+    """The way through the plate from `start` to `end` that keeps to its middle:
+    a shortest path on a grid of points inside the plate, each step costed by
+    its length over the square of its distance from the edges; smoothed."""
+    import heapq
+
+    from ..meshing import inside_loops
+
+    lo = np.min([p.min(axis=0) for p in polys], axis=0)
+    hi = np.max([p.max(axis=0) for p in polys], axis=0)
+    xs, ys = np.arange(lo[0], hi[0] + h, h), np.arange(lo[1], hi[1] + h, h)
+    grid = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
+    inside = inside_loops(grid, polygons=polys)
+    edges = np.vstack([np.column_stack([p, np.roll(p, -1, axis=0)]) for p in polys])
+    a, b = edges[:, :2], edges[:, 2:]
+    pts = grid[inside]
+    ab = b - a
+    tt = np.clip(((pts[:, None, :] - a[None]) * ab[None]).sum(-1) / np.maximum((ab * ab).sum(-1), 1e-12)[None], 0, 1)
+    clear = np.linalg.norm(pts[:, None, :] - (a[None] + tt[..., None] * ab[None]), axis=-1).min(axis=1)
+    index = -np.ones(len(grid), dtype=int)
+    index[np.flatnonzero(inside)] = np.arange(len(pts))
+    nx, ny = len(xs), len(ys)
+    src = int(np.argmin(np.linalg.norm(pts - start, axis=1)))
+    dst = int(np.argmin(np.linalg.norm(pts - end, axis=1)))
+    ij = np.flatnonzero(inside)
+    gi, gj = ij // ny, ij % ny
+    cost = {src: 0.0}
+    back = {}
+    heap = [(0.0, src)]
+    while heap:
+        c0, k = heapq.heappop(heap)
+        if k == dst:
+            break
+        if c0 > cost.get(k, math.inf):
+            continue
+        for di in (-1, 0, 1):
+            for dj in (-1, 0, 1):
+                if di == dj == 0:
+                    continue
+                i2, j2 = gi[k] + di, gj[k] + dj
+                if not (0 <= i2 < nx and 0 <= j2 < ny):
+                    continue
+                k2 = index[i2 * ny + j2]
+                if k2 < 0:
+                    continue
+                c2 = c0 + h * math.hypot(di, dj) / max(clear[k2], 0.05) ** 2
+                if c2 < cost.get(k2, math.inf):
+                    cost[k2], back[k2] = c2, k
+                    heapq.heappush(heap, (c2, k2))
+    if dst not in back and dst != src:
+        return None
+    way = [dst]
+    while way[-1] != src:
+        way.append(back[way[-1]])
+    path = pts[way[::-1]]
+    if len(path) >= 5:  # a running mean of five takes the grid's staircase out
+        kernel = np.ones(5) / 5
+        path = np.column_stack([np.convolve(np.pad(path[:, i], 2, mode="edge"), kernel, mode="valid")
+                                for i in range(2)])
+    return path
+
+
+def _chord(polys: list[np.ndarray], q: np.ndarray, c: np.ndarray) -> tuple[float, float] | None:
+    """The stretch (a, b) along the line q + s c, s in [a, b], that lies in the plate
+    and holds q (or the nearest such stretch), from the even-odd crossings."""
+    p0 = np.vstack(polys)
+    p1 = np.vstack([np.roll(p, -1, axis=0) for p in polys])
+    e = p1 - p0
+    den = c[0] * e[:, 1] - c[1] * e[:, 0]
+    ok = np.abs(den) > 1e-12
+    rel = p0[ok] - q
+    s = (rel[:, 0] * e[ok, 1] - rel[:, 1] * e[ok, 0]) / den[ok]
+    v = (rel[:, 0] * c[1] - rel[:, 1] * c[0]) / den[ok]
+    hits = np.sort(s[(v >= 0.0) & (v < 1.0)])
+    if len(hits) < 2:
+        return None
+    spans = hits[: len(hits) // 2 * 2].reshape(-1, 2)
+    holding = (spans[:, 0] <= 0.0) & (spans[:, 1] >= 0.0)
+    if holding.any():
+        a, b = spans[np.argmax(holding)]
+    else:
+        a, b = spans[np.argmin(np.minimum(np.abs(spans[:, 0]), np.abs(spans[:, 1])))]
+    return float(a), float(b)

@@ -1,0 +1,117 @@
+"""The axial chains as checks: every roller floats between its brackets with
+positive play at the worst case, never touches a bracket or its neighbour, and
+its axle (or pins) neither binds nor comes out of its seats.
+
+The chains are worst-case (arithmetic) stacks of the limits the drawings state
+(see `omniwheel.wheel.rotation`); the neighbour check takes the least distance
+between two neighbouring rollers over the box of their floats along their
+axes, bounded from below by branch and bound (the distance moves no faster
+than the rollers do).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..bracket.parts import StructureDesign
+from ..wheel.assembly import Assembly, Body
+from .report import Check, _at_least
+
+
+NEIGHBOUR_RESOLUTION = 0.005  # mm: how close the bound comes to the least distance measured
+
+
+def axial_checks(structure: StructureDesign, assembly: Assembly) -> list[Check]:
+    rot = {k: a.rotation for k, a in structure.axles.items()}
+    checks = []
+    for kind in ("big", "small"):
+        r = rot[kind]
+        checks.append(_at_least(f"axial_play_{kind}", r.play.least, "mm", 0.0,
+                                f"worst case; nominal {r.play.nominal:.3f} mm, most {r.play.most:.3f} mm "
+                                f"({len(r.play.links)} links, assembly.json rotation)"))
+    least_face = min((rot[k].face_clearance.least, k) for k in rot)
+    checks.append(_at_least("roller_face_clearance", least_face[0], "mm", 0.0,
+                            f"least gap from a roller's end face to a bracket face, the roller pushed over, "
+                            f"worst case ({least_face[1]} roller); nominal "
+                            f"{rot[least_face[1]].face_clearance.nominal:.3f} mm"))
+    near = _neighbour_clearance(assembly, {k: max(rot[k].play.most, 0.0) / 2 for k in rot})
+    if near is not None:
+        value, pair, nominal = near
+        checks.append(_at_least("roller_neighbour_clearance", value, "mm", 0.0,
+                                f"least distance between neighbouring rollers ({pair}), each anywhere in its "
+                                f"worst-case float along its axis; {nominal:.3f} mm centred"))
+    for kind, r in rot.items():
+        if r.pin is None:
+            checks.append(_at_least(f"axle_float_{kind}", r.axle_float.least, "mm", 0.0,
+                                    f"worst case free length between the blind seats' bottoms; nominal "
+                                    f"{r.axle_float.nominal:.3f} mm"))
+        else:
+            need = r.fits[0].nominal  # one axle diameter
+            checks.append(_at_least(f"pin_engagement_{kind}", r.axle_float.least, "mm", need,
+                                    f"least depth of a split axle's pin in its seat, worst case, against one "
+                                    f"pin diameter; nominal {r.axle_float.nominal:.3f} mm"))
+    return checks
+
+
+def _neighbour_clearance(assembly: Assembly, half_float: dict[str, float]) -> tuple[float, str, float] | None:
+    """(least distance, pair, distance with both centred) over both neighbours of
+    one small roller, each roller shifted anywhere within its float: measured on a
+    grid of shifts, less the grid's spacing in both shifts together."""
+    import fcl
+
+    rollers = [b for b in assembly.bodies if b.kind == "roller"]
+    if len(rollers) < 3:
+        return None
+    kinds = {r.index: r.kind for r in assembly.layout.rollers}
+
+    models: dict[int, fcl.BVHModel] = {}
+
+    def obj(body: Body, shift: float) -> fcl.CollisionObject:
+        if id(body.mesh) not in models:
+            model = fcl.BVHModel()
+            model.beginModel(len(body.mesh.vertices), len(body.mesh.faces))
+            model.addSubModel(np.asarray(body.mesh.vertices, dtype=float),
+                              np.asarray(body.mesh.faces, dtype=np.int32))
+            model.endModel()
+            models[id(body.mesh)] = model
+        pose = body.pose.copy()
+        pose[:3, 3] += shift * pose[:3, 2]  # along the roller's own axis
+        return fcl.CollisionObject(models[id(body.mesh)], fcl.Transform(pose[:3, :3], pose[:3, 3]))
+
+    worst = None
+    for a, b in ((rollers[0], rollers[1]), (rollers[1], rollers[2])):
+        fa, fb = half_float[kinds[int(a.name[-2:])]], half_float[kinds[int(b.name[-2:])]]
+
+        def at(x: float, y: float) -> float:
+            return float(fcl.distance(obj(a, x), obj(b, y), fcl.DistanceRequest(), fcl.DistanceResult()))
+
+        centred = at(0.0, 0.0)
+        value = _least_over_box(at, fa, fb, centred)
+        if worst is None or value < worst[0]:
+            worst = (value, f"{a.name} / {b.name}", centred)
+    return worst
+
+
+def _least_over_box(at, fa: float, fb: float, centre_value: float, budget: int = 400) -> float:
+    """A lower bound of at(x, y) over |x| <= fa, |y| <= fb, for a function that
+    changes by at most |dx| + |dy| (a distance between two bodies each moved along
+    a unit axis): branch and bound on cells, each bounded by its centre's value
+    less its half-widths, until the least bound is within NEIGHBOUR_RESOLUTION of
+    the least value measured."""
+    import heapq
+
+    best = centre_value
+    heap = [(centre_value - fa - fb, 0.0, 0.0, fa, fb)]
+    evaluations = 0
+    while heap:
+        bound, x, y, hx, hy = heap[0]
+        if bound >= best - NEIGHBOUR_RESOLUTION or evaluations >= budget:
+            return float(bound)
+        heapq.heappop(heap)
+        for cx in (x - hx / 2, x + hx / 2):
+            for cy in (y - hy / 2, y + hy / 2):
+                v = at(cx, cy)
+                evaluations += 1
+                best = min(best, v)
+                heapq.heappush(heap, (v - hx / 2 - hy / 2, cx, cy, hx / 2, hy / 2))
+    return float(best)

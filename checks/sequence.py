@@ -1,0 +1,434 @@
+"""A proved assembly sequence: how the wheel goes together, each step a straight
+move of one part or sub-assembly, swept against everything already in place.
+
+The ring closes because the small roller's axle is split (see
+`omniwheel.wheel.rotation`): the big rollers are built into modules with their
+two brackets and set on the lower hub plate; each small roller then goes in
+last, radially from outside, with its two pins held back inside its spacers,
+and the pins snap into their seats.  With a one-piece small axle the same
+move drives the axle's ends through the big rollers' cups, and the proof
+fails at that step.
+
+The proof is conservative advancement on the meshes (python-fcl): at each
+stop the least distance d from the moving parts to the placed ones is
+measured, pair by pair; a translation moves no point further than its length,
+so nothing can touch before the parts have moved d, and the pair's next stop
+is 0.9 d on (far pairs take long strides, near ones short).
+Between two stops d_k and d_k+1 a step h apart the distance is at least
+(d_k + d_k+1 - h) / 2, and the least of those is the step's proven
+clearance (about half the least distance measured at a stop, also reported).  Pairs that slide along a fit (an axle entering its seat, a pin in
+its bearing's bore, a bracket base coming to rest on a hub plate) are left out
+over the last part of the move that the step names, and the fit says why.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from typing import TYPE_CHECKING
+
+from ..wheel.assembly import Assembly, Body
+from .interference import Measurer, _aabb
+
+if TYPE_CHECKING:
+    from .report import Check
+
+REST_MM = 0.5  # a part coming to rest on another: their fit is left out over this last stretch
+LEAD_MM = 0.5  # a part entering a fit is left out of the sweep this far before it engages
+LEAST_STEP_MM = 1e-3  # no stop is closer to the last one than this
+TOUCH_MM = 1e-4  # nearer than this, the moving parts are taken to collide
+MAX_STOPS = 20000  # over all pairs of one move
+STRIDE = 0.9  # of the distance at a stop: how far the pair moves on to the next
+NEAR_BOX_MM = 1.0  # pairs whose swept boxes stay farther apart are bounded by their boxes
+BOX_BOUND_MM = 2.0  # while two bounding spheres are farther apart than this, their gap bounds the pair
+
+
+@dataclass(frozen=True)
+class Move:
+    """One step: some bodies move along `direction` over `travel` into their places."""
+
+    group: str
+    action: str
+    moving: tuple[str, ...]
+    direction: tuple[float, float, float]  # unit, wheel frame: the way they move
+    travel: float
+    against: tuple[str, ...]  # the bodies already in place that this step is checked against
+    guided: dict[str, float] = field(default_factory=dict)  # placed body -> last mm over which its fit guides
+    start: dict[str, np.ndarray] = field(default_factory=dict)  # a moving body's pose when not its final one
+    tools: str = ""
+
+
+@dataclass(frozen=True)
+class StepResult:
+    number: int
+    move: Move
+    least_mm: float  # proven least clearance along the move (0 when it collides)
+    closest_mm: float  # the least distance measured at a stop
+    nearest: str  # the placed body it comes nearest to
+    at_travel_mm: float  # where along the move (distance still to go)
+    stops: int
+    passed: bool
+
+    def to_dict(self) -> dict:
+        m = self.move
+        return {"step": self.number, "group": m.group, "action": m.action, "parts": list(m.moving),
+                "direction": [round(float(c), 9) for c in m.direction], "travel_mm": m.travel,
+                "guided_by_fit_mm": dict(m.guided), "checked_against": len(m.against),
+                "least_clearance_mm": _finite(self.least_mm), "closest_measured_mm": _finite(self.closest_mm),
+                "nearest": self.nearest or None, "nearest_at_mm_to_go": _finite(self.at_travel_mm),
+                "stops": self.stops, "proved": self.passed,
+                "tools": m.tools}
+
+
+def _finite(x: float) -> float | None:
+    """JSON has no infinity: a move with nothing near it has no least clearance to state."""
+    return float(x) if math.isfinite(x) else None
+
+
+@dataclass(frozen=True)
+class AssemblySequence:
+    steps: tuple[StepResult, ...]
+    design: str  # how the ring closes, in words
+
+    @property
+    def passed(self) -> bool:
+        return all(s.passed for s in self.steps)
+
+    @property
+    def first_failure(self) -> StepResult | None:
+        return next((s for s in self.steps if not s.passed), None)
+
+    def least(self) -> StepResult:
+        return min(self.steps, key=lambda s: s.least_mm)
+
+    def to_dict(self) -> dict:
+        return {"design": self.design, "proved": self.passed, "method": "conservative advancement on the meshes "
+                "(python-fcl), translation only: the least clearance is a lower bound along each whole move",
+                "steps": [s.to_dict() for s in self.steps]}
+
+
+def sweep(move: Move, bodies: dict[str, Body], measurer: Measurer, cache: dict | None = None) -> "Sweep":
+    """One move swept against the bodies in place (`cache` keeps the placed bodies'
+    boxes and every mesh's bounding sphere from one move to the next)."""
+    cache = {} if cache is None else cache
+    u = np.asarray(move.direction, dtype=float)
+    moving = [bodies[n] for n in move.moving]
+    start = {b.name: move.start.get(b.name, b.pose) for b in moving}
+    placed = [bodies[n] for n in move.against if n not in move.moving]
+    # pairs whose swept boxes never come near: their box distance bounds them
+    pairs, far = [], math.inf
+    boxes = {}
+    for m in moving:
+        box = boxes[m.name] = _aabb(m.mesh, start[m.name]) if m.name in move.start else \
+            cache.setdefault(("box", m.name), _aabb(m.mesh, m.pose))
+        swept = np.array([box[0] - move.travel * np.maximum(u, 0), box[1] - move.travel * np.minimum(u, 0)])
+        for p in placed:
+            if p.name not in boxes:
+                key = ("box", p.name)
+                if key not in cache:
+                    cache[key] = _aabb(p.mesh, p.pose)
+                boxes[p.name] = cache[key]
+            pb = boxes[p.name]
+            gap = _box_gap(swept, pb)
+            if gap > NEAR_BOX_MM:
+                far = min(far, gap)
+            else:
+                pairs.append((m, p))
+
+    spheres = {b.name: _sphere(b, start.get(b.name, b.pose), cache) for b in (*moving, *placed)}
+
+    def distance(m: Body, p: Body, t: float) -> float:
+        """A lower bound of the pair's distance with m moved back by t: their
+        bounding spheres' gap while that is wide (it does not depend on where in
+        the wheel the pair is, so congruent steps measure alike), the meshes'
+        distance once they are near."""
+        (cm, rm), (cp, rp) = spheres[m.name], spheres[p.name]
+        gap = float(np.linalg.norm(cm - t * u - cp)) - rm - rp
+        if gap > BOX_BOUND_MM:
+            return gap
+        pose = start[m.name].copy()
+        pose[:3, 3] -= t * u
+        return measurer.distance(replace(m, pose=pose), p)[0]
+
+    least, nearest, where, stops, closest = far, "", math.nan, 0, far
+    for m, p in pairs:  # each pair advances on its own: far pairs take long strides
+        stop = move.guided.get(p.name, 0.0)  # past here the pair slides along its fit
+        t = move.travel
+        d = distance(m, p, t)
+        stops += 1
+        while True:
+            if d <= TOUCH_MM:
+                return Sweep(0.0, 0.0, p.name, t, stops)
+            closest = min(closest, d)
+            if t <= stop:
+                break
+            h = min(t - stop, max(STRIDE * d, LEAST_STEP_MM))
+            t_next = t - h
+            d_next = distance(m, p, t_next)
+            stops += 1
+            if d_next <= TOUCH_MM or h >= d + d_next or stops >= MAX_STOPS:
+                return Sweep(0.0, min(closest, d_next), p.name, t_next, stops)  # touches, or cannot be seen across
+            bound = (d + d_next - h) / 2
+            if bound < least:
+                least, nearest, where = bound, p.name, t_next
+            t, d = t_next, d_next
+    return Sweep(float(least), float(closest), nearest, float(where), stops)
+
+
+@dataclass(frozen=True)
+class Sweep:
+    proven_mm: float  # nothing comes nearer anywhere along the move
+    closest_mm: float  # the least distance measured at a stop
+    nearest: str
+    at_mm: float  # mm still to go where the proven bound is least
+    stops: int
+
+
+def _sphere(body: Body, pose: np.ndarray, cache: dict) -> tuple[np.ndarray, float]:
+    key = ("sphere", id(body.mesh))
+    if key not in cache:
+        lo, hi = body.mesh.bounds
+        c = (lo + hi) / 2
+        cache[key] = (c, float(np.linalg.norm(body.mesh.vertices - c, axis=1).max()))
+    c, r = cache[key]
+    return pose[:3, :3] @ c + pose[:3, 3], r
+
+
+def _box_gap(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.linalg.norm(np.maximum(0.0, np.maximum(a[0] - b[1], b[0] - a[1]))))
+
+
+def _axis(pose: np.ndarray) -> np.ndarray:
+    return pose[:3, 2].copy()
+
+
+def _moved(pose: np.ndarray, along: np.ndarray, by: float) -> np.ndarray:
+    out = pose.copy()
+    out[:3, 3] += by * along
+    return out
+
+
+def plan(assembly: Assembly) -> list[Move]:
+    """The moves, in order, for the assembly as designed."""
+    layout = assembly.layout
+    spec = layout.spec
+    bodies = {b.name: b for b in assembly.bodies}
+    n = len(layout.rollers)
+    e = spec.bracket.engagement
+    moves: list[Move] = []
+    placed: list[str] = []
+
+    def unit(i: int) -> list[str]:
+        names = [f"roller_{i:02d}"]
+        for end in ("a", "b"):
+            names += [x for x in (f"bearing_{i:02d}_{end}", f"spacer_{i:02d}_{end}", f"pin_{i:02d}_{end}")
+                      if x in bodies]
+        if f"axle_{i:02d}" in bodies:
+            names.append(f"axle_{i:02d}")
+        return names
+
+    # 1. roller units, on the bench (each checked against its own parts only)
+    for r in layout.rollers:
+        i = r.index
+        pose = bodies[f"roller_{i:02d}"].pose
+        ax = _axis(pose)
+        bench = [f"roller_{i:02d}"]
+        split = f"pin_{i:02d}_a" in bodies
+        for end, sign in (("a", 1.0), ("b", -1.0)):
+            name = f"bearing_{i:02d}_{end}"
+            if name in bodies:
+                width = bodies[name].mesh.extents[2]
+                guided = {f"roller_{i:02d}": width + LEAD_MM}
+                if split and end == "b":  # it slides over pin b's rod onto the collar
+                    guided[f"pin_{i:02d}_b"] = width + 10.0
+                moves.append(Move("1 roller units (bench)", f"press bearing {end} into roller {i:02d}'s seat",
+                                  (name,), tuple(-sign * ax), width + 10.0, tuple(bench), guided=guided,
+                                  tools="arbor press, a drift on the outer ring"))
+                bench.append(name)
+            if split and end == "a":
+                pin = f"pin_{i:02d}_a"
+                length = bodies[pin].mesh.extents[2]
+                moves.append(Move("1 roller units (bench)", "push pin a, collar last, in from the b end until its "
+                                  "collar meets bearing a", (pin,), tuple(ax), r.length_mm + length,
+                                  tuple(bench), guided={f"bearing_{i:02d}_a": length}))
+                bench.append(pin)
+                pin_b = f"pin_{i:02d}_b"
+                moves.append(Move("1 roller units (bench)", "drop the spring and pin b in behind it, collar first",
+                                  (pin_b,), tuple(ax), length + 10.0, tuple(bench)))
+                bench.append(pin_b)
+        if f"axle_{i:02d}" in bodies:
+            axle = f"axle_{i:02d}"
+            length = bodies[axle].mesh.extents[2]
+            moves.append(Move("1 roller units (bench)", "slide the axle through both bearings", (axle,), tuple(-ax),
+                              length + 10.0, tuple(bench),
+                              guided={x: length + 10.0 for x in bench if x.startswith("bearing")} |
+                              ({f"roller_{i:02d}": length + 10.0} if not any(x.startswith("bearing") for x in bench)
+                               else {})))
+            bench.append(axle)
+        for end, sign in (("a", 1.0), ("b", -1.0)):
+            sp = f"spacer_{i:02d}_{end}"
+            on = f"pin_{i:02d}_{end}" if split else f"axle_{i:02d}"
+            moves.append(Move("1 roller units (bench)", f"slip spacer {end} onto the {'pin' if split else 'axle'}",
+                              (sp,), tuple(-sign * ax), 10.0, tuple(bench),
+                              guided={x: REST_MM for x in bench} | {on: 10.0}))
+            bench.append(sp)
+
+    # 2. big-roller modules: a bracket slides onto each end of the axle, along it
+    for r in layout.rollers:
+        if r.kind != "big":
+            continue
+        i = r.index
+        ax = _axis(bodies[f"roller_{i:02d}"].pose)
+        mod = unit(i)
+        for bracket, sign in ((f"bracket_{i:02d}", 1.0), (f"bracket_{(i - 1) % n:02d}", -1.0)):
+            axle = f"axle_{i:02d}" if f"axle_{i:02d}" in bodies else None
+            guided = {axle: e + 1.0} if axle else {}
+            guided |= {f"spacer_{i:02d}_{'a' if sign > 0 else 'b'}": REST_MM}
+            moves.append(Move("2 big-roller modules (bench)", f"slide {bracket} onto the axle's end, along the "
+                              f"axle, its finger into roller {i:02d}'s cup", (bracket,), tuple(-sign * ax), e + 12.0,
+                              tuple(mod), guided=guided))
+            mod.append(bracket)
+
+    # 3. the modules on the lower hub plate
+    down = np.array([0.0, 0.0, -1.0])
+    placed = ["hub_plate_b"]
+    for r in layout.rollers:
+        if r.kind != "big":
+            continue
+        i = r.index
+        mod = unit(i) + [f"bracket_{i:02d}", f"bracket_{(i - 1) % n:02d}"]
+        moves.append(Move("3 modules on the hub", f"set the module of roller {i:02d} on hub plate b", tuple(mod),
+                          tuple(down), 30.0, tuple(placed), guided={"hub_plate_b": REST_MM}))
+        placed += mod
+    for j in layout.junctions:
+        dowel = f"dowel_{j.index:02d}"
+        length = bodies[dowel].mesh.extents[2]
+        moves.append(Move("3 modules on the hub", f"tap dowel {j.index:02d} through the bracket base into hub plate b",
+                          (dowel,), tuple(down), length + 5.0, tuple(placed),
+                          guided={f"bracket_{j.index:02d}": length + 5.0, "hub_plate_b": length + 5.0},
+                          tools="soft hammer"))
+        placed.append(dowel)
+
+    # 4. the small rollers, radially from outside, pins held back; then the pins snap home
+    for r in layout.rollers:
+        if r.kind != "small":
+            continue
+        i = r.index
+        u = unit(i)
+        radial = np.array(r.radial)
+        start = {}
+        pins = [x for x in u if x.startswith("pin_")]
+        for pin in pins:
+            pose = bodies[pin].pose
+            travel = _pin_travel(assembly, r.kind)
+            start[pin] = _moved(pose, _axis(pose), -travel)
+        reach = 2 * r.running_diameter_mm
+        moves.append(Move("4 small rollers", f"hold roller {i:02d}'s pins back and set it in between its "
+                          f"neighbours, radially", tuple(u), tuple(-radial), reach, tuple(placed),
+                          start=start,
+                          tools="a spring-bar tool (two thin prongs) holds the pins back"))
+        placed += u
+        for pin in pins:
+            pose = bodies[pin].pose
+            end = pin[-1]
+            bracket = f"bracket_{i:02d}" if end == "a" else f"bracket_{(i - 1) % n:02d}"
+            travel = _pin_travel(assembly, r.kind)
+            moves.append(Move("4 small rollers", f"release pin {end}: the spring pushes it into {bracket}'s seat",
+                              (pin,), tuple(_axis(pose)), travel, tuple(x for x in placed if x != pin),
+                              guided={bracket: travel, f"bearing_{i:02d}_{end}": travel,
+                                      f"spacer_{i:02d}_{end}": travel}))
+
+    # 5. the spacer tubes on plate b; the upper hub plate over the dowels; bolts from above, nuts from below
+    tubes = sorted(n for n in bodies if n.startswith("boss_spacer_"))
+    for tube in tubes:
+        moves.append(Move("5 hub", f"stand spacer tube {tube[-1]} on plate b over its hole", (tube,), tuple(down),
+                          20.0, tuple(placed), guided={"hub_plate_b": REST_MM}))
+        placed.append(tube)
+    dowels = [f"dowel_{j.index:02d}" for j in layout.junctions]
+    moves.append(Move("5 hub", "lower hub plate a over the dowels onto the brackets", ("hub_plate_a",),
+                      tuple(down), 30.0, tuple(placed),
+                      guided={d: spec.hub.plate_thickness + 1.0 for d in dowels} |
+                      {f"bracket_{j.index:02d}": REST_MM for j in layout.junctions} | {t: REST_MM for t in tubes}))
+    placed.append("hub_plate_a")
+    f = spec.hub
+    for j in layout.junctions:
+        bolt, nut = f"bolt_{j.index:02d}", f"nut_{j.index:02d}"
+        length = bodies[bolt].mesh.extents[2]
+        through = length + 5.0  # its shank runs along the holes' common axis with their clearance all the way
+        moves.append(Move("5 hub", f"bolt {j.index:02d} down through plate a, the bracket base and plate b",
+                          (bolt,), tuple(down), length + 5.0, tuple(placed),
+                          guided={"hub_plate_a": through, f"bracket_{j.index:02d}": through, "hub_plate_b": through},
+                          tools="hex key 3 mm"))
+        placed.append(bolt)
+        moves.append(Move("5 hub", f"nut {j.index:02d} up onto the bolt against plate b", (nut,), (0.0, 0.0, 1.0),
+                          length, tuple(placed), guided={bolt: length, "hub_plate_b": REST_MM},
+                          tools=f"spanner 7 mm; torque {bolt_torque(f.bolt_diameter):.1f} N m"))
+        placed.append(nut)
+    if "boss" in bodies:
+        moves.append(Move("5 hub", "set the boss on plate a, its bolt holes over the tubes", ("boss",), tuple(down),
+                          20.0, tuple(placed), guided={"hub_plate_a": REST_MM}))
+        placed.append("boss")
+        for k in range(len(tubes)):
+            bolt, nut, tube = f"boss_bolt_{k}", f"boss_nut_{k}", f"boss_spacer_{k}"
+            length = bodies[bolt].mesh.extents[2]
+            through = length + 5.0
+            moves.append(Move("5 hub", f"boss bolt {k} down through the boss, plate a, the tube and plate b", (bolt,),
+                              tuple(down), through, tuple(placed),
+                              guided={"boss": through, "hub_plate_a": through, tube: through, "hub_plate_b": through},
+                              tools="hex key 3 mm"))
+            placed.append(bolt)
+            moves.append(Move("5 hub", f"nut up onto boss bolt {k} against plate b", (nut,), (0.0, 0.0, 1.0), length,
+                              tuple(placed), guided={bolt: length, "hub_plate_b": REST_MM},
+                              tools=f"spanner 7 mm; torque {bolt_torque(f.bolt_diameter):.1f} N m"))
+            placed.append(nut)
+    return moves
+
+
+def _pin_travel(assembly: Assembly, kind: str) -> float:
+    from ..wheel.rotation import rotation_design
+
+    return rotation_design(assembly.layout, kind).pin.travel
+
+
+def bolt_torque(hole: float) -> float:
+    """Tightening torque for a steel 8.8 socket screw in aluminium plates, N m:
+    the usual table value for M4 8.8 (about 2.9 N m at mu 0.14) cut by a fifth
+    so that the aluminium under the head is not crushed."""
+    size = 4 if hole <= 4.8 else 5 if hole <= 5.8 else 6
+    return {4: 2.9, 5: 5.7, 6: 9.9}[size] * 0.8
+
+
+def prove(assembly: Assembly, measurer: Measurer | None = None) -> AssemblySequence:
+    m = measurer or Measurer()
+    bodies = {b.name: b for b in assembly.bodies}
+    results = []
+    cache: dict = {}
+    for k, move in enumerate(plan(assembly), start=1):
+        sw = sweep(move, bodies, m, cache)
+        results.append(StepResult(k, move, sw.proven_mm, sw.closest_mm, sw.nearest, sw.at_mm, sw.stops,
+                                  sw.proven_mm > 0))
+    split = any(b.kind == "pin" for b in assembly.bodies)
+    design = ("big-roller modules (two brackets slid onto each big axle) on the lower hub plate; small rollers set "
+              "in last, radially, their split axles' pins held back, then released into their seats"
+              if split else "big-roller modules on the lower hub plate; small rollers with one-piece axles set in "
+              "radially")
+    return AssemblySequence(tuple(results), design)
+
+
+def sequence_check(seq: AssemblySequence) -> "Check":
+    from .report import Check
+
+    bad = seq.first_failure
+    if bad is not None:
+        note = (f"step {bad.number} ({bad.move.action}) cannot be done: {', '.join(bad.move.moving[:3])} "
+                f"{'touch' if bad.closest_mm <= TOUCH_MM else 'come too near'} {bad.nearest} with "
+                f"{bad.at_travel_mm:.2f} mm still to go")
+        return Check("assembly_sequence", 0.0, "mm", "> 0", False, note)
+    least = seq.least()
+    note = (f"{len(seq.steps)} straight moves proved on the meshes; least at step {least.number} "
+            f"({least.move.action}) against {least.nearest}, {least.closest_mm:.3f} mm measured; "
+            f"assembly_steps.json, assembly.md")
+    return Check("assembly_sequence", least.least_mm, "mm", "> 0", True, note)

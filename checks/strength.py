@@ -1,0 +1,159 @@
+"""Strength by hand calculation: every load path from the floor to the motor
+shaft, each as a safety factor against its material (`omniwheel.wheel.materials`).
+
+The load: the wheel's share of the robot's weight, W = m g / 3, times
+`checks.dynamic_factor` (2.5 by default: a kerb or a door sill met at walking
+speed), all of it on the one roller at the contact, half at each end; with it
+the floor's traction mu F along the roller's axis (mu = `sim.friction`).
+Static checks take that dynamic load against yield; fatigue checks take the
+rolling load W, applied and removed each time a roller passes the contact
+(a pulsating stress, Goodman), against the fatigue strength.  Stresses are
+nominal (no notch factors): the safety factor asked for holds the notches.
+
+- axle (or pin): bending and shear at the seat's mouth, the bearing's load at
+  its middle (a cantilever from the seat, arm = gap + half the bearing);
+- bearing: static rating C0 against the dynamic load (s0), L10 life;
+- bracket finger: the plate as a cantilever from each seat to its clamped
+  base, cut across every 0.5 mm along the way; each cut's chord carries the
+  moment, the normal and the shear force (von Mises), the worst cut reported;
+  and the axle's bearing pressure in the seat;
+- bracket base fasteners (dowel and bolt, double shear) carrying the roller's
+  load and its moment about the base;
+- hub plates at the fasteners: hole bearing pressure and tear-out to the rim;
+- the key in the two hub plates: bearing pressure at the traction torque.
+"""
+
+from __future__ import annotations
+
+import math
+
+
+from ..bracket.parts import StructureDesign
+from ..bracket.strength import finger_stress
+from ..wheel.layout import Layout
+from ..wheel.materials import ALUMINIUM_6082_T6, BRACKET_MATERIALS, STAINLESS_1_4305, STEEL_8_8
+from .report import Check, _at_least, _info
+
+G = 9.81
+
+
+def loads(layout: Layout) -> tuple[float, float, float]:
+    """(W, F, mu): the wheel's static share, its dynamic load, N; friction."""
+    s = layout.spec
+    W = s.base.robot_mass * G / 3
+    return W, s.checks.dynamic_factor * W, s.sim.friction
+
+
+def strength_checks(layout: Layout, structure: StructureDesign) -> list[Check]:
+    s = layout.spec
+    need = s.checks.safety_factor
+    W, F, mu = loads(layout)
+    checks = []
+
+    # axles and pins: a cantilever from the seat's mouth, the bearing's load at its middle
+    worst = None
+    for kind, axle in structure.axles.items():
+        r = axle.rotation
+        d = axle.diameter
+        arm = r.face_gap + r.seat_depth / 2
+        bend = 32 * (F / 2) * arm / (math.pi * d**3)
+        shear = 4 / 3 * (F / 2) / (math.pi * d * d / 4)
+        vm = math.hypot(bend, math.sqrt(3) * shear)
+        sf = STAINLESS_1_4305.yield_mpa / vm
+        if worst is None or sf < worst[0]:
+            worst = (sf, kind, bend, shear, arm)
+    sf, kind, bend, shear, arm = worst
+    checks.append(_at_least("axle_strength", sf, "", need,
+                            f"{'pins' if structure.axles[kind].split else 'axle'} of the {kind} roller: bending "
+                            f"{bend:.1f} MPa, shear {shear:.1f} MPa at the seat's mouth ({arm:.2f} mm arm, "
+                            f"{F / 2:.0f} N); {STAINLESS_1_4305.name}, yield {STAINLESS_1_4305.yield_mpa:g} MPa"))
+
+    bearing = structure.axles["big"].rotation.bearing
+    if bearing is not None:
+        s0 = bearing.C0_kN * 1000 / (F / 2)
+        checks.append(_at_least("bearing_static", s0, "", 1.0,
+                                f"{bearing.name}: C0 {bearing.C0_kN * 1000:.0f} N against {F / 2:.0f} N "
+                                f"(the dynamic load, half on each bearing)"))
+        life = (bearing.C_kN * 1000 / (W / 2)) ** 3  # million revolutions at the rolling load
+        small_r = layout.roller("small").running_diameter_mm / 2000
+        hours = life * 1e6 / (0.7 / small_r / (2 * math.pi) * 3600)
+        checks.append(_info("bearing_life_L10", life, "Mrev",
+                            f"at {W / 2:.0f} N; {hours:.3g} h of a small roller turning under the robot moving "
+                            f"sideways at 0.7 m/s"))
+
+    # the bracket: each seat's finger, cut across on the way to the clamped base
+    material = BRACKET_MATERIALS[s.materials.bracket]
+    b = structure.bracket
+    sigma, where, seat = finger_stress(layout, b.plate, b.seats, b.junction, structure.hub, b.thickness, F, mu)
+    rolling = (sigma * W / F, where, seat)  # the stresses are linear in the load
+    checks.append(_at_least("bracket_finger_static", material.yield_mpa / sigma, "", need,
+                            f"{material.name}: {sigma:.1f} MPa at the {seat} seat's finger, {where:.1f} mm from "
+                            f"the seat, under {F / 2:.0f} N; yield {material.yield_mpa:g} MPa"))
+    peak, where_f, seat_f = rolling
+    goodman = 1 / ((peak / 2) / material.fatigue_mpa + (peak / 2) / material.tensile_mpa)
+    fails = "" if goodman >= need else (" - it breaks there in fatigue, where the paper's printed brackets broke"
+                                        if s.materials.bracket == "abs" else " - it breaks there in fatigue")
+    checks.append(_at_least("bracket_finger_fatigue", goodman, "", need,
+                            f"{material.name}: 0 to {peak:.1f} MPa each time its roller rolls over the floor, at "
+                            f"the {seat_f} seat's finger {where_f:.1f} mm from the seat; fatigue strength "
+                            f"{material.fatigue_mpa:g} MPa (Goodman){fails}"))
+    e = s.bracket.engagement
+    p_seat = (F / 2) / (s.axle.diameter * e)
+    checks.append(_at_least("bracket_seat_pressure", material.yield_mpa / p_seat, "", need,
+                            f"the axle on its seat: {p_seat:.1f} MPa over {s.axle.diameter:g} x {e:g} mm"))
+
+    # fasteners of the bracket base, and the hub plates round them
+    f_each, moment = _base_fastener_force(layout, structure, F, mu)
+    hub = structure.hub
+    dowel_d, bolt_d = hub.hole_diameters
+    shank = min(dowel_d, 0.868 * bolt_d)  # the bolt's stress area diameter, M4: 3.34 mm
+    tau = f_each / (2 * math.pi * shank**2 / 4)  # double shear: two plates
+    sf_fast = 0.577 * STEEL_8_8.yield_mpa / tau
+    checks.append(_at_least("base_fastener_shear", sf_fast, "", need,
+                            f"dowel and bolt of a bracket base: {f_each:.0f} N each ({moment / 1000:.1f} N m about "
+                            f"the base), {tau:.1f} MPa in double shear; 8.8 / hardened pins"))
+    t = hub.plate_thickness
+    bearing_p = (f_each / 2) / (dowel_d * t)
+    edge = hub.plate_radius - hub.bolt_radii[0]
+    tear = (f_each / 2) / (2 * (edge - dowel_d / 2) * t)
+    sf_plate = min(ALUMINIUM_6082_T6.yield_mpa / bearing_p, 0.577 * ALUMINIUM_6082_T6.yield_mpa / tear)
+    checks.append(_at_least("hub_plate_at_bolts", sf_plate, "", need,
+                            f"each {t:g} mm plate: hole bearing {bearing_p:.1f} MPa, tear-out to the rim "
+                            f"{tear:.1f} MPa ({edge:.2f} mm edge distance)"))
+
+    if hub.windows is not None:
+        from ..bracket.hub import design_torque
+
+        inner, outer, n, width = hub.windows
+        length, mid = outer - inner, (inner + outer) / 2
+        force = design_torque(layout) / (n * mid)  # each spoke's share of the torque, all in one plate
+        sigma = 6 * force * length / 2 / (t * width**2) + (F / 2) / (t * width)
+        checks.append(_at_least("hub_spokes", ALUMINIUM_6082_T6.yield_mpa / sigma, "", need,
+                                f"{n} spokes {width:g} x {t:g} mm, {length:.1f} mm long: {sigma:.0f} MPa carrying "
+                                f"the design torque in one plate (bending, both ends held) and half the wheel's "
+                                f"load along one spoke"))
+    if hub.key is not None and hub.boss is not None:
+        from ..bracket.boss import BOSS_YIELD_MPA, KEY_PRESSURE_FRACTION, key_pressure
+        from ..bracket.hub import design_torque
+
+        torque = design_torque(layout)
+        p_key = key_pressure(hub, hub.boss, torque)
+        checks.append(_at_least("key_pressure", KEY_PRESSURE_FRACTION * BOSS_YIELD_MPA / p_key, "", need,
+                                f"{hub.key.designation} bearing on the boss's keyway: {p_key:.0f} MPa at "
+                                f"{torque / 1000:.1f} N m (the floor's grip under the dynamic load) over "
+                                f"{hub.boss.length:g} mm; allowed {KEY_PRESSURE_FRACTION:g} x the S355 boss's yield"))
+    return checks
+
+
+def _base_fastener_force(layout: Layout, structure: StructureDesign, F: float, mu: float) -> tuple[float, float]:
+    """(force on each of a base's two fasteners N, the moment about the base N mm):
+    half the roller's load at the contact, carried by one bracket, as a force and
+    a couple on its two holes."""
+    hub = structure.hub
+    R = layout.running_radius_mm
+    base = sum(hub.bolt_radii) / 2
+    spacing = abs(hub.bolt_radii[0] - hub.bolt_radii[1])
+    force = math.hypot(F / 2, mu * F / 2)
+    moment = mu * (F / 2) * (R - base)  # traction, tangential, at the rim; the radial load passes the base
+    each = math.hypot(force / 2, moment / spacing)
+    return each, moment

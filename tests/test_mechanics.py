@@ -1,0 +1,138 @@
+"""Bearings, axial play, the assembly proof and the strength checks, each against a
+hand calculation or a case whose answer is known."""
+
+import math
+
+import numpy as np
+import pytest
+import trimesh
+
+from omniwheel.checks.interference import Measurer
+from omniwheel.checks.sequence import Move, sweep
+from omniwheel.pipeline import build
+from omniwheel.wheel import compute_layout, load_spec
+from omniwheel.wheel.assembly import Body
+from omniwheel.wheel.layout import design_clearance
+from omniwheel.wheel.rotation import rotation_design
+
+
+def test_the_default_bearing_is_the_625_and_its_seat_keeps_its_wall():
+    lay = compute_layout(load_spec())
+    r = rotation_design(lay, "small")
+    assert r.bearing.name == "625" and (r.bearing.d, r.bearing.D, r.bearing.B) == (5, 16, 5)
+    # the small roller's end face: the barrel R 149.2 about the wheel centre, 136.94 from its axis, at 30.25
+    end_r = math.sqrt(149.2**2 - 30.25**2) - (149.2 - 13.26)
+    assert end_r - 8.0 >= 1.0  # 1.75 mm of metal round the seat; a 635 (D 19) would leave 0.25
+    assert end_r - 9.5 < 1.0
+
+
+def test_axial_play_by_hand():
+    """The chain, by hand, for the small roller of the default wheel."""
+    lay = compute_layout(load_spec())
+    r = rotation_design(lay, "small")
+    c = design_clearance(lay)
+    s = r.spacer.thickness
+    # seat faces 2 (30.25 + c) apart; the roller's shoulders 2 (30.25 - 5); two 5 mm bearings; two spacers
+    nominal = 2 * (30.25 + c) - 2 * (30.25 - 5) - 2 * 5 - 2 * s
+    assert r.play.nominal == pytest.approx(nominal, abs=1e-12)
+    assert nominal == pytest.approx(2 * (c - s))
+    # worst case closed: seat faces 2 x 0.02, dowel holes 2 x 0.01, each bracket shifting by half the H7/m6
+    # dowel's (8 um) and the H7/g6 seat's (24 um) largest clearance, the roller's length and seats
+    # (0.02 + 2 x 0.01), the spacers (2 x 0.01); the bearings' widths only open it (ISO 492: 0 / -0.12)
+    closing = 2 * 0.02 + 2 * 0.01 + 2 * (0.024 / 2 + 0.008 / 2) + (0.02 + 2 * 0.01) + 2 * 0.01
+    assert r.play.least == pytest.approx(nominal - closing, abs=1e-12)
+    assert r.play.most == pytest.approx(nominal + closing + 2 * 0.12, abs=1e-12)
+    # the spacer is the thickest in 0.01 mm that keeps the spec's least play (0.02 mm)
+    assert r.play.least >= 0.02 and r.play.least - 0.02 < 2 * 0.01
+    # pushed against one bracket, the roller's face stands off it by the spacer, less a bearing ring
+    # that may sit 0.12 + 0.01 mm inside the face; the split axle's spring preloads the bearings
+    assert r.face_clearance.least == pytest.approx(s - 0.01 - 0.13, abs=1e-12)
+
+
+def test_fits_are_the_iso_286_ones():
+    lay = compute_layout(load_spec())
+    fits = {f.what: f for f in rotation_design(lay, "big").fits}
+    housing = fits["bearing 625 in the big roller"]
+    assert housing.designation == "16 N7/bearing outside"
+    assert (housing.min_clearance, housing.max_clearance) == pytest.approx((-0.023, 0.003))
+    seat = fits["axle in the bracket's seat"]
+    assert (seat.min_clearance, seat.max_clearance) == pytest.approx((0.004, 0.024))  # 5 H7/g6
+
+
+def _box(lo, hi) -> trimesh.Trimesh:
+    return trimesh.creation.box(bounds=[lo, hi])
+
+
+def test_the_sweep_bounds_a_pass_by_from_below_and_stops_at_a_collision():
+    """A 1 mm cube moving 20 mm along x past another 1 mm cube 0.3 mm to the side:
+    the least distance is 0.3 mm in closed form."""
+    still = Body("still", "x", False, _box([0, 0, 0], [1, 1, 1]), np.eye(4), frozenset())
+    pose = np.eye(4)
+    pose[:3, 3] = (10.0, 1.3, 0.0)  # where it ends: 10 mm past, 0.3 mm beside
+    moving = Body("moving", "x", False, _box([0, 0, 0], [1, 1, 1]), pose, frozenset())
+    bodies = {"still": still, "moving": moving}
+    past = sweep(Move("t", "pass", ("moving",), (1.0, 0.0, 0.0), 20.0, ("still",)), bodies, Measurer())
+    assert 0 < past.proven_mm <= 0.3 + 1e-9
+    assert past.closest_mm == pytest.approx(0.3, abs=1e-6)
+    # the same move 0.3 mm lower runs into it
+    pose2 = pose.copy()
+    pose2[1, 3] = 0.7
+    bodies["moving"] = Body("moving", "x", False, moving.mesh, pose2, frozenset())
+    hit = sweep(Move("t", "pass", ("moving",), (1.0, 0.0, 0.0), 20.0, ("still",)), bodies, Measurer())
+    assert hit.proven_mm == 0.0 and hit.nearest == "still"
+    assert 10.0 - 1.0 - 0.01 < hit.at_mm < 10.0 + 1.0  # where the cubes' x ranges meet: 9 to 11 mm to go
+
+
+@pytest.fixture(scope="module")
+def solid_axle():
+    return build(load_spec(overrides=["axle.small=solid", "mesh.tolerance=0.02", "tolerances.samples=200",
+                                      "checks.trace_step_deg=0.05"]), strict=False)
+
+
+def test_the_ring_does_not_close_with_one_piece_small_axles(solid_axle):
+    """Blind seats at both ends of every axle and nothing else: the last move that closes the
+    ring, a small roller going in between its neighbours, drives its axle's ends into them."""
+    check = solid_axle.report.check("assembly_sequence")
+    assert not check.passed
+    bad = solid_axle.sequence.first_failure
+    assert bad.move.group.startswith("4 small rollers") and "roller 01" in bad.move.action
+    assert "step" in check.note and bad.move.action in check.note
+
+
+def test_the_default_ring_closes(default_build):
+    seq = default_build.sequence
+    assert seq.passed and default_build.report.check("assembly_sequence").passed
+    groups = [s.move.group for s in seq.steps]
+    assert groups == sorted(groups)  # bench, modules, hub, small rollers, plate a: in that order
+    # every body of the wheel is moved into place once or more
+    moved = {n for s in seq.steps for n in s.move.moving}
+    assert moved | {"hub_plate_b"} == {b.name for b in default_build.assembly.bodies}
+
+
+def test_axle_bending_by_hand(default_build):
+    """35 kg robot, a third on each wheel, 2.5 times for kerbs: 286 N on one roller, 143 N on each
+    bearing, 0.523 mm of gap and half the 625's 5 mm from the seat's mouth."""
+    W = 35 * 9.81 / 3
+    F = 2.5 * W
+    arm = design_clearance(default_build.layout) + 2.5
+    d = default_build.structure.axles["big"].diameter
+    sigma = 32 * (F / 2) * arm / (math.pi * d**3)
+    tau = 4 / 3 * (F / 2) / (math.pi * d**2 / 4)
+    check = default_build.report.check("axle_strength")
+    assert check.value == pytest.approx(190 / math.hypot(sigma, math.sqrt(3) * tau), rel=1e-9)
+    assert check.passed
+    s0 = default_build.report.check("bearing_static")
+    assert s0.value == pytest.approx(380 / (F / 2), rel=1e-9)  # SKF 625: C0 = 0.38 kN
+
+
+def test_aluminium_brackets_hold_and_abs_ones_break_at_the_finger(default_build):
+    for name in ("bracket_finger_static", "bracket_finger_fatigue", "key_pressure", "hub_spokes",
+                 "base_fastener_shear", "hub_plate_at_bolts"):
+        assert default_build.report.check(name).passed, default_build.report.check(name)
+    abs_ = build(load_spec(overrides=["materials.bracket=abs", "mesh.tolerance=0.02", "tolerances.samples=200",
+                                      "checks.trace_step_deg=0.05"]), strict=False)
+    fatigue = abs_.report.check("bracket_finger_fatigue")
+    assert not fatigue.passed and "finger" in fatigue.note and "paper" in fatigue.note
+    # the same plate: the stress is the aluminium one's, the strength ABS's (28 MPa, 7 MPa in fatigue)
+    al = default_build.report.check("bracket_finger_fatigue")
+    assert fatigue.value < al.value / 5

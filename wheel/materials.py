@@ -1,0 +1,33 @@
+"""The materials the strength checks measure against, MPa.
+
+Aluminium 6082-T6 plate and bar: the minimum proof and tensile strengths EN
+485-2 / EN 755-2 give for these thicknesses; its fatigue strength is a
+handbook value for 6082-T6 at 10^7 cycles, reversed.  Stainless 1.4305 bar:
+EN 10088-3, annealed (the lowest state a supplier sends).  Bolts of property
+class 8.8: ISO 898-1.  FDM-printed ABS: typical values for parts printed with
+the load along the rasters (across the layers they are lower still); its
+fatigue strength at 10^6 to 10^7 cycles is about a quarter of its tensile
+strength.  These are the values a designer starts from; put your supplier's
+in their place for a real order.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Material:
+    name: str
+    yield_mpa: float  # 0.2 % proof strength (ABS: tensile strength)
+    tensile_mpa: float
+    fatigue_mpa: float  # fully reversed, at 10^7 cycles (ABS: 10^6 to 10^7)
+    density_g_cm3: float
+
+
+ALUMINIUM_6082_T6 = Material("aluminium 6082-T6", 255.0, 300.0, 90.0, 2.70)
+STAINLESS_1_4305 = Material("stainless steel 1.4305", 190.0, 500.0, 200.0, 7.90)
+STEEL_8_8 = Material("steel, property class 8.8", 640.0, 800.0, 240.0, 7.85)
+ABS_FDM = Material("ABS, printed (FDM)", 28.0, 28.0, 7.0, 1.05)
+
+BRACKET_MATERIALS = {"aluminium": ALUMINIUM_6082_T6, "abs": ABS_FDM}

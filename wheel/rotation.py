@@ -1,0 +1,261 @@
+"""How a roller turns and how it is held: bearings, spacers, axles, their fits
+and the axial chain between the brackets.
+
+Each roller runs on two deep groove ball bearings pressed into seats at its
+end faces (the big roller's at its cup floors), their outer faces flush with
+the face; between the seats the bore is relieved.  The outer ring turns with
+the roller against a load that stays put on the axle (the floor pushes the
+roller towards the wheel centre), so the housing is a light press fit (N7)
+and the inner ring slides on the fixed axle (g6).  A spacer on the axle
+between each inner ring and the bracket's seat face takes the roller's
+thrust, so that the inner ring, not the roller, bears on the bracket; the
+roller floats between the two seat faces with a small axial play.
+
+The big roller's axle is one rod in blind seats at both ends.  The small
+roller's axle is split: two pins, each stopped by a collar against its
+bearing's inner ring and pushed outward by a spring between the collars.  Held
+back, the pins lie inside the spacers, and the small roller goes in last,
+radially between its two big neighbours; released, they snap into their
+seats.  That is how the ring closes (see `omniwheel.checks.sequence`).
+
+The default ("auto") bearing is the one with the largest static rating whose
+seat leaves 1 mm of metal round it; for the APR that is the 625 (5 x 16 x 5),
+1.75 mm of metal in the small roller's 19.5 mm end (the 635's 19 mm would leave
+0.25 mm).
+
+Roller-local coordinates: x along the axis from the roller's middle, as in
+`omniwheel.rollers.profile`.  Every length is mm.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .bearings import Bearing
+from .fits import Fit, fit
+from .layout import Layout, design_clearance
+from .spec import resolve_bearing
+
+HOUSING_FIT = "N7"  # the bearing's seat in the roller: rotating outer-ring load
+SHAFT_FIT = "g6"  # the axle and the pins: the inner ring slides on, the seats take them without force
+SEAT_FIT = "H7"  # the bracket's seat, drilled and reamed
+PLAIN_BORE_FIT = "H8"  # a plain roller bore running on the g6 axle
+DOWEL_HOLE_FIT, DOWEL_FIT = "H7", "m6"
+
+# Limits the drawings state for the lengths in the axial chain (mm, +/-)
+TURNED_LENGTH = 0.02  # a turned face-to-face length, faced on the lathe
+SEAT_DEPTH = 0.01  # a bearing seat's depth, turned in the same set-up
+SPACER_THICKNESS = 0.01  # a ground spacer
+SEAT_FACE = 0.02  # a bracket's seat face from its dowel hole, spot-faced on the mill with the seats
+DOWEL_POSITION = 0.01  # a reamed dowel hole's position, in the hub plate and in the bracket
+AXLE_LENGTH = 0.05  # an axle or pin cut and faced to length
+BLIND_DEPTH = 0.05  # a blind seat's drilled depth
+BEARING_WIDTH = (0.0, -0.12)  # ISO 492 normal class, inner and outer ring width, bore up to 10 mm
+INTERNAL_AXIAL_PLAY = 0.10  # a 5 mm deep groove ball bearing's axial internal play, upper bound
+
+AXLE_FLOAT = 0.3  # a solid axle's nominal free length between the bottoms of its blind seats
+PIN_END_GAP = 0.15  # a split pin's tip short of its seat's bottom
+PIN_HELD_INSIDE = 0.05  # a held-back pin's tip inside its spacer's outer face
+COLLAR_LENGTH = 1.0
+PLAIN_LAND = 1.0  # a plain bore's running land, in axle diameters
+
+
+@dataclass(frozen=True)
+class Link:
+    """One length of an axial chain: its nominal share of the result and its limits."""
+
+    name: str
+    nominal: float  # signed: + widens the result
+    upper: float  # largest deviation of its share (mm)
+    lower: float  # smallest deviation of its share (mm)
+    source: str
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "nominal_mm": self.nominal, "deviation_mm": [self.lower, self.upper],
+                "source": self.source}
+
+
+@dataclass(frozen=True)
+class Chain:
+    """A worst-case (arithmetic) tolerance stack."""
+
+    name: str
+    links: tuple[Link, ...]
+
+    @property
+    def nominal(self) -> float:
+        return sum(k.nominal for k in self.links)
+
+    @property
+    def most(self) -> float:
+        return self.nominal + sum(k.upper for k in self.links)
+
+    @property
+    def least(self) -> float:
+        return self.nominal + sum(k.lower for k in self.links)
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "nominal_mm": self.nominal, "least_mm": self.least, "most_mm": self.most,
+                "links": [k.to_dict() for k in self.links]}
+
+
+@dataclass(frozen=True)
+class Spacer:
+    bore: float
+    outside: float
+    thickness: float
+    x: float  # roller-local position of its face against the inner ring (the right-hand one; mirrored)
+
+
+@dataclass(frozen=True)
+class Pin:
+    """One half of a split axle: a rod with a collar at its inner end."""
+
+    diameter: float
+    collar_diameter: float
+    collar_length: float
+    inner: float  # roller-local x of the collar's inner face (right-hand pin; the left is mirrored)
+    tip: float  # roller-local x of its tip, in place
+    travel: float  # how far it is held back for the roller to go in
+
+    @property
+    def length(self) -> float:
+        """The whole pin, collar included."""
+        return self.tip - self.inner + self.collar_length
+
+
+@dataclass(frozen=True)
+class RotationDesign:
+    kind: str
+    bearing: Bearing | None  # None: a plain bore
+    face_x: float  # roller-local x of the end face the bearing sits in (the cup floor for a cupped roller)
+    seat_radius: float  # the bearing's housing (or the plain land's) radius
+    seat_depth: float
+    relief_radius: float  # the bore between the seats
+    face_gap: float  # end face to the bracket's seat face, nominal
+    seat_mouth: float  # roller-local x of the bracket's seat face
+    seat_depth_bracket: float  # how deep the bracket's seat is drilled past its face
+    spacer: Spacer
+    axle_length: float | None  # a solid axle, tip to tip
+    pin: Pin | None  # a split axle's pins
+    axle_diameter: float  # modelled size: the g6 mean
+    seat_diameter: float  # modelled size of the bracket's seat: the H7 mean
+    fits: tuple[Fit, ...]
+    play: Chain  # the roller's axial play between its brackets' seat faces
+    face_clearance: Chain  # the least gap from the roller's face to a bracket face, the roller pushed over
+    axle_float: Chain  # a solid axle's free length between its seats' bottoms, or a pin's gap at its seat's bottom
+
+    @property
+    def split(self) -> bool:
+        return self.pin is not None
+
+
+def _mean(limits: tuple[float, float]) -> float:
+    return (limits[0] + limits[1]) / 2
+
+
+def rotation_design(layout: Layout, kind: str) -> RotationDesign:
+    s = layout.spec
+    r = layout.roller(kind)
+    big = s.rollers.big
+    d = s.axle.diameter
+    face = r.length_mm / 2 - (big.cup_depth if kind == "big" else 0.0)
+    gap = design_clearance(layout)
+    engagement = s.bracket.engagement
+    bearing = resolve_bearing(s)
+
+    shaft = fit("axle in the bracket's seat", d, SEAT_FIT, SHAFT_FIT)
+    fits = [shaft]
+    if bearing is not None:
+        seat_r, depth = bearing.D / 2, bearing.B
+        relief = math.floor(bearing.D1 - 1.0) / 2  # under the outer ring's shoulder, clear of its shield
+        spacer_out = math.floor(2 * bearing.d1) / 2  # on the inner ring only: a half-millimetre size under d1
+        fits += [fit(f"bearing {bearing.name} in the {kind} roller", bearing.D, HOUSING_FIT, "bearing outside"),
+                 fit(f"bearing {bearing.name} on the axle", d, "bearing bore", SHAFT_FIT)]
+        width_dev = BEARING_WIDTH
+    else:
+        seat_r, depth = d / 2, PLAIN_LAND * d
+        relief = d / 2 + 1.0
+        spacer_out = 1.6 * d
+        fits.append(fit(f"the {kind} roller's plain bore on the axle", d, PLAIN_BORE_FIT, SHAFT_FIT))
+        width_dev = (0.0, 0.0)
+    fits.append(fit("dowel in a bracket base and the hub plates", s.hub.dowel_diameter, DOWEL_HOLE_FIT, DOWEL_FIT))
+
+    mouth = face + gap
+    shaft_mean = d + _mean(limits_of(shaft, "shaft"))
+    seat_mean = d + _mean(limits_of(shaft, "hole"))
+    dowel = fits[-1]
+    radial_play = max(shaft.max_clearance, 0.0) / 2 + max(dowel.max_clearance, 0.0) / 2
+
+    def play_chain(thickness: float) -> Chain:
+        return Chain(f"{kind} roller: axial play between its brackets' seat faces", (
+            Link("seat faces apart (2 x end face + gap)", 2 * (face + gap), 2 * SEAT_FACE, -2 * SEAT_FACE,
+                 f"spot-faced seat faces, +/-{SEAT_FACE:g} each from the bracket's dowel hole"),
+            Link("dowel holes in the hub plate", 0.0, 2 * DOWEL_POSITION, -2 * DOWEL_POSITION,
+                 f"reamed, +/-{DOWEL_POSITION:g} each"),
+            Link("dowels and seats in their holes", 0.0, 2 * radial_play, -2 * radial_play,
+                 f"{dowel.designation} and {shaft.designation}: half their largest clearance, each bracket"),
+            Link("roller seat shoulders apart", -2 * (face - depth), 2 * SEAT_DEPTH + TURNED_LENGTH,
+                 -2 * SEAT_DEPTH - TURNED_LENGTH, f"turned: length +/-{TURNED_LENGTH:g}, seats +/-{SEAT_DEPTH:g}"),
+            Link("bearing widths" if bearing else "plain lands", -2 * depth, -2 * width_dev[1], -2 * width_dev[0],
+                 "ISO 492 normal class" if bearing else "part of the roller"),
+            Link("spacers", -2 * thickness, 2 * SPACER_THICKNESS, -2 * SPACER_THICKNESS,
+                 f"ground, +/-{SPACER_THICKNESS:g}"),
+        ))
+
+    # the thickest spacer, in 0.01 mm steps, that leaves the spec's least play at the worst case
+    bare = play_chain(0.0)
+    thickness = math.floor((bare.least - s.bearings.axial_play) / 2 * 100 + 1e-9) / 100
+    if thickness < 0.05:
+        from ..errors import DesignError  # late: errors import nothing of the wheel
+        raise DesignError("spacer", f"the {gap:.3f} mm gap to the bracket leaves {thickness:.2f} mm for a spacer "
+                          f"at {s.bearings.axial_play:g} mm least axial play; it needs at least 0.05 mm")
+    spacer = Spacer(bore=d + 0.1, outside=spacer_out, thickness=thickness, x=face)
+    play = play_chain(thickness)
+    # the roller pushed against one side: its face is the spacer (and the inner
+    # ring's stand-out beyond the face) from the bracket, less the bearing's own play
+    preloaded = kind == "small" and s.axle.small == "split"  # the pins' spring pushes the inner rings apart
+    internal = INTERNAL_AXIAL_PLAY if bearing is not None and not preloaded else 0.0
+    face_clearance = Chain(f"{kind} roller: least gap from its end face to a bracket face", (
+        Link("spacer", thickness, SPACER_THICKNESS, -SPACER_THICKNESS, f"ground, +/-{SPACER_THICKNESS:g}"),
+        Link("inner ring standing out of the face", 0.0, SEAT_DEPTH + width_dev[0], width_dev[1] - SEAT_DEPTH,
+             "bearing width (ISO 492) less the seat's depth" if bearing else "none: the land is the face"),
+        Link("bearing's internal axial play", 0.0, 0.0, -internal,
+             "deep groove ball bearing, upper bound" if internal else
+             ("none: the pins' spring preloads the bearings" if bearing else "none: a plain bore")),
+    ))
+
+    bottom = mouth + engagement
+    pin = None
+    axle_length = None
+    if kind == "small" and s.axle.small == "split":
+        inner = face - depth
+        tip = bottom - PIN_END_GAP
+        held = face + thickness - PIN_HELD_INSIDE
+        pin = Pin(diameter=shaft_mean, collar_diameter=d + 1.5, collar_length=COLLAR_LENGTH, inner=inner,
+                  tip=tip, travel=tip - held)
+        axle_float = Chain("small pin: depth in its seat, the roller floated away", (
+            Link("pin tip past the seat face, the roller centred", tip - mouth, PIN_END_GAP, 0.0,
+                 "it may go on to the seat's bottom"),
+            Link("the roller floated away from this seat", 0.0, 0.0, -max(play.most, 0.0) / 2, "half the most play"),
+            Link("pin, collar to tip", 0.0, AXLE_LENGTH, -AXLE_LENGTH, f"faced, +/-{AXLE_LENGTH:g}"),
+            Link("bearing width under the collar", 0.0, -width_dev[0], width_dev[1], "ISO 492 normal class"),
+        ))
+    else:
+        axle_length = math.floor((2 * bottom - AXLE_FLOAT) * 100) / 100
+        axle_float = Chain(f"{kind} axle: free length between its blind seats' bottoms", (
+            Link("seat faces apart", 2 * (face + gap), 2 * (SEAT_FACE + DOWEL_POSITION + radial_play),
+                 -2 * (SEAT_FACE + DOWEL_POSITION + radial_play), "as in the play chain"),
+            Link("seat depths", 2 * engagement, 2 * BLIND_DEPTH, -2 * BLIND_DEPTH, f"drilled flat, +/-{BLIND_DEPTH:g}"),
+            Link("axle", -axle_length, AXLE_LENGTH, -AXLE_LENGTH, f"faced, +/-{AXLE_LENGTH:g}"),
+        ))
+    return RotationDesign(
+        kind=kind, bearing=bearing, face_x=face, seat_radius=seat_r, seat_depth=depth, relief_radius=relief,
+        face_gap=gap, seat_mouth=mouth, seat_depth_bracket=engagement, spacer=spacer, axle_length=axle_length,
+        pin=pin, axle_diameter=shaft_mean, seat_diameter=seat_mean, fits=tuple(fits), play=play,
+        face_clearance=face_clearance, axle_float=axle_float)
+
+
+def limits_of(f: Fit, which: str) -> tuple[float, float]:
+    return f.hole_limits if which == "hole" else f.shaft_limits
