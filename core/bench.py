@@ -26,6 +26,8 @@ from .bracket.parts import design_structure
 from .checks.clearance import exact_clearance
 from .checks.interference import Measurer, check_interference
 from .checks.manufacture import manufacturability_checks
+from .checks.sequence import prove
+from .checks.strength import strength_checks
 from .checks.report import analyse_contact, cover_points_near_floor
 from .checks.contact import SupportModel, contact_trace, mesh_trace
 from .checks.tolerance import tolerance_ripple
@@ -89,6 +91,10 @@ def run_bench(spec: Spec, repeat: int = 3, say: Callable[[str], None] = lambda _
         t_mf, mem_mf, _ = _measure(lambda: manufacturability_checks(result.layout, result.structure, result.rollers),
                                    repeat)
         rows.append((tol, "manufacturability checks", 0, t_mf, mem_mf))
+        t_sg, mem_sg, _ = _measure(lambda: strength_checks(result.layout, result.structure), repeat)
+        rows.append((tol, "strength checks", 0, t_sg, mem_sg))
+        t_sq, mem_sq, _ = _measure(lambda: prove(result.assembly), repeat)
+        rows.append((tol, "assembly sequence, every move swept (fresh)", 0, t_sq, mem_sq))
         from .export.outputs import _files
 
         for name, make in _files(result):

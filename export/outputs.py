@@ -95,7 +95,11 @@ def write_outputs(result: "BuildResult", folder: OutputFolder,
     plots = [f for f in chosen if f[0].endswith(".png") and f[0] not in PART_PICTURES]
     for _, picture in parts_pics:
         picture.prepare()  # the geometry here; only the drawing goes to a worker
-    workers = [beside(_write, files, stage, None) for files in (parts_pics, plots) if files]
+    # two workers with about the same drawing to do: the plots are quick, the wheel-sized pictures not
+    heavy = {"assembly_exploded.png", "assembly_4.png", "assembly_5.png"}
+    first = [f for f in parts_pics if f[0] not in heavy]
+    second = plots + [f for f in parts_pics if f[0] in heavy]
+    workers = [beside(_write, files, stage, None) for files in (first, second) if files]
     try:
         written = _write([f for f in chosen if not f[0].endswith(".png")], stage, say)
         if parts_pics or plots:

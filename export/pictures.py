@@ -179,7 +179,7 @@ def group_scene(result: "BuildResult", preview: dict, group: str) -> Scene:
     # the first example's bodies: on the bench, the one sub-assembly they build; else everything so far
     related = [s for s in steps if set(s.move.moving) & set(example) or
                (bench and any(n.startswith(("roller_" + example[0].split("_")[1]), ) for n in s.move.against))]
-    show = set(done) if not bench else set()
+    show = set(done) | {"hub_plate_b"} if not bench else set()
     lifted: dict[str, np.ndarray] = {}
     for s in (related if bench else steps):
         show |= set(s.move.moving) | (set(s.move.against) if bench else set())
@@ -191,6 +191,9 @@ def group_scene(result: "BuildResult", preview: dict, group: str) -> Scene:
         k += 1
     if not bench:
         lifted = {n: v for n, v in lifted.items() if n in set(steps[0].move.moving)}
+    if not bench:  # on the wheel, what is inside a roller or between the plates is not seen: leave it out
+        show = {n for n in show if result.assembly.body(n).kind in ("roller", "bracket", "hub_plate", "boss", "bolt",
+                                                                    "boss_bolt")}
     items = []
     for name in sorted(show):
         body = result.assembly.body(name)

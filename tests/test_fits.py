@@ -47,3 +47,13 @@ def test_the_bearing_catalogue_is_consistent():
         # a steel ring of the bearing's envelope would weigh more than the bearing itself
         envelope = 3.141592653589793 / 4 * (b.D**2 - b.d**2) * b.B * 7.85e-6
         assert 0.3 * envelope < b.mass_kg < envelope
+
+
+def test_a_bolt_in_its_clearance_hole_by_hand():
+    from omniwheel.wheel.rotation import bolt_fit
+
+    f = bolt_fit(4.5)  # ISO 273 medium hole for M4, drilled H13 (+0.18); the thread's major diameter 6g
+    assert f.hole_limits == pytest.approx((0.18, 0.0))
+    # M4 6g: es -0.019, Td 0.150 (ISO 965): 3.981 to 3.831 mm
+    assert 4.5 + f.shaft_limits[0] == pytest.approx(3.981) and 4.5 + f.shaft_limits[1] == pytest.approx(3.831)
+    assert (f.min_clearance, f.max_clearance) == pytest.approx((4.5 - 3.981, 4.68 - 3.831))

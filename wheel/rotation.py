@@ -181,11 +181,12 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
         fits.append(fit(f"the {kind} roller's plain bore on the axle", d, PLAIN_BORE_FIT, SHAFT_FIT))
         width_dev = (0.0, 0.0)
     fits.append(fit("dowel in a bracket base and the hub plates", s.hub.dowel_diameter, DOWEL_HOLE_FIT, DOWEL_FIT))
+    fits.append(bolt_fit(s.hub.bolt_diameter))
 
     mouth = face + gap
     shaft_mean = d + _mean(limits_of(shaft, "shaft"))
     seat_mean = d + _mean(limits_of(shaft, "hole"))
-    dowel = fits[-1]
+    dowel = fits[-2]
     radial_play = max(shaft.max_clearance, 0.0) / 2 + max(dowel.max_clearance, 0.0) / 2
 
     def play_chain(thickness: float) -> Chain:
@@ -255,6 +256,15 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
         face_gap=gap, seat_mouth=mouth, seat_depth_bracket=engagement, spacer=spacer, axle_length=axle_length,
         pin=pin, axle_diameter=shaft_mean, seat_diameter=seat_mean, fits=tuple(fits), play=play,
         face_clearance=face_clearance, axle_float=axle_float)
+
+
+def bolt_fit(hole: float) -> Fit:
+    """A bolt in its clearance hole: the hole drilled H13 (ISO 273's holes), the thread's
+    major diameter 6g (ISO 965: es -0.019, Td 0.150 mm for M4), against the thread's nominal size."""
+    size = math.floor(hole)
+    h13 = 0.18 if hole <= 6 else 0.22
+    return Fit(f"M{size} bolt in its {hole:g} mm hole", hole, "H13", (h13, 0.0), f"M{size} 6g",
+               (size - hole - 0.019, size - hole - 0.169))
 
 
 def limits_of(f: Fit, which: str) -> tuple[float, float]:
