@@ -22,7 +22,7 @@ if TYPE_CHECKING:
     from ..rollers.clearance import Prism
 
 PART_NUMBERS = {"bracket": "OW-201", "hub_plate": "OW-202", "axle_big": "OW-301", "axle_small": "OW-302",
-                "pin_small": "OW-303", "spacer_big": "OW-401", "spacer_small": "OW-402", "bearing": "OW-501",
+                "pin_small": "OW-303", "spacer": "OW-401", "bearing": "OW-501",
                 "bolt": "OW-901", "dowel": "OW-903", "nut": "OW-905", "boss": "OW-203", "boss_bolt": "OW-906",
                 "boss_spacer": "OW-404"}
 
@@ -144,12 +144,13 @@ def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
             density_g_cm3=s.materials.axle_density, quantity=2 * pairs, mesh=mesh, exact_volume_mm3=volume,
             stock=f"stainless rod D{p.collar_diameter + 1:g}, turned"))
     sp = r.spacer
-    out.append(Part(
-        name=f"spacer_{kind}", part_number=PART_NUMBERS[f"spacer_{kind}"],
-        title=f"spacer D{sp.bore:g} x D{sp.outside:g} x {sp.thickness:.2f} mm ({kind} roller)", material=steel,
-        density_g_cm3=s.materials.axle_density, quantity=2 * pairs, mesh=to_trimesh(axle.spacer_solid()),
-        exact_volume_mm3=math.pi * ((sp.outside / 2) ** 2 - (sp.bore / 2) ** 2) * sp.thickness,
-        stock=f"stainless shim, ground to {sp.thickness:.2f} +/-0.01 mm"))
+    if kind == "small":  # one spacer for both kinds: the same bearing and the same chain give the same one
+        out.append(Part(
+            name="spacer", part_number=PART_NUMBERS["spacer"],
+            title=f"spacer D{sp.bore:g} x D{sp.outside:g} x {sp.thickness:.2f} mm", material=steel,
+            density_g_cm3=s.materials.axle_density, quantity=4 * pairs, mesh=to_trimesh(axle.spacer_solid()),
+            exact_volume_mm3=math.pi * ((sp.outside / 2) ** 2 - (sp.bore / 2) ** 2) * sp.thickness,
+            stock=f"stainless shim, ground to {sp.thickness:.2f} +/-0.01 mm"))
     b = r.bearing
     if b is not None and kind == "small":  # one bearing part serves both kinds of roller
         ring = to_trimesh(axle.bearing_solid())

@@ -28,7 +28,7 @@ from ..rollers.solids import RollerSolids
 from .outline import least_feature, least_web
 from .strength import finger_stress
 from ..wheel.materials import ALUMINIUM_6082_T6
-from ..wheel.rotation import rotation_design
+from ..wheel.rotation import rotation_design, seat_face_gap
 from ..wheel.layout import BLOCKED_SIMPLIFY_MM, MERGE_MM, OUTLINE_SIMPLIFY_MM, Junction, Layout, design_clearance
 
 TURN_OVER = np.diag([1.0, -1.0, -1.0, 1.0])  # 180 deg about the junction's x axis
@@ -40,7 +40,8 @@ STRENGTH_GRID_MM = 1.0  # the grid the growing outline's strength is found on (t
 
 @dataclass(frozen=True)
 class Seat:
-    """A blind hole drilled into the plate's edge along a roller's axis."""
+    """A blind hole drilled into the plate's edge along a roller's axis, its face
+    spot-faced back to the mouth (where the spacer bears)."""
 
     kind: str  # "big" or "small": whose axle it holds
     roller: int  # index of the roller at junction 0
@@ -50,6 +51,7 @@ class Seat:
     depth: float
     segments: int  # facets round the hole: the same as the axle's, so that the two meshes coincide
     bore: float  # as modelled: the middle of its fit's limits
+    spot_face: float  # diameter of the spot face round the mouth
 
     @property
     def tip(self) -> tuple[float, float]:
@@ -94,14 +96,15 @@ def junction_seats(layout: Layout, j: Junction, rollers: dict[str, RollerSolids]
         h = r.length_mm / 2
         has_cup = r.kind == "big" and s.rollers.big.cup_depth > 0
         face = h - s.rollers.big.cup_depth if has_cup else h
-        mouth_local = side * (face + design_clearance(layout))
+        mouth_local = side * (face + seat_face_gap(layout))
         P = T @ r.pose()
         mouth = P @ [0.0, 0.0, mouth_local, 1.0]
         direction = P[:3, :3] @ [0.0, 0.0, side]
         seats.append(Seat(kind=r.kind, roller=index, mouth=(float(mouth[0]), float(mouth[1])),
                           direction=(float(direction[0]), float(direction[1])),
                           diameter=s.axle.diameter, depth=s.bracket.engagement,
-                          segments=rollers[r.kind].segments, bore=rotation_design(layout, r.kind).seat_diameter))
+                          segments=rollers[r.kind].segments, bore=rotation_design(layout, r.kind).seat_diameter,
+                          spot_face=rotation_design(layout, r.kind).spacer.outside + 1.0))
     return tuple(seats)
 
 
@@ -272,6 +275,8 @@ def bracket_solid(design: BracketDesign) -> m3.Manifold:
     for seat in design.seats:
         lead = 1.0  # start the drill outside the face so the hole opens cleanly
         drill = m3.Manifold.cylinder(seat.depth + lead, seat.bore / 2, seat.bore / 2, seat.segments)
+        rs = seat.spot_face / 2  # the spot face: the plate's edge cut back to the mouth round the hole
+        drill = drill + m3.Manifold.cylinder(lead, rs, rs, seat.segments)
         d = np.array([*seat.direction, 0.0])
         ez = np.array([0.0, 0.0, 1.0])
         start = np.array([*seat.mouth, 0.0]) - lead * d

@@ -52,7 +52,8 @@ def drilling_csv(result: "BuildResult") -> bytes:
         rows.append([f"E{i}", f"{seat.kind} roller axle", f"{seat.mouth[0]:.3f}", f"{seat.mouth[1]:.3f}", "0.000",
                      f"{seat.direction[0]:.6f}", f"{seat.direction[1]:.6f}", "0.000000", f"{ang:.3f}",
                      f"{seat.diameter:g}", "H7", f"{seat.depth:g}",
-                     "blind, into the plate edge, flat bottom; seat face spot-faced +/-0.02 from the dowel hole"])
+                     f"blind, into the plate edge, flat bottom; seat face spot-faced D{seat.spot_face:g} at the mouth, "
+                     "+/-0.02 from the dowel hole"])
     for i, ((x, y), dia) in enumerate(zip(d.bolt_holes, d.hole_diameters), start=1):
         dowel = i == 1
         if dowel:

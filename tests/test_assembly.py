@@ -115,17 +115,18 @@ def test_axle_lengths(default_build):
     from omniwheel.bracket.plate import design_clearance
 
     s = default_build.spec
-    c = design_clearance(default_build.layout)  # where the seats open: past the limit by what meshes and outlines lose
+    c = design_clearance(default_build.layout)  # the outline's clearance: past the limit by what meshes and outlines lose
     assert s.bracket.clearance + 2 * s.mesh.tolerance < c < s.bracket.clearance + 0.05
+    gap = 0.55  # the seat faces, spot-faced back to the next 0.05 mm
     axles = default_build.structure.axles
     # the big axle: from seat bottom to seat bottom (cup floor + gap + engagement each side), less 0.3 mm
     # of float, cut to 0.01 mm
-    bottoms = 2 * (67.5 / 2 - s.rollers.big.cup_depth + c + s.bracket.engagement)
+    bottoms = 2 * (67.5 / 2 - s.rollers.big.cup_depth + gap + s.bracket.engagement)
     assert axles["big"].length == pytest.approx(math.floor((bottoms - 0.3) * 100) / 100)
     # the small axle is split: each pin from its collar (1 mm, behind the 625's 5 mm inner ring) to its tip,
     # 0.15 mm short of its seat's bottom
     assert axles["small"].split
-    tip = 60.5 / 2 + c + s.bracket.engagement - 0.15
+    tip = 60.5 / 2 + gap + s.bracket.engagement - 0.15
     assert axles["small"].length == pytest.approx(tip - (60.5 / 2 - 5.0) + 1.0)
 
 

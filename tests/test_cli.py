@@ -46,7 +46,7 @@ def test_build_writes_layout_and_parts(built):
     assert names == ["axle_big.stl", "bearing.stl", "bolt.stl", "boss.stl", "boss_bolt.stl", "boss_spacer.stl",
                      "bracket.stl", "dowel.stl", "hub_plate.stl",
                      "nut.stl", "pin_small.stl", "roller_big.stl", "roller_big_cover.stl", "roller_small.stl",
-                     "roller_small_cover.stl", "spacer_big.stl", "spacer_small.stl"]
+                     "roller_small_cover.stl", "spacer.stl"]
     for f in ("assembly.3mf", "assembly.glb", "assembly.json", "parts.csv", "dxf/bracket.dxf",
               "dxf/hub_plate.dxf", "dxf/roller_big_profile.dxf", "dxf/bracket_drilling.csv",
               "assembly_steps.json", "assembly.md", "assembly_exploded.png"):

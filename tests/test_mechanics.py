@@ -13,7 +13,7 @@ from omniwheel.pipeline import build
 from omniwheel.wheel import compute_layout, load_spec
 from omniwheel.wheel.assembly import Body
 from omniwheel.wheel.layout import design_clearance
-from omniwheel.wheel.rotation import rotation_design
+from omniwheel.wheel.rotation import rotation_design, seat_face_gap
 
 
 def test_the_default_bearing_is_the_625_and_its_seat_keeps_its_wall():
@@ -30,7 +30,9 @@ def test_axial_play_by_hand():
     """The chain, by hand, for the small roller of the default wheel."""
     lay = compute_layout(load_spec())
     r = rotation_design(lay, "small")
-    c = design_clearance(lay)
+    c = seat_face_gap(lay)
+    # the outline's design clearance (0.5231 mm) rounded up to 0.05 mm: the spot-faced seat faces
+    assert c == pytest.approx(0.55) and design_clearance(lay) == pytest.approx(0.5231)
     s = r.spacer.thickness
     # seat faces 2 (30.25 + c) apart; the roller's shoulders 2 (30.25 - 5); two 5 mm bearings; two spacers
     nominal = 2 * (30.25 + c) - 2 * (30.25 - 5) - 2 * 5 - 2 * s
@@ -111,10 +113,10 @@ def test_the_default_ring_closes(default_build):
 
 def test_axle_bending_by_hand(default_build):
     """35 kg robot, a third on each wheel, 2.5 times for kerbs: 286 N on one roller, 143 N on each
-    bearing, 0.523 mm of gap and half the 625's 5 mm from the seat's mouth."""
+    bearing, 0.55 mm of gap and half the 625's 5 mm from the seat's mouth."""
     W = 35 * 9.81 / 3
     F = 2.5 * W
-    arm = design_clearance(default_build.layout) + 2.5
+    arm = seat_face_gap(default_build.layout) + 2.5
     d = default_build.structure.axles["big"].diameter
     sigma = 32 * (F / 2) * arm / (math.pi * d**3)
     tau = 4 / 3 * (F / 2) / (math.pi * d**2 / 4)

@@ -116,7 +116,7 @@ def _turning_bodies(layout: Layout, i: int, kind: str, pose: np.ndarray, by_name
     roller = f"roller_{i:02d}"
     ends = {"a": f"bracket_{i:02d}", "b": f"bracket_{(i - 1) % n:02d}"}
     bearing = by_name.get("bearing")
-    spacer = by_name[f"spacer_{kind}"]
+    spacer = by_name["spacer"]
     placements, bodies = [], []
     pin = by_name.get(f"pin_{kind}")
     right, left = _end_frames(layout, kind)

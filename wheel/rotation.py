@@ -161,7 +161,7 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     big = s.rollers.big
     d = s.axle.diameter
     face = r.length_mm / 2 - (big.cup_depth if kind == "big" else 0.0)
-    gap = design_clearance(layout)
+    gap = seat_face_gap(layout)
     engagement = s.bracket.engagement
     bearing = resolve_bearing(s)
 
@@ -256,6 +256,17 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
         face_gap=gap, seat_mouth=mouth, seat_depth_bracket=engagement, spacer=spacer, axle_length=axle_length,
         pin=pin, axle_diameter=shaft_mean, seat_diameter=seat_mean, fits=tuple(fits), play=play,
         face_clearance=face_clearance, axle_float=axle_float)
+
+
+SEAT_FACE_STEP_MM = 0.05
+
+
+def seat_face_gap(layout: Layout) -> float:
+    """From a roller's end face to its bracket's seat face: the design clearance
+    rounded up to 0.05 mm, a dimension the drawing can state and that does not move
+    with the mesh tolerance (0.55 mm for every tolerance up to 0.013 mm).  The plate's
+    cut edge stays at the design clearance; the seat face is spot-faced back to this."""
+    return math.ceil(design_clearance(layout) / SEAT_FACE_STEP_MM - 1e-9) * SEAT_FACE_STEP_MM
 
 
 def bolt_fit(hole: float) -> Fit:
