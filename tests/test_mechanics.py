@@ -138,3 +138,12 @@ def test_aluminium_brackets_hold_and_abs_ones_break_at_the_finger(default_build)
     # the same plate: the stress is the aluminium one's, the strength ABS's (28 MPa, 7 MPa in fatigue)
     al = default_build.report.check("bracket_finger_fatigue")
     assert fatigue.value < al.value / 5
+
+
+def test_a_bearing_is_named_by_its_number_and_refused_where_it_does_not_fit():
+    from omniwheel import SpecError
+
+    assert load_spec(overrides=["bearings.type=695"]).bearings.type == "695"  # TOML reads 695 as a number
+    with pytest.raises(SpecError) as e:
+        load_spec(overrides=["bearings.type=635"])  # 19 mm across in the small roller's 19.5 mm end
+    assert e.value.key == "bearings.type" and "end face" in str(e.value) and "1 mm of metal" in str(e.value)

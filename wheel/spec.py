@@ -420,6 +420,8 @@ def _coerce(key: str, value: Any, kind: type, bound: Bound | None, choices: tupl
     elif kind is int:
         if isinstance(value, bool) or not isinstance(value, int):
             raise SpecError(key, value, f"must be a whole number ({bound.describe()})" if bound else "must be a whole number")
+    elif kind is str and choices and isinstance(value, int) and not isinstance(value, bool) and str(value) in choices:
+        value = str(value)  # a bearing named by its number: bearings.type=625
     elif not isinstance(value, kind):
         raise SpecError(key, value, f"must be one of {', '.join(choices)}" if choices else f"must be a {kind.__name__}")
     if choices and value not in choices:
