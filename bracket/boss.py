@@ -1,10 +1,10 @@
 """The hub boss: a turned steel flanged sleeve on hub plate a's outer face that
-carries the motor's key.
+carries the motor's key or the shaft's flat.
 
 The two 3 mm hub plates alone give a key 6 mm of bearing: at the floor's
 grip under the dynamic load that is several times what aluminium takes.  The
-boss gives the key the length its pressure needs in steel (DIN 6892's simple
-method: p = 2 T / (d (h - t1) L) against 0.9 of the yield), and hands the
+boss gives the drive the length its pressure needs in steel (DIN 6892's simple
+method for a key, p = 2 T / (d (h - t1) L), against 0.9 of the yield), and hands the
 torque to the plates through four bolts that pass both plates with a spacer
 tube between them, so that the plates are not pulled together where nothing
 holds them apart.
@@ -65,16 +65,21 @@ class BossDesign:
 
 
 def boss_design(hub: HubDesign, torque_nmm: float, safety: float, tolerance: float,
-                bracket_thickness: float) -> BossDesign | None:
-    """The boss for the hub's drive at a design torque (N mm); None when the drive has no key."""
-    if hub.key is None:
-        return None
-    k = hub.key
+                bracket_thickness: float) -> BossDesign:
+    """The boss for the hub's drive at a design torque (N mm): as long as the key's (or
+    the flat's) bearing pressure needs, in the next standard key length (or 5 mm)."""
     d = hub.bore_diameter
     allowed = KEY_PRESSURE_FRACTION * BOSS_YIELD_MPA / safety
-    need = 2 * torque_nmm / (d * (k.height - k.shaft_depth) * allowed)
-    length = float(next((L for L in KEY_LENGTHS if L >= max(need, FLANGE_MM + 5)), KEY_LENGTHS[-1]))
-    sleeve = d + 2 * (k.hub_depth + WALL_OVER_KEYWAY_MM)
+    if hub.key is not None:
+        k = hub.key
+        need = 2 * torque_nmm / (d * (k.height - k.shaft_depth) * allowed)
+        length = float(next((L for L in KEY_LENGTHS if L >= max(need, FLANGE_MM + 5)), KEY_LENGTHS[-1]))
+        over = k.hub_depth
+    else:
+        need = 6 * torque_nmm / (allowed * flat_width(hub) ** 2)
+        length = float(5 * math.ceil(max(need, FLANGE_MM + 5) / 5))
+        over = 0.0
+    sleeve = d + 2 * (over + WALL_OVER_KEYWAY_MM)
     bolt_r = sleeve / 2 + 1.5 * hub.bolt_diameter / 2 + 1.0
     bolt_r = max(bolt_r, d / 2 + 1.5 * hub.bolt_diameter)  # 1.5 hole diameters from the plates' bore
     flange = 2 * (bolt_r + 1.5 * hub.bolt_diameter)
@@ -85,7 +90,17 @@ def boss_design(hub: HubDesign, torque_nmm: float, safety: float, tolerance: flo
                       spacer_outside=hub.bolt_diameter + 3.0, spacer_length=bracket_thickness)
 
 
-def key_pressure(hub: HubDesign, boss: BossDesign, torque_nmm: float) -> float:
-    """The key's bearing pressure on the boss's keyway, MPa."""
-    k = hub.key
-    return 2 * torque_nmm / (hub.bore_diameter * (k.height - k.shaft_depth) * boss.length)
+def flat_width(hub: HubDesign) -> float:
+    """The D-flat's width: the chord the flat cuts off the bore."""
+    r = hub.bore_diameter / 2
+    return 2 * math.sqrt(r * r - (r - hub.flat_depth) ** 2)
+
+
+def drive_pressure(hub: HubDesign, boss: BossDesign, torque_nmm: float) -> float:
+    """The drive's bearing pressure on the boss, MPa: the key's on its keyway
+    (DIN 6892's simple method), or the shaft's flat's, its pressure rising across
+    the flat's width from nothing at the middle (T = p L b^2 / 6)."""
+    if hub.key is not None:
+        k = hub.key
+        return 2 * torque_nmm / (hub.bore_diameter * (k.height - k.shaft_depth) * boss.length)
+    return 6 * torque_nmm / (boss.length * flat_width(hub) ** 2)

@@ -169,8 +169,7 @@ def hub_design(layout: Layout) -> HubDesign:
     from .boss import boss_design  # the boss reads the hub's bore
 
     boss = boss_design(hub, design_torque(layout), s.checks.safety_factor, s.mesh.tolerance, s.bracket.thickness)
-    if boss is not None:
-        hub = replace(hub, key=replace(key, length=boss.length), boss=boss)
+    hub = replace(hub, key=replace(key, length=boss.length) if key is not None else None, boss=boss)
     return replace(hub, windows=_windows(hub, s))
 
 

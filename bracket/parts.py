@@ -84,8 +84,8 @@ def _boss_parts(layout: Layout, hub: HubDesign) -> list[Part]:
     out = []
     for name, solid, title, material, density in (
             ("boss", boss.solid(tol), f"hub boss, turned: D{boss.sleeve_diameter:g} sleeve, D{boss.flange_diameter:g} "
-             f"x {boss.flange:g} flange, {boss.length:g} long, bore D{hub.bore_diameter:g} H7 with the {hub.key.width:g} "
-             f"JS9 keyway", "steel S355", 7.85),
+             f"x {boss.flange:g} flange, {boss.length:g} long, bore D{hub.bore_diameter:g} H7 with "
+             + (f"the {hub.key.width:g} JS9 keyway" if hub.key else f"a {hub.flat_depth:g} mm flat"), "steel S355", 7.85),
             ("boss_bolt", bolt.bolt_solid(tol), f"socket head cap screw {bolt.bolt_designation}, boss to both plates",
              "steel 8.8", 7.85),
             ("boss_spacer", boss.spacer_solid(tol), f"spacer tube D{boss.bolt_diameter:g} x D{boss.spacer_outside:g} x "
@@ -103,7 +103,7 @@ def _fastener_parts(layout: Layout) -> list[Part]:
     f = fasteners(s)
     tol = s.mesh.tolerance
     n = len(layout.junctions)
-    boss_bolts = 4 if layout.spec.hub.drive == "key" else 0
+    boss_bolts = 4  # the boss's, which have nuts too
     out = []
     for name, solid, title, material in (
             ("bolt", f.bolt_solid(tol), f"socket head cap screw {f.bolt_designation}, clamps a bracket base",

@@ -20,7 +20,7 @@ nominal (no notch factors): the safety factor asked for holds the notches.
 - bracket base fasteners (dowel and bolt, double shear) carrying the roller's
   load and its moment about the base;
 - hub plates at the fasteners: hole bearing pressure and tear-out to the rim;
-- the key in the two hub plates: bearing pressure at the traction torque.
+- the drive (a key, or a D-flat) in the boss: bearing pressure at the design torque.
 """
 
 from __future__ import annotations
@@ -132,16 +132,18 @@ def strength_checks(layout: Layout, structure: StructureDesign) -> list[Check]:
                                 f"{n} spokes {width:g} x {t:g} mm, {length:.1f} mm long: {sigma:.0f} MPa carrying "
                                 f"the design torque in one plate (bending, both ends held) and half the wheel's "
                                 f"load along one spoke"))
-    if hub.key is not None and hub.boss is not None:
-        from ..bracket.boss import BOSS_YIELD_MPA, KEY_PRESSURE_FRACTION, key_pressure
+    if hub.boss is not None:
+        from ..bracket.boss import BOSS_YIELD_MPA, KEY_PRESSURE_FRACTION, drive_pressure
         from ..bracket.hub import design_torque
 
         torque = design_torque(layout)
-        p_key = key_pressure(hub, hub.boss, torque)
-        checks.append(_at_least("key_pressure", KEY_PRESSURE_FRACTION * BOSS_YIELD_MPA / p_key, "", need,
-                                f"{hub.key.designation} bearing on the boss's keyway: {p_key:.0f} MPa at "
-                                f"{torque / 1000:.1f} N m (the floor's grip under the dynamic load) over "
-                                f"{hub.boss.length:g} mm; allowed {KEY_PRESSURE_FRACTION:g} x the S355 boss's yield"))
+        p = drive_pressure(hub, hub.boss, torque)
+        what = f"{hub.key.designation} bearing on the boss's keyway" if hub.key else \
+            f"the shaft's {hub.flat_depth:g} mm flat on the boss's bore"
+        checks.append(_at_least("drive_pressure", KEY_PRESSURE_FRACTION * BOSS_YIELD_MPA / p, "", need,
+                                f"{what}: {p:.0f} MPa at {torque / 1000:.1f} N m (the floor's grip under the dynamic "
+                                f"load) over {hub.boss.length:g} mm; allowed {KEY_PRESSURE_FRACTION:g} x the S355 "
+                                f"boss's yield"))
     return checks
 
 

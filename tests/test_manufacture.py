@@ -75,8 +75,8 @@ def test_the_hub_plate_is_its_disc_less_its_holes_and_its_driven_bore(drive):
     else:  # a 1 mm flat: the circle less its cap
         y = r - hub.flat_depth
         bore = math.pi * r * r - (r * r * math.acos(y / r) - y * math.sqrt(r * r - y * y))
-    # per bracket base a 4 mm dowel hole and a 4.5 mm bolt hole; for the key, the boss's 4 bolts
-    bolts = 4 if drive == "key" else 0
+    # per bracket base a 4 mm dowel hole and a 4.5 mm bolt hole; the boss's 4 bolts
+    bolts = 4
     area = math.pi * hub.plate_radius**2 - 14 * math.pi * (2.0**2 + 2.25**2) - bolts * math.pi * 2.25**2 - bore
     mesh = to_trimesh(hub_plate_solid(hub, 0.001))
     # the mesh's circles are inscribed polygons within the tolerance: a little more plate, never less

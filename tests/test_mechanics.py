@@ -128,7 +128,7 @@ def test_axle_bending_by_hand(default_build):
 
 
 def test_aluminium_brackets_hold_and_abs_ones_break_at_the_finger(default_build):
-    for name in ("bracket_finger_static", "bracket_finger_fatigue", "key_pressure", "hub_spokes",
+    for name in ("bracket_finger_static", "bracket_finger_fatigue", "drive_pressure", "hub_spokes",
                  "base_fastener_shear", "hub_plate_at_bolts"):
         assert default_build.report.check(name).passed, default_build.report.check(name)
     abs_ = build(load_spec(overrides=["materials.bracket=abs", "mesh.tolerance=0.02", "tolerances.samples=200",
@@ -147,3 +147,19 @@ def test_a_bearing_is_named_by_its_number_and_refused_where_it_does_not_fit():
     with pytest.raises(SpecError) as e:
         load_spec(overrides=["bearings.type=635"])  # 19 mm across in the small roller's 19.5 mm end
     assert e.value.key == "bearings.type" and "end face" in str(e.value) and "1 mm of metal" in str(e.value)
+
+
+def test_a_d_flat_gets_a_boss_as_long_as_its_flat_needs():
+    from omniwheel.bracket.boss import drive_pressure
+    from omniwheel.bracket.hub import design_torque, hub_design
+
+    lay = compute_layout(load_spec(overrides=["hub.drive=flat"]))
+    hub = hub_design(lay)
+    # a 1 mm flat on a 12 mm shaft is a chord 2 sqrt(6^2 - 5^2) = 6.633 mm wide; its pressure rises from the
+    # middle: T = p L b^2 / 6, so at 0.9 x 355 MPa / 1.5 it needs L = 6 T / (p b^2), the next 5 mm up
+    T = 1.0 * 2.5 * 35 * 9.81 / 3 * 150.0
+    assert design_torque(lay) == pytest.approx(T)
+    b = 2 * math.sqrt(36 - 25)
+    need = 6 * T / (0.9 * 355 / 1.5 * b * b)
+    assert hub.key is None and hub.boss.length == 5 * math.ceil(need / 5)
+    assert drive_pressure(hub, hub.boss, T) == pytest.approx(6 * T / (hub.boss.length * b * b))
