@@ -14,6 +14,7 @@ with a 4 x 4 key), or a D-flat on the shaft met by a flat in the bore.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
@@ -24,6 +25,7 @@ import numpy as np
 from ..errors import DesignError
 from ..meshing import chord_step, circle_segments
 from ..wheel.layout import Layout
+from ..wheel.loads import design_torque
 from .outline import least_feature
 
 if TYPE_CHECKING:
@@ -134,6 +136,7 @@ class HubDesign:
         return self.hole_circles() + boss
 
 
+@functools.lru_cache(maxsize=16)  # read by the brackets, the parts and the assembly: made once
 def hub_design(layout: Layout) -> HubDesign:
     s = layout.spec
     half = s.bracket.thickness / 2
@@ -200,13 +203,6 @@ def window_outline(hub: HubDesign, tolerance: float) -> m3.CrossSection | None:
     r = min(3.0, (outer - inner) / 4)
     return windows.offset(-r, m3.JoinType.Round, circular_segments=circle_segments(r, tolerance)).offset(
         r, m3.JoinType.Round, circular_segments=circle_segments(r, tolerance))
-
-
-def design_torque(layout: Layout) -> float:
-    """The torque the drive must carry, N mm: the floor's grip (sim.friction) under the
-    wheel's dynamic load (checks.dynamic_factor times its share of the robot's weight)."""
-    s = layout.spec
-    return s.sim.friction * s.checks.dynamic_factor * s.base.robot_mass * 9.81 / 3 * layout.running_radius_mm
 
 
 def hub_outline(hub: HubDesign, tolerance: float) -> m3.CrossSection:

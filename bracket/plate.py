@@ -27,6 +27,7 @@ from ..meshing import circle_segments
 from ..rollers.solids import RollerSolids
 from .outline import least_feature, least_web
 from .strength import finger_stress
+from ..wheel.loads import wheel_loads
 from ..wheel.materials import ALUMINIUM_6082_T6
 from ..wheel.rotation import rotation_design, seat_face_gap
 from ..wheel.layout import BLOCKED_SIMPLIFY_MM, MERGE_MM, OUTLINE_SIMPLIFY_MM, Junction, Layout, design_clearance
@@ -215,7 +216,7 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerSolids], junction: i
     # then on until the plate, as a cantilever from each seat to its base, is strong enough in
     # aluminium (the material it is drawn for; the strength checks measure the spec's material)
     allowed = _allowed_finger_stress(layout)
-    W, mu = s.base.robot_mass * 9.81 / 3, s.sim.friction
+    W, _, mu = wheel_loads(s)
     for _ in range(MAX_NECK_STEPS):
         sigma, _, _ = finger_stress(layout, plate, seats, j, hub, s.bracket.thickness, W, mu, step=STRENGTH_GRID_MM)
         if sigma <= allowed:

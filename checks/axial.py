@@ -11,17 +11,19 @@ than the rollers do).
 
 from __future__ import annotations
 
-import numpy as np
+from dataclasses import replace
 
 from ..bracket.parts import StructureDesign
 from ..wheel.assembly import Assembly, Body
+from .interference import Measurer
 from .report import Check, _at_least
 
 
 NEIGHBOUR_RESOLUTION = 0.005  # mm: how close the bound comes to the least distance measured
 
 
-def axial_checks(structure: StructureDesign, assembly: Assembly) -> list[Check]:
+def axial_checks(structure: StructureDesign, assembly: Assembly, measurer: Measurer | None = None) -> list[Check]:
+    """The chains' checks; `measurer` (the interference check's) lends its BVHs."""
     rot = {k: a.rotation for k, a in structure.axles.items()}
     checks = []
     for kind in ("big", "small"):
@@ -34,7 +36,7 @@ def axial_checks(structure: StructureDesign, assembly: Assembly) -> list[Check]:
                             f"least gap from a roller's end face to a bracket face, the roller pushed over, "
                             f"worst case ({least_face[1]} roller); nominal "
                             f"{rot[least_face[1]].face_clearance.nominal:.3f} mm"))
-    near = _neighbour_clearance(assembly, {k: max(rot[k].play.most, 0.0) / 2 for k in rot})
+    near = _neighbour_clearance(assembly, {k: max(rot[k].play.most, 0.0) / 2 for k in rot}, measurer or Measurer())
     if near is not None:
         value, pair, nominal = near
         checks.append(_at_least("roller_neighbour_clearance", value, "mm", 0.0,
@@ -53,37 +55,27 @@ def axial_checks(structure: StructureDesign, assembly: Assembly) -> list[Check]:
     return checks
 
 
-def _neighbour_clearance(assembly: Assembly, half_float: dict[str, float]) -> tuple[float, str, float] | None:
+def _neighbour_clearance(assembly: Assembly, half_float: dict[str, float],
+                         measurer: Measurer) -> tuple[float, str, float] | None:
     """(least distance, pair, distance with both centred) over both neighbours of
-    one small roller, each roller shifted anywhere within its float: measured on a
-    grid of shifts, less the grid's spacing in both shifts together."""
-    import fcl
-
+    one small roller, each roller shifted anywhere within its float along its axis:
+    a lower bound by branch and bound over the box of the two shifts."""
     rollers = [b for b in assembly.bodies if b.kind == "roller"]
     if len(rollers) < 3:
         return None
     kinds = {r.index: r.kind for r in assembly.layout.rollers}
 
-    models: dict[int, fcl.BVHModel] = {}
-
-    def obj(body: Body, shift: float) -> fcl.CollisionObject:
-        if id(body.mesh) not in models:
-            model = fcl.BVHModel()
-            model.beginModel(len(body.mesh.vertices), len(body.mesh.faces))
-            model.addSubModel(np.asarray(body.mesh.vertices, dtype=float),
-                              np.asarray(body.mesh.faces, dtype=np.int32))
-            model.endModel()
-            models[id(body.mesh)] = model
+    def shifted(body: Body, shift: float) -> Body:
         pose = body.pose.copy()
         pose[:3, 3] += shift * pose[:3, 2]  # along the roller's own axis
-        return fcl.CollisionObject(models[id(body.mesh)], fcl.Transform(pose[:3, :3], pose[:3, 3]))
+        return replace(body, pose=pose)
 
     worst = None
     for a, b in ((rollers[0], rollers[1]), (rollers[1], rollers[2])):
         fa, fb = half_float[kinds[int(a.name[-2:])]], half_float[kinds[int(b.name[-2:])]]
 
         def at(x: float, y: float) -> float:
-            return float(fcl.distance(obj(a, x), obj(b, y), fcl.DistanceRequest(), fcl.DistanceResult()))
+            return measurer.distance(shifted(a, x), shifted(b, y))[0]
 
         centred = at(0.0, 0.0)
         value = _least_over_box(at, fa, fb, centred)

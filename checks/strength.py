@@ -31,23 +31,14 @@ import math
 from ..bracket.parts import StructureDesign
 from ..bracket.strength import finger_stress
 from ..wheel.layout import Layout
+from ..wheel.loads import design_torque, wheel_loads
 from ..wheel.materials import ALUMINIUM_6082_T6, BRACKET_MATERIALS, STAINLESS_1_4305, STEEL_8_8
 from .report import Check, _at_least, _info
-
-G = 9.81
-
-
-def loads(layout: Layout) -> tuple[float, float, float]:
-    """(W, F, mu): the wheel's static share, its dynamic load, N; friction."""
-    s = layout.spec
-    W = s.base.robot_mass * G / 3
-    return W, s.checks.dynamic_factor * W, s.sim.friction
-
 
 def strength_checks(layout: Layout, structure: StructureDesign) -> list[Check]:
     s = layout.spec
     need = s.checks.safety_factor
-    W, F, mu = loads(layout)
+    W, F, mu = wheel_loads(s)
     checks = []
 
     # axles and pins: a cantilever from the seat's mouth, the bearing's load at its middle
@@ -122,8 +113,6 @@ def strength_checks(layout: Layout, structure: StructureDesign) -> list[Check]:
                             f"{tear:.1f} MPa ({edge:.2f} mm edge distance)"))
 
     if hub.windows is not None:
-        from ..bracket.hub import design_torque
-
         inner, outer, n, width = hub.windows
         length, mid = outer - inner, (inner + outer) / 2
         force = design_torque(layout) / (n * mid)  # each spoke's share of the torque, all in one plate
@@ -134,7 +123,6 @@ def strength_checks(layout: Layout, structure: StructureDesign) -> list[Check]:
                                 f"load along one spoke"))
     if hub.boss is not None:
         from ..bracket.boss import BOSS_YIELD_MPA, KEY_PRESSURE_FRACTION, drive_pressure
-        from ..bracket.hub import design_torque
 
         torque = design_torque(layout)
         p = drive_pressure(hub, hub.boss, torque)

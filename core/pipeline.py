@@ -105,7 +105,7 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True) -> 
             say("running clearance on the exact geometry")
             exact = exact_clearance(layout, rollers, structure)
             say("manufacturability, axial play, strength")
-            extra = (manufacturability_checks(layout, structure, rollers) + axial_checks(structure, assembly)
+            extra = (manufacturability_checks(layout, structure, rollers) + axial_checks(structure, assembly, measurer)
                      + strength_checks(layout, structure))
         assert_sound_parts(assembly)
         say(f"contact trace at {spec.checks.trace_step_deg:g} deg, vibration, "

@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Callable, TYPE_CHECKING
 
 from ..checks.integrity import assert_sound_file
+from ..checks.report import PAPER_MASS_KG
 from ..errors import OutputError
 from ..interrupts import checkpoint
 from ..outdir import Entry, OutputFolder
@@ -62,7 +63,7 @@ def assembly_json(result: "BuildResult") -> str:
     return json.dumps(doc, indent=1) + "\n"
 
 
-PAPER_WHEEL_MASS_KG = 2.6
+PAPER_WHEEL_MASS_KG = PAPER_MASS_KG
 
 
 def rotation_dict(r) -> dict:

@@ -109,6 +109,13 @@ def _shrunk(mesh: trimesh.Trimesh, by: float) -> trimesh.Trimesh:
     return probe
 
 
+def _probe(probes: dict[str, trimesh.Trimesh], part: Part) -> trimesh.Trimesh:
+    """A part's shrunk stand-in, made once per part."""
+    if part.name not in probes:
+        probes[part.name] = _shrunk(part.mesh, FIT_PROBE_MM)
+    return probes[part.name]
+
+
 def _turning_bodies(layout: Layout, i: int, kind: str, pose: np.ndarray, by_name: dict[str, Part],
                     probes: dict[str, trimesh.Trimesh], n: int) -> tuple[list[Placement], list[Body]]:
     """Roller i's bearings, spacers and axle (or pins), placed and joined: each end
@@ -128,7 +135,7 @@ def _turning_bodies(layout: Layout, i: int, kind: str, pose: np.ndarray, by_name
         holders = {"a": name, "b": name}
         axle_fits = set(ends.values()) | ({roller} if bearing is None else set())
         bodies.append(Body(name, "axle", False, axle.mesh, pose, frozenset(axle_fits),
-                           probe=probes.setdefault(axle.name, _shrunk(axle.mesh, FIT_PROBE_MM))))
+                           probe=_probe(probes, axle)))
     for end, frame in (("a", right), ("b", left)):
         at = pose @ frame
         if pin is not None:
@@ -138,7 +145,7 @@ def _turning_bodies(layout: Layout, i: int, kind: str, pose: np.ndarray, by_name
             holders[end] = name
             bodies.append(Body(name, "pin", False, pin.mesh, pin_pose,
                                frozenset({ends[end]} | ({roller} if bearing is None else set())),
-                               probe=probes.setdefault(pin.name, _shrunk(pin.mesh, FIT_PROBE_MM))))
+                               probe=_probe(probes, pin)))
         sname = f"spacer_{i:02d}_{end}"
         placements.append(Placement(sname, spacer, at, sname))
         if bearing is not None:

@@ -29,6 +29,7 @@ Roller-local coordinates: x along the axis from the roller's middle, as in
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -155,6 +156,7 @@ def _mean(limits: tuple[float, float]) -> float:
     return (limits[0] + limits[1]) / 2
 
 
+@functools.lru_cache(maxsize=16)  # read by the rollers, the brackets, the axles and the assembly: made once
 def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     s = layout.spec
     r = layout.roller(kind)
