@@ -43,10 +43,18 @@ class AxleDesign:
         rad = self.diameter / 2
         if r.pin is None:
             return m3.Manifold.cylinder(self.length, rad, rad, self.segments, center=True)
+        return revolve(np.array(self.profile()), self.segments)
+
+    def profile(self) -> list[tuple[float, float]]:
+        """The (x, r) half-section `solid` is revolved from (x along its axis, in its frame)."""
+        r = self.rotation
+        rad = self.diameter / 2
+        if r.pin is None:
+            h = self.length / 2
+            return [(-h, 0.0), (-h, rad), (h, rad), (h, 0.0)]
         p = r.pin
-        outline = np.array([(0.0, 0.0), (0.0, p.collar_diameter / 2), (p.collar_length, p.collar_diameter / 2),
-                            (p.collar_length, rad), (p.length, rad), (p.length, 0.0)])
-        return revolve(outline, self.segments)
+        return [(0.0, 0.0), (0.0, p.collar_diameter / 2), (p.collar_length, p.collar_diameter / 2),
+                (p.collar_length, rad), (p.length, rad), (p.length, 0.0)]
 
     def pin_placements(self) -> tuple[tuple[float, int], ...]:
         """(roller-local z of the pin's frame origin, +1 or -1 along the roller's axis) of both pins."""

@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING
 import manifold3d as m3
 import numpy as np
 
+from ..arcs import Contour, bulge, contour_area, sample
 from ..errors import DesignError
 from ..meshing import chord_step, circle_segments
 from ..wheel.layout import Layout
@@ -187,22 +188,85 @@ def _windows(hub: HubDesign, s) -> tuple[float, float, int, float] | None:
     outer = hub.plate_radius - s.bracket.base_length - web
     if outer - inner < 2 * web:
         return None  # no room worth cutting
-    return (inner, outer, s.hub.spokes, s.hub.spoke_width)
+    windows = (inner, outer, s.hub.spokes, s.hub.spoke_width)
+    y = s.hub.spoke_width / 2 + window_corner(windows)
+    if inner + window_corner(windows) <= y or math.atan2(y, math.sqrt((inner + window_corner(windows)) ** 2 - y * y)) \
+            >= math.pi / s.hub.spokes - 1e-3:
+        return None  # the spokes leave no room between them at the inner circle
+    return windows
+
+
+WINDOW_CORNER_MM = 3.0  # the largest radius a window's corners are rounded to
+
+
+def window_contours(hub: HubDesign) -> tuple[Contour, ...]:
+    """The lightening windows as they are cut, exactly: between two spokes, the
+    annulus' outer and inner arcs and the spokes' straight sides, each of the
+    four corners rounded by an arc tangent to both (radius `window_corner`)."""
+    if hub.windows is None:
+        return ()
+    inner, outer, n, width = hub.windows
+    r = window_corner(hub.windows)
+    y = width / 2 + r  # the corner arcs' centres lie this far from a spoke's centre line
+    x_in, x_out = math.sqrt((inner + r) ** 2 - y * y), math.sqrt((outer - r) ** 2 - y * y)
+    out = []
+    for k in range(n):
+        a = 2 * math.pi * k / n + math.pi / n  # the spoke on the window's clockwise side
+        b = a + 2 * math.pi / n
+
+        def at(angle, px, py):
+            c, s_ = math.cos(angle), math.sin(angle)
+            return (c * px - s_ * py, s_ * px + c * py)
+
+        c1, c2 = at(a, x_in, y), at(a, x_out, y)  # corners on spoke a's side: at the inner and outer arcs
+        c3, c4 = at(b, x_out, -y), at(b, x_in, -y)
+        t1a, t2a = at(a, x_in, width / 2), at(a, x_out, width / 2)  # where the corners meet spoke a's side
+        t3b, t4b = at(b, x_out, -width / 2), at(b, x_in, -width / 2)
+
+        def radial(c, radius):
+            d = math.hypot(*c)
+            return (c[0] * radius / d, c[1] * radius / d)
+
+        t2o, t3o = radial(c2, outer), radial(c3, outer)
+        t4i, t1i = radial(c4, inner), radial(c1, inner)
+        out.append([(*t1a, 0.0), (*t2a, bulge(c2, t2a, t2o, True)), (*t2o, bulge((0, 0), t2o, t3o, True)),
+                    (*t3o, bulge(c3, t3o, t3b, True)), (*t3b, 0.0), (*t4b, bulge(c4, t4b, t4i, True)),
+                    (*t4i, bulge((0, 0), t4i, t1i, False)), (*t1i, bulge(c1, t1i, t1a, True))])
+    return tuple(out)
+
+
+def window_corner(windows: tuple[float, float, int, float]) -> float:
+    inner, outer, _, _ = windows
+    return min(WINDOW_CORNER_MM, (outer - inner) / 4)
 
 
 def window_outline(hub: HubDesign, tolerance: float) -> m3.CrossSection | None:
-    """The lightening windows: the annulus less the spokes, corners rounded by a web's radius."""
-    if hub.windows is None:
+    """The lightening windows as the plate's mesh has them: their exact contours in chords within tolerance."""
+    loops = window_contours(hub)
+    if not loops:
         return None
-    inner, outer, n, width = hub.windows
-    segs = circle_segments(outer, tolerance)
-    ring = m3.CrossSection.circle(outer, segs) - m3.CrossSection.circle(inner, circle_segments(inner, tolerance))
-    spokes = [m3.CrossSection.square([outer + 2, width], center=True).translate((outer / 2 + 1, 0.0)).rotate(
-        360.0 * k / n + 180.0 / n) for k in range(n)]
-    windows = ring - m3.CrossSection.batch_boolean(spokes, m3.OpType.Add)
-    r = min(3.0, (outer - inner) / 4)
-    return windows.offset(-r, m3.JoinType.Round, circular_segments=circle_segments(r, tolerance)).offset(
-        r, m3.JoinType.Round, circular_segments=circle_segments(r, tolerance))
+    return m3.CrossSection([sample(c, tolerance) for c in loops], m3.FillRule.EvenOdd)
+
+
+def bore_contour(hub: HubDesign) -> Contour:
+    """The keyed (or flat) bore as it is cut: one true arc round the bottom, straight sides."""
+    r = hub.bore_diameter / 2
+    a0, a1, straight = hub.bore_arc()
+    start, end = (r * math.cos(a0), r * math.sin(a0)), (r * math.cos(a1), r * math.sin(a1))
+    return [(start[0], start[1], math.tan((a1 - a0) / 4)), (end[0], end[1], 0.0)] + [(x, y, 0.0) for x, y in straight]
+
+
+def hub_contours(hub: HubDesign) -> tuple[Contour, ...]:
+    """The plate's inner loops as they are cut, lines and true arcs: the bore and
+    each lightening window.  The rim and the round holes are true circles (`all_holes`)."""
+    return (bore_contour(hub), *window_contours(hub))
+
+
+def hub_plate_volume(hub: HubDesign) -> float:
+    """The plate's exact volume: the disc less its bore, windows and round holes."""
+    windows = sum(abs(contour_area(c)) for c in window_contours(hub))
+    holes = sum(math.pi * (d / 2) ** 2 for _, _, d in hub.all_holes())
+    return hub.plate_thickness * (math.pi * hub.plate_radius**2 - hub.bore_area() - windows - holes)
 
 
 def hub_outline(hub: HubDesign, tolerance: float) -> m3.CrossSection:

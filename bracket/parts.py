@@ -15,7 +15,7 @@ from ..wheel.layout import Layout
 from .axles import AxleDesign, axle_design
 from .fasteners import fasteners
 from ..wheel.materials import BRACKET_MATERIALS
-from .hub import HubDesign, hub_design, hub_plate_solid
+from .hub import HubDesign, hub_contours, hub_design, hub_plate_solid, hub_plate_volume
 from .plate import TURN_OVER, BracketDesign, bracket_solid, design_bracket
 
 if TYPE_CHECKING:
@@ -62,8 +62,8 @@ def structure_parts(layout: Layout, design: StructureDesign) -> list[Part]:
              title=(f"hub side plate, laser cut, D{design.hub.bore_diameter:g} bore with a {design.hub.key.width:g} JS9 "
                     f"keyway {design.hub.key.hub_depth:g} deep (DIN 6885)" if design.hub.key else
                     f"hub side plate, laser cut, D{design.hub.bore_diameter:g} bore with a "
-                    f"{design.hub.flat_depth:g} mm flat"), material="aluminium 6082", density_g_cm3=al, quantity=2,
-             mesh=hub, exact_volume_mm3=float(hub.volume),
+                    f"{design.hub.flat_depth:g} mm flat"), material="aluminium 6082-T6", density_g_cm3=al, quantity=2,
+             mesh=hub, exact_volume_mm3=hub_plate_volume(design.hub),
              stock=f"{s.hub.plate_thickness:g} mm aluminium plate, blank "
                    f"{math.ceil(2 * design.hub.plate_radius + 4)} x {math.ceil(2 * design.hub.plate_radius + 4)} mm"),
     ]
@@ -169,15 +169,17 @@ def structure_prisms(layout: Layout, design: StructureDesign) -> dict[str, Prism
     from ..rollers.clearance import Prism
 
     t = layout.spec.bracket.thickness
-    polygons = tuple(np.asarray(p, dtype=float) for p in design.bracket.outline.to_polygons())
+    b = design.bracket
+    contours = tuple(np.array(c) for c in b.contours)
+    holes = tuple((x, y, d / 2) for (x, y), d in zip(b.bolt_holes, b.hole_diameters))
     out = {}
     for j in layout.junctions:
         pose = j.pose() if j.hand > 0 else j.pose() @ TURN_OVER
-        out[f"bracket_{j.index:02d}"] = Prism(polygons, (), pose, (-t / 2, t / 2))
+        out[f"bracket_{j.index:02d}"] = Prism(contours, holes, pose, (-t / 2, t / 2))
     hub = design.hub
     circles = ((0.0, 0.0, hub.plate_radius), *((x, y, d / 2) for x, y, d in hub.all_holes()))
-    bore = (hub.bore_outline(layout.spec.mesh.tolerance),)  # far from every roller: its chords cannot matter
+    loops = tuple(np.array(c) for c in hub_contours(hub))
     pt = hub.plate_thickness
-    out["hub_plate_a"] = Prism(bore, circles, np.eye(4), (t / 2, t / 2 + pt))
-    out["hub_plate_b"] = Prism(bore, circles, np.eye(4), (-t / 2 - pt, -t / 2))
+    out["hub_plate_a"] = Prism(loops, circles, np.eye(4), (t / 2, t / 2 + pt))
+    out["hub_plate_b"] = Prism(loops, circles, np.eye(4), (-t / 2 - pt, -t / 2))
     return out

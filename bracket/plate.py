@@ -23,6 +23,7 @@ import manifold3d as m3
 import numpy as np
 
 from ..errors import DesignError
+from ..arcs import Contour, fit_arcs, sample
 from ..meshing import circle_segments
 from ..rollers.solids import RollerSolids
 from .outline import least_feature, least_web
@@ -30,7 +31,8 @@ from .strength import finger_stress
 from ..wheel.loads import wheel_loads
 from ..wheel.materials import ALUMINIUM_6082_T6
 from ..wheel.rotation import rotation_design, seat_face_gap
-from ..wheel.layout import BLOCKED_SIMPLIFY_MM, MERGE_MM, OUTLINE_SIMPLIFY_MM, Junction, Layout, design_clearance
+from ..wheel.layout import (ARC_VERTEX_MM, BLOCKED_SIMPLIFY_MM, arc_chord, MERGE_MM, OUTLINE_SIMPLIFY_MM, Junction, Layout,
+                            design_clearance)
 
 TURN_OVER = np.diag([1.0, -1.0, -1.0, 1.0])  # 180 deg about the junction's x axis
 ENVELOPE_MARGINS = (0.0, 3.0, 6.0, 9.0, 12.0, 16.0, 20.0)  # mm
@@ -63,6 +65,7 @@ class Seat:
 class BracketDesign:
     junction: Junction
     plate: m3.CrossSection  # the plate's outline before the bolt holes, junction frame
+    contours: tuple[Contour, ...]  # that outline as it is cut: lines and true arcs (its polygon is inscribed in them)
     outline: m3.CrossSection  # with its bolt holes
     seats: tuple[Seat, ...]
     bolt_holes: tuple[tuple[float, float], ...]  # centres of the base's holes (junction frame): dowel, bolt
@@ -80,7 +83,6 @@ class BracketDesign:
 
 
 LEAST_SEGMENT_MM = 0.1  # no outline segment shorter than this
-OPENING_SEGMENTS = 64  # round corners of the sliver removal: chords of 0.2 mm on a 2 mm radius
 
 
 def _to_junction(layout: Layout, j: Junction) -> np.ndarray:
@@ -173,13 +175,15 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerSolids], junction: i
     pads = [_seat_rectangle(seat, s.bracket.wall) for seat in seats]
 
     def trial(margin: float):
-        envelope = hull.offset(margin, m3.JoinType.Round, circular_segments=64) if margin else hull
+        # round offsets in chords within the mesh tolerance, so that the cut outline's arcs restore them
+        envelope = hull.offset(margin, m3.JoinType.Round,
+                               circular_segments=circle_segments(margin, arc_chord(s.mesh.tolerance))) if margin else hull
         free = (envelope - blocked) ^ rim
         pieces = [p for p in free.decompose() if _contains(p, base_centre)]
         if not pieces:
             raise DesignError("bracket base", f"the rollers leave no room for the {s.bracket.base_width:g} mm base "
                               f"at radius {r_in:.1f}-{r_out:.1f} mm")
-        plate = _open(pieces[0], need / 2, base_centre, pads)
+        plate = _open(pieces[0], need / 2, base_centre, pads, arc_chord(s.mesh.tolerance))
         outside = [(hole - plate).area() for hole in holes] if plate is not None else [h.area() for h in holes]
         return plate, outside, all(o <= 1e-6 * hole.area() for o, hole in zip(outside, holes))
 
@@ -234,6 +238,10 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerSolids], junction: i
     # files (STL, 3MF) would fold together: drop what deviates less than 0.1 um,
     # then every segment too short for a cutting machine's controller
     plate = _without_short_segments(plate.simplify(OUTLINE_SIMPLIFY_MM), LEAST_SEGMENT_MM)
+    # cut as lines and true arcs; the plate that is meshed and measured is inscribed in them
+    contours = tuple(fit_arcs(np.asarray(p, dtype=float), ARC_VERTEX_MM, arc_chord(s.mesh.tolerance))
+                     for p in plate.to_polygons())
+    plate = m3.CrossSection([sample(c, s.mesh.tolerance) for c in contours], m3.FillRule.EvenOdd)
     walls = {seat.kind: _seat_wall(plate, seat) for seat in seats}
     walls["plate faces"] = (s.bracket.thickness - s.axle.diameter) / 2
     for name, wall in walls.items():
@@ -251,7 +259,7 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerSolids], junction: i
          for p, d in zip(bolts, hub.hole_diameters)], m3.OpType.Add)
     outline = plate - bolt_holes
     label_at = w + (r_in + 1.7) * u
-    return BracketDesign(junction=j, plate=plate, outline=outline,
+    return BracketDesign(junction=j, plate=plate, outline=outline, contours=contours,
                          label_at=(float(label_at[0]), float(label_at[1])),
                          label_angle_deg=math.degrees(math.atan2(v[1], v[0])), seats=seats, bolt_holes=bolts,
                          hole_diameters=hub.hole_diameters, bolt_diameter=s.hub.bolt_diameter,
@@ -287,12 +295,13 @@ def bracket_solid(design: BracketDesign) -> m3.Manifold:
 
 
 def _open(plate: m3.CrossSection, radius: float, keep: np.ndarray,
-          pads: list[m3.CrossSection]) -> m3.CrossSection | None:
+          pads: list[m3.CrossSection], tolerance: float) -> m3.CrossSection | None:
     """The plate less every web narrower than 2 radius (a morphological opening),
     never larger than it was, the metal round each seat (`pads`) kept whole so
     that its face stays flat; the piece that holds `keep` (the base), or None."""
-    opened = plate.offset(-radius, m3.JoinType.Round, circular_segments=OPENING_SEGMENTS).offset(
-        radius, m3.JoinType.Round, circular_segments=OPENING_SEGMENTS)
+    segments = circle_segments(radius, tolerance)
+    opened = plate.offset(-radius, m3.JoinType.Round, circular_segments=segments).offset(
+        radius, m3.JoinType.Round, circular_segments=segments)
     opened = (opened + m3.CrossSection.batch_boolean(pads, m3.OpType.Add)) ^ plate
     pieces = [p for p in opened.decompose() if _contains(p, keep)]
     return pieces[0] if pieces else None

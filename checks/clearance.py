@@ -90,10 +90,10 @@ def _near_loops(prism: Prism, centre: np.ndarray, radius: float) -> tuple[Prism,
         return float(np.hypot(np.linalg.norm(d2), dz)) - radius
 
     polys, circles, far = [], [], np.inf
-    for p in prism.polygons:
+    for loop, p in zip(prism.loops, prism.polygons):
         g = gap(p)
         if g <= LOOP_REACH_MM:
-            polys.append(p)
+            polys.append(loop)
         else:
             far = min(far, g)
     for cx, cy, rr in prism.circles:
@@ -112,7 +112,7 @@ def _relative(to_roller: np.ndarray, prism: Prism) -> bytes:
     def place(xy: np.ndarray) -> np.ndarray:
         return np.column_stack([xy, np.zeros(len(xy)), np.ones(len(xy))]) @ to_roller.T
 
-    parts = [np.round(place(p)[:, :3], 6) + 0.0 for p in prism.polygons]
+    parts = [np.round(np.column_stack([place(p[:, :2])[:, :3], p[:, 2]]), 6) + 0.0 for p in prism.loops]
     if prism.circles:
         c = np.array(prism.circles)
         centres = np.round(place(c[:, :2])[:, :3], 6) + 0.0

@@ -13,10 +13,10 @@ from __future__ import annotations
 
 import math
 
-import manifold3d as m3
 import numpy as np
 
-from ..bracket.hub import EDGE_DISTANCE
+from ..arcs import edge_lengths
+from ..bracket.hub import EDGE_DISTANCE, hub_contours
 from ..bracket.outline import least_feature, least_slot, least_web
 from ..bracket.parts import StructureDesign
 from ..bracket.plate import LEAST_SEGMENT_MM
@@ -40,8 +40,9 @@ def manufacturability_checks(layout: Layout, structure: StructureDesign,
                   "narrowest opening between two parts of the outline, across the outside"),
         _at_least("bolt_edge_distance", bolt_edge_ratio(structure), "d", EDGE_DISTANCE,
                   "least distance from a bolt hole's centre to an edge of the bracket or hub plate, in hole diameters"),
-        _at_least("laser_least_segment", least_segment(b.plate), "mm", LEAST_SEGMENT_MM,
-                  "shortest straight segment of the bracket's cut outline (holes are true circles)"),
+        _at_least("laser_least_segment", least_segment(structure), "mm", LEAST_SEGMENT_MM,
+                  "shortest edge (line or arc) of the cut outlines of the bracket and the hub plate "
+                  "(holes are true circles)"),
         _at_least("roller_least_wall", roller_wall(rollers), "mm", MIN_RIM,
                   "least metal of a turned roller round its cups, bearing seats and relief bore"),
     ]
@@ -60,10 +61,10 @@ def bolt_edge_ratio(structure: StructureDesign) -> float:
     return min(ratios)
 
 
-def least_segment(cs: m3.CrossSection) -> float:
-    lengths = [np.linalg.norm(np.roll(p, -1, axis=0) - p, axis=1) for p in
-               (np.asarray(q, dtype=float) for q in cs.to_polygons())]
-    return float(np.concatenate(lengths).min())
+def least_segment(structure: StructureDesign) -> float:
+    """The shortest edge the laser cuts, over every contour of the bracket and the hub plate."""
+    loops = (*structure.bracket.contours, *hub_contours(structure.hub))
+    return float(min(edge_lengths(c).min() for c in loops))
 
 
 def roller_wall(rollers: dict[str, RollerSolids]) -> float:

@@ -430,5 +430,5 @@ def sequence_check(seq: AssemblySequence) -> "Check":
     least = seq.least()
     note = (f"{len(seq.steps)} straight moves proved on the meshes; least at step {least.number} "
             f"({least.move.action}) against {least.nearest}, {least.closest_mm:.3f} mm measured; "
-            f"assembly_steps.json, assembly.md")
+            f"assembly/steps.json, assembly/assembly.md")
     return Check("assembly_sequence", least.least_mm, "mm", "> 0", True, note)

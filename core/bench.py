@@ -95,9 +95,9 @@ def run_bench(spec: Spec, repeat: int = 3, say: Callable[[str], None] = lambda _
         rows.append((tol, "strength checks", 0, t_sg, mem_sg))
         t_sq, mem_sq, _ = _measure(lambda: prove(result.assembly), repeat)
         rows.append((tol, "assembly sequence, every move swept (fresh)", 0, t_sq, mem_sq))
-        from .export.outputs import _files
+        from .export.outputs import all_files
 
-        for name, make in _files(result):
+        for name, make in all_files(result):
             if name.startswith("sim/meshes") or name.endswith(".obj"):
                 continue
             t_f, mem_f, _ = _measure(make, 1)

@@ -62,11 +62,13 @@ def assembly_md(result: "BuildResult") -> str:
                   "barrel only, never on the end faces or in the cups and seats: cast it on, or bond a sleeve with a "
                   "polyurethane adhesive, and let it cure before the bearings are pressed in."]
     group = None
+    pictures = {g: k for k, g in enumerate(dict.fromkeys(st.move.group for st in seq.steps), start=1)}
+    lines += ["", "![The wheel exploded along its assembly moves](exploded.png)"]
     for st in seq.steps:
         m = st.move
         if m.group != group:
             group = m.group
-            lines += ["", f"## {group}", ""]
+            lines += ["", f"## {group}", "", f"![{group}](step_{pictures[group]}.png)", ""]
         d = ", ".join(f"{c:+.3f}" for c in m.direction)
         if not st.passed:
             verdict = f"CANNOT BE DONE: meets {st.nearest} with {st.at_travel_mm:.2f} mm to go"

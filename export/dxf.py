@@ -11,17 +11,24 @@ arcs, on layer PROFILE, the axis on layer CENTER.
 from __future__ import annotations
 
 import contextlib
+import functools
 import io
 import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import ezdxf
 import numpy as np
-from ezdxf import units
+from ezdxf import bbox, units
 
-from ..bracket.hub import HubDesign
+from ..arcs import Contour, contour_area, edge_lengths, sample
+from ..bracket.hub import HubDesign, hub_contours
 from ..bracket.outline import laser_cuts
-from ..bracket.plate import BracketDesign
+from ..bracket.plate import LEAST_SEGMENT_MM, BracketDesign
 from ..rollers.solids import RollerDesign
+
+if TYPE_CHECKING:
+    from ..part import Part
 
 LAYERS = {"CUT": 1, "ENGRAVE": 5, "DRILL": 4, "PROFILE": 7, "CENTER": 3, "NOTES": 8}
 PILOT_MARK_MM = 1.0  # half the length of each arm of a drilled hole's centre cross
@@ -53,6 +60,10 @@ def _new_doc() -> ezdxf.document.Drawing:
 def _to_bytes(doc: ezdxf.document.Drawing) -> bytes:
     """Audited DXF text.  ezdxf orders the CLASSES section by a set of names:
     registering them sorted first makes that order the same on every run."""
+    msp = doc.modelspace()
+    extents = bbox.extents(msp, fast=False)
+    if extents.has_data:  # ezdxf writes the header's extents from the layout's
+        msp.dxf.extmin, msp.dxf.extmax = extents.extmin, extents.extmax
     auditor = doc.audit()
     if auditor.has_errors:
         raise RuntimeError(f"DXF audit found {len(auditor.errors)} errors")
@@ -63,102 +74,138 @@ def _to_bytes(doc: ezdxf.document.Drawing) -> bytes:
     return stream.getvalue().encode("utf-8")
 
 
-def plate_dxf(contours: list[np.ndarray], circles: list[tuple[tuple[float, float], float]],
-              label: str, label_at: tuple[float, float], label_height: float = 3.0,
-              label_angle_deg: float = 0.0, thickness: float = 0.0,
-              bulged: tuple[list[tuple[float, float, float]], ...] = (),
-              reamed: tuple[tuple[float, float], ...] = ()) -> bytes:
-    """A laser-cut plate: polygon contours, contours with true arcs ((x, y, bulge)
-    vertices) and true circles on CUT (circles under `thickness` in diameter, and
-    `reamed` ones at any size, on DRILL with a pilot mark), a label on ENGRAVE."""
+@dataclass(frozen=True)
+class LaserPart:
+    """One laser-cut plate as the shop gets it: what to cut, from what, how many."""
+
+    part_number: str
+    name: str
+    material: str
+    thickness: float
+    quantity: int
+    contours: tuple[Contour, ...]  # closed loops of lines and true arcs
+    circles: tuple[tuple[float, float, float], ...]  # (cx, cy, r)
+    reamed: tuple[tuple[float, float], ...]  # centres of holes drilled and reamed whatever their size
+    label_at: tuple[float, float]
+    label_height: float
+    label_angle_deg: float
+
+    @property
+    def file_name(self) -> str:
+        """Part, material, thickness and quantity in the name, as a nesting program lists it."""
+        material = self.material.replace("aluminium ", "").replace(" ", "-")
+        return f"{self.part_number}_{self.name}_{material}_{self.thickness:g}mm_x{self.quantity}.dxf"
+
+    def cut_circles(self) -> list[tuple[float, float, float]]:
+        return [c for c in self.circles if laser_cuts(2 * c[2], self.thickness)
+                and not any(math.hypot(c[0] - a, c[1] - b) < 1e-9 for a, b in self.reamed)]
+
+    def drilled_circles(self) -> list[tuple[float, float, float]]:
+        cut = self.cut_circles()
+        return [c for c in self.circles if c not in cut]
+
+
+def bracket_laser(design: BracketDesign, part: "Part") -> LaserPart:
+    circles = tuple((x, y, d / 2) for (x, y), d in zip(design.bolt_holes, design.hole_diameters))
+    return LaserPart(part.part_number, part.name, part.material, design.thickness, part.quantity,
+                     design.contours, circles, (tuple(design.bolt_holes[0]),), design.label_at, 1.8,
+                     design.label_angle_deg)
+
+
+def hub_laser(hub: HubDesign, part: "Part") -> LaserPart:
+    circles = ((0.0, 0.0, hub.plate_radius), *((cx, cy, d / 2) for cx, cy, d in hub.all_holes()))
+    dowels = tuple((float(cx), float(cy)) for cx, cy in hub.bolt_centres()[0::2])  # every base's first hole
+    return LaserPart(part.part_number, part.name, part.material, hub.plate_thickness, part.quantity,
+                     hub_contours(hub), circles, dowels, (0.0, hub.bore_diameter / 2 + 8.0), 5.0, 0.0)
+
+
+def laser_dxf(part: LaserPart) -> bytes:
+    """The plate's DXF: outlines (lines and true arcs) and cut holes (circles) on
+    CUT; holes under the plate's thickness, and reamed ones, on DRILL with a
+    pilot mark; the part number as outlined text on ENGRAVE; what the plate is
+    in the header's custom properties."""
     with _fixed_metadata():
-        return _plate_dxf(contours, circles, label, label_at, label_height, label_angle_deg, thickness, bulged,
-                          reamed)
-
-
-def _plate_dxf(contours, circles, label, label_at, label_height, label_angle_deg, thickness, bulged,
-               reamed=()) -> bytes:
-    doc = _new_doc()
-    msp = doc.modelspace()
-    for c in contours:
-        msp.add_lwpolyline([(float(x), float(y)) for x, y in c], close=True, dxfattribs={"layer": "CUT"})
-    for c in bulged:
-        msp.add_lwpolyline(c, format="xyb", close=True, dxfattribs={"layer": "CUT"})
-    for (x, y), r in circles:
-        x, y, r = float(x), float(y), float(r)
-        if laser_cuts(2 * r, thickness) and not any(math.hypot(x - a, y - b) < 1e-9 for a, b in reamed):
+        doc = _new_doc()
+        msp = doc.modelspace()
+        for c in part.contours:
+            msp.add_lwpolyline(c, format="xyb", close=True, dxfattribs={"layer": "CUT"})
+        for x, y, r in part.cut_circles():
             msp.add_circle((x, y), r, dxfattribs={"layer": "CUT"})
-        else:
+        for x, y, r in part.drilled_circles():
             msp.add_circle((x, y), r, dxfattribs={"layer": "DRILL"})
             m = PILOT_MARK_MM
             msp.add_line((x - m, y), (x + m, y), dxfattribs={"layer": "ENGRAVE"})
             msp.add_line((x, y - m), (x, y + m), dxfattribs={"layer": "ENGRAVE"})
-    msp.add_text(label, height=label_height, rotation=label_angle_deg, dxfattribs={"layer": "ENGRAVE"}).set_placement(
-        label_at, align=ezdxf.enums.TextEntityAlignment.MIDDLE_CENTER)
-    return _to_bytes(doc)
+        for loop in text_outlines(part.part_number, part.label_at, part.label_height, part.label_angle_deg):
+            msp.add_lwpolyline(loop, close=True, dxfattribs={"layer": "ENGRAVE"})
+        for key, value in (("PART", f"{part.part_number} {part.name}"), ("MATERIAL", part.material),
+                           ("THICKNESS_MM", f"{part.thickness:g}"), ("QUANTITY", str(part.quantity))):
+            doc.header.custom_vars.append(key, value)
+        return _to_bytes(doc)
 
 
-def bracket_dxf(design: BracketDesign, part_number: str) -> bytes:
-    contours = [np.asarray(p) for p in design.plate.to_polygons()]
-    circles = [(c, d / 2) for c, d in zip(design.bolt_holes, design.hole_diameters)]
-    return plate_dxf(contours, circles, part_number, design.label_at, label_height=1.8,
-                     label_angle_deg=design.label_angle_deg, thickness=design.thickness,
-                     reamed=(tuple(design.bolt_holes[0]),))
+def text_outlines(text: str, at: tuple[float, float], height: float, angle_deg: float) -> list[np.ndarray]:
+    """The text's glyphs as closed polygons (DejaVu Sans, the font matplotlib ships),
+    centred on `at`: an engraver follows outlines, where an SHX or TrueType TEXT
+    entity depends on the fonts the CAM program has.  No segment is under
+    LEAST_SEGMENT_MM."""
+    engine = _font()
+    path = engine.get_text_path(text, cap_height=height)
+    loops = []
+    for sub in path.sub_paths():
+        pts = np.array([(v.x, v.y) for v in sub.flattening(distance=0.01)])
+        keep = [pts[0]]
+        for q in pts[1:]:
+            if np.linalg.norm(q - keep[-1]) >= LEAST_SEGMENT_MM:
+                keep.append(q)
+        while len(keep) > 3 and np.linalg.norm(keep[-1] - keep[0]) < LEAST_SEGMENT_MM:
+            keep.pop()
+        if len(keep) >= 3:
+            loops.append(np.array(keep))
+    lo = np.min([lp.min(axis=0) for lp in loops], axis=0)
+    hi = np.max([lp.max(axis=0) for lp in loops], axis=0)
+    a = math.radians(angle_deg)
+    rot = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
+    return [(lp - (lo + hi) / 2) @ rot.T + np.asarray(at) for lp in loops]
 
 
-def hub_dxf(hub: HubDesign, part_number: str) -> bytes:
-    circles = [((0.0, 0.0), hub.plate_radius)]
-    circles += [((cx, cy), d / 2) for cx, cy, d in hub.all_holes()]
-    label_at = (0.0, hub.bore_diameter / 2 + 8.0)
-    dowels = tuple((float(cx), float(cy)) for cx, cy in hub.bolt_centres()[0::2])  # every base's first hole
-    return plate_dxf([], circles, part_number, label_at, label_height=5.0, thickness=hub.plate_thickness,
-                     bulged=(bore_vertices(hub),), reamed=dowels)
+@functools.cache
+def _font():
+    from ezdxf.fonts.ttfonts import TTFontRenderer
+    from fontTools.ttLib import TTFont
+    from matplotlib import get_data_path
+
+    return TTFontRenderer(TTFont(f"{get_data_path()}/fonts/ttf/DejaVuSans.ttf"))
 
 
-def bore_vertices(hub: HubDesign) -> list[tuple[float, float, float]]:
-    """The keyed (or flat) bore as (x, y, bulge): one true arc round the bottom, straight sides."""
-    r = hub.bore_diameter / 2
-    a0, a1, straight = hub.bore_arc()
-    start, end = (r * math.cos(a0), r * math.sin(a0)), (r * math.cos(a1), r * math.sin(a1))
-    return [(start[0], start[1], math.tan((a1 - a0) / 4)), (end[0], end[1], 0.0)] + [(x, y, 0.0) for x, y in straight]
+def cutlist_csv(parts: list[LaserPart]) -> bytes:
+    """One row per laser file: what it is, how many, and what the laser does to it."""
+    import csv
+
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["file", "part_number", "name", "material", "thickness_mm", "quantity", "width_mm", "height_mm",
+                "area_mm2", "cut_length_mm", "pierces", "drilled_holes"])
+    for p in parts:
+        pts = np.vstack([sample(c, 0.001) for c in p.contours] +
+                        [np.array([[x - r, y - r], [x + r, y + r]]) for x, y, r in p.cut_circles()])
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        cut = p.cut_circles()
+        length = sum(edge_lengths(c).sum() for c in p.contours) + sum(2 * math.pi * r for _, _, r in cut)
+        area = _plate_area(p)
+        w.writerow([p.file_name, p.part_number, p.name, p.material, f"{p.thickness:g}", p.quantity,
+                    f"{hi[0] - lo[0]:.2f}", f"{hi[1] - lo[1]:.2f}", f"{area:.1f}", f"{length:.1f}",
+                    len(p.contours) + len(cut), len(p.drilled_circles())])
+    return buf.getvalue().encode("utf-8")
 
 
-def _bulge(centre: tuple[float, float], a: tuple[float, float], b: tuple[float, float], ccw: bool) -> float:
-    """Bulge of the arc from a to b about centre: tan(theta / 4), negative when clockwise."""
-    t0 = math.atan2(a[1] - centre[1], a[0] - centre[0])
-    t1 = math.atan2(b[1] - centre[1], b[0] - centre[0])
-    sweep = (t1 - t0) % (2 * math.pi)
-    if not ccw:
-        sweep = sweep - 2 * math.pi
-    return math.tan(sweep / 4)
-
-
-def profile_vertices(design: RollerDesign) -> list[tuple[float, float, float]]:
-    """(x, r, bulge) of the metal half-section, closed, barrel as one arc.
-
-    x runs along the roller's axis from its middle, r from the axis.  The
-    barrel arc has radius R (the metal envelope) about (0, -d): the lathe
-    turns it with the tool's centre on that circle.
-    """
-    m = design.metal
-    h, f = design.length / 2, m.fillet
-    R, d = m.envelope_radius, m.axis_distance
-    xc, rc = m.fillet_centre
-    xt = m.tangent_x
-    rt = math.sqrt(R * R - xt * xt) - d
-    barrel = _bulge((0.0, -d), (-xt, rt), (xt, rt), ccw=False)
-    inner = design.inner_points()
-    v: list[tuple[float, float, float]] = [(*inner[-1], 0.0)]
-    if f > 0:
-        v.append((-h, rc, _bulge((-xc, rc), (-h, rc), (-xt, rt), ccw=False)))
-        v.append((-xt, rt, barrel))
-        v.append((xt, rt, _bulge((xc, rc), (xt, rt), (h, rc), ccw=False)))
-        v.append((h, rc, 0.0))
-    else:
-        v.append((-h, rt, barrel))
-        v.append((h, rt, 0.0))
-    v += [(x, r, 0.0) for x, r in inner[:-1]]
-    return v
+def _plate_area(p: LaserPart) -> float:
+    """The plate's area: the outermost loop less every loop and circle inside it (the
+    even-odd rule), arcs included exactly by their segments' areas."""
+    areas = sorted((abs(contour_area(c)) for c in p.contours), reverse=True)
+    circles = sorted((math.pi * r * r for _, _, r in p.circles), reverse=True)
+    loops = sorted(areas + circles, reverse=True)
+    return loops[0] - sum(loops[1:])
 
 
 def turning_profile_dxf(design: RollerDesign, part_number: str) -> bytes:
@@ -169,7 +216,7 @@ def turning_profile_dxf(design: RollerDesign, part_number: str) -> bytes:
 def _turning_profile_dxf(design: RollerDesign, part_number: str) -> bytes:
     doc = _new_doc()
     msp = doc.modelspace()
-    msp.add_lwpolyline(profile_vertices(design), format="xyb", close=True, dxfattribs={"layer": "PROFILE"})
+    msp.add_lwpolyline(design.metal_contour(), format="xyb", close=True, dxfattribs={"layer": "PROFILE"})
     h = design.length / 2
     msp.add_line((-h - 5, 0.0), (h + 5, 0.0), dxfattribs={"layer": "CENTER"})
     m = design.metal

@@ -15,8 +15,11 @@ from ..errors import OutputError
 from ..interrupts import checkpoint
 from ..outdir import Entry, OutputFolder
 from ..parallel import beside
-from .dxf import bracket_dxf, hub_dxf, turning_profile_dxf
+from .dxf import bracket_laser, cutlist_csv, hub_laser, laser_dxf, turning_profile_dxf
 from .gltf import glb_bytes
+from .step import step_files
+from .printing import plan_plates, plate_3mf
+from .guide import output_readme
 from .assembly_doc import assembly_md, steps_json
 from .pictures import Picture, bracket_scene, exploded_scene, group_scene, preview_solids, rollers_scene, wheel_scene
 from .plots import contact_png, height_png, spectrum_png, tolerance_png
@@ -79,8 +82,9 @@ def rotation_dict(r) -> dict:
             "chains": [c.to_dict() for c in (r.play, r.face_clearance, r.axle_float)]}
 
 
-PART_PICTURES = ("rollers.png", "wheel.png", "bracket.png", "assembly_exploded.png",
-                 *(f"assembly_{k}.png" for k in range(1, 10)))
+PART_PICTURES = ("views/rollers.png", "views/wheel.png", "views/bracket.png", "assembly/exploded.png",
+                 *(f"assembly/step_{k}.png" for k in range(1, 10)))
+HEAVY_PICTURES = {"assembly/exploded.png", "assembly/step_4.png", "assembly/step_5.png"}
 
 
 def write_outputs(result: "BuildResult", folder: OutputFolder,
@@ -89,7 +93,7 @@ def write_outputs(result: "BuildResult", folder: OutputFolder,
     put them in place only once every one of them is made and sound."""
     say = progress or (lambda _msg: None)
     stage = folder.stage()
-    chosen = [(name, make) for name, make in _files(result) if folder.scope(name)]
+    chosen = [(name, make) for name, make in all_files(result) if folder.scope(name)]
     # pictures are drawn in two forked workers while this process writes the
     # other files: drawing is most of the time a build spends writing
     parts_pics = [f for f in chosen if f[0] in PART_PICTURES]
@@ -97,9 +101,8 @@ def write_outputs(result: "BuildResult", folder: OutputFolder,
     for _, picture in parts_pics:
         picture.prepare()  # the geometry here; only the drawing goes to a worker
     # two workers with about the same drawing to do: the plots are quick, the wheel-sized pictures not
-    heavy = {"assembly_exploded.png", "assembly_4.png", "assembly_5.png"}
-    first = [f for f in parts_pics if f[0] not in heavy]
-    second = plots + [f for f in parts_pics if f[0] in heavy]
+    first = [f for f in parts_pics if f[0] not in HEAVY_PICTURES]
+    second = plots + [f for f in parts_pics if f[0] in HEAVY_PICTURES]
     workers = [beside(_write, files, stage, None) for files in (first, second) if files]
     try:
         written = _write([f for f in chosen if not f[0].endswith(".png")], stage, say)
@@ -136,6 +139,13 @@ def _write(files, stage: Path, say) -> dict[str, Entry]:
     return written
 
 
+def all_files(result: "BuildResult") -> list[tuple[str, Callable[[], bytes | str]]]:
+    """(relative path, function making its bytes) of every file a build writes, in order."""
+    files = list(_files(result))
+    names = [n for n, _ in files] + ["README.md"]
+    return files + [("README.md", lambda: output_readme(names))]
+
+
 def _files(result: "BuildResult"):
     """(relative path, function making its bytes), in the order they are written."""
     asm = result.assembly
@@ -145,13 +155,21 @@ def _files(result: "BuildResult"):
     yield "assembly.json", lambda: assembly_json(result)
     for p in result.parts:
         yield f"parts/{p.name}.stl", (lambda p=p: stl_bytes(p.mesh, p.name))
-    yield "assembly.3mf", lambda: threemf_bytes(asm)
-    yield "assembly.glb", lambda: glb_bytes(asm)
-    yield "dxf/bracket.dxf", lambda: bracket_dxf(st.bracket, num["bracket"])
-    yield "dxf/hub_plate.dxf", lambda: hub_dxf(st.hub, num["hub_plate"])
+    yield from step_files(result)  # OCCT is imported only when one of them is made
+    yield "assembly/wheel.3mf", lambda: threemf_bytes(asm)
+    yield "assembly/wheel.glb", lambda: glb_bytes(asm)
+    if st is not None:  # a wheel of rollers alone (`check` on a design that cannot be built) has no plates
+        by_name = {p.name: p for p in result.parts}
+        lasers = [bracket_laser(st.bracket, by_name["bracket"]), hub_laser(st.hub, by_name["hub_plate"])]
+        for lp in lasers:
+            yield f"laser/{lp.file_name}", (lambda lp=lp: laser_dxf(lp))
+        yield "laser/cutlist.csv", lambda: cutlist_csv(lasers)
+        yield "laser/bracket_drilling.csv", lambda: drilling_csv(result)
+    for plate in plan_plates(result):
+        yield f"print/{plate.file_name}", (lambda plate=plate: plate_3mf(plate, result))
     for kind, rs in result.rollers.items():
-        yield f"dxf/roller_{kind}_profile.dxf", (lambda rs=rs, k=kind: turning_profile_dxf(rs.design, num[f"roller_{k}"]))
-    yield "dxf/bracket_drilling.csv", lambda: drilling_csv(result)
+        yield f"turning/roller_{kind}_profile.dxf", (lambda rs=rs, k=kind: turning_profile_dxf(rs.design,
+                                                                                               num[f"roller_{k}"]))
     yield "parts.csv", lambda: bom_csv(result)
     yield "report.json", lambda: report_json(result)
     yield "report.html", lambda: report_html(result)
@@ -159,14 +177,14 @@ def _files(result: "BuildResult"):
         yield name, (lambda make=make: make(result))
     yield from sim_files(result)
     preview = functools.cache(lambda: preview_solids(result))
-    yield "rollers.png", Picture(lambda: rollers_scene(result, preview()))
-    yield "wheel.png", Picture(lambda: wheel_scene(result, preview()))
-    yield "bracket.png", Picture(lambda: bracket_scene(result, preview()))
+    yield "views/rollers.png", Picture(lambda: rollers_scene(result, preview()))
+    yield "views/wheel.png", Picture(lambda: wheel_scene(result, preview()))
+    yield "views/bracket.png", Picture(lambda: bracket_scene(result, preview()))
     if result.sequence is not None:
-        yield "assembly_steps.json", lambda: steps_json(result)
-        yield "assembly.md", lambda: assembly_md(result)
-        yield "assembly_exploded.png", Picture(lambda: exploded_scene(result, preview()))
+        yield "assembly/steps.json", lambda: steps_json(result)
+        yield "assembly/assembly.md", lambda: assembly_md(result)
+        yield "assembly/exploded.png", Picture(lambda: exploded_scene(result, preview()))
         groups = list(dict.fromkeys(s.move.group for s in result.sequence.steps))
         for k, g in enumerate(groups, start=1):
-            yield f"assembly_{k}.png", Picture(lambda g=g: group_scene(result, preview(), g))
+            yield f"assembly/step_{k}.png", Picture(lambda g=g: group_scene(result, preview(), g))
 

@@ -29,7 +29,7 @@ _RELS = (
     "</Relationships>\n")
 
 
-def _mesh_xml(vertices: np.ndarray, faces: np.ndarray) -> str:
+def mesh_xml(vertices: np.ndarray, faces: np.ndarray) -> str:
     # one %-format over the whole array: the formatting loop runs in C
     v = ('<vertex x="%.6f" y="%.6f" z="%.6f"/>' * len(vertices)) % tuple(vertices.ravel().tolist())
     t = ('<triangle v1="%d" v2="%d" v3="%d"/>' * len(faces)) % tuple(faces.ravel().tolist())
@@ -49,7 +49,7 @@ def threemf_bytes(assembly: Assembly) -> bytes:
     for i, part in enumerate(assembly.parts, start=1):
         ids[part.name] = i
         objects.append(f'<object id="{i}" name="{part.part_number} {part.name}" type="model">'
-                       f"{_mesh_xml(part.mesh.vertices, part.mesh.faces)}</object>")
+                       f"{mesh_xml(part.mesh.vertices, part.mesh.faces)}</object>")
     items = []
     next_id = len(assembly.parts) + 1
     for pl in assembly.placements:
@@ -58,16 +58,33 @@ def threemf_bytes(assembly: Assembly) -> bytes:
                        "</components></object>")
         items.append(f'<item objectid="{next_id}"/>')
         next_id += 1
+    return package_3mf("".join(objects), "".join(items))
+
+
+_THUMBNAIL_REL = "http://schemas.openxmlformats.org/package/2006/relationships/metadata/thumbnail"
+
+
+def package_3mf(resources: str, items: str, thumbnail: bytes | None = None, title: str = "") -> bytes:
+    """The 3MF package (zip) of one model: its resources and build items, and a PNG thumbnail."""
+    meta = '<metadata name="Application">omniwheel</metadata>'
+    if title:
+        meta += f'<metadata name="Title">{title}</metadata>'
     model = ('<?xml version="1.0" encoding="UTF-8"?>\n'
              '<model unit="millimeter" xml:lang="en-US" '
              'xmlns="http://schemas.microsoft.com/3dmanufacturing/core/2015/02">'
-             '<metadata name="Application">omniwheel</metadata>'
-             f"<resources>{''.join(objects)}</resources><build>{''.join(items)}</build></model>\n")
+             f"{meta}<resources>{resources}</resources><build>{items}</build></model>\n")
+    rels = _RELS
+    types = _CONTENT_TYPES
+    files = [("3D/3dmodel.model", model)]
+    if thumbnail is not None:
+        rels = rels.replace("</Relationships>", f'<Relationship Target="/Metadata/thumbnail.png" Id="rel1" '
+                                                f'Type="{_THUMBNAIL_REL}"/></Relationships>')
+        types = types.replace("</Types>", '<Default Extension="png" ContentType="image/png"/></Types>')
+        files.append(("Metadata/thumbnail.png", thumbnail))
     buf = io.BytesIO()
     with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED, compresslevel=1) as z:
-        for name, text in (("[Content_Types].xml", _CONTENT_TYPES), ("_rels/.rels", _RELS),
-                           ("3D/3dmodel.model", model)):
+        for name, data in (("[Content_Types].xml", types), ("_rels/.rels", rels), *files):
             info = zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0))
             info.compress_type = zipfile.ZIP_DEFLATED
-            z.writestr(info, text)
+            z.writestr(info, data)
     return buf.getvalue()

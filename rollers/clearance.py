@@ -20,11 +20,13 @@ the global minimum within `TOLERANCE_MM`, whatever the tessellation.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from ..arcs import arc_geometry, sample
 from ..meshing import inside_loops
 from .solids import RollerDesign
 
@@ -167,13 +169,25 @@ class Prism:
 
     `pose` maps the plate's frame (x, y in its plane, z = +-the wheel's z, origin
     in the mid-plane) to the wheel frame; `z` is the plate's extent in wheel z.
-    Polygons are closed loops (the last point is not repeated); circles are
-    (cx, cy, r).  Holes are loops inside loops (the even-odd rule)."""
+    Loops are closed (the last point is not repeated), as (x, y) polygons or as
+    (x, y, bulge) contours of lines and true arcs (`omniwheel.arcs`); circles
+    are (cx, cy, r).  Holes are loops inside loops (the even-odd rule)."""
 
-    polygons: tuple[np.ndarray, ...]
+    loops: tuple[np.ndarray, ...]
     circles: tuple[tuple[float, float, float], ...]
     pose: np.ndarray
     z: tuple[float, float]
+
+    def __post_init__(self):
+        loops = tuple(np.column_stack([lp, np.zeros(len(lp))]) if np.shape(lp)[1] == 2 else np.asarray(lp, float)
+                      for lp in self.loops)
+        object.__setattr__(self, "loops", loops)
+
+    @functools.cached_property
+    def polygons(self) -> tuple[np.ndarray, ...]:
+        """The loops as polygons inscribed in their arcs to a nanometre (for inside tests and bounds)."""
+        return tuple(lp[:, :2] if not lp[:, 2].any() else sample([tuple(v) for v in lp], 1e-6)
+                     for lp in self.loops)
 
 
 def plate_clearance(meridian: Meridian, roller_pose: np.ndarray, plate: Prism) -> Nearest:
@@ -192,15 +206,19 @@ def plate_clearance(meridian: Meridian, roller_pose: np.ndarray, plate: Prism) -
 
     found: list[Nearest] = []
     starts, ends = [], []
-    for loop in plate.polygons:
+    arcs = []  # (centre, radius, start, sweep) in the plate's plane
+    for contour in plate.loops:
+        loop, bulge = contour[:, :2], contour[:, 2]
         nxt = np.roll(loop, -1, axis=0)
+        line = bulge == 0.0
         for z in levels:
-            starts.append(roller_frame(loop, z))
-            ends.append(roller_frame(nxt, z))
+            starts.append(roller_frame(loop[line], z))
+            ends.append(roller_frame(nxt[line], z))
         for z in (z0, z1):  # vertical edges, from the least |z| to each face
             if z != low:
                 starts.append(roller_frame(loop, low))
                 ends.append(roller_frame(loop, z))
+        arcs += [arc_geometry(a, b, k) for a, b, k in zip(loop[~line], nxt[~line], bulge[~line])]
     # the roller's axis traced across each face: there rho is least for its x
     axis_2d = _axis_in_plate(roller_pose, plate.pose)
     for z in (z0, z1):
@@ -210,18 +228,19 @@ def plate_clearance(meridian: Meridian, roller_pose: np.ndarray, plate: Prism) -
             ends.append(roller_frame(np.array([a2 + hi * u2]), z))
     if starts:
         found.append(least_on_segments(meridian, np.vstack(starts), np.vstack(ends)))
-    if plate.circles:
-        c, e1, e2, r = [], [], [], []
-        for cx, cy, rad in plate.circles:
+    arcs += [((cx, cy), rad, 0.0, 2 * math.pi) for cx, cy, rad in plate.circles]
+    if arcs:
+        c, e1, e2, r, t0, sw = [], [], [], [], [], []
+        for (cx, cy), rad, start, sweep in arcs:
             for z in levels:
-                o = roller_frame(np.array([[cx, cy]]), z)[0]
-                c.append(o)
+                c.append(roller_frame(np.array([[cx, cy]]), z)[0])
                 e1.append(to_roller[:3, 0])
                 e2.append(to_roller[:3, 1])
                 r.append(rad)
-        k = len(c)
+                t0.append(start)
+                sw.append(sweep)
         found.append(least_on_arcs(meridian, np.array(c), np.array(e1), np.array(e2), np.array(r),
-                                   np.zeros(k), np.full(k, 2 * math.pi)))
+                                   np.array(t0), np.array(sw)))
     best = min(found, key=lambda f: f.distance_mm)
     wheel = roller_pose @ np.append(best.point, 1.0)
     return Nearest(best.distance_mm, wheel[:3])
@@ -237,7 +256,7 @@ def _inside_intervals(plate: Prism, a: np.ndarray, u: np.ndarray, roller_length:
     """Stretches of the line a + x u (|x| within reach of the roller) that lie inside the plate's outline."""
     reach = roller_length  # beyond this far past the roller's end nothing can be nearest
     cuts = [-reach, reach]
-    for loop in plate.polygons:
+    for loop in plate.polygons:  # arcs to a nanometre
         p, q = loop, np.roll(loop, -1, axis=0)
         e = q - p
         den = u[0] * e[:, 1] - u[1] * e[:, 0]

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..arcs import bulge
 from ..meshing import arc_points
 from ..wheel import geometry as g
 
@@ -67,6 +68,21 @@ class BarrelCurve:
         lf = arc_points((-xc, rc), f, math.pi, left, tolerance)
         rf = arc_points((xc, rc), f, right, 0.0, tolerance)
         return np.vstack([lf, barrel[1:], rf[1:]])
+
+    def path(self) -> list[tuple[float, float, float]]:
+        """The exact profile from x = -L/2 to +L/2 as (x, r, bulge) vertices: the
+        left fillet, the barrel arc and the right fillet, each one true arc
+        (`omniwheel.arcs`); the last vertex's bulge is 0 (the path goes on from it)."""
+        h, f = self.half_length, self.fillet
+        R, d = self.envelope_radius, self.axis_distance
+        xc, rc = self.fillet_centre
+        xt = self.tangent_x
+        rt = math.sqrt(R * R - xt * xt) - d
+        barrel = bulge((0.0, -d), (-xt, rt), (xt, rt), ccw=False)
+        if f == 0:
+            return [(-h, rt, barrel), (h, rt, 0.0)]
+        return [(-h, rc, bulge((-xc, rc), (-h, rc), (-xt, rt), ccw=False)), (-xt, rt, barrel),
+                (xt, rt, bulge((xc, rc), (xt, rt), (h, rc), ccw=False)), (h, rc, 0.0)]
 
     def swept_volume(self) -> float:
         """Volume of the solid of revolution under the profile, to machine precision

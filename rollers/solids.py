@@ -89,6 +89,16 @@ class RollerDesign:
         """Closed (x, r) polygon of the cover sleeve: running surface out, barrel back."""
         return np.vstack([self.running.points(tolerance), self.metal.points(tolerance)[::-1]])
 
+    def metal_contour(self) -> list[tuple[float, float, float]]:
+        """The metal's half-section as it is turned: (x, r, bulge), closed, the barrel
+        and fillets true arcs, the cups, seats and bore straight."""
+        inner = self.inner_points()
+        return [(*inner[-1], 0.0), *self.metal.path(), *((x, r, 0.0) for x, r in inner[:-1])]
+
+    def cover_contour(self) -> list[tuple[float, float, float]]:
+        """The cover sleeve's half-section: the running surface out, the barrel back."""
+        return [*self.running.path(), *reversed_path(self.metal.path())]
+
     def metal_volume(self) -> float:
         """Exact volume of the aluminium part (swept profile less bore and cups)."""
         relief_len = 2 * (self.seat_x - self.seat_depth)
@@ -97,6 +107,14 @@ class RollerDesign:
 
     def cover_volume(self) -> float:
         return self.running.swept_volume() - self.metal.swept_volume()
+
+
+def reversed_path(path: list[tuple[float, float, float]]) -> list[tuple[float, float, float]]:
+    """An open (x, r, bulge) path run backwards: each edge's bulge moves to its
+    other end and changes sign; the new last vertex's bulge is 0."""
+    pts = [(x, r) for x, r, _ in path][::-1]
+    bulges = [-b for _, _, b in path[:-1]][::-1] + [0.0]
+    return [(x, r, b) for (x, r), b in zip(pts, bulges)]
 
 
 def roller_design(layout: Layout, kind: str) -> RollerDesign:

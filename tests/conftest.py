@@ -9,6 +9,14 @@ def default_build():
     return build(load_spec())
 
 
+@pytest.fixture(scope="session")
+def default_out(default_build, tmp_path_factory):
+    """Every file of the default build, written once for the tests that read them back."""
+    from omniwheel.pipeline import write
+
+    return write(default_build, tmp_path_factory.mktemp("default") / "out")
+
+
 # CI runs the property tests on a fixed sequence of examples, so that a landing
 # never depends on the luck of a draw; elsewhere they explore anew each run.
 import os  # noqa: E402

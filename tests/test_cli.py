@@ -47,11 +47,16 @@ def test_build_writes_layout_and_parts(built):
                      "bracket.stl", "dowel.stl", "hub_plate.stl",
                      "nut.stl", "pin_small.stl", "roller_big.stl", "roller_big_cover.stl", "roller_small.stl",
                      "roller_small_cover.stl", "spacer.stl"]
-    for f in ("assembly.3mf", "assembly.glb", "assembly.json", "parts.csv", "dxf/bracket.dxf",
-              "dxf/hub_plate.dxf", "dxf/roller_big_profile.dxf", "dxf/bracket_drilling.csv",
-              "assembly_steps.json", "assembly.md", "assembly_exploded.png"):
+    for f in ("assembly/wheel.3mf", "assembly/wheel.glb", "assembly.json", "parts.csv", "laser/cutlist.csv",
+              "turning/roller_big_profile.dxf", "laser/bracket_drilling.csv", "assembly/steps.json",
+              "assembly/assembly.md", "assembly/exploded.png", "README.md"):
         assert (out / f).stat().st_size > 0, f
-    assert (out / "rollers.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert len(list((out / "laser").glob("OW-*.dxf"))) == 2
+    assert (out / "views" / "rollers.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # the folder's README names every folder there is, and only those
+    guide = (out / "README.md").read_text()
+    for d in (p for p in out.iterdir() if p.is_dir() and not p.name.startswith(".")):
+        assert f"`{d.name}/`" in guide, d.name
     assert not any(p.name.endswith(".partial") for p in out.parent.iterdir())
 
 

@@ -11,12 +11,11 @@ import pytest
 import trimesh
 from reference import profile
 
-from omniwheel.pipeline import write
 
 
 @pytest.fixture(scope="module")
-def out(default_build, tmp_path_factory):
-    return write(default_build, tmp_path_factory.mktemp("exports") / "out")
+def out(default_out):
+    return default_out
 
 
 def test_every_part_stl_is_watertight_and_in_mm(out, default_build):
@@ -31,7 +30,7 @@ def test_every_part_stl_is_watertight_and_in_mm(out, default_build):
 def test_3mf_has_named_parts_in_mm_placed_where_the_layout_says(out, default_build):
     import xml.etree.ElementTree as ET
 
-    with zipfile.ZipFile(out / "assembly.3mf") as z:
+    with zipfile.ZipFile(out / "assembly" / "wheel.3mf") as z:
         root = ET.fromstring(z.read("3D/3dmodel.model"))
     ns = {"m": "http://schemas.microsoft.com/3dmanufacturing/core/2015/02"}
     assert root.get("unit") == "millimeter"
@@ -50,14 +49,14 @@ def test_3mf_has_named_parts_in_mm_placed_where_the_layout_says(out, default_bui
     a = 2 * math.pi * 2 / 14
     assert np.max(placed[:, :2] @ [math.cos(a), math.sin(a)]) == pytest.approx(150.0, abs=0.01)
     # and trimesh, an independent reader, loads the whole assembly at 300 mm
-    scene = trimesh.load(out / "assembly.3mf", file_type="3mf")
+    scene = trimesh.load(out / "assembly" / "wheel.3mf", file_type="3mf")
     lo, hi = scene.bounds
     assert hi[0] - lo[0] == pytest.approx(300.0, abs=0.01)
     assert len(scene.graph.nodes_geometry) == len(default_build.assembly.placements)
 
 
 def test_glb_loads_in_metres_y_up(out, default_build):
-    scene = trimesh.load(out / "assembly.glb", file_type="glb")
+    scene = trimesh.load(out / "assembly" / "wheel.glb", file_type="glb")
     lo, hi = scene.bounds
     # glTF: metres, +Y up; the wheel axis (mm +z) is glTF +y, so the wheel's disc spans x and z
     assert hi[0] - lo[0] == pytest.approx(0.300, abs=0.001)
@@ -82,10 +81,48 @@ def _lwpolyline_area(points_bulges) -> float:
     return area
 
 
-def test_bracket_dxf_is_clean_and_its_area_is_the_mesh_volume_over_thickness(out, default_build):
-    doc = ezdxf.readfile(out / "dxf" / "bracket.dxf")
+def _laser(out, default_build, name):
+    from omniwheel.export.dxf import bracket_laser, hub_laser
+
+    st, part = default_build.structure, default_build.part(name)
+    lp = bracket_laser(st.bracket, part) if name == "bracket" else hub_laser(st.hub, part)
+    return ezdxf.readfile(out / "laser" / lp.file_name), lp
+
+
+def _edges(points_bulges):
+    """Length of every edge of a closed LWPOLYLINE, arcs along the arc."""
+    pts = list(points_bulges)
+    out = []
+    for (x0, y0, *_, b), (x1, y1, *_) in zip(pts, pts[1:] + pts[:1]):
+        c = math.hypot(x1 - x0, y1 - y0)
+        theta = 4 * math.atan(b)
+        out.append(c if not b else c / (2 * math.sin(abs(theta) / 2)) * abs(theta))
+    return np.array(out)
+
+
+def _points_on(points_bulges, step=0.01):
+    """Points along a closed LWPOLYLINE, arcs followed as arcs (ezdxf's own flattening)."""
+    from ezdxf.math import ConstructionArc, Vec2, bulge_to_arc
+
+    pts = list(points_bulges)
+    out = []
+    for (x0, y0, *_, b), (x1, y1, *_) in zip(pts, pts[1:] + pts[:1]):
+        if not b:
+            out += [(x0 + t * (x1 - x0), y0 + t * (y1 - y0)) for t in np.linspace(0, 1, 20, endpoint=False)]
+            continue
+        centre, a0, a1, r = bulge_to_arc(Vec2(x0, y0), Vec2(x1, y1), b)
+        arc = ConstructionArc(centre, r, math.degrees(a0), math.degrees(a1))
+        out += [(v.x, v.y) for v in arc.flattening(sagitta=1e-4)]
+    return np.array(out)
+
+
+def test_bracket_dxf_is_laser_ready_and_is_the_mesh(out, default_build):
+    doc, lp = _laser(out, default_build, "bracket")
+    s = default_build.spec
+    assert lp.file_name == f"OW-201_bracket_6082-T6_{s.bracket.thickness:g}mm_x{len(default_build.layout.junctions)}.dxf"
     assert doc.dxfversion == "AC1024"  # R2010
     assert doc.header["$INSUNITS"] == 4  # millimetres
+    assert dict(doc.header.custom_vars)["QUANTITY"] == "14"
     assert not doc.audit().has_errors
     msp = doc.modelspace()
     outlines = [e for e in msp.query("LWPOLYLINE") if e.dxf.layer == "CUT"]
@@ -97,23 +134,47 @@ def test_bracket_dxf_is_clean_and_its_area_is_the_mesh_volume_over_thickness(out
     for c in circles:  # each cross meets at its hole's centre
         mids = [((m.dxf.start.x + m.dxf.end.x) / 2, (m.dxf.start.y + m.dxf.end.y) / 2) for m in marks]
         assert sum(math.dist(p, (c.dxf.center.x, c.dxf.center.y)) < 1e-9 for p in mids) == 2
-    texts = [e for e in msp.query("TEXT") if e.dxf.layer == "ENGRAVE"]
-    assert outlines and all(e.closed for e in outlines)
-    assert len(circles) == 2 and texts[0].dxf.text == default_build.part("bracket").part_number
-    # every straight segment of the cut outline is long enough for the machine's controller
+    # the part number is engraved as outlines, not as text a CAM program needs a font for
+    assert not msp.query("TEXT MTEXT")
+    glyphs = [e for e in msp.query("LWPOLYLINE") if e.dxf.layer == "ENGRAVE"]
+    assert len(glyphs) == 8  # "OW-201": O and 0 two loops each, W, -, 2, 1 one each
+    assert outlines and all(e.closed for e in outlines) and len(circles) == 2
+    # the outline's curves are true arcs, and no edge is too short for the machine's controller
     for e in outlines:
-        pts = np.array([(x, y) for x, y, *_ in e.get_points("xyb")])
-        assert np.linalg.norm(np.roll(pts, -1, axis=0) - pts, axis=1).min() >= 0.1
+        pv = list(e.get_points("xyb"))
+        assert sum(1 for v in pv if v[-1]) >= 8
+        assert _edges(pv).min() >= 0.1
+    # the extents hold every entity
+    lo, hi = doc.header["$EXTMIN"], doc.header["$EXTMAX"]
+    every = np.vstack([_points_on(e.get_points("xyb")) for e in msp.query("LWPOLYLINE")])
+    assert (every[:, :2].min(axis=0) >= np.array(lo[:2]) - 1e-9).all()
+    assert (every[:, :2].max(axis=0) <= np.array(hi[:2]) + 1e-9).all()
+    # area, exactly from the arcs, against the mesh's volume over the thickness
     area = abs(sum(_lwpolyline_area(e.get_points("xyb")) for e in outlines)) - sum(
         math.pi * c.dxf.radius**2 for c in circles)
-    s = default_build.spec
     drilled = sum(math.pi * (seat.diameter / 2) ** 2 * seat.depth for seat in default_build.structure.bracket.seats)
     mesh = default_build.part("bracket").mesh
     assert area == pytest.approx((mesh.volume + drilled) / s.bracket.thickness, rel=5e-3)
+    # and the cut contour is the mesh's: every point of it lies within the tolerance of the
+    # mesh's section through the plate's face (a second method: the mesh, cut by trimesh)
+    section = mesh.section(plane_origin=[0, 0, s.bracket.thickness / 2 - 1e-3], plane_normal=[0, 0, 1])
+    cut = _points_on(outlines[0].get_points("xyb"))
+    # the spot faces round the seats' mouths cut the plate's edge back through its thickness: away from them
+    mouths = np.array([st.mouth for st in default_build.structure.bracket.seats])
+    spot = default_build.structure.bracket.seats[0].spot_face / 2 + 0.5
+    cut = cut[np.linalg.norm(cut[:, None, :] - mouths[None], axis=2).min(axis=1) > spot]
+    lines = [np.asarray(d.discrete(section.vertices))[:, :2] for d in section.entities]
+    a, b = np.vstack([q[:-1] for q in lines]), np.vstack([q[1:] for q in lines])
+    a, b = a[np.linalg.norm(b - a, axis=1) > 0], b[np.linalg.norm(b - a, axis=1) > 0]
+    e = b - a
+    t = np.clip(((cut[:, None] - a[None]) * e[None]).sum(-1) / (e * e).sum(-1)[None], 0, 1)
+    near = np.linalg.norm(a[None] + t[..., None] * e[None] - cut[:, None], axis=-1).min(axis=1)
+    assert near.max() <= s.mesh.tolerance + 1e-4  # the arcs' sagitta over the mesh's chords
 
 
 def test_hub_plate_dxf(out, default_build):
-    doc = ezdxf.readfile(out / "dxf" / "hub_plate.dxf")
+    doc, lp = _laser(out, default_build, "hub_plate")
+    assert lp.file_name == f"OW-202_hub_plate_6082-T6_{default_build.spec.hub.plate_thickness:g}mm_x2.dxf"
     assert not doc.audit().has_errors and doc.header["$INSUNITS"] == 4
     radii = sorted(c.dxf.radius for c in doc.modelspace().query("CIRCLE"))
     hub = default_build.structure.hub
@@ -124,12 +185,28 @@ def test_hub_plate_dxf(out, default_build):
     assert len(radii) == 33
     drilled = [c for c in doc.modelspace().query("CIRCLE") if c.dxf.layer == "DRILL"]
     assert sorted(c.dxf.radius for c in drilled) == [hub.dowel_diameter / 2] * 14
+    cut = [e for e in doc.modelspace().query("LWPOLYLINE") if e.dxf.layer == "CUT"]
     # the keyed bore: one closed contour, its round part one true arc; its area by hand:
     # the circle, and the 4 mm keyway reaching 1.8 mm past it (DIN 6885 for a 12 mm shaft)
-    (bore,) = doc.modelspace().query("LWPOLYLINE")
+    (bore,) = [e for e in cut if max(math.hypot(x, y) for x, y, *_ in e.get_points("xyb")) < 10]
     r, a, t2 = 6.0, 2.0, 1.8
     by_hand = math.pi * r * r + 2 * a * (r + t2) - (a * math.sqrt(r * r - a * a) + r * r * math.asin(a / r))
     assert bore.closed and abs(_lwpolyline_area(bore.get_points("xyb"))) == pytest.approx(by_hand, rel=1e-12)
+    # the 7 lightening windows: each two arcs of the annulus, two straight spoke sides, four rounded corners
+    windows = [e for e in cut if e is not bore]
+    assert len(windows) == default_build.spec.hub.spokes
+    inner, outer, n, width = hub.windows
+    for w in windows:
+        pv = list(w.get_points("xyb"))
+        assert len(pv) == 8 and sum(1 for v in pv if v[-1]) == 6 and _edges(pv).min() >= 0.1
+        pts = _points_on(pv)
+        rho = np.hypot(pts[:, 0], pts[:, 1])
+        assert rho.min() == pytest.approx(inner, abs=1e-6) and rho.max() == pytest.approx(outer, abs=1e-6)
+    # the plate's area (the rim less every hole and window) is the mesh's volume over its thickness
+    holes = sum(math.pi * c.dxf.radius**2 for c in doc.modelspace().query("CIRCLE")) - math.pi * hub.plate_radius**2
+    area = math.pi * hub.plate_radius**2 - holes - sum(abs(_lwpolyline_area(e.get_points("xyb"))) for e in cut)
+    mesh = default_build.part("hub_plate").mesh
+    assert area == pytest.approx(mesh.volume / hub.plate_thickness, rel=2e-4)
     # bolt circle matches the brackets' holes: every bracket hole, placed, is a plate hole
     centres = np.array([(c.dxf.center.x, c.dxf.center.y) for c in doc.modelspace().query("CIRCLE")
                         if c.dxf.radius < 3])
@@ -139,9 +216,23 @@ def test_hub_plate_dxf(out, default_build):
         assert np.min(np.linalg.norm(centres - p, axis=1)) < 1e-6
 
 
+def test_cutlist_names_every_laser_file_with_its_bill_of_materials_quantity(out, default_build):
+    rows = list(csv.DictReader(io.StringIO((out / "laser" / "cutlist.csv").read_text())))
+    assert sorted(r["name"] for r in rows) == ["bracket", "hub_plate"]
+    for r in rows:
+        part = default_build.part(r["name"])
+        assert (out / "laser" / r["file"]).is_file()
+        assert int(r["quantity"]) == part.quantity and r["material"] == part.material
+        # the area from the arcs against the mesh: the bracket's seats are drilled after cutting
+        drilled = sum(math.pi * (st.diameter / 2) ** 2 * st.depth for st in default_build.structure.bracket.seats) \
+            if r["name"] == "bracket" else 0.0
+        assert float(r["area_mm2"]) == pytest.approx((part.mesh.volume + drilled) / float(r["thickness_mm"]),
+                                                     rel=5e-3)
+
+
 @pytest.mark.parametrize("kind", ["big", "small"])
 def test_turning_profile_is_one_true_arc_and_the_right_area(out, default_build, kind):
-    doc = ezdxf.readfile(out / "dxf" / f"roller_{kind}_profile.dxf")
+    doc = ezdxf.readfile(out / "turning" / f"roller_{kind}_profile.dxf")
     assert not doc.audit().has_errors and doc.header["$INSUNITS"] == 4
     (poly,) = [e for e in doc.modelspace().query("LWPOLYLINE") if e.dxf.layer == "PROFILE"]
     pts = list(poly.get_points("xyb"))
@@ -184,7 +275,7 @@ def test_bill_of_materials(out, default_build):
 
 
 def test_drilling_table(out, default_build):
-    rows = list(csv.DictReader(io.StringIO((out / "dxf" / "bracket_drilling.csv").read_text())))
+    rows = list(csv.DictReader(io.StringIO((out / "laser" / "bracket_drilling.csv").read_text())))
     edge = [r for r in rows if r["hole"].startswith("E")]
     assert len(edge) == 2 and {r["holds"] for r in edge} == {"big roller axle", "small roller axle"}
     for r in edge:
@@ -207,4 +298,4 @@ def test_drilling_table(out, default_build):
 
 def test_pictures_are_pngs(out):
     for name in ("rollers.png", "wheel.png", "bracket.png"):
-        assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        assert (out / "views" / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -31,8 +31,11 @@ def test_axial_play_by_hand():
     lay = compute_layout(load_spec())
     r = rotation_design(lay, "small")
     c = seat_face_gap(lay)
-    # the outline's design clearance (0.5231 mm) rounded up to 0.05 mm: the spot-faced seat faces
-    assert c == pytest.approx(0.55) and design_clearance(lay) == pytest.approx(0.5231)
+    # the outline's design clearance rounded up to 0.05 mm: the spot-faced seat faces.  It is the
+    # 0.5 mm clearance plus the meshes' two tolerances (0.004), the outline's simplification (0.1 um),
+    # the shadow's (5 um), the merges (10 um), the arcs' chords (4 um) and vertices (1 um)
+    assert design_clearance(lay) == pytest.approx(0.5 + 2 * 0.004 + 1e-4 + 0.005 + 0.01 + 0.004 + 0.001)
+    assert c == pytest.approx(0.55)
     s = r.spacer.thickness
     # seat faces 2 (30.25 + c) apart; the roller's shoulders 2 (30.25 - 5); two 5 mm bearings; two spacers
     nominal = 2 * (30.25 + c) - 2 * (30.25 - 5) - 2 * 5 - 2 * s

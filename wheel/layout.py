@@ -29,6 +29,13 @@ Vec3 = tuple[float, float, float]
 OUTLINE_SIMPLIFY_MM = 1e-4  # the outline's vertices may move this far when it is simplified
 BLOCKED_SIMPLIFY_MM = 0.005  # the rollers' shadow is simplified this far: chords of 0.14 mm on 0.5 mm
 MERGE_MM = 0.01  # a short segment in a dent of the outline is merged if the outline moves no further
+ARC_VERTEX_MM = 0.001  # the cut outline's arcs pass this near the designed outline's vertices
+ARC_CHORD_MM = 0.005  # the outline's round offsets are cut in chords this close to their arcs, or closer
+
+
+def arc_chord(tolerance: float) -> float:
+    """How far the designed outline's chords may lie from the true arcs they stand for."""
+    return min(tolerance, ARC_CHORD_MM)
 
 
 @dataclass(frozen=True)
@@ -210,8 +217,11 @@ def design_clearance(layout: Layout) -> float:
     rollers' meshes, which lie up to the mesh tolerance inside the exact
     surfaces; the round offset that grows it is cut in chords within the
     tolerance again; simplifying the shadow and the outline and merging short
-    segments move them by BLOCKED_SIMPLIFY_MM, OUTLINE_SIMPLIFY_MM and MERGE_MM.
-    Designed at the clearance plus all of these, the exact clearance keeps the
-    limit by construction (and `omniwheel.checks.clearance` proves it)."""
+    segments move them by BLOCKED_SIMPLIFY_MM, OUTLINE_SIMPLIFY_MM and MERGE_MM;
+    the true arcs the outline is cut with stray from its chords by up to
+    `arc_chord` and from its vertices by ARC_VERTEX_MM.  Designed at the clearance
+    plus all of these, the exact clearance keeps the limit by construction (and
+    `omniwheel.checks.clearance` proves it on the arcs that are cut)."""
     s = layout.spec
-    return s.bracket.clearance + 2 * s.mesh.tolerance + OUTLINE_SIMPLIFY_MM + BLOCKED_SIMPLIFY_MM + MERGE_MM
+    return (s.bracket.clearance + 2 * s.mesh.tolerance + OUTLINE_SIMPLIFY_MM + BLOCKED_SIMPLIFY_MM + MERGE_MM
+            + arc_chord(s.mesh.tolerance) + ARC_VERTEX_MM)

@@ -209,6 +209,14 @@ class SimSpec:
 
 
 @dataclass(frozen=True)
+class PrintSpec:
+    bed_x: float = param(250.0, "print bed's width (x) for the print plates", bound=Bound(lo=50.0, hi=2000.0))
+    bed_y: float = param(210.0, "print bed's depth (y) for the print plates", bound=Bound(lo=50.0, hi=2000.0))
+    spacing: float = param(5.0, "gap between parts on a print plate, and from the bed's edge",
+                           bound=Bound(lo=1.0, hi=50.0))
+
+
+@dataclass(frozen=True)
 class MeshSpec:
     tolerance: float = param(0.004, "largest deviation of a tessellated surface from the exact one (vertices on it)",
                              bound=Bound(lo=1e-4, hi=1.0))
@@ -227,6 +235,7 @@ class Spec:
     tolerances: TolerancesSpec = field(default_factory=TolerancesSpec)
     base: BaseSpec = field(default_factory=BaseSpec)
     sim: SimSpec = field(default_factory=SimSpec)
+    print: PrintSpec = field(default_factory=PrintSpec)
     mesh: MeshSpec = field(default_factory=MeshSpec)
 
     def get(self, key: str) -> Any:

@@ -1,0 +1,151 @@
+"""STEP (AP214) of the made parts and of the assembly, exact B-rep: what CAD and
+CAM read.
+
+Every solid is built from the designs' exact geometry, not from the meshes:
+rollers and covers revolved from their half-sections (the barrel and fillets
+true arcs, so tori; cups, seats and bores cylinders and planes), plates
+extruded from the contours that are cut (lines and true arcs) with their holes
+and drilled seats, turned parts revolved from their profiles.  Sizes are the
+meshes' (a fit at the middle of its limits, the size CAM cuts to); the drawings
+carry the limits.  OCCT (`omniwheel.export.occ`) is imported only when a solid
+is made.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Callable
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from ..pipeline import BuildResult
+
+# --- the parts ---------------------------------------------------------------
+
+def _bracket(result: "BuildResult"):
+    from .occ import cut, cylinder, prism
+
+    b = result.structure.bracket
+    t = b.thickness
+    plate = prism([b.contours[0], *((x, y, d / 2) for (x, y), d in zip(b.bolt_holes, b.hole_diameters))], -t / 2, t)
+    drills = []
+    for seat in b.seats:  # as `bracket_solid`: the hole from a lead outside the mouth, the spot face round it
+        lead = 1.0
+        d = np.array([*seat.direction, 0.0])
+        start = np.array([*seat.mouth, 0.0]) - lead * d
+        drills.append(cylinder(seat.bore / 2, seat.depth + lead, start, d))
+        drills.append(cylinder(seat.spot_face / 2, lead, start, d))
+    return cut(plate, drills)
+
+
+def _hub_plate(result: "BuildResult"):
+    from ..bracket.hub import hub_contours
+    from .occ import prism
+
+    hub = result.structure.hub
+    loops = [(0.0, 0.0, hub.plate_radius), *hub_contours(hub), *((x, y, d / 2) for x, y, d in hub.all_holes())]
+    return prism(loops, 0.0, hub.plate_thickness)
+
+
+def _roller(result: "BuildResult", kind: str, cover: bool):
+    from .occ import revolved
+
+    design = result.rollers[kind].design
+    return revolved(design.cover_contour() if cover else design.metal_contour())
+
+
+def _boss(result: "BuildResult"):
+    from ..bracket.hub import bore_contour
+    from .occ import cut, cylinder, prism, rings
+
+    hub = result.structure.hub
+    boss = hub.boss
+    rf, rs = boss.flange_diameter / 2, boss.sleeve_diameter / 2
+    body = rings([(0.0, 0.0), (0.0, rf), (boss.flange, rf), (boss.flange, rs), (boss.length, rs),
+                  (boss.length, 0.0)])
+    bore = prism([bore_contour(hub)], -1.0, boss.length + 2.0)
+    holes = [cylinder(boss.bolt_diameter / 2, boss.flange + 2, np.array([x, y, -1.0]), np.array([0, 0, 1.0]))
+             for x, y in boss.bolt_centres()]
+    return cut(body, [bore, *holes])
+
+
+@dataclass(frozen=True)
+class StepPart:
+    name: str
+    make: Callable[[], object]  # an OCCT solid
+
+
+def made_parts(result: "BuildResult") -> list[StepPart]:
+    """The parts the shop makes, each as it is made (nominal sizes; the drawings carry the fits)."""
+    names = {p.name for p in result.parts}
+    out = [StepPart(f"roller_{k}", functools.partial(_roller, result, k, False)) for k in ("big", "small")]
+    out += [StepPart(f"roller_{k}_cover", functools.partial(_roller, result, k, True)) for k in ("big", "small")
+            if f"roller_{k}_cover" in names]
+    if result.structure is None:
+        return out
+    out += [StepPart("bracket", functools.partial(_bracket, result)),
+            StepPart("hub_plate", functools.partial(_hub_plate, result))]
+    if "boss" in names:
+        out.append(StepPart("boss", functools.partial(_boss, result)))
+    out += [StepPart(n, functools.partial(_turned, result, n)) for n in ("axle_big", "pin_small", "axle_small",
+                                                                        "spacer", "boss_spacer") if n in names]
+    return out
+
+
+def _turned(result: "BuildResult", name: str):
+    """Axles, pins and spacers: revolved from the profiles their meshes are revolved from."""
+    from .occ import rings
+
+    st = result.structure
+    if name == "spacer":
+        sp = st.axles["big"].rotation.spacer
+        return rings([(0.0, sp.bore / 2), (0.0, sp.outside / 2), (sp.thickness, sp.outside / 2),
+                      (sp.thickness, sp.bore / 2)])
+    if name == "boss_spacer":
+        boss = st.hub.boss
+        h = boss.spacer_length / 2
+        return rings([(-h, boss.bolt_diameter / 2), (-h, boss.spacer_outside / 2), (h, boss.spacer_outside / 2),
+                      (h, boss.bolt_diameter / 2)])
+    axle = st.axles["big" if name == "axle_big" else "small"]
+    return rings(axle.profile())
+
+
+# --- writing -----------------------------------------------------------------
+
+def step_files(result: "BuildResult"):
+    """(relative path, maker) of every STEP file: each made part, and the assembly."""
+    parts = {p.name: p for p in result.parts}
+    made = made_parts(result)
+    shapes = functools.cache(lambda: {sp.name: checked(sp) for sp in made})
+    for sp in made:
+        yield f"step/{sp.name}.step", (lambda sp=sp: part_step(sp.name, shapes()[sp.name],
+                                                                 parts[sp.name].part_number))
+    yield "step/assembly.step", lambda: assembly_step(result, shapes())
+
+
+def part_step(name: str, shape, part_number: str) -> bytes:
+    from .occ import part_step as write
+
+    return write(name, shape, part_number)
+
+
+def assembly_step(result: "BuildResult", shapes: dict) -> bytes:
+    """The wheel: one shape per made part, a named, placed instance for every placement of it."""
+    from .occ import assembly_step as write
+
+    parts = {p.name: p for p in result.parts}
+    placements = [(pl.name, pl.part.name, pl.pose) for pl in result.assembly.placements if pl.part.name in shapes]
+    return write({n: (parts[n].part_number, sh) for n, sh in shapes.items()}, placements)
+
+
+def checked(part: StepPart):
+    from .occ import is_valid, solids
+
+    shape = part.make()
+    if not is_valid(shape) or solids(shape) != 1:
+        raise RuntimeError(f"STEP: OCCT finds the {part.name} solid invalid, or not one solid")
+    return shape
+
+
