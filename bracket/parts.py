@@ -89,7 +89,7 @@ def _boss_parts(layout: Layout, hub: HubDesign) -> list[Part]:
             ("boss_bolt", bolt.bolt_solid(tol), f"socket head cap screw {bolt.bolt_designation}, boss to both plates",
              "steel 8.8", 7.85),
             ("boss_spacer", boss.spacer_solid(tol), f"spacer tube D{boss.bolt_diameter:g} x D{boss.spacer_outside:g} x "
-             f"{boss.spacer_length:g} between the plates", "aluminium 6082", layout.spec.materials.aluminium_density)):
+             f"{boss.spacer_length:g} between the plates", "aluminium 6082-T6", layout.spec.materials.aluminium_density)):
         mesh = to_trimesh(solid)
         out.append(Part(name=name, part_number=PART_NUMBERS[name], title=title, material=material,
                         density_g_cm3=density, quantity=1 if name == "boss" else len(boss.bolt_angles), mesh=mesh,

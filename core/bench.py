@@ -102,6 +102,9 @@ def run_bench(spec: Spec, repeat: int = 3, say: Callable[[str], None] = lambda _
                 continue
             t_f, mem_f, _ = _measure(make, 1)
             rows.append((tol, f"export {name}", 0, t_f, mem_f))
+        if tol == spec.mesh.tolerance:
+            rows.append((tol, "import OCCT for STEP (fresh process, less a bare import of omniwheel)", 0,
+                         occt_import_seconds(), float("nan")))
         out = Path(tempfile.mkdtemp(prefix="omniwheel-bench-"))
         try:
             t_all, mem_all, _ = _measure(lambda: pipeline.write(pipeline.build(s), out / "o"), 1, memory=False)
@@ -122,6 +125,20 @@ def run_bench(spec: Spec, repeat: int = 3, say: Callable[[str], None] = lambda _
         finally:
             shutil.rmtree(out, ignore_errors=True)
     return rows, budget_rows
+
+
+def occt_import_seconds(repeat: int = 3) -> float:
+    """What importing OCCT costs a run that writes STEP: the best of `repeat` fresh
+    processes importing it, less the best of as many importing omniwheel alone."""
+    def best(code: str) -> float:
+        times = []
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            subprocess.run([sys.executable, "-c", code], check=True)
+            times.append(time.perf_counter() - t0)
+        return min(times)
+
+    return best("import omniwheel.export.occ") - best("import omniwheel")
 
 
 def growth(rows: list[tuple]) -> float:

@@ -19,14 +19,93 @@ def steps_json(result: "BuildResult") -> str:
     return json.dumps(result.sequence.to_dict(), indent=1) + "\n"
 
 
+EXPLODE_STEP_MM = 6.0  # how far a part that still touches another is pushed on, per round
+EXPLODE_GAP_MM = 0.5  # what the exploded view leaves between any two parts, at least
+EXPLODE_ROUNDS = 60
+
+
 def exploded_offsets(result: "BuildResult", scale: float = 1.0) -> dict[str, np.ndarray]:
-    """Per body, where the sequence brings it from: the sum of its moves, backwards."""
+    """Per body, where the exploded view draws it: where the sequence brings it from
+    (the sum of its moves, backwards), then, while two parts are nearer than
+    EXPLODE_GAP_MM (a sub-assembly's parts travel together), the later one of
+    them pushed on back along its first move, until python-fcl finds none."""
     out: dict[str, np.ndarray] = {}
+    first: dict[str, tuple[int, np.ndarray]] = {}
     for step in result.sequence.steps:
         m = step.move
         for name in m.moving:
             out[name] = out.get(name, np.zeros(3)) - scale * m.travel * np.asarray(m.direction)
+            first.setdefault(name, (step.number, -np.asarray(m.direction, dtype=float)))
+    world = _World(result.assembly.bodies, out)
+    pushed: set[str] | None = None  # the first round looks at every pair, the next only at what moved
+    for _ in range(EXPLODE_ROUNDS):
+        touching = world.near_pairs(EXPLODE_GAP_MM, pushed)
+        if not touching:
+            break
+        pushed = set()
+        for a, b in touching:
+            # the one assembled later moved onto the other: push it on, back where it came from
+            later = max((a, b), key=lambda n: first.get(n, (-1, None))[0])
+            if later in first and later not in pushed:
+                out[later] = out.get(later, np.zeros(3)) + EXPLODE_STEP_MM * first[later][1]
+                world.move(later, out[later])
+                pushed.add(later)
     return out
+
+
+class _World:
+    """The bodies as python-fcl objects, each moved by an offset: which pairs are nearer than a gap."""
+
+    def __init__(self, bodies, offsets: dict[str, np.ndarray]):
+        import fcl
+
+        self.fcl = fcl
+        self.bodies = list(bodies)
+        self.index = {b.name: i for i, b in enumerate(self.bodies)}
+        models, self.objects, lo, hi = {}, [], [], []
+        for b in self.bodies:
+            if id(b.mesh) not in models:
+                m = fcl.BVHModel()
+                m.beginModel(len(b.mesh.vertices), len(b.mesh.faces))
+                m.addSubModel(b.mesh.vertices, b.mesh.faces)
+                m.endModel()
+                models[id(b.mesh)] = m
+            v = b.mesh.vertices @ b.pose[:3, :3].T + b.pose[:3, 3]
+            lo.append(v.min(axis=0))
+            hi.append(v.max(axis=0))
+            self.objects.append(fcl.CollisionObject(models[id(b.mesh)], fcl.Transform(b.pose[:3, :3],
+                                                                                     b.pose[:3, 3])))
+        self.lo0, self.hi0 = np.array(lo), np.array(hi)
+        self.shift = np.zeros_like(self.lo0)
+        for name, off in offsets.items():
+            self.move(name, off)
+
+    def move(self, name: str, offset: np.ndarray) -> None:
+        i = self.index[name]
+        self.shift[i] = offset
+        b = self.bodies[i]
+        self.objects[i].setTranslation(b.pose[:3, 3] + offset)
+
+    def near_pairs(self, gap: float, among: set[str] | None = None) -> list[tuple[str, str]]:
+        """Pairs nearer than gap; with `among`, only pairs with one of those bodies in them."""
+        lo, hi = self.lo0 + self.shift - gap, self.hi0 + self.shift + gap
+        overlap = ((lo[:, None, :] <= hi[None, :, :]) & (lo[None, :, :] <= hi[:, None, :])).all(axis=2)
+        if among is not None:
+            keep = np.zeros(len(self.bodies), dtype=bool)
+            keep[[self.index[n] for n in among]] = True
+            overlap &= keep[:, None] | keep[None, :]
+        out = []
+        for i, j in zip(*np.nonzero(np.triu(overlap, 1))):
+            d = self.fcl.distance(self.objects[i], self.objects[j], self.fcl.DistanceRequest(),
+                                  self.fcl.DistanceResult())
+            if d < gap:
+                out.append((self.bodies[i].name, self.bodies[j].name))
+        return out
+
+
+def touching_pairs(bodies, offsets: dict[str, np.ndarray], gap: float = EXPLODE_GAP_MM) -> list[tuple[str, str]]:
+    """Pairs of bodies nearer than `gap` (python-fcl) with each moved by its offset."""
+    return _World(bodies, offsets).near_pairs(gap)
 
 
 def assembly_md(result: "BuildResult") -> str:

@@ -1,9 +1,12 @@
 """Binary glTF (GLB) of the assembly for viewers.
 
 glTF is metres with +Y up; the wheel frame is millimetres with +Z along the
-wheel axis.  Each node's transform is mapped here, in one place:
-G = C @ pose, C = scale 1/1000 then rotate -90 deg about x (Z-up to Y-up,
-glTF 2.0 spec section 3.4).
+wheel axis.  The root node `wheel` carries that change of frame, in one place:
+C = scale 1/1000 then rotate -90 deg about x (Z-up to Y-up, glTF 2.0 spec
+section 3.4); under it a node per group (the rollers with what turns in them,
+the axles and pins, the structure, the fasteners), and under those a node per
+placed part with its pose.  Each material is a PBR material (metallic
+aluminium and steel, the cover's polyurethane), and the meshes carry normals.
 """
 
 from __future__ import annotations
@@ -15,19 +18,46 @@ from ..wheel.assembly import Assembly
 
 Z_UP_MM_TO_Y_UP_M = np.array([[1e-3, 0, 0, 0], [0, 0, 1e-3, 0], [0, -1e-3, 0, 0], [0, 0, 0, 1]], dtype=float)
 
-_COLOURS = {"aluminium": (185, 190, 200, 255), "polyurethane": (215, 110, 50, 255),
-            "stainless": (120, 120, 130, 255)}
+# material name prefix -> (name, base colour RGBA 0-1, metallic, roughness)
+MATERIALS = (("aluminium", ("aluminium", (0.73, 0.75, 0.78, 1.0), 1.0, 0.35)),
+             ("polyurethane", ("cover", (0.84, 0.43, 0.20, 1.0), 0.0, 0.7)),
+             ("stainless", ("stainless steel", (0.55, 0.56, 0.58, 1.0), 1.0, 0.3)),
+             ("bearing", ("bearing steel", (0.45, 0.47, 0.52, 1.0), 1.0, 0.25)),
+             ("steel", ("steel", (0.35, 0.35, 0.37, 1.0), 1.0, 0.45)),
+             ("ABS", ("ABS", (0.85, 0.85, 0.82, 1.0), 0.0, 0.6)))
+GROUPS = (("rollers", ("roller_", "bearing")), ("axles", ("axle_", "pin_", "spacer")),
+          ("structure", ("bracket", "hub_plate", "boss", "boss_spacer")),
+          ("fasteners", ("bolt", "nut", "dowel", "boss_bolt")))
+
+
+def _material(material: str) -> trimesh.visual.material.PBRMaterial:
+    for prefix, (name, colour, metal, rough) in MATERIALS:
+        if material.lower().startswith(prefix.lower()):
+            break
+    else:
+        name, colour, metal, rough = material, (0.8, 0.8, 0.8, 1.0), 0.0, 0.5
+    return trimesh.visual.material.PBRMaterial(name=name, baseColorFactor=colour, metallicFactor=metal,
+                                               roughnessFactor=rough)
+
+
+def group_of(part_name: str) -> str:
+    for group, prefixes in GROUPS:
+        if part_name.startswith(prefixes):
+            return group
+    return "structure"
 
 
 def glb_bytes(assembly: Assembly) -> bytes:
     scene = trimesh.Scene()
+    scene.graph.update(frame_from=scene.graph.base_frame, frame_to="wheel", matrix=Z_UP_MM_TO_Y_UP_M)
+    for group, _ in GROUPS:
+        scene.graph.update(frame_from="wheel", frame_to=group, matrix=np.eye(4))
     meshes = {}
     for part in assembly.parts:
-        m = part.mesh.copy()
-        colour = next((c for k, c in _COLOURS.items() if part.material.startswith(k)), (200, 200, 200, 255))
-        m.visual = trimesh.visual.ColorVisuals(m, face_colors=np.tile(colour, (len(m.faces), 1)))
+        m = trimesh.Trimesh(part.mesh.vertices, part.mesh.faces, process=False)
+        m.visual = trimesh.visual.TextureVisuals(material=_material(part.material))
         meshes[part.name] = m
     for pl in assembly.placements:
         scene.add_geometry(meshes[pl.part.name], node_name=pl.name, geom_name=pl.part.name,
-                           transform=Z_UP_MM_TO_Y_UP_M @ pl.pose)
-    return scene.export(file_type="glb")
+                           parent_node_name=group_of(pl.part.name), transform=pl.pose)
+    return scene.export(file_type="glb", include_normals=True)

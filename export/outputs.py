@@ -16,7 +16,9 @@ from ..interrupts import checkpoint
 from ..outdir import Entry, OutputFolder
 from ..parallel import beside
 from .dxf import bracket_laser, cutlist_csv, hub_laser, laser_dxf, turning_profile_dxf
+from .drawings import drawing_files
 from .gltf import glb_bytes
+from .views import SectionPicture, base_scene
 from .step import step_files
 from .printing import plan_plates, plate_3mf
 from .guide import output_readme
@@ -82,9 +84,10 @@ def rotation_dict(r) -> dict:
             "chains": [c.to_dict() for c in (r.play, r.face_clearance, r.axle_float)]}
 
 
-PART_PICTURES = ("views/rollers.png", "views/wheel.png", "views/bracket.png", "assembly/exploded.png",
+PART_PICTURES = ("views/rollers.png", "views/wheel.png", "views/bracket.png", "views/section.png", "views/base.png",
+                 "assembly/exploded.png",
                  *(f"assembly/step_{k}.png" for k in range(1, 10)))
-HEAVY_PICTURES = {"assembly/exploded.png", "assembly/step_4.png", "assembly/step_5.png"}
+HEAVY_PICTURES = {"assembly/exploded.png", "assembly/step_4.png", "assembly/step_5.png", "views/base.png"}
 
 
 def write_outputs(result: "BuildResult", folder: OutputFolder,
@@ -156,6 +159,7 @@ def _files(result: "BuildResult"):
     for p in result.parts:
         yield f"parts/{p.name}.stl", (lambda p=p: stl_bytes(p.mesh, p.name))
     yield from step_files(result)  # OCCT is imported only when one of them is made
+    yield from drawing_files(result)
     yield "assembly/wheel.3mf", lambda: threemf_bytes(asm)
     yield "assembly/wheel.glb", lambda: glb_bytes(asm)
     if st is not None:  # a wheel of rollers alone (`check` on a design that cannot be built) has no plates
@@ -180,6 +184,9 @@ def _files(result: "BuildResult"):
     yield "views/rollers.png", Picture(lambda: rollers_scene(result, preview()))
     yield "views/wheel.png", Picture(lambda: wheel_scene(result, preview()))
     yield "views/bracket.png", Picture(lambda: bracket_scene(result, preview()))
+    if st is not None:
+        yield "views/section.png", Picture(lambda: SectionPicture(result))
+        yield "views/base.png", Picture(lambda: base_scene(result, preview()))
     if result.sequence is not None:
         yield "assembly/steps.json", lambda: steps_json(result)
         yield "assembly/assembly.md", lambda: assembly_md(result)

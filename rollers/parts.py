@@ -27,7 +27,7 @@ def roller_parts(layout: Layout, solids: dict[str, RollerSolids]) -> list[Part]:
         placement = layout.roller(kind)
         parts.append(Part(
             name=f"roller_{kind}", part_number=PART_NUMBERS[kind],
-            title=f"{kind} roller, turned barrel", material="aluminium 6082",
+            title=f"{kind} roller, turned barrel", material="aluminium 6082-T6",
             density_g_cm3=spec.materials.aluminium_density, quantity=pairs,
             mesh=to_trimesh(rs.metal), exact_volume_mm3=rs.design.metal_volume(),
             stock=bar_stock(placement.metal_diameter_mm, placement.length_mm)))

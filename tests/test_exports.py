@@ -66,6 +66,30 @@ def test_glb_loads_in_metres_y_up(out, default_build):
     assert hi[1] - lo[1] == pytest.approx(big + 0.007 + 0.025, abs=1e-6)
 
 
+def test_glb_has_materials_normals_and_a_wheel_node_over_its_groups(out, default_build):
+    import json
+    import struct
+
+    data = (out / "assembly" / "wheel.glb").read_bytes()
+    n = struct.unpack("<I", data[12:16])[0]
+    doc = json.loads(data[20:20 + n])
+    names = {m["name"]: m for m in doc["materials"]}
+    assert {"aluminium", "cover", "stainless steel"} <= set(names)
+    assert names["aluminium"]["pbrMetallicRoughness"]["metallicFactor"] == 1.0
+    assert all("NORMAL" in p["attributes"] for m in doc["meshes"] for p in m["primitives"])
+    (root,) = doc["scenes"][0]["nodes"]
+    wheel = doc["nodes"][root]
+    assert wheel["name"] == "wheel"
+    groups = {doc["nodes"][c]["name"]: doc["nodes"][c] for c in wheel["children"]}
+    assert set(groups) == {"rollers", "axles", "structure", "fasteners"}
+    under = {g: {doc["nodes"][c]["name"] for c in node.get("children", [])} for g, node in groups.items()}
+    assert "roller_big_00" in under["rollers"] and "bracket_00" in under["structure"]
+    assert sum(map(len, under.values())) == len(default_build.assembly.placements)
+    # a cover's mesh carries the cover's material
+    mesh = next(m for m in doc["meshes"] if m["name"].startswith("roller_big_cover"))
+    assert doc["materials"][mesh["primitives"][0]["material"]]["name"] == "cover"
+
+
 def _lwpolyline_area(points_bulges) -> float:
     """Signed area of a closed LWPOLYLINE with bulges: polygon plus circular segments."""
     pts = [(x, y) for x, y, *_ in points_bulges]
@@ -299,3 +323,35 @@ def test_drilling_table(out, default_build):
 def test_pictures_are_pngs(out):
     for name in ("rollers.png", "wheel.png", "bracket.png"):
         assert (out / "views" / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_exploded_view_has_no_two_parts_overlapping(default_build):
+    """Every body where the exploded view draws it: no two of them in contact, each pair
+    measured by python-fcl's distance query (a second method to the view's own collide test)."""
+    import fcl
+
+    from omniwheel.export.assembly_doc import exploded_offsets
+
+    offsets = exploded_offsets(default_build)
+    bodies = default_build.assembly.bodies
+    objects, boxes = [], []
+    for b in bodies:
+        m = fcl.BVHModel()
+        m.beginModel(len(b.mesh.vertices), len(b.mesh.faces))
+        m.addSubModel(b.mesh.vertices, b.mesh.faces)
+        m.endModel()
+        t = b.pose[:3, 3] + offsets.get(b.name, np.zeros(3))
+        objects.append(fcl.CollisionObject(m, fcl.Transform(b.pose[:3, :3], t)))
+        v = b.mesh.vertices @ b.pose[:3, :3].T + t
+        boxes.append((v.min(axis=0), v.max(axis=0)))
+    near = []
+    for i in range(len(bodies)):
+        for j in range(i + 1, len(bodies)):
+            if (boxes[i][0] <= boxes[j][1]).all() and (boxes[j][0] <= boxes[i][1]).all():
+                d = fcl.distance(objects[i], objects[j], fcl.DistanceRequest(), fcl.DistanceResult())
+                if d <= 0:
+                    near.append((bodies[i].name, bodies[j].name, d))
+    assert not near, near[:10]
+    # and it is still an exploded view of the sequence: nothing moved that the sequence does not move
+    moved = {n for s in default_build.sequence.steps for n in s.move.moving}
+    assert set(offsets) <= moved

@@ -1,0 +1,558 @@
+"""Shop drawings: one A3 page per made part, in DXF with real DIMENSION entities
+(ezdxf), and the same page as PDF and SVG through ezdxf's drawing add-on and
+matplotlib.  Every dimension is measured off the design's geometry, never
+typed; the fits come from `omniwheel.wheel.rotation`.
+
+Pages are drawn at their scale in millimetres of paper; each page's dimension
+style carries the inverse of the scale (DIMLFAC), so a dimension reads the
+part's true size.  First-angle projection (ISO 128), general tolerances ISO
+2768-mK, a revision that is a digest of the spec.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import io
+import json
+import math
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Callable
+
+import ezdxf
+import numpy as np
+from ezdxf import units
+
+from ..arcs import Contour, arc_geometry
+from .dxf import _fixed_metadata
+
+if TYPE_CHECKING:
+    from ..part import Part
+    from ..pipeline import BuildResult
+
+SHEET = (420.0, 297.0)  # A3 landscape, mm
+MARGIN = 10.0
+TITLE = (180.0, 48.0)  # the title block, bottom right
+SCALES = (10.0, 5.0, 2.0, 1.0, 0.5)  # the standard ones (ISO 5455) a page may use
+TEXT = 3.5  # dimension and note height on paper, mm
+LAYERS = {"OUTLINE": 7, "HIDDEN": 8, "CENTER": 8, "DIMS": 7, "HATCH": 254, "TITLE": 7, "NOTES": 7}
+GENERAL_TOLERANCE = "ISO 2768-mK"
+
+
+def spec_revision(result: "BuildResult") -> str:
+    """Eight hex digits of the spec's digest: changes whenever the spec does."""
+    text = json.dumps(result.spec.to_dict(), sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:8]
+
+
+@dataclass
+class Page:
+    """One drawing being made: its document, scale and where its views go."""
+
+    part: "Part"
+    scale: float
+    revision: str
+    doc: ezdxf.document.Drawing = field(init=False)
+
+    def __post_init__(self):
+        doc = ezdxf.new("R2010", setup=False)
+        doc.units = units.MM
+        doc.header["$INSUNITS"] = units.MM
+        doc.header["$MEASUREMENT"] = 1
+        for name, colour in LAYERS.items():
+            doc.layers.add(name, color=colour, linetype="CENTER" if name == "CENTER" else "Continuous")
+        doc.styles.add("OMNI", font="DejaVuSans.ttf")
+        style = doc.dimstyles.add("OMNI")
+        for k, v in dict(dimtxt=TEXT, dimasz=2.5, dimexo=1.0, dimexe=1.5, dimgap=1.0, dimdec=3, dimtzin=8,
+                         dimadec=2, dimazin=2, dimtad=1, dimtih=0, dimtoh=0, dimlfac=1.0 / self.scale,
+                         dimtxsty="OMNI", dimclrd=7, dimclre=7, dimclrt=7, dimdsep=ord(".")).items():
+            style.set_dxf_attrib(k, v)
+        self.doc = doc
+
+    @property
+    def msp(self):
+        return self.doc.modelspace()
+
+    def at(self, p) -> tuple[float, float]:
+        """A part coordinate (mm of the part, view origin at 0) on the paper of the current view."""
+        return (self.origin[0] + self.scale * p[0], self.origin[1] + self.scale * p[1])
+
+    origin: tuple[float, float] = (0.0, 0.0)
+
+    # --- drawing in part coordinates ---------------------------------------
+
+    def contour(self, c: Contour, layer: str = "OUTLINE", mirror: bool = False) -> None:
+        sy = -1.0 if mirror else 1.0
+        pts = [(*self.at((x, sy * y)), sy * b) for x, y, b in c]
+        self.msp.add_lwpolyline(pts, format="xyb", close=True, dxfattribs={"layer": layer})
+
+    def circle(self, centre, r: float, layer: str = "OUTLINE") -> None:
+        self.msp.add_circle(self.at(centre), r * self.scale, dxfattribs={"layer": layer})
+
+    def line(self, a, b, layer: str = "OUTLINE") -> None:
+        self.msp.add_line(self.at(a), self.at(b), dxfattribs={"layer": layer})
+
+    def hatch(self, c: Contour, mirror: bool = False) -> None:
+        sy = -1.0 if mirror else 1.0
+        h = self.msp.add_hatch(dxfattribs={"layer": "HATCH"})
+        h.set_solid_fill(color=254, rgb=(215, 215, 215))  # a section, in light grey
+        h.paths.add_polyline_path([(*self.at((x, sy * y)), sy * b) for x, y, b in c], is_closed=True)
+
+    def linear(self, p1, p2, base: tuple[float, float], angle: float = 0.0, text: str = "<>") -> None:
+        """A linear dimension between two part points, its dimension line through `base` (paper mm)."""
+        self.msp.add_linear_dim(base=base, p1=self.at(p1), p2=self.at(p2), angle=angle, dimstyle="OMNI", text=text,
+                                dxfattribs={"layer": "DIMS"}).render()
+
+    def aligned(self, p1, p2, offset: float, text: str = "<>") -> None:
+        self.msp.add_aligned_dim(p1=self.at(p1), p2=self.at(p2), distance=offset, dimstyle="OMNI", text=text,
+                                 dxfattribs={"layer": "DIMS"}).render()
+
+    def radius(self, centre, r: float, angle: float, text: str = "<>") -> None:
+        self.msp.add_radius_dim(center=self.at(centre), radius=r * self.scale, angle=angle, dimstyle="OMNI",
+                                text=text, override={"dimtofl": 1}, dxfattribs={"layer": "DIMS"}).render()
+
+    def diameter(self, centre, r: float, angle: float, text: str = "<>") -> None:
+        self.msp.add_diameter_dim(center=self.at(centre), radius=r * self.scale, angle=angle, dimstyle="OMNI",
+                                  text=text, override={"dimtofl": 1}, dxfattribs={"layer": "DIMS"}).render()
+
+    def angular(self, centre, r: float, a0: float, a1: float, offset: float = 8.0, text: str = "<>") -> None:
+        """The angle from direction a0 to a1 (degrees, counter-clockwise) about a part point."""
+        self.msp.add_angular_dim_cra(center=self.at(centre), radius=r * self.scale, start_angle=a0, end_angle=a1,
+                                     distance=offset, dimstyle="OMNI", text=text,
+                                     dxfattribs={"layer": "DIMS"}).render()
+
+    def note(self, at_paper, text: str, height: float = TEXT, layer: str = "NOTES") -> None:
+        self.msp.add_text(text, height=height, dxfattribs={"layer": layer, "style": "OMNI"}).set_placement(at_paper)
+
+
+def choose_scale(size: tuple[float, float], room: tuple[float, float]) -> float:
+    """The largest standard scale at which a view of this size fits the room."""
+    for s in SCALES:
+        if size[0] * s <= room[0] and size[1] * s <= room[1]:
+            return s
+    return SCALES[-1]
+
+
+def _scale_text(s: float) -> str:
+    return f"{s:g}:1" if s >= 1 else f"1:{1 / s:g}"
+
+
+def title_block(page: Page, result: "BuildResult") -> None:
+    """The frame and the title block: part number, name, material, quantity, mass, scale,
+    units, general tolerance, revision, projection."""
+    msp = page.msp
+    w, h = SHEET
+    msp.add_lwpolyline([(MARGIN, MARGIN), (w - MARGIN, MARGIN), (w - MARGIN, h - MARGIN), (MARGIN, h - MARGIN)],
+                       close=True, dxfattribs={"layer": "TITLE"})
+    x0, y0 = w - MARGIN - TITLE[0], MARGIN
+    msp.add_lwpolyline([(x0, y0), (x0 + TITLE[0], y0), (x0 + TITLE[0], y0 + TITLE[1]), (x0, y0 + TITLE[1])],
+                       close=True, dxfattribs={"layer": "TITLE"})
+    p = page.part
+    step = TITLE[1] / 6
+    rows = [(("PART NO", p.part_number), ("REV", page.revision)), (("NAME", p.name), ("SCALE", _scale_text(page.scale))),
+            (("TITLE", p.title),), (("MATERIAL", p.material), ("UNITS", "mm")),
+            (("QTY / WHEEL", str(p.quantity)), ("MASS", f"{1000 * p.mass_kg:.1f} g")),
+            (("GENERAL TOL", GENERAL_TOLERANCE), ("", "first angle"))]
+    for i, row in enumerate(rows):
+        y = y0 + TITLE[1] - (i + 1) * step + 2.5
+        for col, (k, v) in enumerate(row):
+            text = f"{k}: {v}" if k else v
+            height = 3.0 if len(row) == 2 else min(3.0, 170 / max(1, len(text)) / 0.6)
+            page.note((x0 + 2 + col * 105, y), text, height=height, layer="TITLE")
+    for i in range(1, 6):
+        msp.add_line((x0, y0 + i * step), (x0 + TITLE[0], y0 + i * step), dxfattribs={"layer": "TITLE"})
+    for i in (0, 1, 3, 4, 5):
+        yy = y0 + TITLE[1] - (i + 1) * step
+        msp.add_line((x0 + 103, yy), (x0 + 103, yy + step), dxfattribs={"layer": "TITLE"})
+    _first_angle_symbol(page, (x0 + TITLE[0] - 20, y0 + 1.5))
+
+
+def _first_angle_symbol(page: Page, at: tuple[float, float]) -> None:
+    """ISO 5456-2's first-angle symbol: a truncated cone's side view and, to its right, its end view."""
+    x, y = at
+    msp = page.msp
+    d1, d2, length = 5.0, 2.5, 6.0
+    cy = y + d1 / 2
+    msp.add_lwpolyline([(x, cy - d2 / 2), (x + length, cy - d1 / 2), (x + length, cy + d1 / 2), (x, cy + d2 / 2)],
+                       close=True, dxfattribs={"layer": "TITLE"})
+    cx = x + length + 2 + d1 / 2
+    msp.add_circle((cx, cy), d1 / 2, dxfattribs={"layer": "TITLE"})
+    msp.add_circle((cx, cy), d2 / 2, dxfattribs={"layer": "TITLE"})
+
+
+# --- turned parts --------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Turned:
+    """A turned part as drawn: its closed (x, r, bulge) half-section, and the fit of each
+    diameter that has one (nominal diameter -> "N7", "g6" ...)."""
+
+    contour: Contour
+    fits: dict[float, str]
+    nominal: dict[float, float]  # a modelled diameter (middle of its fit) -> its nominal size
+    notes: tuple[str, ...] = ()
+
+
+def turned_page(page: Page, t: Turned) -> None:
+    """A full section: the half-section above the axis and its mirror below, hatched;
+    the length, every diameter (the largest too), the end faces' and every inner
+    face's depth from the right end, and every arc's radius."""
+    from ..arcs import sample
+
+    pts = sample(t.contour, 1e-6)
+    x0, x1, rmax = float(pts[:, 0].min()), float(pts[:, 0].max()), float(pts[:, 1].max())
+    w, h = SHEET
+    top, bottom = h - MARGIN - 30, MARGIN + TITLE[1] + 8  # the view's band, between the notes and the title
+    room = (w - 2 * MARGIN - 140, top - bottom - 70)
+    _set_scale(page, choose_scale((x1 - x0, 2 * rmax), room))
+    sc = page.scale
+    page.origin = (MARGIN + 70 - sc * x0, (top + bottom) / 2)
+    for mirror in (False, True):  # the fills first: the outlines on top
+        page.hatch(t.contour, mirror)
+    for mirror in (False, True):
+        page.contour(t.contour, mirror=mirror)
+    page.line((x0 - 3 / sc, 0.0), (x1 + 3 / sc, 0.0), layer="CENTER")
+    oy = page.origin[1]
+    # the length, below the section
+    page.linear((x0, -_r_at(t.contour, x0)), (x1, -_r_at(t.contour, x1)), (0.0, oy - sc * rmax - 14))
+    # every inner face's depth from the right end face, above it
+    faces = sorted({round(x, 9) for (x, r, b), (nx, nr, _) in _edges(t.contour) if abs(x - nx) < 1e-9
+                    and b == 0.0 and 0 < x < x1 - 1e-6}, reverse=True)
+    for i, x in enumerate(faces):
+        page.linear((x, _r_at(t.contour, x)), (x1, _r_at(t.contour, x1)), (0.0, oy + sc * rmax + 10 + 9 * i))
+    # diameters: the largest at the middle, the end faces' at the right, every cylinder once, spread along it
+    def label(r: float) -> str:  # a diameter with its fit, where it has one
+        nominal = t.nominal.get(round(2 * r, 6), round(2 * r, 6))
+        fit = t.fits.get(round(nominal, 6), "")
+        return f"%%c{nominal:g} {fit}" if fit else "%%c<>"
+
+    ends = _r_at(t.contour, x1)
+    page.linear((x1, -ends), (x1, ends), (page.origin[0] + sc * x1 + 14, 0.0), angle=90.0, text=label(ends))
+    cylinders = _cylinders(t.contour)
+    if not any(abs(r - rmax) < 1e-9 for r in cylinders):  # a barrel's largest diameter, where it is largest
+        xm = float(pts[np.argmax(pts[:, 1]), 0])
+        page.linear((xm, -rmax), (xm, rmax), (page.origin[0] + sc * xm - 6, 0.0), angle=90.0, text="%%c<>")
+    runs = sorted(((r, xa, xb) for r, (xa, xb) in cylinders.items() if r > 1e-9
+                   and abs(r - ends) > 1e-9), key=lambda v: v[0])
+    for k, (r, xa, xb) in enumerate(runs):
+        xm = xa + (xb - xa) * (0.2 + 0.6 * (k % 2))
+        page.linear((xm, -r), (xm, r), (page.origin[0] + sc * xm, 0.0), angle=90.0, text=label(r))
+    # arcs: each radius once (the fillets; the barrel, whose centre is the wheel's, by a note)
+    seen = set()
+    for k, (x, y, b) in enumerate(t.contour):
+        if not b:
+            continue
+        nx, ny, _ = t.contour[(k + 1) % len(t.contour)]
+        centre, radius, a0, sweep = arc_geometry((x, y), (nx, ny), b)
+        if round(radius, 6) in seen:
+            continue
+        seen.add(round(radius, 6))
+        am = a0 + sweep / 2
+        mid = (centre[0] + radius * math.cos(am), centre[1] + radius * math.sin(am))
+        if radius > 2 * rmax:
+            px, py = page.at(mid)
+            page.msp.add_line((px, py), (px - 20, py + 22), dxfattribs={"layer": "DIMS"})
+            page.note((px - 95, py + 23), f"R{radius:g} (the barrel: its centre on the wheel's axis)")
+        else:
+            page.radius((float(centre[0]), float(centre[1])), radius, math.degrees(am))
+    for i, text in enumerate(t.notes):
+        page.note((MARGIN + 5, h - MARGIN - 8 - 6 * i), text)
+
+
+def _set_scale(page: Page, scale: float) -> None:
+    page.scale = scale
+    page.doc.dimstyles.get("OMNI").dxf.dimlfac = 1.0 / scale
+
+
+def _edges(c: Contour):
+    return list(zip(c, c[1:] + c[:1]))
+
+
+def _r_at(c: Contour, x: float) -> float:
+    return max(r for xx, r, _ in c if abs(xx - x) < 1e-9)
+
+
+def _cylinders(c: Contour) -> dict[float, tuple[float, float]]:
+    """r -> (x from, x to) of the longest straight run at that constant radius."""
+    out: dict[float, tuple[float, float]] = {}
+    for (x, r, b), (nx, nr, _) in _edges(c):
+        if b == 0.0 and abs(r - nr) < 1e-9 and abs(nx - x) > 1e-9:
+            key = round(r, 6)
+            lo, hi = min(x, nx), max(x, nx)
+            if key not in out or hi - lo > out[key][1] - out[key][0]:
+                out[key] = (lo, hi)
+    return out
+
+
+# --- the pages -------------------------------------------------------------------
+
+def drawing_parts(result: "BuildResult") -> list[tuple["Part", Callable[[Page], None]]]:
+    """Every made part with the function that draws its page."""
+    parts = {p.name: p for p in result.parts}
+    out = []
+    for kind in ("big", "small"):
+        out.append((parts[f"roller_{kind}"], functools.partial(_roller_page, result, kind, False)))
+    for kind in ("big", "small"):
+        if f"roller_{kind}_cover" in parts:
+            out.append((parts[f"roller_{kind}_cover"], functools.partial(_roller_page, result, kind, True)))
+    if result.structure is None:
+        return out
+    out.append((parts["bracket"], functools.partial(_bracket_page, result)))
+    out.append((parts["hub_plate"], functools.partial(_hub_page, result)))
+    for name in ("axle_big", "pin_small", "spacer"):
+        if name in parts:
+            out.append((parts[name], functools.partial(_turned_part_page, result, name)))
+    return out
+
+
+def _seat_fits(result: "BuildResult", kind: str) -> tuple[dict, dict]:
+    rot = result.structure.axles[kind].rotation if result.structure else None
+    fits, nominal = {}, {}
+    if rot is not None and rot.bearing is not None:
+        fits[round(rot.bearing.D, 6)] = "N7"
+        nominal[round(2 * rot.seat_radius, 6)] = rot.bearing.D
+    return fits, nominal
+
+
+def _roller_page(result: "BuildResult", kind: str, cover: bool, page: Page) -> None:
+    d = result.rollers[kind].design
+    if cover:
+        notes = (f"cover sleeve over the {kind} roller's barrel: {result.spec.wheel.cover:g} mm polyurethane "
+                 "(or TPU printed), bonded over the barrel only",)
+        turned_page(page, Turned(d.cover_contour(), {}, {}, notes))
+        return
+    fits, nominal = _seat_fits(result, kind)
+    notes = (f"turned from bar; the barrel is one arc R{d.metal.envelope_radius:g} centred on the wheel axis, "
+             f"{d.metal.axis_distance:.3f} below the roller axis",
+             "bearing seats N7 (ISO 286) for the bearings' ISO 492 outer rings, faces square to the axis",
+             "break sharp edges 0.2 unless dimensioned")
+    turned_page(page, Turned(d.metal_contour(), fits, nominal, notes))
+
+
+def _turned_part_page(result: "BuildResult", name: str, page: Page) -> None:
+    st = result.structure
+    if name == "spacer":
+        sp = st.axles["big"].rotation.spacer
+        c = [(0.0, sp.bore / 2, 0.0), (0.0, sp.outside / 2, 0.0), (sp.thickness, sp.outside / 2, 0.0),
+             (sp.thickness, sp.bore / 2, 0.0)]
+        turned_page(page, Turned(c, {}, {}, (f"ground to {sp.thickness:.2f} +/-0.01",)))
+        return
+    axle = st.axles["big" if name == "axle_big" else "small"]
+    prof = axle.profile()
+    nominal = {round(axle.diameter, 6): result.spec.axle.diameter}
+    fits = {round(result.spec.axle.diameter, 6): "g6"}
+    notes = ("stainless steel 1.4305, ground",)
+    turned_page(page, Turned([(x, r, 0.0) for x, r in prof], fits, nominal, notes))
+
+
+def _bracket_page(result: "BuildResult", page: Page) -> None:
+    """The plate from its datums: A the dowel hole's centre, B the line from it to
+    the bolt hole.  The outline is the laser DXF's (profile within 0.1, its extents
+    dimensioned); the holes, the seats' mouths, their angles to B, their depths
+    and the thickness are dimensioned here."""
+    b = result.structure.bracket
+    dowel, bolt = np.array(b.bolt_holes[0]), np.array(b.bolt_holes[1])
+    u = (bolt - dowel) / np.linalg.norm(bolt - dowel)
+    v = np.array([-u[1], u[0]])
+
+    def datum(p):  # the junction frame -> the datum frame
+        q = np.asarray(p, dtype=float) - dowel
+        return (float(q @ u), float(q @ v))
+
+    outline = [(*datum((x, y)), bb) for x, y, bb in b.contours[0]]
+    from ..arcs import sample
+
+    pts = sample(outline, 1e-4)
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    w, h = SHEET
+    room = (w - 2 * MARGIN - 120, h - 2 * MARGIN - TITLE[1] - 90)
+    _set_scale(page, choose_scale(tuple(hi - lo), room))
+    sc = page.scale
+    page.origin = (MARGIN + 70 - sc * lo[0], MARGIN + TITLE[1] + 45 - sc * lo[1])
+    left, below = page.origin[0] + sc * lo[0], page.origin[1] + sc * lo[1]
+    page.contour(outline)
+    page.line((-6 / sc, 0.0), (hi[0] + 3 / sc, 0.0), layer="CENTER")  # datum B
+    for i, ((x, y), d) in enumerate(zip(b.bolt_holes, b.hole_diameters)):
+        c = datum((x, y))
+        page.circle(c, d / 2)
+        page.diameter(c, d / 2, 250.0 if i == 0 else 20.0,
+                      text=f"%%c{d:g} H7 (A)" if i == 0 else f"%%c{d:g} thru")
+    # the extents from A, and the bolt hole along B; every hole's position in the table
+    bx, _ = datum(bolt)
+    page.linear((0.0, 0.0), (bx, 0.0), (0.0, below - 8))
+    page.linear((lo[0], float(pts[np.argmin(pts[:, 0]), 1])), (0.0, 0.0), (0.0, below - 16))
+    page.linear((0.0, 0.0), (hi[0], float(pts[np.argmax(pts[:, 0]), 1])), (0.0, below - 16))
+    page.linear((float(pts[np.argmin(pts[:, 1]), 0]), lo[1]), (0.0, 0.0), (left - 10, 0.0), angle=90.0)
+    page.linear((0.0, 0.0), (float(pts[np.argmax(pts[:, 1]), 0]), hi[1]), (left - 10, 0.0), angle=90.0)
+    rows = [("HOLE", "X", "Y", "TO B", "SIZE", "DEPTH")]
+    rows.append(("A", "0", "0", "", f"%%c{b.hole_diameters[0]:g} H7 (dowel)", "thru"))
+    rows.append(("B1", f"{bx:.3f}", "0", "", f"%%c{b.hole_diameters[1]:g} (bolt)", "thru"))
+    for k, seat in enumerate(b.seats, start=1):
+        mx, my = datum(seat.mouth)
+        d2 = np.array(datum(seat.tip)) - np.array((mx, my))
+        ang = math.degrees(math.atan2(-d2[1], -d2[0]))
+        rows.append((f"E{k}", f"{mx:.3f}", f"{my:.3f}", f"{ang:.3f} deg", f"%%c{seat.diameter:g} H7 (axle seat)",
+                     f"{seat.depth:g}"))
+        page.note((page.at((mx, my))[0] + 3, page.at((mx, my))[1] + 3), f"E{k}", height=3.0)
+    page.note((page.at((bx, 0.0))[0] + 3, page.at((bx, 0.0))[1] - 6), "B1", height=3.0)
+    page.note((page.origin[0] - 6, page.origin[1] - 6), "A", height=3.0)
+    tx, ty = w - MARGIN - TITLE[0], MARGIN + TITLE[1] + 8 + 6 * len(rows)
+    widths = (14, 24, 24, 26, 64, 16)
+    for i, row in enumerate(rows):
+        x = tx
+        for cell, cw in zip(row, widths):
+            page.note((x, ty - 6 * i), cell, height=3.0)
+            x += cw
+    for k, seat in enumerate(b.seats):
+        mouth, tip = np.array(datum(seat.mouth)), np.array(datum(seat.tip))
+        dd = (tip - mouth) / np.linalg.norm(tip - mouth)
+        n = np.array([-dd[1], dd[0]]) * seat.diameter / 2
+        for side in (1, -1):
+            page.line(tuple(mouth + side * n), tuple(tip + side * n), layer="HIDDEN")
+        page.line(tuple(tip + n), tuple(tip - n), layer="HIDDEN")
+        page.line(tuple(mouth - 8 / sc * dd), tuple(tip + 3 / sc * dd), layer="CENTER")
+        page.aligned(tuple(mouth), tuple(tip), 6.0 + sc * seat.diameter / 2)
+        ang = math.degrees(math.atan2(-dd[1], -dd[0]))  # the seat's axis out of the plate, against datum B
+        a0, a1 = (0.0, ang) if ang >= 0 else (ang, 0.0)
+        page.angular(tuple(mouth), 10.0 / sc, a0, a1, offset=2.0)
+    y = h - MARGIN - 8
+    for text in (f"{b.thickness:g} mm plate, {page.part.material}; outline: laser DXF "
+                 f"{page.part.part_number}, profile tolerance 0.1 to datums A, B",
+                 "datum A: the dowel hole's centre; datum B: from A through the bolt hole's centre",
+                 f"edge holes along the roller axes in the plate's mid-plane ({b.thickness / 2:g} from each face), "
+                 f"faces spot-faced %%c{b.seats[0].spot_face:g} at the mouth, +/-0.02 to A",
+                 "odd junctions take the plate turned over"):
+        page.note((MARGIN + 5, y), text)
+        y -= 6
+
+
+def _hub_page(result: "BuildResult", page: Page) -> None:
+    hub = result.structure.hub
+    from ..bracket.hub import bore_contour, window_contours, window_corner
+
+    R = hub.plate_radius
+    w, h = SHEET
+    band = (MARGIN + TITLE[1] + 5, h - MARGIN - 5)  # above the title block, the full width
+    _set_scale(page, choose_scale((2 * R, 2 * R), (w - 2 * MARGIN - 150, band[1] - band[0])))
+    sc = page.scale
+    page.origin = (MARGIN + 10 + sc * R, (band[0] + band[1]) / 2)
+    page.circle((0.0, 0.0), R)
+    page.contour(bore_contour(hub))
+    for c in window_contours(hub):
+        page.contour(c)
+    for x, y, d in hub.all_holes():
+        page.circle((x, y), d / 2)
+    for r in hub.bolt_radii:
+        page.circle((0.0, 0.0), r, layer="CENTER")
+    n = len(hub.bracket_angles)
+    # diameters towards the free space on the right, each once
+    (x, y) = hub.bolt_centres()[0]
+    page.diameter((0.0, 0.0), R, 188.0)
+    page.diameter((0.0, 0.0), hub.bolt_radii[0], math.degrees(math.atan2(y, x)) + 180,
+                  text=f"<> ({n} x %%c{hub.hole_diameters[0]:g} H7)")
+    (x, y) = hub.bolt_centres()[3]  # the next base's bolt hole: clear of the first's dowel
+    page.diameter((0.0, 0.0), hub.bolt_radii[1], math.degrees(math.atan2(y, x)) + 180,
+                  text=f"<> ({n} x %%c{hub.hole_diameters[1]:g} thru)")
+    if hub.boss is not None:
+        bx, by = hub.boss.bolt_centres()[0]
+        page.diameter((0.0, 0.0), hub.boss.bolt_circle, math.degrees(math.atan2(by, bx)) + 180,
+                      text=f"<> ({len(hub.boss.bolt_centres())} x %%c{hub.bolt_diameter:g} thru, boss)")
+    page.diameter((0.0, 0.0), hub.bore_diameter / 2, 150.0, text="<> H7")
+    if hub.key is not None:
+        top = hub.bore_diameter / 2 + hub.key.hub_depth
+        page.linear((-hub.key.width / 2, top), (hub.key.width / 2, top), (0.0, page.origin[1] + sc * top + 6),
+                    text="<> JS9")
+        page.linear((hub.key.width / 2, -hub.bore_diameter / 2), (hub.key.width / 2, top),
+                    (page.origin[0] + sc * hub.key.width / 2 + 8, 0.0), angle=90.0)
+    notes = [f"{hub.plate_thickness:g} mm plate, {page.part.material}; outline and windows: laser DXF "
+             f"{page.part.part_number}",
+             f"bracket bases every {360 / n:.4f} deg, the first at {math.degrees(hub.bracket_angles[0]):.4f} deg "
+             "from the keyway's right angle",
+             "dowel holes: laser pilot, drill and ream H7; keyway broached"]
+    if hub.windows is not None:
+        inner, outer, k, width = hub.windows
+        notes.append(f"lightening: {k} windows from R{inner:.2f} to R{outer:.2f}, spokes {width:g} wide, "
+                     f"corners R{window_corner(hub.windows):g}")
+        page.radius((0.0, 0.0), outer, 180.0 / k + 90.0)
+        page.radius((0.0, 0.0), inner, 180.0 / k + 90.0 + 360.0 / k)
+    y = h - MARGIN - 8
+    for text in notes:
+        page.note((w - MARGIN - TITLE[0] + 10, y), text, height=2.5)
+        y -= 5
+
+
+# --- writing -----------------------------------------------------------------------
+
+def make_page(result: "BuildResult", part: "Part", draw: Callable[[Page], None]) -> Page:
+    with _fixed_metadata():  # rendering a dimension stamps the time into the drawing otherwise
+        page = Page(part, 1.0, spec_revision(result))
+        draw(page)
+        title_block(page, result)
+    return page
+
+
+def page_dxf(page: Page) -> bytes:
+    from .dxf import _to_bytes
+
+    with _fixed_metadata():
+        return _to_bytes(page.doc)
+
+
+def page_pdf_svg(page: Page) -> tuple[bytes, bytes]:
+    """The page drawn by ezdxf's drawing add-on into matplotlib, at its paper size."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from ezdxf.addons.drawing import Frontend, RenderContext
+    from ezdxf.addons.drawing.config import BackgroundPolicy, ColorPolicy, Configuration
+    from ezdxf.addons.drawing.matplotlib import MatplotlibBackend
+    from matplotlib.figure import Figure
+
+    _fonts()
+    fig = Figure(figsize=(SHEET[0] / 25.4, SHEET[1] / 25.4))
+    ax = fig.add_axes([0, 0, 1, 1])
+    # sections are solid light grey: ezdxf's rendering of pattern hatches does not give the same lines
+    # from run to run, and a rebuild must give the same bytes
+    config = Configuration(background_policy=BackgroundPolicy.WHITE, color_policy=ColorPolicy.COLOR,
+                           min_lineweight=0.18)
+    Frontend(RenderContext(page.doc), MatplotlibBackend(ax), config=config).draw_layout(page.msp, finalize=False)
+    ax.set_xlim(0, SHEET[0])
+    ax.set_ylim(0, SHEET[1])
+    ax.set_aspect("equal")
+    ax.axis("off")
+    out = []
+    with matplotlib.rc_context({"svg.hashsalt": "omniwheel"}):  # SVG ids from a fixed salt: the same bytes
+        for fmt, meta in (("pdf", {"CreationDate": None, "Producer": None, "Creator": "omniwheel"}),
+                          ("svg", {"Date": None, "Creator": "omniwheel"})):
+            buf = io.BytesIO()
+            fig.savefig(buf, format=fmt, metadata=meta)
+            out.append(buf.getvalue())
+    return out[0], out[1]
+
+
+@functools.cache
+def _fonts() -> None:
+    """The drawing's text font (DejaVu Sans, which matplotlib ships) made known to ezdxf's
+    font manager, so that pages look the same whatever fonts the machine has."""
+    from pathlib import Path
+
+    from ezdxf.fonts import fonts
+    from matplotlib import get_data_path
+
+    fonts.font_manager.scan_folder(Path(get_data_path()) / "fonts" / "ttf")
+
+
+def drawing_files(result: "BuildResult"):
+    """(relative path, maker) of every drawing: each page's DXF, PDF and SVG."""
+    pages = {}
+    for part, draw in drawing_parts(result):
+        def page(part=part, draw=draw):
+            if part.name not in pages:
+                pages[part.name] = make_page(result, part, draw)
+            return pages[part.name]
+
+        rendered = functools.cache(lambda page=page: page_pdf_svg(page()))
+        stem = f"drawings/{part.part_number}_{part.name}"
+        yield f"{stem}.dxf", (lambda page=page: page_dxf(page()))
+        yield f"{stem}.pdf", (lambda rendered=rendered: rendered()[0])
+        yield f"{stem}.svg", (lambda rendered=rendered: rendered()[1])

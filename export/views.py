@@ -1,0 +1,134 @@
+"""The wheel's section (the paper's Fig. 6) and the three-wheel base, as pictures.
+
+The section is the wheel cut in its mid-plane, where every roller axis lies:
+each placed body sliced there by manifold3d (exact on the meshes), filled by
+material, beside a close-up of one junction.  The base is three wheels placed
+as the kinematics places them, under a plate standing for the chassis.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+from typing import TYPE_CHECKING
+
+import manifold3d as m3
+import numpy as np
+
+from .pictures import ALUMINIUM, COVER, STEEL, Scene, _bodies, _placed
+
+if TYPE_CHECKING:
+    from ..pipeline import BuildResult
+
+BEARING = (0.30, 0.45, 0.70)
+BRACKET = (0.55, 0.60, 0.68)
+HATCH = {"bracket": "\\\\", "roller_big": "//", "roller_small": "//"}
+CUT_Z = 1e-3  # mm off the mid-plane: no face of the wheel lies on the cut
+
+
+def section_loops(result: "BuildResult") -> list[tuple[str, str, list[np.ndarray]]]:
+    """(placement name, part name, loops) of every placed part the mid-plane cuts, in the wheel frame."""
+    out = []
+    solids = {}
+    for pl in result.assembly.placements:
+        if pl.part.name not in solids:
+            m = pl.part.mesh
+            solids[pl.part.name] = m3.Manifold(m3.Mesh(vert_properties=np.asarray(m.vertices, dtype=np.float32),
+                                                       tri_verts=np.asarray(m.faces, dtype=np.uint32)))
+        cut = solids[pl.part.name].transform(pl.pose[:3, :]).slice(CUT_Z)
+        if not cut.is_empty():
+            out.append((pl.name, pl.part.name, [np.asarray(p, dtype=float) for p in cut.to_polygons()]))
+    return out
+
+
+def _colour(part: str) -> tuple[float, float, float]:
+    if part.endswith("_cover"):
+        return COVER
+    if part == "bearing":
+        return BEARING
+    if part == "bracket":
+        return BRACKET
+    if part.startswith("roller") or part in ("hub_plate", "boss_spacer"):
+        return ALUMINIUM
+    return STEEL
+
+
+def section_png(result: "BuildResult", loops) -> bytes:
+    """The whole wheel's mid-plane section and a close-up of junction 0."""
+    from matplotlib.figure import Figure
+    from matplotlib.patches import PathPatch
+    from matplotlib.path import Path
+
+    fig = Figure(figsize=(14, 7), dpi=100)
+    whole, close = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)
+    for name, part, polys in loops:
+        verts, codes = [], []
+        for p in polys:
+            verts += [*p, p[0]]
+            codes += [Path.MOVETO] + [Path.LINETO] * (len(p) - 1) + [Path.CLOSEPOLY]
+        path = Path(np.array(verts), codes)
+        for ax in (whole, close):
+            ax.add_patch(PathPatch(path, facecolor=_colour(part), edgecolor="black", lw=0.3,
+                                   hatch=HATCH.get(part) if ax is close else None))
+    R = result.layout.running_radius_mm
+    whole.set_xlim(-1.05 * R, 1.05 * R)
+    whole.set_ylim(-1.05 * R, 1.05 * R)
+    # the close-up: round bracket 0 and the two rollers it holds
+    pts = np.vstack([p for name, _, polys in loops if name == "bracket_00" for p in polys])
+    cx, cy = (pts.min(axis=0) + pts.max(axis=0)) / 2
+    span = 0.75 * result.layout.roller("big").length_mm
+    cx += 0.3 * span  # the bracket's finger and the rollers' ends, not the base
+    close.set_xlim(cx - span, cx + span)
+    close.set_ylim(cy - span, cy + span)
+    for ax, title in ((whole, "section A-A: the wheel cut in its mid-plane"),
+                      (close, "junction 0: big and small roller, bearings, axle and pins, bracket")):
+        ax.set_aspect("equal")
+        ax.set_title(title, fontsize=11)
+        ax.set_xlabel("mm")
+    fig.tight_layout()
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", metadata={"Software": None})
+    return buf.getvalue()
+
+
+class SectionPicture:
+    """The section as a picture to write: sliced here (manifold), drawn by a worker (matplotlib)."""
+
+    def __init__(self, result: "BuildResult") -> None:
+        self.result = result
+        self.loops = section_loops(result)
+
+    def png(self) -> bytes:
+        return section_png(self.result, self.loops)
+
+
+def base_scene(result: "BuildResult", preview: dict) -> Scene:
+    """Three wheels where the kinematics puts them (wheel 1 at +60 deg, 2 at -60, 3 at 180), each
+    axis radial, under a plate for the chassis."""
+    from ..kinematics.base import WHEEL_ANGLES_DEG
+
+    rollers = _bodies(preview)
+    lay = result.layout
+    wheel_items = [(_placed(rollers[r.kind], r.pose()), COVER) for r in lay.rollers]
+    wheel_items += [(_placed(pl.part.mesh, pl.pose), ALUMINIUM) for pl in result.assembly.placements
+                    if pl.part.name == "hub_plate"]
+    items = []
+    Rw = lay.running_radius_mm
+    Rb = result.spec.base.radius
+    for deg in WHEEL_ANGLES_DEG:
+        p = math.radians(deg)
+        axis = np.array([math.cos(p), math.sin(p), 0.0])  # the wheel's z: radial
+        up = np.array([0.0, 0.0, 1.0])
+        x = np.cross(up, axis)
+        pose = np.eye(4)
+        pose[:3, :3] = np.column_stack([x, up, axis])  # wheel x horizontal, y up, z radial
+        pose[:3, 3] = [Rb * math.cos(p), Rb * math.sin(p), Rw]
+        items += [(_placed(m, pose), rgb) for m, rgb in wheel_items]
+    import trimesh
+
+    plate = trimesh.creation.cylinder(radius=Rb + 20, height=8, sections=6)
+    plate.apply_translation([0, 0, 2 * Rw + 20])
+    items.append((plate, (0.3, 0.3, 0.32)))
+    return Scene(items, dict(title=f"the three-wheel base: wheels at {', '.join(f'{a:+g}' for a in WHEEL_ANGLES_DEG)}"
+                                   f" deg, {Rb:g} mm from the centre", elev=12, azim=-60, size_px=(1000, 800),
+                             zoom=1.2))

@@ -1,0 +1,120 @@
+"""The shop drawings: every page read back from its DXF, its title block there and
+its dimensions (real DIMENSION entities) measuring what the design says."""
+
+import math
+
+import ezdxf
+import pytest
+
+
+def _page(out, part):
+    return ezdxf.readfile(out / "drawings" / f"{part.part_number}_{part.name}.dxf")
+
+
+def _texts(doc) -> str:
+    return "\n".join(e.dxf.text for e in doc.modelspace().query("TEXT"))
+
+
+def _measures(doc) -> list[float]:
+    """Every dimension's value as it reads on the page: its measurement on paper times DIMLFAC."""
+    out = []
+    for d in doc.modelspace().query("DIMENSION"):
+        lfac = doc.dimstyles.get(d.dxf.dimstyle).dxf.dimlfac
+        out.append(d.get_measurement() * lfac if not isinstance(d.get_measurement(), tuple) else None)
+    return [m for m in out if m is not None]
+
+
+def _has(values, want, tol=1e-6) -> bool:
+    return any(abs(v - want) <= tol for v in values)
+
+
+MADE = ("roller_big", "roller_small", "roller_big_cover", "roller_small_cover", "bracket", "hub_plate",
+        "axle_big", "pin_small", "spacer")
+
+
+def test_every_made_part_has_a_page_in_dxf_pdf_and_svg_with_its_title_block(default_out, default_build):
+    from omniwheel.export.drawings import GENERAL_TOLERANCE, spec_revision
+
+    rev = spec_revision(default_build)
+    for name in MADE:
+        part = default_build.part(name)
+        stem = default_out / "drawings" / f"{part.part_number}_{part.name}"
+        assert stem.with_suffix(".pdf").read_bytes()[:5] == b"%PDF-"
+        assert b"<svg" in stem.with_suffix(".svg").read_bytes()[:2000]
+        doc = _page(default_out, part)
+        assert not doc.audit().has_errors
+        text = _texts(doc)
+        for field in (f"PART NO: {part.part_number}", f"NAME: {part.name}", f"MATERIAL: {part.material}",
+                      f"QTY / WHEEL: {part.quantity}", f"MASS: {1000 * part.mass_kg:.1f} g", "UNITS: mm",
+                      f"GENERAL TOL: {GENERAL_TOLERANCE}", f"REV: {rev}", "first angle", "SCALE: "):
+            assert field in text, (name, field)
+
+
+def test_the_revision_changes_with_the_spec(default_build):
+    from omniwheel.export.drawings import spec_revision
+    from omniwheel.pipeline import BuildResult  # noqa: F401  (the revision reads the spec alone)
+
+    class Other:
+        spec = default_build.spec.replace(wheel__cover=0.9)
+
+    assert spec_revision(Other) != spec_revision(default_build)
+
+
+@pytest.mark.parametrize("kind", ["big", "small"])
+def test_a_roller_page_dimensions_its_length_diameters_seats_and_fillets(default_out, default_build, kind):
+    design = default_build.rollers[kind].design
+    doc = _page(default_out, default_build.part(f"roller_{kind}"))
+    values = _measures(doc)
+    m = design.metal
+    assert _has(values, design.length)  # overall length
+    assert _has(values, 2 * m.max_radius)  # the barrel's largest diameter, at the middle
+    assert _has(values, 2 * m.end_radius)  # the end faces' diameter
+    assert _has(values, 2 * design.relief_radius)
+    assert _has(values, m.fillet)  # the fillets' radius
+    assert _has(values, design.length / 2 - (design.seat_x - design.seat_depth))  # seat bottom from the end
+    texts = [d.dxf.text for d in doc.modelspace().query("DIMENSION")]
+    rot = default_build.structure.axles[kind].rotation
+    assert f"%%c{rot.bearing.D:g} N7" in texts  # the bearing seat with its fit
+    assert f"R{m.envelope_radius:g}" in _texts(doc)  # the barrel, whose centre is the wheel's
+    if design.cup_depth:
+        assert _has(values, 2 * design.cup_radius) and _has(values, design.cup_depth)
+
+
+def test_the_bracket_page_locates_its_holes_from_the_datums(default_out, default_build):
+    b = default_build.structure.bracket
+    doc = _page(default_out, default_build.part("bracket"))
+    values = _measures(doc)
+    spacing = math.dist(*b.bolt_holes)
+    assert _has(values, spacing)  # the bolt hole from datum A along B
+    assert _has(values, b.seats[0].depth) and _has(values, b.seats[1].depth)
+    # the seats' angle to datum B: their axes' angle to the base's line, measured independently
+    u = (b.bolt_holes[1][0] - b.bolt_holes[0][0], b.bolt_holes[1][1] - b.bolt_holes[0][1])
+    angles = [d.get_measurement() for d in doc.modelspace().query("DIMENSION") if d.dimtype in (2, 5, 8)]
+    for seat in b.seats:
+        cos = -(seat.direction[0] * u[0] + seat.direction[1] * u[1]) / math.hypot(*u)
+        want = math.acos(cos)
+        assert any(abs(abs(a) - want) < 1e-6 or abs(abs(a) - math.degrees(want)) < 1e-6 for a in angles)
+    text = _texts(doc)
+    assert "%%c4 H7 (dowel)" in text and f"{spacing:.3f}" in text
+    assert f"{b.thickness:g} mm plate" in text
+
+
+def test_the_hub_page_dimensions_its_rim_bolt_circles_bore_and_keyway(default_out, default_build):
+    hub = default_build.structure.hub
+    doc = _page(default_out, default_build.part("hub_plate"))
+    values = _measures(doc)
+    assert _has(values, 2 * hub.plate_radius)
+    assert _has(values, 2 * hub.bolt_radii[0]) and _has(values, 2 * hub.bolt_radii[1])
+    assert _has(values, hub.bore_diameter)
+    assert _has(values, hub.key.width) and _has(values, hub.bore_diameter + hub.key.hub_depth)
+    inner, outer, n, width = hub.windows
+    assert _has(values, inner) and _has(values, outer)
+    assert f"{n} windows" in _texts(doc)
+
+
+def test_the_axle_page_says_its_fit(default_out, default_build):
+    doc = _page(default_out, default_build.part("axle_big"))
+    s = default_build.spec
+    texts = [d.dxf.text for d in doc.modelspace().query("DIMENSION")]
+    assert f"%%c{s.axle.diameter:g} g6" in texts
+    assert _has(_measures(doc), default_build.structure.axles["big"].length)
