@@ -24,11 +24,14 @@ EXPLODE_GAP_MM = 0.5  # what the exploded view leaves between any two parts, at 
 EXPLODE_ROUNDS = 60
 
 
-def exploded_offsets(result: "BuildResult", scale: float = 1.0) -> dict[str, np.ndarray]:
+def exploded_offsets(result: "BuildResult", scale: float = 1.0,
+                     meshes: dict | None = None) -> dict[str, np.ndarray]:
     """Per body, where the exploded view draws it: where the sequence brings it from
     (the sum of its moves, backwards), then, while two parts are nearer than
     EXPLODE_GAP_MM (a sub-assembly's parts travel together), the later one of
-    them pushed on back along its first move, until python-fcl finds none."""
+    them pushed on back along its first move, until python-fcl finds none.
+    `meshes` (body name -> mesh) stand in for the bodies' own, e.g. the coarser
+    ones a picture draws."""
     out: dict[str, np.ndarray] = {}
     first: dict[str, tuple[int, np.ndarray]] = {}
     for step in result.sequence.steps:
@@ -36,7 +39,7 @@ def exploded_offsets(result: "BuildResult", scale: float = 1.0) -> dict[str, np.
         for name in m.moving:
             out[name] = out.get(name, np.zeros(3)) - scale * m.travel * np.asarray(m.direction)
             first.setdefault(name, (step.number, -np.asarray(m.direction, dtype=float)))
-    world = _World(result.assembly.bodies, out)
+    world = _World(result.assembly.bodies, out, meshes)
     pushed: set[str] | None = None  # the first round looks at every pair, the next only at what moved
     for _ in range(EXPLODE_ROUNDS):
         touching = world.near_pairs(EXPLODE_GAP_MM, pushed)
@@ -56,7 +59,7 @@ def exploded_offsets(result: "BuildResult", scale: float = 1.0) -> dict[str, np.
 class _World:
     """The bodies as python-fcl objects, each moved by an offset: which pairs are nearer than a gap."""
 
-    def __init__(self, bodies, offsets: dict[str, np.ndarray]):
+    def __init__(self, bodies, offsets: dict[str, np.ndarray], meshes: dict | None = None):
         import fcl
 
         self.fcl = fcl
@@ -64,17 +67,18 @@ class _World:
         self.index = {b.name: i for i, b in enumerate(self.bodies)}
         models, self.objects, lo, hi = {}, [], [], []
         for b in self.bodies:
-            if id(b.mesh) not in models:
+            mesh = (meshes or {}).get(b.name, b.mesh)
+            if id(mesh) not in models:
                 m = fcl.BVHModel()
-                m.beginModel(len(b.mesh.vertices), len(b.mesh.faces))
-                m.addSubModel(b.mesh.vertices, b.mesh.faces)
+                m.beginModel(len(mesh.vertices), len(mesh.faces))
+                m.addSubModel(mesh.vertices, mesh.faces)
                 m.endModel()
-                models[id(b.mesh)] = m
-            v = b.mesh.vertices @ b.pose[:3, :3].T + b.pose[:3, 3]
+                models[id(mesh)] = m
+            v = mesh.vertices @ b.pose[:3, :3].T + b.pose[:3, 3]
             lo.append(v.min(axis=0))
             hi.append(v.max(axis=0))
-            self.objects.append(fcl.CollisionObject(models[id(b.mesh)], fcl.Transform(b.pose[:3, :3],
-                                                                                     b.pose[:3, 3])))
+            self.objects.append(fcl.CollisionObject(models[id(mesh)], fcl.Transform(b.pose[:3, :3],
+                                                                                  b.pose[:3, 3])))
         self.lo0, self.hi0 = np.array(lo), np.array(hi)
         self.shift = np.zeros_like(self.lo0)
         for name, off in offsets.items():

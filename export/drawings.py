@@ -157,7 +157,7 @@ def title_block(page: Page, result: "BuildResult") -> None:
         y = y0 + TITLE[1] - (i + 1) * step + 2.5
         for col, (k, v) in enumerate(row):
             text = f"{k}: {v}" if k else v
-            height = 3.0 if len(row) == 2 else min(3.0, 170 / max(1, len(text)) / 0.6)
+            height = 3.0 if len(row) == 2 else min(3.0, 172 / max(1, len(text)) / 0.72)
             page.note((x0 + 2 + col * 105, y), text, height=height, layer="TITLE")
     for i in range(1, 6):
         msp.add_line((x0, y0 + i * step), (x0 + TITLE[0], y0 + i * step), dxfattribs={"layer": "TITLE"})
@@ -234,8 +234,11 @@ def turned_page(page: Page, t: Turned) -> None:
         page.linear((xm, -rmax), (xm, rmax), (page.origin[0] + sc * xm - 6, 0.0), angle=90.0, text="%%c<>")
     runs = sorted(((r, xa, xb) for r, (xa, xb) in cylinders.items() if r > 1e-9
                    and abs(r - ends) > 1e-9), key=lambda v: v[0])
-    for k, (r, xa, xb) in enumerate(runs):
-        xm = xa + (xb - xa) * (0.2 + 0.6 * (k % 2))
+    used = [x1]  # where diameters already stand: the next keeps 6 mm of paper from each
+    for r, xa, xb in runs:
+        xm = next((x for f in (0.5, 0.25, 0.75, 0.1, 0.9, 0.4, 0.6) for x in [xa + (xb - xa) * f]
+                   if all(abs(x - u) * sc >= 6.0 for u in used)), xa + (xb - xa) / 2)
+        used.append(xm)
         page.linear((xm, -r), (xm, r), (page.origin[0] + sc * xm, 0.0), angle=90.0, text=label(r))
     # arcs: each radius once (the fillets; the barrel, whose centre is the wheel's, by a note)
     seen = set()
@@ -299,7 +302,7 @@ def drawing_parts(result: "BuildResult") -> list[tuple["Part", Callable[[Page], 
         return out
     out.append((parts["bracket"], functools.partial(_bracket_page, result)))
     out.append((parts["hub_plate"], functools.partial(_hub_page, result)))
-    for name in ("axle_big", "pin_small", "spacer"):
+    for name in ("axle_big", "pin_small", "spacer", "boss", "boss_spacer"):
         if name in parts:
             out.append((parts[name], functools.partial(_turned_part_page, result, name)))
     return out
@@ -336,6 +339,25 @@ def _turned_part_page(result: "BuildResult", name: str, page: Page) -> None:
         c = [(0.0, sp.bore / 2, 0.0), (0.0, sp.outside / 2, 0.0), (sp.thickness, sp.outside / 2, 0.0),
              (sp.thickness, sp.bore / 2, 0.0)]
         turned_page(page, Turned(c, {}, {}, (f"ground to {sp.thickness:.2f} +/-0.01",)))
+        return
+    if name == "boss":
+        hub, boss = st.hub, st.hub.boss
+        rb, rf, rs = hub.bore_diameter / 2, boss.flange_diameter / 2, boss.sleeve_diameter / 2
+        c = [(0.0, rb, 0.0), (0.0, rf, 0.0), (boss.flange, rf, 0.0), (boss.flange, rs, 0.0), (boss.length, rs, 0.0),
+             (boss.length, rb, 0.0)]
+        drive = (f"keyway {hub.key.width:g} JS9 x {hub.key.hub_depth:g} deep (DIN 6885) through"
+                 if hub.key else f"a {hub.flat_depth:g} mm flat through")
+        notes = (f"bore %%c{hub.bore_diameter:g} H7 with the {drive}",
+                 f"{len(boss.bolt_centres())} holes %%c{boss.bolt_diameter:g} thru the flange on %%c{2 * boss.bolt_circle:g}"
+                 ", in line with the hub plates' boss holes", "steel S355, turned")
+        turned_page(page, Turned(c, {round(hub.bore_diameter, 6): "H7"}, {}, notes))
+        return
+    if name == "boss_spacer":
+        boss = st.hub.boss
+        h = boss.spacer_length / 2
+        ri, ro = boss.bolt_diameter / 2, boss.spacer_outside / 2
+        c = [(-h, ri, 0.0), (-h, ro, 0.0), (h, ro, 0.0), (h, ri, 0.0)]
+        turned_page(page, Turned(c, {}, {}, ("aluminium tube, cut and faced to length",)))
         return
     axle = st.axles["big" if name == "axle_big" else "small"]
     prof = axle.profile()

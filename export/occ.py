@@ -165,8 +165,15 @@ def _write(doc_or_shape, label: str, assembly: bool) -> bytes:
 
 
 def _deterministic(data: bytes) -> bytes:
-    """The header's time stamp fixed: the same spec gives the same bytes."""
-    return re.sub(rb"FILE_NAME\('([^']*)','[^']*'", rb"FILE_NAME('\1','1980-01-01T00:00:00'", data, count=1)
+    """The same spec gives the same bytes: the header's time stamp fixed, and the
+    assembly usages numbered from 1 in each file (OCCT counts them across a process)."""
+    data = re.sub(rb"FILE_NAME\('([^']*)','[^']*'", rb"FILE_NAME('\1','1980-01-01T00:00:00'", data, count=1)
+    counter = iter(range(1, 1 << 30))
+
+    def renumber(m: re.Match) -> bytes:  # the entity on one line: OCCT wraps it by the number's length
+        return b"NEXT_ASSEMBLY_USAGE_OCCURRENCE('%d'" % next(counter) + re.sub(rb"\n\s*", b"", m.group(1)) + b";"
+
+    return re.sub(rb"NEXT_ASSEMBLY_USAGE_OCCURRENCE\('\d+'(.*?);", renumber, data, flags=re.S)
 
 
 def _document(title: str):

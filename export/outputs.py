@@ -104,11 +104,14 @@ def write_outputs(result: "BuildResult", folder: OutputFolder,
     for _, picture in parts_pics:
         picture.prepare()  # the geometry here; only the drawing goes to a worker
     # two workers with about the same drawing to do: the plots are quick, the wheel-sized pictures not
-    first = [f for f in parts_pics if f[0] not in HEAVY_PICTURES]
+    # the drawings' PDF and SVG (matplotlib too) go with the lighter pictures, a page's two together
+    rendered = [f for f in chosen if f[0].startswith("drawings/") and f[0].endswith((".pdf", ".svg"))]
+    first = [f for f in parts_pics if f[0] not in HEAVY_PICTURES] + rendered
     second = plots + [f for f in parts_pics if f[0] in HEAVY_PICTURES]
     workers = [beside(_write, files, stage, None) for files in (first, second) if files]
     try:
-        written = _write([f for f in chosen if not f[0].endswith(".png")], stage, say)
+        here = {n for n, _ in (*first, *second)}
+        written = _write([f for f in chosen if f[0] not in here], stage, say)
         if parts_pics or plots:
             say(f"drawing {len(parts_pics) + len(plots)} pictures")
         for w in workers:

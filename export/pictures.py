@@ -150,20 +150,35 @@ def _preview_meshes(result: "BuildResult", preview: dict) -> dict[str, tuple[tri
     return out
 
 
-def exploded_scene(result: "BuildResult", preview: dict) -> Scene:
-    """Every part drawn where the assembly sequence brings it from (the paper's Fig. 7)."""
-    from .assembly_doc import exploded_offsets
+def exploded_scene(result: "BuildResult", preview: dict) -> "ExplodedScene":
+    """Every part drawn where the exploded view puts it (the paper's Fig. 7)."""
+    return ExplodedScene(result, _preview_meshes(result, preview))
 
-    meshes = _preview_meshes(result, preview)
-    offsets = exploded_offsets(result, scale=1.0)
-    items = []
-    for b in result.assembly.bodies:
-        pose = b.pose.copy()
-        pose[:3, 3] += offsets.get(b.name, np.zeros(3))
-        mesh, rgb = meshes[b.name]
-        items.append((_placed(mesh, pose), rgb))
-    return Scene(items, dict(title="exploded view: each part where the assembly sequence brings it from",
-                             elev=30, azim=-60, size_px=(1000, 900), zoom=1.2))
+
+class ExplodedScene:
+    """The meshes are made here (manifold); the layout (python-fcl, which a forked worker
+    may use) and the drawing are done by whoever calls png()."""
+
+    def __init__(self, result: "BuildResult", meshes: dict) -> None:
+        self.result, self.meshes = result, meshes
+
+    def scene(self) -> Scene:
+        from .assembly_doc import exploded_offsets
+
+        # laid out on the meshes it draws: the rollers' coarser ones make it quicker
+        offsets = exploded_offsets(self.result, scale=1.0, meshes={n: m for n, (m, _) in self.meshes.items()})
+        items = []
+        for b in self.result.assembly.bodies:
+            pose = b.pose.copy()
+            pose[:3, 3] += offsets.get(b.name, np.zeros(3))
+            mesh, rgb = self.meshes[b.name]
+            items.append((_placed(mesh, pose), rgb))
+        return Scene(items, dict(title="exploded view: each part where the assembly sequence brings it from, "
+                                       "pushed on until none touches another", elev=30, azim=-60,
+                                 size_px=(1000, 900), zoom=1.2))
+
+    def png(self) -> bytes:
+        return self.scene().png()
 
 
 def group_scene(result: "BuildResult", preview: dict, group: str) -> Scene:

@@ -29,7 +29,7 @@ def _has(values, want, tol=1e-6) -> bool:
 
 
 MADE = ("roller_big", "roller_small", "roller_big_cover", "roller_small_cover", "bracket", "hub_plate",
-        "axle_big", "pin_small", "spacer")
+        "axle_big", "pin_small", "spacer", "boss", "boss_spacer")
 
 
 def test_every_made_part_has_a_page_in_dxf_pdf_and_svg_with_its_title_block(default_out, default_build):
