@@ -17,7 +17,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 import trimesh
 
-from .threemf import _transform, mesh_xml, package_3mf
+from ..errors import DesignError
+from .threemf import mesh_xml, package_3mf, transform_3mf
 
 if TYPE_CHECKING:
     from ..part import Part
@@ -117,8 +118,9 @@ def plan_plates(result: "BuildResult") -> list[Plate]:
                     pose = turn @ pose
                     size = size[::-1]
                 else:
-                    raise ValueError(f"{part.name} ({size[0]:.1f} x {size[1]:.1f} mm) does not fit a "
-                                     f"{s.bed_x:g} x {s.bed_y:g} mm bed")
+                    raise DesignError("print bed", f"{part.name} lies {size[0]:.1f} x {size[1]:.1f} mm on the bed and "
+                                      f"needs {s.spacing:g} mm round it: print.bed_x x print.bed_y is "
+                                      f"{s.bed_x:g} x {s.bed_y:g} mm")
             for k in range(1, part.quantity + 1):
                 items.append((part, k, pose, size))
         items.sort(key=lambda it: (-it[3][1], -it[3][0], it[0].name, it[1]))
@@ -165,7 +167,7 @@ def plate_3mf(plate: Plate, result: "BuildResult") -> bytes:
             resources.append(f'<object id="{ids[obj.part.name]}" name="{obj.part.part_number} {obj.part.name}" '
                              f'type="model" pid="1" pindex="0">'
                              f"{mesh_xml(obj.part.mesh.vertices, obj.part.mesh.faces)}</object>")
-    items = [f'<item objectid="{ids[o.part.name]}" transform="{_transform(o.pose)}"/>' for o in plate.objects]
+    items = [f'<item objectid="{ids[o.part.name]}" transform="{transform_3mf(o.pose)}"/>' for o in plate.objects]
     return package_3mf("".join(resources), "".join(items), thumbnail=plate_png(plate, s.bed_x, s.bed_y),
                        title=f"{plate.filament} plate {plate.number}")
 

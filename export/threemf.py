@@ -36,7 +36,7 @@ def mesh_xml(vertices: np.ndarray, faces: np.ndarray) -> str:
     return f"<mesh><vertices>{v}</vertices><triangles>{t}</triangles></mesh>"
 
 
-def _transform(pose: np.ndarray) -> str:
+def transform_3mf(pose: np.ndarray) -> str:
     # 3MF stores the 3x4 affine row-major as m00 m01 m02 m10 ... m32 (row vectors, translation last)
     m = pose[:3, :3].T
     vals = [*m[0], *m[1], *m[2], *pose[:3, 3]]
@@ -54,7 +54,7 @@ def threemf_bytes(assembly: Assembly) -> bytes:
     next_id = len(assembly.parts) + 1
     for pl in assembly.placements:
         objects.append(f'<object id="{next_id}" name="{pl.name}" type="model"><components>'
-                       f'<component objectid="{ids[pl.part.name]}" transform="{_transform(pl.pose)}"/>'
+                       f'<component objectid="{ids[pl.part.name]}" transform="{transform_3mf(pl.pose)}"/>'
                        "</components></object>")
         items.append(f'<item objectid="{next_id}"/>')
         next_id += 1

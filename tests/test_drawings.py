@@ -52,9 +52,8 @@ def test_every_made_part_has_a_page_in_dxf_pdf_and_svg_with_its_title_block(defa
 
 def test_the_revision_changes_with_the_spec(default_build):
     from omniwheel.export.drawings import spec_revision
-    from omniwheel.pipeline import BuildResult  # noqa: F401  (the revision reads the spec alone)
 
-    class Other:
+    class Other:  # the revision reads the spec alone
         spec = default_build.spec.replace(wheel__cover=0.9)
 
     assert spec_revision(Other) != spec_revision(default_build)
