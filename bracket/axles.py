@@ -62,11 +62,14 @@ class AxleDesign:
         start = p.inner - p.collar_length
         return ((start, 1), (-start, -1))
 
+    def spacer_profile(self) -> list[tuple[float, float]]:
+        """The spacer's (x, r) half-section in its own frame: its face against the inner ring at x = 0."""
+        sp = self.rotation.spacer
+        return [(0.0, sp.bore / 2), (0.0, sp.outside / 2), (sp.thickness, sp.outside / 2), (sp.thickness, sp.bore / 2)]
+
     def spacer_solid(self) -> m3.Manifold:
         """A spacer in its own frame: its face against the inner ring at z = 0, the rest in z > 0."""
-        sp = self.rotation.spacer
-        return revolve(np.array([(0.0, sp.bore / 2), (0.0, sp.outside / 2), (sp.thickness, sp.outside / 2),
-                                 (sp.thickness, sp.bore / 2)]), self.segments)
+        return revolve(np.array(self.spacer_profile()), self.segments)
 
     def bearing_solid(self) -> m3.Manifold | None:
         """A bearing as its envelope ring, in its own frame: its outer face at z = 0, the rest in z < 0."""

@@ -45,6 +45,18 @@ class BossDesign:
     def bolt_centres(self) -> list[tuple[float, float]]:
         return [(self.bolt_circle * math.cos(a), self.bolt_circle * math.sin(a)) for a in self.bolt_angles]
 
+    def profile(self, bore_radius: float) -> list[tuple[float, float]]:
+        """The (x, r) half-section as it is turned (x along the axis from the flange's face),
+        the bore at `bore_radius` (its keyway or flat is cut after)."""
+        rf, rs = self.flange_diameter / 2, self.sleeve_diameter / 2
+        return [(0.0, bore_radius), (0.0, rf), (self.flange, rf), (self.flange, rs), (self.length, rs),
+                (self.length, bore_radius)]
+
+    def spacer_profile(self) -> list[tuple[float, float]]:
+        """A spacer tube's (x, r) half-section, centred on x = 0."""
+        h, ri, ro = self.spacer_length / 2, self.bolt_diameter / 2, self.spacer_outside / 2
+        return [(-h, ri), (-h, ro), (h, ro), (h, ri)]
+
     def solid(self, tolerance: float) -> m3.Manifold:
         """Its own frame: the flange's face on z = 0 against the plate, the sleeve in z > 0."""
         rf, rs = self.flange_diameter / 2, self.sleeve_diameter / 2

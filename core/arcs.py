@@ -21,13 +21,12 @@ CORNER_DEG = 30.0  # an arc never runs through a vertex that turns more than thi
 MAX_RADIUS_MM = 5000.0  # flatter than this is a line
 
 
-def fit_arcs(loop: np.ndarray, tol: float, chord_tol: float, least: float = 0.0) -> Contour:
+def fit_arcs(loop: np.ndarray, tol: float, chord_tol: float) -> Contour:
     """The closed polygon `loop` (n x 2) as lines and arcs: every vertex of the
     polygon lies within `tol` of the contour, every arc passes through its
     run's end vertices, and no arc strays more than `chord_tol` from the chords
     it replaces (a polygon inscribed in a curve to a sagitta of `chord_tol`
-    becomes that curve).  Runs of collinear segments become one line.  `least`:
-    an arc spans at least this length (shorter runs stay lines)."""
+    becomes that curve).  Runs of collinear segments become one line."""
     p = np.asarray(loop, dtype=float)
     n = len(p)
     if n < 3:
@@ -43,7 +42,7 @@ def fit_arcs(loop: np.ndarray, tol: float, chord_tol: float, least: float = 0.0)
     out: Contour = []
     i = 0
     while i < n:
-        j = _longest_arc(q, corner, i, tol, chord_tol, least)
+        j = _longest_arc(q, corner, i, tol, chord_tol)
         if j is None:
             j = _longest_line(q, i, tol)
             out.append((float(q[i, 0]), float(q[i, 1]), 0.0))
@@ -94,8 +93,7 @@ def _arc_ok(q: np.ndarray, corner: np.ndarray, i: int, j: int, tol: float, chord
     return True
 
 
-def _longest_arc(q: np.ndarray, corner: np.ndarray, i: int, tol: float, chord_tol: float,
-                 least: float) -> int | None:
+def _longest_arc(q: np.ndarray, corner: np.ndarray, i: int, tol: float, chord_tol: float) -> int | None:
     """The farthest vertex j > i + 1 such that vertices i..j lie on one circle; None if none does."""
     n = len(q) - 1
     best = None
@@ -103,10 +101,6 @@ def _longest_arc(q: np.ndarray, corner: np.ndarray, i: int, tol: float, chord_to
     while j <= n and _arc_ok(q, corner, i, j, tol, chord_tol):
         best = j
         j += 1
-    if best is None:
-        return None
-    if np.linalg.norm(np.diff(q[i:best + 1], axis=0), axis=1).sum() < least:
-        return None
     return best
 
 

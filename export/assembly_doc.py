@@ -107,11 +107,6 @@ class _World:
         return out
 
 
-def touching_pairs(bodies, offsets: dict[str, np.ndarray], gap: float = EXPLODE_GAP_MM) -> list[tuple[str, str]]:
-    """Pairs of bodies nearer than `gap` (python-fcl) with each moved by its offset."""
-    return _World(bodies, offsets).near_pairs(gap)
-
-
 def assembly_md(result: "BuildResult") -> str:
     s = result.spec
     seq = result.sequence

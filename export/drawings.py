@@ -335,16 +335,12 @@ def _roller_page(result: "BuildResult", kind: str, cover: bool, page: Page) -> N
 def _turned_part_page(result: "BuildResult", name: str, page: Page) -> None:
     st = result.structure
     if name == "spacer":
-        sp = st.axles["big"].rotation.spacer
-        c = [(0.0, sp.bore / 2, 0.0), (0.0, sp.outside / 2, 0.0), (sp.thickness, sp.outside / 2, 0.0),
-             (sp.thickness, sp.bore / 2, 0.0)]
-        turned_page(page, Turned(c, {}, {}, (f"ground to {sp.thickness:.2f} +/-0.01",)))
+        c = [(x, r, 0.0) for x, r in st.axles["big"].spacer_profile()]
+        turned_page(page, Turned(c, {}, {}, (f"ground to {st.axles['big'].rotation.spacer.thickness:.2f} +/-0.01",)))
         return
     if name == "boss":
         hub, boss = st.hub, st.hub.boss
-        rb, rf, rs = hub.bore_diameter / 2, boss.flange_diameter / 2, boss.sleeve_diameter / 2
-        c = [(0.0, rb, 0.0), (0.0, rf, 0.0), (boss.flange, rf, 0.0), (boss.flange, rs, 0.0), (boss.length, rs, 0.0),
-             (boss.length, rb, 0.0)]
+        c = [(x, r, 0.0) for x, r in boss.profile(hub.bore_diameter / 2)]
         drive = (f"keyway {hub.key.width:g} JS9 x {hub.key.hub_depth:g} deep (DIN 6885) through"
                  if hub.key else f"a {hub.flat_depth:g} mm flat through")
         notes = (f"bore %%c{hub.bore_diameter:g} H7 with the {drive}",
@@ -353,10 +349,7 @@ def _turned_part_page(result: "BuildResult", name: str, page: Page) -> None:
         turned_page(page, Turned(c, {round(hub.bore_diameter, 6): "H7"}, {}, notes))
         return
     if name == "boss_spacer":
-        boss = st.hub.boss
-        h = boss.spacer_length / 2
-        ri, ro = boss.bolt_diameter / 2, boss.spacer_outside / 2
-        c = [(-h, ri, 0.0), (-h, ro, 0.0), (h, ro, 0.0), (h, ri, 0.0)]
+        c = [(x, r, 0.0) for x, r in st.hub.boss.spacer_profile()]
         turned_page(page, Turned(c, {}, {}, ("aluminium tube, cut and faced to length",)))
         return
     axle = st.axles["big" if name == "axle_big" else "small"]

@@ -104,6 +104,25 @@ class LaserPart:
         cut = self.cut_circles()
         return [c for c in self.circles if c not in cut]
 
+    @property
+    def area_mm2(self) -> float:
+        """The plate's area: the outermost loop less every loop and circle inside it (the
+        even-odd rule), arcs included exactly by their segments' areas."""
+        loops = sorted([abs(contour_area(c)) for c in self.contours] + [math.pi * r * r for _, _, r in self.circles],
+                       reverse=True)
+        return loops[0] - sum(loops[1:])
+
+    @property
+    def cut_length_mm(self) -> float:
+        return sum(edge_lengths(c).sum() for c in self.contours) + sum(2 * math.pi * r for _, _, r in
+                                                                      self.cut_circles())
+
+    def extent_mm(self) -> tuple[float, float]:
+        pts = np.vstack([sample(c, 0.001) for c in self.contours] +
+                        [np.array([[x - r, y - r], [x + r, y + r]]) for x, y, r in self.cut_circles()])
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        return float(hi[0] - lo[0]), float(hi[1] - lo[1])
+
 
 def bracket_laser(design: BracketDesign, part: "Part") -> LaserPart:
     circles = tuple((x, y, d / 2) for (x, y), d in zip(design.bolt_holes, design.hole_diameters))
@@ -176,36 +195,6 @@ def _font():
     from matplotlib import get_data_path
 
     return TTFontRenderer(TTFont(f"{get_data_path()}/fonts/ttf/DejaVuSans.ttf"))
-
-
-def cutlist_csv(parts: list[LaserPart]) -> bytes:
-    """One row per laser file: what it is, how many, and what the laser does to it."""
-    import csv
-
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(["file", "part_number", "name", "material", "thickness_mm", "quantity", "width_mm", "height_mm",
-                "area_mm2", "cut_length_mm", "pierces", "drilled_holes"])
-    for p in parts:
-        pts = np.vstack([sample(c, 0.001) for c in p.contours] +
-                        [np.array([[x - r, y - r], [x + r, y + r]]) for x, y, r in p.cut_circles()])
-        lo, hi = pts.min(axis=0), pts.max(axis=0)
-        cut = p.cut_circles()
-        length = sum(edge_lengths(c).sum() for c in p.contours) + sum(2 * math.pi * r for _, _, r in cut)
-        area = _plate_area(p)
-        w.writerow([p.file_name, p.part_number, p.name, p.material, f"{p.thickness:g}", p.quantity,
-                    f"{hi[0] - lo[0]:.2f}", f"{hi[1] - lo[1]:.2f}", f"{area:.1f}", f"{length:.1f}",
-                    len(p.contours) + len(cut), len(p.drilled_circles())])
-    return buf.getvalue().encode("utf-8")
-
-
-def _plate_area(p: LaserPart) -> float:
-    """The plate's area: the outermost loop less every loop and circle inside it (the
-    even-odd rule), arcs included exactly by their segments' areas."""
-    areas = sorted((abs(contour_area(c)) for c in p.contours), reverse=True)
-    circles = sorted((math.pi * r * r for _, _, r in p.circles), reverse=True)
-    loops = sorted(areas + circles, reverse=True)
-    return loops[0] - sum(loops[1:])
 
 
 def turning_profile_dxf(design: RollerDesign, part_number: str) -> bytes:

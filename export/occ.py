@@ -17,8 +17,7 @@ import numpy as np
 from ..arcs import Contour, arc_geometry
 
 from OCP.BRepAlgoAPI import BRepAlgoAPI_Cut
-from OCP.BRepBuilderAPI import (BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeFace, BRepBuilderAPI_MakeWire,
-                                BRepBuilderAPI_Transform)
+from OCP.BRepBuilderAPI import (BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeFace, BRepBuilderAPI_MakeWire)
 from OCP.BRepCheck import BRepCheck_Analyzer
 from OCP.BRepGProp import BRepGProp
 from OCP.BRepPrimAPI import BRepPrimAPI_MakeCylinder, BRepPrimAPI_MakePrism, BRepPrimAPI_MakeRevol
@@ -211,7 +210,3 @@ def _trsf(pose: np.ndarray) -> gp_Trsf:
     t = gp_Trsf()
     t.SetValues(*(float(pose[i, j]) for i in range(3) for j in range(4)))
     return t
-
-
-def transformed(shape: TopoDS_Shape, pose: np.ndarray) -> TopoDS_Shape:
-    return BRepBuilderAPI_Transform(shape, _trsf(pose), True).Shape()

@@ -15,7 +15,7 @@ from ..errors import OutputError
 from ..interrupts import checkpoint
 from ..outdir import Entry, OutputFolder
 from ..parallel import beside
-from .dxf import bracket_laser, cutlist_csv, hub_laser, laser_dxf, turning_profile_dxf
+from .dxf import bracket_laser, hub_laser, laser_dxf, turning_profile_dxf
 from .drawings import drawing_files
 from .gltf import glb_bytes
 from .views import SectionPicture, base_scene
@@ -27,7 +27,7 @@ from .pictures import Picture, bracket_scene, exploded_scene, group_scene, previ
 from .plots import contact_png, height_png, spectrum_png, tolerance_png
 from .report import PLOTS, report_html, report_json
 from .stl import stl_bytes
-from .tables import bom_csv, drilling_csv
+from .tables import bom_csv, cutlist_csv, drilling_csv
 from .threemf import threemf_bytes
 from ..sim.files import sim_files
 

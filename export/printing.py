@@ -149,9 +149,10 @@ def plan_plates(result: "BuildResult") -> list[Plate]:
 
 
 def _convex_hull(points: np.ndarray) -> np.ndarray:
-    from scipy.spatial import ConvexHull
+    import manifold3d as m3
 
-    return points[ConvexHull(points).vertices]
+    (hull,) = m3.CrossSection.hull_points(np.asarray(points, dtype=float)).to_polygons()
+    return np.asarray(hull)
 
 
 def plate_3mf(plate: Plate, result: "BuildResult") -> bytes:

@@ -62,9 +62,7 @@ def _boss(result: "BuildResult"):
 
     hub = result.structure.hub
     boss = hub.boss
-    rf, rs = boss.flange_diameter / 2, boss.sleeve_diameter / 2
-    body = rings([(0.0, 0.0), (0.0, rf), (boss.flange, rf), (boss.flange, rs), (boss.length, rs),
-                  (boss.length, 0.0)])
+    body = rings(boss.profile(0.0))
     bore = prism([bore_contour(hub)], -1.0, boss.length + 2.0)
     holes = [cylinder(boss.bolt_diameter / 2, boss.flange + 2, np.array([x, y, -1.0]), np.array([0, 0, 1.0]))
              for x, y in boss.bolt_centres()]
@@ -100,14 +98,9 @@ def _turned(result: "BuildResult", name: str):
 
     st = result.structure
     if name == "spacer":
-        sp = st.axles["big"].rotation.spacer
-        return rings([(0.0, sp.bore / 2), (0.0, sp.outside / 2), (sp.thickness, sp.outside / 2),
-                      (sp.thickness, sp.bore / 2)])
+        return rings(st.axles["big"].spacer_profile())
     if name == "boss_spacer":
-        boss = st.hub.boss
-        h = boss.spacer_length / 2
-        return rings([(-h, boss.bolt_diameter / 2), (-h, boss.spacer_outside / 2), (h, boss.spacer_outside / 2),
-                      (h, boss.bolt_diameter / 2)])
+        return rings(st.hub.boss.spacer_profile())
     axle = st.axles["big" if name == "axle_big" else "small"]
     return rings(axle.profile())
 

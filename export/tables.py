@@ -11,6 +11,7 @@ from ..bracket.outline import laser_cuts
 
 if TYPE_CHECKING:
     from ..pipeline import BuildResult
+    from .dxf import LaserPart
 
 
 def _csv(rows: list[list]) -> bytes:
@@ -64,4 +65,16 @@ def drilling_csv(result: "BuildResult") -> bytes:
         rows.append([f"B{i}", "locating dowel" if dowel else "hub bolt", f"{x:.3f}", f"{y:.3f}",
                      f"{d.thickness / 2:.3f}", "0", "0", "-1", "", f"{dia:g}", "H7" if dowel else "",
                      f"{d.thickness:g}", cut])
+    return _csv(rows)
+
+
+def cutlist_csv(parts: "list[LaserPart]") -> bytes:
+    """One row per laser file: what it is, how many, and what the laser does to it."""
+    rows = [["file", "part_number", "name", "material", "thickness_mm", "quantity", "width_mm", "height_mm",
+             "area_mm2", "cut_length_mm", "pierces", "drilled_holes"]]
+    for p in parts:
+        w, h = p.extent_mm()
+        rows.append([p.file_name, p.part_number, p.name, p.material, f"{p.thickness:g}", p.quantity, f"{w:.2f}",
+                     f"{h:.2f}", f"{p.area_mm2:.1f}", f"{p.cut_length_mm:.1f}",
+                     len(p.contours) + len(p.cut_circles()), len(p.drilled_circles())])
     return _csv(rows)
