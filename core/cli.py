@@ -63,6 +63,12 @@ def parser() -> argparse.ArgumentParser:
                  "all pass, 1 when one fails, 2 for bad input", out="report")
     p.add_argument("--speed", metavar="SPEED", help="wheel speed for the vibration figures, e.g. 45rpm or "
                    "0.7m/s (default: checks.wheel_speed_rpm)")
+    p = _command(sub, "simulate", "run the paper's experiments in MuJoCo (8 straight runs of 1000 mm, a "
+                 "rotation, 8 curved runs) through its encoders and PI loops, and write DIR/simulation "
+                 "(validation.json, README.md, pictures); exit 1 when a run misses the paper's bounds", out="out",
+                 out_help="; only omniwheel's files in DIR/simulation are replaced")
+    p.add_argument("--experiment", choices=["validation", "rotation", "curve", "all"], default="all",
+                   help="which runs (default: all)")
     return ap
 
 
@@ -156,9 +162,23 @@ def _run(args: argparse.Namespace, state: _State) -> int:
 
     if args.command == "check" and args.speed is not None:
         spec = spec.replace(checks__wheel_speed_rpm=_parse_speed(args.speed, spec))
-    scope = {"export": pipeline.sim_scope, "check": pipeline.report_scope}.get(args.command, pipeline.everything)
+    scope = {"export": pipeline.sim_scope, "check": pipeline.report_scope,
+             "simulate": pipeline.simulation_scope}.get(args.command, pipeline.build_scope)
     with pipeline.output_folder(args.out, scope) as folder:  # refused here, before any work
         state.folder = folder
+        if args.command == "simulate":
+            result = pipeline.build(spec, progress=say)
+            experiments = None if args.experiment == "all" else (args.experiment,)
+            sim = pipeline.simulate(result, experiments, progress=say)
+            written = pipeline.write_simulation(sim, folder, progress=say)
+            interrupts.checkpoint()
+            if not args.quiet:
+                print(simulation_table(sim))
+                print(f"results in  {written / 'validation.json'}")
+            for r in sim.runs:
+                if not r.within_bounds:
+                    print(f"omniwheel: {r.plan.name} misses the paper's bounds", file=sys.stderr)
+            return EXIT_OK if sim.passed else EXIT_CHECK_FAILED
         if args.command == "export":
             result = pipeline.build(spec, progress=say)
             written = pipeline.write_sim(result, folder, progress=say)
@@ -205,6 +225,15 @@ def _parse_speed(text: str, spec) -> float:
         raise SpecError("--speed", text, f"must be a finite speed of {SPEED_RPM.describe()} rpm "
                                           f"({rpm:g} rpm given)")
     return rpm
+
+
+def simulation_table(sim) -> str:
+    rows = [f"{'run':<18} {'true-plan':>10} {'odo-true':>9} {'heading':>8} {'odo head':>9}  within"]
+    for r in sim.runs:
+        rows.append(f"{r.plan.name:<18} {r.position_error_mm:7.1f} mm {r.odometry_error_mm:6.1f} mm "
+                    f"{r.heading_error_deg:+6.2f}° {r.odometry_heading_error_deg:+7.2f}°  "
+                    f"{'yes' if r.within_bounds else 'NO'}")
+    return "\n".join(rows)
 
 
 def check_table(report) -> str:

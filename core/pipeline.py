@@ -21,9 +21,9 @@ from .checks.report import CheckReport, analyse_contact, run_checks
 from .checks.sequence import AssemblySequence, prove, sequence_check
 from .checks.strength import strength_checks
 from .errors import DesignError
-from .export.scopes import SIM_FOLDER, report_scope, sim_scope
+from .export.scopes import SIM_FOLDER, SIMULATION_FOLDER, build_scope, report_scope, sim_scope, simulation_scope
 from .interrupts import checkpoint
-from .outdir import OutputFolder, Scope, everything
+from .outdir import OutputFolder, Scope
 from .parallel import beside
 from .part import Part
 from .rollers.parts import roller_parts
@@ -135,7 +135,7 @@ def _progress(progress: Progress | None) -> Progress:
     return say
 
 
-def output_folder(out_dir: str | Path | OutputFolder, scope: Scope = everything) -> OutputFolder:
+def output_folder(out_dir: str | Path | OutputFolder, scope: Scope = build_scope) -> OutputFolder:
     """The output folder, checked and locked before any work (see `omniwheel.outdir`):
     it must be new, empty, or hold nothing but what omniwheel wrote."""
     return out_dir if isinstance(out_dir, OutputFolder) else OutputFolder.open(out_dir, scope)
@@ -148,7 +148,7 @@ def write(result: BuildResult, out_dir: str | Path | OutputFolder, progress: Pro
 
     if result.structure is None:
         raise DesignError("structure", result.report.check("structure").note)
-    return _into(out_dir, everything, lambda folder: write_outputs(result, folder, _progress(progress)))
+    return _into(out_dir, build_scope, lambda folder: write_outputs(result, folder, _progress(progress)))
 
 
 def write_report(result: BuildResult, out_dir: str | Path | OutputFolder, progress: Progress | None = None) -> Path:
@@ -168,6 +168,49 @@ def write_sim(result: BuildResult, out_dir: str | Path | OutputFolder, progress:
         raise DesignError("structure", result.report.check("structure").note)
     folder = _into(out_dir, sim_scope, lambda folder: write_outputs(result, folder, _progress(progress)))
     return folder / SIM_FOLDER.rstrip("/")
+
+
+def simulate(result: BuildResult, experiments: tuple[str, ...] | None = None,
+             progress: Progress | None = None) -> "SimulationResult":
+    """Run the paper's experiments on the built wheel in MuJoCo (in memory)."""
+    from .sim.experiments import EXPERIMENTS, plans, run_experiments
+    from .sim.files import simulator
+
+    if result.structure is None:
+        raise DesignError("structure", result.report.check("structure").note)
+    say = _progress(progress)
+    say("setting up the MuJoCo model")
+    sim = simulator(result)
+    s = result.spec.sim
+    chosen = tuple(experiments or EXPERIMENTS)
+    runs = run_experiments(sim, plans(sim.description, s.run_speed, s.run_distance, s.curve_rate, chosen), say)
+    settings = {"experiments": list(chosen), "run_speed_m_s": s.run_speed, "run_distance_mm": s.run_distance,
+                "curve_rate": s.curve_rate}
+    return SimulationResult(result, sim.description, runs, settings)
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    build: BuildResult
+    description: object  # omniwheel.sim.model.BaseDescription
+    runs: list
+    settings: dict
+
+    @property
+    def passed(self) -> bool:
+        return all(r.within_bounds for r in self.runs)
+
+
+def write_simulation(sim: SimulationResult, out_dir: str | Path | OutputFolder,
+                     progress: Progress | None = None) -> Path:
+    """Write DIR/simulation (validation.json, its README and pictures), leaving every
+    other file in out_dir as it is."""
+    from .export.outputs import write_files
+    from .sim.files import simulation_files
+
+    folder = _into(out_dir, simulation_scope,
+                   lambda folder: write_files(simulation_files(sim), folder, _progress(progress)))
+    return folder / SIMULATION_FOLDER.rstrip("/")
 
 
 def _into(out_dir, scope: Scope, work: Callable[[OutputFolder], Path]) -> Path:

@@ -11,6 +11,7 @@ mass, centre of mass and inertia come from the parts' exact volumes.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -78,10 +79,13 @@ def _inertia(result: "BuildResult", parts: list[str], pose_of=None) -> BodyInert
 
 
 def _hull(design, tolerance_mm: float) -> trimesh.Trimesh:
-    """Solid barrel of the running surface (cups and bore filled), chords within tolerance."""
+    """Solid barrel of the running surface (cups and bore filled), chords within tolerance,
+    turned half a facet about its axis so that a facet, not a ridge of vertices, faces
+    radially outward (roller x): a roller at the bottom of a wheel at rest stands on it."""
     outline = design.barrel_outline(tolerance_mm / 2)
     segments = circle_segments(design.running.max_radius, tolerance_mm / 2)
-    return to_trimesh(revolve(outline, segments))
+    mesh = to_trimesh(revolve(outline, segments))
+    return mesh.apply_transform(trimesh.transformations.rotation_matrix(math.pi / segments, (0, 0, 1)))
 
 
 def hull_deviation(mesh_mm: trimesh.Trimesh, curve) -> float:

@@ -126,6 +126,14 @@ def write_outputs(result: "BuildResult", folder: OutputFolder,
     return folder.path
 
 
+def write_files(files, folder: OutputFolder, progress: Callable[[str], None] | None = None) -> Path:
+    """Write (name, maker) pairs into the folder's staging area, then put them in place together."""
+    written = _write(files, folder.stage(), progress or (lambda _msg: None))
+    checkpoint()
+    folder.commit(written)
+    return folder.path
+
+
 def _write(files, stage: Path, say) -> dict[str, Entry]:
     written = {}
     for name, make in files:

@@ -17,3 +17,17 @@ def report_scope(rel: str) -> bool:
 def sim_scope(rel: str) -> bool:
     """The files `omniwheel export sim` writes."""
     return rel.startswith(SIM_FOLDER)
+
+
+SIMULATION_FOLDER = "simulation/"
+
+
+def simulation_scope(rel: str) -> bool:
+    """The files `omniwheel simulate` writes."""
+    return rel.startswith(SIMULATION_FOLDER)
+
+
+def build_scope(rel: str) -> bool:
+    """The files `omniwheel build` writes: all but the simulations' results, which
+    `omniwheel simulate` alone writes and replaces."""
+    return not simulation_scope(rel)

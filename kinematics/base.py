@@ -59,7 +59,9 @@ def paper_direct(geometry: BaseGeometry, v: np.ndarray) -> tuple[float, float, f
     """The paper's Eq. 9-11 in its wheel labels, alpha by atan2: (speed m/s, alpha rad, w rad/s).
 
     Eq. 10 as printed, alpha = 90 - atan(sqrt3 (va - vb) / (va + vb - 2 vc)), is off
-    by 180 deg whenever va + vb - 2 vc < 0 and undefined for pure rotation; atan2 is not.
+    by 180 deg whenever va + vb - 2 vc = 3 v sin(alpha) < 0, i.e. for every motion with
+    a rightward component (180 < alpha < 360 deg), and undefined for pure rotation and
+    for straight forward or backward motion (alpha = 0, 180); atan2 is not.
     """
     v1, v2, v3 = (float(x) for x in v)
     va, vb, vc = v2, v1, v3  # paper's a, b, c

@@ -23,6 +23,16 @@ def _obj(mesh: trimesh.Trimesh) -> bytes:
     return ("# omniwheel collision hull, metres\n" + v + f).encode("ascii")
 
 
+def simulator(result: "BuildResult"):
+    """The base in MuJoCo for `omniwheel simulate`, from the same model as DIR/sim."""
+    from .experiments import Simulator
+
+    model = collision_model(result)
+    meshes = {f"roller_{k}_hull.stl": stl_bytes(c.hull_m, f"roller_{k}_hull m") for k, c in model.rollers.items()}
+    meshes["wheel_hub_visual.stl"] = stl_bytes(model.hub_visual_m, "wheel_hub_visual m")
+    return Simulator(base_description(result, model), meshes)
+
+
 def sim_files(result: "BuildResult") -> Iterator[tuple[str, Callable[[], bytes | str]]]:
     from .readme import sim_readme
     from .ros import ros_controller_yaml
@@ -46,3 +56,19 @@ def sim_files(result: "BuildResult") -> Iterator[tuple[str, Callable[[], bytes |
     yield "sim/base.sdf", lambda: base_sdf(desc())
     yield "sim/omni_wheel_drive_controller.yaml", lambda: ros_controller_yaml(desc())
     yield "sim/README.md", lambda: sim_readme(desc(), result)
+
+
+def simulation_files(sim) -> list[tuple[str, Callable[[], bytes | str]]]:
+    """DIR/simulation: the runs of `omniwheel simulate` (a `pipeline.SimulationResult`)."""
+    from .plots import drive_png, errors_png, trajectories_png, wheels_png
+    from .validation import validation_dict, validation_md
+
+    doc = functools.cache(lambda: validation_dict(sim.description, sim.runs, sim.settings))
+    files = [("simulation/validation.json", lambda: json.dumps(doc(), indent=1) + "\n"),
+             ("simulation/README.md", lambda: validation_md(doc())),
+             ("simulation/drive.png", lambda: drive_png(sim.description.drive))]
+    if sim.runs:
+        files += [("simulation/trajectories.png", lambda: trajectories_png(sim.runs)),
+                  ("simulation/errors.png", lambda: errors_png(sim.runs)),
+                  ("simulation/wheels.png", lambda: wheels_png(sim.runs[0]))]
+    return files

@@ -2,10 +2,16 @@
 
 Modelling choices (the sim README repeats them): each roller is a body with a
 hinge on its own axis and one convex mesh geom, its hull not capped
-(maxhullvert left at MuJoCo's default, no limit); rollers collide with the
-floor only, never with each other (contype 2 / conaffinity 1 against the
-floor's 1 / 2); hub, brackets and body are visuals; every body has explicit
-inertials; the wheel hinges have velocity actuators.
+(maxhullvert left at MuJoCo's default, no limit); rollers and the chassis
+collide with the floor and with anything of the default collision class, never
+with each other (contype 2 / conaffinity 1 against the floor's 1 / 2); hub and
+brackets are visuals; every body has explicit inertials.  The wheel hinges
+carry the paper's drive (`omniwheel.sim.motor`): back-EMF as joint damping,
+the gearbox's friction as frictionloss, and an actuator that is either the PI
+speed loop (`speed`, what base.xml ships: ctrl is the wheel's target speed in
+rad/s) or the bare H-bridge (`duty`, ctrl the signed duty -0.95..0.95, for a
+controller of one's own such as `omniwheel simulate`'s firmware model).
+Only the general actuator is used, so that any MuJoCo 3 reads the files.
 """
 
 from __future__ import annotations
@@ -13,9 +19,10 @@ from __future__ import annotations
 import numpy as np
 
 from .model import BaseDescription
+from .motor import MAX_DUTY, V_NOMINAL
 
-KV = 300.0  # N m s / rad: velocity actuator gain of a wheel (stiff: the paper's PI loop holds speed)
-TORQUE = 25.0  # N m: what a motor can give, through its 43:1 gear
+DRIVES = ("speed", "duty")
+TIMESTEP = 0.001  # s
 
 
 def _v(x) -> str:
@@ -33,15 +40,20 @@ def _inertial(b) -> str:
 
 
 def _header(d: BaseDescription, model: str) -> list[str]:
-    """Compiler, options, the roller and visual defaults, and the mesh assets."""
+    """Compiler, options, the roller, wheel and visual defaults, and the mesh assets."""
+    m = d.drive
     lines = [f'<mujoco model="{model}">',
              '  <compiler angle="radian" meshdir="meshes"/>',
-             '  <option timestep="0.001" integrator="implicitfast"/>',
+             f'  <option timestep="{TIMESTEP:g}" integrator="implicitfast"/>',
              "  <default>",
              '    <default class="roller">',
              '      <joint type="hinge" axis="0 0 1" damping="1e-4" armature="1e-6"/>',
              f'      <geom type="mesh" contype="2" conaffinity="1" condim="3" friction="{d.friction:g} 0.005 0.0001" '
-             'solref="0.004 1" solimp="0.95 0.99 0.001" group="3"/>',
+             'solref="0.004 1" solimp="0.95 0.99 0.001" group="0"/>',
+             "    </default>",
+             '    <default class="wheel">',
+             f'      <joint type="hinge" axis="0 0 1" damping="{m.back_emf_damping:.9g}" '
+             f'frictionloss="{m.friction_torque:.9g}"/>',
              "    </default>",
              '    <default class="visual"><geom contype="0" conaffinity="0" group="1" density="0"/></default>',
              "  </default>",
@@ -57,7 +69,7 @@ def _header(d: BaseDescription, model: str) -> list[str]:
 def _wheel(d: BaseDescription, name: str, placement: str, indent: str) -> list[str]:
     """One wheel body: its hinge, the hub's inertial and visual, and every roller on its hinge."""
     lines = [f'{indent}<body name="{name}" {placement}>',
-             f'{indent}  <joint name="{name}_joint" type="hinge" axis="0 0 1" damping="0.01"/>',
+             f'{indent}  <joint name="{name}_joint" class="wheel"/>',
              f"{indent}  {_inertial(d.collision.hub_inertia)}",
              f'{indent}  <geom class="visual" type="mesh" mesh="wheel_hub" material="aluminium"/>']
     for r in d.rollers:
@@ -69,9 +81,19 @@ def _wheel(d: BaseDescription, name: str, placement: str, indent: str) -> list[s
     return lines + [f"{indent}</body>"]
 
 
-def _motor(name: str, joint: str) -> str:
-    return (f'    <velocity name="{name}" joint="{joint}" kv="{KV:g}" forcerange="{-TORQUE:g} {TORQUE:g}" '
-            'forcelimited="true"/>')
+def _motor(d: BaseDescription, name: str, joint: str, drive: str) -> str:
+    m = d.drive
+    if drive == "speed":  # the PI: force = KI' * integral of (target - speed), act that integral's angle
+        k = m.integral_gain
+        return (f'    <general name="{name}" joint="{joint}" dyntype="integrator" gainprm="{k:.9g}" '
+                f'biastype="affine" biasprm="0 {-k:.9g} 0" forcelimited="true" '
+                f'forcerange="{-m.max_torque:.9g} {m.max_torque:.9g}" ctrllimited="true" '
+                f'ctrlrange="{-m.top_speed:.9g} {m.top_speed:.9g}"/>')
+    if drive == "duty":  # the H-bridge: torque = T_s * duty * V / V_n
+        u = MAX_DUTY / 100
+        return (f'    <general name="{name}" joint="{joint}" gainprm="{m.stall_torque * m.volts / V_NOMINAL:.9g}" '
+                f'ctrllimited="true" ctrlrange="{-u:g} {u:g}"/>')
+    raise ValueError(f"drive must be one of {DRIVES}, not {drive!r}")
 
 
 def _floor(d: BaseDescription, size: str) -> str:
@@ -79,25 +101,46 @@ def _floor(d: BaseDescription, size: str) -> str:
             f'friction="{d.friction:g} 0.005 0.0001" rgba="0.8 0.8 0.8 1"/>')
 
 
-def base_mjcf(d: BaseDescription) -> str:
+def _sensors(d: BaseDescription) -> list[str]:
+    lines = ["  <sensor>",
+             '    <accelerometer name="imu_accel" site="imu"/>',
+             '    <gyro name="imu_gyro" site="imu"/>',
+             '    <framequat name="imu_quat" objtype="site" objname="imu"/>',
+             '    <framepos name="base_pos" objtype="body" objname="base_link"/>',
+             '    <framequat name="base_quat" objtype="body" objname="base_link"/>',
+             '    <framelinvel name="base_linvel" objtype="body" objname="base_link"/>',
+             '    <frameangvel name="base_angvel" objtype="body" objname="base_link"/>']
+    for w in d.wheels:
+        lines += [f'    <jointpos name="{w.name}_angle" joint="{w.name}_joint"/>',
+                  f'    <jointvel name="{w.name}_speed" joint="{w.name}_joint"/>']
+    return lines + ["  </sensor>"]
+
+
+def base_mjcf(d: BaseDescription, drive: str = "speed") -> str:
+    top = 2 * d.running_radius_m + 0.01
     lines = _header(d, d.name) + [
         "  <worldbody>",
-        '    <body name="base_link" pos="0 0 0.002">',
+        f'    <body name="base_link" pos="0 0 {d.rest_height_m:.9g}">',
         "      <freejoint/>",
         f"      {_inertial(d.body)}",
-        f'      <geom class="visual" type="cylinder" size="{d.body_radius_m:.6g} 0.01" '
-        f'pos="0 0 {2 * d.running_radius_m + 0.01:.6g}" rgba="0.3 0.3 0.35 1"/>']
+        f'      <geom name="chassis" type="cylinder" size="{d.body_radius_m:.6g} 0.01" pos="0 0 {top:.6g}" '
+        'contype="2" conaffinity="1" group="0" density="0" rgba="0.3 0.3 0.35 1"/>',
+        f'      <site name="imu" pos="0 0 {d.body.com_m[2]:.6g}" size="0.01"/>']
     for w in d.wheels:
         lines += _wheel(d, w.name, f'pos="{_v(w.pos_m)}" xyaxes="{_xyaxes(w.rotation)}"', "      ")
     lines += ["    </body>", "  </worldbody>", "  <actuator>"]
-    lines += [_motor(f"{w.name}_motor", f"{w.name}_joint") for w in d.wheels]
-    return "\n".join(lines + ["  </actuator>", "</mujoco>", ""])
+    lines += [_motor(d, f"{w.name}_motor", f"{w.name}_joint", drive) for w in d.wheels]
+    lines += ["  </actuator>"] + _sensors(d)
+    nq = 7 + len(d.wheels) * (1 + len(d.rollers))
+    qpos = ["0", "0", f"{d.rest_height_m:.9g}", "1", "0", "0", "0"] + ["0"] * (nq - 7)
+    lines += ["  <keyframe>", f'    <key name="rest" qpos="{" ".join(qpos)}"/>', "  </keyframe>"]
+    return "\n".join(lines + ["</mujoco>", ""])
 
 
-def scene_mjcf(d: BaseDescription) -> str:
+def scene_mjcf(d: BaseDescription, base: str = "base.xml") -> str:
     return "\n".join([
         f'<mujoco model="{d.name}_scene">',
-        '  <include file="base.xml"/>',
+        f'  <include file="{base}"/>',
         '  <visual><headlight diffuse="0.6 0.6 0.6" ambient="0.3 0.3 0.3"/></visual>',
         "  <worldbody>",
         '    <light pos="0 0 3" dir="0 0 -1" directional="true"/>',
@@ -108,7 +151,9 @@ def scene_mjcf(d: BaseDescription) -> str:
 
 def wheel_test_rig_mjcf(d: BaseDescription, load_kg: float) -> str:
     """One wheel on a carriage that may slide along x and rise and fall, its axis
-    along world -y, carrying load_kg: for measuring the rolling radius."""
+    along world -y, the wheel and carriage together weighing load_kg: for
+    measuring the rolling radius under a wheel's share of the robot."""
+    carriage = load_kg - d.collision.wheel_mass_kg
     rig = np.column_stack([[1.0, 0, 0], [0, 0, 1.0], [0, -1.0, 0]])  # wheel z (its axis) along world -y
     lines = _header(d, "omniwheel_wheel_rig") + [
         "  <worldbody>",
@@ -116,8 +161,8 @@ def wheel_test_rig_mjcf(d: BaseDescription, load_kg: float) -> str:
         f'    <body name="carriage" pos="0 0 {d.running_radius_m + 0.002:.6g}">',
         '      <joint name="slide_x" type="slide" axis="1 0 0"/>',
         '      <joint name="slide_z" type="slide" axis="0 0 1"/>',
-        f'      <inertial pos="0 0 0" mass="{load_kg:.6g}" diaginertia="0.1 0.1 0.1"/>']
+        f'      <inertial pos="0 0 0" mass="{carriage:.6g}" diaginertia="0.1 0.1 0.1"/>']
     lines += _wheel(d, "wheel", f'xyaxes="{_xyaxes(rig)}"', "      ")
-    lines += ["    </body>", "  </worldbody>", "  <actuator>", _motor("motor", "wheel_joint"),
+    lines += ["    </body>", "  </worldbody>", "  <actuator>", _motor(d, "motor", "wheel_joint", "speed"),
               "  </actuator>", "</mujoco>", ""]
     return "\n".join(lines)

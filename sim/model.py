@@ -23,6 +23,7 @@ import numpy as np
 from ..errors import DesignError
 from ..export.collision import BodyInertia, CollisionModel
 from ..kinematics.base import WHEEL_ANGLES_DEG, BaseGeometry
+from .motor import Drive, fitted_drive
 
 if TYPE_CHECKING:
     from ..pipeline import BuildResult
@@ -56,6 +57,8 @@ class BaseDescription:
     body_radius_m: float
     collision: CollisionModel
     friction: float
+    drive: Drive  # each wheel's motor, gearbox and PI (`omniwheel.sim.motor`)
+    rest_height_m: float  # the robot frame's height when the lowest hull vertex touches the floor
 
     def joint_velocity(self, rim_speed_m_s: np.ndarray) -> np.ndarray:
         """Wheel-joint velocities (rad/s) for rim speeds of the kinematics (wheels 1, 2, 3)."""
@@ -87,10 +90,26 @@ def base_description(result: "BuildResult", collision: CollisionModel) -> BaseDe
     izz = body_mass * radius**2 / 2
     body = BodyInertia(body_mass, (0.0, 0.0, s.base.com_height * 1e-3),
                        ((ixx, 0.0, 0.0), (0.0, ixx, 0.0), (0.0, 0.0, izz)))
+    spin = result.assembly.mass_properties().inertia_kg_m2[2][2]  # the wheel about its axis
+    drive = fitted_drive(s.base.robot_mass, r_roll, s.sim.friction, wheel_spin_inertia=float(spin))
     return BaseDescription(name="omniwheel_apr_base", geometry=BaseGeometry(R), wheel_radius_m=r_roll,
                            running_radius_m=lay.running_radius_mm * 1e-3, wheels=tuple(wheels),
                            rollers=rollers, body=body, body_radius_m=radius, collision=collision,
-                           friction=s.sim.friction)
+                           friction=s.sim.friction, drive=drive,
+                           rest_height_m=rest_height(wheels, rollers, collision))
+
+
+def rest_height(wheels, rollers, collision: CollisionModel) -> float:
+    """How far the robot frame is above the floor when its lowest collision vertex
+    touches it, every joint at zero: the pose the model starts in."""
+    lowest = math.inf
+    for w in wheels:
+        for r in rollers:
+            v = collision.rollers[r.kind].hull_m.vertices
+            in_wheel = v @ r.rotation.T + np.asarray(r.pos_m)
+            z = (in_wheel @ w.rotation.T + np.asarray(w.pos_m))[:, 2]
+            lowest = min(lowest, float(z.min()))
+    return -lowest
 
 
 def pose6(pos, R: np.ndarray) -> str:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
-from .mjcf import KV, TORQUE
+from .motor import MAX_DUTY, RPM
 from .model import BaseDescription
 
 if TYPE_CHECKING:
@@ -67,8 +67,20 @@ paper's inverse model (counter-clockwise positive) map to joint velocities as
   the rest of the robot's {result.spec.base.robot_mass:g} kg
   ({d.body.mass_kg:.2f} kg), a solid cylinder with its centre of mass
   {result.spec.base.com_height:g} mm above the floor.
-- Wheel hinges have velocity actuators (kv {KV:g} N m s/rad, {TORQUE:g} N m limit):
-  they stand in for the paper's PI speed loop.
+- Wheel hinges carry the paper's drive, fitted to its measured runs
+  (`omniwheel.sim.motor`): a 12 V geared DC motor of {d.drive.stall_torque:.1f} N m stall
+  torque and {d.drive.free_speed / RPM:.1f} rpm free speed at the wheel, its back-EMF as joint
+  damping ({d.drive.back_emf_damping:.3f} N m s/rad) and its gearbox's friction as
+  frictionloss ({d.drive.friction_torque:.2f} N m). The actuator is the paper's PI speed
+  loop: ctrl is the wheel's target speed in rad/s (up to {d.drive.top_speed:.3f}, what
+  {MAX_DUTY:g} % duty gives), the force KI' times the integrated speed error
+  (KI' = {d.drive.integral_gain:.3f} N m/rad), held at {d.drive.max_torque:.1f} N m. It reaches 80 %
+  of a step in about 1 s, as the paper's loop does, so that the wheels do not spin
+  on the floor, which takes {d.drive.traction_torque:.1f} N m per wheel.
+- Sensors: `imu_accel`, `imu_gyro`, `imu_quat` (site `imu` at the centre of
+  mass), `base_pos`, `base_quat`, `base_linvel`, `base_angvel`, and per wheel
+  `wheel_N_angle` and `wheel_N_speed`. Keyframe `rest`: the robot standing on
+  the floor, every joint at zero (also the model's initial pose).
 - wheel_radius = {d.wheel_radius_m:.7f} m is the mean wheel-centre height of the
   contact trace (the running circle is {d.running_radius_m:.4f} m): a wrong
   wheel_radius makes a robot drift.

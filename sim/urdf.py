@@ -42,6 +42,7 @@ def base_urdf(d: BaseDescription) -> str:
                     f'    <visual>{mesh}<material name="cover"/></visual><collision>{mesh}</collision>',
                     "  </link>",
                     f'  <joint name="{name}_joint" type="continuous"><parent link="{w.name}"/>'
-                    f'<child link="{name}"/>{_origin(r.pos_m, r.rotation)}<axis xyz="0 0 1"/></joint>']
+                    f'<child link="{name}"/>{_origin(r.pos_m, r.rotation)}<axis xyz="0 0 1"/></joint>',
+                    f'  <gazebo reference="{name}"><mu1>{d.friction:g}</mu1><mu2>{d.friction:g}</mu2></gazebo>']
     out += ["</robot>", ""]
     return "\n".join(out)

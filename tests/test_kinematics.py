@@ -40,11 +40,25 @@ def test_direct_model_inverts_the_inverse(vx, vy, w):
         assert math.sin(alpha) * speed == pytest.approx(vy, abs=1e-7)
 
 
-def test_eq10_as_printed_is_off_by_180_where_the_design_notes_say():
-    a, b, c = paper_eq2(0.3, 180, 0.0)  # moving backwards: va + vb - 2 vc < 0
-    printed = 90 - math.degrees(math.atan(math.sqrt(3) * (a - b) / (a + b - 2 * c)))
-    _, alpha, _ = paper_direct(G, [b, a, c])
-    assert abs(((printed - math.degrees(alpha)) % 360) - 180) < 1e-9
+def printed_eq10(a, b, c):
+    """Eq. 10 as printed: alpha = 90 - atan(sqrt3 (va - vb) / (va + vb - 2 vc)), in degrees."""
+    return 90 - math.degrees(math.atan(math.sqrt(3) * (a - b) / (a + b - 2 * c)))
+
+
+@pytest.mark.parametrize("alpha", [-179.0, -135.0, -90.0, -45.0, -1.0, 1.0, 45.0, 90.0, 135.0, 179.0])
+def test_eq10_as_printed_is_off_by_180_for_every_motion_with_a_rightward_component(alpha):
+    """By Eq. 2, va + vb - 2 vc = 3 v sin(alpha): the printed atan gives alpha for
+    motions with a leftward component (0 < alpha < 180 deg, +y left) and alpha + 180
+    for those with a rightward one (180 < alpha < 360); paper_direct is right for both."""
+    a, b, c = paper_eq2(0.3, alpha, 0.2)  # a rotation too: it cancels in both sums
+    assert a + b - 2 * c == pytest.approx(3 * 0.3 * math.sin(math.radians(alpha)), abs=1e-12)
+    _, ours, _ = paper_direct(G, [b, a, c])
+    assert (math.degrees(ours) - alpha + 180) % 360 - 180 == pytest.approx(0, abs=1e-9)
+    off = (printed_eq10(a, b, c) - alpha) % 360
+    if alpha > 0:
+        assert min(off, 360 - off) < 1e-9
+    else:
+        assert off == pytest.approx(180, abs=1e-9)
 
 
 def test_odometry_integrates_the_exact_arc():

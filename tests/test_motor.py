@@ -16,7 +16,7 @@ def test_the_open_loop_speeds_and_rise_are_the_papers():
         assert run.rpm[-1] == pytest.approx(rpm, abs=2.0)
         assert run.rpm[-1] == pytest.approx(d.steady_rpm(duty), abs=0.05)  # the simulation settles on the closed form
         # 80 % in 0.1 s (Fig. 18), to the 10 ms of the loop
-        assert rise_time(run) == pytest.approx(0.1, abs=0.011)
+        assert rise_time(run.t, run.rpm) == pytest.approx(0.1, abs=0.011)
     # a dead zone: the gearbox's friction takes some duty before the wheel turns
     assert d.steady_rpm(3.0) == 0.0
 
@@ -31,8 +31,8 @@ def test_the_pi_loop_reaches_80_percent_in_about_a_second_without_spinning():
     for target in (44.0, 29.0, 15.0):  # the paper's Figs. 22-24
         run = step_response(d, target_rpm=target, seconds=6.0)
         assert run.rpm[-1] == pytest.approx(target, abs=0.5)
-        assert 0.75 <= rise_time(run) <= 1.2
-        assert rise_time(run) == pytest.approx(by_hand, rel=0.15)
+        assert 0.75 <= rise_time(run.t, run.rpm) <= 1.2
+        assert rise_time(run.t, run.rpm) == pytest.approx(by_hand, rel=0.15)
         assert run.duty.max() <= 95.0 and not run.spun
 
 

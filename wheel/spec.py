@@ -200,12 +200,18 @@ class BaseSpec:
 
 @dataclass(frozen=True)
 class SimSpec:
-    hull_tolerance: float = param(0.05, "largest deviation of a roller's collision hull from the exact barrel",
+    hull_tolerance: float = param(0.005, "largest deviation of a roller's collision hull from the exact barrel",
                                   bound=Bound(lo=1e-3, hi=5.0))
     max_hull_vertices: int = param(0, "cap on a roller hull's vertices for engines that limit them (0: none)",
                                    unit="", bound=Bound(lo=0, hi=100000))
     friction: float = param(1.0, "sliding friction of a roller's cover on the floor", unit="",
                             bound=Bound(lo=0.01, hi=10.0))
+    run_speed: float = param(0.3, "speed of the simulated runs of `omniwheel simulate` (validation, curve; the "
+                             "rotation's rim speed)", unit="m/s", bound=Bound(lo=0.01, hi=5.0))
+    run_distance: float = param(1000.0, "planned distance of each simulated straight or curved run (the "
+                                "paper's 1000 mm)", bound=Bound(lo=10.0, hi=100000.0))
+    curve_rate: float = param(0.05, "turning rate of the curved runs, in parts of the robot's greatest "
+                              "(the paper's 5 %)", unit="", bound=Bound(lo=0.0, hi=1.0))
 
 
 @dataclass(frozen=True)

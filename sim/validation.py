@@ -1,0 +1,122 @@
+"""What `omniwheel simulate` reports: the runs against the paper's bounds, and
+the drive model against the paper's measured step responses."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .experiments import BOUNDS_OF, PAPER_BOUNDS, RunResult
+from .model import BaseDescription
+from .motor import (KI, KP, PAPER_OPEN_LOOP, PAPER_PI_RISE_S, PAPER_RISE_S, PERIOD, PWM_PER_RPM, RPM, Drive,
+                    rise_time, step_response)
+
+def run_dict(r: RunResult) -> dict:
+    p = r.plan
+    return {
+        "experiment": p.experiment, "name": p.name, "direction_deg": p.direction_deg,
+        "twist": {"vx_m_s": p.twist[0], "vy_m_s": p.twist[1], "w_rad_s": p.twist[2]},
+        "planned_distance_mm": round(p.distance_mm, 3), "planned_turn_deg": round(p.turn_deg, 4),
+        "ideal_time_s": round(p.duration_s, 4),
+        "planned_final_mm_deg": _pose(r.planned), "true_final_mm_deg": _pose(r.truth[-1]),
+        "odometry_final_mm_deg": _pose(r.odometry[-1]),
+        "position_error_mm": round(r.position_error_mm, 3),
+        "odometry_error_mm": round(r.odometry_error_mm, 3),
+        "heading_error_deg": round(r.heading_error_deg, 4),
+        "odometry_heading_error_deg": round(r.odometry_heading_error_deg, 4),
+        "largest_slip_mm_s": round(r.largest_slip_m_s * 1e3, 3),
+        "largest_duty_pct": round(float(np.abs(r.duty).max()), 2),
+        "seconds_to_rest": round(r.sim_seconds, 3),
+        "paper_bounds": r.bounds,
+        "within_bounds": r.within_bounds,
+    }
+
+
+def _pose(p) -> list[float]:
+    return [round(float(p[0]) * 1e3, 3), round(float(p[1]) * 1e3, 3), round(math.degrees(float(p[2])), 4)]
+
+
+def drive_dict(d: Drive, runs: list[RunResult]) -> dict:
+    """The fitted drive beside the paper's Figs. 18 and 21, by the model and, for the
+    closed loop, by MuJoCo's wheel speeds in the first run."""
+    open_loop = []
+    for duty, rpm in PAPER_OPEN_LOOP:
+        run = step_response(d, duty=duty)
+        open_loop.append({"duty_pct": duty, "paper_rpm": rpm, "model_rpm": round(float(run.rpm[-1]), 3),
+                          "model_rise_80_s": round(rise_time(run.t, run.rpm), 4), "spins": run.spun})
+    closed = []
+    for target in (44.0, 29.0, 15.0):  # the paper's Figs. 22-24
+        run = step_response(d, target_rpm=target, seconds=6.0)
+        closed.append({"target_rpm": target, "model_rise_80_s": round(rise_time(run.t, run.rpm), 4),
+                       "largest_duty_pct": round(float(run.duty.max()), 2), "spins": run.spun})
+    mujoco_rise = []
+    if runs:
+        r = runs[0]
+        moving = r.t < r.plan.duration_s
+        for i in range(3):
+            if abs(r.target_rpm[0, i]) > 1.0:
+                mujoco_rise.append({"wheel": i + 1, "target_rpm": round(float(r.target_rpm[0, i]), 3),
+                                    "rise_80_s": round(rise_time(r.t[moving], r.wheel_rpm[moving, i]), 4)})
+    return {
+        "model": "geared DC motor on PWM, T = T_s (u V / V_n - w / w_0) - T_c sgn w, at the wheel shaft",
+        "stall_torque_N_m": round(d.stall_torque, 4), "free_speed_rpm": round(d.free_speed / RPM, 4),
+        "friction_torque_N_m": round(d.friction_torque, 4), "inertia_kg_m2": round(d.inertia, 5),
+        "top_speed_rpm": round(d.top_speed / RPM, 4), "traction_torque_N_m": round(d.traction_torque, 4),
+        "volts": d.volts,
+        "pi": {"kp": KP, "ki_per_s": KI, "pwm_pct_per_rpm": PWM_PER_RPM, "period_s": PERIOD},
+        "open_loop": {"paper_rise_80_s": PAPER_RISE_S, "runs": open_loop},
+        "closed_loop": {"paper_rise_80_s": f"more than {PAPER_PI_RISE_S:g}", "model": closed,
+                        "mujoco_first_run": mujoco_rise},
+    }
+
+
+def validation_dict(d: BaseDescription, runs: list[RunResult], settings: dict) -> dict:
+    rows = [run_dict(r) for r in runs]
+    return {
+        "units": "mm, deg, s; poses (x mm, y mm, heading deg) in the world frame, which the robot frame "
+                 "starts on",
+        "robot": d.name, "settings": settings,
+        "paper_bounds": {"validation": {k: PAPER_BOUNDS[k] for k in BOUNDS_OF["validation"]},
+                         "curve": {k: PAPER_BOUNDS[k] for k in BOUNDS_OF["curve"]},
+                         "note": "Section 5 of the paper: straight runs of 1000 mm, planned against true "
+                                 "under 60 mm, odometry against true under 30 mm, heading under 5 deg; curved "
+                                 "runs, odometry against true under 30 mm and 5 deg; the rotation is not "
+                                 "reported there"},
+        "passed": all(r["within_bounds"] for r in rows),
+        "drive": drive_dict(d.drive, [r for r in runs if r.plan.experiment == "validation"]),
+        "runs": rows,
+    }
+
+
+def validation_md(doc: dict) -> str:
+    lines = [f"# {doc['robot']}: the paper's experiments in MuJoCo", "",
+             "Made by `omniwheel simulate`: each run drives the MuJoCo model of `../sim` through the "
+             "paper's firmware (3-pulse encoders, PI loops every "
+             f"{doc['drive']['pi']['period_s'] * 1000:g} ms, PWM); odometry from the encoders, truth "
+             "from the simulator. Numbers in `validation.json`, pictures beside this file.", "",
+             f"All runs within the paper's bounds: **{'yes' if doc['passed'] else 'NO'}**.", "",
+             "| run | planned | true - planned | odometry - true | heading true - planned | odometry heading "
+             "- true | bounds | within |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for r in doc["runs"]:
+        bounds = ", ".join(f"{k} < {v:g}" for k, v in r["paper_bounds"].items()) or "none stated"
+        planned = (f"{r['planned_distance_mm']:.0f} mm" if r["planned_distance_mm"] else "") + \
+                  (f" {r['planned_turn_deg']:.0f} deg" if abs(r["planned_turn_deg"]) > 0.5 else "")
+        lines.append(f"| {r['name']} | {planned.strip()} | {r['position_error_mm']:.1f} mm | "
+                     f"{r['odometry_error_mm']:.1f} mm | {r['heading_error_deg']:+.2f} deg | "
+                     f"{r['odometry_heading_error_deg']:+.2f} deg | {bounds} | "
+                     f"{'yes' if r['within_bounds'] else 'NO'} |")
+    dr = doc["drive"]
+    lines += ["", "## The drive against the paper", "",
+              f"Stall torque {dr['stall_torque_N_m']:.1f} N m and free speed {dr['free_speed_rpm']:.1f} rpm at "
+              f"the wheel, gearbox friction {dr['friction_torque_N_m']:.2f} N m, {dr['inertia_kg_m2']:.3f} kg m^2 "
+              f"per wheel; the floor takes {dr['traction_torque_N_m']:.1f} N m.", "",
+              "| open loop | paper | model | rise to 80 % (paper 0.1 s) |", "| --- | --- | --- | --- |"]
+    lines += [f"| {o['duty_pct']:g} % | {o['paper_rpm']:g} rpm | {o['model_rpm']:.1f} rpm | "
+              f"{o['model_rise_80_s']:.3f} s |" for o in dr["open_loop"]["runs"]]
+    lines += ["", "| PI, target | rise to 80 %, model | (paper: more than 1 s) |", "| --- | --- | --- |"]
+    lines += [f"| {c['target_rpm']:g} rpm | {c['model_rise_80_s']:.2f} s | |" for c in dr["closed_loop"]["model"]]
+    lines += [f"| MuJoCo, wheel {m['wheel']} at {m['target_rpm']:.1f} rpm | {m['rise_80_s']:.2f} s | |"
+              for m in dr["closed_loop"]["mujoco_first_run"]]
+    return "\n".join(lines) + "\n"
