@@ -106,10 +106,10 @@ def _sensors(d: BaseDescription) -> list[str]:
              '    <accelerometer name="imu_accel" site="imu"/>',
              '    <gyro name="imu_gyro" site="imu"/>',
              '    <framequat name="imu_quat" objtype="site" objname="imu"/>',
-             '    <framepos name="base_pos" objtype="body" objname="base_link"/>',
-             '    <framequat name="base_quat" objtype="body" objname="base_link"/>',
-             '    <framelinvel name="base_linvel" objtype="body" objname="base_link"/>',
-             '    <frameangvel name="base_angvel" objtype="body" objname="base_link"/>']
+             '    <framepos name="base_pos" objtype="xbody" objname="base_link"/>',
+             '    <framequat name="base_quat" objtype="xbody" objname="base_link"/>',
+             '    <framelinvel name="base_linvel" objtype="xbody" objname="base_link"/>',
+             '    <frameangvel name="base_angvel" objtype="xbody" objname="base_link"/>']
     for w in d.wheels:
         lines += [f'    <jointpos name="{w.name}_angle" joint="{w.name}_joint"/>',
                   f'    <jointvel name="{w.name}_speed" joint="{w.name}_joint"/>']

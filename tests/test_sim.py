@@ -40,15 +40,20 @@ def test_roller_hulls_are_convex_in_metres_and_within_their_deviation(sim, wheel
     r, _ = profile(R, d, roller.length / 2, s.rollers.edge_fillet)
     v = hull.vertices * 1000
     rho = np.hypot(v[:, 0], v[:, 1])
-    assert np.all(rho <= np.array([r(x) for x in v[:, 2]]) + 1e-5)
+    # on or inside, to the float32 of STL (1e-6 relative) times the profile's slope near its ends
+    assert np.all(rho <= np.array([r(x) for x in v[:, 2]]) + 1e-4)
     tri = hull.vertices[hull.faces].mean(axis=1) * 1000
     x, rho_c = tri[:, 2], np.hypot(tri[:, 0], tri[:, 1])
     side = (np.abs(x) < roller.length / 2 - 1e-3) & (rho_c > 5)
     # distance from each facet centre to the exact profile, densely sampled
-    xs = np.linspace(-roller.length / 2, roller.length / 2, 40001)
+    h = roller.length / 2  # and finer towards the ends, where the fillet turns steep
+    ends = h - np.geomspace(1e-9, 2 * s.rollers.edge_fillet, 20000)
+    xs = np.concatenate([np.linspace(-h, h, 40001), ends, -ends])
     curve = np.column_stack([xs, [r(xx) for xx in xs]])
     pts = np.column_stack([x[side], rho_c[side]])
-    gap = np.array([np.min(np.hypot(*(curve - p).T)) for p in pts])
+    from scipy.spatial import cKDTree
+
+    gap = cKDTree(curve).query(pts)[0]
     info = wheel["roller_types"][kind]["collision"]
     assert gap.max() <= info["deviation_mm"] * 1.02 + 1e-4
     assert gap.max() >= info["deviation_mm"] * 0.5
@@ -108,11 +113,14 @@ def mj(sim):
     return model, mujoco.MjData(model)
 
 
-def _drive(mj, wheel, vx, vy, w, settle=0.5, T=1.5):
+WHEELS = ("wheel_1", "wheel_2", "wheel_3")
+
+
+def _drive(mj, wheel, vx, vy, w, settle=3.0, T=1.5):
+    """From the rest keyframe, a step of the wheels' target speeds for a body twist;
+    the velocity measured over T once the PI loops have settled."""
     model, data = mj
-    mujoco.mj_resetData(model, data)
-    for _ in range(300):  # let it land
-        mujoco.mj_step(model, data)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("rest").id)
     rim = wheel_speeds_from_body_twist(BaseGeometry(0.22), vx, vy, w)
     # positive joint velocity about a radially outward axis drives the rim clockwise
     data.ctrl[:] = -rim / wheel["rolling_radius_m"]["mean"]
@@ -135,19 +143,55 @@ def test_mujoco_model_has_every_roller_on_a_hinge(mj):
     for g in range(model.ngeom):
         if g != floor and model.geom_contype[g]:
             assert not (model.geom_contype[g] & model.geom_conaffinity[g])
+    # what collides is what the default viewer shows (groups 0-2): the rollers and the chassis
+    colliding = [g for g in range(model.ngeom) if model.geom_contype[g] and g != floor]
+    assert len(colliding) == 42 + 1 and all(model.geom_group[g] <= 2 for g in colliding)
+    chassis = model.geom("chassis")
+    assert model.geom_contype[chassis.id] & model.geom_conaffinity[floor] and chassis.bodyid[0] == model.body(
+        "base_link").id
+
+
+def test_the_actuators_are_the_fitted_drive_and_its_pi(mj, default_build):
+    """Read back from the compiled model: the back-EMF damping, the friction, the PI's
+    integral gain and torque limit are the paper's numbers through the fitted motor."""
+    from omniwheel.sim.motor import PWM_PER_RPM, RPM, fitted_drive
+
+    model, _ = mj
+    s = default_build.spec
+    d = fitted_drive(s.base.robot_mass, default_build.report.vibration.rolling_radius_mean_mm * 1e-3,
+                     s.sim.friction, wheel_spin_inertia=default_build.assembly.mass_properties().inertia_kg_m2[2][2])
+    for w in WHEELS:
+        j, a = model.joint(f"{w}_joint"), model.actuator(f"{w}_motor")
+        assert model.dof_damping[j.dofadr[0]] == pytest.approx(d.stall_torque / d.free_speed, rel=1e-6)
+        assert model.dof_frictionloss[j.dofadr[0]] == pytest.approx(d.friction_torque, rel=1e-6)
+        # 1.42 %/rpm of KI x the stall torque per % of duty, per rad/s (not rpm) of error
+        ki = d.stall_torque * PWM_PER_RPM / 100 * 1.50 / RPM
+        assert a.gainprm[0] == pytest.approx(ki, rel=1e-6) and a.biasprm[1] == pytest.approx(-ki, rel=1e-6)
+        assert a.forcerange == pytest.approx([-0.95 * d.stall_torque, 0.95 * d.stall_torque], rel=1e-6)
+        assert model.actuator_dyntype[a.id] == mujoco.mjtDyn.mjDYN_INTEGRATOR
 
 
 @pytest.mark.parametrize("alpha_deg", [0, 45, 90, 135, 180, 225, 270, 315])
 def test_base_moves_where_the_paper_s_inverse_model_says(mj, wheel, alpha_deg):
+    """And the heading it keeps is the integral loops' answer to the gearbox friction:
+    each loop's integral settles at T_c sgn(w_i) / KI' more lag, so the wheels' angles
+    sum to -(T_c / KI') sum sgn(w_i), a heading of r T_c sum sgn(w_i) / (3 R KI')."""
+    model, _ = mj
     a = math.radians(alpha_deg)
     v = 0.3
     vel, w, yaw = _drive(mj, wheel, v * math.cos(a), v * math.sin(a), 0.0)
     speed = math.hypot(vel[0], vel[1])
     direction = math.degrees(math.atan2(vel[1], vel[0]))
-    assert speed == pytest.approx(v, rel=0.03)
-    assert abs((direction - alpha_deg + 180) % 360 - 180) < 2.0
-    assert abs(math.degrees(yaw)) < 2.0  # heading held
+    assert speed == pytest.approx(v, rel=0.02)
+    assert abs((direction - alpha_deg - math.degrees(yaw) + 180) % 360 - 180) < 1.0
     assert abs(vel[2]) < 1e-3
+    r = wheel["rolling_radius_m"]["mean"]
+    joint = -wheel_speeds_from_body_twist(BaseGeometry(0.22), v * math.cos(a), v * math.sin(a), 0.0) / r
+    signs = sum(np.sign(np.round(joint, 9)))
+    tc = model.dof_frictionloss[model.joint("wheel_1_joint").dofadr[0]]
+    ki = model.actuator("wheel_1_motor").gainprm[0]
+    expected = r * tc * signs / (3 * 0.22 * ki)
+    assert yaw == pytest.approx(expected, abs=0.003)  # rad; 3 deg where one sign is left over
 
 
 def test_base_rotates_in_place(mj, wheel):
@@ -156,13 +200,83 @@ def test_base_rotates_in_place(mj, wheel):
     assert math.hypot(vel[0], vel[1]) < 0.01
 
 
-def test_one_wheel_rolls_with_the_rolling_radius_of_wheel_json(sim, wheel):
+def test_no_wheel_spins_on_a_step_to_0_7_m_s(mj, wheel):
+    """The wheels' rims keep to the floor (rim speed against the base's motion at each
+    wheel) through a step of the setpoints from rest to 0.7 m/s, in every direction."""
+    model, data = mj
+    g = BaseGeometry(0.22)
+    r = wheel["rolling_radius_m"]["mean"]
+    dofs = [model.joint(f"{w}_joint").dofadr[0] for w in WHEELS]
+    for alpha in (0, 90, 210):
+        a = math.radians(alpha)
+        mujoco.mj_resetDataKeyframe(model, data, model.key("rest").id)
+        data.ctrl[:] = -wheel_speeds_from_body_twist(g, 0.7 * math.cos(a), 0.7 * math.sin(a), 0.0) / r
+        worst = 0.0
+        for _ in range(3000):
+            mujoco.mj_step(model, data)
+            yaw = _yaw(data.qpos[3:7])
+            c, s = math.cos(yaw), math.sin(yaw)
+            body = [c * data.qvel[0] + s * data.qvel[1], -s * data.qvel[0] + c * data.qvel[1], data.qvel[5]]
+            worst = max(worst, np.abs(-data.qvel[dofs] * r - g.matrix @ body).max())
+        assert worst < 0.007  # m/s, 1 % of the speed
+        assert math.hypot(*data.qvel[:2]) == pytest.approx(0.7, rel=0.03)
+
+
+def test_the_rest_pose_stays_still_with_the_motors_off(mj):
+    model, data = mj
+    mujoco.mj_resetDataKeyframe(model, data, model.key("rest").id)
+    z0 = data.qpos[2]
+    model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_ACTUATION)
+    try:
+        for _ in range(5000):  # 5 s
+            mujoco.mj_step(model, data)
+    finally:
+        model.opt.disableflags = 0
+    assert abs(math.degrees(_yaw(data.qpos[3:7]))) < 0.05
+    assert math.hypot(*data.qpos[:2]) < 1e-3 and abs(data.qpos[2] - z0) < 2e-4
+    assert np.abs(data.qvel[:6]).max() < 1e-3
+
+
+def test_sensors_read_the_pose_the_imu_and_the_encoders(mj):
+    model, data = mj
+    names = {model.sensor(i).name for i in range(model.nsensor)}
+    assert {"imu_accel", "imu_gyro", "imu_quat", "base_pos", "base_quat", "base_linvel", "base_angvel"} <= names
+    assert {f"{w}_{q}" for w in WHEELS for q in ("angle", "speed")} <= names
+    mujoco.mj_resetDataKeyframe(model, data, model.key("rest").id)
+    for _ in range(500):
+        mujoco.mj_step(model, data)
+    # standing still, the accelerometer reads g upward and the pose sensor the base's position
+    mujoco.mj_forward(model, data)  # the sensors of this state (a step reads them before it moves)
+    assert data.sensor("imu_accel").data == pytest.approx([0, 0, 9.81], abs=0.02)
+    assert data.sensor("base_pos").data == pytest.approx(data.qpos[:3], abs=1e-12)
+    assert data.sensor("wheel_1_angle").data[0] == pytest.approx(data.qpos[model.joint("wheel_1_joint").qposadr[0]])
+
+
+def test_the_rest_keyframe_puts_the_lowest_hull_vertex_on_the_floor(mj, sim):
+    """A second method: the lowest vertex of every roller's collision mesh, placed by
+    MuJoCo's own kinematics at the keyframe, is at the floor's height."""
+    model, data = mj
+    mujoco.mj_resetDataKeyframe(model, data, model.key("rest").id)
+    mujoco.mj_kinematics(model, data)
+    lowest = math.inf
+    for g in range(model.ngeom):
+        if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH and model.geom_contype[g]:
+            m = model.geom_dataid[g]
+            v = model.mesh_vert[model.mesh_vertadr[m]:model.mesh_vertadr[m] + model.mesh_vertnum[m]]
+            world = v @ data.geom_xmat[g].reshape(3, 3).T + data.geom_xpos[g]
+            lowest = min(lowest, world[:, 2].min())
+    assert lowest == pytest.approx(0.0, abs=1e-6)
+
+
+def test_one_wheel_rolls_with_the_rolling_radius_of_wheel_json(sim, wheel, default_build):
     model = mujoco.MjModel.from_xml_path(str(sim / "wheel_rig.xml"))
     data = mujoco.MjData(model)
+    # the rig carries a third of the robot, its wheel included
+    assert sum(model.body_mass) == pytest.approx(default_build.spec.base.robot_mass / 3, rel=1e-6)
     for _ in range(300):
         mujoco.mj_step(model, data)
     data.ctrl[0] = 2.0
-    for _ in range(500):
+    for _ in range(1500):
         mujoco.mj_step(model, data)
     jx, jw = model.joint("slide_x").qposadr[0], model.joint("wheel_joint").qposadr[0]
     x0, a0 = data.qpos[jx], data.qpos[jw]
@@ -171,6 +285,20 @@ def test_one_wheel_rolls_with_the_rolling_radius_of_wheel_json(sim, wheel):
     assert abs(data.qpos[jw] - a0) > 2 * math.pi
     measured = abs(data.qpos[jx] - x0) / abs(data.qpos[jw] - a0)
     assert measured == pytest.approx(wheel["rolling_radius_m"]["mean"], rel=5e-3)
+
+
+def test_friction_is_the_same_in_every_format(sim, mj, default_build):
+    mu = default_build.spec.sim.friction
+    model, _ = mj
+    for g in range(model.ngeom):
+        if model.geom_contype[g]:
+            assert model.geom_friction[g][0] == pytest.approx(mu)
+    urdf = ET.parse(sim / "base.urdf").getroot()
+    tags = urdf.findall("gazebo")
+    assert len(tags) == 42 and all(float(t.find(k).text) == mu for t in tags for k in ("mu1", "mu2"))
+    sdf = ET.parse(sim / "base.sdf").getroot()
+    ode = list(sdf.iter("ode"))
+    assert len(ode) == 42 and all(float(o.find(k).text) == mu for o in ode for k in ("mu", "mu2"))
 
 
 def test_urdf_loads_with_every_mesh(sim):

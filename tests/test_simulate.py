@@ -1,0 +1,143 @@
+"""`omniwheel simulate`: the paper's experiments in MuJoCo through its firmware,
+against the paper's bounds and against closed forms."""
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from omniwheel.pipeline import simulate, write_simulation
+from omniwheel.sim.experiments import MAX_STOP_S
+from omniwheel.sim.motor import PULSES_PER_MOTOR_TURN, rise_time, step_response
+
+
+@pytest.fixture(scope="module")
+def sim(default_build):
+    return simulate(default_build)
+
+
+@pytest.fixture(scope="module")
+def written(sim, tmp_path_factory):
+    return write_simulation(sim, tmp_path_factory.mktemp("simulate") / "out")
+
+
+def _runs(sim, experiment):
+    return [r for r in sim.runs if r.plan.experiment == experiment]
+
+
+def test_the_eight_straight_runs_meet_the_paper_s_bounds(sim):
+    runs = _runs(sim, "validation")
+    assert sorted(r.plan.direction_deg for r in runs) == [0, 45, 90, 135, 180, 225, 270, 315]
+    for r in runs:
+        assert r.plan.distance_mm == pytest.approx(1000.0)
+        assert r.position_error_mm < 60.0, r.plan.name  # planned against true (Fig. 26)
+        assert r.odometry_error_mm < 30.0, r.plan.name  # odometry against true
+        assert abs(r.heading_error_deg) < 5.0, r.plan.name  # Fig. 27
+        assert r.within_bounds
+
+
+def test_the_curved_runs_and_the_rotation(sim):
+    curves = _runs(sim, "curve")
+    assert len(curves) == 8
+    for r in curves:
+        assert r.odometry_error_mm < 30.0 and abs(r.odometry_heading_error_deg) < 5.0, r.plan.name
+    (rot,) = _runs(sim, "rotation")
+    assert rot.plan.turn_deg == pytest.approx(360.0)
+    assert abs(rot.truth[-1, 2] - rot.truth[0, 2]) == pytest.approx(2 * math.pi, abs=math.radians(8))
+    assert rot.position_error_mm < 10.0  # it turns in place
+
+
+def test_the_planned_ends_are_the_closed_form_arcs(sim):
+    """A constant body twist (vx, vy, w) from the origin ends at
+    ((vx sin wT - vy (1 - cos wT)) / w, (vx (1 - cos wT) + vy sin wT) / w, wT)."""
+    for r in sim.runs:
+        vx, vy, w = r.plan.twist
+        T = r.plan.duration_s
+        if abs(w) < 1e-12:
+            expected = (vx * T, vy * T, 0.0)
+        else:
+            s, c = math.sin(w * T), math.cos(w * T)
+            expected = ((vx * s - vy * (1 - c)) / w, (vx * (1 - c) + vy * s) / w, w * T)
+        assert r.planned == pytest.approx(expected, abs=1e-9)
+    # the curve's turning rate is 5 % of the greatest: every rim at its top speed
+    d = sim.description
+    w_max = d.drive.top_speed * d.wheel_radius_m / d.geometry.radius_m
+    assert _runs(sim, "curve")[0].plan.twist[2] == pytest.approx(0.05 * w_max)
+
+
+def test_the_odometry_heading_is_the_truth_to_the_encoder_s_resolution(sim):
+    """The direct kinematics gives the heading as the rims' travel summed over 3 R:
+    counting whole pulses, each wheel is at most one pulse (2 pi r / 129) behind, so
+    the odometry's heading is the truth's within three such quanta, over a whole turn
+    too (a wrong radius or sign would be off by degrees there)."""
+    d = sim.description
+    quantum = d.wheel_radius_m * 2 * math.pi / (PULSES_PER_MOTOR_TURN * 43) / (3 * d.geometry.radius_m)
+    for r in sim.runs:
+        assert abs(math.radians(r.odometry_heading_error_deg)) <= 3 * quantum + math.radians(0.1), r.plan.name
+
+
+def test_no_wheel_spins_and_every_run_comes_to_rest(sim):
+    for r in sim.runs:
+        assert r.largest_slip_m_s < 0.01 * sim.build.spec.sim.run_speed, r.plan.name
+        assert r.sim_seconds < r.plan.duration_s + MAX_STOP_S
+        assert np.abs(r.duty).max() <= 95.0
+
+
+def test_the_loops_rise_in_mujoco_as_the_model_says(sim):
+    """The PI's 80 % rise of each wheel in the first straight run, MuJoCo against the
+    one-wheel model of omniwheel.sim.motor at the same target."""
+    r = _runs(sim, "validation")[0]
+    moving = r.t < r.plan.duration_s
+    for i in range(3):
+        target = abs(r.target_rpm[0, i])
+        if target < 1.0:
+            continue
+        model = step_response(sim.description.drive, target_rpm=target, seconds=3.0)
+        assert rise_time(r.t[moving], r.wheel_rpm[moving, i]) == pytest.approx(rise_time(model.t, model.rpm),
+                                                                              rel=0.1)
+
+
+def test_validation_json_readme_and_pictures(sim, written):
+    doc = json.loads((written / "validation.json").read_text())
+    assert doc["passed"] is True and len(doc["runs"]) == len(sim.runs) == 17
+    assert doc["paper_bounds"]["validation"] == {"position_mm": 60.0, "odometry_mm": 30.0, "heading_deg": 5.0}
+    for row, r in zip(doc["runs"], sim.runs):
+        assert row["position_error_mm"] == pytest.approx(r.position_error_mm, abs=1e-3)
+        assert row["odometry_error_mm"] == pytest.approx(r.odometry_error_mm, abs=1e-3)
+        assert row["true_final_mm_deg"][:2] == pytest.approx(r.truth[-1, :2] * 1e3, abs=1e-3)
+    open_loop = doc["drive"]["open_loop"]["runs"]
+    assert [o["paper_rpm"] for o in open_loop] == [45.0, 30.0, 15.0]
+    assert all(abs(o["model_rpm"] - o["paper_rpm"]) < 2.0 for o in open_loop)
+    readme = (written / "README.md").read_text()
+    assert all(r.plan.name in readme for r in sim.runs)
+    from PIL import Image
+
+    for name in ("trajectories.png", "errors.png", "wheels.png", "drive.png"):
+        with Image.open(written / name) as im:
+            assert im.size[0] > 600 and len(np.unique(np.asarray(im.convert("L")))) > 10
+
+
+def test_the_command_writes_its_folder_only_and_refuses_bad_input(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    run = subprocess.run([sys.executable, "-m", "omniwheel.cli", "simulate", "--experiment", "rotation",
+                          "--out", str(out), "--quiet"], capture_output=True, text=True)
+    assert run.returncode == 2 and "notes.txt" in run.stderr  # a folder with a file of the user's
+    out2 = tmp_path / "sim"
+    run = subprocess.run([sys.executable, "-m", "omniwheel.cli", "simulate", "--experiment", "rotation",
+                          "--out", str(out2)], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    assert "rotation" in run.stdout and "simulating run 1/1: rotation" in run.stderr
+    files = sorted(p.relative_to(out2).as_posix() for p in out2.rglob("*") if p.is_file()
+                   and not p.relative_to(out2).as_posix().startswith(".omniwheel"))
+    assert files == ["simulation/README.md", "simulation/drive.png", "simulation/errors.png",
+                     "simulation/trajectories.png", "simulation/validation.json", "simulation/wheels.png"]
+    doc = json.loads((out2 / "simulation" / "validation.json").read_text())
+    assert [r["name"] for r in doc["runs"]] == ["rotation"]
+    bad = subprocess.run([sys.executable, "-m", "omniwheel.cli", "simulate", "--set", "sim.run_speed=-1",
+                          "--out", str(tmp_path / "bad")], capture_output=True, text=True)
+    assert bad.returncode == 2 and "sim.run_speed" in bad.stderr and not (tmp_path / "bad").exists()
