@@ -56,8 +56,9 @@ def parser() -> argparse.ArgumentParser:
     p = _command(sub, "bench", "time every stage, check and export at three mesh tolerances; print the "
                  "table and the speed budgets")
     p.add_argument("--repeat", type=int, default=3, metavar="N", help="best of N runs for the fast stages")
-    p = _command(sub, "export", "write one group of files: 'sim' writes DIR/sim (MJCF, URDF, SDF, ROS 2 "
-                 "controller YAML, collision hulls, wheel.json), replacing only omniwheel's files there", out="out")
+    p = _command(sub, "export", "write one group of files: 'sim' writes DIR/sim (MJCF, URDF, SDF, a ROS 2 "
+                 "description package, a Gazebo model, OpenUSD, collision hulls, wheel.json), replacing only "
+                 "omniwheel's files there", out="out")
     p.add_argument("what", choices=["sim"], help="what to export")
     p = _command(sub, "check", "run every check and write report.json and report.html to DIR; exit 0 when "
                  "all pass, 1 when one fails, 2 for bad input", out="report")

@@ -11,7 +11,7 @@ import trimesh
 from ..export.collision import collision_model, wheel_json
 from ..export.stl import stl_bytes
 from .mjcf import base_mjcf, scene_mjcf, wheel_test_rig_mjcf
-from .model import base_description
+from .model import ROBOT_NAME, base_description
 
 if TYPE_CHECKING:
     from ..pipeline import BuildResult
@@ -35,26 +35,43 @@ def simulator(result: "BuildResult"):
 
 def sim_files(result: "BuildResult") -> Iterator[tuple[str, Callable[[], bytes | str]]]:
     from .readme import sim_readme
-    from .ros import ros_controller_yaml
-    from .sdf import base_sdf
+    from .ros import MESHES, package_files, package_name, package_paths
+    from .sdf import base_sdf, model_config
     from .urdf import base_urdf
+    from .usd import base_usda, scene_usda
 
     # made on first use, so that listing the files costs nothing
     model = functools.cache(lambda: collision_model(result))
     desc = functools.cache(lambda: base_description(result, model()))
+    meshes = {"roller_big_hull.stl": lambda: stl_bytes(model().rollers["big"].hull_m, "roller_big_hull m"),
+              "roller_small_hull.stl": lambda: stl_bytes(model().rollers["small"].hull_m, "roller_small_hull m"),
+              "wheel_hub_visual.stl": lambda: stl_bytes(model().hub_visual_m, "wheel_hub_visual m")}
+    meshes = {k: functools.cache(v) for k, v in meshes.items()}
     load = result.spec.base.robot_mass / 3
+    for name in MESHES:
+        yield f"sim/meshes/{name}", meshes[name]
     for kind in ("big", "small"):
-        yield f"sim/meshes/roller_{kind}_hull.stl", (lambda k=kind: stl_bytes(model().rollers[k].hull_m,
-                                                                             f"roller_{k}_hull m"))
         yield f"sim/meshes/roller_{kind}_hull.obj", (lambda k=kind: _obj(model().rollers[k].hull_m))
-    yield "sim/meshes/wheel_hub_visual.stl", lambda: stl_bytes(model().hub_visual_m, "wheel_hub_visual m")
     yield "sim/wheel.json", lambda: json.dumps(wheel_json(result, model()), indent=2) + "\n"
     yield "sim/base.xml", lambda: base_mjcf(desc())
     yield "sim/scene.xml", lambda: scene_mjcf(desc())
     yield "sim/wheel_rig.xml", lambda: wheel_test_rig_mjcf(desc(), load)
     yield "sim/base.urdf", lambda: base_urdf(desc())
     yield "sim/base.sdf", lambda: base_sdf(desc())
-    yield "sim/omni_wheel_drive_controller.yaml", lambda: ros_controller_yaml(desc())
+    # the ROS 2 description package and the Gazebo model, named after the robot
+    pkg = f"sim/ros2/{package_name(ROBOT_NAME)}"
+    texts = functools.cache(lambda: package_files(desc()))
+    for rel in package_paths(ROBOT_NAME):
+        yield f"{pkg}/{rel}", (lambda rel=rel: texts()[rel])
+    for mesh in MESHES:
+        yield f"{pkg}/meshes/{mesh}", meshes[mesh]
+    gz = f"sim/gazebo/{ROBOT_NAME}"
+    yield f"{gz}/model.config", lambda: model_config(desc())
+    yield f"{gz}/model.sdf", lambda: base_sdf(desc(), meshes=f"model://{ROBOT_NAME}/meshes/", plugins=True)
+    for mesh in MESHES:
+        yield f"{gz}/meshes/{mesh}", meshes[mesh]
+    yield "sim/usd/base.usda", lambda: base_usda(desc())
+    yield "sim/usd/scene.usda", lambda: scene_usda(desc())
     yield "sim/README.md", lambda: sim_readme(desc(), result)
 
 

@@ -29,6 +29,9 @@ if TYPE_CHECKING:
     from ..pipeline import BuildResult
 
 
+ROBOT_NAME = "omniwheel_apr_base"  # the model's name in every simulator format, and its packages'
+
+
 @dataclass(frozen=True)
 class RollerJoint:
     name: str  # e.g. "wheel_1_roller_03"
@@ -92,7 +95,7 @@ def base_description(result: "BuildResult", collision: CollisionModel) -> BaseDe
                        ((ixx, 0.0, 0.0), (0.0, ixx, 0.0), (0.0, 0.0, izz)))
     spin = result.assembly.mass_properties().inertia_kg_m2[2][2]  # the wheel about its axis
     drive = fitted_drive(s.base.robot_mass, r_roll, s.sim.friction, wheel_spin_inertia=float(spin))
-    return BaseDescription(name="omniwheel_apr_base", geometry=BaseGeometry(R), wheel_radius_m=r_roll,
+    return BaseDescription(name=ROBOT_NAME, geometry=BaseGeometry(R), wheel_radius_m=r_roll,
                            running_radius_m=lay.running_radius_mm * 1e-3, wheels=tuple(wheels),
                            rollers=rollers, body=body, body_radius_m=radius, collision=collision,
                            friction=s.sim.friction, drive=drive,

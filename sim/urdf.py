@@ -1,5 +1,8 @@
 """URDF of the base: continuous joints for the wheels and every roller, SI units,
-REP 103 axes (x forward, y left, z up).  Mesh paths are relative to the file."""
+REP 103 axes (x forward, y left, z up).  The wheel joints carry the drive's
+back-EMF damping and gearbox friction; every roller link its cover's friction
+for Gazebo.  Mesh paths are relative to the file, or `package://` URIs for the
+ROS 2 description package, whose URDF also has a `<ros2_control>` block."""
 
 from __future__ import annotations
 
@@ -19,24 +22,52 @@ def _inertial(b) -> str:
             f'<mass value="{b.mass_kg:.9g}"/><inertia {inertia}/></inertial>')
 
 
-def base_urdf(d: BaseDescription) -> str:
+def ros2_control(d: BaseDescription, plugin: str, parameters: str) -> list[str]:
+    """The ros2_control block: velocity commands on the wheels, states of every joint
+    (so that joint_state_broadcaster gives robot_state_publisher every roller too),
+    and the Gazebo plugin that runs the controller manager on `parameters`."""
+    top = d.drive.top_speed
+    out = ['  <ros2_control name="GazeboSimSystem" type="system">',
+           f"    <hardware><plugin>{plugin}</plugin></hardware>"]
+    for w in d.wheels:
+        out += [f'    <joint name="{w.name}_joint">',
+                f'      <command_interface name="velocity"><param name="min">{-top:.9g}</param>'
+                f'<param name="max">{top:.9g}</param></command_interface>',
+                '      <state_interface name="position"/><state_interface name="velocity"/>',
+                "    </joint>"]
+    for w in d.wheels:
+        for r in d.rollers:
+            out.append(f'    <joint name="{w.name}_{r.name}_joint"><state_interface name="position"/>'
+                       '<state_interface name="velocity"/></joint>')
+    out += ["  </ros2_control>",
+            '  <gazebo><plugin filename="gz_ros2_control-system" name="gz_ros2_control::GazeboSimROS2ControlPlugin">'
+            f"<parameters>{parameters}</parameters></plugin></gazebo>"]
+    return out
+
+
+def base_urdf(d: BaseDescription, meshes: str = "meshes/", control: list[str] | None = None) -> str:
     eye = np.eye(3)
+    m = d.drive
+    top = 2 * d.running_radius_m + 0.01
+    chassis = f'<geometry><cylinder radius="{d.body_radius_m:.6g}" length="0.02"/></geometry>'
     out = ['<?xml version="1.0"?>', f'<robot name="{d.name}">',
            '  <material name="cover"><color rgba="0.85 0.45 0.2 1"/></material>',
            '  <material name="aluminium"><color rgba="0.72 0.75 0.8 1"/></material>',
            f'  <link name="base_link">{_inertial(d.body)}',
-           f'    <visual>{_origin((0, 0, 2 * d.running_radius_m + 0.01), eye)}<geometry>'
-           f'<cylinder radius="{d.body_radius_m:.6g}" length="0.02"/></geometry></visual>',
+           f"    <visual>{_origin((0, 0, top), eye)}{chassis}</visual>",
+           f"    <collision>{_origin((0, 0, top), eye)}{chassis}</collision>",
            "  </link>"]
     for w in d.wheels:
         out += [f'  <link name="{w.name}">{_inertial(d.collision.hub_inertia)}',
-                '    <visual><geometry><mesh filename="meshes/wheel_hub_visual.stl"/></geometry>'
+                f'    <visual><geometry><mesh filename="{meshes}wheel_hub_visual.stl"/></geometry>'
                 '<material name="aluminium"/></visual>',
                 "  </link>",
                 f'  <joint name="{w.name}_joint" type="continuous"><parent link="base_link"/>'
-                f'<child link="{w.name}"/>{_origin(w.pos_m, w.rotation)}<axis xyz="0 0 1"/></joint>']
+                f'<child link="{w.name}"/>{_origin(w.pos_m, w.rotation)}<axis xyz="0 0 1"/>'
+                f'<dynamics damping="{m.back_emf_damping:.9g}" friction="{m.friction_torque:.9g}"/>'
+                f'<limit effort="{m.max_torque:.9g}" velocity="{m.top_speed:.9g}"/></joint>']
         for r in d.rollers:
-            mesh = f'<geometry><mesh filename="meshes/roller_{r.kind}_hull.stl"/></geometry>'
+            mesh = f'<geometry><mesh filename="{meshes}roller_{r.kind}_hull.stl"/></geometry>'
             name = f"{w.name}_{r.name}"
             out += [f'  <link name="{name}">{_inertial(d.collision.rollers[r.kind].inertia)}',
                     f'    <visual>{mesh}<material name="cover"/></visual><collision>{mesh}</collision>',
@@ -44,5 +75,5 @@ def base_urdf(d: BaseDescription) -> str:
                     f'  <joint name="{name}_joint" type="continuous"><parent link="{w.name}"/>'
                     f'<child link="{name}"/>{_origin(r.pos_m, r.rotation)}<axis xyz="0 0 1"/></joint>',
                     f'  <gazebo reference="{name}"><mu1>{d.friction:g}</mu1><mu2>{d.friction:g}</mu2></gazebo>']
-    out += ["</robot>", ""]
+    out += (control or []) + ["</robot>", ""]
     return "\n".join(out)

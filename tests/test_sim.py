@@ -12,12 +12,11 @@ import yaml
 from reference import profile
 
 from omniwheel.kinematics import BaseGeometry, wheel_speeds_from_body_twist
-from omniwheel.pipeline import write_sim
 
 
 @pytest.fixture(scope="module")
-def sim(default_build, tmp_path_factory):
-    return write_sim(default_build, tmp_path_factory.mktemp("sim") / "out")
+def sim(default_out):
+    return default_out / "sim"
 
 
 @pytest.fixture(scope="module")
@@ -327,7 +326,7 @@ def test_sdf_parses_with_every_mesh(sim):
 
 
 def test_ros_controller_parameters_agree_with_the_model(sim, wheel):
-    doc = yaml.safe_load((sim / "omni_wheel_drive_controller.yaml").read_text())
+    doc = yaml.safe_load((sim / "ros2" / "omniwheel_apr_base_description" / "config" / "controllers.yaml").read_text())
     p = doc["omni_wheel_drive_controller"]["ros__parameters"]
     assert p["robot_radius"] == pytest.approx(0.22)
     assert p["wheel_radius"] == pytest.approx(wheel["rolling_radius_m"]["mean"])

@@ -1,0 +1,199 @@
+"""OpenUSD of the base for Isaac Sim and other UsdPhysics readers (written with
+usd-core): DIR/sim/usd/base.usda, the robot, and scene.usda, it on a floor.
+
+Metres, kilograms, Z up.  Every link is a rigid body with explicit mass, centre
+of mass and principal inertia, side by side under the robot's prim (UsdPhysics
+does not nest bodies), joined by revolute joints: the wheels to the base, the
+rollers to their wheel, each about its frame's z.  Rollers collide by their
+convex hulls (MeshCollisionAPI convexHull; each hull's points are written once,
+in a class prim the rollers reference), with the covers' friction as a physics
+material; a collision group keeps rollers from touching one another.
+
+UsdPhysics has neither joint friction nor damping nor an integral drive, so the
+wheel drives are velocity drives whose gain gives the paper's PI rise (80 % in
+about 0.9 s on the inertia a wheel drives), held at the drive's torque; angular
+drive gains are per degree, as UsdPhysics states them.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .model import BaseDescription
+
+PI_RISE_S = 0.9  # s to 80 %: the fitted drive under the paper's PI (omniwheel.sim.motor)
+
+
+def quaternion(R: np.ndarray) -> tuple[float, float, float, float]:
+    """(w, x, y, z) of a rotation matrix (columns: the rotated frame's axes), w >= 0."""
+    R = np.asarray(R, dtype=float)
+    K = np.array([[R[0, 0] - R[1, 1] - R[2, 2], R[1, 0] + R[0, 1], R[2, 0] + R[0, 2], R[2, 1] - R[1, 2]],
+                  [R[1, 0] + R[0, 1], R[1, 1] - R[0, 0] - R[2, 2], R[2, 1] + R[1, 2], R[0, 2] - R[2, 0]],
+                  [R[2, 0] + R[0, 2], R[2, 1] + R[1, 2], R[2, 2] - R[0, 0] - R[1, 1], R[1, 0] - R[0, 1]],
+                  [R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1], R[0, 0] + R[1, 1] + R[2, 2]]]) / 3
+    vals, vecs = np.linalg.eigh(K)  # Bar-Itzhack: the eigenvector of the largest eigenvalue
+    x, y, z, w = vecs[:, np.argmax(vals)]
+    q = np.array([w, x, y, z]) * (1 if w >= 0 else -1)
+    return tuple(float(c) for c in q)
+
+
+def _quat(R: np.ndarray):
+    from pxr import Gf
+
+    w, x, y, z = quaternion(R)
+    return Gf.Quatf(w, Gf.Vec3f(x, y, z))
+
+
+def _principal(b):
+    """Principal moments and the rotation (columns: principal axes in the body frame)."""
+    I = np.array(b.inertia_kg_m2, dtype=float)
+    moments, axes = np.linalg.eigh(I)
+    if np.linalg.det(axes) < 0:
+        axes[:, 0] = -axes[:, 0]
+    return moments, axes
+
+
+def _xform(stage, path: str, pos, R):
+    from pxr import Gf, UsdGeom
+
+    x = UsdGeom.Xform.Define(stage, path)
+    x.AddTranslateOp().Set(Gf.Vec3d(*map(float, pos)))
+    x.AddOrientOp().Set(_quat(R))
+    return x
+
+
+def _body(stage, path: str, pos, R, inertia):
+    from pxr import Gf, UsdPhysics
+
+    prim = _xform(stage, path, pos, R).GetPrim()
+    UsdPhysics.RigidBodyAPI.Apply(prim)
+    mass = UsdPhysics.MassAPI.Apply(prim)
+    moments, axes = _principal(inertia)
+    mass.CreateMassAttr(float(inertia.mass_kg))
+    mass.CreateCenterOfMassAttr(Gf.Vec3f(*map(float, inertia.com_m)))
+    mass.CreateDiagonalInertiaAttr(Gf.Vec3f(*map(float, moments)))
+    mass.CreatePrincipalAxesAttr(_quat(axes))
+    return prim
+
+
+def _joint(stage, path: str, body0: str, body1: str, pos, R):
+    from pxr import Gf, Sdf, UsdPhysics
+
+    j = UsdPhysics.RevoluteJoint.Define(stage, path)
+    j.CreateBody0Rel().SetTargets([Sdf.Path(body0)])
+    j.CreateBody1Rel().SetTargets([Sdf.Path(body1)])
+    j.CreateAxisAttr("Z")
+    j.CreateLocalPos0Attr(Gf.Vec3f(*map(float, pos)))
+    j.CreateLocalRot0Attr(_quat(R))
+    j.CreateLocalPos1Attr(Gf.Vec3f(0, 0, 0))
+    j.CreateLocalRot1Attr(Gf.Quatf(1, 0, 0, 0))
+    return j
+
+
+def drive_gain(d: BaseDescription) -> float:
+    """N m s/rad: the velocity drive J / tau whose first-order rise to 80 % takes PI_RISE_S."""
+    return d.drive.inertia * math.log(5) / PI_RISE_S
+
+
+def base_stage(d: BaseDescription):
+    from pxr import Sdf, Usd, UsdGeom, UsdPhysics, UsdShade, Vt
+
+    stage = Usd.Stage.CreateInMemory()
+    UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.z)
+    UsdGeom.SetStageMetersPerUnit(stage, 1.0)
+    UsdPhysics.SetStageKilogramsPerUnit(stage, 1.0)
+    root = f"/{d.name}"
+    robot = UsdGeom.Xform.Define(stage, root)
+    stage.SetDefaultPrim(robot.GetPrim())
+    UsdPhysics.ArticulationRootAPI.Apply(robot.GetPrim())
+
+    # each roller hull once, in a class prim the rollers reference
+    for kind, c in d.collision.rollers.items():
+        proto = stage.CreateClassPrim(f"/_hulls/roller_{kind}")
+        mesh = UsdGeom.Mesh.Define(stage, proto.GetPath().AppendChild("hull"))
+        mesh.CreatePointsAttr(Vt.Vec3fArray.FromNumpy(np.asarray(c.hull_m.vertices, dtype=np.float32)))
+        mesh.CreateFaceVertexCountsAttr(Vt.IntArray([3] * len(c.hull_m.faces)))
+        mesh.CreateFaceVertexIndicesAttr(Vt.IntArray(np.asarray(c.hull_m.faces, dtype=np.int32).ravel().tolist()))
+        mesh.CreateDisplayColorAttr([(0.85, 0.45, 0.2)])
+        UsdPhysics.CollisionAPI.Apply(mesh.GetPrim())
+        UsdPhysics.MeshCollisionAPI.Apply(mesh.GetPrim()).CreateApproximationAttr(UsdPhysics.Tokens.convexHull)
+
+    cover = UsdShade.Material.Define(stage, f"{root}/materials/cover")
+    pm = UsdPhysics.MaterialAPI.Apply(cover.GetPrim())
+    pm.CreateStaticFrictionAttr(float(d.friction))
+    pm.CreateDynamicFrictionAttr(float(d.friction))
+    pm.CreateRestitutionAttr(0.0)
+    rollers_group = UsdPhysics.CollisionGroup.Define(stage, f"{root}/collision_groups/rollers")
+    rollers_group.CreateFilteredGroupsRel().SetTargets([rollers_group.GetPath()])  # not with each other
+    members = rollers_group.GetCollidersCollectionAPI().CreateIncludesRel()
+
+    eye = np.eye(3)
+    base = f"{root}/base_link"
+    _body(stage, base, (0, 0, 0), eye, d.body)
+    chassis = UsdGeom.Cylinder.Define(stage, f"{base}/chassis")
+    chassis.CreateRadiusAttr(float(d.body_radius_m))
+    chassis.CreateHeightAttr(0.02)
+    chassis.CreateAxisAttr("Z")
+    chassis.AddTranslateOp().Set((0.0, 0.0, 2 * d.running_radius_m + 0.01))
+    UsdPhysics.CollisionAPI.Apply(chassis.GetPrim())
+
+    gain = drive_gain(d) * math.pi / 180  # per degree
+    for w in d.wheels:
+        wheel = f"{root}/{w.name}"
+        _body(stage, wheel, w.pos_m, w.rotation, d.collision.hub_inertia)
+        j = _joint(stage, f"{root}/joints/{w.name}_joint", base, wheel, w.pos_m, w.rotation)
+        drive = UsdPhysics.DriveAPI.Apply(j.GetPrim(), "angular")
+        drive.CreateTypeAttr("force")
+        drive.CreateStiffnessAttr(0.0)
+        drive.CreateDampingAttr(float(gain))
+        drive.CreateTargetVelocityAttr(0.0)
+        drive.CreateMaxForceAttr(float(d.drive.max_torque))
+        for r in d.rollers:
+            name = f"{w.name}_{r.name}"
+            # the roller's pose in the robot frame
+            pos = np.asarray(w.pos_m) + w.rotation @ np.asarray(r.pos_m)
+            prim = _body(stage, f"{root}/{name}", pos, w.rotation @ r.rotation, d.collision.rollers[r.kind].inertia)
+            hull = stage.DefinePrim(prim.GetPath().AppendChild("hull"))
+            hull.GetReferences().AddInternalReference(Sdf.Path(f"/_hulls/roller_{r.kind}/hull"))
+            UsdShade.MaterialBindingAPI.Apply(hull).Bind(cover, UsdShade.Tokens.weakerThanDescendants,
+                                                        "physics")
+            members.AddTarget(hull.GetPath())
+            _joint(stage, f"{root}/joints/{name}_joint", wheel, prim.GetPath().pathString, r.pos_m, r.rotation)
+    return stage
+
+
+def base_usda(d: BaseDescription) -> str:
+    stage = base_stage(d)  # held: the layer lives as long as its stage
+    return stage.GetRootLayer().ExportToString()
+
+
+def scene_usda(d: BaseDescription) -> str:
+    """The robot (base.usda, as a payload) standing on a floor under gravity."""
+    from pxr import Gf, Usd, UsdGeom, UsdPhysics, UsdShade
+
+    stage = Usd.Stage.CreateInMemory(load=Usd.Stage.LoadNone)  # the payload is resolved by the reader
+    UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.z)
+    UsdGeom.SetStageMetersPerUnit(stage, 1.0)
+    UsdPhysics.SetStageKilogramsPerUnit(stage, 1.0)
+    world = UsdGeom.Xform.Define(stage, "/World")
+    stage.SetDefaultPrim(world.GetPrim())
+    scene = UsdPhysics.Scene.Define(stage, "/World/physics")
+    scene.CreateGravityDirectionAttr(Gf.Vec3f(0, 0, -1))
+    scene.CreateGravityMagnitudeAttr(9.81)
+    floor = UsdGeom.Plane.Define(stage, "/World/floor")
+    floor.CreateAxisAttr("Z")
+    floor.CreateWidthAttr(20.0)
+    floor.CreateLengthAttr(20.0)
+    UsdPhysics.CollisionAPI.Apply(floor.GetPrim())
+    mat = UsdShade.Material.Define(stage, "/World/floor_material")
+    pm = UsdPhysics.MaterialAPI.Apply(mat.GetPrim())
+    pm.CreateStaticFrictionAttr(float(d.friction))
+    pm.CreateDynamicFrictionAttr(float(d.friction))
+    UsdShade.MaterialBindingAPI.Apply(floor.GetPrim()).Bind(mat, UsdShade.Tokens.weakerThanDescendants,
+                                                            "physics")
+    robot = UsdGeom.Xform.Define(stage, f"/World/{d.name}")
+    robot.GetPrim().GetPayloads().AddPayload("base.usda")
+    robot.AddTranslateOp().Set(Gf.Vec3d(0, 0, float(d.rest_height_m)))
+    return stage.GetRootLayer().ExportToString()

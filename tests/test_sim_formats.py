@@ -1,0 +1,292 @@
+"""The robot-stack formats (ROS 2 package, Gazebo model, OpenUSD) read back by
+their own clients where they install (check_urdf, xacro, libsdformat, pxr), and
+compared with the MuJoCo model as a second method."""
+
+import math
+import os
+import shutil
+import subprocess
+import sys
+import textwrap
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+import yaml
+
+NAME = "omniwheel_apr_base"
+PKG = f"{NAME}_description"
+
+
+@pytest.fixture(scope="module")
+def sim(default_out):
+    return default_out / "sim"
+
+
+@pytest.fixture(scope="module")
+def package(sim):
+    return sim / "ros2" / PKG
+
+
+@pytest.fixture(scope="module")
+def mj(sim):
+    model = mujoco.MjModel.from_xml_path(str(sim / "scene.xml"))
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("rest").id)
+    mujoco.mj_kinematics(model, data)
+    return model, data
+
+
+def _check_urdf(path):
+    exe = shutil.which("check_urdf")
+    if exe is None:
+        pytest.skip("check_urdf is not installed (Debian: liburdfdom-tools)")
+    run = subprocess.run([exe, str(path)], capture_output=True, text=True)
+    assert run.returncode == 0, run.stdout + run.stderr
+    return run.stdout
+
+
+@pytest.mark.parametrize("which", ["plain", "package"])
+def test_check_urdf_reads_both_urdfs(sim, package, which):
+    path = sim / "base.urdf" if which == "plain" else package / "urdf" / f"{NAME}.urdf"
+    out = _check_urdf(path)
+    assert "Successfully Parsed XML" in out and "root Link: base_link has 3 child(ren)" in out
+
+
+def test_the_package_is_complete_and_its_meshes_are_package_uris(package):
+    root = ET.parse(package / "package.xml").getroot()
+    assert root.get("format") == "3" and root.findtext("name") == PKG
+    assert root.findtext("buildtool_depend") == "ament_cmake"
+    runs = {e.text for e in root.findall("exec_depend")}
+    assert {"omni_wheel_drive_controller", "joint_state_broadcaster", "gz_ros2_control", "xacro"} <= runs
+    cmake = (package / "CMakeLists.txt").read_text()
+    assert f"project({PKG}" in cmake
+    for folder in ("config", "launch", "meshes", "urdf"):
+        assert folder in cmake and (package / folder).is_dir()
+    urdf = ET.parse(package / "urdf" / f"{NAME}.urdf").getroot()
+    uris = [m.get("filename") for m in urdf.iter("mesh")]
+    assert len(uris) == 3 + 2 * 42
+    for uri in uris:
+        assert uri.startswith(f"package://{PKG}/meshes/")
+        assert (package / uri.removeprefix(f"package://{PKG}/")).is_file()
+    for launch in ("display", "gazebo"):
+        src = (package / "launch" / f"{launch}.launch.py").read_text()
+        compile(src, f"{launch}.launch.py", "exec")  # valid Python
+        assert "def generate_launch_description" in src and f'"{NAME}.urdf"' in src
+
+
+def test_the_ros2_control_block_drives_the_wheels_and_reports_every_joint(package):
+    urdf = ET.parse(package / "urdf" / f"{NAME}.urdf").getroot()
+    (block,) = urdf.findall("ros2_control")
+    assert block.find("hardware/plugin").text == "gz_ros2_control/GazeboSimSystem"
+    joints = {j.get("name"): j for j in block.findall("joint")}
+    urdf_joints = {j.get("name") for j in urdf.findall("joint")}
+    assert set(joints) == urdf_joints and len(joints) == 45
+    commanded = {n for n, j in joints.items() if j.findall("command_interface")}
+    assert commanded == {"wheel_1_joint", "wheel_2_joint", "wheel_3_joint"}
+    for n in commanded:
+        assert [c.get("name") for c in joints[n].findall("command_interface")] == ["velocity"]
+    plugin = urdf.find("gazebo/plugin")
+    assert plugin.get("filename") == "gz_ros2_control-system"
+    assert plugin.findtext("parameters") == f"$(find {PKG})/config/controllers.yaml"
+
+
+def test_the_controllers_yaml_runs_the_drive_and_the_broadcaster_on_sim_time(package):
+    doc = yaml.safe_load((package / "config" / "controllers.yaml").read_text())
+    cm = doc["controller_manager"]["ros__parameters"]
+    assert cm["use_sim_time"] is True
+    assert cm["joint_state_broadcaster"]["type"] == "joint_state_broadcaster/JointStateBroadcaster"
+    assert cm["omni_wheel_drive_controller"]["type"] == "omni_wheel_drive_controller/OmniWheelDriveController"
+    p = doc["omni_wheel_drive_controller"]["ros__parameters"]
+    assert p["use_sim_time"] is True and p["base_frame_id"] == "base_link"
+    assert p["wheel_names"] == ["wheel_1_joint", "wheel_3_joint", "wheel_2_joint"]  # anticlockwise from +60 deg
+
+
+def test_xacro_expands_the_urdf_as_the_launch_files_do(package, tmp_path):
+    """The launch files read the URDF through xacro; here xacro's $(find) is answered
+    by an ament index laid out as colcon installs one (ament_index_python is ROS's)."""
+    pytest.importorskip("xacro")
+    prefix = tmp_path / "install"
+    (prefix / "share" / "ament_index" / "resource_index" / "packages").mkdir(parents=True)
+    (prefix / "share" / "ament_index" / "resource_index" / "packages" / PKG).write_text("")
+    (prefix / "share" / PKG).symlink_to(package)
+    stub = tmp_path / "stub" / "ament_index_python"
+    stub.mkdir(parents=True)
+    (stub / "__init__.py").write_text("")
+    (stub / "packages.py").write_text(textwrap.dedent('''
+        import os
+
+        class PackageNotFoundError(KeyError):
+            pass
+
+        def get_package_share_directory(name):
+            for prefix in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep):
+                if os.path.isfile(os.path.join(prefix, "share", "ament_index", "resource_index", "packages", name)):
+                    return os.path.join(prefix, "share", name)
+            raise PackageNotFoundError(name)
+    '''))
+    env = {**os.environ, "AMENT_PREFIX_PATH": str(prefix), "PYTHONPATH": str(stub.parent)}
+    exe = shutil.which("xacro", path=str(Path(sys.executable).parent)) or shutil.which("xacro")
+    if exe is None:
+        pytest.skip("the xacro command is not installed")
+    run = subprocess.run([exe, str(package / "urdf" / f"{NAME}.urdf")], capture_output=True, text=True, env=env)
+    assert run.returncode == 0, run.stderr
+    expanded = ET.fromstring(run.stdout)
+    params = expanded.find("gazebo/plugin/parameters").text
+    assert params == str(prefix / "share" / PKG / "config" / "controllers.yaml") and os.path.isfile(params)
+    assert len(expanded.findall("link")) == 46 and len(expanded.findall("joint")) == 45
+
+
+@pytest.fixture(scope="module")
+def sdf_checker(tmp_path_factory):
+    """A few lines of C++ on libsdformat, the parser Gazebo itself uses."""
+    cxx, pkgconfig = shutil.which("c++"), shutil.which("pkg-config")
+    if not (cxx and pkgconfig):
+        pytest.skip("no C++ compiler or pkg-config to build the libsdformat check")
+    versions = [f"sdformat{v}" for v in range(16, 8, -1)]
+    lib = next((v for v in versions if subprocess.run([pkgconfig, "--exists", v]).returncode == 0), None)
+    if lib is None:
+        pytest.skip("libsdformat is not installed (Debian: libsdformat-dev)")
+    work = tmp_path_factory.mktemp("sdformat")
+    (work / "check.cc").write_text(textwrap.dedent("""
+        #include <sdf/sdf.hh>
+        #include <iostream>
+        int main(int argc, char** argv) {
+          sdf::Root root;
+          sdf::Errors errors = root.Load(argv[1]);
+          for (const auto& e : errors) std::cerr << e << std::endl;
+          if (!errors.empty() || root.Model() == nullptr) return 1;
+          std::cout << root.Model()->Name() << " " << root.Model()->LinkCount() << " "
+                    << root.Model()->JointCount() << std::endl;
+          return 0;
+        }
+    """))
+    flags = subprocess.run([pkgconfig, "--cflags", "--libs", lib], capture_output=True, text=True).stdout.split()
+    subprocess.run([cxx, str(work / "check.cc"), "-o", str(work / "check"), *flags], check=True)
+    return work / "check"
+
+
+@pytest.mark.parametrize("which", ["base.sdf", f"gazebo/{NAME}/model.sdf"])
+def test_libsdformat_loads_the_sdf_without_errors(sim, sdf_checker, which):
+    run = subprocess.run([str(sdf_checker), str(sim / which)], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.split() == [NAME, "46", "45"]
+
+
+def test_the_gazebo_model_folder_and_its_drive_plugins(sim, mj):
+    folder = sim / "gazebo" / NAME
+    config = ET.parse(folder / "model.config").getroot()
+    assert config.findtext("name") == NAME
+    assert config.find("sdf").get("version") == "1.9" and (folder / config.findtext("sdf")).is_file()
+    model = ET.parse(folder / "model.sdf").getroot().find("model")
+    uris = [u.text for u in model.iter("uri")]
+    assert len(uris) == 3 + 2 * 42
+    for uri in uris:
+        assert uri.startswith(f"model://{NAME}/") and (folder / uri.removeprefix(f"model://{NAME}/")).is_file()
+    plugins = {}
+    for p in model.findall("plugin"):
+        plugins.setdefault(p.get("name"), []).append(p)
+    controllers = plugins["gz::sim::systems::JointController"]
+    assert sorted(p.findtext("joint_name") for p in controllers) == ["wheel_1_joint", "wheel_2_joint",
+                                                                    "wheel_3_joint"]
+    m, _ = mj
+    act = m.actuator("wheel_1_motor")
+    for p in controllers:  # the same PI as the MJCF actuators, as force commands
+        assert p.findtext("use_force_commands") == "true"
+        assert float(p.findtext("i_gain")) == pytest.approx(act.gainprm[0], rel=1e-6)
+        assert float(p.findtext("cmd_max")) == pytest.approx(act.forcerange[1], rel=1e-6)
+    assert "gz::sim::systems::JointStatePublisher" in plugins and "gz::sim::systems::OdometryPublisher" in plugins
+    dyn = model.find("joint[@name='wheel_1_joint']/axis/dynamics")
+    dof = m.joint("wheel_1_joint").dofadr[0]
+    assert float(dyn.findtext("damping")) == pytest.approx(m.dof_damping[dof], rel=1e-6)
+    assert float(dyn.findtext("friction")) == pytest.approx(m.dof_frictionloss[dof], rel=1e-6)
+
+
+@pytest.fixture(scope="module")
+def usd(sim):
+    pxr = pytest.importorskip("pxr")
+    from pxr import Usd
+
+    return pxr, Usd.Stage.Open(str(sim / "usd" / "base.usda"))
+
+
+def test_the_usd_stage_is_in_metres_z_up_with_every_body_and_joint(usd):
+    (pxr, stage) = usd
+    from pxr import UsdGeom, UsdPhysics
+
+    assert UsdGeom.GetStageMetersPerUnit(stage) == 1.0 and UsdGeom.GetStageUpAxis(stage) == "Z"
+    assert UsdPhysics.GetStageKilogramsPerUnit(stage) == 1.0
+    root = stage.GetDefaultPrim()
+    assert root.GetName() == NAME and root.HasAPI(UsdPhysics.ArticulationRootAPI)
+    bodies = [p for p in stage.Traverse() if p.HasAPI(UsdPhysics.RigidBodyAPI)]
+    joints = [UsdPhysics.RevoluteJoint(p) for p in stage.Traverse() if p.IsA(UsdPhysics.RevoluteJoint)]
+    assert len(bodies) == 46 and len(joints) == 45
+    driven = [j for j in joints if j.GetPrim().HasAPI(UsdPhysics.DriveAPI, "angular")]
+    assert sorted(j.GetPrim().GetName() for j in driven) == ["wheel_1_joint", "wheel_2_joint", "wheel_3_joint"]
+    hulls = [p for p in stage.Traverse() if p.HasAPI(UsdPhysics.MeshCollisionAPI)]
+    assert len(hulls) == 42
+    assert all(UsdPhysics.MeshCollisionAPI(p).GetApproximationAttr().Get() == "convexHull" for p in hulls)
+
+
+def test_the_usd_masses_poses_and_drives_are_the_mjcf_s(usd, mj):
+    """Every body's mass, centre of mass and principal moments, and its pose in the
+    robot frame, against MuJoCo's compiled model at the rest keyframe."""
+    (pxr, stage) = usd
+    from pxr import Usd, UsdGeom, UsdPhysics
+
+    m, d = mj
+    base = m.body("base_link").id
+    Rb, pb = d.xmat[base].reshape(3, 3), d.xpos[base]
+    cache = UsdGeom.XformCache(Usd.TimeCode.Default())
+    for p in stage.Traverse():
+        if not p.HasAPI(UsdPhysics.RigidBodyAPI):
+            continue
+        b = m.body(p.GetName()).id
+        mass = UsdPhysics.MassAPI(p)
+        assert mass.GetMassAttr().Get() == pytest.approx(m.body_mass[b], rel=1e-6)
+        assert sorted(mass.GetDiagonalInertiaAttr().Get()) == pytest.approx(sorted(m.body_inertia[b]), rel=1e-4)
+        # USD matrices act on row vectors: the translation is the last row
+        T = np.array(cache.GetLocalToWorldTransform(p))
+        pos_robot = Rb.T @ (d.xpos[b] - pb)
+        assert T[3, :3] == pytest.approx(pos_robot, abs=1e-6)
+        R_usd = T[:3, :3].T
+        assert R_usd == pytest.approx(Rb.T @ d.xmat[b].reshape(3, 3), abs=1e-6)
+        com = np.array(mass.GetCenterOfMassAttr().Get())
+        assert Rb.T @ (d.xipos[b] - pb) == pytest.approx(R_usd @ com + T[3, :3], abs=1e-6)
+    drive = UsdPhysics.DriveAPI(stage.GetPrimAtPath(f"/{NAME}/joints/wheel_1_joint"), "angular")
+    assert drive.GetMaxForceAttr().Get() == pytest.approx(m.actuator("wheel_1_motor").forcerange[1], rel=1e-6)
+    assert drive.GetStiffnessAttr().Get() == 0.0 and drive.GetTargetVelocityAttr().Get() == 0.0
+
+
+def test_the_usd_drive_rises_as_the_pi_loop_does(usd, default_build):
+    """A velocity drive of gain D on the inertia J a wheel drives rises to 80 % in
+    ln 5 J / D: that is the PI's rise in the one-wheel model (UsdPhysics states D per degree)."""
+    (pxr, stage) = usd
+    from pxr import UsdPhysics
+
+    from omniwheel.sim.motor import fitted_drive, rise_time, step_response
+
+    s = default_build.spec
+    d = fitted_drive(s.base.robot_mass, default_build.report.vibration.rolling_radius_mean_mm * 1e-3,
+                     s.sim.friction, wheel_spin_inertia=default_build.assembly.mass_properties().inertia_kg_m2[2][2])
+    pi = step_response(d, target_rpm=30.0, seconds=4.0)
+    drive = UsdPhysics.DriveAPI(stage.GetPrimAtPath(f"/{NAME}/joints/wheel_1_joint"), "angular")
+    gain = drive.GetDampingAttr().Get() * 180 / math.pi  # N m s / rad
+    assert math.log(5) * d.inertia / gain == pytest.approx(rise_time(pi.t, pi.rpm), rel=0.03)
+
+
+def test_the_usd_scene_puts_the_robot_on_a_floor_under_gravity(sim):
+    pytest.importorskip("pxr")
+    from pxr import Usd, UsdPhysics
+
+    stage = Usd.Stage.Open(str(sim / "usd" / "scene.usda"))
+    scenes = [p for p in stage.Traverse() if p.IsA(UsdPhysics.Scene)]
+    assert len(scenes) == 1
+    s = UsdPhysics.Scene(scenes[0])
+    assert s.GetGravityMagnitudeAttr().Get() == pytest.approx(9.81) and tuple(s.GetGravityDirectionAttr().Get()) == (
+        0, 0, -1)
+    bodies = [p for p in stage.Traverse() if p.HasAPI(UsdPhysics.RigidBodyAPI)]
+    assert len(bodies) == 46  # the payload is loaded
+    assert stage.GetPrimAtPath("/World/floor").HasAPI(UsdPhysics.CollisionAPI)
