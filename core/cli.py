@@ -168,7 +168,7 @@ def _run(args: argparse.Namespace, state: _State) -> int:
     with pipeline.output_folder(args.out, scope) as folder:  # refused here, before any work
         state.folder = folder
         if args.command == "simulate":
-            result = pipeline.build(spec, progress=say)
+            result = pipeline.build(spec, progress=say, simulated=False)
             experiments = None if args.experiment == "all" else (args.experiment,)
             sim = pipeline.simulate(result, experiments, progress=say)
             written = pipeline.write_simulation(sim, folder, progress=say)
@@ -181,7 +181,7 @@ def _run(args: argparse.Namespace, state: _State) -> int:
                     print(f"omniwheel: {r.plan.name} misses the paper's bounds", file=sys.stderr)
             return EXIT_OK if sim.passed else EXIT_CHECK_FAILED
         if args.command == "export":
-            result = pipeline.build(spec, progress=say)
+            result = pipeline.build(spec, progress=say, simulated=False)
             written = pipeline.write_sim(result, folder, progress=say)
             interrupts.checkpoint()
             if not args.quiet:

@@ -11,6 +11,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
+import numpy as np
+
 from .bracket.parts import StructureDesign, design_structure, structure_parts
 from .checks.axial import axial_checks
 from .checks.clearance import ExactClearance, exact_clearance
@@ -46,6 +48,7 @@ class BuildResult:
     clearance: ExactClearance | None  # the running clearance on the exact geometry (None without a structure)
     report: CheckReport
     sequence: AssemblySequence | None = None  # the proved assembly sequence (None without a structure)
+    collision: object | None = None  # omniwheel.export.collision.CollisionModel, made with the simulated ripple
 
     @property
     def parts(self) -> tuple[Part, ...]:
@@ -55,8 +58,12 @@ class BuildResult:
         return self.assembly.part(name)
 
 
-def build(spec: Spec, progress: Progress | None = None, strict: bool = True) -> BuildResult:
+def build(spec: Spec, progress: Progress | None = None, strict: bool = True, simulated: bool = True) -> BuildResult:
     """Build and check the whole wheel; a `DesignError` names what cannot be built.
+
+    With simulated=True the chassis ripple is also measured in MuJoCo on the
+    simulator files' own model and checked against the contact trace's (about a
+    second and a half; studies of many designs may leave it out).
 
     With strict=False (what `omniwheel check` runs) a design that cannot be
     built is reported rather than raised: interference between any parts is a
@@ -121,9 +128,41 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True) -> 
         for w in workers:
             w.kill()
         raise
-    return BuildResult(spec=spec, layout=layout, rollers=rollers, structure=structure,
-                       assembly=assembly, interference=interference, clearance=exact, report=report,
-                       sequence=sequence)
+    result = BuildResult(spec=spec, layout=layout, rollers=rollers, structure=structure,
+                         assembly=assembly, interference=interference, clearance=exact, report=report,
+                         sequence=sequence)
+    if simulated and structure is not None:
+        say(f"chassis ripple in MuJoCo at {spec.checks.wheel_speed_rpm:g} rpm")
+        result = _with_simulated_ripple(result)
+    return result
+
+
+def _with_simulated_ripple(result: BuildResult) -> BuildResult:
+    from dataclasses import replace
+
+    from .checks.report import Check
+    from .sim.files import simulator
+    from .sim.ripple import chassis_ripple
+
+    s = result.spec
+    sim = simulator(result, drive="speed")
+    measured = chassis_ripple(sim, s.checks.wheel_speed_rpm)
+    v = result.report.vibration
+    geometric = v.ripple_pp_um
+    limit = geometric + 2 * s.sim.hull_tolerance * 1000
+    k = v.transitions_per_rev
+    line = float(np.interp(k, v.spectrum_order, v.spectrum_um))
+    checks = (
+        Check("sim_ripple", measured.ripple_pp_um, "um", f"<= {limit:.4g}", bool(measured.ripple_pp_um <= limit),
+              f"chassis height in MuJoCo, the base turning in place at {measured.speed_rpm:g} rpm a wheel; "
+              f"the contact trace's {geometric:.3g} um plus twice the hull tolerance"),
+        Check("sim_ripple_ratio", measured.ripple_pp_um / geometric, "", None, True,
+              "simulated over geometric ripple"),
+        Check(f"sim_ripple_{k}_per_rev", measured.amplitude_at(k), "um", None, True,
+              f"amplitude of the {k}-per-revolution line in MuJoCo; the contact trace's is {line:.3g} um"),
+    )
+    report = replace(result.report, checks=result.report.checks + checks)
+    return replace(result, report=report, collision=sim.description.collision)
 
 
 def _progress(progress: Progress | None) -> Progress:

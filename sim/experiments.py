@@ -17,9 +17,7 @@ the direct kinematics; the truth is MuJoCo's pose of the robot.
 from __future__ import annotations
 
 import math
-import tempfile
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Callable
 
 import numpy as np
@@ -151,10 +149,13 @@ def _yaw(q: np.ndarray) -> float:
 
 @dataclass
 class Simulator:
-    """The base in MuJoCo with bare H-bridges (duty actuators), for the firmware model to drive."""
+    """The base in MuJoCo, compiled from the same MJCF and meshes as DIR/sim: with bare
+    H-bridges (`duty` actuators) for the firmware model to drive, or with the PI
+    actuators of the shipped base.xml (`speed`)."""
 
     description: BaseDescription
     meshes: dict[str, bytes]  # file name -> STL bytes, as DIR/sim/meshes holds them
+    drive: str = "duty"
     _model: object = field(default=None, init=False, repr=False)
 
     def model(self):
@@ -162,14 +163,8 @@ class Simulator:
 
         if self._model is None:
             d = self.description
-            with tempfile.TemporaryDirectory(prefix="omniwheel-sim-") as tmp:
-                root = Path(tmp)
-                (root / "meshes").mkdir()
-                for name, data in self.meshes.items():
-                    (root / "meshes" / name).write_bytes(data)
-                (root / "base.xml").write_text(base_mjcf(d, drive="duty"))
-                (root / "scene.xml").write_text(scene_mjcf(d))
-                self._model = mujoco.MjModel.from_xml_path(str(root / "scene.xml"))
+            assets = {**self.meshes, "base.xml": base_mjcf(d, drive=self.drive).encode()}
+            self._model = mujoco.MjModel.from_xml_string(scene_mjcf(d), assets=assets)
         return self._model
 
     def run(self, plan: Plan) -> RunResult:

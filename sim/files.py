@@ -23,14 +23,15 @@ def _obj(mesh: trimesh.Trimesh) -> bytes:
     return ("# omniwheel collision hull, metres\n" + v + f).encode("ascii")
 
 
-def simulator(result: "BuildResult"):
-    """The base in MuJoCo for `omniwheel simulate`, from the same model as DIR/sim."""
+def simulator(result: "BuildResult", drive: str = "duty"):
+    """The base in MuJoCo, from the same model as DIR/sim: duty actuators for
+    `omniwheel simulate`'s firmware model, or the shipped PI actuators (`speed`)."""
     from .experiments import Simulator
 
-    model = collision_model(result)
+    model = result.collision or collision_model(result)
     meshes = {f"roller_{k}_hull.stl": stl_bytes(c.hull_m, f"roller_{k}_hull m") for k, c in model.rollers.items()}
     meshes["wheel_hub_visual.stl"] = stl_bytes(model.hub_visual_m, "wheel_hub_visual m")
-    return Simulator(base_description(result, model), meshes)
+    return Simulator(base_description(result, model), meshes, drive)
 
 
 def sim_files(result: "BuildResult") -> Iterator[tuple[str, Callable[[], bytes | str]]]:
@@ -41,7 +42,7 @@ def sim_files(result: "BuildResult") -> Iterator[tuple[str, Callable[[], bytes |
     from .usd import base_usda, scene_usda
 
     # made on first use, so that listing the files costs nothing
-    model = functools.cache(lambda: collision_model(result))
+    model = functools.cache(lambda: result.collision or collision_model(result))
     desc = functools.cache(lambda: base_description(result, model()))
     meshes = {"roller_big_hull.stl": lambda: stl_bytes(model().rollers["big"].hull_m, "roller_big_hull m"),
               "roller_small_hull.stl": lambda: stl_bytes(model().rollers["small"].hull_m, "roller_small_hull m"),

@@ -4,7 +4,10 @@ Modelling choices (the sim README repeats them): each roller is a body with a
 hinge on its own axis and one convex mesh geom, its hull not capped
 (maxhullvert left at MuJoCo's default, no limit); rollers and the chassis
 collide with the floor and with anything of the default collision class, never
-with each other (contype 2 / conaffinity 1 against the floor's 1 / 2); hub and
+with each other (contype 2 / conaffinity 1 against the floor's 1 / 2), with a
+constant contact impedance (solimp 0.99 0.99: the default ramp makes the
+stiffness depend on the penetration, which rolling varies; it tripled the
+simulated ripple); hub and
 brackets are visuals; every body has explicit inertials.  The wheel hinges
 carry the paper's drive (`omniwheel.sim.motor`): back-EMF as joint damping,
 the gearbox's friction as frictionloss, and an actuator that is either the PI
@@ -49,7 +52,7 @@ def _header(d: BaseDescription, model: str) -> list[str]:
              '    <default class="roller">',
              '      <joint type="hinge" axis="0 0 1" damping="1e-4" armature="1e-6"/>',
              f'      <geom type="mesh" contype="2" conaffinity="1" condim="3" friction="{d.friction:g} 0.005 0.0001" '
-             'solref="0.004 1" solimp="0.95 0.99 0.001" group="0"/>',
+             'solref="0.004 1" solimp="0.99 0.99 0.001" group="0"/>',
              "    </default>",
              '    <default class="wheel">',
              f'      <joint type="hinge" axis="0 0 1" damping="{m.back_emf_damping:.9g}" '

@@ -61,9 +61,16 @@ paper's inverse model (counter-clockwise positive) map to joint velocities as
   below is measured against the exact barrel. Hulls are not capped
   (MuJoCo's `maxhullvert` is left unlimited): a cap of 8-32 vertices spoils
   the rolling.
-- Rollers collide only with the floor, never with each other
-  (`contype 2 / conaffinity 1` against the floor's `1 / 2`).
-- Hub, brackets, axles and the body are visuals that do not collide.
+- Each hull is turned half a facet about its axis, so that a roller at rest
+  stands on a facet rather than balancing on a ridge of vertices.
+- Contacts have a constant impedance (`solimp 0.99 0.99`): MuJoCo's default
+  ramp makes the contact stiffness depend on the penetration, which rolling
+  varies, and that, not the roller gaps, would set the simulated vibration.
+- Rollers and the chassis disc collide with the floor and with anything of
+  MuJoCo's default collision class, never with each other
+  (`contype 2 / conaffinity 1` against the floor's `1 / 2`); they are in geom
+  group 0, which the default viewer shows.
+- Hub, brackets and axles are visuals that do not collide.
 - Inertials are explicit: rollers (aluminium barrel and cover) and the wheel
   hub (brackets, hub plates, axles) from the parts' exact volumes; the body is
   the rest of the robot's {result.spec.base.robot_mass:g} kg

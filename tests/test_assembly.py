@@ -174,7 +174,7 @@ def test_smaller_wheel_fails_with_the_constraint_named():
 
 @pytest.mark.parametrize("name, junctions", [("w250_p6", 12), ("w300_p8_sharp", 16)])
 def test_other_wheels_build_without_interference(name, junctions):
-    r = build(load_spec(overrides=OTHER_SPECS[name]))
+    r = build(load_spec(overrides=OTHER_SPECS[name]), simulated=False)
     assert r.interference.passed
     assert len(r.layout.junctions) == junctions
     assert min(p.distance_mm for p in r.interference.pairs if p.rule == "clearance") >= 0.5

@@ -91,7 +91,7 @@ def test_the_sweep_bounds_a_pass_by_from_below_and_stops_at_a_collision():
 @pytest.fixture(scope="module")
 def solid_axle():
     return build(load_spec(overrides=["axle.small=solid", "mesh.tolerance=0.02", "tolerances.samples=200",
-                                      "checks.trace_step_deg=0.05"]), strict=False)
+                                      "checks.trace_step_deg=0.05"]), strict=False, simulated=False)
 
 
 def test_the_ring_does_not_close_with_one_piece_small_axles(solid_axle):
@@ -135,7 +135,7 @@ def test_aluminium_brackets_hold_and_abs_ones_break_at_the_finger(default_build)
                  "base_fastener_shear", "hub_plate_at_bolts"):
         assert default_build.report.check(name).passed, default_build.report.check(name)
     abs_ = build(load_spec(overrides=["materials.bracket=abs", "mesh.tolerance=0.02", "tolerances.samples=200",
-                                      "checks.trace_step_deg=0.05"]), strict=False)
+                                      "checks.trace_step_deg=0.05"]), strict=False, simulated=False)
     fatigue = abs_.report.check("bracket_finger_fatigue")
     assert not fatigue.passed and "finger" in fatigue.note and "paper" in fatigue.note
     # the same plate: the stress is the aluminium one's, the strength ABS's (28 MPa, 7 MPa in fatigue)

@@ -89,7 +89,7 @@ def test_random_wheels_build_and_check_or_fail_with_a_named_constraint(flat):
         event(f"spec error: {e.key}")
         return
     try:
-        result = build(spec, strict=False)
+        result = build(spec, strict=False, simulated=False)
     except DesignError as e:
         event(f"design error: {e.constraint}")
         assert e.constraint and e.detail

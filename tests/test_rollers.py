@@ -140,8 +140,8 @@ def test_big_roller_has_cups_the_small_has_none(default_build):
 
 
 def test_tessellation_follows_the_tolerance():
-    coarse = build(load_spec(overrides=["mesh.tolerance=0.04"]))
-    fine = build(load_spec(overrides=["mesh.tolerance=0.01"]))
+    coarse = build(load_spec(overrides=["mesh.tolerance=0.04"]), simulated=False)
+    fine = build(load_spec(overrides=["mesh.tolerance=0.01"]), simulated=False)
     n_coarse = len(coarse.part("roller_big").mesh.faces)
     n_fine = len(fine.part("roller_big").mesh.faces)
     # triangles scale as 1/tolerance: 4x finer tolerance gives about 4x the triangles

@@ -65,7 +65,7 @@ def test_capping_hull_vertices_costs_a_stated_deviation(default_build):
     from omniwheel.pipeline import build
     from omniwheel.wheel import load_spec
 
-    capped = collision_model(build(load_spec(overrides=["sim.max_hull_vertices=200"])))
+    capped = collision_model(build(load_spec(overrides=["sim.max_hull_vertices=200"]), simulated=False))
     full = collision_model(default_build)
     for kind in ("big", "small"):
         c = capped.rollers[kind]
@@ -340,3 +340,23 @@ def test_ros_controller_parameters_agree_with_the_model(sim, wheel):
             t = p["wheel_offset"] + i * 2 * math.pi / len(names)
             ros = (math.sin(t) * vx - math.cos(t) * vy - p["robot_radius"] * wz) / p["wheel_radius"]
             assert ros == pytest.approx(ours[int(name.split("_")[1]) - 1], abs=1e-9)
+
+
+def test_the_simulated_ripple_is_the_contact_trace_s(default_build):
+    """MuJoCo's chassis, the base turning in place at the check's speed, rises and falls
+    by the trace's ripple within the hulls' allowance, and at the roller transitions:
+    its strongest lines are multiples of the 7 roller pairs, not the hulls' facets."""
+    from omniwheel.sim.files import simulator
+    from omniwheel.sim.ripple import chassis_ripple
+
+    rep = default_build.report
+    check = rep.check("sim_ripple")
+    geometric = rep.check("ripple").value
+    assert check.passed and geometric <= check.value <= geometric + 2 * default_build.spec.sim.hull_tolerance * 1000
+    measured = chassis_ripple(simulator(default_build, drive="speed"), default_build.spec.checks.wheel_speed_rpm)
+    assert measured.ripple_pp_um == pytest.approx(check.value, rel=1e-6)  # the same run, deterministic
+    orders = measured.order[1:400]
+    amps = measured.amplitude_um[1:400]
+    strongest = orders[np.argsort(amps)[-4:]]
+    assert all(o % 7 == 0 for o in strongest), strongest
+    assert rep.check("sim_ripple_14_per_rev").value == pytest.approx(measured.amplitude_at(14), rel=1e-6)

@@ -525,7 +525,7 @@ def test_each_smallest_allowed_value_builds_sound_parts_or_names_its_constraint(
     spec = load_spec(overrides=[*item.split(), "mesh.tolerance=0.05", "tolerances.samples=100",
                                 "checks.trace_step_deg=0.1"])
     try:
-        result = build(spec)
+        result = build(spec, simulated=False)
     except DesignError as e:
         assert e.constraint and ("mm" in e.detail or "wall" in e.detail), str(e)
         return

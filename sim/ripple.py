@@ -1,0 +1,76 @@
+"""The wheel's vibration measured in MuJoCo, beside the contact trace's.
+
+The base turns in place with every wheel at the check's speed (`checks.wheel_speed_rpm`)
+on the shipped PI actuators: the three wheels then roll in phase, so the chassis
+rises and falls as one wheel's centre does, which is what the contact trace
+predicts.  Once the loops have settled, the chassis height is sampled over whole
+revolutions of the wheels and resampled on the wheel angle for its spectrum.
+
+Limit (`sim_ripple`): a rigid simulation of the exact barrels would show the
+trace's ripple; the collision hulls are inscribed within `sim.hull_tolerance`,
+and at a transition each of the two rollers in contact may stand on a facet up
+to that much low, so the chassis ripple may exceed the geometric one by at most
+twice the hull tolerance.  More than that means the simulator's wheel is not the
+designed one (its facets, or soft contacts, set the vibration).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .experiments import Simulator
+
+SETTLE_S = 3.0  # s: the PI loops' rise and overshoot are over by then
+REVOLUTIONS = 2
+SAMPLES_PER_REV = 4096
+
+
+@dataclass(frozen=True)
+class SimulatedRipple:
+    speed_rpm: float
+    revolutions: int
+    ripple_pp_um: float  # peak to peak of the chassis height
+    ripple_rms_um: float
+    order: np.ndarray  # per wheel revolution
+    amplitude_um: np.ndarray  # one-sided amplitude at each order
+    mean_drop_um: float  # the chassis's mean height below the rest pose (contact compliance)
+    wall_seconds: float
+
+    def amplitude_at(self, order: int) -> float:
+        return float(np.interp(order, self.order, self.amplitude_um))
+
+
+def chassis_ripple(sim: Simulator, speed_rpm: float) -> SimulatedRipple:
+    import time
+
+    import mujoco
+
+    model = sim.model()
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("rest").id)
+    z0 = float(data.qpos[2])
+    w = speed_rpm * 2 * math.pi / 60
+    data.ctrl[:] = w  # every wheel the same way: a turn in place
+    wall = time.perf_counter()
+    for _ in range(int(SETTLE_S / model.opt.timestep)):
+        mujoco.mj_step(model, data)
+    q = model.joint(f"{sim.description.wheels[0].name}_joint").qposadr[0]
+    a0 = data.qpos[q]
+    angle, z = [0.0], [float(data.qpos[2])]
+    while angle[-1] < REVOLUTIONS * 2 * math.pi:
+        mujoco.mj_step(model, data)
+        angle.append(float(data.qpos[q] - a0))
+        z.append(float(data.qpos[2]))
+    wall = time.perf_counter() - wall
+    z_um = np.array(z) * 1e6
+    n = REVOLUTIONS * SAMPLES_PER_REV
+    grid = np.linspace(0.0, REVOLUTIONS * 2 * math.pi, n, endpoint=False)
+    zg = np.interp(grid, np.array(angle), z_um)
+    spectrum = np.abs(np.fft.rfft(zg - zg.mean())) * 2 / n
+    order = np.arange(len(spectrum)) / REVOLUTIONS
+    return SimulatedRipple(speed_rpm=speed_rpm, revolutions=REVOLUTIONS, ripple_pp_um=float(z_um.max() - z_um.min()),
+                           ripple_rms_um=float(z_um.std()), order=order, amplitude_um=spectrum,
+                           mean_drop_um=float(z0 * 1e6 - z_um.mean()), wall_seconds=wall)
