@@ -65,10 +65,11 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--speed", metavar="SPEED", help="wheel speed for the vibration figures, e.g. 45rpm or "
                    "0.7m/s (default: checks.wheel_speed_rpm)")
     p = _command(sub, "simulate", "run the paper's experiments in MuJoCo (8 straight runs of 1000 mm, a "
-                 "rotation, 8 curved runs) through its encoders and PI loops, and write DIR/simulation "
-                 "(validation.json, README.md, pictures); exit 1 when a run misses the paper's bounds", out="out",
+                 "rotation, 8 curved runs) through its encoders and PI loops, measure what each collision "
+                 "model (sim.collision) costs, and write DIR/simulation (validation.json, README.md, pictures); "
+                 "exit 1 when a run misses the paper's bounds", out="out",
                  out_help="; only omniwheel's files in DIR/simulation are replaced")
-    p.add_argument("--experiment", choices=["validation", "rotation", "curve", "all"], default="all",
+    p.add_argument("--experiment", choices=["validation", "rotation", "curve", "collision", "all"], default="all",
                    help="which runs (default: all)")
     return ap
 

@@ -211,7 +211,8 @@ def write_sim(result: BuildResult, out_dir: str | Path | OutputFolder, progress:
 
 def simulate(result: BuildResult, experiments: tuple[str, ...] | None = None,
              progress: Progress | None = None) -> "SimulationResult":
-    """Run the paper's experiments on the built wheel in MuJoCo (in memory)."""
+    """Run the paper's experiments on the built wheel in MuJoCo (in memory), and with
+    "collision" measure every collision model of `sim.collision` on it."""
     from .sim.experiments import EXPERIMENTS, plans, run_experiments
     from .sim.files import simulator
 
@@ -221,11 +222,18 @@ def simulate(result: BuildResult, experiments: tuple[str, ...] | None = None,
     say("setting up the MuJoCo model")
     sim = simulator(result)
     s = result.spec.sim
-    chosen = tuple(experiments or EXPERIMENTS)
-    runs = run_experiments(sim, plans(sim.description, s.run_speed, s.run_distance, s.curve_rate, chosen), say)
+    chosen = tuple(experiments or (*EXPERIMENTS, "collision"))
+    runs = run_experiments(sim, plans(sim.description, s.run_speed, s.run_distance, s.curve_rate,
+                                      tuple(e for e in chosen if e in EXPERIMENTS)), say)
+    fidelity = []
+    if "collision" in chosen:
+        from .sim.fidelity import measure
+        from .sim.files import collision_meshes
+
+        fidelity = measure(result, collision_meshes, say)
     settings = {"experiments": list(chosen), "run_speed_m_s": s.run_speed, "run_distance_mm": s.run_distance,
                 "curve_rate": s.curve_rate}
-    return SimulationResult(result, sim.description, runs, settings)
+    return SimulationResult(result, sim.description, runs, settings, fidelity)
 
 
 @dataclass(frozen=True)
@@ -234,6 +242,7 @@ class SimulationResult:
     description: object  # omniwheel.sim.model.BaseDescription
     runs: list
     settings: dict
+    fidelity: list  # omniwheel.sim.fidelity.Fidelity of each collision model, when measured
 
     @property
     def passed(self) -> bool:

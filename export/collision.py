@@ -53,6 +53,7 @@ class RollerCollision:
     capped: bool
     cylinder: dict  # primitive fallbacks, metres
     capsule: dict
+    spheres: tuple[tuple[float, float], ...]  # (centre on the axis, radius), metres: inscribed, touching at centres
     inertia: BodyInertia
 
 
@@ -103,17 +104,33 @@ def hull_deviation(mesh_mm: trimesh.Trimesh, curve) -> float:
     return float(dev[side].max())
 
 
-def collision_model(result: "BuildResult") -> CollisionModel:
+def _spheres(design, n: int) -> tuple[tuple[float, float], ...]:
+    """n spheres centred on the axis, evenly between the end faces, each the largest
+    inside the running surface's solid: its radius the distance from its centre to
+    the profile (sampled finely) or to the nearer end face, whichever is less."""
+    h = design.length / 2
+    zs = np.linspace(-h, h, 40001)
+    profile = np.column_stack([zs, design.running.radius(zs)])
+    out = []
+    for zc in np.linspace(-h, h, n + 2)[1:-1]:  # not on the end faces themselves
+        to_profile = float(np.min(np.hypot(profile[:, 0] - zc, profile[:, 1])))
+        out.append((float(zc) * 1e-3, min(to_profile, h - abs(float(zc))) * 1e-3))
+    return tuple(out)
+
+
+def collision_model(result: "BuildResult", max_hull_vertices: int | None = None) -> CollisionModel:
+    """The model of the spec; max_hull_vertices overrides `sim.max_hull_vertices`."""
     s = result.spec
+    cap = s.sim.max_hull_vertices if max_hull_vertices is None else max_hull_vertices
     rollers = {}
     for kind, rs in result.rollers.items():
         tol = s.sim.hull_tolerance
         hull = _hull(rs.design, tol)
         capped = False
-        while s.sim.max_hull_vertices and len(hull.vertices) > s.sim.max_hull_vertices:
+        while cap and len(hull.vertices) > cap:
             coarser = _hull(rs.design, tol * 1.25)
             if len(coarser.vertices) >= len(hull.vertices) and tol > rs.design.running.max_radius:
-                raise SpecError("sim.max_hull_vertices", s.sim.max_hull_vertices,
+                raise SpecError("sim.max_hull_vertices", cap,
                                 f"cannot be met: the coarsest hull of the {kind} roller has "
                                 f"{len(hull.vertices)} vertices")
             tol *= 1.25
@@ -134,6 +151,7 @@ def collision_model(result: "BuildResult") -> CollisionModel:
             capsule={"radius_m": r0 * 1e-3, "half_length_m": cap_half * 1e-3,
                      "largest_excess_mm": float((capsule_r - barrel).max()),
                      "largest_shortfall_mm": float((barrel - capsule_r).max())},
+            spheres=_spheres(rs.design, s.sim.spheres),
             inertia=_inertia(result, [p.name for p in result.parts if p.name.startswith(f"roller_{kind}")]))
     # what a viewer shows of the hub: the plates, the brackets, the boss (the bearings, pins and fasteners
     # inside would take the mesh past what simulators read, MuJoCo's 200000 faces, and are not seen)

@@ -29,9 +29,14 @@ def simulator(result: "BuildResult", drive: str = "duty"):
     from .experiments import Simulator
 
     model = result.collision or collision_model(result)
+    return Simulator(base_description(result, model), collision_meshes(model), drive)
+
+
+def collision_meshes(model) -> dict[str, bytes]:
+    """The STL files of DIR/sim/meshes, by name, for a collision model."""
     meshes = {f"roller_{k}_hull.stl": stl_bytes(c.hull_m, f"roller_{k}_hull m") for k, c in model.rollers.items()}
     meshes["wheel_hub_visual.stl"] = stl_bytes(model.hub_visual_m, "wheel_hub_visual m")
-    return Simulator(base_description(result, model), meshes, drive)
+    return meshes
 
 
 def sim_files(result: "BuildResult") -> Iterator[tuple[str, Callable[[], bytes | str]]]:
@@ -81,7 +86,8 @@ def simulation_files(sim) -> list[tuple[str, Callable[[], bytes | str]]]:
     from .plots import drive_png, errors_png, trajectories_png, wheels_png
     from .validation import validation_dict, validation_md
 
-    doc = functools.cache(lambda: validation_dict(sim.description, sim.runs, sim.settings))
+    doc = functools.cache(lambda: validation_dict(sim.description, sim.runs, sim.settings, sim.fidelity,
+                                                  sim.build.report.vibration.ripple_pp_um))
     files = [("simulation/validation.json", lambda: json.dumps(doc(), indent=1) + "\n"),
              ("simulation/README.md", lambda: validation_md(doc())),
              ("simulation/drive.png", lambda: drive_png(sim.description.drive))]

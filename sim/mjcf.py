@@ -69,6 +69,26 @@ def _header(d: BaseDescription, model: str) -> list[str]:
     return lines
 
 
+COLLISIONS = ("hull", "capsule", "spheres")
+
+
+def _roller_geoms(d: BaseDescription, kind: str, indent: str) -> list[str]:
+    """What a roller collides by (`sim.collision`): its hull, a capsule, or a row of spheres;
+    the primitives show the hull as a visual beside them."""
+    c = d.collision.rollers[kind]
+    hull = f'{indent}<geom class="roller" mesh="roller_{kind}" material="cover"'
+    if d.roller_geoms == "hull":
+        return [hull + "/>"]
+    out = [f'{indent}<geom class="visual" type="mesh" mesh="roller_{kind}" material="cover"/>']
+    if d.roller_geoms == "capsule":
+        return out + [f'{indent}<geom class="roller" type="capsule" size="{c.capsule["radius_m"]:.9g} '
+                      f'{max(c.capsule["half_length_m"], 1e-6):.9g}" rgba="0.85 0.45 0.2 0.3"/>']
+    if d.roller_geoms == "spheres":
+        return out + [f'{indent}<geom class="roller" type="sphere" size="{r:.9g}" pos="0 0 {z:.9g}" '
+                      'rgba="0.85 0.45 0.2 0.3"/>' for z, r in c.spheres]
+    raise ValueError(f"sim.collision must be one of {COLLISIONS}, not {d.roller_geoms!r}")
+
+
 def _wheel(d: BaseDescription, name: str, placement: str, indent: str) -> list[str]:
     """One wheel body: its hinge, the hub's inertial and visual, and every roller on its hinge."""
     lines = [f'{indent}<body name="{name}" {placement}>',
@@ -79,7 +99,7 @@ def _wheel(d: BaseDescription, name: str, placement: str, indent: str) -> list[s
         lines += [f'{indent}  <body name="{name}_{r.name}" pos="{_v(r.pos_m)}" xyaxes="{_xyaxes(r.rotation)}">',
                   f'{indent}    <joint name="{name}_{r.name}_joint" class="roller"/>',
                   f"{indent}    {_inertial(d.collision.rollers[r.kind].inertia)}",
-                  f'{indent}    <geom class="roller" mesh="roller_{r.kind}" material="cover"/>',
+                  *_roller_geoms(d, r.kind, f"{indent}    "),
                   f"{indent}  </body>"]
     return lines + [f"{indent}</body>"]
 

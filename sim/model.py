@@ -62,6 +62,7 @@ class BaseDescription:
     friction: float
     drive: Drive  # each wheel's motor, gearbox and PI (`omniwheel.sim.motor`)
     rest_height_m: float  # the robot frame's height when the lowest hull vertex touches the floor
+    roller_geoms: str = "hull"  # what rollers collide by in MJCF (`sim.collision`)
 
     def joint_velocity(self, rim_speed_m_s: np.ndarray) -> np.ndarray:
         """Wheel-joint velocities (rad/s) for rim speeds of the kinematics (wheels 1, 2, 3)."""
@@ -99,7 +100,7 @@ def base_description(result: "BuildResult", collision: CollisionModel) -> BaseDe
                            running_radius_m=lay.running_radius_mm * 1e-3, wheels=tuple(wheels),
                            rollers=rollers, body=body, body_radius_m=radius, collision=collision,
                            friction=s.sim.friction, drive=drive,
-                           rest_height_m=rest_height(wheels, rollers, collision))
+                           rest_height_m=rest_height(wheels, rollers, collision), roller_geoms=s.sim.collision)
 
 
 def rest_height(wheels, rollers, collision: CollisionModel) -> float:

@@ -71,6 +71,12 @@ paper's inverse model (counter-clockwise positive) map to joint velocities as
   (`contype 2 / conaffinity 1` against the floor's `1 / 2`); they are in geom
   group 0, which the default viewer shows.
 - Hub, brackets and axles are visuals that do not collide.
+- `sim.collision` = `{d.roller_geoms}`: rollers collide by their hulls (`hull`),
+  a capsule (`capsule`) or a row of `sim.spheres` inscribed spheres
+  (`spheres`), the hull then a visual. The lighter models run faster and roll
+  far less true: `omniwheel simulate --experiment collision` measures each on
+  this design (chassis ripple, rolling radius, drift over 1000 mm, real-time
+  factor) into `simulation/README.md`. The other formats keep the hulls.
 - Inertials are explicit: rollers (aluminium barrel and cover) and the wheel
   hub (brackets, hub plates, axles) from the parts' exact volumes; the body is
   the rest of the robot's {result.spec.base.robot_mass:g} kg

@@ -37,7 +37,9 @@ class SimulatedRipple:
     order: np.ndarray  # per wheel revolution
     amplitude_um: np.ndarray  # one-sided amplitude at each order
     mean_drop_um: float  # the chassis's mean height below the rest pose (contact compliance)
+    rolling_radius_m: float  # R x the base's turn over the wheels' turn: the rims roll without slip
     wall_seconds: float
+    sim_seconds: float
 
     def amplitude_at(self, order: int) -> float:
         return float(np.interp(order, self.order, self.amplitude_um))
@@ -59,9 +61,11 @@ def chassis_ripple(sim: Simulator, speed_rpm: float) -> SimulatedRipple:
         mujoco.mj_step(model, data)
     q = model.joint(f"{sim.description.wheels[0].name}_joint").qposadr[0]
     a0 = data.qpos[q]
-    angle, z = [0.0], [float(data.qpos[2])]
+    angle, z, turned = [0.0], [float(data.qpos[2])], 0.0
     while angle[-1] < REVOLUTIONS * 2 * math.pi:
+        before = _yaw(data.qpos[3:7])
         mujoco.mj_step(model, data)
+        turned += (_yaw(data.qpos[3:7]) - before + math.pi) % (2 * math.pi) - math.pi
         angle.append(float(data.qpos[q] - a0))
         z.append(float(data.qpos[2]))
     wall = time.perf_counter() - wall
@@ -73,4 +77,10 @@ def chassis_ripple(sim: Simulator, speed_rpm: float) -> SimulatedRipple:
     order = np.arange(len(spectrum)) / REVOLUTIONS
     return SimulatedRipple(speed_rpm=speed_rpm, revolutions=REVOLUTIONS, ripple_pp_um=float(z_um.max() - z_um.min()),
                            ripple_rms_um=float(z_um.std()), order=order, amplitude_um=spectrum,
-                           mean_drop_um=float(z0 * 1e6 - z_um.mean()), wall_seconds=wall)
+                           mean_drop_um=float(z0 * 1e6 - z_um.mean()),
+                           rolling_radius_m=sim.description.geometry.radius_m * abs(turned) / angle[-1],
+                           wall_seconds=wall, sim_seconds=float(data.time))
+
+
+def _yaw(q) -> float:
+    return math.atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] ** 2 + q[3] ** 2))

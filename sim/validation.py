@@ -71,7 +71,8 @@ def drive_dict(d: Drive, runs: list[RunResult]) -> dict:
     }
 
 
-def validation_dict(d: BaseDescription, runs: list[RunResult], settings: dict) -> dict:
+def validation_dict(d: BaseDescription, runs: list[RunResult], settings: dict, fidelity: list = (),
+                    geometric_ripple_um: float | None = None) -> dict:
     rows = [run_dict(r) for r in runs]
     return {
         "units": "mm, deg, s; poses (x mm, y mm, heading deg) in the world frame, which the robot frame "
@@ -86,6 +87,10 @@ def validation_dict(d: BaseDescription, runs: list[RunResult], settings: dict) -
         "passed": all(r["within_bounds"] for r in rows),
         "drive": drive_dict(d.drive, [r for r in runs if r.plan.experiment == "validation"]),
         "runs": rows,
+        "collision_models": {"note": "the base turning in place at checks.wheel_speed_rpm (chassis ripple, rolling "
+                                     "radius) and running 1000 mm forward (drift), on the PI actuators of base.xml",
+                             "contact_trace_ripple_um": geometric_ripple_um,
+                             "models": [f.to_dict() for f in fidelity]} if fidelity else None,
     }
 
 
@@ -119,4 +124,11 @@ def validation_md(doc: dict) -> str:
     lines += [f"| {c['target_rpm']:g} rpm | {c['model_rise_80_s']:.2f} s | |" for c in dr["closed_loop"]["model"]]
     lines += [f"| MuJoCo, wheel {m['wheel']} at {m['target_rpm']:.1f} rpm | {m['rise_80_s']:.2f} s | |"
               for m in dr["closed_loop"]["mujoco_first_run"]]
+    cm = doc.get("collision_models")
+    if cm:
+        from .fidelity import Fidelity, fidelity_md
+
+        lines += ["", "## Collision models (`sim.collision`)", "",
+                  "What each model costs and gives, " + cm["note"] + ":", "",
+                  fidelity_md([Fidelity(**m) for m in cm["models"]], cm["contact_trace_ripple_um"]).rstrip()]
     return "\n".join(lines) + "\n"

@@ -360,3 +360,37 @@ def test_the_simulated_ripple_is_the_contact_trace_s(default_build):
     strongest = orders[np.argsort(amps)[-4:]]
     assert all(o % 7 == 0 for o in strongest), strongest
     assert rep.check("sim_ripple_14_per_rev").value == pytest.approx(measured.amplitude_at(14), rel=1e-6)
+
+
+def test_the_lighter_collision_models_compile_and_the_spheres_are_inscribed(default_build):
+    from dataclasses import replace
+
+    from omniwheel.sim.files import collision_meshes
+    from omniwheel.sim.mjcf import base_mjcf, scene_mjcf
+    from omniwheel.sim.model import base_description
+
+    s = default_build.spec
+    model = default_build.collision
+    d = base_description(default_build, model)
+    assets = collision_meshes(model)
+    for kind, geom, count in (("capsule", mujoco.mjtGeom.mjGEOM_CAPSULE, 42),
+                              ("spheres", mujoco.mjtGeom.mjGEOM_SPHERE, 42 * s.sim.spheres)):
+        dk = replace(d, roller_geoms=kind)
+        m = mujoco.MjModel.from_xml_string(scene_mjcf(dk), assets={**assets, "base.xml": base_mjcf(dk).encode()})
+        colliding = [g for g in range(m.ngeom) if m.geom_contype[g] and m.geom_type[g] == geom]
+        assert len(colliding) == count
+        assert not any(m.geom_contype[g] for g in range(m.ngeom) if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH)
+    # every sphere inside the exact running surface (the reference profile) and its end faces
+    R = s.wheel.diameter / 2
+    for kind in ("big", "small"):
+        roller = getattr(s.rollers, kind)
+        dist = R - s.wheel.cover - roller.diameter / 2
+        r, _ = profile(R, dist, roller.length / 2, s.rollers.edge_fillet)
+        xs = np.linspace(-roller.length / 2, roller.length / 2, 20001)
+        rs = np.array([r(x) for x in xs])
+        spheres = model.rollers[kind].spheres
+        assert len(spheres) == s.sim.spheres
+        for z, radius in spheres:
+            z, radius = z * 1000, radius * 1000
+            assert radius <= np.min(np.hypot(xs - z, rs)) + 1e-6
+            assert radius <= roller.length / 2 - abs(z) + 1e-9

@@ -16,7 +16,7 @@ from omniwheel.sim.motor import PULSES_PER_MOTOR_TURN, rise_time, step_response
 
 @pytest.fixture(scope="module")
 def sim(default_build):
-    return simulate(default_build)
+    return simulate(default_build, ("validation", "rotation", "curve"))
 
 
 @pytest.fixture(scope="module")
@@ -141,3 +141,26 @@ def test_the_command_writes_its_folder_only_and_refuses_bad_input(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "omniwheel.cli", "simulate", "--set", "sim.run_speed=-1",
                           "--out", str(tmp_path / "bad")], capture_output=True, text=True)
     assert bad.returncode == 2 and "sim.run_speed" in bad.stderr and not (tmp_path / "bad").exists()
+
+
+def test_the_collision_models_are_measured_against_the_contact_trace(default_build, tmp_path):
+    """The exact hull rolls as the design does; a capsule, whose hemispherical ends
+    fall far inside the running circle at every transition, does not."""
+    from omniwheel.sim.fidelity import MODELS, measure
+    from omniwheel.sim.files import collision_meshes
+
+    rows = measure(default_build, collision_meshes, models=(MODELS[0], MODELS[2]))
+    hull, capsule = rows
+    assert hull.collision == "hull" and hull.vertices > 1000
+    assert hull.ripple_ratio < 2.0 and abs(hull.rolling_radius_error_pct) < 0.1
+    assert capsule.ripple_ratio > 10 * hull.ripple_ratio
+    assert all(r.real_time_factor > 0 and r.drift_mm < 60 for r in rows)
+    from omniwheel.pipeline import SimulationResult, write_simulation
+    from omniwheel.sim.files import simulator
+
+    sim = SimulationResult(default_build, simulator(default_build).description, [], {"experiments": ["collision"]},
+                           rows)
+    out = write_simulation(sim, tmp_path / "out")
+    doc = json.loads((out / "validation.json").read_text())
+    assert [m["label"] for m in doc["collision_models"]["models"]] == [hull.label, capsule.label]
+    assert "## Collision models" in (out / "README.md").read_text()

@@ -204,6 +204,12 @@ class SimSpec:
                                   bound=Bound(lo=1e-3, hi=5.0))
     max_hull_vertices: int = param(0, "cap on a roller hull's vertices for engines that limit them (0: none)",
                                    unit="", bound=Bound(lo=0, hi=100000))
+    collision: str = param("hull", "what a roller collides by in MuJoCo: its convex hull (exact to "
+                           "sim.hull_tolerance), a capsule, or a row of sim.spheres spheres; lighter models "
+                           "run faster and roll less true (`omniwheel simulate --experiment collision` measures "
+                           "them)", unit="", bound=None, choices=("hull", "capsule", "spheres"))
+    spheres: int = param(9, "spheres along each roller for sim.collision = spheres", unit="",
+                         bound=Bound(lo=2, hi=200))
     friction: float = param(1.0, "sliding friction of a roller's cover on the floor", unit="",
                             bound=Bound(lo=0.01, hi=10.0))
     run_speed: float = param(0.3, "speed of the simulated runs of `omniwheel simulate` (validation, curve; the "
