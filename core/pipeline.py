@@ -149,13 +149,14 @@ def _with_simulated_ripple(result: BuildResult) -> BuildResult:
     measured = chassis_ripple(sim, s.checks.wheel_speed_rpm)
     v = result.report.vibration
     geometric = v.ripple_pp_um
-    limit = geometric + 2 * s.sim.hull_tolerance * 1000
+    limit = geometric + 2 * s.sim.hull_tolerance * 1000 + measured.static_drop_um  # see omniwheel.sim.ripple
     k = v.transitions_per_rev
     line = float(np.interp(k, v.spectrum_order, v.spectrum_um))
     checks = (
         Check("sim_ripple", measured.ripple_pp_um, "um", f"<= {limit:.4g}", bool(measured.ripple_pp_um <= limit),
               f"chassis height in MuJoCo, the base turning in place at {measured.speed_rpm:g} rpm a wheel; "
-              f"the contact trace's {geometric:.3g} um plus twice the hull tolerance"),
+              f"limit: the contact trace's {geometric:.3g} um, twice the hull tolerance and the contacts' "
+              f"static penetration ({measured.static_drop_um:.3g} um)"),
         Check("sim_ripple_ratio", measured.ripple_pp_um / geometric, "", None, True,
               "simulated over geometric ripple"),
         Check(f"sim_ripple_{k}_per_rev", measured.amplitude_at(k), "um", None, True,

@@ -118,13 +118,14 @@ def _spheres(design, n: int) -> tuple[tuple[float, float], ...]:
     return tuple(out)
 
 
-def collision_model(result: "BuildResult", max_hull_vertices: int | None = None) -> CollisionModel:
-    """The model of the spec; max_hull_vertices overrides `sim.max_hull_vertices`."""
+def collision_model(result: "BuildResult", max_hull_vertices: int | None = None,
+                    hull_tolerance: float | None = None) -> CollisionModel:
+    """The model of the spec; the arguments override `sim.max_hull_vertices` and `sim.hull_tolerance`."""
     s = result.spec
     cap = s.sim.max_hull_vertices if max_hull_vertices is None else max_hull_vertices
     rollers = {}
     for kind, rs in result.rollers.items():
-        tol = s.sim.hull_tolerance
+        tol = s.sim.hull_tolerance if hull_tolerance is None else hull_tolerance
         hull = _hull(rs.design, tol)
         capped = False
         while cap and len(hull.vertices) > cap:

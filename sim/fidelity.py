@@ -23,9 +23,11 @@ from .ripple import chassis_ripple
 if TYPE_CHECKING:
     from ..pipeline import BuildResult
 
-# (label, sim.collision, hull vertex cap)
-MODELS = (("hull (sim.hull_tolerance)", "hull", None), ("hull, 64 vertices", "hull", 64),
-          ("capsule", "capsule", None), ("spheres (sim.spheres)", "spheres", None))
+# (label, sim.collision, hull vertex cap, hull tolerance): the spec's hull, a coarser one, a capped one,
+# and the primitives
+MODELS = (("hull (sim.hull_tolerance)", "hull", None, None), ("hull, 0.05 mm", "hull", None, 0.05),
+          ("hull, 64 vertices", "hull", 64, None), ("capsule", "capsule", None, None),
+          ("spheres (sim.spheres)", "spheres", None, None))
 DRIFT_DISTANCE_M = 1.0
 
 
@@ -77,10 +79,10 @@ def measure(result: "BuildResult", meshes_of: Callable, progress: Callable[[str]
     s = result.spec
     v = result.report.vibration
     out = []
-    for label, kind, cap in models:
+    for label, kind, cap, tol in models:
         say(f"collision model: {label}")
-        model = collision_model(result, max_hull_vertices=cap) if cap else (result.collision or
-                                                                             collision_model(result))
+        model = collision_model(result, max_hull_vertices=cap, hull_tolerance=tol) if cap or tol else (
+            result.collision or collision_model(result))
         desc = replace(base_description(result, model), roller_geoms=kind)
         sim = Simulator(desc, meshes_of(model), drive="speed")
         ripple = chassis_ripple(sim, s.checks.wheel_speed_rpm)

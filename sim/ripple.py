@@ -7,11 +7,15 @@ predicts.  Once the loops have settled, the chassis height is sampled over whole
 revolutions of the wheels and resampled on the wheel angle for its spectrum.
 
 Limit (`sim_ripple`): a rigid simulation of the exact barrels would show the
-trace's ripple; the collision hulls are inscribed within `sim.hull_tolerance`,
-and at a transition each of the two rollers in contact may stand on a facet up
-to that much low, so the chassis ripple may exceed the geometric one by at most
-twice the hull tolerance.  More than that means the simulator's wheel is not the
-designed one (its facets, or soft contacts, set the vibration).
+trace's ripple.  Two things of the simulation may add to it, and no more: the
+collision hulls are inscribed within `sim.hull_tolerance`, and at a transition
+each of the two rollers in contact may stand on a facet up to that much low; and
+MuJoCo's contacts are soft, so that the chassis stands its static penetration
+deep (measured here, standing still first), and a transition, which passes the
+load from one roller to two and back, changes that compliance by at most the
+whole of it.  The limit is the trace's ripple plus twice the hull tolerance plus
+the static penetration.  More than that means the simulator's wheel is not the
+designed one (coarse facets, primitives, or contact chatter set the vibration).
 """
 
 from __future__ import annotations
@@ -23,6 +27,7 @@ import numpy as np
 
 from .experiments import Simulator
 
+REST_S = 0.5  # s standing still first, for the contacts' static penetration
 SETTLE_S = 3.0  # s: the PI loops' rise and overshoot are over by then
 REVOLUTIONS = 2
 SAMPLES_PER_REV = 4096
@@ -36,7 +41,8 @@ class SimulatedRipple:
     ripple_rms_um: float
     order: np.ndarray  # per wheel revolution
     amplitude_um: np.ndarray  # one-sided amplitude at each order
-    mean_drop_um: float  # the chassis's mean height below the rest pose (contact compliance)
+    static_drop_um: float  # how far the chassis sinks standing still: the contacts' static penetration
+    mean_drop_um: float  # the chassis's mean height below the rest pose while rolling
     rolling_radius_m: float  # R x the base's turn over the wheels' turn: the rims roll without slip
     wall_seconds: float
     sim_seconds: float
@@ -54,9 +60,12 @@ def chassis_ripple(sim: Simulator, speed_rpm: float) -> SimulatedRipple:
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key("rest").id)
     z0 = float(data.qpos[2])
+    wall = time.perf_counter()
+    for _ in range(int(REST_S / model.opt.timestep)):  # standing: the contacts' static compliance
+        mujoco.mj_step(model, data)
+    static_drop = (z0 - float(data.qpos[2])) * 1e6
     w = speed_rpm * 2 * math.pi / 60
     data.ctrl[:] = w  # every wheel the same way: a turn in place
-    wall = time.perf_counter()
     for _ in range(int(SETTLE_S / model.opt.timestep)):
         mujoco.mj_step(model, data)
     q = model.joint(f"{sim.description.wheels[0].name}_joint").qposadr[0]
@@ -77,7 +86,7 @@ def chassis_ripple(sim: Simulator, speed_rpm: float) -> SimulatedRipple:
     order = np.arange(len(spectrum)) / REVOLUTIONS
     return SimulatedRipple(speed_rpm=speed_rpm, revolutions=REVOLUTIONS, ripple_pp_um=float(z_um.max() - z_um.min()),
                            ripple_rms_um=float(z_um.std()), order=order, amplitude_um=spectrum,
-                           mean_drop_um=float(z0 * 1e6 - z_um.mean()),
+                           static_drop_um=static_drop, mean_drop_um=float(z0 * 1e6 - z_um.mean()),
                            rolling_radius_m=sim.description.geometry.radius_m * abs(turned) / angle[-1],
                            wall_seconds=wall, sim_seconds=float(data.time))
 

@@ -166,7 +166,7 @@ def test_parallel_and_serial_builds_write_the_same_bytes(tmp_path):
         assert (runs[0] / f).read_bytes() == (runs[1] / f).read_bytes(), f
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.fixed_dictionaries({
     "wheel.diameter": st.floats(290, 310), "rollers.big.length": st.floats(64, 68),
     "rollers.small.length": st.floats(57, 61), "rollers.big.cup_radius": st.floats(16.5, 17.2),

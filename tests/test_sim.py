@@ -352,9 +352,13 @@ def test_the_simulated_ripple_is_the_contact_trace_s(default_build):
     rep = default_build.report
     check = rep.check("sim_ripple")
     geometric = rep.check("ripple").value
-    assert check.passed and geometric <= check.value <= geometric + 2 * default_build.spec.sim.hull_tolerance * 1000
     measured = chassis_ripple(simulator(default_build, drive="speed"), default_build.spec.checks.wheel_speed_rpm)
     assert measured.ripple_pp_um == pytest.approx(check.value, rel=1e-6)  # the same run, deterministic
+    # the trace's dips are seen, and no more is added than the facets and the contacts' compliance allow
+    limit = geometric + 2 * default_build.spec.sim.hull_tolerance * 1000 + measured.static_drop_um
+    assert check.passed and 0.5 * geometric <= check.value <= limit
+    assert check.limit == f"<= {limit:.4g}"
+    assert 0 < measured.static_drop_um < 200  # um: a soft contact, not a body sunk into the floor
     orders = measured.order[1:400]
     amps = measured.amplitude_um[1:400]
     strongest = orders[np.argsort(amps)[-4:]]

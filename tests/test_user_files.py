@@ -307,7 +307,7 @@ def test_a_check_beside_a_running_build_refuses_and_the_build_completes(tmp_path
 
 # --- 3. interrupts ---------------------------------------------------------------------------
 
-PHASES = ["rollers", "brackets, hub plates, axles", "contact trace", "writing parts/bracket.stl", "drawing"]
+PHASES = ["rollers", "brackets, hub plates, axles", "contact trace", "chassis ripple", "drawing"]
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP], ids=lambda s: s.name)
