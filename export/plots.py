@@ -113,3 +113,29 @@ def tolerance_png(result: "BuildResult") -> bytes:
     ax.grid(lw=0.3)
     fig.subplots_adjust(left=0.08, right=0.98, bottom=0.12, top=0.9, hspace=0.35)
     return _png(fig)
+
+
+def wheel_types_png(traces: dict) -> bytes:
+    """The paper's Fig. 1 in numbers: each type's contact trace drawn on the floor
+    (lateral offset against the distance rolled) and its wheel-centre height."""
+    fig, axes = pyplot().subplots(len(traces), 2, figsize=(12, 2.3 * len(traces)), squeeze=False,
+                                  gridspec_kw={"width_ratios": [3, 2]})
+    for (name, (wheel, tr)), (a, b) in zip(traces.items(), axes):
+        rolled = tr.psi_rad * wheel.running_radius_mm  # the floor under the wheel, one revolution
+        a.plot(rolled, tr.lateral_mm, lw=0.8)
+        a.axhline(0, color="0.6", lw=0.5)
+        a.set_ylim(-0.6 * max(wheel.width_mm, 10), 0.6 * max(wheel.width_mm, 10))
+        a.set_ylabel(f"{name}\nlateral [mm]")
+        dh = (tr.height_mm - wheel.running_radius_mm) * 1000
+        b.plot(np.degrees(tr.psi_rad), dh, lw=0.8)
+        b.set_ylim(min(dh.min(), -1.0) * 1.1, 1.0)  # a flat trace drawn flat, not its rounding noise
+        b.set_ylabel("height - R [um]")
+        b.set_title(f"ripple {tr.ripple_mm * 1000:.1f} um, lateral {tr.lateral_excursion_mm:.1f} mm, "
+                    f"{tr.transitions_per_rev} transitions", fontsize=9)
+        for ax in (a, b):
+            ax.grid(lw=0.3)
+    axes[0][0].set_title("contact trace on the floor over one revolution")
+    axes[-1][0].set_xlabel("distance rolled [mm]")
+    axes[-1][1].set_xlabel("wheel angle [deg]")
+    fig.tight_layout()
+    return _png(fig)

@@ -1,0 +1,101 @@
+"""The four wheel types of the paper's Fig. 1 and the three-dimensional contact
+trace, against closed forms and against the two-dimensional trace."""
+
+import math
+
+import numpy as np
+import pytest
+
+from omniwheel.checks.trace3d import trace3d
+from omniwheel.wheel.types import DoubleRow, Mecanum, SingleRow, alternating_surfaces
+
+STEP = 0.05  # deg
+
+
+@pytest.mark.parametrize("diameter, n, gap", [(300.0, 12, 10.0), (200.0, 10, 6.0)])
+def test_single_row_dips_at_its_gaps_by_the_sagitta(diameter, n, gap):
+    """Sharp-edged barrels of the running circle: at a gap's centre the wheel stands on
+    the two end edges, gap apart on the circle R, so it sinks R (1 - cos(D / 2)),
+    D = 2 asin(gap / 2R); on a barrel it stands at R."""
+    R = diameter / 2
+    tr = trace3d(SingleRow(rollers=n, diameter=40.0, gap=gap).surfaces(diameter, 46.0), STEP)
+    D = 2 * math.asin(gap / (2 * R))
+    dip = R * (1 - math.cos(D / 2))
+    assert tr.height_mm.max() == pytest.approx(R, abs=1e-9)
+    assert tr.ripple_mm == pytest.approx(dip, rel=1e-6)
+    centres = np.isclose((tr.psi_rad - math.pi / n) % (2 * math.pi / n), 0, atol=1e-9) | np.isclose(
+        (tr.psi_rad - math.pi / n) % (2 * math.pi / n), 2 * math.pi / n, atol=1e-9)
+    assert centres.sum() == n
+    assert tr.height_mm[centres] == pytest.approx(R - dip, abs=1e-9)
+    assert tr.transitions_per_rev == n and np.all(tr.lateral_mm == 0)
+
+
+def test_the_double_row_alternates_between_its_planes_at_half_the_spacing():
+    t = DoubleRow(rollers=8, diameter=40.0, gap=10.0, spacing=44.0)
+    tr = trace3d(t.surfaces(300.0, 46.0), STEP)
+    assert np.allclose(np.abs(tr.lateral_mm), 22.0, atol=1e-9)
+    assert (tr.lateral_mm > 0).any() and (tr.lateral_mm < 0).any()
+    assert tr.ripple_mm < 1e-6  # each row's gaps fall on the other row's barrels
+    assert tr.transitions_per_rev == 16
+
+
+@pytest.mark.parametrize("diameter, width, angle", [(300.0, 46.0, 45.0), (200.0, 60.0, 45.0), (300.0, 46.0, 30.0)])
+def test_mecanum_silhouette_is_the_circle_and_its_contact_runs_along_the_roller(diameter, width, angle):
+    """Every roller touches the wheel's cylinder, so the centre never rises or sinks;
+    the sphere on the axis at station s touches it where the radial line through its
+    centre (d, s sin g) meets it, at the wheel angle phi = atan(s sin g / d) and the
+    lateral z = s cos g: z = d tan(phi) cot(g)."""
+    m = Mecanum(angle_deg=angle, diameter=40.0)
+    R, d, s_e, n = m.geometry(diameter, width)
+    g = math.radians(angle)
+    w = m.surfaces(diameter, width)
+    tr = trace3d(w, STEP)
+    assert tr.ripple_mm < 1e-6 and tr.height_mm.max() == pytest.approx(R, abs=1e-6)
+    theta = np.array([math.atan2(r.centre[1], r.centre[0]) for r in w.rollers])
+    phi = (tr.psi_rad - theta[tr.roller] + math.pi) % (2 * math.pi) - math.pi
+    assert tr.lateral_mm == pytest.approx(d * np.tan(phi) / math.tan(g), abs=1e-4)
+    # the travel per roller: at least from one pitch's middle to the next (less what the grid's
+    # step misses at each end), at most the roller's reach
+    phi_e = math.atan(s_e * math.sin(g) / d)
+    grid = 2 * d / math.cos(math.pi / n) ** 2 / math.tan(g) * math.radians(STEP)
+    assert 2 * d * math.tan(math.pi / n) / math.tan(g) - grid <= tr.lateral_excursion_mm
+    assert tr.lateral_excursion_mm <= 2 * d * math.tan(phi_e) / math.tan(g) + 1e-3
+    assert tr.transitions_per_rev == n
+
+
+def test_the_mecanum_count_is_the_least_that_keeps_a_roller_under_the_wheel():
+    m = Mecanum()
+    R, d, s_e, n = m.geometry(300.0, 46.0)
+    assert n == math.ceil(math.pi / math.atan(s_e * math.sin(math.radians(45)) / d))
+    fewer = trace3d(Mecanum(rollers=n - 1).surfaces(300.0, 46.0), STEP)
+    assert fewer.ripple_mm > 1e-3  # one roller short, the wheel drops between them
+
+
+def test_the_mecanum_roller_lies_inside_the_wheel_s_cylinder_and_touches_it():
+    """A second method: points of the roller's surface of revolution, swept round its
+    axis, never leave the cylinder of radius R, and reach it."""
+    m = Mecanum()
+    R, d, s_e, n = m.geometry(300.0, 46.0)
+    roller = m.surfaces(300.0, 46.0).rollers[0]
+    a = roller.axis
+    e1 = np.cross(a, [0.0, 0.0, 1.0])
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(a, e1)
+    t = np.linspace(0, 2 * math.pi, 721)
+    s, r = roller.profile[::10, 0], roller.profile[::10, 1]
+    pts = (roller.centre + s[:, None, None] * a + r[:, None, None] * (np.cos(t)[None, :, None] * e1
+                                                                       + np.sin(t)[None, :, None] * e2))
+    rho = np.hypot(pts[..., 0], pts[..., 1])
+    assert rho.max() <= R + 1e-6 and rho.max() >= R - 1e-3
+    assert roller.profile[:, 1].max() == pytest.approx(20.0, abs=1e-9)  # the largest radius, 2 (R - d) / 2
+
+
+def test_the_alternating_wheel_s_3d_trace_is_its_2d_trace_and_stays_in_the_mid_plane(default_build):
+    from omniwheel.checks.contact import SupportModel, contact_trace
+
+    lay = default_build.layout
+    w = alternating_surfaces(lay, {k: v.design for k, v in default_build.rollers.items()})
+    tr = trace3d(w, STEP)
+    ref = contact_trace(SupportModel.from_layout(lay), STEP)
+    assert tr.height_mm == pytest.approx(ref.height_mm, abs=1e-4)
+    assert np.all(tr.lateral_mm == 0) and tr.transitions_per_rev == 2 * lay.spec.wheel.pairs

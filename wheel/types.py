@@ -1,0 +1,155 @@
+"""The four omni-wheel types of the paper's Fig. 1 as running surfaces, for the
+three-dimensional contact trace (`omniwheel.checks.trace3d`).
+
+Every type is a set of rollers, each a solid of revolution: a centre and an axis
+in the wheel frame (z the wheel's axis, the mid-plane z = 0) and a convex
+profile r(s) along its axis.  The shapes follow from a few numbers each, at the
+diameter of the wheel they are compared with:
+
+- alternating (the APR, d): the layout's big and small barrels, read from it;
+- single-row (a): n equal barrels of the running circle, tangent to it, with a
+  gap between their end edges (chord on the running circle) for the brackets;
+- double-row (c): two such rows in the planes z = +-spacing / 2, the second
+  turned half a pitch;
+- mecanum (b): n rollers whose axes lean by `angle` from the wheel's axis in the
+  tangent plane, at axis distance d = R - r0.  Their profile is exact for a
+  circular silhouette: the envelope of the spheres centred on the axis that
+  touch the wheel's cylinder of radius R from inside (radius
+  rho(s) = R - sqrt(d^2 + s^2 sin^2 angle)), i.e. the canal surface with profile
+  (s - rho rho', rho sqrt(1 - rho'^2)).  The count is the least that keeps a
+  roller under the wheel at every angle: a roller touches the cylinder over the
+  wheel angles |phi| <= atan(s_e sin(angle) / d), s_e the axis station where its
+  contact reaches the wheel's side face (s_e cos(angle) = width / 2).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+TYPES = ("alternating", "single-row", "double-row", "mecanum")
+
+
+@dataclass(frozen=True)
+class RollerSurface:
+    centre: np.ndarray  # (3,) mm, wheel frame
+    axis: np.ndarray  # (3,) unit
+    profile: np.ndarray  # (m, 2): (s, r) along the axis from the centre, s increasing; r concave
+
+
+@dataclass(frozen=True)
+class WheelSurfaces:
+    type: str
+    running_radius_mm: float
+    width_mm: float
+    rollers: tuple[RollerSurface, ...]
+    largest_gap_mm: float  # the widest gap of the running surface a row shows the floor
+    note: str = ""
+
+
+def _barrel(R: float, d: float, half: float, n: int = 2001) -> np.ndarray:
+    """Sharp-edged barrel of the circle R about an axis at distance d: r = sqrt(R^2 - s^2) - d."""
+    s = np.linspace(-half, half, n)
+    return np.column_stack([s, np.sqrt(R * R - s * s) - d])
+
+
+def _tangent_row(R: float, d: float, n: int, half: float, z: float, turn: float) -> list[RollerSurface]:
+    out = []
+    for i in range(n):
+        th = turn + 2 * math.pi * i / n
+        radial = np.array([math.cos(th), math.sin(th), 0.0])
+        tangent = np.array([-math.sin(th), math.cos(th), 0.0])
+        out.append(RollerSurface(centre=radial * d + np.array([0, 0, z]), axis=tangent,
+                                 profile=_barrel(R, d, half)))
+    return out
+
+
+def row_half_length(R: float, n: int, gap: float) -> float:
+    """Half the length of each of n equal barrels on the circle R whose end edges are
+    `gap` apart (chord on the circle): their ends stand at +-(pi/n - asin(gap / 2R))."""
+    return R * math.sin(math.pi / n - math.asin(gap / (2 * R)))
+
+
+@dataclass(frozen=True)
+class SingleRow:
+    rollers: int = 12
+    diameter: float = 40.0  # mm, the barrels' largest diameter
+    gap: float = 10.0  # mm between end edges, chord on the running circle
+
+    def surfaces(self, diameter: float, width: float) -> WheelSurfaces:
+        R = diameter / 2
+        d = R - self.diameter / 2
+        half = row_half_length(R, self.rollers, self.gap)
+        return WheelSurfaces("single-row", R, width, tuple(_tangent_row(R, d, self.rollers, half, 0.0, 0.0)),
+                             largest_gap_mm=self.gap)
+
+
+@dataclass(frozen=True)
+class DoubleRow:
+    rollers: int = 8  # per row
+    diameter: float = 40.0
+    gap: float = 10.0
+    spacing: float = 44.0  # mm between the rows' planes
+
+    def surfaces(self, diameter: float, width: float) -> WheelSurfaces:
+        R = diameter / 2
+        d = R - self.diameter / 2
+        half = row_half_length(R, self.rollers, self.gap)
+        a = _tangent_row(R, d, self.rollers, half, +self.spacing / 2, 0.0)
+        b = _tangent_row(R, d, self.rollers, half, -self.spacing / 2, math.pi / self.rollers)
+        return WheelSurfaces("double-row", R, self.spacing + self.diameter, tuple(a + b), largest_gap_mm=self.gap,
+                             note="each row shows its gaps; the other row's barrel covers them")
+
+
+@dataclass(frozen=True)
+class Mecanum:
+    angle_deg: float = 45.0  # of the roller axes from the wheel's axis
+    diameter: float = 40.0  # mm, the rollers' largest diameter, 2 (R - d)
+    rollers: int = 0  # 0: the least count for continuous contact
+
+    def geometry(self, diameter: float, width: float) -> tuple[float, float, float, int]:
+        """(R, d, s_e, n): radius, axis distance, end station of the contact, roller count."""
+        R = diameter / 2
+        d = R - self.diameter / 2
+        g = math.radians(self.angle_deg)
+        s_e = width / 2 / math.cos(g)
+        phi_e = math.atan(s_e * math.sin(g) / d)
+        n = self.rollers or math.ceil(math.pi / phi_e - 1e-9)
+        return R, d, s_e, n
+
+    def profile(self, R: float, d: float, s_e: float, m: int = 4001) -> np.ndarray:
+        """The canal surface's (axial position, radius) from the spheres at stations |s| <= s_e."""
+        g = math.radians(self.angle_deg)
+        s = np.linspace(-s_e, s_e, m)
+        q = np.sqrt(d * d + (s * math.sin(g)) ** 2)
+        rho = R - q
+        drho = -s * math.sin(g) ** 2 / q
+        return np.column_stack([s - rho * drho, rho * np.sqrt(1 - drho**2)])
+
+    def surfaces(self, diameter: float, width: float) -> WheelSurfaces:
+        R, d, s_e, n = self.geometry(diameter, width)
+        g = math.radians(self.angle_deg)
+        prof = self.profile(R, d, s_e)
+        out = []
+        for i in range(n):
+            th = 2 * math.pi * i / n
+            radial = np.array([math.cos(th), math.sin(th), 0.0])
+            tangent = np.array([-math.sin(th), math.cos(th), 0.0])
+            axis = math.cos(g) * np.array([0.0, 0.0, 1.0]) + math.sin(g) * tangent
+            out.append(RollerSurface(centre=radial * d, axis=axis, profile=prof))
+        return WheelSurfaces("mecanum", R, width, tuple(out), largest_gap_mm=0.0,
+                             note=f"{n} rollers at {self.angle_deg:g} deg")
+
+
+def alternating_surfaces(layout, designs: dict) -> WheelSurfaces:
+    """The APR's rollers from its layout and roller designs (`omniwheel.rollers.solids.RollerDesign`)."""
+    out = []
+    for r in layout.rollers:
+        curve = designs[r.kind].running
+        s = np.linspace(-curve.half_length, curve.half_length, 4001)
+        out.append(RollerSurface(centre=np.array(r.centre_mm, dtype=float), axis=np.array(r.axis, dtype=float),
+                                 profile=np.column_stack([s, curve.radius(s)])))
+    return WheelSurfaces("alternating", layout.running_radius_mm, layout.spec.wheel.width, tuple(out),
+                         largest_gap_mm=layout.running_gap_mm)
