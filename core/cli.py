@@ -71,6 +71,12 @@ def parser() -> argparse.ArgumentParser:
                  out_help="; only omniwheel's files in DIR/simulation are replaced")
     p.add_argument("--experiment", choices=["validation", "rotation", "curve", "collision", "all"], default="all",
                    help="which runs (default: all)")
+    p = _command(sub, "compare", "compare the wheel types of the paper's Fig. 1 (alternating, single-row, "
+                 "double-row, mecanum) at the spec's diameter by their 3-D contact traces, and write DIR/compare "
+                 "(compare.md, compare.json, traces.png)", out="out",
+                 out_help="; only omniwheel's files in DIR/compare are replaced")
+    p.add_argument("--types", metavar="LIST", default="alternating,single-row,double-row,mecanum",
+                   help="comma-separated types to compare (default: all four)")
     return ap
 
 
@@ -164,10 +170,27 @@ def _run(args: argparse.Namespace, state: _State) -> int:
 
     if args.command == "check" and args.speed is not None:
         spec = spec.replace(checks__wheel_speed_rpm=_parse_speed(args.speed, spec))
-    scope = {"export": pipeline.sim_scope, "check": pipeline.report_scope,
-             "simulate": pipeline.simulation_scope}.get(args.command, pipeline.build_scope)
+    if args.command == "compare":
+        from .wheel.types import TYPES
+
+        types = tuple(t.strip() for t in args.types.split(",") if t.strip())
+        bad = [t for t in types if t not in TYPES]
+        if bad or not types:
+            raise SpecError("--types", args.types, f"must be a comma-separated list of {', '.join(TYPES)}")
+    scope = {"export": pipeline.sim_scope, "check": pipeline.report_scope, "simulate": pipeline.simulation_scope,
+             "compare": pipeline.compare_scope}.get(args.command, pipeline.build_scope)
     with pipeline.output_folder(args.out, scope) as folder:  # refused here, before any work
         state.folder = folder
+        if args.command == "compare":
+            results = pipeline.compare(spec, types, progress=say)
+            written = pipeline.write_compare(results, spec, folder, progress=say)
+            interrupts.checkpoint()
+            if not args.quiet:
+                from .checks.compare import compare_md
+
+                print(compare_md(results, spec).split("\n\n")[2])
+                print(f"results in  {written / 'compare.md'}")
+            return EXIT_OK
         if args.command == "simulate":
             result = pipeline.build(spec, progress=say, simulated=False)
             experiments = None if args.experiment == "all" else (args.experiment,)

@@ -23,7 +23,8 @@ from .checks.report import CheckReport, analyse_contact, run_checks
 from .checks.sequence import AssemblySequence, prove, sequence_check
 from .checks.strength import strength_checks
 from .errors import DesignError
-from .export.scopes import SIM_FOLDER, SIMULATION_FOLDER, build_scope, report_scope, sim_scope, simulation_scope
+from .export.scopes import (COMPARE_FOLDER, SIM_FOLDER, SIMULATION_FOLDER, build_scope, compare_scope, report_scope,
+                            sim_scope, simulation_scope)
 from .interrupts import checkpoint
 from .outdir import OutputFolder, Scope
 from .parallel import beside
@@ -260,6 +261,32 @@ def write_simulation(sim: SimulationResult, out_dir: str | Path | OutputFolder,
     folder = _into(out_dir, simulation_scope,
                    lambda folder: write_files(simulation_files(sim), folder, _progress(progress)))
     return folder / SIMULATION_FOLDER.rstrip("/")
+
+
+def compare(spec: Spec, types: tuple[str, ...] | None = None, progress: Progress | None = None) -> list:
+    """The wheel types of the paper's Fig. 1 at the spec's diameter, by their contact traces."""
+    from .checks.compare import compare_types
+    from .wheel.types import TYPES
+
+    return compare_types(spec, tuple(types or TYPES), _progress(progress))
+
+
+def write_compare(results: list, spec: Spec, out_dir: str | Path | OutputFolder,
+                  progress: Progress | None = None) -> Path:
+    """Write DIR/compare (compare.md, compare.json, traces.png), leaving every other file as it is."""
+    import json
+
+    from .checks.compare import compare_md
+    from .export.outputs import write_files
+    from .export.plots import wheel_types_png
+
+    files = [("compare/compare.json", lambda: json.dumps({"diameter_mm": spec.wheel.diameter,
+                                                         "width_mm": spec.wheel.width,
+                                                         "types": [r.to_dict() for r in results]}, indent=1) + "\n"),
+             ("compare/compare.md", lambda: compare_md(results, spec)),
+             ("compare/traces.png", lambda: wheel_types_png({r.type: (r.wheel, r.trace) for r in results}))]
+    folder = _into(out_dir, compare_scope, lambda folder: write_files(files, folder, _progress(progress)))
+    return folder / COMPARE_FOLDER.rstrip("/")
 
 
 def _into(out_dir, scope: Scope, work: Callable[[OutputFolder], Path]) -> Path:

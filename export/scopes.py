@@ -27,7 +27,15 @@ def simulation_scope(rel: str) -> bool:
     return rel.startswith(SIMULATION_FOLDER)
 
 
+COMPARE_FOLDER = "compare/"
+
+
+def compare_scope(rel: str) -> bool:
+    """The files `omniwheel compare` writes."""
+    return rel.startswith(COMPARE_FOLDER)
+
+
 def build_scope(rel: str) -> bool:
-    """The files `omniwheel build` writes: all but the simulations' results, which
-    `omniwheel simulate` alone writes and replaces."""
-    return not simulation_scope(rel)
+    """The files `omniwheel build` writes: all but the simulations' and the comparison's,
+    which `omniwheel simulate` and `omniwheel compare` alone write and replace."""
+    return not simulation_scope(rel) and not compare_scope(rel)

@@ -99,3 +99,31 @@ def test_the_alternating_wheel_s_3d_trace_is_its_2d_trace_and_stays_in_the_mid_p
     ref = contact_trace(SupportModel.from_layout(lay), STEP)
     assert tr.height_mm == pytest.approx(ref.height_mm, abs=1e-4)
     assert np.all(tr.lateral_mm == 0) and tr.transitions_per_rev == 2 * lay.spec.wheel.pairs
+
+
+def test_compare_writes_the_table_and_refuses_an_unknown_type(tmp_path):
+    import json
+    import shutil
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    exe = shutil.which("omniwheel", path=str(Path(sys.executable).parent)) or "omniwheel"
+    bad = subprocess.run([exe, "compare", "--types", "tricycle", "--out", str(tmp_path / "x")], capture_output=True,
+                         text=True)
+    assert bad.returncode == 2 and "--types" in bad.stderr and "tricycle" in bad.stderr
+    assert not (tmp_path / "x").exists()
+    run = subprocess.run([exe, "compare", "--types", "single-row,mecanum", "--out", str(tmp_path / "o"),
+                          "--set", "checks.trace_step_deg=0.05"], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    out = tmp_path / "o" / "compare"
+    assert sorted(p.name for p in out.iterdir()) == ["compare.json", "compare.md", "traces.png"]
+    doc = json.loads((out / "compare.json").read_text())
+    single, mecanum = doc["types"]
+    D = 2 * math.asin(10.0 / 300.0)
+    assert single["vertical_ripple_um"] == pytest.approx(150 * (1 - math.cos(D / 2)) * 1000, abs=1e-3)
+    assert single["lateral_excursion_mm"] == 0 and mecanum["vertical_ripple_um"] < 1e-3
+    # the roll moment: a third of 35 kg at the contact's largest lateral offset
+    assert mecanum["roll_moment_N_m"] == pytest.approx(35 / 3 * 9.81 * mecanum["largest_lateral_offset_mm"] / 1000,
+                                                       rel=1e-3)
+    assert "| single-row | 12 |" in (out / "compare.md").read_text()

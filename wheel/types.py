@@ -46,6 +46,7 @@ class WheelSurfaces:
     width_mm: float
     rollers: tuple[RollerSurface, ...]
     largest_gap_mm: float  # the widest gap of the running surface a row shows the floor
+    roller_angle_deg: float = 90.0  # of the roller axes from the wheel's axis (omni 90, mecanum its angle)
     note: str = ""
 
 
@@ -139,8 +140,8 @@ class Mecanum:
             tangent = np.array([-math.sin(th), math.cos(th), 0.0])
             axis = math.cos(g) * np.array([0.0, 0.0, 1.0]) + math.sin(g) * tangent
             out.append(RollerSurface(centre=radial * d, axis=axis, profile=prof))
-        return WheelSurfaces("mecanum", R, width, tuple(out), largest_gap_mm=0.0,
-                             note=f"{n} rollers at {self.angle_deg:g} deg")
+        return WheelSurfaces("mecanum", R, width, tuple(out), largest_gap_mm=0.0, roller_angle_deg=self.angle_deg,
+                             note=f"{n} rollers at {self.angle_deg:g} deg, the least count for continuous contact")
 
 
 def alternating_surfaces(layout, designs: dict) -> WheelSurfaces:

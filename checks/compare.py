@@ -1,0 +1,109 @@
+"""The paper's Fig. 1 argument in numbers: the four wheel types at one diameter,
+compared by their three-dimensional contact traces (`omniwheel compare`).
+
+For each type: the vertical ripple of the wheel centre and the line of its
+spectrum at the type's transition order; the contact's lateral excursion from
+the mid-plane and the roll moment it swings the wheel's share of the robot's
+weight through (load x the largest lateral offset, about the wheel's rolling
+direction: what the hub bearing and the chassis take); the transitions per
+revolution; the widest gap a row shows the floor; the roller count; and whether
+the base's translation is isotropic (the singular values of its wheel-speed map).
+These come from the running surfaces alone; the other types' parts, mass and
+simulation are not yet built.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..wheel.spec import Spec
+from ..wheel.types import TYPES, DoubleRow, Mecanum, SingleRow, WheelSurfaces, alternating_surfaces
+from .trace3d import Trace3D, trace3d
+
+G = 9.81
+
+
+@dataclass(frozen=True)
+class TypeResult:
+    type: str
+    wheel: WheelSurfaces
+    trace: Trace3D
+    load_n: float
+
+    @property
+    def line_um(self) -> float:
+        order, amp = self.trace.spectrum()
+        k = self.trace.transitions_per_rev
+        return float(amp[k]) * 1000 if k < len(amp) else 0.0
+
+    @property
+    def roll_moment_n_m(self) -> float:
+        return self.load_n * float(abs(self.trace.lateral_mm).max()) * 1e-3
+
+    @property
+    def isotropy(self) -> tuple[float, str]:
+        """(ratio of the translation map's singular values, how the base is laid out)."""
+        if self.type == "mecanum":
+            g = math.radians(self.wheel.roller_angle_deg)
+            return 1 / math.tan(g), "four wheels, opposed hands: rows (1, +-cot angle)"
+        return 1.0, "three wheels 120 deg apart: M^T M = diag(3/2, 3/2, 3 R^2)"
+
+    def to_dict(self) -> dict:
+        t = self.trace
+        ratio, how = self.isotropy
+        return {"type": self.type, "rollers": len(self.wheel.rollers),
+                "vertical_ripple_um": round(t.ripple_mm * 1000, 4),
+                "line_at_transition_order_um": round(self.line_um, 4),
+                "lateral_excursion_mm": round(t.lateral_excursion_mm, 4),
+                "largest_lateral_offset_mm": round(float(abs(t.lateral_mm).max()), 4),
+                "roll_moment_N_m": round(self.roll_moment_n_m, 4), "load_N": round(self.load_n, 3),
+                "transitions_per_rev": t.transitions_per_rev, "largest_gap_mm": round(self.wheel.largest_gap_mm, 4),
+                "isotropy_ratio": round(ratio, 6), "isotropic": abs(ratio - 1) < 1e-9, "base": how,
+                "note": self.wheel.note}
+
+
+def type_surfaces(spec: Spec, kind: str) -> WheelSurfaces:
+    D, W = spec.wheel.diameter, spec.wheel.width
+    if kind == "alternating":
+        from ..rollers.solids import roller_design
+        from ..wheel.layout import compute_layout
+
+        layout = compute_layout(spec)
+        return alternating_surfaces(layout, {k: roller_design(layout, k) for k in ("big", "small")})
+    if kind == "single-row":
+        return SingleRow().surfaces(D, W)
+    if kind == "double-row":
+        return DoubleRow().surfaces(D, W)
+    if kind == "mecanum":
+        return Mecanum().surfaces(D, W)
+    raise ValueError(f"wheel type must be one of {TYPES}, not {kind!r}")
+
+
+def compare_types(spec: Spec, types: tuple[str, ...] = TYPES, progress=None) -> list[TypeResult]:
+    say = progress or (lambda _m: None)
+    load = spec.base.robot_mass / 3 * G
+    out = []
+    for kind in types:
+        say(f"contact trace of the {kind} wheel")
+        w = type_surfaces(spec, kind)
+        out.append(TypeResult(kind, w, trace3d(w, spec.checks.trace_step_deg), load))
+    return out
+
+
+def compare_md(results: list[TypeResult], spec: Spec) -> str:
+    rows = ["| type | rollers | vertical ripple | its line | lateral excursion | roll moment | transitions / rev | "
+            "largest gap | isotropic translation |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for r in results:
+        d = r.to_dict()
+        rows.append(f"| {r.type} | {d['rollers']} | {d['vertical_ripple_um']:.2f} um | "
+                    f"{d['line_at_transition_order_um']:.3f} um | {d['lateral_excursion_mm']:.2f} mm | "
+                    f"{d['roll_moment_N_m']:.2f} N m | {d['transitions_per_rev']} | {d['largest_gap_mm']:.2f} mm | "
+                    f"{'yes' if d['isotropic'] else 'no, ' + format(d['isotropy_ratio'], '.3f')} |")
+    return (f"# The four wheel types at {spec.wheel.diameter:g} mm (the paper's Fig. 1)\n\n"
+            "Made by `omniwheel compare` from each type's running surfaces: the wheel centre's height and the "
+            "contact's lateral offset over a revolution (three-dimensional contact trace). The roll moment is "
+            f"the wheel's share of the robot's weight ({results[0].load_n:.1f} N) at the contact's largest "
+            "lateral offset. Parts, mass and simulation of the other types are not yet built.\n\n"
+            + "\n".join(rows) + "\n\n![traces](traces.png)\n")
