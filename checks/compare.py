@@ -30,6 +30,7 @@ class TypeResult:
     wheel: WheelSurfaces
     trace: Trace3D
     load_n: float
+    mujoco: object | None = None  # omniwheel.sim.types_base.TypeVibration, the chassis on this type in MuJoCo
 
     @property
     def line_um(self) -> float:
@@ -60,7 +61,11 @@ class TypeResult:
                 "roll_moment_N_m": round(self.roll_moment_n_m, 4), "load_N": round(self.load_n, 3),
                 "transitions_per_rev": t.transitions_per_rev, "largest_gap_mm": round(self.wheel.largest_gap_mm, 4),
                 "isotropy_ratio": round(ratio, 6), "isotropic": abs(ratio - 1) < 1e-9, "base": how,
-                "note": self.wheel.note}
+                "note": self.wheel.note,
+                "mujoco": None if self.mujoco is None else {
+                    "chassis_vertical_um": round(self.mujoco.vertical_um, 3),
+                    "chassis_horizontal_um": round(self.mujoco.horizontal_um, 3),
+                    "speed_rpm": self.mujoco.speed_rpm, "wheels": self.mujoco.wheels}}
 
 
 def type_surfaces(spec: Spec, kind: str) -> WheelSurfaces:
@@ -80,30 +85,43 @@ def type_surfaces(spec: Spec, kind: str) -> WheelSurfaces:
     raise ValueError(f"wheel type must be one of {TYPES}, not {kind!r}")
 
 
-def compare_types(spec: Spec, types: tuple[str, ...] = TYPES, progress=None) -> list[TypeResult]:
+def compare_types(spec: Spec, types: tuple[str, ...] = TYPES, progress=None, base=None) -> list[TypeResult]:
+    """`base`: the APR's `omniwheel.sim.model.BaseDescription`, for the MuJoCo comparison (None: without)."""
     say = progress or (lambda _m: None)
     load = spec.base.robot_mass / 3 * G
     out = []
     for kind in types:
         say(f"contact trace of the {kind} wheel")
         w = type_surfaces(spec, kind)
-        out.append(TypeResult(kind, w, trace3d(w, spec.checks.trace_step_deg), load))
+        shaken = None
+        if base is not None:
+            from ..sim.types_base import vibration
+
+            say(f"the {kind} wheels on a base in MuJoCo")
+            shaken = vibration(w, base, spec.checks.wheel_speed_rpm)
+        out.append(TypeResult(kind, w, trace3d(w, spec.checks.trace_step_deg), load, shaken))
     return out
 
 
 def compare_md(results: list[TypeResult], spec: Spec) -> str:
     rows = ["| type | rollers | vertical ripple | its line | lateral excursion | roll moment | transitions / rev | "
-            "largest gap | isotropic translation |",
-            "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+            "largest gap | isotropic translation | MuJoCo: chassis vertical | horizontal |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in results:
         d = r.to_dict()
+        mj = d["mujoco"]
+        shaken = (f"{mj['chassis_vertical_um']:.1f} um | {mj['chassis_horizontal_um']:.1f} um" if mj else "- | -")
         rows.append(f"| {r.type} | {d['rollers']} | {d['vertical_ripple_um']:.2f} um | "
                     f"{d['line_at_transition_order_um']:.3f} um | {d['lateral_excursion_mm']:.2f} mm | "
                     f"{d['roll_moment_N_m']:.2f} N m | {d['transitions_per_rev']} | {d['largest_gap_mm']:.2f} mm | "
-                    f"{'yes' if d['isotropic'] else 'no, ' + format(d['isotropy_ratio'], '.3f')} |")
+                    f"{'yes' if d['isotropic'] else 'no, ' + format(d['isotropy_ratio'], '.3f')} | {shaken} |")
     return (f"# The four wheel types at {spec.wheel.diameter:g} mm (the paper's Fig. 1)\n\n"
             "Made by `omniwheel compare` from each type's running surfaces: the wheel centre's height and the "
             "contact's lateral offset over a revolution (three-dimensional contact trace). The roll moment is "
             f"the wheel's share of the robot's weight ({results[0].load_n:.1f} N) at the contact's largest "
-            "lateral offset. Parts, mass and simulation of the other types are not yet built.\n\n"
+            "lateral offset. MuJoCo: each type's running surfaces as solid aluminium rollers on the APR's hubs, "
+            "drive and mass, three wheels driving sideways (mecanum: four of opposed hands, straight ahead) "
+            "with the leading wheel at checks.wheel_speed_rpm; the chassis's height and its excursion across "
+            "its path, peak to peak, orders below 3 per revolution removed (see omniwheel.sim.types_base). "
+            "Parts and mass of the other types are not yet built.\n\n"
             + "\n".join(rows) + "\n\n![traces](traces.png)\n")

@@ -77,6 +77,7 @@ def parser() -> argparse.ArgumentParser:
                  out_help="; only omniwheel's files in DIR/compare are replaced")
     p.add_argument("--types", metavar="LIST", default="alternating,single-row,double-row,mecanum",
                    help="comma-separated types to compare (default: all four)")
+    p.add_argument("--no-mujoco", action="store_true", help="leave out the chassis vibration in MuJoCo")
     return ap
 
 
@@ -182,7 +183,7 @@ def _run(args: argparse.Namespace, state: _State) -> int:
     with pipeline.output_folder(args.out, scope) as folder:  # refused here, before any work
         state.folder = folder
         if args.command == "compare":
-            results = pipeline.compare(spec, types, progress=say)
+            results = pipeline.compare(spec, types, progress=say, mujoco=not args.no_mujoco)
             written = pipeline.write_compare(results, spec, folder, progress=say)
             interrupts.checkpoint()
             if not args.quiet:

@@ -263,12 +263,20 @@ def write_simulation(sim: SimulationResult, out_dir: str | Path | OutputFolder,
     return folder / SIMULATION_FOLDER.rstrip("/")
 
 
-def compare(spec: Spec, types: tuple[str, ...] | None = None, progress: Progress | None = None) -> list:
-    """The wheel types of the paper's Fig. 1 at the spec's diameter, by their contact traces."""
+def compare(spec: Spec, types: tuple[str, ...] | None = None, progress: Progress | None = None,
+            mujoco: bool = True) -> list:
+    """The wheel types of the paper's Fig. 1 at the spec's diameter, by their contact traces
+    and, with mujoco=True, by their chassis's vibration in MuJoCo on the APR's base."""
     from .checks.compare import compare_types
     from .wheel.types import TYPES
 
-    return compare_types(spec, tuple(types or TYPES), _progress(progress))
+    say = _progress(progress)
+    base = None
+    if mujoco:
+        from .sim.files import simulator
+
+        base = simulator(build(spec, progress=say, simulated=False)).description
+    return compare_types(spec, tuple(types or TYPES), say, base)
 
 
 def write_compare(results: list, spec: Spec, out_dir: str | Path | OutputFolder,

@@ -114,7 +114,7 @@ def test_compare_writes_the_table_and_refuses_an_unknown_type(tmp_path):
     assert bad.returncode == 2 and "--types" in bad.stderr and "tricycle" in bad.stderr
     assert not (tmp_path / "x").exists()
     run = subprocess.run([exe, "compare", "--types", "single-row,mecanum", "--out", str(tmp_path / "o"),
-                          "--set", "checks.trace_step_deg=0.05"], capture_output=True, text=True)
+                          "--set", "checks.trace_step_deg=0.05", "--no-mujoco"], capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     out = tmp_path / "o" / "compare"
     assert sorted(p.name for p in out.iterdir()) == ["compare.json", "compare.md", "traces.png"]
@@ -127,3 +127,26 @@ def test_compare_writes_the_table_and_refuses_an_unknown_type(tmp_path):
     assert mecanum["roll_moment_N_m"] == pytest.approx(35 / 3 * 9.81 * mecanum["largest_lateral_offset_mm"] / 1000,
                                                        rel=1e-3)
     assert "| single-row | 12 |" in (out / "compare.md").read_text()
+
+
+def test_the_types_ride_a_base_in_mujoco_and_the_single_row_shakes_most(default_build):
+    """Each type's rollers as solid aluminium bodies of revolution (mass against
+    pi x integral of r^2 ds x density), on the APR's base; the single row's gaps
+    shake the chassis vertically more than the APR's wheel does (Fig. 1a against d)."""
+    import mujoco
+
+    from omniwheel.sim.files import simulator
+    from omniwheel.sim.types_base import DENSITY, type_base, vibration
+
+    base = simulator(default_build).description
+    single = SingleRow().surfaces(300.0, 46.0)
+    xml, assets, names = type_base(single, base)
+    m = mujoco.MjModel.from_xml_string(xml, assets=assets)
+    rollers = [m.body(i) for i in range(m.nbody) if "_r" in m.body(i).name]
+    assert len(names) == 3 and len(rollers) == 3 * 12
+    s, r = single.rollers[0].profile.T
+    exact = math.pi * np.trapezoid(r**2, s) * 1e-9 * DENSITY
+    assert m.body_mass[rollers[0].id] == pytest.approx(exact, rel=2e-3)
+    apr = alternating_surfaces(default_build.layout, {k: v.design for k, v in default_build.rollers.items()})
+    shaken = {w.type: vibration(w, base, 45.0) for w in (single, apr)}
+    assert shaken["single-row"].vertical_um > 2 * shaken["alternating"].vertical_um

@@ -1,0 +1,198 @@
+"""Each wheel type of Fig. 1 on a base in MuJoCo, for the chassis's vibration
+(`omniwheel compare`).
+
+The rollers are the types' running surfaces (`omniwheel.wheel.types`), each a
+solid aluminium body of revolution on a hinge along its axis, colliding by its
+convex hull (chords within `HULL_MM`, turned half a facet); the hub's inertia,
+the robot's mass and the wheels' drive (the paper's motor under its PI,
+`omniwheel.sim.motor`) are the APR's, so that only the running surfaces differ.
+The omni types ride a three-wheel base 120 deg apart (the APR's), driving
+sideways to the left with the back wheel at the check's speed (the front two
+at half of it, their rollers spinning); mecanum rides four wheels of opposed
+hands at the corners of a square, driving straight ahead, where its rollers do
+not spin.  Measured once the loops have settled, over two revolutions of the
+leading wheel: the chassis's height (vertical) and its centre's excursion
+across its path (horizontal), peak to peak, each without its orders below 3
+per revolution of that wheel (the path's slow curving as the loops settle).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..export.collision import BodyInertia
+from ..export.stl import stl_bytes
+from ..meshing import circle_segments, to_trimesh
+from ..rollers.solids import revolve
+from ..wheel.types import WheelSurfaces
+from .mjcf import TIMESTEP, _inertial, _v, _xyaxes
+from .model import BaseDescription
+from .motor import Drive
+from ..kinematics.base import wheel_speeds_from_body_twist
+
+HULL_MM = 0.005
+DENSITY = 2700.0  # kg/m^3: solid aluminium rollers
+SETTLE_S = 3.0
+REVOLUTIONS = 2
+
+
+@dataclass(frozen=True)
+class TypeVibration:
+    type: str
+    vertical_um: float  # chassis height, peak to peak
+    horizontal_um: float  # chassis centre's sideways wobble, peak to peak
+    speed_rpm: float
+    wheels: int
+
+
+def _thin(points: np.ndarray, tol: float) -> np.ndarray:
+    """Ramer-Douglas-Peucker: the fewest of the profile's samples within tol of all of them."""
+    keep = np.zeros(len(points), dtype=bool)
+    keep[[0, -1]] = True
+    stack = [(0, len(points) - 1)]
+    while stack:
+        i, j = stack.pop()
+        if j <= i + 1:
+            continue
+        a, b = points[i], points[j]
+        ab = b - a
+        seg = points[i + 1:j] - a
+        dist = np.abs(ab[0] * seg[:, 1] - ab[1] * seg[:, 0]) / max(np.hypot(*ab), 1e-300)
+        k = int(np.argmax(dist))
+        if dist[k] > tol:
+            keep[i + 1 + k] = True
+            stack += [(i, i + 1 + k), (i + 1 + k, j)]
+    return points[keep]
+
+
+def _roller_mesh(profile: np.ndarray):
+    profile = _thin(profile, HULL_MM / 2)  # inside a facet the profile's and the revolution's chords add up
+    s, r = profile[:, 0], profile[:, 1]
+    outline = np.vstack([np.column_stack([s, r]), [(s[-1], 0.0), (s[0], 0.0)]])
+    segments = circle_segments(float(r.max()), HULL_MM / 2)
+    mesh = to_trimesh(revolve(outline, segments))
+    import trimesh
+
+    mesh.apply_transform(trimesh.transformations.rotation_matrix(math.pi / segments, (0, 0, 1)))
+    return mesh
+
+
+def _roller_frame(centre: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    radial = centre - (centre @ axis) * axis
+    radial[2] = 0.0 if abs(axis[2]) < 1 - 1e-9 else radial[2]
+    x = radial - (radial @ axis) * axis
+    x /= np.linalg.norm(x)
+    return np.column_stack([x, np.cross(axis, x), axis])
+
+
+def type_base(wheel: WheelSurfaces, apr: BaseDescription, mirror: tuple[bool, ...] | None = None):
+    """(MJCF text, assets, wheel joint names, wheel frames' placement) of a base on this type."""
+    meshes, names_of = {}, {}
+    for r in wheel.rollers:  # one mesh per distinct profile
+        key = r.profile.tobytes()
+        if key not in names_of:
+            names_of[key] = f"roller_{len(names_of)}"
+            meshes[names_of[key] + ".stl"] = _roller_mesh(r.profile)
+    inertia = {}
+    for name, mesh in meshes.items():
+        mm = mesh.copy()
+        mm.apply_scale(1e-3)
+        inertia[name] = BodyInertia(float(mm.volume * DENSITY), tuple(float(c) for c in mm.center_mass),
+                                    tuple(tuple(float(c) for c in row) for row in mm.moment_inertia * DENSITY))
+    wheel_mass = sum(inertia[names_of[r.profile.tobytes()] + ".stl"].mass_kg for r in wheel.rollers) \
+        + apr.collision.hub_inertia.mass_kg
+    if wheel.type == "mecanum":
+        a = apr.geometry.radius_m * math.cos(math.pi / 6)
+        mounts = [("wheel_fl", (a, a, 0.0), True), ("wheel_fr", (a, -a, 0.0), False),
+                  ("wheel_rl", (-a, a, 0.0), False), ("wheel_rr", (-a, -a, 0.0), True)]
+        # the wheel's axis along +y, x up: a positive joint speed rolls it forward
+        R_w = np.column_stack([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+        placed = [(n, np.array(p), R_w, m) for n, p, m in mounts]
+    else:
+        placed = [(w.name, np.array(w.pos_m[:2] + (0.0,)), w.rotation, False) for w in apr.wheels]
+    body_mass = apr.body.mass_kg + 3 * apr.collision.wheel_mass_kg - len(placed) * wheel_mass
+    R = wheel.running_radius_mm * 1e-3
+    body = BodyInertia(body_mass, (0.0, 0.0, apr.body.com_m[2] - R), apr.body.inertia_kg_m2)
+    m: Drive = apr.drive
+    lines = [f'<mujoco model="{wheel.type}_base">', '  <compiler angle="radian"/>',
+             f'  <option timestep="{TIMESTEP:g}" integrator="implicitfast"/>',
+             "  <default>",
+             '    <default class="roller"><joint type="hinge" axis="0 0 1" damping="1e-4" armature="1e-6"/>'
+             f'<geom type="mesh" contype="2" conaffinity="1" condim="3" friction="{apr.friction:g} 0.005 0.0001" '
+             'solref="0.004 1" solimp="0.99 0.99 0.001"/></default>',
+             f'    <default class="wheel"><joint type="hinge" axis="0 0 1" damping="{m.back_emf_damping:.9g}" '
+             f'frictionloss="{m.friction_torque:.9g}"/></default>',
+             "  </default>", "  <asset>"]
+    lines += [f'    <mesh name="{n[:-4]}" file="{n}"/>' for n in meshes]
+    lines += ["  </asset>", "  <worldbody>",
+              f'    <geom name="floor" type="plane" size="20 20 0.1" contype="1" conaffinity="2" '
+              f'friction="{apr.friction:g} 0.005 0.0001"/>',
+              f'    <body name="base_link" pos="0 0 {R + 0.0005:.6g}">', "      <freejoint/>", f"      {_inertial(body)}"]
+    for name, pos, Rw, mirrored in placed:
+        lines += [f'      <body name="{name}" pos="{_v(pos)}" xyaxes="{_xyaxes(Rw)}">',
+                  f'        <joint name="{name}_joint" class="wheel"/>',
+                  f"        {_inertial(apr.collision.hub_inertia)}"]
+        for k, r in enumerate(wheel.rollers):
+            centre, axis = r.centre * 1e-3, r.axis.copy()
+            if mirrored:  # the opposite hand: the roller axes mirrored in the wheel's mid-plane
+                axis = axis * np.array([1.0, 1.0, -1.0])
+            mesh_name = names_of[r.profile.tobytes()]
+            Rr = _roller_frame(centre, axis / np.linalg.norm(axis))
+            lines += [f'        <body name="{name}_r{k}" pos="{_v(centre)}" xyaxes="{_xyaxes(Rr)}">',
+                      f'          <joint name="{name}_r{k}_joint" class="roller"/>',
+                      f"          {_inertial(inertia[mesh_name + '.stl'])}",
+                      f'          <geom class="roller" mesh="{mesh_name}"/>', "        </body>"]
+        lines.append("      </body>")
+    lines += ["    </body>", "  </worldbody>", "  <actuator>"]
+    k = m.integral_gain
+    for name, *_ in placed:
+        lines.append(f'    <general joint="{name}_joint" dyntype="integrator" gainprm="{k:.9g}" biastype="affine" '
+                     f'biasprm="0 {-k:.9g} 0" forcelimited="true" forcerange="{-m.max_torque:.9g} '
+                     f'{m.max_torque:.9g}"/>')
+    lines += ["  </actuator>", "</mujoco>", ""]
+    assets = {n: stl_bytes(me.copy().apply_scale(1e-3), n) for n, me in meshes.items()}
+    return "\n".join(lines), assets, [p[0] for p in placed]
+
+
+def vibration(wheel: WheelSurfaces, apr: BaseDescription, speed_rpm: float) -> TypeVibration:
+    import mujoco
+
+    xml, assets, names = type_base(wheel, apr)
+    model = mujoco.MjModel.from_xml_string(xml, assets=assets)
+    data = mujoco.MjData(model)
+    w = speed_rpm * 2 * math.pi / 60
+    if wheel.type == "mecanum":
+        data.ctrl[:] = w  # straight ahead: every wheel the same, no roller spins
+        lead, across = names[0], 1
+    else:  # sideways to the left, wheel 3 (the back one) at the speed and wheels 1, 2 at half of it
+        data.ctrl[:] = apr.joint_velocity(wheel_speeds_from_body_twist(apr.geometry, 0.0, w * apr.wheel_radius_m, 0.0))
+        lead, across = names[2], 0
+    for _ in range(int(SETTLE_S / model.opt.timestep)):
+        mujoco.mj_step(model, data)
+    q = model.joint(f"{lead}_joint").qposadr[0]
+    a0 = data.qpos[q]
+    angle, z, side = [], [], []
+    while abs(data.qpos[q] - a0) < REVOLUTIONS * 2 * math.pi:
+        mujoco.mj_step(model, data)
+        angle.append(abs(float(data.qpos[q] - a0)))
+        z.append(float(data.qpos[2]))
+        side.append(float(data.qpos[across]))
+    vertical, horizontal = (_vibration(np.array(angle), np.array(v) * 1e6) for v in (z, side))
+    return TypeVibration(wheel.type, vertical, horizontal, speed_rpm, len(names))
+
+
+def _vibration(angle: np.ndarray, value: np.ndarray, slowest: int = 3) -> float:
+    """Peak to peak of a signal over the leading wheel's angle, its orders below `slowest`
+    per revolution removed (the path's slow curving and settling, not vibration)."""
+    n = REVOLUTIONS * 4096
+    grid = np.linspace(0.0, REVOLUTIONS * 2 * math.pi, n, endpoint=False)
+    v = np.interp(grid, angle, value)
+    t = np.arange(n)
+    v = v - np.polyval(np.polyfit(t, v, 1), t)  # the trend, then the slow orders
+    spectrum = np.fft.rfft(v)
+    spectrum[: slowest * REVOLUTIONS] = 0
+    v = np.fft.irfft(spectrum, n)
+    return float(v.max() - v.min())
