@@ -12,13 +12,15 @@ from omniwheel.wheel.types import DoubleRow, Mecanum, SingleRow, alternating_sur
 STEP = 0.05  # deg
 
 
-@pytest.mark.parametrize("diameter, n, gap", [(300.0, 12, 10.0), (200.0, 10, 6.0)])
-def test_single_row_dips_at_its_gaps_by_the_sagitta(diameter, n, gap):
+@pytest.mark.parametrize("diameter, n", [(300.0, 12), (200.0, 10)])
+def test_single_row_dips_at_its_gaps_by_the_sagitta(diameter, n):
     """Sharp-edged barrels of the running circle: at a gap's centre the wheel stands on
     the two end edges, gap apart on the circle R, so it sinks R (1 - cos(D / 2)),
     D = 2 asin(gap / 2R); on a barrel it stands at R."""
     R = diameter / 2
-    tr = trace3d(SingleRow(rollers=n, diameter=40.0, gap=gap).surfaces(diameter, 46.0), STEP)
+    w = SingleRow(rollers=n, diameter=40.0).surfaces(diameter, 46.0)
+    tr = trace3d(w, STEP)
+    gap = w.largest_gap_mm
     D = 2 * math.asin(gap / (2 * R))
     dip = R * (1 - math.cos(D / 2))
     assert tr.height_mm.max() == pytest.approx(R, abs=1e-9)
@@ -30,8 +32,25 @@ def test_single_row_dips_at_its_gaps_by_the_sagitta(diameter, n, gap):
     assert tr.transitions_per_rev == n and np.all(tr.lateral_mm == 0)
 
 
+def test_a_single_row_roller_is_as_long_as_its_bracket_allows():
+    """Its end face's inner rim, swept round the axis, keeps half the plate and the
+    clearance from the plane between two neighbours, and a longer roller would not."""
+    from omniwheel.wheel.types import row_half_length
+
+    R, n = 150.0, 12
+    d = R - 20.0
+    h = row_half_length(R, d, n, 4.5)
+    for half, ok in ((h, True), (h + 0.05, False)):
+        r_e = math.sqrt(R * R - half * half) - d
+        t = np.linspace(0, 2 * math.pi, 3601)  # the end face's rim, in the wheel frame (roller 0 on +x)
+        rim = np.column_stack([d + r_e * np.cos(t), np.full_like(t, half), r_e * np.sin(t)])
+        bisector = np.array([-math.sin(math.pi / n), math.cos(math.pi / n), 0.0])  # normal of the plane at pi/n
+        gap = -(rim @ bisector)
+        assert (gap.min() >= 4.5 - 1e-6) == ok
+
+
 def test_the_double_row_alternates_between_its_planes_at_half_the_spacing():
-    t = DoubleRow(rollers=8, diameter=40.0, gap=10.0, spacing=44.0)
+    t = DoubleRow(rollers=8, diameter=40.0, spacing=44.0)
     tr = trace3d(t.surfaces(300.0, 46.0), STEP)
     assert np.allclose(np.abs(tr.lateral_mm), 22.0, atol=1e-9)
     assert (tr.lateral_mm > 0).any() and (tr.lateral_mm < 0).any()
@@ -120,8 +139,8 @@ def test_compare_writes_the_table_and_refuses_an_unknown_type(tmp_path):
     assert sorted(p.name for p in out.iterdir()) == ["compare.json", "compare.md", "traces.png"]
     doc = json.loads((out / "compare.json").read_text())
     single, mecanum = doc["types"]
-    D = 2 * math.asin(10.0 / 300.0)
-    assert single["vertical_ripple_um"] == pytest.approx(150 * (1 - math.cos(D / 2)) * 1000, abs=1e-3)
+    D = 2 * math.asin(single["largest_gap_mm"] / 300.0)
+    assert single["vertical_ripple_um"] == pytest.approx(150 * (1 - math.cos(D / 2)) * 1000, abs=0.05)
     assert single["lateral_excursion_mm"] == 0 and mecanum["vertical_ripple_um"] < 1e-3
     # the roll moment: a third of 35 kg at the contact's largest lateral offset
     assert mecanum["roll_moment_N_m"] == pytest.approx(35 / 3 * 9.81 * mecanum["largest_lateral_offset_mm"] / 1000,

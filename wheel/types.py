@@ -7,8 +7,10 @@ profile r(s) along its axis.  The shapes follow from a few numbers each, at the
 diameter of the wheel they are compared with:
 
 - alternating (the APR, d): the layout's big and small barrels, read from it;
-- single-row (a): n equal barrels of the running circle, tangent to it, with a
-  gap between their end edges (chord on the running circle) for the brackets;
+- single-row (a): n equal sharp-edged barrels of the running circle, tangent to
+  it, each as long as it may be while its end faces clear the bracket (8 mm
+  and 0.5 mm of clearance, the APR's) that stands between two neighbours: the
+  gap between end edges follows;
 - double-row (c): two such rows in the planes z = +-spacing / 2, the second
   turned half a pitch;
 - mecanum (b): n rollers whose axes lean by `angle` from the wheel's axis in the
@@ -67,41 +69,61 @@ def _tangent_row(R: float, d: float, n: int, half: float, z: float, turn: float)
     return out
 
 
-def row_half_length(R: float, n: int, gap: float) -> float:
-    """Half the length of each of n equal barrels on the circle R whose end edges are
-    `gap` apart (chord on the circle): their ends stand at +-(pi/n - asin(gap / 2R))."""
-    return R * math.sin(math.pi / n - math.asin(gap / (2 * R)))
+def row_half_length(R: float, d: float, n: int, plate_half: float) -> float:
+    """Half the length of the longest of n equal sharp-edged barrels (the circle R
+    about axes at distance d) whose end faces keep `plate_half` from the plane that
+    bisects two neighbours, where the bracket between them stands.  Their inner rim
+    binds: at (h, d - r_e) in the roller's plane, r_e = sqrt(R^2 - h^2) - d, it
+    keeps |(h, d - r_e)| sin(pi / n - atan(h / (d - r_e))) from that plane."""
+    def clearance(h: float) -> float:
+        inner = d - (math.sqrt(R * R - h * h) - d)
+        return math.hypot(h, inner) * math.sin(math.pi / n - math.atan2(h, inner))
+
+    lo, hi = 0.0, R * math.sin(math.pi / n)
+    if clearance(lo) < plate_half:
+        raise ValueError(f"{n} rollers leave no room for a bracket {2 * plate_half:g} mm thick")
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if clearance(mid) >= plate_half else (lo, mid)
+    return lo
+
+
+def rim_gap(R: float, n: int, half: float) -> float:
+    """Chord between neighbouring end edges on the running circle."""
+    return 2 * R * math.sin(math.pi / n - math.asin(half / R))
 
 
 @dataclass(frozen=True)
 class SingleRow:
     rollers: int = 12
     diameter: float = 40.0  # mm, the barrels' largest diameter
-    gap: float = 10.0  # mm between end edges, chord on the running circle
+    plate_half: float = 4.5  # mm each end face keeps from the bracket's mid-plane: half of 8 mm and 0.5 mm
 
     def surfaces(self, diameter: float, width: float) -> WheelSurfaces:
         R = diameter / 2
         d = R - self.diameter / 2
-        half = row_half_length(R, self.rollers, self.gap)
+        half = row_half_length(R, d, self.rollers, self.plate_half)
         return WheelSurfaces("single-row", R, width, tuple(_tangent_row(R, d, self.rollers, half, 0.0, 0.0)),
-                             largest_gap_mm=self.gap)
+                             largest_gap_mm=rim_gap(R, self.rollers, half),
+                             note=f"rollers {2 * half:.2f} mm long, the longest that clear a bracket between them")
 
 
 @dataclass(frozen=True)
 class DoubleRow:
     rollers: int = 8  # per row
     diameter: float = 40.0
-    gap: float = 10.0
+    plate_half: float = 4.5
     spacing: float = 44.0  # mm between the rows' planes
 
     def surfaces(self, diameter: float, width: float) -> WheelSurfaces:
         R = diameter / 2
         d = R - self.diameter / 2
-        half = row_half_length(R, self.rollers, self.gap)
+        half = row_half_length(R, d, self.rollers, self.plate_half)
         a = _tangent_row(R, d, self.rollers, half, +self.spacing / 2, 0.0)
         b = _tangent_row(R, d, self.rollers, half, -self.spacing / 2, math.pi / self.rollers)
-        return WheelSurfaces("double-row", R, self.spacing + self.diameter, tuple(a + b), largest_gap_mm=self.gap,
-                             note="each row shows its gaps; the other row's barrel covers them")
+        return WheelSurfaces("double-row", R, self.spacing + self.diameter, tuple(a + b),
+                             largest_gap_mm=rim_gap(R, self.rollers, half),
+                             note=f"rollers {2 * half:.2f} mm long; each row's gaps fall on the other row's barrels")
 
 
 @dataclass(frozen=True)
