@@ -49,10 +49,8 @@ def sim_files(result: "BuildResult") -> Iterator[tuple[str, Callable[[], bytes |
     # made on first use, so that listing the files costs nothing
     model = functools.cache(lambda: result.collision or collision_model(result))
     desc = functools.cache(lambda: base_description(result, model()))
-    meshes = {"roller_big_hull.stl": lambda: stl_bytes(model().rollers["big"].hull_m, "roller_big_hull m"),
-              "roller_small_hull.stl": lambda: stl_bytes(model().rollers["small"].hull_m, "roller_small_hull m"),
-              "wheel_hub_visual.stl": lambda: stl_bytes(model().hub_visual_m, "wheel_hub_visual m")}
-    meshes = {k: functools.cache(v) for k, v in meshes.items()}
+    stls = functools.cache(lambda: collision_meshes(model()))  # the same bytes in sim/meshes, ROS 2 and Gazebo
+    meshes = {name: (lambda name=name: stls()[name]) for name in MESHES}
     load = result.spec.base.robot_mass / 3
     for name in MESHES:
         yield f"sim/meshes/{name}", meshes[name]

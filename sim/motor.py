@@ -28,7 +28,7 @@ seconds: KI 1.50 per second, the reading under which the paper's closed loop
 reaches 80 % in "more than 1 s"), and the duty is 1.42 %/rpm * c, held in
 -95..95 %.  The loop runs every `PERIOD` s (10 ms here; the paper does not say).
 
-In MJCF the same drive is an actuator MuJoCo integrates itself (`mjcf_drive`):
+In MJCF the same drive is an actuator MuJoCo integrates itself (`omniwheel.sim.mjcf`):
 the back-EMF is joint damping T_s / w_0, the gearbox friction is the joint's
 frictionloss, and the PI is an integrator actuator whose force is
 T_s 1.42 % KI (integral of the speed error), held at 95 % of T_s.  Its
