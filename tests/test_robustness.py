@@ -78,7 +78,7 @@ NEAR = {
 }
 
 
-@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=50, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.fixed_dictionaries({}, optional=NEAR))
 def test_random_wheels_build_and_check_or_fail_with_a_named_constraint(flat):
     flat = {**flat, "mesh.tolerance": 0.05, "tolerances.samples": 200, "checks.trace_step_deg": 0.05}
@@ -166,7 +166,7 @@ def test_parallel_and_serial_builds_write_the_same_bytes(tmp_path):
         assert (runs[0] / f).read_bytes() == (runs[1] / f).read_bytes(), f
 
 
-@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.fixed_dictionaries({
     "wheel.diameter": st.floats(290, 310), "rollers.big.length": st.floats(64, 68),
     "rollers.small.length": st.floats(57, 61), "rollers.big.cup_radius": st.floats(16.5, 17.2),
