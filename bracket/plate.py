@@ -172,7 +172,9 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerSolids], junction: i
     # steps, then halving; then on, in small steps, past any neck narrower than
     # the least web (an opening keeps a short neck).
     need = least_feature(s.bracket.thickness)
-    pads = [_seat_rectangle(seat, s.bracket.wall) for seat in seats]
+    # each seat's wall, with what simplifying, cutting in arcs and meshing the outline may take off it
+    reserve = OUTLINE_SIMPLIFY_MM + ARC_VERTEX_MM + arc_chord(s.mesh.tolerance) + s.mesh.tolerance
+    pads = [_seat_rectangle(seat, s.bracket.wall + reserve) for seat in seats]
 
     def trial(margin: float):
         # round offsets in chords within the mesh tolerance, so that the cut outline's arcs restore them

@@ -169,3 +169,32 @@ def test_the_types_ride_a_base_in_mujoco_and_the_single_row_shakes_most(default_
     apr = alternating_surfaces(default_build.layout, {k: v.design for k, v in default_build.rollers.items()})
     shaken = {w.type: vibration(w, base, 45.0) for w in (single, apr)}
     assert shaken["single-row"].vertical_um > 2 * shaken["alternating"].vertical_um
+
+
+def test_a_single_row_of_equal_cupless_rollers_builds_through_the_pipeline():
+    """The ring of tangent rollers the pipeline builds need not alternate: 12 equal 40 mm
+    barrels as long as the brackets between them allow, without cups, get brackets
+    derived from free space, seats with their walls and no interference; their trace is
+    the 3-D one of the same running surfaces with the same fillets."""
+    from omniwheel.checks.contact import SupportModel, contact_trace
+    from omniwheel.pipeline import build
+    from omniwheel.wheel import load_spec
+    from omniwheel.wheel.types import row_half_length
+
+    R, n = 150.0, 12
+    h = row_half_length(R, R - 20.0, n, 4.5)
+    length = math.floor(2 * h * 100) / 100
+    spec = load_spec(overrides=[f"wheel.pairs={n // 2}", "rollers.big.diameter=40", "rollers.small.diameter=40",
+                                f"rollers.big.length={length}", f"rollers.small.length={length}",
+                                "rollers.big.cup_depth=0", "mesh.tolerance=0.02", "tolerances.samples=200",
+                                "checks.trace_step_deg=0.05"])
+    result = build(spec, strict=False, simulated=False)
+    assert result.structure is not None and result.interference.passed
+    assert all(w >= spec.bracket.wall - 1e-9 for w in result.structure.bracket.walls_mm.values())
+    assert all(p.mesh.is_watertight for p in result.parts)
+    lay = result.layout
+    w = alternating_surfaces(lay, {k: v.design for k, v in result.rollers.items()})
+    tr = trace3d(w, 0.05)
+    ref = contact_trace(SupportModel.from_layout(lay), 0.05)
+    assert tr.height_mm == pytest.approx(ref.height_mm, abs=1e-4)
+    assert tr.transitions_per_rev == n
