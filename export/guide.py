@@ -24,7 +24,9 @@ FOLDERS = {
     "assembly": "putting it together: the proved assembly sequence (`assembly.md`, `steps.json`), its "
                 "pictures, and the assembled wheel as 3MF and glTF",
     "views": "pictures of the parts and the wheel",
-    "sim": "simulation: collision hulls, MuJoCo, URDF, SDF and the controller's YAML (its own README.md)",
+    "sim": "simulation: collision hulls, MuJoCo with the paper's drive, URDF, SDF, a ROS 2 description package, "
+           "a Gazebo model and OpenUSD (its own README.md); `omniwheel simulate` writes the paper's experiments "
+           "beside it in `simulation/`, `omniwheel compare` the wheel types in `compare/`",
 }
 
 
