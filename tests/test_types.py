@@ -64,7 +64,7 @@ def test_mecanum_silhouette_is_the_circle_and_its_contact_runs_along_the_roller(
     the sphere on the axis at station s touches it where the radial line through its
     centre (d, s sin g) meets it, at the wheel angle phi = atan(s sin g / d) and the
     lateral z = s cos g: z = d tan(phi) cot(g)."""
-    m = Mecanum(angle_deg=angle, diameter=40.0)
+    m = Mecanum(angle_deg=angle)
     R, d, s_e, n = m.geometry(diameter, width)
     g = math.radians(angle)
     w = m.surfaces(diameter, width)
@@ -106,7 +106,31 @@ def test_the_mecanum_roller_lies_inside_the_wheel_s_cylinder_and_touches_it():
                                                                        + np.sin(t)[None, :, None] * e2))
     rho = np.hypot(pts[..., 0], pts[..., 1])
     assert rho.max() <= R + 1e-6 and rho.max() >= R - 1e-3
-    assert roller.profile[:, 1].max() == pytest.approx(20.0, abs=1e-9)  # the largest radius, 2 (R - d) / 2
+    assert roller.profile[:, 1].max() == pytest.approx(15.0, abs=1e-9)  # the largest radius, 2 (R - d) / 2
+
+
+@pytest.mark.parametrize("diameter, apart", [(30.0, True), (36.0, False)])
+def test_neighbouring_mecanum_rollers_keep_clear_at_the_default_size(diameter, apart):
+    """Two neighbours' solids (their surfaces revolved within 5 um, placed as on the
+    wheel) share no volume and keep a gap at 30 mm; 36 mm ones would run into each other."""
+    import manifold3d as m3
+
+    from omniwheel.sim.types_base import _roller_frame, _roller_mesh
+
+    w = Mecanum(diameter=diameter).surfaces(300.0, 46.0)
+    solids = []
+    for r in w.rollers[:2]:
+        mesh = _roller_mesh(r.profile)
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = _roller_frame(r.centre, r.axis), r.centre
+        mesh.apply_transform(T)
+        solids.append(m3.Manifold(m3.Mesh(vert_properties=np.asarray(mesh.vertices, np.float32),
+                                          tri_verts=np.asarray(mesh.faces, np.uint32))))
+    overlap = (solids[0] ^ solids[1]).volume()
+    if apart:
+        assert overlap == 0 and solids[0].min_gap(solids[1], 10.0) > 1.0
+    else:
+        assert overlap > 100.0
 
 
 def test_the_alternating_wheel_s_3d_trace_is_its_2d_trace_and_stays_in_the_mid_plane(default_build):

@@ -14,7 +14,8 @@ diameter of the wheel they are compared with:
 - double-row (c): two such rows in the planes z = +-spacing / 2, the second
   turned half a pitch;
 - mecanum (b): n rollers whose axes lean by `angle` from the wheel's axis in the
-  tangent plane, at axis distance d = R - r0.  Their profile is exact for a
+  tangent plane, at axis distance d = R - r0 (30 mm rollers: the fattest that
+  keep clear of their neighbours at the APR's width).  Their profile is exact for a
   circular silhouette: the envelope of the spheres centred on the axis that
   touch the wheel's cylinder of radius R from inside (radius
   rho(s) = R - sqrt(d^2 + s^2 sin^2 angle)), i.e. the canal surface with profile
@@ -129,7 +130,8 @@ class DoubleRow:
 @dataclass(frozen=True)
 class Mecanum:
     angle_deg: float = 45.0  # of the roller axes from the wheel's axis
-    diameter: float = 40.0  # mm, the rollers' largest diameter, 2 (R - d)
+    diameter: float = 30.0  # mm, the rollers' largest diameter, 2 (R - d): at 46 mm wide and 300 mm, 19
+    # rollers 2.5 mm apart; 34 mm ones would run into each other
     rollers: int = 0  # 0: the least count for continuous contact
 
     def geometry(self, diameter: float, width: float) -> tuple[float, float, float, int]:
