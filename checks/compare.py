@@ -85,21 +85,15 @@ def type_surfaces(spec: Spec, kind: str) -> WheelSurfaces:
     raise ValueError(f"wheel type must be one of {TYPES}, not {kind!r}")
 
 
-def compare_types(spec: Spec, types: tuple[str, ...] = TYPES, progress=None, base=None) -> list[TypeResult]:
-    """`base`: the APR's `omniwheel.sim.model.BaseDescription`, for the MuJoCo comparison (None: without)."""
+def compare_types(spec: Spec, types: tuple[str, ...] = TYPES, progress=None) -> list[TypeResult]:
+    """Each type by its contact trace (`omniwheel.pipeline.compare` adds the MuJoCo runs)."""
     say = progress or (lambda _m: None)
     load = spec.base.robot_mass / 3 * G
     out = []
     for kind in types:
         say(f"contact trace of the {kind} wheel")
         w = type_surfaces(spec, kind)
-        shaken = None
-        if base is not None:
-            from ..sim.types_base import vibration
-
-            say(f"the {kind} wheels on a base in MuJoCo")
-            shaken = vibration(w, base, spec.checks.wheel_speed_rpm)
-        out.append(TypeResult(kind, w, trace3d(w, spec.checks.trace_step_deg), load, shaken))
+        out.append(TypeResult(kind, w, trace3d(w, spec.checks.trace_step_deg), load))
     return out
 
 

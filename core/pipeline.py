@@ -150,7 +150,7 @@ def _with_simulated_ripple(result: BuildResult) -> BuildResult:
     measured = chassis_ripple(sim, s.checks.wheel_speed_rpm)
     v = result.report.vibration
     geometric = v.ripple_pp_um
-    limit = geometric + 2 * s.sim.hull_tolerance * 1000 + measured.static_drop_um  # see omniwheel.sim.ripple
+    limit = measured.limit_um(geometric, s.sim.hull_tolerance)
     k = v.transitions_per_rev
     line = float(np.interp(k, v.spectrum_order, v.spectrum_um))
     checks = (
@@ -230,9 +230,8 @@ def simulate(result: BuildResult, experiments: tuple[str, ...] | None = None,
     fidelity = []
     if "collision" in chosen:
         from .sim.fidelity import measure
-        from .sim.files import collision_meshes
 
-        fidelity = measure(result, collision_meshes, say)
+        fidelity = measure(result, say)
     settings = {"experiments": list(chosen), "run_speed_m_s": s.run_speed, "run_distance_mm": s.run_distance,
                 "curve_rate": s.curve_rate}
     return SimulationResult(result, sim.description, runs, settings, fidelity)
@@ -271,12 +270,20 @@ def compare(spec: Spec, types: tuple[str, ...] | None = None, progress: Progress
     from .wheel.types import TYPES
 
     say = _progress(progress)
-    base = None
-    if mujoco:
-        from .sim.files import simulator
+    results = compare_types(spec, tuple(types or TYPES), say)
+    if not mujoco:
+        return results
+    from dataclasses import replace
 
-        base = simulator(build(spec, progress=say, simulated=False)).description
-    return compare_types(spec, tuple(types or TYPES), say, base)
+    from .sim.files import simulator
+    from .sim.types_base import vibration
+
+    base = simulator(build(spec, progress=say, simulated=False)).description
+    shaken = []
+    for r in results:
+        say(f"the {r.type} wheels on a base in MuJoCo")
+        shaken.append(replace(r, mujoco=vibration(r.wheel, base, spec.checks.wheel_speed_rpm)))
+    return shaken
 
 
 def write_compare(results: list, spec: Spec, out_dir: str | Path | OutputFolder,

@@ -11,6 +11,7 @@ mass, centre of mass and inertia come from the parts' exact volumes.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -64,6 +65,16 @@ class CollisionModel:
     hub_inertia: BodyInertia  # the wheel without its rollers, wheel frame
     wheel_mass_kg: float
 
+    @functools.cached_property
+    def stl_files(self) -> dict[str, bytes]:
+        """The meshes as DIR/sim/meshes holds them (STL, metres), by file name: made once
+        for the simulators in the build and every folder that carries them."""
+        from .stl import stl_bytes
+
+        out = {f"roller_{k}_hull.stl": stl_bytes(c.hull_m, f"roller_{k}_hull m") for k, c in self.rollers.items()}
+        out["wheel_hub_visual.stl"] = stl_bytes(self.hub_visual_m, "wheel_hub_visual m")
+        return out
+
 
 VISUAL_PARTS = ("bracket", "hub_plate", "boss", "axle_big", "pin_small")
 
@@ -79,14 +90,19 @@ def _inertia(result: "BuildResult", parts: list[str], pose_of=None) -> BodyInert
                        tuple(tuple(float(c) for c in row) for row in mp.inertia_kg_m2))
 
 
-def _hull(design, tolerance_mm: float) -> trimesh.Trimesh:
-    """Solid barrel of the running surface (cups and bore filled), chords within tolerance,
-    turned half a facet about its axis so that a facet, not a ridge of vertices, faces
-    radially outward (roller x): a roller at the bottom of a wheel at rest stands on it."""
-    outline = design.barrel_outline(tolerance_mm / 2)
-    segments = circle_segments(design.running.max_radius, tolerance_mm / 2)
-    mesh = to_trimesh(revolve(outline, segments))
+def revolved_hull(outline_xr: np.ndarray, max_radius: float, tolerance_mm: float) -> trimesh.Trimesh:
+    """A closed (x, r) half-section revolved about local z in chords within half the
+    tolerance (a facet adds the profile's and the revolution's), turned half a facet
+    about its axis so that a facet, not a ridge of vertices, faces radially outward
+    (roller x): a roller at the bottom of a wheel at rest stands on it."""
+    segments = circle_segments(max_radius, tolerance_mm / 2)
+    mesh = to_trimesh(revolve(outline_xr, segments))
     return mesh.apply_transform(trimesh.transformations.rotation_matrix(math.pi / segments, (0, 0, 1)))
+
+
+def _hull(design, tolerance_mm: float) -> trimesh.Trimesh:
+    """Solid barrel of the running surface (cups and bore filled), chords within tolerance."""
+    return revolved_hull(design.barrel_outline(tolerance_mm / 2), design.running.max_radius, tolerance_mm)
 
 
 def hull_deviation(mesh_mm: trimesh.Trimesh, curve) -> float:

@@ -24,7 +24,7 @@ import numpy as np
 
 from ..kinematics.base import body_twist_from_wheel_speeds, integrate_odometry, wheel_speeds_from_body_twist
 from .mjcf import base_mjcf, scene_mjcf
-from .model import BaseDescription
+from .model import BaseDescription, yaw
 from .motor import PERIOD, SpeedLoop
 
 EXPERIMENTS = ("validation", "rotation", "curve")
@@ -143,10 +143,6 @@ def _wrap_deg(rad: float) -> float:
     return (math.degrees(rad) + 180.0) % 360.0 - 180.0
 
 
-def _yaw(q: np.ndarray) -> float:
-    return math.atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] ** 2 + q[3] ** 2))
-
-
 @dataclass
 class Simulator:
     """The base in MuJoCo, compiled from the same MJCF and meshes as DIR/sim: with bare
@@ -201,13 +197,13 @@ class Simulator:
                 mujoco.mj_step(model, data)
                 for i, loop in enumerate(loops):  # each pulse timed within the physics step
                     loop.encoder.update(data.qpos[qadr[i]], data.time)
-            yaw = _yaw(data.qpos[3:7])
-            c, s = math.cos(yaw), math.sin(yaw)
+            heading = yaw(data.qpos[3:7])
+            c, s = math.cos(heading), math.sin(heading)
             body = np.array([c * data.qvel[0] + s * data.qvel[1], -s * data.qvel[0] + c * data.qvel[1], data.qvel[5]])
             rim = -data.qvel[vadr] * r
             slip = max(slip, float(np.abs(rim - g.matrix @ body).max()))
             t_log.append(data.time)
-            truth.append((data.qpos[0], data.qpos[1], yaw))
+            truth.append((data.qpos[0], data.qpos[1], heading))
             counts.append([loop.encoder.count for loop in loops])
             w_log.append(data.qvel[vadr] * 60 / (2 * math.pi))
             m_log.append([loop.encoder.speed * 60 / (2 * math.pi) for loop in loops])

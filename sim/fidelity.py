@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Callable
 from ..export.collision import collision_model
 from ..kinematics.base import wheel_speeds_from_body_twist
 from .experiments import Simulator
-from .model import base_description
+from .model import base_description, yaw
 from .ripple import chassis_ripple
 
 if TYPE_CHECKING:
@@ -65,16 +65,12 @@ def _drift(sim: Simulator, speed: float) -> tuple[float, float, float, float]:
     while data.time < T + 6.0 and (data.time < T + 1.0 or math.hypot(*data.qvel[:2]) > 1e-3):
         mujoco.mj_step(model, data)
     wall = time.perf_counter() - wall
-    q = data.qpos[3:7]
-    yaw = math.atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] ** 2 + q[3] ** 2))
     drift = math.hypot(data.qpos[0] - DRIFT_DISTANCE_M, data.qpos[1]) * 1e3
-    return drift, math.degrees(yaw), float(data.time), wall
+    return drift, math.degrees(yaw(data.qpos[3:7])), float(data.time), wall
 
 
-def measure(result: "BuildResult", meshes_of: Callable, progress: Callable[[str], None] | None = None,
-            models=MODELS) -> list[Fidelity]:
-    """Every collision model of `models` on this design.  `meshes_of(model)` gives the
-    STL bytes of a collision model's meshes, as DIR/sim/meshes holds them."""
+def measure(result: "BuildResult", progress: Callable[[str], None] | None = None, models=MODELS) -> list[Fidelity]:
+    """Every collision model of `models` on this design."""
     say = progress or (lambda _m: None)
     s = result.spec
     v = result.report.vibration
@@ -84,7 +80,7 @@ def measure(result: "BuildResult", meshes_of: Callable, progress: Callable[[str]
         model = collision_model(result, max_hull_vertices=cap, hull_tolerance=tol) if cap or tol else (
             result.collision or collision_model(result))
         desc = replace(base_description(result, model), roller_geoms=kind)
-        sim = Simulator(desc, meshes_of(model), drive="speed")
+        sim = Simulator(desc, model.stl_files, drive="speed")
         ripple = chassis_ripple(sim, s.checks.wheel_speed_rpm)
         drift, heading, sim_s, wall_s = _drift(sim, s.sim.run_speed)
         out.append(Fidelity(

@@ -9,7 +9,6 @@ from typing import TYPE_CHECKING, Callable, Iterator
 import trimesh
 
 from ..export.collision import collision_model, wheel_json
-from ..export.stl import stl_bytes
 from .mjcf import base_mjcf, scene_mjcf, wheel_test_rig_mjcf
 from .model import ROBOT_NAME, base_description
 
@@ -29,14 +28,7 @@ def simulator(result: "BuildResult", drive: str = "duty"):
     from .experiments import Simulator
 
     model = result.collision or collision_model(result)
-    return Simulator(base_description(result, model), collision_meshes(model), drive)
-
-
-def collision_meshes(model) -> dict[str, bytes]:
-    """The STL files of DIR/sim/meshes, by name, for a collision model."""
-    meshes = {f"roller_{k}_hull.stl": stl_bytes(c.hull_m, f"roller_{k}_hull m") for k, c in model.rollers.items()}
-    meshes["wheel_hub_visual.stl"] = stl_bytes(model.hub_visual_m, "wheel_hub_visual m")
-    return meshes
+    return Simulator(base_description(result, model), model.stl_files, drive)
 
 
 def sim_files(result: "BuildResult") -> Iterator[tuple[str, Callable[[], bytes | str]]]:
@@ -49,8 +41,7 @@ def sim_files(result: "BuildResult") -> Iterator[tuple[str, Callable[[], bytes |
     # made on first use, so that listing the files costs nothing
     model = functools.cache(lambda: result.collision or collision_model(result))
     desc = functools.cache(lambda: base_description(result, model()))
-    stls = functools.cache(lambda: collision_meshes(model()))  # the same bytes in sim/meshes, ROS 2 and Gazebo
-    meshes = {name: (lambda name=name: stls()[name]) for name in MESHES}
+    meshes = {name: (lambda name=name: model().stl_files[name]) for name in MESHES}  # sim/meshes, ROS 2, Gazebo
     load = result.spec.base.robot_mass / 3
     for name in MESHES:
         yield f"sim/meshes/{name}", meshes[name]

@@ -42,13 +42,10 @@ def _inertial(b) -> str:
     return f'<inertial pos="{_v(b.com_m)}" mass="{b.mass_kg:.9g}" fullinertia="{full}"/>'
 
 
-def _header(d: BaseDescription, model: str) -> list[str]:
-    """Compiler, options, the roller, wheel and visual defaults, and the mesh assets."""
+def defaults(d: BaseDescription) -> list[str]:
+    """The roller, wheel and visual default classes: contacts, friction, the drive's joint terms."""
     m = d.drive
-    lines = [f'<mujoco model="{model}">',
-             '  <compiler angle="radian" meshdir="meshes"/>',
-             f'  <option timestep="{TIMESTEP:g}" integrator="implicitfast"/>',
-             "  <default>",
+    return ["  <default>",
              '    <default class="roller">',
              '      <joint type="hinge" axis="0 0 1" damping="1e-4" armature="1e-6"/>',
              f'      <geom type="mesh" contype="2" conaffinity="1" condim="3" friction="{d.friction:g} 0.005 0.0001" '
@@ -59,7 +56,15 @@ def _header(d: BaseDescription, model: str) -> list[str]:
              f'frictionloss="{m.friction_torque:.9g}"/>',
              "    </default>",
              '    <default class="visual"><geom contype="0" conaffinity="0" group="1" density="0"/></default>',
-             "  </default>",
+             "  </default>"]
+
+
+def _header(d: BaseDescription, model: str) -> list[str]:
+    """Compiler, options, the default classes and the mesh assets."""
+    lines = [f'<mujoco model="{model}">',
+             '  <compiler angle="radian" meshdir="meshes"/>',
+             f'  <option timestep="{TIMESTEP:g}" integrator="implicitfast"/>',
+             *defaults(d),
              "  <asset>"]
     lines += [f'    <mesh name="roller_{kind}" file="roller_{kind}_hull.stl"/>' for kind in d.collision.rollers]
     lines += ['    <mesh name="wheel_hub" file="wheel_hub_visual.stl"/>',
@@ -104,7 +109,7 @@ def _wheel(d: BaseDescription, name: str, placement: str, indent: str) -> list[s
     return lines + [f"{indent}</body>"]
 
 
-def _motor(d: BaseDescription, name: str, joint: str, drive: str) -> str:
+def motor(d: BaseDescription, name: str, joint: str, drive: str) -> str:
     m = d.drive
     if drive == "speed":  # the PI: force = KI' * integral of (target - speed), act that integral's angle
         k = m.integral_gain
@@ -140,7 +145,7 @@ def _sensors(d: BaseDescription) -> list[str]:
 
 
 def base_mjcf(d: BaseDescription, drive: str = "speed") -> str:
-    top = 2 * d.running_radius_m + 0.01
+    top = d.chassis_z_m
     lines = _header(d, d.name) + [
         "  <worldbody>",
         f'    <body name="base_link" pos="0 0 {d.rest_height_m:.9g}">',
@@ -152,7 +157,7 @@ def base_mjcf(d: BaseDescription, drive: str = "speed") -> str:
     for w in d.wheels:
         lines += _wheel(d, w.name, f'pos="{_v(w.pos_m)}" xyaxes="{_xyaxes(w.rotation)}"', "      ")
     lines += ["    </body>", "  </worldbody>", "  <actuator>"]
-    lines += [_motor(d, f"{w.name}_motor", f"{w.name}_joint", drive) for w in d.wheels]
+    lines += [motor(d, f"{w.name}_motor", f"{w.name}_joint", drive) for w in d.wheels]
     lines += ["  </actuator>"] + _sensors(d)
     nq = 7 + len(d.wheels) * (1 + len(d.rollers))
     qpos = ["0", "0", f"{d.rest_height_m:.9g}", "1", "0", "0", "0"] + ["0"] * (nq - 7)
@@ -186,6 +191,6 @@ def wheel_test_rig_mjcf(d: BaseDescription, load_kg: float) -> str:
         '      <joint name="slide_z" type="slide" axis="0 0 1"/>',
         f'      <inertial pos="0 0 0" mass="{carriage:.6g}" diaginertia="0.1 0.1 0.1"/>']
     lines += _wheel(d, "wheel", f'xyaxes="{_xyaxes(rig)}"', "      ")
-    lines += ["    </body>", "  </worldbody>", "  <actuator>", _motor(d, "motor", "wheel_joint", "speed"),
+    lines += ["    </body>", "  </worldbody>", "  <actuator>", motor(d, "motor", "wheel_joint", "speed"),
               "  </actuator>", "</mujoco>", ""]
     return "\n".join(lines)

@@ -64,6 +64,11 @@ class BaseDescription:
     rest_height_m: float  # the robot frame's height when the lowest hull vertex touches the floor
     roller_geoms: str = "hull"  # what rollers collide by in MJCF (`sim.collision`)
 
+    @property
+    def chassis_z_m(self) -> float:
+        """Centre height of the chassis disc (20 mm thick, just above the wheels), robot frame."""
+        return 2 * self.running_radius_m + 0.01
+
     def joint_velocity(self, rim_speed_m_s: np.ndarray) -> np.ndarray:
         """Wheel-joint velocities (rad/s) for rim speeds of the kinematics (wheels 1, 2, 3)."""
         return -np.asarray(rim_speed_m_s) / self.wheel_radius_m
@@ -114,6 +119,11 @@ def rest_height(wheels, rollers, collision: CollisionModel) -> float:
             z = (in_wheel @ w.rotation.T + np.asarray(w.pos_m))[:, 2]
             lowest = min(lowest, float(z.min()))
     return -lowest
+
+
+def yaw(q) -> float:
+    """Heading (rad) of a unit quaternion (w, x, y, z) about +z, as MuJoCo's free joints hold it."""
+    return math.atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] ** 2 + q[3] ** 2))
 
 
 def pose6(pos, R: np.ndarray) -> str:

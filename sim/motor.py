@@ -98,6 +98,11 @@ class Drive:
         return self.stall_torque * MAX_DUTY / 100 * self.volts / V_NOMINAL
 
     @property
+    def proportional_gain(self) -> float:
+        """N m per rad/s of wheel-speed error: the PI's KP through 1.42 %/rpm."""
+        return self.stall_torque * self.volts / V_NOMINAL * PWM_PER_RPM / 100 * KP / RPM
+
+    @property
     def integral_gain(self) -> float:
         """N m per rad of integrated wheel-speed error: the PI's KI through 1.42 %/rpm."""
         return self.stall_torque * self.volts / V_NOMINAL * PWM_PER_RPM / 100 * KI / RPM

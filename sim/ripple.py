@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .experiments import Simulator
+from .model import yaw
 
 REST_S = 0.5  # s standing still first, for the contacts' static penetration
 SETTLE_S = 3.0  # s: the PI loops' rise and overshoot are over by then
@@ -46,6 +47,10 @@ class SimulatedRipple:
     rolling_radius_m: float  # R x the base's turn over the wheels' turn: the rims roll without slip
     wall_seconds: float
     sim_seconds: float
+
+    def limit_um(self, geometric_um: float, hull_tolerance_mm: float) -> float:
+        """The most the simulation may add to the trace's ripple (see the module's note)."""
+        return geometric_um + 2 * hull_tolerance_mm * 1000 + self.static_drop_um
 
     def amplitude_at(self, order: int) -> float:
         return float(np.interp(order, self.order, self.amplitude_um))
@@ -72,9 +77,9 @@ def chassis_ripple(sim: Simulator, speed_rpm: float) -> SimulatedRipple:
     a0 = data.qpos[q]
     angle, z, turned = [0.0], [float(data.qpos[2])], 0.0
     while angle[-1] < REVOLUTIONS * 2 * math.pi:
-        before = _yaw(data.qpos[3:7])
+        before = yaw(data.qpos[3:7])
         mujoco.mj_step(model, data)
-        turned += (_yaw(data.qpos[3:7]) - before + math.pi) % (2 * math.pi) - math.pi
+        turned += (yaw(data.qpos[3:7]) - before + math.pi) % (2 * math.pi) - math.pi
         angle.append(float(data.qpos[q] - a0))
         z.append(float(data.qpos[2]))
     wall = time.perf_counter() - wall
@@ -89,7 +94,3 @@ def chassis_ripple(sim: Simulator, speed_rpm: float) -> SimulatedRipple:
                            static_drop_um=static_drop, mean_drop_um=float(z0 * 1e6 - z_um.mean()),
                            rolling_radius_m=sim.description.geometry.radius_m * abs(turned) / angle[-1],
                            wall_seconds=wall, sim_seconds=float(data.time))
-
-
-def _yaw(q) -> float:
-    return math.atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] ** 2 + q[3] ** 2))

@@ -12,7 +12,6 @@ from __future__ import annotations
 import numpy as np
 
 from .model import BaseDescription, pose6
-from .motor import KP, PWM_PER_RPM, RPM, V_NOMINAL
 
 
 def _pose(pos, R, rel: str | None = None) -> str:
@@ -27,7 +26,7 @@ def _inertial(b) -> str:
 
 def drive_plugins(d: BaseDescription) -> list[str]:
     m = d.drive
-    kp = m.stall_torque * m.volts / V_NOMINAL * PWM_PER_RPM / 100 * KP / RPM
+    kp = m.proportional_gain
     out = []
     for w in d.wheels:
         out.append(
@@ -49,7 +48,7 @@ def base_sdf(d: BaseDescription, meshes: str = "meshes/", plugins: bool = False)
     m = d.drive
     friction = (f"<surface><friction><ode><mu>{d.friction:g}</mu><mu2>{d.friction:g}</mu2></ode></friction>"
                 "</surface>")
-    top = 2 * d.running_radius_m + 0.01
+    top = d.chassis_z_m
     chassis = (f"<geometry><cylinder><radius>{d.body_radius_m:.6g}</radius><length>0.02</length></cylinder>"
                "</geometry>")
     out = ['<?xml version="1.0"?>', '<sdf version="1.9">', f'  <model name="{d.name}">',

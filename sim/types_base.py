@@ -23,14 +23,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..export.collision import BodyInertia
+from ..export.collision import BodyInertia, revolved_hull
 from ..export.stl import stl_bytes
-from ..meshing import circle_segments, to_trimesh
-from ..rollers.solids import revolve
 from ..wheel.types import WheelSurfaces
-from .mjcf import TIMESTEP, _inertial, _v, _xyaxes
+from .mjcf import TIMESTEP, _inertial, _v, _xyaxes, defaults, motor
 from .model import BaseDescription
-from .motor import Drive
 from ..kinematics.base import wheel_speeds_from_body_twist
 
 HULL_MM = 0.005
@@ -72,12 +69,7 @@ def _roller_mesh(profile: np.ndarray):
     profile = _thin(profile, HULL_MM / 2)  # inside a facet the profile's and the revolution's chords add up
     s, r = profile[:, 0], profile[:, 1]
     outline = np.vstack([np.column_stack([s, r]), [(s[-1], 0.0), (s[0], 0.0)]])
-    segments = circle_segments(float(r.max()), HULL_MM / 2)
-    mesh = to_trimesh(revolve(outline, segments))
-    import trimesh
-
-    mesh.apply_transform(trimesh.transformations.rotation_matrix(math.pi / segments, (0, 0, 1)))
-    return mesh
+    return revolved_hull(outline, float(r.max()), HULL_MM)
 
 
 def _roller_frame(centre: np.ndarray, axis: np.ndarray) -> np.ndarray:
@@ -116,16 +108,8 @@ def type_base(wheel: WheelSurfaces, apr: BaseDescription, mirror: tuple[bool, ..
     body_mass = apr.body.mass_kg + 3 * apr.collision.wheel_mass_kg - len(placed) * wheel_mass
     R = wheel.running_radius_mm * 1e-3
     body = BodyInertia(body_mass, (0.0, 0.0, apr.body.com_m[2] - R), apr.body.inertia_kg_m2)
-    m: Drive = apr.drive
     lines = [f'<mujoco model="{wheel.type}_base">', '  <compiler angle="radian"/>',
-             f'  <option timestep="{TIMESTEP:g}" integrator="implicitfast"/>',
-             "  <default>",
-             '    <default class="roller"><joint type="hinge" axis="0 0 1" damping="1e-4" armature="1e-6"/>'
-             f'<geom type="mesh" contype="2" conaffinity="1" condim="3" friction="{apr.friction:g} 0.005 0.0001" '
-             'solref="0.004 1" solimp="0.99 0.99 0.001"/></default>',
-             f'    <default class="wheel"><joint type="hinge" axis="0 0 1" damping="{m.back_emf_damping:.9g}" '
-             f'frictionloss="{m.friction_torque:.9g}"/></default>',
-             "  </default>", "  <asset>"]
+             f'  <option timestep="{TIMESTEP:g}" integrator="implicitfast"/>', *defaults(apr), "  <asset>"]
     lines += [f'    <mesh name="{n[:-4]}" file="{n}"/>' for n in meshes]
     lines += ["  </asset>", "  <worldbody>",
               f'    <geom name="floor" type="plane" size="20 20 0.1" contype="1" conaffinity="2" '
@@ -147,11 +131,7 @@ def type_base(wheel: WheelSurfaces, apr: BaseDescription, mirror: tuple[bool, ..
                       f'          <geom class="roller" mesh="{mesh_name}"/>', "        </body>"]
         lines.append("      </body>")
     lines += ["    </body>", "  </worldbody>", "  <actuator>"]
-    k = m.integral_gain
-    for name, *_ in placed:
-        lines.append(f'    <general joint="{name}_joint" dyntype="integrator" gainprm="{k:.9g}" biastype="affine" '
-                     f'biasprm="0 {-k:.9g} 0" forcelimited="true" forcerange="{-m.max_torque:.9g} '
-                     f'{m.max_torque:.9g}"/>')
+    lines += [motor(apr, f"{name}_motor", f"{name}_joint", "speed") for name, *_ in placed]
     lines += ["  </actuator>", "</mujoco>", ""]
     assets = {n: stl_bytes(me.copy().apply_scale(1e-3), n) for n, me in meshes.items()}
     return "\n".join(lines), assets, [p[0] for p in placed]

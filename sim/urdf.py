@@ -48,7 +48,7 @@ def ros2_control(d: BaseDescription, plugin: str, parameters: str) -> list[str]:
 def base_urdf(d: BaseDescription, meshes: str = "meshes/", control: list[str] | None = None) -> str:
     eye = np.eye(3)
     m = d.drive
-    top = 2 * d.running_radius_m + 0.01
+    top = d.chassis_z_m
     chassis = f'<geometry><cylinder radius="{d.body_radius_m:.6g}" length="0.02"/></geometry>'
     out = ['<?xml version="1.0"?>', f'<robot name="{d.name}">',
            '  <material name="cover"><color rgba="0.85 0.45 0.2 1"/></material>',

@@ -136,7 +136,7 @@ def base_stage(d: BaseDescription):
     chassis.CreateRadiusAttr(float(d.body_radius_m))
     chassis.CreateHeightAttr(0.02)
     chassis.CreateAxisAttr("Z")
-    chassis.AddTranslateOp().Set((0.0, 0.0, 2 * d.running_radius_m + 0.01))
+    chassis.AddTranslateOp().Set((0.0, 0.0, d.chassis_z_m))
     UsdPhysics.CollisionAPI.Apply(chassis.GetPrim())
 
     gain = drive_gain(d) * math.pi / 180  # per degree

@@ -369,14 +369,13 @@ def test_the_simulated_ripple_is_the_contact_trace_s(default_build):
 def test_the_lighter_collision_models_compile_and_the_spheres_are_inscribed(default_build):
     from dataclasses import replace
 
-    from omniwheel.sim.files import collision_meshes
     from omniwheel.sim.mjcf import base_mjcf, scene_mjcf
     from omniwheel.sim.model import base_description
 
     s = default_build.spec
     model = default_build.collision
     d = base_description(default_build, model)
-    assets = collision_meshes(model)
+    assets = model.stl_files
     for kind, geom, count in (("capsule", mujoco.mjtGeom.mjGEOM_CAPSULE, 42),
                               ("spheres", mujoco.mjtGeom.mjGEOM_SPHERE, 42 * s.sim.spheres)):
         dk = replace(d, roller_geoms=kind)

@@ -147,9 +147,8 @@ def test_the_collision_models_are_measured_against_the_contact_trace(default_bui
     """The exact hull rolls as the design does; a capsule, whose hemispherical ends
     fall far inside the running circle at every transition, does not."""
     from omniwheel.sim.fidelity import MODELS, measure
-    from omniwheel.sim.files import collision_meshes
 
-    rows = measure(default_build, collision_meshes, models=(MODELS[0], MODELS[3]))
+    rows = measure(default_build, models=(MODELS[0], MODELS[3]))
     hull, capsule = rows
     assert hull.collision == "hull" and hull.vertices > 1000
     assert hull.ripple_ratio < 2.0 and abs(hull.rolling_radius_error_pct) < 0.1
