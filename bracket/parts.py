@@ -38,7 +38,7 @@ class StructureDesign:
 
 def design_structure(layout: Layout, rollers: dict[str, RollerSolids]) -> StructureDesign:
     return StructureDesign(bracket=design_bracket(layout, rollers, 0), hub=hub_design(layout),
-                           axles={k: axle_design(layout, k, rollers[k].segments) for k in ("big", "small")})
+                           axles={k: axle_design(layout, k, rollers[k].segments) for k in layout.kinds})
 
 
 def structure_parts(layout: Layout, design: StructureDesign) -> list[Part]:
@@ -122,13 +122,14 @@ def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
     """A roller's axle (or pins), spacers and, once per wheel, its bearing."""
     s = layout.spec
     r = axle.rotation
-    pairs = s.wheel.pairs
+    pairs = layout.ring.per_kind
+    first = kind == layout.kinds[0]
     steel = "stainless steel 1.4305"
     out = []
     mesh = to_trimesh(axle.solid())
     if r.pin is None:
         out.append(Part(
-            name=f"axle_{kind}", part_number=PART_NUMBERS[f"axle_{kind}"],
+            name=f"axle_{kind}", part_number=PART_NUMBERS["axle_big" if first else "axle_small"],
             title=f"{kind} roller axle D{s.axle.diameter:g} g6 x {r.axle_length:.2f} mm", material=steel,
             density_g_cm3=s.materials.axle_density, quantity=pairs, mesh=mesh,
             exact_volume_mm3=math.pi * (axle.diameter / 2) ** 2 * r.axle_length,
@@ -138,13 +139,13 @@ def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
         volume = math.pi * ((p.collar_diameter / 2) ** 2 * p.collar_length
                             + (axle.diameter / 2) ** 2 * (p.length - p.collar_length))
         out.append(Part(
-            name=f"pin_{kind}", part_number=PART_NUMBERS[f"pin_{kind}"],
+            name=f"pin_{kind}", part_number=PART_NUMBERS["pin_small"],
             title=f"{kind} roller axle pin D{s.axle.diameter:g} g6 x {p.length:.2f} mm, collar "
                   f"D{p.collar_diameter:g} x {p.collar_length:g}", material=steel,
             density_g_cm3=s.materials.axle_density, quantity=2 * pairs, mesh=mesh, exact_volume_mm3=volume,
             stock=f"stainless rod D{p.collar_diameter + 1:g}, turned"))
     sp = r.spacer
-    if kind == "small":  # one spacer for both kinds: the same bearing and the same chain give the same one
+    if not first:  # one spacer for both kinds: the same bearing and the same chain give the same one
         out.append(Part(
             name="spacer", part_number=PART_NUMBERS["spacer"],
             title=f"spacer D{sp.bore:g} x D{sp.outside:g} x {sp.thickness:.2f} mm", material=steel,
@@ -152,7 +153,7 @@ def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
             exact_volume_mm3=math.pi * ((sp.outside / 2) ** 2 - (sp.bore / 2) ** 2) * sp.thickness,
             stock=f"stainless shim, ground to {sp.thickness:.2f} +/-0.01 mm"))
     b = r.bearing
-    if b is not None and kind == "small":  # one bearing part serves both kinds of roller
+    if b is not None and not first:  # one bearing part serves both kinds of roller
         ring = to_trimesh(axle.bearing_solid())
         out.append(Part(
             name="bearing", part_number=PART_NUMBERS["bearing"],

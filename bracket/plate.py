@@ -97,8 +97,7 @@ def junction_seats(layout: Layout, j: Junction, rollers: dict[str, RollerSolids]
     for index, side in ((j.rollers[0], +1.0), (j.rollers[1], -1.0)):
         r = layout.rollers[index]
         h = r.length_mm / 2
-        has_cup = r.kind == "big" and s.rollers.big.cup_depth > 0
-        face = h - s.rollers.big.cup_depth if has_cup else h
+        face = h - layout.kind(r.kind).cup_depth
         mouth_local = side * (face + seat_face_gap(layout))
         P = T @ r.pose()
         mouth = P @ [0.0, 0.0, mouth_local, 1.0]
@@ -150,7 +149,11 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerSolids], junction: i
     v = np.array([-u[1], u[0]])
     u = u[:2]
     w = (T @ [0.0, 0.0, 0.0, 1.0])[:2]  # wheel centre
-    r_out, r_in = hub.plate_radius, hub.plate_radius - s.bracket.base_length
+    # what simplifying, cutting in arcs and meshing the outline may take off an edge: the
+    # seats' walls keep it, and so does the base's inner end, whose bolt hole stands
+    # exactly EDGE_DISTANCE diameters from it
+    reserve = OUTLINE_SIMPLIFY_MM + ARC_VERTEX_MM + arc_chord(s.mesh.tolerance) + s.mesh.tolerance
+    r_out, r_in = hub.plate_radius, hub.plate_radius - s.bracket.base_length - reserve
     half_w = s.bracket.base_width / 2
     base = [w + r * u + k * half_w * v for r in (r_in, r_out) for k in (-1, 1)]
 
@@ -172,8 +175,6 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerSolids], junction: i
     # steps, then halving; then on, in small steps, past any neck narrower than
     # the least web (an opening keeps a short neck).
     need = least_feature(s.bracket.thickness)
-    # each seat's wall, with what simplifying, cutting in arcs and meshing the outline may take off it
-    reserve = OUTLINE_SIMPLIFY_MM + ARC_VERTEX_MM + arc_chord(s.mesh.tolerance) + s.mesh.tolerance
     pads = [_seat_rectangle(seat, s.bracket.wall + reserve) for seat in seats]
 
     def trial(margin: float):

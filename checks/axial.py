@@ -26,7 +26,7 @@ def axial_checks(structure: StructureDesign, assembly: Assembly, measurer: Measu
     """The chains' checks; `measurer` (the interference check's) lends its BVHs."""
     rot = {k: a.rotation for k, a in structure.axles.items()}
     checks = []
-    for kind in ("big", "small"):
+    for kind in rot:
         r = rot[kind]
         checks.append(_at_least(f"axial_play_{kind}", r.play.least, "mm", 0.0,
                                 f"worst case; nominal {r.play.nominal:.3f} mm, most {r.play.most:.3f} mm "

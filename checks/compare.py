@@ -18,7 +18,7 @@ import math
 from dataclasses import dataclass
 
 from ..wheel.spec import Spec
-from ..wheel.types import TYPES, DoubleRow, Mecanum, SingleRow, WheelSurfaces, alternating_surfaces
+from ..wheel.types import TYPES, DoubleRow, Mecanum, WheelSurfaces, ring_surfaces
 from .trace3d import Trace3D, trace3d
 
 G = 9.81
@@ -70,14 +70,12 @@ class TypeResult:
 
 def type_surfaces(spec: Spec, kind: str) -> WheelSurfaces:
     D, W = spec.wheel.diameter, spec.wheel.width
-    if kind == "alternating":
+    if kind in ("alternating", "single-row"):  # the wheels the pipeline builds: the spec's own
         from ..rollers.solids import roller_design
         from ..wheel.layout import compute_layout
 
-        layout = compute_layout(spec)
-        return alternating_surfaces(layout, {k: roller_design(layout, k) for k in ("big", "small")})
-    if kind == "single-row":
-        return SingleRow().surfaces(D, W)
+        layout = compute_layout(spec if spec.wheel.type == kind else spec.replace(wheel__type=kind))
+        return ring_surfaces(layout, {k: roller_design(layout, k) for k in layout.kinds})
     if kind == "double-row":
         return DoubleRow().surfaces(D, W)
     if kind == "mecanum":

@@ -25,6 +25,11 @@ from ..wheel.layout import Layout
 from ..wheel.spec import MIN_RIM
 from .report import Check, _at_least
 
+# An outline's vertices lie on the polygon library's integer grid (Clipper2, 1e-8 mm
+# steps), so a bolt placed exactly at the edge distance measures a few 1e-9 mm short;
+# distances are read to the nanometre, far below anything a laser cuts.
+GRID_DIGITS = 6  # decimals of a mm
+
 
 def manufacturability_checks(layout: Layout, structure: StructureDesign,
                              rollers: dict[str, RollerSolids]) -> list[Check]:
@@ -54,7 +59,7 @@ def bolt_edge_ratio(structure: StructureDesign) -> float:
     outer = [np.asarray(p, dtype=float) for p in b.plate.to_polygons()]
     ratios = []
     for c, d in zip(b.bolt_holes, b.hole_diameters):
-        ratios.append(min(_distance_to_polygon(np.array(c), p) for p in outer) / d)
+        ratios.append(round(min(_distance_to_polygon(np.array(c), p) for p in outer), GRID_DIGITS) / d)
     for x, y, d in hub.all_holes():
         r = math.hypot(x, y)
         ratios.append(min(hub.plate_radius - r, r - hub.bore_diameter / 2) / d)

@@ -113,7 +113,7 @@ def cover_points_near_floor(assembly: Assembly, reach_mm: float) -> np.ndarray:
     covered = any(pl.part.name.endswith("_cover") for pl in assembly.placements)
     pts = []
     for pl in assembly.placements:
-        running = pl.part.name.endswith("_cover") if covered else pl.part.name in ("roller_big", "roller_small")
+        running = pl.part.name.endswith("_cover") if covered else pl.part.name in {f"roller_{k}" for k in assembly.layout.kinds}
         if running:
             v = pl.part.mesh.vertices @ pl.pose[:3, :3].T + pl.pose[:3, 3]
             pts.append(v[np.linalg.norm(v, axis=1) >= reach_mm])

@@ -276,9 +276,11 @@ def plan(assembly: Assembly) -> list[Move]:
                               guided={x: REST_MM for x in bench} | {on: 10.0}))
             bench.append(sp)
 
-    # 2. big-roller modules: a bracket slides onto each end of the axle, along it
+    # 2. the modules (big rollers): a bracket slides onto each end of the axle, along it
+    module, insert = layout.ring.kinds
+    into = "its finger into roller {i:02d}'s cup" if module.has_cup else "its seat against roller {i:02d}'s end"
     for r in layout.rollers:
-        if r.kind != "big":
+        if r.kind != module.name:
             continue
         i = r.index
         ax = _axis(bodies[f"roller_{i:02d}"].pose)
@@ -287,8 +289,8 @@ def plan(assembly: Assembly) -> list[Move]:
             axle = f"axle_{i:02d}" if f"axle_{i:02d}" in bodies else None
             guided = {axle: e + 1.0} if axle else {}
             guided |= {f"spacer_{i:02d}_{'a' if sign > 0 else 'b'}": REST_MM}
-            moves.append(Move("2 big-roller modules (bench)", f"slide {bracket} onto the axle's end, along the "
-                              f"axle, its finger into roller {i:02d}'s cup", (bracket,), tuple(-sign * ax), e + 12.0,
+            moves.append(Move(f"2 {module.title.replace(' ', '-')} modules (bench)", f"slide {bracket} onto the "
+                              f"axle's end, along the axle, {into.format(i=i)}", (bracket,), tuple(-sign * ax), e + 12.0,
                               tuple(mod), guided=guided))
             mod.append(bracket)
 
@@ -296,7 +298,7 @@ def plan(assembly: Assembly) -> list[Move]:
     down = np.array([0.0, 0.0, -1.0])
     placed = ["hub_plate_b"]
     for r in layout.rollers:
-        if r.kind != "big":
+        if r.kind != module.name:
             continue
         i = r.index
         mod = unit(i) + [f"bracket_{i:02d}", f"bracket_{(i - 1) % n:02d}"]
@@ -314,7 +316,7 @@ def plan(assembly: Assembly) -> list[Move]:
 
     # 4. the small rollers, radially from outside, pins held back; then the pins snap home
     for r in layout.rollers:
-        if r.kind != "small":
+        if r.kind != insert.name:
             continue
         i = r.index
         u = unit(i)
@@ -326,7 +328,7 @@ def plan(assembly: Assembly) -> list[Move]:
             travel = _pin_travel(assembly, r.kind)
             start[pin] = _moved(pose, _axis(pose), -travel)
         reach = 2 * r.running_diameter_mm
-        moves.append(Move("4 small rollers", f"hold roller {i:02d}'s pins back and set it in between its "
+        moves.append(Move(f"4 {insert.plural}", f"hold roller {i:02d}'s pins back and set it in between its "
                           f"neighbours, radially", tuple(u), tuple(-radial), reach, tuple(placed),
                           start=start,
                           tools="a spring-bar tool (two thin prongs) holds the pins back"))
@@ -336,7 +338,7 @@ def plan(assembly: Assembly) -> list[Move]:
             end = pin[-1]
             bracket = f"bracket_{i:02d}" if end == "a" else f"bracket_{(i - 1) % n:02d}"
             travel = _pin_travel(assembly, r.kind)
-            moves.append(Move("4 small rollers", f"release pin {end}: the spring pushes it into {bracket}'s seat",
+            moves.append(Move(f"4 {insert.plural}", f"release pin {end}: the spring pushes it into {bracket}'s seat",
                               (pin,), tuple(_axis(pose)), travel, tuple(x for x in placed if x != pin),
                               guided={bracket: travel, f"bearing_{i:02d}_{end}": travel,
                                       f"spacer_{i:02d}_{end}": travel}))
@@ -411,9 +413,11 @@ def prove(assembly: Assembly, measurer: Measurer | None = None) -> AssemblySeque
         results.append(StepResult(k, move, sw.proven_mm, sw.closest_mm, sw.nearest, sw.at_mm, sw.stops,
                                   sw.proven_mm > 0))
     split = any(b.kind == "pin" for b in assembly.bodies)
-    design = ("big-roller modules (two brackets slid onto each big axle) on the lower hub plate; small rollers set "
-              "in last, radially, their split axles' pins held back, then released into their seats"
-              if split else "big-roller modules on the lower hub plate; small rollers with one-piece axles set in "
+    module, insert = assembly.layout.ring.kinds
+    noun = module.title.replace(" ", "-")
+    design = (f"{noun} modules (two brackets slid onto each {module.name} axle) on the lower hub plate; {insert.plural} "
+              "set in last, radially, their split axles' pins held back, then released into their seats"
+              if split else f"{noun} modules on the lower hub plate; {insert.plural} with one-piece axles set in "
               "radially")
     return AssemblySequence(tuple(results), design)
 

@@ -59,14 +59,14 @@ def strength_checks(layout: Layout, structure: StructureDesign) -> list[Check]:
                             f"{bend:.1f} MPa, shear {shear:.1f} MPa at the seat's mouth ({arm:.2f} mm arm, "
                             f"{F / 2:.0f} N); {STAINLESS_1_4305.name}, yield {STAINLESS_1_4305.yield_mpa:g} MPa"))
 
-    bearing = structure.axles["big"].rotation.bearing
+    bearing = structure.axles[layout.kinds[0]].rotation.bearing
     if bearing is not None:
         s0 = bearing.C0_kN * 1000 / (F / 2)
         checks.append(_at_least("bearing_static", s0, "", 1.0,
                                 f"{bearing.name}: C0 {bearing.C0_kN * 1000:.0f} N against {F / 2:.0f} N "
                                 f"(the dynamic load, half on each bearing)"))
         life = (bearing.C_kN * 1000 / (W / 2)) ** 3  # million revolutions at the rolling load
-        small_r = layout.roller("small").running_diameter_mm / 2000
+        small_r = min(r.running_diameter_mm for r in layout.rollers) / 2000
         hours = life * 1e6 / (0.7 / small_r / (2 * math.pi) * 3600)
         checks.append(_info("bearing_life_L10", life, "Mrev",
                             f"at {W / 2:.0f} N; {hours:.3g} h of a small roller turning under the robot moving "

@@ -79,7 +79,7 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True, sim
     proof = None
     try:
         say("rollers")
-        rollers = {kind: roller_solids(layout, kind) for kind in ("big", "small")}
+        rollers = {kind: roller_solids(layout, kind) for kind in layout.kinds}
         parts = roller_parts(layout, rollers)
         ring = roller_bodies(layout, rollers)
         say("interference between the rollers")
@@ -150,14 +150,15 @@ def _with_simulated_ripple(result: BuildResult) -> BuildResult:
     measured = chassis_ripple(sim, s.checks.wheel_speed_rpm)
     v = result.report.vibration
     geometric = v.ripple_pp_um
-    limit = measured.limit_um(geometric, s.sim.hull_tolerance)
+    limit = measured.limit_um(geometric, s.sim.hull_tolerance, v.velocity_jump_mm_s)
     k = v.transitions_per_rev
     line = float(np.interp(k, v.spectrum_order, v.spectrum_um))
     checks = (
         Check("sim_ripple", measured.ripple_pp_um, "um", f"<= {limit:.4g}", bool(measured.ripple_pp_um <= limit),
               f"chassis height in MuJoCo, the base turning in place at {measured.speed_rpm:g} rpm a wheel; "
-              f"limit: the contact trace's {geometric:.3g} um, twice the hull tolerance and the contacts' "
-              f"static penetration ({measured.static_drop_um:.3g} um)"),
+              f"limit: the contact trace's {geometric:.3g} um, twice the hull tolerance, the contacts' "
+              f"static penetration ({measured.static_drop_um:.3g} um) and their give to the trace's velocity "
+              f"jump ({measured.impact_um(v.velocity_jump_mm_s):.3g} um)"),
         Check("sim_ripple_ratio", measured.ripple_pp_um / geometric, "", None, True,
               "simulated over geometric ripple"),
         Check(f"sim_ripple_{k}_per_rev", measured.amplitude_at(k), "um", None, True,

@@ -132,9 +132,9 @@ def assembly_md(result: "BuildResult") -> str:
             lines.append(f"| {f.what} | {f.designation} | {f.kind} | {f.min_clearance:+.3f} to {f.max_clearance:+.3f} |")
     lines += ["", "## Axial play", ""]
     for kind, r in rot.items():
-        lines.append(f"- {kind} roller: spacers {r.spacer.thickness:.2f} mm; play {r.play.nominal:.3f} mm nominal, "
+        lines.append(f"- {result.layout.kind(kind).title}: spacers {r.spacer.thickness:.2f} mm; play {r.play.nominal:.3f} mm nominal, "
                      f"{r.play.least:.3f} to {r.play.most:.3f} mm at the worst case")
-    if "roller_big_cover" in parts:
+    if any(p.endswith("_cover") for p in parts):
         lines += ["", "## Before you start: the covers", "",
                   f"Bond each {s.wheel.cover:g} mm polyurethane cover (OW-111, OW-112) to its turned barrel over the "
                   "barrel only, never on the end faces or in the cups and seats: cast it on, or bond a sleeve with a "

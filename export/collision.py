@@ -76,7 +76,7 @@ class CollisionModel:
         return out
 
 
-VISUAL_PARTS = ("bracket", "hub_plate", "boss", "axle_big", "pin_small")
+VISUAL_PARTS = ("bracket", "hub_plate", "boss")  # and the module's axle, the insert's pins
 
 
 def _inertia(result: "BuildResult", parts: list[str], pose_of=None) -> BodyInertia:
@@ -172,7 +172,9 @@ def collision_model(result: "BuildResult", max_hull_vertices: int | None = None,
             inertia=_inertia(result, [p.name for p in result.parts if p.name.startswith(f"roller_{kind}")]))
     # what a viewer shows of the hub: the plates, the brackets, the boss (the bearings, pins and fasteners
     # inside would take the mesh past what simulators read, MuJoCo's 200000 faces, and are not seen)
-    shown = [pl for pl in result.assembly.placements if pl.part.name in VISUAL_PARTS]
+    module, insert = result.layout.kinds
+    shown = [pl for pl in result.assembly.placements
+             if pl.part.name in (*VISUAL_PARTS, f"axle_{module}", f"pin_{insert}")]
     visual = trimesh.util.concatenate([pl.part.mesh.copy().apply_transform(pl.pose) for pl in shown])
     visual.apply_scale(1e-3)
     hub = _inertia(result, [], pose_of=lambda pl: not pl.body.startswith("roller"))
@@ -186,8 +188,8 @@ def wheel_json(result: "BuildResult", model: CollisionModel) -> dict:
     v = result.report.vibration
     return {
         "units": "m, kg, rad (gaps also in mm)",
-        "frame": {"origin": "wheel centre", "z": "wheel axis", "roller_0": "big roller centred on +x",
-                  "indices": "counter-clockwise about +z; even big, odd small"},
+        "frame": {"origin": "wheel centre", "z": "wheel axis", "roller_0": f"{lay.ring.module.title} centred on +x",
+                  "indices": f"counter-clockwise about +z; even {lay.kinds[0]}, odd {lay.kinds[1]}"},
         "rolling_radius_m": {"mean": v.rolling_radius_mean_mm * 1e-3, "min": v.rolling_radius_min_mm * 1e-3,
                              "max": v.rolling_radius_max_mm * 1e-3,
                              "note": "mean of the wheel-centre height over a revolution (contact trace)"},

@@ -293,16 +293,17 @@ def drawing_parts(result: "BuildResult") -> list[tuple["Part", Callable[[Page], 
     """Every made part with the function that draws its page."""
     parts = {p.name: p for p in result.parts}
     out = []
-    for kind in ("big", "small"):
+    kinds = result.layout.kinds
+    for kind in kinds:
         out.append((parts[f"roller_{kind}"], functools.partial(_roller_page, result, kind, False)))
-    for kind in ("big", "small"):
+    for kind in kinds:
         if f"roller_{kind}_cover" in parts:
             out.append((parts[f"roller_{kind}_cover"], functools.partial(_roller_page, result, kind, True)))
     if result.structure is None:
         return out
     out.append((parts["bracket"], functools.partial(_bracket_page, result)))
     out.append((parts["hub_plate"], functools.partial(_hub_page, result)))
-    for name in ("axle_big", "pin_small", "spacer", "boss", "boss_spacer"):
+    for name in (f"axle_{kinds[0]}", f"pin_{kinds[1]}", "spacer", "boss", "boss_spacer"):
         if name in parts:
             out.append((parts[name], functools.partial(_turned_part_page, result, name)))
     return out
@@ -320,7 +321,7 @@ def _seat_fits(result: "BuildResult", kind: str) -> tuple[dict, dict]:
 def _roller_page(result: "BuildResult", kind: str, cover: bool, page: Page) -> None:
     d = result.rollers[kind].design
     if cover:
-        notes = (f"cover sleeve over the {kind} roller's barrel: {result.spec.wheel.cover:g} mm polyurethane "
+        notes = (f"cover sleeve over the {result.layout.kind(kind).title}'s barrel: {result.spec.wheel.cover:g} mm polyurethane "
                  "(or TPU printed), bonded over the barrel only",)
         turned_page(page, Turned(d.cover_contour(), {}, {}, notes))
         return
@@ -335,8 +336,9 @@ def _roller_page(result: "BuildResult", kind: str, cover: bool, page: Page) -> N
 def _turned_part_page(result: "BuildResult", name: str, page: Page) -> None:
     st = result.structure
     if name == "spacer":
-        c = [(x, r, 0.0) for x, r in st.axles["big"].spacer_profile()]
-        turned_page(page, Turned(c, {}, {}, (f"ground to {st.axles['big'].rotation.spacer.thickness:.2f} +/-0.01",)))
+        first = st.axles[result.layout.kinds[0]]
+        c = [(x, r, 0.0) for x, r in first.spacer_profile()]
+        turned_page(page, Turned(c, {}, {}, (f"ground to {first.rotation.spacer.thickness:.2f} +/-0.01",)))
         return
     if name == "boss":
         hub, boss = st.hub, st.hub.boss
@@ -352,7 +354,7 @@ def _turned_part_page(result: "BuildResult", name: str, page: Page) -> None:
         c = [(x, r, 0.0) for x, r in st.hub.boss.spacer_profile()]
         turned_page(page, Turned(c, {}, {}, ("aluminium tube, cut and faced to length",)))
         return
-    axle = st.axles["big" if name == "axle_big" else "small"]
+    axle = st.axles[name.split("_", 1)[1]]
     prof = axle.profile()
     nominal = {round(axle.diameter, 6): result.spec.axle.diameter}
     fits = {round(result.spec.axle.diameter, 6): "g6"}

@@ -48,7 +48,7 @@ def rollers_scene(result: "BuildResult", preview: dict) -> Scene:
     """Both roller kinds, covered, cut open a quarter, standing on their axes."""
     items, labels = [], []
     offset = 0.0
-    for kind in ("big", "small"):
+    for kind in result.layout.kinds:
         metal = to_trimesh(preview[kind].metal)
         names = [(metal, ALUMINIUM)]
         if preview[kind].cover is not None:
@@ -72,7 +72,7 @@ def preview_solids(result: "BuildResult") -> dict:
     from ..wheel.layout import compute_layout
 
     coarse = compute_layout(result.spec.replace(mesh__tolerance=max(PREVIEW_TOLERANCE, result.spec.mesh.tolerance)))
-    return {k: roller_solids(coarse, k) for k in ("big", "small")}
+    return {k: roller_solids(coarse, k) for k in coarse.kinds}
 
 
 def _bodies(preview: dict) -> dict[str, trimesh.Trimesh]:

@@ -66,8 +66,8 @@ def contact_png(result: "BuildResult") -> bytes:
     labelled = set()
     for s0, s1 in zip(starts[:-1], starts[1:]):  # one line per stretch on one roller
         kind = kinds[s0]
-        ax.plot(deg[s0:s1], tr.contact_x_mm[s0:s1], lw=1.5, color="tab:blue" if kind == "big" else "tab:orange",
-                label=None if kind in labelled else f"{kind} roller")
+        ax.plot(deg[s0:s1], tr.contact_x_mm[s0:s1], lw=1.5, color="tab:blue" if kind == result.layout.kinds[0] else "tab:orange",
+                label=None if kind in labelled else result.layout.kind(kind).title)
         labelled.add(kind)
     ax.set_xlim(0, 360)
     ax.set_xlabel("floor direction in the wheel frame  [deg]")

@@ -48,7 +48,7 @@ table{{border-collapse:collapse;width:100%}}td,th{{border-bottom:1px solid #ddd;
 font-size:14px}}td.num{{text-align:right;font-family:monospace}}tr.fail{{background:#fdd}}tr.pass td:nth-child(5)
 {{color:#070}}img{{max-width:100%}}</style></head><body>
 <h1>omniwheel check report</h1>
-<p>{2 * lay.running_radius_mm:g} mm wheel, {lay.spec.wheel.pairs} big + {lay.spec.wheel.pairs} small rollers,
+<p>{2 * lay.running_radius_mm:g} mm wheel, {" + ".join(f"{lay.ring.per_kind} {k.plural}" for k in lay.ring.kinds)},
 {lay.spec.wheel.cover:g} mm cover, {lay.spec.rollers.edge_fillet:g} mm edge fillets. <b>{html.escape(verdict)}</b>.</p>
 <table><tr><th>check</th><th>value</th><th>unit</th><th>limit</th><th></th><th>what it is</th></tr>
 {''.join(rows)}</table>

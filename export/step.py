@@ -78,8 +78,9 @@ class StepPart:
 def made_parts(result: "BuildResult") -> list[StepPart]:
     """The parts the shop makes, each as it is made (nominal sizes; the drawings carry the fits)."""
     names = {p.name for p in result.parts}
-    out = [StepPart(f"roller_{k}", functools.partial(_roller, result, k, False)) for k in ("big", "small")]
-    out += [StepPart(f"roller_{k}_cover", functools.partial(_roller, result, k, True)) for k in ("big", "small")
+    kinds = result.layout.kinds
+    out = [StepPart(f"roller_{k}", functools.partial(_roller, result, k, False)) for k in kinds]
+    out += [StepPart(f"roller_{k}_cover", functools.partial(_roller, result, k, True)) for k in kinds
             if f"roller_{k}_cover" in names]
     if result.structure is None:
         return out
@@ -87,8 +88,8 @@ def made_parts(result: "BuildResult") -> list[StepPart]:
             StepPart("hub_plate", functools.partial(_hub_plate, result))]
     if "boss" in names:
         out.append(StepPart("boss", functools.partial(_boss, result)))
-    out += [StepPart(n, functools.partial(_turned, result, n)) for n in ("axle_big", "pin_small", "axle_small",
-                                                                        "spacer", "boss_spacer") if n in names]
+    turned = [f"{p}_{k}" for k in kinds for p in ("axle", "pin")] + ["spacer", "boss_spacer"]
+    out += [StepPart(n, functools.partial(_turned, result, n)) for n in turned if n in names]
     return out
 
 
@@ -98,11 +99,10 @@ def _turned(result: "BuildResult", name: str):
 
     st = result.structure
     if name == "spacer":
-        return rings(st.axles["big"].spacer_profile())
+        return rings(st.axles[result.layout.kinds[0]].spacer_profile())
     if name == "boss_spacer":
         return rings(st.hub.boss.spacer_profile())
-    axle = st.axles["big" if name == "axle_big" else "small"]
-    return rings(axle.profile())
+    return rings(st.axles[name.split("_", 1)[1]].profile())
 
 
 # --- writing -----------------------------------------------------------------

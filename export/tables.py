@@ -26,13 +26,13 @@ def bom_csv(result: "BuildResult") -> bytes:
     for p in result.parts:
         rows.append([p.part_number, p.name, p.title, p.quantity, p.material, p.stock,
                      f"{1000 * p.mass_kg:.1f}", f"{1000 * p.mass_kg * p.quantity:.1f}"])
-    small = result.structure.axles["small"].rotation
+    small = result.structure.axles[result.layout.kinds[1]].rotation
     if small.pin is not None:
         p = small.pin
         free = 2 * (p.inner - p.collar_length) + 2 * p.travel + 4
         rows.append(["OW-904", "pin_spring", f"compression spring, stainless, outside D{2 * small.relief_radius - 1:g} "
-                     f"or less, free length {free:.0f} mm or more: pushes a small roller's two axle pins apart "
-                     f"into their seats", result.spec.wheel.pairs, "stainless spring steel 1.4310", "purchased", "", ""])
+                     f"or less, free length {free:.0f} mm or more: pushes a {result.layout.ring.insert.title}'s two axle "
+                     f"pins apart into their seats", result.layout.ring.per_kind, "stainless spring steel 1.4310", "purchased", "", ""])
     key = result.structure.hub.key
     if key is not None:
         rows.append(["OW-902", "key", f"parallel key {key.designation}, for the D{s.hub.bore_diameter:g} motor shaft "

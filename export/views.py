@@ -22,8 +22,13 @@ if TYPE_CHECKING:
 
 BEARING = (0.30, 0.45, 0.70)
 BRACKET = (0.55, 0.60, 0.68)
-HATCH = {"bracket": "\\\\", "roller_big": "//", "roller_small": "//"}
+HATCH = {"bracket": "\\\\", "roller": "//"}  # the rollers' barrels, not their covers
 CUT_Z = 1e-3  # mm off the mid-plane: no face of the wheel lies on the cut
+
+
+def _hatch(part: str) -> str | None:
+    barrel = part.startswith("roller_") and not part.endswith("_cover")
+    return HATCH["roller"] if barrel else HATCH.get(part)
 
 
 def section_loops(result: "BuildResult") -> list[tuple[str, str, list[np.ndarray]]]:
@@ -69,19 +74,19 @@ def section_png(result: "BuildResult", loops) -> bytes:
         path = Path(np.array(verts), codes)
         for ax in (whole, close):
             ax.add_patch(PathPatch(path, facecolor=_colour(part), edgecolor="black", lw=0.3,
-                                   hatch=HATCH.get(part) if ax is close else None))
+                                   hatch=_hatch(part) if ax is close else None))
     R = result.layout.running_radius_mm
     whole.set_xlim(-1.05 * R, 1.05 * R)
     whole.set_ylim(-1.05 * R, 1.05 * R)
     # the close-up: round bracket 0 and the two rollers it holds
     pts = np.vstack([p for name, _, polys in loops if name == "bracket_00" for p in polys])
     cx, cy = (pts.min(axis=0) + pts.max(axis=0)) / 2
-    span = 0.75 * result.layout.roller("big").length_mm
+    span = 0.75 * result.layout.roller(result.layout.kinds[0]).length_mm
     cx += 0.3 * span  # the bracket's finger and the rollers' ends, not the base
     close.set_xlim(cx - span, cx + span)
     close.set_ylim(cy - span, cy + span)
     for ax, title in ((whole, "section A-A: the wheel cut in its mid-plane"),
-                      (close, "junction 0: big and small roller, bearings, axle and pins, bracket")):
+                      (close, f"junction 0: {' and '.join(k.title for k in result.layout.ring.kinds)}, bearings, axle and pins, bracket")):
         ax.set_aspect("equal")
         ax.set_title(title, fontsize=11)
         ax.set_xlabel("mm")

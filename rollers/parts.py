@@ -9,7 +9,8 @@ from ..part import Part
 from ..wheel.layout import Layout
 from .solids import RollerSolids
 
-PART_NUMBERS = {"big": "OW-101", "small": "OW-102", "big_cover": "OW-111", "small_cover": "OW-112"}
+PART_NUMBERS = ("OW-101", "OW-102")  # the ring's module and insert kinds (big, small)
+COVER_NUMBERS = ("OW-111", "OW-112")
 
 
 def bar_stock(diameter: float, length: float) -> str:
@@ -21,20 +22,21 @@ def bar_stock(diameter: float, length: float) -> str:
 def roller_parts(layout: Layout, solids: dict[str, RollerSolids]) -> list[Part]:
     parts = []
     spec = layout.spec
-    pairs = spec.wheel.pairs
-    for kind in ("big", "small"):
+    pairs = layout.ring.per_kind
+    for i, k in enumerate(layout.ring.kinds):
+        kind = k.name
         rs = solids[kind]
         placement = layout.roller(kind)
         parts.append(Part(
-            name=f"roller_{kind}", part_number=PART_NUMBERS[kind],
-            title=f"{kind} roller, turned barrel", material="aluminium 6082-T6",
+            name=f"roller_{kind}", part_number=PART_NUMBERS[i],
+            title=f"{k.title}, turned barrel", material="aluminium 6082-T6",
             density_g_cm3=spec.materials.aluminium_density, quantity=pairs,
             mesh=to_trimesh(rs.metal), exact_volume_mm3=rs.design.metal_volume(),
             stock=bar_stock(placement.metal_diameter_mm, placement.length_mm)))
         if rs.cover is not None:
             parts.append(Part(
-                name=f"roller_{kind}_cover", part_number=PART_NUMBERS[f"{kind}_cover"],
-                title=f"{kind} roller cover sleeve, {spec.wheel.cover:g} mm",
+                name=f"roller_{kind}_cover", part_number=COVER_NUMBERS[i],
+                title=f"{k.title} cover sleeve, {spec.wheel.cover:g} mm",
                 material="polyurethane", density_g_cm3=spec.materials.cover_density, quantity=pairs,
                 mesh=to_trimesh(rs.cover), exact_volume_mm3=rs.design.cover_volume(),
                 stock=f"{spec.wheel.cover:g} mm adherent plastic on the barrel"))

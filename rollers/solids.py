@@ -123,15 +123,14 @@ def roller_design(layout: Layout, kind: str) -> RollerDesign:
     h = placement.length_mm / 2
     f = spec.rollers.edge_fillet
     d = placement.axis_distance_mm
-    big = spec.rollers.big
-    has_cup = kind == "big" and big.cup_depth > 0
+    k = layout.kind(kind)
     rotation = rotation_design(layout, kind)
     return RollerDesign(
         kind=kind, length=placement.length_mm,
         metal=BarrelCurve(layout.metal_radius_mm, d, h, f),
         running=BarrelCurve(layout.running_radius_mm, d, h, f),
-        cup_radius=big.cup_radius if has_cup else 0.0,
-        cup_depth=big.cup_depth if has_cup else 0.0,
+        cup_radius=k.cup_radius if k.has_cup else 0.0,
+        cup_depth=k.cup_depth,
         seat_x=rotation.face_x, seat_radius=rotation.seat_radius, seat_depth=rotation.seat_depth,
         relief_radius=rotation.relief_radius,
     )

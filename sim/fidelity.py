@@ -85,7 +85,7 @@ def measure(result: "BuildResult", progress: Callable[[str], None] | None = None
         drift, heading, sim_s, wall_s = _drift(sim, s.sim.run_speed)
         out.append(Fidelity(
             label=label, collision=kind,
-            vertices=len(model.rollers["big"].hull_m.vertices) if kind == "hull" else None,
+            vertices=len(model.rollers[result.layout.kinds[0]].hull_m.vertices) if kind == "hull" else None,
             ripple_um=ripple.ripple_pp_um, ripple_ratio=ripple.ripple_pp_um / v.ripple_pp_um,
             rolling_radius_error_pct=(ripple.rolling_radius_m / (v.rolling_radius_mean_mm * 1e-3) - 1) * 100,
             drift_mm=drift, heading_deg=heading,

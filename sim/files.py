@@ -33,7 +33,7 @@ def simulator(result: "BuildResult", drive: str = "duty"):
 
 def sim_files(result: "BuildResult") -> Iterator[tuple[str, Callable[[], bytes | str]]]:
     from .readme import sim_readme
-    from .ros import MESHES, package_files, package_name, package_paths
+    from .ros import mesh_names, package_files, package_name, package_paths
     from .sdf import base_sdf, model_config
     from .urdf import base_urdf
     from .usd import base_usda, scene_usda
@@ -41,11 +41,12 @@ def sim_files(result: "BuildResult") -> Iterator[tuple[str, Callable[[], bytes |
     # made on first use, so that listing the files costs nothing
     model = functools.cache(lambda: result.collision or collision_model(result))
     desc = functools.cache(lambda: base_description(result, model()))
+    MESHES = mesh_names(result.layout.kinds)
     meshes = {name: (lambda name=name: model().stl_files[name]) for name in MESHES}  # sim/meshes, ROS 2, Gazebo
     load = result.spec.base.robot_mass / 3
     for name in MESHES:
         yield f"sim/meshes/{name}", meshes[name]
-    for kind in ("big", "small"):
+    for kind in result.layout.kinds:
         yield f"sim/meshes/roller_{kind}_hull.obj", (lambda k=kind: _obj(model().rollers[k].hull_m))
     yield "sim/wheel.json", lambda: json.dumps(wheel_json(result, model()), indent=2) + "\n"
     yield "sim/base.xml", lambda: base_mjcf(desc())

@@ -13,8 +13,13 @@ each of the two rollers in contact may stand on a facet up to that much low; and
 MuJoCo's contacts are soft, so that the chassis stands its static penetration
 deep (measured here, standing still first), and a transition, which passes the
 load from one roller to two and back, changes that compliance by at most the
-whole of it.  The limit is the trace's ripple plus twice the hull tolerance plus
-the static penetration.  More than that means the simulator's wheel is not the
+whole of it.  Where the trace has a corner (the contact jumps from one roller's
+edge to the next across a gap, or over a fillet) the support's vertical velocity
+steps by the trace's `velocity_jump` dv, and the chassis runs on into its contact
+springs: critically damped with MuJoCo's solref time constant tau (omega = 1 / tau),
+a spring struck at dv gives way by at most dv tau / e.  The limit is the trace's
+ripple plus twice the hull tolerance plus the static penetration plus that
+give.  More than that means the simulator's wheel is not the
 designed one (coarse facets, primitives, or contact chatter set the vibration).
 """
 
@@ -45,12 +50,18 @@ class SimulatedRipple:
     static_drop_um: float  # how far the chassis sinks standing still: the contacts' static penetration
     mean_drop_um: float  # the chassis's mean height below the rest pose while rolling
     rolling_radius_m: float  # R x the base's turn over the wheels' turn: the rims roll without slip
+    contact_timeconst_s: float  # a roller's contact with the floor: solref's time constant, as MuJoCo mixes it
     wall_seconds: float
     sim_seconds: float
 
-    def limit_um(self, geometric_um: float, hull_tolerance_mm: float) -> float:
+    def limit_um(self, geometric_um: float, hull_tolerance_mm: float, velocity_jump_mm_s: float) -> float:
         """The most the simulation may add to the trace's ripple (see the module's note)."""
-        return geometric_um + 2 * hull_tolerance_mm * 1000 + self.static_drop_um
+        return (geometric_um + 2 * hull_tolerance_mm * 1000 + self.static_drop_um
+                + self.impact_um(velocity_jump_mm_s))
+
+    def impact_um(self, velocity_jump_mm_s: float) -> float:
+        """How far a critically damped contact spring gives way when its support's speed steps by dv."""
+        return velocity_jump_mm_s * 1e3 * self.contact_timeconst_s / math.e
 
     def amplitude_at(self, order: int) -> float:
         return float(np.interp(order, self.order, self.amplitude_um))
@@ -62,6 +73,12 @@ def chassis_ripple(sim: Simulator, speed_rpm: float) -> SimulatedRipple:
     import mujoco
 
     model = sim.model()
+    # MuJoCo mixes two geoms' solref by their solmix weights (neither has priority here)
+    roller = next(i for i in range(model.ngeom) if model.geom_contype[i]
+                  and "roller" in model.body(model.geom_bodyid[i]).name)
+    floor = model.geom("floor").id
+    mix = model.geom_solmix[roller] / (model.geom_solmix[roller] + model.geom_solmix[floor])
+    timeconst = float(mix * model.geom_solref[roller][0] + (1 - mix) * model.geom_solref[floor][0])
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key("rest").id)
     z0 = float(data.qpos[2])
@@ -93,4 +110,4 @@ def chassis_ripple(sim: Simulator, speed_rpm: float) -> SimulatedRipple:
                            ripple_rms_um=float(z_um.std()), order=order, amplitude_um=spectrum,
                            static_drop_um=static_drop, mean_drop_um=float(z0 * 1e6 - z_um.mean()),
                            rolling_radius_m=sim.description.geometry.radius_m * abs(turned) / angle[-1],
-                           wall_seconds=wall, sim_seconds=float(data.time))
+                           contact_timeconst_s=timeconst, wall_seconds=wall, sim_seconds=float(data.time))

@@ -357,7 +357,16 @@ def test_the_simulated_ripple_is_the_contact_trace_s(default_build):
     # the trace's dips are seen, and no more is added than the facets and the contacts' compliance allow
     limit = geometric + 2 * default_build.spec.sim.hull_tolerance * 1000 + measured.static_drop_um
     assert check.passed and 0.5 * geometric <= check.value <= limit
-    assert check.limit == f"<= {limit:.4g}"
+    # the check's limit adds the contact springs' give to the trace's velocity jump: dv tau / e,
+    # tau the floor's and a roller's solref time constants mixed by their solmix (MuJoCo's rule)
+    model = simulator(default_build, drive="speed").model()
+    g = [i for i in range(model.ngeom) if model.body(model.geom_bodyid[i]).name.endswith("roller_00")
+         and model.geom_contype[i]][0]
+    f = model.geom("floor").id
+    w = model.geom_solmix[g] / (model.geom_solmix[g] + model.geom_solmix[f])
+    tau = w * model.geom_solref[g][0] + (1 - w) * model.geom_solref[f][0]
+    give = rep.check("velocity_jump").value * 1e-3 * tau / math.e * 1e6
+    assert check.limit == f"<= {limit + give:.4g}"
     assert 0 < measured.static_drop_um < 200  # um: a soft contact, not a body sunk into the floor
     orders = measured.order[1:400]
     amps = measured.amplitude_um[1:400]

@@ -7,20 +7,25 @@ import numpy as np
 import pytest
 
 from omniwheel.checks.trace3d import trace3d
-from omniwheel.wheel.types import DoubleRow, Mecanum, SingleRow, alternating_surfaces
+from omniwheel.checks.compare import type_surfaces
+from omniwheel.wheel import load_spec
+from omniwheel.wheel.types import DoubleRow, Mecanum, ring_surfaces
 
 STEP = 0.05  # deg
 
 
 @pytest.mark.parametrize("diameter, n", [(300.0, 12), (200.0, 10)])
 def test_single_row_dips_at_its_gaps_by_the_sagitta(diameter, n):
-    """Sharp-edged barrels of the running circle: at a gap's centre the wheel stands on
-    the two end edges, gap apart on the circle R, so it sinks R (1 - cos(D / 2)),
-    D = 2 asin(gap / 2R); on a barrel it stands at R."""
+    """Sharp-edged barrels of the running circle (wheel.type = single-row, no fillets):
+    at a gap's centre the wheel stands on the two end edges, gap apart on the circle R,
+    so it sinks R (1 - cos(D / 2)), D = 2 asin(gap / 2R); on a barrel it stands at R."""
     R = diameter / 2
-    w = SingleRow(rollers=n, diameter=40.0).surfaces(diameter, 46.0)
+    spec = load_spec(overrides=["wheel.type=single-row", f"wheel.diameter={diameter}", f"single_row.count={n}",
+                                "rollers.edge_fillet=0", "single_row.length=40"])
+    w = type_surfaces(spec, "single-row")
     tr = trace3d(w, STEP)
     gap = w.largest_gap_mm
+    assert gap == pytest.approx(2 * R * math.sin(math.pi / n - math.asin(20 / R)), rel=1e-12)
     D = 2 * math.asin(gap / (2 * R))
     dip = R * (1 - math.cos(D / 2))
     assert tr.height_mm.max() == pytest.approx(R, abs=1e-9)
@@ -137,7 +142,7 @@ def test_the_alternating_wheel_s_3d_trace_is_its_2d_trace_and_stays_in_the_mid_p
     from omniwheel.checks.contact import SupportModel, contact_trace
 
     lay = default_build.layout
-    w = alternating_surfaces(lay, {k: v.design for k, v in default_build.rollers.items()})
+    w = ring_surfaces(lay, {k: v.design for k, v in default_build.rollers.items()})
     tr = trace3d(w, STEP)
     ref = contact_trace(SupportModel.from_layout(lay), STEP)
     assert tr.height_mm == pytest.approx(ref.height_mm, abs=1e-4)
@@ -157,7 +162,7 @@ def test_compare_writes_the_table_and_refuses_an_unknown_type(tmp_path):
     assert bad.returncode == 2 and "--types" in bad.stderr and "tricycle" in bad.stderr
     assert not (tmp_path / "x").exists()
     run = subprocess.run([exe, "compare", "--types", "single-row,mecanum", "--out", str(tmp_path / "o"),
-                          "--set", "checks.trace_step_deg=0.05", "--no-mujoco"], capture_output=True, text=True)
+                          "--set", "checks.trace_step_deg=0.05", "--set", "rollers.edge_fillet=0", "--no-mujoco"], capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     out = tmp_path / "o" / "compare"
     assert sorted(p.name for p in out.iterdir()) == ["compare.json", "compare.md", "traces.png"]
@@ -182,7 +187,7 @@ def test_the_types_ride_a_base_in_mujoco_and_the_single_row_shakes_most(default_
     from omniwheel.sim.types_base import DENSITY, type_base, vibration
 
     base = simulator(default_build).description
-    single = SingleRow().surfaces(300.0, 46.0)
+    single = type_surfaces(default_build.spec, "single-row")
     xml, assets, names = type_base(single, base)
     m = mujoco.MjModel.from_xml_string(xml, assets=assets)
     rollers = [m.body(i) for i in range(m.nbody) if "_r" in m.body(i).name]
@@ -190,35 +195,47 @@ def test_the_types_ride_a_base_in_mujoco_and_the_single_row_shakes_most(default_
     s, r = single.rollers[0].profile.T
     exact = math.pi * np.trapezoid(r**2, s) * 1e-9 * DENSITY
     assert m.body_mass[rollers[0].id] == pytest.approx(exact, rel=2e-3)
-    apr = alternating_surfaces(default_build.layout, {k: v.design for k, v in default_build.rollers.items()})
+    apr = ring_surfaces(default_build.layout, {k: v.design for k, v in default_build.rollers.items()})
     shaken = {w.type: vibration(w, base, 45.0) for w in (single, apr)}
     assert shaken["single-row"].vertical_um > 2 * shaken["alternating"].vertical_um
 
 
-def test_a_single_row_of_equal_cupless_rollers_builds_through_the_pipeline():
-    """The ring of tangent rollers the pipeline builds need not alternate: 12 equal 40 mm
-    barrels as long as the brackets between them allow, without cups, get brackets
-    derived from free space, seats with their walls and no interference; their trace is
-    the 3-D one of the same running surfaces with the same fillets."""
+@pytest.mark.parametrize("size", [
+    (),  # the defaults: 12 rollers 40 x 50 mm
+    ("wheel.diameter=250", "wheel.width=40", "single_row.count=10", "single_row.diameter=36", "single_row.length=46"),
+])
+def test_a_single_row_builds_checks_and_exports(size, tmp_path):
+    """wheel.type = single-row: equal cup-less barrels, every other one on a solid axle in a
+    module and the others on split pins, get brackets derived from free space, seats with
+    their walls, a proved assembly sequence and no interference; every part watertight;
+    its trace is the 3-D one of the same running surfaces; the gap and ripple checks fail
+    the APR's limits (Fig. 1a's point) and every other check passes."""
     from omniwheel.checks.contact import SupportModel, contact_trace
-    from omniwheel.pipeline import build
-    from omniwheel.wheel import load_spec
-    from omniwheel.wheel.types import row_half_length
+    from omniwheel.pipeline import build, write
 
-    R, n = 150.0, 12
-    h = row_half_length(R, R - 20.0, n, 4.5)
-    length = math.floor(2 * h * 100) / 100
-    spec = load_spec(overrides=[f"wheel.pairs={n // 2}", "rollers.big.diameter=40", "rollers.small.diameter=40",
-                                f"rollers.big.length={length}", f"rollers.small.length={length}",
-                                "rollers.big.cup_depth=0", "mesh.tolerance=0.02", "tolerances.samples=200",
+    spec = load_spec(overrides=["wheel.type=single-row", *size, "mesh.tolerance=0.02", "tolerances.samples=200",
                                 "checks.trace_step_deg=0.05"])
     result = build(spec, strict=False, simulated=False)
     assert result.structure is not None and result.interference.passed
     assert all(w >= spec.bracket.wall - 1e-9 for w in result.structure.bracket.walls_mm.values())
     assert all(p.mesh.is_watertight for p in result.parts)
+    n = spec.single_row.count
+    names = {p.name: p.quantity for p in result.parts}
+    assert names["roller_a"] == names["roller_b"] == names["axle_a"] == n // 2 and names["pin_b"] == n
+    assert names["bracket"] == n
+    failing = {c.name for c in result.report.failures}
+    assert failing == {"rim_gap", "running_gap", "ripple", "ripple_p99"}, failing
     lay = result.layout
-    w = alternating_surfaces(lay, {k: v.design for k, v in result.rollers.items()})
+    R = lay.metal_radius_mm  # the metal rim gap: the chord between end edges, as the layout's closed form
+    half = math.asin(spec.single_row.length / (2 * R))
+    assert result.report.check("rim_gap").value == pytest.approx(2 * R * math.sin(math.pi / n - half), rel=1e-9)
+    w = ring_surfaces(lay, {k: v.design for k, v in result.rollers.items()})
     tr = trace3d(w, 0.05)
     ref = contact_trace(SupportModel.from_layout(lay), 0.05)
     assert tr.height_mm == pytest.approx(ref.height_mm, abs=1e-4)
     assert tr.transitions_per_rev == n
+    if not size:  # the files, once
+        out = write(result, tmp_path / "o")
+        for name in ("step/roller_a.step", "parts/pin_b.stl", "laser/OW-201_bracket_6082-T6_8mm_x12.dxf",
+                     "sim/meshes/roller_b_hull.stl", "sim/base.xml", "drawings/OW-303_pin_b.pdf"):
+            assert (out / name).stat().st_size > 0, name

@@ -5,8 +5,8 @@ span, an axis or a gap.
 
 Wheel frame (all outputs use it): origin at the wheel centre, +z along the
 wheel's axis, the mid-plane z = 0.  Roller 0 is a big roller centred on +x;
-indices run counter-clockwise about +z, even indices big, odd indices small,
-roller i centred at angle i * 180deg / pairs.  A roller's axis direction is the
+indices run counter-clockwise about +z, even indices the ring's module kind (big),
+odd indices its insert kind (small), roller i centred at angle i * 360deg / n.  A roller's axis direction is the
 counter-clockwise tangent at its centre.  Junction j lies between rollers j and
 j + 1 (mod 2 * pairs); its frame has its origin where the two roller axes meet,
 x radially outward, z the wheel axis, y = z x x (counter-clockwise).
@@ -20,6 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import geometry as g
+from .ring import Ring, RollerKind
+from .ring import ring as ring_of
 from .spec import Spec
 
 Vec3 = tuple[float, float, float]
@@ -41,7 +43,7 @@ def arc_chord(tolerance: float) -> float:
 @dataclass(frozen=True)
 class RollerPlacement:
     index: int
-    kind: str  # "big" or "small"
+    kind: str  # the ring's kind (`omniwheel.wheel.ring`): "big" or "small", "a" or "b"
     angle_rad: float  # direction of the roller's centre from the wheel centre
     centre_mm: Vec3
     axis: Vec3  # unit vector along the roller's axis (counter-clockwise tangent)
@@ -70,7 +72,7 @@ class RollerPlacement:
 class Junction:
     index: int
     rollers: tuple[int, int]  # (lower-angle roller, higher-angle roller)
-    hand: int  # +1: big roller on the -y side (big -> small), -1: mirrored
+    hand: int  # +1: the module's roller (big) on the -y side (big -> small), -1: mirrored
     origin_mm: Vec3  # where the two roller axes meet
     x_axis: Vec3
     y_axis: Vec3
@@ -87,6 +89,7 @@ class Junction:
 @dataclass(frozen=True)
 class Layout:
     spec: Spec
+    ring: Ring
     running_radius_mm: float  # radius of the envelope of the covered rollers
     metal_radius_mm: float  # radius of the envelope of the metal barrels
     pitch_rad: float  # angle between neighbouring rollers' centres
@@ -97,6 +100,14 @@ class Layout:
     running_gap_mm: float  # where the covered surfaces leave the running circle, fillets included
     running_gap_rad: float
     running_gap_sharp_rad: float  # the same with sharp edges: the running surfaces' end planes
+
+    @property
+    def kinds(self) -> tuple[str, str]:
+        """The ring's two kinds of roller, the module's first."""
+        return tuple(k.name for k in self.ring.kinds)
+
+    def kind(self, name: str) -> RollerKind:
+        return self.ring.kind(name)
 
     def roller(self, kind: str) -> RollerPlacement:
         """The first roller of a kind (all of a kind are alike but for their pose)."""
@@ -111,8 +122,8 @@ class Layout:
             "frame": {
                 "origin": "wheel centre",
                 "z": "wheel axis; mid-plane z = 0",
-                "roller_0": "big roller centred on +x",
-                "indices": "counter-clockwise about +z; even big, odd small",
+                "roller_0": f"{self.ring.module.title} centred on +x",
+                "indices": f"counter-clockwise about +z; even {self.kinds[0]}, odd {self.kinds[1]}",
                 "roller_axis": "counter-clockwise tangent at the roller centre",
                 "junction_j": "between rollers j and j+1; origin where their axes meet; x radial, y = z cross x",
             },
@@ -160,15 +171,15 @@ class Layout:
 def compute_layout(spec: Spec) -> Layout:
     R = spec.wheel.diameter / 2.0
     Rm = R - spec.wheel.cover
-    n = 2 * spec.wheel.pairs
+    ring = ring_of(spec)
+    n = ring.count
     pitch = 2 * math.pi / n
     f = spec.rollers.edge_fillet
-    dims = {"big": spec.rollers.big, "small": spec.rollers.small}
 
     rollers = []
     for i in range(n):
-        kind = "big" if i % 2 == 0 else "small"
-        r = dims[kind]
+        r = ring.kinds[i % 2]
+        kind = r.name
         a = i * pitch
         d = g.axis_distance(Rm, r.diameter)
         radial = (math.cos(a), math.sin(a), 0.0)
@@ -191,7 +202,7 @@ def compute_layout(spec: Spec) -> Layout:
         p = np.linalg.solve(A, [a.axis_distance_mm, b.axis_distance_mm])
         x = p / np.linalg.norm(p)
         junctions.append(Junction(
-            index=j, rollers=(a.index, b.index), hand=1 if a.kind == "big" else -1,
+            index=j, rollers=(a.index, b.index), hand=1 if a.kind == ring.module.name else -1,
             origin_mm=(float(p[0]), float(p[1]), 0.0),
             x_axis=(float(x[0]), float(x[1]), 0.0),
             y_axis=(float(-x[1]), float(x[0]), 0.0),
@@ -203,7 +214,7 @@ def compute_layout(spec: Spec) -> Layout:
     rim_gap = pitch - big.half_span_rad - small.half_span_rad
     run_gap = pitch - big.running_half_angle_rad - small.running_half_angle_rad
     return Layout(
-        spec=spec, running_radius_mm=R, metal_radius_mm=Rm, pitch_rad=pitch,
+        spec=spec, ring=ring, running_radius_mm=R, metal_radius_mm=Rm, pitch_rad=pitch,
         rollers=tuple(rollers), junctions=tuple(junctions),
         rim_gap_mm=g.chord(rim_gap, Rm), rim_gap_rad=rim_gap,
         running_gap_mm=g.chord(run_gap, R), running_gap_rad=run_gap,

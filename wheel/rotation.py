@@ -160,9 +160,8 @@ def _mean(limits: tuple[float, float]) -> float:
 def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     s = layout.spec
     r = layout.roller(kind)
-    big = s.rollers.big
     d = s.axle.diameter
-    face = r.length_mm / 2 - (big.cup_depth if kind == "big" else 0.0)
+    face = r.length_mm / 2 - layout.kind(kind).cup_depth
     gap = seat_face_gap(layout)
     engagement = s.bracket.engagement
     bearing = resolve_bearing(s)
@@ -218,7 +217,8 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     play = play_chain(thickness)
     # the roller pushed against one side: its face is the spacer (and the inner
     # ring's stand-out beyond the face) from the bracket, less the bearing's own play
-    preloaded = kind == "small" and s.axle.small == "split"  # the pins' spring pushes the inner rings apart
+    split = kind == layout.ring.insert.name and s.axle.small == "split"
+    preloaded = split  # the pins' spring pushes the inner rings apart
     internal = INTERNAL_AXIAL_PLAY if bearing is not None and not preloaded else 0.0
     face_clearance = Chain(f"{kind} roller: least gap from its end face to a bracket face", (
         Link("spacer", thickness, SPACER_THICKNESS, -SPACER_THICKNESS, f"ground, +/-{SPACER_THICKNESS:g}"),
@@ -232,13 +232,13 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     bottom = mouth + engagement
     pin = None
     axle_length = None
-    if kind == "small" and s.axle.small == "split":
+    if split:
         inner = face - depth
         tip = bottom - PIN_END_GAP
         held = face + thickness - PIN_HELD_INSIDE
         pin = Pin(diameter=shaft_mean, collar_diameter=d + 1.5, collar_length=COLLAR_LENGTH, inner=inner,
                   tip=tip, travel=tip - held)
-        axle_float = Chain("small pin: depth in its seat, the roller floated away", (
+        axle_float = Chain(f"{kind} pin: depth in its seat, the roller floated away", (
             Link("pin tip past the seat face, the roller centred", tip - mouth, PIN_END_GAP, 0.0,
                  "it may go on to the seat's bottom"),
             Link("the roller floated away from this seat", 0.0, 0.0, -max(play.most, 0.0) / 2, "half the most play"),

@@ -24,6 +24,7 @@ from typing import Any, Mapping
 from ..errors import SpecError
 from . import geometry as g
 from .bearings import CATALOGUE
+from .ring import ring as ring_of
 
 
 @dataclass(frozen=True)
@@ -75,14 +76,22 @@ def param(default: Any, doc: str, unit: str = "mm", bound: Bound | None = POSITI
     return field(default=default, metadata={"doc": doc, "unit": unit, "bound": bound, "choices": choices})
 
 
+WHEEL_TYPES = ("alternating", "single-row")
+
+
 @dataclass(frozen=True)
 class WheelSpec:
+    type: str = param("alternating", "the wheel's type (the paper's Fig. 1): alternating big and small rollers in one "
+                      "plane (the APR's, rollers.*), or a single row of equal rollers (single_row.*); "
+                      "`omniwheel compare` also traces the double-row and mecanum types", unit="", bound=None,
+                      choices=WHEEL_TYPES)
     diameter: float = param(300.0, "outer diameter of the running surface, cover included",
                             bound=Bound(lo=10.0, hi=1e4))
     width: float = param(46.0, "axial width of the wheel", bound=SIZE)
     cover: float = param(0.8, "thickness of the adherent plastic cover on every roller (0: none)",
                          bound=Bound(lo=MIN_FEATURE, hi=5.0, zero=True))
-    pairs: int = param(7, "number of big + small roller pairs", unit="", bound=Bound(lo=3, hi=60))
+    pairs: int = param(7, "number of big + small roller pairs (wheel.type = alternating)", unit="",
+                       bound=Bound(lo=3, hi=60))
 
 
 @dataclass(frozen=True)
@@ -106,6 +115,15 @@ class RollersSpec:
     small: SmallRollerSpec = field(default_factory=SmallRollerSpec)
     edge_fillet: float = param(0.5, "radius of the fillet on every roller's end edges (0: sharp)",
                                bound=FEATURE_OR_NONE)
+
+
+@dataclass(frozen=True)
+class SingleRowSpec:
+    count: int = param(12, "number of equal rollers round the wheel (wheel.type = single-row); even, since every "
+                       "other roller is a module on a solid axle and those between go in on split pins", unit="",
+                       bound=Bound(lo=6, hi=120))
+    diameter: float = param(40.0, "largest diameter of each metal barrel", bound=SIZE)
+    length: float = param(50.0, "length of each roller between its end planes", bound=SIZE)
 
 
 @dataclass(frozen=True)
@@ -238,6 +256,7 @@ class MeshSpec:
 class Spec:
     wheel: WheelSpec = field(default_factory=WheelSpec)
     rollers: RollersSpec = field(default_factory=RollersSpec)
+    single_row: SingleRowSpec = field(default_factory=SingleRowSpec)
     axle: AxleSpec = field(default_factory=AxleSpec)
     bearings: BearingsSpec = field(default_factory=BearingsSpec)
     bracket: BracketSpec = field(default_factory=BracketSpec)
@@ -461,62 +480,65 @@ def _check_geometry(s: Spec) -> None:
     if cover >= R / 4:
         raise SpecError("wheel.cover", cover, f"must be < {R / 4:g} mm, a quarter of the wheel radius")
     Rm = R - cover
-    rollers = {"big": s.rollers.big, "small": s.rollers.small}
-    for kind, r in rollers.items():
-        if r.diameter >= Rm:
-            raise SpecError(f"rollers.{kind}.diameter", r.diameter,
+    ring = ring_of(s)
+    if ring.count % 2:
+        raise SpecError("single_row.count", ring.count, "must be even: every other roller is a module on a solid "
+                        "axle, and those between go in on split pins")
+    for k in ring.kinds:
+        if k.diameter >= Rm:
+            raise SpecError(f"{k.key}.diameter", k.diameter,
                             f"must be < {Rm:g} mm, the metal envelope radius (the axle would pass the wheel centre)")
-        if r.diameter > s.wheel.width:
-            raise SpecError(f"rollers.{kind}.diameter", r.diameter,
+        if k.diameter > s.wheel.width:
+            raise SpecError(f"{k.key}.diameter", k.diameter,
                             f"must be <= {s.wheel.width:g} mm, the wheel width (wheel.width)")
-        if r.length >= 2 * Rm:
-            raise SpecError(f"rollers.{kind}.length", r.length, f"must be < {2 * Rm:g} mm, the metal envelope diameter")
-    pitch = math.pi / s.wheel.pairs
-    small_half = g.half_span(s.rollers.small.length, Rm)
-    if small_half >= pitch:
+        if k.length >= 2 * Rm:
+            raise SpecError(f"{k.key}.length", k.length, f"must be < {2 * Rm:g} mm, the metal envelope diameter")
+    module, insert = ring.kinds
+    pitch = 2 * math.pi / ring.count
+    count = f"{s.wheel.pairs} pairs" if ring.type == "alternating" else f"{ring.count} rollers"
+    insert_half = g.half_span(insert.length, Rm)
+    if insert_half >= pitch:
         most = 2 * Rm * math.sin(pitch)
-        raise SpecError("rollers.small.length", s.rollers.small.length,
+        raise SpecError(f"{insert.key}.length", insert.length,
                         f"must be < {most:.3f} mm, or it would cover a whole pitch of the circle "
-                        f"({math.degrees(pitch):.3f} deg with {s.wheel.pairs} pairs)")
-    room = pitch - small_half
-    most_big = 2 * Rm * math.sin(room)
-    if s.rollers.big.length >= most_big:
-        raise SpecError("rollers.big.length", s.rollers.big.length,
-                        f"must be < {most_big:.3f} mm, the share of the circle the small roller "
-                        f"({s.rollers.small.length:g} mm) leaves at a pitch of {math.degrees(pitch):.3f} deg")
+                        f"({math.degrees(pitch):.3f} deg with {count})")
+    room = pitch - insert_half
+    most_module = 2 * Rm * math.sin(room)
+    if module.length >= most_module:
+        raise SpecError(f"{module.key}.length", module.length,
+                        f"must be < {most_module:.3f} mm, the share of the circle the {insert.title} "
+                        f"({insert.length:g} mm) leaves at a pitch of {math.degrees(pitch):.3f} deg")
 
     f = s.rollers.edge_fillet
     bore = s.axle.diameter / 2.0
-    big = s.rollers.big
-    has_cup = big.cup_depth > 0
-    for kind, r in rollers.items():
-        d = g.axis_distance(Rm, r.diameter)
-        end_r = g.barrel_radius(r.length / 2, Rm, d)  # rim of the sharp-edged end face
+    for k in ring.kinds:
+        d = g.axis_distance(Rm, k.diameter)
+        end_r = g.barrel_radius(k.length / 2, Rm, d)  # rim of the sharp-edged end face
         need = 2 * MIN_RIM
         if end_r < need:  # the barrel curves in so fast that its ends close up
-            least = 2 * (need + Rm - math.sqrt(Rm**2 - (r.length / 2) ** 2))
-            raise SpecError(f"rollers.{kind}.diameter", r.diameter,
-                            f"must be >= {least:.3f} mm for a {r.length:g} mm long barrel: its end face would "
+            least = 2 * (need + Rm - math.sqrt(Rm**2 - (k.length / 2) ** 2))
+            raise SpecError(f"{k.key}.diameter", k.diameter,
+                            f"must be >= {least:.3f} mm for a {k.length:g} mm long barrel: its end face would "
                             f"have radius {end_r:.3f} mm, less than {need:g} mm")
-        if kind == "big" and has_cup:
-            if big.cup_radius <= bore:
-                raise SpecError("rollers.big.cup_radius", big.cup_radius,
+        if k.has_cup:
+            if k.cup_radius <= bore:
+                raise SpecError(f"{k.key}.cup_radius", k.cup_radius,
                                 f"must be > {bore:g} mm, the bore radius (axle.diameter / 2)")
-            if big.cup_radius > end_r - MIN_RIM:
-                raise SpecError("rollers.big.cup_radius", big.cup_radius,
-                                f"must be <= {end_r - MIN_RIM:.3f} mm: the big roller's end face has radius "
+            if k.cup_radius > end_r - MIN_RIM:
+                raise SpecError(f"{k.key}.cup_radius", k.cup_radius,
+                                f"must be <= {end_r - MIN_RIM:.3f} mm: the {k.title}'s end face has radius "
                                 f"{end_r:.3f} mm and its rim needs {MIN_RIM:g} mm of metal")
-            inner = big.cup_radius
+            inner = k.cup_radius
         else:
             inner = bore
             if bore > end_r - MIN_RIM:
                 raise SpecError("axle.diameter", s.axle.diameter,
-                                f"must be <= {2 * (end_r - MIN_RIM):.3f} mm: the {kind} roller's end face has "
+                                f"must be <= {2 * (end_r - MIN_RIM):.3f} mm: the {k.title}'s end face has "
                                 f"radius {end_r:.3f} mm and needs {MIN_RIM:g} mm of metal round the bore")
-        most = min((end_r - inner) / 2, r.length / 4)
+        most = min((end_r - inner) / 2, k.length / 4)
         if f >= most:
             raise SpecError("rollers.edge_fillet", f,
-                            f"must be < {most:.3f} mm so that the {kind} roller keeps a flat end face "
+                            f"must be < {most:.3f} mm so that the {k.title} keeps a flat end face "
                             f"(ring from {inner:g} to {end_r:.3f} mm)")
     _check_bearings(s)
     if s.hub.dowel_diameter >= s.hub.bolt_diameter + 2:
@@ -532,9 +554,10 @@ def _check_geometry(s: Spec) -> None:
         raise SpecError("sim.max_hull_vertices", s.sim.max_hull_vertices, "must be 0 (no cap) or at least 16")
     if s.base.radius <= R:
         raise SpecError("base.radius", s.base.radius, f"must be > {R:g} mm, the wheel radius, or the wheels would meet")
-    if big.cup_depth >= big.length / 2 - f:
-        raise SpecError("rollers.big.cup_depth", big.cup_depth,
-                        f"must be < {big.length / 2 - f:.3f} mm: the cups at both ends must not meet")
+    for k in ring.kinds:
+        if k.has_cup and k.cup_depth >= k.length / 2 - f:
+            raise SpecError(f"{k.key}.cup_depth", k.cup_depth,
+                            f"must be < {k.length / 2 - f:.3f} mm: the cups at both ends must not meet")
 
 
 def seat_room(s: Spec) -> tuple[float, str]:
@@ -542,13 +565,11 @@ def seat_room(s: Spec) -> tuple[float, str]:
     every seat keeps MIN_RIM of metal round it in its roller's end face (the big
     roller's cup floor when it has cups)."""
     Rm = s.wheel.diameter / 2 - s.wheel.cover
-    big = s.rollers.big
     rooms = []
-    for kind, r in (("small", s.rollers.small), ("big", big)):
-        end_r = g.barrel_radius(r.length / 2, Rm, g.axis_distance(Rm, r.diameter))
-        cupped = kind == "big" and big.cup_depth > 0
-        rooms.append(((big.cup_radius if cupped else end_r) - MIN_RIM,
-                      f"the {kind} roller's {'cup floor' if cupped else 'end face'}"))
+    for k in reversed(ring_of(s).kinds):
+        end_r = g.barrel_radius(k.length / 2, Rm, g.axis_distance(Rm, k.diameter))
+        rooms.append(((k.cup_radius if k.has_cup else end_r) - MIN_RIM,
+                      f"the {k.title}'s {'cup floor' if k.has_cup else 'end face'}"))
     return min(rooms)
 
 

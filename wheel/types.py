@@ -6,13 +6,12 @@ in the wheel frame (z the wheel's axis, the mid-plane z = 0) and a convex
 profile r(s) along its axis.  The shapes follow from a few numbers each, at the
 diameter of the wheel they are compared with:
 
-- alternating (the APR, d): the layout's big and small barrels, read from it;
-- single-row (a): n equal sharp-edged barrels of the running circle, tangent to
-  it, each as long as it may be while its end faces clear the bracket (8 mm
-  and 0.5 mm of clearance, the APR's) that stands between two neighbours: the
-  gap between end edges follows;
-- double-row (c): two such rows in the planes z = +-spacing / 2, the second
-  turned half a pitch;
+- alternating (the APR, d) and single-row (a): the rollers the pipeline builds,
+  read from the layout (`wheel.type`, `single_row.*`);
+- double-row (c): two rows of n equal sharp-edged barrels of the running circle,
+  tangent to it, each as long as it may be while its end faces clear the bracket
+  (8 mm and 0.5 mm of clearance, the APR's) that stands between two neighbours,
+  in the planes z = +-spacing / 2, the second turned half a pitch;
 - mecanum (b): n rollers whose axes lean by `angle` from the wheel's axis in the
   tangent plane, at axis distance d = R - r0 (30 mm rollers: the fattest that
   keep clear of their neighbours at the APR's width).  Their profile is exact for a
@@ -95,21 +94,6 @@ def rim_gap(R: float, n: int, half: float) -> float:
 
 
 @dataclass(frozen=True)
-class SingleRow:
-    rollers: int = 12
-    diameter: float = 40.0  # mm, the barrels' largest diameter
-    plate_half: float = 4.5  # mm each end face keeps from the bracket's mid-plane: half of 8 mm and 0.5 mm
-
-    def surfaces(self, diameter: float, width: float) -> WheelSurfaces:
-        R = diameter / 2
-        d = R - self.diameter / 2
-        half = row_half_length(R, d, self.rollers, self.plate_half)
-        return WheelSurfaces("single-row", R, width, tuple(_tangent_row(R, d, self.rollers, half, 0.0, 0.0)),
-                             largest_gap_mm=rim_gap(R, self.rollers, half),
-                             note=f"rollers {2 * half:.2f} mm long, the longest that clear a bracket between them")
-
-
-@dataclass(frozen=True)
 class DoubleRow:
     rollers: int = 8  # per row
     diameter: float = 40.0
@@ -168,13 +152,17 @@ class Mecanum:
                              note=f"{n} rollers at {self.angle_deg:g} deg, the least count for continuous contact")
 
 
-def alternating_surfaces(layout, designs: dict) -> WheelSurfaces:
-    """The APR's rollers from its layout and roller designs (`omniwheel.rollers.solids.RollerDesign`)."""
+def ring_surfaces(layout, designs: dict) -> WheelSurfaces:
+    """The rollers of a wheel the pipeline builds (alternating, single-row) from its
+    layout and roller designs (`omniwheel.rollers.solids.RollerDesign`)."""
     out = []
     for r in layout.rollers:
         curve = designs[r.kind].running
         s = np.linspace(-curve.half_length, curve.half_length, 4001)
         out.append(RollerSurface(centre=np.array(r.centre_mm, dtype=float), axis=np.array(r.axis, dtype=float),
                                  profile=np.column_stack([s, curve.radius(s)])))
-    return WheelSurfaces("alternating", layout.running_radius_mm, layout.spec.wheel.width, tuple(out),
-                         largest_gap_mm=layout.running_gap_mm)
+    ring = layout.ring
+    note = "" if ring.type == "alternating" else (
+        f"{ring.count} rollers {ring.module.length:g} mm long, {ring.module.diameter:g} mm across (single_row.*)")
+    return WheelSurfaces(ring.type, layout.running_radius_mm, layout.spec.wheel.width, tuple(out),
+                         largest_gap_mm=layout.running_gap_mm, note=note)
