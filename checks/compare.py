@@ -8,8 +8,8 @@ weight through (load x the largest lateral offset, about the wheel's rolling
 direction: what the hub bearing and the chassis take); the transitions per
 revolution; the widest gap a row shows the floor; the roller count; and whether
 the base's translation is isotropic (the singular values of its wheel-speed map).
-These come from the running surfaces alone; the other types' parts, mass and
-simulation are not yet built.
+These come from the running surfaces alone; the parts and mass, of the types
+the pipeline builds (`wheel.type`), from their builds.
 """
 
 from __future__ import annotations
@@ -31,6 +31,8 @@ class TypeResult:
     trace: Trace3D
     load_n: float
     mujoco: object | None = None  # omniwheel.sim.types_base.TypeVibration, the chassis on this type in MuJoCo
+    parts: int | None = None  # for the types the pipeline builds: every part, bought ones included
+    mass_kg: float | None = None  # the built wheel's modelled mass
 
     @property
     def line_um(self) -> float:
@@ -61,10 +63,11 @@ class TypeResult:
                 "roll_moment_N_m": round(self.roll_moment_n_m, 4), "load_N": round(self.load_n, 3),
                 "transitions_per_rev": t.transitions_per_rev, "largest_gap_mm": round(self.wheel.largest_gap_mm, 4),
                 "isotropy_ratio": round(ratio, 6), "isotropic": abs(ratio - 1) < 1e-9, "base": how,
+                "parts": self.parts, "mass_kg": None if self.mass_kg is None else round(self.mass_kg, 4),
                 "note": self.wheel.note,
                 "mujoco": None if self.mujoco is None else {
                     "chassis_vertical_um": round(self.mujoco.vertical_um, 3),
-                    "chassis_horizontal_um": round(self.mujoco.horizontal_um, 3),
+                    "chassis_sideways_speed_rms_mm_s": round(self.mujoco.horizontal_mm_s, 4),
                     "speed_rpm": self.mujoco.speed_rpm, "wheels": self.mujoco.wheels}}
 
 
@@ -97,23 +100,28 @@ def compare_types(spec: Spec, types: tuple[str, ...] = TYPES, progress=None) -> 
 
 def compare_md(results: list[TypeResult], spec: Spec) -> str:
     rows = ["| type | rollers | vertical ripple | its line | lateral excursion | roll moment | transitions / rev | "
-            "largest gap | isotropic translation | MuJoCo: chassis vertical | horizontal |",
-            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+            "largest gap | isotropic translation | parts | mass | MuJoCo: chassis vertical | sideways speed |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in results:
         d = r.to_dict()
         mj = d["mujoco"]
-        shaken = (f"{mj['chassis_vertical_um']:.1f} um | {mj['chassis_horizontal_um']:.1f} um" if mj else "- | -")
+        shaken = (f"{mj['chassis_vertical_um']:.1f} um | {mj['chassis_sideways_speed_rms_mm_s']:.2f} mm/s rms"
+                  if mj else "- | -")
         rows.append(f"| {r.type} | {d['rollers']} | {d['vertical_ripple_um']:.2f} um | "
                     f"{d['line_at_transition_order_um']:.3f} um | {d['lateral_excursion_mm']:.2f} mm | "
                     f"{d['roll_moment_N_m']:.2f} N m | {d['transitions_per_rev']} | {d['largest_gap_mm']:.2f} mm | "
-                    f"{'yes' if d['isotropic'] else 'no, ' + format(d['isotropy_ratio'], '.3f')} | {shaken} |")
+                    f"{'yes' if d['isotropic'] else 'no, ' + format(d['isotropy_ratio'], '.3f')} | "
+                    f"{d['parts'] if d['parts'] is not None else '-'} | "
+                    f"{format(d['mass_kg'], '.3f') + ' kg' if d['mass_kg'] is not None else '-'} | {shaken} |")
     return (f"# The four wheel types at {spec.wheel.diameter:g} mm (the paper's Fig. 1)\n\n"
             "Made by `omniwheel compare` from each type's running surfaces: the wheel centre's height and the "
             "contact's lateral offset over a revolution (three-dimensional contact trace). The roll moment is "
             f"the wheel's share of the robot's weight ({results[0].load_n:.1f} N) at the contact's largest "
             "lateral offset. MuJoCo: each type's running surfaces as solid aluminium rollers on the APR's hubs, "
             "drive and mass, three wheels driving sideways (mecanum: four of opposed hands, straight ahead) "
-            "with the leading wheel at checks.wheel_speed_rpm; the chassis's height and its excursion across "
-            "its path, peak to peak, orders below 3 per revolution removed (see omniwheel.sim.types_base). "
-            "Parts and mass of the other types are not yet built.\n\n"
+            "with the leading wheel at checks.wheel_speed_rpm; the chassis's height, peak to peak, and its speed "
+            "across its path, rms, over four revolutions, orders below 3 per revolution removed (see "
+            "omniwheel.sim.types_base). "
+            "Parts (bought ones included) and mass are those of the built wheels (`omniwheel build --set "
+            "wheel.type=...`); the double-row and mecanum types are not yet built.\n\n"
             + "\n".join(rows) + "\n\n![traces](traces.png)\n")

@@ -270,16 +270,26 @@ def compare(spec: Spec, types: tuple[str, ...] | None = None, progress: Progress
     from .checks.compare import compare_types
     from .wheel.types import TYPES
 
-    say = _progress(progress)
-    results = compare_types(spec, tuple(types or TYPES), say)
-    if not mujoco:
-        return results
     from dataclasses import replace
 
+    from .wheel.spec import WHEEL_TYPES
+
+    say = _progress(progress)
+    results = compare_types(spec, tuple(types or TYPES), say)
+    builds = {}
+    for kind in WHEEL_TYPES:  # the types the pipeline builds: their parts and mass
+        if kind in (types or TYPES) or (mujoco and kind == "alternating"):
+            say(f"building the {kind} wheel")
+            builds[kind] = build(spec.replace(wheel__type=kind), progress=say, strict=False, simulated=False)
+    results = [replace(r, parts=sum(p.quantity for p in builds[r.type].parts),
+                       mass_kg=builds[r.type].assembly.mass_properties().mass_kg) if r.type in builds else r
+               for r in results]
+    if not mujoco:
+        return results
     from .sim.files import simulator
     from .sim.types_base import vibration
 
-    base = simulator(build(spec, progress=say, simulated=False)).description
+    base = simulator(builds["alternating"]).description  # the APR's hubs, drive and mass under every type
     shaken = []
     for r in results:
         say(f"the {r.type} wheels on a base in MuJoCo")

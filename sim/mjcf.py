@@ -5,9 +5,11 @@ hinge on its own axis and one convex mesh geom, its hull not capped
 (maxhullvert left at MuJoCo's default, no limit); rollers and the chassis
 collide with the floor and with anything of the default collision class, never
 with each other (contype 2 / conaffinity 1 against the floor's 1 / 2), with a
-constant contact impedance (solimp 0.99 0.99: the default ramp makes the
-stiffness depend on the penetration, which rolling varies; it tripled the
-simulated ripple); hub and
+contact time constant of 12 ms and a near-constant impedance (solimp 0.945
+0.97 over 1 mm: the default ramp over 1 um made the stiffness depend on the
+penetration, which rolling varies, and tripled the simulated ripple), which
+the rollers' priority 1 makes every contact's, whatever floor a scene gives
+them (at equal priority MuJoCo would mix the two geoms' values); hub and
 brackets are visuals; every body has explicit inertials.  The wheel hinges
 carry the paper's drive (`omniwheel.sim.motor`): back-EMF as joint damping,
 the gearbox's friction as frictionloss, and an actuator that is either the PI
@@ -42,6 +44,10 @@ def _inertial(b) -> str:
     return f'<inertial pos="{_v(b.com_m)}" mass="{b.mass_kg:.9g}" fullinertia="{full}"/>'
 
 
+CONTACT_SOLREF = "0.012 1"  # s, critically damped
+CONTACT_SOLIMP = "0.945 0.97 0.001"
+
+
 def defaults(d: BaseDescription) -> list[str]:
     """The roller, wheel and visual default classes: contacts, friction, the drive's joint terms."""
     m = d.drive
@@ -49,7 +55,7 @@ def defaults(d: BaseDescription) -> list[str]:
              '    <default class="roller">',
              '      <joint type="hinge" axis="0 0 1" damping="1e-4" armature="1e-6"/>',
              f'      <geom type="mesh" contype="2" conaffinity="1" condim="3" friction="{d.friction:g} 0.005 0.0001" '
-             'solref="0.004 1" solimp="0.99 0.99 0.001" group="0"/>',
+             f'solref="{CONTACT_SOLREF}" solimp="{CONTACT_SOLIMP}" priority="1" group="0"/>',
              "    </default>",
              '    <default class="wheel">',
              f'      <joint type="hinge" axis="0 0 1" damping="{m.back_emf_damping:.9g}" '

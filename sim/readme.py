@@ -63,9 +63,13 @@ paper's inverse model (counter-clockwise positive) map to joint velocities as
   the rolling.
 - Each hull is turned half a facet about its axis, so that a roller at rest
   stands on a facet rather than balancing on a ridge of vertices.
-- Contacts have a constant impedance (`solimp 0.99 0.99`): MuJoCo's default
-  ramp makes the contact stiffness depend on the penetration, which rolling
-  varies, and that, not the roller gaps, would set the simulated vibration.
+- Roller contacts: `solref 0.012 1` (12 ms, critically damped) and `solimp
+  0.945 0.97 0.001`, which the chassis stands about 53 um deep in. The rollers
+  have `priority 1`, so that every contact takes these, on whatever floor a
+  scene gives them: at equal priority MuJoCo mixes the two geoms' values, and
+  with its defaults on both (20 ms, 0.9-0.95) the chassis ripple measured
+  179 um against the contact trace's 11, with a stiff 4 ms / 0.99 contact
+  21 um, with these 12.6 um.
 - Rollers and the chassis disc collide with the floor and with anything of
   MuJoCo's default collision class, never with each other
   (`contype 2 / conaffinity 1` against the floor's `1 / 2`); they are in geom

@@ -67,18 +67,27 @@ class SimulatedRipple:
         return float(np.interp(order, self.order, self.amplitude_um))
 
 
+def contact_solref(model, a: int, b: int) -> tuple[float, float]:
+    """The solref MuJoCo gives a contact of geoms a and b: the higher priority's,
+    or at equal priority the two mixed by their solmix weights."""
+    pa, pb = model.geom_priority[a], model.geom_priority[b]
+    if pa != pb:
+        ref = model.geom_solref[a if pa > pb else b]
+    else:
+        w = model.geom_solmix[a] / (model.geom_solmix[a] + model.geom_solmix[b])
+        ref = w * model.geom_solref[a] + (1 - w) * model.geom_solref[b]
+    return float(ref[0]), float(ref[1])
+
+
 def chassis_ripple(sim: Simulator, speed_rpm: float) -> SimulatedRipple:
     import time
 
     import mujoco
 
     model = sim.model()
-    # MuJoCo mixes two geoms' solref by their solmix weights (neither has priority here)
     roller = next(i for i in range(model.ngeom) if model.geom_contype[i]
                   and "roller" in model.body(model.geom_bodyid[i]).name)
-    floor = model.geom("floor").id
-    mix = model.geom_solmix[roller] / (model.geom_solmix[roller] + model.geom_solmix[floor])
-    timeconst = float(mix * model.geom_solref[roller][0] + (1 - mix) * model.geom_solref[floor][0])
+    timeconst = contact_solref(model, roller, model.geom("floor").id)[0]
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key("rest").id)
     z0 = float(data.qpos[2])

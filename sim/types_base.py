@@ -10,10 +10,15 @@ The omni types ride a three-wheel base 120 deg apart (the APR's), driving
 sideways to the left with the back wheel at the check's speed (the front two
 at half of it, their rollers spinning); mecanum rides four wheels of opposed
 hands at the corners of a square, driving straight ahead, where its rollers do
-not spin.  Measured once the loops have settled, over two revolutions of the
-leading wheel: the chassis's height (vertical) and its centre's excursion
-across its path (horizontal), peak to peak, each without its orders below 3
-per revolution of that wheel (the path's slow curving as the loops settle).
+not spin.  Measured once the loops have settled, over four revolutions of the
+leading wheel, each signal without its orders below 3 per revolution of that
+wheel (the path's slow curving as the loops settle): the chassis's height,
+peak to peak (vertical), and its speed across its path, root mean square
+(horizontal).  Not the sideways position: nothing steers the base back onto
+its path, so that position wanders as a random walk, and a ten-micrometre
+change of a bracket moved its peak to peak from 156 to 422 um on mecanum; the
+sideways speed, which the contact's lateral travel would shake, held within a
+quarter.
 """
 
 from __future__ import annotations
@@ -33,14 +38,14 @@ from ..kinematics.base import wheel_speeds_from_body_twist
 HULL_MM = 0.005
 DENSITY = 2700.0  # kg/m^3: solid aluminium rollers
 SETTLE_S = 3.0
-REVOLUTIONS = 2
+REVOLUTIONS = 4
 
 
 @dataclass(frozen=True)
 class TypeVibration:
     type: str
     vertical_um: float  # chassis height, peak to peak
-    horizontal_um: float  # chassis centre's sideways wobble, peak to peak
+    horizontal_mm_s: float  # chassis centre's speed across its path, rms
     speed_rpm: float
     wheels: int
 
@@ -159,14 +164,17 @@ def vibration(wheel: WheelSurfaces, apr: BaseDescription, speed_rpm: float) -> T
         mujoco.mj_step(model, data)
         angle.append(abs(float(data.qpos[q] - a0)))
         z.append(float(data.qpos[2]))
-        side.append(float(data.qpos[across]))
-    vertical, horizontal = (_vibration(np.array(angle), np.array(v) * 1e6) for v in (z, side))
-    return TypeVibration(wheel.type, vertical, horizontal, speed_rpm, len(names))
+        side.append(float(data.qvel[across]))
+    angle = np.array(angle)
+    vertical = _vibration(angle, np.array(z) * 1e6)
+    horizontal = _vibration(angle, np.array(side) * 1e3)
+    return TypeVibration(wheel.type, float(vertical.max() - vertical.min()), float(horizontal.std()), speed_rpm,
+                         len(names))
 
 
-def _vibration(angle: np.ndarray, value: np.ndarray, slowest: int = 3) -> float:
-    """Peak to peak of a signal over the leading wheel's angle, its orders below `slowest`
-    per revolution removed (the path's slow curving and settling, not vibration)."""
+def _vibration(angle: np.ndarray, value: np.ndarray, slowest: int = 3) -> np.ndarray:
+    """A signal over the leading wheel's angle, resampled evenly and its orders below
+    `slowest` per revolution removed (the path's slow curving and settling, not vibration)."""
     n = REVOLUTIONS * 4096
     grid = np.linspace(0.0, REVOLUTIONS * 2 * math.pi, n, endpoint=False)
     v = np.interp(grid, angle, value)
@@ -174,5 +182,4 @@ def _vibration(angle: np.ndarray, value: np.ndarray, slowest: int = 3) -> float:
     v = v - np.polyval(np.polyfit(t, v, 1), t)  # the trend, then the slow orders
     spectrum = np.fft.rfft(v)
     spectrum[: slowest * REVOLUTIONS] = 0
-    v = np.fft.irfft(spectrum, n)
-    return float(v.max() - v.min())
+    return np.fft.irfft(spectrum, n)

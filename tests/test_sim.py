@@ -358,13 +358,12 @@ def test_the_simulated_ripple_is_the_contact_trace_s(default_build):
     limit = geometric + 2 * default_build.spec.sim.hull_tolerance * 1000 + measured.static_drop_um
     assert check.passed and 0.5 * geometric <= check.value <= limit
     # the check's limit adds the contact springs' give to the trace's velocity jump: dv tau / e,
-    # tau the floor's and a roller's solref time constants mixed by their solmix (MuJoCo's rule)
+    # tau the time constant MuJoCo's solver gives the contacts, read from a contact of a step
     model = simulator(default_build, drive="speed").model()
-    g = [i for i in range(model.ngeom) if model.body(model.geom_bodyid[i]).name.endswith("roller_00")
-         and model.geom_contype[i]][0]
-    f = model.geom("floor").id
-    w = model.geom_solmix[g] / (model.geom_solmix[g] + model.geom_solmix[f])
-    tau = w * model.geom_solref[g][0] + (1 - w) * model.geom_solref[f][0]
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("rest").id)
+    mujoco.mj_step(model, data)
+    tau = data.contact[0].solref[0]
     give = rep.check("velocity_jump").value * 1e-3 * tau / math.e * 1e6
     assert check.limit == f"<= {limit + give:.4g}"
     assert 0 < measured.static_drop_um < 200  # um: a soft contact, not a body sunk into the floor
@@ -406,3 +405,26 @@ def test_the_lighter_collision_models_compile_and_the_spheres_are_inscribed(defa
             z, radius = z * 1000, radius * 1000
             assert radius <= np.min(np.hypot(xs - z, rs)) + 1e-6
             assert radius <= roller.length / 2 - abs(z) + 1e-9
+
+
+def test_a_user_s_floor_gets_the_rollers_contact_parameters(default_build):
+    """The shipped base on a floor of MuJoCo's defaults (solref 0.02, solimp 0.9 0.95):
+    every roller contact takes the rollers' own solref and solimp (their priority), as the
+    shipped scene's do, instead of a mix that would depend on the user's floor."""
+    from omniwheel.sim.files import simulator
+    from omniwheel.sim.mjcf import base_mjcf
+
+    sim = simulator(default_build, drive="speed")
+    ours = sim.model()
+    roller = next(i for i in range(ours.ngeom) if ours.geom_contype[i]
+                  and ours.body(ours.geom_bodyid[i]).name.endswith("roller_00"))
+    xml = ('<mujoco><include file="base.xml"/><worldbody><geom name="floor" type="plane" size="5 5 0.1"/>'
+           '</worldbody></mujoco>')
+    model = mujoco.MjModel.from_xml_string(xml, {**sim.meshes, "base.xml": base_mjcf(sim.description).encode()})
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("rest").id)
+    for _ in range(200):
+        mujoco.mj_step(model, data)
+    assert data.ncon >= 3
+    for c in data.contact[:data.ncon]:
+        assert np.allclose(c.solref, ours.geom_solref[roller]) and np.allclose(c.solimp, ours.geom_solimp[roller])

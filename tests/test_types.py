@@ -175,6 +175,13 @@ def test_compare_writes_the_table_and_refuses_an_unknown_type(tmp_path):
     assert mecanum["roll_moment_N_m"] == pytest.approx(35 / 3 * 9.81 * mecanum["largest_lateral_offset_mm"] / 1000,
                                                        rel=1e-3)
     assert "| single-row | 12 |" in (out / "compare.md").read_text()
+    # the built type carries its parts and mass: at least each roller with its cover, two bearings and two
+    # spacers, a bracket each and two hub plates; heavier than its twelve barrels' solid cylinders of the
+    # end faces' radius (a lower bound of the metal alone), lighter than the wheel's own disc of aluminium
+    assert single["parts"] >= 12 * 6 + 12 + 2 and mecanum["parts"] is None
+    R, d, h = 149.2, 149.2 - 20.0, 25.0
+    end = math.sqrt(R * R - h * h) - d  # the barrel's radius at its end face
+    assert 12 * math.pi * (end**2 - 2.5**2) * 50.0 * 2.7e-6 < single["mass_kg"] < math.pi * 150**2 * 46 * 2.7e-6
 
 
 def test_the_types_ride_a_base_in_mujoco_and_the_single_row_shakes_most(default_build):
