@@ -292,7 +292,7 @@ def summary(result, out_dir: Path) -> str:
         "metal end edges, chord on the metal envelope (the paper's 2.5 mm)",
         f"running gap {lay.running_gap_mm:.3f} mm ({math.degrees(lay.running_gap_rad):.4f} deg)  "
         "where the covered surfaces leave the running circle, fillets included",
-        f"wheel mass  {result.assembly.mass_properties().mass_kg:.3f} kg (the paper's wheel: 2.6 kg)",
+        f"wheel mass  {result.assembly.mass_properties().mass_kg:.3f} kg (the paper's APR wheel: 2.6 kg)",
         _clearance_line(result),
         f"written to  {out_dir}",
     ]

@@ -42,7 +42,7 @@ Made by omniwheel from the same spec as the CAD files. SI units throughout.
 
 Robot frame (REP 103): x forward, y left, z up, origin on the floor under the
 robot's centre. Each wheel's frame is the CAD's wheel frame with z (its axis)
-pointing radially outward and x up; roller 0 is the big roller on top. Roller
+pointing radially outward and x up; roller 0 is the {result.layout.ring.module.title} on top. Roller
 frames have z along the roller's axis.
 
 | wheel | angle | centre |
