@@ -124,4 +124,4 @@ def compare_md(results: list[TypeResult], spec: Spec) -> str:
             "omniwheel.sim.types_base). "
             "Parts (bought ones included) and mass are those of the built wheels (`omniwheel build --set "
             "wheel.type=...`); the double-row and mecanum types are not yet built.\n\n"
-            + "\n".join(rows) + "\n\n![traces](traces.png)\n")
+            + "\n".join(rows) + "\n\n![wheels](wheels.png)\n\n![traces](traces.png)\n")

@@ -299,18 +299,20 @@ def compare(spec: Spec, types: tuple[str, ...] | None = None, progress: Progress
 
 def write_compare(results: list, spec: Spec, out_dir: str | Path | OutputFolder,
                   progress: Progress | None = None) -> Path:
-    """Write DIR/compare (compare.md, compare.json, traces.png), leaving every other file as it is."""
+    """Write DIR/compare (compare.md, compare.json, traces.png, wheels.png), leaving every other file as it is."""
     import json
 
     from .checks.compare import compare_md
     from .export.outputs import write_files
     from .export.plots import wheel_types_png
+    from .export.type_pictures import wheel_types_picture
 
     files = [("compare/compare.json", lambda: json.dumps({"diameter_mm": spec.wheel.diameter,
                                                          "width_mm": spec.wheel.width,
                                                          "types": [r.to_dict() for r in results]}, indent=1) + "\n"),
              ("compare/compare.md", lambda: compare_md(results, spec)),
-             ("compare/traces.png", lambda: wheel_types_png({r.type: (r.wheel, r.trace) for r in results}))]
+             ("compare/traces.png", lambda: wheel_types_png({r.type: (r.wheel, r.trace) for r in results})),
+             ("compare/wheels.png", lambda: wheel_types_picture({r.type: r.wheel for r in results}))]
     folder = _into(out_dir, compare_scope, lambda folder: write_files(files, folder, _progress(progress)))
     return folder / COMPARE_FOLDER.rstrip("/")
 

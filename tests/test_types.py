@@ -165,7 +165,7 @@ def test_compare_writes_the_table_and_refuses_an_unknown_type(tmp_path):
                           "--set", "checks.trace_step_deg=0.05", "--set", "rollers.edge_fillet=0", "--no-mujoco"], capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     out = tmp_path / "o" / "compare"
-    assert sorted(p.name for p in out.iterdir()) == ["compare.json", "compare.md", "traces.png"]
+    assert sorted(p.name for p in out.iterdir()) == ["compare.json", "compare.md", "traces.png", "wheels.png"]
     doc = json.loads((out / "compare.json").read_text())
     single, mecanum = doc["types"]
     D = 2 * math.asin(single["largest_gap_mm"] / 300.0)

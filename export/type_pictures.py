@@ -1,0 +1,84 @@
+"""Each wheel type of the paper's Fig. 1 drawn as its rollers stand (`omniwheel
+compare`'s wheels.png): the running surfaces exactly as traced, revolved at a
+picture's tolerance, with the rollers' carriers drawn as plain discs (one per
+row for the omni types, two side plates for mecanum), which only locate them."""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+import trimesh
+
+from ..wheel.types import WheelSurfaces
+from .collision import revolved_hull
+from .plots import _png
+from .render import pyplot, render_png
+
+PICTURE_MM = 0.2  # chords of the picture's rollers
+COVER = (0.85, 0.45, 0.2)
+CARRIER = (0.6, 0.63, 0.7)
+
+
+def _frame(centre: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    """Roller-local (x radial, z along the axis) to the wheel frame."""
+    radial = centre.copy()
+    radial[2] = 0.0
+    x = radial - (radial @ axis) * axis
+    x /= np.linalg.norm(x)
+    T = np.eye(4)
+    T[:3, :3] = np.column_stack([x, np.cross(axis, x), axis])
+    T[:3, 3] = centre
+    return T
+
+
+def _roller(profile: np.ndarray) -> trimesh.Trimesh:
+    step = max(1, len(profile) // 200)
+    p = profile[::step] if (len(profile) - 1) % step == 0 else np.vstack([profile[::step], profile[-1:]])
+    s, r = p[:, 0], p[:, 1]
+    outline = np.vstack([np.column_stack([s, r]), [(s[-1], 0.0), (s[0], 0.0)]])
+    return revolved_hull(outline, float(r.max()), PICTURE_MM)
+
+
+def _carriers(wheel: WheelSurfaces) -> list[trimesh.Trimesh]:
+    centres = np.array([r.centre for r in wheel.rollers])
+    inner = float(np.min(np.linalg.norm(centres[:, :2], axis=1))) - float(max(r.profile[:, 1].max()
+                                                                                for r in wheel.rollers))
+    if wheel.type == "mecanum":  # side plates beyond the rollers' ends
+        zs, t, radius = (-(wheel.width_mm / 2 + 3), wheel.width_mm / 2 + 3), 4.0, wheel.running_radius_mm * 0.9
+    else:  # a disc in each row's plane, inside the rollers
+        zs, t, radius = tuple(sorted({round(float(z), 6) for z in centres[:, 2]})), 8.0, inner - 2.0
+    return [trimesh.creation.cylinder(radius=radius, height=t, sections=96).apply_translation((0, 0, z)) for z in zs]
+
+
+def type_wheel_png(wheel: WheelSurfaces, title: str) -> bytes:
+    cache: dict[bytes, trimesh.Trimesh] = {}
+    items = []
+    for r in wheel.rollers:
+        key = r.profile.tobytes()
+        if key not in cache:
+            cache[key] = _roller(r.profile)
+        items.append((cache[key].copy().apply_transform(_frame(np.asarray(r.centre, float),
+                                                               np.asarray(r.axis, float))), COVER))
+    items += [(c, CARRIER) for c in _carriers(wheel)]
+    return render_png(items, title=title, elev=25, azim=-60, size_px=(640, 540), zoom=1.45)
+
+
+def wheel_types_picture(wheels: dict[str, WheelSurfaces]) -> bytes:
+    """The types side by side, each as its rollers stand round its carriers."""
+    plt = pyplot()
+    n = len(wheels)
+    cols = min(n, 2)
+    rows = -(-n // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 4.4 * rows + 0.4), squeeze=False)
+    for ax in axes.flat[n:]:
+        ax.set_axis_off()
+    for ax, (name, w) in zip(axes.flat, wheels.items()):
+        title = f"{name}: {len(w.rollers)} rollers"
+        ax.imshow(plt.imread(io.BytesIO(type_wheel_png(w, ""))))
+        ax.set_title(title, fontsize=11)
+        ax.set_axis_off()
+    fig.suptitle(f"the wheel types at {2 * next(iter(wheels.values())).running_radius_mm:g} mm: rollers as traced, "
+                 "carriers drawn as plain discs", fontsize=11)
+    fig.tight_layout()
+    return _png(fig)
