@@ -117,10 +117,18 @@ def tolerance_png(result: "BuildResult") -> bytes:
 
 def wheel_types_png(traces: dict) -> bytes:
     """The paper's Fig. 1 in numbers: each type's contact trace drawn on the floor
-    (lateral offset against the distance rolled) and its wheel-centre height."""
-    fig, axes = pyplot().subplots(len(traces), 2, figsize=(12, 2.3 * len(traces)), squeeze=False,
-                                  gridspec_kw={"width_ratios": [3, 2]})
-    for (name, (wheel, tr)), (a, b) in zip(traces.items(), axes):
+    (lateral offset against the distance rolled), its wheel-centre height and that
+    height's spectrum."""
+    fig, axes = pyplot().subplots(len(traces), 3, figsize=(15, 2.3 * len(traces)), squeeze=False,
+                                  gridspec_kw={"width_ratios": [3, 2, 2]})
+    for (name, (wheel, tr)), (a, b, c) in zip(traces.items(), axes):
+        order, amp = tr.spectrum()
+        top = min(len(order), 4 * max(tr.transitions_per_rev, 1) + 1)
+        c.bar(order[1:top], amp[1:top] * 1000, width=0.8)
+        c.set_yscale("symlog", linthresh=0.01)
+        c.set_ylim(0, max(2 * float(amp[1:top].max(initial=0)) * 1000, 1.0))  # a flat trace's rounding noise unseen
+        c.set_ylabel("amplitude [um]")
+        c.grid(lw=0.3)
         rolled = tr.psi_rad * wheel.running_radius_mm  # the floor under the wheel, one revolution
         a.plot(rolled, tr.lateral_mm, lw=0.8)
         a.axhline(0, color="0.6", lw=0.5)
@@ -137,5 +145,7 @@ def wheel_types_png(traces: dict) -> bytes:
     axes[0][0].set_title("contact trace on the floor over one revolution")
     axes[-1][0].set_xlabel("distance rolled [mm]")
     axes[-1][1].set_xlabel("wheel angle [deg]")
+    axes[0][2].set_title("height spectrum")
+    axes[-1][2].set_xlabel("order [per revolution]")
     fig.tight_layout()
     return _png(fig)
