@@ -39,7 +39,7 @@ class CheckReport:
     sharp: ContactTrace  # the same wheel with sharp roller edges, for reference
     mesh_height_mm: np.ndarray  # h(psi) on the exported cover meshes, same grid as trace
     vibration: Vibration
-    tolerance: ToleranceResult
+    tolerance: ToleranceResult | None  # None until a caller that runs the samples elsewhere adds them
 
     @property
     def passed(self) -> bool:
@@ -128,17 +128,25 @@ class ContactAnalysis:
     trace: ContactTrace
     sharp: ContactTrace
     vibration: Vibration
-    tolerance: ToleranceResult
+    tolerance: ToleranceResult | None  # None until a caller that runs the samples elsewhere adds them
 
 
-def analyse_contact(layout: Layout) -> ContactAnalysis:
-    c, t = layout.spec.checks, layout.spec.tolerances
+def analyse_contact(layout: Layout, map_chunks=None) -> ContactAnalysis:
+    """`map_chunks` runs the tolerance samples' chunks elsewhere (`tolerance_ripple`);
+    False leaves them out (tolerance None), for a caller that runs them itself."""
+    c = layout.spec.checks
     model = SupportModel.from_layout(layout)
     trace = contact_trace(model, c.trace_step_deg)
     sharp = contact_trace(SupportModel.from_layout(layout, fillet=0.0), c.trace_step_deg)
     vib = vibration(model, trace, c.wheel_speed_rpm)
-    tol = tolerance_ripple(model, trace, t.roller_diameter, t.axis_position, t.cover_thickness, t.samples, t.seed)
+    tol = None if map_chunks is False else layout_tolerance(layout, model, trace, map_chunks or map)
     return ContactAnalysis(trace=trace, sharp=sharp, vibration=vib, tolerance=tol)
+
+
+def layout_tolerance(layout: Layout, model: SupportModel, trace: ContactTrace, map_chunks=map) -> ToleranceResult:
+    t = layout.spec.tolerances
+    return tolerance_ripple(model, trace, t.roller_diameter, t.axis_position, t.cover_thickness, t.samples, t.seed,
+                            map_chunks)
 
 
 def run_checks(layout: Layout, assembly: Assembly, interference: InterferenceReport,

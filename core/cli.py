@@ -26,6 +26,12 @@ def _command(sub, name: str, help: str, out: str | None = None, out_help: str = 
     return p
 
 
+def _scheduler_arg(p) -> None:
+    p.add_argument("--scheduler", metavar="ADDRESS", help="run the tolerance Monte Carlo's seeded chunks on Dask: "
+                   "local (a cluster on this machine's cores), local:N, or a scheduler's address such as "
+                   "tcp://10.0.0.5:8786; the samples, and so the percentiles, are the same as in one process")
+
+
 def _spec_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--spec", metavar="FILE", help="TOML spec file (default: the APR wheel)")
     p.add_argument("--set", metavar="KEY=VALUE", action="append", default=[], dest="overrides",
@@ -50,9 +56,10 @@ def parser() -> argparse.ArgumentParser:
 
     sub.add_parser("spec", help="print the spec as TOML (loads back to the same spec)")
     _spec_args(sub.choices["spec"])
-    _command(sub, "build", "build the wheel, check it and write every file to DIR", out="out",
-             out_help="; it must be new, empty, or one omniwheel wrote, and only omniwheel's own files "
-                      "in it are replaced, once the build has succeeded")
+    p = _command(sub, "build", "build the wheel, check it and write every file to DIR", out="out",
+                 out_help="; it must be new, empty, or one omniwheel wrote, and only omniwheel's own files "
+                          "in it are replaced, once the build has succeeded")
+    _scheduler_arg(p)
     p = _command(sub, "bench", "time every stage, check and export at three mesh tolerances; print the "
                  "table and the speed budgets")
     p.add_argument("--repeat", type=int, default=3, metavar="N", help="best of N runs for the fast stages")
@@ -64,6 +71,7 @@ def parser() -> argparse.ArgumentParser:
                  "all pass, 1 when one fails, 2 for bad input", out="report")
     p.add_argument("--speed", metavar="SPEED", help="wheel speed for the vibration figures, e.g. 45rpm or "
                    "0.7m/s (default: checks.wheel_speed_rpm)")
+    _scheduler_arg(p)
     p = _command(sub, "simulate", "run the paper's experiments in MuJoCo (8 straight runs of 1000 mm, a "
                  "rotation, 8 curved runs) through its encoders and PI loops, measure what each collision "
                  "model (sim.collision) costs, and write DIR/simulation (validation.json, README.md, pictures); "
@@ -169,6 +177,11 @@ def _run(args: argparse.Namespace, state: _State) -> int:
         print(format_tables(rows, budgets))
         return EXIT_OK
 
+    scheduler = getattr(args, "scheduler", None)
+    if scheduler is not None:
+        from .distributed import check_address
+
+        check_address(scheduler)
     if args.command == "check" and args.speed is not None:
         spec = spec.replace(checks__wheel_speed_rpm=_parse_speed(args.speed, spec))
     if args.command == "compare":
@@ -213,10 +226,10 @@ def _run(args: argparse.Namespace, state: _State) -> int:
                 print(f"simulator descriptions in {written}")
             return EXIT_OK
         if args.command == "check":
-            result = pipeline.build(spec, progress=say, strict=False)
+            result = pipeline.build(spec, progress=say, strict=False, scheduler=scheduler)
             written = pipeline.write_report(result, folder, progress=say)
         else:
-            result = pipeline.build(spec, progress=say)
+            result = pipeline.build(spec, progress=say, scheduler=scheduler)
             written = pipeline.write(result, folder, progress=say)
     interrupts.checkpoint()
     if not args.quiet:

@@ -59,7 +59,8 @@ class BuildResult:
         return self.assembly.part(name)
 
 
-def build(spec: Spec, progress: Progress | None = None, strict: bool = True, simulated: bool = True) -> BuildResult:
+def build(spec: Spec, progress: Progress | None = None, strict: bool = True, simulated: bool = True,
+          scheduler: str | None = None) -> BuildResult:
     """Build and check the whole wheel; a `DesignError` names what cannot be built.
 
     With simulated=True the chassis ripple is also measured in MuJoCo on the
@@ -69,12 +70,15 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True, sim
     With strict=False (what `omniwheel check` runs) a design that cannot be
     built is reported rather than raised: interference between any parts is a
     failing check, and rollers that interpenetrate each other, or brackets that
-    cannot be designed, leave a wheel of rollers alone whose report says why."""
+    cannot be designed, leave a wheel of rollers alone whose report says why.
+
+    With a Dask `scheduler` (`omniwheel.distributed`: local, local:N or an address)
+    the tolerance Monte Carlo's chunks run on its workers, with the same samples."""
     say = _progress(progress)
     say("layout")
     layout = compute_layout(spec)
     # the contact trace, vibration and tolerance analysis need the layout alone
-    contact = beside(analyse_contact, layout)
+    contact = beside(analyse_contact, layout, False if scheduler else None)
     workers = [contact]
     proof = None
     try:
@@ -123,7 +127,10 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True, sim
             sequence = proof.result()
             say(f"assembly sequence: {len(sequence.steps)} moves swept")
             report_extra = extra + [sequence_check(sequence)]
-        report = run_checks(layout, assembly, interference, contact.result(), progress=say, unbuilt=unbuilt,
+        analysis = contact.result()
+        if scheduler:
+            analysis = _distributed_tolerance(layout, analysis, scheduler, say)
+        report = run_checks(layout, assembly, interference, analysis, progress=say, unbuilt=unbuilt,
                             exact=exact, extra=report_extra)
     except BaseException:
         for w in workers:
@@ -136,6 +143,19 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True, sim
         say(f"chassis ripple in MuJoCo at {spec.checks.wheel_speed_rpm:g} rpm")
         result = _with_simulated_ripple(result)
     return result
+
+
+def _distributed_tolerance(layout, analysis, scheduler: str, say: Progress):
+    from dataclasses import replace
+
+    from .checks.contact import SupportModel
+    from .checks.report import layout_tolerance
+    from .checks.tolerance import CHUNK
+    from .distributed import dask_map
+
+    with dask_map(scheduler, say, what=f"tolerance chunks of {CHUNK} samples") as mapper:
+        tol = layout_tolerance(layout, SupportModel.from_layout(layout), analysis.trace, mapper)
+    return replace(analysis, tolerance=tol)
 
 
 def _with_simulated_ripple(result: BuildResult) -> BuildResult:

@@ -104,7 +104,8 @@ def test_an_own_output_folder_is_kept_on_failure_and_replaced_on_success(tmp_pat
     out = tmp_path / "o"
     assert main(["build", "--quiet", "--out", str(out), "--set", "mesh.tolerance=0.05"]) == 0
     before = {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
-    assert main(["build", "--quiet", "--out", str(out), "--set", "bracket.thickness=1"]) == 2  # a design error
+    assert main(["build", "--quiet", "--out", str(out), "--set", "bracket.thickness=1",
+                 "--set", "mesh.tolerance=0.05"]) == 2  # a design error
     assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
     assert main(["build", "--quiet", "--out", str(out), "--set", "mesh.tolerance=0.04"]) == 0
     assert (out / "parts" / "roller_big.stl").read_bytes() != before[out / "parts" / "roller_big.stl"]

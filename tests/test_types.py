@@ -162,7 +162,8 @@ def test_compare_writes_the_table_and_refuses_an_unknown_type(tmp_path):
     assert bad.returncode == 2 and "--types" in bad.stderr and "tricycle" in bad.stderr
     assert not (tmp_path / "x").exists()
     run = subprocess.run([exe, "compare", "--types", "single-row,mecanum", "--out", str(tmp_path / "o"),
-                          "--set", "checks.trace_step_deg=0.05", "--set", "rollers.edge_fillet=0", "--no-mujoco"], capture_output=True, text=True)
+                          "--set", "checks.trace_step_deg=0.05", "--set", "rollers.edge_fillet=0", "--set", "mesh.tolerance=0.02",
+                          "--set", "tolerances.samples=200", "--no-mujoco"], capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     out = tmp_path / "o" / "compare"
     assert sorted(p.name for p in out.iterdir()) == ["compare.json", "compare.md", "traces.png", "wheels.png"]

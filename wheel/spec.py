@@ -204,7 +204,8 @@ class TolerancesSpec:
     roller_diameter: float = param(0.02, "turned diameter of a roller, +/- (3 sigma)", bound=NON_NEGATIVE)
     axis_position: float = param(0.02, "radial position of a roller's axis, +/- (3 sigma)", bound=NON_NEGATIVE)
     cover_thickness: float = param(0.05, "cover thickness, +/- (3 sigma)", bound=NON_NEGATIVE)
-    samples: int = param(10000, "Monte Carlo samples", unit="", bound=Bound(lo=10, hi=1_000_000))
+    samples: int = param(10000, "Monte Carlo samples (drawn in seeded chunks of 10000: past a million or so, "
+                         "--scheduler spreads them over Dask workers)", unit="", bound=Bound(lo=10, hi=20_000_000))
     seed: int = param(1, "random seed: the same seed gives the same samples", unit="", bound=Bound(lo=0, hi=2**32 - 1))
 
 

@@ -1,0 +1,81 @@
+"""Work spread over Dask workers: a local cluster on this machine's cores, or an
+existing scheduler (`dask-scheduler` and `dask-worker` on other machines, or any
+deployment Dask supports).  Dask is optional (`pip install 'omniwheel[dask]'`).
+
+Work is handed out as independent tasks whose results do not depend on which
+worker ran them or in what order (the tolerance Monte Carlo's seeded chunks);
+a task whose worker dies is run again elsewhere (retries), so a lost worker
+costs only its task.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+from typing import Callable, Iterator
+
+from .errors import SpecError
+
+RETRIES = 2
+LOCAL = "local"  # --scheduler local[:N]: a LocalCluster of N single-threaded worker processes
+
+
+def check_address(address: str) -> None:
+    """Refuse an address no scheduler can have, before any work."""
+    if address == LOCAL or address.startswith(LOCAL + ":"):
+        _workers(address)
+        return
+    host, sep, port = address.partition("://")[2].rpartition(":") if "://" in address else address.rpartition(":")
+    if not sep or not host or not port.isdigit() or len(address) > 200:
+        raise SpecError("--scheduler", address, "must be local, local:N, or a Dask scheduler's address such as "
+                        "tcp://10.0.0.5:8786")
+
+
+def _workers(address: str) -> int:
+    count = address.partition(":")[2]
+    if not count:
+        return os.cpu_count() or 1
+    if not count.isdigit() or not 1 <= int(count) <= 256:
+        raise SpecError("--scheduler", address, "must be local, local:N with 1 <= N <= 256, or a Dask "
+                        "scheduler's address such as tcp://10.0.0.5:8786")
+    return int(count)
+
+
+@contextlib.contextmanager
+def dask_map(address: str, progress: Callable[[str], None] | None = None,
+             what: str = "tasks") -> Iterator[Callable]:
+    """A map(fn, items) -> list that runs on Dask, reporting each finished task."""
+    try:
+        from dask.distributed import Client, LocalCluster, as_completed
+    except ImportError:
+        raise SpecError("--scheduler", address, "needs Dask: pip install 'omniwheel[dask]'") from None
+    say = progress or (lambda _m: None)
+    cluster = None
+    try:
+        if address == LOCAL or address.startswith(LOCAL + ":"):
+            cluster = LocalCluster(n_workers=_workers(address), threads_per_worker=1, processes=True,
+                                   dashboard_address=None)
+            client = Client(cluster)
+        else:
+            client = Client(address, timeout="10s")
+    except SpecError:
+        raise
+    except (OSError, TimeoutError, ValueError) as exc:
+        if cluster is not None:
+            cluster.close()
+        raise SpecError("--scheduler", address, f"cannot be reached ({exc})") from None
+    workers = len(client.scheduler_info().get("workers", {}))
+    say(f"Dask: {workers} workers at {client.scheduler.address}")
+
+    def mapper(fn: Callable, items) -> list:
+        futures = client.map(fn, list(items), retries=RETRIES, pure=False)
+        for done, _ in enumerate(as_completed(futures), 1):
+            say(f"{what}: {done}/{len(futures)} done")
+        return client.gather(futures)
+
+    try:
+        yield mapper
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
