@@ -31,6 +31,7 @@ class TypeResult:
     trace: Trace3D
     load_n: float
     mujoco: object | None = None  # omniwheel.sim.types_base.TypeVibration, the chassis on this type in MuJoCo
+    scene: tuple | None = None  # (MJCF text, mesh files by name) of the base MuJoCo ran, for compare/mujoco
     parts: int | None = None  # for the types the pipeline builds: every part, bought ones included
     mass_kg: float | None = None  # the built wheel's modelled mass
 

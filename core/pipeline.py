@@ -307,19 +307,22 @@ def compare(spec: Spec, types: tuple[str, ...] | None = None, progress: Progress
     if not mujoco:
         return results
     from .sim.files import simulator
-    from .sim.types_base import vibration
+    from .sim.types_base import type_base, vibration
 
     base = simulator(builds["alternating"]).description  # the APR's hubs, drive and mass under every type
     shaken = []
     for r in results:
         say(f"the {r.type} wheels on a base in MuJoCo")
-        shaken.append(replace(r, mujoco=vibration(r.wheel, base, spec.checks.wheel_speed_rpm)))
+        scene = type_base(r.wheel, base)
+        shaken.append(replace(r, scene=scene[:2],
+                              mujoco=vibration(r.wheel, base, spec.checks.wheel_speed_rpm, scene)))
     return shaken
 
 
 def write_compare(results: list, spec: Spec, out_dir: str | Path | OutputFolder,
                   progress: Progress | None = None) -> Path:
-    """Write DIR/compare (compare.md, compare.json, traces.png, wheels.png), leaving every other file as it is."""
+    """Write DIR/compare (compare.md, compare.json, traces.png, wheels.png, and mujoco/<type>/ with
+    the scene each type's base ran in), leaving every other file as it is."""
     import json
 
     from .checks.compare import compare_md
@@ -333,6 +336,11 @@ def write_compare(results: list, spec: Spec, out_dir: str | Path | OutputFolder,
              ("compare/compare.md", lambda: compare_md(results, spec)),
              ("compare/traces.png", lambda: wheel_types_png({r.type: (r.wheel, r.trace) for r in results})),
              ("compare/wheels.png", lambda: wheel_types_picture({r.type: r.wheel for r in results}))]
+    for r in results:  # the bases MuJoCo ran, to open in its viewer or drive from one's own code
+        if r.scene is not None:
+            xml, meshes = r.scene
+            files.append((f"compare/mujoco/{r.type}/scene.xml", lambda xml=xml: xml))
+            files += [(f"compare/mujoco/{r.type}/{name}", lambda m=m: m) for name, m in meshes.items()]
     folder = _into(out_dir, compare_scope, lambda folder: write_files(files, folder, _progress(progress)))
     return folder / COMPARE_FOLDER.rstrip("/")
 

@@ -142,10 +142,11 @@ def type_base(wheel: WheelSurfaces, apr: BaseDescription, mirror: tuple[bool, ..
     return "\n".join(lines), assets, [p[0] for p in placed]
 
 
-def vibration(wheel: WheelSurfaces, apr: BaseDescription, speed_rpm: float) -> TypeVibration:
+def vibration(wheel: WheelSurfaces, apr: BaseDescription, speed_rpm: float, scene=None) -> TypeVibration:
+    """`scene` is type_base's answer when the caller has it already."""
     import mujoco
 
-    xml, assets, names = type_base(wheel, apr)
+    xml, assets, names = scene or type_base(wheel, apr)
     model = mujoco.MjModel.from_xml_string(xml, assets=assets)
     data = mujoco.MjData(model)
     w = speed_rpm * 2 * math.pi / 60

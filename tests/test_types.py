@@ -2,6 +2,7 @@
 trace, against closed forms and against the two-dimensional trace."""
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -247,3 +248,44 @@ def test_a_single_row_builds_checks_and_exports(size, tmp_path):
         for name in ("step/roller_a.step", "parts/pin_b.stl", "laser/OW-201_bracket_6082-T6_8mm_x12.dxf",
                      "sim/meshes/roller_b_hull.stl", "sim/base.xml", "drawings/OW-303_pin_b.pdf"):
             assert (out / name).stat().st_size > 0, name
+
+
+def test_compare_writes_each_type_s_mujoco_scene_and_mecanum_rollers_lean_45_degrees(default_build, tmp_path):
+    """compare/mujoco/<type>/scene.xml opens from its folder in MuJoCo: the mecanum base
+    has four wheels, every roller's hinge at 45 deg to its wheel's axis, the hands opposed
+    across each axle; the omni base's roller hinges are square to the wheel axes."""
+    import mujoco
+
+    from omniwheel.checks.compare import compare_types
+    from omniwheel.pipeline import write_compare
+    from omniwheel.sim.files import simulator
+    from omniwheel.sim.types_base import type_base
+
+    spec = default_build.spec.replace(checks__trace_step_deg=0.05)
+    base = simulator(default_build).description
+    results = [replace(r, scene=type_base(r.wheel, base)[:2]) for r in compare_types(spec, ("double-row", "mecanum"))]
+    out = write_compare(results, spec, tmp_path / "o")
+    for kind, wheels in (("double-row", 3), ("mecanum", 4)):
+        model = mujoco.MjModel.from_xml_path(str(out / "mujoco" / kind / "scene.xml"))
+        data = mujoco.MjData(model)
+        mujoco.mj_forward(model, data)
+        names = [model.body(i).name for i in range(model.nbody)]
+        chassis = model.body("base_link").id
+        hubs = [n for i, n in enumerate(names) if model.body_parentid[i] == chassis]
+        assert len(hubs) == wheels
+        lean, hand = {}, {}
+        for hub in hubs:
+            h = model.body(hub).id
+            wheel_axis = data.xmat[h].reshape(3, 3)[:, 2]
+            for i, n in enumerate(names):
+                if model.body_parentid[i] == h:
+                    axis = data.xmat[i].reshape(3, 3) @ model.jnt_axis[model.body(i).jntadr[0]]
+                    tangent = np.cross(wheel_axis, data.xpos[i] - data.xpos[h])
+                    lean.setdefault(hub, []).append(math.degrees(math.acos(abs(float(axis @ wheel_axis)))))
+                    hand.setdefault(hub, set()).add(int(np.sign(round(float((axis @ wheel_axis) * (axis @ tangent)), 9))))
+        angles = np.concatenate(list(lean.values()))
+        assert angles == pytest.approx(45.0 if kind == "mecanum" else 90.0, abs=1e-6)
+        assert len(angles) == wheels * (16 if kind == "double-row" else 19)
+        if kind == "mecanum":  # one hand per wheel, opposed across each axle and along each side
+            assert all(len(v) == 1 for v in hand.values())
+            assert hand["wheel_fl"] == hand["wheel_rr"] != hand["wheel_fr"] == hand["wheel_rl"]

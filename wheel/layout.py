@@ -4,11 +4,12 @@ Generators, checks and exporters read the layout; none of them recomputes a
 span, an axis or a gap.
 
 Wheel frame (all outputs use it): origin at the wheel centre, +z along the
-wheel's axis, the mid-plane z = 0.  Roller 0 is a big roller centred on +x;
-indices run counter-clockwise about +z, even indices the ring's module kind (big),
-odd indices its insert kind (small), roller i centred at angle i * 360deg / n.  A roller's axis direction is the
+wheel's axis, the mid-plane z = 0.  Roller 0 is the ring's module kind (a big
+roller) centred on +x; indices run counter-clockwise about +z, even indices the
+module kind, odd ones the insert kind (`omniwheel.wheel.ring`), roller i of n
+centred at angle i * 360deg / n.  A roller's axis direction is the
 counter-clockwise tangent at its centre.  Junction j lies between rollers j and
-j + 1 (mod 2 * pairs); its frame has its origin where the two roller axes meet,
+j + 1 (mod n); its frame has its origin where the two roller axes meet,
 x radially outward, z the wheel axis, y = z x x (counter-clockwise).
 """
 
