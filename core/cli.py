@@ -86,6 +86,16 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--types", metavar="LIST", default="alternating,single-row,double-row,mecanum",
                    help="comma-separated types to compare (default: all four)")
     p.add_argument("--no-mujoco", action="store_true", help="leave out the chassis vibration in MuJoCo")
+    p = _command(sub, "sweep", "evaluate every design of a grid (or a sample of it) by the whole build on Dask "
+                 "workers, and write DIR/sweep.csv (a row per design: inputs, every check, pass or fail, the "
+                 "active constraint) and DIR/sweep.html (feasibility map, Pareto front); exit 0 when it ran",
+                 out="sweep", out_help="; only sweep.csv and sweep.html are replaced")
+    p.add_argument("--grid", metavar="KEY=START:STOP:STEP|a,b,c", action="append", default=[],
+                   help="a swept key (repeatable), e.g. --grid wheel.pairs=6,7,8 --grid rollers.big.length=60:70:2")
+    p.add_argument("--samples", type=int, metavar="N", help="evaluate N designs drawn from the grid (seeded by "
+                   "tolerances.seed) instead of all of them")
+    p.add_argument("--scheduler", metavar="ADDRESS", default="local", help="local (default: a cluster on this "
+                   "machine's cores), local:N, or a Dask scheduler's address such as tcp://10.0.0.5:8786")
     return ap
 
 
@@ -184,6 +194,12 @@ def _run(args: argparse.Namespace, state: _State) -> int:
         check_address(scheduler)
     if args.command == "check" and args.speed is not None:
         spec = spec.replace(checks__wheel_speed_rpm=_parse_speed(args.speed, spec))
+    if args.command == "sweep":
+        from .sweep import parse_grid
+
+        grid = parse_grid(args.grid)
+        if args.samples is not None and args.samples < 1:
+            raise SpecError("--samples", args.samples, "must be a whole number >= 1")
     if args.command == "compare":
         from .wheel.types import TYPES
 
@@ -192,9 +208,20 @@ def _run(args: argparse.Namespace, state: _State) -> int:
         if bad or not types:
             raise SpecError("--types", args.types, f"must be a comma-separated list of {', '.join(TYPES)}")
     scope = {"export": pipeline.sim_scope, "check": pipeline.report_scope, "simulate": pipeline.simulation_scope,
-             "compare": pipeline.compare_scope}.get(args.command, pipeline.build_scope)
+             "compare": pipeline.compare_scope, "sweep": pipeline.sweep_scope}.get(args.command, pipeline.build_scope)
     with pipeline.output_folder(args.out, scope) as folder:  # refused here, before any work
         state.folder = folder
+        if args.command == "sweep":
+            from .sweep import run_sweep
+
+            rows = run_sweep(grid, (args.spec, tuple(args.overrides)), args.scheduler, args.samples,
+                             spec.tolerances.seed, progress=say)
+            written = pipeline.write_sweep(rows, grid.keys, args.scheduler, folder, progress=say)
+            interrupts.checkpoint()
+            if not args.quiet:
+                passed = sum(bool(r.get("passed")) for r in rows)
+                print(f"{len(rows)} designs, {passed} pass; table in {written / 'sweep.csv'}")
+            return EXIT_OK
         if args.command == "compare":
             results = pipeline.compare(spec, types, progress=say, mujoco=not args.no_mujoco)
             written = pipeline.write_compare(results, spec, folder, progress=say)

@@ -23,7 +23,7 @@ from .checks.report import CheckReport, analyse_contact, run_checks
 from .checks.sequence import AssemblySequence, prove, sequence_check
 from .checks.strength import strength_checks
 from .errors import DesignError
-from .export.scopes import (COMPARE_FOLDER, SIM_FOLDER, SIMULATION_FOLDER, build_scope, compare_scope, report_scope,
+from .export.scopes import (COMPARE_FOLDER, sweep_scope, SIM_FOLDER, SIMULATION_FOLDER, build_scope, compare_scope, report_scope,
                             sim_scope, simulation_scope)
 from .interrupts import checkpoint
 from .outdir import OutputFolder, Scope
@@ -343,6 +343,17 @@ def write_compare(results: list, spec: Spec, out_dir: str | Path | OutputFolder,
             files += [(f"compare/mujoco/{r.type}/{name}", lambda m=m: m) for name, m in meshes.items()]
     folder = _into(out_dir, compare_scope, lambda folder: write_files(files, folder, _progress(progress)))
     return folder / COMPARE_FOLDER.rstrip("/")
+
+
+def write_sweep(rows: list[dict], keys: tuple[str, ...], scheduler: str, out_dir: str | Path | OutputFolder,
+                progress: Progress | None = None) -> Path:
+    """Write DIR/sweep.csv (one row per design) and DIR/sweep.html, leaving every other file as it is."""
+    from .export.outputs import write_files
+    from .export.sweep_page import sweep_html
+    from .sweep import sweep_csv
+
+    files = [("sweep.csv", lambda: sweep_csv(rows)), ("sweep.html", lambda: sweep_html(rows, keys, scheduler))]
+    return _into(out_dir, sweep_scope, lambda folder: write_files(files, folder, _progress(progress)))
 
 
 def _into(out_dir, scope: Scope, work: Callable[[OutputFolder], Path]) -> Path:

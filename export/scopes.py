@@ -35,7 +35,15 @@ def compare_scope(rel: str) -> bool:
     return rel.startswith(COMPARE_FOLDER)
 
 
+SWEEP_FILES = ("sweep.csv", "sweep.html")
+
+
+def sweep_scope(rel: str) -> bool:
+    """The files `omniwheel sweep` writes."""
+    return rel in SWEEP_FILES
+
+
 def build_scope(rel: str) -> bool:
-    """The files `omniwheel build` writes: all but the simulations' and the comparison's,
-    which `omniwheel simulate` and `omniwheel compare` alone write and replace."""
-    return not simulation_scope(rel) and not compare_scope(rel)
+    """The files `omniwheel build` writes: all but the simulations', the comparison's and
+    the sweep's, which `omniwheel simulate`, `compare` and `sweep` alone write and replace."""
+    return not simulation_scope(rel) and not compare_scope(rel) and not sweep_scope(rel)

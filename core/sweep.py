@@ -1,0 +1,160 @@
+"""Design sweeps (`omniwheel sweep`): every design of a grid, or a seeded sample of
+it, evaluated on Dask workers, one row per design.
+
+A design is the base spec with one value per grid key.  Its row holds the
+inputs, whether the spec is valid and the wheel buildable, every check's value,
+pass or fail, and the active constraint: the first failing check, the
+constraint that made the parts impossible, or the key a spec refused.  A
+failing design is a row, never a crash; a worker that dies loses only its task,
+which Dask runs again elsewhere.
+
+Each design is evaluated by the whole build (`omniwheel.pipeline.build`,
+strict=False, without the MuJoCo ripple), so its verdicts are the build's own;
+set a coarse `mesh.tolerance` for speed.  Rows come back in the grid's order,
+so a sweep gives the same table on any number of workers.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+from typing import Any, Callable
+
+import numpy as np
+
+from .errors import DesignError, SpecError
+
+MAX_DESIGNS = 100_000
+
+
+@dataclass(frozen=True)
+class Grid:
+    keys: tuple[str, ...]
+    values: tuple[tuple[Any, ...], ...]  # per key
+
+    @property
+    def size(self) -> int:
+        return math.prod(len(v) for v in self.values)
+
+    def points(self, samples: int | None = None, seed: int = 1) -> list[dict[str, Any]]:
+        """Every design, or `samples` of them drawn without replacement (seeded), in grid order."""
+        n = self.size
+        picked = range(n) if not samples or samples >= n else sorted(
+            np.random.default_rng(seed).choice(n, size=samples, replace=False).tolist())
+        out = []
+        for flat in picked:
+            point, rest = {}, flat
+            for key, vals in zip(reversed(self.keys), reversed(self.values)):
+                rest, k = divmod(rest, len(vals))
+                point[key] = vals[k]
+            out.append({k: point[k] for k in self.keys})
+        return out
+
+
+def parse_grid(items: list[str]) -> Grid:
+    """`KEY=START:STOP:STEP` (STOP included when the steps reach it) or `KEY=a,b,c`."""
+    from .wheel.spec import Spec, parse_override
+
+    if not items:
+        raise SpecError("--grid", "", "give at least one, e.g. --grid wheel.pairs=6,7,8")
+    keys, values = [], []
+    spec = Spec()
+    for item in items:
+        key, raw = parse_override(item)
+        try:
+            default = spec.get(key)
+        except AttributeError:
+            raise SpecError("--grid", item, f"{key} is not a key of the spec (see omniwheel spec)") from None
+        text = item.partition("=")[2].strip()
+        if isinstance(raw, str) and text.count(":") == 2 and "," not in text:
+            try:
+                start, stop, step = (float(x) for x in text.split(":"))
+            except ValueError:
+                raise SpecError("--grid", item, "must be KEY=START:STOP:STEP with numbers, or KEY=a,b,c") from None
+            if not (math.isfinite(start) and math.isfinite(stop) and math.isfinite(step)) or step <= 0 or stop < start:
+                raise SpecError("--grid", item, "needs a positive STEP and STOP >= START")
+            count = math.floor((stop - start) / step + 1e-9) + 1
+            if count > MAX_DESIGNS:
+                raise SpecError("--grid", item, f"gives {count} values; a sweep has at most {MAX_DESIGNS} designs")
+            vals = [round(start + k * step, 12) for k in range(count)]
+            if isinstance(default, int) and not isinstance(default, bool):
+                if any(v != int(v) for v in vals):
+                    raise SpecError("--grid", item, f"{key} is a whole number: START and STEP must be whole")
+                vals = [int(v) for v in vals]
+        else:
+            vals = list(raw) if isinstance(raw, list) else [raw]
+            if isinstance(raw, str) and "," in text:
+                vals = [parse_override(f"{key}={part}")[1] for part in text.split(",")]
+        if key in keys:
+            raise SpecError("--grid", item, f"{key} is swept twice")
+        keys.append(key)
+        values.append(tuple(vals))
+    grid = Grid(tuple(keys), tuple(values))
+    if grid.size > MAX_DESIGNS:
+        raise SpecError("--grid", " ".join(items), f"gives {grid.size} designs; at most {MAX_DESIGNS} (or --samples N)")
+    return grid
+
+
+def _toml(value: Any) -> str:
+    from .wheel.spec import _toml_value
+
+    return _toml_value(value)
+
+
+def evaluate(base: tuple[str | None, tuple[str, ...]], point: dict[str, Any]) -> dict[str, Any]:
+    """One design's row: the build's own verdicts (run on a worker, or here)."""
+    from .pipeline import build
+    from .wheel.spec import load_spec
+
+    os.environ.setdefault("OMNIWHEEL_SERIAL", "1")  # no forking inside a worker's threads
+    path, overrides = base
+    row: dict[str, Any] = dict(point)
+    try:
+        spec = load_spec(path, [*overrides, *(f"{k}={_toml(v)}" for k, v in point.items())])
+    except SpecError as exc:
+        return row | {"status": "invalid spec", "passed": False, "active": exc.key, "reason": str(exc)}
+    try:
+        result = build(spec, strict=False, simulated=False)
+    except DesignError as exc:
+        return row | {"status": "cannot be built", "passed": False, "active": exc.constraint, "reason": exc.detail}
+    rep = result.report
+    failing = [c.name for c in rep.failures]
+    row |= {"status": "built", "passed": rep.passed, "active": failing[0] if failing else "",
+            "reason": "; ".join(f"{c.name} = {c.value:.6g} {c.unit} ({c.limit}): {c.note}" for c in rep.failures)}
+    return row | {f"check.{c.name}": float(c.value) for c in rep.checks}
+
+
+def run_sweep(grid: Grid, base: tuple[str | None, tuple[str, ...]], scheduler: str = "local",
+              samples: int | None = None, seed: int = 1, progress: Callable[[str], None] | None = None) -> list[dict]:
+    from .distributed import dask_map
+
+    points = grid.points(samples, seed)
+    say = progress or (lambda _m: None)
+    say(f"{len(points)} designs of {grid.size} on Dask ({scheduler})")
+    import functools
+
+    with dask_map(scheduler, say, what="designs") as mapper:
+        rows = mapper(functools.partial(evaluate, base), points)
+    return [{"design": k, **row} for k, row in enumerate(rows)]
+
+
+def columns(rows: list[dict]) -> list[str]:
+    """Every row's keys, in the order they first appear (inputs, verdict, then the checks)."""
+    seen: dict[str, None] = {}
+    for row in rows:
+        for key in row:
+            seen.setdefault(key, None)
+    return list(seen)
+
+
+def sweep_csv(rows: list[dict]) -> str:
+    import csv
+    import io
+
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=columns(rows), lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in row.items()})
+    return buf.getvalue()

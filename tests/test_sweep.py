@@ -1,0 +1,81 @@
+"""Design sweeps: the grid, the Pareto front, and a sweep on a real Dask LocalCluster
+that gives the same table on one worker and on two, with the build's own verdicts."""
+
+import csv
+import io
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from omniwheel.errors import SpecError
+from omniwheel.export.sweep_page import pareto
+from omniwheel.sweep import parse_grid, run_sweep, sweep_csv
+
+GRID = ["bracket.thickness=1,8", "rollers.small.length=60.5,80"]
+BASE = (None, ("mesh.tolerance=0.05", "tolerances.samples=200"))
+
+
+def test_a_grid_of_ranges_and_lists():
+    g = parse_grid(["wheel.pairs=5:8:1", "rollers.big.length=60,62.5", "hub.drive=key,flat"])
+    assert g.values == ((5, 6, 7, 8), (60, 62.5), ("key", "flat")) and g.size == 16
+    assert g.points()[:3] == [{"wheel.pairs": 5, "rollers.big.length": 60, "hub.drive": "key"},
+                              {"wheel.pairs": 5, "rollers.big.length": 60, "hub.drive": "flat"},
+                              {"wheel.pairs": 5, "rollers.big.length": 62.5, "hub.drive": "key"}]
+    some = g.points(samples=5, seed=3)
+    assert len(some) == 5 and some == g.points(samples=5, seed=3) and all(p in g.points() for p in some)
+    assert parse_grid(["rollers.big.length=60:61:0.25"]).values == ((60.0, 60.25, 60.5, 60.75, 61.0),)
+
+
+@pytest.mark.parametrize("item, says", [("wheel.colour=1,2", "not a key"), ("wheel.pairs=5:8:0", "positive STEP"),
+                                        ("wheel.pairs=5:8:0.5", "whole"), ("rollers.big.length=1:9:x", "numbers")])
+def test_a_bad_grid_names_itself(item, says):
+    with pytest.raises(SpecError) as e:
+        parse_grid([item])
+    assert e.value.key == "--grid" and says in str(e.value)
+
+
+def test_the_pareto_front_of_a_known_set():
+    pts = np.array([[1.0, 2.0, 0.0], [2.0, 1.0, 0.0], [2.0, 2.0, 0.0], [3.0, 3.0, 0.0], [1.0, 2.0, 0.0]])
+    assert pareto(pts).tolist() == [True, True, False, False, True]
+
+
+def test_a_sweep_on_one_and_two_dask_workers_gives_the_build_s_own_table(tmp_path):
+    """Four designs: one passes, one cannot be built (a 1 mm bracket), two are refused by
+    the spec; a row each, the same bytes on one worker here and on two through the command."""
+    pytest.importorskip("dask.distributed")
+    from omniwheel.pipeline import build
+    from omniwheel.wheel import load_spec
+
+    rows = run_sweep(parse_grid(GRID), BASE, "local:1")
+    assert [r["status"] for r in rows] == ["built", "invalid spec", "built", "invalid spec"]
+    assert [r["passed"] for r in rows] == [False, False, True, False]
+    assert rows[1]["active"] == "rollers.big.length" and rows[0]["active"]
+    direct = build(load_spec(overrides=[*BASE[1], "bracket.thickness=8", "rollers.small.length=60.5"]),
+                   strict=False, simulated=False)
+    assert {k[6:]: v for k, v in rows[2].items() if k.startswith("check.")} == {
+        c.name: float(c.value) for c in direct.report.checks}
+    exe = shutil.which("omniwheel", path=str(Path(sys.executable).parent)) or "omniwheel"
+    out = tmp_path / "s"
+    run = subprocess.run([exe, "sweep", *(a for g in GRID for a in ("--grid", g)), *(a for s in BASE[1] for a in
+                          ("--set", s)), "--scheduler", "local:2", "--out", str(out)], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    assert "designs: 4/4 done" in run.stderr and "2 workers" in run.stderr
+    assert (out / "sweep.csv").read_text() == sweep_csv(rows)
+    page = (out / "sweep.html").read_text()
+    assert page.count("data:image/png;base64,") == 2 and "1 passed" in page
+    table = list(csv.DictReader(io.StringIO((out / "sweep.csv").read_text())))
+    assert len(table) == 4 and table[2]["passed"] == "True"
+
+
+def test_a_bad_sweep_is_refused_before_any_work(tmp_path):
+    exe = shutil.which("omniwheel", path=str(Path(sys.executable).parent)) or "omniwheel"
+    for args, key in ((["--grid", "wheel.pairs=x:y:z"], "--grid"), ([], "--grid"),
+                      (["--grid", "wheel.pairs=6,7", "--samples", "0"], "--samples"),
+                      (["--grid", "wheel.pairs=6,7", "--scheduler", "nowhere"], "--scheduler")):
+        run = subprocess.run([exe, "sweep", *args, "--out", str(tmp_path / "s")], capture_output=True, text=True)
+        assert run.returncode == 2 and key in run.stderr, (args, run.stderr)
+        assert not (tmp_path / "s").exists()
