@@ -1,6 +1,13 @@
 import pytest
 
 from omniwheel.pipeline import build
+
+
+def pytest_collection_modifyitems(items):
+    """The tests that start Dask in this process run last: once imported and used,
+    Dask leaves the process a good deal slower at everything after it (its many
+    objects make each garbage collection longer: a build ran 20-40 % slower)."""
+    items.sort(key=lambda item: item.get_closest_marker("dask") is not None)
 from omniwheel.wheel import load_spec
 
 

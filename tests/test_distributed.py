@@ -37,6 +37,7 @@ def test_chunks_cover_the_samples_in_fixed_pieces():
     assert sum(size for _, size in chunks(123_457)) == 123_457
 
 
+@pytest.mark.dask
 def test_the_samples_are_the_same_on_one_and_on_two_dask_workers(apr):
     """A real LocalCluster: the same seed gives the same samples, and so the same
     percentiles, in this process, on one worker and on two."""

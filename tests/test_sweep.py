@@ -43,6 +43,7 @@ def test_the_pareto_front_of_a_known_set():
     assert pareto(pts).tolist() == [True, True, False, False, True]
 
 
+@pytest.mark.dask
 def test_a_sweep_on_one_and_two_dask_workers_gives_the_build_s_own_table(tmp_path):
     """Four designs: one passes, one cannot be built (a 1 mm bracket), two are refused by
     the spec; a row each, the same bytes on one worker here and on two through the command."""
