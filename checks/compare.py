@@ -78,7 +78,7 @@ def type_surfaces(spec: Spec, kind: str) -> WheelSurfaces:
         from ..rollers.solids import roller_design
         from ..wheel.layout import compute_layout
 
-        layout = compute_layout(spec if spec.wheel.type == kind else spec.replace(wheel__type=kind))
+        layout = compute_layout(spec.replace(wheel__type=kind))
         return ring_surfaces(layout, {k: roller_design(layout, k) for k in layout.kinds})
     if kind == "double-row":
         return DoubleRow().surfaces(D, W)

@@ -16,6 +16,7 @@ so a sweep gives the same table on any number of workers.
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 from dataclasses import dataclass
@@ -82,10 +83,10 @@ def parse_grid(items: list[str]) -> Grid:
                 if any(v != int(v) for v in vals):
                     raise SpecError("--grid", item, f"{key} is a whole number: START and STEP must be whole")
                 vals = [int(v) for v in vals]
-        else:
+        elif isinstance(raw, str) and "," in text:  # a,b,c: each a value as --set reads it
+            vals = [parse_override(f"{key}={part}")[1] for part in text.split(",")]
+        else:  # one value, or a TOML array of them
             vals = list(raw) if isinstance(raw, list) else [raw]
-            if isinstance(raw, str) and "," in text:
-                vals = [parse_override(f"{key}={part}")[1] for part in text.split(",")]
         if key in keys:
             raise SpecError("--grid", item, f"{key} is swept twice")
         keys.append(key)
@@ -96,22 +97,16 @@ def parse_grid(items: list[str]) -> Grid:
     return grid
 
 
-def _toml(value: Any) -> str:
-    from .wheel.spec import _toml_value
-
-    return _toml_value(value)
-
-
 def evaluate(base: tuple[str | None, tuple[str, ...]], point: dict[str, Any]) -> dict[str, Any]:
     """One design's row: the build's own verdicts (run on a worker, or here)."""
     from .pipeline import build
-    from .wheel.spec import load_spec
+    from .wheel.spec import _toml_value, load_spec
 
     os.environ.setdefault("OMNIWHEEL_SERIAL", "1")  # no forking inside a worker's threads
     path, overrides = base
     row: dict[str, Any] = dict(point)
     try:
-        spec = load_spec(path, [*overrides, *(f"{k}={_toml(v)}" for k, v in point.items())])
+        spec = load_spec(path, [*overrides, *(f"{k}={_toml_value(v)}" for k, v in point.items())])
     except SpecError as exc:
         return row | {"status": "invalid spec", "passed": False, "active": exc.key, "reason": str(exc)}
     try:
@@ -132,8 +127,6 @@ def run_sweep(grid: Grid, base: tuple[str | None, tuple[str, ...]], scheduler: s
     points = grid.points(samples, seed)
     say = progress or (lambda _m: None)
     say(f"{len(points)} designs of {grid.size} on Dask ({scheduler})")
-    import functools
-
     with dask_map(scheduler, say, what="designs") as mapper:
         rows = mapper(functools.partial(evaluate, base), points)
     return [{"design": k, **row} for k, row in enumerate(rows)]

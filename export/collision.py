@@ -100,6 +100,45 @@ def revolved_hull(outline_xr: np.ndarray, max_radius: float, tolerance_mm: float
     return mesh.apply_transform(trimesh.transformations.rotation_matrix(math.pi / segments, (0, 0, 1)))
 
 
+def _thin(points: np.ndarray, tol: float) -> np.ndarray:
+    """Ramer-Douglas-Peucker: the fewest of the profile's samples within tol of all of them."""
+    keep = np.zeros(len(points), dtype=bool)
+    keep[[0, -1]] = True
+    stack = [(0, len(points) - 1)]
+    while stack:
+        i, j = stack.pop()
+        if j <= i + 1:
+            continue
+        a, b = points[i], points[j]
+        ab = b - a
+        seg = points[i + 1:j] - a
+        dist = np.abs(ab[0] * seg[:, 1] - ab[1] * seg[:, 0]) / max(np.hypot(*ab), 1e-300)
+        k = int(np.argmax(dist))
+        if dist[k] > tol:
+            keep[i + 1 + k] = True
+            stack += [(i, i + 1 + k), (i + 1 + k, j)]
+    return points[keep]
+
+
+def profile_hull(profile: np.ndarray, tolerance_mm: float) -> trimesh.Trimesh:
+    """The solid of a sampled convex (s, r) profile revolved about local z, within the tolerance
+    of it (the wheel types' rollers, `omniwheel.wheel.types`)."""
+    profile = _thin(profile, tolerance_mm / 2)  # inside a facet the profile's and the revolution's chords add up
+    s, r = profile[:, 0], profile[:, 1]
+    outline = np.vstack([np.column_stack([s, r]), [(s[-1], 0.0), (s[0], 0.0)]])
+    return revolved_hull(outline, float(r.max()), tolerance_mm)
+
+
+def roller_frame(centre: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    """3x3 roller-local (x radial, z along the axis) to the wheel frame, for a roller at
+    `centre` on `axis` (unit)."""
+    radial = centre - (centre @ axis) * axis
+    radial[2] = 0.0 if abs(axis[2]) < 1 - 1e-9 else radial[2]
+    x = radial - (radial @ axis) * axis
+    x /= np.linalg.norm(x)
+    return np.column_stack([x, np.cross(axis, x), axis])
+
+
 def _hull(design, tolerance_mm: float) -> trimesh.Trimesh:
     """Solid barrel of the running surface (cups and bore filled), chords within tolerance."""
     return revolved_hull(design.barrel_outline(tolerance_mm / 2), design.running.max_radius, tolerance_mm)

@@ -11,33 +11,13 @@ import numpy as np
 import trimesh
 
 from ..wheel.types import WheelSurfaces
-from .collision import revolved_hull
+from .collision import profile_hull, roller_frame
 from .plots import _png
 from .render import pyplot, render_png
 
 PICTURE_MM = 0.2  # chords of the picture's rollers
 COVER = (0.85, 0.45, 0.2)
 CARRIER = (0.6, 0.63, 0.7)
-
-
-def _frame(centre: np.ndarray, axis: np.ndarray) -> np.ndarray:
-    """Roller-local (x radial, z along the axis) to the wheel frame."""
-    radial = centre.copy()
-    radial[2] = 0.0
-    x = radial - (radial @ axis) * axis
-    x /= np.linalg.norm(x)
-    T = np.eye(4)
-    T[:3, :3] = np.column_stack([x, np.cross(axis, x), axis])
-    T[:3, 3] = centre
-    return T
-
-
-def _roller(profile: np.ndarray) -> trimesh.Trimesh:
-    step = max(1, len(profile) // 200)
-    p = profile[::step] if (len(profile) - 1) % step == 0 else np.vstack([profile[::step], profile[-1:]])
-    s, r = p[:, 0], p[:, 1]
-    outline = np.vstack([np.column_stack([s, r]), [(s[-1], 0.0), (s[0], 0.0)]])
-    return revolved_hull(outline, float(r.max()), PICTURE_MM)
 
 
 def _carriers(wheel: WheelSurfaces) -> list[trimesh.Trimesh]:
@@ -57,9 +37,10 @@ def type_wheel_png(wheel: WheelSurfaces, title: str) -> bytes:
     for r in wheel.rollers:
         key = r.profile.tobytes()
         if key not in cache:
-            cache[key] = _roller(r.profile)
-        items.append((cache[key].copy().apply_transform(_frame(np.asarray(r.centre, float),
-                                                               np.asarray(r.axis, float))), COVER))
+            cache[key] = profile_hull(r.profile, PICTURE_MM)
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = roller_frame(np.asarray(r.centre, float), np.asarray(r.axis, float)), r.centre
+        items.append((cache[key].copy().apply_transform(T), COVER))
     items += [(c, CARRIER) for c in _carriers(wheel)]
     return render_png(items, title=title, elev=25, azim=-60, size_px=(640, 540), zoom=1.45)
 

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..export.collision import BodyInertia, revolved_hull
+from ..export.collision import BodyInertia, profile_hull, roller_frame
 from ..export.stl import stl_bytes
 from ..wheel.types import WheelSurfaces
 from .mjcf import TIMESTEP, _inertial, _v, _xyaxes, defaults, motor
@@ -50,41 +50,6 @@ class TypeVibration:
     wheels: int
 
 
-def _thin(points: np.ndarray, tol: float) -> np.ndarray:
-    """Ramer-Douglas-Peucker: the fewest of the profile's samples within tol of all of them."""
-    keep = np.zeros(len(points), dtype=bool)
-    keep[[0, -1]] = True
-    stack = [(0, len(points) - 1)]
-    while stack:
-        i, j = stack.pop()
-        if j <= i + 1:
-            continue
-        a, b = points[i], points[j]
-        ab = b - a
-        seg = points[i + 1:j] - a
-        dist = np.abs(ab[0] * seg[:, 1] - ab[1] * seg[:, 0]) / max(np.hypot(*ab), 1e-300)
-        k = int(np.argmax(dist))
-        if dist[k] > tol:
-            keep[i + 1 + k] = True
-            stack += [(i, i + 1 + k), (i + 1 + k, j)]
-    return points[keep]
-
-
-def _roller_mesh(profile: np.ndarray):
-    profile = _thin(profile, HULL_MM / 2)  # inside a facet the profile's and the revolution's chords add up
-    s, r = profile[:, 0], profile[:, 1]
-    outline = np.vstack([np.column_stack([s, r]), [(s[-1], 0.0), (s[0], 0.0)]])
-    return revolved_hull(outline, float(r.max()), HULL_MM)
-
-
-def _roller_frame(centre: np.ndarray, axis: np.ndarray) -> np.ndarray:
-    radial = centre - (centre @ axis) * axis
-    radial[2] = 0.0 if abs(axis[2]) < 1 - 1e-9 else radial[2]
-    x = radial - (radial @ axis) * axis
-    x /= np.linalg.norm(x)
-    return np.column_stack([x, np.cross(axis, x), axis])
-
-
 def type_base(wheel: WheelSurfaces, apr: BaseDescription, mirror: tuple[bool, ...] | None = None):
     """(MJCF text, assets, wheel joint names, wheel frames' placement) of a base on this type."""
     meshes, names_of = {}, {}
@@ -92,7 +57,7 @@ def type_base(wheel: WheelSurfaces, apr: BaseDescription, mirror: tuple[bool, ..
         key = r.profile.tobytes()
         if key not in names_of:
             names_of[key] = f"roller_{len(names_of)}"
-            meshes[names_of[key] + ".stl"] = _roller_mesh(r.profile)
+            meshes[names_of[key] + ".stl"] = profile_hull(r.profile, HULL_MM)
     inertia = {}
     for name, mesh in meshes.items():
         mm = mesh.copy()
@@ -129,7 +94,7 @@ def type_base(wheel: WheelSurfaces, apr: BaseDescription, mirror: tuple[bool, ..
             if mirrored:  # the opposite hand: the roller axes mirrored in the wheel's mid-plane
                 axis = axis * np.array([1.0, 1.0, -1.0])
             mesh_name = names_of[r.profile.tobytes()]
-            Rr = _roller_frame(centre, axis / np.linalg.norm(axis))
+            Rr = roller_frame(centre, axis / np.linalg.norm(axis))
             lines += [f'        <body name="{name}_r{k}" pos="{_v(centre)}" xyaxes="{_xyaxes(Rr)}">',
                       f'          <joint name="{name}_r{k}_joint" class="roller"/>',
                       f"          {_inertial(inertia[mesh_name + '.stl'])}",

@@ -121,14 +121,15 @@ def test_neighbouring_mecanum_rollers_keep_clear_at_the_default_size(diameter, a
     wheel) share no volume and keep a gap at 30 mm; 36 mm ones would run into each other."""
     import manifold3d as m3
 
-    from omniwheel.sim.types_base import _roller_frame, _roller_mesh
+    from omniwheel.export.collision import profile_hull, roller_frame
+    from omniwheel.sim.types_base import HULL_MM
 
     w = Mecanum(diameter=diameter).surfaces(300.0, 46.0)
     solids = []
     for r in w.rollers[:2]:
-        mesh = _roller_mesh(r.profile)
+        mesh = profile_hull(r.profile, HULL_MM)
         T = np.eye(4)
-        T[:3, :3], T[:3, 3] = _roller_frame(r.centre, r.axis), r.centre
+        T[:3, :3], T[:3, 3] = roller_frame(r.centre, r.axis), r.centre
         mesh.apply_transform(T)
         solids.append(m3.Manifold(m3.Mesh(vert_properties=np.asarray(mesh.vertices, np.float32),
                                           tri_verts=np.asarray(mesh.faces, np.uint32))))
