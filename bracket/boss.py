@@ -19,7 +19,8 @@ import manifold3d as m3
 import numpy as np
 
 from ..meshing import circle_segments
-from .hub import KEY_LENGTHS, HubDesign
+from .hub import KEY_LENGTHS, HubDesign, plate_hole_angles
+from .outline import least_feature
 
 BOSS_YIELD_MPA = 355.0  # S355 (EN 10025-2), turned
 KEY_PRESSURE_FRACTION = 0.9  # of the hub's yield
@@ -41,6 +42,8 @@ class BossDesign:
     z0: float  # plate a's outer face, where the flange sits
     spacer_outside: float  # the tubes between the plates round each boss bolt
     spacer_length: float
+    rows: int = 1  # of rollers, each with its hub (two plates round its brackets)
+    tube_length: float = 0.0  # the tubes between two rows' hubs round each boss bolt
 
     def bolt_centres(self) -> list[tuple[float, float]]:
         return [(self.bolt_circle * math.cos(a), self.bolt_circle * math.sin(a)) for a in self.bolt_angles]
@@ -52,9 +55,10 @@ class BossDesign:
         return [(0.0, bore_radius), (0.0, rf), (self.flange, rf), (self.flange, rs), (self.length, rs),
                 (self.length, bore_radius)]
 
-    def spacer_profile(self) -> list[tuple[float, float]]:
-        """A spacer tube's (x, r) half-section, centred on x = 0."""
-        h, ri, ro = self.spacer_length / 2, self.bolt_diameter / 2, self.spacer_outside / 2
+    def spacer_profile(self, length: float | None = None) -> list[tuple[float, float]]:
+        """A spacer tube's (x, r) half-section (`spacer_length` long, or `length`), centred on x = 0."""
+        h = (self.spacer_length if length is None else length) / 2
+        ri, ro = self.bolt_diameter / 2, self.spacer_outside / 2
         return [(-h, ri), (-h, ro), (h, ro), (h, ri)]
 
     def solid(self, tolerance: float) -> m3.Manifold:
@@ -68,12 +72,18 @@ class BossDesign:
                  for x, y in self.bolt_centres()]
         return (flange + sleeve) - bore - m3.Manifold.batch_boolean(holes, m3.OpType.Add)
 
-    def spacer_solid(self, tolerance: float) -> m3.Manifold:
-        """A tube, its own frame: centred on z = 0 (the mid-plane), along z."""
+    def spacer_solid(self, tolerance: float, length: float | None = None) -> m3.Manifold:
+        """A tube (`spacer_length` long, or `length`), its own frame: centred on z = 0, along z."""
         ro, ri = self.spacer_outside / 2, self.bolt_diameter / 2
         n = circle_segments(ro, tolerance)
-        return (m3.Manifold.cylinder(self.spacer_length, ro, ro, n, center=True)
-                - m3.Manifold.cylinder(self.spacer_length + 2, ri, ri, circle_segments(ri, tolerance), center=True))
+        h = self.spacer_length if length is None else length
+        return (m3.Manifold.cylinder(h, ro, ro, n, center=True)
+                - m3.Manifold.cylinder(h + 2, ri, ri, circle_segments(ri, tolerance), center=True))
+
+    def grip(self, plate_thickness: float) -> float:
+        """What a boss bolt clamps under its head: the flange, every row's plates and tubes, the tubes between rows."""
+        return (self.flange + self.rows * (2 * plate_thickness + self.spacer_length)
+                + (self.rows - 1) * self.tube_length)
 
 
 def boss_design(hub: HubDesign, torque_nmm: float, safety: float, tolerance: float,
@@ -94,12 +104,24 @@ def boss_design(hub: HubDesign, torque_nmm: float, safety: float, tolerance: flo
     sleeve = d + 2 * (over + WALL_OVER_KEYWAY_MM)
     bolt_r = sleeve / 2 + 1.5 * hub.bolt_diameter / 2 + 1.0
     bolt_r = max(bolt_r, d / 2 + 1.5 * hub.bolt_diameter)  # 1.5 hole diameters from the plates' bore
+    angles = tuple(math.pi / 4 + i * math.pi / 2 for i in range(BOLTS))
+    holes = plate_hole_angles(angles, hub.turns)
+    if len(holes) > len(angles):  # a plate has every row's holes (`HubDesign.boss_holes`): keep a web between them
+        web = least_feature(hub.plate_thickness)
+        bolt_r = max(bolt_r, (hub.bolt_diameter + web) / (2 * math.sin(_least_apart(holes) / 2)))
     flange = 2 * (bolt_r + 1.5 * hub.bolt_diameter)
     return BossDesign(bore_outline=hub.bore_outline(tolerance), sleeve_diameter=sleeve, flange_diameter=flange,
                       flange=FLANGE_MM, length=length, bolt_circle=bolt_r,
-                      bolt_angles=tuple(math.pi / 4 + i * math.pi / 2 for i in range(BOLTS)),
-                      bolt_diameter=hub.bolt_diameter, z0=bracket_thickness / 2 + hub.plate_thickness,
-                      spacer_outside=hub.bolt_diameter + 3.0, spacer_length=bracket_thickness)
+                      bolt_angles=angles,
+                      bolt_diameter=hub.bolt_diameter, z0=hub.rows_z[0] + bracket_thickness / 2 + hub.plate_thickness,
+                      spacer_outside=hub.bolt_diameter + 3.0, spacer_length=bracket_thickness, rows=len(hub.rows_z),
+                      tube_length=(hub.rows_z[0] - hub.rows_z[-1]) - bracket_thickness - 2 * hub.plate_thickness
+                      if len(hub.rows_z) > 1 else 0.0)
+
+
+def _least_apart(angles: list[float]) -> float:
+    a = sorted(angles)
+    return min((b - c) % (2 * math.pi) for b, c in zip(a[1:] + a[:1], a))
 
 
 def flat_width(hub: HubDesign) -> float:

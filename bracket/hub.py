@@ -78,9 +78,22 @@ class HubDesign:
     flat_depth: float  # for drive = "flat"
     boss: "BossDesign | None" = None  # the steel boss that carries the key (see omniwheel.bracket.boss)
     windows: tuple[float, float, int, float] | None = None  # lightening: inner and outer radius, spokes, width
+    turns: tuple[float, ...] = (0.0,)  # each row's plates are turned so far about the axis (`Row.turn_rad`)
+    rows_z: tuple[float, ...] = (0.0,)  # and stand round its mid-plane here
 
     def bracket_angle(self, junction: int) -> float:
-        return self.bracket_angles[junction]
+        """The bisector of a junction's rollers, wheel frame."""
+        n = len(self.bracket_angles)
+        return self.bracket_angles[junction % n] + self.turns[junction // n]
+
+    def boss_holes(self) -> list[tuple[float, float]]:
+        """Centres of the boss's bolt holes in a plate's own frame.  The boss's bolts
+        pass every plate of every row: a plate has the holes each of its placings
+        needs (a single row's: the bolts' own)."""
+        if self.boss is None:
+            return []
+        r = self.boss.bolt_circle
+        return [(r * math.cos(a), r * math.sin(a)) for a in plate_hole_angles(self.boss.bolt_angles, self.turns)]
 
     def bore_arc(self) -> tuple[float, float, list[tuple[float, float]]]:
         """The bore's circular part, counter-clockwise from angle a0 to a1 (round
@@ -133,8 +146,21 @@ class HubDesign:
 
     def all_holes(self) -> list[tuple[float, float, float]]:
         """(x, y, diameter) of every round hole through a plate: the bases' and the boss's bolts."""
-        boss = [] if self.boss is None else [(x, y, self.boss.bolt_diameter) for x, y in self.boss.bolt_centres()]
-        return self.hole_circles() + boss
+        return self.hole_circles() + [(x, y, self.bolt_diameter) for x, y in self.boss_holes()]
+
+
+def plate_hole_angles(bolt_angles: tuple[float, ...], turns: tuple[float, ...]) -> list[float]:
+    """The angles, in a hub plate's own frame, of the holes for bolts at `bolt_angles`
+    (wheel frame) through the plates of rows turned by `turns`: each row's upper
+    plate turned by its row's turn, its lower one turned over (y -> -y) too."""
+    out: list[float] = []
+    for t in turns:
+        for sign in (1.0, -1.0):  # upper, lower
+            for a in bolt_angles:
+                own = (sign * (a - t)) % (2 * math.pi)
+                if all(abs(math.remainder(own - b, 2 * math.pi)) > 1e-9 for b in out):
+                    out.append(own)
+    return out
 
 
 @functools.lru_cache(maxsize=16)  # read by the brackets, the parts and the assembly: made once
@@ -160,7 +186,7 @@ def hub_design(layout: Layout) -> HubDesign:
         raise DesignError("hub plate", f"the plates must stay inside radius {radius:.1f} mm to clear the rollers, "
                           f"which leaves no room for a {base:g} mm bracket base round a "
                           f"{s.hub.bore_diameter:g} mm bore")
-    n = len(layout.rollers)
+    n = layout.ring.count
     angles = tuple((2 * j + 1) * math.pi / n for j in range(n))
     key = None
     if s.hub.drive == "key":  # its length is the boss's, below
@@ -169,7 +195,8 @@ def hub_design(layout: Layout) -> HubDesign:
                     bore_diameter=s.hub.bore_diameter, bolt_diameter=s.hub.bolt_diameter,
                     dowel_diameter=s.hub.dowel_diameter,
                     bolt_radii=bolts, bracket_angles=angles, z_faces=(half, -half),
-                    nearest_roller_mm=nearest, drive=s.hub.drive, key=key, flat_depth=s.hub.flat_depth)
+                    nearest_roller_mm=nearest, drive=s.hub.drive, key=key, flat_depth=s.hub.flat_depth,
+                    turns=tuple(row.turn_rad for row in layout.rows), rows_z=tuple(row.z_mm for row in layout.rows))
     from .boss import boss_design  # the boss reads the hub's bore
 
     boss = boss_design(hub, design_torque(layout), s.checks.safety_factor, s.mesh.tolerance, s.bracket.thickness)

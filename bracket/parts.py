@@ -24,7 +24,7 @@ if TYPE_CHECKING:
 PART_NUMBERS = {"bracket": "OW-201", "hub_plate": "OW-202", "axle_big": "OW-301", "axle_small": "OW-302",
                 "pin_small": "OW-303", "spacer": "OW-401", "bearing": "OW-501",
                 "bolt": "OW-901", "dowel": "OW-903", "nut": "OW-905", "boss": "OW-203", "boss_bolt": "OW-906",
-                "boss_spacer": "OW-404"}
+                "boss_spacer": "OW-404", "boss_tube": "OW-405"}
 
 
 @dataclass(frozen=True)
@@ -62,7 +62,7 @@ def structure_parts(layout: Layout, design: StructureDesign) -> list[Part]:
              title=(f"hub side plate, laser cut, D{design.hub.bore_diameter:g} bore with a {design.hub.key.width:g} JS9 "
                     f"keyway {design.hub.key.hub_depth:g} deep (DIN 6885)" if design.hub.key else
                     f"hub side plate, laser cut, D{design.hub.bore_diameter:g} bore with a "
-                    f"{design.hub.flat_depth:g} mm flat"), material="aluminium 6082-T6", density_g_cm3=al, quantity=2,
+                    f"{design.hub.flat_depth:g} mm flat"), material="aluminium 6082-T6", density_g_cm3=al, quantity=2 * len(layout.rows),
              mesh=hub, exact_volume_mm3=hub_plate_volume(design.hub),
              stock=f"{s.hub.plate_thickness:g} mm aluminium plate, blank "
                    f"{math.ceil(2 * design.hub.plate_radius + 4)} x {math.ceil(2 * design.hub.plate_radius + 4)} mm"),
@@ -78,9 +78,13 @@ def _boss_parts(layout: Layout, hub: HubDesign) -> list[Part]:
         return []
     tol = layout.spec.mesh.tolerance
     f = fasteners(layout.spec)
-    length = next(L for L in (20, 25, 30, 35, 40, 45, 50, 60)
-                  if L >= boss.flange + 2 * hub.plate_thickness + boss.spacer_length + f.nut[1] + 2)
+    need = boss.grip(hub.plate_thickness) + f.nut[1] + 2
+    length = next((L for L in (20, 25, 30, 35, 40, 45, 50, 60, 70, 80, 90, 100) if L >= need), 10 * math.ceil(need / 10))
     bolt = replace(f, bolt_length=float(length))
+    al = layout.spec.materials.aluminium_density
+    tubes = [] if boss.rows == 1 else [
+        ("boss_tube", boss.spacer_solid(tol, boss.tube_length), f"spacer tube D{boss.bolt_diameter:g} x "
+         f"D{boss.spacer_outside:g} x {boss.tube_length:g} between the rows' hubs", "aluminium 6082-T6", al)]
     out = []
     for name, solid, title, material, density in (
             ("boss", boss.solid(tol), f"hub boss, turned: D{boss.sleeve_diameter:g} sleeve, D{boss.flange_diameter:g} "
@@ -89,10 +93,12 @@ def _boss_parts(layout: Layout, hub: HubDesign) -> list[Part]:
             ("boss_bolt", bolt.bolt_solid(tol), f"socket head cap screw {bolt.bolt_designation}, boss to both plates",
              "steel 8.8", 7.85),
             ("boss_spacer", boss.spacer_solid(tol), f"spacer tube D{boss.bolt_diameter:g} x D{boss.spacer_outside:g} x "
-             f"{boss.spacer_length:g} between the plates", "aluminium 6082-T6", layout.spec.materials.aluminium_density)):
+             f"{boss.spacer_length:g} between the plates", "aluminium 6082-T6", al), *tubes):
         mesh = to_trimesh(solid)
+        count = {"boss": 1, "boss_spacer": boss.rows, "boss_tube": boss.rows - 1}.get(name, 1) * (
+            1 if name == "boss" else len(boss.bolt_angles))
         out.append(Part(name=name, part_number=PART_NUMBERS[name], title=title, material=material,
-                        density_g_cm3=density, quantity=1 if name == "boss" else len(boss.bolt_angles), mesh=mesh,
+                        density_g_cm3=density, quantity=count, mesh=mesh,
                         exact_volume_mm3=float(mesh.volume), stock="steel bar, turned" if name == "boss" else
                         ("purchased" if name == "boss_bolt" else "aluminium tube, cut")))
     return out
@@ -181,6 +187,8 @@ def structure_prisms(layout: Layout, design: StructureDesign) -> dict[str, Prism
     circles = ((0.0, 0.0, hub.plate_radius), *((x, y, d / 2) for x, y, d in hub.all_holes()))
     loops = tuple(np.array(c) for c in hub_contours(hub))
     pt = hub.plate_thickness
-    out["hub_plate_a"] = Prism(loops, circles, np.eye(4), (t / 2, t / 2 + pt))
-    out["hub_plate_b"] = Prism(loops, circles, np.eye(4), (-t / 2 - pt, -t / 2))
+    for row in layout.rows:
+        upper, lower = row.plates
+        out[upper] = Prism(loops, circles, row.pose(), (t / 2, t / 2 + pt))
+        out[lower] = Prism(loops, circles, row.pose(), (-t / 2 - pt, -t / 2))
     return out

@@ -13,7 +13,8 @@ is reached in the wheel plane, on its profile:
 
 h(psi) is the largest roller support; between two rollers it dips to where
 the two cross, which is found exactly (bisection), not on the grid.  The
-contact stays in the wheel plane: a single-plane wheel has no lateral motion.
+contact stays in its roller's row plane: a single-plane wheel has no lateral
+motion, a double row's contact steps between its rows' planes.
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ class SupportModel:
     xc: np.ndarray  # fillet centre, axial
     rc: np.ndarray  # fillet centre, radial from the axis
     beta: np.ndarray  # |alpha| up to which the barrel carries the contact
+    z: np.ndarray  # the rollers' row planes, where their contacts lie
 
     @classmethod
     def from_layout(cls, layout: Layout, fillet: float | None = None) -> "SupportModel":
@@ -50,7 +52,8 @@ class SupportModel:
         xc = half - f
         rc = np.sqrt((R - f) ** 2 - xc**2) - d
         beta = np.arcsin(xc / (R - f))
-        return cls(R=R, theta=theta, d=d, half=half, f=f, xc=xc, rc=rc, beta=beta)
+        z = np.array([r.centre_mm[2] for r in layout.rollers])
+        return cls(R=R, theta=theta, d=d, half=half, f=f, xc=xc, rc=rc, beta=beta, z=z)
 
     def alpha(self, psi: np.ndarray) -> np.ndarray:
         """(n_psi, n_rollers) angle of the floor direction from each roller's radial direction."""
@@ -117,7 +120,7 @@ def contact_trace(model: SupportModel, step_deg: float = 0.01) -> ContactTrace:
     transitions = tuple(_refine(model, psi[(i - 1) % n], psi[i], int(winner[(i - 1) % n]), int(winner[i]), n)
                         for i in changes)
     return ContactTrace(psi_rad=psi, height_mm=h, roller=winner, contact_x_mm=x,
-                        lateral_mm=np.zeros(n), transitions=transitions,
+                        lateral_mm=model.z[winner], transitions=transitions,
                         shared_deg=float(shared.sum() * step_deg))
 
 

@@ -165,11 +165,14 @@ def run_checks(layout: Layout, assembly: Assembly, interference: InterferenceRep
         say(f"contact trace at {c.trace_step_deg:g} deg, vibration, {s.tolerances.samples} tolerance samples")
         contact = analyse_contact(layout)
     trace, sharp, vib, tol = contact.trace, contact.sharp, contact.vibration, contact.tolerance
+    rows = "" if len(layout.rows) == 1 else (
+        "; from a roller of one row to the next of the other (each row turned half a pitch), negative where "
+        "they overlap")
     checks: list[Check] = [
         _at_most("rim_gap", layout.rim_gap_mm, "mm", c.max_rim_gap,
-                 "metal end edges, chord on the metal envelope (the paper's 2.5 mm)"),
+                 "metal end edges, chord on the metal envelope (the paper's 2.5 mm)" + rows),
         _at_most("running_gap", layout.running_gap_mm, "mm", c.max_running_gap,
-                 "where the covered surfaces leave the running circle, fillets included"),
+                 "where the covered surfaces leave the running circle, fillets included" + rows),
     ]
     if unbuilt is not None:
         checks.append(Check("structure", 1.0, "errors", "= 0", False, unbuilt))
@@ -208,13 +211,15 @@ def run_checks(layout: Layout, assembly: Assembly, interference: InterferenceRep
     near = cover_points_near_floor(assembly, trace.h_min - 2 * s.mesh.tolerance)
     mesh_h, mesh_lateral = mesh_trace(near, trace.psi_rad)
     lateral = max(float(np.abs(trace.lateral_mm).max()), float(np.abs(mesh_lateral).max()))
-    checks.append(_at_most("lateral_offset", lateral, "mm", c.max_lateral_offset,
-                           "single-plane wheel: the contact stays in the mid-plane (exact and on the mesh)"))
+    plane = ("single-plane wheel: the contact stays in the mid-plane (exact and on the mesh)" if len(layout.rows) == 1
+             else "the contact steps between the rows' planes, z = " +
+             " and ".join(f"{row.z_mm:+g}" for row in layout.rows) + " mm (exact and on the mesh)")
+    checks.append(_at_most("lateral_offset", lateral, "mm", c.max_lateral_offset, plane))
     checks.append(_at_most("ripple", trace.ripple_mm * 1000, "um", c.max_ripple_um,
                            "peak-to-peak wheel-centre height, exact geometry with fillets"))
     checks.append(_info("ripple_sharp_edges", sharp.ripple_mm * 1000, "um",
                         f"the same wheel with sharp edges; closed form R(1 - cos(g/2)) = "
-                        f"{layout.running_radius_mm * (1 - math.cos(layout.running_gap_sharp_rad / 2)) * 1000:.4f} um"))
+                        f"{layout.running_radius_mm * (1 - math.cos(max(layout.running_gap_sharp_rad, 0) / 2)) * 1000:.4f} um"))
     mesh_ripple = (mesh_h.max() - mesh_h.min()) * 1000
     checks.append(_info("ripple_mesh", mesh_ripple, "um",
                         f"on the exported cover meshes; faceting adds {mesh_ripple - trace.ripple_mm * 1000:+.4f} um, "

@@ -30,7 +30,7 @@ import numpy as np
 
 from typing import TYPE_CHECKING
 
-from ..wheel.assembly import Assembly, Body
+from ..wheel.assembly import Assembly, Body, boss_spacer_name, boss_tube_name
 from .interference import Measurer, _aabb
 
 if TYPE_CHECKING:
@@ -216,7 +216,6 @@ def plan(assembly: Assembly) -> list[Move]:
     layout = assembly.layout
     spec = layout.spec
     bodies = {b.name: b for b in assembly.bodies}
-    n = len(layout.rollers)
     e = spec.bracket.engagement
     moves: list[Move] = []
     placed: list[str] = []
@@ -285,7 +284,7 @@ def plan(assembly: Assembly) -> list[Move]:
         i = r.index
         ax = _axis(bodies[f"roller_{i:02d}"].pose)
         mod = unit(i)
-        for bracket, sign in ((f"bracket_{i:02d}", 1.0), (f"bracket_{(i - 1) % n:02d}", -1.0)):
+        for bracket, sign in ((f"bracket_{i:02d}", 1.0), (f"bracket_{layout.junction_before(i):02d}", -1.0)):
             axle = f"axle_{i:02d}" if f"axle_{i:02d}" in bodies else None
             guided = {axle: e + 1.0} if axle else {}
             guided |= {f"spacer_{i:02d}_{'a' if sign > 0 else 'b'}": REST_MM}
@@ -294,28 +293,97 @@ def plan(assembly: Assembly) -> list[Move]:
                               tuple(mod), guided=guided))
             mod.append(bracket)
 
-    # 3. the modules on the lower hub plate
+    # 3-5. each row on its own: its modules on its lower hub plate, its inserts, its upper plate
+    rows = layout.rows
+    subassemblies = []
+    for row in rows:
+        placed = _row_moves(assembly, row, bodies, unit, moves, len(rows) > 1)
+        subassemblies.append(placed)
+    placed = subassemblies[-1]
     down = np.array([0.0, 0.0, -1.0])
-    placed = ["hub_plate_b"]
-    for r in layout.rollers:
+    f = spec.hub
+    # 6. the rows stacked (the last on the bench, each row before it lowered onto the tubes between them)
+    for upper, lower in reversed(list(zip(rows, rows[1:]))):
+        tubes = sorted(x for x in bodies if x.startswith("boss_tube_") and _tube_row(x) == upper.index)
+        plate_up, plate = lower.plates[0][-1], upper.plates[1][-1]
+        for tube in tubes:
+            moves.append(Move("6 rows", f"stand tube {tube.removeprefix('boss_tube_')} on plate {plate_up} over its "
+                              "hole", (tube,), tuple(down), 20.0, tuple(placed), guided={lower.plates[0]: REST_MM}))
+            placed.append(tube)
+        row_parts = subassemblies[upper.index]
+        moves.append(Move("6 rows", f"lower row {upper.index + 1} onto the tubes, its plate {plate} down, turned "
+                          f"half a pitch from row {lower.index + 1}", tuple(row_parts), tuple(down), 30.0,
+                          tuple(placed), guided={t: REST_MM for t in tubes}))
+        placed += row_parts
+    group = "6 rows" if len(rows) > 1 else "5 hub"
+    first, last = rows[0], rows[-1]
+    top, bottom = first.plates[0][-1], last.plates[1][-1]
+    if "boss" in bodies:
+        moves.append(Move(group, f"set the boss on plate {top}, its bolt holes over the tubes", ("boss",),
+                          tuple(down), 20.0, tuple(placed), guided={first.plates[0]: REST_MM}))
+        placed.append("boss")
+        for k in range(len([x for x in bodies if x.startswith("boss_bolt_")])):
+            bolt, nut = f"boss_bolt_{k}", f"boss_nut_{k}"
+            length = bodies[bolt].mesh.extents[2]
+            through = length + 5.0
+            path = ["boss"]  # top to bottom: each row's plates with the tube between them, the tube to the next row
+            for row in rows:
+                path += [row.plates[0], boss_spacer_name(k, row.index), row.plates[1], boss_tube_name(k, row.index)]
+            what = (f"plate {top}, the tube and plate {bottom}" if len(rows) == 1 else
+                    f"every row's plates and the tubes between them to plate {bottom}")
+            moves.append(Move(group, f"boss bolt {k} down through the boss, {what}", (bolt,),
+                              tuple(down), through, tuple(placed),
+                              guided={x: through for x in path if x in bodies},
+                              tools="hex key 3 mm"))
+            placed.append(bolt)
+            moves.append(Move(group, f"nut up onto boss bolt {k} against plate {bottom}", (nut,), (0.0, 0.0, 1.0),
+                              length, tuple(placed), guided={bolt: length, last.plates[1]: REST_MM},
+                              tools=f"spanner 7 mm; torque {bolt_torque(f.bolt_diameter):.1f} N m"))
+            placed.append(nut)
+    return moves
+
+
+def _tube_bolt(name: str) -> int:
+    """The boss bolt a tube stands round: boss_spacer_<bolt>[_<row>], boss_tube_<bolt>[_<row>]."""
+    return int(name.split("_")[2])
+
+
+def _tube_row(name: str) -> int:
+    parts = name.split("_")
+    return int(parts[3]) if len(parts) > 3 else 0
+
+
+def _row_moves(assembly: Assembly, row, bodies: dict, unit, moves: list[Move], several: bool) -> list[str]:
+    """Steps 3-5 for one row, on its own: what it holds when they are done."""
+    layout = assembly.layout
+    spec = layout.spec
+    module, insert = layout.ring.kinds
+    upper, lower = row.plates
+    up, low = upper[-1], lower[-1]  # "a", "b"
+    of = f" (row {row.index + 1})" if several else ""
+    rollers = [layout.rollers[i] for i in row.indices]
+    junctions = [layout.junctions[j] for j in row.indices]
+    down = np.array([0.0, 0.0, -1.0])
+    placed = [lower]
+    for r in rollers:
         if r.kind != module.name:
             continue
         i = r.index
-        mod = unit(i) + [f"bracket_{i:02d}", f"bracket_{(i - 1) % n:02d}"]
-        moves.append(Move("3 modules on the hub", f"set the module of roller {i:02d} on hub plate b", tuple(mod),
-                          tuple(down), 30.0, tuple(placed), guided={"hub_plate_b": REST_MM}))
+        mod = unit(i) + [f"bracket_{i:02d}", f"bracket_{layout.junction_before(i):02d}"]
+        moves.append(Move(f"3 modules on the hub{of}", f"set the module of roller {i:02d} on hub plate {low}",
+                          tuple(mod), tuple(down), 30.0, tuple(placed), guided={lower: REST_MM}))
         placed += mod
-    for j in layout.junctions:
+    for j in junctions:
         dowel = f"dowel_{j.index:02d}"
         length = bodies[dowel].mesh.extents[2]
-        moves.append(Move("3 modules on the hub", f"tap dowel {j.index:02d} through the bracket base into hub plate b",
-                          (dowel,), tuple(down), length + 5.0, tuple(placed),
-                          guided={f"bracket_{j.index:02d}": length + 5.0, "hub_plate_b": length + 5.0},
+        moves.append(Move(f"3 modules on the hub{of}", f"tap dowel {j.index:02d} through the bracket base into hub "
+                          f"plate {low}", (dowel,), tuple(down), length + 5.0, tuple(placed),
+                          guided={f"bracket_{j.index:02d}": length + 5.0, lower: length + 5.0},
                           tools="soft hammer"))
         placed.append(dowel)
 
-    # 4. the small rollers, radially from outside, pins held back; then the pins snap home
-    for r in layout.rollers:
+    # 4. the inserts, radially from outside, pins held back; then the pins snap home
+    for r in rollers:
         if r.kind != insert.name:
             continue
         i = r.index
@@ -328,7 +396,7 @@ def plan(assembly: Assembly) -> list[Move]:
             travel = _pin_travel(assembly, r.kind)
             start[pin] = _moved(pose, _axis(pose), -travel)
         reach = 2 * r.running_diameter_mm
-        moves.append(Move(f"4 {insert.plural}", f"hold roller {i:02d}'s pins back and set it in between its "
+        moves.append(Move(f"4 {insert.plural}{of}", f"hold roller {i:02d}'s pins back and set it in between its "
                           f"neighbours, radially", tuple(u), tuple(-radial), reach, tuple(placed),
                           start=start,
                           tools="a spring-bar tool (two thin prongs) holds the pins back"))
@@ -336,57 +404,40 @@ def plan(assembly: Assembly) -> list[Move]:
         for pin in pins:
             pose = bodies[pin].pose
             end = pin[-1]
-            bracket = f"bracket_{i:02d}" if end == "a" else f"bracket_{(i - 1) % n:02d}"
+            bracket = f"bracket_{i:02d}" if end == "a" else f"bracket_{layout.junction_before(i):02d}"
             travel = _pin_travel(assembly, r.kind)
-            moves.append(Move(f"4 {insert.plural}", f"release pin {end}: the spring pushes it into {bracket}'s seat",
+            moves.append(Move(f"4 {insert.plural}{of}", f"release pin {end}: the spring pushes it into {bracket}'s seat",
                               (pin,), tuple(_axis(pose)), travel, tuple(x for x in placed if x != pin),
                               guided={bracket: travel, f"bearing_{i:02d}_{end}": travel,
                                       f"spacer_{i:02d}_{end}": travel}))
 
-    # 5. the spacer tubes on plate b; the upper hub plate over the dowels; bolts from above, nuts from below
-    tubes = sorted(n for n in bodies if n.startswith("boss_spacer_"))
+    # 5. the spacer tubes on the lower plate; the upper plate over the dowels; bolts from above, nuts from below
+    tubes = sorted(x for x in bodies if x.startswith("boss_spacer_") and _tube_row(x) == row.index)
     for tube in tubes:
-        moves.append(Move("5 hub", f"stand spacer tube {tube[-1]} on plate b over its hole", (tube,), tuple(down),
-                          20.0, tuple(placed), guided={"hub_plate_b": REST_MM}))
+        moves.append(Move(f"5 hub{of}", f"stand spacer tube {_tube_bolt(tube)} on plate {low} over its hole", (tube,),
+                          tuple(down), 20.0, tuple(placed), guided={lower: REST_MM}))
         placed.append(tube)
-    dowels = [f"dowel_{j.index:02d}" for j in layout.junctions]
-    moves.append(Move("5 hub", "lower hub plate a over the dowels onto the brackets", ("hub_plate_a",),
+    dowels = [f"dowel_{j.index:02d}" for j in junctions]
+    moves.append(Move(f"5 hub{of}", f"lower hub plate {up} over the dowels onto the brackets", (upper,),
                       tuple(down), 30.0, tuple(placed),
                       guided={d: spec.hub.plate_thickness + 1.0 for d in dowels} |
-                      {f"bracket_{j.index:02d}": REST_MM for j in layout.junctions} | {t: REST_MM for t in tubes}))
-    placed.append("hub_plate_a")
+                      {f"bracket_{j.index:02d}": REST_MM for j in junctions} | {t: REST_MM for t in tubes}))
+    placed.append(upper)
     f = spec.hub
-    for j in layout.junctions:
+    for j in junctions:
         bolt, nut = f"bolt_{j.index:02d}", f"nut_{j.index:02d}"
         length = bodies[bolt].mesh.extents[2]
         through = length + 5.0  # its shank runs along the holes' common axis with their clearance all the way
-        moves.append(Move("5 hub", f"bolt {j.index:02d} down through plate a, the bracket base and plate b",
-                          (bolt,), tuple(down), length + 5.0, tuple(placed),
-                          guided={"hub_plate_a": through, f"bracket_{j.index:02d}": through, "hub_plate_b": through},
+        moves.append(Move(f"5 hub{of}", f"bolt {j.index:02d} down through plate {up}, the bracket base and plate "
+                          f"{low}", (bolt,), tuple(down), length + 5.0, tuple(placed),
+                          guided={upper: through, f"bracket_{j.index:02d}": through, lower: through},
                           tools="hex key 3 mm"))
         placed.append(bolt)
-        moves.append(Move("5 hub", f"nut {j.index:02d} up onto the bolt against plate b", (nut,), (0.0, 0.0, 1.0),
-                          length, tuple(placed), guided={bolt: length, "hub_plate_b": REST_MM},
+        moves.append(Move(f"5 hub{of}", f"nut {j.index:02d} up onto the bolt against plate {low}", (nut,),
+                          (0.0, 0.0, 1.0), length, tuple(placed), guided={bolt: length, lower: REST_MM},
                           tools=f"spanner 7 mm; torque {bolt_torque(f.bolt_diameter):.1f} N m"))
         placed.append(nut)
-    if "boss" in bodies:
-        moves.append(Move("5 hub", "set the boss on plate a, its bolt holes over the tubes", ("boss",), tuple(down),
-                          20.0, tuple(placed), guided={"hub_plate_a": REST_MM}))
-        placed.append("boss")
-        for k in range(len(tubes)):
-            bolt, nut, tube = f"boss_bolt_{k}", f"boss_nut_{k}", f"boss_spacer_{k}"
-            length = bodies[bolt].mesh.extents[2]
-            through = length + 5.0
-            moves.append(Move("5 hub", f"boss bolt {k} down through the boss, plate a, the tube and plate b", (bolt,),
-                              tuple(down), through, tuple(placed),
-                              guided={"boss": through, "hub_plate_a": through, tube: through, "hub_plate_b": through},
-                              tools="hex key 3 mm"))
-            placed.append(bolt)
-            moves.append(Move("5 hub", f"nut up onto boss bolt {k} against plate b", (nut,), (0.0, 0.0, 1.0), length,
-                              tuple(placed), guided={bolt: length, "hub_plate_b": REST_MM},
-                              tools=f"spanner 7 mm; torque {bolt_torque(f.bolt_diameter):.1f} N m"))
-            placed.append(nut)
-    return moves
+    return placed
 
 
 def _pin_travel(assembly: Assembly, kind: str) -> float:

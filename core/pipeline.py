@@ -178,12 +178,16 @@ def _with_simulated_ripple(result: BuildResult) -> BuildResult:
               f"chassis height in MuJoCo, the base turning in place at {measured.speed_rpm:g} rpm a wheel; "
               f"limit: the contact trace's {geometric:.3g} um, twice the hull tolerance, the contacts' "
               f"static penetration ({measured.static_drop_um:.3g} um) and their give to the trace's velocity "
-              f"jump ({measured.impact_um(v.velocity_jump_mm_s):.3g} um)"),
-        Check("sim_ripple_ratio", measured.ripple_pp_um / geometric, "", None, True,
-              "simulated over geometric ripple"),
+              f"jump ({measured.impact_um(v.velocity_jump_mm_s):.3g} um)" + (
+                  "" if len(result.layout.rows) == 1 else
+                  f"; not in the limit: each hand-over of the contact between the rows, "
+                  f"{result.layout.ring.spacing:g} mm apart along the axle, where the floor contacts chatter")),
         Check(f"sim_ripple_{k}_per_rev", measured.amplitude_at(k), "um", None, True,
               f"amplitude of the {k}-per-revolution line in MuJoCo; the contact trace's is {line:.3g} um"),
     )
+    if geometric > 0:  # a double row's rows overlap: no geometric ripple to compare with
+        checks = checks[:1] + (Check("sim_ripple_ratio", measured.ripple_pp_um / geometric, "", None, True,
+                                     "simulated over geometric ripple"),) + checks[1:]
     report = replace(result.report, checks=result.report.checks + checks)
     return replace(result, report=report, collision=sim.description.collision)
 

@@ -233,7 +233,7 @@ def wheel_json(result: "BuildResult", model: CollisionModel) -> dict:
                              "max": v.rolling_radius_max_mm * 1e-3,
                              "note": "mean of the wheel-centre height over a revolution (contact trace)"},
         "running_radius_m": lay.running_radius_mm * 1e-3,
-        "width_m": lay.spec.wheel.width * 1e-3,
+        "width_m": lay.width_mm * 1e-3,
         "rim_gap_mm": lay.rim_gap_mm, "running_gap_mm": lay.running_gap_mm,
         "mass_kg": model.wheel_mass_kg,
         "hub": {"mass_kg": model.hub_inertia.mass_kg, "com_m": model.hub_inertia.com_m,

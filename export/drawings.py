@@ -303,7 +303,7 @@ def drawing_parts(result: "BuildResult") -> list[tuple["Part", Callable[[Page], 
         return out
     out.append((parts["bracket"], functools.partial(_bracket_page, result)))
     out.append((parts["hub_plate"], functools.partial(_hub_page, result)))
-    for name in (f"axle_{kinds[0]}", f"pin_{kinds[1]}", "spacer", "boss", "boss_spacer"):
+    for name in (f"axle_{kinds[0]}", f"pin_{kinds[1]}", "spacer", "boss", "boss_spacer", "boss_tube"):
         if name in parts:
             out.append((parts[name], functools.partial(_turned_part_page, result, name)))
     return out
@@ -350,8 +350,9 @@ def _turned_part_page(result: "BuildResult", name: str, page: Page) -> None:
                  ", in line with the hub plates' boss holes", "steel S355, turned")
         turned_page(page, Turned(c, {round(hub.bore_diameter, 6): "H7"}, {}, notes))
         return
-    if name == "boss_spacer":
-        c = [(x, r, 0.0) for x, r in st.hub.boss.spacer_profile()]
+    if name in ("boss_spacer", "boss_tube"):
+        boss = st.hub.boss
+        c = [(x, r, 0.0) for x, r in boss.spacer_profile(boss.tube_length if name == "boss_tube" else None)]
         turned_page(page, Turned(c, {}, {}, ("aluminium tube, cut and faced to length",)))
         return
     axle = st.axles[name.split("_", 1)[1]]

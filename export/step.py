@@ -88,7 +88,7 @@ def made_parts(result: "BuildResult") -> list[StepPart]:
             StepPart("hub_plate", functools.partial(_hub_plate, result))]
     if "boss" in names:
         out.append(StepPart("boss", functools.partial(_boss, result)))
-    turned = [f"{p}_{k}" for k in kinds for p in ("axle", "pin")] + ["spacer", "boss_spacer"]
+    turned = [f"{p}_{k}" for k in kinds for p in ("axle", "pin")] + ["spacer", "boss_spacer", "boss_tube"]
     out += [StepPart(n, functools.partial(_turned, result, n)) for n in turned if n in names]
     return out
 
@@ -102,6 +102,8 @@ def _turned(result: "BuildResult", name: str):
         return rings(st.axles[result.layout.kinds[0]].spacer_profile())
     if name == "boss_spacer":
         return rings(st.hub.boss.spacer_profile())
+    if name == "boss_tube":
+        return rings(st.hub.boss.spacer_profile(st.hub.boss.tube_length))
     return rings(st.axles[name.split("_", 1)[1]].profile())
 
 

@@ -1,6 +1,7 @@
 """The wheel's section (the paper's Fig. 6) and the three-wheel base, as pictures.
 
-The section is the wheel cut in its mid-plane, where every roller axis lies:
+The section is the wheel cut in its mid-plane, where every roller axis lies
+(a double row: its first row's):
 each placed body sliced there by manifold3d (exact on the meshes), filled by
 material, beside a close-up of one junction.  The base is three wheels placed
 as the kinematics places them, under a plate standing for the chassis.
@@ -33,6 +34,7 @@ def _hatch(part: str) -> str | None:
 
 def section_loops(result: "BuildResult") -> list[tuple[str, str, list[np.ndarray]]]:
     """(placement name, part name, loops) of every placed part the mid-plane cuts, in the wheel frame."""
+    z = result.layout.rows[0].z_mm + CUT_Z
     out = []
     solids = {}
     for pl in result.assembly.placements:
@@ -40,7 +42,7 @@ def section_loops(result: "BuildResult") -> list[tuple[str, str, list[np.ndarray
             m = pl.part.mesh
             solids[pl.part.name] = m3.Manifold(m3.Mesh(vert_properties=np.asarray(m.vertices, dtype=np.float32),
                                                        tri_verts=np.asarray(m.faces, dtype=np.uint32)))
-        cut = solids[pl.part.name].transform(pl.pose[:3, :]).slice(CUT_Z)
+        cut = solids[pl.part.name].transform(pl.pose[:3, :]).slice(z)
         if not cut.is_empty():
             out.append((pl.name, pl.part.name, [np.asarray(p, dtype=float) for p in cut.to_polygons()]))
     return out
@@ -53,7 +55,7 @@ def _colour(part: str) -> tuple[float, float, float]:
         return BEARING
     if part == "bracket":
         return BRACKET
-    if part.startswith("roller") or part in ("hub_plate", "boss_spacer"):
+    if part.startswith("roller") or part in ("hub_plate", "boss_spacer", "boss_tube"):
         return ALUMINIUM
     return STEEL
 
@@ -85,7 +87,9 @@ def section_png(result: "BuildResult", loops) -> bytes:
     cx += 0.3 * span  # the bracket's finger and the rollers' ends, not the base
     close.set_xlim(cx - span, cx + span)
     close.set_ylim(cy - span, cy + span)
-    for ax, title in ((whole, "section A-A: the wheel cut in its mid-plane"),
+    rows = result.layout.rows
+    plane = "its mid-plane" if len(rows) == 1 else f"the first row's mid-plane, z = {rows[0].z_mm:+g} mm"
+    for ax, title in ((whole, f"section A-A: the wheel cut in {plane}"),
                       (close, f"junction 0: {' and '.join(k.title for k in result.layout.ring.kinds)}, bearings, axle and pins, bracket")):
         ax.set_aspect("equal")
         ax.set_title(title, fontsize=11)

@@ -10,7 +10,7 @@ import pytest
 from omniwheel.checks.trace3d import trace3d
 from omniwheel.checks.compare import type_surfaces
 from omniwheel.wheel import load_spec
-from omniwheel.wheel.types import DoubleRow, Mecanum, ring_surfaces
+from omniwheel.wheel.types import Mecanum, ring_surfaces
 
 STEP = 0.05  # deg
 
@@ -38,30 +38,28 @@ def test_single_row_dips_at_its_gaps_by_the_sagitta(diameter, n):
     assert tr.transitions_per_rev == n and np.all(tr.lateral_mm == 0)
 
 
-def test_a_single_row_roller_is_as_long_as_its_bracket_allows():
-    """Its end face's inner rim, swept round the axis, keeps half the plate and the
-    clearance from the plane between two neighbours, and a longer roller would not."""
-    from omniwheel.wheel.types import row_half_length
-
-    R, n = 150.0, 12
-    d = R - 20.0
-    h = row_half_length(R, d, n, 4.5)
-    for half, ok in ((h, True), (h + 0.05, False)):
-        r_e = math.sqrt(R * R - half * half) - d
-        t = np.linspace(0, 2 * math.pi, 3601)  # the end face's rim, in the wheel frame (roller 0 on +x)
-        rim = np.column_stack([d + r_e * np.cos(t), np.full_like(t, half), r_e * np.sin(t)])
-        bisector = np.array([-math.sin(math.pi / n), math.cos(math.pi / n), 0.0])  # normal of the plane at pi/n
-        gap = -(rim @ bisector)
-        assert (gap.min() >= 4.5 - 1e-6) == ok
-
-
 def test_the_double_row_alternates_between_its_planes_at_half_the_spacing():
-    t = DoubleRow(rollers=8, diameter=40.0, spacing=44.0)
-    tr = trace3d(t.surfaces(300.0, 46.0), STEP)
-    assert np.allclose(np.abs(tr.lateral_mm), 22.0, atol=1e-9)
+    """wheel.type = double-row: the contact lies in one row's plane or the other's,
+    +-spacing / 2, both taken in turn; each row's rollers reach over the other's
+    gaps, so the wheel stands at R throughout."""
+    spec = load_spec(overrides=["wheel.type=double-row"])
+    w = type_surfaces(spec, "double-row")
+    tr = trace3d(w, STEP)
+    half = spec.double_row.spacing / 2
+    assert np.allclose(np.abs(tr.lateral_mm), half, atol=1e-9)
     assert (tr.lateral_mm > 0).any() and (tr.lateral_mm < 0).any()
-    assert tr.ripple_mm < 1e-6  # each row's gaps fall on the other row's barrels
-    assert tr.transitions_per_rev == 16
+    # the rows overlap: half a pitch is less than a running surface's span on the circle R
+    R, n, L = 150.0, spec.double_row.count, spec.double_row.length
+    assert math.pi / n < 2 * math.asin((L / 2 - spec.rollers.edge_fillet) / R)
+    # exact on the layout's solids of revolution; the 3-D trace's profiles (vertices on them) within 1 nm
+    from omniwheel.checks.contact import SupportModel, contact_trace
+    from omniwheel.wheel.layout import compute_layout
+
+    exact = contact_trace(SupportModel.from_layout(compute_layout(spec)), STEP)
+    assert exact.ripple_mm < 1e-9 and exact.height_mm.max() == pytest.approx(R, abs=1e-9)
+    assert np.array_equal(np.abs(exact.lateral_mm), np.full(len(exact.lateral_mm), half))
+    assert tr.ripple_mm < 1e-6 and tr.height_mm.max() == pytest.approx(R, abs=1e-6)
+    assert tr.transitions_per_rev == 2 * n and w.largest_gap_mm == 0
 
 
 @pytest.mark.parametrize("diameter, width, angle", [(300.0, 46.0, 45.0), (200.0, 60.0, 45.0), (300.0, 46.0, 30.0)])
@@ -147,7 +145,9 @@ def test_the_alternating_wheel_s_3d_trace_is_its_2d_trace_and_stays_in_the_mid_p
     w = ring_surfaces(lay, {k: v.design for k, v in default_build.rollers.items()})
     tr = trace3d(w, STEP)
     ref = contact_trace(SupportModel.from_layout(lay), STEP)
-    assert tr.height_mm == pytest.approx(ref.height_mm, abs=1e-4)
+    # the profile's vertices lie on it, chords within 1e-6 mm: the support within 10 nm, never above
+    assert tr.height_mm == pytest.approx(ref.height_mm, abs=1e-5)
+    assert tr.height_mm.max() <= ref.height_mm.max() + 1e-9
     assert np.all(tr.lateral_mm == 0) and tr.transitions_per_rev == 2 * lay.spec.wheel.pairs
 
 
@@ -290,3 +290,51 @@ def test_compare_writes_each_type_s_mujoco_scene_and_mecanum_rollers_lean_45_deg
         if kind == "mecanum":  # one hand per wheel, opposed across each axle and along each side
             assert all(len(v) == 1 for v in hand.values())
             assert hand["wheel_fl"] == hand["wheel_rr"] != hand["wheel_fr"] == hand["wheel_rl"]
+
+
+@pytest.mark.parametrize("size", [
+    (),  # the defaults: two rows of 8 rollers 40 x 70 mm, 44 mm apart
+    ("wheel.diameter=250", "double_row.count=6", "double_row.diameter=36", "double_row.length=76",
+     "double_row.spacing=40"),
+])
+def test_a_double_row_builds_checks_and_exports(size, tmp_path):
+    """wheel.type = double-row: two rows, each a ring of modules and inserts between its
+    own two hub plates, the second turned half a pitch and spacing lower, the boss's bolts
+    through all four plates; no interference, every part watertight, a proved assembly
+    sequence that builds each row and then stacks them; the contact steps between the
+    rows' planes, so exactly the lateral offset check fails (Fig. 1c's point)."""
+    from omniwheel.pipeline import build, write
+
+    spec = load_spec(overrides=["wheel.type=double-row", *size, "mesh.tolerance=0.02", "tolerances.samples=200",
+                                "checks.trace_step_deg=0.05"])
+    result = build(spec, strict=False, simulated=False)
+    assert result.structure is not None and result.interference.passed
+    assert all(p.mesh.is_watertight for p in result.parts)
+    n = spec.double_row.count
+    names = {p.name: p.quantity for p in result.parts}
+    assert names["roller_a"] == names["roller_b"] == names["axle_a"] == n and names["pin_b"] == 2 * n
+    assert names["bracket"] == 2 * n and names["hub_plate"] == 4 and names["boss_tube"] == 4
+    failing = {c.name for c in result.report.failures}
+    assert failing == {"lateral_offset"}, failing
+    assert result.report.check("lateral_offset").value == pytest.approx(spec.double_row.spacing / 2, abs=1e-9)
+    # every roller of the second row sits half a pitch on and `spacing` below its twin in the first
+    lay = result.layout
+    for r in lay.rollers[:n]:
+        twin = lay.rollers[r.index + n]
+        assert twin.angle_rad - r.angle_rad == pytest.approx(math.pi / n, abs=1e-12)
+        assert r.centre_mm[2] - twin.centre_mm[2] == pytest.approx(spec.double_row.spacing, abs=1e-12)
+    # a boss bolt passes every plate: each plate has a hole on the bolt's axis, however its row turns it
+    boss = result.structure.hub.boss
+    for k, (x, y) in enumerate(boss.bolt_centres()):
+        for plate in ("hub_plate_a", "hub_plate_b", "hub_plate_c", "hub_plate_d"):
+            pose = result.assembly.body(plate).pose
+            holes = [pose[:2, :2] @ np.array(h) + pose[:2, 3] for h in result.structure.hub.boss_holes()]
+            assert min(math.dist(h, (x, y)) for h in holes) < 1e-9, (k, plate)
+    seq = result.sequence
+    assert seq.passed and {s.move.group for s in seq.steps} >= {"5 hub (row 1)", "5 hub (row 2)", "6 rows"}
+    if not size:  # the files, once
+        out = write(result, tmp_path / "o")
+        for name in ("step/boss_tube.step", "parts/pin_b.stl", "laser/OW-201_bracket_6082-T6_8mm_x16.dxf",
+                     "laser/OW-202_hub_plate_6082-T6_3mm_x4.dxf", "sim/base.xml", "drawings/OW-405_boss_tube.pdf",
+                     "views/section.png"):
+            assert (out / name).stat().st_size > 0, name

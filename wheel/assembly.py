@@ -117,11 +117,11 @@ def _probe(probes: dict[str, trimesh.Trimesh], part: Part) -> trimesh.Trimesh:
 
 
 def _turning_bodies(layout: Layout, i: int, kind: str, pose: np.ndarray, by_name: dict[str, Part],
-                    probes: dict[str, trimesh.Trimesh], n: int) -> tuple[list[Placement], list[Body]]:
+                    probes: dict[str, trimesh.Trimesh]) -> tuple[list[Placement], list[Body]]:
     """Roller i's bearings, spacers and axle (or pins), placed and joined: each end
     'a' (+z of the roller, towards bracket i) and 'b' (towards bracket i - 1)."""
     roller = f"roller_{i:02d}"
-    ends = {"a": f"bracket_{i:02d}", "b": f"bracket_{(i - 1) % n:02d}"}
+    ends = {"a": f"bracket_{i:02d}", "b": f"bracket_{layout.junction_before(i):02d}"}
     bearing = by_name.get("bearing")
     spacer = by_name["spacer"]
     placements, bodies = [], []
@@ -159,36 +159,55 @@ def _turning_bodies(layout: Layout, i: int, kind: str, pose: np.ndarray, by_name
 
 
 def _fastener_bodies(layout: Layout, by_name: dict[str, Part], placements: list[Placement]) -> list[Body]:
-    """Per bracket base: its dowel through both plates, its bolt from plate a's side, the nut on plate b."""
+    """Per bracket base: its dowel through both plates, its bolt from the upper plate's side, the nut on the
+    lower; the boss on the first row's upper plate, its bolts through every row's plates and tubes."""
     from ..bracket.hub import hub_design
 
     s = layout.spec
     face = s.bracket.thickness / 2 + s.hub.plate_thickness
     centres = hub_design(layout).bolt_centres()
     bodies = []
+
+    def add(name: str, part: Part, pose: np.ndarray, fits: set[str], kind: str | None = None) -> None:
+        placements.append(Placement(name, part, pose, name))
+        bodies.append(Body(name, kind or part.name, False, part.mesh, pose, frozenset(fits)))
+
     for j in layout.junctions:
+        row = layout.row_of(j.index)
+        upper, lower = row.plates
         bracket = f"bracket_{j.index:02d}"
-        (dx, dy), (bx, by) = centres[2 * j.index], centres[2 * j.index + 1]
-        for name, part, pose, fits in (
-                (f"dowel_{j.index:02d}", by_name["dowel"], _at(dx, dy, 0.0), {bracket, "hub_plate_a", "hub_plate_b"}),
-                (f"bolt_{j.index:02d}", by_name["bolt"], _at(bx, by, face), {"hub_plate_a", f"nut_{j.index:02d}"}),
-                (f"nut_{j.index:02d}", by_name["nut"], _at(bx, by, -face), {"hub_plate_b", f"bolt_{j.index:02d}"})):
-            placements.append(Placement(name, part, pose, name))
-            bodies.append(Body(name, part.name, False, part.mesh, pose, frozenset(fits)))
+        k = j.index - row.first
+        (dx, dy), (bx, by) = centres[2 * k], centres[2 * k + 1]
+        at = row.pose()
+        add(f"dowel_{j.index:02d}", by_name["dowel"], at @ _at(dx, dy, 0.0), {bracket, upper, lower})
+        add(f"bolt_{j.index:02d}", by_name["bolt"], at @ _at(bx, by, face), {upper, f"nut_{j.index:02d}"})
+        add(f"nut_{j.index:02d}", by_name["nut"], at @ _at(bx, by, -face), {lower, f"bolt_{j.index:02d}"})
     boss = hub_design(layout).boss
-    if boss is not None:  # on plate a, four bolts through both plates, a tube between them round each
-        placements.append(Placement("boss", by_name["boss"], _at(0.0, 0.0, face), "boss"))
-        bodies.append(Body("boss", "boss", False, by_name["boss"].mesh, _at(0.0, 0.0, face),
-                           frozenset({"hub_plate_a"})))
+    if boss is not None:
+        first, last = layout.rows[0], layout.rows[-1]
+        top = _at(0.0, 0.0, first.z_mm + face)
+        add("boss", by_name["boss"], top, {first.plates[0]})
         for k, (x, y) in enumerate(boss.bolt_centres()):
-            bolt, nut, tube = f"boss_bolt_{k}", f"boss_nut_{k}", f"boss_spacer_{k}"
-            for name, part, pose, fits in (
-                    (tube, by_name["boss_spacer"], _at(x, y, 0.0), {"hub_plate_a", "hub_plate_b"}),
-                    (bolt, by_name["boss_bolt"], _at(x, y, face + boss.flange), {"boss", nut}),
-                    (nut, by_name["nut"], _at(x, y, -face), {"hub_plate_b", bolt})):
-                placements.append(Placement(name, part, pose, name))
-                bodies.append(Body(name, name.rsplit("_", 1)[0], False, part.mesh, pose, frozenset(fits)))
+            bolt, nut = f"boss_bolt_{k}", f"boss_nut_{k}"
+            for row in layout.rows:
+                add(boss_spacer_name(k, row.index), by_name["boss_spacer"], _at(x, y, row.z_mm), set(row.plates),
+                    "boss_spacer")
+            for upper_row, lower_row in zip(layout.rows, layout.rows[1:]):
+                add(boss_tube_name(k, upper_row.index), by_name["boss_tube"],
+                    _at(x, y, (upper_row.z_mm + lower_row.z_mm) / 2), {upper_row.plates[1], lower_row.plates[0]})
+            add(bolt, by_name["boss_bolt"], _at(x, y, first.z_mm + face + boss.flange), {"boss", nut})
+            add(nut, by_name["nut"], _at(x, y, last.z_mm - face), {last.plates[1], bolt}, "boss_nut")
     return bodies
+
+
+def boss_spacer_name(bolt: int, row: int) -> str:
+    """The tube round boss bolt `bolt` between row `row`'s plates."""
+    return f"boss_spacer_{bolt}" if row == 0 else f"boss_spacer_{bolt}_{row}"
+
+
+def boss_tube_name(bolt: int, row: int) -> str:
+    """The tube round boss bolt `bolt` between row `row`'s hub and the next row's."""
+    return f"boss_tube_{bolt}" if row == 0 else f"boss_tube_{bolt}_{row}"
 
 
 def _at(x: float, y: float, z: float) -> np.ndarray:
@@ -243,7 +262,6 @@ def ring_assembly(layout: Layout, parts: list[Part], rollers: tuple[Body, ...]) 
 def build_assembly(layout: Layout, parts: list[Part], rollers: tuple[Body, ...]) -> Assembly:
     """Place every part; `rollers` are the ring's bodies from `roller_bodies`."""
     by_name = {p.name: p for p in parts}
-    n = len(layout.rollers)
     placements: list[Placement] = []
     bodies: list[Body] = list(rollers)
     probes: dict[str, trimesh.Trimesh] = {}
@@ -255,7 +273,7 @@ def build_assembly(layout: Layout, parts: list[Part], rollers: tuple[Body, ...])
         cover = by_name.get(f"roller_{r.kind}_cover")
         if cover is not None:
             placements.append(Placement(f"roller_{r.kind}_cover_{r.index:02d}", cover, pose, body))
-        placements_, bodies_ = _turning_bodies(layout, r.index, r.kind, pose, by_name, probes, n)
+        placements_, bodies_ = _turning_bodies(layout, r.index, r.kind, pose, by_name, probes)
         placements += placements_
         bodies += bodies_
     rollers_fits = {b.name: set() for b in bodies if b.kind == "roller"}
@@ -272,14 +290,16 @@ def build_assembly(layout: Layout, parts: list[Part], rollers: tuple[Body, ...])
         placements.append(Placement(name, bracket, pose, name))
         held = {b.name for b in bodies if b.kind in ("axle", "pin") and name in b.fits}
         bodies.append(Body(name, "bracket", False, bracket.mesh, pose,
-                           frozenset(held | {"hub_plate_a", "hub_plate_b"})))
+                           frozenset(held | set(layout.row_of(j.index).plates))))
 
     bodies += _fastener_bodies(layout, by_name, placements)
     hub = by_name["hub_plate"]
     t = layout.spec.bracket.thickness
-    brackets = {f"bracket_{j:02d}" for j in range(n)}
-    for name, pose in (("hub_plate_a", _translate(t / 2)), ("hub_plate_b", _translate(-t / 2) @ TURN_OVER)):
-        placements.append(Placement(name, hub, pose, name))
-        bodies.append(Body(name, "hub_plate", False, hub.mesh, pose, frozenset(brackets)))
+    for row in layout.rows:
+        brackets = {f"bracket_{j:02d}" for j in row.indices}
+        upper, lower = row.plates
+        for name, pose in ((upper, row.pose() @ _translate(t / 2)), (lower, row.pose() @ _translate(-t / 2) @ TURN_OVER)):
+            placements.append(Placement(name, hub, pose, name))
+            bodies.append(Body(name, "hub_plate", False, hub.mesh, pose, frozenset(brackets)))
 
     return Assembly(layout=layout, parts=tuple(parts), placements=tuple(placements), bodies=tuple(bodies))

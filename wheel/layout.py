@@ -11,6 +11,10 @@ centred at angle i * 360deg / n.  A roller's axis direction is the
 counter-clockwise tangent at its centre.  Junction j lies between rollers j and
 j + 1 (mod n); its frame has its origin where the two roller axes meet,
 x radially outward, z the wheel axis, y = z x x (counter-clockwise).
+
+A wheel of two rows (double-row) numbers them one row after the other: row r's
+rollers and junctions are r n ... r n + n - 1, its mid-plane at z = `Row.z_mm`
+(the first row on +z) and everything in it turned by `Row.turn_rad`.
 """
 
 from __future__ import annotations
@@ -88,9 +92,35 @@ class Junction:
 
 
 @dataclass(frozen=True)
+class Row:
+    index: int
+    z_mm: float  # its mid-plane
+    turn_rad: float  # about the wheel's axis, from the first row
+    first: int  # its first roller's (and junction's) index; it has `count` of each
+    count: int
+    plates: tuple[str, str]  # its hub plates' names: on its +z side, on its -z side
+
+    @property
+    def indices(self) -> range:
+        return range(self.first, self.first + self.count)
+
+    def pose(self) -> np.ndarray:
+        """4x4: the row's own frame (the first row's, at z = 0) -> the wheel frame."""
+        c, s = math.cos(self.turn_rad), math.sin(self.turn_rad)
+        T = np.eye(4)
+        T[:2, :2] = [[c, -s], [s, c]]
+        T[2, 3] = self.z_mm
+        return T
+
+
+PLATE_NAMES = ("hub_plate_a", "hub_plate_b", "hub_plate_c", "hub_plate_d")
+
+
+@dataclass(frozen=True)
 class Layout:
     spec: Spec
     ring: Ring
+    rows: tuple[Row, ...]
     running_radius_mm: float  # radius of the envelope of the covered rollers
     metal_radius_mm: float  # radius of the envelope of the metal barrels
     pitch_rad: float  # angle between neighbouring rollers' centres
@@ -113,6 +143,20 @@ class Layout:
     def roller(self, kind: str) -> RollerPlacement:
         """The first roller of a kind (all of a kind are alike but for their pose)."""
         return next(r for r in self.rollers if r.kind == kind)
+
+    @property
+    def width_mm(self) -> float:
+        """The wheel's axial width: wheel.width, each row's, and the rows' spacing between them."""
+        return self.spec.wheel.width + (len(self.rows) - 1) * self.ring.spacing
+
+    def row_of(self, index: int) -> Row:
+        """The row of roller (or junction) `index`."""
+        return self.rows[index // self.ring.count]
+
+    def junction_before(self, index: int) -> int:
+        """The junction at roller `index`'s b end (its a end's is junction `index`)."""
+        row = self.row_of(index)
+        return row.first + (index - row.first - 1) % row.count
 
     def to_dict(self) -> dict:
         def r6(v):
@@ -177,50 +221,58 @@ def compute_layout(spec: Spec) -> Layout:
     pitch = 2 * math.pi / n
     f = spec.rollers.edge_fillet
 
+    rows = tuple(Row(index=k, z_mm=ring.row_z(k), turn_rad=ring.row_turn(k), first=k * n, count=n,
+                     plates=PLATE_NAMES[2 * k:2 * k + 2]) for k in range(ring.rows))
     rollers = []
-    for i in range(n):
-        r = ring.kinds[i % 2]
-        kind = r.name
-        a = i * pitch
-        d = g.axis_distance(Rm, r.diameter)
-        radial = (math.cos(a), math.sin(a), 0.0)
-        rollers.append(RollerPlacement(
-            index=i, kind=kind, angle_rad=a,
-            centre_mm=(d * radial[0], d * radial[1], 0.0),
-            axis=(-math.sin(a), math.cos(a), 0.0), radial=radial,
-            axis_distance_mm=d, length_mm=r.length,
-            metal_diameter_mm=r.diameter,
-            running_diameter_mm=2 * (R - d),
-            half_span_rad=g.half_span(r.length, Rm),
-            running_half_angle_rad=g.surface_half_angle(r.length, R, f),
-        ))
+    for row in rows:
+        for i in row.indices:
+            r = ring.kinds[i % 2]
+            a = row.turn_rad + (i - row.first) * pitch
+            rollers.append(_placement(i, r, a, row.z_mm, R, Rm, f))
 
     junctions = []
-    for j in range(n):
-        a, b = rollers[j], rollers[(j + 1) % n]
-        # both axes are the lines p . radial = axis distance: solve the 2x2
-        A = np.array([a.radial[:2], b.radial[:2]])
-        p = np.linalg.solve(A, [a.axis_distance_mm, b.axis_distance_mm])
-        x = p / np.linalg.norm(p)
-        junctions.append(Junction(
-            index=j, rollers=(a.index, b.index), hand=1 if a.kind == ring.module.name else -1,
-            origin_mm=(float(p[0]), float(p[1]), 0.0),
-            x_axis=(float(x[0]), float(x[1]), 0.0),
-            y_axis=(float(-x[1]), float(x[0]), 0.0),
-            z_axis=(0.0, 0.0, 1.0),
-            axis_angle_rad=pitch,
-        ))
+    for row in rows:
+        for j in row.indices:
+            a, b = rollers[j], rollers[row.first + (j - row.first + 1) % n]
+            # both axes are the lines p . radial = axis distance: solve the 2x2
+            A = np.array([a.radial[:2], b.radial[:2]])
+            p = np.linalg.solve(A, [a.axis_distance_mm, b.axis_distance_mm])
+            x = p / np.linalg.norm(p)
+            junctions.append(Junction(
+                index=j, rollers=(a.index, b.index), hand=1 if a.kind == ring.module.name else -1,
+                origin_mm=(float(p[0]), float(p[1]), row.z_mm),
+                x_axis=(float(x[0]), float(x[1]), 0.0),
+                y_axis=(float(-x[1]), float(x[0]), 0.0),
+                z_axis=(0.0, 0.0, 1.0),
+                axis_angle_rad=pitch,
+            ))
 
     big, small = rollers[0], rollers[1]
-    rim_gap = pitch - big.half_span_rad - small.half_span_rad
-    run_gap = pitch - big.running_half_angle_rad - small.running_half_angle_rad
+    # what the floor sees between two rollers: a row's own gap, or with two rows (each turned
+    # half a pitch) the gap between one row's roller and the other's that follows it
+    step = pitch / ring.rows
+    rim_gap = step - big.half_span_rad - small.half_span_rad if ring.rows == 1 else step - 2 * big.half_span_rad
+    run_gap = (step - big.running_half_angle_rad - small.running_half_angle_rad if ring.rows == 1
+               else step - 2 * big.running_half_angle_rad)
+    sharp = (step - g.half_span(big.length_mm, R) - g.half_span(small.length_mm, R) if ring.rows == 1
+             else step - 2 * g.half_span(big.length_mm, R))
     return Layout(
-        spec=spec, ring=ring, running_radius_mm=R, metal_radius_mm=Rm, pitch_rad=pitch,
+        spec=spec, ring=ring, rows=rows, running_radius_mm=R, metal_radius_mm=Rm, pitch_rad=pitch,
         rollers=tuple(rollers), junctions=tuple(junctions),
         rim_gap_mm=g.chord(rim_gap, Rm), rim_gap_rad=rim_gap,
         running_gap_mm=g.chord(run_gap, R), running_gap_rad=run_gap,
-        running_gap_sharp_rad=pitch - g.half_span(big.length_mm, R) - g.half_span(small.length_mm, R),
+        running_gap_sharp_rad=sharp,
     )
+
+
+def _placement(i: int, r: RollerKind, a: float, z: float, R: float, Rm: float, f: float) -> RollerPlacement:
+    d = g.axis_distance(Rm, r.diameter)
+    radial = (math.cos(a), math.sin(a), 0.0)
+    return RollerPlacement(
+        index=i, kind=r.name, angle_rad=a, centre_mm=(d * radial[0], d * radial[1], z),
+        axis=(-math.sin(a), math.cos(a), 0.0), radial=radial, axis_distance_mm=d, length_mm=r.length,
+        metal_diameter_mm=r.diameter, running_diameter_mm=2 * (R - d), half_span_rad=g.half_span(r.length, Rm),
+        running_half_angle_rad=g.surface_half_angle(r.length, R, f))
 
 
 def design_clearance(layout: Layout) -> float:

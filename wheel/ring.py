@@ -10,7 +10,10 @@ the insert's, even when, as in a single row, their barrels are alike:
 - alternating (the APR): the big cupped roller is the module, the small one
   the insert, `wheel.pairs` of each;
 - single-row: `single_row.count / 2` of each of two equal cup-less barrels, "a"
-  on solid axles and "b" on split pins.
+  on solid axles and "b" on split pins;
+- double-row: two such rings (`double_row.*`), each with its own hub, their
+  mid-planes `double_row.spacing` apart, the second turned half a pitch so
+  that each row's rollers stand over the other's gaps.
 
 This is the one place that reads the ring from the spec: the spec's own checks
 and the layout both ask it.
@@ -18,6 +21,7 @@ and the layout both ask it.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -44,12 +48,28 @@ class RollerKind:
 @dataclass(frozen=True)
 class Ring:
     type: str
-    kinds: tuple[RollerKind, RollerKind]  # (module, insert): roller i is kinds[i % 2]
-    count: int  # rollers round the wheel
+    kinds: tuple[RollerKind, RollerKind]  # (module, insert): roller i of a row is kinds[i % 2]
+    count: int  # rollers round the wheel in each row
+    rows: int = 1
+    spacing: float = 0.0  # between the rows' mid-planes
 
     @property
     def per_kind(self) -> int:
-        return self.count // 2
+        """Rollers of each kind in the whole wheel."""
+        return self.rows * self.count // 2
+
+    @property
+    def key(self) -> str:
+        """The spec table that sets the count, for messages."""
+        return {"alternating": "wheel.pairs", "single-row": "single_row.count"}.get(self.type, "double_row.count")
+
+    def row_z(self, row: int) -> float:
+        """Row `row`'s mid-plane: the first row on +z."""
+        return (self.rows - 1) * self.spacing / 2 - row * self.spacing
+
+    def row_turn(self, row: int) -> float:
+        """How far row `row` is turned about the wheel's axis: half a pitch per row."""
+        return row * math.pi / self.count
 
     @property
     def module(self) -> RollerKind:
@@ -64,10 +84,13 @@ class Ring:
 
 
 def ring(s: "Spec") -> Ring:
-    if s.wheel.type == "single-row":
-        row = s.single_row
-        kinds = tuple(RollerKind(name, "single_row", f"roller {name}", f"rollers {name}", row.diameter, row.length,
+    if s.wheel.type in ("single-row", "double-row"):
+        double = s.wheel.type == "double-row"
+        row, key = (s.double_row, "double_row") if double else (s.single_row, "single_row")
+        kinds = tuple(RollerKind(name, key, f"roller {name}", f"rollers {name}", row.diameter, row.length,
                                  0.0, 0.0) for name in ("a", "b"))
+        if double:
+            return Ring("double-row", kinds, row.count, rows=2, spacing=row.spacing)
         return Ring("single-row", kinds, row.count)
     big, small = s.rollers.big, s.rollers.small
     return Ring("alternating", (

@@ -76,18 +76,19 @@ def param(default: Any, doc: str, unit: str = "mm", bound: Bound | None = POSITI
     return field(default=default, metadata={"doc": doc, "unit": unit, "bound": bound, "choices": choices})
 
 
-WHEEL_TYPES = ("alternating", "single-row")
+WHEEL_TYPES = ("alternating", "single-row", "double-row")
 
 
 @dataclass(frozen=True)
 class WheelSpec:
     type: str = param("alternating", "the wheel's type (the paper's Fig. 1): alternating big and small rollers in one "
-                      "plane (the APR's, rollers.*), or a single row of equal rollers (single_row.*); "
-                      "`omniwheel compare` also traces the double-row and mecanum types", unit="", bound=None,
+                      "plane (the APR's, rollers.*), a single row of equal rollers (single_row.*), or two such rows "
+                      "side by side, the second turned half a pitch (double_row.*); "
+                      "`omniwheel compare` also traces the mecanum type", unit="", bound=None,
                       choices=WHEEL_TYPES)
     diameter: float = param(300.0, "outer diameter of the running surface, cover included",
                             bound=Bound(lo=10.0, hi=1e4))
-    width: float = param(46.0, "axial width of the wheel", bound=SIZE)
+    width: float = param(46.0, "axial width of the wheel (of each row, for a double row)", bound=SIZE)
     cover: float = param(0.8, "thickness of the adherent plastic cover on every roller (0: none)",
                          bound=Bound(lo=MIN_FEATURE, hi=5.0, zero=True))
     pairs: int = param(7, "number of big + small roller pairs (wheel.type = alternating)", unit="",
@@ -124,6 +125,17 @@ class SingleRowSpec:
                        bound=Bound(lo=6, hi=120))
     diameter: float = param(40.0, "largest diameter of each metal barrel", bound=SIZE)
     length: float = param(50.0, "length of each roller between its end planes", bound=SIZE)
+
+
+@dataclass(frozen=True)
+class DoubleRowSpec:
+    count: int = param(8, "number of equal rollers in each of the two rows (wheel.type = double-row); even, as "
+                       "single_row.count", unit="", bound=Bound(lo=4, hi=120))
+    diameter: float = param(40.0, "largest diameter of each metal barrel", bound=SIZE)
+    length: float = param(70.0, "length of each roller between its end planes: long enough that each row's "
+                          "rollers reach over the other row's gaps", bound=SIZE)
+    spacing: float = param(44.0, "distance between the two rows' mid-planes, each row a hub of its own (two "
+                           "plates round its brackets), joined by the boss's bolts", bound=SIZE)
 
 
 @dataclass(frozen=True)
@@ -258,6 +270,7 @@ class Spec:
     wheel: WheelSpec = field(default_factory=WheelSpec)
     rollers: RollersSpec = field(default_factory=RollersSpec)
     single_row: SingleRowSpec = field(default_factory=SingleRowSpec)
+    double_row: DoubleRowSpec = field(default_factory=DoubleRowSpec)
     axle: AxleSpec = field(default_factory=AxleSpec)
     bearings: BearingsSpec = field(default_factory=BearingsSpec)
     bracket: BracketSpec = field(default_factory=BracketSpec)
@@ -483,7 +496,7 @@ def _check_geometry(s: Spec) -> None:
     Rm = R - cover
     ring = ring_of(s)
     if ring.count % 2:
-        raise SpecError("single_row.count", ring.count, "must be even: every other roller is a module on a solid "
+        raise SpecError(ring.key, ring.count, "must be even: every other roller is a module on a solid "
                         "axle, and those between go in on split pins")
     for k in ring.kinds:
         if k.diameter >= Rm:
@@ -496,7 +509,7 @@ def _check_geometry(s: Spec) -> None:
             raise SpecError(f"{k.key}.length", k.length, f"must be < {2 * Rm:g} mm, the metal envelope diameter")
     module, insert = ring.kinds
     pitch = 2 * math.pi / ring.count
-    count = f"{s.wheel.pairs} pairs" if ring.type == "alternating" else f"{ring.count} rollers"
+    count = f"{s.wheel.pairs} pairs" if ring.type == "alternating" else f"{ring.count} rollers" + (" a row" if ring.rows > 1 else "")
     insert_half = g.half_span(insert.length, Rm)
     if insert_half >= pitch:
         most = 2 * Rm * math.sin(pitch)
@@ -542,6 +555,11 @@ def _check_geometry(s: Spec) -> None:
                             f"must be < {most:.3f} mm so that the {k.title} keeps a flat end face "
                             f"(ring from {inner:g} to {end_r:.3f} mm)")
     _check_bearings(s)
+    stack = s.bracket.thickness + 2 * s.hub.plate_thickness  # a row's hub: its brackets between two plates
+    if ring.rows > 1 and ring.spacing < stack + 1.0:
+        raise SpecError("double_row.spacing", ring.spacing,
+                        f"must be >= {stack + 1.0:g} mm: each row's hub is {stack:g} mm thick "
+                        f"(bracket.thickness and two hub.plate_thickness) and a tube at least 1 mm long stands between them")
     if s.hub.dowel_diameter >= s.hub.bolt_diameter + 2:
         raise SpecError("hub.dowel_diameter", s.hub.dowel_diameter,
                         f"must be < {s.hub.bolt_diameter + 2:g} mm: it shares the bracket base with the bolt")

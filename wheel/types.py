@@ -6,12 +6,9 @@ in the wheel frame (z the wheel's axis, the mid-plane z = 0) and a convex
 profile r(s) along its axis.  The shapes follow from a few numbers each, at the
 diameter of the wheel they are compared with:
 
-- alternating (the APR, d) and single-row (a): the rollers the pipeline builds,
-  read from the layout (`wheel.type`, `single_row.*`);
-- double-row (c): two rows of n equal sharp-edged barrels of the running circle,
-  tangent to it, each as long as it may be while its end faces clear the bracket
-  (8 mm and 0.5 mm of clearance, the APR's) that stands between two neighbours,
-  in the planes z = +-spacing / 2, the second turned half a pitch;
+- alternating (the APR, d), single-row (a) and double-row (c): the rollers the
+  pipeline builds, read from the layout (`wheel.type`, `single_row.*`,
+  `double_row.*`);
 - mecanum (b): n rollers whose axes lean by `angle` from the wheel's axis in the
   tangent plane, at axis distance d = R - r0 (30 mm rollers: the fattest that
   keep clear of their neighbours at the APR's width).  Their profile is exact for a
@@ -50,65 +47,6 @@ class WheelSurfaces:
     largest_gap_mm: float  # the widest gap of the running surface a row shows the floor
     roller_angle_deg: float = 90.0  # of the roller axes from the wheel's axis (omni 90, mecanum its angle)
     note: str = ""
-
-
-def _barrel(R: float, d: float, half: float, n: int = 2001) -> np.ndarray:
-    """Sharp-edged barrel of the circle R about an axis at distance d: r = sqrt(R^2 - s^2) - d."""
-    s = np.linspace(-half, half, n)
-    return np.column_stack([s, np.sqrt(R * R - s * s) - d])
-
-
-def _tangent_row(R: float, d: float, n: int, half: float, z: float, turn: float) -> list[RollerSurface]:
-    out = []
-    for i in range(n):
-        th = turn + 2 * math.pi * i / n
-        radial = np.array([math.cos(th), math.sin(th), 0.0])
-        tangent = np.array([-math.sin(th), math.cos(th), 0.0])
-        out.append(RollerSurface(centre=radial * d + np.array([0, 0, z]), axis=tangent,
-                                 profile=_barrel(R, d, half)))
-    return out
-
-
-def row_half_length(R: float, d: float, n: int, plate_half: float) -> float:
-    """Half the length of the longest of n equal sharp-edged barrels (the circle R
-    about axes at distance d) whose end faces keep `plate_half` from the plane that
-    bisects two neighbours, where the bracket between them stands.  Their inner rim
-    binds: at (h, d - r_e) in the roller's plane, r_e = sqrt(R^2 - h^2) - d, it
-    keeps |(h, d - r_e)| sin(pi / n - atan(h / (d - r_e))) from that plane."""
-    def clearance(h: float) -> float:
-        inner = d - (math.sqrt(R * R - h * h) - d)
-        return math.hypot(h, inner) * math.sin(math.pi / n - math.atan2(h, inner))
-
-    lo, hi = 0.0, R * math.sin(math.pi / n)
-    if clearance(lo) < plate_half:
-        raise ValueError(f"{n} rollers leave no room for a bracket {2 * plate_half:g} mm thick")
-    for _ in range(80):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if clearance(mid) >= plate_half else (lo, mid)
-    return lo
-
-
-def rim_gap(R: float, n: int, half: float) -> float:
-    """Chord between neighbouring end edges on the running circle."""
-    return 2 * R * math.sin(math.pi / n - math.asin(half / R))
-
-
-@dataclass(frozen=True)
-class DoubleRow:
-    rollers: int = 8  # per row
-    diameter: float = 40.0
-    plate_half: float = 4.5
-    spacing: float = 44.0  # mm between the rows' planes
-
-    def surfaces(self, diameter: float, width: float) -> WheelSurfaces:
-        R = diameter / 2
-        d = R - self.diameter / 2
-        half = row_half_length(R, d, self.rollers, self.plate_half)
-        a = _tangent_row(R, d, self.rollers, half, +self.spacing / 2, 0.0)
-        b = _tangent_row(R, d, self.rollers, half, -self.spacing / 2, math.pi / self.rollers)
-        return WheelSurfaces("double-row", R, self.spacing + self.diameter, tuple(a + b),
-                             largest_gap_mm=rim_gap(R, self.rollers, half),
-                             note=f"rollers {2 * half:.2f} mm long; each row's gaps fall on the other row's barrels")
 
 
 @dataclass(frozen=True)
@@ -152,17 +90,24 @@ class Mecanum:
                              note=f"{n} rollers at {self.angle_deg:g} deg, the least count for continuous contact")
 
 
+PROFILE_TOLERANCE_MM = 1e-6  # a built roller's profile as vertices on it, chords this close: uniform samples
+# across its 0.5 mm fillets let the trace's refinement overshoot the true support by 40 nm
+
+
 def ring_surfaces(layout, designs: dict) -> WheelSurfaces:
-    """The rollers of a wheel the pipeline builds (alternating, single-row) from its
-    layout and roller designs (`omniwheel.rollers.solids.RollerDesign`)."""
+    """The rollers of a wheel the pipeline builds (alternating, single-row, double-row)
+    from its layout and roller designs (`omniwheel.rollers.solids.RollerDesign`)."""
     out = []
     for r in layout.rollers:
         curve = designs[r.kind].running
-        s = np.linspace(-curve.half_length, curve.half_length, 4001)
         out.append(RollerSurface(centre=np.array(r.centre_mm, dtype=float), axis=np.array(r.axis, dtype=float),
-                                 profile=np.column_stack([s, curve.radius(s)])))
+                                 profile=curve.points(PROFILE_TOLERANCE_MM)))
     ring = layout.ring
+    key = "single_row" if ring.type == "single-row" else "double_row"
     note = "" if ring.type == "alternating" else (
-        f"{ring.count} rollers {ring.module.length:g} mm long, {ring.module.diameter:g} mm across (single_row.*)")
-    return WheelSurfaces(ring.type, layout.running_radius_mm, layout.spec.wheel.width, tuple(out),
-                         largest_gap_mm=layout.running_gap_mm, note=note)
+        f"{ring.count} rollers {ring.module.length:g} mm long, {ring.module.diameter:g} mm across ({key}.*)")
+    if ring.rows > 1:
+        note = (f"two rows of {note.removeprefix(f'{ring.count} ')}, {ring.spacing:g} mm apart; each row's gaps fall "
+                "on the other row's barrels")
+    return WheelSurfaces(ring.type, layout.running_radius_mm, layout.width_mm, tuple(out),
+                         largest_gap_mm=max(layout.running_gap_mm, 0.0), note=note)
