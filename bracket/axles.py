@@ -34,6 +34,8 @@ class AxleDesign:
     def length(self) -> float:
         """A solid axle tip to tip, or one pin collar to tip."""
         r = self.rotation
+        if r.shoulder is not None:
+            return r.shoulder.length
         return r.pin.length if r.pin else r.axle_length
 
     def solid(self) -> m3.Manifold:
@@ -41,7 +43,7 @@ class AxleDesign:
         collar's inner face at z = 0, the tip at +length."""
         r = self.rotation
         rad = self.diameter / 2
-        if r.pin is None:
+        if r.pin is None and r.shoulder is None:
             return m3.Manifold.cylinder(self.length, rad, rad, self.segments, center=True)
         return revolve(np.array(self.profile()), self.segments)
 
@@ -49,6 +51,13 @@ class AxleDesign:
         """The (x, r) half-section `solid` is revolved from (x along its axis, in its frame)."""
         r = self.rotation
         rad = self.diameter / 2
+        if r.shoulder is not None:  # in the roller's frame: the head outside tab a (+z), the thread past tab b
+            from .fasteners import MEAN_MAJOR
+
+            sh = r.shoulder
+            rh, rt, F = sh.head_diameter / 2, MEAN_MAJOR[sh.thread] / 2, sh.face
+            return [(-F - sh.thread_length, 0.0), (-F - sh.thread_length, rt), (-F, rt), (-F, rad), (F, rad), (F, rh),
+                    (F + sh.head_length, rh), (F + sh.head_length, 0.0)]
         if r.pin is None:
             h = self.length / 2
             return [(-h, 0.0), (-h, rad), (h, rad), (h, 0.0)]

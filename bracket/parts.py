@@ -13,35 +13,47 @@ from ..part import Part
 from ..rollers.solids import RollerSolids
 from ..wheel.layout import Layout
 from .axles import AxleDesign, axle_design
-from .fasteners import fasteners
+from .fasteners import MEAN_MAJOR, NUTS, fasteners
 from ..wheel.materials import BRACKET_MATERIALS
 from .hub import HubDesign, hub_contours, hub_design, hub_plate_solid, hub_plate_volume
 from .plate import TURN_OVER, BracketDesign, bracket_solid, design_bracket
 
 if TYPE_CHECKING:
     from ..rollers.clearance import Prism
+    from .side_plate import SidePlateDesign
 
 PART_NUMBERS = {"bracket": "OW-201", "hub_plate": "OW-202", "axle_big": "OW-301", "axle_small": "OW-302",
                 "pin_small": "OW-303", "spacer": "OW-401", "bearing": "OW-501",
                 "bolt": "OW-901", "dowel": "OW-903", "nut": "OW-905", "boss": "OW-203", "boss_bolt": "OW-906",
-                "boss_spacer": "OW-404", "boss_tube": "OW-405"}
+                "boss_spacer": "OW-404", "boss_tube": "OW-405", "side_plate": "OW-204", "axle_mecanum": "OW-301",
+                "axle_nut": "OW-907"}
 
 
 @dataclass(frozen=True)
 class StructureDesign:
-    """The fixed parts' designs, which exporters (DXF, drilling table) read."""
+    """The fixed parts' designs, which exporters (DXF, drilling table) read: the brackets
+    and hub plates of an in-plane wheel, or a mecanum wheel's side plates (`side`, whose
+    disc is `hub`)."""
 
-    bracket: BracketDesign
+    bracket: BracketDesign | None
     hub: HubDesign
     axles: dict[str, AxleDesign]
+    side: "SidePlateDesign | None" = None
 
 
 def design_structure(layout: Layout, rollers: dict[str, RollerSolids]) -> StructureDesign:
-    return StructureDesign(bracket=design_bracket(layout, rollers, 0), hub=hub_design(layout),
-                           axles={k: axle_design(layout, k, rollers[k].segments) for k in layout.kinds})
+    axles = {k: axle_design(layout, k, rollers[k].segments) for k in layout.kinds}
+    if layout.ring.type == "mecanum":
+        from .side_plate import side_plate_design
+
+        side = side_plate_design(layout)
+        return StructureDesign(bracket=None, hub=side.hub, axles=axles, side=side)
+    return StructureDesign(bracket=design_bracket(layout, rollers, 0), hub=hub_design(layout), axles=axles)
 
 
 def structure_parts(layout: Layout, design: StructureDesign) -> list[Part]:
+    if design.side is not None:
+        return _side_plate_parts(layout, design)
     s = layout.spec
     tol = s.mesh.tolerance
     al = s.materials.aluminium_density
@@ -72,6 +84,41 @@ def structure_parts(layout: Layout, design: StructureDesign) -> list[Part]:
     return parts + _fastener_parts(layout) + _boss_parts(layout, design.hub)
 
 
+ISO4762_LONGEST = {3: 30, 4: 40, 5: 50, 6: 60, 8: 80}  # mm, the standard's longest length by size
+
+
+def _side_plate_parts(layout: Layout, design: StructureDesign) -> list[Part]:
+    """A mecanum wheel's: the side plates, each roller's axle, nut, spacers and bearings, the boss."""
+    from .side_plate import SIDE_PLATE_MATERIAL, side_plate_solid
+
+    s = layout.spec
+    side = design.side
+    plate = to_trimesh(side_plate_solid(side, s.mesh.tolerance))
+    d = 2 * side.hub.plate_radius
+    parts = [Part(name="side_plate", part_number=PART_NUMBERS["side_plate"],
+                  title=f"side plate, laser cut, {side.count} tabs bent {math.degrees(side.tab.angle):g} deg, "
+                        f"D{side.hub.bore_diameter:g} bore" + (f" with a {side.hub.key.width:g} JS9 keyway"
+                                                              if side.hub.key else ""),
+                  material=SIDE_PLATE_MATERIAL, density_g_cm3=s.materials.aluminium_density, quantity=2, mesh=plate,
+                  exact_volume_mm3=float(plate.volume),
+                  stock=f"{side.thickness:g} mm aluminium 5754 sheet, blank {math.ceil(d + 4)} x {math.ceil(d + 4)} mm")]
+    for kind, axle in design.axles.items():
+        parts += _turning_parts(layout, kind, axle)
+    f = fasteners(s)
+    sh = next(iter(design.axles.values())).rotation.shoulder
+    nut = replace(f, size=sh.thread, nut=NUTS[sh.thread], shank=float(sh.thread))  # its bore at the nominal size
+    mesh = to_trimesh(nut.nut_solid(s.mesh.tolerance))
+    parts.append(Part(name="axle_nut", part_number=PART_NUMBERS["axle_nut"],
+                      title=f"hexagon nut ISO 4032 M{sh.thread}, self-locking, on each roller axle's end",
+                      material="steel 8", density_g_cm3=7.85, quantity=len(layout.rollers), mesh=mesh,
+                      exact_volume_mm3=float(mesh.volume), stock="purchased"))
+    mesh = to_trimesh(f.nut_solid(s.mesh.tolerance))
+    parts.append(Part(name="nut", part_number=PART_NUMBERS["nut"], title=f"hexagon nut ISO 4032 M{f.size}",
+                      material="steel 8", density_g_cm3=7.85, quantity=len(side.hub.boss.bolt_angles), mesh=mesh,
+                      exact_volume_mm3=float(mesh.volume), stock="purchased"))
+    return parts + _boss_parts(layout, side.hub)
+
+
 def _boss_parts(layout: Layout, hub: HubDesign) -> list[Part]:
     boss = hub.boss
     if boss is None:
@@ -81,6 +128,10 @@ def _boss_parts(layout: Layout, hub: HubDesign) -> list[Part]:
     need = boss.grip(hub.plate_thickness) + f.nut[1] + 2
     length = next((L for L in (20, 25, 30, 35, 40, 45, 50, 60, 70, 80, 90, 100) if L >= need), 10 * math.ceil(need / 10))
     bolt = replace(f, bolt_length=float(length))
+    # past ISO 4762's longest for the size the bolt is cut from threaded rod, a nut for its head
+    rod = length > ISO4762_LONGEST.get(f.size, 0)
+    what = (f"threaded rod DIN 976-1 M{f.size} x {length:g} with a nut for a head (no ISO 4762 screw is this long)"
+            if rod else f"socket head cap screw {bolt.bolt_designation}")
     al = layout.spec.materials.aluminium_density
     tubes = [] if boss.rows == 1 else [
         ("boss_tube", boss.spacer_solid(tol, boss.tube_length), f"spacer tube D{boss.bolt_diameter:g} x "
@@ -90,7 +141,7 @@ def _boss_parts(layout: Layout, hub: HubDesign) -> list[Part]:
             ("boss", boss.solid(tol), f"hub boss, turned: D{boss.sleeve_diameter:g} sleeve, D{boss.flange_diameter:g} "
              f"x {boss.flange:g} flange, {boss.length:g} long, bore D{hub.bore_diameter:g} H7 with "
              + (f"the {hub.key.width:g} JS9 keyway" if hub.key else f"a {hub.flat_depth:g} mm flat"), "steel S355", 7.85),
-            ("boss_bolt", bolt.bolt_solid(tol), f"socket head cap screw {bolt.bolt_designation}, boss to both plates",
+            ("boss_bolt", bolt.bolt_solid(tol), f"{what}, boss to " + ("both plates" if boss.rows == 1 else "all four plates"),
              "steel 8.8", 7.85),
             ("boss_spacer", boss.spacer_solid(tol), f"spacer tube D{boss.bolt_diameter:g} x D{boss.spacer_outside:g} x "
              f"{boss.spacer_length:g} between the plates", "aluminium 6082-T6", al), *tubes):
@@ -130,10 +181,21 @@ def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
     r = axle.rotation
     pairs = layout.ring.per_kind
     first = kind == layout.kinds[0]
+    last = kind == layout.kinds[-1]  # one spacer and one bearing part serve every kind: listed with the last
     steel = "stainless steel 1.4305"
     out = []
     mesh = to_trimesh(axle.solid())
-    if r.pin is None:
+    if r.shoulder is not None:
+        sh = r.shoulder
+        volume = math.pi * ((sh.head_diameter / 2) ** 2 * sh.head_length + (axle.diameter / 2) ** 2 * 2 * sh.face
+                            + (MEAN_MAJOR[sh.thread] / 2) ** 2 * sh.thread_length)
+        out.append(Part(
+            name=f"axle_{kind}", part_number=PART_NUMBERS["axle_big"],
+            title=f"roller axle: head D{sh.head_diameter:g} x {sh.head_length:g}, shank D{s.axle.diameter:g} g6 x "
+                  f"{2 * sh.face:.2f} mm through both tabs, M{sh.thread} end", material=steel,
+            density_g_cm3=s.materials.axle_density, quantity=pairs, mesh=mesh, exact_volume_mm3=volume,
+            stock=f"stainless rod D{sh.head_diameter + 1:g}, turned, the end threaded M{sh.thread}"))
+    elif r.pin is None:
         out.append(Part(
             name=f"axle_{kind}", part_number=PART_NUMBERS["axle_big" if first else "axle_small"],
             title=f"{kind} roller axle D{s.axle.diameter:g} g6 x {r.axle_length:.2f} mm", material=steel,
@@ -151,20 +213,20 @@ def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
             density_g_cm3=s.materials.axle_density, quantity=2 * pairs, mesh=mesh, exact_volume_mm3=volume,
             stock=f"stainless rod D{p.collar_diameter + 1:g}, turned"))
     sp = r.spacer
-    if not first:  # one spacer for both kinds: the same bearing and the same chain give the same one
+    if last:  # one spacer for both kinds: the same bearing and the same chain give the same one
         out.append(Part(
             name="spacer", part_number=PART_NUMBERS["spacer"],
             title=f"spacer D{sp.bore:g} x D{sp.outside:g} x {sp.thickness:.2f} mm", material=steel,
-            density_g_cm3=s.materials.axle_density, quantity=4 * pairs, mesh=to_trimesh(axle.spacer_solid()),
+            density_g_cm3=s.materials.axle_density, quantity=2 * len(layout.rollers), mesh=to_trimesh(axle.spacer_solid()),
             exact_volume_mm3=math.pi * ((sp.outside / 2) ** 2 - (sp.bore / 2) ** 2) * sp.thickness,
             stock=f"stainless shim, ground to {sp.thickness:.2f} +/-0.01 mm"))
     b = r.bearing
-    if b is not None and not first:  # one bearing part serves both kinds of roller
+    if b is not None and last:  # one bearing part serves both kinds of roller
         ring = to_trimesh(axle.bearing_solid())
         out.append(Part(
             name="bearing", part_number=PART_NUMBERS["bearing"],
             title=f"deep groove ball bearing {b.name} ({b.designation}), {b.d:g} x {b.D:g} x {b.B:g} mm",
-            material="bearing steel", density_g_cm3=7.8, quantity=4 * pairs, mesh=ring,
+            material="bearing steel", density_g_cm3=7.8, quantity=2 * len(layout.rollers), mesh=ring,
             exact_volume_mm3=math.pi * ((b.D / 2) ** 2 - (b.d / 2) ** 2) * b.B, stock="purchased",
             catalogue_mass_kg=b.mass_kg))
     return out

@@ -32,8 +32,9 @@ def axial_checks(structure: StructureDesign, assembly: Assembly, measurer: Measu
                                 f"worst case; nominal {r.play.nominal:.3f} mm, most {r.play.most:.3f} mm "
                                 f"({len(r.play.links)} links, assembly.json rotation)"))
     least_face = min((rot[k].face_clearance.least, k) for k in rot)
+    holder = "a tab" if structure.side is not None else "a bracket face"
     checks.append(_at_least("roller_face_clearance", least_face[0], "mm", 0.0,
-                            f"least gap from a roller's end face to a bracket face, the roller pushed over, "
+                            f"least gap from a roller's end face to {holder}, the roller pushed over, "
                             f"worst case ({least_face[1]} roller); nominal "
                             f"{rot[least_face[1]].face_clearance.nominal:.3f} mm"))
     near = _neighbour_clearance(assembly, {k: max(rot[k].play.most, 0.0) / 2 for k in rot}, measurer or Measurer())
@@ -43,6 +44,8 @@ def axial_checks(structure: StructureDesign, assembly: Assembly, measurer: Measu
                                 f"least distance between neighbouring rollers ({pair}), each anywhere in its "
                                 f"worst-case float along its axis; {nominal:.3f} mm centred"))
     for kind, r in rot.items():
+        if r.axle_float is None:  # a mecanum roller's axle passes through both tabs
+            continue
         if r.pin is None:
             checks.append(_at_least(f"axle_float_{kind}", r.axle_float.least, "mm", 0.0,
                                     f"worst case free length between the blind seats' bottoms; nominal "

@@ -5,6 +5,13 @@ outline (the brackets) or true circles (the hub plates), measured by
 `omniwheel.rollers.clearance`; nothing here depends on how finely the meshes
 are cut.  The wheel repeats itself, so a roller and a plate at the same
 relative pose as an earlier pair are not measured again.
+
+A mecanum roller's axis is not parallel to its side plates, but each of its
+ends faces its own tab square: the tab's inner face is a plane square to the
+axis the gap beyond the end face, over the end face's ring, so that gap is the
+distance; the disc lies above the roller's highest point (its end rim, towards
+the disc), which is the distance where the disc has metal over that point; the
+other tabs are bounded by spheres round them and the roller.
 """
 
 from __future__ import annotations
@@ -47,6 +54,8 @@ class ExactClearance:
 
 
 def exact_clearance(layout: Layout, rollers: dict[str, RollerSolids], structure: StructureDesign) -> ExactClearance:
+    if structure.side is not None:
+        return _mecanum_clearance(layout, rollers, structure)
     prisms = structure_prisms(layout, structure)
     meridians = {kind: Meridian.of(rs.design) for kind, rs in rollers.items()}
     spheres = {name: _sphere(p) for name, p in prisms.items()}
@@ -134,3 +143,93 @@ def _sphere(prism: Prism) -> tuple[np.ndarray, float]:
     centre = (prism.pose @ np.array([mid[0], mid[1], z * flip, 1.0]))[:3]
     radius = float(np.hypot(np.linalg.norm(hi - lo) / 2, (prism.z[1] - prism.z[0]) / 2))
     return centre, radius
+
+
+def _mecanum_clearance(layout: Layout, rollers: dict[str, RollerSolids], structure: StructureDesign) -> ExactClearance:
+    """Roller 0 against both plates, measured; every other roller's pairs are the same turned
+    by its angle (the wheel's n-fold symmetry)."""
+    from ..bracket.side_plate import rotate_z
+    from ..meshing import inside_loops
+    from ..wheel.rotation import rotation_design
+
+    side = structure.side
+    tab = side.tab
+    r = layout.rollers[0]
+    design = rollers[r.kind].design
+    meridian = Meridian.of(design)
+    rot = rotation_design(layout, r.kind)
+    h, gap = design.length / 2, rot.seat_mouth - design.length / 2
+    c, a, u = (np.array(v, dtype=float) for v in (r.centre_mm, r.axis, r.y_axis))
+    to_roller = np.linalg.inv(r.pose())
+    r_e = float(design.running.end_radius)
+    ring_mid = 0.5 * (r_e + design.seat_radius)
+    radius = float(np.hypot(h, design.running.max_radius))
+    tab_r = float(np.hypot(np.hypot(tab.rho[1] - tab.rho[0], tab.length) / 2, side.thickness / 2))
+    windows = [np.ascontiguousarray(rotate_z(side.window(), i * side.pitch)) for i in range(side.count)]
+    found = {}
+    for plate, sign, pose in (("side_plate_a", 1.0, _translate(side.z_inner)),
+                              ("side_plate_b", -1.0, _translate(-side.z_inner) @ np.diag([1.0, -1.0, -1.0, 1.0]))):
+        # its own tab, square to its axis the gap beyond its end face, over the face's ring
+        best = (gap, "exact", c + sign * (rot.seat_mouth * a - ring_mid * u))
+        # the disc over its highest (lowest) point: the end rim on this side, towards -u (+u)
+        top = c + sign * (h * a - r_e * u)
+        q = (np.linalg.inv(pose) @ np.append(top, 1.0))[:2]
+        in_metal = (np.hypot(*q) < side.hub.plate_radius and
+                    not inside_loops(q[None, :], windows + [side.hub.bore_outline(1e-3)])[0])
+        disc = side.z_inner - abs(top[2])
+        if disc < best[0]:
+            best = (disc, "exact" if in_metal else "bound", np.array([top[0], top[1], sign * side.z_inner]))
+        for i in range(1, side.count):  # the other tabs: spheres first, then their faces, sampled
+            T = side.tab_pose(i, pose)
+            mid = T @ np.array([0.5 * (tab.rho[0] + tab.rho[1]), tab.length / 2, 0.0, 1.0])
+            if float(np.linalg.norm(mid[:3] - c)) - radius - tab_r >= best[0]:
+                continue
+            lower, point = _slab_lower_bound(meridian, to_roller @ T, tab.outline(), side.thickness, best[0])
+            if lower < best[0]:
+                best = (lower, "bound", (T @ np.append(point, 1.0))[:3])
+        found[plate] = best
+    pairs = []
+    for r in layout.rollers:
+        turn = np.eye(3)
+        turn[:2, :2] = [[np.cos(r.angle_rad), -np.sin(r.angle_rad)], [np.sin(r.angle_rad), np.cos(r.angle_rad)]]
+        for plate, (d, method, point) in found.items():
+            pairs.append(ExactPair(f"roller_{r.index:02d}", plate, float(d), tuple(float(v) for v in turn @ point),
+                                   method))
+    return ExactClearance(tuple(sorted(pairs, key=lambda p: p.distance_mm)))
+
+
+def _slab_lower_bound(meridian: Meridian, to_roller: np.ndarray, outline: np.ndarray, thickness: float,
+                      beat: float) -> tuple[float, np.ndarray]:
+    """A lower bound on the distance from the roller to a slab (an outline in its frame's
+    plane, +-thickness/2), and the nearest sample: its faces sampled on a grid of step
+    delta, each point of a face within delta / sqrt(2) of a sample and the distance
+    1-Lipschitz; refined until the bound beats `beat` or the step is a micrometre."""
+    from ..rollers.clearance import to_meridian
+
+    lo, hi = outline.min(axis=0), outline.max(axis=0)  # the tab is a rectangle in its frame
+    step = 0.5
+    while True:
+        xs = np.arange(lo[0], hi[0] + step / 2, step)
+        ys = np.arange(lo[1], hi[1] + step / 2, step)
+        zs = np.arange(-thickness / 2, thickness / 2 + step / 2, step)
+        X, Y = np.meshgrid(xs, ys)
+        faces = [np.column_stack([X.ravel(), Y.ravel(), np.full(X.size, z)]) for z in (-thickness / 2, thickness / 2)]
+        for x0, x1, y0, y1 in ((lo[0], lo[0], lo[1], hi[1]), (hi[0], hi[0], lo[1], hi[1]),
+                               (lo[0], hi[0], lo[1], lo[1]), (lo[0], hi[0], hi[1], hi[1])):
+            along = np.linspace(0, 1, max(2, int(np.hypot(x1 - x0, y1 - y0) / step) + 1))
+            P, Z = np.meshgrid(along, zs)
+            faces.append(np.column_stack([x0 + P.ravel() * (x1 - x0), y0 + P.ravel() * (y1 - y0), Z.ravel()]))
+        pts = np.vstack(faces)
+        local = pts @ to_roller[:3, :3].T + to_roller[:3, 3]
+        dist = meridian.distance(*to_meridian(local))
+        k = int(np.argmin(dist))
+        lower = float(dist[k]) - step / np.sqrt(2)
+        if lower >= beat or step < 1e-3:
+            return lower, pts[k]
+        step /= 4
+
+
+def _translate(z: float) -> np.ndarray:
+    T = np.eye(4)
+    T[2, 3] = z
+    return T

@@ -18,7 +18,7 @@ import math
 from dataclasses import dataclass
 
 from ..wheel.spec import WHEEL_TYPES, Spec
-from ..wheel.types import TYPES, Mecanum, WheelSurfaces, ring_surfaces
+from ..wheel.types import TYPES, WheelSurfaces, ring_surfaces
 from .trace3d import Trace3D, trace3d
 
 G = 9.81
@@ -73,15 +73,12 @@ class TypeResult:
 
 
 def type_surfaces(spec: Spec, kind: str) -> WheelSurfaces:
-    D, W = spec.wheel.diameter, spec.wheel.width
     if kind in WHEEL_TYPES:  # the wheels the pipeline builds: the spec's own
         from ..rollers.solids import roller_design
         from ..wheel.layout import compute_layout
 
         layout = compute_layout(spec.replace(wheel__type=kind))
         return ring_surfaces(layout, {k: roller_design(layout, k) for k in layout.kinds})
-    if kind == "mecanum":
-        return Mecanum().surfaces(D, W)
     raise ValueError(f"wheel type must be one of {TYPES}, not {kind!r}")
 
 
@@ -122,5 +119,5 @@ def compare_md(results: list[TypeResult], spec: Spec) -> str:
             "across its path, rms, over four revolutions, orders below 3 per revolution removed (see "
             "omniwheel.sim.types_base). "
             "Parts (bought ones included) and mass are those of the built wheels (`omniwheel build --set "
-            "wheel.type=...`); the mecanum type is not yet built.\n\n"
+            "wheel.type=...`).\n\n"
             + "\n".join(rows) + "\n\n![wheels](wheels.png)\n\n![traces](traces.png)\n")

@@ -41,9 +41,15 @@ class SupportModel:
     beta: np.ndarray  # |alpha| up to which the barrel carries the contact
     z: np.ndarray  # the rollers' row planes, where their contacts lie
 
+    # the pairs of (on its barrel?, on its barrel?) two neighbours may cross on, in the
+    # order the tolerance Monte Carlo tries them (`omniwheel.checks.tolerance`)
+    pairings = ((False, False), (True, False), (False, True), (True, True))
+
     @classmethod
     def from_layout(cls, layout: Layout, fillet: float | None = None) -> "SupportModel":
         """The covered running surfaces; `fillet` overrides the spec's (0: sharp reference)."""
+        if layout.ring.type == "mecanum":
+            return MecanumSupport.of(layout)
         R = layout.running_radius_mm
         f = layout.spec.rollers.edge_fillet if fillet is None else fillet
         theta = np.array([r.angle_rad for r in layout.rollers])
@@ -67,11 +73,78 @@ class SupportModel:
         h = np.where(np.abs(alpha) <= self.beta, self.R, edge)
         return np.where(c > 0, h, -np.inf)
 
+    def support_of(self, alpha: np.ndarray, roller: np.ndarray) -> np.ndarray:
+        """Roller `roller`'s support in direction alpha, elementwise."""
+        s, c = np.abs(np.sin(alpha)), np.cos(alpha)
+        edge = self.xc[roller] * s + (self.rc[roller] + self.d[roller]) * c + self.f
+        return np.where(np.abs(alpha) <= self.beta[roller], self.R, edge)
+
     def contact_x(self, alpha: np.ndarray, roller: np.ndarray) -> np.ndarray:
         """Axial position of the contact point on the given rollers, from their middles."""
         on_barrel = self.R * np.sin(alpha)
         on_fillet = np.sign(alpha) * (self.xc[roller] + self.f * np.abs(np.sin(alpha)))
         return np.where(np.abs(alpha) <= self.beta[roller], on_barrel, on_fillet)
+
+    def lateral(self, alpha: np.ndarray, roller: np.ndarray) -> np.ndarray:
+        """The contact's offset from the mid-plane: its roller's row plane."""
+        return self.z[roller]
+
+
+@dataclass(frozen=True)
+class MecanumSupport(SupportModel):
+    """Mecanum rollers: each touches the wheel's cylinder wherever its spheres reach, over
+    |alpha| <= beta = atan(s_e sin(gamma) / d), where the support is R and the contact
+    lies on the sphere at s = d tan(alpha) / sin(gamma), at z = s cos(gamma); beyond, the
+    end rim's circle (radius r_e, at x = +-h along the axis a = cos(g) z + sin(g) t)
+    carries it: h = d cos a + h sin(g) |sin a| + r_e sqrt(1 - sin^2(g) sin^2 a)."""
+
+    gamma: float = 0.0
+    r_end: float = 0.0  # the covered end rim's radius
+    station: float = 0.0  # s_e
+
+    pairings = ((True, True),)  # neighbours cross where both touch the cylinder
+
+    @classmethod
+    def of(cls, layout: Layout) -> "MecanumSupport":
+        from ..wheel import geometry as g
+
+        R = layout.running_radius_mm
+        k = layout.ring.kinds[0]
+        gamma = math.radians(k.lean_deg)
+        n = len(layout.rollers)
+        d = layout.rollers[0].axis_distance_mm
+        half = k.length / 2
+        station = g.mecanum_contact_station(layout.spec.wheel.width, gamma)
+        r_end = float(g.canal_point(R, d, gamma, station)[1])
+        full = np.ones(n)
+        return cls(R=R, theta=np.array([r.angle_rad for r in layout.rollers]), d=d * full, half=half * full, f=0.0,
+                   xc=half * full, rc=r_end * full, beta=g.mecanum_reach(d, gamma, station) * full,
+                   z=np.zeros(n), gamma=gamma, r_end=r_end, station=station)
+
+    def support_of(self, alpha: np.ndarray, roller: np.ndarray) -> np.ndarray:
+        sa = np.sin(alpha)
+        sg = math.sin(self.gamma)
+        rim = (self.d[roller] * np.cos(alpha) + self.half[roller] * sg * np.abs(sa)
+               + self.r_end * np.sqrt(1 - (sg * sa) ** 2))
+        return np.where(np.abs(alpha) <= self.beta[roller], self.R, rim)
+
+    def roller_support(self, alpha: np.ndarray) -> np.ndarray:
+        cols = np.broadcast_to(np.arange(len(self.theta)), np.shape(alpha))
+        h = self.support_of(alpha, cols)
+        return np.where(np.cos(alpha) > 0, h, -np.inf)
+
+    def _station(self, alpha: np.ndarray, roller: np.ndarray) -> np.ndarray:
+        s = self.d[roller] * np.tan(np.clip(alpha, -self.beta[roller], self.beta[roller])) / math.sin(self.gamma)
+        return np.clip(s, -self.station, self.station)
+
+    def contact_x(self, alpha: np.ndarray, roller: np.ndarray) -> np.ndarray:
+        from ..wheel.geometry import canal_point
+
+        s = self._station(alpha, roller)
+        return canal_point(self.R, float(self.d[0]), self.gamma, s)[0]
+
+    def lateral(self, alpha: np.ndarray, roller: np.ndarray) -> np.ndarray:
+        return self._station(alpha, roller) * math.cos(self.gamma)
 
 
 @dataclass(frozen=True)
@@ -120,7 +193,7 @@ def contact_trace(model: SupportModel, step_deg: float = 0.01) -> ContactTrace:
     transitions = tuple(_refine(model, psi[(i - 1) % n], psi[i], int(winner[(i - 1) % n]), int(winner[i]), n)
                         for i in changes)
     return ContactTrace(psi_rad=psi, height_mm=h, roller=winner, contact_x_mm=x,
-                        lateral_mm=model.z[winner], transitions=transitions,
+                        lateral_mm=model.lateral(a[rows, winner], winner), transitions=transitions,
                         shared_deg=float(shared.sum() * step_deg))
 
 

@@ -33,6 +33,8 @@ GRID_DIGITS = 6  # decimals of a mm
 
 def manufacturability_checks(layout: Layout, structure: StructureDesign,
                              rollers: dict[str, RollerSolids]) -> list[Check]:
+    if structure.side is not None:
+        return _side_plate_checks(structure, rollers)
     s = layout.spec
     b = structure.bracket
     need = least_feature(s.bracket.thickness)
@@ -52,6 +54,33 @@ def manufacturability_checks(layout: Layout, structure: StructureDesign,
                   "least metal of a turned roller round its cups, bearing seats and relief bore"),
     ]
     return checks
+
+
+def _side_plate_checks(structure: StructureDesign, rollers: dict[str, RollerSolids]) -> list[Check]:
+    """A mecanum wheel's bent side plates: the tab's metal round its axle hole, the hole
+    clear of the bend, the boss's holes from the disc's edges, the cut's shortest edge."""
+    side = structure.side
+    tab, t, hub = side.tab, side.thickness, side.hub
+    need = least_feature(t)
+    r = tab.hole_diameter / 2
+    rim = min(tab.length - tab.hole_e, tab.hole_rho - tab.rho[0], tab.rho[1] - tab.hole_rho)
+    ratios = [rim / tab.hole_diameter] + [min(hub.plate_radius - math.hypot(x, y), math.hypot(x, y) - hub.bore_diameter / 2) / d
+                                          for x, y, d in hub.all_holes()]
+    window = side.window()
+    edges = [float(np.linalg.norm(np.roll(window, -1, axis=0) - window, axis=1).min())]
+    edges += [float(edge_lengths(c).min()) for c in hub_contours(hub)]
+    return [
+        _at_least("tab_least_web", rim - r, "mm", need,
+                  f"metal round a tab's axle hole to its edges; max(1 mm, t/2) for {t:g} mm sheet"),
+        _at_least("tab_hole_from_bend", tab.hole_e - r, "mm", 2 * t,
+                  "a tab's axle hole from its bend line: two sheet thicknesses keep a bent hole round"),
+        _at_least("bolt_edge_distance", min(ratios), "d", EDGE_DISTANCE,
+                  "least distance from a hole's centre to an edge of the tab or the side plate, in hole diameters"),
+        _at_least("laser_least_segment", min(edges), "mm", LEAST_SEGMENT_MM,
+                  "shortest edge of the side plate's cut outline (holes are true circles)"),
+        _at_least("roller_least_wall", roller_wall(rollers), "mm", MIN_RIM,
+                  "least metal of a turned roller round its bearing seats and relief bore"),
+    ]
 
 
 def bolt_edge_ratio(structure: StructureDesign) -> float:

@@ -69,7 +69,8 @@ def _info(name, value, unit, note=""):
 
 
 PAPER_MASS_KG = 2.6
-MASS_GROUPS = (("rollers", ("roller_",)), ("brackets", ("bracket",)), ("hub plates and boss", ("hub_plate", "boss")),
+MASS_GROUPS = (("rollers", ("roller_",)), ("brackets", ("bracket",)), ("side plates", ("side_plate",)),
+               ("hub plates and boss", ("hub_plate", "boss")),
                ("bearings", ("bearing",)), ("axles, pins, spacers, fasteners", ("axle", "pin", "spacer", "bolt",
                                                                                   "nut", "dowel")))
 
@@ -81,7 +82,8 @@ def _mass_note(assembly: Assembly) -> str:
     for label, prefixes in MASS_GROUPS:
         m = sum(p.mass_kg * p.quantity for p in assembly.parts if p.name.startswith(prefixes)
                 and not (label != "hub plates and boss" and p.name.startswith("boss")))
-        shares.append(f"{label} {m:.3f}")
+        if m:  # a mecanum wheel has no brackets, an in-plane wheel no side plates
+            shares.append(f"{label} {m:.3f}")
     return (f"the paper's wheel: {PAPER_MASS_KG:g} kg ({100 * (total / PAPER_MASS_KG - 1):+.1f} %); "
             + ", ".join(shares) + " kg, covers included")
 
@@ -211,9 +213,14 @@ def run_checks(layout: Layout, assembly: Assembly, interference: InterferenceRep
     near = cover_points_near_floor(assembly, trace.h_min - 2 * s.mesh.tolerance)
     mesh_h, mesh_lateral = mesh_trace(near, trace.psi_rad)
     lateral = max(float(np.abs(trace.lateral_mm).max()), float(np.abs(mesh_lateral).max()))
-    plane = ("single-plane wheel: the contact stays in the mid-plane (exact and on the mesh)" if len(layout.rows) == 1
-             else "the contact steps between the rows' planes, z = " +
-             " and ".join(f"{row.z_mm:+g}" for row in layout.rows) + " mm (exact and on the mesh)")
+    if layout.ring.type == "mecanum":
+        plane = ("a mecanum wheel: the contact runs along each roller, z = s cos(gamma) on the sphere at station s "
+                 "(exact and on the mesh)")
+    elif len(layout.rows) == 1:
+        plane = "single-plane wheel: the contact stays in the mid-plane (exact and on the mesh)"
+    else:
+        plane = ("the contact steps between the rows' planes, z = " + " and ".join(f"{row.z_mm:+g}" for row in layout.rows)
+                 + " mm (exact and on the mesh)")
     checks.append(_at_most("lateral_offset", lateral, "mm", c.max_lateral_offset, plane))
     checks.append(_at_most("ripple", trace.ripple_mm * 1000, "um", c.max_ripple_um,
                            "peak-to-peak wheel-centre height, exact geometry with fillets"))

@@ -213,6 +213,8 @@ def _moved(pose: np.ndarray, along: np.ndarray, by: float) -> np.ndarray:
 
 def plan(assembly: Assembly) -> list[Move]:
     """The moves, in order, for the assembly as designed."""
+    if assembly.layout.ring.type == "mecanum":
+        return _mecanum_plan(assembly)
     layout = assembly.layout
     spec = layout.spec
     bodies = {b.name: b for b in assembly.bodies}
@@ -343,6 +345,78 @@ def plan(assembly: Assembly) -> list[Move]:
     return moves
 
 
+def _mecanum_plan(assembly: Assembly) -> list[Move]:
+    """A mecanum wheel: bearings into the rollers on the bench; the side plates joined by
+    the boss's bolts and tubes; then each roller set in radially between its two tabs
+    with its spacers, its axle pushed through tab a, the roller and tab b, its nut on."""
+    layout = assembly.layout
+    bodies = {b.name: b for b in assembly.bodies}
+    moves: list[Move] = []
+    for r in layout.rollers:  # 1. bearings pressed into the rollers
+        i = r.index
+        ax = _axis(bodies[f"roller_{i:02d}"].pose)
+        bench = [f"roller_{i:02d}"]
+        for end, sign in (("a", 1.0), ("b", -1.0)):
+            name = f"bearing_{i:02d}_{end}"
+            if name in bodies:
+                width = bodies[name].mesh.extents[2]
+                moves.append(Move("1 roller units (bench)", f"press bearing {end} into roller {i:02d}'s seat", (name,),
+                                  tuple(-sign * ax), width + 10.0, tuple(bench),
+                                  guided={f"roller_{i:02d}": width + LEAD_MM}, tools="arbor press, a drift on the outer ring"))
+                bench.append(name)
+    # 2. the carrier: plate b on the bench, the tubes on it, plate a over them, the boss and its bolts
+    down, up = np.array([0.0, 0.0, -1.0]), (0.0, 0.0, 1.0)
+    placed = ["side_plate_b"]
+    tubes = sorted(x for x in bodies if x.startswith("boss_spacer_"))
+    for tube in tubes:
+        moves.append(Move("2 side plates", f"stand tube {_tube_bolt(tube)} on side plate b over its hole", (tube,),
+                          tuple(down), 20.0, tuple(placed), guided={"side_plate_b": REST_MM}))
+        placed.append(tube)
+    moves.append(Move("2 side plates", "lower side plate a onto the tubes, its tabs between plate b's", ("side_plate_a",),
+                      tuple(down), 40.0, tuple(placed), guided={t: REST_MM for t in tubes}))
+    placed.append("side_plate_a")
+    moves.append(Move("2 side plates", "set the boss on plate a, its bolt holes over the tubes", ("boss",), tuple(down),
+                      20.0, tuple(placed), guided={"side_plate_a": REST_MM}))
+    placed.append("boss")
+    torque = bolt_torque(layout.spec.hub.bolt_diameter)
+    for k, tube in enumerate(tubes):
+        bolt, nut = f"boss_bolt_{k}", f"boss_nut_{k}"
+        length = bodies[bolt].mesh.extents[2]
+        through = length + 5.0
+        moves.append(Move("2 side plates", f"boss bolt {k} down through the boss, plate a, the tube and plate b",
+                          (bolt,), tuple(down), through, tuple(placed),
+                          guided={x: through for x in ("boss", "side_plate_a", tube, "side_plate_b")},
+                          tools="hex key 3 mm"))
+        placed.append(bolt)
+        moves.append(Move("2 side plates", f"nut up onto boss bolt {k} against plate b", (nut,), up, length,
+                          tuple(placed), guided={bolt: length, "side_plate_b": REST_MM},
+                          tools=f"spanner 7 mm; torque {torque:.1f} N m"))
+        placed.append(nut)
+    # 3. the rollers, each radially between its tabs, then its axle and its nut
+    for r in layout.rollers:
+        i = r.index
+        ax = _axis(bodies[f"roller_{i:02d}"].pose)
+        unit = [f"roller_{i:02d}"] + [x for e in "ab" for x in (f"bearing_{i:02d}_{e}", f"spacer_{i:02d}_{e}")
+                                      if x in bodies]
+        moves.append(Move("3 rollers", f"set roller {i:02d} in radially between its tabs, a spacer held to each "
+                          "bearing", tuple(unit), tuple(-np.array(r.radial)), 2 * r.running_diameter_mm,
+                          tuple(placed), tools="a dab of grease holds the spacers"))
+        placed += unit
+        axle, nut = f"axle_{i:02d}", f"axle_nut_{i:02d}"
+        length = bodies[axle].mesh.extents[2]
+        along = length + 10.0
+        moves.append(Move("3 rollers", f"push axle {i:02d} in through tab a, the spacers and bearings and tab b",
+                          (axle,), tuple(-ax), along, tuple(placed),
+                          guided={x: along for x in ("side_plate_a", "side_plate_b", *unit[1:])}))
+        placed.append(axle)
+        height = bodies[nut].mesh.extents[2]
+        moves.append(Move("3 rollers", f"nut {i:02d} onto the axle's end against tab b", (nut,), tuple(ax),
+                          height + 10.0, tuple(placed), guided={axle: height + 10.0, "side_plate_b": REST_MM},
+                          tools="spanner, a hex key in the axle's head"))
+        placed.append(nut)
+    return moves
+
+
 def _tube_bolt(name: str) -> int:
     """The boss bolt a tube stands round: boss_spacer_<bolt>[_<row>], boss_tube_<bolt>[_<row>]."""
     return int(name.split("_")[2])
@@ -463,8 +537,11 @@ def prove(assembly: Assembly, measurer: Measurer | None = None) -> AssemblySeque
         sw = sweep(move, bodies, m, cache)
         results.append(StepResult(k, move, sw.proven_mm, sw.closest_mm, sw.nearest, sw.at_mm, sw.stops,
                                   sw.proven_mm > 0))
+    if assembly.layout.ring.type == "mecanum":
+        return AssemblySequence(tuple(results), "the side plates joined by the boss's bolts and tubes; each roller set "
+                                "in radially between its two bent tabs, its axle pushed through them and nutted")
     split = any(b.kind == "pin" for b in assembly.bodies)
-    module, insert = assembly.layout.ring.kinds
+    module, insert = assembly.layout.ring.module, assembly.layout.ring.insert
     noun = module.title.replace(" ", "-")
     design = (f"{noun} modules (two brackets slid onto each {module.name} axle) on the lower hub plate; {insert.plural} "
               "set in last, radially, their split axles' pins held back, then released into their seats"

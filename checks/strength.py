@@ -32,7 +32,7 @@ from ..bracket.parts import StructureDesign
 from ..bracket.strength import finger_stress
 from ..wheel.layout import Layout
 from ..wheel.loads import design_torque, wheel_loads
-from ..wheel.materials import ALUMINIUM_6082_T6, BRACKET_MATERIALS, STAINLESS_1_4305, STEEL_8_8
+from ..wheel.materials import ALUMINIUM_5754_H22, ALUMINIUM_6082_T6, BRACKET_MATERIALS, STAINLESS_1_4305, STEEL_8_8
 from .report import Check, _at_least, _info
 
 def strength_checks(layout: Layout, structure: StructureDesign) -> list[Check]:
@@ -72,6 +72,8 @@ def strength_checks(layout: Layout, structure: StructureDesign) -> list[Check]:
                             f"at {W / 2:.0f} N; {hours:.3g} h of a small roller turning under the robot moving "
                             f"sideways at 0.7 m/s"))
 
+    if structure.side is not None:
+        return checks + _tab_checks(layout, structure, F, W, mu, need) + _drive_checks(layout, structure.hub, need)
     # the bracket: each seat's finger, cut across on the way to the clamped base
     material = BRACKET_MATERIALS[s.materials.bracket]
     b = structure.bracket
@@ -121,6 +123,11 @@ def strength_checks(layout: Layout, structure: StructureDesign) -> list[Check]:
                                 f"{n} spokes {width:g} x {t:g} mm, {length:.1f} mm long: {sigma:.0f} MPa carrying "
                                 f"the design torque in one plate (bending, both ends held) and half the wheel's "
                                 f"load along one spoke"))
+    return checks + _drive_checks(layout, hub, need)
+
+
+def _drive_checks(layout: Layout, hub, need: float) -> list[Check]:
+    checks = []
     if hub.boss is not None:
         from ..bracket.boss import BOSS_YIELD_MPA, KEY_PRESSURE_FRACTION, drive_pressure
 
@@ -133,6 +140,36 @@ def strength_checks(layout: Layout, structure: StructureDesign) -> list[Check]:
                                 f"load) over {hub.boss.length:g} mm; allowed {KEY_PRESSURE_FRACTION:g} x the S355 "
                                 f"boss's yield"))
     return checks
+
+
+def _tab_checks(layout: Layout, structure: StructureDesign, F: float, W: float, mu: float,
+                need: float) -> list[Check]:
+    """A mecanum side plate's tab at its bend line: half the roller's load in the tab's plane,
+    along the bend line, e from it (in-plane bending of the w x t section), and the
+    traction along the roller's axis, mu F sin(gamma) on one tab, square to it (bending
+    of the sheet about the bend line)."""
+    from ..bracket.side_plate import tab_stress
+
+    tab, t = structure.side.tab, structure.side.thickness
+    w = tab.rho[1] - tab.rho[0]
+    e = tab.hole_e
+
+    def stress(load: float, axial: float) -> float:
+        return tab_stress(tab, t, load, axial)
+
+    sin_g = math.sin(tab.angle)
+    peak, rolling = stress(F, mu * F * sin_g), stress(W, mu * W * sin_g)
+    m = ALUMINIUM_5754_H22
+    goodman = 1 / ((rolling / 2) / m.fatigue_mpa + (rolling / 2) / m.tensile_mpa)
+    section = f"{w:g} x {t:g} mm at the bend, the hole {e:.2f} mm from it; {m.name}"
+    return [
+        _at_least("tab_static", m.yield_mpa / stress(F, mu * F * sin_g), "", need,
+                  f"{peak:.1f} MPa under {F / 2:.0f} N along the bend line and {mu * F * sin_g:.0f} N along the "
+                  f"roller's axis; {section}, yield {m.yield_mpa:g} MPa"),
+        _at_least("tab_fatigue", goodman, "", need,
+                  f"Goodman, the rolling load {W / 2:.0f} N applied and removed at each pass ({rolling:.1f} MPa "
+                  f"peak); fatigue {m.fatigue_mpa:g} MPa"),
+    ]
 
 
 def _base_fastener_force(layout: Layout, structure: StructureDesign, F: float, mu: float) -> tuple[float, float]:

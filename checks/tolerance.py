@@ -127,8 +127,9 @@ def ripple_for_offsets(model: SupportModel, trace: ContactTrace, delta: np.ndarr
 
     di, dj = delta[:, i], delta[:, j]
     # both on their fillets, as the nominal crossings are; the other pairings only where that fails
-    dip = crossings(di, dj, lambda v: v, False, False)
-    for on_i, on_j in ((True, False), (False, True), (True, True)):
+    first, *rest = model.pairings
+    dip = crossings(di, dj, lambda v: v, *first)
+    for on_i, on_j in rest:
         rows, col = np.nonzero(np.isnan(dip))
         if not len(rows):
             break
@@ -168,6 +169,4 @@ def _dips_by_bisection(model: SupportModel, trace: ContactTrace, delta: np.ndarr
 
 
 def _support(model: SupportModel, alpha: np.ndarray, roller: np.ndarray) -> np.ndarray:
-    s, c = np.abs(np.sin(alpha)), np.cos(alpha)
-    edge = model.xc[roller] * s + (model.rc[roller] + model.d[roller]) * c + model.f
-    return np.where(np.abs(alpha) <= model.beta[roller], model.R, edge)
+    return model.support_of(alpha, roller)

@@ -178,10 +178,7 @@ def _with_simulated_ripple(result: BuildResult) -> BuildResult:
               f"chassis height in MuJoCo, the base turning in place at {measured.speed_rpm:g} rpm a wheel; "
               f"limit: the contact trace's {geometric:.3g} um, twice the hull tolerance, the contacts' "
               f"static penetration ({measured.static_drop_um:.3g} um) and their give to the trace's velocity "
-              f"jump ({measured.impact_um(v.velocity_jump_mm_s):.3g} um)" + (
-                  "" if len(result.layout.rows) == 1 else
-                  f"; not in the limit: each hand-over of the contact between the rows, "
-                  f"{result.layout.ring.spacing:g} mm apart along the axle, where the floor contacts chatter")),
+              f"jump ({measured.impact_um(v.velocity_jump_mm_s):.3g} um)" + _shared_contacts(result.layout)),
         Check(f"sim_ripple_{k}_per_rev", measured.amplitude_at(k), "um", None, True,
               f"amplitude of the {k}-per-revolution line in MuJoCo; the contact trace's is {line:.3g} um"),
     )
@@ -190,6 +187,15 @@ def _with_simulated_ripple(result: BuildResult) -> BuildResult:
                                      "simulated over geometric ripple"),) + checks[1:]
     report = replace(result.report, checks=result.report.checks + checks)
     return replace(result, report=report, collision=sim.description.collision)
+
+
+def _shared_contacts(layout: Layout) -> str:
+    """What the simulated ripple's limit leaves out where two rollers touch the floor at once."""
+    if layout.running_gap_mm >= 0:
+        return ""
+    where = (f"between the rows, {layout.ring.spacing:g} mm apart along the axle" if len(layout.rows) > 1 else
+             "between two rollers that touch the floor at once, the contact running along them")
+    return f"; not in the limit: the floor contacts at each hand-over {where}"
 
 
 def _progress(progress: Progress | None) -> Progress:

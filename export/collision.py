@@ -76,7 +76,7 @@ class CollisionModel:
         return out
 
 
-VISUAL_PARTS = ("bracket", "hub_plate", "boss")  # and the module's axle, the insert's pins
+VISUAL_PARTS = ("bracket", "hub_plate", "side_plate", "boss")  # and the module's axle, the insert's pins
 
 
 def _inertia(result: "BuildResult", parts: list[str], pose_of=None) -> BodyInertia:
@@ -151,10 +151,13 @@ def hull_deviation(mesh_mm: trimesh.Trimesh, curve) -> float:
     pts = np.concatenate([tri.mean(axis=1), (tri[:, 0] + tri[:, 1]) / 2, (tri[:, 1] + tri[:, 2]) / 2,
                           (tri[:, 2] + tri[:, 0]) / 2])
     x, rho = np.abs(pts[:, 2]), np.hypot(pts[:, 0], pts[:, 1])
-    R, d = curve.envelope_radius, curve.axis_distance
-    xc, rc = curve.fillet_centre
-    on_arc = x <= curve.tangent_x
-    dev = np.where(on_arc, R - np.hypot(x, rho + d), curve.fillet - np.hypot(x - xc, rho - rc))
+    if hasattr(curve, "fillet_centre"):  # a barrel arc and its fillets: the distances in closed form
+        R, d = curve.envelope_radius, curve.axis_distance
+        xc, rc = curve.fillet_centre
+        on_arc = x <= curve.tangent_x
+        dev = np.where(on_arc, R - np.hypot(x, rho + d), curve.fillet - np.hypot(x - xc, rho - rc))
+    else:  # a mecanum roller's profile: the radial gap, which bounds the distance from above
+        dev = curve.radius(np.minimum(x, curve.half_length)) - rho
     side = (x < curve.half_length - 1e-6) & (rho > 0.5 * curve.end_radius)  # the curved surface only
     return float(dev[side].max())
 
@@ -211,7 +214,7 @@ def collision_model(result: "BuildResult", max_hull_vertices: int | None = None,
             inertia=_inertia(result, [p.name for p in result.parts if p.name.startswith(f"roller_{kind}")]))
     # what a viewer shows of the hub: the plates, the brackets, the boss (the bearings, pins and fasteners
     # inside would take the mesh past what simulators read, MuJoCo's 200000 faces, and are not seen)
-    module, insert = result.layout.kinds
+    module, insert = result.layout.kinds[0], result.layout.kinds[-1]
     shown = [pl for pl in result.assembly.placements
              if pl.part.name in (*VISUAL_PARTS, f"axle_{module}", f"pin_{insert}")]
     visual = trimesh.util.concatenate([pl.part.mesh.copy().apply_transform(pl.pose) for pl in shown])
@@ -228,7 +231,7 @@ def wheel_json(result: "BuildResult", model: CollisionModel) -> dict:
     return {
         "units": "m, kg, rad (gaps also in mm)",
         "frame": {"origin": "wheel centre", "z": "wheel axis", "roller_0": f"{lay.ring.module.title} centred on +x",
-                  "indices": f"counter-clockwise about +z; even {lay.kinds[0]}, odd {lay.kinds[1]}"},
+                  "indices": f"counter-clockwise about +z; even {lay.kinds[0]}, odd {lay.kinds[-1]}"},
         "rolling_radius_m": {"mean": v.rolling_radius_mean_mm * 1e-3, "min": v.rolling_radius_min_mm * 1e-3,
                              "max": v.rolling_radius_max_mm * 1e-3,
                              "note": "mean of the wheel-centre height over a revolution (contact trace)"},

@@ -301,9 +301,12 @@ def drawing_parts(result: "BuildResult") -> list[tuple["Part", Callable[[Page], 
             out.append((parts[f"roller_{kind}_cover"], functools.partial(_roller_page, result, kind, True)))
     if result.structure is None:
         return out
-    out.append((parts["bracket"], functools.partial(_bracket_page, result)))
-    out.append((parts["hub_plate"], functools.partial(_hub_page, result)))
-    for name in (f"axle_{kinds[0]}", f"pin_{kinds[1]}", "spacer", "boss", "boss_spacer", "boss_tube"):
+    if result.structure.side is not None:
+        out.append((parts["side_plate"], functools.partial(_side_plate_page, result)))
+    else:
+        out.append((parts["bracket"], functools.partial(_bracket_page, result)))
+        out.append((parts["hub_plate"], functools.partial(_hub_page, result)))
+    for name in (f"axle_{kinds[0]}", f"pin_{kinds[-1]}", "spacer", "boss", "boss_spacer", "boss_tube"):
         if name in parts:
             out.append((parts[name], functools.partial(_turned_part_page, result, name)))
     return out
@@ -500,6 +503,49 @@ def _hub_page(result: "BuildResult", page: Page) -> None:
 
 
 # --- writing -----------------------------------------------------------------------
+
+def _side_plate_page(result: "BuildResult", page: Page) -> None:
+    """A mecanum side plate's flat pattern, bend lines dashed, one tab dimensioned."""
+    from ..bracket.side_plate import flat_pattern
+
+    side = result.structure.side
+    hub, tab = side.hub, side.tab
+    flat = flat_pattern(side)
+    R = hub.plate_radius
+    w, h = SHEET
+    band = (MARGIN + TITLE[1] + 5, h - MARGIN - 5)
+    _set_scale(page, choose_scale((2 * R, 2 * R), (w - 2 * MARGIN - 150, band[1] - band[0])))
+    page.origin = (MARGIN + 10 + page.scale * R, (band[0] + band[1]) / 2)
+    for x, y, r in flat.circles:
+        page.circle((x, y), r)
+    for c in flat.contours:
+        page.contour(c)
+    for p, q in flat.bends:
+        page.line(p, q, layer="CENTER")
+    page.diameter((0.0, 0.0), R, 188.0)
+    page.diameter((0.0, 0.0), hub.bore_diameter / 2, 150.0, text="<> H7")
+    if hub.boss is not None:
+        bx, by = hub.boss.bolt_centres()[0]
+        page.diameter((0.0, 0.0), hub.boss.bolt_circle, math.degrees(math.atan2(by, bx)) + 180,
+                      text=f"<> ({len(hub.boss.bolt_centres())} x %%c{hub.bolt_diameter:g} thru, boss)")
+    lo, hi = tab.rho  # tab 0, on +x: its bend line, its far edge and its hole
+    t0 = tab.bend_t
+    page.linear((hi, 0.0), (hi, t0), (page.origin[0] + page.scale * hi + 10, 0.0), angle=90.0)
+    page.linear((tab.hole_rho, t0), (tab.hole_rho, t0 + tab.hole_e), (page.origin[0] + page.scale * hi + 18, 0.0),
+                angle=90.0)
+    page.linear((lo, t0 + tab.length), (hi, t0 + tab.length),
+                (0.0, page.origin[1] + page.scale * (t0 + tab.length) + 6))
+    notes = [f"{side.thickness:g} mm sheet, {page.part.material}; flat pattern: laser DXF {page.part.part_number}",
+             f"{side.count} tabs every {360 / side.count:.4f} deg, the first's bend line parallel to +x, "
+             f"{t0:.3f} from it",
+             f"bend each tab {math.degrees(tab.angle):g} deg about its line (dash-dot), towards the wheel's mid-plane;",
+             "lengths on the mid-surface (K = 0.5): check the hole's place after bending, +/-0.2",
+             f"axle holes %%c{tab.hole_diameter:.3f}: laser pilot, ream H7 after bending"]
+    y = h - MARGIN - 8
+    for text in notes:
+        page.note((w - MARGIN - TITLE[0] + 10, y), text, height=2.5)
+        y -= 5
+
 
 def make_page(result: "BuildResult", part: "Part", draw: Callable[[Page], None]) -> Page:
     with _fixed_metadata():  # rendering a dimension stamps the time into the drawing otherwise

@@ -31,6 +31,7 @@ if TYPE_CHECKING:
     from ..part import Part
 
 LAYERS = {"CUT": 1, "ENGRAVE": 5, "DRILL": 4, "PROFILE": 7, "CENTER": 3, "NOTES": 8}
+BEND_LAYER = ("BEND", 6)  # a bent plate's bend lines, in its DXF only
 PILOT_MARK_MM = 1.0  # half the length of each arm of a drilled hole's centre cross
 
 
@@ -89,6 +90,8 @@ class LaserPart:
     label_at: tuple[float, float]
     label_height: float
     label_angle_deg: float
+    bends: tuple[tuple[tuple[float, float], tuple[float, float]], ...] = ()  # bend lines, after cutting
+    bend_note: str = ""
 
     @property
     def file_name(self) -> str:
@@ -138,6 +141,17 @@ def hub_laser(hub: HubDesign, part: "Part") -> LaserPart:
                      hub_contours(hub), circles, dowels, (0.0, hub.bore_diameter / 2 + 8.0), 5.0, 0.0)
 
 
+def side_plate_laser(design, part: "Part") -> LaserPart:
+    """A mecanum side plate's flat pattern: the tabs cut free on three sides, their bend lines on BEND."""
+    from ..bracket.side_plate import flat_pattern
+
+    flat = flat_pattern(design)
+    note = (f"bend each tab {math.degrees(design.tab.angle):g} deg about its line, towards the wheel's mid-plane; "
+            "lengths on the mid-surface (K = 0.5)")
+    return LaserPart(part.part_number, part.name, part.material, design.thickness, part.quantity, flat.contours,
+                     flat.circles, (), (0.0, design.hub.bore_diameter / 2 + 8.0), 5.0, 0.0, flat.bends, note)
+
+
 def laser_dxf(part: LaserPart) -> bytes:
     """The plate's DXF: outlines (lines and true arcs) and cut holes (circles) on
     CUT; holes under the plate's thickness, and reamed ones, on DRILL with a
@@ -157,8 +171,13 @@ def laser_dxf(part: LaserPart) -> bytes:
             msp.add_line((x, y - m), (x, y + m), dxfattribs={"layer": "ENGRAVE"})
         for loop in text_outlines(part.part_number, part.label_at, part.label_height, part.label_angle_deg):
             msp.add_lwpolyline(loop, close=True, dxfattribs={"layer": "ENGRAVE"})
+        if part.bends:
+            doc.layers.add(BEND_LAYER[0], color=BEND_LAYER[1])
+        for p, q in part.bends:
+            msp.add_line(p, q, dxfattribs={"layer": BEND_LAYER[0]})
         for key, value in (("PART", f"{part.part_number} {part.name}"), ("MATERIAL", part.material),
-                           ("THICKNESS_MM", f"{part.thickness:g}"), ("QUANTITY", str(part.quantity))):
+                           ("THICKNESS_MM", f"{part.thickness:g}"), ("QUANTITY", str(part.quantity)),
+                           *((("BENDS", part.bend_note),) if part.bends else ())):
             doc.header.custom_vars.append(key, value)
         return _to_bytes(doc)
 
@@ -209,10 +228,16 @@ def _turning_profile_dxf(design: RollerDesign, part_number: str) -> bytes:
     h = design.length / 2
     msp.add_line((-h - 5, 0.0), (h + 5, 0.0), dxfattribs={"layer": "CENTER"})
     m = design.metal
+    barrel = ([f"barrel: one arc R{m.envelope_radius:g} centred {m.axis_distance:.3f} below the axis, "
+               f"max D{2 * m.max_radius:.2f}",
+               f"end fillets R{m.fillet:g}; length {design.length:g}; relief bore D{2 * design.relief_radius:g}"]
+              if m.fillet or hasattr(m, "fillet_centre") else
+              [f"mecanum profile: the envelope of the spheres on the axis touching a cylinder R{m.envelope_radius:g} "
+               f"whose axis lies {m.axis_distance:.3f} away at {math.degrees(m.angle):g} deg; max D{2 * m.max_radius:.2f}",
+               f"as points on the profile (chords within 1 um); length {design.length:.3f}; relief bore "
+               f"D{2 * design.relief_radius:g}"])
     notes = [f"{part_number} {design.kind} roller, turned aluminium, half-section (x along the axis, r radial)",
-             f"barrel: one arc R{m.envelope_radius:g} centred {m.axis_distance:.3f} below the axis, "
-             f"max D{2 * m.max_radius:.2f}",
-             f"end fillets R{m.fillet:g}; length {design.length:g}; relief bore D{2 * design.relief_radius:g}",
+             *barrel,
              f"bearing seats: D{2 * design.seat_radius:g} x {design.seat_depth:g} deep at both "
              f"{'cup floors' if design.cup_depth > 0 else 'end faces'}"]
     if design.cup_depth > 0:

@@ -16,8 +16,9 @@ import numpy as np
 
 from ..arcs import Contour, arc_geometry
 
-from OCP.BRepAlgoAPI import BRepAlgoAPI_Cut
-from OCP.BRepBuilderAPI import (BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeFace, BRepBuilderAPI_MakeWire)
+from OCP.BRepAlgoAPI import BRepAlgoAPI_Cut, BRepAlgoAPI_Fuse
+from OCP.BRepBuilderAPI import (BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeFace, BRepBuilderAPI_MakeWire,
+                                BRepBuilderAPI_Transform)
 from OCP.BRepCheck import BRepCheck_Analyzer
 from OCP.BRepGProp import BRepGProp
 from OCP.BRepPrimAPI import BRepPrimAPI_MakeCylinder, BRepPrimAPI_MakePrism, BRepPrimAPI_MakeRevol
@@ -113,6 +114,25 @@ def cut(shape: TopoDS_Shape, tools: list[TopoDS_Shape]) -> TopoDS_Shape:
             raise RuntimeError("STEP: a boolean cut failed")
         shape = op.Shape()
     return shape
+
+
+def moved(shape: TopoDS_Shape, pose: np.ndarray) -> TopoDS_Shape:
+    """The shape placed by a 4x4 pose (a rigid motion)."""
+    return BRepBuilderAPI_Transform(shape, _trsf(pose), True).Shape()
+
+
+def fuse(shape: TopoDS_Shape, tools: list[TopoDS_Shape]) -> TopoDS_Shape:
+    """The shape and each tool joined in turn, the faces that meet in one surface merged."""
+    from OCP.ShapeUpgrade import ShapeUpgrade_UnifySameDomain
+
+    for tool in tools:
+        op = BRepAlgoAPI_Fuse(shape, tool)
+        if not op.IsDone():
+            raise RuntimeError("STEP: a boolean fuse failed")
+        shape = op.Shape()
+    unify = ShapeUpgrade_UnifySameDomain(shape, True, True, True)
+    unify.Build()
+    return unify.Shape()
 
 
 def solids(shape: TopoDS_Shape) -> int:

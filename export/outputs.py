@@ -4,6 +4,8 @@ failed run leaves no partial output and replaces nothing but its own files."""
 
 from __future__ import annotations
 
+import math
+
 import functools
 import json
 from pathlib import Path
@@ -15,7 +17,7 @@ from ..errors import OutputError
 from ..interrupts import checkpoint
 from ..outdir import Entry, OutputFolder
 from ..parallel import beside
-from .dxf import bracket_laser, hub_laser, laser_dxf, turning_profile_dxf
+from .dxf import bracket_laser, hub_laser, laser_dxf, side_plate_laser, turning_profile_dxf
 from .drawings import drawing_files
 from .gltf import glb_bytes
 from .views import SectionPicture, base_scene
@@ -23,7 +25,8 @@ from .step import step_files
 from .printing import plan_plates, plate_3mf
 from .guide import output_readme
 from .assembly_doc import assembly_md, steps_json
-from .pictures import Picture, bracket_scene, exploded_scene, group_scene, preview_solids, rollers_scene, wheel_scene
+from .pictures import (Picture, bracket_scene, exploded_scene, group_scene, preview_solids, rollers_scene,
+                       side_plate_scene, wheel_scene)
 from .plots import contact_png, height_png, spectrum_png, tolerance_png
 from .report import PLOTS, report_html, report_json
 from .stl import stl_bytes
@@ -55,7 +58,9 @@ def assembly_json(result: "BuildResult") -> str:
         "wheel": {**wheel.to_dict(), "paper_mass_kg": PAPER_WHEEL_MASS_KG},
         "hub": {"plate_radius_mm": result.structure.hub.plate_radius,
                 "nearest_roller_at_plate_face_mm": result.structure.hub.nearest_roller_mm},
-        "bracket": {"area_mm2": result.structure.bracket.area_mm2, "seat_walls_mm": result.structure.bracket.walls_mm},
+        **({"bracket": {"area_mm2": result.structure.bracket.area_mm2, "seat_walls_mm": result.structure.bracket.walls_mm}}
+           if result.structure.bracket is not None else {}),
+        **({"side_plate": _side_plate_dict(result.structure.side)} if result.structure.side is not None else {}),
         "axles": {k: {"diameter_mm": a.diameter, "length_mm": a.length, "split": a.split}
                   for k, a in result.structure.axles.items()},
         "rotation": {k: rotation_dict(a.rotation) for k, a in result.structure.axles.items()},
@@ -71,6 +76,15 @@ def assembly_json(result: "BuildResult") -> str:
 PAPER_WHEEL_MASS_KG = PAPER_MASS_KG
 
 
+def _side_plate_dict(side) -> dict:
+    t = side.tab
+    return {"inner_face_z_mm": side.z_inner, "thickness_mm": side.thickness, "rollers_reach_z_mm": side.roller_reach_z,
+            "tab": {"bend_line_offset_mm": t.bend_t, "radial_extent_mm": list(t.rho), "length_mm": t.length,
+                    "hole_from_bend_mm": t.hole_e, "hole_diameter_mm": t.hole_diameter, "bend_deg": math.degrees(t.angle),
+                    "note": "in roller 0's frame (radial +x, tangent +y), on the mid-surface"},
+            "window_end_mm": side.window_end, "slot_mm": side.slot}
+
+
 def rotation_dict(r) -> dict:
     """A roller's bearing, spacer, fits and axial chains, as assembly.json holds them."""
     b = r.bearing
@@ -81,10 +95,11 @@ def rotation_dict(r) -> dict:
             "spacer": {"bore_mm": r.spacer.bore, "outside_mm": r.spacer.outside, "thickness_mm": r.spacer.thickness},
             "face_gap_mm": r.face_gap,
             "fits": [f.to_dict() for f in r.fits],
-            "chains": [c.to_dict() for c in (r.play, r.face_clearance, r.axle_float)]}
+            "chains": [c.to_dict() for c in (r.play, r.face_clearance, r.axle_float) if c is not None]}
 
 
-PART_PICTURES = ("views/rollers.png", "views/wheel.png", "views/bracket.png", "views/section.png", "views/base.png",
+PART_PICTURES = ("views/rollers.png", "views/wheel.png", "views/bracket.png", "views/side_plate.png", "views/section.png",
+                 "views/base.png",
                  "assembly/exploded.png",
                  *(f"assembly/step_{k}.png" for k in range(1, 10)))
 HEAVY_PICTURES = {"assembly/exploded.png", "assembly/step_4.png", "assembly/step_5.png", "views/base.png"}
@@ -175,11 +190,13 @@ def _files(result: "BuildResult"):
     yield "assembly/wheel.glb", lambda: glb_bytes(asm)
     if st is not None:  # a wheel of rollers alone (`check` on a design that cannot be built) has no plates
         by_name = {p.name: p for p in result.parts}
-        lasers = [bracket_laser(st.bracket, by_name["bracket"]), hub_laser(st.hub, by_name["hub_plate"])]
+        lasers = ([side_plate_laser(st.side, by_name["side_plate"])] if st.side is not None else
+                  [bracket_laser(st.bracket, by_name["bracket"]), hub_laser(st.hub, by_name["hub_plate"])])
         for lp in lasers:
             yield f"laser/{lp.file_name}", (lambda lp=lp: laser_dxf(lp))
         yield "laser/cutlist.csv", lambda: cutlist_csv(lasers)
-        yield "laser/bracket_drilling.csv", lambda: drilling_csv(result)
+        if st.bracket is not None:
+            yield "laser/bracket_drilling.csv", lambda: drilling_csv(result)
     for plate in plan_plates(result):
         yield f"print/{plate.file_name}", (lambda plate=plate: plate_3mf(plate, result))
     for kind, rs in result.rollers.items():
@@ -194,7 +211,10 @@ def _files(result: "BuildResult"):
     preview = functools.cache(lambda: preview_solids(result))
     yield "views/rollers.png", Picture(lambda: rollers_scene(result, preview()))
     yield "views/wheel.png", Picture(lambda: wheel_scene(result, preview()))
-    yield "views/bracket.png", Picture(lambda: bracket_scene(result, preview()))
+    if st is not None and st.side is not None:
+        yield "views/side_plate.png", Picture(lambda: side_plate_scene(result, preview()))
+    else:
+        yield "views/bracket.png", Picture(lambda: bracket_scene(result, preview()))
     if st is not None:
         yield "views/section.png", Picture(lambda: SectionPicture(result))
         yield "views/base.png", Picture(lambda: base_scene(result, preview()))

@@ -90,7 +90,7 @@ def wheel_scene(result: "BuildResult", preview: dict) -> Scene:
     rollers = _bodies(preview)
     items = [(_placed(rollers[r.kind], r.pose()), COVER) for r in result.layout.rollers]
     for pl in result.assembly.placements:
-        if pl.part.name in ("bracket", "hub_plate"):
+        if pl.part.name in ("bracket", "hub_plate", "side_plate"):
             items.append((_placed(pl.part.mesh, pl.pose), ALUMINIUM))
     lay = result.layout
     return Scene(items, dict(title=f"omniwheel: {2 * lay.running_radius_mm:g} mm wheel, {len(lay.rollers)} "
@@ -121,6 +121,32 @@ def bracket_scene(result: "BuildResult", preview: dict) -> Scene:
                              elev=60, azim=-100, size_px=(900, 800), zoom=1.1))
 
 
+def side_plate_scene(result: "BuildResult", preview: dict) -> Scene:
+    """A mecanum roller between its two tabs: the side plates cut round it, its axle,
+    bearings, spacers and nut, the neighbours on either side."""
+    rollers = _bodies(preview)
+    lay = result.layout
+    r0 = lay.rollers[0]
+    centre = np.array(r0.centre_mm)
+    reach = r0.length_mm / 2 + 25.0
+    box = m3.Manifold.cube([2 * reach] * 3, center=True).translate(list(centre))
+    items = []
+    for r in (lay.rollers[-1], r0, lay.rollers[1]):
+        items.append((_placed(rollers[r.kind], r.pose()), COVER))
+    turning = {"axle_00", "axle_nut_00", *(f"{k}_00_{e}" for k in ("bearing", "spacer") for e in "ab")}
+    for b in result.assembly.bodies:
+        if b.name in turning:
+            items.append((_placed(b.mesh, b.pose), STEEL))
+    for name in ("side_plate_a", "side_plate_b"):
+        b = result.assembly.body(name)
+        m = _placed(b.mesh, b.pose)
+        solid = m3.Manifold(m3.Mesh(vert_properties=np.asarray(m.vertices, dtype=np.float32),
+                                    tri_verts=np.asarray(m.faces, dtype=np.uint32)))
+        items.append((to_trimesh(solid ^ box), ALUMINIUM))
+    return Scene(items, dict(title="a mecanum roller between its side plates' bent tabs (plates cut round it)",
+                             elev=20, azim=-10, size_px=(900, 800), zoom=1.1))
+
+
 class Picture:
     """A picture to write: its scene is made by prepare() (here), drawn by calling it."""
 
@@ -146,7 +172,7 @@ def _preview_meshes(result: "BuildResult", preview: dict) -> dict[str, tuple[tri
         if b.kind == "roller":
             out[b.name] = (rollers[kinds[b.name]], COVER)
         else:
-            out[b.name] = (b.mesh, ALUMINIUM if b.kind in ("bracket", "hub_plate") else STEEL)
+            out[b.name] = (b.mesh, ALUMINIUM if b.kind in ("bracket", "hub_plate", "side_plate") else STEEL)
     return out
 
 
@@ -194,7 +220,8 @@ def group_scene(result: "BuildResult", preview: dict, group: str) -> Scene:
     # the first example's bodies: on the bench, the one sub-assembly they build; else everything so far
     related = [s for s in steps if set(s.move.moving) & set(example) or
                (bench and any(n.startswith(("roller_" + example[0].split("_")[1]), ) for n in s.move.against))]
-    show = set(done) | {"hub_plate_b"} if not bench else set()
+    show = set(done) | ({"side_plate_b"} if result.layout.ring.type == "mecanum" else {"hub_plate_b"}) \
+        if not bench else set()
     lifted: dict[str, np.ndarray] = {}
     for s in (related if bench else steps):
         show |= set(s.move.moving) | (set(s.move.against) if bench else set())
@@ -207,8 +234,8 @@ def group_scene(result: "BuildResult", preview: dict, group: str) -> Scene:
     if not bench:
         lifted = {n: v for n, v in lifted.items() if n in set(steps[0].move.moving)}
     if not bench:  # on the wheel, what is inside a roller or between the plates is not seen: leave it out
-        show = {n for n in show if result.assembly.body(n).kind in ("roller", "bracket", "hub_plate", "boss", "bolt",
-                                                                    "boss_bolt")}
+        show = {n for n in show if result.assembly.body(n).kind in ("roller", "bracket", "hub_plate", "side_plate",
+                                                                    "boss", "bolt", "boss_bolt")}
     items = []
     for name in sorted(show):
         body = result.assembly.body(name)

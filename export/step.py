@@ -49,6 +49,23 @@ def _hub_plate(result: "BuildResult"):
     return prism(loops, 0.0, hub.plate_thickness)
 
 
+def _side_plate(result: "BuildResult"):
+    """The disc less its bore, holes and windows, and each tab cut flat and bent into place."""
+    from ..bracket.hub import hub_contours
+    from ..bracket.side_plate import rotate_z
+    from .occ import cut, fuse, moved, prism
+
+    side = result.structure.side
+    hub, tab, t = side.hub, side.tab, side.thickness
+    disc = prism([(0.0, 0.0, hub.plate_radius), *hub_contours(hub), *((x, y, d / 2) for x, y, d in hub.all_holes())],
+                 0.0, t)
+    disc = cut(disc, [prism([[(float(x), float(y), 0.0) for x, y in rotate_z(side.window(), i * side.pitch)]],
+                            -1.0, t + 2.0) for i in range(side.count)])
+    flat = prism([[(float(x), float(y), 0.0) for x, y in tab.outline()],
+                  (tab.hole_rho, tab.hole_e, tab.hole_diameter / 2)], -t / 2, t)
+    return fuse(disc, [moved(flat, side.tab_pose(i, np.eye(4))) for i in range(side.count)])
+
+
 def _roller(result: "BuildResult", kind: str, cover: bool):
     from .occ import revolved
 
@@ -84,8 +101,11 @@ def made_parts(result: "BuildResult") -> list[StepPart]:
             if f"roller_{k}_cover" in names]
     if result.structure is None:
         return out
-    out += [StepPart("bracket", functools.partial(_bracket, result)),
-            StepPart("hub_plate", functools.partial(_hub_plate, result))]
+    if result.structure.side is not None:
+        out.append(StepPart("side_plate", functools.partial(_side_plate, result)))
+    else:
+        out += [StepPart("bracket", functools.partial(_bracket, result)),
+                StepPart("hub_plate", functools.partial(_hub_plate, result))]
     if "boss" in names:
         out.append(StepPart("boss", functools.partial(_boss, result)))
     turned = [f"{p}_{k}" for k in kinds for p in ("axle", "pin")] + ["spacer", "boss_spacer", "boss_tube"]

@@ -26,7 +26,7 @@ def bom_csv(result: "BuildResult") -> bytes:
     for p in result.parts:
         rows.append([p.part_number, p.name, p.title, p.quantity, p.material, p.stock,
                      f"{1000 * p.mass_kg:.1f}", f"{1000 * p.mass_kg * p.quantity:.1f}"])
-    small = result.structure.axles[result.layout.kinds[1]].rotation
+    small = result.structure.axles[result.layout.kinds[-1]].rotation
     if small.pin is not None:
         p = small.pin
         free = 2 * (p.inner - p.collar_length) + 2 * p.travel + 4

@@ -28,10 +28,12 @@ import numpy as np
 
 from ..arcs import arc_geometry, sample
 from ..meshing import inside_loops
+from .profile import BarrelCurve
 from .solids import RollerDesign
 
 TOLERANCE_MM = 1e-5  # the minimum found is within this (10 nm) of the true one
 SAMPLE_MM = 0.5  # first sampling step along a curve
+SEGMENT_BLOCK = 4096  # points measured against all segments at once
 
 
 @dataclass(frozen=True)
@@ -48,7 +50,11 @@ class Meridian:
         h = design.length / 2
         R, d, f = run.envelope_radius, run.axis_distance, run.fillet
         arcs, segs = [], []
-        if f > 0:
+        if not isinstance(run, BarrelCurve):  # a mecanum roller's canal profile: chords within a tenth of the answer's
+            p = run.points(TOLERANCE_MM / 10)
+            segs += [(x0, r0, x1, r1) for (x0, r0), (x1, r1) in zip(p, p[1:])]
+            end_r = run.end_radius
+        elif f > 0:
             xc, rc = run.fillet_centre
             right = math.atan2(rc + d, xc)
             arcs += [(0.0, -d, R, right, math.pi - right), (xc, rc, f, 0.0, right), (-xc, rc, f, math.pi - right, math.pi)]
@@ -61,7 +67,7 @@ class Meridian:
         for s in (1.0, -1.0):
             segs.append((s * h, inner[0][1], s * h, end_r))  # the end face's flat ring
         segs += [(x0, r0, x1, r1) for (x0, r0), (x1, r1) in zip(inner, inner[1:])]
-        return cls(design, np.array(arcs, dtype=float), np.array(segs, dtype=float))
+        return cls(design, np.array(arcs, dtype=float).reshape(-1, 5), np.array(segs, dtype=float))
 
     def inside(self, x: np.ndarray, rho: np.ndarray) -> np.ndarray:
         d = self.design
@@ -82,10 +88,14 @@ class Meridian:
             ends = np.minimum(np.hypot(x - cx - r * math.cos(a0), rho - cy - r * math.sin(a0)),
                               np.hypot(x - cx - r * math.cos(a1), rho - cy - r * math.sin(a1)))
             best = np.minimum(best, np.where(on, radial, ends))
-        for x0, y0, x1, y1 in self.segments:
-            ex, ey = x1 - x0, y1 - y0
-            t = np.clip(((x - x0) * ex + (rho - y0) * ey) / (ex * ex + ey * ey), 0.0, 1.0)
-            best = np.minimum(best, np.hypot(x - x0 - t * ex, rho - y0 - t * ey))
+        x0, y0, x1, y1 = (self.segments[:, k] for k in range(4))
+        ex, ey = x1 - x0, y1 - y0
+        for i in range(0, x.size, SEGMENT_BLOCK):  # every segment at once, a block of points at a time
+            xs, rs = x.reshape(-1)[i:i + SEGMENT_BLOCK, None], rho.reshape(-1)[i:i + SEGMENT_BLOCK, None]
+            t = np.clip(((xs - x0) * ex + (rs - y0) * ey) / (ex * ex + ey * ey), 0.0, 1.0)
+            near = np.hypot(xs - x0 - t * ex, rs - y0 - t * ey).min(axis=1)
+            flat = best.reshape(-1)
+            flat[i:i + SEGMENT_BLOCK] = np.minimum(flat[i:i + SEGMENT_BLOCK], near)
         return np.where(self.inside(x, rho), 0.0, best)
 
 

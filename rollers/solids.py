@@ -17,6 +17,7 @@ import numpy as np
 from ..meshing import circle_segments, polygon_area
 from ..wheel.layout import Layout
 from ..wheel.rotation import rotation_design
+from .canal import CanalCurve
 from .profile import BarrelCurve
 
 
@@ -26,8 +27,8 @@ class RollerDesign:
 
     kind: str
     length: float
-    metal: BarrelCurve  # profile of the aluminium barrel (metal envelope)
-    running: BarrelCurve  # profile of the covered running surface
+    metal: BarrelCurve | CanalCurve  # profile of the aluminium barrel (metal envelope)
+    running: BarrelCurve | CanalCurve  # profile of the covered running surface
     cup_radius: float  # 0 when there is no cup
     cup_depth: float
     seat_x: float  # the end face the bearing seats open in (the cup floor when there is a cup)
@@ -125,10 +126,14 @@ def roller_design(layout: Layout, kind: str) -> RollerDesign:
     d = placement.axis_distance_mm
     k = layout.kind(kind)
     rotation = rotation_design(layout, kind)
+    if k.lean_deg:  # a mecanum roller: the canal surfaces of the running and the metal cylinders
+        lean = math.radians(k.lean_deg)
+        metal, running = (CanalCurve(R, d, lean, h) for R in (layout.metal_radius_mm, layout.running_radius_mm))
+    else:
+        metal = BarrelCurve(layout.metal_radius_mm, d, h, f)
+        running = BarrelCurve(layout.running_radius_mm, d, h, f)
     return RollerDesign(
-        kind=kind, length=placement.length_mm,
-        metal=BarrelCurve(layout.metal_radius_mm, d, h, f),
-        running=BarrelCurve(layout.running_radius_mm, d, h, f),
+        kind=kind, length=placement.length_mm, metal=metal, running=running,
         cup_radius=k.cup_radius if k.has_cup else 0.0,
         cup_depth=k.cup_depth,
         seat_x=rotation.face_x, seat_radius=rotation.seat_radius, seat_depth=rotation.seat_depth,

@@ -10,7 +10,7 @@ import pytest
 from omniwheel.checks.trace3d import trace3d
 from omniwheel.checks.compare import type_surfaces
 from omniwheel.wheel import load_spec
-from omniwheel.wheel.types import Mecanum, ring_surfaces
+from omniwheel.wheel.types import ring_surfaces
 
 STEP = 0.05  # deg
 
@@ -62,21 +62,39 @@ def test_the_double_row_alternates_between_its_planes_at_half_the_spacing():
     assert tr.transitions_per_rev == 2 * n and w.largest_gap_mm == 0
 
 
+def _mecanum(diameter: float = 300.0, width: float = 46.0, angle: float = 45.0, *more: str):
+    """The spec's mecanum wheel, its running radius R, axis distance d, contact station s_e and count n."""
+    spec = load_spec(overrides=["wheel.type=mecanum", f"wheel.diameter={diameter}", f"wheel.width={width}",
+                                f"mecanum.angle={angle}", *more])
+    R = diameter / 2
+    d = R - spec.wheel.cover - spec.mecanum.diameter / 2
+    g = math.radians(angle)
+    s_e = width / 2 / math.cos(g)
+    n = spec.mecanum.count or math.ceil(math.pi / math.atan(s_e * math.sin(g) / d))
+    return spec, R, d, s_e, n
+
+
 @pytest.mark.parametrize("diameter, width, angle", [(300.0, 46.0, 45.0), (200.0, 60.0, 45.0), (300.0, 46.0, 30.0)])
 def test_mecanum_silhouette_is_the_circle_and_its_contact_runs_along_the_roller(diameter, width, angle):
     """Every roller touches the wheel's cylinder, so the centre never rises or sinks;
     the sphere on the axis at station s touches it where the radial line through its
     centre (d, s sin g) meets it, at the wheel angle phi = atan(s sin g / d) and the
-    lateral z = s cos g: z = d tan(phi) cot(g)."""
-    m = Mecanum(angle_deg=angle)
-    R, d, s_e, n = m.geometry(diameter, width)
+    lateral z = s cos g: z = d tan(phi) cot(g).  Both traces: the exact one (the
+    spheres in closed form) and the 3-D one on the built rollers' profiles."""
+    from omniwheel.checks.contact import SupportModel, contact_trace
+    from omniwheel.wheel.layout import compute_layout
+
+    spec, R, d, s_e, n = _mecanum(diameter, width, angle)
     g = math.radians(angle)
-    w = m.surfaces(diameter, width)
+    w = type_surfaces(spec, "mecanum")
+    assert len(w.rollers) == n and w.roller_angle_deg == angle
+    exact = contact_trace(SupportModel.from_layout(compute_layout(spec)), STEP)
+    for tr in (trace3d(w, STEP), exact):
+        assert tr.ripple_mm < 1e-6 and tr.height_mm.max() == pytest.approx(R, abs=1e-6)
+        theta = np.array([math.atan2(r.centre[1], r.centre[0]) for r in w.rollers])
+        phi = (tr.psi_rad - theta[tr.roller] + math.pi) % (2 * math.pi) - math.pi
+        assert tr.lateral_mm == pytest.approx(d * np.tan(phi) / math.tan(g), abs=1e-4)
     tr = trace3d(w, STEP)
-    assert tr.ripple_mm < 1e-6 and tr.height_mm.max() == pytest.approx(R, abs=1e-6)
-    theta = np.array([math.atan2(r.centre[1], r.centre[0]) for r in w.rollers])
-    phi = (tr.psi_rad - theta[tr.roller] + math.pi) % (2 * math.pi) - math.pi
-    assert tr.lateral_mm == pytest.approx(d * np.tan(phi) / math.tan(g), abs=1e-4)
     # the travel per roller: at least from one pitch's middle to the next (less what the grid's
     # step misses at each end), at most the roller's reach
     phi_e = math.atan(s_e * math.sin(g) / d)
@@ -87,42 +105,51 @@ def test_mecanum_silhouette_is_the_circle_and_its_contact_runs_along_the_roller(
 
 
 def test_the_mecanum_count_is_the_least_that_keeps_a_roller_under_the_wheel():
-    m = Mecanum()
-    R, d, s_e, n = m.geometry(300.0, 46.0)
-    assert n == math.ceil(math.pi / math.atan(s_e * math.sin(math.radians(45)) / d))
-    fewer = trace3d(Mecanum(rollers=n - 1).surfaces(300.0, 46.0), STEP)
-    assert fewer.ripple_mm > 1e-3  # one roller short, the wheel drops between them
+    from omniwheel.wheel.spec import SpecError
+
+    spec, R, d, s_e, n = _mecanum()
+    assert spec.mecanum.count == 0 and len(type_surfaces(spec, "mecanum").rollers) == n
+    with pytest.raises(SpecError) as refused:  # one roller short, the wheel would drop between them
+        load_spec(overrides=["wheel.type=mecanum", f"mecanum.count={n - 1}"])
+    assert refused.value.key == "mecanum.count" and f">= {n}" in str(refused.value)
+    # and on the exact trace, the spec's check passed by: with one roller fewer the wheel drops between them
+    from omniwheel.checks.contact import SupportModel, contact_trace
+    from omniwheel.wheel.layout import compute_layout
+
+    fewer = replace(spec, mecanum=replace(spec.mecanum, count=n - 1))
+    assert contact_trace(SupportModel.from_layout(compute_layout(fewer)), STEP).ripple_mm > 1e-3
 
 
 def test_the_mecanum_roller_lies_inside_the_wheel_s_cylinder_and_touches_it():
-    """A second method: points of the roller's surface of revolution, swept round its
+    """A second method: points of the built roller's surface of revolution, swept round its
     axis, never leave the cylinder of radius R, and reach it."""
-    m = Mecanum()
-    R, d, s_e, n = m.geometry(300.0, 46.0)
-    roller = m.surfaces(300.0, 46.0).rollers[0]
+    spec, R, d, s_e, n = _mecanum()
+    roller = type_surfaces(spec, "mecanum").rollers[0]
     a = roller.axis
     e1 = np.cross(a, [0.0, 0.0, 1.0])
     e1 /= np.linalg.norm(e1)
     e2 = np.cross(a, e1)
     t = np.linspace(0, 2 * math.pi, 721)
-    s, r = roller.profile[::10, 0], roller.profile[::10, 1]
+    s, r = roller.profile[:, 0], roller.profile[:, 1]
     pts = (roller.centre + s[:, None, None] * a + r[:, None, None] * (np.cos(t)[None, :, None] * e1
                                                                        + np.sin(t)[None, :, None] * e2))
     rho = np.hypot(pts[..., 0], pts[..., 1])
     assert rho.max() <= R + 1e-6 and rho.max() >= R - 1e-3
-    assert roller.profile[:, 1].max() == pytest.approx(15.0, abs=1e-9)  # the largest radius, 2 (R - d) / 2
+    assert roller.profile[:, 1].max() == pytest.approx(R - d, abs=1e-9)  # the largest radius
 
 
-@pytest.mark.parametrize("diameter, apart", [(30.0, True), (36.0, False)])
+@pytest.mark.parametrize("diameter, apart", [(28.4, True), (34.4, False)])
 def test_neighbouring_mecanum_rollers_keep_clear_at_the_default_size(diameter, apart):
     """Two neighbours' solids (their surfaces revolved within 5 um, placed as on the
-    wheel) share no volume and keep a gap at 30 mm; 36 mm ones would run into each other."""
+    wheel) share no volume and keep a gap at 30 mm over the cover; 36 mm ones would run
+    into each other."""
     import manifold3d as m3
 
     from omniwheel.export.collision import profile_hull, roller_frame
     from omniwheel.sim.types_base import HULL_MM
 
-    w = Mecanum(diameter=diameter).surfaces(300.0, 46.0)
+    spec = _mecanum(300.0, 46.0, 45.0, f"mecanum.diameter={diameter}", "mecanum.count=19")[0]
+    w = type_surfaces(spec, "mecanum")
     solids = []
     for r in w.rollers[:2]:
         mesh = profile_hull(r.profile, HULL_MM)
@@ -181,7 +208,9 @@ def test_compare_writes_the_table_and_refuses_an_unknown_type(tmp_path):
     # the built type carries its parts and mass: at least each roller with its cover, two bearings and two
     # spacers, a bracket each and two hub plates; heavier than its twelve barrels' solid cylinders of the
     # end faces' radius (a lower bound of the metal alone), lighter than the wheel's own disc of aluminium
-    assert single["parts"] >= 12 * 6 + 12 + 2 and mecanum["parts"] is None
+    assert single["parts"] >= 12 * 6 + 12 + 2
+    # the mecanum wheel: each roller with its cover, two bearings, two spacers, its axle and nut; two side plates
+    assert mecanum["parts"] >= 19 * 8 + 2 and mecanum["mass_kg"] > 0
     R, d, h = 149.2, 149.2 - 20.0, 25.0
     end = math.sqrt(R * R - h * h) - d  # the barrel's radius at its end face
     assert 12 * math.pi * (end**2 - 2.5**2) * 50.0 * 2.7e-6 < single["mass_kg"] < math.pi * 150**2 * 46 * 2.7e-6
@@ -338,3 +367,67 @@ def test_a_double_row_builds_checks_and_exports(size, tmp_path):
                      "laser/OW-202_hub_plate_6082-T6_3mm_x4.dxf", "sim/base.xml", "drawings/OW-405_boss_tube.pdf",
                      "views/section.png"):
             assert (out / name).stat().st_size > 0, name
+
+
+@pytest.mark.parametrize("size", [
+    (),  # the defaults: 19 rollers 28.4 mm across (30 mm covered) at 45 deg, 46 mm wide
+    ("wheel.diameter=250", "wheel.width=40", "mecanum.diameter=24"),
+])
+def test_a_mecanum_wheel_builds_checks_and_exports(size, tmp_path):
+    """wheel.type = mecanum: the rollers between the side plates' bent tabs, each tab square
+    to its roller's axis (its normal the axis, 45 deg from the wheel's), the axle through
+    both; no interference, every part watertight, a proved assembly sequence; the exact
+    running clearance is the gap to the tabs; the silhouette is the circle on the meshes
+    within their tolerance; exactly the lateral offset check fails (Fig. 1b's point), and
+    it is the contact's reach along the roller, width / 2."""
+    from omniwheel.pipeline import build, write
+
+    spec = load_spec(overrides=["wheel.type=mecanum", *size, "mesh.tolerance=0.02", "tolerances.samples=200",
+                                "checks.trace_step_deg=0.05"])
+    result = build(spec, strict=False, simulated=False)
+    assert result.structure.side is not None and result.interference.passed
+    assert all(p.mesh.is_watertight for p in result.parts)
+    lay = result.layout
+    n = len(lay.rollers)
+    names = {p.name: p.quantity for p in result.parts}
+    assert names["roller_mecanum"] == names["axle_mecanum"] == names["axle_nut"] == n
+    assert names["side_plate"] == 2 and names["bearing"] == names["spacer"] == 2 * n
+    failing = {c.name for c in result.report.failures}
+    assert failing == {"lateral_offset"}, failing
+    assert result.report.check("lateral_offset").value == pytest.approx(spec.wheel.width / 2, abs=0.05)
+    # each tab's normal is its roller's axis, and its hole on that axis
+    side = result.structure.side
+    for i in (0, n // 2):
+        r = lay.rollers[i]
+        T = side.tab_pose(i, result.assembly.body("side_plate_a").pose)
+        assert T[:3, 2] == pytest.approx(np.array(r.axis), abs=1e-12)
+        assert math.degrees(math.acos(T[2, 2])) == pytest.approx(spec.mecanum.angle, abs=1e-9)
+        hole = T @ np.array([side.tab.hole_rho, side.tab.hole_e, 0.0, 1.0])
+        off = hole[:3] - np.array(r.centre_mm)
+        assert np.linalg.norm(off - (off @ np.array(r.axis)) * np.array(r.axis)) < 1e-9
+    # the running clearance: the gap from a roller's end face to its tab, the design's
+    gap = result.structure.axles["mecanum"].rotation.face_gap
+    assert result.report.check("running_clearance").value == pytest.approx(gap, abs=1e-12)
+    assert result.report.check("running_clearance_mesh").passed
+    # the cover meshes stand the wheel at R within their tolerance all round
+    assert result.report.check("ripple_mesh").value <= 2 * spec.mesh.tolerance * 1000
+    assert result.sequence.passed and {s.move.group for s in result.sequence.steps} == {
+        "1 roller units (bench)", "2 side plates", "3 rollers"}
+    if not size:  # the files, once; the simulator's rollers hinge at the lean from their wheels' axes
+        import mujoco
+
+        out = write(result, tmp_path / "o")
+        for name in ("step/side_plate.step", "step/roller_mecanum.step", "laser/cutlist.csv",
+                     "drawings/OW-204_side_plate.pdf", "views/side_plate.png", "sim/base.xml"):
+            assert (out / name).stat().st_size > 0, name
+        model = mujoco.MjModel.from_xml_path(str(out / "sim" / "base.xml"))
+        data = mujoco.MjData(model)
+        mujoco.mj_forward(model, data)
+        leans = []
+        for i in range(model.njnt):
+            body = model.jnt_bodyid[i]
+            if "roller" in model.body(body).name and model.jnt_type[i] == mujoco.mjtJoint.mjJNT_HINGE:
+                axis = data.xmat[body].reshape(3, 3) @ model.jnt_axis[i]
+                wheel = data.xmat[model.body_parentid[body]].reshape(3, 3)[:, 2]
+                leans.append(math.degrees(math.acos(abs(float(axis @ wheel)))))
+        assert leans and np.allclose(leans, spec.mecanum.angle, atol=1e-6)

@@ -119,9 +119,13 @@ def _probe(probes: dict[str, trimesh.Trimesh], part: Part) -> trimesh.Trimesh:
 def _turning_bodies(layout: Layout, i: int, kind: str, pose: np.ndarray, by_name: dict[str, Part],
                     probes: dict[str, trimesh.Trimesh]) -> tuple[list[Placement], list[Body]]:
     """Roller i's bearings, spacers and axle (or pins), placed and joined: each end
-    'a' (+z of the roller, towards bracket i) and 'b' (towards bracket i - 1)."""
+    'a' (+z of the roller, towards bracket i, or a mecanum roller's side plate a) and
+    'b' (towards bracket i - 1, or side plate b)."""
     roller = f"roller_{i:02d}"
-    ends = {"a": f"bracket_{i:02d}", "b": f"bracket_{layout.junction_before(i):02d}"}
+    if layout.ring.type == "mecanum":
+        ends = {"a": "side_plate_a", "b": "side_plate_b"}
+    else:
+        ends = {"a": f"bracket_{i:02d}", "b": f"bracket_{layout.junction_before(i):02d}"}
     bearing = by_name.get("bearing")
     spacer = by_name["spacer"]
     placements, bodies = [], []
@@ -197,6 +201,39 @@ def _fastener_bodies(layout: Layout, by_name: dict[str, Part], placements: list[
                     _at(x, y, (upper_row.z_mm + lower_row.z_mm) / 2), {upper_row.plates[1], lower_row.plates[0]})
             add(bolt, by_name["boss_bolt"], _at(x, y, first.z_mm + face + boss.flange), {"boss", nut})
             add(nut, by_name["nut"], _at(x, y, last.z_mm - face), {last.plates[1], bolt}, "boss_nut")
+    return bodies
+
+
+def _side_plate_bodies(layout: Layout, by_name: dict[str, Part], placements: list[Placement]) -> list[Body]:
+    """A mecanum wheel's side plates (plate b plate a turned over), each roller axle's nut past
+    tab b, and the boss on plate a with its bolts through both plates and a tube between them."""
+    from ..bracket.side_plate import side_plate_design
+    from .rotation import rotation_design
+
+    side = side_plate_design(layout)
+    bodies = []
+
+    def add(name: str, part: Part, pose: np.ndarray, fits: set[str], kind: str | None = None) -> None:
+        placements.append(Placement(name, part, pose, name))
+        bodies.append(Body(name, kind or part.name, False, part.mesh, pose, frozenset(fits)))
+
+    axles = {f"axle_{r.index:02d}" for r in layout.rollers}
+    plate = by_name["side_plate"]
+    add("side_plate_a", plate, _translate(side.z_inner), axles, "side_plate")
+    add("side_plate_b", plate, _translate(-side.z_inner) @ TURN_OVER, axles, "side_plate")
+    for r in layout.rollers:
+        face = rotation_design(layout, r.kind).shoulder.face
+        add(f"axle_nut_{r.index:02d}", by_name["axle_nut"], r.pose() @ _translate(-face),
+            {"side_plate_b", f"axle_{r.index:02d}"}, "axle_nut")
+    boss = side.hub.boss
+    top = boss.z0
+    add("boss", by_name["boss"], _at(0.0, 0.0, top), {"side_plate_a"})
+    for k, (x, y) in enumerate(boss.bolt_centres()):
+        bolt, nut = f"boss_bolt_{k}", f"boss_nut_{k}"
+        add(boss_spacer_name(k, 0), by_name["boss_spacer"], _at(x, y, 0.0), {"side_plate_a", "side_plate_b"},
+            "boss_spacer")
+        add(bolt, by_name["boss_bolt"], _at(x, y, top + boss.flange), {"boss", nut})
+        add(nut, by_name["nut"], _at(x, y, -top), {"side_plate_b", bolt}, "boss_nut")
     return bodies
 
 
@@ -283,6 +320,9 @@ def build_assembly(layout: Layout, parts: list[Part], rollers: tuple[Body, ...])
                 rollers_fits[other].add(b.name)
     bodies = [replace(b, fits=b.fits | rollers_fits[b.name]) if b.name in rollers_fits else b for b in bodies]
 
+    if layout.ring.type == "mecanum":
+        bodies += _side_plate_bodies(layout, by_name, placements)
+        return Assembly(layout=layout, parts=tuple(parts), placements=tuple(placements), bodies=tuple(bodies))
     bracket = by_name["bracket"]
     for j in layout.junctions:
         pose = j.pose() if j.hand > 0 else j.pose() @ TURN_OVER

@@ -15,6 +15,11 @@ x radially outward, z the wheel axis, y = z x x (counter-clockwise).
 A wheel of two rows (double-row) numbers them one row after the other: row r's
 rollers and junctions are r n ... r n + n - 1, its mid-plane at z = `Row.z_mm`
 (the first row on +z) and everything in it turned by `Row.turn_rad`.
+
+A mecanum roller's axis leans from the wheel's axis by gamma towards the
+counter-clockwise tangent: cos(gamma) z + sin(gamma) t; it has no junctions (its
+ends are held by the side plates' tabs), and its "spans" are the wheel angles
+over which its sphere stations reach the metal and the running cylinders.
 """
 
 from __future__ import annotations
@@ -59,11 +64,12 @@ class RollerPlacement:
     running_diameter_mm: float  # largest diameter over the cover
     half_span_rad: float  # half the angle between its metal end edges on the metal envelope
     running_half_angle_rad: float  # half the angle its running surface lies on the 300 mm circle
+    y_axis: Vec3 = (0.0, 0.0, -1.0)  # the roller-local y: axis x radial (-wheel z for an in-plane roller)
 
     def rotation(self) -> np.ndarray:
-        """3x3 matrix taking roller-local coordinates (x radial, y = -wheel z,
+        """3x3 matrix taking roller-local coordinates (x radial, y = z x x,
         z along the axis) to the wheel frame."""
-        return np.column_stack([self.radial, (0.0, 0.0, -1.0), self.axis])
+        return np.column_stack([self.radial, self.y_axis, self.axis])
 
     def pose(self) -> np.ndarray:
         """4x4 homogeneous transform roller-local -> wheel frame."""
@@ -168,8 +174,9 @@ class Layout:
                 "origin": "wheel centre",
                 "z": "wheel axis; mid-plane z = 0",
                 "roller_0": f"{self.ring.module.title} centred on +x",
-                "indices": f"counter-clockwise about +z; even {self.kinds[0]}, odd {self.kinds[1]}",
-                "roller_axis": "counter-clockwise tangent at the roller centre",
+                "indices": f"counter-clockwise about +z; even {self.kinds[0]}, odd {self.kinds[-1]}",
+                "roller_axis": "counter-clockwise tangent at the roller centre" if not self.ring.module.lean_deg else
+                f"leaning {self.ring.module.lean_deg:g} deg from +z towards the counter-clockwise tangent",
                 "junction_j": "between rollers j and j+1; origin where their axes meet; x radial, y = z cross x",
             },
             "running_radius_mm": self.running_radius_mm,
@@ -223,10 +230,12 @@ def compute_layout(spec: Spec) -> Layout:
 
     rows = tuple(Row(index=k, z_mm=ring.row_z(k), turn_rad=ring.row_turn(k), first=k * n, count=n,
                      plates=PLATE_NAMES[2 * k:2 * k + 2]) for k in range(ring.rows))
+    if ring.type == "mecanum":
+        return _mecanum_layout(spec, ring, rows, R, Rm)
     rollers = []
     for row in rows:
         for i in row.indices:
-            r = ring.kinds[i % 2]
+            r = ring.kind_of(i)
             a = row.turn_rad + (i - row.first) * pitch
             rollers.append(_placement(i, r, a, row.z_mm, R, Rm, f))
 
@@ -263,6 +272,33 @@ def compute_layout(spec: Spec) -> Layout:
         running_gap_mm=g.chord(run_gap, R), running_gap_rad=run_gap,
         running_gap_sharp_rad=sharp,
     )
+
+
+def _mecanum_layout(spec: Spec, ring: Ring, rows: tuple[Row, ...], R: float, Rm: float) -> Layout:
+    k = ring.kinds[0]
+    n = ring.count
+    pitch = 2 * math.pi / n
+    gamma = math.radians(k.lean_deg)
+    d = g.axis_distance(Rm, k.diameter)
+    half = k.length / 2
+    running = g.mecanum_reach(d, gamma, g.mecanum_contact_station(spec.wheel.width, gamma))
+    metal = g.mecanum_reach(d, gamma, g.canal_station(Rm, d, gamma, half))
+    c, s_ = math.cos(gamma), math.sin(gamma)
+    rollers = []
+    for i in range(n):
+        a = i * pitch
+        radial, tangent = (math.cos(a), math.sin(a), 0.0), (-math.sin(a), math.cos(a), 0.0)
+        rollers.append(RollerPlacement(
+            index=i, kind=k.name, angle_rad=a, centre_mm=(d * radial[0], d * radial[1], 0.0),
+            axis=(s_ * tangent[0], s_ * tangent[1], c), radial=radial, axis_distance_mm=d, length_mm=k.length,
+            metal_diameter_mm=k.diameter, running_diameter_mm=2 * (R - d), half_span_rad=metal,
+            running_half_angle_rad=running, y_axis=(c * tangent[0], c * tangent[1], -s_)))
+    return Layout(
+        spec=spec, ring=ring, rows=rows, running_radius_mm=R, metal_radius_mm=Rm, pitch_rad=pitch,
+        rollers=tuple(rollers), junctions=(),
+        rim_gap_mm=g.chord(pitch - 2 * metal, Rm), rim_gap_rad=pitch - 2 * metal,
+        running_gap_mm=g.chord(pitch - 2 * running, R), running_gap_rad=pitch - 2 * running,
+        running_gap_sharp_rad=pitch - 2 * running)
 
 
 def _placement(i: int, r: RollerKind, a: float, z: float, R: float, Rm: float, f: float) -> RollerPlacement:

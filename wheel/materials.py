@@ -8,7 +8,10 @@ class 8.8: ISO 898-1.  FDM-printed ABS: typical values for parts printed with
 the load along the rasters (across the layers they are lower still); its
 fatigue strength at 10^6 to 10^7 cycles is about a quarter of its tensile
 strength.  These are the values a designer starts from; put your supplier's
-in their place for a real order.
+in their place for a real order.  Aluminium 5754-H22 sheet (a mecanum wheel's bent
+side plates): EN 485-2's minimum proof and tensile strengths; its fatigue strength
+taken at 80 MPa, below the 117 MPa quoted for its American counterpart 5052-H32
+at 5 x 10^8 cycles.
 """
 
 from __future__ import annotations
@@ -29,5 +32,6 @@ ALUMINIUM_6082_T6 = Material("aluminium 6082-T6", 255.0, 300.0, 90.0, 2.70)
 STAINLESS_1_4305 = Material("stainless steel 1.4305", 190.0, 500.0, 200.0, 7.90)
 STEEL_8_8 = Material("steel, property class 8.8", 640.0, 800.0, 240.0, 7.85)
 ABS_FDM = Material("ABS, printed (FDM)", 28.0, 28.0, 7.0, 1.05)
+ALUMINIUM_5754_H22 = Material("aluminium 5754-H22", 130.0, 220.0, 80.0, 2.67)
 
 BRACKET_MATERIALS = {"aluminium": ALUMINIUM_6082_T6, "abs": ABS_FDM}

@@ -15,6 +15,11 @@ the insert's, even when, as in a single row, their barrels are alike:
   mid-planes `double_row.spacing` apart, the second turned half a pitch so
   that each row's rollers stand over the other's gaps.
 
+A mecanum wheel's ring is one kind of roller, leaning by `mecanum.angle` from
+the wheel's axis, each held at both ends by the tabs of the two side plates
+(`omniwheel.bracket.side_plate`): its length follows from the width its
+contact must span, its count from the overlap of neighbouring contacts.
+
 This is the one place that reads the ring from the spec: the spec's own checks
 and the layout both ask it.
 """
@@ -24,6 +29,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
+
+from . import geometry as g
 
 if TYPE_CHECKING:
     from .spec import Spec
@@ -39,6 +46,8 @@ class RollerKind:
     length: float
     cup_radius: float  # 0: no cup
     cup_depth: float
+    end_radius: float  # of the metal end face's rim (the cup's floor aside)
+    lean_deg: float = 0.0  # a mecanum roller's axis from the wheel's axis (0: in the wheel plane)
 
     @property
     def has_cup(self) -> bool:
@@ -48,7 +57,7 @@ class RollerKind:
 @dataclass(frozen=True)
 class Ring:
     type: str
-    kinds: tuple[RollerKind, RollerKind]  # (module, insert): roller i of a row is kinds[i % 2]
+    kinds: tuple[RollerKind, ...]  # (module, insert): roller i of a row is kinds[i % 2]; a mecanum ring's one
     count: int  # rollers round the wheel in each row
     rows: int = 1
     spacing: float = 0.0  # between the rows' mid-planes
@@ -56,12 +65,13 @@ class Ring:
     @property
     def per_kind(self) -> int:
         """Rollers of each kind in the whole wheel."""
-        return self.rows * self.count // 2
+        return self.rows * self.count // len(self.kinds)
 
     @property
     def key(self) -> str:
         """The spec table that sets the count, for messages."""
-        return {"alternating": "wheel.pairs", "single-row": "single_row.count"}.get(self.type, "double_row.count")
+        return {"alternating": "wheel.pairs", "single-row": "single_row.count", "mecanum": "mecanum.count"}.get(
+            self.type, "double_row.count")
 
     def row_z(self, row: int) -> float:
         """Row `row`'s mid-plane: the first row on +z."""
@@ -77,23 +87,45 @@ class Ring:
 
     @property
     def insert(self) -> RollerKind:
-        return self.kinds[1]
+        return self.kinds[-1]
+
+    def kind_of(self, index: int) -> RollerKind:
+        """The kind of roller `index` (numbered row after row)."""
+        return self.kinds[index % len(self.kinds)]
 
     def kind(self, name: str) -> RollerKind:
         return next(k for k in self.kinds if k.name == name)
 
 
 def ring(s: "Spec") -> Ring:
+    R = s.wheel.diameter / 2
+    Rm = R - s.wheel.cover
+
+    def barrel(name, key, title, plural, diameter, length, cup_radius=0.0, cup_depth=0.0) -> RollerKind:
+        end = g.barrel_radius(length / 2, Rm, g.axis_distance(Rm, diameter)) if length < 2 * Rm else 0.0
+        return RollerKind(name, key, title, plural, diameter, length, cup_radius, cup_depth, end)
+
+    if s.wheel.type == "mecanum":
+        m = s.mecanum
+        gamma = math.radians(m.angle)
+        d = Rm - m.diameter / 2
+        station = g.mecanum_contact_station(s.wheel.width, gamma)
+        half = float(g.canal_point(R, d, gamma, station)[0])  # the end plane: where the contact ends
+        end = float(g.canal_point(Rm, d, gamma, g.canal_station(Rm, d, gamma, half))[1])
+        kind = RollerKind("mecanum", "mecanum", "mecanum roller", "mecanum rollers", m.diameter, 2 * half, 0.0, 0.0,
+                          end, lean_deg=m.angle)
+        return Ring("mecanum", (kind,), m.count or g.mecanum_count(d, gamma, station))
     if s.wheel.type in ("single-row", "double-row"):
         double = s.wheel.type == "double-row"
         row, key = (s.double_row, "double_row") if double else (s.single_row, "single_row")
-        kinds = tuple(RollerKind(name, key, f"roller {name}", f"rollers {name}", row.diameter, row.length,
-                                 0.0, 0.0) for name in ("a", "b"))
+        kinds = tuple(barrel(name, key, f"roller {name}", f"rollers {name}", row.diameter, row.length)
+                      for name in ("a", "b"))
         if double:
             return Ring("double-row", kinds, row.count, rows=2, spacing=row.spacing)
         return Ring("single-row", kinds, row.count)
     big, small = s.rollers.big, s.rollers.small
     return Ring("alternating", (
-        RollerKind("big", "rollers.big", "big roller", "big rollers", big.diameter, big.length, big.cup_radius, big.cup_depth),
-        RollerKind("small", "rollers.small", "small roller", "small rollers", small.diameter, small.length, 0.0, 0.0)),
+        barrel("big", "rollers.big", "big roller", "big rollers", big.diameter, big.length, big.cup_radius,
+               big.cup_depth),
+        barrel("small", "rollers.small", "small roller", "small rollers", small.diameter, small.length)),
         2 * s.wheel.pairs)

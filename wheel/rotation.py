@@ -49,6 +49,7 @@ TURNED_LENGTH = 0.02  # a turned face-to-face length, faced on the lathe
 SEAT_DEPTH = 0.01  # a bearing seat's depth, turned in the same set-up
 SPACER_THICKNESS = 0.01  # a ground spacer
 SEAT_FACE = 0.02  # a bracket's seat face from its dowel hole, spot-faced on the mill with the seats
+TAB_FACE = 0.2  # a side plate's bent tab from the plate's datum: press-brake bending
 DOWEL_POSITION = 0.01  # a reamed dowel hole's position, in the hub plate and in the bracket
 AXLE_LENGTH = 0.05  # an axle or pin cut and faced to length
 BLIND_DEPTH = 0.05  # a blind seat's drilled depth
@@ -127,6 +128,24 @@ class Pin:
 
 
 @dataclass(frozen=True)
+class Shoulder:
+    """A mecanum roller's axle: a headed pin whose shank runs through both side plates'
+    tabs and the roller's bearings, its thread end's nut outside the far tab."""
+
+    diameter: float  # the shank, modelled at the g6 mean
+    head_diameter: float
+    head_length: float
+    face: float  # roller-local x of the head's face against tab a's outer face
+    thread: int  # metric size of the turned-down end
+    thread_length: float  # past tab b's outer face (-face): the nut and two threads
+
+    @property
+    def length(self) -> float:
+        """Head to thread tip."""
+        return self.head_length + 2 * self.face + self.thread_length
+
+
+@dataclass(frozen=True)
 class RotationDesign:
     kind: str
     bearing: Bearing | None  # None: a plain bore
@@ -145,7 +164,9 @@ class RotationDesign:
     fits: tuple[Fit, ...]
     play: Chain  # the roller's axial play between its brackets' seat faces
     face_clearance: Chain  # the least gap from the roller's face to a bracket face, the roller pushed over
-    axle_float: Chain  # a solid axle's free length between its seats' bottoms, or a pin's gap at its seat's bottom
+    axle_float: Chain | None  # a solid axle's free length between its seats' bottoms, or a pin's gap at its
+    # seat's bottom (None: a mecanum roller's axle passes through its tabs)
+    shoulder: Shoulder | None = None  # a mecanum roller's axle
 
     @property
     def split(self) -> bool:
@@ -185,19 +206,28 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     fits.append(bolt_fit(s.hub.bolt_diameter))
 
     mouth = face + gap
+    mecanum = layout.ring.type == "mecanum"
     shaft_mean = d + _mean(limits_of(shaft, "shaft"))
     seat_mean = d + _mean(limits_of(shaft, "hole"))
     dowel = fits[-2]
     radial_play = max(shaft.max_clearance, 0.0) / 2 + max(dowel.max_clearance, 0.0) / 2
 
-    def play_chain(thickness: float) -> Chain:
-        return Chain(f"{kind} roller: axial play between its brackets' seat faces", (
+    def holders() -> tuple[Link, ...]:
+        if mecanum:  # the side plates' tabs, bent: their faces as the press brake leaves them
+            return (Link("tab faces apart (2 x end face + gap)", 2 * (face + gap), 2 * TAB_FACE, -2 * TAB_FACE,
+                         f"bent tabs, +/-{TAB_FACE:g} each from the plate"),)
+        return (
             Link("seat faces apart (2 x end face + gap)", 2 * (face + gap), 2 * SEAT_FACE, -2 * SEAT_FACE,
                  f"spot-faced seat faces, +/-{SEAT_FACE:g} each from the bracket's dowel hole"),
             Link("dowel holes in the hub plate", 0.0, 2 * DOWEL_POSITION, -2 * DOWEL_POSITION,
                  f"reamed, +/-{DOWEL_POSITION:g} each"),
             Link("dowels and seats in their holes", 0.0, 2 * radial_play, -2 * radial_play,
-                 f"{dowel.designation} and {shaft.designation}: half their largest clearance, each bracket"),
+                 f"{dowel.designation} and {shaft.designation}: half their largest clearance, each bracket"))
+
+    def play_chain(thickness: float) -> Chain:
+        return Chain(f"{kind} roller: axial play between its " + ("tabs' faces" if mecanum else
+                                                                  "brackets' seat faces"), (
+            *holders(),
             Link("roller seat shoulders apart", -2 * (face - depth), 2 * SEAT_DEPTH + TURNED_LENGTH,
                  -2 * SEAT_DEPTH - TURNED_LENGTH, f"turned: length +/-{TURNED_LENGTH:g}, seats +/-{SEAT_DEPTH:g}"),
             Link("bearing widths" if bearing else "plain lands", -2 * depth, -2 * width_dev[1], -2 * width_dev[0],
@@ -217,7 +247,7 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     play = play_chain(thickness)
     # the roller pushed against one side: its face is the spacer (and the inner
     # ring's stand-out beyond the face) from the bracket, less the bearing's own play
-    split = kind == layout.ring.insert.name and s.axle.small == "split"
+    split = not mecanum and kind == layout.ring.insert.name and s.axle.small == "split"
     preloaded = split  # the pins' spring pushes the inner rings apart
     internal = INTERNAL_AXIAL_PLAY if bearing is not None and not preloaded else 0.0
     face_clearance = Chain(f"{kind} roller: least gap from its end face to a bracket face", (
@@ -232,7 +262,16 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     bottom = mouth + engagement
     pin = None
     axle_length = None
-    if split:
+    shoulder = None
+    if mecanum:
+        from ..bracket.fasteners import HEADS, NUTS  # late: the fasteners read the spec
+
+        tab = s.hub.plate_thickness
+        thread = max(m for m in HEADS if m < d - 0.5) if any(m < d - 0.5 for m in HEADS) else min(HEADS)
+        shoulder = Shoulder(diameter=shaft_mean, head_diameter=HEADS[thread][0] + 1.0, head_length=HEADS[thread][1],
+                            face=mouth + tab, thread=thread, thread_length=NUTS[thread][1] + 2.0)
+        axle_float = None
+    elif split:
         inner = face - depth
         tip = bottom - PIN_END_GAP
         held = face + thickness - PIN_HELD_INSIDE
@@ -257,7 +296,7 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
         kind=kind, bearing=bearing, face_x=face, seat_radius=seat_r, seat_depth=depth, relief_radius=relief,
         face_gap=gap, seat_mouth=mouth, seat_depth_bracket=engagement, spacer=spacer, axle_length=axle_length,
         pin=pin, axle_diameter=shaft_mean, seat_diameter=seat_mean, fits=tuple(fits), play=play,
-        face_clearance=face_clearance, axle_float=axle_float)
+        face_clearance=face_clearance, axle_float=axle_float, shoulder=shoulder)
 
 
 SEAT_FACE_STEP_MM = 0.05

@@ -76,15 +76,15 @@ def param(default: Any, doc: str, unit: str = "mm", bound: Bound | None = POSITI
     return field(default=default, metadata={"doc": doc, "unit": unit, "bound": bound, "choices": choices})
 
 
-WHEEL_TYPES = ("alternating", "single-row", "double-row")
+WHEEL_TYPES = ("alternating", "single-row", "double-row", "mecanum")
 
 
 @dataclass(frozen=True)
 class WheelSpec:
     type: str = param("alternating", "the wheel's type (the paper's Fig. 1): alternating big and small rollers in one "
-                      "plane (the APR's, rollers.*), a single row of equal rollers (single_row.*), or two such rows "
-                      "side by side, the second turned half a pitch (double_row.*); "
-                      "`omniwheel compare` also traces the mecanum type", unit="", bound=None,
+                      "plane (the APR's, rollers.*), a single row of equal rollers (single_row.*), two such rows "
+                      "side by side, the second turned half a pitch (double_row.*), or mecanum rollers leaning from "
+                      "the wheel's axis between two side plates (mecanum.*)", unit="", bound=None,
                       choices=WHEEL_TYPES)
     diameter: float = param(300.0, "outer diameter of the running surface, cover included",
                             bound=Bound(lo=10.0, hi=1e4))
@@ -139,6 +139,17 @@ class DoubleRowSpec:
 
 
 @dataclass(frozen=True)
+class MecanumSpec:
+    angle: float = param(45.0, "angle of the rollers' axes from the wheel's axis (wheel.type = mecanum)", unit="deg",
+                         bound=Bound(lo=15.0, hi=75.0))
+    diameter: float = param(28.4, "largest diameter of each metal roller (the running surface is twice wheel.cover "
+                            "more); its profile follows, exact for a circular silhouette, as long as the contact "
+                            "spans wheel.width", bound=SIZE)
+    count: int = param(0, "number of rollers (0: the least that keeps a roller under the wheel at every angle)",
+                       unit="", bound=Bound(lo=3, hi=120, zero=True))
+
+
+@dataclass(frozen=True)
 class AxleSpec:
     diameter: float = param(5.0, "diameter of the roller axles (and of the bearings' bores)", bound=SIZE)
     small: str = param("split", "the small roller's axle: two pins a spring inside the roller pushes into their "
@@ -168,7 +179,8 @@ class BracketSpec:
 
 @dataclass(frozen=True)
 class HubSpec:
-    plate_thickness: float = param(3.0, "thickness of each of the two hub side plates", bound=FEATURE)
+    plate_thickness: float = param(3.0, "thickness of each hub side plate (a mecanum wheel: of its two bent side "
+                                   "plates)", bound=FEATURE)
     bore_diameter: float = param(12.0, "motor shaft bore at the hub centre", bound=SIZE)
     bolt_diameter: float = param(4.5, "clearance hole of the bolts through hub plates and bracket bases (M4)",
                                  bound=Bound(lo=3.2, hi=1e5))  # ISO 273's fine hole for M3, the least bolt modelled
@@ -271,6 +283,7 @@ class Spec:
     rollers: RollersSpec = field(default_factory=RollersSpec)
     single_row: SingleRowSpec = field(default_factory=SingleRowSpec)
     double_row: DoubleRowSpec = field(default_factory=DoubleRowSpec)
+    mecanum: MecanumSpec = field(default_factory=MecanumSpec)
     axle: AxleSpec = field(default_factory=AxleSpec)
     bearings: BearingsSpec = field(default_factory=BearingsSpec)
     bracket: BracketSpec = field(default_factory=BracketSpec)
@@ -495,9 +508,6 @@ def _check_geometry(s: Spec) -> None:
         raise SpecError("wheel.cover", cover, f"must be < {R / 4:g} mm, a quarter of the wheel radius")
     Rm = R - cover
     ring = ring_of(s)
-    if ring.count % 2:
-        raise SpecError(ring.key, ring.count, "must be even: every other roller is a module on a solid "
-                        "axle, and those between go in on split pins")
     for k in ring.kinds:
         if k.diameter >= Rm:
             raise SpecError(f"{k.key}.diameter", k.diameter,
@@ -507,28 +517,19 @@ def _check_geometry(s: Spec) -> None:
                             f"must be <= {s.wheel.width:g} mm, the wheel width (wheel.width)")
         if k.length >= 2 * Rm:
             raise SpecError(f"{k.key}.length", k.length, f"must be < {2 * Rm:g} mm, the metal envelope diameter")
-    module, insert = ring.kinds
-    pitch = 2 * math.pi / ring.count
-    count = f"{s.wheel.pairs} pairs" if ring.type == "alternating" else f"{ring.count} rollers" + (" a row" if ring.rows > 1 else "")
-    insert_half = g.half_span(insert.length, Rm)
-    if insert_half >= pitch:
-        most = 2 * Rm * math.sin(pitch)
-        raise SpecError(f"{insert.key}.length", insert.length,
-                        f"must be < {most:.3f} mm, or it would cover a whole pitch of the circle "
-                        f"({math.degrees(pitch):.3f} deg with {count})")
-    room = pitch - insert_half
-    most_module = 2 * Rm * math.sin(room)
-    if module.length >= most_module:
-        raise SpecError(f"{module.key}.length", module.length,
-                        f"must be < {most_module:.3f} mm, the share of the circle the {insert.title} "
-                        f"({insert.length:g} mm) leaves at a pitch of {math.degrees(pitch):.3f} deg")
+    if ring.type == "mecanum":
+        _check_mecanum(s, ring)
+    else:
+        _check_in_plane(s, ring, Rm)
 
     f = s.rollers.edge_fillet
     bore = s.axle.diameter / 2.0
     for k in ring.kinds:
-        d = g.axis_distance(Rm, k.diameter)
-        end_r = g.barrel_radius(k.length / 2, Rm, d)  # rim of the sharp-edged end face
+        end_r = k.end_radius  # rim of the sharp-edged end face
         need = 2 * MIN_RIM
+        if end_r < need and k.lean_deg:  # a mecanum roller's end is where its contact ends
+            raise SpecError(f"{k.key}.diameter", k.diameter, f"must be larger: the roller's end face would have "
+                            f"radius {end_r:.3f} mm, less than {need:g} mm")
         if end_r < need:  # the barrel curves in so fast that its ends close up
             least = 2 * (need + Rm - math.sqrt(Rm**2 - (k.length / 2) ** 2))
             raise SpecError(f"{k.key}.diameter", k.diameter,
@@ -579,15 +580,48 @@ def _check_geometry(s: Spec) -> None:
                             f"must be < {k.length / 2 - f:.3f} mm: the cups at both ends must not meet")
 
 
+def _check_in_plane(s: Spec, ring, Rm: float) -> None:
+    """A ring of in-plane rollers: an even count, and each pitch's share of the circle."""
+    if ring.count % 2:
+        raise SpecError(ring.key, ring.count, "must be even: every other roller is a module on a solid "
+                        "axle, and those between go in on split pins")
+    module, insert = ring.kinds
+    pitch = 2 * math.pi / ring.count
+    count = f"{s.wheel.pairs} pairs" if ring.type == "alternating" else f"{ring.count} rollers" + (
+        " a row" if ring.rows > 1 else "")
+    insert_half = g.half_span(insert.length, Rm)
+    if insert_half >= pitch:
+        most = 2 * Rm * math.sin(pitch)
+        raise SpecError(f"{insert.key}.length", insert.length,
+                        f"must be < {most:.3f} mm, or it would cover a whole pitch of the circle "
+                        f"({math.degrees(pitch):.3f} deg with {count})")
+    room = pitch - insert_half
+    most_module = 2 * Rm * math.sin(room)
+    if module.length >= most_module:
+        raise SpecError(f"{module.key}.length", module.length,
+                        f"must be < {most_module:.3f} mm, the share of the circle the {insert.title} "
+                        f"({insert.length:g} mm) leaves at a pitch of {math.degrees(pitch):.3f} deg")
+
+
+def _check_mecanum(s: Spec, ring) -> None:
+    """Mecanum rollers: at least the count that keeps one under the wheel."""
+    k = ring.kinds[0]
+    R = s.wheel.diameter / 2
+    d = R - s.wheel.cover - k.diameter / 2
+    gamma = math.radians(k.lean_deg)
+    least = g.mecanum_count(d, gamma, g.mecanum_contact_station(s.wheel.width, gamma))
+    if ring.count < least:
+        raise SpecError("mecanum.count", ring.count, f"must be >= {least} (or 0): with fewer, the wheel drops "
+                        f"between two rollers at {s.wheel.diameter:g} mm, {s.wheel.width:g} mm wide")
+
+
 def seat_room(s: Spec) -> tuple[float, str]:
     """The largest radius a bearing seat may have, and where that is decided:
     every seat keeps MIN_RIM of metal round it in its roller's end face (the big
     roller's cup floor when it has cups)."""
-    Rm = s.wheel.diameter / 2 - s.wheel.cover
     rooms = []
     for k in reversed(ring_of(s).kinds):
-        end_r = g.barrel_radius(k.length / 2, Rm, g.axis_distance(Rm, k.diameter))
-        rooms.append(((k.cup_radius if k.has_cup else end_r) - MIN_RIM,
+        rooms.append(((k.cup_radius if k.has_cup else k.end_radius) - MIN_RIM,
                       f"the {k.title}'s {'cup floor' if k.has_cup else 'end face'}"))
     return min(rooms)
 

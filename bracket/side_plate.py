@@ -1,0 +1,263 @@
+"""The mecanum wheel's carrier: two side plates whose bent tabs hold the rollers' axles.
+
+A mecanum roller's axis leans by gamma from the wheel's axis, so no flat plate
+square to the wheel's axis can take its axle square.  Each side plate is a
+laser-cut disc beyond the rollers' reach (|z| above the highest point of any
+roller, plus the clearance) with a tab per roller, cut free on three sides and
+bent by gamma about a line parallel to the roller's radial direction: bent so,
+the tab's normal is the roller's axis, and the axle passes square through it.
+
+Where the tab's mid-surface must stand follows from the axial chain (the
+roller's end face, the gap, the spacer): at station x_a along the roller's
+axis.  In roller i's frame (r radial, t its counter-clockwise tangent, z the
+wheel's axis) the plate's mid-surface z_p and the bend line at t_b meet the
+tab's plane, whose normal is a = cos(gamma) z + sin(gamma) t, where
+
+    t_b = (x_a - z_p cos gamma) / sin gamma,
+
+and the axle's hole lies e = (z_p - x_a cos gamma) / sin gamma from the bend
+line along the tab (u = cos(gamma) t - sin(gamma) z), at radius d: the bend
+is modelled sharp about the mid-surface, so that its flat pattern is the
+mid-surface unfolded (K = 0.5).  Plate b is plate a turned over about roller
+0's radial line (the wheel's two-fold symmetry), so both are one part.
+
+The plates are held apart, and the drive reaches them, by the boss's four
+bolts with a tube between the plates (`omniwheel.bracket.boss`).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass, replace
+
+import manifold3d as m3
+import numpy as np
+
+from ..errors import DesignError
+from ..meshing import circle_segments
+from ..rollers.solids import roller_design
+from ..wheel.layout import Layout, design_clearance
+from ..wheel.loads import design_torque, wheel_loads
+from ..wheel.materials import ALUMINIUM_5754_H22
+from ..wheel.rotation import rotation_design
+from .hub import HubDesign, din6885_key, hub_outline
+from .outline import least_feature
+
+Z_STEP_MM = 0.5  # the plates' inner faces stand on a half-millimetre
+SIDE_PLATE_MATERIAL = ALUMINIUM_5754_H22.name  # a bending alloy: 6082-T6 cracks at a tight bend
+WIDTH_STEP_MM = 0.5  # a tab grows by this until its bend carries the load
+
+
+@dataclass(frozen=True)
+class Tab:
+    """One tab in roller 0's frame (r on +x, t on +y), the plate's mid-surface at z = 0."""
+
+    bend_t: float  # the bend line's tangential offset from the roller's radial line
+    rho: tuple[float, float]  # its radial extent along the bend line
+    length: float  # from the bend line to its far edge, on the mid-surface
+    hole_e: float  # the axle hole's centre from the bend line, on the mid-surface
+    hole_diameter: float
+    hole_rho: float  # the hole's radial position: the roller's axis distance
+    angle: float  # the bend, rad: the rollers' lean
+    hole_segments: int = 64  # its mesh's facets: the roller's (and so the axle's), so that the two coincide
+
+    def frame(self) -> np.ndarray:
+        """4x4: the bent tab's own frame (x along the bend line, radial; y away from the
+        bend line on the mid-surface; z its normal, the roller's axis) -> the plate frame
+        with the mid-surface at z = 0 and roller 0 on +x."""
+        c, s = math.cos(self.angle), math.sin(self.angle)
+        T = np.eye(4)
+        T[:3, :3] = np.column_stack([(1.0, 0.0, 0.0), (0.0, c, -s), (0.0, s, c)])
+        T[:3, 3] = (0.0, self.bend_t, 0.0)
+        return T
+
+    def outline(self) -> np.ndarray:
+        """Its flat outline in its own frame (x radial, y from the bend line), counter-clockwise."""
+        lo, hi = self.rho
+        return np.array([(lo, 0.0), (hi, 0.0), (hi, self.length), (lo, self.length)])
+
+
+@dataclass(frozen=True)
+class SidePlateDesign:
+    hub: HubDesign  # the disc: its radius, thickness, bore, boss and the boss's holes
+    tab: Tab
+    count: int  # tabs, one per roller
+    pitch: float  # rad
+    z_inner: float  # the plates' inner faces stand at +-z_inner
+    slot: float  # the cut round each tab (three sides) that frees it
+    roller_reach_z: float  # the highest point of any roller, covered: what the plates clear
+    window_end: float  # how far from the roller's radial line the opening reaches: past the tab, so that the
+    # axle, head last, goes in through the plate along its own axis
+
+    @property
+    def thickness(self) -> float:
+        return self.hub.plate_thickness
+
+    @property
+    def z_mid(self) -> float:
+        return self.z_inner + self.thickness / 2
+
+    def window(self) -> np.ndarray:
+        """The opening a bent tab leaves in the disc, roller 0's frame: the tab's flat
+        outline and the slot round its three free sides."""
+        lo, hi = self.tab.rho
+        t0, k = self.tab.bend_t, self.slot
+        return np.array([(lo - k, t0), (hi + k, t0), (hi + k, self.window_end), (lo - k, self.window_end)])
+
+    def tab_pose(self, i: int, plate: np.ndarray) -> np.ndarray:
+        """Roller i's tab frame in the wheel frame, for a plate placed at `plate` (its own
+        frame: inner face on z = 0)."""
+        a = i * self.pitch
+        R = np.eye(4)
+        R[:2, :2] = [[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]]
+        mid = np.eye(4)
+        mid[2, 3] = self.thickness / 2
+        return plate @ mid @ R @ self.tab.frame()
+
+
+def tab_stress(tab: Tab, thickness: float, load: float, axial: float) -> float:
+    """Von Mises stress (MPa) at a tab's bend line, its weakest section (w x t): half the
+    roller's load `load` (N) in the tab's plane, along the bend line, at the hole e from
+    it (in-plane bending and shear), and `axial` along the roller's axis, square to the
+    tab, all on this one (bending of the sheet about the bend line)."""
+    w, t, e = tab.rho[1] - tab.rho[0], thickness, tab.hole_e
+    in_plane = 6 * (load / 2) * e / (t * w * w)
+    shear = 1.5 * (load / 2) / (t * w)
+    across = 6 * axial * e / (w * t * t)
+    return math.hypot(in_plane + across, math.sqrt(3) * shear)
+
+
+def rotate_z(points: np.ndarray, angle: float) -> np.ndarray:
+    """(n, 2) points turned counter-clockwise by angle about the origin."""
+    c, s = math.cos(angle), math.sin(angle)
+    return points @ np.array([[c, s], [-s, c]])
+
+
+@functools.lru_cache(maxsize=16)
+def side_plate_design(layout: Layout) -> SidePlateDesign:
+    s = layout.spec
+    kind = layout.kinds[0]
+    r = layout.roller(kind)
+    rot = rotation_design(layout, kind)
+    gamma = math.radians(layout.kind(kind).lean_deg)
+    cg, sg = math.cos(gamma), math.sin(gamma)
+    t = s.hub.plate_thickness
+    # the highest point of a covered roller: x cos(g) + r(x) sin(g), greatest at its end
+    run = roller_design(layout, kind).running
+    x = np.linspace(-r.length_mm / 2, r.length_mm / 2, 2001)
+    reach = float(np.max(x * cg + run.radius(x) * sg))
+    c = design_clearance(layout)
+    z_inner = math.ceil((reach + c) / Z_STEP_MM - 1e-9) * Z_STEP_MM
+    z_mid = z_inner + t / 2
+    x_a = rot.seat_mouth + t / 2  # the tab's mid-surface along the roller's axis
+    bend_t = (x_a - z_mid * cg) / sg
+    hole_e = (z_mid - x_a * cg) / sg
+    hole = rot.seat_diameter
+    bend_zone = 2 * t + hole / 2  # a hole this far from a bend keeps its shape (sheet metal practice)
+    if hole_e < bend_zone:
+        raise DesignError("side plate tab", f"the axle's hole would lie {hole_e:.2f} mm from the bend, under the "
+                          f"{bend_zone:.2f} mm a bent hole keeps its shape in; lean the rollers less or make the "
+                          f"plates thinner (hub.plate_thickness)")
+    margin = max(1.5 * hole, rot.spacer.outside / 2 + least_feature(t))
+    segments = circle_segments(run.max_radius, s.mesh.tolerance / 2)  # as `omniwheel.rollers.solids.roller_solids`
+    tab = Tab(bend_t=bend_t, rho=(r.axis_distance_mm - margin, r.axis_distance_mm + margin),
+              length=hole_e + margin, hole_e=hole_e, hole_diameter=hole, hole_rho=r.axis_distance_mm, angle=gamma,
+              hole_segments=segments)
+    # as wide as its bend must be to carry the dynamic load at the safety factor: grown inwards,
+    # towards the wheel's axis, where nothing turns (outwards it would reach the floor)
+    W, F, mu = wheel_loads(s)
+    need = s.checks.safety_factor
+    while ALUMINIUM_5754_H22.yield_mpa / tab_stress(tab, t, F, mu * F * sg) < need:
+        if tab.rho[0] - WIDTH_STEP_MM < r.axis_distance_mm / 2:
+            raise DesignError("side plate tab", f"no tab {t:g} mm thick carries the dynamic load at safety factor "
+                              f"{need:g} within half the axis distance; make the plates thicker (hub.plate_thickness)")
+        tab = replace(tab, rho=(tab.rho[0] - WIDTH_STEP_MM, tab.rho[1]))
+    slot = max(least_feature(t), 1.0)
+    # the axle's line crosses the plate at t = z tan(gamma); its head, radius r, spans r / cos(gamma) along t there
+    head = rot.shoulder.head_diameter / 2 + c
+    window_end = max(tab.bend_t + tab.length + slot, (z_inner + t) * sg / cg + head / cg)
+    # the rim crosses each tab's bend line in the outer slot, so that the slot opens to the rim and the tab,
+    # flat, reaches past it: bent, the tab comes in over the rollers' ends and the plate keeps off the floor
+    radius = math.floor(math.hypot(tab.rho[1] + slot / 2, tab.bend_t) * 10) / 10
+    if math.sqrt(radius**2 - tab.bend_t**2) < tab.rho[1]:
+        raise DesignError("side plate", f"the rim, R{radius:g}, does not reach the tabs' bend lines")
+    key = din6885_key(s.hub.bore_diameter, 2 * t) if s.hub.drive == "key" else None
+    hub = HubDesign(plate_radius=radius, plate_thickness=t, bore_diameter=s.hub.bore_diameter,
+                    bolt_diameter=s.hub.bolt_diameter, dowel_diameter=s.hub.dowel_diameter, bolt_radii=(0.0, 0.0),
+                    bracket_angles=(), z_faces=(z_inner, -z_inner), nearest_roller_mm=z_inner - reach,
+                    drive=s.hub.drive, key=key, flat_depth=s.hub.flat_depth)
+    from .boss import boss_design
+
+    boss = boss_design(hub, design_torque(layout), s.checks.safety_factor, s.mesh.tolerance, 2 * z_inner)
+    hub = replace(hub, key=replace(key, length=boss.length) if key is not None else None, boss=boss)
+    return SidePlateDesign(hub=hub, tab=tab, count=len(layout.rollers), pitch=layout.pitch_rad, z_inner=z_inner,
+                           slot=slot, roller_reach_z=reach, window_end=window_end)
+
+
+@dataclass(frozen=True)
+class FlatPattern:
+    """A side plate as the laser cuts it, before its tabs are bent: wheel frame, plate a."""
+
+    circles: tuple[tuple[float, float, float], ...]  # (cx, cy, r): the boss's holes, the tabs' axle holes
+    contours: tuple[list[tuple[float, float, float]], ...]  # the outline (rim arcs, each tab with its slots), the bore
+    bends: tuple[tuple[tuple[float, float], tuple[float, float]], ...]  # each tab's bend line
+
+
+def flat_pattern(design: SidePlateDesign) -> FlatPattern:
+    """The tabs unfolded about their bend lines onto the plate, the mid-surface's lengths kept:
+    one outline of the rim's arcs and, at each tab, the slots that free it (open to the rim
+    on its outer side) round the tab itself, which reaches past the rim."""
+    from ..arcs import bulge
+    from .hub import bore_contour
+
+    tab, k, R = design.tab, design.slot, design.hub.plate_radius
+    lo, hi = tab.rho
+    t0, t1, w = tab.bend_t, tab.bend_t + tab.length, design.window_end
+    rim_in = (math.sqrt(R * R - t0 * t0), t0)  # where the rim meets the outer slot's bottom
+    rim_out = (math.sqrt(R * R - w * w), w)  # and the opening's far edge
+    # counter-clockwise round the plate: in from the rim along the slot, round the tab, out along the opening
+    notch = np.array([rim_in, (hi, t0), (hi, t1), (lo, t1), (lo, t0), (lo - k, t0), (lo - k, w), rim_out])
+    outline: list[tuple[float, float, float]] = []
+    for i in range(design.count):
+        pts = rotate_z(notch, i * design.pitch)
+        nxt = rotate_z(notch[:1], (i + 1) * design.pitch)[0]
+        outline += [(float(x), float(y), 0.0) for x, y in pts[:-1]]
+        end = (float(pts[-1][0]), float(pts[-1][1]))
+        outline.append((*end, bulge((0.0, 0.0), end, (float(nxt[0]), float(nxt[1])), ccw=True)))
+    hub = design.hub
+    circles = [(x, y, d / 2) for x, y, d in hub.all_holes()]
+    bends = []
+    for i in range(design.count):
+        (hx, hy), = rotate_z(np.array([(tab.hole_rho, t0 + tab.hole_e)]), i * design.pitch)
+        circles.append((float(hx), float(hy), tab.hole_diameter / 2))
+        p, q = rotate_z(np.array([(lo, t0), (hi, t0)]), i * design.pitch)
+        bends.append(((float(p[0]), float(p[1])), (float(q[0]), float(q[1]))))
+    return FlatPattern(tuple(circles), (outline, bore_contour(hub)), tuple(bends))
+
+
+def flat_outline(design: SidePlateDesign, tolerance: float) -> m3.CrossSection:
+    """The disc as the laser cuts it, less the windows its bent tabs leave (the tabs apart)."""
+    disc = hub_outline(design.hub, tolerance)
+    windows = [m3.CrossSection([np.ascontiguousarray(rotate_z(design.window(), i * design.pitch))])
+               for i in range(design.count)]
+    return disc - m3.CrossSection.batch_boolean(windows, m3.OpType.Add)
+
+
+def tab_solid(design: SidePlateDesign, tolerance: float) -> m3.Manifold:
+    """One tab, bent, in roller 0's place: the plate's inner face on z = 0."""
+    tab, t = design.tab, design.thickness
+    r = tab.hole_diameter / 2
+    flat = (m3.CrossSection([np.ascontiguousarray(tab.outline())])
+            - m3.CrossSection.circle(r, tab.hole_segments).translate((tab.hole_rho, tab.hole_e)))
+    slab = flat.extrude(t).translate([0.0, 0.0, -t / 2])
+    T = design.tab_pose(0, np.eye(4))
+    return slab.transform(T[:3, :])
+
+
+def side_plate_solid(design: SidePlateDesign, tolerance: float) -> m3.Manifold:
+    """A side plate, its own frame: inner face on z = 0, the disc in z > 0, the tabs bent into z < 0."""
+    disc = flat_outline(design, tolerance).extrude(design.thickness)
+    one = tab_solid(design, tolerance)
+    tabs = [one.rotate([0.0, 0.0, math.degrees(i * design.pitch)]) for i in range(design.count)]
+    return m3.Manifold.batch_boolean([disc, *tabs], m3.OpType.Add)
