@@ -182,10 +182,14 @@ def side_plate_design(layout: Layout) -> SidePlateDesign:
     radius = math.floor(math.hypot(tab.rho[1] + slot / 2, tab.bend_t) * 10) / 10
     if math.sqrt(radius**2 - tab.bend_t**2) < tab.rho[1]:
         raise DesignError("side plate", f"the rim, R{radius:g}, does not reach the tabs' bend lines")
+    if window_end >= radius or math.sqrt(radius**2 - window_end**2) <= tab.rho[0] - slot:
+        raise DesignError("side plate", f"the opening a tab leaves, {window_end:.2f} mm past its roller's radial "
+                          f"line, does not reach the rim R{radius:g}: make the rollers lean less (mecanum.angle)")
     key = din6885_key(s.hub.bore_diameter, 2 * t) if s.hub.drive == "key" else None
     hub = HubDesign(plate_radius=radius, plate_thickness=t, bore_diameter=s.hub.bore_diameter,
                     bolt_diameter=s.hub.bolt_diameter, dowel_diameter=s.hub.dowel_diameter, bolt_radii=(0.0, 0.0),
-                    bracket_angles=(), z_faces=(z_inner, -z_inner), nearest_roller_mm=z_inner - reach,
+                    bracket_angles=(), z_faces=(z_inner, -z_inner),
+                    nearest_roller_mm=z_inner - reach,  # here the rollers' axial reach short of the plates' faces
                     drive=s.hub.drive, key=key, flat_depth=s.hub.flat_depth)
     from .boss import boss_design
 
