@@ -86,6 +86,17 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--types", metavar="LIST", default="alternating,single-row,double-row,mecanum",
                    help="comma-separated types to compare (default: all four)")
     p.add_argument("--no-mujoco", action="store_true", help="leave out the chassis vibration in MuJoCo")
+    p = _command(sub, "design", "find the roller sizes left free (the big and small rollers' diameters and lengths, "
+                 "the cups' radius and depth) for the keys stated with --set or --spec: a fast search without "
+                 "meshing, then whole builds; write the design as a spec to FILE, or say which constraint stops it "
+                 "and the nearest requirement that passes (exit 1)")
+    p.add_argument("--out", metavar="FILE", default="design.toml", help="where the design's spec goes (default: "
+                   "./design.toml); a file there that omniwheel did not write is left as it is")
+    p.add_argument("--goal", choices=("ripple", "gap", "mass"), default="ripple",
+                   help="what the design makes least: the ripple (default), the rim gap, or the rollers' mass")
+    p.add_argument("--samples", type=int, default=256, metavar="N", help="points of the fast search (default 256)")
+    p.add_argument("--tries", type=int, default=8, metavar="N",
+                   help="candidates built at most before the search gives up (default 8)")
     p = _command(sub, "sweep", "evaluate every design of a grid (or a sample of it) by the whole build on Dask "
                  "workers, and write DIR/sweep.csv (a row per design: inputs, every check, pass or fail, the "
                  "active constraint) and DIR/sweep.html (feasibility map, Pareto front); exit 0 when it ran",
@@ -143,6 +154,25 @@ def main(argv: list[str] | None = None) -> int:
         interrupts.restore(previous)
 
 
+def _design(args: argparse.Namespace, spec, say) -> int:
+    from .design import check_out, design, stated_keys, write_design
+
+    for name in ("samples", "tries"):
+        if getattr(args, name) < 1:
+            raise SpecError(f"--{name}", getattr(args, name), "must be a whole number >= 1")
+    check_out(args.out)  # refused before any work
+    result = design(spec, stated_keys(args.spec, args.overrides), args.goal, args.samples, args.tries, progress=say)
+    if result.spec is None:
+        print(f"omniwheel: no design found: {result.reason}; {result.nearest}", file=sys.stderr)
+        return EXIT_CHECK_FAILED
+    path = write_design(result, args.out)
+    for key in result.free:
+        print(f"{key} = {result.spec.get(key):g}")
+    print(f"{result.goal}: {result.goal_value:.4g}; active: {'; '.join(result.active) or 'none'}")
+    print(f"design in  {path}")
+    return EXIT_OK
+
+
 def _interrupted(signum: int, state: "_State") -> int:
     print(f"omniwheel: interrupted by {signal.Signals(signum).name}; {state.outcome()}", file=sys.stderr)
     return 128 + signum
@@ -169,7 +199,7 @@ class _State:
 def _run(args: argparse.Namespace, state: _State) -> int:
     from .wheel.spec import load_spec, spec_to_toml
 
-    spec = load_spec(args.spec, args.overrides)
+    spec = load_spec(args.spec, args.overrides, geometry=args.command != "design")
     if args.command == "spec":
         sys.stdout.write(spec_to_toml(spec))
         return EXIT_OK
@@ -186,6 +216,9 @@ def _run(args: argparse.Namespace, state: _State) -> int:
         rows, budgets = run_bench(spec, repeat=args.repeat, say=say)
         print(format_tables(rows, budgets))
         return EXIT_OK
+
+    if args.command == "design":
+        return _design(args, spec, say)
 
     scheduler = getattr(args, "scheduler", None)
     if scheduler is not None:

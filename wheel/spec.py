@@ -323,15 +323,19 @@ def spec_from_dict(data: Mapping[str, Any]) -> Spec:
     return spec
 
 
-def load_spec(path: str | Path | None = None, overrides: list[str] | tuple[str, ...] = ()) -> Spec:
-    """Load a spec from a TOML file (or the defaults) and apply `key=value` overrides."""
+def load_spec(path: str | Path | None = None, overrides: list[str] | tuple[str, ...] = (),
+              geometry: bool = True) -> Spec:
+    """Load a spec from a TOML file (or the defaults) and apply `key=value` overrides.
+    With geometry=False each value is checked on its own but not against the others:
+    the requirements a design starts from (`omniwheel.design`), whose free keys'
+    defaults need not fit the stated ones."""
     data: dict[str, Any] = {}
     if path is not None:
         data = read_toml(path)
     for item in overrides:
         key, value = parse_override(item)
         _assign(data, key, value)
-    return spec_from_dict(data)
+    return spec_from_dict(data) if geometry else _build(Spec, data, "")
 
 
 MAX_SPEC_BYTES = 1 << 20  # a spec is a page of text; anything larger is not one

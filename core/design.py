@@ -1,0 +1,418 @@
+"""Design from requirements (`omniwheel design`): the roller sizes a user left free,
+found under every constraint the checks know.
+
+A user states what they require (any keys of the spec: the diameter, the pairs,
+the width, the axles, the gap they accept); the big and small rollers' diameters
+and lengths and the cups' radius and depth they did not state are free.  The
+search has two stages:
+
+1. the fast path, without meshing: a Sobol sample of the free keys' box, each
+   point judged by the spec's own rules (walls round every seat and cup, the
+   lengths a pitch leaves, the bearing's seat), the small roller smaller than
+   the big, the rim and running gaps in closed form and the ripple on the exact
+   two-dimensional contact trace, and ranked by the goal (the ripple, the rim
+   gap, or the rollers' mass);
+2. in that order, the rollers alone meshed coarsely (a tenth of a second):
+   neighbours must keep the running clearance;
+3. the whole build (`omniwheel.pipeline.build`, without the MuJoCo ripple) of
+   those left, first at a coarse mesh and then at the spec's: it derives the
+   brackets from free space and runs interference, the exact clearance,
+   strength, manufacturability and the assembly sequence; the first that passes
+   every check is the design.
+
+Where nothing passes, the answer names the constraint that fails and by how
+much, and the nearest requirement that would pass (a pair fewer, a thinner
+axle), found by the same two stages.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from .errors import DesignError, SpecError
+
+GOALS = ("ripple", "gap", "mass")
+FREE_KEYS = ("rollers.big.diameter", "rollers.big.length", "rollers.big.cup_radius", "rollers.big.cup_depth",
+             "rollers.small.diameter", "rollers.small.length")
+ROUND_MM = 0.01  # the sizes a design states: a hundredth, as a drawing gives them
+SCREEN_TOLERANCE_MM = 0.05  # the meshes candidates are screened on before the spec's own
+GAP = 2  # the unit cube's axis of the rim gap
+GAP_TOP = 0.98  # the rim gap sampled just under its limit, so that sizes rounded to ROUND_MM keep it
+APR_POINT = np.array([0.78, 0.385, GAP_TOP, 0.277, 0.437, 0.75])  # the paper's wheel in `decode`'s cube
+SPREAD = 0.25  # how far round it the sample reaches, in each axis
+REFINE_STEPS = 5  # bisections of the rim gap: to 1/32 of its range
+SMALLER_MM = 2.0  # the small roller's diameter at least this under the big one's
+RING_CHECKS = 200  # candidates the rollers-alone stage looks at, at most
+HEADER = "# omniwheel design"
+
+
+@dataclass(frozen=True)
+class Candidate:
+    u: np.ndarray  # its point of the unit cube (`decode`)
+    values: dict[str, float]
+    spec: object  # omniwheel.wheel.Spec
+    goal: float  # lower is better
+    margins: dict[str, float]  # each fast constraint's slack, in its own unit (>= 0 holds)
+
+
+@dataclass
+class DesignResult:
+    spec: object | None  # the design, built and passing every check; None when none was found
+    goal: str
+    goal_value: float
+    free: tuple[str, ...]
+    sampled: int
+    feasible: int  # sampled points the fast path accepts
+    built: list[tuple[dict[str, float], str]] = field(default_factory=list)  # (values, verdict) of each build
+    active: list[str] = field(default_factory=list)  # the constraints the design stands at
+    reason: str = ""  # why none was found
+    nearest: str = ""  # the nearest requirement that would pass
+
+
+def decode(u: np.ndarray, base, stated: frozenset[str]) -> dict[str, float]:
+    """A point of the unit cube as the free sizes, in the shape the ring needs: the big
+    roller nearly the width, the small a share of it, the rim gap up to its limit split
+    between the two spans, the cup as deep as a share of the big roller's half length
+    and as wide as a share of the room between the small roller's end (with the
+    clearance and a millimetre) and the big one's rim (with its metal).  A stated size
+    stays as stated.  The paper's wheel is the point APR_POINT."""
+    from .wheel import geometry as g
+    from .wheel.spec import MIN_RIM
+
+    s = base
+    Rm = s.wheel.diameter / 2 - s.wheel.cover
+    pitch = 2 * math.pi / (2 * s.wheel.pairs)
+
+    def pick(key: str, value: float) -> float:
+        return float(s.get(key)) if key in stated else round(value / ROUND_MM) * ROUND_MM
+
+    big_d = pick("rollers.big.diameter", s.wheel.width * (0.85 + 0.15 * u[0]))
+    small_d = pick("rollers.small.diameter", big_d * (0.5 + 0.25 * u[1]))
+    gap = (0.2 + 0.8 * u[2]) * s.checks.max_rim_gap  # the metal rim gap, as a chord
+    spans = pitch - 2 * math.asin(gap / (2 * Rm))
+    share = 0.5 + 0.1 * u[3]  # the big roller the longer: its cups take the small one's ends
+    big_l = pick("rollers.big.length", 2 * Rm * math.sin(share * spans))
+    small_l = pick("rollers.small.length", 2 * Rm * math.sin(spans - g.half_span(big_l, Rm)))
+    depth = pick("rollers.big.cup_depth", (0.35 + 0.25 * u[4]) * big_l / 2)
+    end_big = g.barrel_radius(big_l / 2, Rm, g.axis_distance(Rm, big_d))
+    end_small = g.barrel_radius(small_l / 2, Rm, g.axis_distance(Rm, small_d)) + s.wheel.cover
+    lo, hi = end_small + s.bracket.clearance + 1.0, end_big - MIN_RIM
+    radius = pick("rollers.big.cup_radius", lo + (hi - lo) * (0.5 + 0.5 * u[5]))  # the wider half: room for a finger
+    out = {"rollers.big.diameter": big_d, "rollers.small.diameter": small_d, "rollers.big.length": big_l,
+           "rollers.small.length": small_l, "rollers.big.cup_depth": depth, "rollers.big.cup_radius": radius}
+    return {k: v for k, v in out.items() if k not in stated}
+
+
+def fast_check(spec) -> tuple[float, float, float, dict[str, float]]:
+    """(ripple um, rim gap mm, rollers' mass kg, margins) of a valid spec, without meshing."""
+    from .checks.contact import SupportModel, contact_trace
+    from .rollers.solids import roller_design
+    from .wheel.layout import compute_layout
+
+    layout = compute_layout(spec)
+    c = spec.checks
+    trace = contact_trace(SupportModel.from_layout(layout), max(c.trace_step_deg, 0.05))
+    ripple = trace.ripple_mm * 1000
+    mass = 0.0
+    for kind in layout.kinds:
+        d = roller_design(layout, kind)
+        mass += layout.ring.per_kind * (d.metal_volume() * spec.materials.aluminium_density
+                                        + d.cover_volume() * spec.materials.cover_density) * 1e-6
+    margins = {"rim_gap": c.max_rim_gap - layout.rim_gap_mm, "running_gap": c.max_running_gap - layout.running_gap_mm,
+               "ripple": c.max_ripple_um - ripple,
+               "small roller under the big": spec.rollers.big.diameter - SMALLER_MM - spec.rollers.small.diameter}
+    big = layout.kind(layout.kinds[0])
+    if big.has_cup:
+        from .wheel.spec import MIN_RIM
+
+        margins["big cup wall"] = big.end_radius - MIN_RIM - big.cup_radius
+    return ripple, layout.rim_gap_mm, mass, margins
+
+
+LIMITS = {"rim_gap": ("checks.max_rim_gap", "mm"), "running_gap": ("checks.max_running_gap", "mm"),
+          "ripple": ("checks.max_ripple_um", "um"), "small roller under the big": ("the big roller's diameter less "
+                                                                                   f"{SMALLER_MM:g}", "mm")}
+
+
+def _missed(key: str, by: float, gap: float) -> str:
+    limit, unit = LIMITS.get(key, ("its limit", ""))
+    return f"{key} over {limit} by {by:.4g} {unit}".rstrip() + (f" (the rim gap is {gap:.3f} mm)" if key == "ripple"
+                                                                  else "")
+
+
+def _score(goal: str, ripple: float, gap: float, mass: float) -> float:
+    return {"ripple": ripple, "gap": gap, "mass": mass}[goal]
+
+
+def sample(base, stated: frozenset[str], goal: str, samples: int, seed: int = 1
+           ) -> tuple[list[Candidate], dict[str, tuple[int, float, str]]]:
+    """The fast stage: candidates that pass it, best first, and per failing constraint
+    (how many points it stopped, the least amount by which one missed it, that point's message).
+    The rim gap is sampled at its limit: the most room for the brackets (`refine` narrows it)."""
+    from scipy.stats import qmc
+
+    # round the APR's proportions, nearest first: the bracket's free space is narrow, and they
+    # are a design it is known to fit (`omniwheel design` of the APR's requirements finds it again)
+    offsets = (qmc.Sobol(6, scramble=True, seed=seed).random(samples) - 0.5) * 2 * SPREAD
+    points = np.clip(APR_POINT + offsets, 0.0, 1.0)
+    points[0] = APR_POINT
+    points[:, GAP] = GAP_TOP
+    points = points[np.argsort(np.linalg.norm(points - APR_POINT, axis=1), kind="stable")]
+    good: list[Candidate] = []
+    failures: dict[str, tuple[int, float, str]] = {}
+    seen: set[tuple] = set()
+
+    def fail(key: str, miss: float, message: str) -> None:
+        n, best, msg = failures.get(key, (0, math.inf, ""))
+        failures[key] = (n + 1, min(best, miss), message if miss < best or not msg else msg)
+
+    for u in points:
+        try:
+            values = decode(u, base, stated)
+        except ValueError as exc:  # no such barrel (its ends would close up): the spec says which
+            fail("geometry", math.inf, str(exc))
+            continue
+        if tuple(values.values()) in seen:  # few keys free: the same design again
+            continue
+        seen.add(tuple(values.values()))
+        try:
+            spec = base.replace(**{k.replace(".", "__"): v for k, v in values.items()})
+        except SpecError as exc:
+            fail(exc.key, math.inf, str(exc))
+            continue
+        ripple, gap, mass, margins = fast_check(spec)
+        missed = {k: -m for k, m in margins.items() if m < 0}
+        if missed:
+            key = max(missed, key=missed.get)
+            fail(key, missed[key], _missed(key, missed[key], gap))
+            continue
+        good.append(Candidate(u, values, spec, _score(goal, ripple, gap, mass), margins))
+    if goal == "mass":
+        good.sort(key=lambda c: c.goal)
+    return good, failures
+
+
+def judge(base, stated: frozenset[str], goal: str, u: np.ndarray) -> tuple[Candidate | None, str]:
+    """One point through every stage but the final build: the candidate, or why it fails."""
+    try:
+        values = decode(u, base, stated)
+        spec = base.replace(**{k.replace(".", "__"): v for k, v in values.items()})
+    except (SpecError, ValueError) as exc:
+        return None, str(exc)
+    ripple, gap, mass, margins = fast_check(spec)
+    missed = {k: -m for k, m in margins.items() if m < 0}
+    if missed:
+        key = max(missed, key=missed.get)
+        return None, _missed(key, missed[key], gap)
+    c = Candidate(u, values, spec, _score(goal, ripple, gap, mass), margins)
+    why = rollers_clear(spec) or verify(_coarse(spec))
+    return (None, why) if why else (c, "")
+
+
+def _coarse(spec):
+    return spec.replace(mesh__tolerance=max(SCREEN_TOLERANCE_MM, spec.mesh.tolerance))
+
+
+def refine(base, stated: frozenset[str], goal: str, found: Candidate, steps: int, say) -> tuple[Candidate, str]:
+    """The rim gap narrowed from the found design's, by bisection on the whole build, while
+    every check passes (the ripple falls with the gap): the best found, and what stopped it."""
+    ok, stop = found, ""
+    lo = 0.0
+    hi = float(found.u[GAP])
+    for _ in range(steps):
+        mid = 0.5 * (lo + hi)
+        u = found.u.copy()
+        u[GAP] = mid
+        c, why = judge(base, stated, goal, u)
+        say(f"rim gap at {mid:.3f} of its range: " + ("passes" if c else why[:80]))
+        if c is not None and c.goal <= ok.goal:
+            ok, hi = c, mid
+        else:
+            lo, stop = mid, why or stop
+    return ok, stop
+
+
+def _distinct(candidates: list[Candidate], tries: int) -> list[Candidate]:
+    """The best candidates, each at least 2 % away from every one before it in some size."""
+    out: list[Candidate] = []
+    for c in candidates:
+        if all(any(abs(c.values[k] - o.values[k]) > 0.02 * max(abs(o.values[k]), 1.0) for k in c.values) for o in out):
+            out.append(c)
+        if len(out) >= tries:
+            break
+    return out
+
+
+def rollers_clear(spec) -> str:
+    """The rollers alone, coarsely meshed: "" when neighbours keep the bracket clearance, else how near."""
+    from .checks.interference import Measurer, check_interference
+    from .rollers.solids import roller_solids
+    from .wheel.assembly import roller_bodies
+    from .wheel.layout import compute_layout
+
+    coarse = _coarse(spec)
+    layout = compute_layout(coarse)
+    bodies = roller_bodies(layout, {k: roller_solids(layout, k) for k in layout.kinds})
+    need = spec.bracket.clearance
+    report = check_interference(bodies, need, Measurer(), coarse.mesh.tolerance)
+    least = report.least("clearance")
+    if report.passed and (least is None or least.distance_mm >= need):
+        return ""
+    near = least.distance_mm if least is not None else 0.0
+    return f"neighbouring rollers {near:.3f} mm apart, under the {need:g} mm clearance (bracket.clearance)"
+
+
+def verify(spec) -> str:
+    """The whole build's verdict: "" when every check passes, else what failed."""
+    from .pipeline import build
+
+    try:
+        result = build(spec, strict=False, simulated=False)
+    except (DesignError, SpecError) as exc:
+        return str(exc)
+    failed = result.report.failures
+    return "; ".join(c.note if c.name == "structure" else f"{c.name} = {c.value:.4g} {c.unit} (limit {c.limit})"
+                     for c in failed[:3])
+
+
+def design(base, stated: frozenset[str] = frozenset(), goal: str = "ripple", samples: int = 256, tries: int = 8,
+           seed: int = 1, progress: Callable[[str], None] | None = None) -> DesignResult:
+    """Search the roller sizes the user did not state (`stated`: the dotted keys they gave)
+    for the best design that passes every check."""
+    if goal not in GOALS:
+        raise SpecError("--goal", goal, f"must be one of {', '.join(GOALS)}")
+    if base.wheel.type != "alternating":
+        raise SpecError("wheel.type", base.wheel.type, "must be alternating: `omniwheel design` sizes the APR's "
+                        "big and small rollers")
+    say = progress or (lambda _m: None)
+    return _search(base, stated, goal, samples, tries, seed, say, relax=True)
+
+
+def _search(base, stated, goal, samples, tries, seed, say, relax) -> DesignResult:
+    free = tuple(k for k in FREE_KEYS if k not in stated)
+    say(f"fast path: {samples} designs of {', '.join(free) or 'nothing free'}")
+    good, failures = sample(base, stated, goal, samples, seed)
+    result = DesignResult(None, goal, math.nan, free, samples, len(good))
+    screened = 0
+    for c in _distinct(good, RING_CHECKS):
+        near = rollers_clear(c.spec)
+        if near:
+            n, best, _ = failures.get("rollers", (0, math.inf, ""))
+            failures["rollers"] = (n + 1, best, near)
+            continue
+        sizes = ", ".join(f"{k.split('.', 1)[1]}={v:g}" for k, v in c.values.items())
+        say(f"building {sizes} ({goal} {c.goal:.4g})")
+        verdict = verify(_coarse(c.spec))
+        result.built.append((c.values, verdict or "passes every check"))
+        if not verdict:
+            stop = ""
+            lengths_free = not {"rollers.big.length", "rollers.small.length"} <= stated
+            if goal in ("ripple", "gap") and lengths_free:
+                c, stop = refine(base, stated, goal, c, REFINE_STEPS, say)
+            final = verify(c.spec)  # at the spec's own mesh
+            if final:
+                result.built.append((c.values, final))
+            else:
+                result.spec, result.goal_value = c.spec, c.goal
+                result.active = [f"{k} (slack {m:.3g})" for k, m in sorted(c.margins.items(), key=lambda kv: kv[1])
+                                 if m < 0.05 * max(1.0, abs(m) + 1.0)]
+                if stop:
+                    result.active.append(f"a narrower rim gap: {stop}")
+                return result
+        screened += 1
+        if screened >= tries:
+            break
+    if result.built:
+        result.reason = (f"{len(good)} of {samples} designs pass the fast path, but none of the {len(result.built)} "
+                         f"built passes every check; the best: {result.built[0][1]}")
+    elif good:
+        result.reason = (f"{len(good)} of {samples} designs pass the fast path, but in each "
+                         f"{failures['rollers'][2]}")
+    else:
+        key, (n, miss, msg) = max(failures.items(), key=lambda kv: kv[1][0])
+        result.reason = f"no design passes the fast path; {key} stops {n} of {samples}: {msg}"
+    if relax:
+        result.nearest = _nearest(base, stated, goal, samples, tries, seed, say)
+    return result
+
+
+def _nearest(base, stated, goal, samples, tries, seed, say) -> str:
+    """The nearest requirement that would pass: a pair fewer or more, a thinner axle; else why each fails."""
+    options = []
+    if "wheel.pairs" in stated:
+        options += [("wheel.pairs", base.wheel.pairs - 1), ("wheel.pairs", base.wheel.pairs + 1)]
+    if "axle.diameter" in stated:
+        options.append(("axle.diameter", base.axle.diameter - 1))
+    tried = []
+    for key, value in options:
+        try:
+            spec = _with(base, key, value)
+        except SpecError as exc:
+            tried.append(f"{key} = {value:g}: {exc}")
+            continue
+        say(f"trying {key} = {value:g}")
+        r = _search(spec, stated, goal, samples, tries, seed, say, relax=False)
+        if r.spec is not None:
+            return f"the nearest that passes has {key} = {value:g}"
+        tried.append(f"{key} = {value:g}: {r.reason}")
+    return "nor does any neighbouring requirement: " + "; ".join(tried) if tried else ""
+
+
+def _with(base, key: str, value):
+    """The requirements with one stated key changed, unchecked against the others (as `load_spec(geometry=False)`)."""
+    from dataclasses import replace as copy
+
+    table, name = key.split(".")
+    return copy(base, **{table: copy(getattr(base, table), **{name: value})})
+
+
+def stated_keys(path: str | None, overrides: list[str]) -> frozenset[str]:
+    """The keys a user stated, in their spec file and on the command line (the rest is free)."""
+    from .wheel.spec import parse_override
+
+    stated = {parse_override(o)[0] for o in overrides}
+    if path:
+        from .wheel.spec import read_toml
+
+        def keys(data, prefix=""):
+            for k, v in data.items():
+                yield from keys(v, f"{prefix}{k}.") if isinstance(v, dict) else [f"{prefix}{k}"]
+
+        stated |= set(keys(read_toml(path)))
+    return frozenset(stated)
+
+
+def check_out(out: str | Path) -> None:
+    """Refuse, before any work, an --out that is a folder or a file omniwheel did not write."""
+    from .errors import OutputError
+
+    out = Path(out)
+    if out.is_dir():
+        raise OutputError(out, "is a folder; name the design's TOML file")
+    if out.exists() and not out.read_text(errors="replace").startswith(HEADER):
+        raise OutputError(out, "a file omniwheel did not write is there; name another")
+    if not out.parent.is_dir():
+        raise OutputError(out, "its folder does not exist")
+
+
+def write_design(result: DesignResult, out: str | Path) -> Path:
+    """The design's spec as TOML at `out`, written whole or not at all; a file there that
+    omniwheel did not write is left as it is."""
+    from .wheel.spec import spec_to_toml
+
+    out = Path(out)
+    check_out(out)
+    text = f"{HEADER} ({result.goal}); free: {', '.join(result.free)}\n" + spec_to_toml(result.spec)
+    tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
+    try:
+        tmp.write_text(text)
+        os.replace(tmp, out)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return out

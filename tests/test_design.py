@@ -1,0 +1,78 @@
+"""`omniwheel design`: requirements in, a spec that builds with every check passing out,
+or the constraint that stops it, by how much, and the nearest requirement that passes."""
+
+import math
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from omniwheel.wheel import load_spec
+
+EXE = shutil.which("omniwheel", path=str(Path(sys.executable).parent)) or "omniwheel"
+APR = ["--set", "wheel.diameter=300", "--set", "wheel.pairs=7", "--set", "wheel.width=46",
+       "--set", "mesh.tolerance=0.02", "--set", "tolerances.samples=200"]
+
+
+def _run(*args: str, cwd: Path) -> subprocess.CompletedProcess:
+    return subprocess.run([EXE, "design", *args], capture_output=True, text=True, cwd=cwd)
+
+
+def test_the_apr_s_requirements_give_a_design_that_builds_with_every_check_passing(tmp_path):
+    from omniwheel.pipeline import build
+
+    run = _run(*APR, "--samples", "32", "--tries", "3", "--out", "d.toml", "--quiet", cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    spec = load_spec(tmp_path / "d.toml")
+    assert (spec.wheel.diameter, spec.wheel.pairs, spec.wheel.width) == (300, 7, 46)  # the requirements kept
+    free = dict(re.findall(r"^(rollers\.\S+) = (\S+)$", run.stdout, re.M))
+    assert len(free) == 6 and all(spec.get(k) == pytest.approx(float(v)) for k, v in free.items())
+    # the rim gap from the written sizes, in closed form, within the limit the search held it to
+    Rm = 150 - spec.wheel.cover
+    pitch = math.pi / 7
+    gap = pitch - math.asin(spec.rollers.big.length / (2 * Rm)) - math.asin(spec.rollers.small.length / (2 * Rm))
+    assert 2 * Rm * math.sin(gap / 2) <= spec.checks.max_rim_gap
+    result = build(spec, simulated=False)  # strict: it raises if any part cannot be built
+    assert result.report.passed, [c.name for c in result.report.failures]
+
+
+def test_the_hidden_requirements_name_the_constraint_by_how_much_and_the_nearest(tmp_path):
+    """A 200 mm wheel of 6 pairs with big 30 x 44 and small 18 x 40 mm rollers on 4 mm axles,
+    32 mm wide, has only the cups free: its stated lengths leave a rim gap (closed form) whose
+    ripple no cup can mend; the message says so and what a pair fewer or more gives."""
+    out = tmp_path / "d.toml"
+    run = _run("--set", "wheel.diameter=200", "--set", "wheel.pairs=6", "--set", "rollers.big.diameter=30",
+               "--set", "rollers.big.length=44", "--set", "rollers.small.diameter=18",
+               "--set", "rollers.small.length=40", "--set", "axle.diameter=4", "--set", "wheel.width=32",
+               "--set", "mesh.tolerance=0.02", "--samples", "16", "--tries", "2", "--out", str(out), "--quiet",
+               cwd=tmp_path)
+    assert run.returncode == 1 and not out.exists(), run.stderr
+    Rm = 100 - 0.8
+    gap = math.pi / 6 - math.asin(22 / Rm) - math.asin(20 / Rm)
+    stated = float(re.search(r"the rim gap is ([\d.]+) mm", run.stderr).group(1))
+    assert stated == pytest.approx(2 * Rm * math.sin(gap / 2), abs=1e-3)
+    assert "checks.max_ripple_um" in run.stderr and "wheel.pairs = 5" in run.stderr and "wheel.pairs = 7" in run.stderr
+    assert "axle.diameter = 3" in run.stderr
+
+
+@pytest.mark.parametrize("args, key", [
+    (("--goal", "speed"), "--goal"),
+    (("--samples", "0"), "--samples"),
+    (("--tries", "-1"), "--tries"),
+    (("--set", "wheel.pairs=0"), "wheel.pairs"),
+])
+def test_bad_requests_are_refused_before_any_work(args, key, tmp_path):
+    run = _run(*args, "--out", "d.toml", cwd=tmp_path)
+    assert run.returncode == 2 and key in run.stderr and len(run.stderr.strip().splitlines()) == 1, run.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_file_omniwheel_did_not_write_is_left_as_it_is(tmp_path):
+    mine = tmp_path / "notes.toml"
+    mine.write_text("my notes\n")
+    run = _run(*APR, "--out", str(mine), cwd=tmp_path)
+    assert run.returncode == 2 and "did not write" in run.stderr
+    assert mine.read_text() == "my notes\n" and sorted(p.name for p in tmp_path.iterdir()) == ["notes.toml"]
