@@ -148,8 +148,9 @@ def side_plate_laser(design, part: "Part") -> LaserPart:
     flat = flat_pattern(design)
     note = (f"bend each tab {math.degrees(design.tab.angle):g} deg about its line, towards the wheel's mid-plane; "
             "lengths on the mid-surface (K = 0.5)")
+    reamed = tuple((x, y) for x, y, r in flat.circles if abs(2 * r - design.tab.hole_diameter) < 1e-9)  # after bending
     return LaserPart(part.part_number, part.name, part.material, design.thickness, part.quantity, flat.contours,
-                     flat.circles, (), (0.0, design.hub.bore_diameter / 2 + 8.0), 5.0, 0.0, flat.bends, note)
+                     flat.circles, reamed, (0.0, design.hub.bore_diameter / 2 + 8.0), 5.0, 0.0, flat.bends, note)
 
 
 def laser_dxf(part: LaserPart) -> bytes:

@@ -420,6 +420,13 @@ def test_a_mecanum_wheel_builds_checks_and_exports(size, tmp_path):
         for name in ("step/side_plate.step", "step/roller_mecanum.step", "laser/cutlist.csv",
                      "drawings/OW-204_side_plate.pdf", "views/side_plate.png", "sim/base.xml"):
             assert (out / name).stat().st_size > 0, name
+        # the flat pattern: a bend line per tab, each tab's axle hole marked to be reamed after bending
+        import ezdxf
+
+        laser = ezdxf.readfile(next((out / "laser").glob("OW-204_side_plate_*.dxf")))
+        layers = [e.dxf.layer for e in laser.modelspace() if e.dxftype() in ("LINE", "CIRCLE")]
+        assert layers.count("BEND") == n and sum(1 for e in laser.modelspace()
+                                                  if e.dxftype() == "CIRCLE" and e.dxf.layer == "DRILL") == n
         model = mujoco.MjModel.from_xml_path(str(out / "sim" / "base.xml"))
         data = mujoco.MjData(model)
         mujoco.mj_forward(model, data)
