@@ -105,6 +105,19 @@ class SidePlateDesign:
         t0, k = self.tab.bend_t, self.slot
         return np.array([(lo - k, t0), (hi + k, t0), (hi + k, self.window_end), (lo - k, self.window_end)])
 
+    def windows(self) -> list[np.ndarray]:
+        """Every tab's opening (`window`), each turned to its roller, in the plate's own frame."""
+        return [np.ascontiguousarray(rotate_z(self.window(), i * self.pitch)) for i in range(self.count)]
+
+    def plate_poses(self) -> dict[str, np.ndarray]:
+        """Each plate's pose in the wheel (its own frame: inner face on z = 0): plate b is plate a
+        turned over about roller 0's radial line."""
+        from .plate import TURN_OVER
+
+        a, b = np.eye(4), np.eye(4)
+        a[2, 3], b[2, 3] = self.z_inner, -self.z_inner
+        return {"side_plate_a": a, "side_plate_b": b @ TURN_OVER}
+
     def tab_pose(self, i: int, plate: np.ndarray) -> np.ndarray:
         """Roller i's tab frame in the wheel frame, for a plate placed at `plate` (its own
         frame: inner face on z = 0)."""
@@ -243,8 +256,7 @@ def flat_pattern(design: SidePlateDesign) -> FlatPattern:
 def flat_outline(design: SidePlateDesign, tolerance: float) -> m3.CrossSection:
     """The disc as the laser cuts it, less the windows its bent tabs leave (the tabs apart)."""
     disc = hub_outline(design.hub, tolerance)
-    windows = [m3.CrossSection([np.ascontiguousarray(rotate_z(design.window(), i * design.pitch))])
-               for i in range(design.count)]
+    windows = [m3.CrossSection([w]) for w in design.windows()]
     return disc - m3.CrossSection.batch_boolean(windows, m3.OpType.Add)
 
 

@@ -148,7 +148,6 @@ def _sphere(prism: Prism) -> tuple[np.ndarray, float]:
 def _mecanum_clearance(layout: Layout, rollers: dict[str, RollerSolids], structure: StructureDesign) -> ExactClearance:
     """Roller 0 against both plates, measured; every other roller's pairs are the same turned
     by its angle (the wheel's n-fold symmetry)."""
-    from ..bracket.side_plate import rotate_z
     from ..meshing import inside_loops
     from ..wheel.rotation import rotation_design
 
@@ -165,10 +164,9 @@ def _mecanum_clearance(layout: Layout, rollers: dict[str, RollerSolids], structu
     ring_mid = 0.5 * (r_e + design.seat_radius)
     radius = float(np.hypot(h, design.running.max_radius))
     tab_r = float(np.hypot(np.hypot(tab.rho[1] - tab.rho[0], tab.length) / 2, side.thickness / 2))
-    windows = [np.ascontiguousarray(rotate_z(side.window(), i * side.pitch)) for i in range(side.count)]
+    windows = side.windows()
     found = {}
-    for plate, sign, pose in (("side_plate_a", 1.0, _translate(side.z_inner)),
-                              ("side_plate_b", -1.0, _translate(-side.z_inner) @ np.diag([1.0, -1.0, -1.0, 1.0]))):
+    for (plate, pose), sign in zip(side.plate_poses().items(), (1.0, -1.0)):
         # its own tab, square to its axis the gap beyond its end face, over the face's ring
         best = (gap, "exact", c + sign * (rot.seat_mouth * a - ring_mid * u))
         # the disc over its highest (lowest) point: the end rim on this side, towards -u (+u)
@@ -227,9 +225,3 @@ def _slab_lower_bound(meridian: Meridian, to_roller: np.ndarray, outline: np.nda
         if lower >= beat or step < 1e-3:
             return lower, pts[k]
         step /= 4
-
-
-def _translate(z: float) -> np.ndarray:
-    T = np.eye(4)
-    T[2, 3] = z
-    return T

@@ -163,7 +163,7 @@ def _tab_checks(layout: Layout, structure: StructureDesign, F: float, W: float, 
     goodman = 1 / ((rolling / 2) / m.fatigue_mpa + (rolling / 2) / m.tensile_mpa)
     section = f"{w:g} x {t:g} mm at the bend, the hole {e:.2f} mm from it; {m.name}"
     return [
-        _at_least("tab_static", m.yield_mpa / stress(F, mu * F * sin_g), "", need,
+        _at_least("tab_static", m.yield_mpa / peak, "", need,
                   f"{peak:.1f} MPa under {F / 2:.0f} N along the bend line and {mu * F * sin_g:.0f} N along the "
                   f"roller's axis; {section}, yield {m.yield_mpa:g} MPa"),
         _at_least("tab_fatigue", goodman, "", need,

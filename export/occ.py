@@ -106,14 +106,19 @@ def cylinder(radius: float, length: float, start: np.ndarray, direction: np.ndar
     return BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(*map(float, start)), gp_Dir(*map(float, d))), radius, length).Shape()
 
 
-def cut(shape: TopoDS_Shape, tools: list[TopoDS_Shape]) -> TopoDS_Shape:
-    """The shape less each tool in turn (a compound of overlapping tools is not a valid tool)."""
+def _each(op_class, what: str, shape: TopoDS_Shape, tools: list[TopoDS_Shape]) -> TopoDS_Shape:
+    """The shape with one boolean applied per tool in turn (a compound of overlapping tools is not a valid tool)."""
     for tool in tools:
-        op = BRepAlgoAPI_Cut(shape, tool)
+        op = op_class(shape, tool)
         if not op.IsDone():
-            raise RuntimeError("STEP: a boolean cut failed")
+            raise RuntimeError(f"STEP: a boolean {what} failed")
         shape = op.Shape()
     return shape
+
+
+def cut(shape: TopoDS_Shape, tools: list[TopoDS_Shape]) -> TopoDS_Shape:
+    """The shape less each tool in turn."""
+    return _each(BRepAlgoAPI_Cut, "cut", shape, tools)
 
 
 def moved(shape: TopoDS_Shape, pose: np.ndarray) -> TopoDS_Shape:
@@ -125,12 +130,7 @@ def fuse(shape: TopoDS_Shape, tools: list[TopoDS_Shape]) -> TopoDS_Shape:
     """The shape and each tool joined in turn, the faces that meet in one surface merged."""
     from OCP.ShapeUpgrade import ShapeUpgrade_UnifySameDomain
 
-    for tool in tools:
-        op = BRepAlgoAPI_Fuse(shape, tool)
-        if not op.IsDone():
-            raise RuntimeError("STEP: a boolean fuse failed")
-        shape = op.Shape()
-    unify = ShapeUpgrade_UnifySameDomain(shape, True, True, True)
+    unify = ShapeUpgrade_UnifySameDomain(_each(BRepAlgoAPI_Fuse, "fuse", shape, tools), True, True, True)
     unify.Build()
     return unify.Shape()
 

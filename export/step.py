@@ -52,15 +52,13 @@ def _hub_plate(result: "BuildResult"):
 def _side_plate(result: "BuildResult"):
     """The disc less its bore, holes and windows, and each tab cut flat and bent into place."""
     from ..bracket.hub import hub_contours
-    from ..bracket.side_plate import rotate_z
     from .occ import cut, fuse, moved, prism
 
     side = result.structure.side
     hub, tab, t = side.hub, side.tab, side.thickness
     disc = prism([(0.0, 0.0, hub.plate_radius), *hub_contours(hub), *((x, y, d / 2) for x, y, d in hub.all_holes())],
                  0.0, t)
-    disc = cut(disc, [prism([[(float(x), float(y), 0.0) for x, y in rotate_z(side.window(), i * side.pitch)]],
-                            -1.0, t + 2.0) for i in range(side.count)])
+    disc = cut(disc, [prism([[(float(x), float(y), 0.0) for x, y in w]], -1.0, t + 2.0) for w in side.windows()])
     flat = prism([[(float(x), float(y), 0.0) for x, y in tab.outline()],
                   (tab.hole_rho, tab.hole_e, tab.hole_diameter / 2)], -t / 2, t)
     return fuse(disc, [moved(flat, side.tab_pose(i, np.eye(4))) for i in range(side.count)])

@@ -219,8 +219,8 @@ def _side_plate_bodies(layout: Layout, by_name: dict[str, Part], placements: lis
 
     axles = {f"axle_{r.index:02d}" for r in layout.rollers}
     plate = by_name["side_plate"]
-    add("side_plate_a", plate, _translate(side.z_inner), axles, "side_plate")
-    add("side_plate_b", plate, _translate(-side.z_inner) @ TURN_OVER, axles, "side_plate")
+    for name, pose in side.plate_poses().items():
+        add(name, plate, pose, axles, "side_plate")
     for r in layout.rollers:
         face = rotation_design(layout, r.kind).shoulder.face
         add(f"axle_nut_{r.index:02d}", by_name["axle_nut"], r.pose() @ _translate(-face),
