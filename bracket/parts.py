@@ -10,7 +10,7 @@ import numpy as np
 
 from ..meshing import to_trimesh
 from ..part import Part
-from ..rollers.solids import RollerSolids
+from ..rollers.solids import RollerDesign
 from ..wheel.layout import Layout
 from .axles import AxleDesign, axle_design
 from .fasteners import MEAN_MAJOR, NUTS, fasteners
@@ -41,7 +41,8 @@ class StructureDesign:
     side: "SidePlateDesign | None" = None
 
 
-def design_structure(layout: Layout, rollers: dict[str, RollerSolids]) -> StructureDesign:
+def design_structure(layout: Layout, rollers: dict[str, RollerDesign]) -> StructureDesign:
+    """The fixed parts, from the rollers' exact designs alone: no mesh is needed to derive them."""
     axles = {k: axle_design(layout, k, rollers[k].segments) for k in layout.kinds}
     if layout.ring.type == "mecanum":
         from .side_plate import side_plate_design
@@ -58,7 +59,7 @@ def structure_parts(layout: Layout, design: StructureDesign) -> list[Part]:
     tol = s.mesh.tolerance
     al = s.materials.aluminium_density
     bracket_material = BRACKET_MATERIALS[s.materials.bracket]
-    bracket_density = al if s.materials.bracket == "aluminium" else bracket_material.density_g_cm3
+    bracket_density = bracket_density_g_cm3(s)
     n = len(layout.rollers)
     bracket = to_trimesh(bracket_solid(design.bracket))
     lo, hi = bracket.bounds
@@ -79,9 +80,28 @@ def structure_parts(layout: Layout, design: StructureDesign) -> list[Part]:
              stock=f"{s.hub.plate_thickness:g} mm aluminium plate, blank "
                    f"{math.ceil(2 * design.hub.plate_radius + 4)} x {math.ceil(2 * design.hub.plate_radius + 4)} mm"),
     ]
+    return parts + hardware_parts(layout, design)
+
+
+def bracket_density_g_cm3(spec) -> float:
+    al = spec.materials.aluminium_density
+    return al if spec.materials.bracket == "aluminium" else BRACKET_MATERIALS[spec.materials.bracket].density_g_cm3
+
+
+def hardware_parts(layout: Layout, design: StructureDesign) -> list[Part]:
+    """An in-plane wheel's parts other than its plates: axles, pins, spacers, bearings,
+    fasteners and the boss (small solids of revolution and prisms, quick to mesh)."""
+    parts = []
     for kind, axle in design.axles.items():
         parts += _turning_parts(layout, kind, axle)
     return parts + _fastener_parts(layout) + _boss_parts(layout, design.hub)
+
+
+def bracket_volume(design: BracketDesign) -> float:
+    """The bracket's volume from its design, mm3: the outline with its holes through the
+    plate, less both seats drilled (the bore over its depth; the spot faces' few mm3 left in)."""
+    return design.outline.area() * design.thickness - sum(math.pi * (seat.bore / 2) ** 2 * seat.depth
+                                                          for seat in design.seats)
 
 
 ISO4762_LONGEST = {3: 30, 4: 40, 5: 50, 6: 60, 8: 80}  # mm, the standard's longest length by size

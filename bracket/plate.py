@@ -25,7 +25,7 @@ import numpy as np
 from ..errors import DesignError
 from ..arcs import Contour, fit_arcs, sample
 from ..meshing import circle_segments
-from ..rollers.solids import RollerSolids
+from ..rollers.solids import RollerDesign
 from .outline import least_feature, least_web
 from .strength import finger_stress
 from ..wheel.loads import wheel_loads
@@ -89,7 +89,7 @@ def _to_junction(layout: Layout, j: Junction) -> np.ndarray:
     return np.linalg.inv(j.pose())
 
 
-def junction_seats(layout: Layout, j: Junction, rollers: dict[str, RollerSolids]) -> tuple[Seat, ...]:
+def junction_seats(layout: Layout, j: Junction, rollers: dict[str, RollerDesign]) -> tuple[Seat, ...]:
     """The two seats at a junction, in that junction's frame."""
     s = layout.spec
     T = _to_junction(layout, j)
@@ -110,22 +110,31 @@ def junction_seats(layout: Layout, j: Junction, rollers: dict[str, RollerSolids]
     return tuple(seats)
 
 
-def blocked_region(layout: Layout, j: Junction, rollers: dict[str, RollerSolids]) -> m3.CrossSection:
-    """Shadow on the mid-plane of every spinning roller inside the plate's slab, grown by the clearance."""
+def blocked_region(layout: Layout, j: Junction, rollers: dict[str, RollerDesign]) -> m3.CrossSection:
+    """Shadow on the mid-plane of every spinning roller inside the plate's slab, grown by
+    the clearance: each roller's in closed form on its exact profile (`RollerDesign.slab_shadow`),
+    so that the bracket is derived in the plane, with no mesh."""
     s = layout.spec
     c = design_clearance(layout)
     half = s.bracket.thickness / 2 + c
     T = _to_junction(layout, j)
-    reach = 4 * layout.running_radius_mm
-    slab = m3.Manifold.cube([reach, reach, 2 * half]).translate([-reach / 2, -reach / 2, -half])
+    tol = s.mesh.tolerance / 2  # the rollers' own profile chords (`roller_design`)
     near = []
     origin = np.array(j.origin_mm)
     for r in layout.rollers:
         if np.linalg.norm(np.array(r.centre_mm) - origin) > r.length_mm + 60:
             continue  # too far from this junction to matter
-        body = rollers[r.kind].envelope.transform((T @ r.pose())[:3, :])
-        near.append(body ^ slab)
-    shadow = m3.CrossSection.batch_boolean([b.project() for b in near], m3.OpType.Add)
+        P = T @ r.pose()
+        axis, centre = P[:3, 2], P[:3, 3]
+        if abs(axis[2]) > 1e-9:
+            raise ValueError("a bracket's free space needs every roller axis parallel to its plate")
+        shadow = rollers[r.kind].slab_shadow(float(centre[2]), half, tol)
+        if shadow is None:
+            continue
+        across = np.array([-axis[1], axis[0]])
+        # (x along the axis, y across) -> the junction's plane
+        near.append(shadow.transform(np.column_stack([axis[:2], across, centre[:2]])))
+    shadow = m3.CrossSection.batch_boolean(near, m3.OpType.Add)
     segs = circle_segments(max(c, 0.1), s.mesh.tolerance)
     # simplified (edges long enough to cut) it may lose BLOCKED_SIMPLIFY_MM, which
     # the design clearance holds in reserve
@@ -133,7 +142,7 @@ def blocked_region(layout: Layout, j: Junction, rollers: dict[str, RollerSolids]
     return grown.simplify(BLOCKED_SIMPLIFY_MM)
 
 
-def design_bracket(layout: Layout, rollers: dict[str, RollerSolids], junction: int = 0) -> BracketDesign:
+def design_bracket(layout: Layout, rollers: dict[str, RollerDesign], junction: int = 0) -> BracketDesign:
     s = layout.spec
     from .hub import hub_design  # the hub's radius fixes where the base is clamped
 

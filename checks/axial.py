@@ -25,6 +25,20 @@ NEIGHBOUR_RESOLUTION = 0.005  # mm: how close the bound comes to the least dista
 def axial_checks(structure: StructureDesign, assembly: Assembly, measurer: Measurer | None = None) -> list[Check]:
     """The chains' checks; `measurer` (the interference check's) lends its BVHs."""
     rot = {k: a.rotation for k, a in structure.axles.items()}
+    checks = chain_checks(structure)
+    near = _neighbour_clearance(assembly, {k: max(rot[k].play.most, 0.0) / 2 for k in rot}, measurer or Measurer())
+    if near is not None:
+        value, pair, nominal = near
+        checks.insert(len(rot) + 1, _at_least("roller_neighbour_clearance", value, "mm", 0.0,
+                      f"least distance between neighbouring rollers ({pair}), each anywhere in its "
+                      f"worst-case float along its axis; {nominal:.3f} mm centred"))
+    return checks
+
+
+def chain_checks(structure: StructureDesign) -> list[Check]:
+    """The checks that are closed-form stacks of the drawings' limits (no mesh): play, the
+    end face's clearance, the axle's float or the pins' engagement."""
+    rot = {k: a.rotation for k, a in structure.axles.items()}
     checks = []
     for kind in rot:
         r = rot[kind]
@@ -37,12 +51,6 @@ def axial_checks(structure: StructureDesign, assembly: Assembly, measurer: Measu
                             f"least gap from a roller's end face to {holder}, the roller pushed over, "
                             f"worst case ({least_face[1]} roller); nominal "
                             f"{rot[least_face[1]].face_clearance.nominal:.3f} mm"))
-    near = _neighbour_clearance(assembly, {k: max(rot[k].play.most, 0.0) / 2 for k in rot}, measurer or Measurer())
-    if near is not None:
-        value, pair, nominal = near
-        checks.append(_at_least("roller_neighbour_clearance", value, "mm", 0.0,
-                                f"least distance between neighbouring rollers ({pair}), each anywhere in its "
-                                f"worst-case float along its axis; {nominal:.3f} mm centred"))
     for kind, r in rot.items():
         if r.axle_float is None:  # a mecanum roller's axle passes through both tabs
             continue

@@ -22,7 +22,7 @@ import numpy as np
 
 from ..bracket.parts import StructureDesign, structure_prisms
 from ..rollers.clearance import Meridian, Prism, plate_clearance
-from ..rollers.solids import RollerSolids
+from ..rollers.solids import RollerDesign
 from ..wheel.layout import Layout
 
 REACH_MM = 5.0  # pairs whose bounding spheres are farther apart than this are reported by that bound
@@ -53,11 +53,11 @@ class ExactClearance:
                 "pairs": [p.__dict__ for p in self.pairs]}
 
 
-def exact_clearance(layout: Layout, rollers: dict[str, RollerSolids], structure: StructureDesign) -> ExactClearance:
+def exact_clearance(layout: Layout, rollers: dict[str, RollerDesign], structure: StructureDesign) -> ExactClearance:
     if structure.side is not None:
         return _mecanum_clearance(layout, rollers, structure)
     prisms = structure_prisms(layout, structure)
-    meridians = {kind: Meridian.of(rs.design) for kind, rs in rollers.items()}
+    meridians = {kind: Meridian.of(d) for kind, d in rollers.items()}
     spheres = {name: _sphere(p) for name, p in prisms.items()}
     seen: dict[tuple, tuple[float, np.ndarray]] = {}
     pairs = []
@@ -145,7 +145,7 @@ def _sphere(prism: Prism) -> tuple[np.ndarray, float]:
     return centre, radius
 
 
-def _mecanum_clearance(layout: Layout, rollers: dict[str, RollerSolids], structure: StructureDesign) -> ExactClearance:
+def _mecanum_clearance(layout: Layout, rollers: dict[str, RollerDesign], structure: StructureDesign) -> ExactClearance:
     """Roller 0 against both plates, measured; every other roller's pairs are the same turned
     by its angle (the wheel's n-fold symmetry)."""
     from ..meshing import inside_loops
@@ -154,7 +154,7 @@ def _mecanum_clearance(layout: Layout, rollers: dict[str, RollerSolids], structu
     side = structure.side
     tab = side.tab
     r = layout.rollers[0]
-    design = rollers[r.kind].design
+    design = rollers[r.kind]
     meridian = Meridian.of(design)
     rot = rotation_design(layout, r.kind)
     h, gap = design.length / 2, rot.seat_mouth - design.length / 2

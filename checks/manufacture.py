@@ -20,7 +20,7 @@ from ..bracket.hub import EDGE_DISTANCE, hub_contours
 from ..bracket.outline import least_feature, least_slot, least_web
 from ..bracket.parts import StructureDesign
 from ..bracket.plate import LEAST_SEGMENT_MM
-from ..rollers.solids import RollerSolids
+from ..rollers.solids import RollerDesign
 from ..wheel.layout import Layout
 from ..wheel.spec import MIN_RIM
 from .report import Check, _at_least
@@ -32,7 +32,7 @@ GRID_DIGITS = 6  # decimals of a mm
 
 
 def manufacturability_checks(layout: Layout, structure: StructureDesign,
-                             rollers: dict[str, RollerSolids]) -> list[Check]:
+                             rollers: dict[str, RollerDesign]) -> list[Check]:
     if structure.side is not None:
         return _side_plate_checks(structure, rollers)
     s = layout.spec
@@ -56,7 +56,7 @@ def manufacturability_checks(layout: Layout, structure: StructureDesign,
     return checks
 
 
-def _side_plate_checks(structure: StructureDesign, rollers: dict[str, RollerSolids]) -> list[Check]:
+def _side_plate_checks(structure: StructureDesign, rollers: dict[str, RollerDesign]) -> list[Check]:
     """A mecanum wheel's bent side plates: the tab's metal round its axle hole, the hole
     clear of the bend, the boss's holes from the disc's edges, the cut's shortest edge."""
     side = structure.side
@@ -101,13 +101,12 @@ def least_segment(structure: StructureDesign) -> float:
     return float(min(edge_lengths(c).min() for c in loops))
 
 
-def roller_wall(rollers: dict[str, RollerSolids]) -> float:
+def roller_wall(rollers: dict[str, RollerDesign]) -> float:
     """The least metal of a turned roller: round its cups, its bearing seats and its
     relief bore (the profile's radius falls towards the ends, so each is least at
     its outer end), and the cup floor's ring round a seat."""
     walls = []
-    for rs in rollers.values():
-        d = rs.design
+    for d in rollers.values():
         xf, dep = d.seat_x, d.seat_depth
         walls.append(d.metal.end_radius - d.inner_points()[0][1])  # the end face's flat ring
         walls.append(float(d.metal.radius(xf)) - d.seat_radius)

@@ -75,17 +75,21 @@ MASS_GROUPS = (("rollers", ("roller_",)), ("brackets", ("bracket",)), ("side pla
                                                                                   "nut", "dowel")))
 
 
-def _mass_note(assembly: Assembly) -> str:
-    """Where the wheel's mass is, beside the paper's 2.6 kg: bearings and fasteners included."""
-    total = assembly.mass_properties().mass_kg
+def mass_note(total: float, items: list[tuple[str, float]]) -> str:
+    """Where the wheel's mass is, beside the paper's 2.6 kg: bearings and fasteners included
+    (`items`: each part's name and its mass in the wheel, kg)."""
     shares = []
     for label, prefixes in MASS_GROUPS:
-        m = sum(p.mass_kg * p.quantity for p in assembly.parts if p.name.startswith(prefixes)
-                and not (label != "hub plates and boss" and p.name.startswith("boss")))
+        m = sum(kg for name, kg in items if name.startswith(prefixes)
+                and not (label != "hub plates and boss" and name.startswith("boss")))
         if m:  # a mecanum wheel has no brackets, an in-plane wheel no side plates
             shares.append(f"{label} {m:.3f}")
     return (f"the paper's wheel: {PAPER_MASS_KG:g} kg ({100 * (total / PAPER_MASS_KG - 1):+.1f} %); "
             + ", ".join(shares) + " kg, covers included")
+
+
+def mass_check(total: float, items: list[tuple[str, float]]) -> Check:
+    return _info("wheel_mass", total, "kg", mass_note(total, items))
 
 
 def _mesh_disagreement(interference: InterferenceReport, exact: ExactClearance) -> tuple[float, str] | None:
@@ -151,6 +155,85 @@ def layout_tolerance(layout: Layout, model: SupportModel, trace: ContactTrace, m
                             map_chunks)
 
 
+def gap_checks(layout: Layout) -> list[Check]:
+    c = layout.spec.checks
+    rows = "" if len(layout.rows) == 1 else (
+        "; from a roller of one row to the next of the other (each row turned half a pitch), negative where "
+        "they overlap")
+    return [
+        _at_most("rim_gap", layout.rim_gap_mm, "mm", c.max_rim_gap,
+                 "metal end edges, chord on the metal envelope (the paper's 2.5 mm)" + rows),
+        _at_most("running_gap", layout.running_gap_mm, "mm", c.max_running_gap,
+                 "where the covered surfaces leave the running circle, fillets included" + rows),
+    ]
+
+
+def unbuilt_check(why: str) -> Check:
+    return Check("structure", 1.0, "errors", "= 0", False, why)
+
+
+def exact_clearance_check(layout: Layout, exact: ExactClearance) -> Check:
+    e = exact.least()
+    return _at_least("running_clearance", e.distance_mm, "mm", layout.spec.bracket.clearance,
+                     f"exact solids of revolution against the plate outlines: {e.roller} / {e.part}")
+
+
+RIDING = ("bearing", "spacer", "axle", "pin")  # bodies on a roller's axis, inside it
+
+
+def contact_margin_check(trace: ContactTrace, fixed_reach: float) -> Check:
+    return _at_least("contact_margin", trace.h_min - fixed_reach, "mm", 0.0,
+                     "lowest wheel-centre height less the farthest reach of any fixed part outside the rollers "
+                     "(brackets, plates, fasteners): the floor only ever touches a roller's cover")
+
+
+def trace_checks(layout: Layout, trace: ContactTrace, sharp: ContactTrace, lateral: float) -> list[Check]:
+    """The contact's: its hand-overs, its lateral travel (`lateral`, the larger of the
+    exact and any second method's), the ripple with fillets and with sharp edges."""
+    c = layout.spec.checks
+    n = len(layout.rollers)
+    if layout.ring.type == "mecanum":
+        plane = ("a mecanum wheel: the contact runs along each roller, z = s cos(gamma) on the sphere at station s "
+                 "(exact and on the mesh)")
+    elif len(layout.rows) == 1:
+        plane = "single-plane wheel: the contact stays in the mid-plane (exact and on the mesh)"
+    else:
+        plane = ("the contact steps between the rows' planes, z = " + " and ".join(f"{row.z_mm:+g}" for row in layout.rows)
+                 + " mm (exact and on the mesh)")
+    return [
+        Check("transitions_per_rev", float(len(trace.transitions)), "", f"= {n}",
+              len(trace.transitions) == n, "contact passes from roller to roller"),
+        _at_most("lateral_offset", lateral, "mm", c.max_lateral_offset, plane),
+        _at_most("ripple", trace.ripple_mm * 1000, "um", c.max_ripple_um,
+                 "peak-to-peak wheel-centre height, exact geometry with fillets"),
+        _info("ripple_sharp_edges", sharp.ripple_mm * 1000, "um",
+              f"the same wheel with sharp edges; closed form R(1 - cos(g/2)) = "
+              f"{layout.running_radius_mm * (1 - math.cos(max(layout.running_gap_sharp_rad, 0) / 2)) * 1000:.4f} um"),
+    ]
+
+
+def rolling_checks(layout: Layout, vib: Vibration, tol: ToleranceResult) -> list[Check]:
+    """The vibration the wheel makes as it rolls, and the ripple under the tolerances."""
+    c = layout.spec.checks
+    t = layout.spec.tolerances
+    return [
+        _info("rolling_radius_mean", vib.rolling_radius_mean_mm, "mm", "distance per revolution / 2 pi"),
+        _info("rolling_radius_min", vib.rolling_radius_min_mm, "mm"),
+        _info("rolling_radius_max", vib.rolling_radius_max_mm, "mm"),
+        _info("ripple_rms", vib.ripple_rms_um, "um"),
+        _info("fundamental", vib.fundamental_hz, "Hz",
+              f"{vib.transitions_per_rev} transitions per revolution at {c.wheel_speed_rpm:g} rpm "
+              f"({vib.ground_speed_m_s:.3f} m/s)"),
+        _info("velocity_jump", vib.velocity_jump_mm_s, "mm/s", "vertical velocity step at a transition"),
+        _info("pivot_acceleration", vib.pivot_acceleration_m_s2, "m/s2",
+              "downward while the contact rolls over a fillet: omega^2 (R - f)"),
+        _info("ripple_p50", tol.percentile(50), "um", f"{t.samples} samples, seed {t.seed}, "
+              f"radial sigma {tol.sigma_um:.2f} um per roller"),
+        _info("ripple_p95", tol.percentile(95), "um"),
+        _at_most("ripple_p99", tol.percentile(99), "um", c.max_ripple_p99_um),
+    ]
+
+
 def run_checks(layout: Layout, assembly: Assembly, interference: InterferenceReport,
                contact: ContactAnalysis | None = None,
                progress: Callable[[str], None] | None = None, unbuilt: str | None = None,
@@ -159,7 +242,8 @@ def run_checks(layout: Layout, assembly: Assembly, interference: InterferenceRep
     assembly is then the rollers alone, and the checks that need them are left out);
     `exact` is the running clearance on the exact geometry, which the verdict reads
     (the meshes' is the second method beside it); `extra` are checks measured
-    elsewhere (manufacturability), listed after these."""
+    elsewhere (manufacturability), listed after these.  `omniwheel.fast` puts the
+    same checks, less those that need meshes, in the same order."""
     say = progress or (lambda _m: None)
     s = layout.spec
     c = s.checks
@@ -167,22 +251,12 @@ def run_checks(layout: Layout, assembly: Assembly, interference: InterferenceRep
         say(f"contact trace at {c.trace_step_deg:g} deg, vibration, {s.tolerances.samples} tolerance samples")
         contact = analyse_contact(layout)
     trace, sharp, vib, tol = contact.trace, contact.sharp, contact.vibration, contact.tolerance
-    rows = "" if len(layout.rows) == 1 else (
-        "; from a roller of one row to the next of the other (each row turned half a pitch), negative where "
-        "they overlap")
-    checks: list[Check] = [
-        _at_most("rim_gap", layout.rim_gap_mm, "mm", c.max_rim_gap,
-                 "metal end edges, chord on the metal envelope (the paper's 2.5 mm)" + rows),
-        _at_most("running_gap", layout.running_gap_mm, "mm", c.max_running_gap,
-                 "where the covered surfaces leave the running circle, fillets included" + rows),
-    ]
+    checks: list[Check] = gap_checks(layout)
     if unbuilt is not None:
-        checks.append(Check("structure", 1.0, "errors", "= 0", False, unbuilt))
+        checks.append(unbuilt_check(unbuilt))
     least = interference.least("clearance", ("roller", "bracket")) or interference.least("clearance")
     if exact is not None:
-        e = exact.least()
-        checks.append(_at_least("running_clearance", e.distance_mm, "mm", s.bracket.clearance,
-                                f"exact solids of revolution against the plate outlines: {e.roller} / {e.part}"))
+        checks.append(exact_clearance_check(layout, exact))
         worst = _mesh_disagreement(interference, exact)
         if worst is not None:
             diff, pair = worst
@@ -199,60 +273,26 @@ def run_checks(layout: Layout, assembly: Assembly, interference: InterferenceRep
                         "; ".join(p.describe() for p in interference.failures[:3])
                         or f"{len(interference.pairs)} pairs{rest}"))
 
-    fixed = [pl for pl in assembly.placements if not pl.body.startswith("roller")]
+    # what turns in a roller or holds it on its axis (bearings, spacers, axles, pins) lies inside it:
+    # the floor meets the roller first
+    riding = {b.name for b in assembly.bodies if b.kind in RIDING}
+    fixed = [pl for pl in assembly.placements if not pl.body.startswith("roller") and pl.body not in riding]
     if fixed:
         fixed_reach = max(float(np.linalg.norm((pl.part.mesh.vertices @ pl.pose[:3, :3].T)[:, :2]
                                                + pl.pose[:2, 3], axis=1).max()) for pl in fixed)
-        checks.append(_at_least("contact_margin", trace.h_min - fixed_reach, "mm", 0.0,
-                                "lowest wheel-centre height less the farthest reach of any fixed part: "
-                                "the floor only ever touches a roller's cover"))
-    n = len(layout.rollers)
-    checks.append(Check("transitions_per_rev", float(len(trace.transitions)), "", f"= {n}",
-                        len(trace.transitions) == n, "contact passes from roller to roller"))
+        checks.append(contact_margin_check(trace, fixed_reach))
     # the mesh stands no higher than the exact surface less the tolerance
     near = cover_points_near_floor(assembly, trace.h_min - 2 * s.mesh.tolerance)
     mesh_h, mesh_lateral = mesh_trace(near, trace.psi_rad)
     lateral = max(float(np.abs(trace.lateral_mm).max()), float(np.abs(mesh_lateral).max()))
-    if layout.ring.type == "mecanum":
-        plane = ("a mecanum wheel: the contact runs along each roller, z = s cos(gamma) on the sphere at station s "
-                 "(exact and on the mesh)")
-    elif len(layout.rows) == 1:
-        plane = "single-plane wheel: the contact stays in the mid-plane (exact and on the mesh)"
-    else:
-        plane = ("the contact steps between the rows' planes, z = " + " and ".join(f"{row.z_mm:+g}" for row in layout.rows)
-                 + " mm (exact and on the mesh)")
-    checks.append(_at_most("lateral_offset", lateral, "mm", c.max_lateral_offset, plane))
-    checks.append(_at_most("ripple", trace.ripple_mm * 1000, "um", c.max_ripple_um,
-                           "peak-to-peak wheel-centre height, exact geometry with fillets"))
-    checks.append(_info("ripple_sharp_edges", sharp.ripple_mm * 1000, "um",
-                        f"the same wheel with sharp edges; closed form R(1 - cos(g/2)) = "
-                        f"{layout.running_radius_mm * (1 - math.cos(max(layout.running_gap_sharp_rad, 0) / 2)) * 1000:.4f} um"))
+    checks += trace_checks(layout, trace, sharp, lateral)
     mesh_ripple = (mesh_h.max() - mesh_h.min()) * 1000
     checks.append(_info("ripple_mesh", mesh_ripple, "um",
                         f"on the exported cover meshes; faceting adds {mesh_ripple - trace.ripple_mm * 1000:+.4f} um, "
                         f"largest height difference {np.abs(mesh_h - trace.height_mm).max() * 1000:.4f} um"))
-
-    checks += [
-        _info("rolling_radius_mean", vib.rolling_radius_mean_mm, "mm", "distance per revolution / 2 pi"),
-        _info("rolling_radius_min", vib.rolling_radius_min_mm, "mm"),
-        _info("rolling_radius_max", vib.rolling_radius_max_mm, "mm"),
-        _info("ripple_rms", vib.ripple_rms_um, "um"),
-        _info("fundamental", vib.fundamental_hz, "Hz",
-              f"{vib.transitions_per_rev} transitions per revolution at {c.wheel_speed_rpm:g} rpm "
-              f"({vib.ground_speed_m_s:.3f} m/s)"),
-        _info("velocity_jump", vib.velocity_jump_mm_s, "mm/s", "vertical velocity step at a transition"),
-        _info("pivot_acceleration", vib.pivot_acceleration_m_s2, "m/s2",
-              "downward while the contact rolls over a fillet: omega^2 (R - f)"),
-    ]
-
-    t = s.tolerances
-    checks += [
-        _info("ripple_p50", tol.percentile(50), "um", f"{t.samples} samples, seed {t.seed}, "
-              f"radial sigma {tol.sigma_um:.2f} um per roller"),
-        _info("ripple_p95", tol.percentile(95), "um"),
-        _at_most("ripple_p99", tol.percentile(99), "um", c.max_ripple_p99_um),
-        _info("wheel_mass", assembly.mass_properties().mass_kg, "kg", _mass_note(assembly)),
-    ]
+    checks += rolling_checks(layout, vib, tol)
+    checks.append(mass_check(assembly.mass_properties().mass_kg,
+                             [(p.name, p.mass_kg * p.quantity) for p in assembly.parts]))
     checks += extra or []
     return CheckReport(checks=tuple(checks), trace=trace, sharp=sharp, mesh_height_mm=mesh_h,
                        vibration=vib, tolerance=tol)

@@ -84,11 +84,11 @@ def run_bench(spec: Spec, repeat: int = 3, say: Callable[[str], None] = lambda _
         rows.append((tol, "tolerances, 10000 samples", 0, t_mc, mem_mc))
         t_ca, mem_ca, _ = _measure(lambda: analyse_contact(result.layout), 1, memory=False)
         rows.append((tol, "contact analysis (traces, vibration, tolerances)", 0, t_ca, mem_ca))
-        t_st, mem_st, _ = _measure(lambda: design_structure(result.layout, result.rollers), repeat)
+        t_st, mem_st, _ = _measure(lambda: design_structure(result.layout, result.designs), repeat)
         rows.append((tol, "brackets and hub designed (least envelope, web search)", 0, t_st, mem_st))
-        t_ex, mem_ex, _ = _measure(lambda: exact_clearance(result.layout, result.rollers, result.structure), repeat)
+        t_ex, mem_ex, _ = _measure(lambda: exact_clearance(result.layout, result.designs, result.structure), repeat)
         rows.append((tol, "running clearance, exact", 0, t_ex, mem_ex))
-        t_mf, mem_mf, _ = _measure(lambda: manufacturability_checks(result.layout, result.structure, result.rollers),
+        t_mf, mem_mf, _ = _measure(lambda: manufacturability_checks(result.layout, result.structure, result.designs),
                                    repeat)
         rows.append((tol, "manufacturability checks", 0, t_mf, mem_mf))
         t_sg, mem_sg, _ = _measure(lambda: strength_checks(result.layout, result.structure), repeat)
@@ -161,4 +161,51 @@ def format_tables(rows: list[tuple], budgets: list[tuple]) -> str:
     lines.append(f"time grows as triangles^{growth(rows):.2f} across the tolerances (full build)")
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     lines.append(f"peak RSS of the benchmark process: {rss:.0f} MiB")
+    return "\n".join(lines)
+
+
+# the APR's neighbours: cups, small rollers and brackets round the paper's sizes (passing and failing)
+NEIGHBOURS = ("rollers.big.cup_radius=16.55:16.95:0.1", "rollers.small.length=60.1:60.9:0.2", "bracket.thickness=7,8,9")
+
+
+def fast_throughput(spec_path: str | None, overrides: tuple[str, ...], designs: int = 40,
+                    workers: tuple[int, ...] = (1, 2), say: Callable[[str], None] = lambda _m: None) -> list[tuple]:
+    """Designs per second on the fast path (`omniwheel.fast`): in this process, then on a local
+    Dask cluster of each size in `workers`, its start and each worker's first import left out
+    (a warm-up task per worker).  Rows (where, workers, designs, seconds, designs/s, per core)."""
+    import functools
+
+    from .distributed import dask_map
+    from .sweep import evaluate, parse_grid
+
+    points = parse_grid(list(NEIGHBOURS)).points(designs, seed=1)
+    base = (spec_path, tuple(overrides))
+    task = functools.partial(evaluate, base)
+    task(points[0])  # imports and first-use costs out of the timing
+    say(f"fast path: {len(points)} designs in this process")
+    t0 = time.perf_counter()
+    rows = [task(p) for p in points]
+    serial = time.perf_counter() - t0
+    passed = sum(bool(r["passed"]) for r in rows)
+    out = [("this process", 1, len(points), serial, len(points) / serial, len(points) / serial, passed)]
+    for n in workers:
+        say(f"fast path: {len(points)} designs on Dask, {n} worker(s)")
+        with dask_map(f"local:{n}", what="warm-up") as mapper:
+            mapper(task, points[:n])
+            t0 = time.perf_counter()
+            got = mapper(task, points)
+            wall = time.perf_counter() - t0
+        if got != rows:
+            raise RuntimeError("a design's row differs between this process and the Dask workers")
+        out.append(("Dask LocalCluster", n, len(points), wall, len(points) / wall, len(points) / wall / n, passed))
+    return out
+
+
+def format_throughput(rows: list[tuple]) -> str:
+    lines = ["| where | workers | designs (passing) | seconds | designs/s | designs/s per core | speed-up |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
+    one = next((r[4] for r in rows if r[1] == 1 and r[0] != "this process"), rows[0][4])
+    for where, n, count, t, rate, per, passed in rows:
+        lines.append(f"| {where} | {n} | {count} ({passed}) | {t:.2f} | {rate:.2f} | {per:.2f} | "
+                     f"{'' if where == 'this process' else f'{rate / one:.2f}'} |")
     return "\n".join(lines)

@@ -63,6 +63,8 @@ def parser() -> argparse.ArgumentParser:
     p = _command(sub, "bench", "time every stage, check and export at three mesh tolerances; print the "
                  "table and the speed budgets")
     p.add_argument("--repeat", type=int, default=3, metavar="N", help="best of N runs for the fast stages")
+    p.add_argument("--fast", type=int, metavar="N", help="instead: time the fast path over N designs round the "
+                   "APR's, in this process and on Dask with 1 and 2 workers (designs per second per core, speed-up)")
     p = _command(sub, "export", "write one group of files: 'sim' writes DIR/sim (MJCF, URDF, SDF, a ROS 2 "
                  "description package, a Gazebo model, OpenUSD, collision hulls, wheel.json), replacing only "
                  "omniwheel's files there", out="out")
@@ -97,8 +99,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--samples", type=int, default=256, metavar="N", help="points of the fast search (default 256)")
     p.add_argument("--tries", type=int, default=8, metavar="N",
                    help="candidates built at most before the search gives up (default 8)")
-    p = _command(sub, "sweep", "evaluate every design of a grid (or a sample of it) by the whole build on Dask "
-                 "workers, and write DIR/sweep.csv (a row per design: inputs, every check, pass or fail, the "
+    p = _command(sub, "sweep", "evaluate every design of a grid (or a sample of it) on Dask workers, by the fast "
+                 "path (every check that needs no mesh) or by the whole build (--full), and write DIR/sweep.csv (a row per design: inputs, every check, pass or fail, the "
                  "active constraint) and DIR/sweep.html (feasibility map, Pareto front); exit 0 when it ran",
                  out="sweep", out_help="; only sweep.csv and sweep.html are replaced")
     p.add_argument("--grid", metavar="KEY=START:STOP:STEP|a,b,c", action="append", default=[],
@@ -107,6 +109,8 @@ def parser() -> argparse.ArgumentParser:
                    "tolerances.seed) instead of all of them")
     p.add_argument("--scheduler", metavar="ADDRESS", default="local", help="local (default: a cluster on this "
                    "machine's cores), local:N, or a Dask scheduler's address such as tcp://10.0.0.5:8786")
+    p.add_argument("--full", action="store_true", help="evaluate each design by the whole build (meshes, "
+                   "interference, the assembly sequence: seconds a design) instead of the fast path")
     return ap
 
 
@@ -213,6 +217,13 @@ def _run(args: argparse.Namespace, state: _State) -> int:
 
         if args.repeat < 1:
             raise SpecError("--repeat", args.repeat, "must be a whole number >= 1")
+        if args.fast is not None:
+            from .bench import fast_throughput, format_throughput
+
+            if not 2 <= args.fast <= 75:
+                raise SpecError("--fast", args.fast, "must be a whole number of designs from 2 to 75")
+            print(format_throughput(fast_throughput(args.spec, tuple(args.overrides), args.fast, say=say)))
+            return EXIT_OK
         rows, budgets = run_bench(spec, repeat=args.repeat, say=say)
         print(format_tables(rows, budgets))
         return EXIT_OK
@@ -248,7 +259,7 @@ def _run(args: argparse.Namespace, state: _State) -> int:
             from .sweep import run_sweep
 
             rows = run_sweep(grid, (args.spec, tuple(args.overrides)), args.scheduler, args.samples,
-                             spec.tolerances.seed, progress=say)
+                             spec.tolerances.seed, progress=say, method="build" if args.full else "fast")
             written = pipeline.write_sweep(rows, grid.keys, args.scheduler, folder, progress=say)
             interrupts.checkpoint()
             if not args.quiet:

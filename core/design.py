@@ -4,25 +4,29 @@ found under every constraint the checks know.
 A user states what they require (any keys of the spec: the diameter, the pairs,
 the width, the axles, the gap they accept); the big and small rollers' diameters
 and lengths and the cups' radius and depth they did not state are free.  The
-search has two stages:
+search has four stages, each dearer than the one before:
 
-1. the fast path, without meshing: a Sobol sample of the free keys' box, each
-   point judged by the spec's own rules (walls round every seat and cup, the
-   lengths a pitch leaves, the bearing's seat), the small roller smaller than
-   the big, the rim and running gaps in closed form and the ripple on the exact
-   two-dimensional contact trace, and ranked by the goal (the ripple, the rim
-   gap, or the rollers' mass);
-2. in that order, the rollers alone meshed coarsely (a tenth of a second):
-   neighbours must keep the running clearance;
-3. the whole build (`omniwheel.pipeline.build`, without the MuJoCo ripple) of
-   those left, first at a coarse mesh and then at the spec's: it derives the
-   brackets from free space and runs interference, the exact clearance,
-   strength, manufacturability and the assembly sequence; the first that passes
-   every check is the design.
+1. closed forms: a Sobol sample of the free keys' box, each point judged by the
+   spec's own rules (walls round every seat and cup, the lengths a pitch leaves,
+   the bearing's seat), the small roller smaller than the big, the rim and
+   running gaps in closed form and the ripple on the exact two-dimensional
+   contact trace, and ranked by the goal (the ripple, the rim gap, or the
+   rollers' mass);
+2. in that order, the fast path (`omniwheel.fast`, a second or so): the
+   brackets and hub plates derived in the plane from the rollers' exact
+   profiles, the exact running clearance, walls, webs, strength, the axial
+   chains, the tolerance Monte Carlo and the mass, without a mesh;
+3. the rollers alone meshed coarsely: neighbours must keep the clearance;
+4. the whole build (`omniwheel.pipeline.build`, without the MuJoCo ripple) of
+   those left, first at a coarse mesh and then at the spec's, which adds
+   interference between every pair of parts and the assembly sequence; the
+   first that passes every check is the design.  For the ripple and gap goals
+   the rim gap is then narrowed by bisection on stages 1-3, the narrowest that
+   passes built whole again.
 
 Where nothing passes, the answer names the constraint that fails and by how
 much, and the nearest requirement that would pass (a pair fewer, a thinner
-axle), found by the same two stages.
+axle), found by the same stages.
 """
 
 from __future__ import annotations
@@ -48,7 +52,8 @@ APR_POINT = np.array([0.78, 0.385, GAP_TOP, 0.277, 0.437, 0.75])  # the paper's 
 SPREAD = 0.25  # how far round it the sample reaches, in each axis
 REFINE_STEPS = 5  # bisections of the rim gap: to 1/32 of its range
 SMALLER_MM = 2.0  # the small roller's diameter at least this under the big one's
-RING_CHECKS = 200  # candidates the rollers-alone stage looks at, at most
+RING_CHECKS = 200  # candidates the later stages look at, at most
+FAST_TRIES = 4  # candidates the fast path with brackets judges, per whole build allowed
 HEADER = "# omniwheel design"
 
 
@@ -211,31 +216,52 @@ def judge(base, stated: frozenset[str], goal: str, u: np.ndarray) -> tuple[Candi
         key = max(missed, key=missed.get)
         return None, _missed(key, missed[key], gap)
     c = Candidate(u, values, spec, _score(goal, ripple, gap, mass), margins)
-    why = rollers_clear(spec) or verify(_coarse(spec))
+    why = fast_verdict(spec) or rollers_clear(spec)
     return (None, why) if why else (c, "")
+
+
+def fast_verdict(spec) -> str:
+    """The fast path's verdict at a coarse mesh (`omniwheel.fast`: the brackets derived in the
+    plane, the exact clearance, walls, strength, the chains): "" when every check passes."""
+    from .fast import evaluate
+
+    try:
+        report = evaluate(_coarse(spec))
+    except DesignError as exc:
+        return str(exc)
+    return _failed(report.failures)
+
+
+def _failed(failures) -> str:
+    return "; ".join(c.note if c.name == "structure" else f"{c.name} = {c.value:.4g} {c.unit} (limit {c.limit})"
+                     for c in failures[:3])
 
 
 def _coarse(spec):
     return spec.replace(mesh__tolerance=max(SCREEN_TOLERANCE_MM, spec.mesh.tolerance))
 
 
-def refine(base, stated: frozenset[str], goal: str, found: Candidate, steps: int, say) -> tuple[Candidate, str]:
-    """The rim gap narrowed from the found design's, by bisection on the whole build, while
-    every check passes (the ripple falls with the gap): the best found, and what stopped it."""
-    ok, stop = found, ""
+def refine(base, stated: frozenset[str], goal: str, found: Candidate, steps: int, say
+           ) -> tuple[list[Candidate], str]:
+    """The rim gap narrowed from the found design's by bisection, while the closed forms, the
+    fast path and the rollers' clearance pass (the ripple falls with the gap): every
+    narrower design that passed, narrowest first, and what stopped the bisection."""
+    passed, stop = [], ""
     lo = 0.0
     hi = float(found.u[GAP])
+    best = found.goal
     for _ in range(steps):
         mid = 0.5 * (lo + hi)
         u = found.u.copy()
         u[GAP] = mid
         c, why = judge(base, stated, goal, u)
-        say(f"rim gap at {mid:.3f} of its range: " + ("passes" if c else why[:80]))
-        if c is not None and c.goal <= ok.goal:
-            ok, hi = c, mid
+        say(f"rim gap at {mid:.3f} of its range: " + ("passes the fast path" if c else why[:80]))
+        if c is not None and c.goal <= best:
+            passed.insert(0, c)
+            best, hi = c.goal, mid
         else:
             lo, stop = mid, why or stop
-    return ok, stop
+    return passed, stop
 
 
 def _distinct(candidates: list[Candidate], tries: int) -> list[Candidate]:
@@ -276,9 +302,7 @@ def verify(spec) -> str:
         result = build(spec, strict=False, simulated=False)
     except (DesignError, SpecError) as exc:
         return str(exc)
-    failed = result.report.failures
-    return "; ".join(c.note if c.name == "structure" else f"{c.name} = {c.value:.4g} {c.unit} (limit {c.limit})"
-                     for c in failed[:3])
+    return _failed(result.report.failures)
 
 
 def design(base, stated: frozenset[str] = frozenset(), goal: str = "ripple", samples: int = 256, tries: int = 8,
@@ -296,11 +320,19 @@ def design(base, stated: frozenset[str] = frozenset(), goal: str = "ripple", sam
 
 def _search(base, stated, goal, samples, tries, seed, say, relax) -> DesignResult:
     free = tuple(k for k in FREE_KEYS if k not in stated)
-    say(f"fast path: {samples} designs of {', '.join(free) or 'nothing free'}")
+    say(f"closed forms: {samples} designs of {', '.join(free) or 'nothing free'}")
     good, failures = sample(base, stated, goal, samples, seed)
     result = DesignResult(None, goal, math.nan, free, samples, len(good))
-    screened = 0
+    screened = fast = 0
     for c in _distinct(good, RING_CHECKS):
+        if fast >= FAST_TRIES * tries:
+            break
+        fast += 1
+        why = fast_verdict(c.spec)
+        if why:
+            n, best, _ = failures.get("fast path", (0, math.inf, ""))
+            failures["fast path"] = (n + 1, best, why if n == 0 else failures["fast path"][2])
+            continue
         near = rollers_clear(c.spec)
         if near:
             n, best, _ = failures.get("rollers", (0, math.inf, ""))
@@ -313,12 +345,20 @@ def _search(base, stated, goal, samples, tries, seed, say, relax) -> DesignResul
         if not verdict:
             stop = ""
             lengths_free = not {"rollers.big.length", "rollers.small.length"} <= stated
+            options = [c]
             if goal in ("ripple", "gap") and lengths_free:
-                c, stop = refine(base, stated, goal, c, REFINE_STEPS, say)
-            final = verify(c.spec)  # at the spec's own mesh
-            if final:
-                result.built.append((c.values, final))
-            else:
+                narrower, stop = refine(base, stated, goal, c, REFINE_STEPS, say)
+                options = narrower + options
+            for option in options:  # narrowest first: the whole build has the last word (its sequence)
+                final = verify(option.spec) if option is c else (verify(_coarse(option.spec))
+                                                                 or verify(option.spec))
+                if not final:
+                    break
+                result.built.append((option.values, final))
+                if option is not c:
+                    stop = f"the whole build: {final}"
+            if not final:
+                c = option
                 result.spec, result.goal_value = c.spec, c.goal
                 result.active = [f"{k} (slack {m:.3g})" for k, m in sorted(c.margins.items(), key=lambda kv: kv[1])
                                  if m < 0.05 * max(1.0, abs(m) + 1.0)]
@@ -329,14 +369,17 @@ def _search(base, stated, goal, samples, tries, seed, say, relax) -> DesignResul
         if screened >= tries:
             break
     if result.built:
-        result.reason = (f"{len(good)} of {samples} designs pass the fast path, but none of the {len(result.built)} "
+        result.reason = (f"{len(good)} of {samples} designs pass the closed forms, but none of the {len(result.built)} "
                          f"built passes every check; the best: {result.built[0][1]}")
     elif good:
-        result.reason = (f"{len(good)} of {samples} designs pass the fast path, but in each "
-                         f"{failures['rollers'][2]}")
+        stops = [f"{failures[k][0]} {what}: the first {failures[k][2]}" for k, what in (
+            ("fast path", "fail a check of the fast path with the brackets derived"),
+            ("rollers", "leave neighbouring rollers too near")) if k in failures]
+        result.reason = (f"{len(good)} of {samples} designs pass the closed forms; of the {fast} nearest the goal, "
+                         + "; ".join(stops))
     else:
         key, (n, miss, msg) = max(failures.items(), key=lambda kv: kv[1][0])
-        result.reason = f"no design passes the fast path; {key} stops {n} of {samples}: {msg}"
+        result.reason = f"no design passes the closed forms; {key} stops {n} of {samples}: {msg}"
     if relax:
         result.nearest = _nearest(base, stated, goal, samples, tries, seed, say)
     return result

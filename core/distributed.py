@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import time
 from typing import Callable, Iterator
 
 from .errors import SpecError
@@ -39,6 +40,27 @@ def _workers(address: str) -> int:
         raise SpecError("--scheduler", address, "must be local, local:N with 1 <= N <= 256, or a Dask "
                         "scheduler's address such as tcp://10.0.0.5:8786")
     return int(count)
+
+
+class ProgressBar:
+    """Finished tasks as a bar, on a line each twentieth of the work (a log keeps it
+    readable), with the time taken and an estimate of the time left."""
+
+    WIDTH = 20
+
+    def __init__(self, total: int, what: str, say: Callable[[str], None]):
+        self.total, self.what, self.say = total, what, say
+        self.done, self.start, self.every = 0, time.perf_counter(), max(1, total // self.WIDTH)
+
+    def step(self) -> None:
+        self.done += 1
+        if self.done % self.every and self.done != self.total:
+            return
+        filled = self.WIDTH * self.done // max(self.total, 1)
+        spent = time.perf_counter() - self.start
+        left = spent / self.done * (self.total - self.done)
+        self.say(f"{self.what}: {self.done}/{self.total} done [{'#' * filled}{'.' * (self.WIDTH - filled)}] "
+                 f"{spent:.0f} s" + (f", about {left:.0f} s left" if self.done < self.total else ""))
 
 
 @contextlib.contextmanager
@@ -69,8 +91,9 @@ def dask_map(address: str, progress: Callable[[str], None] | None = None,
 
     def mapper(fn: Callable, items) -> list:
         futures = client.map(fn, list(items), retries=RETRIES, pure=False)
-        for done, _ in enumerate(as_completed(futures), 1):
-            say(f"{what}: {done}/{len(futures)} done")
+        bar = ProgressBar(len(futures), what, say)
+        for _ in as_completed(futures):
+            bar.step()
         return client.gather(futures)
 
     try:

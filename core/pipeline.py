@@ -30,7 +30,7 @@ from .outdir import OutputFolder, Scope
 from .parallel import beside
 from .part import Part
 from .rollers.parts import roller_parts
-from .rollers.solids import RollerSolids, roller_solids
+from .rollers.solids import RollerDesign, RollerSolids, roller_solids
 from .wheel.assembly import Assembly, build_assembly, ring_assembly, roller_bodies
 from .wheel.layout import Layout, compute_layout
 from .wheel.spec import Spec
@@ -50,6 +50,10 @@ class BuildResult:
     report: CheckReport
     sequence: AssemblySequence | None = None  # the proved assembly sequence (None without a structure)
     collision: object | None = None  # omniwheel.export.collision.CollisionModel, made with the simulated ripple
+
+    @property
+    def designs(self) -> dict[str, RollerDesign]:
+        return {kind: rs.design for kind, rs in self.rollers.items()}
 
     @property
     def parts(self) -> tuple[Part, ...]:
@@ -84,6 +88,7 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True, sim
     try:
         say("rollers")
         rollers = {kind: roller_solids(layout, kind) for kind in layout.kinds}
+        designs = {kind: rs.design for kind, rs in rollers.items()}
         parts = roller_parts(layout, rollers)
         ring = roller_bodies(layout, rollers)
         say("interference between the rollers")
@@ -97,7 +102,7 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True, sim
         else:
             say("brackets, hub plates, axles")
             try:
-                structure = design_structure(layout, rollers)
+                structure = design_structure(layout, designs)
             except DesignError as exc:
                 if strict:
                     raise
@@ -115,9 +120,9 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True, sim
             proof = beside(prove, assembly, measurer)
             workers.append(proof)
             say("running clearance on the exact geometry")
-            exact = exact_clearance(layout, rollers, structure)
+            exact = exact_clearance(layout, designs, structure)
             say("manufacturability, axial play, strength")
-            extra = (manufacturability_checks(layout, structure, rollers) + axial_checks(structure, assembly, measurer)
+            extra = (manufacturability_checks(layout, structure, designs) + axial_checks(structure, assembly, measurer)
                      + strength_checks(layout, structure))
         assert_sound_parts(assembly)
         say(f"contact trace at {spec.checks.trace_step_deg:g} deg, vibration, "

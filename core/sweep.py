@@ -8,10 +8,12 @@ constraint that made the parts impossible, or the key a spec refused.  A
 failing design is a row, never a crash; a worker that dies loses only its task,
 which Dask runs again elsewhere.
 
-Each design is evaluated by the whole build (`omniwheel.pipeline.build`,
-strict=False, without the MuJoCo ripple), so its verdicts are the build's own;
-set a coarse `mesh.tolerance` for speed.  Rows come back in the grid's order,
-so a sweep gives the same table on any number of workers.
+Each design is evaluated by the fast path (`omniwheel.fast`: every check that
+needs no mesh, with the build's own names, values and verdicts), or by the whole
+build (`method="build"`: `omniwheel.pipeline.build`, strict=False, without the
+MuJoCo ripple), which adds the checks on meshes (interference, the assembly
+sequence).  Rows come back in the grid's order, so a sweep gives the same table
+on any number of workers.
 """
 
 from __future__ import annotations
@@ -97,9 +99,12 @@ def parse_grid(items: list[str]) -> Grid:
     return grid
 
 
-def evaluate(base: tuple[str | None, tuple[str, ...]], point: dict[str, Any]) -> dict[str, Any]:
-    """One design's row: the build's own verdicts (run on a worker, or here)."""
-    from .pipeline import build
+METHODS = ("fast", "build")
+
+
+def evaluate(base: tuple[str | None, tuple[str, ...]], point: dict[str, Any], method: str = "fast") -> dict[str, Any]:
+    """One design's row (run on a worker, or here): the fast path's verdicts, or the whole
+    build's (`method="build"`, without the MuJoCo ripple)."""
     from .wheel.spec import _toml_value, load_spec
 
     os.environ.setdefault("OMNIWHEEL_SERIAL", "1")  # no forking inside a worker's threads
@@ -108,27 +113,39 @@ def evaluate(base: tuple[str | None, tuple[str, ...]], point: dict[str, Any]) ->
     try:
         spec = load_spec(path, [*overrides, *(f"{k}={_toml_value(v)}" for k, v in point.items())])
     except SpecError as exc:
-        return row | {"status": "invalid spec", "passed": False, "active": exc.key, "reason": str(exc)}
+        return row | {"status": "invalid spec", "method": method, "passed": False, "active": exc.key,
+                      "reason": str(exc)}
     try:
-        result = build(spec, strict=False, simulated=False)
+        if method == "build":
+            from .pipeline import build
+
+            checks = build(spec, strict=False, simulated=False).report.checks
+        else:
+            from .fast import evaluate as fast
+
+            checks = fast(spec).checks
     except DesignError as exc:
-        return row | {"status": "cannot be built", "passed": False, "active": exc.constraint, "reason": exc.detail}
-    rep = result.report
-    failing = [c.name for c in rep.failures]
-    row |= {"status": "built", "passed": rep.passed, "active": failing[0] if failing else "",
-            "reason": "; ".join(f"{c.name} = {c.value:.6g} {c.unit} ({c.limit}): {c.note}" for c in rep.failures)}
-    return row | {f"check.{c.name}": float(c.value) for c in rep.checks}
+        return row | {"status": "cannot be built", "method": method, "passed": False, "active": exc.constraint,
+                      "reason": exc.detail}
+    failing = [c for c in checks if not c.passed]
+    row |= {"status": "checked", "method": method, "passed": not failing,
+            "active": failing[0].name if failing else "",
+            "reason": "; ".join(c.note if c.name == "structure" else f"{c.name} = {c.value:.6g} {c.unit} ({c.limit})"
+                                + (f": {c.note}" if c.note and c.name != "structure" else "") for c in failing)}
+    return row | {f"check.{c.name}": float(c.value) for c in checks}
 
 
 def run_sweep(grid: Grid, base: tuple[str | None, tuple[str, ...]], scheduler: str = "local",
-              samples: int | None = None, seed: int = 1, progress: Callable[[str], None] | None = None) -> list[dict]:
+              samples: int | None = None, seed: int = 1, progress: Callable[[str], None] | None = None,
+              method: str = "fast") -> list[dict]:
     from .distributed import dask_map
 
     points = grid.points(samples, seed)
     say = progress or (lambda _m: None)
-    say(f"{len(points)} designs of {grid.size} on Dask ({scheduler})")
+    how = "the fast path" if method == "fast" else "whole builds"
+    say(f"{len(points)} designs of {grid.size} by {how} on Dask ({scheduler})")
     with dask_map(scheduler, say, what="designs") as mapper:
-        rows = mapper(functools.partial(evaluate, base), points)
+        rows = mapper(functools.partial(evaluate, base, method=method), points)
     return [{"design": k, **row} for k, row in enumerate(rows)]
 
 

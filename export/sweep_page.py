@@ -19,7 +19,7 @@ STATUS_COLOURS = {"passed": "tab:green", "fails a check": "tab:orange", "cannot 
 def _status(row: dict) -> str:
     if row.get("passed"):
         return "passed"
-    return "fails a check" if row.get("status") == "built" else row.get("status", "")
+    return "fails a check" if row.get("status") == "checked" else row.get("status", "")
 
 
 def feasibility_png(rows: list[dict], keys: tuple[str, ...]) -> bytes:
@@ -78,6 +78,16 @@ def pareto_png(rows: list[dict]) -> bytes | None:
     return _png(fig)
 
 
+def _method(rows: list[dict]) -> str:
+    from ..fast import FULL_ONLY
+
+    if any(r.get("method") == "build" for r in rows):
+        return "Each design was built whole (omniwheel sweep --full): every check but the MuJoCo ripple."
+    return ("Each design was judged by the fast path: every check that needs no mesh, with the build's own values "
+            f"and verdicts; {', '.join(c for c in FULL_ONLY if c != 'sim_ripple')} need the meshes and are left to "
+            "omniwheel build, or to omniwheel sweep --full.")
+
+
 def sweep_html(rows: list[dict], keys: tuple[str, ...], scheduler: str) -> str:
     def img(png: bytes | None, alt: str) -> str:
         if png is None:
@@ -98,6 +108,7 @@ img{{max-width:100%}}</style></head><body>
 <h1>omniwheel sweep</h1>
 <p>{len(rows)} designs over {html.escape(', '.join(keys))}, on Dask ({html.escape(scheduler)}):
 {', '.join(f'{n} {s}' for s, n in counts.items() if n)}. Every value of every check is in sweep.csv.</p>
+<p>{html.escape(_method(rows))}</p>
 {img(feasibility_png(rows, keys), 'feasibility map')}
 {img(pareto_png(rows), 'Pareto front')}
 <table><tr>{''.join(f'<th>{html.escape(h)}</th>' for h in head)}</tr>{body}</table>{more}

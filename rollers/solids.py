@@ -35,6 +35,7 @@ class RollerDesign:
     seat_radius: float  # the bearing's housing (a plain bore's land)
     seat_depth: float
     relief_radius: float  # the bore between the two seats
+    segments: int  # facets round the axis at the spec's mesh tolerance: shared by its axle and seats
 
     @property
     def has_cover(self) -> bool:
@@ -62,6 +63,30 @@ class RollerDesign:
         else:
             inner = [(h, 0.0), (-h, 0.0)]
         return np.vstack([self.running.points(tolerance), inner])
+
+    def slab_shadow(self, offset: float, half: float, tolerance: float) -> m3.CrossSection | None:
+        """The envelope's shadow on a plane parallel to the axis, of the part of it within
+        `half` of that plane, the axis `offset` from it; in (x along the axis, y across).
+
+        A point (x, y) of the plane is shadowed when some height w with |w - offset| <= half
+        puts (x, sqrt(y^2 + w^2)) inside the envelope's meridian region, which at x runs from
+        the cup's radius (0 outside the cups) to the running profile's: so |y| reaches
+        sqrt(r^2 - dmin^2) and, in a cup, |y| of at least sqrt(Rc^2 - dmax^2) (dmin, dmax the
+        slab's nearest and farthest heights from the axis): the channel a bracket's finger
+        reaches the big axle's seat through.  None when the slab misses the roller."""
+        dmin, dmax = max(abs(offset) - half, 0.0), abs(offset) + half
+        if dmin >= self.running.max_radius:
+            return None
+        p = self.running.points(tolerance)
+        y = np.sqrt(np.maximum(p[:, 1] ** 2 - dmin**2, 0.0))
+        band = m3.CrossSection([np.vstack([np.column_stack([p[:, 0], -y]),  # counter-clockwise
+                                           np.column_stack([p[::-1, 0], y[::-1]])])])
+        if self.cup_depth > 0 and self.cup_radius > dmax:
+            w, h = math.sqrt(self.cup_radius**2 - dmax**2), self.length / 2
+            right = m3.CrossSection.square([h + 1.0 - self.seat_x, 2 * w]).translate((self.seat_x, -w))
+            cut = right + right.mirror((1.0, 0.0))
+            band = band - cut
+        return band
 
     def barrel_outline(self, tolerance: float) -> np.ndarray:
         """Closed (x, r) polygon of the running surface as a solid barrel (cups and bore
@@ -126,6 +151,8 @@ def roller_design(layout: Layout, kind: str) -> RollerDesign:
     d = placement.axis_distance_mm
     k = layout.kind(kind)
     rotation = rotation_design(layout, kind)
+    # inside a facet the profile's sagitta and the revolution's add up: give each half
+    tol = spec.mesh.tolerance / 2
     if k.lean_deg:  # a mecanum roller: the canal surfaces of the running and the metal cylinders
         lean = math.radians(k.lean_deg)
         metal, running = (CanalCurve(R, d, lean, h) for R in (layout.metal_radius_mm, layout.running_radius_mm))
@@ -134,6 +161,7 @@ def roller_design(layout: Layout, kind: str) -> RollerDesign:
         running = BarrelCurve(layout.running_radius_mm, d, h, f)
     return RollerDesign(
         kind=kind, length=placement.length_mm, metal=metal, running=running,
+        segments=circle_segments(running.max_radius, tol),
         cup_radius=k.cup_radius if k.has_cup else 0.0,
         cup_depth=k.cup_depth,
         seat_x=rotation.face_x, seat_radius=rotation.seat_radius, seat_depth=rotation.seat_depth,
@@ -156,16 +184,18 @@ class RollerSolids:
     cover: m3.Manifold | None
     body: m3.Manifold  # metal and cover as one: what the spinning roller occupies
     envelope: m3.Manifold  # the body with its bore filled: where no bracket may go
-    segments: int  # facets around the axis
+
+    @property
+    def segments(self) -> int:
+        return self.design.segments
 
 
 def roller_solids(layout: Layout, kind: str) -> RollerSolids:
     design = roller_design(layout, kind)
-    # inside a facet the profile's sagitta and the revolution's add up: give each half
-    tol = layout.spec.mesh.tolerance / 2
-    segments = circle_segments(design.running.max_radius, tol)
+    tol = layout.spec.mesh.tolerance / 2  # as `roller_design` shares it between profile and revolution
+    segments = design.segments
     metal = revolve(design.metal_outline(tol), segments)
     cover = revolve(design.cover_outline(tol), segments) if design.has_cover else None
     body = revolve(design.body_outline(tol), segments)
     envelope = revolve(design.envelope_outline(tol), segments)
-    return RollerSolids(design=design, metal=metal, cover=cover, body=body, envelope=envelope, segments=segments)
+    return RollerSolids(design=design, metal=metal, cover=cover, body=body, envelope=envelope)

@@ -87,7 +87,7 @@ def test_hub_plate_clears_the_rollers_as_the_closed_form_says(default_build):
 def test_alternate_junctions_use_the_same_plate_turned_over(default_build):
     lay = default_build.layout
     b0 = default_build.structure.bracket
-    b1 = design_bracket(lay, default_build.rollers, 1)
+    b1 = design_bracket(lay, default_build.designs, 1)
     mirrored = b1.outline.mirror((0.0, 1.0))  # y -> -y
     assert (mirrored - b0.outline).area() + (b0.outline - mirrored).area() < 1e-4 * b0.outline.area()
     # and the placed turned-over plate's seats lie on the rollers' axes at junction 1

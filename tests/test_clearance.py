@@ -128,8 +128,9 @@ def test_at_the_finest_mesh_the_exact_clearance_holds_and_the_mesh_agrees():
 
     lay = compute_layout(load_spec(overrides=["mesh.tolerance=0.0001"]))
     rollers = {k: roller_solids(lay, k) for k in ("big", "small")}
-    structure = design_structure(lay, rollers)
-    exact = exact_clearance(lay, rollers, structure)
+    designs = {k: rs.design for k, rs in rollers.items()}
+    structure = design_structure(lay, designs)
+    exact = exact_clearance(lay, designs, structure)
     c = lay.spec.bracket.clearance
     assert exact.least().distance_mm >= c
     bracket = next(p for p in structure_parts(lay, structure) if p.name == "bracket")

@@ -52,7 +52,7 @@ def test_the_samples_are_the_same_on_one_and_on_two_dask_workers(apr):
         with dask_map(f"local:{workers}", seen.append, what="chunks") as mapper:
             there = tolerance_ripple(*args, map_chunks=mapper)
         assert np.array_equal(there.ripple_um, here.ripple_um)
-    assert "chunks: 4/4 done" in seen and any("2 workers" in m for m in seen)
+    assert any(m.startswith("chunks: 4/4 done") for m in seen) and any("2 workers" in m for m in seen)
     assert here.percentile(99) == pytest.approx(np.percentile(here.ripple_um, 99))
 
 

@@ -1,5 +1,5 @@
 """Design sweeps: the grid, the Pareto front, and a sweep on a real Dask LocalCluster
-that gives the same table on one worker and on two, with the build's own verdicts."""
+that gives the same table on one worker and on two, with the fast path's verdicts."""
 
 import csv
 import io
@@ -44,21 +44,21 @@ def test_the_pareto_front_of_a_known_set():
 
 
 @pytest.mark.dask
-def test_a_sweep_on_one_and_two_dask_workers_gives_the_build_s_own_table(tmp_path):
+def test_a_sweep_on_one_and_two_dask_workers_gives_the_fast_path_s_own_table(tmp_path):
     """Four designs: one passes, one cannot be built (a 1 mm bracket), two are refused by
     the spec; a row each, the same bytes on one worker here and on two through the command."""
     pytest.importorskip("dask.distributed")
-    from omniwheel.pipeline import build
+    from omniwheel.fast import evaluate
     from omniwheel.wheel import load_spec
 
     rows = run_sweep(parse_grid(GRID), BASE, "local:1")
-    assert [r["status"] for r in rows] == ["built", "invalid spec", "built", "invalid spec"]
+    assert [r["status"] for r in rows] == ["checked", "invalid spec", "checked", "invalid spec"]
     assert [r["passed"] for r in rows] == [False, False, True, False]
-    assert rows[1]["active"] == "rollers.big.length" and rows[0]["active"]
-    direct = build(load_spec(overrides=[*BASE[1], "bracket.thickness=8", "rollers.small.length=60.5"]),
-                   strict=False, simulated=False)
+    assert rows[0]["active"] == "structure" and "plate faces" in rows[0]["reason"]
+    assert rows[1]["active"] == "rollers.big.length"
+    direct = evaluate(load_spec(overrides=[*BASE[1], "bracket.thickness=8", "rollers.small.length=60.5"]))
     assert {k[6:]: v for k, v in rows[2].items() if k.startswith("check.")} == {
-        c.name: float(c.value) for c in direct.report.checks}
+        c.name: float(c.value) for c in direct.checks}
     exe = shutil.which("omniwheel", path=str(Path(sys.executable).parent)) or "omniwheel"
     out = tmp_path / "s"
     run = subprocess.run([exe, "sweep", *(a for g in GRID for a in ("--grid", g)), *(a for s in BASE[1] for a in

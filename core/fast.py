@@ -1,0 +1,129 @@
+"""The fast evaluation path: every check the geometry answers without meshing.
+
+`build` meshes every part and measures the meshes; most of its verdicts do not
+need them.  The layout and the gaps are closed forms; the rollers are their exact
+profiles (`RollerDesign`); the brackets and hub plates are derived in the plane
+from those profiles' closed-form shadows, the same derivation `build` runs
+(`omniwheel.bracket.design_structure`); the running clearance is measured on the
+exact solids of revolution against the cut outlines; the contact trace, the
+vibration and the tolerance Monte Carlo read the layout alone; walls, webs,
+slots, edge distances, strength and the axial chains read the designs.  The
+mass is the exact volumes of the rollers, covers, brackets and hub plates, with
+the small turned and bought parts (axles, pins, bearings, fasteners, the boss),
+whose solids are quick to make.
+
+What needs the meshes is left to `build`: interference between every pair of
+parts, the meshes' second measure of the clearance and of the ripple, the
+neighbours' clearance over their float, the assembly sequence and the MuJoCo
+ripple (`FULL_ONLY`).  Every other check has the same name, value and verdict
+as in `build`'s report (tests/test_fast.py builds a sample of designs both ways).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from .bracket.parts import StructureDesign, bracket_density_g_cm3, bracket_volume, design_structure, hardware_parts
+from .bracket.hub import hub_plate_volume
+from .checks.axial import chain_checks
+from .checks.clearance import exact_clearance
+from .checks.manufacture import manufacturability_checks
+from .checks.report import (Check, analyse_contact, contact_margin_check, exact_clearance_check, gap_checks,
+                            mass_check, rolling_checks, trace_checks, unbuilt_check)
+from .checks.strength import strength_checks
+from .errors import DesignError
+from .rollers.solids import RollerDesign, roller_design
+from .wheel.layout import Layout, compute_layout
+from .wheel.spec import Spec
+
+# the checks only a whole build has: they measure meshes, or run the simulator
+FULL_ONLY = ("running_clearance_mesh", "interference", "ripple_mesh", "roller_neighbour_clearance",
+             "assembly_sequence", "sim_ripple")
+
+
+@dataclass(frozen=True)
+class FastReport:
+    layout: Layout
+    structure: StructureDesign | None  # None when the fixed parts cannot be designed ("structure" says why)
+    checks: tuple[Check, ...]
+    mass_kg: float
+
+    @property
+    def passed(self) -> bool:
+        return all(c.passed for c in self.checks)
+
+    @property
+    def failures(self) -> tuple[Check, ...]:
+        return tuple(c for c in self.checks if not c.passed)
+
+    def check(self, name: str) -> Check:
+        return next(c for c in self.checks if c.name == name)
+
+    def to_dict(self) -> dict:
+        return {"passed": self.passed, "checks": [asdict(c) for c in self.checks]}
+
+
+def evaluate(spec: Spec) -> FastReport:
+    """Every check of `build` that needs no mesh, in `build`'s order; a `DesignError` from the
+    layout (a ring that cannot be laid out) propagates, as from `build`."""
+    layout = compute_layout(spec)
+    designs = {kind: roller_design(layout, kind) for kind in layout.kinds}
+    contact = analyse_contact(layout)
+    checks = gap_checks(layout)
+    structure, extra = None, []
+    try:
+        structure = design_structure(layout, designs)
+    except DesignError as exc:
+        checks.append(unbuilt_check(str(exc)))
+    if structure is not None:
+        checks.append(exact_clearance_check(layout, exact_clearance(layout, designs, structure)))
+        reach = fixed_reach(layout, structure)
+        if reach is not None:
+            checks.append(contact_margin_check(contact.trace, reach))
+        extra = (manufacturability_checks(layout, structure, designs) + chain_checks(structure)
+                 + strength_checks(layout, structure))
+    lateral = float(np.abs(contact.trace.lateral_mm).max())
+    checks += trace_checks(layout, contact.trace, contact.sharp, lateral)
+    checks += rolling_checks(layout, contact.vibration, contact.tolerance)
+    items = masses(layout, designs, structure)
+    total = sum(kg for _, kg in items)
+    checks.append(mass_check(total, items))
+    return FastReport(layout=layout, structure=structure, checks=tuple(checks + extra), mass_kg=total)
+
+
+def fixed_reach(layout: Layout, structure: StructureDesign) -> float | None:
+    """The farthest any fixed part reaches from the wheel's axis, mm: a bracket's outline
+    or a hub plate's rim (None for side plates, whose bent tabs only the meshes give)."""
+    if structure.bracket is None:
+        return None
+    b = structure.bracket
+    w = (np.linalg.inv(b.junction.pose()) @ [0.0, 0.0, 0.0, 1.0])[:2]  # the wheel's centre in the junction's frame
+    outline = max(float(np.linalg.norm(np.asarray(p, dtype=float) - w, axis=1).max()) for p in b.plate.to_polygons())
+    return max(outline, structure.hub.plate_radius)
+
+
+def masses(layout: Layout, designs: dict[str, RollerDesign], structure: StructureDesign | None
+           ) -> list[tuple[str, float]]:
+    """(part, its mass in the wheel, kg): what `build`'s parts list gives, from the designs."""
+    s = layout.spec
+    m = s.materials
+    per = layout.ring.per_kind
+    items = []
+    for kind, d in designs.items():
+        items.append((f"roller_{kind}", per * d.metal_volume() * m.aluminium_density * 1e-6))
+        if d.has_cover:
+            items.append((f"roller_{kind}_cover", per * d.cover_volume() * m.cover_density * 1e-6))
+    if structure is None:
+        return items
+    if structure.bracket is None:  # side plates: their solid is the one quick way to their volume
+        from .bracket.parts import structure_parts
+
+        parts = structure_parts(layout, structure)
+    else:
+        items.append(("bracket", len(layout.rollers) * bracket_volume(structure.bracket)
+                      * bracket_density_g_cm3(s) * 1e-6))
+        items.append(("hub_plate", 2 * len(layout.rows) * hub_plate_volume(structure.hub) * m.aluminium_density * 1e-6))
+        parts = hardware_parts(layout, structure)
+    return items + [(p.name, p.mass_kg * p.quantity) for p in parts]
