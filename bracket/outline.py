@@ -9,7 +9,7 @@ import math
 import manifold3d as m3
 import numpy as np
 
-from ..meshing import inside_loops, polygon_area
+from ..meshing import inside_loops, polygon_area, segment_distances
 
 
 def least_feature(thickness: float) -> float:
@@ -84,11 +84,7 @@ def _least_across(cs: m3.CrossSection, reach: float, inside: bool, outer_only: b
 
 def _off_boundary(a: np.ndarray, b: np.ndarray, x: np.ndarray, eps: float = 1e-6) -> np.ndarray:
     """Which points lie farther than eps from every segment a[i] -> b[i]."""
-    e = b - a
-    t = np.clip(((x[:, None, :] - a[None]) * e[None]).sum(axis=2) / np.maximum((e * e).sum(axis=1), 1e-300),
-                0.0, 1.0)
-    near = np.linalg.norm(a[None] + t[:, :, None] * e[None] - x[:, None, :], axis=2).min(axis=1)
-    return near > eps
+    return segment_distances(x, a, b) > eps
 
 
 def _segment_distance(a1, b1, a2, b2):

@@ -86,7 +86,7 @@ def _medial_path(polys: list[np.ndarray], start: np.ndarray, end: np.ndarray,
     its length over the square of its distance from the edges; smoothed."""
     import heapq
 
-    from ..meshing import inside_loops
+    from ..meshing import inside_loops, segment_distances
 
     lo = np.min([p.min(axis=0) for p in polys], axis=0)
     hi = np.max([p.max(axis=0) for p in polys], axis=0)
@@ -96,9 +96,7 @@ def _medial_path(polys: list[np.ndarray], start: np.ndarray, end: np.ndarray,
     edges = np.vstack([np.column_stack([p, np.roll(p, -1, axis=0)]) for p in polys])
     a, b = edges[:, :2], edges[:, 2:]
     pts = grid[inside]
-    ab = b - a
-    tt = np.clip(((pts[:, None, :] - a[None]) * ab[None]).sum(-1) / np.maximum((ab * ab).sum(-1), 1e-12)[None], 0, 1)
-    clear = np.linalg.norm(pts[:, None, :] - (a[None] + tt[..., None] * ab[None]), axis=-1).min(axis=1)
+    clear = segment_distances(pts, a, b, floor=1e-12)
     index = -np.ones(len(grid), dtype=int)
     index[np.flatnonzero(inside)] = np.arange(len(pts))
     nx, ny = len(xs), len(ys)

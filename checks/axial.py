@@ -24,15 +24,25 @@ NEIGHBOUR_RESOLUTION = 0.005  # mm: how close the bound comes to the least dista
 
 def axial_checks(structure: StructureDesign, assembly: Assembly, measurer: Measurer | None = None) -> list[Check]:
     """The chains' checks; `measurer` (the interference check's) lends its BVHs."""
-    rot = {k: a.rotation for k, a in structure.axles.items()}
     checks = chain_checks(structure)
-    near = _neighbour_clearance(assembly, {k: max(rot[k].play.most, 0.0) / 2 for k in rot}, measurer or Measurer())
+    near = neighbour_check(structure, assembly.layout, assembly.bodies, measurer)
     if near is not None:
-        value, pair, nominal = near
-        checks.insert(len(rot) + 1, _at_least("roller_neighbour_clearance", value, "mm", 0.0,
-                      f"least distance between neighbouring rollers ({pair}), each anywhere in its "
-                      f"worst-case float along its axis; {nominal:.3f} mm centred"))
+        checks.insert(len(structure.axles) + 1, near)
     return checks
+
+
+def neighbour_check(structure: StructureDesign, layout, bodies, measurer: Measurer | None = None) -> Check | None:
+    """Neighbouring rollers apart however each floats along its axle: on the rollers' own
+    meshes (`bodies`: the ring's, or the whole assembly's), which the fast path makes too."""
+    rot = {k: a.rotation for k, a in structure.axles.items()}
+    near = _neighbour_clearance(layout, bodies, {k: max(rot[k].play.most, 0.0) / 2 for k in rot},
+                                measurer or Measurer())
+    if near is None:
+        return None
+    value, pair, nominal = near
+    return _at_least("roller_neighbour_clearance", value, "mm", 0.0,
+                     f"least distance between neighbouring rollers ({pair}), each anywhere in its "
+                     f"worst-case float along its axis; {nominal:.3f} mm centred")
 
 
 def chain_checks(structure: StructureDesign) -> list[Check]:
@@ -66,15 +76,15 @@ def chain_checks(structure: StructureDesign) -> list[Check]:
     return checks
 
 
-def _neighbour_clearance(assembly: Assembly, half_float: dict[str, float],
+def _neighbour_clearance(layout, bodies, half_float: dict[str, float],
                          measurer: Measurer) -> tuple[float, str, float] | None:
     """(least distance, pair, distance with both centred) over both neighbours of
     one small roller, each roller shifted anywhere within its float along its axis:
     a lower bound by branch and bound over the box of the two shifts."""
-    rollers = [b for b in assembly.bodies if b.kind == "roller"]
+    rollers = [b for b in bodies if b.kind == "roller"]
     if len(rollers) < 3:
         return None
-    kinds = {r.index: r.kind for r in assembly.layout.rollers}
+    kinds = {r.index: r.kind for r in layout.rollers}
 
     def shifted(body: Body, shift: float) -> Body:
         pose = body.pose.copy()

@@ -162,15 +162,15 @@ def sample(contour: Contour, sagitta: float) -> np.ndarray:
     for n in range(k):
         x, y, bulge = contour[n]
         nx, ny, _ = contour[(n + 1) % k]
-        pts.append((x, y))
+        pts.append(np.array([[x, y]]))
         if bulge == 0.0:
             continue
         centre, r, t0, sweep = arc_geometry((x, y), (nx, ny), bulge)
         step = 2 * math.acos(max(-1.0, 1 - sagitta / r)) if sagitta < r else math.pi / 2
         m = max(1, int(math.ceil(abs(sweep) / step)))
-        for t in t0 + sweep * np.arange(1, m) / m:
-            pts.append((centre[0] + r * math.cos(t), centre[1] + r * math.sin(t)))
-    return np.array(pts)
+        t = t0 + sweep * np.arange(1, m) / m
+        pts.append(np.column_stack([centre[0] + r * np.cos(t), centre[1] + r * np.sin(t)]))
+    return np.vstack(pts)
 
 
 def edge_lengths(contour: Contour) -> np.ndarray:

@@ -19,6 +19,7 @@ import tempfile
 import time
 import tracemalloc
 from pathlib import Path
+from dataclasses import dataclass
 from typing import Any, Callable
 
 from . import pipeline
@@ -34,7 +35,7 @@ from .checks.tolerance import tolerance_ripple
 from .wheel.spec import Spec
 
 TOLERANCES = (0.01, 0.004, 0.002)
-BUDGETS = {  # stage: seconds, for the APR default
+BUDGETS = {  # stage: seconds, for the APR default (the tolerance table's own)
     "build + checks + exports (in process)": 3.0,
     "omniwheel build (command, wall)": 3.0,
     "interference, all pairs": 0.2,
@@ -209,3 +210,179 @@ def format_throughput(rows: list[tuple]) -> str:
         lines.append(f"| {where} | {n} | {count} ({passed}) | {t:.2f} | {rate:.2f} | {per:.2f} | "
                      f"{'' if where == 'this process' else f'{rate / one:.2f}'} |")
     return "\n".join(lines)
+
+
+# The floor: what the kernels the build uses cost at the least, in a bare process that
+# imports only them.  Budgets are ratios to it, since absolute times vary between machines.
+FLOOR_MESH = r'''
+import math, sys, time
+t0 = time.perf_counter()
+import manifold3d as m3, numpy as np, trimesh
+R, tol, n = 149.2, 0.01, 7  # the APR's metal circle, the floor's chord tolerance, pairs
+segs = lambda r: max(8, math.ceil(math.pi / math.acos(1 - tol / r)))
+def barrel(D, L):
+    d = R - D / 2  # the roller's axis from the wheel's centre
+    x = np.linspace(-L / 2, L / 2, segs(R) // 8)
+    r = np.sqrt(R * R - x * x) - d
+    pts = np.vstack([np.column_stack([r, x]), [[0.0, L / 2], [0.0, -L / 2]]])
+    area = np.dot(pts[:, 0], np.roll(pts[:, 1], -1)) - np.dot(pts[:, 1], np.roll(pts[:, 0], -1))
+    return m3.CrossSection([pts if area > 0 else pts[::-1]]).revolve(segs(D / 2))
+big, small = barrel(44.48, 67.5), barrel(26.52, 60.5)
+plate = m3.CrossSection.square([40.0, 30.0], center=True).extrude(8.0).translate([0, 0, -4.0])
+parts = []
+for k in range(2 * n):
+    a = 2 * math.pi * k / (2 * n)
+    c, s = math.cos(a), math.sin(a)
+    place = lambda m, r: m.transform(np.array([[0, -s, c, r * c], [0, c, s, r * s], [-1, 0, 0, 0.0]]))
+    parts.append(place(big if k % 2 == 0 else small, 120.0))
+    parts.append(plate.rotate([0, 0, math.degrees(a + math.pi / (2 * n))]).translate([110 * math.cos(a + math.pi / (2 * n)), 110 * math.sin(a + math.pi / (2 * n)), 0]))
+union = m3.Manifold.batch_boolean(parts, m3.OpType.Add)
+mesh = union.to_mesh()
+tm = trimesh.Trimesh(vertices=np.asarray(mesh.vert_properties[:, :3]), faces=np.asarray(mesh.tri_verts), process=False)
+tm.export(sys.argv[1])
+print(time.perf_counter() - t0, len(tm.faces))
+'''
+
+FLOOR_STEP = r'''
+import sys, time
+t0 = time.perf_counter()
+from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeFace, BRepBuilderAPI_MakeWire
+from OCP.BRepPrimAPI import BRepPrimAPI_MakeRevol
+from OCP.GC import GC_MakeArcOfCircle
+from OCP.STEPControl import STEPControl_AsIs, STEPControl_Writer
+from OCP.gp import gp_Ax1, gp_Dir, gp_Pnt
+R = 149.2
+writer = STEPControl_Writer()
+for D, L in ((44.48, 67.5), (26.52, 60.5)):
+    d = R - D / 2
+    h = L / 2
+    r = lambda x: (R * R - x * x) ** 0.5 - d
+    p = [gp_Pnt(-h, 0, 0), gp_Pnt(-h, r(h), 0), gp_Pnt(0, D / 2, 0), gp_Pnt(h, r(h), 0), gp_Pnt(h, 0, 0)]
+    w = BRepBuilderAPI_MakeWire()
+    w.Add(BRepBuilderAPI_MakeEdge(p[0], p[1]).Edge())
+    w.Add(BRepBuilderAPI_MakeEdge(GC_MakeArcOfCircle(p[1], p[2], p[3]).Value()).Edge())
+    w.Add(BRepBuilderAPI_MakeEdge(p[3], p[4]).Edge())
+    w.Add(BRepBuilderAPI_MakeEdge(p[4], p[0]).Edge())
+    face = BRepBuilderAPI_MakeFace(w.Wire()).Face()
+    writer.Transfer(BRepPrimAPI_MakeRevol(face, gp_Ax1(gp_Pnt(0, 0, 0), gp_Dir(1, 0, 0))).Shape(), STEPControl_AsIs)
+writer.Write(sys.argv[1])
+print(time.perf_counter() - t0)
+'''
+
+
+def floor_seconds(code: str, repeat: int = 3) -> float:
+    """The best wall time of `repeat` fresh processes running a floor script (interpreter
+    start included, as in the command it is set beside)."""
+    best = math.inf
+    with tempfile.TemporaryDirectory(prefix="omniwheel-floor-") as d:
+        for k in range(repeat):
+            t0 = time.perf_counter()
+            subprocess.run([sys.executable, "-c", code, str(Path(d) / f"floor_{k}")], check=True,
+                           capture_output=True)
+            best = min(best, time.perf_counter() - t0)
+    return best
+
+
+@dataclass(frozen=True)
+class Budget:
+    """A speed budget, as stated for the reference machine and scaled to this one by its floor."""
+
+    name: str
+    limit: float  # seconds (at most) or a rate (at least), on the reference machine
+    unit: str  # "s" or "/s"
+    floor: str  # the floor it scales with: "mesh" or "step"
+    of_floor: float | None = None  # also at most this many times the floor (seconds only)
+
+
+# The issue's budgets, on the 2-core reference machine whose floors are FLOOR_REFERENCE_S
+BUDGET_LIST = (
+    Budget("omniwheel build, every file but STEP (command, wall)", 2.0, "s", "mesh", of_floor=2.5),
+    Budget("STEP on top of it (command, wall)", 2.0, "s", "step"),
+    Budget("interference over all pairs, with the exact clearance", 0.2, "s", "mesh"),
+    Budget("fast path, designs per second per core", 50.0, "/s", "mesh"),
+    Budget("tolerance Monte Carlo, samples per second per core", 300_000.0, "/s", "mesh"),
+)
+FLOOR_REFERENCE_S = {"mesh": 0.80, "step": 0.95}  # measured on the reference machine (omniwheel bench --budgets)
+SLACK = 1.2  # `bench --check` fails a budget missed by more than this
+GROSS = 2.0  # `bench --check --quick` (CI) fails only a budget missed by more than this
+
+
+@dataclass(frozen=True)
+class BudgetResult:
+    budget: Budget
+    measured: float
+    allowed: float  # the limit scaled to this machine's floor (and the floor multiple, if less)
+
+    @property
+    def ratio(self) -> float:
+        """How far over the budget: measured / allowed for times, allowed / measured for rates."""
+        return self.measured / self.allowed if self.budget.unit == "s" else self.allowed / self.measured
+
+
+def allowed(budget: Budget, floors: dict[str, float]) -> float:
+    scale = floors[budget.floor] / FLOOR_REFERENCE_S[budget.floor]
+    if budget.unit == "s":
+        limit = budget.limit * scale
+        return min(limit, budget.of_floor * floors[budget.floor]) if budget.of_floor else limit
+    return budget.limit / scale
+
+
+def _command_wall(args: list[str], out: Path, repeat: int) -> float:
+    exe = shutil.which("omniwheel") or sys.argv[0]
+    best = math.inf
+    for k in range(repeat):
+        t0 = time.perf_counter()
+        subprocess.run([exe, "build", "--quiet", "--out", str(out / f"b{k}"), *args], check=True)
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def run_budgets(spec_path: str | None, overrides: tuple[str, ...], repeat: int = 2,
+                say: Callable[[str], None] = lambda _m: None) -> tuple[dict[str, float], list[BudgetResult]]:
+    """Every budget measured in one run, beside the floor processes (best of `repeat` each)."""
+    from .wheel.spec import load_spec
+
+    spec = load_spec(spec_path, list(overrides))
+    given = [a for o in overrides for a in ("--set", o)] + (["--spec", spec_path] if spec_path else [])
+    say("floor: manifold3d and trimesh, 14 barrels and 14 plates, unioned, one STL")
+    floors = {"mesh": floor_seconds(FLOOR_MESH, repeat), "step": floor_seconds(FLOOR_STEP, repeat)}
+    out = Path(tempfile.mkdtemp(prefix="omniwheel-budgets-"))
+    try:
+        say("omniwheel build --without step")
+        without = _command_wall([*given, "--without", "step"], out / "w", repeat)
+        say("omniwheel build")
+        whole = _command_wall(given, out / "s", repeat)
+    finally:
+        shutil.rmtree(out, ignore_errors=True)
+    say("interference and the exact clearance, in process")
+    result = pipeline.build(spec, simulated=False)
+    t_int, _, _ = _measure(lambda: (check_interference(result.assembly.bodies, spec.bracket.clearance, Measurer()),
+                                    exact_clearance(result.layout, result.designs, result.structure)),
+                           repeat, memory=False)
+    say("fast path, in process")
+    rate = fast_throughput(spec_path, overrides, designs=10, workers=(), say=say)[0][4]
+    model = SupportModel.from_layout(result.layout)
+    trace = contact_trace(model, spec.checks.trace_step_deg)
+    samples = 100_000
+    t_mc, _, _ = _measure(lambda: tolerance_ripple(model, trace, 0.02, 0.02, 0.05, samples, 1), repeat, memory=False)
+    measured = [without, whole - without, t_int, rate, samples / t_mc]
+    return floors, [BudgetResult(b, m, allowed(b, floors)) for b, m in zip(BUDGET_LIST, measured)]
+
+
+def format_budgets(floors: dict[str, float], results: list[BudgetResult]) -> str:
+    lines = [f"floor processes here: mesh {floors['mesh']:.3f} s, STEP {floors['step']:.3f} s "
+             f"(reference machine: {FLOOR_REFERENCE_S['mesh']:g} s, {FLOOR_REFERENCE_S['step']:g} s)", "",
+             "| budget | measured | allowed here | limit (reference) | ratio | |", "| --- | --- | --- | --- | --- | --- |"]
+    for r in results:
+        b = r.budget
+        fmt = (lambda v: f"{v:.3f} s") if b.unit == "s" else (lambda v: f"{v:,.1f}/s")
+        limit = ("at most " if b.unit == "s" else "at least ") + fmt(b.limit) + (
+            f" and {b.of_floor:g} x floor" if b.of_floor else "")
+        verdict = "met" if r.ratio <= 1.0 else f"missed, {r.ratio:.1f} x"
+        lines.append(f"| {b.name} | {fmt(r.measured)} | {fmt(r.allowed)} | {limit} | {r.ratio:.2f} | {verdict} |")
+    return "\n".join(lines)
+
+
+def budgets_missed(results: list[BudgetResult], quick: bool = False) -> list[BudgetResult]:
+    """The budgets missed by more than the slack `bench --check` allows (twice the budget with --quick)."""
+    return [r for r in results if r.ratio > (GROSS if quick else SLACK)]

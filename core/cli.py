@@ -60,11 +60,19 @@ def parser() -> argparse.ArgumentParser:
                  out_help="; it must be new, empty, or one omniwheel wrote, and only omniwheel's own files "
                           "in it are replaced, once the build has succeeded")
     _scheduler_arg(p)
+    p.add_argument("--without", choices=("step",), action="append", default=[],
+                   help="leave a group of files out: 'step' skips the STEP files (OCCT: a second or two); "
+                        "STEP files an earlier build wrote in DIR are removed, so none is left stale")
     p = _command(sub, "bench", "time every stage, check and export at three mesh tolerances; print the "
                  "table and the speed budgets")
     p.add_argument("--repeat", type=int, default=3, metavar="N", help="best of N runs for the fast stages")
     p.add_argument("--fast", type=int, metavar="N", help="instead: time the fast path over N designs round the "
                    "APR's, in this process and on Dask with 1 and 2 workers (designs per second per core, speed-up)")
+    p.add_argument("--budgets", action="store_true", help="instead: measure only the speed budgets, beside the "
+                   "floor processes (a minute or two)")
+    p.add_argument("--check", action="store_true", help="with the budgets only: exit 1 when one is missed by more "
+                   "than 20 %% (scaled to this machine by its floor)")
+    p.add_argument("--quick", action="store_true", help="with --check: fail only a budget missed twice over (CI)")
     p = _command(sub, "export", "write one group of files: 'sim' writes DIR/sim (MJCF, URDF, SDF, a ROS 2 "
                  "description package, a Gazebo model, OpenUSD, collision hulls, wheel.json), replacing only "
                  "omniwheel's files there", out="out")
@@ -224,6 +232,18 @@ def _run(args: argparse.Namespace, state: _State) -> int:
                 raise SpecError("--fast", args.fast, "must be a whole number of designs from 2 to 75")
             print(format_throughput(fast_throughput(args.spec, tuple(args.overrides), args.fast, say=say)))
             return EXIT_OK
+        if args.budgets or args.check:
+            from .bench import SLACK, GROSS, budgets_missed, format_budgets, run_budgets
+
+            floors, results = run_budgets(args.spec, tuple(args.overrides), repeat=min(args.repeat, 2), say=say)
+            print(format_budgets(floors, results))
+            missed = budgets_missed(results, quick=args.quick)
+            if args.check and missed:
+                for r in missed:
+                    print(f"omniwheel: budget missed: {r.budget.name}, {r.ratio:.2f} x what this machine's floor "
+                          f"allows (more than {GROSS if args.quick else SLACK:g} x)", file=sys.stderr)
+                return EXIT_CHECK_FAILED
+            return EXIT_OK
         rows, budgets = run_bench(spec, repeat=args.repeat, say=say)
         print(format_tables(rows, budgets))
         return EXIT_OK
@@ -301,7 +321,7 @@ def _run(args: argparse.Namespace, state: _State) -> int:
             written = pipeline.write_report(result, folder, progress=say)
         else:
             result = pipeline.build(spec, progress=say, scheduler=scheduler)
-            written = pipeline.write(result, folder, progress=say)
+            written = pipeline.write(result, folder, progress=say, without=tuple(args.without))
     interrupts.checkpoint()
     if not args.quiet:
         if args.command == "build":

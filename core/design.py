@@ -159,7 +159,8 @@ def sample(base, stated: frozenset[str], goal: str, samples: int, seed: int = 1
            ) -> tuple[list[Candidate], dict[str, tuple[int, float, str]]]:
     """The fast stage: candidates that pass it, best first, and per failing constraint
     (how many points it stopped, the least amount by which one missed it, that point's message).
-    The rim gap is sampled at its limit: the most room for the brackets (`refine` narrows it)."""
+    The rim gap is sampled at its limit, or as wide as the ripple allows: the most room for
+    the brackets (`refine` narrows it)."""
     from scipy.stats import qmc
 
     # round the APR's proportions, nearest first: the bracket's free space is narrow, and they
@@ -167,7 +168,7 @@ def sample(base, stated: frozenset[str], goal: str, samples: int, seed: int = 1
     offsets = (qmc.Sobol(6, scramble=True, seed=seed).random(samples) - 0.5) * 2 * SPREAD
     points = np.clip(APR_POINT + offsets, 0.0, 1.0)
     points[0] = APR_POINT
-    points[:, GAP] = GAP_TOP
+    points[:, GAP] = widest_gap(base, stated)
     points = points[np.argsort(np.linalg.norm(points - APR_POINT, axis=1), kind="stable")]
     good: list[Candidate] = []
     failures: dict[str, tuple[int, float, str]] = {}
@@ -201,6 +202,28 @@ def sample(base, stated: frozenset[str], goal: str, samples: int, seed: int = 1
     if goal == "mass":
         good.sort(key=lambda c: c.goal)
     return good, failures
+
+
+def widest_gap(base, stated: frozenset[str], steps: int = 10) -> float:
+    """The rim gap's share of its range (`decode`) at the limit, or, where the ripple is over its
+    limit there (a smaller wheel turns a gap into a larger angle), the widest at which the APR's
+    proportions keep the ripple, by bisection; the ripple hardly depends on the other sizes."""
+    def ripple_ok(g: float) -> bool | None:
+        u = APR_POINT.copy()
+        u[GAP] = g
+        try:
+            spec = base.replace(**{k.replace(".", "__"): v for k, v in decode(u, base, stated).items()})
+        except (SpecError, ValueError):
+            return None
+        return fast_check(spec)[3]["ripple"] >= 0
+
+    if ripple_ok(GAP_TOP) in (True, None):
+        return GAP_TOP
+    lo, hi = 0.0, GAP_TOP
+    for _ in range(steps):
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if ripple_ok(mid) else (lo, mid)
+    return lo
 
 
 def judge(base, stated: frozenset[str], goal: str, u: np.ndarray) -> tuple[Candidate | None, str]:

@@ -75,8 +75,16 @@ def dask_map(address: str, progress: Callable[[str], None] | None = None,
     cluster = None
     try:
         if address == LOCAL or address.startswith(LOCAL + ":"):
-            cluster = LocalCluster(n_workers=_workers(address), threads_per_worker=1, processes=True,
-                                   dashboard_address=None)
+            import dask
+
+            # Dask's workers start with glibc's trim threshold fixed at 64 KiB, which also fixes
+            # its mmap threshold: every numpy temporary over 128 KiB is then mapped and unmapped
+            # afresh (the fast path ran 40 % slower, a third of it in the kernel); one thread each
+            environ = {k: v for k, v in dask.config.get("distributed.nanny.pre-spawn-environ").items()
+                       if k != "MALLOC_TRIM_THRESHOLD_"}
+            with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
+                cluster = LocalCluster(n_workers=_workers(address), threads_per_worker=1, processes=True,
+                                       dashboard_address=None)
             client = Client(cluster)
         else:
             client = Client(address, timeout="10s")

@@ -10,13 +10,16 @@ vibration and the tolerance Monte Carlo read the layout alone; walls, webs,
 slots, edge distances, strength and the axial chains read the designs.  The
 mass is the exact volumes of the rollers, covers, brackets and hub plates, with
 the small turned and bought parts (axles, pins, bearings, fasteners, the boss),
-whose solids are quick to make.
+whose solids are quick to make.  One check is measured on meshes, as `build`
+measures it: neighbouring rollers apart over their float (three rollers' meshes,
+a tenth of a second), since two rollers' nearest points need not lie in the
+wheel's plane (a tilted end in a cup meets the wall above and below it first).
 
-What needs the meshes is left to `build`: interference between every pair of
-parts, the meshes' second measure of the clearance and of the ripple, the
-neighbours' clearance over their float, the assembly sequence and the MuJoCo
-ripple (`FULL_ONLY`).  Every other check has the same name, value and verdict
-as in `build`'s report (tests/test_fast.py builds a sample of designs both ways).
+What needs the whole assembly is left to `build`: interference between every
+pair of parts, the meshes' second measure of the clearance and of the ripple,
+the assembly sequence and the MuJoCo ripple (`FULL_ONLY`).  Every other check
+has the same name, value and verdict as in `build`'s report (tests/test_fast.py
+builds a sample of designs both ways).
 """
 
 from __future__ import annotations
@@ -27,7 +30,7 @@ import numpy as np
 
 from .bracket.parts import StructureDesign, bracket_density_g_cm3, bracket_volume, design_structure, hardware_parts
 from .bracket.hub import hub_plate_volume
-from .checks.axial import chain_checks
+from .checks.axial import chain_checks, neighbour_check
 from .checks.clearance import exact_clearance
 from .checks.manufacture import manufacturability_checks
 from .checks.report import (Check, analyse_contact, contact_margin_check, exact_clearance_check, gap_checks,
@@ -39,8 +42,7 @@ from .wheel.layout import Layout, compute_layout
 from .wheel.spec import Spec
 
 # the checks only a whole build has: they measure meshes, or run the simulator
-FULL_ONLY = ("running_clearance_mesh", "interference", "ripple_mesh", "roller_neighbour_clearance",
-             "assembly_sequence", "sim_ripple")
+FULL_ONLY = ("running_clearance_mesh", "interference", "ripple_mesh", "assembly_sequence", "sim_ripple")
 
 
 @dataclass(frozen=True)
@@ -82,8 +84,11 @@ def evaluate(spec: Spec) -> FastReport:
         reach = fixed_reach(layout, structure)
         if reach is not None:
             checks.append(contact_margin_check(contact.trace, reach))
-        extra = (manufacturability_checks(layout, structure, designs) + chain_checks(structure)
-                 + strength_checks(layout, structure))
+        chains = chain_checks(structure)
+        near = neighbour_check(structure, layout, ring_bodies(layout))
+        if near is not None:
+            chains.insert(len(structure.axles) + 1, near)
+        extra = manufacturability_checks(layout, structure, designs) + chains + strength_checks(layout, structure)
     lateral = float(np.abs(contact.trace.lateral_mm).max())
     checks += trace_checks(layout, contact.trace, contact.sharp, lateral)
     checks += rolling_checks(layout, contact.vibration, contact.tolerance)
@@ -91,6 +96,16 @@ def evaluate(spec: Spec) -> FastReport:
     total = sum(kg for _, kg in items)
     checks.append(mass_check(total, items))
     return FastReport(layout=layout, structure=structure, checks=tuple(checks + extra), mass_kg=total)
+
+
+def ring_bodies(layout: Layout) -> tuple:
+    """The first three rollers' bodies, meshed at the spec's tolerance: the one check the
+    fast path measures on meshes, the neighbours' clearance over their float, needs them
+    (two solids of revolution whose nearest points need not lie in the wheel's plane)."""
+    from .rollers.solids import roller_solids
+    from .wheel.assembly import roller_bodies
+
+    return roller_bodies(layout, {k: roller_solids(layout, k) for k in layout.kinds})[:3]
 
 
 def fixed_reach(layout: Layout, structure: StructureDesign) -> float | None:

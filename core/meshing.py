@@ -47,6 +47,24 @@ def to_trimesh(solid: m3.Manifold) -> trimesh.Trimesh:
                            faces=np.asarray(mesh.tri_verts, dtype=np.int64), process=False)
 
 
+def segment_distances(x: np.ndarray, a: np.ndarray, b: np.ndarray, floor: float = 1e-300,
+                      block: int = 256) -> np.ndarray:
+    """Least distance from each point x (n, 2) to the segments a[i] -> b[i] (m, 2), in
+    blocks of points and per coordinate (numpy's reductions over a length-2 axis are slow),
+    with the same floating-point operations as the broadcast form:
+    |x - (a + clip(((x - a) . e) / max(e . e, floor), 0, 1) e)|, e = b - a."""
+    ax, ay = a[:, 0][None], a[:, 1][None]
+    ex, ey = (b - a)[:, 0][None], (b - a)[:, 1][None]
+    den = np.maximum(ex * ex + ey * ey, floor)
+    out = np.empty(len(x))
+    for i in range(0, len(x), block):
+        px, py = x[i:i + block, 0][:, None], x[i:i + block, 1][:, None]
+        t = np.clip(((px - ax) * ex + (py - ay) * ey) / den, 0.0, 1.0)
+        dx, dy = px - (ax + t * ex), py - (ay + t * ey)
+        out[i:i + block] = np.sqrt(dx * dx + dy * dy).min(axis=1)
+    return out
+
+
 def inside_loops(points: np.ndarray, polygons=(), circles=()) -> np.ndarray:
     """Which of the points (n, 2) lie inside a region bounded by closed polygons
     ((k, 2), last point not repeated) and circles ((cx, cy, r)): the even-odd rule,

@@ -218,14 +218,16 @@ def output_folder(out_dir: str | Path | OutputFolder, scope: Scope = build_scope
     return out_dir if isinstance(out_dir, OutputFolder) else OutputFolder.open(out_dir, scope)
 
 
-def write(result: BuildResult, out_dir: str | Path | OutputFolder, progress: Progress | None = None) -> Path:
+def write(result: BuildResult, out_dir: str | Path | OutputFolder, progress: Progress | None = None,
+          without: tuple[str, ...] = ()) -> Path:
     """Write every output into out_dir, replacing only omniwheel's own files there,
-    and those only once all the new ones are made."""
+    and those only once all the new ones are made.  `without` leaves groups of files
+    out (`omniwheel.export.outputs.GROUPS`); their files from an earlier build are removed."""
     from .export.outputs import write_outputs
 
     if result.structure is None:
         raise DesignError("structure", result.report.check("structure").note)
-    return _into(out_dir, build_scope, lambda folder: write_outputs(result, folder, _progress(progress)))
+    return _into(out_dir, build_scope, lambda folder: write_outputs(result, folder, _progress(progress), without))
 
 
 def write_report(result: BuildResult, out_dir: str | Path | OutputFolder, progress: Progress | None = None) -> Path:

@@ -105,13 +105,18 @@ PART_PICTURES = ("views/rollers.png", "views/wheel.png", "views/bracket.png", "v
 HEAVY_PICTURES = {"assembly/exploded.png", "assembly/step_4.png", "assembly/step_5.png", "views/base.png"}
 
 
+GROUPS = {"step": "step/"}  # files a build may leave out (`omniwheel build --without`), by folder
+
+
 def write_outputs(result: "BuildResult", folder: OutputFolder,
-                  progress: Callable[[str], None] | None = None) -> Path:
-    """Write the files of a build that the folder was opened for (its scope), and
-    put them in place only once every one of them is made and sound."""
+                  progress: Callable[[str], None] | None = None, without: tuple[str, ...] = ()) -> Path:
+    """Write the files of a build that the folder was opened for (its scope), less the
+    groups `without` names, and put them in place only once every one of them is made
+    and sound (which removes the left-out groups' files an earlier run wrote)."""
     say = progress or (lambda _msg: None)
     stage = folder.stage()
-    chosen = [(name, make) for name, make in all_files(result) if folder.scope(name)]
+    skip = tuple(GROUPS[g] for g in without)
+    chosen = [(name, make) for name, make in all_files(result, skip) if folder.scope(name)]
     # pictures are drawn in two forked workers while this process writes the
     # other files: drawing is most of the time a build spends writing
     parts_pics = [f for f in chosen if f[0] in PART_PICTURES]
@@ -168,9 +173,10 @@ def _write(files, stage: Path, say) -> dict[str, Entry]:
     return written
 
 
-def all_files(result: "BuildResult") -> list[tuple[str, Callable[[], bytes | str]]]:
-    """(relative path, function making its bytes) of every file a build writes, in order."""
-    files = list(_files(result))
+def all_files(result: "BuildResult", skip: tuple[str, ...] = ()) -> list[tuple[str, Callable[[], bytes | str]]]:
+    """(relative path, function making its bytes) of every file a build writes, in order,
+    less those under the folders in `skip`."""
+    files = [(n, make) for n, make in _files(result) if not n.startswith(skip)]
     names = [n for n, _ in files] + ["README.md"]
     return files + [("README.md", lambda: output_readme(names))]
 

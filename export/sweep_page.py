@@ -13,7 +13,7 @@ from .plots import _png
 from .render import pyplot
 
 STATUS_COLOURS = {"passed": "tab:green", "fails a check": "tab:orange", "cannot be built": "tab:red",
-                  "invalid spec": "0.6"}
+                  "invalid spec": "0.6"}  # the page's counts
 
 
 def _status(row: dict) -> str:
@@ -23,28 +23,44 @@ def _status(row: dict) -> str:
 
 
 def feasibility_png(rows: list[dict], keys: tuple[str, ...]) -> bytes:
-    """Each design at its first two inputs (the first against its index if one key),
-    coloured by its verdict, the active constraint written beside the failing ones."""
-    fig, ax = pyplot().subplots(figsize=(8, 6))
+    """The designs over their first two inputs (the first alone if one key): each cell
+    coloured by the share of its designs that pass (further keys put several in a cell),
+    and beside it what stops the others: each active constraint's count."""
+    import collections
+
+    plt = pyplot()
+    fig, (ax, bars) = plt.subplots(1, 2, figsize=(13, 6), gridspec_kw={"width_ratios": [1.6, 1]})
     x_key = keys[0]
     y_key = keys[1] if len(keys) > 1 else None
-    for status, colour in STATUS_COLOURS.items():
-        sel = [r for r in rows if _status(r) == status]
-        if not sel:
-            continue
-        x = [r[x_key] for r in sel]
-        y = [r[y_key] for r in sel] if y_key else [0.0] * len(sel)
-        ax.scatter(x, y, s=60, color=colour, label=status, edgecolors="black", linewidths=0.4)
-    if len(rows) <= 60:
-        for r in rows:
-            if not r.get("passed") and r.get("active"):
-                ax.annotate(str(r["active"]), (r[x_key], r[y_key] if y_key else 0.0), fontsize=7,
-                            xytext=(4, 4), textcoords="offset points")
+    cells: dict[tuple, list[dict]] = collections.defaultdict(list)
+    for r in rows:
+        cells[(r[x_key], r[y_key] if y_key else 0.0)].append(r)
+    xy = np.array(list(cells), dtype=float)
+    share = np.array([sum(bool(r.get("passed")) for r in g) / len(g) for g in cells.values()])
+    sc = ax.scatter(xy[:, 0], xy[:, 1], c=share, cmap="RdYlGn", vmin=0.0, vmax=1.0, s=160, marker="s",
+                    edgecolors="black", linewidths=0.4)
+    fig.colorbar(sc, ax=ax, label="share of the cell's designs that pass")
+    several = any(len(g) > 1 for g in cells.values())
+    if len(cells) <= 400:
+        for (x, y), group in cells.items():
+            ok = sum(bool(r.get("passed")) for r in group)
+            label = f"{ok}/{len(group)}" if several else ("" if ok else str(group[0].get("active", "")))
+            ax.annotate(label, (x, y), fontsize=6, ha="center" if several else "left", va="center",
+                        xytext=(0, 0) if several else (7, 0), textcoords="offset points")
+    rest = keys[2:]
     ax.set_xlabel(x_key)
     ax.set_ylabel(y_key or "")
-    ax.set_title("feasibility: which designs pass, and what stops the others")
-    ax.legend(fontsize=8)
+    ax.set_title("feasibility" + (f": passing / designs over {', '.join(rest)}" if rest else ""), fontsize=10)
     ax.grid(lw=0.3)
+    stops = collections.Counter(f"{r['active']} ({_status(r)})" if r.get("active") else _status(r)
+                                for r in rows if not r.get("passed"))
+    names = [n for n, _ in stops.most_common(12)][::-1]
+    bars.barh(names, [stops[n] for n in names], color="tab:orange", edgecolor="black", linewidth=0.4)
+    bars.set_xlabel("designs it stops")
+    bars.set_title(f"what stops the {sum(stops.values())} that fail (the first failing check)", fontsize=10)
+    bars.tick_params(axis="y", labelsize=7)
+    bars.grid(axis="x", lw=0.3)
+    fig.tight_layout()
     return _png(fig)
 
 

@@ -73,11 +73,21 @@ def test_stl_read_back_by_trimesh_has_the_exact_volume(built):
 
 
 def test_builds_are_byte_identical(built, tmp_path):
+    """A second build, into a copy of the first's folder, writes the same bytes; with
+    --without step it leaves the STEP files out and removes those the first one wrote."""
     _, out = built
     again = tmp_path / "again"
-    assert main(["build", "--quiet", "--out", str(again)]) == 0
-    for f in sorted(p for p in out.rglob("*") if p.is_file()):
-        assert f.read_bytes() == (again / f.relative_to(out)).read_bytes(), f.name
+    shutil.copytree(out, again)
+    assert main(["build", "--quiet", "--without", "step", "--out", str(again)]) == 0
+    assert not (again / "step").exists() and any((out / "step").iterdir())
+    for f in sorted(p for p in out.rglob("*") if p.is_file() and ".omniwheel" not in p.parts):
+        rel = f.relative_to(out)
+        if rel.parts[0] == "step":
+            continue
+        if rel.name == "README.md" and len(rel.parts) == 1:  # the folder's guide names the folders there are
+            assert "step/" not in (again / rel).read_text() and "step/" in f.read_text()
+            continue
+        assert f.read_bytes() == (again / rel).read_bytes(), f.name
 
 
 def test_bad_spec_exits_2_names_the_key_and_writes_nothing(tmp_path):

@@ -1,0 +1,56 @@
+"""The speed budgets' arithmetic and the floor processes they are scaled by (no timing
+is asserted: speed is the benchmark's to measure, not a test's)."""
+
+import subprocess
+import sys
+
+import pytest
+import trimesh
+
+from omniwheel.bench import (BUDGET_LIST, FLOOR_MESH, FLOOR_REFERENCE_S, FLOOR_STEP, GROSS, SLACK, BudgetResult,
+                             allowed, budgets_missed)
+
+
+def test_a_budget_scales_with_this_machine_s_floor():
+    build, step, _, fast, _ = BUDGET_LIST
+    ref = dict(FLOOR_REFERENCE_S)
+    # on the reference machine a budget is its limit, unless the floor multiple is less
+    assert allowed(step, ref) == pytest.approx(step.limit)
+    assert allowed(build, ref) == pytest.approx(min(build.limit, build.of_floor * ref["mesh"]))
+    # on a machine twice as slow, times double and rates halve
+    slow = {k: 2 * v for k, v in ref.items()}
+    assert allowed(step, slow) == pytest.approx(2 * step.limit)
+    assert allowed(build, slow) == pytest.approx(min(2 * build.limit, build.of_floor * slow["mesh"]))
+    assert allowed(fast, slow) == pytest.approx(fast.limit / 2)
+
+
+def test_check_fails_only_what_is_missed_by_more_than_its_slack():
+    time_budget, rate_budget = BUDGET_LIST[2], BUDGET_LIST[3]
+    near = BudgetResult(time_budget, 1.1 * 0.2, 0.2)  # 10 % over: within the slack
+    over = BudgetResult(time_budget, 1.5 * 0.2, 0.2)  # 50 % over: missed, not grossly
+    slow = BudgetResult(rate_budget, 50.0 / 3, 50.0)  # a third of the rate: grossly missed
+    assert near.ratio == pytest.approx(1.1) and slow.ratio == pytest.approx(3.0)
+    assert budgets_missed([near, over, slow]) == [over, slow] and SLACK < 1.5 < GROSS < 3.0
+    assert budgets_missed([near, over, slow], quick=True) == [slow]
+
+
+def test_the_floor_processes_make_real_files(tmp_path):
+    """The mesh floor unions 14 barrels and 14 plates (each plate overlapping its rollers)
+    into one watertight solid; the STEP floor writes both rollers as solids OCCT reads back."""
+    stl, step = tmp_path / "floor.stl", tmp_path / "floor.step"
+    subprocess.run([sys.executable, "-c", FLOOR_MESH, str(stl)], check=True, capture_output=True)
+    mesh = trimesh.load(stl)
+    assert mesh.is_watertight and mesh.volume > 7 * 60_000 and len(mesh.split(only_watertight=True)) == 1
+    subprocess.run([sys.executable, "-c", FLOOR_STEP, str(step)], check=True, capture_output=True)
+    from OCP.STEPControl import STEPControl_Reader
+    from OCP.TopAbs import TopAbs_SOLID
+    from OCP.TopExp import TopExp_Explorer
+
+    reader = STEPControl_Reader()
+    reader.ReadFile(str(step))
+    reader.TransferRoots()
+    explorer, solids = TopExp_Explorer(reader.OneShape(), TopAbs_SOLID), 0
+    while explorer.More():
+        solids += 1
+        explorer.Next()
+    assert solids == 2
