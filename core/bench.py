@@ -270,14 +270,14 @@ print(time.perf_counter() - t0)
 '''
 
 
-def floor_seconds(code: str, repeat: int = 3) -> float:
+def floor_seconds(code: str, repeat: int = 3, suffix: str = "stl") -> float:
     """The best wall time of `repeat` fresh processes running a floor script (interpreter
     start included, as in the command it is set beside)."""
     best = math.inf
     with tempfile.TemporaryDirectory(prefix="omniwheel-floor-") as d:
         for k in range(repeat):
             t0 = time.perf_counter()
-            subprocess.run([sys.executable, "-c", code, str(Path(d) / f"floor_{k}")], check=True,
+            subprocess.run([sys.executable, "-c", code, str(Path(d) / f"floor_{k}.{suffix}")], check=True,
                            capture_output=True)
             best = min(best, time.perf_counter() - t0)
     return best
@@ -302,7 +302,7 @@ BUDGET_LIST = (
     Budget("fast path, designs per second per core", 50.0, "/s", "mesh"),
     Budget("tolerance Monte Carlo, samples per second per core", 300_000.0, "/s", "mesh"),
 )
-FLOOR_REFERENCE_S = {"mesh": 0.80, "step": 0.95}  # measured on the reference machine (omniwheel bench --budgets)
+FLOOR_REFERENCE_S = {"mesh": 0.765, "step": 0.713}  # the floors on the reference machine (omniwheel bench --budgets)
 SLACK = 1.2  # `bench --check` fails a budget missed by more than this
 GROSS = 2.0  # `bench --check --quick` (CI) fails only a budget missed by more than this
 
@@ -345,7 +345,7 @@ def run_budgets(spec_path: str | None, overrides: tuple[str, ...], repeat: int =
     spec = load_spec(spec_path, list(overrides))
     given = [a for o in overrides for a in ("--set", o)] + (["--spec", spec_path] if spec_path else [])
     say("floor: manifold3d and trimesh, 14 barrels and 14 plates, unioned, one STL")
-    floors = {"mesh": floor_seconds(FLOOR_MESH, repeat), "step": floor_seconds(FLOOR_STEP, repeat)}
+    floors = {"mesh": floor_seconds(FLOOR_MESH, repeat), "step": floor_seconds(FLOOR_STEP, repeat, "step")}
     out = Path(tempfile.mkdtemp(prefix="omniwheel-budgets-"))
     try:
         say("omniwheel build --without step")
