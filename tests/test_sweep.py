@@ -80,3 +80,43 @@ def test_a_bad_sweep_is_refused_before_any_work(tmp_path):
         run = subprocess.run([exe, "sweep", *args, "--out", str(tmp_path / "s")], capture_output=True, text=True)
         assert run.returncode == 2 and key in run.stderr, (args, run.stderr)
         assert not (tmp_path / "s").exists()
+
+
+@pytest.mark.dask
+def test_a_sweep_runs_on_a_cluster_started_apart_from_it(tmp_path):
+    """A scheduler and a worker started as their own processes with Dask's command line,
+    as on other machines; the sweep reaches them by address and gives the local table."""
+    import socket
+    import time
+
+    dask_cli = shutil.which("dask", path=str(Path(sys.executable).parent))
+    if dask_cli is None:
+        pytest.skip("the dask command line is not installed beside this interpreter")
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    address = f"tcp://127.0.0.1:{port}"
+    scheduler = subprocess.Popen([dask_cli, "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                                  "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    worker = None
+    try:
+        time.sleep(2)
+        worker = subprocess.Popen([dask_cli, "worker", address, "--nworkers", "1", "--nthreads", "1",
+                                   "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        from dask.distributed import Client
+
+        with Client(address, timeout="30s") as client:
+            client.wait_for_workers(1, timeout=60)
+        exe = shutil.which("omniwheel", path=str(Path(sys.executable).parent)) or "omniwheel"
+        out = tmp_path / "s"
+        run = subprocess.run([exe, "sweep", "--grid", "wheel.pairs=6,7", *(a for s in BASE[1] for a in ("--set", s)),
+                              "--scheduler", address, "--out", str(out)], capture_output=True, text=True, timeout=300)
+        assert run.returncode == 0, run.stderr
+        assert f"1 workers at {address}" in run.stderr
+        local = run_sweep(parse_grid(["wheel.pairs=6,7"]), BASE, "local:1")
+        assert (out / "sweep.csv").read_text() == sweep_csv(local)
+    finally:
+        for p in (worker, scheduler):
+            if p is not None:
+                p.terminate()
+                p.wait(timeout=30)
