@@ -7,7 +7,7 @@ The command line is a thin layer over these.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable
 
@@ -127,26 +127,31 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True, sim
         assert_sound_parts(assembly)
         say(f"contact trace at {spec.checks.trace_step_deg:g} deg, vibration, "
             f"{spec.tolerances.samples} tolerance samples")
-        report_extra = extra
-        if proof is not None:
-            sequence = proof.result()
-            say(f"assembly sequence: {len(sequence.steps)} moves swept")
-            report_extra = extra + [sequence_check(sequence)]
         analysis = contact.result()
         if scheduler:
             analysis = _distributed_tolerance(layout, analysis, scheduler, say)
         report = run_checks(layout, assembly, interference, analysis, progress=say, unbuilt=unbuilt,
-                            exact=exact, extra=report_extra)
+                            exact=exact, extra=extra)
+        result = BuildResult(spec=spec, layout=layout, rollers=rollers, structure=structure,
+                             assembly=assembly, interference=interference, clearance=exact, report=report)
+        simulation = None
+        if simulated and structure is not None:  # MuJoCo here while the sequence is swept on the other core
+            say(f"chassis ripple in MuJoCo at {spec.checks.wheel_speed_rpm:g} rpm")
+            simulation = _simulated_ripple(result)
+        if proof is not None:
+            sequence = proof.result()
+            say(f"assembly sequence: {len(sequence.steps)} moves swept")
+            # the sequence's check is the last of `extra`, as run_checks lists them
+            report = replace(report, checks=report.checks + (sequence_check(sequence),))
     except BaseException:
         for w in workers:
             w.kill()
         raise
-    result = BuildResult(spec=spec, layout=layout, rollers=rollers, structure=structure,
-                         assembly=assembly, interference=interference, clearance=exact, report=report,
-                         sequence=sequence)
-    if simulated and structure is not None:
-        say(f"chassis ripple in MuJoCo at {spec.checks.wheel_speed_rpm:g} rpm")
-        result = _with_simulated_ripple(result)
+    result = replace(result, report=report, sequence=sequence)
+    if simulation is not None:
+        checks, collision = simulation
+        result = replace(result, report=replace(result.report, checks=result.report.checks + checks),
+                         collision=collision)
     return result
 
 
@@ -163,9 +168,9 @@ def _distributed_tolerance(layout, analysis, scheduler: str, say: Progress):
     return replace(analysis, tolerance=tol)
 
 
-def _with_simulated_ripple(result: BuildResult) -> BuildResult:
-    from dataclasses import replace
-
+def _simulated_ripple(result: BuildResult) -> tuple[tuple, object]:
+    """The MuJoCo ripple's checks and the collision model it ran on (it reads the
+    layout, the parts and the vibration alone)."""
     from .checks.report import Check
     from .sim.files import simulator
     from .sim.ripple import chassis_ripple
@@ -190,8 +195,7 @@ def _with_simulated_ripple(result: BuildResult) -> BuildResult:
     if geometric > 0:  # a double row's rows overlap: no geometric ripple to compare with
         checks = checks[:1] + (Check("sim_ripple_ratio", measured.ripple_pp_um / geometric, "", None, True,
                                      "simulated over geometric ripple"),) + checks[1:]
-    report = replace(result.report, checks=result.report.checks + checks)
-    return replace(result, report=report, collision=sim.description.collision)
+    return checks, sim.description.collision
 
 
 def _shared_contacts(layout: Layout) -> str:

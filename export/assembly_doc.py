@@ -66,6 +66,10 @@ class _World:
         self.bodies = list(bodies)
         self.index = {b.name: i for i, b in enumerate(self.bodies)}
         models, self.objects, lo, hi = {}, [], [], []
+        self.meshes: list[int] = []  # each body's mesh, by identity
+        # a pair's distance depends on its two meshes and their relative pose alone: the wheel
+        # repeats round its axis, so most pairs are an earlier one turned
+        self.answers: dict[tuple, float] = {}
         for b in self.bodies:
             mesh = (meshes or {}).get(b.name, b.mesh)
             if id(mesh) not in models:
@@ -79,6 +83,7 @@ class _World:
             hi.append(v.max(axis=0))
             self.objects.append(fcl.CollisionObject(models[id(mesh)], fcl.Transform(b.pose[:3, :3],
                                                                                   b.pose[:3, 3])))
+            self.meshes.append(id(mesh))
         self.lo0, self.hi0 = np.array(lo), np.array(hi)
         self.shift = np.zeros_like(self.lo0)
         for name, off in offsets.items():
@@ -100,11 +105,21 @@ class _World:
             overlap &= keep[:, None] | keep[None, :]
         out = []
         for i, j in zip(*np.nonzero(np.triu(overlap, 1))):
-            d = self.fcl.distance(self.objects[i], self.objects[j], self.fcl.DistanceRequest(),
-                                  self.fcl.DistanceResult())
+            key = (self.meshes[i], self.meshes[j], self._relative(i, j))
+            d = self.answers.get(key)
+            if d is None:
+                d = self.answers[key] = self.fcl.distance(self.objects[i], self.objects[j],
+                                                          self.fcl.DistanceRequest(), self.fcl.DistanceResult())
             if d < gap:
                 out.append((self.bodies[i].name, self.bodies[j].name))
         return out
+
+    def _relative(self, i: int, j: int) -> bytes:
+        """Body j's placed pose in body i's, rounded to 1e-7 (mm and rotation alike)."""
+        a, b = self.bodies[i].pose.copy(), self.bodies[j].pose.copy()
+        a[:3, 3] += self.shift[i]
+        b[:3, 3] += self.shift[j]
+        return (np.round((np.linalg.inv(a) @ b)[:3], 7) + 0.0).tobytes()
 
 
 def assembly_md(result: "BuildResult") -> str:
