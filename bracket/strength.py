@@ -104,6 +104,18 @@ def _medial_path(polys: list[np.ndarray], start: np.ndarray, end: np.ndarray,
     dst = int(np.argmin(np.linalg.norm(pts - end, axis=1)))
     ij = np.flatnonzero(inside)
     gi, gj = ij // ny, ij % ny
+    # each point's eight neighbours inside the plate (-1 where none), in the order the search
+    # relaxes them, and each step's length; a step costs its length over the square of the
+    # clearance where it lands
+    steps = [(di, dj) for di in (-1, 0, 1) for dj in (-1, 0, 1) if (di, dj) != (0, 0)]
+    length = [h * math.hypot(di, dj) for di, dj in steps]
+    near = np.full((len(pts), 8), -1, dtype=np.int64)
+    for n, (di, dj) in enumerate(steps):
+        i2, j2 = gi + di, gj + dj
+        ok = (i2 >= 0) & (i2 < nx) & (j2 >= 0) & (j2 < ny)
+        near[ok, n] = index[i2[ok] * ny + j2[ok]]
+    near = near.tolist()
+    weight = (np.maximum(clear, 0.05) ** 2).tolist()
     cost = {src: 0.0}
     back = {}
     heap = [(0.0, src)]
@@ -113,20 +125,13 @@ def _medial_path(polys: list[np.ndarray], start: np.ndarray, end: np.ndarray,
             break
         if c0 > cost.get(k, math.inf):
             continue
-        for di in (-1, 0, 1):
-            for dj in (-1, 0, 1):
-                if di == dj == 0:
-                    continue
-                i2, j2 = gi[k] + di, gj[k] + dj
-                if not (0 <= i2 < nx and 0 <= j2 < ny):
-                    continue
-                k2 = index[i2 * ny + j2]
-                if k2 < 0:
-                    continue
-                c2 = c0 + h * math.hypot(di, dj) / max(clear[k2], 0.05) ** 2
-                if c2 < cost.get(k2, math.inf):
-                    cost[k2], back[k2] = c2, k
-                    heapq.heappush(heap, (c2, k2))
+        for k2, step in zip(near[k], length):
+            if k2 < 0:
+                continue
+            c2 = c0 + step / weight[k2]
+            if c2 < cost.get(k2, math.inf):
+                cost[k2], back[k2] = c2, k
+                heapq.heappush(heap, (c2, k2))
     if dst not in back and dst != src:
         return None
     way = [dst]
