@@ -579,7 +579,11 @@ def page_pdf_svg(page: Page) -> tuple[bytes, bytes]:
     # from run to run, and a rebuild must give the same bytes
     config = Configuration(background_policy=BackgroundPolicy.WHITE, color_policy=ColorPolicy.COLOR,
                            min_lineweight=0.18)
+    # the page's limits are set below, so the data limits matplotlib grows with each patch ezdxf adds
+    # (a walk over every Bezier of its path: most of the drawing's time) are never read
+    ax._update_patch_limits = lambda _patch: None
     Frontend(RenderContext(page.doc), MatplotlibBackend(ax), config=config).draw_layout(page.msp, finalize=False)
+    del ax._update_patch_limits
     ax.set_xlim(0, SHEET[0])
     ax.set_ylim(0, SHEET[1])
     ax.set_aspect("equal")
