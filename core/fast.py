@@ -1,4 +1,4 @@
-"""The fast evaluation path: every check the geometry answers without meshing.
+"""The fast evaluation path: every check the geometry answers without meshing the assembly.
 
 `build` meshes every part and measures the meshes; most of its verdicts do not
 need them.  The layout and the gaps are closed forms; the rollers are their exact
@@ -68,8 +68,8 @@ class FastReport:
 
 
 def evaluate(spec: Spec) -> FastReport:
-    """Every check of `build` that needs no mesh, in `build`'s order; a `DesignError` from the
-    layout (a ring that cannot be laid out) propagates, as from `build`."""
+    """Every check of `build` that needs no whole-assembly mesh, in `build`'s order; a
+    `DesignError` from the layout (a ring that cannot be laid out) propagates, as from `build`."""
     layout = compute_layout(spec)
     designs = {kind: roller_design(layout, kind) for kind in layout.kinds}
     contact = analyse_contact(layout)
