@@ -18,9 +18,11 @@ import sys
 import tempfile
 import time
 import tracemalloc
-from pathlib import Path
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, Callable
+
+import numpy as np
 
 from . import pipeline
 from .bracket.parts import design_structure
@@ -386,3 +388,66 @@ def format_budgets(floors: dict[str, float], results: list[BudgetResult]) -> str
 def budgets_missed(results: list[BudgetResult], quick: bool = False) -> list[BudgetResult]:
     """The budgets missed by more than the slack `bench --check` allows (twice the budget with --quick)."""
     return [r for r in results if r.ratio > (GROSS if quick else SLACK)]
+
+
+# How the build grows: the APR at three tolerances, and wheels of 7 to 12 pairs of the APR's
+# rollers (the diameter grown with the pairs, so that the rollers stay the paper's; with 5 or 6
+# pairs no bracket fits the APR's rollers on the smaller wheel)
+SCALING_PAIRS = range(7, 13)
+SCALING_RUN = r'''
+import json, resource, sys, time
+from omniwheel import pipeline
+from omniwheel.wheel.spec import load_spec
+spec = load_spec(None, json.loads(sys.argv[2]))
+t0 = time.perf_counter()
+result = pipeline.build(spec, strict=False, simulated=False)
+t_build = time.perf_counter() - t0
+pipeline.write(result, sys.argv[1])
+seconds = time.perf_counter() - t0
+placed = sum(len(pl.part.mesh.faces) for pl in result.assembly.placements)
+peak = max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
+print(json.dumps({"triangles": placed, "build": t_build, "seconds": seconds, "rss_mib": peak / 1024,
+                  "passed": result.report.passed}))
+'''
+
+
+def scaling_points() -> list[tuple[str, list[str]]]:
+    points = [(f"APR, mesh.tolerance {t:g}", [f"mesh.tolerance={t}"]) for t in TOLERANCES]
+    for n in SCALING_PAIRS:
+        d = round(300 * n / 7, 2)
+        points.append((f"{n} pairs, D{d:g}", [f"wheel.pairs={n}", f"wheel.diameter={d}",
+                                               f"base.radius={max(220, round(d / 2 + 30))}"]))
+    return points
+
+
+def run_scaling(say: Callable[[str], None] = lambda _m: None) -> list[tuple]:
+    """(what, triangles placed, build s, build and write s, peak RSS MiB, passes) per point, each
+    measured in a fresh process (its pictures' forked workers' peak included)."""
+    import json
+
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="omniwheel-scaling-") as d:
+        for k, (what, overrides) in enumerate(scaling_points()):
+            say(f"scaling: {what}")
+            run = subprocess.run([sys.executable, "-c", SCALING_RUN, str(Path(d) / f"o{k}"), json.dumps(overrides)],
+                                 check=True, capture_output=True, text=True)
+            r = json.loads(run.stdout.strip().splitlines()[-1])
+            rows.append((what, r["triangles"], r["build"], r["seconds"], r["rss_mib"], r["passed"]))
+    return rows
+
+
+def exponent(n: list[float], y: list[float]) -> float:
+    """b of y ~ n^b, least squares on the logarithms."""
+    return float(np.polyfit(np.log(n), np.log(y), 1)[0])
+
+
+def format_scaling(rows: list[tuple]) -> str:
+    lines = ["| wheel | triangles placed | build s | build and write s | peak RSS MiB | all checks pass |",
+             "| --- | --- | --- | --- | --- | --- |"]
+    for what, tris, b, s, rss, ok in rows:
+        lines.append(f"| {what} | {tris:,} | {b:.2f} | {s:.2f} | {rss:.0f} | {'yes' if ok else 'no'} |")
+    for label, sel in (("the tolerances", rows[:len(TOLERANCES)]), ("the pairs", rows[len(TOLERANCES):])):
+        n = [r[1] for r in sel]
+        lines.append(f"\nover {label}: time ~ triangles^{exponent(n, [r[3] for r in sel]):.2f}, "
+                     f"peak RSS ~ triangles^{exponent(n, [r[4] for r in sel]):.2f}")
+    return "\n".join(lines)

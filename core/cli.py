@@ -70,6 +70,8 @@ def parser() -> argparse.ArgumentParser:
                    "APR's, in this process and on Dask with 1 and 2 workers (designs per second per core, speed-up)")
     p.add_argument("--budgets", action="store_true", help="instead: measure only the speed budgets, beside the "
                    "floor processes (a minute or two)")
+    p.add_argument("--scaling", action="store_true", help="instead: time and peak memory of the build against its "
+                   "triangles, at three mesh tolerances and for 7 to 12 pairs (a few minutes)")
     p.add_argument("--check", action="store_true", help="with the budgets only: exit 1 when one is missed by more "
                    "than 20 %% (scaled to this machine by its floor)")
     p.add_argument("--quick", action="store_true", help="with --check: fail only a budget missed twice over (CI)")
@@ -231,6 +233,11 @@ def _run(args: argparse.Namespace, state: _State) -> int:
             if not 2 <= args.fast <= 75:
                 raise SpecError("--fast", args.fast, "must be a whole number of designs from 2 to 75")
             print(format_throughput(fast_throughput(args.spec, tuple(args.overrides), args.fast, say=say)))
+            return EXIT_OK
+        if args.scaling:
+            from .bench import format_scaling, run_scaling
+
+            print(format_scaling(run_scaling(say=say)))
             return EXIT_OK
         if args.budgets or args.check:
             from .bench import SLACK, GROSS, budgets_missed, format_budgets, run_budgets

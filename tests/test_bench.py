@@ -54,3 +54,18 @@ def test_the_floor_processes_make_real_files(tmp_path):
         solids += 1
         explorer.Next()
     assert solids == 2
+
+
+def test_the_growth_exponent_and_the_scaling_family():
+    """The exponent is the log-log slope (a power law is recovered exactly), and every wheel of
+    the scaling family is a valid spec whose fixed parts can be designed (the fast path)."""
+    from omniwheel.bench import exponent, scaling_points
+    from omniwheel.fast import evaluate
+    from omniwheel.wheel import load_spec
+
+    n = [1e5, 3e5, 2e6]
+    assert exponent(n, [x**1.5 for x in n]) == pytest.approx(1.5) and exponent(n, [7.0] * 3) == pytest.approx(0.0)
+    points = scaling_points()
+    assert len(points) == 9
+    for what, overrides in points[3::5]:  # 7 pairs and 12 pairs
+        assert evaluate(load_spec(overrides=[*overrides, "mesh.tolerance=0.05"])).structure is not None, what
