@@ -22,7 +22,8 @@ search has four stages, each dearer than the one before:
    interference between every pair of parts and the assembly sequence; the
    first that passes every check is the design.  For the ripple and gap goals
    the rim gap is then narrowed by bisection on stages 1-3, the narrowest that
-   passes built whole again.
+   passes built whole again; where the build refuses it, the same gap with a
+   wider cup (`polish`).
 
 Where nothing passes, the answer names the constraint that fails and by how
 much, and the nearest requirement that would pass (a pair fewer, a thinner
@@ -287,6 +288,35 @@ def refine(base, stated: frozenset[str], goal: str, found: Candidate, steps: int
     return passed, stop
 
 
+POLISH_STEPS = (0.02, 0.04, 0.06)  # the cup's share of its room widened by, where the whole build refused
+POLISH_BUILDS = 2
+
+
+def polish(base, stated: frozenset[str], goal: str, refused: list[Candidate], found: Candidate, say
+           ) -> Candidate | None:
+    """Where the whole build refused a narrower rim gap the fast path passed (the small roller
+    no longer goes in between its neighbours), the same gap with a wider cup (its radius's share
+    of the room its walls leave): the best that passes every check of the whole build and beats
+    the design found, or None."""
+    if "rollers.big.cup_radius" in stated:
+        return None
+    builds = 0
+    for r in refused:  # narrowest first
+        for step in POLISH_STEPS:
+            u = r.u.copy()
+            u[5] = min(1.0, u[5] + step)
+            c, why = judge(base, stated, goal, u)
+            say(f"rim gap at {u[GAP]:.3f}, cup share {u[5]:.2f}: " + ("passes the fast path" if c else why[:80]))
+            if c is None or c.goal >= found.goal:
+                continue
+            builds += 1
+            if not (verify(_coarse(c.spec)) or verify(c.spec)):
+                return c
+            if builds >= POLISH_BUILDS:
+                return None
+    return None
+
+
 def _distinct(candidates: list[Candidate], tries: int) -> list[Candidate]:
     """The best candidates, each at least 2 % away from every one before it in some size."""
     out: list[Candidate] = []
@@ -372,6 +402,7 @@ def _search(base, stated, goal, samples, tries, seed, say, relax) -> DesignResul
             if goal in ("ripple", "gap") and lengths_free:
                 narrower, stop = refine(base, stated, goal, c, REFINE_STEPS, say)
                 options = narrower + options
+            refused = []
             for option in options:  # narrowest first: the whole build has the last word (its sequence)
                 final = verify(option.spec) if option is c else (verify(_coarse(option.spec))
                                                                  or verify(option.spec))
@@ -380,8 +411,13 @@ def _search(base, stated, goal, samples, tries, seed, say, relax) -> DesignResul
                 result.built.append((option.values, final))
                 if option is not c:
                     stop = f"the whole build: {final}"
+                    refused.append(option)
             if not final:
                 c = option
+                wider = polish(base, stated, goal, refused, c, say)
+                if wider is not None:
+                    c = wider
+                    stop += f"; with the cup widened to R{c.spec.rollers.big.cup_radius:g} it passes"
                 result.spec, result.goal_value = c.spec, c.goal
                 result.active = [f"{k} (slack {m:.3g})" for k, m in sorted(c.margins.items(), key=lambda kv: kv[1])
                                  if m < 0.05 * max(1.0, abs(m) + 1.0)]

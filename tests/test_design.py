@@ -37,6 +37,10 @@ def test_the_apr_s_requirements_give_a_design_that_builds_with_every_check_passi
     assert 2 * Rm * math.sin(gap / 2) <= spec.checks.max_rim_gap
     result = build(spec, simulated=False)  # strict: it raises if any part cannot be built
     assert result.report.passed, [c.name for c in result.report.failures]
+    # the goal (the ripple, on the exact trace) no worse than the paper's own sizes give
+    from omniwheel.design import fast_check
+
+    assert result.report.check("ripple").value <= fast_check(load_spec())[0] + 1e-9
 
 
 def test_the_hidden_requirements_name_the_constraint_by_how_much_and_the_nearest(tmp_path):
