@@ -211,18 +211,14 @@ class _State:
 
 
 def _run(args: argparse.Namespace, state: _State) -> int:
-    # an interrupt is held while the libraries are imported and raised once they are: raised in
-    # the middle of an extension module's initialisation (manifold3d's enums) it aborts the process
-    with interrupts.deferred():
-        from .wheel.spec import load_spec, spec_to_toml
+    from .wheel.spec import load_spec, spec_to_toml
 
     spec = load_spec(args.spec, args.overrides, geometry=args.command != "design")
     if args.command == "spec":
         sys.stdout.write(spec_to_toml(spec))
         return EXIT_OK
 
-    with interrupts.deferred():
-        from . import pipeline
+    from . import pipeline  # every import holds an interrupt until it is done (omniwheel.interrupts)
 
     interrupts.checkpoint()  # a library may have swallowed an interrupt while it was imported
     say = (lambda _m: None) if args.quiet else (lambda m: print(f"  .. {m}", file=sys.stderr))

@@ -5,11 +5,13 @@ the main thread.  The signal is also remembered, so that a library which
 catches BaseException while it is imported cannot turn an interrupt into a
 finished build: `checkpoint()` raises it again.  Inside `deferred()` a signal
 is only remembered, and raised when the block ends: the few renames that put a
-finished build in place are never cut in half.
+finished build in place are never cut in half.  While the command line runs,
+every import in the main thread is such a block too.
 """
 
 from __future__ import annotations
 
+import builtins
 import signal
 import threading
 from contextlib import contextmanager
@@ -37,6 +39,26 @@ class Interrupted(KeyboardInterrupt):
 _received: int | None = None
 _deferring = 0
 _installed = False
+_import = None  # the interpreter's own __import__, while `install` has wrapped it
+_main = threading.main_thread()
+
+
+def _atomic_import(*args, **kwargs):
+    """__import__ with the signals held in the main thread: an interrupt raised in the middle of
+    an extension module's initialisation (manifold3d's enums, OCCT's, MuJoCo's) aborts the
+    process; held, it is raised as soon as the outermost import is done."""
+    global _deferring
+    if threading.current_thread() is not _main:
+        return _import(*args, **kwargs)
+    before = _received
+    _deferring += 1
+    try:
+        module = _import(*args, **kwargs)
+    finally:
+        _deferring -= 1
+    if before is None and _received is not None and not _deferring:  # it came during this import
+        raise Interrupted(_received)
+    return module
 
 
 def _handler(signum: int, _frame) -> None:
@@ -50,22 +72,26 @@ def _handler(signum: int, _frame) -> None:
 def install() -> dict:
     """Route the three signals through `_handler` (main thread only; the command
     line does this first) and return the handlers they had, for `restore`."""
-    global _installed
+    global _installed, _import
     if threading.current_thread() is not threading.main_thread():
         return {}
     previous = {s: signal.signal(s, _handler) for s in SIGNALS}
     _installed = True
+    if _import is None:
+        _import, builtins.__import__ = builtins.__import__, _atomic_import
     return previous
 
 
 def restore(previous: dict) -> None:
     """Give the signals back the handlers `install` found (a caller of main() in
     its own process gets its own handling back)."""
-    global _installed
+    global _installed, _import
     for s, h in previous.items():
         if h is not _handler:
             signal.signal(s, h)
             _installed = False
+    if not _installed and _import is not None:
+        builtins.__import__, _import = _import, None
     reset()
 
 
