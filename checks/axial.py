@@ -14,7 +14,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 from ..bracket.parts import StructureDesign
-from ..wheel.assembly import Assembly, Body
+from ..wheel.assembly import Body
 from .interference import Measurer
 from .report import Check, _at_least
 
@@ -22,18 +22,19 @@ from .report import Check, _at_least
 NEIGHBOUR_RESOLUTION = 0.005  # mm: how close the bound comes to the least distance measured
 
 
-def axial_checks(structure: StructureDesign, assembly: Assembly, measurer: Measurer | None = None) -> list[Check]:
-    """The chains' checks; `measurer` (the interference check's) lends its BVHs."""
+def axial_checks(structure: StructureDesign, layout, bodies, measurer: Measurer | None = None) -> list[Check]:
+    """The chains' checks, the neighbours' clearance among them, measured on the rollers' meshes
+    (`bodies`: the assembly's, or the fast path's three rollers); `measurer` (the interference
+    check's) lends its BVHs."""
     checks = chain_checks(structure)
-    near = neighbour_check(structure, assembly.layout, assembly.bodies, measurer)
+    near = neighbour_check(structure, layout, bodies, measurer)
     if near is not None:
         checks.insert(len(structure.axles) + 1, near)
     return checks
 
 
 def neighbour_check(structure: StructureDesign, layout, bodies, measurer: Measurer | None = None) -> Check | None:
-    """Neighbouring rollers apart however each floats along its axle: on the rollers' own
-    meshes (`bodies`: the ring's, or the whole assembly's), which the fast path makes too."""
+    """Neighbouring rollers apart however each floats along its axle."""
     rot = {k: a.rotation for k, a in structure.axles.items()}
     near = _neighbour_clearance(layout, bodies, {k: max(rot[k].play.most, 0.0) / 2 for k in rot},
                                 measurer or Measurer())

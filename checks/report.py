@@ -32,14 +32,10 @@ class Check:
     note: str = ""
 
 
-@dataclass(frozen=True)
-class CheckReport:
+class Verdicts:
+    """What a report's `checks` say together; the build's report and the fast path's share it."""
+
     checks: tuple[Check, ...]
-    trace: ContactTrace
-    sharp: ContactTrace  # the same wheel with sharp roller edges, for reference
-    mesh_height_mm: np.ndarray  # h(psi) on the exported cover meshes, same grid as trace
-    vibration: Vibration
-    tolerance: ToleranceResult | None  # None until a caller that runs the samples elsewhere adds them
 
     @property
     def passed(self) -> bool:
@@ -54,6 +50,16 @@ class CheckReport:
 
     def to_dict(self) -> dict:
         return {"passed": self.passed, "checks": [asdict(c) for c in self.checks]}
+
+
+@dataclass(frozen=True)
+class CheckReport(Verdicts):
+    checks: tuple[Check, ...]
+    trace: ContactTrace
+    sharp: ContactTrace  # the same wheel with sharp roller edges, for reference
+    mesh_height_mm: np.ndarray  # h(psi) on the exported cover meshes, same grid as trace
+    vibration: Vibration
+    tolerance: ToleranceResult | None  # None until a caller that runs the samples elsewhere adds them
 
 
 def _at_most(name, value, unit, limit, note=""):

@@ -118,11 +118,7 @@ def run_bench(spec: Spec, repeat: int = 3, say: Callable[[str], None] = lambda _
                                 ("contact trace at 0.01 deg", t_tr),
                                 ("tolerances, 10000 samples", t_mc)]
                 if command:
-                    exe = shutil.which("omniwheel") or sys.argv[0]
-                    t0 = time.perf_counter()
-                    subprocess.run([exe, "build", "--quiet", "--out", str(out / "c"),
-                                    "--set", f"mesh.tolerance={tol}"], check=True)
-                    wall = time.perf_counter() - t0
+                    wall = _command_wall(["--set", f"mesh.tolerance={tol}"], out / "c", 1)
                     rows.append((tol, "omniwheel build (command, wall)", tris, wall, float("nan")))
                     budget_rows.append(("omniwheel build (command, wall)", wall))
         finally:

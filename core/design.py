@@ -118,6 +118,7 @@ def decode(u: np.ndarray, base, stated: frozenset[str]) -> dict[str, float]:
 def fast_check(spec) -> tuple[float, float, float, dict[str, float]]:
     """(ripple um, rim gap mm, rollers' mass kg, margins) of a valid spec, without meshing."""
     from .checks.contact import SupportModel, contact_trace
+    from .fast import masses
     from .rollers.solids import roller_design
     from .wheel.layout import compute_layout
 
@@ -125,11 +126,8 @@ def fast_check(spec) -> tuple[float, float, float, dict[str, float]]:
     c = spec.checks
     trace = contact_trace(SupportModel.from_layout(layout), max(c.trace_step_deg, 0.05))
     ripple = trace.ripple_mm * 1000
-    mass = 0.0
-    for kind in layout.kinds:
-        d = roller_design(layout, kind)
-        mass += layout.ring.per_kind * (d.metal_volume() * spec.materials.aluminium_density
-                                        + d.cover_volume() * spec.materials.cover_density) * 1e-6
+    # the rollers' and covers' exact masses, as the fast path weighs them
+    mass = sum(kg for _, kg in masses(layout, {k: roller_design(layout, k) for k in layout.kinds}, None))
     margins = {"rim_gap": c.max_rim_gap - layout.rim_gap_mm, "running_gap": c.max_running_gap - layout.running_gap_mm,
                "ripple": c.max_ripple_um - ripple,
                "small roller under the big": spec.rollers.big.diameter - SMALLER_MM - spec.rollers.small.diameter}

@@ -24,17 +24,17 @@ builds a sample of designs both ways).
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
 import numpy as np
 
 from .bracket.parts import StructureDesign, bracket_density_g_cm3, bracket_volume, design_structure, hardware_parts
 from .bracket.hub import hub_plate_volume
-from .checks.axial import chain_checks, neighbour_check
+from .checks.axial import axial_checks
 from .checks.clearance import exact_clearance
 from .checks.manufacture import manufacturability_checks
-from .checks.report import (Check, analyse_contact, contact_margin_check, exact_clearance_check, gap_checks,
-                            mass_check, rolling_checks, trace_checks, unbuilt_check)
+from .checks.report import (Check, Verdicts, analyse_contact, contact_margin_check, exact_clearance_check,
+                            gap_checks, mass_check, rolling_checks, trace_checks, unbuilt_check)
 from .checks.strength import strength_checks
 from .errors import DesignError
 from .rollers.solids import RollerDesign, roller_design
@@ -46,25 +46,11 @@ FULL_ONLY = ("running_clearance_mesh", "interference", "ripple_mesh", "assembly_
 
 
 @dataclass(frozen=True)
-class FastReport:
+class FastReport(Verdicts):
     layout: Layout
     structure: StructureDesign | None  # None when the fixed parts cannot be designed ("structure" says why)
     checks: tuple[Check, ...]
     mass_kg: float
-
-    @property
-    def passed(self) -> bool:
-        return all(c.passed for c in self.checks)
-
-    @property
-    def failures(self) -> tuple[Check, ...]:
-        return tuple(c for c in self.checks if not c.passed)
-
-    def check(self, name: str) -> Check:
-        return next(c for c in self.checks if c.name == name)
-
-    def to_dict(self) -> dict:
-        return {"passed": self.passed, "checks": [asdict(c) for c in self.checks]}
 
 
 def evaluate(spec: Spec) -> FastReport:
@@ -84,11 +70,8 @@ def evaluate(spec: Spec) -> FastReport:
         reach = fixed_reach(layout, structure)
         if reach is not None:
             checks.append(contact_margin_check(contact.trace, reach))
-        chains = chain_checks(structure)
-        near = neighbour_check(structure, layout, ring_bodies(layout))
-        if near is not None:
-            chains.insert(len(structure.axles) + 1, near)
-        extra = manufacturability_checks(layout, structure, designs) + chains + strength_checks(layout, structure)
+        extra = (manufacturability_checks(layout, structure, designs)
+                 + axial_checks(structure, layout, ring_bodies(layout)) + strength_checks(layout, structure))
     lateral = float(np.abs(contact.trace.lateral_mm).max())
     checks += trace_checks(layout, contact.trace, contact.sharp, lateral)
     checks += rolling_checks(layout, contact.vibration, contact.tolerance)

@@ -122,7 +122,7 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True, sim
             say("running clearance on the exact geometry")
             exact = exact_clearance(layout, designs, structure)
             say("manufacturability, axial play, strength")
-            extra = (manufacturability_checks(layout, structure, designs) + axial_checks(structure, assembly, measurer)
+            extra = (manufacturability_checks(layout, structure, designs) + axial_checks(structure, layout, assembly.bodies, measurer)
                      + strength_checks(layout, structure))
         assert_sound_parts(assembly)
         say(f"contact trace at {spec.checks.trace_step_deg:g} deg, vibration, "
