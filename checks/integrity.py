@@ -17,6 +17,8 @@ from ..errors import DesignError
 from ..wheel.assembly import Assembly
 
 _NOT_A_NUMBER = re.compile(rb"(?<![A-Za-z_])[-+]?(?:nan|inf|infinity)(?![A-Za-z_])", re.IGNORECASE)
+# a page's code and its base64 GLB are not numbers; its JSON blocks and its text are
+_PAGE_CODE = re.compile(rb"<script(?![^>]*application/json)[^>]*>.*?</script>", re.DOTALL)
 _TEXT = (".json", ".xml", ".urdf", ".sdf", ".yaml", ".csv", ".md", ".html", ".dxf", ".obj", ".toml")
 
 
@@ -56,6 +58,8 @@ def assert_sound_file(name: str, data: bytes) -> None:
         if not np.isfinite(rec["v"]).all():
             raise DesignError(f"file {name}", "would hold coordinates that are not finite numbers")
     elif name.endswith(_TEXT):
+        if name.endswith(".html"):
+            data = _PAGE_CODE.sub(lambda m: b"\n" * m.group().count(b"\n"), data)  # lines kept for the message
         bad = _NOT_A_NUMBER.search(data)
         if bad:
             line = data.count(b"\n", 0, bad.start()) + 1

@@ -342,19 +342,23 @@ def compare(spec: Spec, types: tuple[str, ...] | None = None, progress: Progress
 
 def write_compare(results: list, spec: Spec, out_dir: str | Path | OutputFolder,
                   progress: Progress | None = None) -> Path:
-    """Write DIR/compare (compare.md, compare.json, traces.png, wheels.png, and mujoco/<type>/ with
+    """Write DIR/compare (compare.md, compare.json, compare.html, traces.png, wheels.png, and mujoco/<type>/ with
     the scene each type's base ran in), leaving every other file as it is."""
     import json
 
     from .checks.compare import compare_md
     from .export.outputs import write_files
+    from .export.page import page_html
     from .export.plots import wheel_types_png
     from .export.type_pictures import wheel_types_picture
 
-    files = [("compare/compare.json", lambda: json.dumps({"diameter_mm": spec.wheel.diameter,
-                                                         "width_mm": spec.wheel.width,
-                                                         "types": [r.to_dict() for r in results]}, indent=1) + "\n"),
+    doc = {"diameter_mm": spec.wheel.diameter, "width_mm": spec.wheel.width, "types": [r.to_dict() for r in results]}
+    page = (f"{spec.wheel.diameter:g} mm wheels, {spec.wheel.width:g} mm wide: " + ", ".join(r.type for r in results)
+            + "; the numbers are compare.json's, the method compare.md's")
+    files = [("compare/compare.json", lambda: json.dumps(doc, indent=1) + "\n"),
              ("compare/compare.md", lambda: compare_md(results, spec)),
+             ("compare/compare.html", lambda: page_html("omniwheel: the wheel types compared", doc, page, pictures=[
+                 ("traces.png", "each type's contact trace, height and spectrum"), ("wheels.png", "the wheels")])),
              ("compare/traces.png", lambda: wheel_types_png({r.type: (r.wheel, r.trace) for r in results})),
              ("compare/wheels.png", lambda: wheel_types_picture({r.type: r.wheel for r in results}))]
     for r in results:  # the bases MuJoCo ran, to open in its viewer or drive from one's own code

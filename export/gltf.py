@@ -47,17 +47,21 @@ def group_of(part_name: str) -> str:
     return "structure"
 
 
-def glb_bytes(assembly: Assembly) -> bytes:
+def glb_bytes(assembly: Assembly, meshes: dict[str, trimesh.Trimesh] | None = None) -> bytes:
+    """The assembly as GLB; `meshes` (part name -> mesh in the part's frame) stand in for
+    parts' own, e.g. the coarser rollers the report page shows."""
+    meshes = meshes or {}
+    shown = {}
     scene = trimesh.Scene()
     scene.graph.update(frame_from=scene.graph.base_frame, frame_to="wheel", matrix=Z_UP_MM_TO_Y_UP_M)
     for group, _ in GROUPS:
         scene.graph.update(frame_from="wheel", frame_to=group, matrix=np.eye(4))
-    meshes = {}
     for part in assembly.parts:
-        m = trimesh.Trimesh(part.mesh.vertices, part.mesh.faces, process=False)
+        mesh = meshes.get(part.name, part.mesh)
+        m = trimesh.Trimesh(mesh.vertices, mesh.faces, process=False)
         m.visual = trimesh.visual.TextureVisuals(material=_material(part.material))
-        meshes[part.name] = m
+        shown[part.name] = m
     for pl in assembly.placements:
-        scene.add_geometry(meshes[pl.part.name], node_name=pl.name, geom_name=pl.part.name,
+        scene.add_geometry(shown[pl.part.name], node_name=pl.name, geom_name=pl.part.name,
                            parent_node_name=group_of(pl.part.name), transform=pl.pose)
     return scene.export(file_type="glb", include_normals=True)

@@ -24,11 +24,11 @@ from .views import SectionPicture, base_scene
 from .step import step_files
 from .printing import plan_plates, plate_3mf
 from .guide import output_readme
-from .assembly_doc import assembly_md, steps_json
-from .pictures import (Picture, bracket_scene, exploded_scene, group_scene, preview_solids, rollers_scene,
-                       side_plate_scene, wheel_scene)
+from .assembly_doc import assembly_md, exploded_offsets, steps_json
+from .pictures import (Picture, _preview_meshes, bracket_scene, display_meshes, exploded_scene, group_scene,
+                       preview_solids, rollers_scene, side_plate_scene, wheel_scene)
 from .plots import contact_png, height_png, spectrum_png, tolerance_png
-from .report import PLOTS, report_html, report_json
+from .report import PLOTS, ReportPage
 from .stl import stl_bytes
 from .tables import bom_csv, cutlist_csv, drilling_csv
 from .threemf import threemf_bytes
@@ -102,6 +102,7 @@ PART_PICTURES = ("views/rollers.png", "views/wheel.png", "views/bracket.png", "v
                  "views/base.png",
                  "assembly/exploded.png",
                  *(f"assembly/step_{k}.png" for k in range(1, 10)))
+PAGE_FILES = ("report.json", "report.html")
 HEAVY_PICTURES = {"assembly/exploded.png", "assembly/step_4.png", "assembly/step_5.png", "views/base.png"}
 
 
@@ -121,13 +122,15 @@ def write_outputs(result: "BuildResult", folder: OutputFolder,
     # other files: drawing is most of the time a build spends writing
     parts_pics = [f for f in chosen if f[0] in PART_PICTURES]
     plots = [f for f in chosen if f[0].endswith(".png") and f[0] not in PART_PICTURES]
-    for _, picture in parts_pics:
-        picture.prepare()  # the geometry here; only the drawing goes to a worker
+    pages = [f for f in chosen if f[0] in PAGE_FILES]
+    for _, make in (*parts_pics, *pages):
+        make.prepare()  # the geometry here (manifold3d may not run in a forked worker); the rest there
     # two workers with about the same drawing to do: the plots are quick, the wheel-sized pictures not
     # the drawings' PDF and SVG (matplotlib too) go with the lighter pictures, a page's two together
     rendered = [f for f in chosen if f[0].startswith("drawings/") and f[0].endswith((".pdf", ".svg"))]
     first = [f for f in parts_pics if f[0] not in HEAVY_PICTURES] + rendered
-    second = plots + [f for f in parts_pics if f[0] in HEAVY_PICTURES]
+    # the page after the exploded view, whose layout it shares
+    second = plots + [f for f in parts_pics if f[0] in HEAVY_PICTURES] + pages
     workers = [beside(_write, files, stage, None) for files in (first, second) if files]
     try:
         here = {n for n, _ in (*first, *second)}
@@ -209,12 +212,17 @@ def _files(result: "BuildResult"):
         yield f"turning/roller_{kind}_profile.dxf", (lambda rs=rs, k=kind: turning_profile_dxf(rs.design,
                                                                                                num[f"roller_{k}"]))
     yield "parts.csv", lambda: bom_csv(result)
-    yield "report.json", lambda: report_json(result)
-    yield "report.html", lambda: report_html(result)
+    preview = functools.cache(lambda: preview_solids(result))
+    section = functools.cache(lambda: SectionPicture(result)) if st is not None else None
+    # the exploded view's layout (python-fcl), made once for its picture and the page by the worker drawing both
+    exploded = (functools.cache(lambda: exploded_offsets(result, scale=1.0, meshes={
+        n: m for n, (m, _) in _preview_meshes(result, preview()).items()})) if result.sequence is not None else None)
+    page = ReportPage(result, lambda: display_meshes(preview()), section and (lambda: section().loops), exploded)
+    yield "report.json", page.json_file
+    yield "report.html", page.html_file
     for (name, _), make in zip(PLOTS, (height_png, contact_png, spectrum_png, tolerance_png)):
         yield name, (lambda make=make: make(result))
     yield from sim_files(result)
-    preview = functools.cache(lambda: preview_solids(result))
     yield "views/rollers.png", Picture(lambda: rollers_scene(result, preview()))
     yield "views/wheel.png", Picture(lambda: wheel_scene(result, preview()))
     if st is not None and st.side is not None:
@@ -222,12 +230,12 @@ def _files(result: "BuildResult"):
     else:
         yield "views/bracket.png", Picture(lambda: bracket_scene(result, preview()))
     if st is not None:
-        yield "views/section.png", Picture(lambda: SectionPicture(result))
+        yield "views/section.png", Picture(section)
         yield "views/base.png", Picture(lambda: base_scene(result, preview()))
     if result.sequence is not None:
         yield "assembly/steps.json", lambda: steps_json(result)
         yield "assembly/assembly.md", lambda: assembly_md(result)
-        yield "assembly/exploded.png", Picture(lambda: exploded_scene(result, preview()))
+        yield "assembly/exploded.png", Picture(lambda: exploded_scene(result, preview(), exploded))
         groups = list(dict.fromkeys(s.move.group for s in result.sequence.steps))
         for k, g in enumerate(groups, start=1):
             yield f"assembly/step_{k}.png", Picture(lambda g=g: group_scene(result, preview(), g))

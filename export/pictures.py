@@ -75,6 +75,17 @@ def preview_solids(result: "BuildResult") -> dict:
     return {k: roller_solids(coarse, k) for k in coarse.kinds}
 
 
+def display_meshes(preview: dict) -> dict[str, trimesh.Trimesh]:
+    """Part name -> the rollers' barrels and covers at the preview tolerance: what the
+    report page shows in 3D in place of the shop's tessellation."""
+    out = {}
+    for kind, s in preview.items():
+        out[f"roller_{kind}"] = to_trimesh(s.metal)
+        if s.cover is not None:
+            out[f"roller_{kind}_cover"] = to_trimesh(s.cover)
+    return out
+
+
 def _bodies(preview: dict) -> dict[str, trimesh.Trimesh]:
     return {k: to_trimesh(s.body) for k, s in preview.items()}
 
@@ -176,23 +187,25 @@ def _preview_meshes(result: "BuildResult", preview: dict) -> dict[str, tuple[tri
     return out
 
 
-def exploded_scene(result: "BuildResult", preview: dict) -> "ExplodedScene":
-    """Every part drawn where the exploded view puts it (the paper's Fig. 7)."""
-    return ExplodedScene(result, _preview_meshes(result, preview))
+def exploded_scene(result: "BuildResult", preview: dict, offsets=None) -> "ExplodedScene":
+    """Every part drawn where the exploded view puts it (the paper's Fig. 7); `offsets`
+    (a function giving them) shares the layout with the report page."""
+    return ExplodedScene(result, _preview_meshes(result, preview), offsets)
 
 
 class ExplodedScene:
     """The meshes are made here (manifold); the layout (python-fcl, which a forked worker
     may use) and the drawing are done by whoever calls png()."""
 
-    def __init__(self, result: "BuildResult", meshes: dict) -> None:
-        self.result, self.meshes = result, meshes
+    def __init__(self, result: "BuildResult", meshes: dict, offsets=None) -> None:
+        self.result, self.meshes, self._offsets = result, meshes, offsets
 
     def scene(self) -> Scene:
         from .assembly_doc import exploded_offsets
 
         # laid out on the meshes it draws: the rollers' coarser ones make it quicker
-        offsets = exploded_offsets(self.result, scale=1.0, meshes={n: m for n, (m, _) in self.meshes.items()})
+        offsets = self._offsets() if self._offsets is not None else exploded_offsets(
+            self.result, scale=1.0, meshes={n: m for n, (m, _) in self.meshes.items()})
         items = []
         for b in self.result.assembly.bodies:
             pose = b.pose.copy()

@@ -1,19 +1,160 @@
-"""report.json and report.html: every check, readable without the code."""
+"""report.json and report.html: every check, readable without the code, and the
+page that shows them beside the wheel in 3D.
+
+report.json is the one home of the page's numbers: the page carries it whole in
+a JSON block and draws its charts and panels from it, so nothing is typed twice.
+Beside the checks it holds the series the charts draw (decimated so that every
+dip survives), each part's shop data and the checks that concern it, and what
+the 3D view needs: which placed part is which, the exploded view's offsets and
+the least running clearance's two nearest points.
+"""
 
 from __future__ import annotations
 
-import html
 import json
-from typing import TYPE_CHECKING
+import math
+from typing import TYPE_CHECKING, Callable
+
+import numpy as np
 
 if TYPE_CHECKING:
     from ..pipeline import BuildResult
 
 PLOTS = (("report_height.png", "Wheel-centre height h(psi)"), ("report_contact.png", "Contact trace"),
          ("report_spectrum.png", "Vibration spectrum"), ("report_tolerance.png", "Tolerance Monte Carlo"))
+OVERVIEW_BINS = 720  # a revolution's chart: per half degree, the least and the most height
+ZOOM_DEG = 1.5  # either side of the first transition, every sample
+CONTACT_POINTS = 1440
+TOLERANCE_BINS = 60
+
+# Which parts a check is about, by part-name prefix (a check on the whole wheel names none);
+# the page lists a clicked part's checks from this, and the bodies a check's note names too
+CHECK_PARTS = (
+    (("rim_gap", "running_gap", "ripple", "transitions_per_rev", "lateral_offset", "rolling_radius", "fundamental",
+      "velocity_jump", "pivot_acceleration", "roller_least_wall", "roller_neighbour", "contact_margin"), ("roller_",)),
+    (("running_clearance",), ("roller_", "bracket", "hub_plate", "side_plate")),
+    (("bracket_",), ("bracket",)),
+    (("bolt_edge_distance", "laser_least_segment"), ("bracket", "hub_plate", "side_plate")),
+    (("axial_play", "roller_face_clearance"), ("roller_", "bearing", "spacer", "bracket")),
+    (("axle_",), ("axle_",)),
+    (("pin_",), ("pin_",)),
+    (("bearing_",), ("bearing",)),
+    (("hub_",), ("hub_plate",)),
+    (("side_plate",), ("side_plate",)),
+    (("base_fastener",), ("bolt", "dowel", "bracket")),
+    (("drive_",), ("boss",)),
+)
 
 
-def report_json(result: "BuildResult") -> str:
+def check_parts(name: str) -> list[str]:
+    """The part-name prefixes a check concerns (empty: the whole wheel)."""
+    return sorted({p for checks, parts in CHECK_PARTS if name.startswith(checks) for p in parts})
+
+
+def _r(values, digits: int = 6) -> list:
+    return [round(float(v), digits) for v in values]
+
+
+def _envelope(x: np.ndarray, y: np.ndarray, bins: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per bin of x: its middle, the least and the most y."""
+    n = len(x) // bins * bins
+    return (x[:n].reshape(bins, -1).mean(axis=1), y[:n].reshape(bins, -1).min(axis=1),
+            y[:n].reshape(bins, -1).max(axis=1))
+
+
+def series(result: "BuildResult") -> dict:
+    """What the report's charts draw, in the units they are drawn in."""
+    rep = result.report
+    R = result.layout.running_radius_mm
+    deg = np.degrees(rep.trace.psi_rad)
+    heights = {"exact": rep.trace.height_mm, "mesh": rep.mesh_height_mm, "sharp": rep.sharp.height_mm}
+    overview = {}
+    for name, h in heights.items():
+        mid, lo, hi = _envelope(deg, (h - R) * 1000, OVERVIEW_BINS)
+        overview[name] = {"lo_um": _r(lo, 4), "hi_um": _r(hi, 4)}
+    t0 = math.degrees(rep.trace.transitions[0].psi_rad)
+    zoom = np.abs(deg - t0) <= ZOOM_DEG
+    tr = rep.trace
+    step = max(1, len(deg) // CONTACT_POINTS)
+    keep = np.zeros(len(deg), dtype=bool)
+    keep[::step] = True
+    change = np.nonzero(tr.roller[1:] != tr.roller[:-1])[0]
+    keep[change] = keep[np.minimum(change + 1, len(deg) - 1)] = True  # each stretch's ends
+    kinds = np.array([r.kind for r in result.layout.rollers])
+    v = rep.vibration
+    top = min(len(v.spectrum_um) - 1, 12 * v.transitions_per_rev)
+    out = {
+        "running_radius_mm": R,
+        "height": {"psi_deg": _r(mid, 4), **overview},
+        "height_zoom": {"psi_deg": _r(deg[zoom], 5), "transition_deg": round(t0, 6),
+                        "rollers": list(rep.trace.transitions[0].rollers),
+                        **{name: _r((h[zoom] - R) * 1000, 5) for name, h in heights.items()}},
+        "contact": {"psi_deg": _r(deg[keep], 4), "x_mm": _r(tr.contact_x_mm[keep], 5),
+                    "roller": [int(i) for i in tr.roller[keep]], "kind": [str(k) for k in kinds[tr.roller[keep]]]},
+        "spectrum": {"speed_rpm": v.speed_rpm, "order": [int(o) for o in v.spectrum_order[1:top + 1]],
+                     "frequency_hz": _r(v.spectrum_order[1:top + 1] * v.speed_rpm / 60, 6),
+                     "amplitude_um": _r(v.spectrum_um[1:top + 1], 6)},
+    }
+    tol = rep.tolerance
+    if tol is not None:
+        counts, edges = np.histogram(tol.ripple_um, bins=TOLERANCE_BINS)
+        out["tolerance"] = {"samples": tol.samples, "seed": tol.seed, "bin_edges_um": _r(edges, 4),
+                            "counts": [int(c) for c in counts],
+                            "percentiles_um": {f"p{q}": round(tol.percentile(q), 4) for q in (50, 95, 99)},
+                            "limit_p99_um": result.spec.checks.max_ripple_p99_um,
+                            "nominal_um": round(rep.trace.ripple_mm * 1000, 4)}
+    return out
+
+
+def parts(result: "BuildResult") -> list[dict]:
+    """Each part as the parts list gives it, and the checks that concern it."""
+    names = [c.name for c in result.report.checks]
+    return [{"name": p.name, "part_number": p.part_number, "title": p.title, "material": p.material,
+             "quantity": p.quantity, "mass_g": round(1000 * p.mass_kg, 3),
+             "checks": [n for n in names if any(p.name.startswith(pre) for pre in check_parts(n))]}
+            for p in result.parts]
+
+
+def viewer(result: "BuildResult", exploded: Callable[[], dict] | None) -> dict:
+    """What the 3D view needs beyond the GLB: which placed part is which part and body,
+    where the exploded view puts it, the mid-plane it is cut in, and the least running
+    clearance's nearest points (the plate's from the exact check, the roller's from
+    python-fcl on the same pair)."""
+    asm = result.assembly
+    offsets = exploded() if exploded is not None else {}
+    placements = {pl.name: {"part": pl.part.name, "body": pl.body,
+                            "exploded_mm": _r(offsets.get(pl.body, np.zeros(3)), 3)} for pl in asm.placements}
+    out = {"frame": "GLB nodes are the placements; millimetres in the wheel frame (Z the wheel's axis)",
+           "placements": placements, "section_z_mm": result.layout.rows[0].z_mm}
+    if result.clearance is not None:
+        least = result.clearance.least()
+        points = None
+        if least.point is not None:
+            points = {"roller": _r(nearest_on_roller(result, least.roller, np.asarray(least.point)), 4),
+                      "part": _r(least.point, 4)}
+        out["least_clearance"] = {"roller": least.roller, "part": least.part, "distance_mm": least.distance_mm,
+                                  "method": least.method, "points_mm": points}
+    return out
+
+
+def nearest_on_roller(result: "BuildResult", roller: str, point: np.ndarray) -> np.ndarray:
+    """The point of a roller's exact solid nearest to a point outside it (wheel frame, mm):
+    down the gradient of the meridian's distance field by the distance."""
+    from ..rollers.clearance import Meridian, to_meridian
+
+    r = next(r for r in result.layout.rollers if f"roller_{r.index:02d}" == roller)
+    meridian = Meridian.of(result.designs[r.kind])
+    pose = r.pose()
+    local = (np.linalg.inv(pose) @ np.r_[point, 1.0])[:3]
+    h = 1e-6
+    probe = local + np.vstack([np.zeros(3), h * np.eye(3), -h * np.eye(3)])
+    d = meridian.distance(*to_meridian(probe))
+    grad = (d[1:4] - d[4:7]) / (2 * h)
+    q = local - d[0] * grad / np.linalg.norm(grad)
+    return (pose @ np.r_[q, 1.0])[:3]
+
+
+def report_dict(result: "BuildResult", exploded: Callable[[], dict] | None = None) -> dict:
     rep = result.report
     v = rep.vibration
     doc = {
@@ -22,37 +163,100 @@ def report_json(result: "BuildResult") -> str:
                          "height_mm": t.height_mm} for t in rep.trace.transitions],
         "harmonics": [{"order": h.order, "frequency_hz": h.frequency_hz, "amplitude_um": h.amplitude_um}
                       for h in v.harmonics],
+        "series": series(result),
+        "parts": parts(result),
+        "viewer": viewer(result, exploded),
         "spec": result.spec.to_dict(),
     }
-    return json.dumps(doc, indent=2) + "\n"
+    return doc
 
 
-def report_html(result: "BuildResult") -> str:
-    rep = result.report
-    rows = []
-    for c in rep.checks:
-        verdict = "" if c.limit is None else ("pass" if c.passed else "FAIL")
-        cls = "" if c.limit is None else ("pass" if c.passed else "fail")
-        rows.append(f"<tr class='{cls}'><td>{html.escape(c.name)}</td><td class='num'>{c.value:.6g}</td>"
-                    f"<td>{html.escape(c.unit)}</td><td>{html.escape(c.limit or '')}</td><td>{verdict}</td>"
-                    f"<td>{html.escape(c.note)}</td></tr>")
-    plots = "".join(f"<h2>{html.escape(title)}</h2><img src='{name}' alt='{html.escape(title)}'>"
-                    for name, title in PLOTS)
-    lay = result.layout
-    verdict = "all checks pass" if rep.passed else f"{len(rep.failures)} check(s) fail: " + ", ".join(
-        c.name for c in rep.failures)
-    return f"""<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>omniwheel check report</title>
-<style>body{{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}}
-table{{border-collapse:collapse;width:100%}}td,th{{border-bottom:1px solid #ddd;padding:4px 8px;text-align:left;
-font-size:14px}}td.num{{text-align:right;font-family:monospace}}tr.fail{{background:#fdd}}tr.pass td:nth-child(5)
-{{color:#070}}img{{max-width:100%}}</style></head><body>
-<h1>omniwheel check report</h1>
-<p>{2 * lay.running_radius_mm:g} mm wheel, {" + ".join(f"{lay.ring.per_kind} {k.plural}" for k in lay.ring.kinds)},
-{lay.spec.wheel.cover:g} mm cover, {lay.spec.rollers.edge_fillet:g} mm edge fillets. <b>{html.escape(verdict)}</b>.</p>
-<table><tr><th>check</th><th>value</th><th>unit</th><th>limit</th><th></th><th>what it is</th></tr>
-{''.join(rows)}</table>
-{plots}
-<p>The spec it ran on is in report.json.</p>
-</body></html>
-"""
+def report_json(result: "BuildResult", exploded: Callable[[], dict] | None = None) -> str:
+    return json.dumps(report_dict(result, exploded), indent=2) + "\n"
+
+
+SECTION_POINTS = 240  # a section loop on the page: at most this many points (the drawing's are exact)
+
+
+def _shapes(loops: list[np.ndarray]) -> list[dict]:
+    """Loops as filled shapes: each outer loop (counter-clockwise) with the holes inside it."""
+    def area(p):
+        return 0.5 * float(np.sum(p[:, 0] * np.roll(p[:, 1], -1) - np.roll(p[:, 0], -1) * p[:, 1]))
+
+    def inside(pt, poly):
+        x, y = pt
+        xi, yi, xj, yj = poly[:, 0], poly[:, 1], np.roll(poly[:, 0], 1), np.roll(poly[:, 1], 1)
+        crosses = ((yi > y) != (yj > y)) & (x < (xj - xi) * (y - yi) / np.where(yj == yi, 1, yj - yi) + xi)
+        return bool(np.count_nonzero(crosses) % 2)
+
+    def thin(p):
+        return _r2(p[::max(1, -(-len(p) // SECTION_POINTS))])
+
+    outers = [p for p in loops if area(p) > 0]
+    shapes = [{"outer": thin(p), "holes": [], "_area": area(p), "_p": p} for p in outers]
+    for hole in (p for p in loops if area(p) < 0):
+        around = [s for s in shapes if inside(hole[0], s["_p"])]
+        if around:
+            min(around, key=lambda s: s["_area"])["holes"].append(thin(hole))
+    return [{"outer": s["outer"], "holes": s["holes"]} for s in shapes]
+
+
+def _r2(p: np.ndarray) -> list:
+    return [[round(float(x), 3), round(float(y), 3)] for x, y in p]
+
+
+class ReportPage:
+    """report.json and report.html from one report dict.  prepare() makes what needs
+    manifold3d (the display meshes' GLB, the section's faces) in this process; the
+    rest may be made by a forked worker, the exploded view's offsets shared with the
+    picture that worker also draws."""
+
+    def __init__(self, result: "BuildResult", display_meshes: Callable[[], dict] | None = None,
+                 section_loops: Callable[[], list] | None = None, exploded: Callable[[], dict] | None = None) -> None:
+        self.result = result
+        self._display, self._loops, self._exploded = display_meshes, section_loops, exploded
+        self._glb: bytes | None = None
+        self._section: list | None = None
+        self._dict: dict | None = None
+        self.json_file = _Made(self.json, self.prepare)
+        self.html_file = _Made(self.html, self.prepare)
+
+    def prepare(self) -> None:
+        from .gltf import glb_bytes
+        from .views import _colour
+
+        if self._glb is None and self._display is not None:
+            self._glb = glb_bytes(self.result.assembly, self._display())
+        if self._section is None and self._loops is not None:
+            self._section = [{"placement": name, "part": part, "colour": "#%02x%02x%02x" % tuple(
+                int(255 * c) for c in _colour(part)), "shapes": _shapes(loops)} for name, part, loops in self._loops()]
+
+    def data(self) -> dict:
+        if self._dict is None:
+            self._dict = report_dict(self.result, self._exploded)
+        return self._dict
+
+    def json(self) -> str:
+        return json.dumps(self.data(), indent=2) + "\n"
+
+    def html(self) -> str:
+        from .page import page_html
+
+        self.prepare()
+        lay = self.result.layout
+        sub = (f"{2 * lay.running_radius_mm:g} mm wheel, " + " + ".join(f"{lay.ring.per_kind} {k.plural}"
+                                                                         for k in lay.ring.kinds)
+               + f", {lay.spec.wheel.cover:g} mm cover, {lay.spec.rollers.edge_fillet:g} mm edge fillets; "
+               "the numbers are report.json's, the spec it ran on too")
+        return page_html("omniwheel check report", self.data(), sub, glb=self._glb,
+                         geometry={"section": self._section or []})
+
+
+class _Made:
+    """A file's maker with the part of its work that must be done in this process."""
+
+    def __init__(self, make: Callable[[], str], prepare: Callable[[], None]) -> None:
+        self._make, self.prepare = make, prepare
+
+    def __call__(self) -> str:
+        return self._make()

@@ -146,5 +146,6 @@ def test_report_on_the_default_wheel(default_build, tmp_path):
     assert {"checks", "spec", "passed"} <= set(doc)
     assert all(set(c) >= {"name", "value", "unit", "limit", "passed"} for c in doc["checks"])
     page = (out / "report.html").read_text()
+    assert 'id="omniwheel-data"' in page and 'id="omniwheel-glb"' in page  # the page: tests/test_page.py
     for png in ("report_height.png", "report_contact.png", "report_spectrum.png", "report_tolerance.png"):
-        assert f"src='{png}'" in page and (out / png).read_bytes()[:4] == b"\x89PNG"
+        assert (out / png).read_bytes()[:4] == b"\x89PNG"

@@ -3,6 +3,8 @@ that gives the same table on one worker and on two, with the fast path's verdict
 
 import csv
 import io
+import json
+import re
 import shutil
 import subprocess
 import sys
@@ -11,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from browser import check_page
 from omniwheel.errors import SpecError
 from omniwheel.export.sweep_page import pareto
 from omniwheel.sweep import parse_grid, run_sweep, sweep_csv
@@ -67,7 +70,11 @@ def test_a_sweep_on_one_and_two_dask_workers_gives_the_fast_path_s_own_table(tmp
     assert "designs: 4/4 done" in run.stderr and "2 workers" in run.stderr
     assert (out / "sweep.csv").read_text() == sweep_csv(rows)
     page = (out / "sweep.html").read_text()
-    assert page.count("data:image/png;base64,") == 2 and "1 passed" in page
+    data = json.loads(re.search(r'id="omniwheel-data">(.*?)</script>', page, re.DOTALL).group(1))
+    assert [r["design"] for r in data["rows"]] == [r["design"] for r in rows] and "1 passed" in page
+    assert [r["passed"] for r in data["rows"]] == [r["passed"] for r in rows]
+    drawn = check_page(out / "sweep.html", {"feasibility", "stops", "pareto"})
+    assert drawn["feasibility"] == 4 and drawn["stops"] == 3 and drawn["pareto"] == 1
     table = list(csv.DictReader(io.StringIO((out / "sweep.csv").read_text())))
     assert len(table) == 4 and table[2]["passed"] == "True"
 

@@ -1,12 +1,15 @@
 """The four wheel types of the paper's Fig. 1 and the three-dimensional contact
 trace, against closed forms and against the two-dimensional trace."""
 
+import json
 import math
+import re
 from dataclasses import replace
 
 import numpy as np
 import pytest
 
+from browser import check_page
 from omniwheel.checks.trace3d import trace3d
 from omniwheel.checks.compare import type_surfaces
 from omniwheel.wheel import load_spec
@@ -179,7 +182,6 @@ def test_the_alternating_wheel_s_3d_trace_is_its_2d_trace_and_stays_in_the_mid_p
 
 
 def test_compare_writes_the_table_and_refuses_an_unknown_type(tmp_path):
-    import json
     import shutil
     import subprocess
     import sys
@@ -195,7 +197,8 @@ def test_compare_writes_the_table_and_refuses_an_unknown_type(tmp_path):
                           "--set", "tolerances.samples=200", "--no-mujoco"], capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     out = tmp_path / "o" / "compare"
-    assert sorted(p.name for p in out.iterdir()) == ["compare.json", "compare.md", "traces.png", "wheels.png"]
+    assert sorted(p.name for p in out.iterdir()) == ["compare.html", "compare.json", "compare.md", "traces.png",
+                                                        "wheels.png"]
     doc = json.loads((out / "compare.json").read_text())
     single, mecanum = doc["types"]
     D = 2 * math.asin(single["largest_gap_mm"] / 300.0)
@@ -205,6 +208,10 @@ def test_compare_writes_the_table_and_refuses_an_unknown_type(tmp_path):
     assert mecanum["roll_moment_N_m"] == pytest.approx(35 / 3 * 9.81 * mecanum["largest_lateral_offset_mm"] / 1000,
                                                        rel=1e-3)
     assert "| single-row | 12 |" in (out / "compare.md").read_text()
+    page = (out / "compare.html").read_text()
+    assert json.loads(re.search(r'id="omniwheel-data">(.*?)</script>', page, re.DOTALL).group(1)) == doc
+    assert check_page(out / "compare.html", {"type-ripple", "type-lateral", "type-roll"}) == {
+        "type-ripple": 2, "type-lateral": 2, "type-roll": 2}
     # the built type carries its parts and mass: at least each roller with its cover, two bearings and two
     # spacers, a bracket each and two hub plates; heavier than its twelve barrels' solid cylinders of the
     # end faces' radius (a lower bound of the metal alone), lighter than the wheel's own disc of aluminium

@@ -1,0 +1,506 @@
+// The omniwheel report page: the checks, the wheel in 3D and the charts, drawn from
+// the JSON blocks the page carries (report.json, compare.json or the sweep's rows).
+// window.omniwheel.ready resolves once everything is drawn; a test reads the state
+// it keeps there (the picked part, the view's toggles, each chart's data).
+(function () {
+  "use strict";
+  const block = (id) => {
+    const el = document.getElementById(id);
+    return el ? JSON.parse(el.textContent) : null;
+  };
+  const page = block("omniwheel-page");
+  const data = block("omniwheel-data");
+  const geometry = block("omniwheel-geometry");
+  const ow = (window.omniwheel = { page, data, charts: {}, timing: {}, state: { picked: null, exploded: false, section: false } });
+  const mark = (what) => { ow.timing[what] = Math.round(performance.now()); };
+  mark("start");
+  const $ = (tag, attrs, ...kids) => {
+    const el = document.createElement(tag);
+    for (const [k, v] of Object.entries(attrs || {})) {
+      if (k === "class") el.className = v;
+      else if (k.startsWith("on")) el.addEventListener(k.slice(2), v);
+      else el.setAttribute(k, v);
+    }
+    for (const kid of kids) el.append(kid);
+    return el;
+  };
+  const fmt = (v, digits = 4) =>
+    typeof v !== "number" ? String(v ?? "") : Math.abs(v) >= 1e5 || (v !== 0 && Math.abs(v) < 1e-3)
+      ? v.toExponential(3) : String(+v.toPrecision(digits + 2));
+  const main = document.getElementById("main");
+  const section = (id, title, ...kids) => {
+    const s = $("section", { id }, $("h2", {}, title), ...kids);
+    main.append(s);
+    return s;
+  };
+
+  // ---- the verdict and the checks --------------------------------------------------
+  function header() {
+    const head = document.getElementById("head");
+    head.append($("h1", {}, page.title));
+    if (page.subtitle) head.append($("p", { class: "sub" }, page.subtitle));
+    const checks = (data && data.checks) || [];
+    if (checks.length) {
+      const failed = checks.filter((c) => !c.passed);
+      head.append($("p", { id: "verdict", class: failed.length ? "fail" : "pass" },
+        failed.length ? `${failed.length} check(s) fail: ${failed.map((c) => c.name).join(", ")}` : "all checks pass"));
+    }
+  }
+
+  function checksTable() {
+    const checks = (data && data.checks) || [];
+    if (!checks.length) return;
+    const rows = [...checks].sort((a, b) => (a.passed === b.passed ? 0 : a.passed ? 1 : -1));
+    const body = $("tbody");
+    for (const c of rows) {
+      const verdict = c.limit == null ? "" : c.passed ? "pass" : "FAIL";
+      const tr = $("tr", { class: c.limit == null ? "info" : c.passed ? "pass" : "fail", "data-check": c.name },
+        $("td", {}, c.name), $("td", { class: "num" }, fmt(c.value, 6)), $("td", {}, c.unit),
+        $("td", {}, c.limit || ""), $("td", { class: "verdict" }, verdict), $("td", { class: "note" }, c.note));
+      tr.addEventListener("click", () => viewerApi && viewerApi.showCheck(c));
+      body.append(tr);
+    }
+    section("checks", "Checks (failing first)",
+      $("table", {}, $("thead", {}, $("tr", {}, ...["check", "value", "unit", "limit", "", "what it is"]
+        .map((h) => $("th", {}, h)))), body));
+  }
+
+  function softwareRenderer() {
+    const gl = document.createElement("canvas").getContext("webgl2");
+    if (!gl) return true;
+    const ext = gl.getExtension("WEBGL_debug_renderer_info");
+    const name = ext ? gl.getParameter(ext.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER);
+    const lose = gl.getExtension("WEBGL_lose_context");
+    if (lose) lose.loseContext();
+    return /swiftshader|llvmpipe|software/i.test(String(name));
+  }
+
+  // ---- the wheel in 3D ---------------------------------------------------------------
+  let viewerApi = null;
+
+  function viewer() {
+    const { THREE, OrbitControls, GLTFLoader, RoomEnvironment } = window.OW;
+    const info = data.viewer;
+    const canvas = $("canvas", { id: "wheel3d" });
+    const panel = $("div", { id: "part-panel" }, $("p", { class: "hint" }, "Click a part to see what it is and the checks about it."));
+    const button = (id, label, on) => $("button", { id, type: "button", onclick: on }, label);
+    const bar = $("div", { class: "toolbar" },
+      button("toggle-exploded", "Exploded view", () => api.setExploded(!ow.state.exploded)),
+      button("toggle-section", "Section (mid-plane)", () => api.setSection(!ow.state.section)),
+      button("toggle-least", "Least clearance", () => api.setLeast(!ow.state.least)),
+      button("reset-view", "Reset view", () => api.resetView()));
+    section("viewer", "The wheel", bar, $("div", { class: "viewer" }, canvas, panel),
+      $("p", { class: "hint" }, "Drag to orbit, scroll to zoom, right-drag to pan. Display meshes are decimated; " +
+        "the STL and STEP files are exact."));
+
+    // a software renderer (a machine without a GPU, a headless browser) draws without multisampling and
+    // the environment map: each of them costs it seconds
+    const software = softwareRenderer();
+    ow.state.renderer = software ? "software" : "gpu";
+    const renderer = new THREE.WebGLRenderer({ canvas, antialias: !software, preserveDrawingBuffer: true });
+    renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    renderer.outputColorSpace = THREE.SRGBColorSpace;
+    renderer.toneMapping = THREE.ACESFilmicToneMapping;
+    renderer.localClippingEnabled = true;
+    const scene = new THREE.Scene();
+    scene.background = new THREE.Color(0xf4f5f7);
+    mark("renderer");
+    if (!software) scene.environment = new THREE.PMREMGenerator(renderer).fromScene(new RoomEnvironment(), 0.04).texture;
+    mark("environment");
+    scene.add(new THREE.HemisphereLight(0xffffff, 0x8890a0, 0.6));
+    const sun = new THREE.DirectionalLight(0xffffff, 1.2);
+    sun.position.set(0.5, 1, 0.8);
+    scene.add(sun);
+    const camera = new THREE.PerspectiveCamera(35, 1, 0.001, 10);
+    const controls = new OrbitControls(camera, canvas);
+    controls.enableDamping = false;
+
+    // the section plane: wheel frame z = section_z (mm) is glTF y = z / 1000; what is above is cut away
+    const cut = new THREE.Plane(new THREE.Vector3(0, -1, 0), info.section_z_mm / 1000 + 1e-6);
+    const nodes = {}; // placement name -> { obj, home, exploded, materials }
+    let wheel = null;
+    let least = null;
+    let caps = null;
+    const picked = new Set();
+
+    function resize() {
+      const w = canvas.clientWidth, h = canvas.clientHeight;
+      if (canvas.width !== Math.floor(w * renderer.getPixelRatio()) || canvas.height !== Math.floor(h * renderer.getPixelRatio())) {
+        renderer.setSize(w, h, false);
+        camera.aspect = w / h;
+        camera.updateProjectionMatrix();
+      }
+    }
+    function render() {
+      resize();
+      renderer.render(scene, camera);
+    }
+    controls.addEventListener("change", render);
+    window.addEventListener("resize", render);
+
+    function tint(name, on) {
+      const n = nodes[name];
+      if (!n) return;
+      for (const m of n.materials) m.emissive.setHex(on ? 0x2266ff : 0x000000);
+    }
+    function highlight(names) {
+      for (const n of picked) tint(n, false);
+      picked.clear();
+      for (const n of names) { tint(n, true); picked.add(n); }
+      render();
+    }
+    function bodyPlacements(body) {
+      return Object.keys(info.placements).filter((p) => info.placements[p].body === body);
+    }
+    function showPart(name) {
+      const pl = info.placements[name];
+      const part = (data.parts || []).find((p) => p.name === pl.part) || { name: pl.part, checks: [] };
+      const checks = (data.checks || []).filter((c) => part.checks.includes(c.name) || c.note.includes(pl.body));
+      panel.replaceChildren(
+        $("h3", {}, part.title || part.name),
+        $("dl", {},
+          $("dt", {}, "placed part"), $("dd", { id: "panel-placement" }, name),
+          $("dt", {}, "part number"), $("dd", { id: "panel-part-number" }, part.part_number || "—"),
+          $("dt", {}, "part"), $("dd", {}, part.name),
+          $("dt", {}, "material"), $("dd", { id: "panel-material" }, part.material || "—"),
+          $("dt", {}, "mass"), $("dd", { id: "panel-mass" }, part.mass_g != null ? `${fmt(part.mass_g, 3)} g each, ${part.quantity} per wheel` : "—")),
+        $("h4", {}, `checks about it (${checks.length})`),
+        $("ul", { id: "panel-checks" }, ...checks.map((c) => $("li", { class: c.passed ? "pass" : "fail" },
+          `${c.name}: ${fmt(c.value, 5)} ${c.unit} ${c.limit ? "(" + c.limit + ")" : ""}`))));
+      ow.state.picked = { placement: name, part: part.name, part_number: part.part_number, checks: checks.map((c) => c.name) };
+      highlight(bodyPlacements(pl.body));
+    }
+
+    // clicking: a press and a release close together, so that orbiting does not pick
+    let down = null;
+    canvas.addEventListener("pointerdown", (e) => { down = [e.clientX, e.clientY]; });
+    canvas.addEventListener("pointerup", (e) => {
+      if (!down || Math.hypot(e.clientX - down[0], e.clientY - down[1]) > 4) return;
+      const r = canvas.getBoundingClientRect();
+      const ray = new THREE.Raycaster();
+      ray.setFromCamera(new THREE.Vector2(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1), camera);
+      const hits = ray.intersectObjects(Object.values(nodes).map((n) => n.obj), false)
+        .filter((h) => !ow.state.section || cut.distanceToPoint(h.point) >= 0);
+      if (hits.length) showPart(hits[0].object.name);
+    });
+
+    function frame(view) {
+      const box = new THREE.Box3().setFromObject(wheel);
+      const c = box.getCenter(new THREE.Vector3()), size = box.getSize(new THREE.Vector3()).length();
+      controls.target.copy(c);
+      // from above for the section; else from the side the least clearance is on, looking down on it
+      const lc = info.least_clearance && info.least_clearance.points_mm;
+      const side = lc ? new THREE.Vector3(lc.part[0], 0, -lc.part[1]).normalize() : new THREE.Vector3(0.6, 0, 0.8);
+      const dir = view === "section" ? new THREE.Vector3(0.05, 1, 0.25) : side.add(new THREE.Vector3(0, 0.8, 0));
+      camera.position.copy(c).add(dir.normalize().multiplyScalar(size * (ow.state.exploded ? 1.15 : view === "section" ? 1.1 : 0.9)));
+      camera.near = size / 100;
+      camera.far = size * 20;
+      camera.updateProjectionMatrix();
+      controls.update();
+      render();
+    }
+
+    // the least running clearance: both parts tinted, a marker on each nearest point, a line and its label
+    function leastMarker() {
+      const lc = info.least_clearance;
+      if (!lc || !lc.points_mm) return null;
+      const g = new THREE.Group();
+      const a = new THREE.Vector3(...lc.points_mm.roller), b = new THREE.Vector3(...lc.points_mm.part);
+      const red = new THREE.MeshBasicMaterial({ color: 0xd0021b, depthTest: false });
+      for (const p of [a, b]) {
+        const s = new THREE.Mesh(new THREE.SphereGeometry(0.9, 16, 12), red);
+        s.position.copy(p);
+        s.renderOrder = 10;
+        g.add(s);
+      }
+      // the gap is half a millimetre: the line runs on either side of it, 12 mm out, so that it can be seen
+      const d = b.clone().sub(a).normalize();
+      const line = new THREE.BufferGeometry().setFromPoints([a.clone().addScaledVector(d, -12), a, b, b.clone().addScaledVector(d, 12)]);
+      const l = new THREE.Line(line, new THREE.LineBasicMaterial({ color: 0xd0021b, depthTest: false }));
+      l.renderOrder = 10;
+      g.add(l);
+      const c = document.createElement("canvas");
+      c.width = 512; c.height = 96;
+      const x = c.getContext("2d");
+      x.fillStyle = "rgba(255,255,255,0.9)"; x.fillRect(0, 0, 512, 96);
+      x.fillStyle = "#d0021b"; x.font = "bold 40px sans-serif";
+      x.fillText(`${lc.distance_mm.toFixed(3)} mm`, 16, 46);
+      x.fillStyle = "#333"; x.font = "28px sans-serif"; x.fillText(`${lc.roller} / ${lc.part}`, 16, 84);
+      const label = new THREE.Sprite(new THREE.SpriteMaterial({ map: new THREE.CanvasTexture(c), depthTest: false }));
+      label.scale.set(64, 12, 1);
+      label.position.copy(b.clone().addScaledVector(d, 12)).add(new THREE.Vector3(0, 0, 12));
+      label.renderOrder = 11;
+      g.add(label);
+      return g;
+    }
+
+    // the section's cut faces: the mid-plane's loops of every part, filled, where the plane cuts
+    function sectionCaps() {
+      if (!geometry || !geometry.section) return null;
+      const g = new THREE.Group();
+      for (const item of geometry.section) {
+        const mat = new THREE.MeshBasicMaterial({ color: item.colour, side: THREE.DoubleSide });
+        for (const poly of item.shapes) {
+          const shape = new THREE.Shape(poly.outer.map(([x, y]) => new THREE.Vector2(x, y)));
+          for (const hole of poly.holes) shape.holes.push(new THREE.Shape(hole.map(([x, y]) => new THREE.Vector2(x, y))));
+          const m = new THREE.Mesh(new THREE.ShapeGeometry(shape), mat);
+          m.position.z = info.section_z_mm;
+          m.userData.placement = item.placement;
+          g.add(m);
+        }
+      }
+      g.visible = false;
+      return g;
+    }
+
+    let animation = null;
+    const api = {
+      setExploded(on) {
+        ow.state.exploded = on;
+        document.getElementById("toggle-exploded").classList.toggle("on", on);
+        const t0 = performance.now(), ms = 900;
+        const from = Object.fromEntries(Object.entries(nodes).map(([k, n]) => [k, n.obj.position.clone()]));
+        cancelAnimationFrame(animation);
+        const step = (now) => {
+          const u = Math.min(1, (now - t0) / ms), e = u * u * (3 - 2 * u);
+          for (const [k, n] of Object.entries(nodes)) n.obj.position.lerpVectors(from[k], on ? n.exploded : n.home, e);
+          if (caps) caps.visible = ow.state.section && !on;
+          if (least) least.visible = ow.state.least && !on;
+          render();
+          if (u < 1) animation = requestAnimationFrame(step);
+          else { ow.state.settled = true; frame(ow.state.section ? "section" : "iso"); }
+        };
+        ow.state.settled = false;
+        animation = requestAnimationFrame(step);
+      },
+      setSection(on) {
+        ow.state.section = on;
+        document.getElementById("toggle-section").classList.toggle("on", on);
+        for (const n of Object.values(nodes)) for (const m of n.materials) { m.clippingPlanes = on ? [cut] : []; m.needsUpdate = true; }
+        if (caps) caps.visible = on && !ow.state.exploded;
+        frame(on ? "section" : "iso");
+      },
+      setLeast(on) {
+        ow.state.least = on && !!least;
+        document.getElementById("toggle-least").classList.toggle("on", ow.state.least);
+        if (least) least.visible = ow.state.least && !ow.state.exploded;
+        const lc = info.least_clearance;
+        if (lc) highlight(on ? [...bodyPlacements(lc.roller), ...bodyPlacements(lc.part)] : []);
+        render();
+      },
+      resetView() { frame(ow.state.section ? "section" : "iso"); },
+      showCheck(c) {
+        const names = Object.keys(info.placements).filter((p) => c.note.includes(info.placements[p].body + " ") ||
+          c.note.endsWith(info.placements[p].body));
+        if (names.length) highlight(names);
+      },
+      // where a placed part shows on the page (CSS pixels, from the page's top left), for a test to click it
+      screenPoint(name) {
+        const n = nodes[name];
+        n.obj.geometry.computeBoundingSphere();
+        const p = n.obj.geometry.boundingSphere.center.clone().applyMatrix4(n.obj.matrixWorld).project(camera);
+        const r = canvas.getBoundingClientRect();
+        return [r.left + ((p.x + 1) / 2) * r.width, r.top + ((1 - p.y) / 2) * r.height, p.z];
+      },
+      // a placed part's position in the wheel frame (mm), as the view has it now
+      position(name) { return nodes[name].obj.position.toArray(); },
+      capsShown() { return !!caps && caps.visible && caps.children.length; },
+      showPart,
+    };
+    viewerApi = api;
+    ow.viewer = api;
+
+    const bytes = Uint8Array.from(atob(document.getElementById("omniwheel-glb").textContent.trim()), (ch) => ch.charCodeAt(0));
+    return new Promise((resolve, reject) => {
+      mark("glb decoded");
+      new GLTFLoader().parse(bytes.buffer, "", (gltf) => {
+        mark("glb parsed");
+        wheel = gltf.scene;
+        scene.add(wheel);
+        wheel.updateMatrixWorld(true);
+        wheel.traverse((o) => {
+          if (!o.isMesh || !info.placements[o.name]) return;
+          o.material = o.material.clone();
+          o.material.side = THREE.DoubleSide;
+          if (software) o.material.metalness = Math.min(o.material.metalness, 0.25); // lit by the lamps alone
+          const off = info.placements[o.name].exploded_mm;
+          nodes[o.name] = { obj: o, home: o.position.clone(), exploded: o.position.clone().add(new THREE.Vector3(...off)),
+            materials: [o.material] };
+        });
+        const holder = wheel.getObjectByName("wheel") || wheel; // the node in the wheel frame, millimetres
+        least = leastMarker();
+        if (least) holder.add(least);
+        caps = sectionCaps();
+        if (caps) holder.add(caps);
+        ow.state.parts = Object.keys(nodes).length;
+        frame("iso");
+        api.setLeast(true);
+        mark("wheel drawn");
+        resolve();
+      }, reject);
+    });
+  }
+
+  // ---- the charts ------------------------------------------------------------------------
+  const chartConfig = { view: { stroke: null }, axis: { grid: true, gridOpacity: 0.4, labelFontSize: 11, titleFontSize: 12 },
+    legend: { orient: "bottom" } };
+  function chart(id, title, note, spec) {
+    const el = $("div", { class: "chart", id: `chart-${id}` });
+    section(`section-${id}`, title, el, note ? $("p", { class: "hint" }, note) : "");
+    const full = { $schema: "https://vega.github.io/schema/vega-lite/v6.json", width: "container", height: 260,
+      config: chartConfig, ...spec };
+    return window.OW.vegaEmbed(el, full, { renderer: "svg", actions: false, tooltip: true }).then((r) => {
+      ow.charts[id] = { view: r.view, rows: countRows(full) };
+      mark(`chart ${id}`);
+    });
+  }
+  function countRows(spec) {
+    if (spec.data && spec.data.values) return spec.data.values.length;
+    return (spec.layer || []).reduce((n, l) => n + (l.data && l.data.values ? l.data.values.length : 0), 0);
+  }
+  const zoomable = { name: "zoom", select: "interval", bind: "scales" };
+  const q = (field, title, extra) => ({ field, type: "quantitative", title, ...(extra || {}) });
+
+  function reportCharts() {
+    const s = data.series;
+    if (!s) return [];
+    const out = [];
+    const names = { exact: "exact, fillets", mesh: "exported mesh", sharp: "sharp edges (reference)" };
+    const ripple = data.checks.find((c) => c.name === "ripple");
+    const band = [];
+    for (const k of Object.keys(names)) s.height.psi_deg.forEach((p, i) => band.push({ psi: p, series: names[k], lo: s.height[k].lo_um[i], hi: s.height[k].hi_um[i] }));
+    out.push(chart("height", "Wheel-centre height over a revolution",
+      "The least and the most height in each half degree (every dip kept); drag to pan, scroll to zoom.", {
+        data: { values: band }, params: [zoomable], mark: { type: "area", opacity: 0.35, line: { strokeWidth: 1 } },
+        encoding: { x: q("psi", "floor direction in the wheel frame [deg]", { scale: { domain: [0, 360] } }),
+          y: q("lo", "height − R [µm]", { stack: null }), y2: { field: "hi" }, color: { field: "series", type: "nominal", title: null },
+          tooltip: [q("psi", "deg"), q("lo", "least µm"), q("hi", "most µm"), { field: "series" }] },
+        title: ripple ? `ripple ${fmt(ripple.value, 4)} µm, ${data.transitions.length} transitions` : undefined,
+      }));
+    const z = s.height_zoom, zrows = [];
+    for (const k of Object.keys(names)) z.psi_deg.forEach((p, i) => zrows.push({ psi: p, series: names[k], h: z[k][i] }));
+    out.push(chart("height-zoom", `Height at the transition from roller ${z.rollers[0]} to roller ${z.rollers[1]}`,
+      "Every sample within 1.5° of the first transition.", {
+        data: { values: zrows }, params: [zoomable], mark: { type: "line", strokeWidth: 1.5 },
+        encoding: { x: q("psi", "floor direction [deg]", { scale: { zero: false } }), y: q("h", "height − R [µm]", { scale: { zero: false } }),
+          color: { field: "series", type: "nominal", title: null }, strokeDash: { field: "series", type: "nominal", title: null },
+          tooltip: [q("psi", "deg"), q("h", "µm"), { field: "series" }] },
+      }));
+    const c = s.contact;
+    let stretch = 0; // one line per stretch on one roller (roller 0 has two: the revolution starts on it)
+    out.push(chart("contact", "Contact trace", "Where along which roller the floor touches (from the roller's middle).", {
+      data: { values: c.psi_deg.map((p, i) => ({ psi: p, x: c.x_mm[i], roller: c.roller[i], kind: c.kind[i],
+        stretch: (stretch += i > 0 && c.roller[i] !== c.roller[i - 1] ? 1 : 0) })) },
+      params: [zoomable], mark: { type: "line", strokeWidth: 1.8 },
+      encoding: { x: q("psi", "floor direction in the wheel frame [deg]", { scale: { domain: [0, 360] } }), y: q("x", "contact along the roller [mm]"),
+        detail: { field: "stretch", type: "nominal" }, color: { field: "kind", type: "nominal", title: "roller" },
+        tooltip: [q("psi", "deg"), q("x", "mm"), { field: "roller", title: "roller" }, { field: "kind" }] },
+    }));
+    const sp = s.spectrum;
+    out.push(chart("spectrum", "Spectrum of the wheel-centre height", `At ${sp.speed_rpm} rpm; hover a line for its order.`, {
+      data: { values: sp.order.map((o, i) => ({ order: o, f: sp.frequency_hz[i], a: sp.amplitude_um[i] })) },
+      params: [zoomable], mark: { type: "bar", width: 2 },
+      encoding: { x: q("f", "frequency [Hz]"), y: q("a", "amplitude [µm]"),
+        tooltip: [q("order", "order per revolution"), q("f", "Hz"), q("a", "µm")] },
+    }));
+    const t = s.tolerance;
+    if (t) {
+      const rules = [["p50", t.percentiles_um.p50], ["p95", t.percentiles_um.p95], ["p99", t.percentiles_um.p99],
+        ["limit on p99", t.limit_p99_um], ["nominal", t.nominal_um]].map(([k, v]) => ({ what: `${k} = ${fmt(v, 3)} µm`, v }));
+      out.push(chart("tolerance", "Ripple over the tolerances", `${t.samples} wheels drawn, seed ${t.seed}.`, {
+        layer: [
+          { data: { values: t.counts.map((n, i) => ({ lo: t.bin_edges_um[i], hi: t.bin_edges_um[i + 1], n })) },
+            mark: { type: "rect", color: "#8a8f98", stroke: "#fff", strokeWidth: 0.5 },
+            encoding: { x: q("lo", "peak-to-peak ripple [µm]"), x2: { field: "hi" }, y: q("n", "samples"), y2: { datum: 0 },
+              tooltip: [q("lo", "from µm"), q("hi", "to µm"), q("n", "samples")] } },
+          { data: { values: rules }, mark: { type: "rule", strokeWidth: 2 },
+            encoding: { x: q("v"), color: { field: "what", type: "nominal", title: null }, tooltip: [{ field: "what" }] } },
+        ],
+      }));
+    }
+    return out;
+  }
+
+  function compareCharts() {
+    if (!data.types) return [];
+    const rows = data.types;
+    const body = $("tbody", {}, ...rows.map((r) => $("tr", {}, ...["type", "rollers", "vertical_ripple_um", "lateral_excursion_mm",
+      "roll_moment_N_m", "transitions_per_rev", "isotropy_ratio", "mass_kg"].map((k) => $("td", { class: typeof r[k] === "number" ? "num" : "" }, fmt(r[k], 4))))));
+    section("types", "The wheel types", $("table", {}, $("thead", {}, $("tr", {}, ...["type", "rollers", "ripple [µm]",
+      "lateral excursion [mm]", "roll moment [N m]", "transitions / rev", "isotropy", "mass [kg]"].map((h) => $("th", {}, h)))), body));
+    const bar = (id, title, field, unit) => chart(id, title, null, {
+      data: { values: rows.map((r) => ({ type: r.type, v: r[field] })) }, mark: { type: "bar" }, height: 180,
+      encoding: { y: { field: "type", type: "nominal", title: null, sort: null }, x: q("v", unit), tooltip: [{ field: "type" }, q("v", unit)] },
+    });
+    return [bar("type-ripple", "Vertical ripple by wheel type", "vertical_ripple_um", "ripple [µm]"),
+      bar("type-lateral", "Lateral excursion of the contact", "lateral_excursion_mm", "lateral excursion [mm]"),
+      bar("type-roll", "Roll moment", "roll_moment_N_m", "roll moment [N m]")];
+  }
+
+  function sweepCharts() {
+    if (!data.rows) return [];
+    const keys = data.keys, rows = data.rows;
+    const f = (k) => k.replaceAll(".", "_");
+    const status = (r) => (r.passed ? "passes" : r.status === "checked" ? `fails: ${r.active || "a check"}` : `${r.status}: ${r.active || ""}`);
+    const values = rows.map((r) => ({ ...Object.fromEntries(keys.map((k) => [f(k), r[k]])), design: r.design, status: status(r),
+      passed: r.passed ? 1 : 0, front: r.front ? "on the front" : "behind it",
+      ripple: r["check.ripple"], mass: r["check.wheel_mass"], gap: r["check.rim_gap"] }));
+    const out = [];
+    if (keys.length >= 2) {
+      out.push(chart("feasibility", "Feasibility", `Each cell: the share of its designs that pass${keys.length > 2 ? `, over ${keys.slice(2).join(", ")}` : ""}; hover for the counts.`, {
+        data: { values }, mark: { type: "rect", stroke: "#333", strokeWidth: 0.3 }, height: 320,
+        encoding: { x: { field: f(keys[0]), type: "ordinal", title: keys[0] }, y: { field: f(keys[1]), type: "ordinal", title: keys[1], sort: "descending" },
+          color: { aggregate: "mean", field: "passed", type: "quantitative", title: "share passing", scale: { scheme: "redyellowgreen", domain: [0, 1] } },
+          tooltip: [{ field: f(keys[0]), type: "ordinal", title: keys[0] }, { field: f(keys[1]), type: "ordinal", title: keys[1] },
+            { aggregate: "mean", field: "passed", type: "quantitative", title: "share passing", format: ".2f" }, { aggregate: "count", type: "quantitative", title: "designs" }] },
+      }));
+    } else {
+      out.push(chart("feasibility", "Feasibility", null, {
+        data: { values }, mark: { type: "point", filled: true, size: 80 }, height: 160,
+        encoding: { x: q(f(keys[0]), keys[0], { scale: { zero: false } }), y: { field: "status", type: "nominal", title: null },
+          color: { field: "passed", type: "nominal", legend: null, scale: { domain: [0, 1], range: ["#d1495b", "#2e933c"] } },
+          tooltip: [{ field: "design" }, q(f(keys[0]), keys[0]), { field: "status" }] },
+      }));
+    }
+    const stops = values.filter((v) => !v.passed);
+    if (stops.length) {
+      out.push(chart("stops", "What stops the designs that fail", "The first failing check of each.", {
+        data: { values: stops }, mark: { type: "bar", color: "#e8833a" }, height: Math.max(80, 24 * new Set(stops.map((s) => s.status)).size),
+        encoding: { y: { field: "status", type: "nominal", title: null, sort: "-x" }, x: { aggregate: "count", type: "quantitative", title: "designs" },
+          tooltip: [{ field: "status" }, { aggregate: "count", type: "quantitative", title: "designs" }] },
+      }));
+    }
+    const pass = values.filter((v) => v.passed && v.ripple != null && v.mass != null);
+    if (pass.length) {
+      out.push(chart("pareto", "Designs that pass: ripple against mass", "Ringed: the Pareto front over ripple, mass and rim gap (none is better in all three).", {
+        data: { values: pass }, params: [zoomable],
+        mark: { type: "point", filled: true, size: 70, stroke: "#d0021b" },
+        encoding: { x: q("mass", "wheel mass [kg]", { scale: { zero: false } }), y: q("ripple", "ripple [µm]", { scale: { zero: false } }),
+          color: q("gap", "rim gap [mm]", { scale: { scheme: "viridis" } }),
+          strokeWidth: { field: "front", type: "nominal", title: null, scale: { domain: ["on the front", "behind it"], range: [2, 0] } },
+          tooltip: [{ field: "design" }].concat(keys.map((k) => ({ field: f(k), title: k })), [q("ripple", "µm"), q("mass", "kg"), q("gap", "rim gap mm"), { field: "front" }]) },
+      }));
+    }
+    const cols = ["design", ...keys, "status", "active", "reason"];
+    const body = $("tbody", {}, ...rows.slice(0, data.table_rows).map((r) => $("tr", { class: r.passed ? "pass" : "fail" },
+      ...cols.map((k) => $("td", { class: typeof r[k] === "number" ? "num" : "" }, k === "status" && r.passed ? "passes" : fmt(r[k], 6))))));
+    section("designs", `The designs${rows.length > data.table_rows ? ` (the first ${data.table_rows}; all in sweep.csv)` : ""}`,
+      $("table", {}, $("thead", {}, $("tr", {}, ...cols.map((h) => $("th", {}, h)))), body));
+    return out;
+  }
+
+  function pictures() {
+    if (!page.pictures || !page.pictures.length) return;
+    section("pictures", "Pictures", ...page.pictures.map(([src, alt]) => $("figure", {}, $("img", { src, alt, loading: "lazy" }), $("figcaption", {}, alt))));
+  }
+
+  header();
+  const tasks = [];
+  const hasGlb = !!document.getElementById("omniwheel-glb");
+  if (hasGlb && data && data.viewer) tasks.push(viewer());
+  checksTable();
+  tasks.push(...reportCharts(), ...compareCharts(), ...sweepCharts());
+  pictures();
+  ow.ready = Promise.all(tasks).then(() => { document.body.dataset.ready = "yes"; },
+    (err) => { document.body.dataset.ready = "failed"; console.error(err); throw err; });
+})();

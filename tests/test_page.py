@@ -1,0 +1,228 @@
+"""The report page: what it carries (checked against the files and the geometry
+beside it), and the page itself opened from disk in headless Chromium."""
+
+from __future__ import annotations
+
+import base64
+import csv
+import io
+import json
+import os
+import re
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+
+from browser import browser as start_browser, chart_rows, errors, open_page, wait
+
+BLOCK = re.compile(r'<script type="application/(json|octet-stream)" id="([\w-]+)">(.*?)</script>', re.DOTALL)
+
+
+def blocks(page: str) -> dict[str, str]:
+    return {name: text for _, name, text in BLOCK.findall(page)}
+
+
+@pytest.fixture(scope="module")
+def page(default_out) -> str:
+    return (default_out / "report.html").read_text(encoding="utf-8")
+
+
+def test_the_page_carries_report_json_whole(default_out, page):
+    data = json.loads(blocks(page)["omniwheel-data"])
+    assert data == json.loads((default_out / "report.json").read_text())
+
+
+def test_the_page_needs_no_network_and_is_a_few_mb(page):
+    assert len(page.encode()) < 5e6
+    # no element of the page loads anything: no script, stylesheet, image or frame from a file or elsewhere
+    markup = re.sub(r"(<script[^>]*>).*?</script>", r"\1", page, flags=re.DOTALL)
+    assert not re.search(r"<(script|link|img|iframe)[^>]+(src|href)=", markup)
+    assert markup.count("<script") == 6  # the page, its data, its geometry, the GLB, the libraries, its code
+
+
+def test_the_display_glb_is_the_assembly_decimated(default_out, default_build, page):
+    glb = base64.b64decode(blocks(page)["omniwheel-glb"])
+    shown = trimesh.load(io.BytesIO(glb), file_type="glb")
+    full = trimesh.load(default_out / "assembly" / "wheel.glb")
+    placements = {pl.name for pl in default_build.assembly.placements}
+    nodes = {n for n in shown.graph.nodes_geometry}
+    assert nodes == placements
+    assert sum(len(g.faces) for g in shown.geometry.values()) < 0.25 * sum(len(g.faces) for g in full.geometry.values())
+    # each shown part lies where the shop's does: the same placed bounds within the preview's tolerance
+    for name in ("roller_big_cover_00", "bracket_03", "hub_plate_a"):
+        a = shown.geometry[shown.graph[name][1]].bounds
+        b = full.geometry[full.graph[name][1]].bounds
+        assert np.allclose(a, b, atol=0.2), name
+
+
+def test_the_least_clearance_marker_spans_the_least_clearance(default_build, page):
+    data = json.loads(blocks(page)["omniwheel-data"])
+    lc = data["viewer"]["least_clearance"]
+    least = min(default_build.clearance.pairs, key=lambda p: p.distance_mm)
+    assert (lc["roller"], lc["part"]) == (least.roller, least.part)
+    a, b = (np.array(lc["points_mm"][k]) for k in ("roller", "part"))
+    # the two points: the plate's from the exact check, the roller's from fcl on its mesh
+    assert np.linalg.norm(a - b) == pytest.approx(least.distance_mm, abs=2 * default_build.spec.mesh.tolerance)
+    # the plate's point is on the plate's surface
+    body = default_build.assembly.body(lc["part"])
+    local = np.linalg.inv(body.pose) @ np.r_[b, 1.0]
+    assert trimesh.proximity.signed_distance(body.mesh, [local[:3]])[0] == pytest.approx(0, abs=0.02)
+
+
+def test_the_height_chart_keeps_every_dip(default_build, page):
+    s = json.loads(blocks(page)["omniwheel-data"])["series"]
+    rep = default_build.report
+    R = default_build.layout.running_radius_mm
+    for name, h in (("exact", rep.trace.height_mm), ("mesh", rep.mesh_height_mm), ("sharp", rep.sharp.height_mm)):
+        assert min(s["height"][name]["lo_um"]) == pytest.approx((h.min() - R) * 1000, abs=1e-4)
+        assert max(s["height"][name]["hi_um"]) == pytest.approx((h.max() - R) * 1000, abs=1e-4)
+    t = s["tolerance"]
+    assert sum(t["counts"]) == rep.tolerance.samples
+    assert t["bin_edges_um"][0] == pytest.approx(rep.tolerance.ripple_um.min(), abs=1e-4)
+
+
+def test_each_part_carries_the_parts_list_and_its_checks(default_out, page):
+    data = json.loads(blocks(page)["omniwheel-data"])
+    with open(default_out / "parts.csv", newline="") as f:
+        bom = {r["name"]: r for r in csv.DictReader(f)}
+    for p in data["parts"]:
+        row = bom[p["name"]]
+        assert (p["part_number"], p["material"]) == (row["part_number"], row["material"])
+        assert p["mass_g"] == pytest.approx(float(row["mass_each_g"]), abs=0.05)
+    by = {p["name"]: set(p["checks"]) for p in data["parts"]}
+    assert {"bracket_least_web", "bracket_finger_static", "running_clearance"} <= by["bracket"]
+    assert {"bearing_static", "bearing_life_L10"} <= by["bearing"]
+    assert "wheel_mass" not in by["bracket"]
+
+
+def test_the_section_caps_are_the_mid_plane_cut(default_build, page):
+    """The page's filled section (decimated loops less their holes) against manifold's cut
+    area of the same part, a second method: the bracket's and the hub plate's cut."""
+    import manifold3d as m3
+
+    geo = json.loads(blocks(page)["omniwheel-geometry"])
+    z = default_build.layout.rows[0].z_mm + 1e-3
+
+    def area(loop):
+        p = np.asarray(loop)
+        return 0.5 * abs(np.sum(p[:, 0] * np.roll(p[:, 1], -1) - np.roll(p[:, 0], -1) * p[:, 1]))
+
+    checked = []
+    for item in geo["section"]:
+        if item["placement"] not in ("bracket_00", "roller_big_00"):
+            continue
+        checked.append(item["placement"])
+        pl = next(p for p in default_build.assembly.placements if p.name == item["placement"])
+        m = pl.part.mesh
+        solid = m3.Manifold(m3.Mesh(vert_properties=np.asarray(m.vertices, dtype=np.float32),
+                                    tri_verts=np.asarray(m.faces, dtype=np.uint32))).transform(pl.pose[:3, :])
+        exact = solid.slice(z).area()
+        shown = sum(area(s["outer"]) - sum(area(h) for h in s["holes"]) for s in item["shapes"])
+        assert shown == pytest.approx(exact, rel=0.01), item["placement"]
+    assert sorted(checked) == ["bracket_00", "roller_big_00"]
+
+
+# --- in a real browser ---------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def browser():
+    driver = start_browser()
+    yield driver
+    driver.quit()
+
+
+def _canvas_pixels(driver) -> np.ndarray:
+    from PIL import Image
+
+    png = driver.find_element("id", "wheel3d").screenshot_as_png
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=int)
+
+
+def _screenshot(driver, folder: Path, name: str) -> None:
+    """The page as the test saw it; with OMNIWHEEL_SCREENSHOTS=DIR also into DIR (the README's pictures)."""
+    driver.save_screenshot(str(folder / name))
+    if os.environ.get("OMNIWHEEL_SCREENSHOTS"):
+        shutil.copy(folder / name, Path(os.environ["OMNIWHEEL_SCREENSHOTS"]) / name)
+
+
+def test_the_page_opens_from_disk_and_works(browser, default_out, tmp_path):
+    from selenium.webdriver.common.action_chains import ActionChains
+
+    open_page(browser, default_out / "report.html")
+    assert errors(browser) == []
+
+    # the wheel is drawn: most of the canvas is not its background
+    px = _canvas_pixels(browser)
+    background = np.array([0xf4, 0xf5, 0xf7])
+    drawn = np.abs(px - background).sum(axis=2) > 30
+    assert drawn.mean() > 0.2, drawn.mean()
+    _screenshot(browser, tmp_path, "report_page.png")
+
+    # a click on the nearest roller's cover names that roller, as parts.csv does
+    covers = [f"roller_{k}_cover_{i:02d}" for i, k in ((i, ("big", "small")[i % 2]) for i in range(14))]
+    points = {c: browser.execute_script(f"return omniwheel.viewer.screenPoint('{c}')") for c in covers}
+    name = min(points, key=lambda c: points[c][2])
+    x, y, _ = points[name]
+    canvas = browser.find_element("id", "wheel3d")
+    rect = browser.execute_script("const r = arguments[0].getBoundingClientRect(); return [r.left, r.top, r.width, r.height]",
+                                  canvas)
+    ActionChains(browser).move_to_element_with_offset(canvas, int(x - rect[0] - rect[2] / 2),
+                                                      int(y - rect[1] - rect[3] / 2)).click().perform()
+    picked = browser.execute_script("return omniwheel.state.picked")
+    assert picked is not None, "the click picked nothing"
+    with open(default_out / "parts.csv", newline="") as f:
+        bom = {r["name"]: r for r in csv.DictReader(f)}
+    part = picked["part"]
+    assert part.startswith("roller_"), picked
+    assert browser.find_element("id", "panel-part-number").text == bom[part]["part_number"]
+    assert browser.find_element("id", "panel-material").text == bom[part]["material"]
+    assert "ripple" in picked["checks"] and "roller_least_wall" in picked["checks"]
+
+    # the exploded view: every part moves by its offset in report.json, and the picture changes
+    data = json.loads((default_out / "report.json").read_text())["viewer"]["placements"]
+    home = {n: browser.execute_script(f"return omniwheel.viewer.position('{n}')") for n in ("bearing_03_a", "bolt_05", "roller_big_cover_02")}
+    browser.find_element("id", "toggle-exploded").click()
+    wait(browser, "return omniwheel.state.settled === true")
+    for n, p0 in home.items():
+        p1 = browser.execute_script(f"return omniwheel.viewer.position('{n}')")
+        assert np.allclose(np.subtract(p1, p0), data[n]["exploded_mm"], atol=1e-6), n
+    moved = sum(np.linalg.norm(v["exploded_mm"]) > 5 for v in data.values())
+    assert moved > 0.8 * len(data)
+    _screenshot(browser, tmp_path, "report_page_exploded.png")
+    px_exploded = _canvas_pixels(browser)
+    assert np.abs(px_exploded - px).sum(axis=2).astype(bool).mean() > 0.05
+
+    # back, then the section: the cut faces are shown
+    browser.find_element("id", "toggle-exploded").click()
+    wait(browser, "return omniwheel.state.settled === true")
+    browser.find_element("id", "toggle-section").click()
+    assert browser.execute_script("return omniwheel.state.section && omniwheel.viewer.capsShown() > 0")
+    _screenshot(browser, tmp_path, "report_page_section.png")
+
+    # every chart has data and drew marks from it
+    charts = chart_rows(browser)
+    assert set(charts) == {"height", "height-zoom", "contact", "spectrum", "tolerance"}
+    assert all(n > 0 for n in charts.values())
+    assert errors(browser) == []
+
+
+def test_failing_checks_come_first_and_in_red(browser, default_out, tmp_path):
+    from omniwheel.export.page import page_html
+
+    data = json.loads((default_out / "report.json").read_text())
+    last = data["checks"][-5]
+    last.update(passed=False)
+    data["passed"] = False
+    path = tmp_path / "failing.html"
+    path.write_text(page_html("a failing report", data), encoding="utf-8")
+    open_page(browser, path)
+    first = browser.find_element("css selector", "#checks tbody tr")
+    assert first.get_attribute("data-check") == last["name"]
+    assert first.get_attribute("class") == "fail"
+    r, g, b = (int(v) for v in re.findall(r"\d+", first.value_of_css_property("background-color"))[:3])
+    assert r > g + 10 and r > b + 10  # reddish
+    assert "1 check(s) fail" in browser.find_element("id", "verdict").text
+    assert errors(browser) == []
