@@ -447,3 +447,33 @@ def format_scaling(rows: list[tuple]) -> str:
         lines.append(f"\nover {label}: time ~ triangles^{exponent(n, [r[3] for r in sel]):.2f}, "
                      f"peak RSS ~ triangles^{exponent(n, [r[4] for r in sel]):.2f}")
     return "\n".join(lines)
+
+
+def page_open_seconds(path: Path | None, repeat: int = 5, say: Callable[[str], None] = lambda _m: None
+                      ) -> tuple[Path, int, list[float]]:
+    """Seconds from asking headless Chromium for DIR/report.html (a default build's when no
+    folder is given) until the page has drawn the wheel and every chart, `repeat` times in
+    one browser; with the page's size in bytes."""
+    from . import browser
+
+    why = browser.missing()
+    if why:
+        raise OSError(why)
+    made = None
+    if path is None:
+        made = Path(tempfile.mkdtemp(prefix="omniwheel-page-"))
+        say("building the default wheel")
+        _command_wall([], made, 1)
+        path = made / "b0"
+    page = path / "report.html"
+    if not page.is_file():
+        raise FileNotFoundError(f"no report.html in {path}")
+    driver = browser.start()
+    try:
+        times = [browser.open_page(driver, page) for _ in range(repeat)]
+        size = page.stat().st_size
+    finally:
+        driver.quit()
+        if made is not None:
+            shutil.rmtree(made, ignore_errors=True)
+    return page, size, times

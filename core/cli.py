@@ -75,6 +75,9 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--check", action="store_true", help="with the budgets only: exit 1 when one is missed by more "
                    "than 20 %% (scaled to this machine by its floor)")
     p.add_argument("--quick", action="store_true", help="with --check: fail only a budget missed twice over (CI)")
+    p.add_argument("--page", nargs="?", const="", metavar="DIR", help="instead: time opening DIR/report.html (a "
+                   "fresh default build's without DIR) in headless Chromium, --repeat times in one browser "
+                   "(needs chromium, chromium-driver and selenium)")
     p = _command(sub, "export", "write one group of files: 'sim' writes DIR/sim (MJCF, URDF, SDF, a ROS 2 "
                  "description package, a Gazebo model, OpenUSD, collision hulls, wheel.json), replacing only "
                  "omniwheel's files there", out="out")
@@ -233,6 +236,17 @@ def _run(args: argparse.Namespace, state: _State) -> int:
             if not 2 <= args.fast <= 75:
                 raise SpecError("--fast", args.fast, "must be a whole number of designs from 2 to 75")
             print(format_throughput(fast_throughput(args.spec, tuple(args.overrides), args.fast, say=say)))
+            return EXIT_OK
+        if args.page is not None:
+            from .bench import page_open_seconds
+
+            try:
+                page, size, times = page_open_seconds(Path(args.page) if args.page else None, args.repeat, say=say)
+            except (OSError, TimeoutError, RuntimeError) as exc:
+                raise SpecError("--page", args.page or "(a default build)", str(exc)) from None
+            print(f"{page.name}: {size / 1e6:.2f} MB; opened and drawn in headless Chromium in "
+                  + ", ".join(f"{t:.2f}" for t in times) + f" s (best {min(times):.2f} s, median "
+                  f"{sorted(times)[len(times) // 2]:.2f} s)")
             return EXIT_OK
         if args.scaling:
             from .bench import format_scaling, run_scaling

@@ -1,49 +1,26 @@
-"""Headless Chromium for the tests that open a page (Debian's chromium and
-chromium-driver through Selenium); a test is skipped, saying why, where there is none."""
+"""Headless Chromium for the tests that open a page (omniwheel.browser); a test is
+skipped, saying why, where there is none."""
 
 from __future__ import annotations
 
-import shutil
-import time
 from pathlib import Path
+import time
 
 import pytest
 
-CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-DRIVER = shutil.which("chromedriver")
-# as a machine with no GPU and a closed network needs it: software WebGL, nothing fetched in the background
-ARGS = ("--headless=new", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-        "--disable-dev-shm-usage", "--disable-quic", "--no-first-run", "--disable-background-networking",
-        "--disable-component-update", "--disable-sync", "--window-size=1280,1400", "--hide-scrollbars")
+from omniwheel import browser as chromium
 
 
 def browser():
-    try:
-        from selenium import webdriver
-        from selenium.webdriver.chrome.service import Service
-    except ImportError:
-        pytest.skip("selenium is not installed (pip install '.[test]')")
-    if not (CHROMIUM and DRIVER):
-        pytest.skip("no headless Chromium here: install Debian's chromium and chromium-driver (.ci/run does)")
-    options = webdriver.ChromeOptions()
-    options.binary_location = CHROMIUM
-    for arg in ARGS:
-        options.add_argument(arg)
-    options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-    return webdriver.Chrome(options=options, service=Service(DRIVER))
+    why = chromium.missing()
+    if why:
+        pytest.skip(why + " (.ci/run installs them)")
+    return chromium.start()
 
 
 def open_page(driver, path: Path, seconds: float = 60) -> None:
     """Open a page from disk and wait until it has drawn everything (window.omniwheel.ready)."""
-    driver.get(path.resolve().as_uri())
-    deadline = time.monotonic() + seconds
-    while time.monotonic() < deadline:
-        state = driver.execute_script("return document.body.dataset.ready || null")
-        if state:
-            assert state == "yes", driver.get_log("browser")
-            return
-        time.sleep(0.05)
-    raise AssertionError(f"the page did not finish drawing in {seconds:g} s")
+    chromium.open_page(driver, path, seconds)
 
 
 def errors(driver) -> list[dict]:

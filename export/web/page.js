@@ -187,6 +187,8 @@
     function frame(view) {
       const box = new THREE.Box3().setFromObject(wheel);
       const c = box.getCenter(new THREE.Vector3()), size = box.getSize(new THREE.Vector3()).length();
+      // the least clearance drawn nearer the middle of the view than the rim it is on
+      if (view !== "section" && least && least.visible) c.lerp(least.children[0].getWorldPosition(new THREE.Vector3()), 0.4);
       controls.target.copy(c);
       // from above for the section; else from the side the least clearance is on, looking down on it
       const lc = info.least_clearance && info.least_clearance.points_mm;
@@ -206,7 +208,7 @@
       if (!lc || !lc.points_mm) return null;
       const g = new THREE.Group();
       const a = new THREE.Vector3(...lc.points_mm.roller), b = new THREE.Vector3(...lc.points_mm.part);
-      const red = new THREE.MeshBasicMaterial({ color: 0xd0021b, depthTest: false });
+      const red = new THREE.MeshBasicMaterial({ color: 0xd0021b, depthTest: false, toneMapped: false });
       for (const p of [a, b]) {
         const s = new THREE.Mesh(new THREE.SphereGeometry(0.9, 16, 12), red);
         s.position.copy(p);
@@ -216,7 +218,7 @@
       // the gap is half a millimetre: the line runs on either side of it, 12 mm out, so that it can be seen
       const d = b.clone().sub(a).normalize();
       const line = new THREE.BufferGeometry().setFromPoints([a.clone().addScaledVector(d, -12), a, b, b.clone().addScaledVector(d, 12)]);
-      const l = new THREE.Line(line, new THREE.LineBasicMaterial({ color: 0xd0021b, depthTest: false }));
+      const l = new THREE.Line(line, new THREE.LineBasicMaterial({ color: 0xd0021b, depthTest: false, toneMapped: false }));
       l.renderOrder = 10;
       g.add(l);
       const c = document.createElement("canvas");
@@ -226,7 +228,7 @@
       x.fillStyle = "#d0021b"; x.font = "bold 40px sans-serif";
       x.fillText(`${lc.distance_mm.toFixed(3)} mm`, 16, 46);
       x.fillStyle = "#333"; x.font = "28px sans-serif"; x.fillText(`${lc.roller} / ${lc.part}`, 16, 84);
-      const label = new THREE.Sprite(new THREE.SpriteMaterial({ map: new THREE.CanvasTexture(c), depthTest: false }));
+      const label = new THREE.Sprite(new THREE.SpriteMaterial({ map: new THREE.CanvasTexture(c), depthTest: false, toneMapped: false }));
       label.scale.set(64, 12, 1);
       label.position.copy(b.clone().addScaledVector(d, 12)).add(new THREE.Vector3(0, 0, 12));
       label.renderOrder = 11;
@@ -320,9 +322,10 @@
         wheel.updateMatrixWorld(true);
         wheel.traverse((o) => {
           if (!o.isMesh || !info.placements[o.name]) return;
-          o.material = o.material.clone();
+          // a software renderer draws Lambert's shading (a far shorter shader) lit by the lamps alone
+          o.material = software ? new THREE.MeshLambertMaterial({ color: o.material.color, name: o.material.name })
+            : o.material.clone();
           o.material.side = THREE.DoubleSide;
-          if (software) o.material.metalness = Math.min(o.material.metalness, 0.25); // lit by the lamps alone
           const off = info.placements[o.name].exploded_mm;
           nodes[o.name] = { obj: o, home: o.position.clone(), exploded: o.position.clone().add(new THREE.Vector3(...off)),
             materials: [o.material] };

@@ -1,0 +1,54 @@
+"""Headless Chromium, driven by Selenium, to open the report pages as a user's
+browser does: the tests assert what the page shows, `omniwheel bench --page`
+times its opening.  Both need Debian's chromium and chromium-driver (or the same
+on the PATH) and the selenium package (the test extra)."""
+
+from __future__ import annotations
+
+import shutil
+import time
+from pathlib import Path
+
+# as a machine with no GPU and a closed network needs it: software WebGL, nothing fetched in the background
+ARGS = ("--headless=new", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+        "--disable-dev-shm-usage", "--disable-quic", "--no-first-run", "--disable-background-networking",
+        "--disable-component-update", "--disable-sync", "--window-size=1280,1400", "--hide-scrollbars")
+
+
+def missing() -> str | None:
+    """Why no browser can be started here, or None."""
+    try:
+        import selenium  # noqa: F401
+    except ImportError:
+        return "selenium is not installed (pip install 'omniwheel[test]')"
+    if not (shutil.which("chromium") or shutil.which("chromium-browser")) or not shutil.which("chromedriver"):
+        return "no headless Chromium here: install Debian's chromium and chromium-driver"
+    return None
+
+
+def start():
+    """A headless Chromium session (selenium's WebDriver) that keeps the browser's console log."""
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+
+    options = webdriver.ChromeOptions()
+    options.binary_location = shutil.which("chromium") or shutil.which("chromium-browser")
+    for arg in ARGS:
+        options.add_argument(arg)
+    options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    return webdriver.Chrome(options=options, service=Service(shutil.which("chromedriver")))
+
+
+def open_page(driver, path: Path, seconds: float = 60) -> float:
+    """Open a page from disk and wait until it has drawn everything; the seconds that took."""
+    t0 = time.perf_counter()
+    driver.get(Path(path).resolve().as_uri())
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        state = driver.execute_script("return document.body.dataset.ready || null")
+        if state:
+            if state != "yes":
+                raise RuntimeError(f"the page failed to draw: {driver.get_log('browser')}")
+            return time.perf_counter() - t0
+        time.sleep(0.02)
+    raise TimeoutError(f"the page did not finish drawing in {seconds:g} s")
