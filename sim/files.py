@@ -74,6 +74,7 @@ def sim_files(result: "BuildResult") -> Iterator[tuple[str, Callable[[], bytes |
 def simulation_files(sim) -> list[tuple[str, Callable[[], bytes | str]]]:
     """DIR/simulation: the runs of `omniwheel simulate` (a `pipeline.SimulationResult`)."""
     from .plots import drive_png, errors_png, trajectories_png, wheels_png
+    from ..export.page import page_html
     from .validation import validation_dict, validation_md
 
     doc = functools.cache(lambda: validation_dict(sim.description, sim.runs, sim.settings, sim.fidelity,
@@ -81,6 +82,12 @@ def simulation_files(sim) -> list[tuple[str, Callable[[], bytes | str]]]:
     files = [("simulation/validation.json", lambda: json.dumps(doc(), indent=1) + "\n"),
              ("simulation/README.md", lambda: validation_md(doc())),
              ("simulation/drive.png", lambda: drive_png(sim.description.drive))]
+    files.append(("simulation/validation.html", lambda: page_html(
+        f"{sim.description.name}: the paper's experiments in MuJoCo", doc(),
+        "each run driven through the paper's firmware; the numbers are validation.json's, the method README.md's",
+        pictures=[(n, t) for n, t in (("trajectories.png", "the paths"), ("errors.png", "the errors against the "
+                  "paper's bounds"), ("wheels.png", "the wheels' speeds"), ("drive.png", "the drive")) if sim.runs
+                  or n == "drive.png"])))
     if sim.runs:
         files += [("simulation/trajectories.png", lambda: trajectories_png(sim.runs)),
                   ("simulation/errors.png", lambda: errors_png(sim.runs)),

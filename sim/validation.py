@@ -30,7 +30,22 @@ def run_dict(r: RunResult) -> dict:
         "seconds_to_rest": round(r.sim_seconds, 3),
         "paper_bounds": r.bounds,
         "within_bounds": r.within_bounds,
+        "path_mm": _path(r),
     }
+
+
+PATH_POINTS = 120  # each path as the page draws it (the ends are exact above)
+
+
+def _path(r: RunResult) -> dict:
+    """The run's path, true and by odometry, at most PATH_POINTS poses each (x, y mm)."""
+    from .plots import _planned_path
+
+    keep = np.unique(np.r_[np.linspace(0, len(r.t) - 1, PATH_POINTS).round().astype(int)])
+    planned = _planned_path(r, PATH_POINTS)
+    return {"true": [[round(float(x) * 1e3, 2), round(float(y) * 1e3, 2)] for x, y in r.truth[keep, :2]],
+            "odometry": [[round(float(x) * 1e3, 2), round(float(y) * 1e3, 2)] for x, y in r.odometry[keep, :2]],
+            "planned": [[0.0, 0.0]] + [[round(float(x) * 1e3, 2), round(float(y) * 1e3, 2)] for x, y in planned[:, :2]]}
 
 
 def _pose(p) -> list[float]:

@@ -3,12 +3,14 @@ against the paper's bounds and against closed forms."""
 
 import json
 import math
+import re
 import subprocess
 import sys
 
 import numpy as np
 import pytest
 
+from browser import check_page
 from omniwheel.pipeline import simulate, write_simulation
 from omniwheel.sim.experiments import MAX_STOP_S
 from omniwheel.sim.motor import PULSES_PER_MOTOR_TURN, rise_time, step_response
@@ -118,6 +120,17 @@ def test_validation_json_readme_and_pictures(sim, written):
     for name in ("trajectories.png", "errors.png", "wheels.png", "drive.png"):
         with Image.open(written / name) as im:
             assert im.size[0] > 600 and len(np.unique(np.asarray(im.convert("L")))) > 10
+    # each run's drawn path starts at the origin and ends where the run ends, true and by odometry
+    for row, r in zip(doc["runs"], sim.runs):
+        path = row["path_mm"]
+        assert path["true"][0] == pytest.approx(r.truth[0, :2] * 1e3, abs=0.01)
+        assert path["true"][-1] == pytest.approx(r.truth[-1, :2] * 1e3, abs=0.01)
+        assert path["odometry"][-1] == pytest.approx(r.odometry[-1, :2] * 1e3, abs=0.01)
+        assert path["planned"][-1] == pytest.approx(r.planned[:2] * 1e3, abs=0.5)
+    page = (written / "validation.html").read_text()
+    assert json.loads(re.search(r'id="omniwheel-data">(.*?)</script>', page, re.DOTALL).group(1)) == doc
+    drawn = check_page(written / "validation.html", {"paths-validation", "paths-curve", "paths-rotation", "run-errors"})
+    assert drawn["run-errors"] == 2 * len(sim.runs)
 
 
 def test_the_command_writes_its_folder_only_and_refuses_bad_input(tmp_path):
@@ -135,7 +148,8 @@ def test_the_command_writes_its_folder_only_and_refuses_bad_input(tmp_path):
     files = sorted(p.relative_to(out2).as_posix() for p in out2.rglob("*") if p.is_file()
                    and not p.relative_to(out2).as_posix().startswith(".omniwheel"))
     assert files == ["simulation/README.md", "simulation/drive.png", "simulation/errors.png",
-                     "simulation/trajectories.png", "simulation/validation.json", "simulation/wheels.png"]
+                     "simulation/trajectories.png", "simulation/validation.html", "simulation/validation.json",
+                     "simulation/wheels.png"]
     doc = json.loads((out2 / "simulation" / "validation.json").read_text())
     assert [r["name"] for r in doc["runs"]] == ["rotation"]
     bad = subprocess.run([sys.executable, "-m", "omniwheel.cli", "simulate", "--set", "sim.run_speed=-1",

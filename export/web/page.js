@@ -40,6 +40,11 @@
     head.append($("h1", {}, page.title));
     if (page.subtitle) head.append($("p", { class: "sub" }, page.subtitle));
     const checks = (data && data.checks) || [];
+    if (!checks.length && data && data.runs && typeof data.passed === "boolean") {
+      head.append($("p", { id: "verdict", class: data.passed ? "pass" : "fail" },
+        data.passed ? "every run within the paper's bounds" : "a run misses the paper's bounds: " +
+          data.runs.filter((r) => !r.within_bounds).map((r) => r.name).join(", ")));
+    }
     if (checks.length) {
       const failed = checks.filter((c) => !c.passed);
       head.append($("p", { id: "verdict", class: failed.length ? "fail" : "pass" },
@@ -492,6 +497,49 @@
     return out;
   }
 
+  function simulationCharts() {
+    if (!data.runs || !data.runs.length || !data.runs[0].path_mm) return [];
+    const cols = [["name", "run"], ["position_error_mm", "true − planned [mm]"], ["odometry_error_mm", "odometry − true [mm]"],
+      ["heading_error_deg", "heading true − planned [deg]"], ["odometry_heading_error_deg", "odometry heading − true [deg]"],
+      ["within_bounds", "within the bounds"]];
+    const rows = [...data.runs].sort((a, b) => (a.within_bounds === b.within_bounds ? 0 : a.within_bounds ? 1 : -1));
+    section("runs", "The runs (any outside the paper's bounds first)", $("table", {}, $("thead", {}, $("tr", {}, ...cols.map(([, h]) => $("th", {}, h)))),
+      $("tbody", {}, ...rows.map((r) => $("tr", { class: r.within_bounds ? "pass" : "fail" },
+        ...cols.map(([k]) => $("td", { class: typeof r[k] === "number" ? "num" : "" }, k === "within_bounds" ? (r[k] ? "yes" : "NO") : fmt(r[k], 4))))))));
+    const out = [];
+    const titles = { validation: "Straight runs, heading held (the paper's Fig. 25)", curve: "Curved runs (Fig. 28)", rotation: "Rotation in place" };
+    for (const e of ["validation", "curve", "rotation"]) {
+      const runs = data.runs.filter((r) => r.experiment === e);
+      if (!runs.length) continue;
+      const values = [];
+      for (const r of runs) for (const which of ["planned", "true", "odometry"])
+        r.path_mm[which].forEach(([x, y], i) => values.push({ run: r.name, which, i, x, y }));
+      out.push(chart(`paths-${e}`, titles[e], "Planned (dashed), true (the simulator) and by odometry (the encoders); drag and scroll to zoom.", {
+        data: { values }, params: [zoomable], height: 420, mark: { type: "line", strokeWidth: 1.4 },
+        encoding: { x: q("x", "x [mm]"), y: q("y", "y [mm]"), order: { field: "i" }, detail: { field: "run" },
+          color: { field: "which", type: "nominal", title: null, scale: { domain: ["planned", "true", "odometry"], range: ["#9aa0a6", "#1f77b4", "#ff7f0e"] } },
+          strokeDash: { field: "which", type: "nominal", title: null, scale: { domain: ["planned", "true", "odometry"], range: [[4, 3], [1, 0], [2, 2]] } },
+          tooltip: [{ field: "run" }, { field: "which" }, q("x", "mm"), q("y", "mm")] },
+      }));
+    }
+    const errors = [];
+    for (const r of data.runs) {
+      errors.push({ run: r.name, what: "true − planned", mm: r.position_error_mm, bound: r.paper_bounds.position_mm ?? null });
+      errors.push({ run: r.name, what: "odometry − true", mm: r.odometry_error_mm, bound: r.paper_bounds.odometry_mm ?? null });
+    }
+    out.push(chart("run-errors", "Each run's end against the plan and the odometry against the truth",
+      "The paper's bounds as ticks where it states them (60 mm and 30 mm).", {
+        data: { values: errors }, height: 240,
+        layer: [
+          { mark: { type: "bar" }, encoding: { x: { field: "run", type: "nominal", title: null, sort: null }, xOffset: { field: "what" },
+            y: q("mm", "error [mm]"), color: { field: "what", type: "nominal", title: null }, tooltip: [{ field: "run" }, { field: "what" }, q("mm", "mm"), q("bound", "bound mm")] } },
+          { mark: { type: "tick", color: "#d0021b", thickness: 2 }, transform: [{ filter: "datum.bound != null" }],
+            encoding: { x: { field: "run", type: "nominal", sort: null }, xOffset: { field: "what" }, y: q("bound") } },
+        ],
+      }));
+    return out;
+  }
+
   function pictures() {
     if (!page.pictures || !page.pictures.length) return;
     section("pictures", "Pictures", ...page.pictures.map(([src, alt]) => $("figure", {}, $("img", { src, alt, loading: "lazy" }), $("figcaption", {}, alt))));
@@ -502,7 +550,7 @@
   const hasGlb = !!document.getElementById("omniwheel-glb");
   if (hasGlb && data && data.viewer) tasks.push(viewer());
   checksTable();
-  tasks.push(...reportCharts(), ...compareCharts(), ...sweepCharts());
+  tasks.push(...reportCharts(), ...compareCharts(), ...sweepCharts(), ...simulationCharts());
   pictures();
   ow.ready = Promise.all(tasks).then(() => { document.body.dataset.ready = "yes"; },
     (err) => { document.body.dataset.ready = "failed"; console.error(err); throw err; });
