@@ -8,7 +8,8 @@ from typing import Iterable
 
 # top-level folder -> who uses it and for what
 FOLDERS = {
-    "": "the report (open `report.html` first), the spec and layout it ran on (`layout.json`), every placed "
+    "": "the report (open `report.html` first: the wheel in 3D beside its checks and charts, in any browser, "
+        "offline), the spec and layout it ran on (`layout.json`), every placed "
         "part with its pose and mass (`assembly.json`) and the parts list (`parts.csv`)",
     "parts": "each unique part once as a binary STL in millimetres, for viewers and mesh tools",
     "step": "exact B-rep (STEP AP214) of every made part and of the assembly, for CAD and CAM",

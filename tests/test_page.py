@@ -202,6 +202,11 @@ def test_the_page_opens_from_disk_and_works(browser, default_out, tmp_path):
     assert browser.execute_script("return omniwheel.state.section && omniwheel.viewer.capsShown() > 0")
     _screenshot(browser, tmp_path, "report_page_section.png")
 
+    # a click on a check's row tints the parts its note names
+    browser.find_element("css selector", "#checks tr[data-check='running_clearance']").click()
+    body = {n: v["body"] for n, v in data.items()}
+    assert {body[n] for n in browser.execute_script("return omniwheel.state.highlighted")} == {"roller_01", "bracket_01"}
+
     # every chart has data and drew marks from it
     charts = chart_rows(browser)
     assert set(charts) == {"height", "height-zoom", "contact", "spectrum", "tolerance"}

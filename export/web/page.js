@@ -152,6 +152,7 @@
       for (const n of picked) tint(n, false);
       picked.clear();
       for (const n of names) { tint(n, true); picked.add(n); }
+      ow.state.highlighted = [...picked].sort();
       render();
     }
     function bodyPlacements(body) {
@@ -297,8 +298,7 @@
       },
       resetView() { frame(ow.state.section ? "section" : "iso"); },
       showCheck(c) {
-        const names = Object.keys(info.placements).filter((p) => c.note.includes(info.placements[p].body + " ") ||
-          c.note.endsWith(info.placements[p].body));
+        const names = Object.keys(info.placements).filter((p) => new RegExp(`\\b${info.placements[p].body}\\b`).test(c.note));
         if (names.length) highlight(names);
       },
       // where a placed part shows on the page (CSS pixels, from the page's top left), for a test to click it
