@@ -231,3 +231,26 @@ def test_failing_checks_come_first_and_in_red(browser, default_out, tmp_path):
     assert r > g + 10 and r > b + 10  # reddish
     assert "1 check(s) fail" in browser.find_element("id", "verdict").text
     assert errors(browser) == []
+
+
+def test_a_wheel_without_plates_shows_its_rollers_and_no_toggle_it_cannot_honour(browser, default_out, tmp_path):
+    """As `check` writes it for a design with no room for its plates: no sequence to explode
+    along, no running clearance to mark."""
+    from omniwheel.export.page import page_html
+
+    page = (default_out / "report.html").read_text(encoding="utf-8")
+    data = json.loads(blocks(page)["omniwheel-data"])
+    viewer = data["viewer"]
+    viewer.pop("least_clearance")
+    for p in viewer["placements"].values():
+        p["exploded_mm"] = [0.0, 0.0, 0.0]
+    path = tmp_path / "rollers.html"
+    path.write_text(page_html("rollers only", data, glb=base64.b64decode(blocks(page)["omniwheel-glb"]),
+                              geometry={"section": []}), encoding="utf-8")
+    open_page(browser, path)
+    buttons = {b.get_attribute("id"): b for b in browser.find_elements("css selector", ".toolbar button")}
+    assert not buttons["toggle-exploded"].is_enabled() and not buttons["toggle-least"].is_enabled()
+    assert buttons["toggle-section"].is_enabled()
+    assert "assembly sequence" in buttons["toggle-exploded"].get_attribute("title")
+    assert browser.execute_script("return omniwheel.state.least") is False
+    assert errors(browser) == []

@@ -88,11 +88,15 @@
     const info = data.viewer;
     const canvas = $("canvas", { id: "wheel3d" });
     const panel = $("div", { id: "part-panel" }, $("p", { class: "hint" }, "Click a part to see what it is and the checks about it."));
-    const button = (id, label, on) => $("button", { id, type: "button", onclick: on }, label);
+    const button = (id, label, on, why) => why ? $("button", { id, type: "button", disabled: "", title: why }, label)
+      : $("button", { id, type: "button", onclick: on }, label);
+    const explodes = Object.values(info.placements).some((p) => p.exploded_mm.some((v) => v !== 0));
     const bar = $("div", { class: "toolbar" },
-      button("toggle-exploded", "Exploded view", () => api.setExploded(!ow.state.exploded)),
+      button("toggle-exploded", "Exploded view", () => api.setExploded(!ow.state.exploded),
+        explodes ? null : "no proved assembly sequence to explode along"),
       button("toggle-section", "Section (mid-plane)", () => api.setSection(!ow.state.section)),
-      button("toggle-least", "Least clearance", () => api.setLeast(!ow.state.least)),
+      button("toggle-least", "Least clearance", () => api.setLeast(!ow.state.least),
+        info.least_clearance ? null : "no plates: no running clearance"),
       button("reset-view", "Reset view", () => api.resetView()));
     section("viewer", "The wheel", bar, $("div", { class: "viewer" }, canvas, panel),
       $("p", { class: "hint" }, "Drag to orbit, scroll to zoom, right-drag to pan. Display meshes are decimated; " +
