@@ -118,8 +118,8 @@ def parts(result: "BuildResult") -> list[dict]:
 def viewer(result: "BuildResult", exploded: Callable[[], dict] | None) -> dict:
     """What the 3D view needs beyond the GLB: which placed part is which part and body,
     where the exploded view puts it, the mid-plane it is cut in, and the least running
-    clearance's nearest points (the plate's from the exact check, the roller's from
-    python-fcl on the same pair)."""
+    clearance's nearest points (the plate's from the exact check, the roller's the
+    nearest point of its exact solid to it)."""
     asm = result.assembly
     offsets = exploded() if exploded is not None else {}
     placements = {pl.name: {"part": pl.part.name, "body": pl.body,
@@ -157,7 +157,7 @@ def nearest_on_roller(result: "BuildResult", roller: str, point: np.ndarray) -> 
 def report_dict(result: "BuildResult", exploded: Callable[[], dict] | None = None) -> dict:
     rep = result.report
     v = rep.vibration
-    doc = {
+    return {
         **rep.to_dict(),
         "transitions": [{"psi_deg": round(t.psi_rad * 180 / 3.141592653589793, 6), "rollers": list(t.rollers),
                          "height_mm": t.height_mm} for t in rep.trace.transitions],
@@ -168,11 +168,6 @@ def report_dict(result: "BuildResult", exploded: Callable[[], dict] | None = Non
         "viewer": viewer(result, exploded),
         "spec": result.spec.to_dict(),
     }
-    return doc
-
-
-def report_json(result: "BuildResult", exploded: Callable[[], dict] | None = None) -> str:
-    return json.dumps(report_dict(result, exploded), indent=2) + "\n"
 
 
 SECTION_POINTS = 240  # a section loop on the page: at most this many points (the drawing's are exact)

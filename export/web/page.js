@@ -102,8 +102,8 @@
       $("p", { class: "hint" }, "Drag to orbit, scroll to zoom, right-drag to pan. Display meshes are decimated; " +
         "the STL and STEP files are exact."));
 
-    // a software renderer (a machine without a GPU, a headless browser) draws without multisampling and
-    // the environment map: each of them costs it seconds
+    // a software renderer (a machine without a GPU, a headless browser) draws without multisampling, the
+    // environment map and PBR shading: together they cost it seconds (omniwheel bench --page)
     const software = softwareRenderer();
     ow.state.renderer = software ? "software" : "gpu";
     const renderer = new THREE.WebGLRenderer({ canvas, antialias: !software, preserveDrawingBuffer: true });
