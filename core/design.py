@@ -329,13 +329,13 @@ def _distinct(candidates: list[Candidate], tries: int) -> list[Candidate]:
 def rollers_clear(spec) -> str:
     """The rollers alone, coarsely meshed: "" when neighbours keep the bracket clearance, else how near."""
     from .checks.interference import Measurer, check_interference
-    from .rollers.solids import roller_solids
+    from .rollers.solids import body_solid, roller_design
     from .wheel.assembly import roller_bodies
     from .wheel.layout import compute_layout
 
     coarse = _coarse(spec)
     layout = compute_layout(coarse)
-    bodies = roller_bodies(layout, {k: roller_solids(layout, k) for k in layout.kinds})
+    bodies = roller_bodies(layout, {k: body_solid(layout, roller_design(layout, k)) for k in layout.kinds})
     need = spec.bracket.clearance
     report = check_interference(bodies, need, Measurer(), coarse.mesh.tolerance)
     least = report.least("clearance")

@@ -71,7 +71,7 @@ def evaluate(spec: Spec) -> FastReport:
         if reach is not None:
             checks.append(contact_margin_check(contact.trace, reach))
         extra = (manufacturability_checks(layout, structure, designs)
-                 + axial_checks(structure, layout, ring_bodies(layout)) + strength_checks(layout, structure))
+                 + axial_checks(structure, layout, ring_bodies(layout, designs)) + strength_checks(layout, structure))
     lateral = float(np.abs(contact.trace.lateral_mm).max())
     checks += trace_checks(layout, contact.trace, contact.sharp, lateral)
     checks += rolling_checks(layout, contact.vibration, contact.tolerance)
@@ -81,14 +81,14 @@ def evaluate(spec: Spec) -> FastReport:
     return FastReport(layout=layout, structure=structure, checks=tuple(checks + extra), mass_kg=total)
 
 
-def ring_bodies(layout: Layout) -> tuple:
+def ring_bodies(layout: Layout, designs: dict[str, RollerDesign]) -> tuple:
     """The first three rollers' bodies, meshed at the spec's tolerance: the one check the
     fast path measures on meshes, the neighbours' clearance over their float, needs them
     (two solids of revolution whose nearest points need not lie in the wheel's plane)."""
-    from .rollers.solids import roller_solids
+    from .rollers.solids import body_solid
     from .wheel.assembly import roller_bodies
 
-    return roller_bodies(layout, {k: roller_solids(layout, k) for k in layout.kinds})[:3]
+    return roller_bodies(layout, {k: body_solid(layout, d) for k, d in designs.items()})[:3]
 
 
 def fixed_reach(layout: Layout, structure: StructureDesign) -> float | None:

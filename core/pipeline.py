@@ -90,7 +90,7 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True, sim
         rollers = {kind: roller_solids(layout, kind) for kind in layout.kinds}
         designs = {kind: rs.design for kind, rs in rollers.items()}
         parts = roller_parts(layout, rollers)
-        ring = roller_bodies(layout, rollers)
+        ring = roller_bodies(layout, {kind: rs.body for kind, rs in rollers.items()})
         say("interference between the rollers")
         measurer = Measurer()  # the ring's answers serve the whole assembly's check again
         interference = check_interference(ring, spec.bracket.clearance, measurer, spec.mesh.tolerance)

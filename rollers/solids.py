@@ -190,6 +190,12 @@ class RollerSolids:
         return self.design.segments
 
 
+def body_solid(layout: Layout, design: RollerDesign) -> m3.Manifold:
+    """A roller's covered body alone, revolved as `roller_solids` revolves it: what the
+    checks that need no barrel or cover of their own measure (the neighbours' clearance)."""
+    return revolve(design.body_outline(layout.spec.mesh.tolerance / 2), design.segments)
+
+
 def roller_solids(layout: Layout, kind: str) -> RollerSolids:
     design = roller_design(layout, kind)
     tol = layout.spec.mesh.tolerance / 2  # as `roller_design` shares it between profile and revolution

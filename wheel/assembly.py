@@ -12,13 +12,13 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from functools import cached_property
 
+import manifold3d as m3
 import numpy as np
 import trimesh
 
 from ..bracket.plate import TURN_OVER
 from ..meshing import to_trimesh
 from ..part import Part
-from ..rollers.solids import RollerSolids
 from .layout import Layout
 
 
@@ -277,9 +277,9 @@ def _translate(z: float) -> np.ndarray:
     return T
 
 
-def roller_bodies(layout: Layout, rollers: dict[str, RollerSolids]) -> tuple[Body, ...]:
-    """The ring of spinning rollers, each measured by its covered body."""
-    mesh = {k: to_trimesh(rs.body) for k, rs in rollers.items()}
+def roller_bodies(layout: Layout, bodies: dict[str, m3.Manifold]) -> tuple[Body, ...]:
+    """The ring of spinning rollers, each measured by its covered body (`bodies`: each kind's solid)."""
+    mesh = {k: to_trimesh(body) for k, body in bodies.items()}
     return tuple(Body(f"roller_{r.index:02d}", "roller", True, mesh[r.kind], r.pose(), frozenset())
                  for r in layout.rollers)
 
