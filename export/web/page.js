@@ -461,6 +461,7 @@
     if (keys.length >= 2) {
       out.push(chart("feasibility", "Feasibility", `Each cell: the share of its designs that pass${keys.length > 2 ? `, over ${keys.slice(2).join(", ")}` : ""}; hover for the counts.`, {
         data: { values }, mark: { type: "rect", stroke: "#333", strokeWidth: 0.3 }, height: 320,
+        config: { ...chartConfig, axis: { ...chartConfig.axis, grid: false } }, // no lines across the cells
         encoding: { x: { field: f(keys[0]), type: "ordinal", title: keys[0] }, y: { field: f(keys[1]), type: "ordinal", title: keys[1], sort: "descending" },
           color: { aggregate: "mean", field: "passed", type: "quantitative", title: "share passing", scale: { scheme: "redyellowgreen", domain: [0, 1] } },
           tooltip: [{ field: f(keys[0]), type: "ordinal", title: keys[0] }, { field: f(keys[1]), type: "ordinal", title: keys[1] },
