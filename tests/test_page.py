@@ -207,6 +207,12 @@ def test_the_page_opens_from_disk_and_works(browser, default_out, tmp_path):
     body = {n: v["body"] for n, v in data.items()}
     assert {body[n] for n in browser.execute_script("return omniwheel.state.highlighted")} == {"roller_01", "bracket_01"}
 
+    # a row of the parts list tints every placement of that part and names it in the panel
+    browser.find_element("css selector", "#parts tr[data-part='bracket']").click()
+    tinted = browser.execute_script("return omniwheel.state.highlighted")
+    assert sorted(tinted) == sorted(n for n, v in data.items() if v["part"] == "bracket") and len(tinted) == 14
+    assert browser.find_element("id", "panel-part-number").text == bom["bracket"]["part_number"]
+
     # every chart has data and drew marks from it
     charts = chart_rows(browser)
     assert set(charts) == {"height", "height-zoom", "contact", "spectrum", "tolerance"}

@@ -70,6 +70,23 @@
         .map((h) => $("th", {}, h)))), body));
   }
 
+  // whether a check's note names a body ("roller_01 / bracket_01"), as a whole word
+  const names = (note, body) => new RegExp(`\\b${body}\\b`).test(note);
+
+  function partsTable() {
+    const parts = (data && data.parts) || [];
+    if (!parts.length) return;
+    const body = $("tbody", {}, ...parts.map((p) => {
+      const tr = $("tr", { "data-part": p.name }, $("td", {}, p.part_number), $("td", {}, p.title), $("td", {}, p.material),
+        $("td", { class: "num" }, String(p.quantity)), $("td", { class: "num" }, fmt(p.mass_g, 4)),
+        $("td", { class: "num" }, fmt(p.mass_g * p.quantity, 4)));
+      tr.addEventListener("click", () => viewerApi && viewerApi.showPartKind(p.name));
+      return tr;
+    }));
+    section("parts", "Parts (a click shows them in the wheel)", $("table", {}, $("thead", {}, $("tr", {},
+      ...["part number", "part", "material", "per wheel", "mass each [g]", "mass [g]"].map((h) => $("th", {}, h)))), body));
+  }
+
   function softwareRenderer() {
     const gl = document.createElement("canvas").getContext("webgl2");
     if (!gl) return true;
@@ -165,7 +182,7 @@
     function showPart(name) {
       const pl = info.placements[name];
       const part = (data.parts || []).find((p) => p.name === pl.part) || { name: pl.part, checks: [] };
-      const checks = (data.checks || []).filter((c) => part.checks.includes(c.name) || c.note.includes(pl.body));
+      const checks = (data.checks || []).filter((c) => part.checks.includes(c.name) || names(c.note, pl.body));
       panel.replaceChildren(
         $("h3", {}, part.title || part.name),
         $("dl", {},
@@ -179,6 +196,13 @@
           `${c.name}: ${fmt(c.value, 5)} ${c.unit} ${c.limit ? "(" + c.limit + ")" : ""}`))));
       ow.state.picked = { placement: name, part: part.name, part_number: part.part_number, checks: checks.map((c) => c.name) };
       highlight(bodyPlacements(pl.body));
+    }
+    // a row of the parts list: the panel of its first placement, every placement of the part tinted
+    function showPartKind(partName) {
+      const all = Object.keys(info.placements).filter((p) => info.placements[p].part === partName);
+      if (!all.length) return;
+      showPart(all[0]);
+      highlight(all);
     }
 
     // clicking: a press and a release close together, so that orbiting does not pick
@@ -302,8 +326,8 @@
       },
       resetView() { frame(ow.state.section ? "section" : "iso"); },
       showCheck(c) {
-        const names = Object.keys(info.placements).filter((p) => new RegExp(`\\b${info.placements[p].body}\\b`).test(c.note));
-        if (names.length) highlight(names);
+        const named = Object.keys(info.placements).filter((p) => names(c.note, info.placements[p].body));
+        if (named.length) highlight(named);
       },
       // where a placed part shows on the page (CSS pixels, from the page's top left), for a test to click it
       screenPoint(name) {
@@ -317,6 +341,7 @@
       position(name) { return nodes[name].obj.position.toArray(); },
       capsShown() { return !!caps && caps.visible && caps.children.length; },
       showPart,
+      showPartKind,
     };
     viewerApi = api;
     ow.viewer = api;
@@ -555,6 +580,7 @@
   const hasGlb = !!document.getElementById("omniwheel-glb");
   if (hasGlb && data && data.viewer) tasks.push(viewer());
   checksTable();
+  partsTable();
   tasks.push(...reportCharts(), ...compareCharts(), ...sweepCharts(), ...simulationCharts());
   pictures();
   ow.ready = Promise.all(tasks).then(() => { document.body.dataset.ready = "yes"; },
