@@ -350,9 +350,11 @@ def write_compare(results: list, spec: Spec, out_dir: str | Path | OutputFolder,
     from .export.outputs import write_files
     from .export.page import page_html
     from .export.plots import wheel_types_png
+    from .export.report import type_trace
     from .export.type_pictures import wheel_types_picture
 
-    doc = {"diameter_mm": spec.wheel.diameter, "width_mm": spec.wheel.width, "types": [r.to_dict() for r in results]}
+    doc = {"diameter_mm": spec.wheel.diameter, "width_mm": spec.wheel.width,
+           "types": [{**r.to_dict(), "trace": type_trace(r)} for r in results]}
     page = (f"{spec.wheel.diameter:g} mm wheels, {spec.wheel.width:g} mm wide: " + ", ".join(r.type for r in results)
             + "; the numbers are compare.json's, the method compare.md's")
     files = [("compare/compare.json", lambda: json.dumps(doc, indent=1) + "\n"),

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .render import pyplot
+from .report import envelope
 
 if TYPE_CHECKING:
     from ..pipeline import BuildResult
@@ -19,14 +20,6 @@ def _png(fig) -> bytes:
     fig.savefig(buf, format="png", dpi=100, metadata={"Software": None})
     pyplot().close(fig)
     return buf.getvalue()
-
-
-def _envelope(x: np.ndarray, y: np.ndarray, bins: int):
-    """Per-bin minimum and maximum, so that a decimated line keeps every dip."""
-    n = len(x) // bins * bins
-    xb = x[:n].reshape(bins, -1).mean(axis=1)
-    yb = y[:n].reshape(bins, -1)
-    return (xb, yb.min(axis=1)), (xb, yb.max(axis=1))
 
 
 def height_png(result: "BuildResult") -> bytes:
@@ -40,8 +33,8 @@ def height_png(result: "BuildResult") -> bytes:
     series = (("exact, fillets", rep.trace.height_mm, "-", 1.2), ("exported mesh", rep.mesh_height_mm, "--", 0.8),
               ("sharp edges (reference)", rep.sharp.height_mm, ":", 0.8))
     for label, h, ls, lw in series:
-        lo, hi = _envelope(deg, (h - R) * 1000, 2000)  # a revolution has more samples than pixels
-        a.fill_between(lo[0], lo[1], hi[1], lw=lw, ls=ls, label=label, alpha=0.6)
+        mid, lo, hi = envelope(deg, (h - R) * 1000, 2000)  # a revolution has more samples than pixels
+        a.fill_between(mid, lo, hi, lw=lw, ls=ls, label=label, alpha=0.6)
         b.plot(deg[zoom], (h[zoom] - R) * 1000, lw=lw, ls=ls, label=label)
     for ax in (a, b):
         ax.set_ylabel("wheel centre height - R  [um]")

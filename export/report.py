@@ -55,11 +55,25 @@ def _r(values, digits: int = 6) -> list:
     return [round(float(v), digits) for v in values]
 
 
-def _envelope(x: np.ndarray, y: np.ndarray, bins: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Per bin of x: its middle, the least and the most y."""
-    n = len(x) // bins * bins
-    return (x[:n].reshape(bins, -1).mean(axis=1), y[:n].reshape(bins, -1).min(axis=1),
-            y[:n].reshape(bins, -1).max(axis=1))
+def envelope(x: np.ndarray, y: np.ndarray, bins: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per bin of x (every sample in one, the bins as even as the count allows): its
+    mean x, the least and the most y."""
+    bins = min(bins, len(x))  # a coarse trace: a sample a bin
+    starts = np.linspace(0, len(x), bins + 1).astype(int)[:-1]
+    counts = np.diff(np.r_[starts, len(x)])
+    return (np.add.reduceat(x, starts) / counts, np.minimum.reduceat(y, starts), np.maximum.reduceat(y, starts))
+
+
+def type_trace(r, bins: int = OVERVIEW_BINS) -> dict:
+    """A wheel type's trace (`checks.compare.TypeResult`) as the compare page draws it: per
+    half degree of the wheel's angle, the least and the most height less R and lateral
+    offset, so that no dip or swing is lost."""
+    t = r.trace
+    deg = np.degrees(t.psi_rad)
+    psi, h_lo, h_hi = envelope(deg, (t.height_mm - r.wheel.running_radius_mm) * 1000, bins)
+    _, l_lo, l_hi = envelope(deg, t.lateral_mm, bins)
+    return {"psi_deg": _r(psi, 3), "height_lo_um": _r(h_lo, 4), "height_hi_um": _r(h_hi, 4),
+            "lateral_lo_mm": _r(l_lo, 4), "lateral_hi_mm": _r(l_hi, 4)}
 
 
 def series(result: "BuildResult") -> dict:
@@ -70,7 +84,7 @@ def series(result: "BuildResult") -> dict:
     heights = {"exact": rep.trace.height_mm, "mesh": rep.mesh_height_mm, "sharp": rep.sharp.height_mm}
     overview = {}
     for name, h in heights.items():
-        mid, lo, hi = _envelope(deg, (h - R) * 1000, OVERVIEW_BINS)
+        mid, lo, hi = envelope(deg, (h - R) * 1000, OVERVIEW_BINS)
         overview[name] = {"lo_um": _r(lo, 4), "hi_um": _r(hi, 4)}
     t0 = math.degrees(rep.trace.transitions[0].psi_rad)
     zoom = np.abs(deg - t0) <= ZOOM_DEG

@@ -260,3 +260,35 @@ def test_a_wheel_without_plates_shows_its_rollers_and_no_toggle_it_cannot_honour
     assert "assembly sequence" in buttons["toggle-exploded"].get_attribute("title")
     assert browser.execute_script("return omniwheel.state.least") is False
     assert errors(browser) == []
+
+
+def test_the_charts_envelope_keeps_every_sample():
+    """Per bin the least and the most, against a loop over the bins; a count the bins do not divide included."""
+    from omniwheel.export.report import envelope
+
+    rng = np.random.default_rng(3)
+    for n in (7200, 7211, 721):
+        x, y = np.arange(n) * 0.05, rng.normal(size=n)
+        mid, lo, hi = envelope(x, y, 720)
+        edges = np.linspace(0, n, 721).astype(int)
+        assert len(lo) == 720 and edges[-1] == n
+        for k in range(720):
+            seg = slice(edges[k], edges[k + 1])
+            assert (lo[k], hi[k]) == (y[seg].min(), y[seg].max())
+            assert mid[k] == pytest.approx(x[seg].mean())
+    mid, lo, hi = envelope(np.arange(360.0), np.arange(360.0), 720)  # fewer samples than bins: one a bin
+    assert list(lo) == list(hi) == list(mid) == list(np.arange(360.0))
+
+
+def test_the_coarsest_trace_allowed_gives_a_whole_report(tmp_path):
+    """checks.trace_step_deg at its bound (1 deg: fewer samples than the charts' bins) once made
+    the height plot fail; the report and its page are written, a sample a bin."""
+    from omniwheel.pipeline import build, write_report
+    from omniwheel.wheel.spec import load_spec
+
+    result = build(load_spec(overrides=["checks.trace_step_deg=1.0", "tolerances.samples=200"]), simulated=False)
+    out = write_report(result, tmp_path / "r")
+    doc = json.loads((out / "report.json").read_text())
+    assert doc["series"]["height"]["psi_deg"] == pytest.approx(list(np.arange(360.0)), abs=1e-9)
+    assert (out / "report_height.png").read_bytes()[:4] == b"\x89PNG"
+    assert json.loads(blocks((out / "report.html").read_text())["omniwheel-data"]) == doc

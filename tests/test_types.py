@@ -210,8 +210,14 @@ def test_compare_writes_the_table_and_refuses_an_unknown_type(tmp_path):
     assert "| single-row | 12 |" in (out / "compare.md").read_text()
     page = (out / "compare.html").read_text()
     assert json.loads(re.search(r'id="omniwheel-data">(.*?)</script>', page, re.DOTALL).group(1)) == doc
-    assert check_page(out / "compare.html", {"type-ripple", "type-lateral", "type-roll"}) == {
-        "type-ripple": 2, "type-lateral": 2, "type-roll": 2}
+    assert check_page(out / "compare.html", {"type-height", "type-lateral-trace", "type-ripple", "type-lateral",
+                                             "type-roll"}) == {"type-height": 1440, "type-lateral-trace": 1440,
+                                                               "type-ripple": 2, "type-lateral": 2, "type-roll": 2}
+    # the drawn traces keep each type's extremes: the ripple and the lateral excursion
+    for t in (single, mecanum):
+        tr = t["trace"]
+        assert max(tr["height_hi_um"]) - min(tr["height_lo_um"]) == pytest.approx(t["vertical_ripple_um"], abs=1e-3)
+        assert max(tr["lateral_hi_mm"]) - min(tr["lateral_lo_mm"]) == pytest.approx(t["lateral_excursion_mm"], abs=1e-3)
     # the built type carries its parts and mass: at least each roller with its cover, two bearings and two
     # spacers, a bracket each and two hub plates; heavier than its twelve barrels' solid cylinders of the
     # end faces' radius (a lower bound of the metal alone), lighter than the wheel's own disc of aluminium

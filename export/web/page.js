@@ -469,7 +469,19 @@
       data: { values: rows.map((r) => ({ type: r.type, v: r[field] })) }, mark: { type: "bar" }, height: 180,
       encoding: { y: { field: "type", type: "nominal", title: null, sort: null }, x: q("v", unit), tooltip: [{ field: "type" }, q("v", unit)] },
     });
-    return [bar("type-ripple", "Vertical ripple by wheel type", "vertical_ripple_um", "ripple [µm]"),
+    const traces = [];
+    for (const r of rows) if (r.trace) r.trace.psi_deg.forEach((p, i) => traces.push({ type: r.type, psi: p,
+      hlo: r.trace.height_lo_um[i], hhi: r.trace.height_hi_um[i], llo: r.trace.lateral_lo_mm[i], lhi: r.trace.lateral_hi_mm[i] }));
+    const band = (id, title, note, lo, hi, unit) => chart(id, title, note, {
+      data: { values: traces }, params: [zoomable], mark: { type: "area", opacity: 0.35, line: { strokeWidth: 1 } },
+      encoding: { x: q("psi", "wheel angle [deg]", { scale: { domain: [0, 360] } }), y: q(lo, unit, { stack: null }), y2: { field: hi },
+        color: { field: "type", type: "nominal", title: null }, tooltip: [{ field: "type" }, q("psi", "deg"), q(lo, "least"), q(hi, "most")] },
+    });
+    const out = traces.length ? [
+      band("type-height", "Wheel-centre height over a revolution, by type", "The least and the most in each half degree.", "hlo", "hhi", "height − R [µm]"),
+      band("type-lateral-trace", "Where the contact is across the wheel, by type", "The contact's offset from the mid-plane.", "llo", "lhi", "lateral offset [mm]"),
+    ] : [];
+    return [...out, bar("type-ripple", "Vertical ripple by wheel type", "vertical_ripple_um", "ripple [µm]"),
       bar("type-lateral", "Lateral excursion of the contact", "lateral_excursion_mm", "lateral excursion [mm]"),
       bar("type-roll", "Roll moment", "roll_moment_N_m", "roll moment [N m]")];
   }
