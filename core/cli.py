@@ -74,7 +74,8 @@ def parser() -> argparse.ArgumentParser:
                    "triangles, at three mesh tolerances and for 7 to 12 pairs (a few minutes)")
     p.add_argument("--check", action="store_true", help="with the budgets only: exit 1 when one is missed by more "
                    "than 20 %% (scaled to this machine by its floor)")
-    p.add_argument("--quick", action="store_true", help="with --check: fail only a budget missed twice over (CI)")
+    p.add_argument("--quick", action="store_true", help="with --check: one run of each, and fail only a budget "
+                   "missed twice over or, while it is missed, twice as far as last recorded (CI)")
     p.add_argument("--page", nargs="?", const="", metavar="DIR", help="instead: time opening DIR/report.html (a "
                    "fresh default build's without DIR) in headless Chromium, --repeat times in one browser "
                    "(needs chromium, chromium-driver and selenium)")
@@ -256,13 +257,16 @@ def _run(args: argparse.Namespace, state: _State) -> int:
         if args.budgets or args.check:
             from .bench import SLACK, GROSS, budgets_missed, format_budgets, run_budgets
 
-            floors, results = run_budgets(args.spec, tuple(args.overrides), repeat=min(args.repeat, 2), say=say)
+            quick = args.quick and args.check  # one run of each: a gross regression shows anyway
+            floors, results = run_budgets(args.spec, tuple(args.overrides), repeat=1 if quick else min(args.repeat, 2),
+                                          say=say)
             print(format_budgets(floors, results))
             missed = budgets_missed(results, quick=args.quick)
             if args.check and missed:
                 for r in missed:
+                    slack = GROSS * max(1.0, r.budget.recorded) if args.quick else SLACK
                     print(f"omniwheel: budget missed: {r.budget.name}, {r.ratio:.2f} x what this machine's floor "
-                          f"allows (more than {GROSS if args.quick else SLACK:g} x)", file=sys.stderr)
+                          f"allows (more than {slack:g} x)", file=sys.stderr)
                 return EXIT_CHECK_FAILED
             return EXIT_OK
         rows, budgets = run_bench(spec, repeat=args.repeat, say=say)

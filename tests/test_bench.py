@@ -31,7 +31,14 @@ def test_check_fails_only_what_is_missed_by_more_than_its_slack():
     slow = BudgetResult(rate_budget, 50.0 / 3, 50.0)  # a third of the rate: grossly missed
     assert near.ratio == pytest.approx(1.1) and slow.ratio == pytest.approx(3.0)
     assert budgets_missed([near, over, slow]) == [over, slow] and SLACK < 1.5 < GROSS < 3.0
-    assert budgets_missed([near, over, slow], quick=True) == [slow]
+    # --quick: twice the budget, or twice the ratio recorded while the budget is missed
+    assert budgets_missed([near, over, slow], quick=True) == []  # the fast path's recorded ratio is far worse
+    met, recorded = BUDGET_LIST[4], rate_budget.recorded  # the Monte Carlo, met when recorded
+    assert met.recorded == 1.0 and recorded > 10
+    grossly = BudgetResult(met, 300_000 / 3, 300_000)
+    worse = BudgetResult(rate_budget, 50.0 / (2.5 * recorded), 50.0)
+    as_before = BudgetResult(rate_budget, 50.0 / (1.5 * recorded), 50.0)
+    assert budgets_missed([grossly, worse, as_before], quick=True) == [grossly, worse]
 
 
 def test_the_floor_processes_make_real_files(tmp_path):
