@@ -189,25 +189,18 @@ SECTION_POINTS = 240  # a section loop on the page: at most this many points (th
 
 def _shapes(loops: list[np.ndarray]) -> list[dict]:
     """Loops as filled shapes: each outer loop (counter-clockwise) with the holes inside it."""
-    def area(p):
-        return 0.5 * float(np.sum(p[:, 0] * np.roll(p[:, 1], -1) - np.roll(p[:, 0], -1) * p[:, 1]))
-
-    def inside(pt, poly):
-        x, y = pt
-        xi, yi, xj, yj = poly[:, 0], poly[:, 1], np.roll(poly[:, 0], 1), np.roll(poly[:, 1], 1)
-        crosses = ((yi > y) != (yj > y)) & (x < (xj - xi) * (y - yi) / np.where(yj == yi, 1, yj - yi) + xi)
-        return bool(np.count_nonzero(crosses) % 2)
+    from ..meshing import inside_loops, polygon_area
 
     def thin(p):
         return _r2(p[::max(1, -(-len(p) // SECTION_POINTS))])
 
-    outers = [p for p in loops if area(p) > 0]
-    shapes = [{"outer": thin(p), "holes": [], "_area": area(p), "_p": p} for p in outers]
-    for hole in (p for p in loops if area(p) < 0):
-        around = [s for s in shapes if inside(hole[0], s["_p"])]
-        if around:
-            min(around, key=lambda s: s["_area"])["holes"].append(thin(hole))
-    return [{"outer": s["outer"], "holes": s["holes"]} for s in shapes]
+    outers = [(p, polygon_area(p)) for p in loops if polygon_area(p) > 0]
+    shapes = [{"outer": thin(p), "holes": []} for p, _ in outers]
+    for hole in (p for p in loops if polygon_area(p) < 0):
+        around = [k for k, (p, _) in enumerate(outers) if inside_loops(hole[:1], [p])[0]]
+        if around:  # the innermost loop round it: the least area
+            shapes[min(around, key=lambda k: outers[k][1])]["holes"].append(thin(hole))
+    return shapes
 
 
 def _r2(p: np.ndarray) -> list:

@@ -42,13 +42,12 @@ TABLE_ROWS = 500
 def sweep_data(rows: list[dict], keys: tuple[str, ...], scheduler: str) -> dict:
     """The page's numbers: every row's inputs, verdict and the values its charts draw
     (every value of every check is in sweep.csv), and which passing rows are on the front."""
-    need = SHOWN
-    ok = [k for k, r in enumerate(rows) if r.get("passed") and all(n in r for n in need)]
+    ok = [k for k, r in enumerate(rows) if r.get("passed") and all(n in r for n in SHOWN)]
     front = set()
     if ok:
-        mask = pareto(np.array([[rows[k][n] for n in need] for k in ok], dtype=float))
+        mask = pareto(np.array([[rows[k][n] for n in SHOWN] for k in ok], dtype=float))
         front = {k for k, m in zip(ok, mask) if m}
-    fields = ("design", *keys, "status", "passed", "active", "reason", *need)
+    fields = ("design", *keys, "status", "passed", "active", "reason", *SHOWN)
     return {"keys": list(keys), "scheduler": scheduler, "method": _method(rows),
             "counts": {s: sum(_status(r) == s for r in rows) for s in STATUSES},
             "table_rows": TABLE_ROWS,

@@ -3,12 +3,13 @@ skipped, saying why, where there is none."""
 
 from __future__ import annotations
 
-from pathlib import Path
 import time
+from pathlib import Path
 
 import pytest
 
 from omniwheel import browser as chromium
+from omniwheel.browser import open_page
 
 
 def browser():
@@ -16,11 +17,6 @@ def browser():
     if why:
         pytest.skip(why + " (.ci/run installs them)")
     return chromium.start()
-
-
-def open_page(driver, path: Path, seconds: float = 60) -> None:
-    """Open a page from disk and wait until it has drawn everything (window.omniwheel.ready)."""
-    chromium.open_page(driver, path, seconds)
 
 
 def errors(driver) -> list[dict]:

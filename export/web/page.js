@@ -397,6 +397,13 @@
   }
   const zoomable = { name: "zoom", select: "interval", bind: "scales" };
   const q = (field, title, extra) => ({ field, type: "quantitative", title, ...(extra || {}) });
+  // a revolution's envelopes (the least and the most in each bin), one band per series, zoomable
+  const bandSpec = (values, xTitle, lo, hi, unit, series) => ({
+    data: { values }, params: [zoomable], mark: { type: "area", opacity: 0.35, line: { strokeWidth: 1 } },
+    encoding: { x: q("psi", xTitle, { scale: { domain: [0, 360] } }), y: q(lo, unit, { stack: null }), y2: { field: hi },
+      color: { field: series, type: "nominal", title: null },
+      tooltip: [{ field: series }, q("psi", "deg"), q(lo, "least"), q(hi, "most")] },
+  });
 
   function reportCharts() {
     const s = data.series;
@@ -408,10 +415,7 @@
     for (const k of Object.keys(names)) s.height.psi_deg.forEach((p, i) => band.push({ psi: p, series: names[k], lo: s.height[k].lo_um[i], hi: s.height[k].hi_um[i] }));
     out.push(chart("height", "Wheel-centre height over a revolution",
       "The least and the most height in each half degree (every dip kept); drag to pan, scroll to zoom.", {
-        data: { values: band }, params: [zoomable], mark: { type: "area", opacity: 0.35, line: { strokeWidth: 1 } },
-        encoding: { x: q("psi", "floor direction in the wheel frame [deg]", { scale: { domain: [0, 360] } }),
-          y: q("lo", "height − R [µm]", { stack: null }), y2: { field: "hi" }, color: { field: "series", type: "nominal", title: null },
-          tooltip: [q("psi", "deg"), q("lo", "least µm"), q("hi", "most µm"), { field: "series" }] },
+        ...bandSpec(band, "floor direction in the wheel frame [deg]", "lo", "hi", "height − R [µm]", "series"),
         title: ripple ? `ripple ${fmt(ripple.value, 4)} µm, ${data.transitions.length} transitions` : undefined,
       }));
     const z = s.height_zoom, zrows = [];
@@ -472,11 +476,7 @@
     const traces = [];
     for (const r of rows) if (r.trace) r.trace.psi_deg.forEach((p, i) => traces.push({ type: r.type, psi: p,
       hlo: r.trace.height_lo_um[i], hhi: r.trace.height_hi_um[i], llo: r.trace.lateral_lo_mm[i], lhi: r.trace.lateral_hi_mm[i] }));
-    const band = (id, title, note, lo, hi, unit) => chart(id, title, note, {
-      data: { values: traces }, params: [zoomable], mark: { type: "area", opacity: 0.35, line: { strokeWidth: 1 } },
-      encoding: { x: q("psi", "wheel angle [deg]", { scale: { domain: [0, 360] } }), y: q(lo, unit, { stack: null }), y2: { field: hi },
-        color: { field: "type", type: "nominal", title: null }, tooltip: [{ field: "type" }, q("psi", "deg"), q(lo, "least"), q(hi, "most")] },
-    });
+    const band = (id, title, note, lo, hi, unit) => chart(id, title, note, bandSpec(traces, "wheel angle [deg]", lo, hi, unit, "type"));
     const out = traces.length ? [
       band("type-height", "Wheel-centre height over a revolution, by type", "The least and the most in each half degree.", "hlo", "hhi", "height − R [µm]"),
       band("type-lateral-trace", "Where the contact is across the wheel, by type", "The contact's offset from the mid-plane.", "llo", "lhi", "lateral offset [mm]"),
