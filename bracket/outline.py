@@ -54,6 +54,7 @@ def _least_across(cs: m3.CrossSection, reach: float, inside: bool, outer_only: b
     total = np.concatenate([np.full(len(p), np.linalg.norm(np.roll(p, -1, axis=0) - p, axis=1).sum())
                             for p in loops])
     mid_s = start + length / 2
+    centre = (a + b) / 2
     lo, hi = outer.min(axis=0), outer.max(axis=0)
     best = float(np.linalg.norm(hi - lo))
     n = len(a)
@@ -65,20 +66,39 @@ def _least_across(cs: m3.CrossSection, reach: float, inside: bool, outer_only: b
         far = (loop[i] != loop[j]) | (sep > math.pi * reach)
         ii, jj = np.nonzero(far)
         ii = ii + i0
-        d, p, q = _segment_distance(a[ii], b[ii], a[jj], b[jj])
-        keep = d < best
-        if not keep.any():
-            continue
-        d, p, q = d[keep], p[keep], q[keep]
-        order = np.argsort(d, kind="stable")
-        for batch in range(0, len(order), 4096):  # nearest first: the first that counts is this block's least
-            k = order[batch:batch + 4096]
-            mid = (p[k] + q[k]) / 2
-            off = _off_boundary(a, b, mid)  # a midpoint on the outline itself is neither
-            hit = np.flatnonzero((inside_loops(mid, polys) == inside) & off)
-            if hit.size:
-                best = min(best, float(d[k[hit[0]]]))
+        # no two points of a pair lie nearer than the segments' centres less half of each
+        # length: pairs are measured in the order of that bound, until it passes the best
+        apart = centre[ii] - centre[jj]
+        bound = np.hypot(apart[:, 0], apart[:, 1]) - (length[ii] + length[jj]) / 2
+        by_bound = np.argsort(bound, kind="stable")
+        for chunk in range(0, len(by_bound), PAIR_CHUNK):
+            c = by_bound[chunk:chunk + PAIR_CHUNK]
+            c = c[bound[c] < best * (1 + 1e-9) + 1e-12]
+            if c.size == 0:
                 break
+            best = _least_counted(a, b, polys, inside, ii[c], jj[c], best)
+    return best
+
+
+PAIR_CHUNK = 2048  # pairs of segments measured at once
+
+
+def _least_counted(a, b, polys, inside: bool, ii: np.ndarray, jj: np.ndarray, best: float) -> float:
+    """The least distance under `best` between segments ii and jj whose nearest points'
+    midpoint lies inside the plate (or outside), or `best`."""
+    d, p, q = _segment_distance(a[ii], b[ii], a[jj], b[jj])
+    keep = d < best
+    if not keep.any():
+        return best
+    d, p, q = d[keep], p[keep], q[keep]
+    order = np.argsort(d, kind="stable")
+    for batch in range(0, len(order), 4096):  # nearest first: the first that counts is the least
+        k = order[batch:batch + 4096]
+        mid = (p[k] + q[k]) / 2
+        off = _off_boundary(a, b, mid)  # a midpoint on the outline itself is neither
+        hit = np.flatnonzero((inside_loops(mid, polys) == inside) & off)
+        if hit.size:
+            return min(best, float(d[k[hit[0]]]))
     return best
 
 

@@ -89,18 +89,19 @@ def exact_clearance(layout: Layout, rollers: dict[str, RollerDesign], structure:
 def _near_loops(prism: Prism, centre: np.ndarray, radius: float) -> tuple[Prism, float]:
     """The plate with only its loops within LOOP_REACH_MM of a roller's bounding
     sphere, and a lower bound on the distance from the roller to every loop left out."""
-    def gap(xy: np.ndarray) -> float:  # sphere to the loop's box (in the plate's plane, over its heights)
-        lo, hi = xy.min(axis=0), xy.max(axis=0)
-        flip = 1.0 if prism.pose[2, 2] > 0 else -1.0
-        local = np.linalg.inv(prism.pose) @ np.append(centre, 1.0)
-        c2, cz = local[:2], local[2] * flip
+    flip = 1.0 if prism.pose[2, 2] > 0 else -1.0
+    local = np.linalg.inv(prism.pose) @ np.append(centre, 1.0)
+    c2, cz = local[:2], local[2] * flip
+    dz = max(prism.z[0] - cz, cz - prism.z[1], 0.0)
+
+    def gap(box: np.ndarray) -> float:  # sphere to the loop's box (in the plate's plane, over its heights)
+        lo, hi = box
         d2 = np.maximum(np.maximum(lo - c2, c2 - hi), 0.0)
-        dz = max(prism.z[0] - cz, cz - prism.z[1], 0.0)
         return float(np.hypot(np.linalg.norm(d2), dz)) - radius
 
     polys, circles, far = [], [], np.inf
-    for loop, p in zip(prism.loops, prism.polygons):
-        g = gap(p)
+    for loop, box in zip(prism.loops, prism.boxes):
+        g = gap(box)
         if g <= LOOP_REACH_MM:
             polys.append(loop)
         else:

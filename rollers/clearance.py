@@ -199,6 +199,11 @@ class Prism:
         return tuple(lp[:, :2] if not lp[:, 2].any() else sample([tuple(v) for v in lp], 1e-6)
                      for lp in self.loops)
 
+    @functools.cached_property
+    def boxes(self) -> tuple[np.ndarray, ...]:
+        """Each loop's box in the plate's plane ((2, 2): least and most x, y), of its polygon."""
+        return tuple(np.array([p.min(axis=0), p.max(axis=0)]) for p in self.polygons)
+
 
 def plate_clearance(meridian: Meridian, roller_pose: np.ndarray, plate: Prism) -> Nearest:
     """Least distance between a spinning roller (its pose: roller frame -> wheel frame) and a plate;
