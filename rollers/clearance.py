@@ -150,8 +150,12 @@ def _branch_and_bound(meridian: Meridian, at, length: np.ndarray) -> Nearest:
         p = at(i, t)
         return meridian.distance(*to_meridian(p)), p
 
-    d0, p0 = dist(cur, t0)
-    d1, _ = dist(cur, t1)
+    # each curve's n + 1 samples measured once: an interval's end is the next one's start
+    ends = np.repeat(curves, n + 1)
+    m = np.arange(ends.size) - np.repeat(np.concatenate([[0], np.cumsum(n + 1)[:-1]]), n + 1)
+    d, p = dist(ends, m / np.repeat(n, n + 1))
+    first = np.arange(cur.size) + np.repeat(np.arange(len(n)), n)  # sample k of each curve's n + 1
+    d0, p0, d1 = d[first], p[first], d[first + 1]
     j = int(np.argmin(d0))
     best, where = float(d0[j]), p0[j]
     j = int(np.argmin(d1))
