@@ -294,8 +294,8 @@ def _inside_intervals(plate: Prism, a: np.ndarray, u: np.ndarray, roller_length:
         if disc > 0:
             cuts += [x for x in (-b - math.sqrt(disc), -b + math.sqrt(disc)) if abs(x) < reach]
     cuts = sorted(cuts)
-    out = []
-    for lo, hi in zip(cuts[:-1], cuts[1:]):
-        if hi - lo > 1e-12 and inside_loops(a + (lo + hi) / 2 * u, plate.polygons, plate.circles)[0]:
-            out.append((lo, hi))
-    return out
+    spans = [(lo, hi) for lo, hi in zip(cuts[:-1], cuts[1:]) if hi - lo > 1e-12]
+    if not spans:
+        return []
+    middles = np.array([a + (lo + hi) / 2 * u for lo, hi in spans])
+    return [span for span, inside in zip(spans, inside_loops(middles, plate.polygons, plate.circles)) if inside]
