@@ -68,7 +68,7 @@ def exact_clearance(layout: Layout, rollers: dict[str, RollerDesign], structure:
         for name, prism in prisms.items():
             pc, pr = spheres[name]
             gap = float(np.linalg.norm(centre - pc)) - radius - pr
-            body = f"roller_{r.index:02d}"
+            body = r.body
             if gap > REACH_MM:
                 pairs.append(ExactPair(body, name, gap, None, "bound"))
                 continue
@@ -192,7 +192,7 @@ def _mecanum_clearance(layout: Layout, rollers: dict[str, RollerDesign], structu
         turn = np.eye(3)
         turn[:2, :2] = [[np.cos(r.angle_rad), -np.sin(r.angle_rad)], [np.sin(r.angle_rad), np.cos(r.angle_rad)]]
         for plate, (d, method, point) in found.items():
-            pairs.append(ExactPair(f"roller_{r.index:02d}", plate, float(d), tuple(float(v) for v in turn @ point),
+            pairs.append(ExactPair(r.body, plate, float(d), tuple(float(v) for v in turn @ point),
                                    method))
     return ExactClearance(tuple(sorted(pairs, key=lambda p: p.distance_mm)))
 

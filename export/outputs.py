@@ -22,10 +22,11 @@ from .drawings import drawing_files
 from .gltf import glb_bytes
 from .views import SectionPicture, base_scene
 from .step import step_files
+from .prepared import Prepared
 from .printing import plan_plates, plate_3mf
 from .guide import output_readme
 from .assembly_doc import assembly_md, exploded_offsets, steps_json
-from .pictures import (Picture, _preview_meshes, bracket_scene, display_meshes, exploded_scene, group_scene,
+from .pictures import (picture, _preview_meshes, bracket_scene, display_meshes, exploded_scene, group_scene,
                        preview_solids, rollers_scene, side_plate_scene, wheel_scene)
 from .plots import contact_png, height_png, spectrum_png, tolerance_png
 from .report import PLOTS, ReportPage
@@ -123,8 +124,9 @@ def write_outputs(result: "BuildResult", folder: OutputFolder,
     parts_pics = [f for f in chosen if f[0] in PART_PICTURES]
     plots = [f for f in chosen if f[0].endswith(".png") and f[0] not in PART_PICTURES]
     pages = [f for f in chosen if f[0] in PAGE_FILES]
-    for _, make in (*parts_pics, *pages):
-        make.prepare()  # the geometry here (manifold3d may not run in a forked worker); the rest there
+    for _, make in chosen:
+        if isinstance(make, Prepared):
+            make.prepare()  # the geometry here (manifold3d may not run in a forked worker); the rest there
     # two workers with about the same drawing to do: the plots are quick, the wheel-sized pictures not
     # the drawings' PDF and SVG (matplotlib too) go with the lighter pictures, a page's two together
     rendered = [f for f in chosen if f[0].startswith("drawings/") and f[0].endswith((".pdf", ".svg"))]
@@ -223,20 +225,20 @@ def _files(result: "BuildResult"):
     for (name, _), make in zip(PLOTS, (height_png, contact_png, spectrum_png, tolerance_png)):
         yield name, (lambda make=make: make(result))
     yield from sim_files(result)
-    yield "views/rollers.png", Picture(lambda: rollers_scene(result, preview()))
-    yield "views/wheel.png", Picture(lambda: wheel_scene(result, preview()))
+    yield "views/rollers.png", picture(lambda: rollers_scene(result, preview()))
+    yield "views/wheel.png", picture(lambda: wheel_scene(result, preview()))
     if st is not None and st.side is not None:
-        yield "views/side_plate.png", Picture(lambda: side_plate_scene(result, preview()))
+        yield "views/side_plate.png", picture(lambda: side_plate_scene(result, preview()))
     else:
-        yield "views/bracket.png", Picture(lambda: bracket_scene(result, preview()))
+        yield "views/bracket.png", picture(lambda: bracket_scene(result, preview()))
     if st is not None:
-        yield "views/section.png", Picture(section)
-        yield "views/base.png", Picture(lambda: base_scene(result, preview()))
+        yield "views/section.png", picture(section)
+        yield "views/base.png", picture(lambda: base_scene(result, preview()))
     if result.sequence is not None:
         yield "assembly/steps.json", lambda: steps_json(result)
         yield "assembly/assembly.md", lambda: assembly_md(result)
-        yield "assembly/exploded.png", Picture(lambda: exploded_scene(result, preview(), exploded))
+        yield "assembly/exploded.png", picture(lambda: exploded_scene(result, preview(), exploded))
         groups = list(dict.fromkeys(s.move.group for s in result.sequence.steps))
         for k, g in enumerate(groups, start=1):
-            yield f"assembly/step_{k}.png", Picture(lambda g=g: group_scene(result, preview(), g))
+            yield f"assembly/step_{k}.png", picture(lambda g=g: group_scene(result, preview(), g))
 

@@ -9,13 +9,14 @@ pool must not be touched after a fork).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Callable
 
 import manifold3d as m3
 import numpy as np
 import trimesh
 
 from ..meshing import to_trimesh
+from .prepared import Prepared
 from .render import render_png
 
 if TYPE_CHECKING:
@@ -158,26 +159,15 @@ def side_plate_scene(result: "BuildResult", preview: dict) -> Scene:
                              elev=20, azim=-10, size_px=(900, 800), zoom=1.1))
 
 
-class Picture:
-    """A picture to write: its scene is made by prepare() (here), drawn by calling it."""
-
-    def __init__(self, make_scene) -> None:
-        self._make_scene = make_scene
-        self._scene: Scene | None = None
-
-    def prepare(self) -> None:
-        if self._scene is None:
-            self._scene = self._make_scene()
-
-    def __call__(self) -> bytes:
-        self.prepare()
-        return self._scene.png()
+def picture(make_scene: Callable[[], Any]) -> Prepared:
+    """A picture to write: its scene (any object with png()) is made here, drawn by the caller."""
+    return Prepared(make_scene, lambda scene: scene.png())
 
 
 def _preview_meshes(result: "BuildResult", preview: dict) -> dict[str, tuple[trimesh.Trimesh, tuple]]:
     """Per body: the mesh to draw (rollers at the preview tolerance) and its colour."""
     rollers = _bodies(preview)
-    kinds = {f"roller_{r.index:02d}": r.kind for r in result.layout.rollers}
+    kinds = {r.body: r.kind for r in result.layout.rollers}
     out = {}
     for b in result.assembly.bodies:
         if b.kind == "roller":

@@ -17,6 +17,8 @@ from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
+from .prepared import Prepared
+
 if TYPE_CHECKING:
     from ..pipeline import BuildResult
 
@@ -156,7 +158,7 @@ def nearest_on_roller(result: "BuildResult", roller: str, point: np.ndarray) -> 
     down the gradient of the meridian's distance field by the distance."""
     from ..rollers.clearance import Meridian, to_meridian
 
-    r = next(r for r in result.layout.rollers if f"roller_{r.index:02d}" == roller)
+    r = next(r for r in result.layout.rollers if r.body == roller)
     meridian = Meridian.of(result.designs[r.kind])
     pose = r.pose()
     local = (np.linalg.inv(pose) @ np.r_[point, 1.0])[:3]
@@ -220,8 +222,8 @@ class ReportPage:
         self._glb: bytes | None = None
         self._section: list | None = None
         self._dict: dict | None = None
-        self.json_file = _Made(self.json, self.prepare)
-        self.html_file = _Made(self.html, self.prepare)
+        self.json_file = Prepared(self.prepare, lambda _: self.json())
+        self.html_file = Prepared(self.prepare, lambda _: self.html())
 
     def prepare(self) -> None:
         from .gltf import glb_bytes
@@ -252,13 +254,3 @@ class ReportPage:
                "the numbers are report.json's, the spec it ran on too")
         return page_html("omniwheel check report", self.data(), sub, glb=self._glb,
                          geometry={"section": self._section or []})
-
-
-class _Made:
-    """A file's maker with the part of its work that must be done in this process."""
-
-    def __init__(self, make: Callable[[], str], prepare: Callable[[], None]) -> None:
-        self._make, self.prepare = make, prepare
-
-    def __call__(self) -> str:
-        return self._make()

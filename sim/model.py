@@ -86,7 +86,7 @@ def base_description(result: "BuildResult", collision: CollisionModel) -> BaseDe
         x = np.array([0.0, 0.0, 1.0])
         wheels.append(WheelMount(f"wheel_{i}", p, (R * math.cos(p), R * math.sin(p), r_roll),
                                  np.column_stack([x, np.cross(z, x), z])))
-    rollers = tuple(RollerJoint(f"roller_{r.index:02d}", r.kind, tuple(c * 1e-3 for c in r.centre_mm), r.rotation())
+    rollers = tuple(RollerJoint(r.body, r.kind, tuple(c * 1e-3 for c in r.centre_mm), r.rotation())
                     for r in lay.rollers)
     body_mass = s.base.robot_mass - 3 * collision.wheel_mass_kg
     if body_mass <= 0:

@@ -121,7 +121,7 @@ def _turning_bodies(layout: Layout, i: int, kind: str, pose: np.ndarray, by_name
     """Roller i's bearings, spacers and axle (or pins), placed and joined: each end
     'a' (+z of the roller, towards bracket i, or a mecanum roller's side plate a) and
     'b' (towards bracket i - 1, or side plate b)."""
-    roller = f"roller_{i:02d}"
+    roller = layout.rollers[i].body
     if layout.ring.type == "mecanum":
         ends = {"a": "side_plate_a", "b": "side_plate_b"}
     else:
@@ -280,7 +280,7 @@ def _translate(z: float) -> np.ndarray:
 def roller_bodies(layout: Layout, bodies: dict[str, m3.Manifold]) -> tuple[Body, ...]:
     """The ring of spinning rollers, each measured by its covered body (`bodies`: each kind's solid)."""
     mesh = {k: to_trimesh(body) for k, body in bodies.items()}
-    return tuple(Body(f"roller_{r.index:02d}", "roller", True, mesh[r.kind], r.pose(), frozenset())
+    return tuple(Body(r.body, "roller", True, mesh[r.kind], r.pose(), frozenset())
                  for r in layout.rollers)
 
 
@@ -292,7 +292,7 @@ def ring_assembly(layout: Layout, parts: list[Part], rollers: tuple[Body, ...]) 
     for r in layout.rollers:
         for name in (f"roller_{r.kind}", f"roller_{r.kind}_cover"):
             if name in by_name:
-                placements.append(Placement(f"{name}_{r.index:02d}", by_name[name], r.pose(), f"roller_{r.index:02d}"))
+                placements.append(Placement(f"{name}_{r.index:02d}", by_name[name], r.pose(), r.body))
     return Assembly(layout=layout, parts=tuple(parts), placements=tuple(placements), bodies=tuple(rollers))
 
 
@@ -304,7 +304,7 @@ def build_assembly(layout: Layout, parts: list[Part], rollers: tuple[Body, ...])
     probes: dict[str, trimesh.Trimesh] = {}
 
     for r in layout.rollers:
-        body = f"roller_{r.index:02d}"
+        body = r.body
         pose = r.pose()
         placements.append(Placement(f"roller_{r.kind}_{r.index:02d}", by_name[f"roller_{r.kind}"], pose, body))
         cover = by_name.get(f"roller_{r.kind}_cover")

@@ -66,6 +66,11 @@ class RollerPlacement:
     running_half_angle_rad: float  # half the angle its running surface lies on the 300 mm circle
     y_axis: Vec3 = (0.0, 0.0, -1.0)  # the roller-local y: axis x radial (-wheel z for an in-plane roller)
 
+    @property
+    def body(self) -> str:
+        """The name of its body in the assembly and of its links in the simulators: roller_03."""
+        return f"roller_{self.index:02d}"
+
     def rotation(self) -> np.ndarray:
         """3x3 matrix taking roller-local coordinates (x radial, y = z x x,
         z along the axis) to the wheel frame."""
