@@ -37,15 +37,6 @@ from .checks.tolerance import tolerance_ripple
 from .wheel.spec import Spec
 
 TOLERANCES = (0.01, 0.004, 0.002)
-BUDGETS = {  # stage: seconds, for the APR default (the tolerance table's own)
-    "build + checks + exports (in process)": 3.0,
-    "omniwheel build (command, wall)": 3.0,
-    "interference, all pairs": 0.2,
-    "contact trace at 0.01 deg": 0.2,
-    "tolerances, 10000 samples": 5.0,
-}
-
-
 def _measure(fn: Callable[[], Any], repeat: int, memory: bool = True) -> tuple[float, float, Any]:
     """Best wall time of `repeat` untraced runs, then one run under tracemalloc for
     the peak (tracing slows Python code several times: never time it)."""
@@ -64,9 +55,10 @@ def _measure(fn: Callable[[], Any], repeat: int, memory: bool = True) -> tuple[f
 
 
 def run_bench(spec: Spec, repeat: int = 3, say: Callable[[str], None] = lambda _m: None,
-              command: bool = True) -> tuple[list[tuple], list[tuple]]:
-    rows: list[tuple] = []  # (tolerance, stage, triangles, seconds, MiB)
-    budget_rows: list[tuple] = []
+              command: bool = True) -> list[tuple]:
+    """Each stage at each of TOLERANCES: rows (tolerance, stage, triangles, seconds, peak MiB).
+    The speed budgets are measured apart, beside their floors (`run_budgets`)."""
+    rows: list[tuple] = []
     for tol in TOLERANCES:
         s = spec.replace(mesh__tolerance=tol)
         say(f"mesh.tolerance = {tol:g} mm")
@@ -112,18 +104,12 @@ def run_bench(spec: Spec, repeat: int = 3, say: Callable[[str], None] = lambda _
         try:
             t_all, mem_all, _ = _measure(lambda: pipeline.write(pipeline.build(s), out / "o"), 1, memory=False)
             rows.append((tol, "build + checks + exports (in process)", tris, t_all, mem_all))
-            if tol == spec.mesh.tolerance:
-                budget_rows += [("build + checks + exports (in process)", t_all),
-                                ("interference, all pairs", t_int),
-                                ("contact trace at 0.01 deg", t_tr),
-                                ("tolerances, 10000 samples", t_mc)]
-                if command:
-                    wall = _command_wall(["--set", f"mesh.tolerance={tol}"], out / "c", 1)
-                    rows.append((tol, "omniwheel build (command, wall)", tris, wall, float("nan")))
-                    budget_rows.append(("omniwheel build (command, wall)", wall))
+            if tol == spec.mesh.tolerance and command:
+                wall = _command_wall(["--set", f"mesh.tolerance={tol}"], out / "c", 1)
+                rows.append((tol, "omniwheel build (command, wall)", tris, wall, float("nan")))
         finally:
             shutil.rmtree(out, ignore_errors=True)
-    return rows, budget_rows
+    return rows
 
 
 def occt_import_seconds(repeat: int = 3) -> float:
@@ -147,16 +133,13 @@ def growth(rows: list[tuple]) -> float:
     return math.log(t1 / t0) / math.log(n1 / n0)
 
 
-def format_tables(rows: list[tuple], budgets: list[tuple]) -> str:
+def format_tables(rows: list[tuple]) -> str:
     lines = ["| tolerance mm | stage | triangles | seconds | peak MiB (Python) |", "| --- | --- | --- | --- | --- |"]
     for tol, stage, tris, t, mem in rows:
         lines.append(f"| {tol:g} | {stage} | {tris if tris else ''} | {t:.3f} | "
                      f"{'' if math.isnan(mem) else f'{mem:.1f}'} |")
-    lines += ["", "| budget (APR default) | measured s | limit s | |", "| --- | --- | --- | --- |"]
-    for name, t in budgets:
-        limit = BUDGETS[name]
-        lines.append(f"| {name} | {t:.3f} | {limit:g} | {'met' if t <= limit else 'MISSED'} |")
     lines.append("")
+    lines.append("the speed budgets, beside their floors: omniwheel bench --budgets")
     lines.append(f"time grows as triangles^{growth(rows):.2f} across the tolerances (full build)")
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     lines.append(f"peak RSS of the benchmark process: {rss:.0f} MiB")
@@ -297,10 +280,10 @@ class Budget:
 
 # The issue's budgets, on the 2-core reference machine whose floors are FLOOR_REFERENCE_S
 BUDGET_LIST = (
-    Budget("omniwheel build, every file but STEP (command, wall)", 2.0, "s", "mesh", of_floor=2.5, recorded=6.40),
+    Budget("omniwheel build, every file but STEP (command, wall)", 2.0, "s", "mesh", of_floor=2.5, recorded=6.13),
     Budget("STEP on top of it (command, wall)", 2.0, "s", "step"),
-    Budget("interference over all pairs, with the exact clearance", 0.2, "s", "mesh", recorded=6.61),
-    Budget("fast path, designs per second per core", 50.0, "/s", "mesh", recorded=34.2),
+    Budget("interference over all pairs, with the exact clearance", 0.2, "s", "mesh", recorded=5.74),
+    Budget("fast path, designs per second per core", 50.0, "/s", "mesh", recorded=22.1),
     Budget("tolerance Monte Carlo, samples per second per core", 300_000.0, "/s", "mesh"),
 )
 FLOOR_REFERENCE_S = {"mesh": 0.765, "step": 0.713}  # the floors on the reference machine (omniwheel bench --budgets)

@@ -269,8 +269,7 @@ def _run(args: argparse.Namespace, state: _State) -> int:
                           f"allows (more than {slack:g} x)", file=sys.stderr)
                 return EXIT_CHECK_FAILED
             return EXIT_OK
-        rows, budgets = run_bench(spec, repeat=args.repeat, say=say)
-        print(format_tables(rows, budgets))
+        print(format_tables(run_bench(spec, repeat=args.repeat, say=say)))
         return EXIT_OK
 
     if args.command == "design":

@@ -54,10 +54,10 @@ def segment_distances(x: np.ndarray, a: np.ndarray, b: np.ndarray, floor: float 
     |x - (a + clip(((x - a) . e) / max(e . e, floor), 0, 1) e)|, e = b - a.
 
     Points are measured a block of near neighbours at a time, and only against the
-    segments that can be nearest to one of them: a segment whose box lies farther from
-    the block's box than some point of the block lies from its nearest of a few close
-    segments is left out.  The least of a set that holds its least is that least, so
-    the answer is the same to the bit as measuring every pair."""
+    segments that can be nearest to one of them: a segment is left out when its box
+    lies farther from the block's box than every point of the block lies from the
+    nearest of a few probed segments.  The least of a set that holds its least is that
+    least, so the answer is the same to the bit as measuring every pair."""
     x = np.asarray(x, dtype=float)
     ax, ay = a[:, 0], a[:, 1]
     ex, ey = (b - a)[:, 0], (b - a)[:, 1]
