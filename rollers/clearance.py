@@ -85,15 +85,17 @@ class Meridian:
             ang = np.arctan2(vy, vx)
             on = (ang >= a0) & (ang <= a1)
             radial = np.abs(np.hypot(vx, vy) - r)
-            ends = np.minimum(np.hypot(x - cx - r * math.cos(a0), rho - cy - r * math.sin(a0)),
-                              np.hypot(x - cx - r * math.cos(a1), rho - cy - r * math.sin(a1)))
+            ends = np.minimum(np.hypot(vx - r * math.cos(a0), vy - r * math.sin(a0)),
+                              np.hypot(vx - r * math.cos(a1), vy - r * math.sin(a1)))
             best = np.minimum(best, np.where(on, radial, ends))
         x0, y0, x1, y1 = (self.segments[:, k] for k in range(4))
         ex, ey = x1 - x0, y1 - y0
+        den = ex * ex + ey * ey
         for i in range(0, x.size, SEGMENT_BLOCK):  # every segment at once, a block of points at a time
-            xs, rs = x.reshape(-1)[i:i + SEGMENT_BLOCK, None], rho.reshape(-1)[i:i + SEGMENT_BLOCK, None]
-            t = np.clip(((xs - x0) * ex + (rs - y0) * ey) / (ex * ex + ey * ey), 0.0, 1.0)
-            near = np.hypot(xs - x0 - t * ex, rs - y0 - t * ey).min(axis=1)
+            dx = x.reshape(-1)[i:i + SEGMENT_BLOCK, None] - x0
+            dy = rho.reshape(-1)[i:i + SEGMENT_BLOCK, None] - y0
+            t = np.clip((dx * ex + dy * ey) / den, 0.0, 1.0)
+            near = np.hypot(dx - t * ex, dy - t * ey).min(axis=1)
             flat = best.reshape(-1)
             flat[i:i + SEGMENT_BLOCK] = np.minimum(flat[i:i + SEGMENT_BLOCK], near)
         return np.where(self.inside(x, rho), 0.0, best)
