@@ -37,6 +37,8 @@ from .checks.tolerance import tolerance_ripple
 from .wheel.spec import Spec
 
 TOLERANCES = (0.01, 0.004, 0.002)
+
+
 def _measure(fn: Callable[[], Any], repeat: int, memory: bool = True) -> tuple[float, float, Any]:
     """Best wall time of `repeat` untraced runs, then one run under tracemalloc for
     the peak (tracing slows Python code several times: never time it)."""
