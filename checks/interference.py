@@ -104,6 +104,12 @@ class Measurer:
         self._solid: dict[int, m3.Manifold] = {}
         self._answers: dict[tuple, tuple] = {}
 
+    def copy(self) -> "Measurer":
+        """A measurer that knows the answers this one knows now, and shares its BVHs and solids."""
+        other = Measurer()
+        other._bvh, other._solid, other._answers = self._bvh, self._solid, dict(self._answers)
+        return other
+
     def _key(self, kind: str, a: Body, b: Body, rel: np.ndarray) -> tuple:
         return (kind, id(a.mesh), id(b.mesh), (np.round(rel[:3], 7) + 0.0).tobytes())
 

@@ -528,17 +528,44 @@ def bolt_torque(hole: float) -> float:
     return {4: 2.9, 5: 5.7, 6: 9.9}[size] * 0.8
 
 
-def prove(assembly: Assembly, measurer: Measurer | None = None) -> AssemblySequence:
-    m = measurer or Measurer()
+TAIL_SHARE = 0.25  # the plan's last group is swept apart when it holds at most this share of the moves
+
+
+def split_plan(moves: list[Move]) -> tuple[list[Move], list[Move]]:
+    """The plan cut before its last group, when that group is a small share of it: the
+    build sweeps the first part beside its checks and the last once they are done (its
+    own process is free then, the other core still busy with the first part)."""
+    k = len(moves)
+    while k > 0 and moves[k - 1].group == moves[-1].group:
+        k -= 1
+    return (moves[:k], moves[k:]) if 0 < len(moves) - k <= TAIL_SHARE * len(moves) else (moves, [])
+
+
+def sweep_steps(assembly: Assembly, moves: list[Move], first: int, measurer: Measurer) -> tuple[StepResult, ...]:
+    """The moves swept in order, numbered from `first`."""
     bodies = {b.name: b for b in assembly.bodies}
-    results = []
     cache: dict = {}
-    for k, move in enumerate(plan(assembly), start=1):
-        sw = sweep(move, bodies, m, cache)
-        results.append(StepResult(k, move, sw.proven_mm, sw.closest_mm, sw.nearest, sw.at_mm, sw.stops,
-                                  sw.proven_mm > 0))
+    out = []
+    for k, move in enumerate(moves, start=first):
+        sw = sweep(move, bodies, measurer, cache)
+        out.append(StepResult(k, move, sw.proven_mm, sw.closest_mm, sw.nearest, sw.at_mm, sw.stops, sw.proven_mm > 0))
+    return tuple(out)
+
+
+def prove(assembly: Assembly, measurer: Measurer | None = None) -> AssemblySequence:
+    """Every move of the plan swept: its two parts (`split_plan`) each from the measurer
+    as it is now, as the build sweeps them on two cores, so that the answers cannot
+    depend on which process swept which part."""
+    m = measurer or Measurer()
+    head, tail = split_plan(plan(assembly))
+    one, two = m.copy(), m.copy()
+    return sequenced(assembly, sweep_steps(assembly, head, 1, one) + sweep_steps(assembly, tail, len(head) + 1, two))
+
+
+def sequenced(assembly: Assembly, steps: tuple[StepResult, ...]) -> AssemblySequence:
+    """The swept steps, with how the ring closes in words."""
     if assembly.layout.ring.type == "mecanum":
-        return AssemblySequence(tuple(results), "the side plates joined by the boss's bolts and tubes; each roller set "
+        return AssemblySequence(steps, "the side plates joined by the boss's bolts and tubes; each roller set "
                                 "in radially between its two bent tabs, its axle pushed through them and nutted")
     split = any(b.kind == "pin" for b in assembly.bodies)
     module, insert = assembly.layout.ring.module, assembly.layout.ring.insert
@@ -547,7 +574,7 @@ def prove(assembly: Assembly, measurer: Measurer | None = None) -> AssemblySeque
               "set in last, radially, their split axles' pins held back, then released into their seats"
               if split else f"{noun} modules on the lower hub plate; {insert.plural} with one-piece axles set in "
               "radially")
-    return AssemblySequence(tuple(results), design)
+    return AssemblySequence(steps, design)
 
 
 def sequence_check(seq: AssemblySequence) -> "Check":

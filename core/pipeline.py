@@ -20,7 +20,7 @@ from .checks.integrity import assert_sound_parts
 from .checks.manufacture import manufacturability_checks
 from .checks.interference import InterferenceReport, Measurer, check_interference
 from .checks.report import CheckReport, analyse_contact, run_checks
-from .checks.sequence import AssemblySequence, prove, sequence_check
+from .checks.sequence import AssemblySequence, plan, sequence_check, sequenced, split_plan, sweep_steps
 from .checks.strength import strength_checks
 from .errors import DesignError
 from .export.scopes import (COMPARE_FOLDER, sweep_scope, SIM_FOLDER, SIMULATION_FOLDER, build_scope, compare_scope, report_scope,
@@ -116,8 +116,11 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True, sim
             interference = check_interference(assembly.bodies, spec.bracket.clearance, measurer, spec.mesh.tolerance)
             if strict:
                 interference.raise_if_failed()
-            # the assembly sequence is swept on the other core while this one does the rest
-            proof = beside(prove, assembly, measurer)
+            # the assembly sequence is swept on the other core while this one does the rest; its
+            # last group here once the rest is done, each part from the answers known now
+            head, tail = split_plan(plan(assembly))
+            proof = beside(sweep_steps, assembly, head, 1, measurer.copy())
+            tail_measurer = measurer.copy()
             workers.append(proof)
             say("running clearance on the exact geometry")
             exact = exact_clearance(layout, designs, structure)
@@ -139,7 +142,8 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True, sim
             say(f"chassis ripple in MuJoCo at {spec.checks.wheel_speed_rpm:g} rpm")
             simulation = _simulated_ripple(result)
         if proof is not None:
-            sequence = proof.result()
+            last = sweep_steps(assembly, tail, len(head) + 1, tail_measurer)
+            sequence = sequenced(assembly, proof.result() + last)
             say(f"assembly sequence: {len(sequence.steps)} moves swept")
             # the sequence's check is the last of `extra`, as run_checks lists them
             report = replace(report, checks=report.checks + (sequence_check(sequence),))

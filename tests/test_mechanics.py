@@ -114,6 +114,36 @@ def test_the_default_ring_closes(default_build):
     assert moved | {"hub_plate_b"} == {b.name for b in default_build.assembly.bodies}
 
 
+def test_the_sequence_swept_on_two_cores_is_the_one_swept_in_order(default_build):
+    """The build sweeps the plan's last group apart, after its checks: every step, number
+    and bound must be the ones a single measurer sweeping every move in order finds."""
+    from omniwheel.checks.interference import Measurer, check_interference
+    from omniwheel.checks.sequence import plan, split_plan, sweep_steps
+
+    moves = plan(default_build.assembly)
+    head, tail = split_plan(moves)
+    assert head + tail == moves and tail and {m.group for m in tail} == {moves[-1].group}
+    assert moves[len(head) - 1].group != moves[-1].group and len(tail) <= len(moves) / 4
+    m = Measurer()
+    check_interference(default_build.assembly.bodies, default_build.spec.bracket.clearance, m,
+                       default_build.spec.mesh.tolerance)
+    serial = sweep_steps(default_build.assembly, moves, 1, m)
+    assert [s.to_dict() for s in serial] == [s.to_dict() for s in default_build.sequence.steps]
+
+
+def test_a_plan_whose_last_group_is_most_of_it_is_not_split():
+    from omniwheel.checks.sequence import Move, split_plan
+
+    def moves(groups):
+        return [Move(g, "", (f"p{k}",), (0.0, 0.0, 1.0), 1.0, ()) for k, g in enumerate(groups)]
+
+    few = moves("aaaaaab")
+    assert split_plan(few) == (few[:6], few[6:])
+    many = moves("aabbb")
+    assert split_plan(many) == (many, [])
+    assert split_plan(moves("aaaa")) == (moves("aaaa"), [])
+
+
 def test_axle_bending_by_hand(default_build):
     """35 kg robot, a third on each wheel, 2.5 times for kerbs: 286 N on one roller, 143 N on each
     bearing, 0.55 mm of gap and half the 625's 5 mm from the seat's mouth."""
