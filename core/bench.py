@@ -282,10 +282,10 @@ class Budget:
 
 # The budgets, on the 2-core reference machine whose floors are FLOOR_REFERENCE_S
 BUDGET_LIST = (
-    Budget("omniwheel build, every file but STEP (command, wall)", 2.0, "s", "mesh", of_floor=2.5, recorded=6.13),
+    Budget("omniwheel build, every file but STEP (command, wall)", 2.0, "s", "mesh", of_floor=2.5, recorded=5.54),
     Budget("STEP on top of it (command, wall)", 2.0, "s", "step"),
-    Budget("interference over all pairs, with the exact clearance", 0.2, "s", "mesh", recorded=5.74),
-    Budget("fast path, designs per second per core", 50.0, "/s", "mesh", recorded=22.1),
+    Budget("interference over all pairs, with the exact clearance", 0.2, "s", "mesh", recorded=5.47),
+    Budget("fast path, designs per second per core", 50.0, "/s", "mesh", recorded=21.7),
     Budget("tolerance Monte Carlo, samples per second per core", 300_000.0, "/s", "mesh"),
 )
 FLOOR_REFERENCE_S = {"mesh": 0.765, "step": 0.713}  # the floors on the reference machine (omniwheel bench --budgets)
