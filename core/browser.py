@@ -15,13 +15,17 @@ ARGS = ("--headless=new", "--no-sandbox", "--disable-gpu", "--use-angle=swiftsha
         "--disable-component-update", "--disable-sync", "--window-size=1280,1400", "--hide-scrollbars")
 
 
+def _chromium() -> str | None:
+    return shutil.which("chromium") or shutil.which("chromium-browser")
+
+
 def missing() -> str | None:
     """Why no browser can be started here, or None."""
     try:
         import selenium  # noqa: F401
     except ImportError:
         return "selenium is not installed (pip install 'omniwheel[test]')"
-    if not (shutil.which("chromium") or shutil.which("chromium-browser")) or not shutil.which("chromedriver"):
+    if not _chromium() or not shutil.which("chromedriver"):
         return "no headless Chromium here: install Debian's chromium and chromium-driver"
     return None
 
@@ -32,7 +36,7 @@ def start():
     from selenium.webdriver.chrome.service import Service
 
     options = webdriver.ChromeOptions()
-    options.binary_location = shutil.which("chromium") or shutil.which("chromium-browser")
+    options.binary_location = _chromium()
     for arg in ARGS:
         options.add_argument(arg)
     options.set_capability("goog:loggingPrefs", {"browser": "ALL"})

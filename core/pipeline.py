@@ -125,8 +125,8 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True, sim
             say("running clearance on the exact geometry")
             exact = exact_clearance(layout, designs, structure)
             say("manufacturability, axial play, strength")
-            extra = (manufacturability_checks(layout, structure, designs) + axial_checks(structure, layout, assembly.bodies, measurer)
-                     + strength_checks(layout, structure))
+            extra = (manufacturability_checks(layout, structure, designs)
+                     + axial_checks(structure, layout, assembly.bodies, measurer) + strength_checks(layout, structure))
         assert_sound_parts(assembly)
         say(f"contact trace at {spec.checks.trace_step_deg:g} deg, vibration, "
             f"{spec.tolerances.samples} tolerance samples")

@@ -41,11 +41,12 @@ def _path(r: RunResult) -> dict:
     """The run's path, true and by odometry, at most PATH_POINTS poses each (x, y mm)."""
     from .plots import _planned_path
 
-    keep = np.unique(np.r_[np.linspace(0, len(r.t) - 1, PATH_POINTS).round().astype(int)])
-    planned = _planned_path(r, PATH_POINTS)
-    return {"true": [[round(float(x) * 1e3, 2), round(float(y) * 1e3, 2)] for x, y in r.truth[keep, :2]],
-            "odometry": [[round(float(x) * 1e3, 2), round(float(y) * 1e3, 2)] for x, y in r.odometry[keep, :2]],
-            "planned": [[0.0, 0.0]] + [[round(float(x) * 1e3, 2), round(float(y) * 1e3, 2)] for x, y in planned[:, :2]]}
+    def mm(poses) -> list:
+        return [[round(float(x) * 1e3, 2), round(float(y) * 1e3, 2)] for x, y in poses[:, :2]]
+
+    keep = np.unique(np.linspace(0, len(r.t) - 1, PATH_POINTS).round().astype(int))
+    return {"true": mm(r.truth[keep]), "odometry": mm(r.odometry[keep]),
+            "planned": [[0.0, 0.0]] + mm(_planned_path(r, PATH_POINTS))}
 
 
 def _pose(p) -> list[float]:
