@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import manifold3d as m3
+from .. import csg
 import numpy as np
 
 from ..rollers.solids import revolve
@@ -38,13 +38,13 @@ class AxleDesign:
             return r.shoulder.length
         return r.pin.length if r.pin else r.axle_length
 
-    def solid(self) -> m3.Manifold:
+    def solid(self) -> csg.Manifold:
         """A solid axle centred on its frame, or a pin in its own frame: the
         collar's inner face at z = 0, the tip at +length."""
         r = self.rotation
         rad = self.diameter / 2
         if r.pin is None and r.shoulder is None:
-            return m3.Manifold.cylinder(self.length, rad, rad, self.segments, center=True)
+            return csg.Manifold.cylinder(self.length, rad, rad, self.segments, center=True)
         return revolve(np.array(self.profile()), self.segments)
 
     def profile(self) -> list[tuple[float, float]]:
@@ -76,11 +76,11 @@ class AxleDesign:
         sp = self.rotation.spacer
         return [(0.0, sp.bore / 2), (0.0, sp.outside / 2), (sp.thickness, sp.outside / 2), (sp.thickness, sp.bore / 2)]
 
-    def spacer_solid(self) -> m3.Manifold:
+    def spacer_solid(self) -> csg.Manifold:
         """A spacer in its own frame: its face against the inner ring at z = 0, the rest in z > 0."""
         return revolve(np.array(self.spacer_profile()), self.segments)
 
-    def bearing_solid(self) -> m3.Manifold | None:
+    def bearing_solid(self) -> csg.Manifold | None:
         """A bearing as its envelope ring, in its own frame: its outer face at z = 0, the rest in z < 0."""
         b = self.rotation.bearing
         if b is None:

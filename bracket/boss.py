@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import manifold3d as m3
+from .. import csg
 import numpy as np
 
 from ..meshing import circle_segments
@@ -61,24 +61,24 @@ class BossDesign:
         ri, ro = self.bolt_diameter / 2, self.spacer_outside / 2
         return [(-h, ri), (-h, ro), (h, ro), (h, ri)]
 
-    def solid(self, tolerance: float) -> m3.Manifold:
+    def solid(self, tolerance: float) -> csg.Manifold:
         """Its own frame: the flange's face on z = 0 against the plate, the sleeve in z > 0."""
         rf, rs = self.flange_diameter / 2, self.sleeve_diameter / 2
-        flange = m3.Manifold.cylinder(self.flange, rf, rf, circle_segments(rf, tolerance))
-        sleeve = m3.Manifold.cylinder(self.length, rs, rs, circle_segments(rs, tolerance))
-        bore = m3.CrossSection([self.bore_outline]).extrude(self.length + 2).translate([0, 0, -1])
+        flange = csg.Manifold.cylinder(self.flange, rf, rf, circle_segments(rf, tolerance))
+        sleeve = csg.Manifold.cylinder(self.length, rs, rs, circle_segments(rs, tolerance))
+        bore = csg.CrossSection([self.bore_outline]).extrude(self.length + 2).translate([0, 0, -1])
         r = self.bolt_diameter / 2
-        holes = [m3.Manifold.cylinder(self.flange + 2, r, r, circle_segments(r, tolerance)).translate([x, y, -1])
+        holes = [csg.Manifold.cylinder(self.flange + 2, r, r, circle_segments(r, tolerance)).translate([x, y, -1])
                  for x, y in self.bolt_centres()]
-        return (flange + sleeve) - bore - m3.Manifold.batch_boolean(holes, m3.OpType.Add)
+        return (flange + sleeve) - bore - csg.Manifold.batch_boolean(holes, csg.OpType.Add)
 
-    def spacer_solid(self, tolerance: float, length: float | None = None) -> m3.Manifold:
+    def spacer_solid(self, tolerance: float, length: float | None = None) -> csg.Manifold:
         """A tube (`spacer_length` long, or `length`), its own frame: centred on z = 0, along z."""
         ro, ri = self.spacer_outside / 2, self.bolt_diameter / 2
         n = circle_segments(ro, tolerance)
         h = self.spacer_length if length is None else length
-        return (m3.Manifold.cylinder(h, ro, ro, n, center=True)
-                - m3.Manifold.cylinder(h + 2, ri, ri, circle_segments(ri, tolerance), center=True))
+        return (csg.Manifold.cylinder(h, ro, ro, n, center=True)
+                - csg.Manifold.cylinder(h + 2, ri, ri, circle_segments(ri, tolerance), center=True))
 
     def grip(self, plate_thickness: float) -> float:
         """What a boss bolt clamps under its head: the flange, every row's plates and tubes, the tubes between rows."""

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import manifold3d as m3
+from .. import csg
 
 from ..meshing import circle_segments
 from ..wheel.spec import Spec
@@ -46,23 +46,23 @@ class Fasteners:
     def dowel_designation(self) -> str:
         return f"ISO 8734 {self.dowel_diameter:g} m6 x {self.dowel_length:g}"
 
-    def bolt_solid(self, tolerance: float) -> m3.Manifold:
+    def bolt_solid(self, tolerance: float) -> csg.Manifold:
         """Head on z = 0 facing +z, shank along -z (its own frame: the head's bearing face at the origin)."""
         hd, hh = self.head
-        head = m3.Manifold.cylinder(hh, hd / 2, hd / 2, circle_segments(hd / 2, tolerance))
+        head = csg.Manifold.cylinder(hh, hd / 2, hd / 2, circle_segments(hd / 2, tolerance))
         r = self.shank / 2
-        shank = m3.Manifold.cylinder(self.bolt_length, r, r, circle_segments(r, tolerance)).translate(
+        shank = csg.Manifold.cylinder(self.bolt_length, r, r, circle_segments(r, tolerance)).translate(
             [0, 0, -self.bolt_length])
         return head + shank
 
-    def nut_solid(self, tolerance: float) -> m3.Manifold:
+    def nut_solid(self, tolerance: float) -> csg.Manifold:
         """Bearing face on z = 0, the rest in z < 0."""
         s, m = self.nut
-        hexagon = m3.CrossSection.circle(s / math.sqrt(3), 6)  # across flats s: corners at s / sqrt(3)
-        hole = m3.CrossSection.circle(self.shank / 2, circle_segments(self.shank / 2, tolerance))
+        hexagon = csg.CrossSection.circle(s / math.sqrt(3), 6)  # across flats s: corners at s / sqrt(3)
+        hole = csg.CrossSection.circle(self.shank / 2, circle_segments(self.shank / 2, tolerance))
         return (hexagon - hole).extrude(m).translate([0, 0, -m])
 
-    def dowel_solid(self, tolerance: float) -> m3.Manifold:
+    def dowel_solid(self, tolerance: float) -> csg.Manifold:
         """Centred on its frame, along z.  Its facets' corners lie on the circle that
         the holes' facets touch (the holes are polygons inscribed in the true
         circle, at whatever angle their plate lies): it fills its holes without
@@ -70,7 +70,7 @@ class Fasteners:
         r = self.dowel_diameter / 2
         n = circle_segments(r, tolerance)
         inner = r * math.cos(math.pi / n)
-        return m3.Manifold.cylinder(self.dowel_length, inner, inner, n, center=True)
+        return csg.Manifold.cylinder(self.dowel_length, inner, inner, n, center=True)
 
 
 def fasteners(spec: Spec) -> Fasteners:

@@ -19,7 +19,7 @@ import math
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
-import manifold3d as m3
+from .. import csg
 import numpy as np
 
 from ..arcs import Contour, bulge, contour_area, sample
@@ -267,12 +267,12 @@ def window_corner(windows: tuple[float, float, int, float]) -> float:
     return min(WINDOW_CORNER_MM, (outer - inner) / 4)
 
 
-def window_outline(hub: HubDesign, tolerance: float) -> m3.CrossSection | None:
+def window_outline(hub: HubDesign, tolerance: float) -> csg.CrossSection | None:
     """The lightening windows as the plate's mesh has them: their exact contours in chords within tolerance."""
     loops = window_contours(hub)
     if not loops:
         return None
-    return m3.CrossSection([sample(c, tolerance) for c in loops], m3.FillRule.EvenOdd)
+    return csg.even_odd([sample(c, tolerance) for c in loops])
 
 
 def bore_contour(hub: HubDesign) -> Contour:
@@ -296,18 +296,18 @@ def hub_plate_volume(hub: HubDesign) -> float:
     return hub.plate_thickness * (math.pi * hub.plate_radius**2 - hub.bore_area() - windows - holes)
 
 
-def hub_outline(hub: HubDesign, tolerance: float) -> m3.CrossSection:
+def hub_outline(hub: HubDesign, tolerance: float) -> csg.CrossSection:
     """The plate's outline with its bore, bolt holes and lightening windows, wheel frame."""
-    disc = m3.CrossSection.circle(hub.plate_radius, circle_segments(hub.plate_radius, tolerance))
-    holes = [m3.CrossSection([hub.bore_outline(tolerance)])]
-    holes += [m3.CrossSection.circle(d / 2, circle_segments(d / 2, tolerance)).translate((x, y))
+    disc = csg.CrossSection.circle(hub.plate_radius, circle_segments(hub.plate_radius, tolerance))
+    holes = [csg.CrossSection([hub.bore_outline(tolerance)])]
+    holes += [csg.CrossSection.circle(d / 2, circle_segments(d / 2, tolerance)).translate((x, y))
               for x, y, d in hub.all_holes()]
     windows = window_outline(hub, tolerance)
     if windows is not None:
         holes.append(windows)
-    return disc - m3.CrossSection.batch_boolean(holes, m3.OpType.Add)
+    return disc - csg.CrossSection.batch_boolean(holes, csg.OpType.Add)
 
 
-def hub_plate_solid(hub: HubDesign, tolerance: float) -> m3.Manifold:
+def hub_plate_solid(hub: HubDesign, tolerance: float) -> csg.Manifold:
     """One plate, its inner face on z = 0 and its body in z > 0 (the part's own frame)."""
     return hub_outline(hub, tolerance).extrude(hub.plate_thickness)

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 
-import manifold3d as m3
+from .. import csg
 import numpy as np
 
 from ..meshing import inside_loops, polygon_area, segment_distances
@@ -23,7 +23,7 @@ def laser_cuts(diameter: float, thickness: float) -> bool:
     return diameter >= thickness
 
 
-def least_web(cs: m3.CrossSection, reach: float) -> float:
+def least_web(cs: csg.CrossSection, reach: float) -> float:
     """The narrowest web of the plate: the least distance between two points of
     its outline whose midpoint lies inside it, on different loops (a hole and an
     edge) or far apart along one loop (more than pi * reach, so that the two
@@ -31,12 +31,12 @@ def least_web(cs: m3.CrossSection, reach: float) -> float:
     return _least_across(cs, reach, inside=True, outer_only=False)
 
 
-def least_slot(cs: m3.CrossSection, reach: float) -> float:
+def least_slot(cs: csg.CrossSection, reach: float) -> float:
     """The narrowest slot: the same across the outside of the outer outline."""
     return _least_across(cs, reach, inside=False, outer_only=True)
 
 
-def _least_across(cs: m3.CrossSection, reach: float, inside: bool, outer_only: bool) -> float:
+def _least_across(cs: csg.CrossSection, reach: float, inside: bool, outer_only: bool) -> float:
     """Exact on the outline's segments: for every pair of segments on different
     loops, or far apart along one, the least distance between them (in the plane
     two segments that do not cross are nearest at an end of one of them), kept

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..meshing import to_trimesh
+from ..csg import to_trimesh
 from ..part import Part
 from ..rollers.solids import RollerDesign
 from ..wheel.layout import Layout

@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import manifold3d as m3
+from .. import csg
 import numpy as np
 
 from ..errors import DesignError
@@ -64,9 +64,9 @@ class Seat:
 @dataclass(frozen=True)
 class BracketDesign:
     junction: Junction
-    plate: m3.CrossSection  # the plate's outline before the bolt holes, junction frame
+    plate: csg.CrossSection  # the plate's outline before the bolt holes, junction frame
     contours: tuple[Contour, ...]  # that outline as it is cut: lines and true arcs (its polygon is inscribed in them)
-    outline: m3.CrossSection  # with its bolt holes
+    outline: csg.CrossSection  # with its bolt holes
     seats: tuple[Seat, ...]
     bolt_holes: tuple[tuple[float, float], ...]  # centres of the base's holes (junction frame): dowel, bolt
     hole_diameters: tuple[float, ...]  # of each of `bolt_holes`
@@ -75,7 +75,7 @@ class BracketDesign:
     walls_mm: dict[str, float]  # least metal round each seat, measured in the plate's plane
     label_at: tuple[float, float]  # where the part number is engraved: across the base's inner end
     label_angle_deg: float
-    blocked: m3.CrossSection  # the shadow of the rollers grown by the clearance (for pictures)
+    blocked: csg.CrossSection  # the shadow of the rollers grown by the clearance (for pictures)
 
     @property
     def area_mm2(self) -> float:
@@ -110,7 +110,7 @@ def junction_seats(layout: Layout, j: Junction, rollers: dict[str, RollerDesign]
     return tuple(seats)
 
 
-def blocked_region(layout: Layout, j: Junction, rollers: dict[str, RollerDesign]) -> m3.CrossSection:
+def blocked_region(layout: Layout, j: Junction, rollers: dict[str, RollerDesign]) -> csg.CrossSection:
     """Shadow on the mid-plane of every spinning roller inside the plate's slab, grown by
     the clearance: each roller's in closed form on its exact profile (`RollerDesign.slab_shadow`),
     so that the bracket is derived in the plane, with no mesh."""
@@ -134,11 +134,11 @@ def blocked_region(layout: Layout, j: Junction, rollers: dict[str, RollerDesign]
         across = np.array([-axis[1], axis[0]])
         # (x along the axis, y across) -> the junction's plane
         near.append(shadow.transform(np.column_stack([axis[:2], across, centre[:2]])))
-    shadow = m3.CrossSection.batch_boolean(near, m3.OpType.Add)
+    shadow = csg.CrossSection.batch_boolean(near, csg.OpType.Add)
     segs = circle_segments(max(c, 0.1), s.mesh.tolerance)
     # simplified (edges long enough to cut) it may lose BLOCKED_SIMPLIFY_MM, which
     # the design clearance holds in reserve
-    grown = shadow.offset(c, m3.JoinType.Round, circular_segments=segs)
+    grown = csg.offset_round(shadow, c, segs)
     return grown.simplify(BLOCKED_SIMPLIFY_MM)
 
 
@@ -173,8 +173,8 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerDesign], junction: i
     for seat in seats:
         for p in (seat.mouth, seat.tip):
             pts += [(p[0] + dx, p[1] + dy) for dx, dy in ring]
-    hull = m3.CrossSection.hull_points(np.array(pts, dtype=float))
-    rim = m3.CrossSection.circle(layout.metal_radius_mm - design_clearance(layout),
+    hull = csg.CrossSection.hull_points(np.array(pts, dtype=float))
+    rim = csg.CrossSection.circle(layout.metal_radius_mm - design_clearance(layout),
                                  circle_segments(layout.metal_radius_mm, s.mesh.tolerance)).translate(tuple(w))
     base_centre = w + (r_in + r_out) / 2 * u
     holes = [_seat_rectangle(seat) for seat in seats]
@@ -188,8 +188,7 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerDesign], junction: i
 
     def trial(margin: float):
         # round offsets in chords within the mesh tolerance, so that the cut outline's arcs restore them
-        envelope = hull.offset(margin, m3.JoinType.Round,
-                               circular_segments=circle_segments(margin, arc_chord(s.mesh.tolerance))) if margin else hull
+        envelope = csg.offset_round(hull, margin, circle_segments(margin, arc_chord(s.mesh.tolerance))) if margin else hull
         free = (envelope - blocked) ^ rim
         pieces = [p for p in free.decompose() if _contains(p, base_centre)]
         if not pieces:
@@ -253,7 +252,7 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerDesign], junction: i
     # cut as lines and true arcs; the plate that is meshed and measured is inscribed in them
     contours = tuple(fit_arcs(np.asarray(p, dtype=float), ARC_VERTEX_MM, arc_chord(s.mesh.tolerance))
                      for p in plate.to_polygons())
-    plate = m3.CrossSection([sample(c, s.mesh.tolerance) for c in contours], m3.FillRule.EvenOdd)
+    plate = csg.even_odd([sample(c, s.mesh.tolerance) for c in contours])
     walls = {seat.kind: _seat_wall(plate, seat) for seat in seats}
     walls["plate faces"] = (s.bracket.thickness - s.axle.diameter) / 2
     for name, wall in walls.items():
@@ -266,9 +265,9 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerDesign], junction: i
     if bd + 2 * s.bracket.wall > s.bracket.base_width:
         raise DesignError("bracket base", f"a {bd:g} mm bolt hole needs a base {bd + 2 * s.bracket.wall:g} mm wide, "
                           f"bracket.base_width is {s.bracket.base_width:g} mm")
-    bolt_holes = m3.CrossSection.batch_boolean(
-        [m3.CrossSection.circle(d / 2, circle_segments(d / 2, s.mesh.tolerance)).translate(p)
-         for p, d in zip(bolts, hub.hole_diameters)], m3.OpType.Add)
+    bolt_holes = csg.CrossSection.batch_boolean(
+        [csg.CrossSection.circle(d / 2, circle_segments(d / 2, s.mesh.tolerance)).translate(p)
+         for p, d in zip(bolts, hub.hole_diameters)], csg.OpType.Add)
     outline = plate - bolt_holes
     label_at = w + (r_in + 1.7) * u
     return BracketDesign(junction=j, plate=plate, outline=outline, contours=contours,
@@ -288,38 +287,37 @@ def _allowed_finger_stress(layout: Layout) -> float:
     return min(static, fatigue)
 
 
-def bracket_solid(design: BracketDesign) -> m3.Manifold:
+def bracket_solid(design: BracketDesign) -> csg.Manifold:
     """The plate extruded about the mid-plane, with both seats drilled along the roller axes."""
     t = design.thickness
     plate = design.outline.extrude(t).translate([0, 0, -t / 2])
     drills = []
     for seat in design.seats:
         lead = 1.0  # start the drill outside the face so the hole opens cleanly
-        drill = m3.Manifold.cylinder(seat.depth + lead, seat.bore / 2, seat.bore / 2, seat.segments)
+        drill = csg.Manifold.cylinder(seat.depth + lead, seat.bore / 2, seat.bore / 2, seat.segments)
         rs = seat.spot_face / 2  # the spot face: the plate's edge cut back to the mouth round the hole
-        drill = drill + m3.Manifold.cylinder(lead, rs, rs, seat.segments)
+        drill = drill + csg.Manifold.cylinder(lead, rs, rs, seat.segments)
         d = np.array([*seat.direction, 0.0])
         ez = np.array([0.0, 0.0, 1.0])
         start = np.array([*seat.mouth, 0.0]) - lead * d
         # the drill's own z becomes the hole axis d; (ez, d x ez, d) is right-handed
         drills.append(drill.transform(np.column_stack([ez, np.cross(d, ez), d, start])))
-    return plate - m3.Manifold.batch_boolean(drills, m3.OpType.Add)
+    return plate - csg.Manifold.batch_boolean(drills, csg.OpType.Add)
 
 
-def _open(plate: m3.CrossSection, radius: float, keep: np.ndarray,
-          pads: list[m3.CrossSection], tolerance: float) -> m3.CrossSection | None:
+def _open(plate: csg.CrossSection, radius: float, keep: np.ndarray,
+          pads: list[csg.CrossSection], tolerance: float) -> csg.CrossSection | None:
     """The plate less every web narrower than 2 radius (a morphological opening),
     never larger than it was, the metal round each seat (`pads`) kept whole so
     that its face stays flat; the piece that holds `keep` (the base), or None."""
     segments = circle_segments(radius, tolerance)
-    opened = plate.offset(-radius, m3.JoinType.Round, circular_segments=segments).offset(
-        radius, m3.JoinType.Round, circular_segments=segments)
-    opened = (opened + m3.CrossSection.batch_boolean(pads, m3.OpType.Add)) ^ plate
+    opened = csg.offset_round(csg.offset_round(plate, -radius, segments), radius, segments)
+    opened = (opened + csg.CrossSection.batch_boolean(pads, csg.OpType.Add)) ^ plate
     pieces = [p for p in opened.decompose() if _contains(p, keep)]
     return pieces[0] if pieces else None
 
 
-def _without_short_segments(cs: m3.CrossSection, least: float) -> m3.CrossSection:
+def _without_short_segments(cs: csg.CrossSection, least: float) -> csg.CrossSection:
     """The outline with no segment shorter than `least`: a short segment loses its
     end at a convex corner (cutting a sliver of material off, never adding any),
     or at a dent no deeper than MERGE_MM; vertices closer than a nanometre are merged."""
@@ -348,18 +346,18 @@ def _without_short_segments(cs: m3.CrossSection, least: float) -> m3.CrossSectio
                 if changed:
                     break
         loops.append(np.array(p))
-    return m3.CrossSection(loops, m3.FillRule.Positive)
+    return csg.positive(loops)
 
 
-def _seat_rectangle(seat: Seat, wall: float = 0.0) -> m3.CrossSection:
+def _seat_rectangle(seat: Seat, wall: float = 0.0) -> csg.CrossSection:
     """The hole's section in the plate's plane, grown by `wall` beside it and past its tip."""
     d = np.array(seat.direction)
     n = np.array([-d[1], d[0]]) * (seat.diameter / 2 + wall)
     m, t = np.array(seat.mouth), np.array(seat.tip) + wall * d
-    return m3.CrossSection([np.array([m - n, t - n, t + n, m + n])])
+    return csg.CrossSection([np.array([m - n, t - n, t + n, m + n])])
 
 
-def _seat_wall(plate: m3.CrossSection, seat: Seat) -> float:
+def _seat_wall(plate: csg.CrossSection, seat: Seat) -> float:
     """Least distance from the hole (a slot from mouth to tip) to the plate's edge,
     the mouth's own face excepted."""
     pts = _boundary_points(plate, step=0.02)
@@ -375,7 +373,7 @@ def _seat_wall(plate: m3.CrossSection, seat: Seat) -> float:
     return float(dist[ahead].min())
 
 
-def _boundary_points(cs: m3.CrossSection, step: float) -> np.ndarray:
+def _boundary_points(cs: csg.CrossSection, step: float) -> np.ndarray:
     out = []
     for poly in cs.to_polygons():
         p = np.asarray(poly)
@@ -387,6 +385,6 @@ def _boundary_points(cs: m3.CrossSection, step: float) -> np.ndarray:
     return np.vstack(out)
 
 
-def _contains(cs: m3.CrossSection, p: np.ndarray) -> bool:
-    probe = m3.CrossSection.square([0.02, 0.02], center=True).translate(tuple(p))
+def _contains(cs: csg.CrossSection, p: np.ndarray) -> bool:
+    probe = csg.CrossSection.square([0.02, 0.02], center=True).translate(tuple(p))
     return (probe ^ cs).area() > 0.5 * probe.area()

@@ -31,7 +31,7 @@ import functools
 import math
 from dataclasses import dataclass, replace
 
-import manifold3d as m3
+from .. import csg
 import numpy as np
 
 from ..errors import DesignError
@@ -253,27 +253,27 @@ def flat_pattern(design: SidePlateDesign) -> FlatPattern:
     return FlatPattern(tuple(circles), (outline, bore_contour(hub)), tuple(bends))
 
 
-def flat_outline(design: SidePlateDesign, tolerance: float) -> m3.CrossSection:
+def flat_outline(design: SidePlateDesign, tolerance: float) -> csg.CrossSection:
     """The disc as the laser cuts it, less the windows its bent tabs leave (the tabs apart)."""
     disc = hub_outline(design.hub, tolerance)
-    windows = [m3.CrossSection([w]) for w in design.windows()]
-    return disc - m3.CrossSection.batch_boolean(windows, m3.OpType.Add)
+    windows = [csg.CrossSection([w]) for w in design.windows()]
+    return disc - csg.CrossSection.batch_boolean(windows, csg.OpType.Add)
 
 
-def tab_solid(design: SidePlateDesign, tolerance: float) -> m3.Manifold:
+def tab_solid(design: SidePlateDesign, tolerance: float) -> csg.Manifold:
     """One tab, bent, in roller 0's place: the plate's inner face on z = 0."""
     tab, t = design.tab, design.thickness
     r = tab.hole_diameter / 2
-    flat = (m3.CrossSection([np.ascontiguousarray(tab.outline())])
-            - m3.CrossSection.circle(r, tab.hole_segments).translate((tab.hole_rho, tab.hole_e)))
+    flat = (csg.CrossSection([np.ascontiguousarray(tab.outline())])
+            - csg.CrossSection.circle(r, tab.hole_segments).translate((tab.hole_rho, tab.hole_e)))
     slab = flat.extrude(t).translate([0.0, 0.0, -t / 2])
     T = design.tab_pose(0, np.eye(4))
     return slab.transform(T[:3, :])
 
 
-def side_plate_solid(design: SidePlateDesign, tolerance: float) -> m3.Manifold:
+def side_plate_solid(design: SidePlateDesign, tolerance: float) -> csg.Manifold:
     """A side plate, its own frame: inner face on z = 0, the disc in z > 0, the tabs bent into z < 0."""
     disc = flat_outline(design, tolerance).extrude(design.thickness)
     one = tab_solid(design, tolerance)
     tabs = [one.rotate([0.0, 0.0, math.degrees(i * design.pitch)]) for i in range(design.count)]
-    return m3.Manifold.batch_boolean([disc, *tabs], m3.OpType.Add)
+    return csg.Manifold.batch_boolean([disc, *tabs], csg.OpType.Add)

@@ -22,7 +22,7 @@ import itertools
 from dataclasses import dataclass
 
 import fcl
-import manifold3d as m3
+from .. import csg
 import numpy as np
 import trimesh
 
@@ -101,7 +101,7 @@ class Measurer:
 
     def __init__(self) -> None:
         self._bvh: dict[int, fcl.BVHModel] = {}
-        self._solid: dict[int, m3.Manifold] = {}
+        self._solid: dict[int, csg.Manifold] = {}
         self._answers: dict[tuple, tuple] = {}
 
     def copy(self) -> "Measurer":
@@ -122,10 +122,9 @@ class Measurer:
             self._bvh[id(mesh)] = model
         return self._bvh[id(mesh)]
 
-    def solid(self, mesh: trimesh.Trimesh) -> m3.Manifold:
+    def solid(self, mesh: trimesh.Trimesh) -> csg.Manifold:
         if id(mesh) not in self._solid:
-            self._solid[id(mesh)] = m3.Manifold(m3.Mesh(vert_properties=np.asarray(mesh.vertices, dtype=np.float32),
-                                                        tri_verts=np.asarray(mesh.faces, dtype=np.uint32)))
+            self._solid[id(mesh)] = csg.from_trimesh(mesh)
         return self._solid[id(mesh)]
 
     def overlap(self, a: Body, b: Body) -> float:

@@ -1,4 +1,4 @@
-"""Tessellation to a chordal tolerance, and the bridge from manifold3d to trimesh.
+"""Tessellation to a chordal tolerance, and the plane kernels the outlines are measured with.
 
 Every curved edge is cut into chords whose sagitta (the largest distance
 between a chord and its arc) keeps the surface within the spec's
@@ -11,9 +11,7 @@ from __future__ import annotations
 
 import math
 
-import manifold3d as m3
 import numpy as np
-import trimesh
 
 
 def chord_step(radius: float, tolerance: float) -> float:
@@ -38,13 +36,6 @@ def arc_points(centre: tuple[float, float], radius: float, a0: float, a1: float,
     if not include_start:
         t = t[1:]
     return np.column_stack([centre[0] + radius * np.cos(t), centre[1] + radius * np.sin(t)])
-
-
-def to_trimesh(solid: m3.Manifold) -> trimesh.Trimesh:
-    """A trimesh view of a manifold, vertices merged as manifold keeps them."""
-    mesh = solid.to_mesh()
-    return trimesh.Trimesh(vertices=np.asarray(mesh.vert_properties[:, :3], dtype=np.float64),
-                           faces=np.asarray(mesh.tri_verts, dtype=np.int64), process=False)
 
 
 def segment_distances(x: np.ndarray, a: np.ndarray, b: np.ndarray, floor: float = 1e-300,

@@ -20,7 +20,8 @@ import numpy as np
 import trimesh
 
 from ..errors import SpecError
-from ..meshing import circle_segments, to_trimesh
+from ..csg import to_trimesh
+from ..meshing import circle_segments
 from ..rollers.solids import revolve
 from ..wheel.assembly import Placement
 

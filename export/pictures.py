@@ -11,11 +11,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Callable
 
-import manifold3d as m3
+from .. import csg
 import numpy as np
 import trimesh
 
-from ..meshing import to_trimesh
+from ..csg import to_trimesh
 from .prepared import Prepared
 from .render import render_png
 
@@ -29,10 +29,9 @@ STEEL = (0.45, 0.45, 0.50)
 
 def cutaway(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
     """The mesh with the quarter x > 0, y < 0 removed, to show bores and cups."""
-    solid = m3.Manifold(m3.Mesh(vert_properties=np.asarray(mesh.vertices, dtype=np.float32),
-                                tri_verts=np.asarray(mesh.faces, dtype=np.uint32)))
+    solid = csg.from_trimesh(mesh)
     big = float(np.abs(mesh.bounds).max()) * 2 + 1
-    quarter = m3.Manifold.cube([big, big, 2 * big]).translate([0, -big, -big])
+    quarter = csg.Manifold.cube([big, big, 2 * big]).translate([0, -big, -big])
     return to_trimesh(solid - quarter)
 
 
@@ -120,8 +119,7 @@ def bracket_scene(result: "BuildResult", preview: dict) -> Scene:
     for i in j.rollers:
         r = result.layout.rollers[i]
         m = _placed(rollers[r.kind], to_j @ r.pose())
-        solid = m3.Manifold(m3.Mesh(vert_properties=np.asarray(m.vertices, dtype=np.float32),
-                                    tri_verts=np.asarray(m.faces, dtype=np.uint32)))
+        solid = csg.from_trimesh(m)
         items.append((to_trimesh(solid.trim_by_plane((0.0, 0.0, -1.0), 0.0)), COVER))
     for b in result.assembly.bodies:  # what turns the rollers: axles or pins, bearings, spacers
         if b.kind in ("axle", "pin", "bearing", "spacer") and any(b.name.startswith(f"{b.kind}_{i:02d}")
@@ -141,7 +139,7 @@ def side_plate_scene(result: "BuildResult", preview: dict) -> Scene:
     r0 = lay.rollers[0]
     centre = np.array(r0.centre_mm)
     reach = r0.length_mm / 2 + 25.0
-    box = m3.Manifold.cube([2 * reach] * 3, center=True).translate(list(centre))
+    box = csg.Manifold.cube([2 * reach] * 3, center=True).translate(list(centre))
     items = []
     for r in (lay.rollers[-1], r0, lay.rollers[1]):
         items.append((_placed(rollers[r.kind], r.pose()), COVER))
@@ -152,8 +150,7 @@ def side_plate_scene(result: "BuildResult", preview: dict) -> Scene:
     for name in ("side_plate_a", "side_plate_b"):
         b = result.assembly.body(name)
         m = _placed(b.mesh, b.pose)
-        solid = m3.Manifold(m3.Mesh(vert_properties=np.asarray(m.vertices, dtype=np.float32),
-                                    tri_verts=np.asarray(m.faces, dtype=np.uint32)))
+        solid = csg.from_trimesh(m)
         items.append((to_trimesh(solid ^ box), ALUMINIUM))
     return Scene(items, dict(title="a mecanum roller between its side plates' bent tabs (plates cut round it)",
                              elev=20, azim=-10, size_px=(900, 800), zoom=1.1))

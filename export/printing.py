@@ -149,9 +149,9 @@ def plan_plates(result: "BuildResult") -> list[Plate]:
 
 
 def _convex_hull(points: np.ndarray) -> np.ndarray:
-    import manifold3d as m3
+    from .. import csg
 
-    (hull,) = m3.CrossSection.hull_points(np.asarray(points, dtype=float)).to_polygons()
+    (hull,) = csg.CrossSection.hull_points(np.asarray(points, dtype=float)).to_polygons()
     return np.asarray(hull)
 
 

@@ -13,7 +13,7 @@ import io
 import math
 from typing import TYPE_CHECKING
 
-import manifold3d as m3
+from .. import csg
 import numpy as np
 
 from .pictures import ALUMINIUM, COVER, STEEL, Scene, _bodies, _placed
@@ -40,8 +40,7 @@ def section_loops(result: "BuildResult") -> list[tuple[str, str, list[np.ndarray
     for pl in result.assembly.placements:
         if pl.part.name not in solids:
             m = pl.part.mesh
-            solids[pl.part.name] = m3.Manifold(m3.Mesh(vert_properties=np.asarray(m.vertices, dtype=np.float32),
-                                                       tri_verts=np.asarray(m.faces, dtype=np.uint32)))
+            solids[pl.part.name] = csg.from_trimesh(m)
         cut = solids[pl.part.name].transform(pl.pose[:3, :]).slice(z)
         if not cut.is_empty():
             out.append((pl.name, pl.part.name, [np.asarray(p, dtype=float) for p in cut.to_polygons()]))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from ..meshing import to_trimesh
+from ..csg import to_trimesh
 from ..part import Part
 from ..wheel.layout import Layout
 from .solids import RollerSolids

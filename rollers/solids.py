@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import manifold3d as m3
+from .. import csg
 import numpy as np
 
 from ..meshing import circle_segments, polygon_area
@@ -64,7 +64,7 @@ class RollerDesign:
             inner = [(h, 0.0), (-h, 0.0)]
         return np.vstack([self.running.points(tolerance), inner])
 
-    def slab_shadow(self, offset: float, half: float, tolerance: float) -> m3.CrossSection | None:
+    def slab_shadow(self, offset: float, half: float, tolerance: float) -> csg.CrossSection | None:
         """The envelope's shadow on a plane parallel to the axis, of the part of it within
         `half` of that plane, the axis `offset` from it; in (x along the axis, y across).
 
@@ -79,11 +79,11 @@ class RollerDesign:
             return None
         p = self.running.points(tolerance)
         y = np.sqrt(np.maximum(p[:, 1] ** 2 - dmin**2, 0.0))
-        band = m3.CrossSection([np.vstack([np.column_stack([p[:, 0], -y]),  # counter-clockwise
+        band = csg.CrossSection([np.vstack([np.column_stack([p[:, 0], -y]),  # counter-clockwise
                                            np.column_stack([p[::-1, 0], y[::-1]])])])
         if self.cup_depth > 0 and self.cup_radius > dmax:
             w, h = math.sqrt(self.cup_radius**2 - dmax**2), self.length / 2
-            right = m3.CrossSection.square([h + 1.0 - self.seat_x, 2 * w]).translate((self.seat_x, -w))
+            right = csg.CrossSection.square([h + 1.0 - self.seat_x, 2 * w]).translate((self.seat_x, -w))
             cut = right + right.mirror((1.0, 0.0))
             band = band - cut
         return band
@@ -169,28 +169,28 @@ def roller_design(layout: Layout, kind: str) -> RollerDesign:
     )
 
 
-def revolve(outline_xr: np.ndarray, segments: int) -> m3.Manifold:
+def revolve(outline_xr: np.ndarray, segments: int) -> csg.Manifold:
     """Revolve an (x, r) half-section about the x axis into a solid along local z."""
     pts = np.ascontiguousarray(outline_xr[:, ::-1])  # manifold revolves (X=r, Y=axis)
     if polygon_area(pts) < 0:
         pts = pts[::-1].copy()
-    return m3.CrossSection([pts]).revolve(circular_segments=segments)
+    return csg.revolve(csg.CrossSection([pts]), segments)
 
 
 @dataclass(frozen=True)
 class RollerSolids:
     design: RollerDesign
-    metal: m3.Manifold
-    cover: m3.Manifold | None
-    body: m3.Manifold  # metal and cover as one: what the spinning roller occupies
-    envelope: m3.Manifold  # the body with its bore filled: where no bracket may go
+    metal: csg.Manifold
+    cover: csg.Manifold | None
+    body: csg.Manifold  # metal and cover as one: what the spinning roller occupies
+    envelope: csg.Manifold  # the body with its bore filled: where no bracket may go
 
     @property
     def segments(self) -> int:
         return self.design.segments
 
 
-def body_solid(layout: Layout, design: RollerDesign) -> m3.Manifold:
+def body_solid(layout: Layout, design: RollerDesign) -> csg.Manifold:
     """A roller's covered body alone, revolved as `roller_solids` revolves it: what the
     checks that need no barrel or cover of their own measure (the neighbours' clearance)."""
     return revolve(design.body_outline(layout.spec.mesh.tolerance / 2), design.segments)

@@ -68,13 +68,15 @@ class SimulatedRipple:
 
 
 def contact_solref(model, a: int, b: int) -> tuple[float, float]:
-    """The solref MuJoCo gives a contact of geoms a and b: the higher priority's,
-    or at equal priority the two mixed by their solmix weights."""
+    """The solref MuJoCo gives a contact of geoms a and b: the higher priority's, or at
+    equal priority the two mixed by their solmix weights (MuJoCo before 4) or evenly
+    (MuJoCo 4, which dropped solmix)."""
     pa, pb = model.geom_priority[a], model.geom_priority[b]
     if pa != pb:
         ref = model.geom_solref[a if pa > pb else b]
     else:
-        w = model.geom_solmix[a] / (model.geom_solmix[a] + model.geom_solmix[b])
+        mix = getattr(model, "geom_solmix", None)
+        w = 0.5 if mix is None else mix[a] / (mix[a] + mix[b])
         ref = w * model.geom_solref[a] + (1 - w) * model.geom_solref[b]
     return float(ref[0]), float(ref[1])
 

@@ -58,7 +58,7 @@ def test_no_knife_edge_at_the_finger_tip(default_build):
 @pytest.mark.parametrize("drive", ["key", "flat"])
 def test_the_hub_plate_is_its_disc_less_its_holes_and_its_driven_bore(drive):
     from omniwheel.bracket.hub import hub_design, hub_plate_solid
-    from omniwheel.meshing import to_trimesh
+    from omniwheel.csg import to_trimesh
     from omniwheel.wheel import compute_layout, load_spec
 
     lay = compute_layout(load_spec(overrides=[f"hub.drive={drive}", "mesh.tolerance=0.001", "hub.spokes=0"]))

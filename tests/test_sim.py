@@ -428,3 +428,24 @@ def test_a_user_s_floor_gets_the_rollers_contact_parameters(default_build):
     assert data.ncon >= 3
     for c in data.contact[:data.ncon]:
         assert np.allclose(c.solref, ours.geom_solref[roller]) and np.allclose(c.solimp, ours.geom_solimp[roller])
+
+
+@pytest.mark.parametrize("floor, ball", [("", ""), ('solmix="3"', ""), ('priority="1"', ""), ("", 'priority="2"')])
+def test_contact_solref_is_what_mujoco_gives_the_contact(floor, ball):
+    """The mixing rule the ripple's limit reads, against the contact MuJoCo itself makes
+    (solmix weights before MuJoCo 4, an even mix from 4 on, the higher priority's always)."""
+    from omniwheel.sim.ripple import contact_solref
+
+    xml = f"""<mujoco><worldbody>
+      <geom name="floor" type="plane" size="5 5 .1" solref="0.02 1" {floor}/>
+      <body pos="0 0 0.09"><freejoint/><geom name="ball" type="sphere" size="0.1" solref="0.004 0.5" {ball}/></body>
+    </worldbody></mujoco>"""
+    try:
+        model = mujoco.MjModel.from_xml_string(xml)
+    except ValueError as e:  # MuJoCo 4.0 and 4.1 refuse the solmix attribute
+        pytest.skip(f"MuJoCo {mujoco.__version__} does not read this model: {e}")
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    assert data.ncon == 1
+    got = contact_solref(model, model.geom("ball").id, model.geom("floor").id)
+    assert got == pytest.approx(tuple(data.contact[0].solref), abs=1e-12)

@@ -12,12 +12,12 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from functools import cached_property
 
-import manifold3d as m3
+from .. import csg
 import numpy as np
 import trimesh
 
 from ..bracket.plate import TURN_OVER
-from ..meshing import to_trimesh
+from ..csg import to_trimesh
 from ..part import Part
 from .layout import Layout
 
@@ -277,7 +277,7 @@ def _translate(z: float) -> np.ndarray:
     return T
 
 
-def roller_bodies(layout: Layout, bodies: dict[str, m3.Manifold]) -> tuple[Body, ...]:
+def roller_bodies(layout: Layout, bodies: dict[str, csg.Manifold]) -> tuple[Body, ...]:
     """The ring of spinning rollers, each measured by its covered body (`bodies`: each kind's solid)."""
     mesh = {k: to_trimesh(body) for k, body in bodies.items()}
     return tuple(Body(r.body, "roller", True, mesh[r.kind], r.pose(), frozenset())

@@ -1,0 +1,90 @@
+"""The one door to manifold3d: every solid and cross-section the project makes or
+measures passes through here.
+
+manifold3d 4 renamed `circular_segments` to `quality` (revolve, offset, circle,
+cylinder), removed `FillRule` in favour of named constructors (`even_odd`), and
+moved normals into fixed property channels.  The project supports the releases
+its `pyproject.toml` declares (3.5 to 4.x); what differs between them is
+written once, below, and nowhere else.  The two give the same vertices for the
+same call and may triangulate faces differently, so outputs agree within
+`omniwheel.reference` tolerances, not byte for byte.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+
+import manifold3d as _m3
+import numpy as np
+import trimesh
+
+Manifold = _m3.Manifold
+CrossSection = _m3.CrossSection
+OpType = _m3.OpType
+JoinType = _m3.JoinType
+
+QUALITY_API = hasattr(_m3, "CircularQuality")  # manifold3d >= 4: segments are a `quality`
+
+
+def version() -> str:
+    """The manifold3d release in use, as a bug report needs it."""
+    v = getattr(_m3, "version", None)
+    if callable(v):
+        v = v()
+    if isinstance(v, tuple):
+        return ".".join(str(p) for p in v)
+    from importlib.metadata import version as dist_version
+    return dist_version("manifold3d")
+
+
+def revolve(section: CrossSection, segments: int) -> Manifold:
+    """A full revolution of `section` about its Y axis (which becomes Z), in exactly
+    `segments` facets round the axis."""
+    if QUALITY_API:
+        return section.revolve(segments)
+    return section.revolve(circular_segments=segments)
+
+
+def offset_round(section: CrossSection, delta: float, segments: int) -> CrossSection:
+    """`section` grown by `delta` (shrunk if negative), corners rounded with
+    `segments` to a full circle."""
+    if QUALITY_API:
+        return section.offset(delta, JoinType.Round, 2.0, segments)
+    return section.offset(delta, JoinType.Round, circular_segments=segments)
+
+
+def even_odd(loops: Sequence[np.ndarray]) -> CrossSection:
+    """A region from closed loops read by the even-odd rule: a loop inside a loop is a
+    hole, whichever way either winds."""
+    if QUALITY_API:
+        return CrossSection.even_odd(list(loops))
+    return CrossSection(list(loops), _m3.FillRule.EvenOdd)
+
+
+def positive(loops: Sequence[np.ndarray]) -> CrossSection:
+    """A region from closed loops read by the positive rule: filled where the loops wind
+    anticlockwise round a point more often than clockwise."""
+    return CrossSection(list(loops))
+
+
+def union(solids: Iterable[Manifold]) -> Manifold:
+    return Manifold.batch_boolean(list(solids), OpType.Add)
+
+
+def union_2d(sections: Iterable[CrossSection]) -> CrossSection:
+    return CrossSection.batch_boolean(list(sections), OpType.Add)
+
+
+def from_trimesh(mesh: trimesh.Trimesh) -> Manifold:
+    """A manifold of a closed trimesh, its vertices in single precision as manifold3d's
+    `Mesh` keeps them (the slicing and cutting it is used for are far coarser)."""
+    return Manifold(_m3.Mesh(vert_properties=np.asarray(mesh.vertices, dtype=np.float32),
+                             tri_verts=np.asarray(mesh.faces, dtype=np.uint32)))
+
+
+def to_trimesh(solid: Manifold) -> trimesh.Trimesh:
+    """A trimesh view of a manifold, vertices merged as manifold keeps them.  Only the
+    position channels are read: manifold3d 4 may carry normals in channels 3 to 5."""
+    mesh = solid.to_mesh()
+    return trimesh.Trimesh(vertices=np.asarray(mesh.vert_properties[:, :3], dtype=np.float64),
+                           faces=np.asarray(mesh.tri_verts, dtype=np.int64), process=False)
