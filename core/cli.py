@@ -10,7 +10,7 @@ import sys
 import warnings
 from pathlib import Path
 
-from . import __version__, interrupts, parallel
+from . import interrupts, parallel
 from .errors import OmniwheelError, SpecError, printable
 
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
@@ -46,12 +46,23 @@ class _Parser(argparse.ArgumentParser):
         sys.exit(EXIT_BAD_INPUT)
 
 
+class _Version(argparse.Action):
+    """`--version` with the libraries' releases beside omniwheel's: what a bug report needs."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        from .versions import version_text
+
+        print(version_text())
+        parser.exit()
+
+
 def parser() -> argparse.ArgumentParser:
     ap = _Parser(
         prog="omniwheel",
         description="Parametric CAD, manufacturing and verification of omnidirectional wheels. "
                     "Defaults: the 300 mm wheel of the Assistant Personal Robot (APR).")
-    ap.add_argument("--version", action="version", version=f"omniwheel {__version__}")
+    ap.add_argument("--version", action=_Version, nargs=0,
+                    help="print the versions of omniwheel, Python and the libraries it runs on, and exit")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     sub.add_parser("spec", help="print the spec as TOML (loads back to the same spec)")

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
+from ..versions import versions
 from .prepared import Prepared
 
 if TYPE_CHECKING:
@@ -183,6 +184,7 @@ def report_dict(result: "BuildResult", exploded: Callable[[], dict] | None = Non
         "parts": parts(result),
         "viewer": viewer(result, exploded),
         "spec": result.spec.to_dict(),
+        "versions": versions(),  # what it was built with: releases change meshes and simulated values
     }
 
 

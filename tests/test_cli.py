@@ -139,6 +139,23 @@ def test_help_and_module_entry():
     assert r.returncode == 0 and "--out" in r.stdout
 
 
+def test_version_names_the_libraries_and_report_json_records_them(built):
+    """What a bug report needs, read back against the installed distributions' metadata."""
+    from importlib.metadata import version
+
+    r = run("--version")
+    assert r.returncode == 0 and r.stdout.startswith("omniwheel ")
+    assert f"Python {sys.version.split()[0]}" in r.stdout
+    for dist in ("manifold3d", "trimesh", "numpy", "python-fcl", "mujoco", "cadquery-ocp-novtk", "ezdxf"):
+        line = next(ln for ln in r.stdout.splitlines() if dist.split("-")[0].lower() in ln.lower()
+                    or (dist == "cadquery-ocp-novtk" and "OCCT" in ln))
+        assert line.split()[-1] == version(dist), line
+    _, out = built
+    recorded = json.loads((out / "report.json").read_text())["versions"]
+    assert recorded["manifold3d"] == version("manifold3d") and recorded["mujoco"] == version("mujoco")
+    assert recorded["python"] == sys.version.split()[0]
+
+
 def test_check_passes_on_the_default_and_writes_the_report(tmp_path):
     out = tmp_path / "rep"
     r = run("check", "--out", str(out), "--speed", "0.5m/s")
