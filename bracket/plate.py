@@ -312,7 +312,7 @@ def _open(plate: csg.CrossSection, radius: float, keep: np.ndarray,
     that its face stays flat; the piece that holds `keep` (the base), or None."""
     segments = circle_segments(radius, tolerance)
     opened = csg.offset_round(csg.offset_round(plate, -radius, segments), radius, segments)
-    opened = (opened + csg.CrossSection.batch_boolean(pads, csg.OpType.Add)) ^ plate
+    opened = csg.without_slivers((opened + csg.CrossSection.batch_boolean(pads, csg.OpType.Add)) ^ plate)
     pieces = [p for p in opened.decompose() if _contains(p, keep)]
     return pieces[0] if pieces else None
 

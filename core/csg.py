@@ -7,7 +7,7 @@ moved normals into fixed property channels.  The project supports the releases
 its `pyproject.toml` declares (3.5 to 4.x); what differs between them is
 written once, below, and nowhere else.  The two give the same vertices for the
 same call and may triangulate faces differently, so outputs agree within
-`omniwheel.reference` tolerances, not byte for byte.
+`omniwheel.reference_table` tolerances, not byte for byte.
 """
 
 from __future__ import annotations
@@ -17,6 +17,8 @@ from collections.abc import Iterable, Sequence
 import manifold3d as _m3
 import numpy as np
 import trimesh
+
+from .meshing import polygon_area
 
 Manifold = _m3.Manifold
 CrossSection = _m3.CrossSection
@@ -65,6 +67,18 @@ def positive(loops: Sequence[np.ndarray]) -> CrossSection:
     """A region from closed loops read by the positive rule: filled where the loops wind
     anticlockwise round a point more often than clockwise."""
     return CrossSection(list(loops))
+
+
+SLIVER_MM2 = 1e-3  # a loop of less area (a square 32 um on a side) is a boolean's sliver, no feature
+
+
+def without_slivers(section: CrossSection) -> CrossSection:
+    """`section` less the loops of under SLIVER_MM2 that a union of nearly tangent
+    outlines can leave (manifold3d 4 leaves such holes where 3.5 closed them);
+    `section` itself when it has none."""
+    loops = [np.asarray(p, dtype=float) for p in section.to_polygons()]
+    kept = [p for p in loops if abs(polygon_area(p)) >= SLIVER_MM2]
+    return section if len(kept) == len(loops) else positive(kept)
 
 
 def union(solids: Iterable[Manifold]) -> Manifold:

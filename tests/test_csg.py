@@ -80,3 +80,19 @@ def test_union_of_overlapping_cubes_is_their_volume():
 
 def test_version_names_a_release():
     assert csg.version().split(".")[0] in ("3", "4")
+
+
+def test_without_slivers_drops_only_loops_under_the_sliver_area():
+    """A 10 mm square with a 2 mm square hole and a hole of 1e-5 mm2 (the kind a union of
+    nearly tangent outlines leaves): the sliver goes, the real hole stays; a section
+    without slivers comes back as it was."""
+    outer = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]])
+    hole = np.array([[2.0, 2.0], [2.0, 4.0], [4.0, 4.0], [4.0, 2.0]])
+    sliver = np.array([[6.0, 6.0], [6.0, 6.001], [6.02, 6.0]])  # area 1e-5 mm2, clockwise
+    plain = csg.positive([outer, hole])
+    assert csg.without_slivers(plain) is plain
+    with_sliver = csg.positive([outer, hole, sliver])
+    assert len(with_sliver.to_polygons()) == 3
+    cleaned = csg.without_slivers(with_sliver)
+    assert len(cleaned.to_polygons()) == 2
+    assert cleaned.area() == pytest.approx(100.0 - 4.0, abs=1e-12)
