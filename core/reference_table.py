@@ -7,7 +7,8 @@ places round-offset vertices differently from 3.5; MuJoCo's contacts change betw
 releases), and speed work may change how a value is computed; then the files change,
 and what must hold is this table: every verdict equal, every value within the one
 tolerance its kind of quantity is given below.  The table is written only on purpose
-(`python -m omniwheel.reference_table write FILE`, the reason in the commit), and is
+(`omniwheel build`, then `python -m omniwheel.reference_table write FILE out/report.json`,
+the reason in the commit), and is
 compared by `python -m omniwheel.reference_table compare FILE report.json...`.
 """
 
@@ -106,19 +107,18 @@ def differences(reference: dict[str, dict[str, Any]], checks: list[dict[str, Any
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m omniwheel.reference_table", description=__doc__.split("\n\n")[0])
     sub = ap.add_subparsers(dest="command", required=True)
-    w = sub.add_parser("write", help="build the APR defaults and write their table to FILE (on purpose only)")
+    w = sub.add_parser("write", help="write the table of a default build's report.json to FILE (on purpose only)")
     w.add_argument("file", type=Path)
+    w.add_argument("report", type=Path)
     c = sub.add_parser("compare", help="hold each report.json to the table in FILE; exit 1 on any difference")
     c.add_argument("file", type=Path)
     c.add_argument("reports", type=Path, nargs="+")
     args = ap.parse_args(argv)
     if args.command == "write":
-        from .pipeline import build
-        from .wheel import load_spec
-
-        result = build(load_spec())
-        rows = table([c.to_dict() for c in result.report.checks])
-        args.file.write_text(json.dumps({"spec": "APR defaults", "checks": rows}, indent=1) + "\n")
+        report = json.loads(args.report.read_text())
+        rows = table(report["checks"])
+        args.file.write_text(json.dumps({"spec": "APR defaults", "versions": report["versions"], "checks": rows},
+                                        indent=1) + "\n")
         print(f"{len(rows)} checks written to {args.file}")
         return 0
     reference = json.loads(args.file.read_text())["checks"]

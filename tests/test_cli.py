@@ -147,8 +147,7 @@ def test_version_names_the_libraries_and_report_json_records_them(built):
     assert r.returncode == 0 and r.stdout.startswith("omniwheel ")
     assert f"Python {sys.version.split()[0]}" in r.stdout
     for dist in ("manifold3d", "trimesh", "numpy", "python-fcl", "mujoco", "cadquery-ocp-novtk", "ezdxf"):
-        line = next(ln for ln in r.stdout.splitlines() if dist.split("-")[0].lower() in ln.lower()
-                    or (dist == "cadquery-ocp-novtk" and "OCCT" in ln))
+        line = next(ln for ln in r.stdout.splitlines()[1:] if dist in ln.lower())
         assert line.split()[-1] == version(dist), line
     _, out = built
     recorded = json.loads((out / "report.json").read_text())["versions"]

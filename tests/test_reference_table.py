@@ -20,7 +20,7 @@ def _checks(rows):
 def test_default_build_holds_to_the_reference_table(default_build):
     reference = json.loads(TABLE.read_text())["checks"]
     assert len(reference) >= 40
-    assert rt.differences(reference, [c.to_dict() for c in default_build.report.checks]) == []
+    assert rt.differences(reference, default_build.report.to_dict()["checks"]) == []
 
 
 def test_a_changed_verdict_a_moved_value_and_a_lost_check_are_each_reported():
