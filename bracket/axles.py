@@ -8,9 +8,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .. import csg
 import numpy as np
 
+from .. import csg
 from ..rollers.solids import revolve
 from ..wheel.layout import Layout
 from ..wheel.rotation import RotationDesign, rotation_design

@@ -15,9 +15,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .. import csg
 import numpy as np
 
+from .. import csg
 from ..meshing import circle_segments
 from .hub import KEY_LENGTHS, HubDesign, plate_hole_angles
 from .outline import least_feature

@@ -12,7 +12,6 @@ import math
 from dataclasses import dataclass
 
 from .. import csg
-
 from ..meshing import circle_segments
 from ..wheel.spec import Spec
 

@@ -19,9 +19,9 @@ import math
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
-from .. import csg
 import numpy as np
 
+from .. import csg
 from ..arcs import Contour, bulge, contour_area, sample
 from ..errors import DesignError
 from ..meshing import chord_step, circle_segments
@@ -76,7 +76,7 @@ class HubDesign:
     drive: str  # "key" or "flat"
     key: Key | None  # the parallel key, for drive = "key"
     flat_depth: float  # for drive = "flat"
-    boss: "BossDesign | None" = None  # the steel boss that carries the key (see omniwheel.bracket.boss)
+    boss: BossDesign | None = None  # the steel boss that carries the key (see omniwheel.bracket.boss)
     windows: tuple[float, float, int, float] | None = None  # lightening: inner and outer radius, spokes, width
     turns: tuple[float, ...] = (0.0,)  # each row's plates are turned so far about the axis (`Row.turn_rad`)
     rows_z: tuple[float, ...] = (0.0,)  # and stand round its mid-plane here

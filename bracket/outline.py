@@ -6,9 +6,9 @@ from __future__ import annotations
 
 import math
 
-from .. import csg
 import numpy as np
 
+from .. import csg
 from ..meshing import inside_loops, polygon_area, segment_distances
 
 

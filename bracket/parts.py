@@ -12,9 +12,9 @@ from ..csg import to_trimesh
 from ..part import Part
 from ..rollers.solids import RollerDesign
 from ..wheel.layout import Layout
+from ..wheel.materials import BRACKET_MATERIALS
 from .axles import AxleDesign, axle_design
 from .fasteners import MEAN_MAJOR, NUTS, fasteners
-from ..wheel.materials import BRACKET_MATERIALS
 from .hub import HubDesign, hub_contours, hub_design, hub_plate_solid, hub_plate_volume
 from .plate import TURN_OVER, BracketDesign, bracket_solid, design_bracket
 
@@ -38,7 +38,7 @@ class StructureDesign:
     bracket: BracketDesign | None
     hub: HubDesign
     axles: dict[str, AxleDesign]
-    side: "SidePlateDesign | None" = None
+    side: SidePlateDesign | None = None
 
 
 def design_structure(layout: Layout, rollers: dict[str, RollerDesign]) -> StructureDesign:

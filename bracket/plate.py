@@ -19,20 +19,28 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .. import csg
 import numpy as np
 
-from ..errors import DesignError
+from .. import csg
 from ..arcs import Contour, fit_arcs, sample
+from ..errors import DesignError
 from ..meshing import circle_segments
 from ..rollers.solids import RollerDesign
-from .outline import least_feature, least_web
-from .strength import finger_stress
+from ..wheel.layout import (
+    ARC_VERTEX_MM,
+    BLOCKED_SIMPLIFY_MM,
+    MERGE_MM,
+    OUTLINE_SIMPLIFY_MM,
+    Junction,
+    Layout,
+    arc_chord,
+    design_clearance,
+)
 from ..wheel.loads import wheel_loads
 from ..wheel.materials import ALUMINIUM_6082_T6
 from ..wheel.rotation import rotation_design, seat_face_gap
-from ..wheel.layout import (ARC_VERTEX_MM, BLOCKED_SIMPLIFY_MM, arc_chord, MERGE_MM, OUTLINE_SIMPLIFY_MM, Junction, Layout,
-                            design_clearance)
+from .outline import least_feature, least_web
+from .strength import finger_stress
 
 TURN_OVER = np.diag([1.0, -1.0, -1.0, 1.0])  # 180 deg about the junction's x axis
 ENVELOPE_MARGINS = (0.0, 3.0, 6.0, 9.0, 12.0, 16.0, 20.0)  # mm

@@ -31,9 +31,9 @@ import functools
 import math
 from dataclasses import dataclass, replace
 
-from .. import csg
 import numpy as np
 
+from .. import csg
 from ..errors import DesignError
 from ..meshing import circle_segments
 from ..rollers.solids import roller_design

@@ -18,7 +18,6 @@ from ..wheel.assembly import Body
 from .interference import Measurer
 from .report import Check, _at_least
 
-
 NEIGHBOUR_RESOLUTION = 0.005  # mm: how close the bound comes to the least distance measured
 
 

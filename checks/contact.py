@@ -46,7 +46,7 @@ class SupportModel:
     pairings = ((False, False), (True, False), (False, True), (True, True))
 
     @classmethod
-    def from_layout(cls, layout: Layout, fillet: float | None = None) -> "SupportModel":
+    def from_layout(cls, layout: Layout, fillet: float | None = None) -> SupportModel:
         """The covered running surfaces; `fillet` overrides the spec's (0: sharp reference)."""
         if layout.ring.type == "mecanum":
             return MecanumSupport.of(layout)
@@ -105,7 +105,7 @@ class MecanumSupport(SupportModel):
     pairings = ((True, True),)  # neighbours cross where both touch the cylinder
 
     @classmethod
-    def of(cls, layout: Layout) -> "MecanumSupport":
+    def of(cls, layout: Layout) -> MecanumSupport:
         from ..wheel import geometry as g
 
         R = layout.running_radius_mm

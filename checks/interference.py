@@ -22,10 +22,10 @@ import itertools
 from dataclasses import dataclass
 
 import fcl
-from .. import csg
 import numpy as np
 import trimesh
 
+from .. import csg
 from ..errors import DesignError
 from ..wheel.assembly import Body
 
@@ -104,7 +104,7 @@ class Measurer:
         self._solid: dict[int, csg.Manifold] = {}
         self._answers: dict[tuple, tuple] = {}
 
-    def copy(self) -> "Measurer":
+    def copy(self) -> Measurer:
         """A measurer that knows the answers this one knows now, and shares its BVHs and solids."""
         other = Measurer()
         other._bvh, other._solid, other._answers = self._bvh, self._solid, dict(self._answers)

@@ -8,15 +8,15 @@ what faceting adds, the rolling radius, frequencies).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
-from typing import Callable
 
 import numpy as np
 
 from ..wheel.assembly import Assembly
 from ..wheel.layout import Layout
-from .contact import ContactTrace, SupportModel, contact_trace, mesh_trace
 from .clearance import ExactClearance
+from .contact import ContactTrace, SupportModel, contact_trace, mesh_trace
 from .interference import InterferenceReport
 from .tolerance import ToleranceResult, tolerance_ripple
 from .vibration import Vibration, vibration

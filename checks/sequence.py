@@ -25,10 +25,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
-
-from typing import TYPE_CHECKING
 
 from ..wheel.assembly import Assembly, Body, boss_spacer_name, boss_tube_name
 from .interference import Measurer, _aabb
@@ -110,7 +109,7 @@ class AssemblySequence:
                 "steps": [s.to_dict() for s in self.steps]}
 
 
-def sweep(move: Move, bodies: dict[str, Body], measurer: Measurer, cache: dict | None = None) -> "Sweep":
+def sweep(move: Move, bodies: dict[str, Body], measurer: Measurer, cache: dict | None = None) -> Sweep:
     """One move swept against the bodies in place (`cache` keeps the placed bodies'
     boxes and every mesh's bounding sphere from one move to the next)."""
     cache = {} if cache is None else cache
@@ -577,7 +576,7 @@ def sequenced(assembly: Assembly, steps: tuple[StepResult, ...]) -> AssemblySequ
     return AssemblySequence(steps, design)
 
 
-def sequence_check(seq: AssemblySequence) -> "Check":
+def sequence_check(seq: AssemblySequence) -> Check:
     from .report import Check
 
     bad = seq.first_failure

@@ -27,13 +27,13 @@ from __future__ import annotations
 
 import math
 
-
 from ..bracket.parts import StructureDesign
 from ..bracket.strength import finger_stress
 from ..wheel.layout import Layout
 from ..wheel.loads import design_torque, wheel_loads
 from ..wheel.materials import ALUMINIUM_5754_H22, ALUMINIUM_6082_T6, BRACKET_MATERIALS, STAINLESS_1_4305, STEEL_8_8
 from .report import Check, _at_least, _info
+
 
 def strength_checks(layout: Layout, structure: StructureDesign) -> list[Check]:
     s = layout.spec

@@ -23,7 +23,6 @@ import numpy as np
 
 from .contact import ContactTrace, SupportModel
 
-
 CHUNK = 10_000  # samples drawn from one seeded stream: the unit a worker takes
 
 

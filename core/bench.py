@@ -18,21 +18,22 @@ import sys
 import tempfile
 import time
 import tracemalloc
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
 from . import pipeline
 from .bracket.parts import design_structure
 from .checks.clearance import exact_clearance
+from .checks.contact import SupportModel, contact_trace, mesh_trace
 from .checks.interference import Measurer, check_interference
 from .checks.manufacture import manufacturability_checks
+from .checks.report import analyse_contact, cover_points_near_floor
 from .checks.sequence import prove
 from .checks.strength import strength_checks
-from .checks.report import analyse_contact, cover_points_near_floor
-from .checks.contact import SupportModel, contact_trace, mesh_trace
 from .checks.tolerance import tolerance_ripple
 from .wheel.spec import Spec
 

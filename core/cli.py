@@ -202,7 +202,7 @@ def _design(args: argparse.Namespace, spec, say) -> int:
     return EXIT_OK
 
 
-def _interrupted(signum: int, state: "_State") -> int:
+def _interrupted(signum: int, state: _State) -> int:
     print(f"omniwheel: interrupted by {signal.Signals(signum).name}; {state.outcome()}", file=sys.stderr)
     return 128 + signum
 
@@ -266,7 +266,7 @@ def _run(args: argparse.Namespace, state: _State) -> int:
             print(format_scaling(run_scaling(say=say)))
             return EXIT_OK
         if args.budgets or args.check:
-            from .bench import SLACK, GROSS, budgets_missed, format_budgets, run_budgets
+            from .bench import GROSS, SLACK, budgets_missed, format_budgets, run_budgets
 
             quick = args.quick and args.check  # one run of each: a gross regression shows anyway
             floors, results = run_budgets(args.spec, tuple(args.overrides), repeat=1 if quick else min(args.repeat, 2),

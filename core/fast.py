@@ -28,13 +28,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .bracket.parts import StructureDesign, bracket_density_g_cm3, bracket_volume, design_structure, hardware_parts
 from .bracket.hub import hub_plate_volume
+from .bracket.parts import StructureDesign, bracket_density_g_cm3, bracket_volume, design_structure, hardware_parts
 from .checks.axial import axial_checks
 from .checks.clearance import exact_clearance
 from .checks.manufacture import manufacturability_checks
-from .checks.report import (Check, Verdicts, analyse_contact, contact_margin_check, exact_clearance_check,
-                            gap_checks, mass_check, rolling_checks, trace_checks, unbuilt_check)
+from .checks.report import (
+    Check,
+    Verdicts,
+    analyse_contact,
+    contact_margin_check,
+    exact_clearance_check,
+    gap_checks,
+    mass_check,
+    rolling_checks,
+    trace_checks,
+    unbuilt_check,
+)
 from .checks.strength import strength_checks
 from .errors import DesignError
 from .rollers.solids import RollerDesign, roller_design

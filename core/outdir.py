@@ -25,9 +25,9 @@ import json
 import os
 import stat
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
-from typing import Callable
 
 from .errors import OutputError, printable
 from .interrupts import deferred
@@ -53,7 +53,7 @@ class Entry:
     sha256: str
 
     @classmethod
-    def of(cls, data: bytes) -> "Entry":
+    def of(cls, data: bytes) -> Entry:
         return cls(len(data), hashlib.sha256(data).hexdigest())
 
 
@@ -81,7 +81,7 @@ class Manifest:
         return (json.dumps(doc, indent=1) + "\n").encode()
 
     @classmethod
-    def from_json(cls, data: bytes) -> "Manifest | None":
+    def from_json(cls, data: bytes) -> Manifest | None:
         """The manifest, or None when it is not one this program wrote."""
         try:
             doc = json.loads(data)
@@ -130,7 +130,7 @@ class OutputFolder:
     # --- opening -----------------------------------------------------------
 
     @classmethod
-    def open(cls, given: str | os.PathLike, scope: Scope = everything) -> "OutputFolder":
+    def open(cls, given: str | os.PathLike, scope: Scope = everything) -> OutputFolder:
         """Check, create if missing, and lock the folder; refuse with an `OutputError` before any work."""
         text = os.fspath(given)
         if isinstance(text, bytes):
@@ -330,7 +330,7 @@ class OutputFolder:
 
     # --- release -----------------------------------------------------------------
 
-    def __enter__(self) -> "OutputFolder":
+    def __enter__(self) -> OutputFolder:
         return self
 
     def __exit__(self, *exc) -> None:

@@ -21,14 +21,15 @@ import select
 import signal
 import sys
 import time
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 from .interrupts import SIGNALS
 
 WORKER_TIMEOUT_S = 120.0  # far beyond any worker's work: past it, the work is redone in this process
 _PR_SET_PDEATHSIG = 1
 
-_live: dict[int, "Worker"] = {}
+_live: dict[int, Worker] = {}
 
 
 def can_fork() -> bool:

@@ -7,9 +7,9 @@ The command line is a thin layer over these.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 
@@ -17,14 +17,23 @@ from .bracket.parts import StructureDesign, design_structure, structure_parts
 from .checks.axial import axial_checks
 from .checks.clearance import ExactClearance, exact_clearance
 from .checks.integrity import assert_sound_parts
-from .checks.manufacture import manufacturability_checks
 from .checks.interference import InterferenceReport, Measurer, check_interference
+from .checks.manufacture import manufacturability_checks
 from .checks.report import CheckReport, analyse_contact, run_checks
 from .checks.sequence import AssemblySequence, plan, sequence_check, sequenced, split_plan, sweep_steps
 from .checks.strength import strength_checks
 from .errors import DesignError
-from .export.scopes import (COMPARE_FOLDER, sweep_scope, SIM_FOLDER, SIMULATION_FOLDER, build_scope, compare_scope, report_scope,
-                            sim_scope, simulation_scope)
+from .export.scopes import (
+    COMPARE_FOLDER,
+    SIM_FOLDER,
+    SIMULATION_FOLDER,
+    build_scope,
+    compare_scope,
+    report_scope,
+    sim_scope,
+    simulation_scope,
+    sweep_scope,
+)
 from .interrupts import checkpoint
 from .outdir import OutputFolder, Scope
 from .parallel import beside
@@ -258,7 +267,7 @@ def write_sim(result: BuildResult, out_dir: str | Path | OutputFolder, progress:
 
 
 def simulate(result: BuildResult, experiments: tuple[str, ...] | None = None,
-             progress: Progress | None = None) -> "SimulationResult":
+             progress: Progress | None = None) -> SimulationResult:
     """Run the paper's experiments on the built wheel in MuJoCo (in memory), and with
     "collision" measure every collision model of `sim.collision` on it."""
     from .sim.experiments import EXPERIMENTS, plans, run_experiments
@@ -312,12 +321,11 @@ def compare(spec: Spec, types: tuple[str, ...] | None = None, progress: Progress
             mujoco: bool = True) -> list:
     """The wheel types of the paper's Fig. 1 at the spec's diameter, by their contact traces
     and, with mujoco=True, by their chassis's vibration in MuJoCo on the APR's base."""
-    from .checks.compare import compare_types
-    from .wheel.types import TYPES
-
     from dataclasses import replace
 
+    from .checks.compare import compare_types
     from .wheel.spec import WHEEL_TYPES
+    from .wheel.types import TYPES
 
     say = _progress(progress)
     results = compare_types(spec, tuple(types or TYPES), say)

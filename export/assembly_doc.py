@@ -15,7 +15,7 @@ if TYPE_CHECKING:
     from ..pipeline import BuildResult
 
 
-def steps_json(result: "BuildResult") -> str:
+def steps_json(result: BuildResult) -> str:
     return json.dumps(result.sequence.to_dict(), indent=1) + "\n"
 
 
@@ -24,7 +24,7 @@ EXPLODE_GAP_MM = 0.5  # what the exploded view leaves between any two parts, at 
 EXPLODE_ROUNDS = 60
 
 
-def exploded_offsets(result: "BuildResult", scale: float = 1.0,
+def exploded_offsets(result: BuildResult, scale: float = 1.0,
                      meshes: dict | None = None) -> dict[str, np.ndarray]:
     """Per body, where the exploded view draws it: where the sequence brings it from
     (the sum of its moves, backwards), then, while two parts are nearer than
@@ -122,7 +122,7 @@ class _World:
         return (np.round((np.linalg.inv(a) @ b)[:3], 7) + 0.0).tobytes()
 
 
-def assembly_md(result: "BuildResult") -> str:
+def assembly_md(result: BuildResult) -> str:
     s = result.spec
     seq = result.sequence
     parts = {p.name: p for p in result.parts}

@@ -19,8 +19,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 import trimesh
 
-from ..errors import SpecError
 from ..csg import to_trimesh
+from ..errors import SpecError
 from ..meshing import circle_segments
 from ..rollers.solids import revolve
 from ..wheel.assembly import Placement
@@ -80,7 +80,7 @@ class CollisionModel:
 VISUAL_PARTS = ("bracket", "hub_plate", "side_plate", "boss")  # and the module's axle, the insert's pins
 
 
-def _inertia(result: "BuildResult", parts: list[str], pose_of=None) -> BodyInertia:
+def _inertia(result: BuildResult, parts: list[str], pose_of=None) -> BodyInertia:
     asm = result.assembly
     if pose_of is None:  # the parts at their own frames (a roller and its cover)
         placements = tuple(Placement(n, asm.part(n), np.eye(4), "x") for n in parts)
@@ -177,7 +177,7 @@ def _spheres(design, n: int) -> tuple[tuple[float, float], ...]:
     return tuple(out)
 
 
-def collision_model(result: "BuildResult", max_hull_vertices: int | None = None,
+def collision_model(result: BuildResult, max_hull_vertices: int | None = None,
                     hull_tolerance: float | None = None) -> CollisionModel:
     """The model of the spec; the arguments override `sim.max_hull_vertices` and `sim.hull_tolerance`."""
     s = result.spec
@@ -225,7 +225,7 @@ def collision_model(result: "BuildResult", max_hull_vertices: int | None = None,
                           wheel_mass_kg=result.assembly.mass_properties().mass_kg)
 
 
-def wheel_json(result: "BuildResult", model: CollisionModel) -> dict:
+def wheel_json(result: BuildResult, model: CollisionModel) -> dict:
     """What kinematics and simulators need of one wheel, SI units, wheel frame."""
     lay = result.layout
     v = result.report.vibration

@@ -16,8 +16,9 @@ import hashlib
 import io
 import json
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING
 
 import ezdxf
 import numpy as np
@@ -39,7 +40,7 @@ LAYERS = {"OUTLINE": 7, "HIDDEN": 8, "CENTER": 8, "DIMS": 7, "HATCH": 254, "TITL
 GENERAL_TOLERANCE = "ISO 2768-mK"
 
 
-def spec_revision(result: "BuildResult") -> str:
+def spec_revision(result: BuildResult) -> str:
     """Eight hex digits of the spec's digest: changes whenever the spec does."""
     text = json.dumps(result.spec.to_dict(), sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:8]
@@ -49,7 +50,7 @@ def spec_revision(result: "BuildResult") -> str:
 class Page:
     """One drawing being made: its document, scale and where its views go."""
 
-    part: "Part"
+    part: Part
     scale: float
     revision: str
     doc: ezdxf.document.Drawing = field(init=False)
@@ -137,7 +138,7 @@ def _scale_text(s: float) -> str:
     return f"{s:g}:1" if s >= 1 else f"1:{1 / s:g}"
 
 
-def title_block(page: Page, result: "BuildResult") -> None:
+def title_block(page: Page, result: BuildResult) -> None:
     """The frame and the title block: part number, name, material, quantity, mass, scale,
     units, general tolerance, revision, projection."""
     msp = page.msp
@@ -289,7 +290,7 @@ def _cylinders(c: Contour) -> dict[float, tuple[float, float]]:
 
 # --- the pages -------------------------------------------------------------------
 
-def drawing_parts(result: "BuildResult") -> list[tuple["Part", Callable[[Page], None]]]:
+def drawing_parts(result: BuildResult) -> list[tuple[Part, Callable[[Page], None]]]:
     """Every made part with the function that draws its page."""
     parts = {p.name: p for p in result.parts}
     out = []
@@ -312,7 +313,7 @@ def drawing_parts(result: "BuildResult") -> list[tuple["Part", Callable[[Page], 
     return out
 
 
-def _seat_fits(result: "BuildResult", kind: str) -> tuple[dict, dict]:
+def _seat_fits(result: BuildResult, kind: str) -> tuple[dict, dict]:
     rot = result.structure.axles[kind].rotation if result.structure else None
     fits, nominal = {}, {}
     if rot is not None and rot.bearing is not None:
@@ -321,7 +322,7 @@ def _seat_fits(result: "BuildResult", kind: str) -> tuple[dict, dict]:
     return fits, nominal
 
 
-def _roller_page(result: "BuildResult", kind: str, cover: bool, page: Page) -> None:
+def _roller_page(result: BuildResult, kind: str, cover: bool, page: Page) -> None:
     d = result.rollers[kind].design
     if cover:
         notes = (f"cover sleeve over the {result.layout.kind(kind).title}'s barrel: {result.spec.wheel.cover:g} mm polyurethane "
@@ -336,7 +337,7 @@ def _roller_page(result: "BuildResult", kind: str, cover: bool, page: Page) -> N
     turned_page(page, Turned(d.metal_contour(), fits, nominal, notes))
 
 
-def _turned_part_page(result: "BuildResult", name: str, page: Page) -> None:
+def _turned_part_page(result: BuildResult, name: str, page: Page) -> None:
     st = result.structure
     if name == "spacer":
         first = st.axles[result.layout.kinds[0]]
@@ -366,7 +367,7 @@ def _turned_part_page(result: "BuildResult", name: str, page: Page) -> None:
     turned_page(page, Turned([(x, r, 0.0) for x, r in prof], fits, nominal, notes))
 
 
-def _bracket_page(result: "BuildResult", page: Page) -> None:
+def _bracket_page(result: BuildResult, page: Page) -> None:
     """The plate from its datums: A the dowel hole's centre, B the line from it to
     the bolt hole.  The outline is the laser DXF's (profile within 0.1, its extents
     dimensioned); the holes, the seats' mouths, their angles to B, their depths
@@ -447,7 +448,7 @@ def _bracket_page(result: "BuildResult", page: Page) -> None:
         y -= 6
 
 
-def _hub_page(result: "BuildResult", page: Page) -> None:
+def _hub_page(result: BuildResult, page: Page) -> None:
     hub = result.structure.hub
     from ..bracket.hub import bore_contour, window_contours, window_corner
 
@@ -504,7 +505,7 @@ def _hub_page(result: "BuildResult", page: Page) -> None:
 
 # --- writing -----------------------------------------------------------------------
 
-def _side_plate_page(result: "BuildResult", page: Page) -> None:
+def _side_plate_page(result: BuildResult, page: Page) -> None:
     """A mecanum side plate's flat pattern, bend lines dashed, one tab dimensioned."""
     from ..bracket.side_plate import flat_pattern
 
@@ -547,7 +548,7 @@ def _side_plate_page(result: "BuildResult", page: Page) -> None:
         y -= 5
 
 
-def make_page(result: "BuildResult", part: "Part", draw: Callable[[Page], None]) -> Page:
+def make_page(result: BuildResult, part: Part, draw: Callable[[Page], None]) -> Page:
     with _fixed_metadata():  # rendering a dimension stamps the time into the drawing otherwise
         page = Page(part, 1.0, spec_revision(result))
         draw(page)
@@ -610,7 +611,7 @@ def _fonts() -> None:
     fonts.font_manager.scan_folder(Path(get_data_path()) / "fonts" / "ttf")
 
 
-def drawing_files(result: "BuildResult"):
+def drawing_files(result: BuildResult):
     """(relative path, maker) of every drawing: each page's DXF, PDF and SVG."""
     pages = {}
     for part, draw in drawing_parts(result):

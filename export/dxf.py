@@ -127,21 +127,21 @@ class LaserPart:
         return float(hi[0] - lo[0]), float(hi[1] - lo[1])
 
 
-def bracket_laser(design: BracketDesign, part: "Part") -> LaserPart:
+def bracket_laser(design: BracketDesign, part: Part) -> LaserPart:
     circles = tuple((x, y, d / 2) for (x, y), d in zip(design.bolt_holes, design.hole_diameters))
     return LaserPart(part.part_number, part.name, part.material, design.thickness, part.quantity,
                      design.contours, circles, (tuple(design.bolt_holes[0]),), design.label_at, 1.8,
                      design.label_angle_deg)
 
 
-def hub_laser(hub: HubDesign, part: "Part") -> LaserPart:
+def hub_laser(hub: HubDesign, part: Part) -> LaserPart:
     circles = ((0.0, 0.0, hub.plate_radius), *((cx, cy, d / 2) for cx, cy, d in hub.all_holes()))
     dowels = tuple((float(cx), float(cy)) for cx, cy in hub.bolt_centres()[0::2])  # every base's first hole
     return LaserPart(part.part_number, part.name, part.material, hub.plate_thickness, part.quantity,
                      hub_contours(hub), circles, dowels, (0.0, hub.bore_diameter / 2 + 8.0), 5.0, 0.0)
 
 
-def side_plate_laser(design, part: "Part") -> LaserPart:
+def side_plate_laser(design, part: Part) -> LaserPart:
     """A mecanum side plate's flat pattern: the tabs cut free on three sides, their bend lines on BEND."""
     from ..bracket.side_plate import flat_pattern
 

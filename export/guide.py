@@ -4,7 +4,7 @@ list of files the build writes, so that the page never names a file it lacks."""
 from __future__ import annotations
 
 from collections import defaultdict
-from typing import Iterable
+from collections.abc import Iterable
 
 # top-level folder -> who uses it and for what
 FOLDERS = {

@@ -4,12 +4,12 @@ failed run leaves no partial output and replaces nothing but its own files."""
 
 from __future__ import annotations
 
-import math
-
 import functools
 import json
+import math
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable, TYPE_CHECKING
+from typing import TYPE_CHECKING
 
 from ..checks.integrity import assert_sound_file
 from ..checks.report import PAPER_MASS_KG
@@ -17,29 +17,39 @@ from ..errors import OutputError
 from ..interrupts import checkpoint
 from ..outdir import Entry, OutputFolder
 from ..parallel import beside
-from .dxf import bracket_laser, hub_laser, laser_dxf, side_plate_laser, turning_profile_dxf
+from ..sim.files import sim_files
+from .assembly_doc import assembly_md, exploded_offsets, steps_json
 from .drawings import drawing_files
+from .dxf import bracket_laser, hub_laser, laser_dxf, side_plate_laser, turning_profile_dxf
 from .gltf import glb_bytes
-from .views import SectionPicture, base_scene
-from .step import step_files
+from .guide import output_readme
+from .pictures import (
+    _preview_meshes,
+    bracket_scene,
+    display_meshes,
+    exploded_scene,
+    group_scene,
+    picture,
+    preview_solids,
+    rollers_scene,
+    side_plate_scene,
+    wheel_scene,
+)
+from .plots import contact_png, height_png, spectrum_png, tolerance_png
 from .prepared import Prepared
 from .printing import plan_plates, plate_3mf
-from .guide import output_readme
-from .assembly_doc import assembly_md, exploded_offsets, steps_json
-from .pictures import (picture, _preview_meshes, bracket_scene, display_meshes, exploded_scene, group_scene,
-                       preview_solids, rollers_scene, side_plate_scene, wheel_scene)
-from .plots import contact_png, height_png, spectrum_png, tolerance_png
 from .report import PLOTS, ReportPage
+from .step import step_files
 from .stl import stl_bytes
 from .tables import bom_csv, cutlist_csv, drilling_csv
 from .threemf import threemf_bytes
-from ..sim.files import sim_files
+from .views import SectionPicture, base_scene
 
 if TYPE_CHECKING:
     from ..pipeline import BuildResult
 
 
-def layout_json(result: "BuildResult") -> str:
+def layout_json(result: BuildResult) -> str:
     doc = {"spec": result.spec.to_dict(), "layout": result.layout.to_dict(),
            "parts": [{"name": p.name, "part_number": p.part_number, "title": p.title,
                       "material": p.material, "quantity": p.quantity,
@@ -49,7 +59,7 @@ def layout_json(result: "BuildResult") -> str:
     return json.dumps(doc, indent=2) + "\n"
 
 
-def assembly_json(result: "BuildResult") -> str:
+def assembly_json(result: BuildResult) -> str:
     """Every placed part with its pose and mass properties, the wheel's totals,
     and every pair the interference check measured."""
     asm = result.assembly
@@ -110,7 +120,7 @@ HEAVY_PICTURES = {"assembly/exploded.png", "assembly/step_4.png", "assembly/step
 GROUPS = {"step": "step/"}  # files a build may leave out (`omniwheel build --without`), by folder
 
 
-def write_outputs(result: "BuildResult", folder: OutputFolder,
+def write_outputs(result: BuildResult, folder: OutputFolder,
                   progress: Callable[[str], None] | None = None, without: tuple[str, ...] = ()) -> Path:
     """Write the files of a build that the folder was opened for (its scope), less the
     groups `without` names, and put them in place only once every one of them is made
@@ -178,7 +188,7 @@ def _write(files, stage: Path, say) -> dict[str, Entry]:
     return written
 
 
-def all_files(result: "BuildResult", skip: tuple[str, ...] = ()) -> list[tuple[str, Callable[[], bytes | str]]]:
+def all_files(result: BuildResult, skip: tuple[str, ...] = ()) -> list[tuple[str, Callable[[], bytes | str]]]:
     """(relative path, function making its bytes) of every file a build writes, in order,
     less those under the folders in `skip`."""
     files = [(n, make) for n, make in _files(result) if not n.startswith(skip)]
@@ -186,7 +196,7 @@ def all_files(result: "BuildResult", skip: tuple[str, ...] = ()) -> list[tuple[s
     return files + [("README.md", lambda: output_readme(names))]
 
 
-def _files(result: "BuildResult"):
+def _files(result: BuildResult):
     """(relative path, function making its bytes), in the order they are written."""
     asm = result.assembly
     st = result.structure

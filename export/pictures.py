@@ -8,13 +8,14 @@ pool must not be touched after a fork).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Callable
+from typing import TYPE_CHECKING, Any
 
-from .. import csg
 import numpy as np
 import trimesh
 
+from .. import csg
 from ..csg import to_trimesh
 from .prepared import Prepared
 from .render import render_png
@@ -44,7 +45,7 @@ class Scene:
         return render_png(self.items, **self.options)
 
 
-def rollers_scene(result: "BuildResult", preview: dict) -> Scene:
+def rollers_scene(result: BuildResult, preview: dict) -> Scene:
     """Both roller kinds, covered, cut open a quarter, standing on their axes."""
     items, labels = [], []
     offset = 0.0
@@ -66,7 +67,7 @@ def rollers_scene(result: "BuildResult", preview: dict) -> Scene:
 PREVIEW_TOLERANCE = 0.1  # mm: pictures do not need the shop's tessellation
 
 
-def preview_solids(result: "BuildResult") -> dict:
+def preview_solids(result: BuildResult) -> dict:
     """The rollers again at the preview tolerance (revolving is cheap; drawing is not)."""
     from ..rollers.solids import roller_solids
     from ..wheel.layout import compute_layout
@@ -96,7 +97,7 @@ def _placed(mesh: trimesh.Trimesh, pose: np.ndarray) -> trimesh.Trimesh:
     return m
 
 
-def wheel_scene(result: "BuildResult", preview: dict) -> Scene:
+def wheel_scene(result: BuildResult, preview: dict) -> Scene:
     """The assembled wheel: covered rollers, brackets, hub plates."""
     rollers = _bodies(preview)
     items = [(_placed(rollers[r.kind], r.pose()), COVER) for r in result.layout.rollers]
@@ -109,7 +110,7 @@ def wheel_scene(result: "BuildResult", preview: dict) -> Scene:
                              elev=35, azim=-60, size_px=(900, 800), zoom=1.25))
 
 
-def bracket_scene(result: "BuildResult", preview: dict) -> Scene:
+def bracket_scene(result: BuildResult, preview: dict) -> Scene:
     """Junction 0 seen from above the wheel: the bracket between the lower halves
     of its two rollers, the axles in their seats."""
     j = result.layout.junctions[0]
@@ -131,7 +132,7 @@ def bracket_scene(result: "BuildResult", preview: dict) -> Scene:
                              elev=60, azim=-100, size_px=(900, 800), zoom=1.1))
 
 
-def side_plate_scene(result: "BuildResult", preview: dict) -> Scene:
+def side_plate_scene(result: BuildResult, preview: dict) -> Scene:
     """A mecanum roller between its two tabs: the side plates cut round it, its axle,
     bearings, spacers and nut, the neighbours on either side."""
     rollers = _bodies(preview)
@@ -161,7 +162,7 @@ def picture(make_scene: Callable[[], Any]) -> Prepared:
     return Prepared(make_scene, lambda scene: scene.png())
 
 
-def _preview_meshes(result: "BuildResult", preview: dict) -> dict[str, tuple[trimesh.Trimesh, tuple]]:
+def _preview_meshes(result: BuildResult, preview: dict) -> dict[str, tuple[trimesh.Trimesh, tuple]]:
     """Per body: the mesh to draw (rollers at the preview tolerance) and its colour."""
     rollers = _bodies(preview)
     kinds = {r.body: r.kind for r in result.layout.rollers}
@@ -174,7 +175,7 @@ def _preview_meshes(result: "BuildResult", preview: dict) -> dict[str, tuple[tri
     return out
 
 
-def exploded_scene(result: "BuildResult", preview: dict, offsets=None) -> "ExplodedScene":
+def exploded_scene(result: BuildResult, preview: dict, offsets=None) -> ExplodedScene:
     """Every part drawn where the exploded view puts it (the paper's Fig. 7); `offsets`
     (a function giving them) shares the layout with the report page."""
     return ExplodedScene(result, _preview_meshes(result, preview), offsets)
@@ -184,7 +185,7 @@ class ExplodedScene:
     """The meshes are made here (manifold); the layout (python-fcl, which a forked worker
     may use) and the drawing are done by whoever calls png()."""
 
-    def __init__(self, result: "BuildResult", meshes: dict, offsets=None) -> None:
+    def __init__(self, result: BuildResult, meshes: dict, offsets=None) -> None:
         self.result, self.meshes, self._offsets = result, meshes, offsets
 
     def scene(self) -> Scene:
@@ -207,7 +208,7 @@ class ExplodedScene:
         return self.scene().png()
 
 
-def group_scene(result: "BuildResult", preview: dict, group: str) -> Scene:
+def group_scene(result: BuildResult, preview: dict, group: str) -> Scene:
     """The parts in place once a group of steps is done, one example of the group's
     moves drawn at its start (a sub-assembly on the bench, a module, a roller)."""
     seq = result.sequence

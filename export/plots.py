@@ -22,7 +22,7 @@ def _png(fig) -> bytes:
     return buf.getvalue()
 
 
-def height_png(result: "BuildResult") -> bytes:
+def height_png(result: BuildResult) -> bytes:
     rep = result.report
     R = result.layout.running_radius_mm
     deg = np.degrees(rep.trace.psi_rad)
@@ -50,7 +50,7 @@ def height_png(result: "BuildResult") -> bytes:
     return _png(fig)
 
 
-def contact_png(result: "BuildResult") -> bytes:
+def contact_png(result: BuildResult) -> bytes:
     tr = result.report.trace
     kinds = np.array([r.kind for r in result.layout.rollers])[tr.roller]
     deg = np.degrees(tr.psi_rad)
@@ -72,7 +72,7 @@ def contact_png(result: "BuildResult") -> bytes:
     return _png(fig)
 
 
-def spectrum_png(result: "BuildResult") -> bytes:
+def spectrum_png(result: BuildResult) -> bytes:
     v = result.report.vibration
     k0 = v.transitions_per_rev
     top = min(len(v.spectrum_um) - 1, 12 * k0)
@@ -88,7 +88,7 @@ def spectrum_png(result: "BuildResult") -> bytes:
     return _png(fig)
 
 
-def tolerance_png(result: "BuildResult") -> bytes:
+def tolerance_png(result: BuildResult) -> bytes:
     tol = result.report.tolerance
     limit = result.spec.checks.max_ripple_p99_um
     fig, ax = pyplot().subplots(figsize=(10, 4))

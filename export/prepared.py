@@ -9,7 +9,8 @@ workers that draw while it writes the other files (`omniwheel.export.outputs`).
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 
 class Prepared:

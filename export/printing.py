@@ -29,7 +29,7 @@ FILAMENTS = {"TPU": "#2b2b2b", "ABS": "#d9d9d9"}
 
 @dataclass(frozen=True)
 class Placed:
-    part: "Part"
+    part: Part
     copy: int  # 1 .. quantity
     pose: np.ndarray  # part frame -> bed frame (mm), the part on z = 0
     footprint: np.ndarray  # (n, 2) convex hull of the part on the bed
@@ -46,7 +46,7 @@ class Plate:
         return f"plate_{self.number}_{self.filament}.3mf"
 
 
-def printed_parts(result: "BuildResult") -> list[tuple["Part", str]]:
+def printed_parts(result: BuildResult) -> list[tuple[Part, str]]:
     """The parts this wheel prints, with their filament."""
     out = []
     for p in result.parts:
@@ -97,7 +97,7 @@ def _rotation_to(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.eye(3) + k + k @ k / (1 + c)
 
 
-def plan_plates(result: "BuildResult") -> list[Plate]:
+def plan_plates(result: BuildResult) -> list[Plate]:
     """Every printed part, every copy, on as few plates per filament as shelf packing
     finds: rows of parts sorted by depth, each row as deep as its deepest part."""
     s = result.spec.print
@@ -155,7 +155,7 @@ def _convex_hull(points: np.ndarray) -> np.ndarray:
     return np.asarray(hull)
 
 
-def plate_3mf(plate: Plate, result: "BuildResult") -> bytes:
+def plate_3mf(plate: Plate, result: BuildResult) -> bytes:
     """One plate: each part's mesh once, each copy an item placed on the bed, the
     filament as the objects' base material, and a thumbnail of the plate."""
     s = result.spec.print

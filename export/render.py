@@ -7,7 +7,7 @@ report without a viewer; not a substitute for opening the STL.
 from __future__ import annotations
 
 import io
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 import trimesh

@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import json
 import math
-from typing import TYPE_CHECKING, Callable
+from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -79,7 +80,7 @@ def type_trace(r, bins: int = OVERVIEW_BINS) -> dict:
             "lateral_lo_mm": _r(l_lo, 4), "lateral_hi_mm": _r(l_hi, 4)}
 
 
-def series(result: "BuildResult") -> dict:
+def series(result: BuildResult) -> dict:
     """What the report's charts draw, in the units they are drawn in."""
     rep = result.report
     R = result.layout.running_radius_mm
@@ -123,7 +124,7 @@ def series(result: "BuildResult") -> dict:
     return out
 
 
-def parts(result: "BuildResult") -> list[dict]:
+def parts(result: BuildResult) -> list[dict]:
     """Each part as the parts list gives it, and the checks that concern it."""
     names = [c.name for c in result.report.checks]
     return [{"name": p.name, "part_number": p.part_number, "title": p.title, "material": p.material,
@@ -132,7 +133,7 @@ def parts(result: "BuildResult") -> list[dict]:
             for p in result.parts]
 
 
-def viewer(result: "BuildResult", exploded: Callable[[], dict] | None) -> dict:
+def viewer(result: BuildResult, exploded: Callable[[], dict] | None) -> dict:
     """What the 3D view needs beyond the GLB: which placed part is which part and body,
     where the exploded view puts it, the mid-plane it is cut in, and the least running
     clearance's nearest points (the plate's from the exact check, the roller's the
@@ -154,7 +155,7 @@ def viewer(result: "BuildResult", exploded: Callable[[], dict] | None) -> dict:
     return out
 
 
-def nearest_on_roller(result: "BuildResult", roller: str, point: np.ndarray) -> np.ndarray:
+def nearest_on_roller(result: BuildResult, roller: str, point: np.ndarray) -> np.ndarray:
     """The point of a roller's exact solid nearest to a point outside it (wheel frame, mm):
     down the gradient of the meridian's distance field by the distance."""
     from ..rollers.clearance import Meridian, to_meridian
@@ -171,7 +172,7 @@ def nearest_on_roller(result: "BuildResult", roller: str, point: np.ndarray) -> 
     return (pose @ np.r_[q, 1.0])[:3]
 
 
-def report_dict(result: "BuildResult", exploded: Callable[[], dict] | None = None) -> dict:
+def report_dict(result: BuildResult, exploded: Callable[[], dict] | None = None) -> dict:
     rep = result.report
     v = rep.vibration
     return {
@@ -217,7 +218,7 @@ class ReportPage:
     rest may be made by a forked worker, the exploded view's offsets shared with the
     picture that worker also draws."""
 
-    def __init__(self, result: "BuildResult", display_meshes: Callable[[], dict] | None = None,
+    def __init__(self, result: BuildResult, display_meshes: Callable[[], dict] | None = None,
                  section_loops: Callable[[], list] | None = None, exploded: Callable[[], dict] | None = None) -> None:
         self.result = result
         self._display, self._loops, self._exploded = display_meshes, section_loops, exploded

@@ -14,8 +14,9 @@ is made.
 from __future__ import annotations
 
 import functools
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -24,7 +25,7 @@ if TYPE_CHECKING:
 
 # --- the parts ---------------------------------------------------------------
 
-def _bracket(result: "BuildResult"):
+def _bracket(result: BuildResult):
     from .occ import cut, cylinder, prism
 
     b = result.structure.bracket
@@ -40,7 +41,7 @@ def _bracket(result: "BuildResult"):
     return cut(plate, drills)
 
 
-def _hub_plate(result: "BuildResult"):
+def _hub_plate(result: BuildResult):
     from ..bracket.hub import hub_contours
     from .occ import prism
 
@@ -49,7 +50,7 @@ def _hub_plate(result: "BuildResult"):
     return prism(loops, 0.0, hub.plate_thickness)
 
 
-def _side_plate(result: "BuildResult"):
+def _side_plate(result: BuildResult):
     """The disc less its bore, holes and windows, and each tab cut flat and bent into place."""
     from ..bracket.hub import hub_contours
     from .occ import cut, fuse, moved, prism
@@ -64,14 +65,14 @@ def _side_plate(result: "BuildResult"):
     return fuse(disc, [moved(flat, side.tab_pose(i, np.eye(4))) for i in range(side.count)])
 
 
-def _roller(result: "BuildResult", kind: str, cover: bool):
+def _roller(result: BuildResult, kind: str, cover: bool):
     from .occ import revolved
 
     design = result.rollers[kind].design
     return revolved(design.cover_contour() if cover else design.metal_contour())
 
 
-def _boss(result: "BuildResult"):
+def _boss(result: BuildResult):
     from ..bracket.hub import bore_contour
     from .occ import cut, cylinder, prism, rings
 
@@ -90,7 +91,7 @@ class StepPart:
     make: Callable[[], object]  # an OCCT solid
 
 
-def made_parts(result: "BuildResult") -> list[StepPart]:
+def made_parts(result: BuildResult) -> list[StepPart]:
     """The parts the shop makes, each as it is made (nominal sizes; the drawings carry the fits)."""
     names = {p.name for p in result.parts}
     kinds = result.layout.kinds
@@ -111,7 +112,7 @@ def made_parts(result: "BuildResult") -> list[StepPart]:
     return out
 
 
-def _turned(result: "BuildResult", name: str):
+def _turned(result: BuildResult, name: str):
     """Axles, pins and spacers: revolved from the profiles their meshes are revolved from."""
     from .occ import rings
 
@@ -127,7 +128,7 @@ def _turned(result: "BuildResult", name: str):
 
 # --- writing -----------------------------------------------------------------
 
-def step_files(result: "BuildResult"):
+def step_files(result: BuildResult):
     """(relative path, maker) of every STEP file: each made part, and the assembly."""
     parts = {p.name: p for p in result.parts}
     made = made_parts(result)
@@ -144,7 +145,7 @@ def part_step(name: str, shape, part_number: str) -> bytes:
     return write(name, shape, part_number)
 
 
-def assembly_step(result: "BuildResult", shapes: dict) -> bytes:
+def assembly_step(result: BuildResult, shapes: dict) -> bytes:
     """The wheel: one shape per made part, a named, placed instance for every placement of it."""
     from .occ import assembly_step as write
 

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import numpy as np
 
-
 STATUSES = ("passed", "fails a check", "cannot be built", "invalid spec")  # the page's counts
 
 

@@ -20,7 +20,7 @@ def _csv(rows: list[list]) -> bytes:
     return buf.getvalue().encode("utf-8")
 
 
-def bom_csv(result: "BuildResult") -> bytes:
+def bom_csv(result: BuildResult) -> bytes:
     s = result.spec
     rows = [["part_number", "name", "description", "quantity", "material", "stock", "mass_each_g", "mass_total_g"]]
     for p in result.parts:
@@ -41,7 +41,7 @@ def bom_csv(result: "BuildResult") -> bytes:
     return _csv(rows)
 
 
-def drilling_csv(result: "BuildResult") -> bytes:
+def drilling_csv(result: BuildResult) -> bytes:
     """Every hole of the bracket in its own frame (the frame of its DXF): the two
     edge holes along the roller axes, whose axes both pass through the origin,
     and the bolt holes through the plate."""
@@ -68,7 +68,7 @@ def drilling_csv(result: "BuildResult") -> bytes:
     return _csv(rows)
 
 
-def cutlist_csv(parts: "list[LaserPart]") -> bytes:
+def cutlist_csv(parts: list[LaserPart]) -> bytes:
     """One row per laser file: what it is, how many, and what the laser does to it."""
     rows = [["file", "part_number", "name", "material", "thickness_mm", "quantity", "width_mm", "height_mm",
              "area_mm2", "cut_length_mm", "pierces", "drilled_holes"]]

@@ -13,9 +13,9 @@ import io
 import math
 from typing import TYPE_CHECKING
 
-from .. import csg
 import numpy as np
 
+from .. import csg
 from .pictures import ALUMINIUM, COVER, STEEL, Scene, _bodies, _placed
 
 if TYPE_CHECKING:
@@ -32,7 +32,7 @@ def _hatch(part: str) -> str | None:
     return HATCH["roller"] if barrel else HATCH.get(part)
 
 
-def section_loops(result: "BuildResult") -> list[tuple[str, str, list[np.ndarray]]]:
+def section_loops(result: BuildResult) -> list[tuple[str, str, list[np.ndarray]]]:
     """(placement name, part name, loops) of every placed part the mid-plane cuts, in the wheel frame."""
     z = result.layout.rows[0].z_mm + CUT_Z
     out = []
@@ -59,7 +59,7 @@ def _colour(part: str) -> tuple[float, float, float]:
     return STEEL
 
 
-def section_png(result: "BuildResult", loops) -> bytes:
+def section_png(result: BuildResult, loops) -> bytes:
     """The whole wheel's mid-plane section and a close-up of junction 0."""
     from matplotlib.figure import Figure
     from matplotlib.patches import PathPatch
@@ -106,7 +106,7 @@ def section_png(result: "BuildResult", loops) -> bytes:
 class SectionPicture:
     """The section as a picture to write: sliced here (manifold), drawn by a worker (matplotlib)."""
 
-    def __init__(self, result: "BuildResult") -> None:
+    def __init__(self, result: BuildResult) -> None:
         self.result = result
         self.loops = section_loops(result)
 
@@ -114,7 +114,7 @@ class SectionPicture:
         return section_png(self.result, self.loops)
 
 
-def base_scene(result: "BuildResult", preview: dict) -> Scene:
+def base_scene(result: BuildResult, preview: dict) -> Scene:
     """Three wheels where the kinematics puts them (wheel 1 at +60 deg, 2 at -60, 3 at 180), each
     axis radial, under a plate for the chassis."""
     from ..kinematics.base import WHEEL_ANGLES_DEG

@@ -45,7 +45,7 @@ class Meridian:
     segments: np.ndarray  # (m, 4): x0, y0, x1, y1
 
     @classmethod
-    def of(cls, design: RollerDesign) -> "Meridian":
+    def of(cls, design: RollerDesign) -> Meridian:
         run = design.running
         h = design.length / 2
         R, d, f = run.envelope_radius, run.axis_distance, run.fillet

@@ -11,9 +11,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .. import csg
 import numpy as np
 
+from .. import csg
 from ..meshing import circle_segments, polygon_area
 from ..wheel.layout import Layout
 from ..wheel.rotation import rotation_design

@@ -17,8 +17,8 @@ the direct kinematics; the truth is MuJoCo's pose of the robot.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 

@@ -11,8 +11,9 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING
 
 from ..export.collision import collision_model
 from ..kinematics.base import wheel_speeds_from_body_twist
@@ -69,7 +70,7 @@ def _drift(sim: Simulator, speed: float) -> tuple[float, float, float, float]:
     return drift, math.degrees(yaw(data.qpos[3:7])), float(data.time), wall
 
 
-def measure(result: "BuildResult", progress: Callable[[str], None] | None = None, models=MODELS) -> list[Fidelity]:
+def measure(result: BuildResult, progress: Callable[[str], None] | None = None, models=MODELS) -> list[Fidelity]:
     """Every collision model of `models` on this design."""
     say = progress or (lambda _m: None)
     s = result.spec

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import functools
 import json
-from typing import TYPE_CHECKING, Callable, Iterator
+from collections.abc import Callable, Iterator
+from typing import TYPE_CHECKING
 
 import trimesh
 
@@ -22,7 +23,7 @@ def _obj(mesh: trimesh.Trimesh) -> bytes:
     return ("# omniwheel collision hull, metres\n" + v + f).encode("ascii")
 
 
-def simulator(result: "BuildResult", drive: str = "duty"):
+def simulator(result: BuildResult, drive: str = "duty"):
     """The base in MuJoCo, from the same model as DIR/sim: duty actuators for
     `omniwheel simulate`'s firmware model, or the shipped PI actuators (`speed`)."""
     from .experiments import Simulator
@@ -31,7 +32,7 @@ def simulator(result: "BuildResult", drive: str = "duty"):
     return Simulator(base_description(result, model), model.stl_files, drive)
 
 
-def sim_files(result: "BuildResult") -> Iterator[tuple[str, Callable[[], bytes | str]]]:
+def sim_files(result: BuildResult) -> Iterator[tuple[str, Callable[[], bytes | str]]]:
     from .readme import sim_readme
     from .ros import mesh_names, package_files, package_name, package_paths
     from .sdf import base_sdf, model_config
@@ -73,8 +74,8 @@ def sim_files(result: "BuildResult") -> Iterator[tuple[str, Callable[[], bytes |
 
 def simulation_files(sim) -> list[tuple[str, Callable[[], bytes | str]]]:
     """DIR/simulation: the runs of `omniwheel simulate` (a `pipeline.SimulationResult`)."""
-    from .plots import drive_png, errors_png, trajectories_png, wheels_png
     from ..export.page import page_html
+    from .plots import drive_png, errors_png, trajectories_png, wheels_png
     from .validation import validation_dict, validation_md
 
     doc = functools.cache(lambda: validation_dict(sim.description, sim.runs, sim.settings, sim.fidelity,

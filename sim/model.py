@@ -74,7 +74,7 @@ class BaseDescription:
         return -np.asarray(rim_speed_m_s) / self.wheel_radius_m
 
 
-def base_description(result: "BuildResult", collision: CollisionModel) -> BaseDescription:
+def base_description(result: BuildResult, collision: CollisionModel) -> BaseDescription:
     s = result.spec
     lay = result.layout
     R = s.base.radius * 1e-3

@@ -197,7 +197,7 @@ class SpeedLoop:
     pi: PI
 
     @classmethod
-    def new(cls) -> "SpeedLoop":
+    def new(cls) -> SpeedLoop:
         return cls(Encoder(), PI())
 
     def duty(self, target: float, angle: float, t: float) -> float:

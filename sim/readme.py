@@ -5,14 +5,14 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
-from .motor import MAX_DUTY, RPM
 from .model import BaseDescription
+from .motor import MAX_DUTY, RPM
 
 if TYPE_CHECKING:
     from ..pipeline import BuildResult
 
 
-def sim_readme(d: BaseDescription, result: "BuildResult") -> str:
+def sim_readme(d: BaseDescription, result: BuildResult) -> str:
     rows = "\n".join(
         f"| {k} | {len(c.hull_m.vertices)} | {c.deviation_mm:.4f} mm{' (capped)' if c.capped else ''} | "
         f"{c.inertia.mass_kg * 1000:.1f} g | r {c.cylinder['radius_m'] * 1000:.2f}, half-length "

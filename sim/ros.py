@@ -22,6 +22,7 @@ import math
 from .model import BaseDescription
 from .urdf import base_urdf, ros2_control
 
+
 def mesh_names(kinds: tuple[str, ...]) -> tuple[str, ...]:
     """The meshes the descriptions name: one hull per kind of roller, and the hub."""
     return (*(f"roller_{k}_hull.stl" for k in kinds), "wheel_hub_visual.stl")

@@ -8,7 +8,6 @@ joint-state and odometry publishers."""
 
 from __future__ import annotations
 
-
 import numpy as np
 
 from .model import BaseDescription, pose6

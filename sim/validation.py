@@ -9,8 +9,20 @@ import numpy as np
 
 from .experiments import BOUNDS_OF, PAPER_BOUNDS, RunResult
 from .model import BaseDescription
-from .motor import (KI, KP, PAPER_OPEN_LOOP, PAPER_PI_RISE_S, PAPER_RISE_S, PERIOD, PWM_PER_RPM, RPM, Drive,
-                    rise_time, step_response)
+from .motor import (
+    KI,
+    KP,
+    PAPER_OPEN_LOOP,
+    PAPER_PI_RISE_S,
+    PAPER_RISE_S,
+    PERIOD,
+    PWM_PER_RPM,
+    RPM,
+    Drive,
+    rise_time,
+    step_response,
+)
+
 
 def run_dict(r: RunResult) -> dict:
     p = r.plan

@@ -7,7 +7,6 @@ import time
 from pathlib import Path
 
 import pytest
-
 from omniwheel import browser as chromium
 from omniwheel.browser import open_page
 

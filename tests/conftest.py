@@ -1,6 +1,6 @@
 import pytest
-
 from omniwheel.pipeline import build
+from omniwheel.wheel import load_spec
 
 
 def pytest_collection_modifyitems(items):
@@ -8,7 +8,6 @@ def pytest_collection_modifyitems(items):
     Dask leaves the process a good deal slower at everything after it (its many
     objects make each garbage collection longer: a build ran 20-40 % slower)."""
     items.sort(key=lambda item: item.get_closest_marker("dask") is not None)
-from omniwheel.wheel import load_spec
 
 
 @pytest.fixture(scope="session")

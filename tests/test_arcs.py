@@ -4,7 +4,6 @@ import math
 
 import numpy as np
 import pytest
-
 from omniwheel.arcs import arc_geometry, contour_area, edge_lengths, fit_arcs, sample
 
 

@@ -6,9 +6,17 @@ import sys
 
 import pytest
 import trimesh
-
-from omniwheel.bench import (BUDGET_LIST, FLOOR_MESH, FLOOR_REFERENCE_S, FLOOR_STEP, GROSS, SLACK, BudgetResult,
-                             allowed, budgets_missed)
+from omniwheel.bench import (
+    BUDGET_LIST,
+    FLOOR_MESH,
+    FLOOR_REFERENCE_S,
+    FLOOR_STEP,
+    GROSS,
+    SLACK,
+    BudgetResult,
+    allowed,
+    budgets_missed,
+)
 
 
 def test_a_budget_scales_with_this_machine_s_floor():

@@ -9,10 +9,8 @@ from pathlib import Path
 
 import pytest
 import trimesh
-from reference import swept_volume
-
 from omniwheel.cli import main
-
+from reference import swept_volume
 
 # the console script installed beside this interpreter (its venv need not be on PATH)
 SCRIPT = shutil.which("omniwheel", path=str(Path(sys.executable).parent)) or "omniwheel"

@@ -3,7 +3,6 @@ bisection, and the same samples in one process and on a real Dask cluster."""
 
 import numpy as np
 import pytest
-
 from omniwheel.checks.contact import SupportModel, contact_trace
 from omniwheel.checks.tolerance import CHUNK, _dips_by_bisection, chunks, ripple_for_offsets, tolerance_ripple
 from omniwheel.wheel import load_spec
@@ -57,10 +56,10 @@ def test_the_samples_are_the_same_on_one_and_on_two_dask_workers(apr):
 
 
 def test_a_bad_scheduler_is_refused_before_any_work(tmp_path):
+    import shutil
     import subprocess
     import sys
     from pathlib import Path
-    import shutil
 
     exe = shutil.which("omniwheel", path=str(Path(sys.executable).parent)) or "omniwheel"
     for bad in ("local:0", "nowhere", "tcp://host:port"):

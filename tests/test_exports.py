@@ -12,7 +12,6 @@ import trimesh
 from reference import profile
 
 
-
 @pytest.fixture(scope="module")
 def out(default_out):
     return default_out
@@ -329,7 +328,6 @@ def test_the_exploded_view_has_no_two_parts_overlapping(default_build):
     """Every body where the exploded view draws it: no two of them in contact, each pair
     measured by python-fcl's distance query (a second method to the view's own collide test)."""
     import fcl
-
     from omniwheel.export.assembly_doc import exploded_offsets
 
     offsets = exploded_offsets(default_build)

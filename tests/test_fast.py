@@ -7,7 +7,6 @@ import math
 import manifold3d as m3
 import numpy as np
 import pytest
-
 from omniwheel.fast import FULL_ONLY, evaluate
 from omniwheel.pipeline import build
 from omniwheel.rollers.solids import roller_design, roller_solids

@@ -6,9 +6,13 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-from omniwheel.kinematics import (BaseGeometry, body_twist_from_wheel_speeds, integrate_odometry, paper_direct,
-                                  wheel_speeds_from_body_twist)
+from omniwheel.kinematics import (
+    BaseGeometry,
+    body_twist_from_wheel_speeds,
+    integrate_odometry,
+    paper_direct,
+    wheel_speeds_from_body_twist,
+)
 
 G = BaseGeometry(0.22)
 

@@ -4,7 +4,6 @@ import math
 
 import manifold3d as m3
 import pytest
-
 from omniwheel.bracket.outline import least_slot, least_web
 
 

@@ -6,7 +6,6 @@ import math
 import numpy as np
 import pytest
 import trimesh
-
 from omniwheel.checks.interference import Measurer
 from omniwheel.checks.sequence import Move, sweep
 from omniwheel.pipeline import build

@@ -5,7 +5,6 @@ import math
 
 import numpy as np
 import pytest
-
 from omniwheel.meshing import inside_loops, segment_distances
 
 

@@ -4,8 +4,7 @@ and against closed forms."""
 import math
 
 import pytest
-
-from omniwheel.sim.motor import (PAPER_OPEN_LOOP, RPM, Encoder, fitted_drive, rise_time, step_response)
+from omniwheel.sim.motor import PAPER_OPEN_LOOP, RPM, Encoder, fitted_drive, rise_time, step_response
 
 
 def test_the_open_loop_speeds_and_rise_are_the_papers():

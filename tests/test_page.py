@@ -15,8 +15,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import trimesh
-
-from browser import browser as start_browser, chart_rows, errors, open_page, wait
+from browser import browser as start_browser
+from browser import chart_rows, errors, open_page, wait
 
 BLOCK = re.compile(r'<script type="application/(json|octet-stream)" id="([\w-]+)">(.*?)</script>', re.DOTALL)
 

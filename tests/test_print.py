@@ -9,7 +9,6 @@ import zipfile
 import numpy as np
 import pytest
 import trimesh
-
 from omniwheel.export.printing import printed_parts
 
 

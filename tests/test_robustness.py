@@ -1,15 +1,14 @@
 """Random and hostile input: a build, or one clear refusal naming what is wrong."""
 
 import math
+import shutil
 import subprocess
 import sys
 from pathlib import Path
-import shutil
 
 import pytest
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
-
 from omniwheel import DesignError, SpecError
 from omniwheel.pipeline import build
 from omniwheel.wheel import spec_from_dict

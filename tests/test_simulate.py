@@ -9,7 +9,6 @@ import sys
 
 import numpy as np
 import pytest
-
 from browser import check_page
 from omniwheel.pipeline import simulate, write_simulation
 from omniwheel.sim.experiments import MAX_STOP_S

@@ -1,11 +1,11 @@
 """The spec: defaults from the paper, every kind of refusal, TOML round trip."""
 
+import dataclasses
 import math
 
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
 from omniwheel import SpecError
 from omniwheel.wheel import Spec, load_spec, spec_from_dict, spec_to_toml
 from omniwheel.wheel.spec import read_toml
@@ -23,7 +23,7 @@ def test_defaults_are_the_papers():
 
 def test_spec_is_frozen():
     s = load_spec()
-    with pytest.raises(Exception):
+    with pytest.raises(dataclasses.FrozenInstanceError):
         s.wheel.diameter = 10  # type: ignore[misc]
 
 

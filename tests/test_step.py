@@ -10,6 +10,7 @@ pytest.importorskip("OCP", reason="cadquery-ocp (OCCT) is not installed")
 
 from OCP.BRepCheck import BRepCheck_Analyzer  # noqa: E402
 from OCP.BRepGProp import BRepGProp  # noqa: E402
+from OCP.collections import Sequence_TDF_Label  # noqa: E402
 from OCP.GProp import GProp_GProps  # noqa: E402
 from OCP.IFSelect import IFSelect_RetDone  # noqa: E402
 from OCP.STEPCAFControl import STEPCAFControl_Reader  # noqa: E402
@@ -21,8 +22,6 @@ from OCP.TDocStd import TDocStd_Document  # noqa: E402
 from OCP.TopAbs import TopAbs_SOLID  # noqa: E402
 from OCP.TopExp import TopExp_Explorer  # noqa: E402
 from OCP.XCAFDoc import XCAFDoc_DocumentTool, XCAFDoc_ShapeTool  # noqa: E402
-from OCP.collections import Sequence_TDF_Label  # noqa: E402
-
 from omniwheel.arcs import contour_area, sample  # noqa: E402
 
 

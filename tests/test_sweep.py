@@ -12,7 +12,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from browser import check_page
 from omniwheel.errors import SpecError
 from omniwheel.export.sweep_page import pareto

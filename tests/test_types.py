@@ -8,10 +8,9 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-
 from browser import check_page
-from omniwheel.checks.trace3d import trace3d
 from omniwheel.checks.compare import type_surfaces
+from omniwheel.checks.trace3d import trace3d
 from omniwheel.wheel import load_spec
 from omniwheel.wheel.types import ring_surfaces
 
@@ -147,7 +146,6 @@ def test_neighbouring_mecanum_rollers_keep_clear_at_the_default_size(diameter, a
     wheel) share no volume and keep a gap at 30 mm over the cover; 36 mm ones would run
     into each other."""
     import manifold3d as m3
-
     from omniwheel.export.collision import profile_hull, roller_frame
     from omniwheel.sim.types_base import HULL_MM
 
@@ -234,7 +232,6 @@ def test_the_types_ride_a_base_in_mujoco_and_the_single_row_shakes_most(default_
     pi x integral of r^2 ds x density), on the APR's base; the single row's gaps
     shake the chassis vertically more than the APR's wheel does (Fig. 1a against d)."""
     import mujoco
-
     from omniwheel.sim.files import simulator
     from omniwheel.sim.types_base import DENSITY, type_base, vibration
 
@@ -298,7 +295,6 @@ def test_compare_writes_each_type_s_mujoco_scene_and_mecanum_rollers_lean_45_deg
     has four wheels, every roller's hinge at 45 deg to its wheel's axis, the hands opposed
     across each axle; the omni base's roller hinges are square to the wheel axes."""
     import mujoco
-
     from omniwheel.checks.compare import compare_types
     from omniwheel.pipeline import write_compare
     from omniwheel.sim.files import simulator

@@ -15,7 +15,6 @@ import time
 from pathlib import Path
 
 import pytest
-
 from omniwheel import interrupts
 from omniwheel.interrupts import Interrupted
 from omniwheel.outdir import META, Entry, OutputFolder

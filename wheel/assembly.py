@@ -12,10 +12,10 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from functools import cached_property
 
-from .. import csg
 import numpy as np
 import trimesh
 
+from .. import csg
 from ..bracket.plate import TURN_OVER
 from ..csg import to_trimesh
 from ..part import Part

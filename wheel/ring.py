@@ -97,7 +97,7 @@ class Ring:
         return next(k for k in self.kinds if k.name == name)
 
 
-def ring(s: "Spec") -> Ring:
+def ring(s: Spec) -> Ring:
     R = s.wheel.diameter / 2
     Rm = R - s.wheel.cover
 

@@ -17,9 +17,10 @@ import math
 import os
 import stat
 import tomllib
+from collections.abc import Mapping
 from dataclasses import dataclass, field, fields, is_dataclass
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 from ..errors import SpecError
 from . import geometry as g
@@ -306,7 +307,7 @@ class Spec:
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
 
-    def replace(self, **dotted: Any) -> "Spec":
+    def replace(self, **dotted: Any) -> Spec:
         """A new, validated spec with some dotted keys changed (use '__' for '.')."""
         data = self.to_dict()
         for key, value in dotted.items():
