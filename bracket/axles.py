@@ -9,11 +9,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-
-from .. import csg
-from ..rollers.solids import revolve
-from ..wheel.layout import Layout
-from ..wheel.rotation import RotationDesign, rotation_design
+from omniwheel.core import csg
+from omniwheel.rollers.solids import revolve
+from omniwheel.wheel.layout import Layout
+from omniwheel.wheel.rotation import RotationDesign, rotation_design
 
 
 @dataclass(frozen=True)
@@ -52,7 +51,7 @@ class AxleDesign:
         r = self.rotation
         rad = self.diameter / 2
         if r.shoulder is not None:  # in the roller's frame: the head outside tab a (+z), the thread past tab b
-            from .fasteners import MEAN_MAJOR
+            from omniwheel.wheel.fasteners import MEAN_MAJOR
 
             sh = r.shoulder
             rh, rt, F = sh.head_diameter / 2, MEAN_MAJOR[sh.thread] / 2, sh.face

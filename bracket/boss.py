@@ -16,11 +16,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
-from .. import csg
-from ..meshing import circle_segments
-from .hub import KEY_LENGTHS, HubDesign, plate_hole_angles
-from .outline import least_feature
+from omniwheel.bracket.hub import KEY_LENGTHS, HubDesign, plate_hole_angles
+from omniwheel.bracket.outline import least_feature
+from omniwheel.core import csg
+from omniwheel.core.meshing import circle_segments
 
 BOSS_YIELD_MPA = 355.0  # S355 (EN 10025-2), turned
 KEY_PRESSURE_FRACTION = 0.9  # of the hub's yield

@@ -20,17 +20,16 @@ from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
-
-from .. import csg
-from ..arcs import Contour, bulge, contour_area, sample
-from ..errors import DesignError
-from ..meshing import chord_step, circle_segments
-from ..wheel.layout import Layout
-from ..wheel.loads import design_torque
-from .outline import least_feature
+from omniwheel.bracket.outline import least_feature
+from omniwheel.core import csg
+from omniwheel.core.arcs import Contour, bulge, contour_area, sample
+from omniwheel.core.errors import DesignError
+from omniwheel.core.meshing import chord_step, circle_segments
+from omniwheel.wheel.layout import Layout
+from omniwheel.wheel.loads import design_torque
 
 if TYPE_CHECKING:
-    from .boss import BossDesign
+    from omniwheel.bracket.boss import BossDesign
 
 EDGE_DISTANCE = 1.5  # a bolt hole's centre keeps this many hole diameters from every edge
 
@@ -197,7 +196,7 @@ def hub_design(layout: Layout) -> HubDesign:
                     bolt_radii=bolts, bracket_angles=angles, z_faces=(half, -half),
                     nearest_roller_mm=nearest, drive=s.hub.drive, key=key, flat_depth=s.hub.flat_depth,
                     turns=tuple(row.turn_rad for row in layout.rows), rows_z=tuple(row.z_mm for row in layout.rows))
-    from .boss import boss_design  # the boss reads the hub's bore
+    from omniwheel.bracket.boss import boss_design  # the boss reads the hub's bore
 
     boss = boss_design(hub, design_torque(layout), s.checks.safety_factor, s.mesh.tolerance, s.bracket.thickness)
     hub = replace(hub, key=replace(key, length=boss.length) if key is not None else None, boss=boss)

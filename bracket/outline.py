@@ -7,9 +7,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
-from .. import csg
-from ..meshing import inside_loops, polygon_area, segment_distances
+from omniwheel.core import csg
+from omniwheel.core.meshing import inside_loops, polygon_area, segment_distances
 
 
 def least_feature(thickness: float) -> float:

@@ -7,20 +7,19 @@ from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
-
-from ..csg import to_trimesh
-from ..part import Part
-from ..rollers.solids import RollerDesign
-from ..wheel.layout import Layout
-from ..wheel.materials import BRACKET_MATERIALS
-from .axles import AxleDesign, axle_design
-from .fasteners import MEAN_MAJOR, NUTS, fasteners
-from .hub import HubDesign, hub_contours, hub_design, hub_plate_solid, hub_plate_volume
-from .plate import TURN_OVER, BracketDesign, bracket_solid, design_bracket
+from omniwheel.bracket.axles import AxleDesign, axle_design
+from omniwheel.bracket.hub import HubDesign, hub_contours, hub_design, hub_plate_solid, hub_plate_volume
+from omniwheel.bracket.plate import TURN_OVER, BracketDesign, bracket_solid, design_bracket
+from omniwheel.core.csg import to_trimesh
+from omniwheel.core.part import Part
+from omniwheel.rollers.solids import RollerDesign
+from omniwheel.wheel.fasteners import MEAN_MAJOR, NUTS, fasteners
+from omniwheel.wheel.layout import Layout
+from omniwheel.wheel.materials import BRACKET_MATERIALS
 
 if TYPE_CHECKING:
-    from ..rollers.clearance import Prism
-    from .side_plate import SidePlateDesign
+    from omniwheel.bracket.side_plate import SidePlateDesign
+    from omniwheel.rollers.clearance import Prism
 
 PART_NUMBERS = {"bracket": "OW-201", "hub_plate": "OW-202", "axle_big": "OW-301", "axle_small": "OW-302",
                 "pin_small": "OW-303", "spacer": "OW-401", "bearing": "OW-501",
@@ -45,7 +44,7 @@ def design_structure(layout: Layout, rollers: dict[str, RollerDesign]) -> Struct
     """The fixed parts, from the rollers' exact designs alone: no mesh is needed to derive them."""
     axles = {k: axle_design(layout, k, rollers[k].segments) for k in layout.kinds}
     if layout.ring.type == "mecanum":
-        from .side_plate import side_plate_design
+        from omniwheel.bracket.side_plate import side_plate_design
 
         side = side_plate_design(layout)
         return StructureDesign(bracket=None, hub=side.hub, axles=axles, side=side)
@@ -109,7 +108,7 @@ ISO4762_LONGEST = {3: 30, 4: 40, 5: 50, 6: 60, 8: 80}  # mm, the standard's long
 
 def _side_plate_parts(layout: Layout, design: StructureDesign) -> list[Part]:
     """A mecanum wheel's: the side plates, each roller's axle, nut, spacers and bearings, the boss."""
-    from .side_plate import SIDE_PLATE_MATERIAL, side_plate_solid
+    from omniwheel.bracket.side_plate import SIDE_PLATE_MATERIAL, side_plate_solid
 
     s = layout.spec
     side = design.side
@@ -255,7 +254,7 @@ def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
 def structure_prisms(layout: Layout, design: StructureDesign) -> dict[str, Prism]:
     """The exact shapes of the plates, by placement name, for the exact clearance:
     each bracket's designed outline and the hub plates' true circles."""
-    from ..rollers.clearance import Prism
+    from omniwheel.rollers.clearance import Prism
 
     t = layout.spec.bracket.thickness
     b = design.bracket

@@ -20,13 +20,14 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
-from .. import csg
-from ..arcs import Contour, fit_arcs, sample
-from ..errors import DesignError
-from ..meshing import circle_segments
-from ..rollers.solids import RollerDesign
-from ..wheel.layout import (
+from omniwheel.bracket.outline import least_feature, least_web
+from omniwheel.bracket.strength import finger_stress
+from omniwheel.core import csg
+from omniwheel.core.arcs import Contour, fit_arcs, sample
+from omniwheel.core.errors import DesignError
+from omniwheel.core.meshing import circle_segments
+from omniwheel.rollers.solids import RollerDesign
+from omniwheel.wheel.layout import (
     ARC_VERTEX_MM,
     BLOCKED_SIMPLIFY_MM,
     MERGE_MM,
@@ -36,11 +37,9 @@ from ..wheel.layout import (
     arc_chord,
     design_clearance,
 )
-from ..wheel.loads import wheel_loads
-from ..wheel.materials import ALUMINIUM_6082_T6
-from ..wheel.rotation import rotation_design, seat_face_gap
-from .outline import least_feature, least_web
-from .strength import finger_stress
+from omniwheel.wheel.loads import wheel_loads
+from omniwheel.wheel.materials import ALUMINIUM_6082_T6
+from omniwheel.wheel.rotation import rotation_design, seat_face_gap
 
 TURN_OVER = np.diag([1.0, -1.0, -1.0, 1.0])  # 180 deg about the junction's x axis
 ENVELOPE_MARGINS = (0.0, 3.0, 6.0, 9.0, 12.0, 16.0, 20.0)  # mm
@@ -152,7 +151,7 @@ def blocked_region(layout: Layout, j: Junction, rollers: dict[str, RollerDesign]
 
 def design_bracket(layout: Layout, rollers: dict[str, RollerDesign], junction: int = 0) -> BracketDesign:
     s = layout.spec
-    from .hub import hub_design  # the hub's radius fixes where the base is clamped
+    from omniwheel.bracket.hub import hub_design  # the hub's radius fixes where the base is clamped
 
     j = layout.junctions[junction]
     hub = hub_design(layout)

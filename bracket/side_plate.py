@@ -32,17 +32,16 @@ import math
 from dataclasses import dataclass, replace
 
 import numpy as np
-
-from .. import csg
-from ..errors import DesignError
-from ..meshing import circle_segments
-from ..rollers.solids import roller_design
-from ..wheel.layout import Layout, design_clearance
-from ..wheel.loads import design_torque, wheel_loads
-from ..wheel.materials import ALUMINIUM_5754_H22
-from ..wheel.rotation import rotation_design
-from .hub import HubDesign, din6885_key, hub_outline
-from .outline import least_feature
+from omniwheel.bracket.hub import HubDesign, din6885_key, hub_outline
+from omniwheel.bracket.outline import least_feature
+from omniwheel.core import csg
+from omniwheel.core.errors import DesignError
+from omniwheel.core.meshing import circle_segments
+from omniwheel.rollers.solids import roller_design
+from omniwheel.wheel.layout import Layout, design_clearance
+from omniwheel.wheel.loads import design_torque, wheel_loads
+from omniwheel.wheel.materials import ALUMINIUM_5754_H22
+from omniwheel.wheel.rotation import rotation_design
 
 Z_STEP_MM = 0.5  # the plates' inner faces stand on a half-millimetre
 SIDE_PLATE_MATERIAL = ALUMINIUM_5754_H22.name  # a bending alloy: 6082-T6 cracks at a tight bend
@@ -112,7 +111,7 @@ class SidePlateDesign:
     def plate_poses(self) -> dict[str, np.ndarray]:
         """Each plate's pose in the wheel (its own frame: inner face on z = 0): plate b is plate a
         turned over about roller 0's radial line."""
-        from .plate import TURN_OVER
+        from omniwheel.bracket.plate import TURN_OVER
 
         a, b = np.eye(4), np.eye(4)
         a[2, 3], b[2, 3] = self.z_inner, -self.z_inner
@@ -204,7 +203,7 @@ def side_plate_design(layout: Layout) -> SidePlateDesign:
                     bracket_angles=(), z_faces=(z_inner, -z_inner),
                     nearest_roller_mm=z_inner - reach,  # here the rollers' axial reach short of the plates' faces
                     drive=s.hub.drive, key=key, flat_depth=s.hub.flat_depth)
-    from .boss import boss_design
+    from omniwheel.bracket.boss import boss_design
 
     boss = boss_design(hub, design_torque(layout), s.checks.safety_factor, s.mesh.tolerance, 2 * z_inner)
     hub = replace(hub, key=replace(key, length=boss.length) if key is not None else None, boss=boss)
@@ -225,8 +224,8 @@ def flat_pattern(design: SidePlateDesign) -> FlatPattern:
     """The tabs unfolded about their bend lines onto the plate, the mid-surface's lengths kept:
     one outline of the rim's arcs and, at each tab, the slots that free it (open to the rim
     on its outer side) round the tab itself, which reaches past the rim."""
-    from ..arcs import bulge
-    from .hub import bore_contour
+    from omniwheel.bracket.hub import bore_contour
+    from omniwheel.core.arcs import bulge
 
     tab, k, R = design.tab, design.slot, design.hub.plate_radius
     lo, hi = tab.rho

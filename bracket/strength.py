@@ -16,8 +16,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
-from ..wheel.layout import Layout
+from omniwheel.wheel.layout import Layout
 
 CUT_STEP_MM = 0.5
 
@@ -86,7 +85,7 @@ def _medial_path(polys: list[np.ndarray], start: np.ndarray, end: np.ndarray,
     its length over the square of its distance from the edges; smoothed."""
     import heapq
 
-    from ..meshing import inside_loops, segment_distances
+    from omniwheel.core.meshing import inside_loops, segment_distances
 
     lo = np.min([p.min(axis=0) for p in polys], axis=0)
     hi = np.max([p.max(axis=0) for p in polys], axis=0)

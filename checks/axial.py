@@ -13,10 +13,10 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from ..bracket.parts import StructureDesign
-from ..wheel.assembly import Body
-from .interference import Measurer
-from .report import Check, _at_least
+from omniwheel.assembly.wheel import Body
+from omniwheel.bracket.parts import StructureDesign
+from omniwheel.checks.interference import Measurer
+from omniwheel.checks.report import Check, _at_least
 
 NEIGHBOUR_RESOLUTION = 0.005  # mm: how close the bound comes to the least distance measured
 

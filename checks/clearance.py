@@ -19,11 +19,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-
-from ..bracket.parts import StructureDesign, structure_prisms
-from ..rollers.clearance import Meridian, Prism, plate_clearance
-from ..rollers.solids import RollerDesign
-from ..wheel.layout import Layout
+from omniwheel.bracket.parts import StructureDesign, structure_prisms
+from omniwheel.rollers.clearance import Meridian, Prism, plate_clearance
+from omniwheel.rollers.solids import RollerDesign
+from omniwheel.wheel.layout import Layout
 
 REACH_MM = 5.0  # pairs whose bounding spheres are farther apart than this are reported by that bound
 LOOP_REACH_MM = 40.0  # a plate's loops farther than this from a roller do not tell its pairs apart
@@ -149,8 +148,8 @@ def _sphere(prism: Prism) -> tuple[np.ndarray, float]:
 def _mecanum_clearance(layout: Layout, rollers: dict[str, RollerDesign], structure: StructureDesign) -> ExactClearance:
     """Roller 0 against both plates, measured; every other roller's pairs are the same turned
     by its angle (the wheel's n-fold symmetry)."""
-    from ..meshing import inside_loops
-    from ..wheel.rotation import rotation_design
+    from omniwheel.core.meshing import inside_loops
+    from omniwheel.wheel.rotation import rotation_design
 
     side = structure.side
     tab = side.tab
@@ -203,7 +202,7 @@ def _slab_lower_bound(meridian: Meridian, to_roller: np.ndarray, outline: np.nda
     plane, +-thickness/2), and the nearest sample: its faces sampled on a grid of step
     delta, each point of a face within delta / sqrt(2) of a sample and the distance
     1-Lipschitz; refined until the bound beats `beat` or the step is a micrometre."""
-    from ..rollers.clearance import to_meridian
+    from omniwheel.rollers.clearance import to_meridian
 
     lo, hi = outline.min(axis=0), outline.max(axis=0)  # the tab is a rectangle in its frame
     step = 0.5

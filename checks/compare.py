@@ -17,9 +17,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..wheel.spec import WHEEL_TYPES, Spec
-from ..wheel.types import TYPES, WheelSurfaces, ring_surfaces
-from .trace3d import Trace3D, trace3d
+from omniwheel.checks.trace3d import Trace3D, trace3d
+from omniwheel.wheel.spec import WHEEL_TYPES, Spec
+from omniwheel.wheel.types import TYPES, WheelSurfaces, ring_surfaces
 
 G = 9.81
 
@@ -74,8 +74,8 @@ class TypeResult:
 
 def type_surfaces(spec: Spec, kind: str) -> WheelSurfaces:
     if kind in WHEEL_TYPES:  # the wheels the pipeline builds: the spec's own
-        from ..rollers.solids import roller_design
-        from ..wheel.layout import compute_layout
+        from omniwheel.rollers.solids import roller_design
+        from omniwheel.wheel.layout import compute_layout
 
         layout = compute_layout(spec.replace(wheel__type=kind))
         return ring_surfaces(layout, {k: roller_design(layout, k) for k in layout.kinds})

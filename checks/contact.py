@@ -23,8 +23,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
-from ..wheel.layout import Layout
+from omniwheel.wheel.layout import Layout
 
 
 @dataclass(frozen=True)
@@ -106,7 +105,7 @@ class MecanumSupport(SupportModel):
 
     @classmethod
     def of(cls, layout: Layout) -> MecanumSupport:
-        from ..wheel import geometry as g
+        from omniwheel.wheel import geometry as g
 
         R = layout.running_radius_mm
         k = layout.ring.kinds[0]
@@ -138,7 +137,7 @@ class MecanumSupport(SupportModel):
         return np.clip(s, -self.station, self.station)
 
     def contact_x(self, alpha: np.ndarray, roller: np.ndarray) -> np.ndarray:
-        from ..wheel.geometry import canal_point
+        from omniwheel.wheel.geometry import canal_point
 
         s = self._station(alpha, roller)
         return canal_point(self.R, float(self.d[0]), self.gamma, s)[0]

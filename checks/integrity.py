@@ -12,9 +12,8 @@ import re
 import struct
 
 import numpy as np
-
-from ..errors import DesignError
-from ..wheel.assembly import Assembly
+from omniwheel.assembly.wheel import Assembly
+from omniwheel.core.errors import DesignError
 
 _NOT_A_NUMBER = re.compile(rb"(?<![A-Za-z_])[-+]?(?:nan|inf|infinity)(?![A-Za-z_])", re.IGNORECASE)
 # a page's code and its base64 GLB are not numbers; its JSON blocks and its text are

@@ -24,10 +24,9 @@ from dataclasses import dataclass
 import fcl
 import numpy as np
 import trimesh
-
-from .. import csg
-from ..errors import DesignError
-from ..wheel.assembly import Body
+from omniwheel.assembly.wheel import Body
+from omniwheel.core import csg
+from omniwheel.core.errors import DesignError
 
 FAR_MM = 5.0
 FIT_OVERLAP = 1e-3  # of the smaller part's volume

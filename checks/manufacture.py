@@ -14,16 +14,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
-from ..arcs import edge_lengths
-from ..bracket.hub import EDGE_DISTANCE, hub_contours
-from ..bracket.outline import least_feature, least_slot, least_web
-from ..bracket.parts import StructureDesign
-from ..bracket.plate import LEAST_SEGMENT_MM
-from ..rollers.solids import RollerDesign
-from ..wheel.layout import Layout
-from ..wheel.spec import MIN_RIM
-from .report import Check, _at_least
+from omniwheel.bracket.hub import EDGE_DISTANCE, hub_contours
+from omniwheel.bracket.outline import least_feature, least_slot, least_web
+from omniwheel.bracket.parts import StructureDesign
+from omniwheel.bracket.plate import LEAST_SEGMENT_MM
+from omniwheel.checks.report import Check, _at_least
+from omniwheel.core.arcs import edge_lengths
+from omniwheel.rollers.solids import RollerDesign
+from omniwheel.wheel.layout import Layout
+from omniwheel.wheel.spec import MIN_RIM
 
 # An outline's vertices lie on the polygon library's integer grid (Clipper2, 1e-8 mm
 # steps), so a bolt placed exactly at the edge distance measures a few 1e-9 mm short;

@@ -12,14 +12,13 @@ from collections.abc import Callable
 from dataclasses import asdict, dataclass
 
 import numpy as np
-
-from ..wheel.assembly import Assembly
-from ..wheel.layout import Layout
-from .clearance import ExactClearance
-from .contact import ContactTrace, SupportModel, contact_trace, mesh_trace
-from .interference import InterferenceReport
-from .tolerance import ToleranceResult, tolerance_ripple
-from .vibration import Vibration, vibration
+from omniwheel.assembly.wheel import Assembly
+from omniwheel.checks.clearance import ExactClearance
+from omniwheel.checks.contact import ContactTrace, SupportModel, contact_trace, mesh_trace
+from omniwheel.checks.interference import InterferenceReport
+from omniwheel.checks.tolerance import ToleranceResult, tolerance_ripple
+from omniwheel.checks.vibration import Vibration, vibration
+from omniwheel.wheel.layout import Layout
 
 
 @dataclass(frozen=True)
@@ -248,7 +247,7 @@ def run_checks(layout: Layout, assembly: Assembly, interference: InterferenceRep
     assembly is then the rollers alone, and the checks that need them are left out);
     `exact` is the running clearance on the exact geometry, which the verdict reads
     (the meshes' is the second method beside it); `extra` are checks measured
-    elsewhere (manufacturability), listed after these.  `omniwheel.fast` puts the
+    elsewhere (manufacturability), listed after these.  `omniwheel.checks.fast` puts the
     same checks, less those that need meshes, in the same order."""
     say = progress or (lambda _m: None)
     s = layout.spec

@@ -28,12 +28,11 @@ from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
-
-from ..wheel.assembly import Assembly, Body, boss_spacer_name, boss_tube_name
-from .interference import Measurer, _aabb
+from omniwheel.assembly.wheel import Assembly, Body, boss_spacer_name, boss_tube_name
+from omniwheel.checks.interference import Measurer, _aabb
 
 if TYPE_CHECKING:
-    from .report import Check
+    from omniwheel.checks.report import Check
 
 REST_MM = 0.5  # a part coming to rest on another: their fit is left out over this last stretch
 LEAD_MM = 0.5  # a part entering a fit is left out of the sweep this far before it engages
@@ -514,7 +513,7 @@ def _row_moves(assembly: Assembly, row, bodies: dict, unit, moves: list[Move], s
 
 
 def _pin_travel(assembly: Assembly, kind: str) -> float:
-    from ..wheel.rotation import rotation_design
+    from omniwheel.wheel.rotation import rotation_design
 
     return rotation_design(assembly.layout, kind).pin.travel
 
@@ -577,7 +576,7 @@ def sequenced(assembly: Assembly, steps: tuple[StepResult, ...]) -> AssemblySequ
 
 
 def sequence_check(seq: AssemblySequence) -> Check:
-    from .report import Check
+    from omniwheel.checks.report import Check
 
     bad = seq.first_failure
     if bad is not None:

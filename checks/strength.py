@@ -27,12 +27,18 @@ from __future__ import annotations
 
 import math
 
-from ..bracket.parts import StructureDesign
-from ..bracket.strength import finger_stress
-from ..wheel.layout import Layout
-from ..wheel.loads import design_torque, wheel_loads
-from ..wheel.materials import ALUMINIUM_5754_H22, ALUMINIUM_6082_T6, BRACKET_MATERIALS, STAINLESS_1_4305, STEEL_8_8
-from .report import Check, _at_least, _info
+from omniwheel.bracket.parts import StructureDesign
+from omniwheel.bracket.strength import finger_stress
+from omniwheel.checks.report import Check, _at_least, _info
+from omniwheel.wheel.layout import Layout
+from omniwheel.wheel.loads import design_torque, wheel_loads
+from omniwheel.wheel.materials import (
+    ALUMINIUM_5754_H22,
+    ALUMINIUM_6082_T6,
+    BRACKET_MATERIALS,
+    STAINLESS_1_4305,
+    STEEL_8_8,
+)
 
 
 def strength_checks(layout: Layout, structure: StructureDesign) -> list[Check]:
@@ -129,7 +135,7 @@ def strength_checks(layout: Layout, structure: StructureDesign) -> list[Check]:
 def _drive_checks(layout: Layout, hub, need: float) -> list[Check]:
     checks = []
     if hub.boss is not None:
-        from ..bracket.boss import BOSS_YIELD_MPA, KEY_PRESSURE_FRACTION, drive_pressure
+        from omniwheel.bracket.boss import BOSS_YIELD_MPA, KEY_PRESSURE_FRACTION, drive_pressure
 
         torque = design_torque(layout)
         p = drive_pressure(hub, hub.boss, torque)
@@ -148,7 +154,7 @@ def _tab_checks(layout: Layout, structure: StructureDesign, F: float, W: float, 
     along the bend line, e from it (in-plane bending of the w x t section), and the
     traction along the roller's axis, mu F sin(gamma) on one tab, square to it (bending
     of the sheet about the bend line)."""
-    from ..bracket.side_plate import tab_stress
+    from omniwheel.bracket.side_plate import tab_stress
 
     tab, t = structure.side.tab, structure.side.thickness
     w = tab.rho[1] - tab.rho[0]

@@ -19,8 +19,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
-from ..wheel.types import WheelSurfaces
+from omniwheel.wheel.types import WheelSurfaces
 
 
 @dataclass(frozen=True)

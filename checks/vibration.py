@@ -15,8 +15,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
-from .contact import ContactTrace, SupportModel
+from omniwheel.checks.contact import ContactTrace, SupportModel
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,3 @@
-"""omniwheel: parametric CAD, manufacturing and verification of omnidirectional wheels."""
-
-from .errors import DesignError, OmniwheelError, SpecError
-
-__version__ = "0.1.0"
-__all__ = ["DesignError", "OmniwheelError", "SpecError"]
+"""The foundation every stage stands on: errors, meshes and the CSG kernel's adapter,
+arcs, the part record, output folders, interrupts and worker processes.  It imports
+no stage, so that every stage may import it."""

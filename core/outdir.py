@@ -29,8 +29,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 
-from .errors import OutputError, printable
-from .interrupts import deferred
+from omniwheel.core.errors import OutputError, printable
+from omniwheel.core.interrupts import deferred
 
 META = ".omniwheel"
 MANIFEST = "manifest.json"

@@ -24,7 +24,7 @@ import time
 from collections.abc import Callable
 from typing import Any
 
-from .interrupts import SIGNALS
+from omniwheel.core.interrupts import SIGNALS
 
 WORKER_TIMEOUT_S = 120.0  # far beyond any worker's work: past it, the work is redone in this process
 _PR_SET_PDEATHSIG = 1

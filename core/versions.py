@@ -8,7 +8,8 @@ from __future__ import annotations
 import platform
 from importlib.metadata import PackageNotFoundError, version
 
-from . import __version__
+# omniwheel's own release: its one home (omniwheel.__version__ and the package's metadata read it)
+OMNIWHEEL = "0.1.0"
 
 # distribution name -> what a reader knows it as
 LIBRARIES = {
@@ -27,7 +28,7 @@ LIBRARIES = {
 
 def versions() -> dict[str, str]:
     """omniwheel, Python and each library, by distribution name ("not installed" where absent)."""
-    out = {"omniwheel": __version__, "python": platform.python_version()}
+    out = {"omniwheel": OMNIWHEEL, "python": platform.python_version()}
     for dist in LIBRARIES:
         try:
             out[dist] = version(dist)

@@ -8,11 +8,10 @@ import json
 from typing import TYPE_CHECKING
 
 import numpy as np
-
-from ..checks.sequence import bolt_torque
+from omniwheel.checks.sequence import bolt_torque
 
 if TYPE_CHECKING:
-    from ..pipeline import BuildResult
+    from omniwheel.checks.result import BuildResult
 
 
 def steps_json(result: BuildResult) -> str:

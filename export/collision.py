@@ -18,15 +18,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import trimesh
-
-from ..csg import to_trimesh
-from ..errors import SpecError
-from ..meshing import circle_segments
-from ..rollers.solids import revolve
-from ..wheel.assembly import Placement
+from omniwheel.assembly.wheel import Placement
+from omniwheel.core.csg import to_trimesh
+from omniwheel.core.errors import SpecError
+from omniwheel.core.meshing import circle_segments
+from omniwheel.rollers.solids import revolve
 
 if TYPE_CHECKING:
-    from ..pipeline import BuildResult
+    from omniwheel.checks.result import BuildResult
 
 
 @dataclass(frozen=True)
@@ -70,7 +69,7 @@ class CollisionModel:
     def stl_files(self) -> dict[str, bytes]:
         """The meshes as DIR/sim/meshes holds them (STL, metres), by file name: made once
         for the simulators in the build and every folder that carries them."""
-        from .stl import stl_bytes
+        from omniwheel.export.stl import stl_bytes
 
         out = {f"roller_{k}_hull.stl": stl_bytes(c.hull_m, f"roller_{k}_hull m") for k, c in self.rollers.items()}
         out["wheel_hub_visual.stl"] = stl_bytes(self.hub_visual_m, "wheel_hub_visual m")

@@ -23,13 +23,12 @@ from typing import TYPE_CHECKING
 import ezdxf
 import numpy as np
 from ezdxf import units
-
-from ..arcs import Contour, arc_geometry
-from .dxf import _fixed_metadata
+from omniwheel.core.arcs import Contour, arc_geometry
+from omniwheel.export.dxf import _fixed_metadata
 
 if TYPE_CHECKING:
-    from ..part import Part
-    from ..pipeline import BuildResult
+    from omniwheel.checks.result import BuildResult
+    from omniwheel.core.part import Part
 
 SHEET = (420.0, 297.0)  # A3 landscape, mm
 MARGIN = 10.0
@@ -198,7 +197,7 @@ def turned_page(page: Page, t: Turned) -> None:
     """A full section: the half-section above the axis and its mirror below, hatched;
     the length, every diameter (the largest too), the end faces' and every inner
     face's depth from the right end, and every arc's radius."""
-    from ..arcs import sample
+    from omniwheel.core.arcs import sample
 
     pts = sample(t.contour, 1e-6)
     x0, x1, rmax = float(pts[:, 0].min()), float(pts[:, 0].max()), float(pts[:, 1].max())
@@ -382,7 +381,7 @@ def _bracket_page(result: BuildResult, page: Page) -> None:
         return (float(q @ u), float(q @ v))
 
     outline = [(*datum((x, y)), bb) for x, y, bb in b.contours[0]]
-    from ..arcs import sample
+    from omniwheel.core.arcs import sample
 
     pts = sample(outline, 1e-4)
     lo, hi = pts.min(axis=0), pts.max(axis=0)
@@ -450,7 +449,7 @@ def _bracket_page(result: BuildResult, page: Page) -> None:
 
 def _hub_page(result: BuildResult, page: Page) -> None:
     hub = result.structure.hub
-    from ..bracket.hub import bore_contour, window_contours, window_corner
+    from omniwheel.bracket.hub import bore_contour, window_contours, window_corner
 
     R = hub.plate_radius
     w, h = SHEET
@@ -507,7 +506,7 @@ def _hub_page(result: BuildResult, page: Page) -> None:
 
 def _side_plate_page(result: BuildResult, page: Page) -> None:
     """A mecanum side plate's flat pattern, bend lines dashed, one tab dimensioned."""
-    from ..bracket.side_plate import flat_pattern
+    from omniwheel.bracket.side_plate import flat_pattern
 
     side = result.structure.side
     hub, tab = side.hub, side.tab
@@ -557,7 +556,7 @@ def make_page(result: BuildResult, part: Part, draw: Callable[[Page], None]) -> 
 
 
 def page_dxf(page: Page) -> bytes:
-    from .dxf import _to_bytes
+    from omniwheel.export.dxf import _to_bytes
 
     with _fixed_metadata():
         return _to_bytes(page.doc)

@@ -20,15 +20,14 @@ from typing import TYPE_CHECKING
 import ezdxf
 import numpy as np
 from ezdxf import bbox, units
-
-from ..arcs import Contour, contour_area, edge_lengths, sample
-from ..bracket.hub import HubDesign, hub_contours
-from ..bracket.outline import laser_cuts
-from ..bracket.plate import LEAST_SEGMENT_MM, BracketDesign
-from ..rollers.solids import RollerDesign
+from omniwheel.bracket.hub import HubDesign, hub_contours
+from omniwheel.bracket.outline import laser_cuts
+from omniwheel.bracket.plate import LEAST_SEGMENT_MM, BracketDesign
+from omniwheel.core.arcs import Contour, contour_area, edge_lengths, sample
+from omniwheel.rollers.solids import RollerDesign
 
 if TYPE_CHECKING:
-    from ..part import Part
+    from omniwheel.core.part import Part
 
 LAYERS = {"CUT": 1, "ENGRAVE": 5, "DRILL": 4, "PROFILE": 7, "CENTER": 3, "NOTES": 8}
 BEND_LAYER = ("BEND", 6)  # a bent plate's bend lines, in its DXF only
@@ -143,7 +142,7 @@ def hub_laser(hub: HubDesign, part: Part) -> LaserPart:
 
 def side_plate_laser(design, part: Part) -> LaserPart:
     """A mecanum side plate's flat pattern: the tabs cut free on three sides, their bend lines on BEND."""
-    from ..bracket.side_plate import flat_pattern
+    from omniwheel.bracket.side_plate import flat_pattern
 
     flat = flat_pattern(design)
     note = (f"bend each tab {math.degrees(design.tab.angle):g} deg about its line, towards the wheel's mid-plane; "

@@ -14,14 +14,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import trimesh
-
-from .. import csg
-from ..csg import to_trimesh
-from .prepared import Prepared
-from .render import render_png
+from omniwheel.core import csg
+from omniwheel.core.csg import to_trimesh
+from omniwheel.export.prepared import Prepared
+from omniwheel.export.render import render_png
 
 if TYPE_CHECKING:
-    from ..pipeline import BuildResult
+    from omniwheel.checks.result import BuildResult
 
 ALUMINIUM = (0.72, 0.75, 0.80)
 COVER = (0.85, 0.45, 0.20)
@@ -69,8 +68,8 @@ PREVIEW_TOLERANCE = 0.1  # mm: pictures do not need the shop's tessellation
 
 def preview_solids(result: BuildResult) -> dict:
     """The rollers again at the preview tolerance (revolving is cheap; drawing is not)."""
-    from ..rollers.solids import roller_solids
-    from ..wheel.layout import compute_layout
+    from omniwheel.rollers.solids import roller_solids
+    from omniwheel.wheel.layout import compute_layout
 
     coarse = compute_layout(result.spec.replace(mesh__tolerance=max(PREVIEW_TOLERANCE, result.spec.mesh.tolerance)))
     return {k: roller_solids(coarse, k) for k in coarse.kinds}
@@ -189,7 +188,7 @@ class ExplodedScene:
         self.result, self.meshes, self._offsets = result, meshes, offsets
 
     def scene(self) -> Scene:
-        from .assembly_doc import exploded_offsets
+        from omniwheel.export.assembly_doc import exploded_offsets
 
         # laid out on the meshes it draws: the rollers' coarser ones make it quicker
         offsets = self._offsets() if self._offsets is not None else exploded_offsets(

@@ -7,12 +7,11 @@ import math
 from typing import TYPE_CHECKING
 
 import numpy as np
-
-from .render import pyplot
-from .report import envelope
+from omniwheel.export.render import pyplot
+from omniwheel.export.report import envelope
 
 if TYPE_CHECKING:
-    from ..pipeline import BuildResult
+    from omniwheel.checks.result import BuildResult
 
 
 def _png(fig) -> bytes:

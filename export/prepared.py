@@ -4,7 +4,7 @@ Some files need manifold3d for part of their work (a picture's cut-aways, the
 report page's display meshes), and manifold's thread pool must not be touched
 after a fork; the rest (drawing, formatting) is pure Python and numpy.  The
 build prepares every such file in its own process, then hands the rest to the
-workers that draw while it writes the other files (`omniwheel.export.outputs`).
+workers that draw while it writes the other files (`omniwheel.outputs`).
 """
 
 from __future__ import annotations

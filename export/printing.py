@@ -16,13 +16,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import trimesh
-
-from ..errors import DesignError
-from .threemf import mesh_xml, package_3mf, transform_3mf
+from omniwheel.core.errors import DesignError
+from omniwheel.export.threemf import mesh_xml, package_3mf, transform_3mf
 
 if TYPE_CHECKING:
-    from ..part import Part
-    from ..pipeline import BuildResult
+    from omniwheel.checks.result import BuildResult
+    from omniwheel.core.part import Part
 
 FILAMENTS = {"TPU": "#2b2b2b", "ABS": "#d9d9d9"}
 
@@ -149,7 +148,7 @@ def plan_plates(result: BuildResult) -> list[Plate]:
 
 
 def _convex_hull(points: np.ndarray) -> np.ndarray:
-    from .. import csg
+    from omniwheel.core import csg
 
     (hull,) = csg.CrossSection.hull_points(np.asarray(points, dtype=float)).to_polygons()
     return np.asarray(hull)

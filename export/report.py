@@ -17,12 +17,11 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import numpy as np
-
-from ..versions import versions
-from .prepared import Prepared
+from omniwheel.core.versions import versions
+from omniwheel.export.prepared import Prepared
 
 if TYPE_CHECKING:
-    from ..pipeline import BuildResult
+    from omniwheel.checks.result import BuildResult
 
 PLOTS = (("report_height.png", "Wheel-centre height h(psi)"), ("report_contact.png", "Contact trace"),
          ("report_spectrum.png", "Vibration spectrum"), ("report_tolerance.png", "Tolerance Monte Carlo"))
@@ -158,7 +157,7 @@ def viewer(result: BuildResult, exploded: Callable[[], dict] | None) -> dict:
 def nearest_on_roller(result: BuildResult, roller: str, point: np.ndarray) -> np.ndarray:
     """The point of a roller's exact solid nearest to a point outside it (wheel frame, mm):
     down the gradient of the meridian's distance field by the distance."""
-    from ..rollers.clearance import Meridian, to_meridian
+    from omniwheel.rollers.clearance import Meridian, to_meridian
 
     r = next(r for r in result.layout.rollers if r.body == roller)
     meridian = Meridian.of(result.designs[r.kind])
@@ -194,7 +193,7 @@ SECTION_POINTS = 240  # a section loop on the page: at most this many points (th
 
 def _shapes(loops: list[np.ndarray]) -> list[dict]:
     """Loops as filled shapes: each outer loop (counter-clockwise) with the holes inside it."""
-    from ..meshing import inside_loops, polygon_area
+    from omniwheel.core.meshing import inside_loops, polygon_area
 
     def thin(p):
         return _r2(p[::max(1, -(-len(p) // SECTION_POINTS))])
@@ -229,8 +228,8 @@ class ReportPage:
         self.html_file = Prepared(self.prepare, lambda _: self.html())
 
     def prepare(self) -> None:
-        from .gltf import glb_bytes
-        from .views import _colour
+        from omniwheel.export.gltf import glb_bytes
+        from omniwheel.export.views import _colour
 
         if self._glb is None and self._display is not None:
             self._glb = glb_bytes(self.result.assembly, self._display())
@@ -247,7 +246,7 @@ class ReportPage:
         return json.dumps(self.data(), indent=2) + "\n"
 
     def html(self) -> str:
-        from .page import page_html
+        from omniwheel.export.page import page_html
 
         self.prepare()
         lay = self.result.layout

@@ -1,9 +1,9 @@
 """Which files of an output folder each command writes: a command replaces or
-deletes its own files and no others (`omniwheel.outdir` keeps that true)."""
+deletes its own files and no others (`omniwheel.core.outdir` keeps that true)."""
 
 from __future__ import annotations
 
-from .report import PLOTS
+from omniwheel.export.report import PLOTS
 
 REPORT_FILES = ("report.json", "report.html", *(name for name, _ in PLOTS))
 SIM_FOLDER = "sim/"

@@ -21,12 +21,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:
-    from ..pipeline import BuildResult
+    from omniwheel.checks.result import BuildResult
 
 # --- the parts ---------------------------------------------------------------
 
 def _bracket(result: BuildResult):
-    from .occ import cut, cylinder, prism
+    from omniwheel.export.occ import cut, cylinder, prism
 
     b = result.structure.bracket
     t = b.thickness
@@ -42,8 +42,8 @@ def _bracket(result: BuildResult):
 
 
 def _hub_plate(result: BuildResult):
-    from ..bracket.hub import hub_contours
-    from .occ import prism
+    from omniwheel.bracket.hub import hub_contours
+    from omniwheel.export.occ import prism
 
     hub = result.structure.hub
     loops = [(0.0, 0.0, hub.plate_radius), *hub_contours(hub), *((x, y, d / 2) for x, y, d in hub.all_holes())]
@@ -52,8 +52,8 @@ def _hub_plate(result: BuildResult):
 
 def _side_plate(result: BuildResult):
     """The disc less its bore, holes and windows, and each tab cut flat and bent into place."""
-    from ..bracket.hub import hub_contours
-    from .occ import cut, fuse, moved, prism
+    from omniwheel.bracket.hub import hub_contours
+    from omniwheel.export.occ import cut, fuse, moved, prism
 
     side = result.structure.side
     hub, tab, t = side.hub, side.tab, side.thickness
@@ -66,15 +66,15 @@ def _side_plate(result: BuildResult):
 
 
 def _roller(result: BuildResult, kind: str, cover: bool):
-    from .occ import revolved
+    from omniwheel.export.occ import revolved
 
     design = result.rollers[kind].design
     return revolved(design.cover_contour() if cover else design.metal_contour())
 
 
 def _boss(result: BuildResult):
-    from ..bracket.hub import bore_contour
-    from .occ import cut, cylinder, prism, rings
+    from omniwheel.bracket.hub import bore_contour
+    from omniwheel.export.occ import cut, cylinder, prism, rings
 
     hub = result.structure.hub
     boss = hub.boss
@@ -114,7 +114,7 @@ def made_parts(result: BuildResult) -> list[StepPart]:
 
 def _turned(result: BuildResult, name: str):
     """Axles, pins and spacers: revolved from the profiles their meshes are revolved from."""
-    from .occ import rings
+    from omniwheel.export.occ import rings
 
     st = result.structure
     if name == "spacer":
@@ -140,14 +140,14 @@ def step_files(result: BuildResult):
 
 
 def part_step(name: str, shape, part_number: str) -> bytes:
-    from .occ import part_step as write
+    from omniwheel.export.occ import part_step as write
 
     return write(name, shape, part_number)
 
 
 def assembly_step(result: BuildResult, shapes: dict) -> bytes:
     """The wheel: one shape per made part, a named, placed instance for every placement of it."""
-    from .occ import assembly_step as write
+    from omniwheel.export.occ import assembly_step as write
 
     parts = {p.name: p for p in result.parts}
     placements = [(pl.name, pl.part.name, pl.pose) for pl in result.assembly.placements if pl.part.name in shapes]
@@ -155,7 +155,7 @@ def assembly_step(result: BuildResult, shapes: dict) -> bytes:
 
 
 def checked(part: StepPart):
-    from .occ import is_valid, solids
+    from omniwheel.export.occ import is_valid, solids
 
     shape = part.make()
     if not is_valid(shape) or solids(shape) != 1:

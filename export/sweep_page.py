@@ -25,7 +25,7 @@ def pareto(points: np.ndarray) -> np.ndarray:
 
 
 def _method(rows: list[dict]) -> str:
-    from ..fast import FULL_ONLY
+    from omniwheel.checks.fast import FULL_ONLY
 
     if any(r.get("method") == "build" for r in rows):
         return "Each design was built whole (omniwheel sweep --full): every check but the MuJoCo ripple."
@@ -54,9 +54,30 @@ def sweep_data(rows: list[dict], keys: tuple[str, ...], scheduler: str) -> dict:
 
 
 def sweep_html(rows: list[dict], keys: tuple[str, ...], scheduler: str) -> str:
-    from .page import page_html
+    from omniwheel.export.page import page_html
 
     data = sweep_data(rows, keys, scheduler)
     counts = ", ".join(f"{n} {s}" for s, n in data["counts"].items() if n)
     return page_html("omniwheel sweep", data, f"{len(rows)} designs over {', '.join(keys)}, on Dask ({scheduler}): "
                      f"{counts}. Every value of every check is in sweep.csv. {data['method']}")
+
+
+def columns(rows: list[dict]) -> list[str]:
+    """Every row's keys, in the order they first appear (inputs, verdict, then the checks)."""
+    seen: dict[str, None] = {}
+    for row in rows:
+        for key in row:
+            seen.setdefault(key, None)
+    return list(seen)
+
+
+def sweep_csv(rows: list[dict]) -> str:
+    import csv
+    import io
+
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=columns(rows), lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in row.items()})
+    return buf.getvalue()

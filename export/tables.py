@@ -7,11 +7,11 @@ import io
 import math
 from typing import TYPE_CHECKING
 
-from ..bracket.outline import laser_cuts
+from omniwheel.bracket.outline import laser_cuts
 
 if TYPE_CHECKING:
-    from ..pipeline import BuildResult
-    from .dxf import LaserPart
+    from omniwheel.checks.result import BuildResult
+    from omniwheel.export.dxf import LaserPart
 
 
 def _csv(rows: list[list]) -> bytes:

@@ -12,8 +12,7 @@ import io
 import zipfile
 
 import numpy as np
-
-from ..wheel.assembly import Assembly
+from omniwheel.assembly.wheel import Assembly
 
 _CONTENT_TYPES = (
     '<?xml version="1.0" encoding="UTF-8"?>\n'

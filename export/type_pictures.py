@@ -9,11 +9,10 @@ import io
 
 import numpy as np
 import trimesh
-
-from ..wheel.types import WheelSurfaces
-from .collision import profile_hull, roller_frame
-from .plots import _png
-from .render import pyplot, render_png
+from omniwheel.export.collision import profile_hull, roller_frame
+from omniwheel.export.plots import _png
+from omniwheel.export.render import pyplot, render_png
+from omniwheel.wheel.types import WheelSurfaces
 
 PICTURE_MM = 0.2  # chords of the picture's rollers
 COVER = (0.85, 0.45, 0.2)

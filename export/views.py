@@ -14,12 +14,11 @@ import math
 from typing import TYPE_CHECKING
 
 import numpy as np
-
-from .. import csg
-from .pictures import ALUMINIUM, COVER, STEEL, Scene, _bodies, _placed
+from omniwheel.core import csg
+from omniwheel.export.pictures import ALUMINIUM, COVER, STEEL, Scene, _bodies, _placed
 
 if TYPE_CHECKING:
-    from ..pipeline import BuildResult
+    from omniwheel.checks.result import BuildResult
 
 BEARING = (0.30, 0.45, 0.70)
 BRACKET = (0.55, 0.60, 0.68)
@@ -117,7 +116,7 @@ class SectionPicture:
 def base_scene(result: BuildResult, preview: dict) -> Scene:
     """Three wheels where the kinematics puts them (wheel 1 at +60 deg, 2 at -60, 3 at 180), each
     axis radial, under a plate for the chassis."""
-    from ..kinematics.base import WHEEL_ANGLES_DEG
+    from omniwheel.kinematics.base import WHEEL_ANGLES_DEG
 
     rollers = _bodies(preview)
     lay = result.layout

@@ -1,6 +1,6 @@
 """Kinematics of the three-wheel holonomic base (the paper's Eq. 2 and 9-11)."""
 
-from .base import (
+from omniwheel.kinematics.base import (
                    BaseGeometry,
                    body_twist_from_wheel_speeds,
                    integrate_odometry,

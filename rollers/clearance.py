@@ -25,11 +25,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
-from ..arcs import arc_geometry, sample
-from ..meshing import inside_loops
-from .profile import BarrelCurve
-from .solids import RollerDesign
+from omniwheel.core.arcs import arc_geometry, sample
+from omniwheel.core.meshing import inside_loops
+from omniwheel.rollers.profile import BarrelCurve
+from omniwheel.rollers.solids import RollerDesign
 
 TOLERANCE_MM = 1e-5  # the minimum found is within this (10 nm) of the true one
 SAMPLE_MM = 0.5  # first sampling step along a curve
@@ -186,7 +185,7 @@ class Prism:
     `pose` maps the plate's frame (x, y in its plane, z = +-the wheel's z, origin
     in the mid-plane) to the wheel frame; `z` is the plate's extent in wheel z.
     Loops are closed (the last point is not repeated), as (x, y) polygons or as
-    (x, y, bulge) contours of lines and true arcs (`omniwheel.arcs`); circles
+    (x, y, bulge) contours of lines and true arcs (`omniwheel.core.arcs`); circles
     are (cx, cy, r).  Holes are loops inside loops (the even-odd rule)."""
 
     loops: tuple[np.ndarray, ...]

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import math
 
-from ..csg import to_trimesh
-from ..part import Part
-from ..wheel.layout import Layout
-from .solids import RollerSolids
+from omniwheel.core.csg import to_trimesh
+from omniwheel.core.part import Part
+from omniwheel.rollers.solids import RollerSolids
+from omniwheel.wheel.layout import Layout
 
 PART_NUMBERS = ("OW-101", "OW-102")  # the ring's module and insert kinds (big, small)
 COVER_NUMBERS = ("OW-111", "OW-112")

@@ -12,10 +12,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
-from ..arcs import bulge
-from ..meshing import arc_points
-from ..wheel import geometry as g
+from omniwheel.core.arcs import bulge
+from omniwheel.core.meshing import arc_points
+from omniwheel.wheel import geometry as g
 
 
 @dataclass(frozen=True)
@@ -72,7 +71,7 @@ class BarrelCurve:
     def path(self) -> list[tuple[float, float, float]]:
         """The exact profile from x = -L/2 to +L/2 as (x, r, bulge) vertices: the
         left fillet, the barrel arc and the right fillet, each one true arc
-        (`omniwheel.arcs`); the last vertex's bulge is 0 (the path goes on from it)."""
+        (`omniwheel.core.arcs`); the last vertex's bulge is 0 (the path goes on from it)."""
         h, f = self.half_length, self.fillet
         R, d = self.envelope_radius, self.axis_distance
         xc, rc = self.fillet_centre

@@ -12,13 +12,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
-from .. import csg
-from ..meshing import circle_segments, polygon_area
-from ..wheel.layout import Layout
-from ..wheel.rotation import rotation_design
-from .canal import CanalCurve
-from .profile import BarrelCurve
+from omniwheel.core import csg
+from omniwheel.core.meshing import circle_segments, polygon_area
+from omniwheel.rollers.canal import CanalCurve
+from omniwheel.rollers.profile import BarrelCurve
+from omniwheel.wheel.layout import Layout
+from omniwheel.wheel.rotation import rotation_design
 
 
 @dataclass(frozen=True)

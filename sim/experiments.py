@@ -21,11 +21,10 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from ..kinematics.base import body_twist_from_wheel_speeds, integrate_odometry, wheel_speeds_from_body_twist
-from .mjcf import base_mjcf, scene_mjcf
-from .model import BaseDescription, yaw
-from .motor import PERIOD, SpeedLoop
+from omniwheel.kinematics.base import body_twist_from_wheel_speeds, integrate_odometry, wheel_speeds_from_body_twist
+from omniwheel.sim.mjcf import base_mjcf, scene_mjcf
+from omniwheel.sim.model import BaseDescription, yaw
+from omniwheel.sim.motor import PERIOD, SpeedLoop
 
 EXPERIMENTS = ("validation", "rotation", "curve")
 DIRECTIONS_DEG = (0, 45, 90, 135, 180, 225, 270, 315)

@@ -15,14 +15,14 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
-from ..export.collision import collision_model
-from ..kinematics.base import wheel_speeds_from_body_twist
-from .experiments import Simulator
-from .model import base_description, yaw
-from .ripple import chassis_ripple
+from omniwheel.export.collision import collision_model
+from omniwheel.kinematics.base import wheel_speeds_from_body_twist
+from omniwheel.sim.experiments import Simulator
+from omniwheel.sim.model import base_description, yaw
+from omniwheel.sim.ripple import chassis_ripple
 
 if TYPE_CHECKING:
-    from ..pipeline import BuildResult
+    from omniwheel.checks.result import BuildResult
 
 # (label, sim.collision, hull vertex cap, hull tolerance): the spec's hull, a coarser one, a capped one,
 # and the primitives

@@ -8,13 +8,12 @@ from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING
 
 import trimesh
-
-from ..export.collision import collision_model, wheel_json
-from .mjcf import base_mjcf, scene_mjcf, wheel_test_rig_mjcf
-from .model import ROBOT_NAME, base_description
+from omniwheel.export.collision import collision_model, wheel_json
+from omniwheel.sim.mjcf import base_mjcf, scene_mjcf, wheel_test_rig_mjcf
+from omniwheel.sim.model import ROBOT_NAME, base_description
 
 if TYPE_CHECKING:
-    from ..pipeline import BuildResult
+    from omniwheel.checks.result import BuildResult
 
 
 def _obj(mesh: trimesh.Trimesh) -> bytes:
@@ -26,18 +25,18 @@ def _obj(mesh: trimesh.Trimesh) -> bytes:
 def simulator(result: BuildResult, drive: str = "duty"):
     """The base in MuJoCo, from the same model as DIR/sim: duty actuators for
     `omniwheel simulate`'s firmware model, or the shipped PI actuators (`speed`)."""
-    from .experiments import Simulator
+    from omniwheel.sim.experiments import Simulator
 
     model = result.collision or collision_model(result)
     return Simulator(base_description(result, model), model.stl_files, drive)
 
 
 def sim_files(result: BuildResult) -> Iterator[tuple[str, Callable[[], bytes | str]]]:
-    from .readme import sim_readme
-    from .ros import mesh_names, package_files, package_name, package_paths
-    from .sdf import base_sdf, model_config
-    from .urdf import base_urdf
-    from .usd import base_usda, scene_usda
+    from omniwheel.sim.readme import sim_readme
+    from omniwheel.sim.ros import mesh_names, package_files, package_name, package_paths
+    from omniwheel.sim.sdf import base_sdf, model_config
+    from omniwheel.sim.urdf import base_urdf
+    from omniwheel.sim.usd import base_usda, scene_usda
 
     # made on first use, so that listing the files costs nothing
     model = functools.cache(lambda: result.collision or collision_model(result))
@@ -74,9 +73,9 @@ def sim_files(result: BuildResult) -> Iterator[tuple[str, Callable[[], bytes | s
 
 def simulation_files(sim) -> list[tuple[str, Callable[[], bytes | str]]]:
     """DIR/simulation: the runs of `omniwheel simulate` (a `pipeline.SimulationResult`)."""
-    from ..export.page import page_html
-    from .plots import drive_png, errors_png, trajectories_png, wheels_png
-    from .validation import validation_dict, validation_md
+    from omniwheel.export.page import page_html
+    from omniwheel.sim.plots import drive_png, errors_png, trajectories_png, wheels_png
+    from omniwheel.sim.validation import validation_dict, validation_md
 
     doc = functools.cache(lambda: validation_dict(sim.description, sim.runs, sim.settings, sim.fidelity,
                                                   sim.build.report.vibration.ripple_pp_um))

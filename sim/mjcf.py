@@ -22,9 +22,8 @@ Only the general actuator is used, so that any MuJoCo 3 reads the files.
 from __future__ import annotations
 
 import numpy as np
-
-from .model import BaseDescription
-from .motor import MAX_DUTY, V_NOMINAL
+from omniwheel.sim.model import BaseDescription
+from omniwheel.sim.motor import MAX_DUTY, V_NOMINAL
 
 DRIVES = ("speed", "duty")
 TIMESTEP = 0.001  # s

@@ -19,14 +19,13 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-
-from ..errors import DesignError
-from ..export.collision import BodyInertia, CollisionModel
-from ..kinematics.base import WHEEL_ANGLES_DEG, BaseGeometry
-from .motor import Drive, fitted_drive
+from omniwheel.core.errors import DesignError
+from omniwheel.export.collision import BodyInertia, CollisionModel
+from omniwheel.kinematics.base import WHEEL_ANGLES_DEG, BaseGeometry
+from omniwheel.sim.motor import Drive, fitted_drive
 
 if TYPE_CHECKING:
-    from ..pipeline import BuildResult
+    from omniwheel.checks.result import BuildResult
 
 
 ROBOT_NAME = "omniwheel_apr_base"  # the model's name in every simulator format, and its packages'

@@ -5,12 +5,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
-from ..export.plots import _png
-from ..export.render import pyplot
-from ..kinematics.base import integrate_odometry
-from .experiments import PAPER_BOUNDS, RunResult
-from .motor import PAPER_OPEN_LOOP, Drive, step_response
+from omniwheel.export.plots import _png
+from omniwheel.export.render import pyplot
+from omniwheel.kinematics.base import integrate_odometry
+from omniwheel.sim.experiments import PAPER_BOUNDS, RunResult
+from omniwheel.sim.motor import PAPER_OPEN_LOOP, Drive, step_response
 
 
 def _planned_path(r: RunResult, n: int = 200) -> np.ndarray:

@@ -5,11 +5,11 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
-from .model import BaseDescription
-from .motor import MAX_DUTY, RPM
+from omniwheel.sim.model import BaseDescription
+from omniwheel.sim.motor import MAX_DUTY, RPM
 
 if TYPE_CHECKING:
-    from ..pipeline import BuildResult
+    from omniwheel.checks.result import BuildResult
 
 
 def sim_readme(d: BaseDescription, result: BuildResult) -> str:

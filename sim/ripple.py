@@ -29,9 +29,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
-from .experiments import Simulator
-from .model import yaw
+from omniwheel.sim.experiments import Simulator
+from omniwheel.sim.model import yaw
 
 REST_S = 0.5  # s standing still first, for the contacts' static penetration
 SETTLE_S = 3.0  # s: the PI loops' rise and overshoot are over by then

@@ -19,8 +19,8 @@ from __future__ import annotations
 
 import math
 
-from .model import BaseDescription
-from .urdf import base_urdf, ros2_control
+from omniwheel.sim.model import BaseDescription
+from omniwheel.sim.urdf import base_urdf, ros2_control
 
 
 def mesh_names(kinds: tuple[str, ...]) -> tuple[str, ...]:

@@ -9,8 +9,7 @@ joint-state and odometry publishers."""
 from __future__ import annotations
 
 import numpy as np
-
-from .model import BaseDescription, pose6
+from omniwheel.sim.model import BaseDescription, pose6
 
 
 def _pose(pos, R, rel: str | None = None) -> str:

@@ -27,13 +27,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
-from ..export.collision import BodyInertia, profile_hull, roller_frame
-from ..export.stl import stl_bytes
-from ..kinematics.base import wheel_speeds_from_body_twist
-from ..wheel.types import WheelSurfaces
-from .mjcf import TIMESTEP, _inertial, _v, _xyaxes, defaults, motor
-from .model import BaseDescription
+from omniwheel.export.collision import BodyInertia, profile_hull, roller_frame
+from omniwheel.export.stl import stl_bytes
+from omniwheel.kinematics.base import wheel_speeds_from_body_twist
+from omniwheel.sim.mjcf import TIMESTEP, _inertial, _v, _xyaxes, defaults, motor
+from omniwheel.sim.model import BaseDescription
+from omniwheel.wheel.types import WheelSurfaces
 
 HULL_MM = 0.005
 DENSITY = 2700.0  # kg/m^3: solid aluminium rollers

@@ -7,8 +7,7 @@ ROS 2 description package, whose URDF also has a `<ros2_control>` block."""
 from __future__ import annotations
 
 import numpy as np
-
-from .model import BaseDescription, pose6
+from omniwheel.sim.model import BaseDescription, pose6
 
 
 def _origin(pos, R) -> str:

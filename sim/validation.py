@@ -6,10 +6,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
-from .experiments import BOUNDS_OF, PAPER_BOUNDS, RunResult
-from .model import BaseDescription
-from .motor import (
+from omniwheel.sim.experiments import BOUNDS_OF, PAPER_BOUNDS, RunResult
+from omniwheel.sim.model import BaseDescription
+from omniwheel.sim.motor import (
     KI,
     KP,
     PAPER_OPEN_LOOP,
@@ -51,7 +50,7 @@ PATH_POINTS = 120  # each path as the page draws it (the ends are exact above)
 
 def _path(r: RunResult) -> dict:
     """The run's path, true and by odometry, at most PATH_POINTS poses each (x, y mm)."""
-    from .plots import _planned_path
+    from omniwheel.sim.plots import _planned_path
 
     def mm(poses) -> list:
         return [[round(float(x) * 1e3, 2), round(float(y) * 1e3, 2)] for x, y in poses[:, :2]]
@@ -154,7 +153,7 @@ def validation_md(doc: dict) -> str:
               for m in dr["closed_loop"]["mujoco_first_run"]]
     cm = doc.get("collision_models")
     if cm:
-        from .fidelity import Fidelity, fidelity_md
+        from omniwheel.sim.fidelity import Fidelity, fidelity_md
 
         lines += ["", "## Collision models (`sim.collision`)", "",
                   "What each model costs and gives, " + cm["note"] + ":", "",

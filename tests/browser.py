@@ -1,4 +1,4 @@
-"""Headless Chromium for the tests that open a page (omniwheel.browser); a test is
+"""Headless Chromium for the tests that open a page (omniwheel.core.browser); a test is
 skipped, saying why, where there is none."""
 
 from __future__ import annotations
@@ -7,8 +7,8 @@ import time
 from pathlib import Path
 
 import pytest
-from omniwheel import browser as chromium
-from omniwheel.browser import open_page
+from omniwheel.core import browser as chromium
+from omniwheel.core.browser import open_page
 
 
 def browser():

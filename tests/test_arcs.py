@@ -1,10 +1,10 @@
-"""Outlines as lines and true arcs (omniwheel.arcs), against closed forms."""
+"""Outlines as lines and true arcs (omniwheel.core.arcs), against closed forms."""
 
 import math
 
 import numpy as np
 import pytest
-from omniwheel.arcs import arc_geometry, contour_area, edge_lengths, fit_arcs, sample
+from omniwheel.core.arcs import arc_geometry, contour_area, edge_lengths, fit_arcs, sample
 
 
 def _rounded_rectangle(w: float, h: float, r: float, chords: int) -> np.ndarray:

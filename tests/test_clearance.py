@@ -122,7 +122,7 @@ def test_at_the_finest_mesh_the_exact_clearance_holds_and_the_mesh_agrees():
     from omniwheel.bracket.parts import design_structure, structure_parts
     from omniwheel.bracket.plate import TURN_OVER
     from omniwheel.checks.clearance import exact_clearance
-    from omniwheel.csg import to_trimesh
+    from omniwheel.core.csg import to_trimesh
 
     lay = compute_layout(load_spec(overrides=["mesh.tolerance=0.0001"]))
     rollers = {k: roller_solids(lay, k) for k in ("big", "small")}

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 import trimesh
-from omniwheel import csg
+from omniwheel.core import csg
 
 
 def _ring_count(mesh: trimesh.Trimesh, z: float) -> int:

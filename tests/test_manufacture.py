@@ -57,7 +57,7 @@ def test_no_knife_edge_at_the_finger_tip(default_build):
 @pytest.mark.parametrize("drive", ["key", "flat"])
 def test_the_hub_plate_is_its_disc_less_its_holes_and_its_driven_bore(drive):
     from omniwheel.bracket.hub import hub_design, hub_plate_solid
-    from omniwheel.csg import to_trimesh
+    from omniwheel.core.csg import to_trimesh
     from omniwheel.wheel import compute_layout, load_spec
 
     lay = compute_layout(load_spec(overrides=[f"hub.drive={drive}", "mesh.tolerance=0.001", "hub.spokes=0"]))
@@ -83,8 +83,9 @@ def test_the_hub_plate_is_its_disc_less_its_holes_and_its_driven_bore(drive):
 
 
 def test_a_bore_no_din_key_fits_is_refused():
-    from omniwheel import SpecError
     from omniwheel.wheel import load_spec
+
+    from omniwheel import SpecError
 
     with pytest.raises(SpecError, match="DIN 6885"):
         load_spec(overrides=["hub.bore_diameter=40"])

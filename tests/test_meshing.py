@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 import pytest
-from omniwheel.meshing import inside_loops, segment_distances
+from omniwheel.core.meshing import inside_loops, segment_distances
 
 
 def _every_pair(x, a, b, floor=1e-300):

@@ -13,9 +13,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 from browser import check_page
-from omniwheel.errors import SpecError
-from omniwheel.export.sweep_page import pareto
-from omniwheel.sweep import parse_grid, run_sweep, sweep_csv
+from omniwheel.core.errors import SpecError
+from omniwheel.export.sweep_page import pareto, sweep_csv
+
+from omniwheel.sweep import parse_grid, run_sweep
 
 GRID = ["bracket.thickness=1,8", "rollers.small.length=60.5,80"]
 BASE = (None, ("mesh.tolerance=0.05", "tolerances.samples=200"))
@@ -50,7 +51,7 @@ def test_a_sweep_on_one_and_two_dask_workers_gives_the_fast_path_s_own_table(tmp
     """Four designs: one passes, one cannot be built (a 1 mm bracket), two are refused by
     the spec; a row each, the same bytes on one worker here and on two through the command."""
     pytest.importorskip("dask.distributed")
-    from omniwheel.fast import evaluate
+    from omniwheel.checks.fast import evaluate
     from omniwheel.wheel import load_spec
 
     rows = run_sweep(parse_grid(GRID), BASE, "local:1")

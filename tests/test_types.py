@@ -260,6 +260,7 @@ def test_a_single_row_builds_checks_and_exports(size, tmp_path):
     its trace is the 3-D one of the same running surfaces; the gap and ripple checks fail
     the APR's limits (Fig. 1a's point) and every other check passes."""
     from omniwheel.checks.contact import SupportModel, contact_trace
+
     from omniwheel.pipeline import build, write
 
     spec = load_spec(overrides=["wheel.type=single-row", *size, "mesh.tolerance=0.02", "tolerances.samples=200",
@@ -296,9 +297,10 @@ def test_compare_writes_each_type_s_mujoco_scene_and_mecanum_rollers_lean_45_deg
     across each axle; the omni base's roller hinges are square to the wheel axes."""
     import mujoco
     from omniwheel.checks.compare import compare_types
-    from omniwheel.pipeline import write_compare
     from omniwheel.sim.files import simulator
     from omniwheel.sim.types_base import type_base
+
+    from omniwheel.pipeline import write_compare
 
     spec = default_build.spec.replace(checks__trace_step_deg=0.05)
     base = simulator(default_build).description

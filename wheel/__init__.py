@@ -1,7 +1,7 @@
-"""The wheel's spec and layout (and, later, its assembly)."""
+"""The wheel's spec, its ring of rollers and their layout, and the hardware catalogues (bearings, fasteners)."""
 
-from .layout import Junction, Layout, RollerPlacement, compute_layout
-from .spec import Spec, load_spec, spec_from_dict, spec_to_toml
+from omniwheel.wheel.layout import Junction, Layout, RollerPlacement, compute_layout
+from omniwheel.wheel.spec import Spec, load_spec, spec_from_dict, spec_to_toml
 
 __all__ = ["Junction", "Layout", "RollerPlacement", "Spec", "compute_layout", "load_spec",
            "spec_from_dict", "spec_to_toml"]

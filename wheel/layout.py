@@ -28,11 +28,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
-from . import geometry as g
-from .ring import Ring, RollerKind
-from .ring import ring as ring_of
-from .spec import Spec
+from omniwheel.wheel import geometry as g
+from omniwheel.wheel.ring import Ring, RollerKind
+from omniwheel.wheel.ring import ring as ring_of
+from omniwheel.wheel.spec import Spec
 
 Vec3 = tuple[float, float, float]
 

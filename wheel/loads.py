@@ -3,8 +3,8 @@ wheel's share of the robot's weight, its dynamic load and the drive's torque."""
 
 from __future__ import annotations
 
-from .layout import Layout
-from .spec import Spec
+from omniwheel.wheel.layout import Layout
+from omniwheel.wheel.spec import Spec
 
 G = 9.81  # m/s^2
 

@@ -30,10 +30,10 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from . import geometry as g
+from omniwheel.wheel import geometry as g
 
 if TYPE_CHECKING:
-    from .spec import Spec
+    from omniwheel.wheel.spec import Spec
 
 
 @dataclass(frozen=True)

@@ -33,10 +33,10 @@ import functools
 import math
 from dataclasses import dataclass
 
-from .bearings import Bearing
-from .fits import Fit, fit
-from .layout import Layout, design_clearance
-from .spec import resolve_bearing
+from omniwheel.wheel.bearings import Bearing
+from omniwheel.wheel.fits import Fit, fit
+from omniwheel.wheel.layout import Layout, design_clearance
+from omniwheel.wheel.spec import resolve_bearing
 
 HOUSING_FIT = "N7"  # the bearing's seat in the roller: rotating outer-ring load
 SHAFT_FIT = "g6"  # the axle and the pins: the inner ring slides on, the seats take them without force
@@ -240,7 +240,7 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     bare = play_chain(0.0)
     thickness = math.floor((bare.least - s.bearings.axial_play) / 2 * 100 + 1e-9) / 100
     if thickness < 0.05:
-        from ..errors import DesignError  # late: errors import nothing of the wheel
+        from omniwheel.core.errors import DesignError  # late: errors import nothing of the wheel
         raise DesignError("spacer", f"the {gap:.3f} mm gap to the bracket leaves {thickness:.2f} mm for a spacer "
                           f"at {s.bearings.axial_play:g} mm least axial play; it needs at least 0.05 mm")
     spacer = Spacer(bore=d + 0.1, outside=spacer_out, thickness=thickness, x=face)
@@ -264,7 +264,7 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     axle_length = None
     shoulder = None
     if mecanum:
-        from ..bracket.fasteners import HEADS, NUTS  # late: the fasteners read the spec
+        from omniwheel.wheel.fasteners import HEADS, NUTS  # late: the fasteners read the spec
 
         tab = s.hub.plate_thickness
         thread = max(m for m in HEADS if m < d - 0.5) if any(m < d - 0.5 for m in HEADS) else min(HEADS)

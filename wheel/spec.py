@@ -22,10 +22,10 @@ from dataclasses import dataclass, field, fields, is_dataclass
 from pathlib import Path
 from typing import Any
 
-from ..errors import SpecError
-from . import geometry as g
-from .bearings import CATALOGUE
-from .ring import ring as ring_of
+from omniwheel.core.errors import SpecError
+from omniwheel.wheel import geometry as g
+from omniwheel.wheel.bearings import CATALOGUE
+from omniwheel.wheel.ring import ring as ring_of
 
 
 @dataclass(frozen=True)

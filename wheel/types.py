@@ -15,8 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-
-from .spec import WHEEL_TYPES
+from omniwheel.wheel.spec import WHEEL_TYPES
 
 TYPES = WHEEL_TYPES
 

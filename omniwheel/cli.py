@@ -10,8 +10,8 @@ import sys
 import warnings
 from pathlib import Path
 
-from . import interrupts, parallel
-from .errors import OmniwheelError, SpecError, printable
+from omniwheel.core import interrupts, parallel
+from omniwheel.core.errors import OmniwheelError, SpecError, printable
 
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 
@@ -50,7 +50,7 @@ class _Version(argparse.Action):
     """`--version` with the libraries' releases beside omniwheel's: what a bug report needs."""
 
     def __call__(self, parser, namespace, values, option_string=None):
-        from .versions import version_text
+        from omniwheel.core.versions import version_text
 
         print(version_text())
         parser.exit()
@@ -184,7 +184,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _design(args: argparse.Namespace, spec, say) -> int:
-    from .design import check_out, design, stated_keys, write_design
+    from omniwheel.design import check_out, design, stated_keys, write_design
 
     for name in ("samples", "tries"):
         if getattr(args, name) < 1:
@@ -226,31 +226,31 @@ class _State:
 
 
 def _run(args: argparse.Namespace, state: _State) -> int:
-    from .wheel.spec import load_spec, spec_to_toml
+    from omniwheel.wheel.spec import load_spec, spec_to_toml
 
     spec = load_spec(args.spec, args.overrides, geometry=args.command != "design")
     if args.command == "spec":
         sys.stdout.write(spec_to_toml(spec))
         return EXIT_OK
 
-    from . import pipeline  # every import holds an interrupt until it is done (omniwheel.interrupts)
+    from omniwheel import pipeline  # every import holds an interrupt until it is done (omniwheel.core.interrupts)
 
     interrupts.checkpoint()  # a library may have swallowed an interrupt while it was imported
     say = (lambda _m: None) if args.quiet else (lambda m: print(f"  .. {m}", file=sys.stderr))
     if args.command == "bench":
-        from .bench import format_tables, run_bench
+        from omniwheel.bench import format_tables, run_bench
 
         if args.repeat < 1:
             raise SpecError("--repeat", args.repeat, "must be a whole number >= 1")
         if args.fast is not None:
-            from .bench import fast_throughput, format_throughput
+            from omniwheel.bench import fast_throughput, format_throughput
 
             if not 2 <= args.fast <= 75:
                 raise SpecError("--fast", args.fast, "must be a whole number of designs from 2 to 75")
             print(format_throughput(fast_throughput(args.spec, tuple(args.overrides), args.fast, say=say)))
             return EXIT_OK
         if args.page is not None:
-            from .bench import page_open_seconds
+            from omniwheel.bench import page_open_seconds
 
             try:
                 page, size, times = page_open_seconds(Path(args.page) if args.page else None, args.repeat, say=say)
@@ -261,12 +261,12 @@ def _run(args: argparse.Namespace, state: _State) -> int:
                   f"{sorted(times)[len(times) // 2]:.2f} s)")
             return EXIT_OK
         if args.scaling:
-            from .bench import format_scaling, run_scaling
+            from omniwheel.bench import format_scaling, run_scaling
 
             print(format_scaling(run_scaling(say=say)))
             return EXIT_OK
         if args.budgets or args.check:
-            from .bench import GROSS, SLACK, budgets_missed, format_budgets, run_budgets
+            from omniwheel.bench import GROSS, SLACK, budgets_missed, format_budgets, run_budgets
 
             quick = args.quick and args.check  # one run of each: a gross regression shows anyway
             floors, results = run_budgets(args.spec, tuple(args.overrides), repeat=1 if quick else min(args.repeat, 2),
@@ -288,19 +288,19 @@ def _run(args: argparse.Namespace, state: _State) -> int:
 
     scheduler = getattr(args, "scheduler", None)
     if scheduler is not None:
-        from .distributed import check_address
+        from omniwheel.distributed import check_address
 
         check_address(scheduler)
     if args.command == "check" and args.speed is not None:
         spec = spec.replace(checks__wheel_speed_rpm=_parse_speed(args.speed, spec))
     if args.command == "sweep":
-        from .sweep import parse_grid
+        from omniwheel.sweep import parse_grid
 
         grid = parse_grid(args.grid)
         if args.samples is not None and args.samples < 1:
             raise SpecError("--samples", args.samples, "must be a whole number >= 1")
     if args.command == "compare":
-        from .wheel.types import TYPES
+        from omniwheel.wheel.types import TYPES
 
         types = tuple(t.strip() for t in args.types.split(",") if t.strip())
         bad = [t for t in types if t not in TYPES]
@@ -311,7 +311,7 @@ def _run(args: argparse.Namespace, state: _State) -> int:
     with pipeline.output_folder(args.out, scope) as folder:  # refused here, before any work
         state.folder = folder
         if args.command == "sweep":
-            from .sweep import run_sweep
+            from omniwheel.sweep import run_sweep
 
             rows = run_sweep(grid, (args.spec, tuple(args.overrides)), args.scheduler, args.samples,
                              spec.tolerances.seed, progress=say, method="build" if args.full else "fast")
@@ -326,7 +326,7 @@ def _run(args: argparse.Namespace, state: _State) -> int:
             written = pipeline.write_compare(results, spec, folder, progress=say)
             interrupts.checkpoint()
             if not args.quiet:
-                from .checks.compare import compare_md
+                from omniwheel.checks.compare import compare_md
 
                 print(compare_md(results, spec).split("\n\n")[2])
                 print(f"results in  {written / 'compare.md'}")
@@ -371,7 +371,7 @@ def _run(args: argparse.Namespace, state: _State) -> int:
 
 def _parse_speed(text: str, spec) -> float:
     """'45rpm' or '0.7m/s' -> rpm (m/s through the nominal running radius)."""
-    from .wheel.spec import SPEED_RPM
+    from omniwheel.wheel.spec import SPEED_RPM
 
     allowed = "must be a number followed by rpm or m/s, e.g. 45rpm or 0.7m/s"
     t = text.strip().lower().replace(" ", "")

@@ -13,17 +13,22 @@ from pathlib import Path
 
 import numpy as np
 
-from .bracket.parts import StructureDesign, design_structure, structure_parts
-from .checks.axial import axial_checks
-from .checks.clearance import ExactClearance, exact_clearance
-from .checks.integrity import assert_sound_parts
-from .checks.interference import InterferenceReport, Measurer, check_interference
-from .checks.manufacture import manufacturability_checks
-from .checks.report import CheckReport, analyse_contact, run_checks
-from .checks.sequence import AssemblySequence, plan, sequence_check, sequenced, split_plan, sweep_steps
-from .checks.strength import strength_checks
-from .errors import DesignError
-from .export.scopes import (
+from omniwheel.assembly.wheel import build_assembly, ring_assembly, roller_bodies
+from omniwheel.bracket.parts import design_structure, structure_parts
+from omniwheel.checks.axial import axial_checks
+from omniwheel.checks.clearance import exact_clearance
+from omniwheel.checks.integrity import assert_sound_parts
+from omniwheel.checks.interference import Measurer, check_interference
+from omniwheel.checks.manufacture import manufacturability_checks
+from omniwheel.checks.report import analyse_contact, run_checks
+from omniwheel.checks.result import BuildResult
+from omniwheel.checks.sequence import plan, sequence_check, sequenced, split_plan, sweep_steps
+from omniwheel.checks.strength import strength_checks
+from omniwheel.core.errors import DesignError
+from omniwheel.core.interrupts import checkpoint
+from omniwheel.core.outdir import OutputFolder, Scope
+from omniwheel.core.parallel import beside
+from omniwheel.export.scopes import (
     COMPARE_FOLDER,
     SIM_FOLDER,
     SIMULATION_FOLDER,
@@ -34,42 +39,12 @@ from .export.scopes import (
     simulation_scope,
     sweep_scope,
 )
-from .interrupts import checkpoint
-from .outdir import OutputFolder, Scope
-from .parallel import beside
-from .part import Part
-from .rollers.parts import roller_parts
-from .rollers.solids import RollerDesign, RollerSolids, roller_solids
-from .wheel.assembly import Assembly, build_assembly, ring_assembly, roller_bodies
-from .wheel.layout import Layout, compute_layout
-from .wheel.spec import Spec
+from omniwheel.rollers.parts import roller_parts
+from omniwheel.rollers.solids import roller_solids
+from omniwheel.wheel.layout import Layout, compute_layout
+from omniwheel.wheel.spec import Spec
 
 Progress = Callable[[str], None]
-
-
-@dataclass(frozen=True)
-class BuildResult:
-    spec: Spec
-    layout: Layout
-    rollers: dict[str, RollerSolids]
-    structure: StructureDesign | None  # None when `check` met a design that leaves no room for it
-    assembly: Assembly
-    interference: InterferenceReport
-    clearance: ExactClearance | None  # the running clearance on the exact geometry (None without a structure)
-    report: CheckReport
-    sequence: AssemblySequence | None = None  # the proved assembly sequence (None without a structure)
-    collision: object | None = None  # omniwheel.export.collision.CollisionModel, made with the simulated ripple
-
-    @property
-    def designs(self) -> dict[str, RollerDesign]:
-        return {kind: rs.design for kind, rs in self.rollers.items()}
-
-    @property
-    def parts(self) -> tuple[Part, ...]:
-        return self.assembly.parts
-
-    def part(self, name: str) -> Part:
-        return self.assembly.part(name)
 
 
 def build(spec: Spec, progress: Progress | None = None, strict: bool = True, simulated: bool = True,
@@ -171,10 +146,10 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True, sim
 def _distributed_tolerance(layout, analysis, scheduler: str, say: Progress):
     from dataclasses import replace
 
-    from .checks.contact import SupportModel
-    from .checks.report import layout_tolerance
-    from .checks.tolerance import CHUNK
-    from .distributed import dask_map
+    from omniwheel.checks.contact import SupportModel
+    from omniwheel.checks.report import layout_tolerance
+    from omniwheel.checks.tolerance import CHUNK
+    from omniwheel.distributed import dask_map
 
     with dask_map(scheduler, say, what=f"tolerance chunks of {CHUNK} samples") as mapper:
         tol = layout_tolerance(layout, SupportModel.from_layout(layout), analysis.trace, mapper)
@@ -184,9 +159,9 @@ def _distributed_tolerance(layout, analysis, scheduler: str, say: Progress):
 def _simulated_ripple(result: BuildResult) -> tuple[tuple, object]:
     """The MuJoCo ripple's checks and the collision model it ran on (it reads the
     layout, the parts and the vibration alone)."""
-    from .checks.report import Check
-    from .sim.files import simulator
-    from .sim.ripple import chassis_ripple
+    from omniwheel.checks.report import Check
+    from omniwheel.sim.files import simulator
+    from omniwheel.sim.ripple import chassis_ripple
 
     s = result.spec
     sim = simulator(result, drive="speed")
@@ -230,7 +205,7 @@ def _progress(progress: Progress | None) -> Progress:
 
 
 def output_folder(out_dir: str | Path | OutputFolder, scope: Scope = build_scope) -> OutputFolder:
-    """The output folder, checked and locked before any work (see `omniwheel.outdir`):
+    """The output folder, checked and locked before any work (see `omniwheel.core.outdir`):
     it must be new, empty, or hold nothing but what omniwheel wrote."""
     return out_dir if isinstance(out_dir, OutputFolder) else OutputFolder.open(out_dir, scope)
 
@@ -239,8 +214,8 @@ def write(result: BuildResult, out_dir: str | Path | OutputFolder, progress: Pro
           without: tuple[str, ...] = ()) -> Path:
     """Write every output into out_dir, replacing only omniwheel's own files there,
     and those only once all the new ones are made.  `without` leaves groups of files
-    out (`omniwheel.export.outputs.GROUPS`); their files from an earlier build are removed."""
-    from .export.outputs import write_outputs
+    out (`omniwheel.outputs.GROUPS`); their files from an earlier build are removed."""
+    from omniwheel.outputs import write_outputs
 
     if result.structure is None:
         raise DesignError("structure", result.report.check("structure").note)
@@ -250,7 +225,7 @@ def write(result: BuildResult, out_dir: str | Path | OutputFolder, progress: Pro
 def write_report(result: BuildResult, out_dir: str | Path | OutputFolder, progress: Progress | None = None) -> Path:
     """Write the check report alone (report.json, report.html, its plots), leaving
     every other file in out_dir as it is."""
-    from .export.outputs import write_outputs
+    from omniwheel.outputs import write_outputs
 
     return _into(out_dir, report_scope, lambda folder: write_outputs(result, folder, _progress(progress)))
 
@@ -258,7 +233,7 @@ def write_report(result: BuildResult, out_dir: str | Path | OutputFolder, progre
 def write_sim(result: BuildResult, out_dir: str | Path | OutputFolder, progress: Progress | None = None) -> Path:
     """Write the simulator descriptions alone into out_dir/sim, replacing only
     omniwheel's files there and leaving the rest of out_dir as it is."""
-    from .export.outputs import write_outputs
+    from omniwheel.outputs import write_outputs
 
     if result.structure is None:
         raise DesignError("structure", result.report.check("structure").note)
@@ -270,8 +245,8 @@ def simulate(result: BuildResult, experiments: tuple[str, ...] | None = None,
              progress: Progress | None = None) -> SimulationResult:
     """Run the paper's experiments on the built wheel in MuJoCo (in memory), and with
     "collision" measure every collision model of `sim.collision` on it."""
-    from .sim.experiments import EXPERIMENTS, plans, run_experiments
-    from .sim.files import simulator
+    from omniwheel.sim.experiments import EXPERIMENTS, plans, run_experiments
+    from omniwheel.sim.files import simulator
 
     if result.structure is None:
         raise DesignError("structure", result.report.check("structure").note)
@@ -284,7 +259,7 @@ def simulate(result: BuildResult, experiments: tuple[str, ...] | None = None,
                                       tuple(e for e in chosen if e in EXPERIMENTS)), say)
     fidelity = []
     if "collision" in chosen:
-        from .sim.fidelity import measure
+        from omniwheel.sim.fidelity import measure
 
         fidelity = measure(result, say)
     settings = {"experiments": list(chosen), "run_speed_m_s": s.run_speed, "run_distance_mm": s.run_distance,
@@ -309,8 +284,8 @@ def write_simulation(sim: SimulationResult, out_dir: str | Path | OutputFolder,
                      progress: Progress | None = None) -> Path:
     """Write DIR/simulation (validation.json, its README and pictures), leaving every
     other file in out_dir as it is."""
-    from .export.outputs import write_files
-    from .sim.files import simulation_files
+    from omniwheel.outputs import write_files
+    from omniwheel.sim.files import simulation_files
 
     folder = _into(out_dir, simulation_scope,
                    lambda folder: write_files(simulation_files(sim), folder, _progress(progress)))
@@ -323,9 +298,9 @@ def compare(spec: Spec, types: tuple[str, ...] | None = None, progress: Progress
     and, with mujoco=True, by their chassis's vibration in MuJoCo on the APR's base."""
     from dataclasses import replace
 
-    from .checks.compare import compare_types
-    from .wheel.spec import WHEEL_TYPES
-    from .wheel.types import TYPES
+    from omniwheel.checks.compare import compare_types
+    from omniwheel.wheel.spec import WHEEL_TYPES
+    from omniwheel.wheel.types import TYPES
 
     say = _progress(progress)
     results = compare_types(spec, tuple(types or TYPES), say)
@@ -339,8 +314,8 @@ def compare(spec: Spec, types: tuple[str, ...] | None = None, progress: Progress
                for r in results]
     if not mujoco:
         return results
-    from .sim.files import simulator
-    from .sim.types_base import type_base, vibration
+    from omniwheel.sim.files import simulator
+    from omniwheel.sim.types_base import type_base, vibration
 
     base = simulator(builds["alternating"]).description  # the APR's hubs, drive and mass under every type
     shaken = []
@@ -358,12 +333,12 @@ def write_compare(results: list, spec: Spec, out_dir: str | Path | OutputFolder,
     the scene each type's base ran in), leaving every other file as it is."""
     import json
 
-    from .checks.compare import compare_md
-    from .export.outputs import write_files
-    from .export.page import page_html
-    from .export.plots import wheel_types_png
-    from .export.report import type_trace
-    from .export.type_pictures import wheel_types_picture
+    from omniwheel.checks.compare import compare_md
+    from omniwheel.export.page import page_html
+    from omniwheel.export.plots import wheel_types_png
+    from omniwheel.export.report import type_trace
+    from omniwheel.export.type_pictures import wheel_types_picture
+    from omniwheel.outputs import write_files
 
     doc = {"diameter_mm": spec.wheel.diameter, "width_mm": spec.wheel.width,
            "types": [{**r.to_dict(), "trace": type_trace(r)} for r in results]}
@@ -387,9 +362,8 @@ def write_compare(results: list, spec: Spec, out_dir: str | Path | OutputFolder,
 def write_sweep(rows: list[dict], keys: tuple[str, ...], scheduler: str, out_dir: str | Path | OutputFolder,
                 progress: Progress | None = None) -> Path:
     """Write DIR/sweep.csv (one row per design) and DIR/sweep.html, leaving every other file as it is."""
-    from .export.outputs import write_files
-    from .export.sweep_page import sweep_html
-    from .sweep import sweep_csv
+    from omniwheel.export.sweep_page import sweep_csv, sweep_html
+    from omniwheel.outputs import write_files
 
     files = [("sweep.csv", lambda: sweep_csv(rows)), ("sweep.html", lambda: sweep_html(rows, keys, scheduler))]
     return _into(out_dir, sweep_scope, lambda folder: write_files(files, folder, _progress(progress)))

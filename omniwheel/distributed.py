@@ -15,7 +15,7 @@ import os
 import time
 from collections.abc import Callable, Iterator
 
-from .errors import SpecError
+from omniwheel.core.errors import SpecError
 
 RETRIES = 2
 LOCAL = "local"  # --scheduler local[:N]: a LocalCluster of N single-threaded worker processes

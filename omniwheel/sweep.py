@@ -8,7 +8,7 @@ constraint that made the parts impossible, or the key a spec refused.  A
 failing design is a row, never a crash; a worker that dies loses only its task,
 which Dask runs again elsewhere.
 
-Each design is evaluated by the fast path (`omniwheel.fast`: every check that
+Each design is evaluated by the fast path (`omniwheel.checks.fast`: every check that
 needs no mesh, with the build's own names, values and verdicts), or by the whole
 build (`method="build"`: `omniwheel.pipeline.build`, strict=False, without the
 MuJoCo ripple), which adds the checks on meshes (interference, the assembly
@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import DesignError, SpecError
+from omniwheel.core.errors import DesignError, SpecError
 
 MAX_DESIGNS = 100_000
 
@@ -58,7 +58,7 @@ class Grid:
 
 def parse_grid(items: list[str]) -> Grid:
     """`KEY=START:STOP:STEP` (STOP included when the steps reach it) or `KEY=a,b,c`."""
-    from .wheel.spec import Spec, parse_override
+    from omniwheel.wheel.spec import Spec, parse_override
 
     if not items:
         raise SpecError("--grid", "", "give at least one, e.g. --grid wheel.pairs=6,7,8")
@@ -106,7 +106,7 @@ METHODS = ("fast", "build")
 def evaluate(base: tuple[str | None, tuple[str, ...]], point: dict[str, Any], method: str = "fast") -> dict[str, Any]:
     """One design's row (run on a worker, or here): the fast path's verdicts, or the whole
     build's (`method="build"`, without the MuJoCo ripple)."""
-    from .wheel.spec import _toml_value, load_spec
+    from omniwheel.wheel.spec import _toml_value, load_spec
 
     os.environ.setdefault("OMNIWHEEL_SERIAL", "1")  # no forking inside a worker's threads
     path, overrides = base
@@ -118,11 +118,11 @@ def evaluate(base: tuple[str | None, tuple[str, ...]], point: dict[str, Any], me
                       "reason": str(exc)}
     try:
         if method == "build":
-            from .pipeline import build
+            from omniwheel.pipeline import build
 
             checks = build(spec, strict=False, simulated=False).report.checks
         else:
-            from .fast import evaluate as fast
+            from omniwheel.checks.fast import evaluate as fast
 
             checks = fast(spec).checks
     except DesignError as exc:
@@ -139,7 +139,7 @@ def evaluate(base: tuple[str | None, tuple[str, ...]], point: dict[str, Any], me
 def run_sweep(grid: Grid, base: tuple[str | None, tuple[str, ...]], scheduler: str = "local",
               samples: int | None = None, seed: int = 1, progress: Callable[[str], None] | None = None,
               method: str = "fast") -> list[dict]:
-    from .distributed import dask_map
+    from omniwheel.distributed import dask_map
 
     points = grid.points(samples, seed)
     say = progress or (lambda _m: None)
@@ -148,24 +148,3 @@ def run_sweep(grid: Grid, base: tuple[str | None, tuple[str, ...]], scheduler: s
     with dask_map(scheduler, say, what="designs") as mapper:
         rows = mapper(functools.partial(evaluate, base, method=method), points)
     return [{"design": k, **row} for k, row in enumerate(rows)]
-
-
-def columns(rows: list[dict]) -> list[str]:
-    """Every row's keys, in the order they first appear (inputs, verdict, then the checks)."""
-    seen: dict[str, None] = {}
-    for row in rows:
-        for key in row:
-            seen.setdefault(key, None)
-    return list(seen)
-
-
-def sweep_csv(rows: list[dict]) -> str:
-    import csv
-    import io
-
-    buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=columns(rows), lineterminator="\n")
-    writer.writeheader()
-    for row in rows:
-        writer.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in row.items()})
-    return buf.getvalue()

@@ -11,9 +11,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .. import csg
-from ..meshing import circle_segments
-from ..wheel.spec import Spec
+from omniwheel.core import csg
+from omniwheel.core.meshing import circle_segments
+from omniwheel.wheel.spec import Spec
 
 # ISO 4762 head (diameter, height) and ISO 4032 nut (width across flats, height), and the
 # 6g major diameter's mean, by metric size

@@ -12,7 +12,7 @@ search has four stages, each dearer than the one before:
    running gaps in closed form and the ripple on the exact two-dimensional
    contact trace, and ranked by the goal (the ripple, the rim gap, or the
    rollers' mass);
-2. in that order, the fast path (`omniwheel.fast`, a second or so): the
+2. in that order, the fast path (`omniwheel.checks.fast`, a second or so): the
    brackets and hub plates derived in the plane from the rollers' exact
    profiles, the exact running clearance, walls, webs, strength, the axial
    chains, the tolerance Monte Carlo and the mass, without a mesh;
@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import DesignError, SpecError
+from omniwheel.core.errors import DesignError, SpecError
 
 GOALS = ("ripple", "gap", "mass")
 FREE_KEYS = ("rollers.big.diameter", "rollers.big.length", "rollers.big.cup_radius", "rollers.big.cup_depth",
@@ -88,8 +88,8 @@ def decode(u: np.ndarray, base, stated: frozenset[str]) -> dict[str, float]:
     and as wide as a share of the room between the small roller's end (with the
     clearance and a millimetre) and the big one's rim (with its metal).  A stated size
     stays as stated.  The paper's wheel is the point APR_POINT."""
-    from .wheel import geometry as g
-    from .wheel.spec import MIN_RIM
+    from omniwheel.wheel import geometry as g
+    from omniwheel.wheel.spec import MIN_RIM
 
     s = base
     Rm = s.wheel.diameter / 2 - s.wheel.cover
@@ -117,10 +117,10 @@ def decode(u: np.ndarray, base, stated: frozenset[str]) -> dict[str, float]:
 
 def fast_check(spec) -> tuple[float, float, float, dict[str, float]]:
     """(ripple um, rim gap mm, rollers' mass kg, margins) of a valid spec, without meshing."""
-    from .checks.contact import SupportModel, contact_trace
-    from .fast import masses
-    from .rollers.solids import roller_design
-    from .wheel.layout import compute_layout
+    from omniwheel.checks.contact import SupportModel, contact_trace
+    from omniwheel.checks.fast import masses
+    from omniwheel.rollers.solids import roller_design
+    from omniwheel.wheel.layout import compute_layout
 
     layout = compute_layout(spec)
     c = spec.checks
@@ -133,7 +133,7 @@ def fast_check(spec) -> tuple[float, float, float, dict[str, float]]:
                "small roller under the big": spec.rollers.big.diameter - SMALLER_MM - spec.rollers.small.diameter}
     big = layout.kind(layout.kinds[0])
     if big.has_cup:
-        from .wheel.spec import MIN_RIM
+        from omniwheel.wheel.spec import MIN_RIM
 
         margins["big cup wall"] = big.end_radius - MIN_RIM - big.cup_radius
     return ripple, layout.rim_gap_mm, mass, margins
@@ -243,9 +243,9 @@ def judge(base, stated: frozenset[str], goal: str, u: np.ndarray) -> tuple[Candi
 
 
 def fast_verdict(spec) -> str:
-    """The fast path's verdict at a coarse mesh (`omniwheel.fast`: the brackets derived in the
+    """The fast path's verdict at a coarse mesh (`omniwheel.checks.fast`: the brackets derived in the
     plane, the exact clearance, walls, strength, the chains): "" when every check passes."""
-    from .fast import evaluate
+    from omniwheel.checks.fast import evaluate
 
     try:
         report = evaluate(_coarse(spec))
@@ -328,10 +328,10 @@ def _distinct(candidates: list[Candidate], tries: int) -> list[Candidate]:
 
 def rollers_clear(spec) -> str:
     """The rollers alone, coarsely meshed: "" when neighbours keep the bracket clearance, else how near."""
-    from .checks.interference import Measurer, check_interference
-    from .rollers.solids import body_solid, roller_design
-    from .wheel.assembly import roller_bodies
-    from .wheel.layout import compute_layout
+    from omniwheel.assembly.wheel import roller_bodies
+    from omniwheel.checks.interference import Measurer, check_interference
+    from omniwheel.rollers.solids import body_solid, roller_design
+    from omniwheel.wheel.layout import compute_layout
 
     coarse = _coarse(spec)
     layout = compute_layout(coarse)
@@ -347,7 +347,7 @@ def rollers_clear(spec) -> str:
 
 def verify(spec) -> str:
     """The whole build's verdict: "" when every check passes, else what failed."""
-    from .pipeline import build
+    from omniwheel.pipeline import build
 
     try:
         result = build(spec, strict=False, simulated=False)
@@ -474,11 +474,11 @@ def _with(base, key: str, value):
 
 def stated_keys(path: str | None, overrides: list[str]) -> frozenset[str]:
     """The keys a user stated, in their spec file and on the command line (the rest is free)."""
-    from .wheel.spec import parse_override
+    from omniwheel.wheel.spec import parse_override
 
     stated = {parse_override(o)[0] for o in overrides}
     if path:
-        from .wheel.spec import read_toml
+        from omniwheel.wheel.spec import read_toml
 
         def keys(data, prefix=""):
             for k, v in data.items():
@@ -490,7 +490,7 @@ def stated_keys(path: str | None, overrides: list[str]) -> frozenset[str]:
 
 def check_out(out: str | Path) -> None:
     """Refuse, before any work, an --out that is a folder or a file omniwheel did not write."""
-    from .errors import OutputError
+    from omniwheel.core.errors import OutputError
 
     out = Path(out)
     if out.is_dir():
@@ -504,7 +504,7 @@ def check_out(out: str | Path) -> None:
 def write_design(result: DesignResult, out: str | Path) -> Path:
     """The design's spec as TOML at `out`, written whole or not at all; a file there that
     omniwheel did not write is left as it is."""
-    from .wheel.spec import spec_to_toml
+    from omniwheel.wheel.spec import spec_to_toml
 
     out = Path(out)
     check_out(out)

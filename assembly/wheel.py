@@ -14,12 +14,11 @@ from functools import cached_property
 
 import numpy as np
 import trimesh
-
-from .. import csg
-from ..bracket.plate import TURN_OVER
-from ..csg import to_trimesh
-from ..part import Part
-from .layout import Layout
+from omniwheel.bracket.plate import TURN_OVER
+from omniwheel.core import csg
+from omniwheel.core.csg import to_trimesh
+from omniwheel.core.part import Part
+from omniwheel.wheel.layout import Layout
 
 
 @dataclass(frozen=True)
@@ -165,7 +164,7 @@ def _turning_bodies(layout: Layout, i: int, kind: str, pose: np.ndarray, by_name
 def _fastener_bodies(layout: Layout, by_name: dict[str, Part], placements: list[Placement]) -> list[Body]:
     """Per bracket base: its dowel through both plates, its bolt from the upper plate's side, the nut on the
     lower; the boss on the first row's upper plate, its bolts through every row's plates and tubes."""
-    from ..bracket.hub import hub_design
+    from omniwheel.bracket.hub import hub_design
 
     s = layout.spec
     face = s.bracket.thickness / 2 + s.hub.plate_thickness
@@ -207,8 +206,8 @@ def _fastener_bodies(layout: Layout, by_name: dict[str, Part], placements: list[
 def _side_plate_bodies(layout: Layout, by_name: dict[str, Part], placements: list[Placement]) -> list[Body]:
     """A mecanum wheel's side plates (plate b plate a turned over), each roller axle's nut past
     tab b, and the boss on plate a with its bolts through both plates and a tube between them."""
-    from ..bracket.side_plate import side_plate_design
-    from .rotation import rotation_design
+    from omniwheel.bracket.side_plate import side_plate_design
+    from omniwheel.wheel.rotation import rotation_design
 
     side = side_plate_design(layout)
     bodies = []
@@ -255,7 +254,7 @@ def _at(x: float, y: float, z: float) -> np.ndarray:
 
 def _end_frames(layout: Layout, kind: str) -> tuple[np.ndarray, np.ndarray]:
     """Roller-local frames of the two end faces the bearings sit in, z out of the roller."""
-    from .rotation import rotation_design
+    from omniwheel.wheel.rotation import rotation_design
 
     x = rotation_design(layout, kind).face_x
     right = _translate(x)
@@ -265,7 +264,7 @@ def _end_frames(layout: Layout, kind: str) -> tuple[np.ndarray, np.ndarray]:
 
 def layout_pin_offset(layout: Layout, kind: str) -> float:
     """How far a pin's own frame (its collar's inner end) lies inside the end face frame."""
-    from .rotation import rotation_design
+    from omniwheel.wheel.rotation import rotation_design
 
     r = rotation_design(layout, kind)
     return r.face_x - (r.pin.inner - r.pin.collar_length)

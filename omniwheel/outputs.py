@@ -1,5 +1,5 @@
 """Everything `omniwheel build` writes, made in the output folder's staging
-folder and put in place only when complete (see `omniwheel.outdir`), so that a
+folder and put in place only when complete (see `omniwheel.core.outdir`), so that a
 failed run leaves no partial output and replaces nothing but its own files."""
 
 from __future__ import annotations
@@ -11,19 +11,18 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from ..checks.integrity import assert_sound_file
-from ..checks.report import PAPER_MASS_KG
-from ..errors import OutputError
-from ..interrupts import checkpoint
-from ..outdir import Entry, OutputFolder
-from ..parallel import beside
-from ..sim.files import sim_files
-from .assembly_doc import assembly_md, exploded_offsets, steps_json
-from .drawings import drawing_files
-from .dxf import bracket_laser, hub_laser, laser_dxf, side_plate_laser, turning_profile_dxf
-from .gltf import glb_bytes
-from .guide import output_readme
-from .pictures import (
+from omniwheel.checks.integrity import assert_sound_file
+from omniwheel.checks.report import PAPER_MASS_KG
+from omniwheel.core.errors import OutputError
+from omniwheel.core.interrupts import checkpoint
+from omniwheel.core.outdir import Entry, OutputFolder
+from omniwheel.core.parallel import beside
+from omniwheel.export.assembly_doc import assembly_md, exploded_offsets, steps_json
+from omniwheel.export.drawings import drawing_files
+from omniwheel.export.dxf import bracket_laser, hub_laser, laser_dxf, side_plate_laser, turning_profile_dxf
+from omniwheel.export.gltf import glb_bytes
+from omniwheel.export.guide import output_readme
+from omniwheel.export.pictures import (
     _preview_meshes,
     bracket_scene,
     display_meshes,
@@ -35,18 +34,19 @@ from .pictures import (
     side_plate_scene,
     wheel_scene,
 )
-from .plots import contact_png, height_png, spectrum_png, tolerance_png
-from .prepared import Prepared
-from .printing import plan_plates, plate_3mf
-from .report import PLOTS, ReportPage
-from .step import step_files
-from .stl import stl_bytes
-from .tables import bom_csv, cutlist_csv, drilling_csv
-from .threemf import threemf_bytes
-from .views import SectionPicture, base_scene
+from omniwheel.export.plots import contact_png, height_png, spectrum_png, tolerance_png
+from omniwheel.export.prepared import Prepared
+from omniwheel.export.printing import plan_plates, plate_3mf
+from omniwheel.export.report import PLOTS, ReportPage
+from omniwheel.export.step import step_files
+from omniwheel.export.stl import stl_bytes
+from omniwheel.export.tables import bom_csv, cutlist_csv, drilling_csv
+from omniwheel.export.threemf import threemf_bytes
+from omniwheel.export.views import SectionPicture, base_scene
+from omniwheel.sim.files import sim_files
 
 if TYPE_CHECKING:
-    from ..pipeline import BuildResult
+    from omniwheel.checks.result import BuildResult
 
 
 def layout_json(result: BuildResult) -> str:

@@ -25,17 +25,17 @@ from typing import Any
 
 import numpy as np
 
-from . import pipeline
-from .bracket.parts import design_structure
-from .checks.clearance import exact_clearance
-from .checks.contact import SupportModel, contact_trace, mesh_trace
-from .checks.interference import Measurer, check_interference
-from .checks.manufacture import manufacturability_checks
-from .checks.report import analyse_contact, cover_points_near_floor
-from .checks.sequence import prove
-from .checks.strength import strength_checks
-from .checks.tolerance import tolerance_ripple
-from .wheel.spec import Spec
+from omniwheel import pipeline
+from omniwheel.bracket.parts import design_structure
+from omniwheel.checks.clearance import exact_clearance
+from omniwheel.checks.contact import SupportModel, contact_trace, mesh_trace
+from omniwheel.checks.interference import Measurer, check_interference
+from omniwheel.checks.manufacture import manufacturability_checks
+from omniwheel.checks.report import analyse_contact, cover_points_near_floor
+from omniwheel.checks.sequence import prove
+from omniwheel.checks.strength import strength_checks
+from omniwheel.checks.tolerance import tolerance_ripple
+from omniwheel.wheel.spec import Spec
 
 TOLERANCES = (0.01, 0.004, 0.002)
 
@@ -93,7 +93,7 @@ def run_bench(spec: Spec, repeat: int = 3, say: Callable[[str], None] = lambda _
         rows.append((tol, "strength checks", 0, t_sg, mem_sg))
         t_sq, mem_sq, _ = _measure(lambda: prove(result.assembly), repeat)
         rows.append((tol, "assembly sequence, every move swept (fresh)", 0, t_sq, mem_sq))
-        from .export.outputs import all_files
+        from omniwheel.outputs import all_files
 
         for name, make in all_files(result):
             if name.startswith("sim/meshes") or name.endswith(".obj"):
@@ -155,13 +155,13 @@ NEIGHBOURS = ("rollers.big.cup_radius=16.55:16.95:0.1", "rollers.small.length=60
 
 def fast_throughput(spec_path: str | None, overrides: tuple[str, ...], designs: int = 40,
                     workers: tuple[int, ...] = (1, 2), say: Callable[[str], None] = lambda _m: None) -> list[tuple]:
-    """Designs per second on the fast path (`omniwheel.fast`): in this process, then on a local
+    """Designs per second on the fast path (`omniwheel.checks.fast`): in this process, then on a local
     Dask cluster of each size in `workers`, its start and each worker's first import left out
     (a warm-up task per worker).  Rows (where, workers, designs, seconds, designs/s, per core)."""
     import functools
 
-    from .distributed import dask_map
-    from .sweep import evaluate, parse_grid
+    from omniwheel.distributed import dask_map
+    from omniwheel.sweep import evaluate, parse_grid
 
     points = parse_grid(list(NEIGHBOURS)).points(designs, seed=1)
     base = (spec_path, tuple(overrides))
@@ -327,7 +327,7 @@ def _command_wall(args: list[str], out: Path, repeat: int) -> float:
 def run_budgets(spec_path: str | None, overrides: tuple[str, ...], repeat: int = 2,
                 say: Callable[[str], None] = lambda _m: None) -> tuple[dict[str, float], list[BudgetResult]]:
     """Every budget measured in one run, beside the floor processes (best of `repeat` each)."""
-    from .wheel.spec import load_spec
+    from omniwheel.wheel.spec import load_spec
 
     spec = load_spec(spec_path, list(overrides))
     given = [a for o in overrides for a in ("--set", o)] + (["--spec", spec_path] if spec_path else [])
@@ -444,7 +444,7 @@ def page_open_seconds(path: Path | None, repeat: int = 5, say: Callable[[str], N
     """Seconds from asking headless Chromium for DIR/report.html (a default build's when no
     folder is given) until the page has drawn the wheel and every chart, `repeat` times in
     one browser; with the page's size in bytes."""
-    from . import browser
+    from omniwheel.core import browser
 
     why = browser.missing()
     if why:

@@ -27,13 +27,18 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-
-from .bracket.hub import hub_plate_volume
-from .bracket.parts import StructureDesign, bracket_density_g_cm3, bracket_volume, design_structure, hardware_parts
-from .checks.axial import axial_checks
-from .checks.clearance import exact_clearance
-from .checks.manufacture import manufacturability_checks
-from .checks.report import (
+from omniwheel.bracket.hub import hub_plate_volume
+from omniwheel.bracket.parts import (
+    StructureDesign,
+    bracket_density_g_cm3,
+    bracket_volume,
+    design_structure,
+    hardware_parts,
+)
+from omniwheel.checks.axial import axial_checks
+from omniwheel.checks.clearance import exact_clearance
+from omniwheel.checks.manufacture import manufacturability_checks
+from omniwheel.checks.report import (
     Check,
     Verdicts,
     analyse_contact,
@@ -45,11 +50,11 @@ from .checks.report import (
     trace_checks,
     unbuilt_check,
 )
-from .checks.strength import strength_checks
-from .errors import DesignError
-from .rollers.solids import RollerDesign, roller_design
-from .wheel.layout import Layout, compute_layout
-from .wheel.spec import Spec
+from omniwheel.checks.strength import strength_checks
+from omniwheel.core.errors import DesignError
+from omniwheel.rollers.solids import RollerDesign, roller_design
+from omniwheel.wheel.layout import Layout, compute_layout
+from omniwheel.wheel.spec import Spec
 
 # the checks only a whole build has: they measure meshes, or run the simulator
 FULL_ONLY = ("running_clearance_mesh", "interference", "ripple_mesh", "assembly_sequence", "sim_ripple")
@@ -95,8 +100,8 @@ def ring_bodies(layout: Layout, designs: dict[str, RollerDesign]) -> tuple:
     """The first three rollers' bodies, meshed at the spec's tolerance: the one check the
     fast path measures on meshes, the neighbours' clearance over their float, needs them
     (two solids of revolution whose nearest points need not lie in the wheel's plane)."""
-    from .rollers.solids import body_solid
-    from .wheel.assembly import roller_bodies
+    from omniwheel.assembly.wheel import roller_bodies
+    from omniwheel.rollers.solids import body_solid
 
     return roller_bodies(layout, {k: body_solid(layout, d) for k, d in designs.items()})[:3]
 
@@ -126,7 +131,7 @@ def masses(layout: Layout, designs: dict[str, RollerDesign], structure: Structur
     if structure is None:
         return items
     if structure.bracket is None:  # side plates: their solid is the one quick way to their volume
-        from .bracket.parts import structure_parts
+        from omniwheel.bracket.parts import structure_parts
 
         parts = structure_parts(layout, structure)
     else:
