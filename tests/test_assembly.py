@@ -158,6 +158,7 @@ def test_mass_properties_against_integrals(default_build):
     assert 2.0 < wheel.mass_kg < 3.5  # the paper's wheel weighs 2.6 kg
 
 
+@pytest.mark.slow
 def test_a_wheel_without_cups_fails_with_the_pair_named():
     with pytest.raises(DesignError) as e:
         build(load_spec(overrides=["rollers.big.cup_depth=0"]))
@@ -165,6 +166,7 @@ def test_a_wheel_without_cups_fails_with_the_pair_named():
     assert "roller_00 / roller_01" in str(e.value) and "overlap" in str(e.value)
 
 
+@pytest.mark.slow
 def test_smaller_wheel_fails_with_the_constraint_named():
     with pytest.raises(DesignError) as e:
         build(load_spec(overrides=OTHER_SPECS["w200_p5"]))
@@ -173,6 +175,7 @@ def test_smaller_wheel_fails_with_the_constraint_named():
 
 
 @pytest.mark.parametrize("name, junctions", [("w250_p6", 12), ("w300_p8_sharp", 16)])
+@pytest.mark.slow
 def test_other_wheels_build_without_interference(name, junctions):
     r = build(load_spec(overrides=OTHER_SPECS[name]), simulated=False)
     assert r.interference.passed

@@ -50,6 +50,7 @@ def test_check_fails_only_what_is_missed_by_more_than_its_slack():
     assert budgets_missed([grossly, worse, as_before], quick=True) == [grossly, worse]
 
 
+@pytest.mark.slow
 def test_the_floor_processes_make_real_files(tmp_path):
     """The mesh floor unions 14 barrels and 14 plates (each plate overlapping its rollers)
     into one watertight solid; the STEP floor writes both rollers as solids OCCT reads back."""
@@ -72,6 +73,7 @@ def test_the_floor_processes_make_real_files(tmp_path):
     assert solids == 2
 
 
+@pytest.mark.slow
 def test_the_growth_exponent_and_the_scaling_family():
     """The exponent is the log-log slope (a power law is recovered exactly), and every wheel of
     the scaling family is a valid spec whose fixed parts can be designed (the fast path)."""

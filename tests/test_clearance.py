@@ -84,6 +84,7 @@ def test_a_hub_disc_keeps_the_gap_to_a_roller_beside_it(layout):
     assert near.distance_mm == pytest.approx(expected, abs=2e-5)
 
 
+@pytest.mark.slow
 def test_branch_and_bound_against_brute_force(layout):
     rng = np.random.default_rng(3)
     d = roller_design(layout, "big")
@@ -115,6 +116,7 @@ def test_the_default_wheel_keeps_its_clearance_exactly_and_the_meshes_agree(defa
     assert abs(mesh - near.distance_mm) <= r.spec.mesh.tolerance
 
 
+@pytest.mark.slow
 def test_at_the_finest_mesh_the_exact_clearance_holds_and_the_mesh_agrees():
     """mesh.tolerance = 1e-4 mm: the meshes' error no longer hides a design that misses the limit."""
     import fcl

@@ -9,8 +9,9 @@ from pathlib import Path
 
 import pytest
 import trimesh
-from omniwheel.cli import main
 from reference import swept_volume
+
+from omniwheel.cli import main
 
 # the console script installed beside this interpreter (its venv need not be on PATH)
 SCRIPT = shutil.which("omniwheel", path=str(Path(sys.executable).parent)) or "omniwheel"
@@ -108,6 +109,7 @@ def test_bad_spec_file_exits_2(tmp_path):
     assert r.returncode == 2 and "--spec" in r.stderr
 
 
+@pytest.mark.slow
 def test_an_own_output_folder_is_kept_on_failure_and_replaced_on_success(tmp_path):
     out = tmp_path / "o"
     assert main(["build", "--quiet", "--out", str(out), "--set", "mesh.tolerance=0.05"]) == 0
@@ -153,6 +155,7 @@ def test_version_names_the_libraries_and_report_json_records_them(built):
     assert recorded["python"] == sys.version.split()[0]
 
 
+@pytest.mark.slow
 def test_check_passes_on_the_default_and_writes_the_report(tmp_path):
     out = tmp_path / "rep"
     r = run("check", "--out", str(out), "--speed", "0.5m/s")
@@ -165,6 +168,7 @@ def test_check_passes_on_the_default_and_writes_the_report(tmp_path):
     assert (out / "report.html").exists()
 
 
+@pytest.mark.slow
 def test_check_exits_1_naming_the_broken_limit(tmp_path):
     r = run("check", "--quiet", "--out", str(tmp_path / "r"), "--set", "checks.max_ripple_um=5")
     assert r.returncode == 1

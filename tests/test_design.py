@@ -20,6 +20,7 @@ def _run(*args: str, cwd: Path) -> subprocess.CompletedProcess:
     return subprocess.run([EXE, "design", *args], capture_output=True, text=True, cwd=cwd)
 
 
+@pytest.mark.slow
 def test_the_apr_s_requirements_give_a_design_that_builds_with_every_check_passing(tmp_path):
     from omniwheel.pipeline import build
 
@@ -42,6 +43,7 @@ def test_the_apr_s_requirements_give_a_design_that_builds_with_every_check_passi
     assert result.report.check("ripple").value <= fast_check(load_spec())[0] + 1e-9
 
 
+@pytest.mark.slow
 def test_the_hidden_requirements_name_the_constraint_by_how_much_and_the_nearest(tmp_path):
     """A 200 mm wheel of 6 pairs with big 30 x 44 and small 18 x 40 mm rollers on 4 mm axles,
     32 mm wide, has only the cups free: its stated lengths leave a rim gap (closed form) whose

@@ -55,6 +55,7 @@ def test_the_samples_are_the_same_on_one_and_on_two_dask_workers(apr):
     assert here.percentile(99) == pytest.approx(np.percentile(here.ripple_um, 99))
 
 
+@pytest.mark.slow
 def test_a_bad_scheduler_is_refused_before_any_work(tmp_path):
     import shutil
     import subprocess

@@ -23,6 +23,7 @@ DESIGNS = [[], ["rollers.big.cup_radius=16.5"], ["rollers.big.cup_radius=17"], [
 
 
 @pytest.mark.parametrize("overrides", DESIGNS, ids=lambda o: ",".join(o) or "apr")
+@pytest.mark.slow
 def test_the_fast_path_reaches_the_whole_build_s_verdicts(overrides):
     """Every check the fast path answers has the build's name, order, verdict and value (the
     mass within the spot faces' volume, 0.01 %); the build adds only the checks on meshes."""
@@ -46,6 +47,7 @@ def test_the_fast_path_reaches_the_whole_build_s_verdicts(overrides):
     assert {c.name for c in whole.failures} - set(FULL_ONLY) == {c.name for c in fast.failures}
 
 
+@pytest.mark.slow
 def test_the_sample_covers_passing_and_failing_designs():
     """The agreement above means something only if the sample has both verdicts and several reasons."""
     verdicts = {}
@@ -107,6 +109,7 @@ def test_the_closed_form_shadow_matches_the_meshes_slab_projection():
         assert differ <= perimeter * layout.spec.mesh.tolerance, kind
 
 
+@pytest.mark.slow
 def test_a_sweep_row_by_the_whole_build_carries_the_build_s_checks():
     point = {"wheel.pairs": 7}
     row = sweep_row((None, tuple(COARSE)), point, method="build")

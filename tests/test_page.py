@@ -280,6 +280,7 @@ def test_the_charts_envelope_keeps_every_sample():
     assert list(lo) == list(hi) == list(mid) == list(np.arange(360.0))
 
 
+@pytest.mark.slow
 def test_the_coarsest_trace_allowed_gives_a_whole_report(tmp_path):
     """checks.trace_step_deg at its bound (1 deg: fewer samples than the charts' bins) once made
     the height plot fail; the report and its page are written, a sample a bin."""

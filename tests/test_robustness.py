@@ -9,9 +9,10 @@ from pathlib import Path
 import pytest
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
+from omniwheel.wheel import spec_from_dict
+
 from omniwheel import DesignError, SpecError
 from omniwheel.pipeline import build
-from omniwheel.wheel import spec_from_dict
 
 SCRIPT = shutil.which("omniwheel", path=str(Path(sys.executable).parent)) or "omniwheel"
 
@@ -79,6 +80,7 @@ NEAR = {
 
 @settings(max_examples=50, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.fixed_dictionaries({}, optional=NEAR))
+@pytest.mark.slow
 def test_random_wheels_build_and_check_or_fail_with_a_named_constraint(flat):
     flat = {**flat, "mesh.tolerance": 0.05, "tolerances.samples": 200, "checks.trace_step_deg": 0.05}
     try:
@@ -146,6 +148,7 @@ def test_output_path_that_is_a_file(tmp_path):
     assert f.read_text() == "x"
 
 
+@pytest.mark.slow
 def test_parallel_and_serial_builds_write_the_same_bytes(tmp_path):
     import os
 
@@ -171,5 +174,6 @@ def test_parallel_and_serial_builds_write_the_same_bytes(tmp_path):
     "rollers.small.length": st.floats(57, 61), "rollers.big.cup_radius": st.floats(16.5, 17.2),
     "rollers.big.cup_depth": st.floats(15.2, 16.5), "rollers.edge_fillet": st.floats(0, 0.6),
     "wheel.cover": st.floats(0, 1.0)}))
+@pytest.mark.slow
 def test_wheels_near_the_apr_default_mostly_build(flat):
     test_random_wheels_build_and_check_or_fail_with_a_named_constraint.hypothesis.inner_test(flat)

@@ -5,11 +5,12 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
-from omniwheel.pipeline import build
 from omniwheel.rollers import roller_solids
 from omniwheel.rollers.parts import roller_parts
 from omniwheel.wheel import compute_layout, load_spec
 from reference import OTHER_SPECS, profile, swept_volume, winding_number
+
+from omniwheel.pipeline import build
 
 CASES = {"default": [], **OTHER_SPECS}
 
@@ -138,6 +139,7 @@ def test_big_roller_has_cups_the_small_has_none(default_build):
     assert winding_number(small.vertices, small.faces, [[seat - 0.5, 0, hs - 0.5]])[0] < 0.5
 
 
+@pytest.mark.slow
 def test_tessellation_follows_the_tolerance():
     coarse = build(load_spec(overrides=["mesh.tolerance=0.04"]), simulated=False)
     fine = build(load_spec(overrides=["mesh.tolerance=0.01"]), simulated=False)

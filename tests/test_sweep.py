@@ -79,6 +79,7 @@ def test_a_sweep_on_one_and_two_dask_workers_gives_the_fast_path_s_own_table(tmp
     assert len(table) == 4 and table[2]["passed"] == "True"
 
 
+@pytest.mark.slow
 def test_a_bad_sweep_is_refused_before_any_work(tmp_path):
     exe = shutil.which("omniwheel", path=str(Path(sys.executable).parent)) or "omniwheel"
     for args, key in ((["--grid", "wheel.pairs=x:y:z"], "--grid"), ([], "--grid"),

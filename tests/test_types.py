@@ -179,6 +179,7 @@ def test_the_alternating_wheel_s_3d_trace_is_its_2d_trace_and_stays_in_the_mid_p
     assert np.all(tr.lateral_mm == 0) and tr.transitions_per_rev == 2 * lay.spec.wheel.pairs
 
 
+@pytest.mark.slow
 def test_compare_writes_the_table_and_refuses_an_unknown_type(tmp_path):
     import shutil
     import subprocess
@@ -253,6 +254,7 @@ def test_the_types_ride_a_base_in_mujoco_and_the_single_row_shakes_most(default_
     (),  # the defaults: 12 rollers 40 x 50 mm
     ("wheel.diameter=250", "wheel.width=40", "single_row.count=10", "single_row.diameter=36", "single_row.length=46"),
 ])
+@pytest.mark.slow
 def test_a_single_row_builds_checks_and_exports(size, tmp_path):
     """wheel.type = single-row: equal cup-less barrels, every other one on a solid axle in a
     module and the others on split pins, get brackets derived from free space, seats with
@@ -337,6 +339,7 @@ def test_compare_writes_each_type_s_mujoco_scene_and_mecanum_rollers_lean_45_deg
     ("wheel.diameter=250", "double_row.count=6", "double_row.diameter=36", "double_row.length=76",
      "double_row.spacing=40"),
 ])
+@pytest.mark.slow
 def test_a_double_row_builds_checks_and_exports(size, tmp_path):
     """wheel.type = double-row: two rows, each a ring of modules and inserts between its
     own two hub plates, the second turned half a pitch and spacing lower, the boss's bolts
@@ -384,6 +387,7 @@ def test_a_double_row_builds_checks_and_exports(size, tmp_path):
     (),  # the defaults: 19 rollers 28.4 mm across (30 mm covered) at 45 deg, 46 mm wide
     ("wheel.diameter=250", "wheel.width=40", "mecanum.diameter=24"),
 ])
+@pytest.mark.slow
 def test_a_mecanum_wheel_builds_checks_and_exports(size, tmp_path):
     """wheel.type = mecanum: the rollers between the side plates' bent tabs, each tab square
     to its roller's axis (its normal the axis, 45 deg from the wheel's), the axle through

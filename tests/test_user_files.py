@@ -98,6 +98,7 @@ def test_a_folder_of_user_files_survives_byte_for_byte(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["thesis"]
 
 
+@pytest.mark.slow
 def test_out_dot_in_a_git_clone_refuses_and_touches_nothing(tmp_path):
     repo = tmp_path / "repo"
     repo.mkdir()
@@ -110,6 +111,7 @@ def test_out_dot_in_a_git_clone_refuses_and_touches_nothing(tmp_path):
     assert snapshot(repo) == before
 
 
+@pytest.mark.slow
 def test_empty_and_parent_paths_refuse(tmp_path):
     sub = tmp_path / "sub"
     sub.mkdir()
@@ -121,6 +123,7 @@ def test_empty_and_parent_paths_refuse(tmp_path):
     assert snapshot(tmp_path) == before
 
 
+@pytest.mark.slow
 def test_the_default_output_folders_follow_the_same_rules(tmp_path):
     for name in ("out", "report"):
         (tmp_path / name).mkdir()
@@ -175,6 +178,7 @@ def test_a_damaged_manifest_cannot_point_outside_the_folder(built, tmp_path):
     assert snapshot(tmp_path) == before
 
 
+@pytest.mark.slow
 def test_an_output_folder_that_is_a_link_is_written_in_place(tmp_path):
     real = tmp_path / "real"
     real.mkdir()
@@ -224,6 +228,7 @@ def test_a_full_disk_is_one_line_and_leaves_the_folder_as_it_was(built, tmp_path
     assert snapshot(out) == before
 
 
+@pytest.mark.slow
 def test_an_empty_mount_point_is_an_output_folder_like_any_other(tmp_path, mount):
     where = mount(tmp_path / "stick")
     r = run("build", "--quiet", "--out", str(where), *FAST)
@@ -293,6 +298,7 @@ def test_every_command_refuses_a_folder_another_run_holds(built, tmp_path):
     manifest_is_true(out)
 
 
+@pytest.mark.slow
 def test_a_check_beside_a_running_build_refuses_and_the_build_completes(tmp_path):
     out = tmp_path / "o"
     first = subprocess.Popen([SCRIPT, "build", "--out", str(out)], stdout=subprocess.PIPE,
@@ -325,6 +331,7 @@ def test_an_interrupted_rebuild_leaves_the_old_folder_and_no_leftovers(built, tm
         assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
 
 
+@pytest.mark.slow
 def test_an_interrupted_first_build_leaves_no_folder(tmp_path):
     for phase in ("layout", "contact trace", "drawing"):
         proc = _start(["build"], tmp_path / "new" / "out")
@@ -335,6 +342,7 @@ def test_an_interrupted_first_build_leaves_no_folder(tmp_path):
         assert list(tmp_path.iterdir()) == [], phase  # the folders it made are gone again
 
 
+@pytest.mark.slow
 def test_an_interrupt_in_the_first_second_never_becomes_a_build(tmp_path):
     """Imports take most of the first second, and a library that catches BaseException
     round an import would swallow a plain KeyboardInterrupt there."""
@@ -444,6 +452,7 @@ def test_a_killed_run_leaves_a_stage_the_next_run_removes(built, tmp_path):
     manifest_is_true(out)
 
 
+@pytest.mark.slow
 def test_terminate_then_communicate_returns_with_workers_running(tmp_path):
     proc = _start(["build"], tmp_path / "o")
     _wait_for(proc, "drawing")
@@ -516,6 +525,7 @@ SMALLEST = ["wheel.cover=0.05", "rollers.big.cup_depth=0.05", "rollers.edge_fill
 
 
 @pytest.mark.parametrize("item", SMALLEST)
+@pytest.mark.slow
 def test_each_smallest_allowed_value_builds_sound_parts_or_names_its_constraint(item):
     from omniwheel.checks.integrity import assert_sound_parts
     from omniwheel.wheel import load_spec
@@ -563,6 +573,7 @@ def test_output_path_errors_are_one_line_before_any_work(tmp_path, make, words):
     assert snapshot(tmp_path) == before
 
 
+@pytest.mark.slow
 def test_a_read_only_file_system_is_refused_before_any_work(tmp_path, mount):
     ro = mount(tmp_path / "ro", "ro")
     one_line_refusal(run("build", "--out", str(ro / "out"), *FAST), "read-only")
@@ -580,6 +591,7 @@ def _loop(d: Path) -> str:
     return str(d / "a")
 
 
+@pytest.mark.slow
 def test_check_on_interpenetrating_rollers_reports_and_exits_1(tmp_path):
     out = tmp_path / "r"
     r = run("check", "--quiet", "--out", str(out), *FAST, "--set", "rollers.big.cup_depth=0")
@@ -599,6 +611,7 @@ def test_usage_errors_are_one_line():
         one_line_refusal(run(*args), "--help")
 
 
+@pytest.mark.slow
 def test_quiet_prints_nothing_on_a_good_build(tmp_path):
     r = run("build", "--quiet", "--out", str(tmp_path / "o"), *FAST)
     assert r.returncode == 0 and r.stdout == "" and r.stderr == ""
