@@ -14,6 +14,7 @@ from functools import cached_property
 
 import numpy as np
 import trimesh
+
 from omniwheel.bracket.plate import TURN_OVER
 from omniwheel.core import csg
 from omniwheel.core.csg import to_trimesh
@@ -121,10 +122,7 @@ def _turning_bodies(layout: Layout, i: int, kind: str, pose: np.ndarray, by_name
     'a' (+z of the roller, towards bracket i, or a mecanum roller's side plate a) and
     'b' (towards bracket i - 1, or side plate b)."""
     roller = layout.rollers[i].body
-    if layout.ring.type == "mecanum":
-        ends = {"a": "side_plate_a", "b": "side_plate_b"}
-    else:
-        ends = {"a": f"bracket_{i:02d}", "b": f"bracket_{layout.junction_before(i):02d}"}
+    ends = layout.wheel_type.roller_ends(layout, i)
     bearing = by_name.get("bearing")
     spacer = by_name["spacer"]
     placements, bodies = [], []
@@ -203,7 +201,8 @@ def _fastener_bodies(layout: Layout, by_name: dict[str, Part], placements: list[
     return bodies
 
 
-def _side_plate_bodies(layout: Layout, by_name: dict[str, Part], placements: list[Placement]) -> list[Body]:
+def side_plate_bodies(layout: Layout, by_name: dict[str, Part], placements: list[Placement],
+                      bodies: list[Body]) -> list[Body]:
     """A mecanum wheel's side plates (plate b plate a turned over), each roller axle's nut past
     tab b, and the boss on plate a with its bolts through both plates and a tube between them."""
     from omniwheel.bracket.side_plate import side_plate_design
@@ -319,19 +318,30 @@ def build_assembly(layout: Layout, parts: list[Part], rollers: tuple[Body, ...])
                 rollers_fits[other].add(b.name)
     bodies = [replace(b, fits=b.fits | rollers_fits[b.name]) if b.name in rollers_fits else b for b in bodies]
 
-    if layout.ring.type == "mecanum":
-        bodies += _side_plate_bodies(layout, by_name, placements)
-        return Assembly(layout=layout, parts=tuple(parts), placements=tuple(placements), bodies=tuple(bodies))
+    bodies += layout.wheel_type.carrier_bodies(layout, by_name, placements, bodies)
+    return Assembly(layout=layout, parts=tuple(parts), placements=tuple(placements), bodies=tuple(bodies))
+
+
+def bracket_ends(layout: Layout, i: int) -> dict[str, str]:
+    """Roller i's ends: 'a' in bracket i, 'b' in the bracket of the junction before it."""
+    return {"a": f"bracket_{i:02d}", "b": f"bracket_{layout.junction_before(i):02d}"}
+
+
+def bracket_bodies(layout: Layout, by_name: dict[str, Part], placements: list[Placement],
+                   bodies: list[Body]) -> list[Body]:
+    """An in-plane wheel's brackets, each turned over at alternate junctions, their fasteners,
+    and each row's two hub plates (`placements` grows with theirs)."""
+    added: list[Body] = []
     bracket = by_name["bracket"]
     for j in layout.junctions:
         pose = j.pose() if j.hand > 0 else j.pose() @ TURN_OVER
         name = f"bracket_{j.index:02d}"
         placements.append(Placement(name, bracket, pose, name))
         held = {b.name for b in bodies if b.kind in ("axle", "pin") and name in b.fits}
-        bodies.append(Body(name, "bracket", False, bracket.mesh, pose,
-                           frozenset(held | set(layout.row_of(j.index).plates))))
+        added.append(Body(name, "bracket", False, bracket.mesh, pose,
+                          frozenset(held | set(layout.row_of(j.index).plates))))
 
-    bodies += _fastener_bodies(layout, by_name, placements)
+    added += _fastener_bodies(layout, by_name, placements)
     hub = by_name["hub_plate"]
     t = layout.spec.bracket.thickness
     for row in layout.rows:
@@ -339,6 +349,5 @@ def build_assembly(layout: Layout, parts: list[Part], rollers: tuple[Body, ...])
         upper, lower = row.plates
         for name, pose in ((upper, row.pose() @ _translate(t / 2)), (lower, row.pose() @ _translate(-t / 2) @ TURN_OVER)):
             placements.append(Placement(name, hub, pose, name))
-            bodies.append(Body(name, "hub_plate", False, hub.mesh, pose, frozenset(brackets)))
-
-    return Assembly(layout=layout, parts=tuple(parts), placements=tuple(placements), bodies=tuple(bodies))
+            added.append(Body(name, "hub_plate", False, hub.mesh, pose, frozenset(brackets)))
+    return added

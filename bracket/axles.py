@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
 from omniwheel.core import csg
 from omniwheel.rollers.solids import revolve
 from omniwheel.wheel.layout import Layout

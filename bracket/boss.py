@@ -14,18 +14,49 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
-from omniwheel.bracket.hub import KEY_LENGTHS, HubDesign, plate_hole_angles
+
 from omniwheel.bracket.outline import least_feature
 from omniwheel.core import csg
 from omniwheel.core.meshing import circle_segments
+from omniwheel.wheel.keys import KEY_LENGTHS, Key
 
 BOSS_YIELD_MPA = 355.0  # S355 (EN 10025-2), turned
 KEY_PRESSURE_FRACTION = 0.9  # of the hub's yield
 FLANGE_MM = 5.0
 WALL_OVER_KEYWAY_MM = 3.0
 BOLTS = 4
+
+
+class BoredHub(Protocol):
+    """What the boss reads of the hub it drives (`omniwheel.bracket.hub.HubDesign`),
+    which in turn holds the boss."""
+
+    bore_diameter: float
+    bolt_diameter: float
+    plate_thickness: float
+    key: Key | None
+    flat_depth: float
+    turns: tuple[float, ...]
+    rows_z: tuple[float, ...]
+
+    def bore_outline(self, tolerance: float) -> np.ndarray: ...
+
+
+def plate_hole_angles(bolt_angles: tuple[float, ...], turns: tuple[float, ...]) -> list[float]:
+    """The angles, in a hub plate's own frame, of the holes for bolts at `bolt_angles`
+    (wheel frame) through the plates of rows turned by `turns`: each row's upper
+    plate turned by its row's turn, its lower one turned over (y -> -y) too."""
+    out: list[float] = []
+    for t in turns:
+        for sign in (1.0, -1.0):  # upper, lower
+            for a in bolt_angles:
+                own = (sign * (a - t)) % (2 * math.pi)
+                if all(abs(math.remainder(own - b, 2 * math.pi)) > 1e-9 for b in out):
+                    out.append(own)
+    return out
 
 
 @dataclass(frozen=True)
@@ -79,13 +110,23 @@ class BossDesign:
         return (csg.Manifold.cylinder(h, ro, ro, n, center=True)
                 - csg.Manifold.cylinder(h + 2, ri, ri, circle_segments(ri, tolerance), center=True))
 
+    @property
+    def tubes(self) -> int:
+        """Tubes on each bolt, one between each two rows' hubs."""
+        return self.rows - 1
+
+    @property
+    def plates(self) -> str:
+        """The hub plates its bolts pass, in words."""
+        return {1: "both plates", 2: "all four plates"}.get(self.rows, f"all {2 * self.rows} plates")
+
     def grip(self, plate_thickness: float) -> float:
         """What a boss bolt clamps under its head: the flange, every row's plates and tubes, the tubes between rows."""
         return (self.flange + self.rows * (2 * plate_thickness + self.spacer_length)
                 + (self.rows - 1) * self.tube_length)
 
 
-def boss_design(hub: HubDesign, torque_nmm: float, safety: float, tolerance: float,
+def boss_design(hub: BoredHub, torque_nmm: float, safety: float, tolerance: float,
                 bracket_thickness: float) -> BossDesign:
     """The boss for the hub's drive at a design torque (N mm): as long as the key's (or
     the flat's) bearing pressure needs, in the next standard key length (or 5 mm)."""
@@ -123,13 +164,13 @@ def _least_apart(angles: list[float]) -> float:
     return min((b - c) % (2 * math.pi) for b, c in zip(a[1:] + a[:1], a))
 
 
-def flat_width(hub: HubDesign) -> float:
+def flat_width(hub: BoredHub) -> float:
     """The D-flat's width: the chord the flat cuts off the bore."""
     r = hub.bore_diameter / 2
     return 2 * math.sqrt(r * r - (r - hub.flat_depth) ** 2)
 
 
-def drive_pressure(hub: HubDesign, boss: BossDesign, torque_nmm: float) -> float:
+def drive_pressure(hub: BoredHub, boss: BossDesign, torque_nmm: float) -> float:
     """The drive's bearing pressure on the boss, MPa: the key's on its keyway
     (DIN 6892's simple method), or the shaft's flat's, its pressure rising across
     the flat's width from nothing at the middle (T = p L b^2 / 6)."""

@@ -17,49 +17,20 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING
 
 import numpy as np
+
+from omniwheel.bracket.boss import BossDesign, boss_design, plate_hole_angles
 from omniwheel.bracket.outline import least_feature
 from omniwheel.core import csg
 from omniwheel.core.arcs import Contour, bulge, contour_area, sample
 from omniwheel.core.errors import DesignError
 from omniwheel.core.meshing import chord_step, circle_segments
+from omniwheel.wheel.keys import Key, din6885_key
 from omniwheel.wheel.layout import Layout
 from omniwheel.wheel.loads import design_torque
 
-if TYPE_CHECKING:
-    from omniwheel.bracket.boss import BossDesign
-
 EDGE_DISTANCE = 1.5  # a bolt hole's centre keeps this many hole diameters from every edge
-
-# DIN 6885-1 parallel keys: shaft over, shaft up to, key width b, key height h,
-# keyway depth in the shaft t1 and in the hub t2 (mm)
-DIN6885 = ((6, 8, 2, 2, 1.2, 1.0), (8, 10, 3, 3, 1.8, 1.4), (10, 12, 4, 4, 2.5, 1.8), (12, 17, 5, 5, 3.0, 2.3),
-           (17, 22, 6, 6, 3.5, 2.8), (22, 30, 8, 7, 4.0, 3.3))
-KEY_LENGTHS = (6, 8, 10, 12, 14, 16, 18, 20, 22, 25, 28, 32, 36, 40, 45, 50)  # DIN 6885 standard lengths
-
-
-@dataclass(frozen=True)
-class Key:
-    width: float  # b
-    height: float  # h
-    shaft_depth: float  # t1
-    hub_depth: float  # t2: the keyway reaches bore/2 + t2 from the centre
-    length: float
-
-    @property
-    def designation(self) -> str:
-        return f"DIN 6885 A {self.width:g} x {self.height:g} x {self.length:g}"
-
-
-def din6885_key(shaft: float, length: float) -> Key:
-    """The key for a shaft diameter, at the shortest standard length that spans `length`."""
-    for lo, hi, b, h, t1, t2 in DIN6885:
-        if lo < shaft <= hi:
-            return Key(b, h, t1, t2, next((L for L in KEY_LENGTHS if L >= length), KEY_LENGTHS[-1]))
-    raise ValueError(f"DIN 6885 keys here cover shafts over {DIN6885[0][0]} up to {DIN6885[-1][1]} mm")
-
 
 @dataclass(frozen=True)
 class HubDesign:
@@ -148,20 +119,6 @@ class HubDesign:
         return self.hole_circles() + [(x, y, self.bolt_diameter) for x, y in self.boss_holes()]
 
 
-def plate_hole_angles(bolt_angles: tuple[float, ...], turns: tuple[float, ...]) -> list[float]:
-    """The angles, in a hub plate's own frame, of the holes for bolts at `bolt_angles`
-    (wheel frame) through the plates of rows turned by `turns`: each row's upper
-    plate turned by its row's turn, its lower one turned over (y -> -y) too."""
-    out: list[float] = []
-    for t in turns:
-        for sign in (1.0, -1.0):  # upper, lower
-            for a in bolt_angles:
-                own = (sign * (a - t)) % (2 * math.pi)
-                if all(abs(math.remainder(own - b, 2 * math.pi)) > 1e-9 for b in out):
-                    out.append(own)
-    return out
-
-
 @functools.lru_cache(maxsize=16)  # read by the brackets, the parts and the assembly: made once
 def hub_design(layout: Layout) -> HubDesign:
     s = layout.spec
@@ -196,7 +153,6 @@ def hub_design(layout: Layout) -> HubDesign:
                     bolt_radii=bolts, bracket_angles=angles, z_faces=(half, -half),
                     nearest_roller_mm=nearest, drive=s.hub.drive, key=key, flat_depth=s.hub.flat_depth,
                     turns=tuple(row.turn_rad for row in layout.rows), rows_z=tuple(row.z_mm for row in layout.rows))
-    from omniwheel.bracket.boss import boss_design  # the boss reads the hub's bore
 
     boss = boss_design(hub, design_torque(layout), s.checks.safety_factor, s.mesh.tolerance, s.bracket.thickness)
     hub = replace(hub, key=replace(key, length=boss.length) if key is not None else None, boss=boss)

@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
 from omniwheel.core import csg
 from omniwheel.core.meshing import inside_loops, polygon_area, segment_distances
 

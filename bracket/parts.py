@@ -7,6 +7,7 @@ from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
+
 from omniwheel.bracket.axles import AxleDesign, axle_design
 from omniwheel.bracket.hub import HubDesign, hub_contours, hub_design, hub_plate_solid, hub_plate_volume
 from omniwheel.bracket.plate import TURN_OVER, BracketDesign, bracket_solid, design_bracket
@@ -43,17 +44,30 @@ class StructureDesign:
 def design_structure(layout: Layout, rollers: dict[str, RollerDesign]) -> StructureDesign:
     """The fixed parts, from the rollers' exact designs alone: no mesh is needed to derive them."""
     axles = {k: axle_design(layout, k, rollers[k].segments) for k in layout.kinds}
-    if layout.ring.type == "mecanum":
-        from omniwheel.bracket.side_plate import side_plate_design
+    return layout.wheel_type.structure(layout, rollers, axles)
 
-        side = side_plate_design(layout)
-        return StructureDesign(bracket=None, hub=side.hub, axles=axles, side=side)
+
+def bracket_structure(layout: Layout, rollers: dict[str, RollerDesign],
+                      axles: dict[str, AxleDesign]) -> StructureDesign:
+    """Brackets between hub plates: the bracket's outline from the rollers' free space."""
     return StructureDesign(bracket=design_bracket(layout, rollers, 0), hub=hub_design(layout), axles=axles)
 
 
+def side_plate_structure(layout: Layout, axles: dict[str, AxleDesign]) -> StructureDesign:
+    """Two bent side plates, whose disc is the hub."""
+    from omniwheel.bracket.side_plate import side_plate_design
+
+    side = side_plate_design(layout)
+    return StructureDesign(bracket=None, hub=side.hub, axles=axles, side=side)
+
+
 def structure_parts(layout: Layout, design: StructureDesign) -> list[Part]:
-    if design.side is not None:
-        return _side_plate_parts(layout, design)
+    """The fixed parts as shop parts, as the wheel's type holds its rollers."""
+    return layout.wheel_type.structure_parts(layout, design)
+
+
+def bracket_parts(layout: Layout, design: StructureDesign) -> list[Part]:
+    """An in-plane wheel's: the brackets, hub plates, axles or pins, spacers, bearings, fasteners, boss."""
     s = layout.spec
     tol = s.mesh.tolerance
     al = s.materials.aluminium_density
@@ -106,7 +120,7 @@ def bracket_volume(design: BracketDesign) -> float:
 ISO4762_LONGEST = {3: 30, 4: 40, 5: 50, 6: 60, 8: 80}  # mm, the standard's longest length by size
 
 
-def _side_plate_parts(layout: Layout, design: StructureDesign) -> list[Part]:
+def side_plate_parts(layout: Layout, design: StructureDesign) -> list[Part]:
     """A mecanum wheel's: the side plates, each roller's axle, nut, spacers and bearings, the boss."""
     from omniwheel.bracket.side_plate import SIDE_PLATE_MATERIAL, side_plate_solid
 
@@ -152,20 +166,21 @@ def _boss_parts(layout: Layout, hub: HubDesign) -> list[Part]:
     what = (f"threaded rod DIN 976-1 M{f.size} x {length:g} with a nut for a head (no ISO 4762 screw is this long)"
             if rod else f"socket head cap screw {bolt.bolt_designation}")
     al = layout.spec.materials.aluminium_density
-    tubes = [] if boss.rows == 1 else [
+    tubes = [
         ("boss_tube", boss.spacer_solid(tol, boss.tube_length), f"spacer tube D{boss.bolt_diameter:g} x "
-         f"D{boss.spacer_outside:g} x {boss.tube_length:g} between the rows' hubs", "aluminium 6082-T6", al)]
+         f"D{boss.spacer_outside:g} x {boss.tube_length:g} between the rows' hubs", "aluminium 6082-T6", al)
+    ] if boss.tubes else []
     out = []
     for name, solid, title, material, density in (
             ("boss", boss.solid(tol), f"hub boss, turned: D{boss.sleeve_diameter:g} sleeve, D{boss.flange_diameter:g} "
              f"x {boss.flange:g} flange, {boss.length:g} long, bore D{hub.bore_diameter:g} H7 with "
              + (f"the {hub.key.width:g} JS9 keyway" if hub.key else f"a {hub.flat_depth:g} mm flat"), "steel S355", 7.85),
-            ("boss_bolt", bolt.bolt_solid(tol), f"{what}, boss to " + ("both plates" if boss.rows == 1 else "all four plates"),
+            ("boss_bolt", bolt.bolt_solid(tol), f"{what}, boss to {boss.plates}",
              "steel 8.8", 7.85),
             ("boss_spacer", boss.spacer_solid(tol), f"spacer tube D{boss.bolt_diameter:g} x D{boss.spacer_outside:g} x "
              f"{boss.spacer_length:g} between the plates", "aluminium 6082-T6", al), *tubes):
         mesh = to_trimesh(solid)
-        count = {"boss": 1, "boss_spacer": boss.rows, "boss_tube": boss.rows - 1}.get(name, 1) * (
+        count = {"boss": 1, "boss_spacer": boss.rows, "boss_tube": boss.tubes}.get(name, 1) * (
             1 if name == "boss" else len(boss.bolt_angles))
         out.append(Part(name=name, part_number=PART_NUMBERS[name], title=title, material=material,
                         density_g_cm3=density, quantity=count, mesh=mesh,

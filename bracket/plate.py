@@ -20,6 +20,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
 from omniwheel.bracket.outline import least_feature, least_web
 from omniwheel.bracket.strength import finger_stress
 from omniwheel.core import csg

@@ -32,12 +32,14 @@ import math
 from dataclasses import dataclass, replace
 
 import numpy as np
-from omniwheel.bracket.hub import HubDesign, din6885_key, hub_outline
+
+from omniwheel.bracket.hub import HubDesign, hub_outline
 from omniwheel.bracket.outline import least_feature
 from omniwheel.core import csg
 from omniwheel.core.errors import DesignError
 from omniwheel.core.meshing import circle_segments
 from omniwheel.rollers.solids import roller_design
+from omniwheel.wheel.keys import din6885_key
 from omniwheel.wheel.layout import Layout, design_clearance
 from omniwheel.wheel.loads import design_torque, wheel_loads
 from omniwheel.wheel.materials import ALUMINIUM_5754_H22
@@ -276,3 +278,14 @@ def side_plate_solid(design: SidePlateDesign, tolerance: float) -> csg.Manifold:
     one = tab_solid(design, tolerance)
     tabs = [one.rotate([0.0, 0.0, math.degrees(i * design.pitch)]) for i in range(design.count)]
     return csg.Manifold.batch_boolean([disc, *tabs], csg.OpType.Add)
+
+
+def side_plate_dict(side: SidePlateDesign) -> dict:
+    """The side plate's design as assembly.json holds it."""
+    t = side.tab
+    return {"inner_face_z_mm": side.z_inner, "thickness_mm": side.thickness, "rollers_reach_z_mm": side.roller_reach_z,
+            "tab": {"bend_line_offset_mm": t.bend_t, "radial_extent_mm": list(t.rho), "length_mm": t.length,
+                    "hole_from_bend_mm": t.hole_e, "hole_diameter_mm": t.hole_diameter,
+                    "bend_deg": math.degrees(t.angle),
+                    "note": "in roller 0's frame (radial +x, tangent +y), on the mid-surface"},
+            "window_end_mm": side.window_end, "slot_mm": side.slot}

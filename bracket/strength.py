@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
 from omniwheel.wheel.layout import Layout
 
 CUT_STEP_MM = 0.5

@@ -25,7 +25,7 @@ def axial_checks(structure: StructureDesign, layout, bodies, measurer: Measurer 
     """The chains' checks, the neighbours' clearance among them, measured on the rollers' meshes
     (`bodies`: the assembly's, or the fast path's three rollers); `measurer` (the interference
     check's) lends its BVHs."""
-    checks = chain_checks(structure)
+    checks = chain_checks(structure, layout.wheel_type.holder)
     near = neighbour_check(structure, layout, bodies, measurer)
     if near is not None:
         checks.insert(len(structure.axles) + 1, near)
@@ -45,9 +45,10 @@ def neighbour_check(structure: StructureDesign, layout, bodies, measurer: Measur
                      f"worst-case float along its axis; {nominal:.3f} mm centred")
 
 
-def chain_checks(structure: StructureDesign) -> list[Check]:
+def chain_checks(structure: StructureDesign, holder: str) -> list[Check]:
     """The checks that are closed-form stacks of the drawings' limits (no mesh): play, the
-    end face's clearance, the axle's float or the pins' engagement."""
+    end face's clearance (to `holder`, what holds the roller's ends), the axle's float or
+    the pins' engagement."""
     rot = {k: a.rotation for k, a in structure.axles.items()}
     checks = []
     for kind in rot:
@@ -56,7 +57,6 @@ def chain_checks(structure: StructureDesign) -> list[Check]:
                                 f"worst case; nominal {r.play.nominal:.3f} mm, most {r.play.most:.3f} mm "
                                 f"({len(r.play.links)} links, assembly.json rotation)"))
     least_face = min((rot[k].face_clearance.least, k) for k in rot)
-    holder = "a tab" if structure.side is not None else "a bracket face"
     checks.append(_at_least("roller_face_clearance", least_face[0], "mm", 0.0,
                             f"least gap from a roller's end face to {holder}, the roller pushed over, "
                             f"worst case ({least_face[1]} roller); nominal "

@@ -19,6 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
 from omniwheel.bracket.parts import StructureDesign, structure_prisms
 from omniwheel.rollers.clearance import Meridian, Prism, plate_clearance
 from omniwheel.rollers.solids import RollerDesign
@@ -53,8 +54,12 @@ class ExactClearance:
 
 
 def exact_clearance(layout: Layout, rollers: dict[str, RollerDesign], structure: StructureDesign) -> ExactClearance:
-    if structure.side is not None:
-        return _mecanum_clearance(layout, rollers, structure)
+    """The least distance from every roller to every fixed part, as the wheel's type holds them."""
+    return layout.wheel_type.exact_clearance(layout, rollers, structure)
+
+
+def bracket_clearance(layout: Layout, rollers: dict[str, RollerDesign], structure: StructureDesign) -> ExactClearance:
+    """The rollers against the brackets' and hub plates' outlines, as prisms."""
     prisms = structure_prisms(layout, structure)
     meridians = {kind: Meridian.of(d) for kind, d in rollers.items()}
     spheres = {name: _sphere(p) for name, p in prisms.items()}
@@ -145,7 +150,8 @@ def _sphere(prism: Prism) -> tuple[np.ndarray, float]:
     return centre, radius
 
 
-def _mecanum_clearance(layout: Layout, rollers: dict[str, RollerDesign], structure: StructureDesign) -> ExactClearance:
+def side_plate_clearance(layout: Layout, rollers: dict[str, RollerDesign],
+                         structure: StructureDesign) -> ExactClearance:
     """Roller 0 against both plates, measured; every other roller's pairs are the same turned
     by its angle (the wheel's n-fold symmetry)."""
     from omniwheel.core.meshing import inside_loops

@@ -14,12 +14,13 @@ the pipeline builds (`wheel.type`), from their builds.
 
 from __future__ import annotations
 
-import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from omniwheel.checks.trace3d import Trace3D, trace3d
-from omniwheel.wheel.spec import WHEEL_TYPES, Spec
-from omniwheel.wheel.types import TYPES, WheelSurfaces, ring_surfaces
+from omniwheel.wheel.registry import WHEEL_TYPES, wheel_type
+from omniwheel.wheel.spec import Spec
+from omniwheel.wheel.types import WheelSurfaces, ring_surfaces
 
 G = 9.81
 
@@ -48,10 +49,7 @@ class TypeResult:
     @property
     def isotropy(self) -> tuple[float, str]:
         """(ratio of the translation map's singular values, how the base is laid out)."""
-        if self.type == "mecanum":
-            g = math.radians(self.wheel.roller_angle_deg)
-            return 1 / math.tan(g), "four wheels, opposed hands: rows (1, +-cot angle)"
-        return 1.0, "three wheels 120 deg apart: M^T M = diag(3/2, 3/2, 3 R^2)"
+        return wheel_type(self.type).base.isotropy(self.wheel)
 
     def to_dict(self) -> dict:
         t = self.trace
@@ -79,10 +77,10 @@ def type_surfaces(spec: Spec, kind: str) -> WheelSurfaces:
 
         layout = compute_layout(spec.replace(wheel__type=kind))
         return ring_surfaces(layout, {k: roller_design(layout, k) for k in layout.kinds})
-    raise ValueError(f"wheel type must be one of {TYPES}, not {kind!r}")
+    raise ValueError(f"wheel type must be one of {WHEEL_TYPES}, not {kind!r}")
 
 
-def compare_types(spec: Spec, types: tuple[str, ...] = TYPES, progress=None) -> list[TypeResult]:
+def compare_types(spec: Spec, types: Sequence[str] = WHEEL_TYPES, progress=None) -> list[TypeResult]:
     """Each type by its contact trace (`omniwheel.pipeline.compare` adds the MuJoCo runs)."""
     say = progress or (lambda _m: None)
     load = spec.base.robot_mass / 3 * G

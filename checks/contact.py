@@ -23,6 +23,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
 from omniwheel.wheel.layout import Layout
 
 
@@ -47,8 +48,11 @@ class SupportModel:
     @classmethod
     def from_layout(cls, layout: Layout, fillet: float | None = None) -> SupportModel:
         """The covered running surfaces; `fillet` overrides the spec's (0: sharp reference)."""
-        if layout.ring.type == "mecanum":
-            return MecanumSupport.of(layout)
+        return layout.wheel_type.support_model(layout, fillet)
+
+    @classmethod
+    def in_plane(cls, layout: Layout, fillet: float | None = None) -> SupportModel:
+        """Rollers in the wheel's planes: each a barrel whose support is closed form."""
         R = layout.running_radius_mm
         f = layout.spec.rollers.edge_fillet if fillet is None else fillet
         theta = np.array([r.angle_rad for r in layout.rollers])

@@ -25,8 +25,10 @@ builds a sample of designs both ways).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
+
 from omniwheel.bracket.hub import hub_plate_volume
 from omniwheel.bracket.parts import (
     StructureDesign,
@@ -35,6 +37,7 @@ from omniwheel.bracket.parts import (
     design_structure,
     hardware_parts,
 )
+from omniwheel.bracket.plate import BracketDesign
 from omniwheel.checks.axial import axial_checks
 from omniwheel.checks.clearance import exact_clearance
 from omniwheel.checks.manufacture import manufacturability_checks
@@ -107,11 +110,14 @@ def ring_bodies(layout: Layout, designs: dict[str, RollerDesign]) -> tuple:
 
 
 def fixed_reach(layout: Layout, structure: StructureDesign) -> float | None:
-    """The farthest any fixed part reaches from the wheel's axis, mm: a bracket's outline
-    or a hub plate's rim (None for side plates, whose bent tabs only the meshes give)."""
-    if structure.bracket is None:
-        return None
-    b = structure.bracket
+    """The farthest any fixed part reaches from the wheel's axis, mm, where the designs
+    give it without meshes (None: only the meshes give it)."""
+    return layout.wheel_type.fixed_reach(layout, structure)
+
+
+def bracket_reach(layout: Layout, structure: StructureDesign) -> float:
+    """A bracket's outline or a hub plate's rim, whichever reaches farther."""
+    b = cast(BracketDesign, structure.bracket)  # an in-plane wheel's structure has its bracket
     w = (np.linalg.inv(b.junction.pose()) @ [0.0, 0.0, 0.0, 1.0])[:2]  # the wheel's centre in the junction's frame
     outline = max(float(np.linalg.norm(np.asarray(p, dtype=float) - w, axis=1).max()) for p in b.plate.to_polygons())
     return max(outline, structure.hub.plate_radius)
@@ -130,13 +136,21 @@ def masses(layout: Layout, designs: dict[str, RollerDesign], structure: Structur
             items.append((f"roller_{kind}_cover", per * d.cover_volume() * m.cover_density * 1e-6))
     if structure is None:
         return items
-    if structure.bracket is None:  # side plates: their solid is the one quick way to their volume
-        from omniwheel.bracket.parts import structure_parts
+    return items + layout.wheel_type.carrier_masses(layout, structure)
 
-        parts = structure_parts(layout, structure)
-    else:
-        items.append(("bracket", len(layout.rollers) * bracket_volume(structure.bracket)
-                      * bracket_density_g_cm3(s) * 1e-6))
-        items.append(("hub_plate", 2 * len(layout.rows) * hub_plate_volume(structure.hub) * m.aluminium_density * 1e-6))
-        parts = hardware_parts(layout, structure)
-    return items + [(p.name, p.mass_kg * p.quantity) for p in parts]
+
+def bracket_masses(layout: Layout, structure: StructureDesign) -> list[tuple[str, float]]:
+    """The brackets and hub plates from their outlines' areas, the hardware from its parts."""
+    s = layout.spec
+    b = cast(BracketDesign, structure.bracket)  # an in-plane wheel's structure has its bracket
+    items = [("bracket", len(layout.rollers) * bracket_volume(b) * bracket_density_g_cm3(s) * 1e-6),
+             ("hub_plate", 2 * len(layout.rows) * hub_plate_volume(structure.hub) * s.materials.aluminium_density
+              * 1e-6)]
+    return items + [(p.name, p.mass_kg * p.quantity) for p in hardware_parts(layout, structure)]
+
+
+def side_plate_masses(layout: Layout, structure: StructureDesign) -> list[tuple[str, float]]:
+    """Side plates: their solid is the one quick way to their volume."""
+    from omniwheel.bracket.parts import structure_parts
+
+    return [(p.name, p.mass_kg * p.quantity) for p in structure_parts(layout, structure)]

@@ -12,6 +12,7 @@ import re
 import struct
 
 import numpy as np
+
 from omniwheel.assembly.wheel import Assembly
 from omniwheel.core.errors import DesignError
 

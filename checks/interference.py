@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import fcl
 import numpy as np
 import trimesh
+
 from omniwheel.assembly.wheel import Body
 from omniwheel.core import csg
 from omniwheel.core.errors import DesignError

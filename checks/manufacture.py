@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
 from omniwheel.bracket.hub import EDGE_DISTANCE, hub_contours
 from omniwheel.bracket.outline import least_feature, least_slot, least_web
 from omniwheel.bracket.parts import StructureDesign
@@ -32,8 +33,13 @@ GRID_DIGITS = 6  # decimals of a mm
 
 def manufacturability_checks(layout: Layout, structure: StructureDesign,
                              rollers: dict[str, RollerDesign]) -> list[Check]:
-    if structure.side is not None:
-        return _side_plate_checks(structure, rollers)
+    """The laser-cut parts' rules, as the wheel's type makes them."""
+    return layout.wheel_type.manufacturability_checks(layout, structure, rollers)
+
+
+def bracket_manufacturability(layout: Layout, structure: StructureDesign,
+                              rollers: dict[str, RollerDesign]) -> list[Check]:
+    """The bracket's webs, holes and edge distances, and the hub plate's."""
     s = layout.spec
     b = structure.bracket
     need = least_feature(s.bracket.thickness)
@@ -55,7 +61,7 @@ def manufacturability_checks(layout: Layout, structure: StructureDesign,
     return checks
 
 
-def _side_plate_checks(structure: StructureDesign, rollers: dict[str, RollerDesign]) -> list[Check]:
+def side_plate_manufacturability(structure: StructureDesign, rollers: dict[str, RollerDesign]) -> list[Check]:
     """A mecanum wheel's bent side plates: the tab's metal round its axle hole, the hole
     clear of the bend, the boss's holes from the disc's edges, the cut's shortest edge."""
     side = structure.side

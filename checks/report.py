@@ -12,6 +12,7 @@ from collections.abc import Callable
 from dataclasses import asdict, dataclass
 
 import numpy as np
+
 from omniwheel.assembly.wheel import Assembly
 from omniwheel.checks.clearance import ExactClearance
 from omniwheel.checks.contact import ContactTrace, SupportModel, contact_trace, mesh_trace
@@ -162,9 +163,7 @@ def layout_tolerance(layout: Layout, model: SupportModel, trace: ContactTrace, m
 
 def gap_checks(layout: Layout) -> list[Check]:
     c = layout.spec.checks
-    rows = "" if len(layout.rows) == 1 else (
-        "; from a roller of one row to the next of the other (each row turned half a pitch), negative where "
-        "they overlap")
+    rows = layout.wheel_type.gap_note
     return [
         _at_most("rim_gap", layout.rim_gap_mm, "mm", c.max_rim_gap,
                  "metal end edges, chord on the metal envelope (the paper's 2.5 mm)" + rows),
@@ -197,14 +196,7 @@ def trace_checks(layout: Layout, trace: ContactTrace, sharp: ContactTrace, later
     exact and any second method's), the ripple with fillets and with sharp edges."""
     c = layout.spec.checks
     n = len(layout.rollers)
-    if layout.ring.type == "mecanum":
-        plane = ("a mecanum wheel: the contact runs along each roller, z = s cos(gamma) on the sphere at station s "
-                 "(exact and on the mesh)")
-    elif len(layout.rows) == 1:
-        plane = "single-plane wheel: the contact stays in the mid-plane (exact and on the mesh)"
-    else:
-        plane = ("the contact steps between the rows' planes, z = " + " and ".join(f"{row.z_mm:+g}" for row in layout.rows)
-                 + " mm (exact and on the mesh)")
+    plane = layout.wheel_type.contact_note(layout)
     return [
         Check("transitions_per_rev", float(len(trace.transitions)), "", f"= {n}",
               len(trace.transitions) == n, "contact passes from roller to roller"),

@@ -28,6 +28,7 @@ from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
+
 from omniwheel.assembly.wheel import Assembly, Body, boss_spacer_name, boss_tube_name
 from omniwheel.checks.interference import Measurer, _aabb
 
@@ -210,9 +211,13 @@ def _moved(pose: np.ndarray, along: np.ndarray, by: float) -> np.ndarray:
 
 
 def plan(assembly: Assembly) -> list[Move]:
-    """The moves, in order, for the assembly as designed."""
-    if assembly.layout.ring.type == "mecanum":
-        return _mecanum_plan(assembly)
+    """The moves, in order, for the assembly as designed, as its wheel's type assembles it."""
+    return assembly.layout.wheel_type.assembly_plan(assembly)
+
+
+def bracket_plan(assembly: Assembly) -> list[Move]:
+    """An in-plane wheel: the module's rollers with their brackets on the lower hub plate, the
+    inserts set in radially, the upper plate, the fasteners."""
     layout = assembly.layout
     spec = layout.spec
     bodies = {b.name: b for b in assembly.bodies}
@@ -343,7 +348,7 @@ def plan(assembly: Assembly) -> list[Move]:
     return moves
 
 
-def _mecanum_plan(assembly: Assembly) -> list[Move]:
+def side_plate_plan(assembly: Assembly) -> list[Move]:
     """A mecanum wheel: bearings into the rollers on the bench; the side plates joined by
     the boss's bolts and tubes; then each roller set in radially between its two tabs
     with its spacers, its axle pushed through tab a, the roller and tab b, its nut on."""
@@ -562,9 +567,15 @@ def prove(assembly: Assembly, measurer: Measurer | None = None) -> AssemblySeque
 
 def sequenced(assembly: Assembly, steps: tuple[StepResult, ...]) -> AssemblySequence:
     """The swept steps, with how the ring closes in words."""
-    if assembly.layout.ring.type == "mecanum":
-        return AssemblySequence(steps, "the side plates joined by the boss's bolts and tubes; each roller set "
-                                "in radially between its two bent tabs, its axle pushed through them and nutted")
+    return AssemblySequence(steps, assembly.layout.wheel_type.assembly_summary(assembly))
+
+
+SIDE_PLATE_SUMMARY = ("the side plates joined by the boss's bolts and tubes; each roller set in radially between "
+                      "its two bent tabs, its axle pushed through them and nutted")
+
+
+def bracket_summary(assembly: Assembly) -> str:
+    """How an in-plane wheel's ring closes, in words."""
     split = any(b.kind == "pin" for b in assembly.bodies)
     module, insert = assembly.layout.ring.module, assembly.layout.ring.insert
     noun = module.title.replace(" ", "-")
@@ -572,7 +583,7 @@ def sequenced(assembly: Assembly, steps: tuple[StepResult, ...]) -> AssemblySequ
               "set in last, radially, their split axles' pins held back, then released into their seats"
               if split else f"{noun} modules on the lower hub plate; {insert.plural} with one-piece axles set in "
               "radially")
-    return AssemblySequence(steps, design)
+    return design
 
 
 def sequence_check(seq: AssemblySequence) -> Check:

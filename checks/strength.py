@@ -78,8 +78,15 @@ def strength_checks(layout: Layout, structure: StructureDesign) -> list[Check]:
                             f"at {W / 2:.0f} N; {hours:.3g} h of a small roller turning under the robot moving "
                             f"sideways at 0.7 m/s"))
 
-    if structure.side is not None:
-        return checks + _tab_checks(layout, structure, F, W, mu, need) + _drive_checks(layout, structure.hub, need)
+    return checks + layout.wheel_type.carrier_strength_checks(layout, structure, F, W, mu, need)
+
+
+def bracket_strength_checks(layout: Layout, structure: StructureDesign, F: float, W: float, mu: float,
+                            need: float) -> list[Check]:
+    """The bracket's fingers, static and in fatigue, its seats, the base's fasteners, the hub plates
+    round them and their spokes, and the drive."""
+    s = layout.spec
+    checks: list[Check] = []
     # the bracket: each seat's finger, cut across on the way to the clamped base
     material = BRACKET_MATERIALS[s.materials.bracket]
     b = structure.bracket
@@ -146,6 +153,12 @@ def _drive_checks(layout: Layout, hub, need: float) -> list[Check]:
                                 f"load) over {hub.boss.length:g} mm; allowed {KEY_PRESSURE_FRACTION:g} x the S355 "
                                 f"boss's yield"))
     return checks
+
+
+def side_plate_strength_checks(layout: Layout, structure: StructureDesign, F: float, W: float, mu: float,
+                               need: float) -> list[Check]:
+    """A mecanum wheel's: the side plates' tabs at their bends, and the drive."""
+    return _tab_checks(layout, structure, F, W, mu, need) + _drive_checks(layout, structure.hub, need)
 
 
 def _tab_checks(layout: Layout, structure: StructureDesign, F: float, W: float, mu: float,

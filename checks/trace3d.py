@@ -19,6 +19,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
 from omniwheel.wheel.types import WheelSurfaces
 
 
@@ -77,7 +78,7 @@ def trace3d(wheel: WheelSurfaces, step_deg: float = 0.01, window_deg: float | No
     laterals = np.zeros((n, m))
     alongs = np.zeros((n, m))
     # a roller can only carry the wheel near its own direction
-    per_row = m if wheel.type != "double-row" else m // 2
+    per_row = m // wheel.rows
     window = math.radians(window_deg) if window_deg else 2 * math.pi / per_row
     for i, r in enumerate(wheel.rollers):
         theta = math.atan2(r.centre[1], r.centre[0])

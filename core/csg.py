@@ -17,6 +17,7 @@ from collections.abc import Iterable, Sequence
 import manifold3d as _m3
 import numpy as np
 import trimesh
+
 from omniwheel.core.meshing import polygon_area
 
 Manifold = _m3.Manifold

@@ -8,6 +8,7 @@ import json
 from typing import TYPE_CHECKING
 
 import numpy as np
+
 from omniwheel.checks.sequence import bolt_torque
 
 if TYPE_CHECKING:

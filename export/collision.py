@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import trimesh
+
 from omniwheel.assembly.wheel import Placement
 from omniwheel.core.csg import to_trimesh
 from omniwheel.core.errors import SpecError

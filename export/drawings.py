@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING
 import ezdxf
 import numpy as np
 from ezdxf import units
+
 from omniwheel.core.arcs import Contour, arc_geometry
 from omniwheel.export.dxf import _fixed_metadata
 
@@ -289,6 +290,17 @@ def _cylinders(c: Contour) -> dict[float, tuple[float, float]]:
 
 # --- the pages -------------------------------------------------------------------
 
+def bracket_pages(result: BuildResult, parts: dict[str, Part]) -> list[tuple[Part, Callable[[Page], None]]]:
+    """An in-plane wheel's: the bracket's page and the hub plate's."""
+    return [(parts["bracket"], functools.partial(_bracket_page, result)),
+            (parts["hub_plate"], functools.partial(_hub_page, result))]
+
+
+def side_plate_pages(result: BuildResult, parts: dict[str, Part]) -> list[tuple[Part, Callable[[Page], None]]]:
+    """A mecanum wheel's side plate: its flat pattern."""
+    return [(parts["side_plate"], functools.partial(_side_plate_page, result))]
+
+
 def drawing_parts(result: BuildResult) -> list[tuple[Part, Callable[[Page], None]]]:
     """Every made part with the function that draws its page."""
     parts = {p.name: p for p in result.parts}
@@ -301,11 +313,7 @@ def drawing_parts(result: BuildResult) -> list[tuple[Part, Callable[[Page], None
             out.append((parts[f"roller_{kind}_cover"], functools.partial(_roller_page, result, kind, True)))
     if result.structure is None:
         return out
-    if result.structure.side is not None:
-        out.append((parts["side_plate"], functools.partial(_side_plate_page, result)))
-    else:
-        out.append((parts["bracket"], functools.partial(_bracket_page, result)))
-        out.append((parts["hub_plate"], functools.partial(_hub_page, result)))
+    out += result.layout.wheel_type.carrier_pages(result, parts)
     for name in (f"axle_{kinds[0]}", f"pin_{kinds[-1]}", "spacer", "boss", "boss_spacer", "boss_tube"):
         if name in parts:
             out.append((parts[name], functools.partial(_turned_part_page, result, name)))

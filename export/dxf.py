@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING
 import ezdxf
 import numpy as np
 from ezdxf import bbox, units
+
 from omniwheel.bracket.hub import HubDesign, hub_contours
 from omniwheel.bracket.outline import laser_cuts
 from omniwheel.bracket.plate import LEAST_SEGMENT_MM, BracketDesign

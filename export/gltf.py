@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 import trimesh
+
 from omniwheel.assembly.wheel import Assembly
 
 Z_UP_MM_TO_Y_UP_M = np.array([[1e-3, 0, 0, 0], [0, 0, 1e-3, 0], [0, -1e-3, 0, 0], [0, 0, 0, 1]], dtype=float)

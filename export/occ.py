@@ -38,6 +38,7 @@ from OCP.TopExp import TopExp_Explorer
 from OCP.TopLoc import TopLoc_Location
 from OCP.TopoDS import TopoDS_Shape
 from OCP.XCAFDoc import XCAFDoc_DocumentTool
+
 from omniwheel.core.arcs import Contour, arc_geometry
 
 Point3 = Callable[[float, float], gp_Pnt]

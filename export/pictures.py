@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import trimesh
+
 from omniwheel.core import csg
 from omniwheel.core.csg import to_trimesh
 from omniwheel.export.prepared import Prepared
@@ -220,8 +221,7 @@ def group_scene(result: BuildResult, preview: dict, group: str) -> Scene:
     # the first example's bodies: on the bench, the one sub-assembly they build; else everything so far
     related = [s for s in steps if set(s.move.moving) & set(example) or
                (bench and any(n.startswith(("roller_" + example[0].split("_")[1]), ) for n in s.move.against))]
-    show = set(done) | ({"side_plate_b"} if result.layout.ring.type == "mecanum" else {"hub_plate_b"}) \
-        if not bench else set()
+    show = set(done) | {result.layout.wheel_type.base_plate} if not bench else set()
     lifted: dict[str, np.ndarray] = {}
     for s in (related if bench else steps):
         show |= set(s.move.moving) | (set(s.move.against) if bench else set())

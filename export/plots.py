@@ -7,6 +7,7 @@ import math
 from typing import TYPE_CHECKING
 
 import numpy as np
+
 from omniwheel.export.render import pyplot
 from omniwheel.export.report import envelope
 

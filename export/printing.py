@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import trimesh
+
 from omniwheel.core.errors import DesignError
 from omniwheel.export.threemf import mesh_xml, package_3mf, transform_3mf
 

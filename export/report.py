@@ -17,6 +17,7 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import numpy as np
+
 from omniwheel.core.versions import versions
 from omniwheel.export.prepared import Prepared
 

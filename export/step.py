@@ -91,6 +91,17 @@ class StepPart:
     make: Callable[[], object]  # an OCCT solid
 
 
+def bracket_step_parts(result: BuildResult) -> list[StepPart]:
+    """An in-plane wheel's laser-cut parts: the bracket and the hub plate."""
+    return [StepPart("bracket", functools.partial(_bracket, result)),
+            StepPart("hub_plate", functools.partial(_hub_plate, result))]
+
+
+def side_plate_step_parts(result: BuildResult) -> list[StepPart]:
+    """A mecanum wheel's side plate, bent."""
+    return [StepPart("side_plate", functools.partial(_side_plate, result))]
+
+
 def made_parts(result: BuildResult) -> list[StepPart]:
     """The parts the shop makes, each as it is made (nominal sizes; the drawings carry the fits)."""
     names = {p.name for p in result.parts}
@@ -100,11 +111,7 @@ def made_parts(result: BuildResult) -> list[StepPart]:
             if f"roller_{k}_cover" in names]
     if result.structure is None:
         return out
-    if result.structure.side is not None:
-        out.append(StepPart("side_plate", functools.partial(_side_plate, result)))
-    else:
-        out += [StepPart("bracket", functools.partial(_bracket, result)),
-                StepPart("hub_plate", functools.partial(_hub_plate, result))]
+    out += result.layout.wheel_type.carrier_step_parts(result)
     if "boss" in names:
         out.append(StepPart("boss", functools.partial(_boss, result)))
     turned = [f"{p}_{k}" for k in kinds for p in ("axle", "pin")] + ["spacer", "boss_spacer", "boss_tube"]

@@ -12,6 +12,7 @@ import io
 import zipfile
 
 import numpy as np
+
 from omniwheel.assembly.wheel import Assembly
 
 _CONTENT_TYPES = (

@@ -9,9 +9,11 @@ import io
 
 import numpy as np
 import trimesh
+
 from omniwheel.export.collision import profile_hull, roller_frame
 from omniwheel.export.plots import _png
 from omniwheel.export.render import pyplot, render_png
+from omniwheel.wheel.registry import wheel_type
 from omniwheel.wheel.types import WheelSurfaces
 
 PICTURE_MM = 0.2  # chords of the picture's rollers
@@ -23,10 +25,7 @@ def _carriers(wheel: WheelSurfaces) -> list[trimesh.Trimesh]:
     centres = np.array([r.centre for r in wheel.rollers])
     inner = float(np.min(np.linalg.norm(centres[:, :2], axis=1))) - float(max(r.profile[:, 1].max()
                                                                                 for r in wheel.rollers))
-    if wheel.type == "mecanum":  # side plates beyond the rollers' ends
-        zs, t, radius = (-(wheel.width_mm / 2 + 3), wheel.width_mm / 2 + 3), 4.0, wheel.running_radius_mm * 0.9
-    else:  # a disc in each row's plane, inside the rollers
-        zs, t, radius = tuple(sorted({round(float(z), 6) for z in centres[:, 2]})), 8.0, inner - 2.0
+    zs, t, radius = wheel_type(wheel.type).carrier_discs(wheel, centres, inner)
     return [trimesh.creation.cylinder(radius=radius, height=t, sections=96).apply_translation((0, 0, z)) for z in zs]
 
 

@@ -14,6 +14,7 @@ import math
 from typing import TYPE_CHECKING
 
 import numpy as np
+
 from omniwheel.core import csg
 from omniwheel.export.pictures import ALUMINIUM, COVER, STEEL, Scene, _bodies, _placed
 

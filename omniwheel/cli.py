@@ -300,12 +300,12 @@ def _run(args: argparse.Namespace, state: _State) -> int:
         if args.samples is not None and args.samples < 1:
             raise SpecError("--samples", args.samples, "must be a whole number >= 1")
     if args.command == "compare":
-        from omniwheel.wheel.types import TYPES
+        from omniwheel.wheel.registry import WHEEL_TYPES
 
         types = tuple(t.strip() for t in args.types.split(",") if t.strip())
-        bad = [t for t in types if t not in TYPES]
+        bad = [t for t in types if t not in WHEEL_TYPES]
         if bad or not types:
-            raise SpecError("--types", args.types, f"must be a comma-separated list of {', '.join(TYPES)}")
+            raise SpecError("--types", args.types, f"must be a comma-separated list of {', '.join(WHEEL_TYPES)}")
     scope = {"export": pipeline.sim_scope, "check": pipeline.report_scope, "simulate": pipeline.simulation_scope,
              "compare": pipeline.compare_scope, "sweep": pipeline.sweep_scope}.get(args.command, pipeline.build_scope)
     with pipeline.output_folder(args.out, scope) as folder:  # refused here, before any work

@@ -41,6 +41,7 @@ from pathlib import Path
 import numpy as np
 
 from omniwheel.core.errors import DesignError, SpecError
+from omniwheel.wheel.registry import wheel_type
 
 GOALS = ("ripple", "gap", "mass")
 FREE_KEYS = ("rollers.big.diameter", "rollers.big.length", "rollers.big.cup_radius", "rollers.big.cup_depth",
@@ -362,7 +363,7 @@ def design(base, stated: frozenset[str] = frozenset(), goal: str = "ripple", sam
     for the best design that passes every check."""
     if goal not in GOALS:
         raise SpecError("--goal", goal, f"must be one of {', '.join(GOALS)}")
-    if base.wheel.type != "alternating":
+    if not wheel_type(base.wheel.type).designable:
         raise SpecError("wheel.type", base.wheel.type, "must be alternating: `omniwheel design` sizes the APR's "
                         "big and small rollers")
     say = progress or (lambda _m: None)

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import functools
 import json
-import math
 from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -19,19 +18,17 @@ from omniwheel.core.outdir import Entry, OutputFolder
 from omniwheel.core.parallel import beside
 from omniwheel.export.assembly_doc import assembly_md, exploded_offsets, steps_json
 from omniwheel.export.drawings import drawing_files
-from omniwheel.export.dxf import bracket_laser, hub_laser, laser_dxf, side_plate_laser, turning_profile_dxf
+from omniwheel.export.dxf import laser_dxf, turning_profile_dxf
 from omniwheel.export.gltf import glb_bytes
 from omniwheel.export.guide import output_readme
 from omniwheel.export.pictures import (
     _preview_meshes,
-    bracket_scene,
     display_meshes,
     exploded_scene,
     group_scene,
     picture,
     preview_solids,
     rollers_scene,
-    side_plate_scene,
     wheel_scene,
 )
 from omniwheel.export.plots import contact_png, height_png, spectrum_png, tolerance_png
@@ -40,7 +37,7 @@ from omniwheel.export.printing import plan_plates, plate_3mf
 from omniwheel.export.report import PLOTS, ReportPage
 from omniwheel.export.step import step_files
 from omniwheel.export.stl import stl_bytes
-from omniwheel.export.tables import bom_csv, cutlist_csv, drilling_csv
+from omniwheel.export.tables import bom_csv, cutlist_csv
 from omniwheel.export.threemf import threemf_bytes
 from omniwheel.export.views import SectionPicture, base_scene
 from omniwheel.sim.files import sim_files
@@ -69,9 +66,7 @@ def assembly_json(result: BuildResult) -> str:
         "wheel": {**wheel.to_dict(), "paper_mass_kg": PAPER_WHEEL_MASS_KG},
         "hub": {"plate_radius_mm": result.structure.hub.plate_radius,
                 "nearest_roller_at_plate_face_mm": result.structure.hub.nearest_roller_mm},
-        **({"bracket": {"area_mm2": result.structure.bracket.area_mm2, "seat_walls_mm": result.structure.bracket.walls_mm}}
-           if result.structure.bracket is not None else {}),
-        **({"side_plate": _side_plate_dict(result.structure.side)} if result.structure.side is not None else {}),
+        **result.layout.wheel_type.carrier_json(result.structure),
         "axles": {k: {"diameter_mm": a.diameter, "length_mm": a.length, "split": a.split}
                   for k, a in result.structure.axles.items()},
         "rotation": {k: rotation_dict(a.rotation) for k, a in result.structure.axles.items()},
@@ -85,15 +80,6 @@ def assembly_json(result: BuildResult) -> str:
 
 
 PAPER_WHEEL_MASS_KG = PAPER_MASS_KG
-
-
-def _side_plate_dict(side) -> dict:
-    t = side.tab
-    return {"inner_face_z_mm": side.z_inner, "thickness_mm": side.thickness, "rollers_reach_z_mm": side.roller_reach_z,
-            "tab": {"bend_line_offset_mm": t.bend_t, "radial_extent_mm": list(t.rho), "length_mm": t.length,
-                    "hole_from_bend_mm": t.hole_e, "hole_diameter_mm": t.hole_diameter, "bend_deg": math.degrees(t.angle),
-                    "note": "in roller 0's frame (radial +x, tangent +y), on the mid-surface"},
-            "window_end_mm": side.window_end, "slot_mm": side.slot}
 
 
 def rotation_dict(r) -> dict:
@@ -200,6 +186,7 @@ def _files(result: BuildResult):
     """(relative path, function making its bytes), in the order they are written."""
     asm = result.assembly
     st = result.structure
+    wtype = result.layout.wheel_type
     num = {p.name: p.part_number for p in result.parts}
     yield "layout.json", lambda: layout_json(result)
     yield "assembly.json", lambda: assembly_json(result)
@@ -211,13 +198,11 @@ def _files(result: BuildResult):
     yield "assembly/wheel.glb", lambda: glb_bytes(asm)
     if st is not None:  # a wheel of rollers alone (`check` on a design that cannot be built) has no plates
         by_name = {p.name: p for p in result.parts}
-        lasers = ([side_plate_laser(st.side, by_name["side_plate"])] if st.side is not None else
-                  [bracket_laser(st.bracket, by_name["bracket"]), hub_laser(st.hub, by_name["hub_plate"])])
+        lasers = wtype.lasers(st, by_name)
         for lp in lasers:
             yield f"laser/{lp.file_name}", (lambda lp=lp: laser_dxf(lp))
         yield "laser/cutlist.csv", lambda: cutlist_csv(lasers)
-        if st.bracket is not None:
-            yield "laser/bracket_drilling.csv", lambda: drilling_csv(result)
+        yield from wtype.shop_tables(result)
     for plate in plan_plates(result):
         yield f"print/{plate.file_name}", (lambda plate=plate: plate_3mf(plate, result))
     for kind, rs in result.rollers.items():
@@ -237,10 +222,7 @@ def _files(result: BuildResult):
     yield from sim_files(result)
     yield "views/rollers.png", picture(lambda: rollers_scene(result, preview()))
     yield "views/wheel.png", picture(lambda: wheel_scene(result, preview()))
-    if st is not None and st.side is not None:
-        yield "views/side_plate.png", picture(lambda: side_plate_scene(result, preview()))
-    else:
-        yield "views/bracket.png", picture(lambda: bracket_scene(result, preview()))
+    yield wtype.carrier_view, picture(lambda: wtype.carrier_scene(result, preview()))
     if st is not None:
         yield "views/section.png", picture(section)
         yield "views/base.png", picture(lambda: base_scene(result, preview()))

@@ -190,8 +190,7 @@ def _shared_contacts(layout: Layout) -> str:
     """What the simulated ripple's limit leaves out where two rollers touch the floor at once."""
     if layout.running_gap_mm >= 0:
         return ""
-    where = (f"between the rows, {layout.ring.spacing:g} mm apart along the axle" if len(layout.rows) > 1 else
-             "between two rollers that touch the floor at once, the contact running along them")
+    where = layout.wheel_type.shared_contact_note(layout)
     return f"; not in the limit: the floor contacts at each hand-over {where}"
 
 
@@ -292,6 +291,9 @@ def write_simulation(sim: SimulationResult, out_dir: str | Path | OutputFolder,
     return folder / SIMULATION_FOLDER.rstrip("/")
 
 
+BASE_TYPE = "alternating"  # every type of the comparison rides the APR's base: its hubs, drive and mass
+
+
 def compare(spec: Spec, types: tuple[str, ...] | None = None, progress: Progress | None = None,
             mujoco: bool = True) -> list:
     """The wheel types of the paper's Fig. 1 at the spec's diameter, by their contact traces
@@ -299,14 +301,13 @@ def compare(spec: Spec, types: tuple[str, ...] | None = None, progress: Progress
     from dataclasses import replace
 
     from omniwheel.checks.compare import compare_types
-    from omniwheel.wheel.spec import WHEEL_TYPES
-    from omniwheel.wheel.types import TYPES
+    from omniwheel.wheel.registry import WHEEL_TYPES
 
     say = _progress(progress)
-    results = compare_types(spec, tuple(types or TYPES), say)
+    results = compare_types(spec, tuple(types or WHEEL_TYPES), say)
     builds = {}
     for kind in WHEEL_TYPES:  # the types the pipeline builds: their parts and mass
-        if kind in (types or TYPES) or (mujoco and kind == "alternating"):
+        if kind in (types or WHEEL_TYPES) or (mujoco and kind == BASE_TYPE):
             say(f"building the {kind} wheel")
             builds[kind] = build(spec.replace(wheel__type=kind), progress=say, strict=False, simulated=False)
     results = [replace(r, parts=sum(p.quantity for p in builds[r.type].parts),
@@ -317,7 +318,7 @@ def compare(spec: Spec, types: tuple[str, ...] | None = None, progress: Progress
     from omniwheel.sim.files import simulator
     from omniwheel.sim.types_base import type_base, vibration
 
-    base = simulator(builds["alternating"]).description  # the APR's hubs, drive and mass under every type
+    base = simulator(builds[BASE_TYPE]).description
     shaken = []
     for r in results:
         say(f"the {r.type} wheels on a base in MuJoCo")

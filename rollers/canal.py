@@ -27,6 +27,7 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+
 from omniwheel.wheel.geometry import canal_point, canal_station
 
 GRID = 20001  # stations the curve is tabulated at, to invert x(s)

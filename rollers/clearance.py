@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
 from omniwheel.core.arcs import arc_geometry, sample
 from omniwheel.core.meshing import inside_loops
 from omniwheel.rollers.profile import BarrelCurve

@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
 from omniwheel.core.arcs import bulge
 from omniwheel.core.meshing import arc_points
 from omniwheel.wheel import geometry as g

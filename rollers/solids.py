@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
 from omniwheel.core import csg
 from omniwheel.core.meshing import circle_segments, polygon_area
 from omniwheel.rollers.canal import CanalCurve
@@ -142,22 +143,31 @@ def reversed_path(path: list[tuple[float, float, float]]) -> list[tuple[float, f
     return [(x, r, b) for (x, r), b in zip(pts, bulges)]
 
 
+def barrel_curves(layout: Layout, kind: str) -> tuple[BarrelCurve, BarrelCurve]:
+    """An in-plane roller's metal and running profiles: arcs of the two envelope circles."""
+    placement = layout.roller(kind)
+    h, d, f = placement.length_mm / 2, placement.axis_distance_mm, layout.spec.rollers.edge_fillet
+    return BarrelCurve(layout.metal_radius_mm, d, h, f), BarrelCurve(layout.running_radius_mm, d, h, f)
+
+
+def canal_curves(layout: Layout, kind: str) -> tuple[CanalCurve, CanalCurve]:
+    """A leaning roller's: the canal surfaces of the metal and the running cylinders."""
+    placement = layout.roller(kind)
+    h, d = placement.length_mm / 2, placement.axis_distance_mm
+    lean = math.radians(layout.kind(kind).lean_deg)
+    metal, running = (CanalCurve(R, d, lean, h) for R in (layout.metal_radius_mm, layout.running_radius_mm))
+    return metal, running
+
+
 def roller_design(layout: Layout, kind: str) -> RollerDesign:
+    """A roller's exact design: its profiles as its wheel's type shapes them, its seats."""
     spec = layout.spec
     placement = layout.roller(kind)
-    h = placement.length_mm / 2
-    f = spec.rollers.edge_fillet
-    d = placement.axis_distance_mm
     k = layout.kind(kind)
     rotation = rotation_design(layout, kind)
     # inside a facet the profile's sagitta and the revolution's add up: give each half
     tol = spec.mesh.tolerance / 2
-    if k.lean_deg:  # a mecanum roller: the canal surfaces of the running and the metal cylinders
-        lean = math.radians(k.lean_deg)
-        metal, running = (CanalCurve(R, d, lean, h) for R in (layout.metal_radius_mm, layout.running_radius_mm))
-    else:
-        metal = BarrelCurve(layout.metal_radius_mm, d, h, f)
-        running = BarrelCurve(layout.running_radius_mm, d, h, f)
+    metal, running = layout.wheel_type.roller_curves(layout, kind)
     return RollerDesign(
         kind=kind, length=placement.length_mm, metal=metal, running=running,
         segments=circle_segments(running.max_radius, tol),

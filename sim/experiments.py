@@ -21,6 +21,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
+
 from omniwheel.kinematics.base import body_twist_from_wheel_speeds, integrate_odometry, wheel_speeds_from_body_twist
 from omniwheel.sim.mjcf import base_mjcf, scene_mjcf
 from omniwheel.sim.model import BaseDescription, yaw

@@ -8,6 +8,7 @@ from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING
 
 import trimesh
+
 from omniwheel.export.collision import collision_model, wheel_json
 from omniwheel.sim.mjcf import base_mjcf, scene_mjcf, wheel_test_rig_mjcf
 from omniwheel.sim.model import ROBOT_NAME, base_description

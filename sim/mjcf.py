@@ -22,6 +22,7 @@ Only the general actuator is used, so that any MuJoCo 3 reads the files.
 from __future__ import annotations
 
 import numpy as np
+
 from omniwheel.sim.model import BaseDescription
 from omniwheel.sim.motor import MAX_DUTY, V_NOMINAL
 

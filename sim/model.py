@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
+
 from omniwheel.core.errors import DesignError
 from omniwheel.export.collision import BodyInertia, CollisionModel
 from omniwheel.kinematics.base import WHEEL_ANGLES_DEG, BaseGeometry

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
 from omniwheel.export.plots import _png
 from omniwheel.export.render import pyplot
 from omniwheel.kinematics.base import integrate_odometry

@@ -29,6 +29,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
 from omniwheel.sim.experiments import Simulator
 from omniwheel.sim.model import yaw
 

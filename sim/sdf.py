@@ -9,6 +9,7 @@ joint-state and odometry publishers."""
 from __future__ import annotations
 
 import numpy as np
+
 from omniwheel.sim.model import BaseDescription, pose6
 
 

@@ -27,11 +27,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
 from omniwheel.export.collision import BodyInertia, profile_hull, roller_frame
 from omniwheel.export.stl import stl_bytes
-from omniwheel.kinematics.base import wheel_speeds_from_body_twist
 from omniwheel.sim.mjcf import TIMESTEP, _inertial, _v, _xyaxes, defaults, motor
 from omniwheel.sim.model import BaseDescription
+from omniwheel.wheel.registry import wheel_type
 from omniwheel.wheel.types import WheelSurfaces
 
 HULL_MM = 0.005
@@ -65,15 +66,7 @@ def type_base(wheel: WheelSurfaces, apr: BaseDescription, mirror: tuple[bool, ..
                                     tuple(tuple(float(c) for c in row) for row in mm.moment_inertia * DENSITY))
     wheel_mass = sum(inertia[names_of[r.profile.tobytes()] + ".stl"].mass_kg for r in wheel.rollers) \
         + apr.collision.hub_inertia.mass_kg
-    if wheel.type == "mecanum":
-        a = apr.geometry.radius_m * math.cos(math.pi / 6)
-        mounts = [("wheel_fl", (a, a, 0.0), True), ("wheel_fr", (a, -a, 0.0), False),
-                  ("wheel_rl", (-a, a, 0.0), False), ("wheel_rr", (-a, -a, 0.0), True)]
-        # the wheel's axis along +y, x up: a positive joint speed rolls it forward
-        R_w = np.column_stack([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
-        placed = [(n, np.array(p), R_w, m) for n, p, m in mounts]
-    else:
-        placed = [(w.name, np.array(w.pos_m[:2] + (0.0,)), w.rotation, False) for w in apr.wheels]
+    placed = wheel_type(wheel.type).base.mounts(apr)
     body_mass = apr.body.mass_kg + 3 * apr.collision.wheel_mass_kg - len(placed) * wheel_mass
     R = wheel.running_radius_mm * 1e-3
     body = BodyInertia(body_mass, (0.0, 0.0, apr.body.com_m[2] - R), apr.body.inertia_kg_m2)
@@ -114,12 +107,9 @@ def vibration(wheel: WheelSurfaces, apr: BaseDescription, speed_rpm: float, scen
     model = mujoco.MjModel.from_xml_string(xml, assets=assets)
     data = mujoco.MjData(model)
     w = speed_rpm * 2 * math.pi / 60
-    if wheel.type == "mecanum":
-        data.ctrl[:] = w  # straight ahead: every wheel the same, no roller spins
-        lead, across = names[0], 1
-    else:  # sideways to the left, wheel 3 (the back one) at the speed and wheels 1, 2 at half of it
-        data.ctrl[:] = apr.joint_velocity(wheel_speeds_from_body_twist(apr.geometry, 0.0, w * apr.wheel_radius_m, 0.0))
-        lead, across = names[2], 0
+    ctrl, lead, across = wheel_type(wheel.type).base.drive(apr, w)
+    data.ctrl[:] = ctrl
+    lead = names[lead]
     for _ in range(int(SETTLE_S / model.opt.timestep)):
         mujoco.mj_step(model, data)
     q = model.joint(f"{lead}_joint").qposadr[0]

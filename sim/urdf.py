@@ -7,6 +7,7 @@ ROS 2 description package, whose URDF also has a `<ros2_control>` block."""
 from __future__ import annotations
 
 import numpy as np
+
 from omniwheel.sim.model import BaseDescription, pose6
 
 

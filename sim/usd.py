@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
 from omniwheel.sim.model import BaseDescription
 
 PI_RISE_S = 0.9  # s to 80 %: the fitted drive under the paper's PI (omniwheel.sim.motor)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
 from omniwheel.sim.experiments import BOUNDS_OF, PAPER_BOUNDS, RunResult
 from omniwheel.sim.model import BaseDescription
 from omniwheel.sim.motor import (

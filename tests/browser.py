@@ -7,6 +7,7 @@ import time
 from pathlib import Path
 
 import pytest
+
 from omniwheel.core import browser as chromium
 from omniwheel.core.browser import open_page
 

@@ -1,7 +1,7 @@
 import pytest
-from omniwheel.wheel import load_spec
 
 from omniwheel.pipeline import build
+from omniwheel.wheel import load_spec
 
 # The fixtures that make a whole build; a test using one is marked `slow`.
 BUILD_FIXTURES = {"default_build", "default_out", "built"}

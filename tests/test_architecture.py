@@ -13,10 +13,10 @@ ROOT = Path(__file__).resolve().parent.parent
 # The stages in the order data flows through them; a folder may import those before it.
 ORDER = ("omniwheel.core", "omniwheel.wheel", "omniwheel.rollers", "omniwheel.bracket", "omniwheel.assembly",
          "omniwheel.checks", "omniwheel.kinematics", "omniwheel.export", "omniwheel.sim",
-         "omniwheel")
-# Cycles between modules still to be taken apart (the wheel-type protocol removes them);
+         "omniwheel.wheeltypes", "omniwheel")
+# Cycles between modules still to be taken apart;
 # this list only shrinks.
-KNOWN_CYCLES = ({"omniwheel.wheel.ring", "omniwheel.wheel.spec"}, {"omniwheel.bracket.boss", "omniwheel.bracket.hub"})
+KNOWN_CYCLES: tuple[set[str], ...] = ()
 
 
 def _modules() -> dict[str, Path]:
@@ -107,3 +107,51 @@ def test_the_reading_finds_an_import_against_the_order_and_a_cycle():
     edges = {"omniwheel.wheel.spec": {"omniwheel.pipeline"}, "omniwheel.pipeline": {"omniwheel.wheel.spec"}}
     assert ORDER.index(_package("omniwheel.pipeline")) > ORDER.index(_package("omniwheel.wheel.spec"))
     assert _cycles(edges) == [{"omniwheel.wheel.spec", "omniwheel.pipeline"}]
+
+
+# --- no stage asks which type a wheel is --------------------------------------------
+
+BUILT_IN_TYPES = {"alternating", "single-row", "double-row", "mecanum"}
+TYPES_PACKAGE = "omniwheel.wheeltypes"
+
+
+def _asks_the_type(node: ast.Compare) -> bool:
+    """A comparison that tells one wheel type from another: with a type's name, with a
+    wheel's or ring's `.type`, a carrier's optional part against None, or the rows' count."""
+    operands = [node.left, *node.comparators]
+    for o in operands:
+        names = o.elts if isinstance(o, (ast.Tuple, ast.List, ast.Set)) else [o]
+        if any(isinstance(e, ast.Constant) and e.value in BUILT_IN_TYPES for e in names):
+            return True
+        literal = all(isinstance(op, (ast.Eq, ast.NotEq, ast.Is, ast.IsNot)) for op in node.ops) or \
+            any(isinstance(c, (ast.Tuple, ast.List, ast.Set)) for c in node.comparators)
+        if isinstance(o, ast.Attribute) and o.attr == "type" and literal and not (
+                isinstance(o.value, ast.Attribute) and o.value.attr == "bearings"):
+            return True
+        if isinstance(o, ast.Attribute) and o.attr == "rows":
+            return True
+        if isinstance(o, ast.Call) and getattr(o.func, "id", "") == "len" and o.args and \
+                isinstance(o.args[0], ast.Attribute) and o.args[0].attr == "rows":
+            return True
+    nones = any(isinstance(o, ast.Constant) and o.value is None for o in operands)
+    return nones and any(isinstance(o, ast.Attribute) and o.attr in ("side", "bracket") for o in operands)
+
+
+def _type_tests(source: str) -> list[int]:
+    return [n.lineno for n in ast.walk(ast.parse(source)) if isinstance(n, ast.Compare) and _asks_the_type(n)]
+
+
+def test_no_module_outside_the_types_asks_which_type_a_wheel_is():
+    found = [f"{MODULES[m].relative_to(ROOT)}:{line}" for m in sorted(MODULES)
+             if not m.startswith(TYPES_PACKAGE) for line in _type_tests(MODULES[m].read_text())]
+    assert found == []
+
+
+def test_the_reading_finds_each_kind_of_type_test():
+    """The check above can fail: each form it looks for, found in a line of code."""
+    for line in ('x = layout.ring.type == "mecanum"', 'x = kind in ("single-row", "double-row")',
+                 "x = structure.side is not None", "x = st.bracket is None", "x = len(layout.rows) > 1",
+                 "x = ring.rows == 1", "x = self.type != 'alternating'"):
+        assert _type_tests(line) == [1], line
+    assert _type_tests('x = s.bearings.type == "plain"') == []
+    assert _type_tests("x = r.type in builds") == []  # a lookup by name, not a test

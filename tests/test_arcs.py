@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+
 from omniwheel.core.arcs import arc_geometry, contour_area, edge_lengths, fit_arcs, sample
 
 

@@ -4,12 +4,12 @@ import math
 
 import numpy as np
 import pytest
-from omniwheel.bracket.plate import design_bracket
-from omniwheel.wheel import load_spec
 from reference import OTHER_SPECS, profile
 
 from omniwheel import DesignError
+from omniwheel.bracket.plate import design_bracket
 from omniwheel.pipeline import build
+from omniwheel.wheel import load_spec
 
 
 def test_default_assembly_has_no_interference(default_build):

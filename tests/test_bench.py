@@ -77,10 +77,9 @@ def test_the_floor_processes_make_real_files(tmp_path):
 def test_the_growth_exponent_and_the_scaling_family():
     """The exponent is the log-log slope (a power law is recovered exactly), and every wheel of
     the scaling family is a valid spec whose fixed parts can be designed (the fast path)."""
+    from omniwheel.bench import exponent, scaling_points
     from omniwheel.checks.fast import evaluate
     from omniwheel.wheel import load_spec
-
-    from omniwheel.bench import exponent, scaling_points
 
     n = [1e5, 3e5, 2e6]
     assert exponent(n, [x**1.5 for x in n]) == pytest.approx(1.5) and exponent(n, [7.0] * 3) == pytest.approx(0.0)

@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+
 from omniwheel.rollers.clearance import Meridian, Prism, least_on_segments, plate_clearance
 from omniwheel.rollers.solids import roller_design, roller_solids
 from omniwheel.wheel import compute_layout, load_spec
@@ -121,6 +122,7 @@ def test_at_the_finest_mesh_the_exact_clearance_holds_and_the_mesh_agrees():
     """mesh.tolerance = 1e-4 mm: the meshes' error no longer hides a design that misses the limit."""
     import fcl
     import trimesh
+
     from omniwheel.bracket.parts import design_structure, structure_parts
     from omniwheel.bracket.plate import TURN_OVER
     from omniwheel.checks.clearance import exact_clearance

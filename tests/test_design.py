@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import pytest
+
 from omniwheel.wheel import load_spec
 
 EXE = shutil.which("omniwheel", path=str(Path(sys.executable).parent)) or "omniwheel"

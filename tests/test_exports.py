@@ -328,6 +328,7 @@ def test_the_exploded_view_has_no_two_parts_overlapping(default_build):
     """Every body where the exploded view draws it: no two of them in contact, each pair
     measured by python-fcl's distance query (a second method to the view's own collide test)."""
     import fcl
+
     from omniwheel.export.assembly_doc import exploded_offsets
 
     offsets = exploded_offsets(default_build)

@@ -7,13 +7,13 @@ import math
 import manifold3d as m3
 import numpy as np
 import pytest
+
 from omniwheel.checks.fast import FULL_ONLY, evaluate
+from omniwheel.pipeline import build
 from omniwheel.rollers.solids import roller_design, roller_solids
+from omniwheel.sweep import evaluate as sweep_row
 from omniwheel.wheel import load_spec
 from omniwheel.wheel.layout import compute_layout
-
-from omniwheel.pipeline import build
-from omniwheel.sweep import evaluate as sweep_row
 
 COARSE = ["mesh.tolerance=0.05", "tolerances.samples=500"]
 # the APR; a cup too narrow for the small axle's seat wall; a cup leaving too little metal; 6 pairs (the rim

@@ -1,6 +1,7 @@
 """ISO 286 limits against the standard's published values, and fits by hand."""
 
 import pytest
+
 from omniwheel.wheel.fits import bearing_bore, bearing_outside, fit, limits
 
 # class, nominal size (mm), (upper, lower) in micrometres, as ISO 286-2 tabulates them

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+
 from omniwheel.kinematics import (
     BaseGeometry,
     body_twist_from_wheel_speeds,

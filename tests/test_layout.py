@@ -4,8 +4,9 @@ import math
 
 import numpy as np
 import pytest
-from omniwheel.wheel import compute_layout, load_spec
 from reference import OTHER_SPECS, end_edge_point, surface_leave_angle
+
+from omniwheel.wheel import compute_layout, load_spec
 
 CASES = {"default": [], **OTHER_SPECS}
 

@@ -4,6 +4,7 @@ import math
 
 import manifold3d as m3
 import pytest
+
 from omniwheel.bracket.outline import least_slot, least_web
 
 
@@ -83,9 +84,8 @@ def test_the_hub_plate_is_its_disc_less_its_holes_and_its_driven_bore(drive):
 
 
 def test_a_bore_no_din_key_fits_is_refused():
-    from omniwheel.wheel import load_spec
-
     from omniwheel import SpecError
+    from omniwheel.wheel import load_spec
 
     with pytest.raises(SpecError, match="DIN 6885"):
         load_spec(overrides=["hub.bore_diameter=40"])

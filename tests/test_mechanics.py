@@ -6,14 +6,14 @@ import math
 import numpy as np
 import pytest
 import trimesh
+
 from omniwheel.assembly.wheel import Body
 from omniwheel.checks.interference import Measurer
 from omniwheel.checks.sequence import Move, sweep
+from omniwheel.pipeline import build
 from omniwheel.wheel import compute_layout, load_spec
 from omniwheel.wheel.layout import design_clearance
 from omniwheel.wheel.rotation import rotation_design, seat_face_gap
-
-from omniwheel.pipeline import build
 
 
 def test_the_default_bearing_is_the_625_and_its_seat_keeps_its_wall():

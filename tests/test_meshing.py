@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+
 from omniwheel.core.meshing import inside_loops, segment_distances
 
 

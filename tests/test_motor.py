@@ -4,6 +4,7 @@ and against closed forms."""
 import math
 
 import pytest
+
 from omniwheel.sim.motor import PAPER_OPEN_LOOP, RPM, Encoder, fitted_drive, rise_time, step_response
 
 

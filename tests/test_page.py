@@ -284,9 +284,8 @@ def test_the_charts_envelope_keeps_every_sample():
 def test_the_coarsest_trace_allowed_gives_a_whole_report(tmp_path):
     """checks.trace_step_deg at its bound (1 deg: fewer samples than the charts' bins) once made
     the height plot fail; the report and its page are written, a sample a bin."""
-    from omniwheel.wheel.spec import load_spec
-
     from omniwheel.pipeline import build, write_report
+    from omniwheel.wheel.spec import load_spec
 
     result = build(load_spec(overrides=["checks.trace_step_deg=1.0", "tolerances.samples=200"]), simulated=False)
     out = write_report(result, tmp_path / "r")

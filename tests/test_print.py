@@ -9,6 +9,7 @@ import zipfile
 import numpy as np
 import pytest
 import trimesh
+
 from omniwheel.export.printing import printed_parts
 
 

@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 
 import pytest
+
 from omniwheel import reference_table as rt
 
 TABLE = Path(__file__).parent / "data" / "reference_checks.json"

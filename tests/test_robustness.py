@@ -9,10 +9,10 @@ from pathlib import Path
 import pytest
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
-from omniwheel.wheel import spec_from_dict
 
 from omniwheel import DesignError, SpecError
 from omniwheel.pipeline import build
+from omniwheel.wheel import spec_from_dict
 
 SCRIPT = shutil.which("omniwheel", path=str(Path(sys.executable).parent)) or "omniwheel"
 

@@ -5,12 +5,12 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
-from omniwheel.rollers import roller_solids
-from omniwheel.rollers.parts import roller_parts
-from omniwheel.wheel import compute_layout, load_spec
 from reference import OTHER_SPECS, profile, swept_volume, winding_number
 
 from omniwheel.pipeline import build
+from omniwheel.rollers import roller_solids
+from omniwheel.rollers.parts import roller_parts
+from omniwheel.wheel import compute_layout, load_spec
 
 CASES = {"default": [], **OTHER_SPECS}
 

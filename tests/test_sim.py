@@ -9,8 +9,9 @@ import numpy as np
 import pytest
 import trimesh
 import yaml
-from omniwheel.kinematics import BaseGeometry, wheel_speeds_from_body_twist
 from reference import profile
+
+from omniwheel.kinematics import BaseGeometry, wheel_speeds_from_body_twist
 
 
 @pytest.fixture(scope="module")

@@ -264,8 +264,9 @@ def test_the_usd_drive_rises_as_the_pi_loop_does(usd, default_build):
     """A velocity drive of gain D on the inertia J a wheel drives rises to 80 % in
     ln 5 J / D: that is the PI's rise in the one-wheel model (UsdPhysics states D per degree)."""
     (pxr, stage) = usd
-    from omniwheel.sim.motor import fitted_drive, rise_time, step_response
     from pxr import UsdPhysics
+
+    from omniwheel.sim.motor import fitted_drive, rise_time, step_response
 
     s = default_build.spec
     d = fitted_drive(s.base.robot_mass, default_build.report.vibration.rolling_radius_mean_mm * 1e-3,

@@ -10,10 +10,10 @@ import sys
 import numpy as np
 import pytest
 from browser import check_page
-from omniwheel.sim.experiments import MAX_STOP_S
-from omniwheel.sim.motor import PULSES_PER_MOTOR_TURN, rise_time, step_response
 
 from omniwheel.pipeline import simulate, write_simulation
+from omniwheel.sim.experiments import MAX_STOP_S
+from omniwheel.sim.motor import PULSES_PER_MOTOR_TURN, rise_time, step_response
 
 
 @pytest.fixture(scope="module")
@@ -169,9 +169,8 @@ def test_the_collision_models_are_measured_against_the_contact_trace(default_bui
     assert hull.ripple_ratio < 2.0 and abs(hull.rolling_radius_error_pct) < 0.1
     assert capsule.ripple_ratio > 10 * hull.ripple_ratio
     assert all(r.real_time_factor > 0 and r.drift_mm < 60 for r in rows)
-    from omniwheel.sim.files import simulator
-
     from omniwheel.pipeline import SimulationResult, write_simulation
+    from omniwheel.sim.files import simulator
 
     sim = SimulationResult(default_build, simulator(default_build).description, [], {"experiments": ["collision"]},
                            rows)

@@ -6,6 +6,7 @@ import math
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+
 from omniwheel import SpecError
 from omniwheel.wheel import Spec, load_spec, spec_from_dict, spec_to_toml
 from omniwheel.wheel.spec import read_toml

@@ -22,6 +22,7 @@ from OCP.TDocStd import TDocStd_Document  # noqa: E402
 from OCP.TopAbs import TopAbs_SOLID  # noqa: E402
 from OCP.TopExp import TopExp_Explorer  # noqa: E402
 from OCP.XCAFDoc import XCAFDoc_DocumentTool, XCAFDoc_ShapeTool  # noqa: E402
+
 from omniwheel.core.arcs import contour_area, sample  # noqa: E402
 
 

@@ -13,9 +13,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 from browser import check_page
+
 from omniwheel.core.errors import SpecError
 from omniwheel.export.sweep_page import pareto, sweep_csv
-
 from omniwheel.sweep import parse_grid, run_sweep
 
 GRID = ["bracket.thickness=1,8", "rollers.small.length=60.5,80"]

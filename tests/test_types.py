@@ -9,6 +9,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 from browser import check_page
+
 from omniwheel.checks.compare import type_surfaces
 from omniwheel.checks.trace3d import trace3d
 from omniwheel.wheel import load_spec
@@ -146,6 +147,7 @@ def test_neighbouring_mecanum_rollers_keep_clear_at_the_default_size(diameter, a
     wheel) share no volume and keep a gap at 30 mm over the cover; 36 mm ones would run
     into each other."""
     import manifold3d as m3
+
     from omniwheel.export.collision import profile_hull, roller_frame
     from omniwheel.sim.types_base import HULL_MM
 
@@ -233,6 +235,7 @@ def test_the_types_ride_a_base_in_mujoco_and_the_single_row_shakes_most(default_
     pi x integral of r^2 ds x density), on the APR's base; the single row's gaps
     shake the chassis vertically more than the APR's wheel does (Fig. 1a against d)."""
     import mujoco
+
     from omniwheel.sim.files import simulator
     from omniwheel.sim.types_base import DENSITY, type_base, vibration
 
@@ -262,7 +265,6 @@ def test_a_single_row_builds_checks_and_exports(size, tmp_path):
     its trace is the 3-D one of the same running surfaces; the gap and ripple checks fail
     the APR's limits (Fig. 1a's point) and every other check passes."""
     from omniwheel.checks.contact import SupportModel, contact_trace
-
     from omniwheel.pipeline import build, write
 
     spec = load_spec(overrides=["wheel.type=single-row", *size, "mesh.tolerance=0.02", "tolerances.samples=200",
@@ -298,11 +300,11 @@ def test_compare_writes_each_type_s_mujoco_scene_and_mecanum_rollers_lean_45_deg
     has four wheels, every roller's hinge at 45 deg to its wheel's axis, the hands opposed
     across each axle; the omni base's roller hinges are square to the wheel axes."""
     import mujoco
+
     from omniwheel.checks.compare import compare_types
+    from omniwheel.pipeline import write_compare
     from omniwheel.sim.files import simulator
     from omniwheel.sim.types_base import type_base
-
-    from omniwheel.pipeline import write_compare
 
     spec = default_build.spec.replace(checks__trace_step_deg=0.05)
     base = simulator(default_build).description

@@ -15,6 +15,7 @@ import time
 from pathlib import Path
 
 import pytest
+
 from omniwheel.core import interrupts
 from omniwheel.core.interrupts import Interrupted
 from omniwheel.core.outdir import META, Entry, OutputFolder
@@ -423,9 +424,8 @@ def test_a_commit_cut_half_way_leaves_a_folder_the_next_run_owns(tmp_path, monke
 
 
 def test_an_interrupt_a_library_swallowed_is_raised_again(tmp_path):
-    from omniwheel.wheel import load_spec
-
     from omniwheel.pipeline import build
+    from omniwheel.wheel import load_spec
 
     previous = interrupts.install()
     try:
@@ -527,11 +527,10 @@ SMALLEST = ["wheel.cover=0.05", "rollers.big.cup_depth=0.05", "rollers.edge_fill
 @pytest.mark.parametrize("item", SMALLEST)
 @pytest.mark.slow
 def test_each_smallest_allowed_value_builds_sound_parts_or_names_its_constraint(item):
-    from omniwheel.checks.integrity import assert_sound_parts
-    from omniwheel.wheel import load_spec
-
     from omniwheel import DesignError
+    from omniwheel.checks.integrity import assert_sound_parts
     from omniwheel.pipeline import build
+    from omniwheel.wheel import load_spec
 
     spec = load_spec(overrides=[*item.split(), "mesh.tolerance=0.05", "tolerances.samples=100",
                                 "checks.trace_step_deg=0.1"])
@@ -546,9 +545,8 @@ def test_each_smallest_allowed_value_builds_sound_parts_or_names_its_constraint(
 
 
 def test_the_file_gate_refuses_empty_meshes_and_non_numbers():
-    from omniwheel.checks.integrity import assert_sound_file
-
     from omniwheel import DesignError
+    from omniwheel.checks.integrity import assert_sound_file
 
     with pytest.raises(DesignError, match="0 triangles"):
         assert_sound_file("parts/x.stl", b"\0" * 84)

@@ -28,9 +28,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
 from omniwheel.wheel import geometry as g
+from omniwheel.wheel.registry import wheel_type
 from omniwheel.wheel.ring import Ring, RollerKind
-from omniwheel.wheel.ring import ring as ring_of
 from omniwheel.wheel.spec import Spec
 
 Vec3 = tuple[float, float, float]
@@ -143,6 +144,11 @@ class Layout:
     running_gap_sharp_rad: float  # the same with sharp edges: the running surfaces' end planes
 
     @property
+    def wheel_type(self):  # -> omniwheel.wheel.wheeltype.WheelType
+        """The type object that makes what differs between types (`omniwheel.wheeltypes`)."""
+        return wheel_type(self.ring.type)
+
+    @property
     def kinds(self) -> tuple[str, str]:
         """The ring's two kinds of roller, the module's first."""
         return tuple(k.name for k in self.ring.kinds)
@@ -225,17 +231,22 @@ class Layout:
 
 
 def compute_layout(spec: Spec) -> Layout:
+    """The wheel's rollers and junctions, laid out as its type lays them."""
+    kind = wheel_type(spec.wheel.type)
+    ring = kind.ring(spec)
+    n = ring.count
+    rows = tuple(Row(index=k, z_mm=ring.row_z(k), turn_rad=ring.row_turn(k), first=k * n, count=n,
+                     plates=PLATE_NAMES[2 * k:2 * k + 2]) for k in range(ring.rows))
+    return kind.layout(spec, ring, rows)
+
+
+def in_plane_layout(spec: Spec, ring: Ring, rows: tuple[Row, ...]) -> Layout:
+    """Rollers in the wheel's planes, each row's neighbours meeting at a junction."""
     R = spec.wheel.diameter / 2.0
     Rm = R - spec.wheel.cover
-    ring = ring_of(spec)
     n = ring.count
     pitch = 2 * math.pi / n
     f = spec.rollers.edge_fillet
-
-    rows = tuple(Row(index=k, z_mm=ring.row_z(k), turn_rad=ring.row_turn(k), first=k * n, count=n,
-                     plates=PLATE_NAMES[2 * k:2 * k + 2]) for k in range(ring.rows))
-    if ring.type == "mecanum":
-        return _mecanum_layout(spec, ring, rows, R, Rm)
     rollers = []
     for row in rows:
         for i in row.indices:
@@ -261,14 +272,13 @@ def compute_layout(spec: Spec) -> Layout:
             ))
 
     big, small = rollers[0], rollers[1]
-    # what the floor sees between two rollers: a row's own gap, or with two rows (each turned
-    # half a pitch) the gap between one row's roller and the other's that follows it
+    # what the floor sees between two rollers: a row's own gap, or with rows each turned on
+    # by a share of the pitch, the gap between one row's roller and the next row's that
+    # follows it; rows are of one barrel (both kinds alike), so the pair is any two neighbours
     step = pitch / ring.rows
-    rim_gap = step - big.half_span_rad - small.half_span_rad if ring.rows == 1 else step - 2 * big.half_span_rad
-    run_gap = (step - big.running_half_angle_rad - small.running_half_angle_rad if ring.rows == 1
-               else step - 2 * big.running_half_angle_rad)
-    sharp = (step - g.half_span(big.length_mm, R) - g.half_span(small.length_mm, R) if ring.rows == 1
-             else step - 2 * g.half_span(big.length_mm, R))
+    rim_gap = step - big.half_span_rad - small.half_span_rad
+    run_gap = step - big.running_half_angle_rad - small.running_half_angle_rad
+    sharp = step - g.half_span(big.length_mm, R) - g.half_span(small.length_mm, R)
     return Layout(
         spec=spec, ring=ring, rows=rows, running_radius_mm=R, metal_radius_mm=Rm, pitch_rad=pitch,
         rollers=tuple(rollers), junctions=tuple(junctions),
@@ -278,7 +288,10 @@ def compute_layout(spec: Spec) -> Layout:
     )
 
 
-def _mecanum_layout(spec: Spec, ring: Ring, rows: tuple[Row, ...], R: float, Rm: float) -> Layout:
+def mecanum_layout(spec: Spec, ring: Ring, rows: tuple[Row, ...]) -> Layout:
+    """One ring of rollers leaning from the wheel's axis, held at both ends (no junctions)."""
+    R = spec.wheel.diameter / 2.0
+    Rm = R - spec.wheel.cover
     k = ring.kinds[0]
     n = ring.count
     pitch = 2 * math.pi / n

@@ -20,20 +20,16 @@ the wheel's axis, each held at both ends by the tabs of the two side plates
 (`omniwheel.bracket.side_plate`): its length follows from the width its
 contact must span, its count from the overlap of neighbouring contacts.
 
-This is the one place that reads the ring from the spec: the spec's own checks
-and the layout both ask it.
+Each type makes its ring from the spec (`omniwheel.wheeltypes`); the spec's own
+checks and the layout both ask the type for it.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 from omniwheel.wheel import geometry as g
-
-if TYPE_CHECKING:
-    from omniwheel.wheel.spec import Spec
 
 
 @dataclass(frozen=True)
@@ -59,6 +55,7 @@ class Ring:
     type: str
     kinds: tuple[RollerKind, ...]  # (module, insert): roller i of a row is kinds[i % 2]; a mecanum ring's one
     count: int  # rollers round the wheel in each row
+    key: str  # the spec key that sets the count, for messages
     rows: int = 1
     spacing: float = 0.0  # between the rows' mid-planes
 
@@ -66,12 +63,6 @@ class Ring:
     def per_kind(self) -> int:
         """Rollers of each kind in the whole wheel."""
         return self.rows * self.count // len(self.kinds)
-
-    @property
-    def key(self) -> str:
-        """The spec table that sets the count, for messages."""
-        return {"alternating": "wheel.pairs", "single-row": "single_row.count", "mecanum": "mecanum.count"}.get(
-            self.type, "double_row.count")
 
     def row_z(self, row: int) -> float:
         """Row `row`'s mid-plane: the first row on +z."""
@@ -97,35 +88,9 @@ class Ring:
         return next(k for k in self.kinds if k.name == name)
 
 
-def ring(s: Spec) -> Ring:
-    R = s.wheel.diameter / 2
-    Rm = R - s.wheel.cover
-
-    def barrel(name, key, title, plural, diameter, length, cup_radius=0.0, cup_depth=0.0) -> RollerKind:
-        end = g.barrel_radius(length / 2, Rm, g.axis_distance(Rm, diameter)) if length < 2 * Rm else 0.0
-        return RollerKind(name, key, title, plural, diameter, length, cup_radius, cup_depth, end)
-
-    if s.wheel.type == "mecanum":
-        m = s.mecanum
-        gamma = math.radians(m.angle)
-        d = Rm - m.diameter / 2
-        station = g.mecanum_contact_station(s.wheel.width, gamma)
-        half = float(g.canal_point(R, d, gamma, station)[0])  # the end plane: where the contact ends
-        end = float(g.canal_point(Rm, d, gamma, g.canal_station(Rm, d, gamma, half))[1])
-        kind = RollerKind("mecanum", "mecanum", "mecanum roller", "mecanum rollers", m.diameter, 2 * half, 0.0, 0.0,
-                          end, lean_deg=m.angle)
-        return Ring("mecanum", (kind,), m.count or g.mecanum_count(d, gamma, station))
-    if s.wheel.type in ("single-row", "double-row"):
-        double = s.wheel.type == "double-row"
-        row, key = (s.double_row, "double_row") if double else (s.single_row, "single_row")
-        kinds = tuple(barrel(name, key, f"roller {name}", f"rollers {name}", row.diameter, row.length)
-                      for name in ("a", "b"))
-        if double:
-            return Ring("double-row", kinds, row.count, rows=2, spacing=row.spacing)
-        return Ring("single-row", kinds, row.count)
-    big, small = s.rollers.big, s.rollers.small
-    return Ring("alternating", (
-        barrel("big", "rollers.big", "big roller", "big rollers", big.diameter, big.length, big.cup_radius,
-               big.cup_depth),
-        barrel("small", "rollers.small", "small roller", "small rollers", small.diameter, small.length)),
-        2 * s.wheel.pairs)
+def barrel_kind(name: str, key: str, title: str, plural: str, diameter: float, length: float, metal_radius: float,
+                cup_radius: float = 0.0, cup_depth: float = 0.0) -> RollerKind:
+    """An in-plane roller: a barrel on the metal envelope, its end face's rim where the barrel ends."""
+    Rm = metal_radius
+    end = g.barrel_radius(length / 2, Rm, g.axis_distance(Rm, diameter)) if length < 2 * Rm else 0.0
+    return RollerKind(name, key, title, plural, diameter, length, cup_radius, cup_depth, end)

@@ -173,6 +173,23 @@ class RotationDesign:
         return self.pin is not None
 
 
+def tab_holders(face: float, gap: float) -> tuple[Link, ...]:
+    """The side plates' tabs, bent: their faces as the press brake leaves them."""
+    return (Link("tab faces apart (2 x end face + gap)", 2 * (face + gap), 2 * TAB_FACE, -2 * TAB_FACE,
+                 f"bent tabs, +/-{TAB_FACE:g} each from the plate"),)
+
+
+def bracket_holders(face: float, gap: float, radial_play: float, dowel: Fit, shaft: Fit) -> tuple[Link, ...]:
+    """Two brackets' seat faces, each bracket located on the hub plates by a dowel."""
+    return (
+        Link("seat faces apart (2 x end face + gap)", 2 * (face + gap), 2 * SEAT_FACE, -2 * SEAT_FACE,
+             f"spot-faced seat faces, +/-{SEAT_FACE:g} each from the bracket's dowel hole"),
+        Link("dowel holes in the hub plate", 0.0, 2 * DOWEL_POSITION, -2 * DOWEL_POSITION,
+             f"reamed, +/-{DOWEL_POSITION:g} each"),
+        Link("dowels and seats in their holes", 0.0, 2 * radial_play, -2 * radial_play,
+             f"{dowel.designation} and {shaft.designation}: half their largest clearance, each bracket"))
+
+
 def _mean(limits: tuple[float, float]) -> float:
     return (limits[0] + limits[1]) / 2
 
@@ -206,28 +223,16 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     fits.append(bolt_fit(s.hub.bolt_diameter))
 
     mouth = face + gap
-    mecanum = layout.ring.type == "mecanum"
+    carrier = layout.wheel_type
+    style = carrier.axle_style(layout, kind)
     shaft_mean = d + _mean(limits_of(shaft, "shaft"))
     seat_mean = d + _mean(limits_of(shaft, "hole"))
     dowel = fits[-2]
     radial_play = max(shaft.max_clearance, 0.0) / 2 + max(dowel.max_clearance, 0.0) / 2
 
-    def holders() -> tuple[Link, ...]:
-        if mecanum:  # the side plates' tabs, bent: their faces as the press brake leaves them
-            return (Link("tab faces apart (2 x end face + gap)", 2 * (face + gap), 2 * TAB_FACE, -2 * TAB_FACE,
-                         f"bent tabs, +/-{TAB_FACE:g} each from the plate"),)
-        return (
-            Link("seat faces apart (2 x end face + gap)", 2 * (face + gap), 2 * SEAT_FACE, -2 * SEAT_FACE,
-                 f"spot-faced seat faces, +/-{SEAT_FACE:g} each from the bracket's dowel hole"),
-            Link("dowel holes in the hub plate", 0.0, 2 * DOWEL_POSITION, -2 * DOWEL_POSITION,
-                 f"reamed, +/-{DOWEL_POSITION:g} each"),
-            Link("dowels and seats in their holes", 0.0, 2 * radial_play, -2 * radial_play,
-                 f"{dowel.designation} and {shaft.designation}: half their largest clearance, each bracket"))
-
     def play_chain(thickness: float) -> Chain:
-        return Chain(f"{kind} roller: axial play between its " + ("tabs' faces" if mecanum else
-                                                                  "brackets' seat faces"), (
-            *holders(),
+        return Chain(f"{kind} roller: axial play between its {carrier.holder_faces}", (
+            *carrier.holder_links(face, gap, radial_play, dowel, shaft),
             Link("roller seat shoulders apart", -2 * (face - depth), 2 * SEAT_DEPTH + TURNED_LENGTH,
                  -2 * SEAT_DEPTH - TURNED_LENGTH, f"turned: length +/-{TURNED_LENGTH:g}, seats +/-{SEAT_DEPTH:g}"),
             Link("bearing widths" if bearing else "plain lands", -2 * depth, -2 * width_dev[1], -2 * width_dev[0],
@@ -247,7 +252,7 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     play = play_chain(thickness)
     # the roller pushed against one side: its face is the spacer (and the inner
     # ring's stand-out beyond the face) from the bracket, less the bearing's own play
-    split = not mecanum and kind == layout.ring.insert.name and s.axle.small == "split"
+    split = style == "split"
     preloaded = split  # the pins' spring pushes the inner rings apart
     internal = INTERNAL_AXIAL_PLAY if bearing is not None and not preloaded else 0.0
     face_clearance = Chain(f"{kind} roller: least gap from its end face to a bracket face", (
@@ -263,7 +268,7 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     pin = None
     axle_length = None
     shoulder = None
-    if mecanum:
+    if style == "through":
         from omniwheel.wheel.fasteners import HEADS, NUTS  # late: the fasteners read the spec
 
         tab = s.hub.plate_thickness

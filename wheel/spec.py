@@ -17,7 +17,7 @@ import math
 import os
 import stat
 import tomllib
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, fields, is_dataclass
 from pathlib import Path
 from typing import Any
@@ -25,7 +25,8 @@ from typing import Any
 from omniwheel.core.errors import SpecError
 from omniwheel.wheel import geometry as g
 from omniwheel.wheel.bearings import CATALOGUE
-from omniwheel.wheel.ring import ring as ring_of
+from omniwheel.wheel.registry import WHEEL_TYPES, wheel_type
+from omniwheel.wheel.ring import Ring
 
 
 @dataclass(frozen=True)
@@ -73,11 +74,8 @@ SPEED_RPM = Bound(lo=0.01, hi=1e4)
 
 
 def param(default: Any, doc: str, unit: str = "mm", bound: Bound | None = POSITIVE,
-          choices: tuple[str, ...] = ()) -> Any:
+          choices: Sequence[str] = ()) -> Any:
     return field(default=default, metadata={"doc": doc, "unit": unit, "bound": bound, "choices": choices})
-
-
-WHEEL_TYPES = ("alternating", "single-row", "double-row", "mecanum")
 
 
 @dataclass(frozen=True)
@@ -477,7 +475,7 @@ def _build(cls: type, data: Any, prefix: str) -> Any:
     return cls(**values)
 
 
-def _coerce(key: str, value: Any, kind: type, bound: Bound | None, choices: tuple[str, ...] = ()) -> Any:
+def _coerce(key: str, value: Any, kind: type, bound: Bound | None, choices: Sequence[str] = ()) -> Any:
     if kind is float:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise SpecError(key, value, f"must be a number ({bound.describe()})" if bound else "must be a number")
@@ -512,7 +510,8 @@ def _check_geometry(s: Spec) -> None:
     if cover >= R / 4:
         raise SpecError("wheel.cover", cover, f"must be < {R / 4:g} mm, a quarter of the wheel radius")
     Rm = R - cover
-    ring = ring_of(s)
+    kind = wheel_type(s.wheel.type)
+    ring = kind.ring(s)
     for k in ring.kinds:
         if k.diameter >= Rm:
             raise SpecError(f"{k.key}.diameter", k.diameter,
@@ -522,10 +521,7 @@ def _check_geometry(s: Spec) -> None:
                             f"must be <= {s.wheel.width:g} mm, the wheel width (wheel.width)")
         if k.length >= 2 * Rm:
             raise SpecError(f"{k.key}.length", k.length, f"must be < {2 * Rm:g} mm, the metal envelope diameter")
-    if ring.type == "mecanum":
-        _check_mecanum(s, ring)
-    else:
-        _check_in_plane(s, ring, Rm)
+    kind.check_ring(s, ring, Rm)
 
     f = s.rollers.edge_fillet
     bore = s.axle.diameter / 2.0
@@ -561,11 +557,6 @@ def _check_geometry(s: Spec) -> None:
                             f"must be < {most:.3f} mm so that the {k.title} keeps a flat end face "
                             f"(ring from {inner:g} to {end_r:.3f} mm)")
     _check_bearings(s)
-    stack = s.bracket.thickness + 2 * s.hub.plate_thickness  # a row's hub: its brackets between two plates
-    if ring.rows > 1 and ring.spacing < stack + 1.0:
-        raise SpecError("double_row.spacing", ring.spacing,
-                        f"must be >= {stack + 1.0:g} mm: each row's hub is {stack:g} mm thick "
-                        f"(bracket.thickness and two hub.plate_thickness) and a tube at least 1 mm long stands between them")
     if s.hub.dowel_diameter >= s.hub.bolt_diameter + 2:
         raise SpecError("hub.dowel_diameter", s.hub.dowel_diameter,
                         f"must be < {s.hub.bolt_diameter + 2:g} mm: it shares the bracket base with the bolt")
@@ -585,15 +576,19 @@ def _check_geometry(s: Spec) -> None:
                             f"must be < {k.length / 2 - f:.3f} mm: the cups at both ends must not meet")
 
 
-def _check_in_plane(s: Spec, ring, Rm: float) -> None:
-    """A ring of in-plane rollers: an even count, and each pitch's share of the circle."""
+def ring_of(s: Spec) -> Ring:
+    """The spec's ring of rollers, as its wheel type makes it."""
+    return wheel_type(s.wheel.type).ring(s)
+
+
+def check_in_plane_ring(s: Spec, ring: Ring, Rm: float, count: str) -> None:
+    """A ring of in-plane rollers: an even count, and each pitch's share of the circle
+    (`count`: how the spec states the count, for messages)."""
     if ring.count % 2:
         raise SpecError(ring.key, ring.count, "must be even: every other roller is a module on a solid "
                         "axle, and those between go in on split pins")
     module, insert = ring.kinds
     pitch = 2 * math.pi / ring.count
-    count = f"{s.wheel.pairs} pairs" if ring.type == "alternating" else f"{ring.count} rollers" + (
-        " a row" if ring.rows > 1 else "")
     insert_half = g.half_span(insert.length, Rm)
     if insert_half >= pitch:
         most = 2 * Rm * math.sin(pitch)
@@ -608,7 +603,17 @@ def _check_in_plane(s: Spec, ring, Rm: float) -> None:
                         f"({insert.length:g} mm) leaves at a pitch of {math.degrees(pitch):.3f} deg")
 
 
-def _check_mecanum(s: Spec, ring) -> None:
+def check_row_spacing(s: Spec, ring: Ring) -> None:
+    """Rows side by side: room between them for each row's hub and a tube."""
+    stack = s.bracket.thickness + 2 * s.hub.plate_thickness  # a row's hub: its brackets between two plates
+    if ring.spacing < stack + 1.0:
+        raise SpecError("double_row.spacing", ring.spacing,
+                        f"must be >= {stack + 1.0:g} mm: each row's hub is {stack:g} mm thick "
+                        f"(bracket.thickness and two hub.plate_thickness) and a tube at least 1 mm long stands "
+                        "between them")
+
+
+def check_mecanum_ring(s: Spec, ring: Ring) -> None:
     """Mecanum rollers: at least the count that keeps one under the wheel."""
     k = ring.kinds[0]
     R = s.wheel.diameter / 2

@@ -15,9 +15,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from omniwheel.wheel.spec import WHEEL_TYPES
-
-TYPES = WHEEL_TYPES
 
 
 @dataclass(frozen=True)
@@ -36,6 +33,7 @@ class WheelSurfaces:
     largest_gap_mm: float  # the widest gap of the running surface a row shows the floor
     roller_angle_deg: float = 90.0  # of the roller axes from the wheel's axis (omni 90, mecanum its angle)
     note: str = ""
+    rows: int = 1  # rows side by side, each of len(rollers) / rows
 
 
 PROFILE_TOLERANCE_MM = 1e-6  # a built roller's profile as vertices on it, chords this close: uniform samples
@@ -51,16 +49,6 @@ def ring_surfaces(layout, designs: dict) -> WheelSurfaces:
         out.append(RollerSurface(centre=np.array(r.centre_mm, dtype=float), axis=np.array(r.axis, dtype=float),
                                  profile=curve.points(PROFILE_TOLERANCE_MM)))
     ring = layout.ring
-    k = ring.module
-    key = ring.type.replace("-", "_")
-    note = "" if ring.type == "alternating" else (
-        f"{ring.count} rollers {k.length:.4g} mm long, {k.diameter:g} mm across ({key}.*)")
-    if ring.rows > 1:
-        note = (f"two rows of {note.removeprefix(f'{ring.count} ')}, {ring.spacing:g} mm apart; each row's gaps fall "
-                "on the other row's barrels")
-    if k.lean_deg:
-        note += f" at {k.lean_deg:g} deg, the least count for continuous contact" if not layout.spec.mecanum.count \
-            else f" at {k.lean_deg:g} deg"
     return WheelSurfaces(ring.type, layout.running_radius_mm, layout.width_mm, tuple(out),
-                         largest_gap_mm=max(layout.running_gap_mm, 0.0), roller_angle_deg=k.lean_deg or 90.0,
-                         note=note)
+                         largest_gap_mm=max(layout.running_gap_mm, 0.0), roller_angle_deg=ring.module.lean_deg or 90.0,
+                         note=layout.wheel_type.surface_note(layout), rows=ring.rows)
