@@ -32,15 +32,28 @@ BOLTS = 4
 
 class BoredHub(Protocol):
     """What the boss reads of the hub it drives (`omniwheel.bracket.hub.HubDesign`),
-    which in turn holds the boss."""
+    which in turn holds the boss; read only, as a frozen design is."""
 
-    bore_diameter: float
-    bolt_diameter: float
-    plate_thickness: float
-    key: Key | None
-    flat_depth: float
-    turns: tuple[float, ...]
-    rows_z: tuple[float, ...]
+    @property
+    def bore_diameter(self) -> float: ...
+
+    @property
+    def bolt_diameter(self) -> float: ...
+
+    @property
+    def plate_thickness(self) -> float: ...
+
+    @property
+    def key(self) -> Key | None: ...
+
+    @property
+    def flat_depth(self) -> float: ...
+
+    @property
+    def turns(self) -> tuple[float, ...]: ...
+
+    @property
+    def rows_z(self) -> tuple[float, ...]: ...
 
     def bore_outline(self, tolerance: float) -> np.ndarray: ...
 

@@ -92,7 +92,8 @@ def compare_types(spec: Spec, types: Sequence[str] = WHEEL_TYPES, progress=None)
     return out
 
 
-def compare_md(results: list[TypeResult], spec: Spec) -> str:
+def compare_table(results: list[TypeResult]) -> str:
+    """The types side by side, a Markdown table (what was not measured: -)."""
     rows = ["| type | rollers | vertical ripple | its line | lateral excursion | roll moment | transitions / rev | "
             "largest gap | isotropic translation | parts | mass | MuJoCo: chassis vertical | sideways speed |",
             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
@@ -107,6 +108,10 @@ def compare_md(results: list[TypeResult], spec: Spec) -> str:
                     f"{'yes' if d['isotropic'] else 'no, ' + format(d['isotropy_ratio'], '.3f')} | "
                     f"{d['parts'] if d['parts'] is not None else '-'} | "
                     f"{format(d['mass_kg'], '.3f') + ' kg' if d['mass_kg'] is not None else '-'} | {shaken} |")
+    return "\n".join(rows)
+
+
+def compare_md(results: list[TypeResult], spec: Spec) -> str:
     return (f"# The four wheel types at {spec.wheel.diameter:g} mm (the paper's Fig. 1)\n\n"
             "Made by `omniwheel compare` from each type's running surfaces: the wheel centre's height and the "
             "contact's lateral offset over a revolution (three-dimensional contact trace). The roll moment is "
@@ -118,4 +123,4 @@ def compare_md(results: list[TypeResult], spec: Spec) -> str:
             "omniwheel.sim.types_base). "
             "Parts (bought ones included) and mass are those of the built wheels (`omniwheel build --set "
             "wheel.type=...`).\n\n"
-            + "\n".join(rows) + "\n\n![wheels](wheels.png)\n\n![traces](traces.png)\n")
+            + compare_table(results) + "\n\n![wheels](wheels.png)\n\n![traces](traces.png)\n")

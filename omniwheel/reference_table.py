@@ -80,9 +80,11 @@ def tolerance(name: str, unit: str) -> Tolerance:
 
 
 def table(checks: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
-    """A report's checks as a table row each: value, unit, verdict (None where there is no limit)."""
+    """A report's checks as a table row each: value, unit, verdict (None where there is no limit);
+    the limit and the note ride along for the documentation's table (tests/docs_blocks.py), unchecked."""
     return {c["name"]: {"value": c["value"], "unit": c["unit"],
-                        "passed": c["passed"] if c.get("limit") is not None else None} for c in checks}
+                        "passed": c["passed"] if c.get("limit") is not None else None,
+                        "limit": c.get("limit"), "note": c.get("note", "")} for c in checks}
 
 
 def differences(reference: dict[str, dict[str, Any]], checks: list[dict[str, Any]]) -> list[str]:

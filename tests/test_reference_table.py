@@ -52,3 +52,4 @@ def test_a_tolerance_is_absolute_plus_relative():
     t = rt.Tolerance(absolute=0.1, relative=0.01)
     assert t.allows(10.0, 10.19) and not t.allows(10.0, 10.21)
     assert rt.COUNT.allows(3, 3) and not rt.COUNT.allows(3, 4)
+
