@@ -10,6 +10,10 @@ tolerance its kind of quantity is given below.  The table is written only on pur
 (`omniwheel build`, then `python -m omniwheel.reference_table write FILE out/report.json`,
 the reason in the commit), and is
 compared by `python -m omniwheel.reference_table compare FILE report.json...`.
+
+Beside the default build's table, a table of designs round it (`designs FILE`): each a
+list of spec overrides on coarse settings, built without MuJoCo, so that the checks of
+the other wheel types and of failing designs are held too (tests/test_fast.py).
 """
 
 from __future__ import annotations
@@ -106,6 +110,22 @@ def differences(reference: dict[str, dict[str, Any]], checks: list[dict[str, Any
     return out
 
 
+def _write_designs(file: Path) -> int:
+    from omniwheel.core.versions import versions
+    from omniwheel.pipeline import build
+    from omniwheel.wheel import load_spec
+
+    data = json.loads(file.read_text())
+    for design in data["designs"]:
+        spec = load_spec(overrides=data["settings"] + design["overrides"])
+        report = build(spec, strict=False, simulated=False).report.to_dict()
+        design["checks"] = table(report["checks"])
+        print(f"{','.join(design['overrides']) or 'apr'}: {len(design['checks'])} checks")
+    data["versions"] = versions()
+    file.write_text(json.dumps(data, indent=1) + "\n")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m omniwheel.reference_table", description=__doc__.split("\n\n")[0])
     sub = ap.add_subparsers(dest="command", required=True)
@@ -115,7 +135,11 @@ def main(argv: list[str] | None = None) -> int:
     c = sub.add_parser("compare", help="hold each report.json to the table in FILE; exit 1 on any difference")
     c.add_argument("file", type=Path)
     c.add_argument("reports", type=Path, nargs="+")
+    g = sub.add_parser("designs", help="build each design listed in FILE and write its table there (on purpose only)")
+    g.add_argument("file", type=Path)
     args = ap.parse_args(argv)
+    if args.command == "designs":
+        return _write_designs(args.file)
     if args.command == "write":
         report = json.loads(args.report.read_text())
         rows = table(report["checks"])

@@ -2,12 +2,15 @@
 and fail for different reasons, and the closed-form shadow the brackets are derived
 from against the meshes it replaced."""
 
+import json
 import math
+from pathlib import Path
 
 import manifold3d as m3
 import numpy as np
 import pytest
 
+from omniwheel import reference_table as rt
 from omniwheel.checks.fast import FULL_ONLY, evaluate
 from omniwheel.pipeline import build
 from omniwheel.rollers.solids import roller_design, roller_solids
@@ -15,11 +18,13 @@ from omniwheel.sweep import evaluate as sweep_row
 from omniwheel.wheel import load_spec
 from omniwheel.wheel.layout import compute_layout
 
-COARSE = ["mesh.tolerance=0.05", "tolerances.samples=500"]
 # the APR; a cup too narrow for the small axle's seat wall; a cup leaving too little metal; 6 pairs (the rim
-# gap); a printed bracket (the strength checks in ABS); a D-flat drive; the double row; mecanum
-DESIGNS = [[], ["rollers.big.cup_radius=16.5"], ["rollers.big.cup_radius=17"], ["wheel.pairs=6"],
-           ["materials.bracket='abs'"], ["hub.drive='flat'"], ["wheel.type='double-row'"], ["wheel.type='mecanum'"]]
+# gap); a printed bracket (the strength checks in ABS); a D-flat drive; the other three wheel types: on
+# coarse settings, each with its table of check values (omniwheel.reference_table, written on purpose only)
+REFERENCE = json.loads((Path(__file__).parent / "data" / "reference_designs.json").read_text())
+COARSE = REFERENCE["settings"]
+DESIGNS = [d["overrides"] for d in REFERENCE["designs"]]
+TABLES = {",".join(d["overrides"]): d["checks"] for d in REFERENCE["designs"]}
 
 
 @pytest.mark.parametrize("overrides", DESIGNS, ids=lambda o: ",".join(o) or "apr")
@@ -45,6 +50,8 @@ def test_the_fast_path_reaches_the_whole_build_s_verdicts(overrides):
             assert c.value == pytest.approx(b.value, rel=1e-9, abs=1e-6), c.name
     # the verdict: the build fails exactly where the fast path does, or on a check of the meshes
     assert {c.name for c in whole.failures} - set(FULL_ONLY) == {c.name for c in fast.failures}
+    # and the build holds to its reference table: every verdict, every value within its tolerance
+    assert rt.differences(TABLES[",".join(overrides)], whole.to_dict()["checks"]) == []
 
 
 @pytest.mark.slow
