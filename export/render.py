@@ -34,40 +34,100 @@ def _shade(mesh: trimesh.Trimesh, rgb: Sequence[float], view_dir: np.ndarray) ->
     return np.clip(np.asarray(rgb)[None, :] * k[:, None], 0, 1)
 
 
+def _camera(elev: float, azim: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Unit vectors towards the viewer, to the picture's right and up, for a view from
+    (elev, azim) degrees as matplotlib's 3-D axes take them."""
+    e, a = np.radians(elev), np.radians(azim)
+    towards = np.array([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)])
+    right = np.array([-np.sin(a), np.cos(a), 0.0])
+    return towards, right, np.cross(towards, right)
+
+
+class _Triangles:
+    """Flat-shaded triangles, projected already, drawn in the order given (far ones first)
+    by the renderer's own triangle filler in one call: no path per triangle."""
+
+    def __init__(self, xy: np.ndarray, rgba: np.ndarray):
+        self.xy, self.rgba = xy, rgba  # (n, 3, 2) data coordinates, (n, 4)
+
+    def artist(self):
+        from matplotlib.artist import Artist
+
+        xy, rgba = self.xy, self.rgba
+
+        class TriangleArtist(Artist):
+            def draw(self, renderer):
+                gc = renderer.new_gc()
+                colours = np.repeat(rgba[:, None, :], 3, axis=1)
+                renderer.draw_gouraud_triangles(gc, xy, colours, self.axes.transData.frozen())
+                gc.restore()
+
+        return TriangleArtist()
+
+
+SPLIT_SHARE = 1 / 25  # of the scene's extent: longer triangles are split before the painter sorts them
+
+
+def _split_long(tri: np.ndarray, col: np.ndarray, longest: float) -> tuple[np.ndarray, np.ndarray]:
+    """Triangles with an edge over `longest` split in four at their edges' midpoints, again
+    until none is: a long sliver sorted by its centre paints over what stands before its ends."""
+    done_t, done_c = [], []
+    for _ in range(8):
+        edges = np.linalg.norm(tri - np.roll(tri, 1, axis=1), axis=2).max(axis=1)
+        long = edges > longest
+        done_t.append(tri[~long])
+        done_c.append(col[~long])
+        if not long.any():
+            break
+        t, c = tri[long], col[long]
+        a, b, d = t[:, 0], t[:, 1], t[:, 2]
+        ab, bd, da = (a + b) / 2, (b + d) / 2, (d + a) / 2
+        tri = np.concatenate([np.stack(v, axis=1) for v in ((a, ab, da), (ab, b, bd), (da, bd, d), (ab, bd, da))])
+        col = np.tile(c, (4, 1))
+    else:
+        done_t.append(tri)
+        done_c.append(col)
+    return np.concatenate(done_t), np.concatenate(done_c)
+
+
 def render_png(items: Sequence[tuple[trimesh.Trimesh, Sequence[float]]], title: str = "",
                elev: float = 20.0, azim: float = -60.0, size_px: tuple[int, int] = (1000, 700),
                labels: Sequence[tuple[Sequence[float], str]] = (), zoom: float = 1.3) -> bytes:
-    """PNG bytes of the meshes (each with an RGB colour) seen from (elev, azim) degrees."""
+    """PNG bytes of the meshes (each with an RGB colour) seen from (elev, azim) degrees,
+    in parallel projection: each closed mesh's front faces, far ones first (the painter's
+    order), projected here and filled by Agg in one call."""
     plt = pyplot()
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
-    dpi = 100
-    fig = plt.figure(figsize=(size_px[0] / dpi, size_px[1] / dpi), dpi=dpi)
-    ax = fig.add_subplot(projection="3d", computed_zorder=False)
-    e, a = np.radians(elev), np.radians(azim)
-    view_dir = np.array([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)])
+    towards, right, up = _camera(elev, azim)
     tris, colours = [], []
     for mesh, rgb in items:
-        front = mesh.face_normals @ view_dir > 0  # closed meshes: back faces are hidden anyway
+        front = mesh.face_normals @ towards > 0  # closed meshes: back faces are hidden anyway
         tris.append(mesh.vertices[mesh.faces[front]])
-        colours.append(_shade(mesh, rgb, view_dir)[front])
-    tri = np.concatenate(tris)
-    col = np.concatenate(colours)
-    # painter's order: far triangles first
-    depth = tri.mean(axis=1) @ view_dir
-    order = np.argsort(depth)
-    ax.add_collection3d(Poly3DCollection(tri[order], facecolors=col[order], edgecolors=col[order], linewidths=0.2))
-    lo, hi = tri.reshape(-1, 3).min(axis=0), tri.reshape(-1, 3).max(axis=0)
-    centre, half = (lo + hi) / 2, (hi - lo).max() / 2
-    for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
-        setter(c - half, c + half)
-    ax.set_box_aspect((1, 1, 1), zoom=zoom)
-    ax.view_init(elev=elev, azim=azim)
+        colours.append(_shade(mesh, rgb, towards)[front])
+    tri, col = _split_long(np.concatenate(tris), np.concatenate(colours),
+                           float(np.ptp(np.concatenate(tris).reshape(-1, 3), axis=0).max()) * SPLIT_SHARE)
+    order = np.argsort(tri.mean(axis=1) @ towards, kind="stable")
+    tri, col = tri[order], col[order]
+    xy = np.stack((tri @ right, tri @ up), axis=-1)
+    dpi = 100
+    fig = plt.figure(figsize=(size_px[0] / dpi, size_px[1] / dpi), dpi=dpi)
+    ax = fig.add_axes((0.0, 0.0, 1.0, 0.95))
+    marks = np.array([[np.asarray(p, dtype=float) @ right, np.asarray(p, dtype=float) @ up] for p, _ in labels])
+    points = np.concatenate([xy.reshape(-1, 2), marks.reshape(-1, 2)])  # the labels inside the picture too
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    centre = (lo + hi) / 2
+    # the picture fits the projected scene with a margin, `zoom` 1.3 leaving a fifth
+    aspect = size_px[0] / (0.95 * size_px[1])
+    hy = max((hi[1] - lo[1]) / 2, (hi[0] - lo[0]) / 2 / aspect) * 1.2 * 1.3 / zoom
+    hx = hy * aspect
+    ax.set_xlim(centre[0] - hx, centre[0] + hx)
+    ax.set_ylim(centre[1] - hy, centre[1] + hy)
     ax.set_axis_off()
-    for pos, text in labels:
-        ax.text(*pos, text, fontsize=10, ha="center")
+    rgba = np.concatenate([col, np.ones((len(col), 1))], axis=1)
+    ax.add_artist(_Triangles(xy, rgba).artist())
+    for (x, y), (_, text) in zip(marks, labels):
+        ax.text(float(x), float(y), text, fontsize=10, ha="center")
     if title:
-        ax.set_title(title, fontsize=12)
-    fig.subplots_adjust(0, 0, 1, 0.95)
+        fig.suptitle(title, fontsize=12, y=0.985)
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi, metadata={"Software": None})
     plt.close(fig)

@@ -73,27 +73,25 @@ def section_png(result: BuildResult, loops) -> bytes:
             verts += [*p, p[0]]
             codes += [Path.MOVETO] + [Path.LINETO] * (len(p) - 1) + [Path.CLOSEPOLY]
         path = Path(np.array(verts), codes)
-        for ax in (whole, close):
-            ax.add_patch(PathPatch(path, facecolor=_colour(part), edgecolor="black", lw=0.3,
-                                   hatch=_hatch(part) if ax is close else None))
+        for ax in (whole, close):  # as artists: the limits are set below, so no patch need grow them
+            ax.add_artist(PathPatch(path, facecolor=_colour(part), edgecolor="black", lw=0.3,
+                                    hatch=_hatch(part) if ax is close else None))
     R = result.layout.running_radius_mm
     whole.set_xlim(-1.05 * R, 1.05 * R)
     whole.set_ylim(-1.05 * R, 1.05 * R)
-    # the close-up: round bracket 0 and the two rollers it holds (a mecanum wheel's: round roller 0)
+    # the close-up: round the part the wheel's type names (bracket 0 and the two rollers it holds,
+    # or roller 0), shifted along x by its share of the span
     lay = result.layout
-    near = "bracket_00" if lay.junctions else f"roller_{lay.kinds[0]}_00"
+    near, shift, close_title = lay.wheel_type.section_close_up(lay)
     pts = np.vstack([p for name, _, polys in loops if name == near for p in polys])
     cx, cy = (pts.min(axis=0) + pts.max(axis=0)) / 2
     span = 0.75 * result.layout.roller(result.layout.kinds[0]).length_mm
-    if lay.junctions:
-        cx += 0.3 * span  # the bracket's finger and the rollers' ends, not the base
+    cx += shift * span
     close.set_xlim(cx - span, cx + span)
     close.set_ylim(cy - span, cy + span)
     rows = result.layout.rows
     plane = "its mid-plane" if len(rows) == 1 else f"the first row's mid-plane, z = {rows[0].z_mm:+g} mm"
-    for ax, title in ((whole, f"section A-A: the wheel cut in {plane}"),
-                      (close, f"junction 0: {' and '.join(k.title for k in result.layout.ring.kinds)}, bearings, axle and pins, "
-                              "bracket" if lay.junctions else "roller 0, cut across its middle: bearings, axle")):
+    for ax, title in ((whole, f"section A-A: the wheel cut in {plane}"), (close, close_title)):
         ax.set_aspect("equal")
         ax.set_title(title, fontsize=11)
         ax.set_xlabel("mm")

@@ -137,8 +137,18 @@ def _asks_the_type(node: ast.Compare) -> bool:
     return nones and any(isinstance(o, ast.Attribute) and o.attr in ("side", "bracket") for o in operands)
 
 
+def _asks_by_truth(node: ast.AST) -> bool:
+    """A condition on whether the wheel has junctions (an in-plane wheel) or a carrier's optional part."""
+    test = getattr(node, "test", None)
+    if not isinstance(node, (ast.If, ast.IfExp, ast.While)) or test is None:
+        return False
+    parts = [test.operand] if isinstance(test, ast.UnaryOp) and isinstance(test.op, ast.Not) else [test]
+    return any(isinstance(p, ast.Attribute) and p.attr in ("junctions", "side") for p in parts)
+
+
 def _type_tests(source: str) -> list[int]:
-    return [n.lineno for n in ast.walk(ast.parse(source)) if isinstance(n, ast.Compare) and _asks_the_type(n)]
+    return [n.lineno for n in ast.walk(ast.parse(source))
+            if (isinstance(n, ast.Compare) and _asks_the_type(n)) or _asks_by_truth(n)]
 
 
 def test_no_module_outside_the_types_asks_which_type_a_wheel_is():
@@ -151,7 +161,8 @@ def test_the_reading_finds_each_kind_of_type_test():
     """The check above can fail: each form it looks for, found in a line of code."""
     for line in ('x = layout.ring.type == "mecanum"', 'x = kind in ("single-row", "double-row")',
                  "x = structure.side is not None", "x = st.bracket is None", "x = len(layout.rows) > 1",
-                 "x = ring.rows == 1", "x = self.type != 'alternating'"):
+                 "x = ring.rows == 1", "x = self.type != 'alternating'", "x = 1 if lay.junctions else 2",
+                 "if not structure.side:\n    pass"):
         assert _type_tests(line) == [1], line
     assert _type_tests('x = s.bearings.type == "plain"') == []
     assert _type_tests("x = r.type in builds") == []  # a lookup by name, not a test

@@ -176,6 +176,13 @@ class InPlane:
 
         return bracket_scene(result, preview)
 
+    def section_close_up(self, layout: Layout) -> tuple[str, float, str]:
+        """The section picture's close-up: the part it is centred on, its shift along x in
+        spans, its title (`omniwheel.export.views`)."""
+        kinds = " and ".join(k.title for k in layout.ring.kinds)
+        # the bracket's finger and the rollers' ends, not the base
+        return "bracket_00", 0.3, f"junction 0: {kinds}, bearings, axle and pins, bracket"
+
     def carrier_discs(self, wheel: Any, centres: Any, inner: float) -> tuple[tuple[float, ...], float, float]:
         """The type comparison's picture: a disc in each row's plane, inside the rollers
         (their planes, thickness, radius)."""

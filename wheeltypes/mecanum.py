@@ -172,6 +172,9 @@ class Mecanum:
 
         return side_plate_scene(result, preview)
 
+    def section_close_up(self, layout: Layout) -> tuple[str, float, str]:
+        return f"roller_{layout.kinds[0]}_00", 0.0, "roller 0, cut across its middle: bearings, axle"
+
     def carrier_discs(self, wheel: Any, centres: Any, inner: float) -> tuple[tuple[float, ...], float, float]:
         """The type comparison's picture: side plates beyond the rollers' ends."""
         return (-(wheel.width_mm / 2 + 3), wheel.width_mm / 2 + 3), 4.0, wheel.running_radius_mm * 0.9
