@@ -28,6 +28,7 @@ import trimesh
 from omniwheel.assembly.wheel import Body
 from omniwheel.core import csg
 from omniwheel.core.errors import DesignError
+from omniwheel.core.memo import remember
 
 FAR_MM = 5.0
 FIT_OVERLAP = 1e-3  # of the smaller part's volume
@@ -171,7 +172,14 @@ def _aabb(mesh: trimesh.Trimesh, pose: np.ndarray) -> np.ndarray:
 def check_interference(bodies: tuple[Body, ...], clearance: float,
                        measurer: Measurer | None = None, slack: float = 0.0) -> InterferenceReport:
     """Measure every pair of bodies; `clearance` is what a roller must keep from a fixed part,
-    on the meshes within `slack` (their tolerance: the exact clearance is the verdict)."""
+    on the meshes within `slack` (their tolerance: the exact clearance is the verdict).  Kept by
+    the bodies' content (`omniwheel.core.memo`); the measurer only lends and learns distances."""
+    return remember("interference", (tuple(bodies), float(clearance), float(slack)),
+                    lambda: _check_interference(bodies, clearance, measurer, slack))
+
+
+def _check_interference(bodies: tuple[Body, ...], clearance: float, measurer: Measurer | None,
+                        slack: float) -> InterferenceReport:
     m = measurer or Measurer()
     boxes = {b.name: _aabb(b.mesh, b.pose) for b in bodies}
     results = []

@@ -31,6 +31,7 @@ import numpy as np
 
 from omniwheel.assembly.wheel import Assembly, Body, boss_spacer_name, boss_tube_name
 from omniwheel.checks.interference import Measurer, _aabb
+from omniwheel.core.memo import remember
 
 if TYPE_CHECKING:
     from omniwheel.checks.report import Check
@@ -545,7 +546,14 @@ def split_plan(moves: list[Move]) -> tuple[list[Move], list[Move]]:
 
 
 def sweep_steps(assembly: Assembly, moves: list[Move], first: int, measurer: Measurer) -> tuple[StepResult, ...]:
-    """The moves swept in order, numbered from `first`."""
+    """The moves swept in order, numbered from `first`: kept by the bodies' meshes, poses and
+    fits and the moves (`omniwheel.core.memo`), which are all a sweep reads (the measurer
+    only lends the distances it knows)."""
+    return remember("sequence", (assembly.bodies, moves, first),
+                    lambda: _sweep_steps(assembly, moves, first, measurer))
+
+
+def _sweep_steps(assembly: Assembly, moves: list[Move], first: int, measurer: Measurer) -> tuple[StepResult, ...]:
     bodies = {b.name: b for b in assembly.bodies}
     cache: dict = {}
     out = []

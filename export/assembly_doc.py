@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from omniwheel.checks.sequence import bolt_torque
+from omniwheel.core.memo import remember
 
 if TYPE_CHECKING:
     from omniwheel.checks.result import BuildResult
@@ -31,7 +32,13 @@ def exploded_offsets(result: BuildResult, scale: float = 1.0,
     EXPLODE_GAP_MM (a sub-assembly's parts travel together), the later one of
     them pushed on back along its first move, until python-fcl finds none.
     `meshes` (body name -> mesh) stand in for the bodies' own, e.g. the coarser
-    ones a picture draws."""
+    ones a picture draws.  Kept by the moves, bodies and meshes (`omniwheel.core.memo`)."""
+    steps = result.sequence.steps if result.sequence is not None else ()
+    key = (tuple(s.move for s in steps), result.assembly.bodies, meshes or {}, float(scale))
+    return remember("exploded", key, lambda: _exploded_offsets(result, scale, meshes))
+
+
+def _exploded_offsets(result: BuildResult, scale: float, meshes: dict | None) -> dict[str, np.ndarray]:
     out: dict[str, np.ndarray] = {}
     first: dict[str, tuple[int, np.ndarray]] = {}
     for step in result.sequence.steps:

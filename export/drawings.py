@@ -25,6 +25,7 @@ import numpy as np
 from ezdxf import units
 
 from omniwheel.core.arcs import Contour, arc_geometry
+from omniwheel.core.memo import remember
 from omniwheel.export.dxf import _fixed_metadata
 
 if TYPE_CHECKING:
@@ -627,8 +628,11 @@ def drawing_files(result: BuildResult):
                 pages[part.name] = make_page(result, part, draw)
             return pages[part.name]
 
-        rendered = functools.cache(lambda page=page: page_pdf_svg(page()))
+        dxf = functools.cache(lambda page=page: page_dxf(page()))
+        # the PDF and SVG are the DXF drawn: kept by its bytes (omniwheel.core.memo)
+        rendered = functools.cache(lambda page=page, dxf=dxf: remember("drawing", (dxf(),),
+                                                                       lambda: page_pdf_svg(page())))
         stem = f"drawings/{part.part_number}_{part.name}"
-        yield f"{stem}.dxf", (lambda page=page: page_dxf(page()))
+        yield f"{stem}.dxf", dxf
         yield f"{stem}.pdf", (lambda rendered=rendered: rendered()[0])
         yield f"{stem}.svg", (lambda rendered=rendered: rendered()[1])

@@ -18,6 +18,7 @@ import numpy as np
 import trimesh
 
 from omniwheel.core.errors import DesignError
+from omniwheel.core.memo import remember
 from omniwheel.export.threemf import mesh_xml, package_3mf, transform_3mf
 
 if TYPE_CHECKING:
@@ -157,7 +158,13 @@ def _convex_hull(points: np.ndarray) -> np.ndarray:
 
 def plate_3mf(plate: Plate, result: BuildResult) -> bytes:
     """One plate: each part's mesh once, each copy an item placed on the bed, the
-    filament as the objects' base material, and a thumbnail of the plate."""
+    filament as the objects' base material, and a thumbnail of the plate.  Kept by the
+    plate's parts and poses and the bed (`omniwheel.core.memo`)."""
+    s = result.spec.print
+    return remember("print-plate", (plate, float(s.bed_x), float(s.bed_y)), lambda: _plate_3mf(plate, result))
+
+
+def _plate_3mf(plate: Plate, result: BuildResult) -> bytes:
     s = result.spec.print
     colour = FILAMENTS[plate.filament]
     resources = [f'<basematerials id="1"><base name="{plate.filament}" displaycolor="{colour}"/></basematerials>']

@@ -12,6 +12,8 @@ from collections.abc import Sequence
 import numpy as np
 import trimesh
 
+from omniwheel.core.memo import remember
+
 _LIGHT = np.array([0.35, -0.55, 0.75])
 
 
@@ -95,7 +97,14 @@ def render_png(items: Sequence[tuple[trimesh.Trimesh, Sequence[float]]], title: 
                labels: Sequence[tuple[Sequence[float], str]] = (), zoom: float = 1.3) -> bytes:
     """PNG bytes of the meshes (each with an RGB colour) seen from (elev, azim) degrees,
     in parallel projection: each closed mesh's front faces, far ones first (the painter's
-    order), projected here and filled by Agg in one call."""
+    order), projected here and filled by Agg in one call.  Kept by the meshes' content
+    (`omniwheel.core.memo`): a rebuild whose parts did not change draws nothing."""
+    key = ([(m, tuple(map(float, rgb))) for m, rgb in items], title, float(elev), float(azim), tuple(size_px),
+           [(tuple(map(float, p)), t) for p, t in labels], float(zoom))
+    return remember("picture", key, lambda: _render_png(items, title, elev, azim, size_px, labels, zoom))
+
+
+def _render_png(items, title, elev, azim, size_px, labels, zoom) -> bytes:
     plt = pyplot()
     towards, right, up = _camera(elev, azim)
     tris, colours = [], []

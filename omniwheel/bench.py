@@ -11,6 +11,7 @@ forked workers, are timed only.
 from __future__ import annotations
 
 import math
+import os
 import resource
 import shutil
 import subprocess
@@ -285,6 +286,8 @@ class Budget:
 BUDGET_LIST = (
     Budget("omniwheel build, every file but STEP (command, wall)", 2.0, "s", "mesh", of_floor=2.5, recorded=5.54),
     Budget("STEP on top of it (command, wall)", 2.0, "s", "step"),
+    Budget("the same spec again, its results kept (command, wall)", 1.0, "s", "mesh", recorded=5.9),
+    Budget("one check's limit changed, results kept (command, wall)", 1.5, "s", "mesh", recorded=4.1),
     Budget("interference over all pairs, with the exact clearance", 0.2, "s", "mesh", recorded=5.47),
     Budget("fast path, designs per second per core", 50.0, "/s", "mesh", recorded=21.7),
     Budget("tolerance Monte Carlo, samples per second per core", 300_000.0, "/s", "mesh"),
@@ -314,12 +317,18 @@ def allowed(budget: Budget, floors: dict[str, float]) -> float:
     return budget.limit / scale
 
 
-def _command_wall(args: list[str], out: Path, repeat: int) -> float:
+def _command_wall(args: list[str], out: Path, repeat: int, cache: Path | None = None) -> float:
+    """Best wall time of `omniwheel build`; with `cache`, taking kept results from that folder
+    (else with none: `bench` itself turns the cache off, and its commands inherit that)."""
     exe = shutil.which("omniwheel") or sys.argv[0]
+    env = dict(os.environ)
+    if cache is not None:
+        env.pop("OMNIWHEEL_NO_CACHE", None)
+        env["OMNIWHEEL_CACHE_DIR"] = str(cache)
     best = math.inf
     for k in range(repeat):
         t0 = time.perf_counter()
-        subprocess.run([exe, "build", "--quiet", "--out", str(out / f"b{k}"), *args], check=True)
+        subprocess.run([exe, "build", "--quiet", "--out", str(out / f"b{k}"), *args], check=True, env=env)
         best = min(best, time.perf_counter() - t0)
     return best
 
@@ -339,6 +348,12 @@ def run_budgets(spec_path: str | None, overrides: tuple[str, ...], repeat: int =
         without = _command_wall([*given, "--without", "step"], out / "w", repeat)
         say("omniwheel build")
         whole = _command_wall(given, out / "s", repeat)
+        say("omniwheel build again, its results kept; then with a check's limit changed")
+        _command_wall(given, out / "fill", 1, cache=out / "cache")
+        again = _command_wall(given, out / "again", repeat, cache=out / "cache")
+        limit = spec.checks.max_rim_gap + 0.01
+        changed = _command_wall([*given, "--set", f"checks.max_rim_gap={limit!r}"], out / "limit", repeat,
+                                cache=out / "cache")
     finally:
         shutil.rmtree(out, ignore_errors=True)
     say("interference and the exact clearance, in process")
@@ -352,7 +367,7 @@ def run_budgets(spec_path: str | None, overrides: tuple[str, ...], repeat: int =
     trace = contact_trace(model, spec.checks.trace_step_deg)
     samples = 100_000
     t_mc, _, _ = _measure(lambda: tolerance_ripple(model, trace, 0.02, 0.02, 0.05, samples, 1), repeat, memory=False)
-    measured = [without, whole - without, t_int, rate, samples / t_mc]
+    measured = [without, whole - without, again, changed, t_int, rate, samples / t_mc]
     return floors, [BudgetResult(b, m, allowed(b, floors)) for b, m in zip(BUDGET_LIST, measured)]
 
 

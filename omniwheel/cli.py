@@ -23,6 +23,8 @@ def _command(sub, name: str, help: str, out: str | None = None, out_help: str = 
     if out is not None:
         p.add_argument("--out", metavar="DIR", default=out, help=f"output folder (default: ./{out}){out_help}")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors and results asked for")
+    p.add_argument("--no-cache", action="store_true", help="make every result again instead of taking the ones "
+                   "kept by the content that made them (omniwheel cache info)")
     return p
 
 
@@ -67,6 +69,9 @@ def parser() -> argparse.ArgumentParser:
 
     sub.add_parser("spec", help="print the spec as TOML (loads back to the same spec)")
     _spec_args(sub.choices["spec"])
+    kept = sub.add_parser("cache", help="the results kept by the content that made them (pictures, drawings, "
+                          "proofs, MuJoCo runs): 'info' says where and how much, 'clear' deletes them and nothing else")
+    kept.add_argument("action", choices=["info", "clear"])
     p = _command(sub, "build", "build the wheel, check it and write every file to DIR", out="out",
                  out_help="; it must be new, empty, or one omniwheel wrote, and only omniwheel's own files "
                           "in it are replaced, once the build has succeeded")
@@ -225,9 +230,29 @@ class _State:
         return f"nothing written: {f.given} is as it was"
 
 
+def _cache(action: str) -> int:
+    from omniwheel.core import memo
+
+    if action == "clear":
+        n, size = memo.clear()
+        print(f"{n} kept results deleted ({size / 1e6:.1f} MB) from {memo.cache_dir()}")
+    else:
+        found = memo.entries()
+        size = sum(p.stat().st_size for p in found)
+        print(f"{len(found)} kept results, {size / 1e6:.1f} MB, in {memo.cache_dir()} (at most "
+              f"{memo.cap_mb():g} MB; {'off' if not memo.enabled() else 'on'})")
+    return EXIT_OK
+
+
 def _run(args: argparse.Namespace, state: _State) -> int:
+    from omniwheel.core import memo
     from omniwheel.wheel.spec import load_spec, spec_to_toml
 
+    memo.check_settings()
+    if args.command == "cache":
+        return _cache(args.action)
+    if getattr(args, "no_cache", False) or args.command == "bench":  # the bench times what is made
+        memo.disable()
     spec = load_spec(args.spec, args.overrides, geometry=args.command != "design")
     if args.command == "spec":
         sys.stdout.write(spec_to_toml(spec))

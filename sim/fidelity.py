@@ -19,7 +19,7 @@ from omniwheel.export.collision import collision_model
 from omniwheel.kinematics.base import wheel_speeds_from_body_twist
 from omniwheel.sim.experiments import Simulator
 from omniwheel.sim.model import base_description, yaw
-from omniwheel.sim.ripple import chassis_ripple
+from omniwheel.sim.ripple import timed_chassis_ripple
 
 if TYPE_CHECKING:
     from omniwheel.checks.result import BuildResult
@@ -82,7 +82,7 @@ def measure(result: BuildResult, progress: Callable[[str], None] | None = None, 
             result.collision or collision_model(result))
         desc = replace(base_description(result, model), roller_geoms=kind)
         sim = Simulator(desc, model.stl_files, drive="speed")
-        ripple = chassis_ripple(sim, s.checks.wheel_speed_rpm)
+        ripple = timed_chassis_ripple(sim, s.checks.wheel_speed_rpm)  # its real-time factor: timed, not kept
         drift, heading, sim_s, wall_s = _drift(sim, s.sim.run_speed)
         out.append(Fidelity(
             label=label, collision=kind,

@@ -26,11 +26,13 @@ designed one (coarse facets, primitives, or contact chatter set the vibration).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from omniwheel.core.memo import remember
 from omniwheel.sim.experiments import Simulator
+from omniwheel.sim.mjcf import base_mjcf, scene_mjcf
 from omniwheel.sim.model import yaw
 
 REST_S = 0.5  # s standing still first, for the contacts' static penetration
@@ -82,6 +84,17 @@ def contact_solref(model, a: int, b: int) -> tuple[float, float]:
 
 
 def chassis_ripple(sim: Simulator, speed_rpm: float) -> SimulatedRipple:
+    """The base turning in place at `speed_rpm` a wheel: kept by the model's own files
+    (`omniwheel.core.memo`), which are all it reads; a kept run's wall time is not kept
+    (0), so what times the simulation runs `timed_chassis_ripple`."""
+    d = sim.description
+    key = (scene_mjcf(d), base_mjcf(d, drive=sim.drive), sim.meshes, float(speed_rpm), d.wheels[0].name,
+           float(d.geometry.radius_m))
+    return remember("mujoco-ripple", key, lambda: replace(timed_chassis_ripple(sim, speed_rpm), wall_seconds=0.0))
+
+
+def timed_chassis_ripple(sim: Simulator, speed_rpm: float) -> SimulatedRipple:
+    """The run itself, timed."""
     import time
 
     import mujoco

@@ -1,7 +1,13 @@
+import os
+
 import pytest
 
 from omniwheel.pipeline import build
 from omniwheel.wheel import load_spec
+
+# The tests measure what the code makes: no result is taken from the cache of kept results
+# (omniwheel.core.memo), in this process or a command it starts; tests/test_memo.py turns it on.
+os.environ["OMNIWHEEL_NO_CACHE"] = "1"
 
 # The fixtures that make a whole build; a test using one is marked `slow`.
 BUILD_FIXTURES = {"default_build", "default_out", "built"}
@@ -57,7 +63,6 @@ def default_out(default_build, tmp_path_factory):
 
 # CI runs the property tests on a fixed sequence of examples, so that a landing
 # never depends on the luck of a draw; elsewhere they explore anew each run.
-import os  # noqa: E402
 
 from hypothesis import settings  # noqa: E402
 

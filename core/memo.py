@@ -1,0 +1,275 @@
+"""Results kept by the content of what made them, so that a rebuild re-does only what changed.
+
+A function whose result depends on its arguments alone (a picture of meshes, a drawing's
+PDF of its DXF, the sweep of the assembly's moves, the MuJoCo run of a model's files) is
+asked through `remember(kind, key, make)`.  The key is a fingerprint of the arguments'
+content (numbers exactly, arrays and meshes by their bytes, dataclasses field by field),
+of omniwheel's own source files and of the libraries' releases: a kept result is used
+only where making it again would give the same bytes, never across a change that could
+alter it, whichever spec key, file or release changed.  Change a check's limit and the
+meshes, pictures, drawings and proofs come back from the cache; change a roller's length
+and only what that roller touches is made again.
+
+The results live in the user's cache folder (`$OMNIWHEEL_CACHE_DIR`, else
+`$XDG_CACHE_HOME/omniwheel`, else `~/.cache/omniwheel`), one file per result written
+whole and renamed into place (a concurrent run or an interrupt leaves no half-written
+entry), the oldest dropped past `$OMNIWHEEL_CACHE_MB` (default 1024).  `--no-cache` or
+`OMNIWHEEL_NO_CACHE=1` turns it off; `omniwheel cache clear` deletes the entries and
+nothing else.  With `OMNIWHEEL_CACHE=verify` every result found is also made again and
+compared, so that a key missing an input shows as an error (the tests run this way).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+import hashlib
+import importlib.util
+import os
+import pickle
+import struct
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any, TypeVar
+
+import numpy as np
+
+T = TypeVar("T")
+
+# the packages whose source makes the results (all of omniwheel's): their files are in every key
+PACKAGES = ("omniwheel", "omniwheel.core", "omniwheel.wheel", "omniwheel.rollers", "omniwheel.bracket",
+            "omniwheel.assembly", "omniwheel.checks", "omniwheel.kinematics", "omniwheel.export",
+            "omniwheel.export.web", "omniwheel.sim", "omniwheel.wheeltypes")
+ENTRY_SUFFIX = ".omniwheel-result"  # the only files `clear` deletes
+TAG = "CACHEDIR.TAG"  # marks the folder as a cache to backup tools (bford.info/cachedir)
+TAG_TEXT = "Signature: 8a477f597d28d172789f06886806bc55\n# omniwheel's results, kept by the content that made them\n"
+DEFAULT_MB = 1024
+
+
+class StaleResult(AssertionError):
+    """A kept result differs from the one made again: its key misses an input."""
+
+
+def fingerprint(*parts: Any) -> str:
+    """A hex digest of the parts' content: equal exactly when the content is."""
+    h = hashlib.blake2b(digest_size=20)
+    seen: dict[int, bytes] = {}  # an array or mesh met again (shared by many bodies) is hashed once
+    for p in parts:
+        _feed(h, p, seen)
+    return h.hexdigest()
+
+
+def _feed(h, x: Any, seen: dict[int, bytes]) -> None:
+    if x is None or isinstance(x, (bool, int, str)):
+        h.update(f"{type(x).__name__}:{x!r};".encode())
+    elif isinstance(x, float):
+        h.update(b"f" + struct.pack("<d", x))
+    elif isinstance(x, bytes):
+        h.update(b"b%d:" % len(x) + x)
+    elif isinstance(x, enum.Enum):
+        h.update(f"enum:{type(x).__qualname__}.{x.name};".encode())
+    elif isinstance(x, np.ndarray) or isinstance(x, np.generic):
+        a = np.ascontiguousarray(x)
+        if id(x) not in seen or isinstance(x, np.generic):
+            seen[id(x)] = hashlib.blake2b(f"{a.dtype.str}{a.shape}".encode() + a.tobytes(), digest_size=20).digest()
+        h.update(b"a" + seen[id(x)])
+    elif isinstance(x, (tuple, list)):
+        h.update(b"(%d" % len(x))
+        for v in x:
+            _feed(h, v, seen)
+        h.update(b")")
+    elif isinstance(x, dict):
+        h.update(b"{%d" % len(x))
+        for k in sorted(x, key=repr):
+            _feed(h, k, seen)
+            _feed(h, x[k], seen)
+        h.update(b"}")
+    elif isinstance(x, (set, frozenset)):
+        _feed(h, ("set", sorted(x, key=repr)), seen)
+    elif dataclasses.is_dataclass(x) and not isinstance(x, type):
+        h.update(f"dc:{type(x).__module__}.{type(x).__qualname__}".encode())
+        for f in dataclasses.fields(x):
+            _feed(h, f.name, seen)
+            _feed(h, getattr(x, f.name), seen)
+    elif hasattr(x, "vertices") and hasattr(x, "faces") and hasattr(x, "face_normals"):  # a trimesh
+        if id(x) not in seen:
+            seen[id(x)] = bytes.fromhex(fingerprint(np.asarray(x.vertices), np.asarray(x.faces)))
+        h.update(b"mesh" + seen[id(x)])
+    else:
+        raise TypeError(f"no fingerprint for a {type(x).__name__}: give its content in the key")
+
+
+_SOURCE: str | None = None
+
+
+def source_fingerprint() -> str:
+    """omniwheel's own files (every module and the page's scripts) and the libraries' releases."""
+    global _SOURCE
+    if _SOURCE is None:
+        from omniwheel.core.versions import versions
+
+        h = hashlib.blake2b(digest_size=20)
+        for name in PACKAGES:
+            spec = importlib.util.find_spec(name)
+            for folder in (spec.submodule_search_locations or []) if spec else []:
+                for f in sorted(Path(folder).iterdir()):
+                    if f.is_file() and f.suffix in (".py", ".js", ".css"):
+                        h.update(f"{name}/{f.name}".encode() + b"\0" + f.read_bytes())
+        h.update(repr(sorted(versions().items())).encode())
+        _SOURCE = h.hexdigest()
+    return _SOURCE
+
+
+def cache_dir() -> Path:
+    if os.environ.get("OMNIWHEEL_CACHE_DIR"):
+        return Path(os.environ["OMNIWHEEL_CACHE_DIR"])
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "omniwheel"
+
+
+def enabled() -> bool:
+    return not os.environ.get("OMNIWHEEL_NO_CACHE")
+
+
+def disable() -> None:
+    """`--no-cache`: this process and its workers make everything."""
+    os.environ["OMNIWHEEL_NO_CACHE"] = "1"
+
+
+def _path(kind: str, key: str) -> Path:
+    return cache_dir() / kind / f"{key}{ENTRY_SUFFIX}"
+
+
+def remember(kind: str, key: tuple, make: Callable[[], T]) -> T:
+    """make(), or the result a call with the same `key` (the content of every input of
+    `make`) kept; `kind` names the function, a folder of the cache."""
+    if not enabled():
+        return make()
+    try:
+        path = _path(kind, fingerprint(kind, source_fingerprint(), *key))
+    except TypeError:
+        if os.environ.get("OMNIWHEEL_CACHE") == "verify":
+            raise
+        return make()  # a key this module cannot read: made, not kept
+    try:
+        kept = pickle.loads(path.read_bytes())
+    except (OSError, EOFError, pickle.UnpicklingError, AttributeError, ImportError, IndexError, TypeError):
+        kept = _MISSING
+    if kept is not _MISSING:
+        try:
+            os.utime(path)  # the least recently used go first when the cache is trimmed
+        except OSError:
+            pass
+        if os.environ.get("OMNIWHEEL_CACHE") == "verify":
+            fresh = make()
+            if not _same(fresh, kept):
+                raise StaleResult(f"the kept {kind} result differs from the one made again: its key misses an input")
+        return kept
+    result = make()
+    _keep(path, result)
+    return result
+
+
+def _same(a: Any, b: Any) -> bool:
+    """Equal content (pickles of equal values may differ in which objects they share)."""
+    try:
+        return fingerprint(a) == fingerprint(b)
+    except TypeError:
+        return pickle.dumps(a) == pickle.dumps(b)
+
+
+class _Missing:
+    pass
+
+
+_MISSING = _Missing()
+
+
+def _keep(path: Path, result: Any) -> None:
+    """Written whole to a file of its own, then renamed into place; a full disk or a
+    read-only cache only means the result is not kept."""
+    data = pickle.dumps(result, protocol=pickle.HIGHEST_PROTOCOL)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        root = cache_dir()
+        if not (root / TAG).exists():
+            (root / TAG).write_text(TAG_TEXT)
+        tmp.write_bytes(data)
+        os.replace(tmp, path)
+    except OSError:
+        tmp.unlink(missing_ok=True)
+        return
+    global _WRITES
+    _WRITES += 1
+    if (_WRITES - 1) % TRIM_EVERY == 0:  # the first write, then every TRIM_EVERY
+        _trim()
+
+
+_WRITES = 0
+TRIM_EVERY = 64  # writes between two looks at the cache's size
+
+
+def entries() -> list[Path]:
+    """The cache's result files (nothing else in its folder is ever read or deleted)."""
+    root = cache_dir()
+    if not root.is_dir():
+        return []
+    return [p for p in root.glob(f"*/*{ENTRY_SUFFIX}") if p.is_file() and not p.is_symlink()]
+
+
+def cap_mb() -> float:
+    """The cache's size limit (`$OMNIWHEEL_CACHE_MB`); a value that is no size means the default."""
+    try:
+        value = float(os.environ.get("OMNIWHEEL_CACHE_MB", DEFAULT_MB))
+    except ValueError:
+        return DEFAULT_MB
+    return value if value >= 0 else DEFAULT_MB
+
+
+def check_settings() -> None:
+    """Refuse a cache setting that is no size, before any work (one message, exit 2)."""
+    from omniwheel.core.errors import SpecError
+
+    raw = os.environ.get("OMNIWHEEL_CACHE_MB")
+    if raw is not None:
+        try:
+            ok = float(raw) >= 0
+        except ValueError:
+            ok = False
+        if not ok:
+            raise SpecError("OMNIWHEEL_CACHE_MB", raw, "must be a size in megabytes, 0 or more")
+    mode = os.environ.get("OMNIWHEEL_CACHE")
+    if mode not in (None, "", "verify"):
+        raise SpecError("OMNIWHEEL_CACHE", mode, "must be verify (or unset)")
+
+
+def _trim() -> None:
+    """The oldest results dropped while the cache is over its size."""
+    cap = cap_mb() * 1e6
+    found = []
+    for p in entries():
+        try:
+            st = p.stat()
+        except OSError:
+            continue
+        found.append((st.st_mtime, st.st_size, p))
+    total = sum(size for _, size, _ in found)
+    for _, size, p in sorted(found):
+        if total <= cap:
+            break
+        p.unlink(missing_ok=True)
+        total -= size
+
+
+def clear() -> tuple[int, int]:
+    """Delete every result; (files, bytes) deleted."""
+    n = size = 0
+    for p in entries():
+        try:
+            size += p.stat().st_size
+            p.unlink()
+            n += 1
+        except OSError:
+            continue
+    return n, size

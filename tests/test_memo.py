@@ -1,0 +1,156 @@
+"""Results kept by the content that made them (omniwheel.core.memo): the fingerprint tells
+any change of content, a kept result is used only for the same content, a missing input
+in a key is found by the verify mode, and the cache deletes nothing it did not write."""
+
+import dataclasses
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+
+from omniwheel.core import memo
+
+
+@pytest.fixture
+def cache(tmp_path, monkeypatch):
+    monkeypatch.setenv("OMNIWHEEL_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.delenv("OMNIWHEEL_NO_CACHE", raising=False)
+    monkeypatch.delenv("OMNIWHEEL_CACHE", raising=False)
+    return tmp_path / "cache"
+
+
+@dataclasses.dataclass(frozen=True)
+class Thing:
+    name: str
+    size: float
+    points: np.ndarray
+
+
+def test_the_fingerprint_tells_every_change_of_content():
+    box = trimesh.creation.box()
+    base = (Thing("a", 1.0, np.arange(6.0).reshape(2, 3)), {"x": 1, "y": (2, 3)}, box, [1.5, "s"])
+    again = (Thing("a", 1.0, np.arange(6.0).reshape(2, 3)), {"y": (2, 3), "x": 1}, box.copy(), [1.5, "s"])
+    assert memo.fingerprint(*base) == memo.fingerprint(*again)  # equal content, other objects, dict order
+    moved = box.copy()
+    moved.vertices[0, 0] += 1e-12
+    changes = [
+        (Thing("a", np.nextafter(1.0, 2.0), base[0].points), *base[1:]),  # one float's last bit
+        (Thing("a", 1.0, np.arange(6.0).reshape(3, 2)), *base[1:]),  # an array's shape
+        (Thing("a", 1.0, np.arange(6, dtype=np.float32).reshape(2, 3)), *base[1:]),  # its type
+        (Thing("b", 1.0, base[0].points), *base[1:]),  # a field
+        (base[0], {"x": 1, "y": (3, 2)}, box, base[3]),  # a value in a dict
+        (base[0], base[1], moved, base[3]),  # one vertex of a mesh
+        (base[0], base[1], box, [1.5, "t"]),
+        (base[0], base[1], box, [1, "s"]),  # 1 is not 1.0
+    ]
+    prints = {memo.fingerprint(*c) for c in changes}
+    assert len(prints) == len(changes) and memo.fingerprint(*base) not in prints
+    with pytest.raises(TypeError):
+        memo.fingerprint(object())
+
+
+def test_a_kept_result_comes_back_for_the_same_content_only(cache):
+    made = []
+
+    def make(v):
+        made.append(v)
+        return {"v": v, "array": np.full(3, v)}
+
+    a = memo.remember("test", (1.0,), lambda: make(1.0))
+    b = memo.remember("test", (1.0,), lambda: make(1.0))
+    c = memo.remember("test", (2.0,), lambda: make(2.0))
+    assert made == [1.0, 2.0] and b["v"] == 1.0 and np.array_equal(b["array"], a["array"]) and c["v"] == 2.0
+    assert (cache / memo.TAG).read_text().startswith("Signature: 8a477f597d28d172789f06886806bc55")
+    os.environ["OMNIWHEEL_NO_CACHE"] = "1"
+    try:
+        memo.remember("test", (1.0,), lambda: make(1.0))
+    finally:
+        del os.environ["OMNIWHEEL_NO_CACHE"]
+    assert made == [1.0, 2.0, 1.0]  # off: made every time
+
+
+def test_verify_finds_a_key_that_misses_an_input(cache, monkeypatch):
+    hidden = {"value": 1}
+    memo.remember("test", ("k",), lambda: hidden["value"])
+    monkeypatch.setenv("OMNIWHEEL_CACHE", "verify")
+    assert memo.remember("test", ("k",), lambda: hidden["value"]) == 1  # the same: fine
+    hidden["value"] = 2  # an input the key does not hold
+    with pytest.raises(memo.StaleResult):
+        memo.remember("test", ("k",), lambda: hidden["value"])
+
+
+def test_a_damaged_entry_is_made_again_and_clear_deletes_only_the_results(cache):
+    memo.remember("test", ("x",), lambda: 1)
+    (entry,) = memo.entries()
+    entry.write_bytes(b"not a pickle")
+    assert memo.remember("test", ("x",), lambda: 5) == 5
+    mine = cache / "test" / "notes.txt"  # a user's file in the cache folder
+    mine.write_text("keep me")
+    (cache / "elsewhere.omniwheel-result").write_text("not in a kind's folder")
+    n, _ = memo.clear()
+    assert n == 1 and memo.entries() == [] and mine.read_text() == "keep me"
+    assert (cache / "elsewhere.omniwheel-result").exists()
+
+
+def test_the_cache_is_trimmed_to_its_size_oldest_first(cache, monkeypatch):
+    monkeypatch.setenv("OMNIWHEEL_CACHE_MB", "0.003")  # 3 kB
+    monkeypatch.setattr(memo, "TRIM_EVERY", 1)
+    for k in range(6):
+        memo.remember("test", (k,), lambda: b"x" * 1000)
+        newest = max(memo.entries(), key=lambda p: p.stat().st_mtime_ns)
+        os.utime(newest, ns=(10**18 + k, 10**18 + k))  # each entry its own age, the last the youngest
+    left = memo.entries()
+    assert sum(p.stat().st_size for p in left) <= 3000 and len(left) == 2
+    assert newest in left  # the oldest went first
+
+
+def _omniwheel() -> str:
+    return shutil.which("omniwheel", path=str(Path(sys.executable).parent)) or "omniwheel"
+
+
+def test_bad_cache_settings_are_refused_naming_them(tmp_path):
+    for name, value in (("OMNIWHEEL_CACHE_MB", "lots"), ("OMNIWHEEL_CACHE", "sometimes")):
+        env = {**os.environ, name: value}
+        run = subprocess.run([_omniwheel(), "build", "--out", str(tmp_path / "o")], capture_output=True,
+                             text=True, env=env)
+        assert run.returncode == 2 and name in run.stderr and value in run.stderr
+        assert not (tmp_path / "o").exists()
+
+
+COARSE = ["--set", "mesh.tolerance=0.05", "--set", "tolerances.samples=300"]
+# one key of each kind: a roller's size, the wheel's, the bracket's outline, a check's limit, the loads,
+# a density, the print bed, the simulator
+LIMIT = "checks.max_rim_gap=2.6"
+CHANGED = ["rollers.small.length=60", "wheel.diameter=310", "bracket.clearance=0.45", LIMIT,
+           "checks.dynamic_factor=2.4", "materials.cover_density=1.25", "print.bed_x=220", "sim.friction=0.9"]
+
+
+@pytest.mark.slow
+def test_a_rebuild_with_any_key_changed_takes_nothing_kept_that_it_would_make_otherwise(tmp_path):
+    """The default's results kept, then a build with each key changed in turn, in the verify mode:
+    every result the cache gives is made again and must be equal; and the files of a build
+    that took results from the cache are byte for byte those of one that took none."""
+    env = {k: v for k, v in os.environ.items() if k != "OMNIWHEEL_NO_CACHE"}
+    env.update(OMNIWHEEL_CACHE_DIR=str(tmp_path / "cache"), OMNIWHEEL_CACHE="verify")
+
+    def build(out, *extra, cached=True):
+        run = subprocess.run([_omniwheel(), "build", "--quiet", "--out", str(out), *COARSE, *extra,
+                              *([] if cached else ["--no-cache"])], capture_output=True, text=True, env=env)
+        assert run.returncode in (0, 1), run.stderr
+        return out
+
+    build(tmp_path / "first")
+    assert memo.fingerprint(1) and list((tmp_path / "cache").glob("*/*.omniwheel-result"))
+    for k, change in enumerate(CHANGED):
+        build(tmp_path / f"c{k}", "--set", change)
+    kept = build(tmp_path / "kept", "--set", LIMIT)
+    fresh = build(tmp_path / "fresh", "--set", LIMIT, cached=False)
+    names = sorted(p.relative_to(kept) for p in kept.rglob("*") if p.is_file() and ".omniwheel" not in p.parts)
+    assert names == sorted(p.relative_to(fresh) for p in fresh.rglob("*")
+                           if p.is_file() and ".omniwheel" not in p.parts)
+    assert [n for n in names if (kept / n).read_bytes() != (fresh / n).read_bytes()] == []
