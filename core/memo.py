@@ -91,6 +91,11 @@ def _feed(h, x: Any, seen: dict[int, bytes]) -> None:
         for f in dataclasses.fields(x):
             _feed(h, f.name, seen)
             _feed(h, getattr(x, f.name), seen)
+    elif type(x).__name__ == "CrossSection" and hasattr(x, "to_polygons"):  # manifold3d's, by its outline
+        _feed(h, ("cross-section", [np.asarray(p) for p in x.to_polygons()]), seen)
+    elif type(x).__name__ == "Manifold" and hasattr(x, "to_mesh"):  # manifold3d's, by its mesh
+        m = x.to_mesh()
+        _feed(h, ("manifold", np.asarray(m.vert_properties), np.asarray(m.tri_verts)), seen)
     elif hasattr(x, "vertices") and hasattr(x, "faces") and hasattr(x, "face_normals"):  # a trimesh
         if id(x) not in seen:
             seen[id(x)] = bytes.fromhex(fingerprint(np.asarray(x.vertices), np.asarray(x.faces)))

@@ -20,6 +20,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from omniwheel.core.memo import remember
+
 if TYPE_CHECKING:
     from omniwheel.checks.result import BuildResult
 
@@ -139,11 +141,19 @@ def step_files(result: BuildResult):
     """(relative path, maker) of every STEP file: each made part, and the assembly."""
     parts = {p.name: p for p in result.parts}
     made = made_parts(result)
-    shapes = functools.cache(lambda: {sp.name: checked(sp) for sp in made})
+
+    def make() -> dict[str, bytes]:
+        shapes = {sp.name: checked(sp) for sp in made}
+        out = {sp.name: part_step(sp.name, shapes[sp.name], parts[sp.name].part_number) for sp in made}
+        return {**out, "assembly": assembly_step(result, shapes)}
+
+    # kept by what the solids are made of (`omniwheel.core.memo`): then OCCT is not even imported
+    key = (result.structure, result.designs, [(pl.name, pl.part.name, pl.pose) for pl in result.assembly.placements],
+           {n: p.part_number for n, p in parts.items()}, [sp.name for sp in made])
+    files = functools.cache(lambda: remember("step", key, make))
     for sp in made:
-        yield f"step/{sp.name}.step", (lambda sp=sp: part_step(sp.name, shapes()[sp.name],
-                                                                 parts[sp.name].part_number))
-    yield "step/assembly.step", lambda: assembly_step(result, shapes())
+        yield f"step/{sp.name}.step", (lambda sp=sp: files()[sp.name])
+    yield "step/assembly.step", lambda: files()["assembly"]
 
 
 def part_step(name: str, shape, part_number: str) -> bytes:
