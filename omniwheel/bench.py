@@ -286,11 +286,11 @@ class Budget:
 BUDGET_LIST = (
     Budget("omniwheel build, every file but STEP (command, wall)", 2.0, "s", "mesh", of_floor=2.5, recorded=5.54),
     Budget("STEP on top of it (command, wall)", 2.0, "s", "step"),
-    Budget("the same spec again, its results kept (command, wall)", 1.0, "s", "mesh", recorded=5.9),
-    Budget("one check's limit changed, results kept (command, wall)", 1.5, "s", "mesh", recorded=4.1),
     Budget("interference over all pairs, with the exact clearance", 0.2, "s", "mesh", recorded=5.47),
     Budget("fast path, designs per second per core", 50.0, "/s", "mesh", recorded=21.7),
     Budget("tolerance Monte Carlo, samples per second per core", 300_000.0, "/s", "mesh"),
+    Budget("the same spec again, its results kept (command, wall)", 1.0, "s", "mesh", recorded=5.9),
+    Budget("one check's limit changed, results kept (command, wall)", 1.5, "s", "mesh", recorded=4.1),
 )
 FLOOR_REFERENCE_S = {"mesh": 0.765, "step": 0.713}  # the floors on the reference machine (omniwheel bench --budgets)
 SLACK = 1.2  # `bench --check` fails a budget missed by more than this
@@ -367,7 +367,7 @@ def run_budgets(spec_path: str | None, overrides: tuple[str, ...], repeat: int =
     trace = contact_trace(model, spec.checks.trace_step_deg)
     samples = 100_000
     t_mc, _, _ = _measure(lambda: tolerance_ripple(model, trace, 0.02, 0.02, 0.05, samples, 1), repeat, memory=False)
-    measured = [without, whole - without, again, changed, t_int, rate, samples / t_mc]
+    measured = [without, whole - without, t_int, rate, samples / t_mc, again, changed]
     return floors, [BudgetResult(b, m, allowed(b, floors)) for b, m in zip(BUDGET_LIST, measured)]
 
 

@@ -14,6 +14,8 @@ from omniwheel.core import interrupts, parallel
 from omniwheel.core.errors import OmniwheelError, SpecError, printable
 
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
+# `build --without/--only`: omniwheel.outputs.GROUPS's names, here so that --help imports no exporter
+FILE_GROUPS = ("step", "drawings", "laser", "turning", "print", "pictures", "report", "sim")
 
 
 def _command(sub, name: str, help: str, out: str | None = None, out_help: str = "") -> argparse.ArgumentParser:
@@ -76,9 +78,13 @@ def parser() -> argparse.ArgumentParser:
                  out_help="; it must be new, empty, or one omniwheel wrote, and only omniwheel's own files "
                           "in it are replaced, once the build has succeeded")
     _scheduler_arg(p)
-    p.add_argument("--without", choices=("step",), action="append", default=[],
-                   help="leave a group of files out: 'step' skips the STEP files (OCCT: a second or two); "
-                        "STEP files an earlier build wrote in DIR are removed, so none is left stale")
+    groups = FILE_GROUPS
+    p.add_argument("--without", choices=groups, action="append", default=[], metavar="GROUP",
+                   help="leave a group of files out (repeatable): " + ", ".join(groups) + "; its files an "
+                        "earlier build wrote in DIR are removed, so none is left stale (docs/shop-files.md)")
+    p.add_argument("--only", choices=groups, action="append", default=[], metavar="GROUP",
+                   help="write only these groups (repeatable), besides the files in none: e.g. --only step "
+                        "--only drawings --only laser for the shop")
     p = _command(sub, "bench", "time every stage, check and export at three mesh tolerances; print the "
                  "table and the speed budgets")
     p.add_argument("--repeat", type=int, default=3, metavar="N", help="best of N runs for the fast stages")
@@ -310,6 +316,10 @@ def _run(args: argparse.Namespace, state: _State) -> int:
 
     if args.command == "design":
         return _design(args, spec, say)
+    if args.command == "build" and args.only and args.without:
+        raise SpecError("--only", ",".join(args.only), "cannot be given with --without: name the groups to write "
+                        "or the groups to leave out")
+    from omniwheel.outputs import without_groups
 
     scheduler = getattr(args, "scheduler", None)
     if scheduler is not None:
@@ -381,7 +391,8 @@ def _run(args: argparse.Namespace, state: _State) -> int:
             written = pipeline.write_report(result, folder, progress=say)
         else:
             result = pipeline.build(spec, progress=say, scheduler=scheduler)
-            written = pipeline.write(result, folder, progress=say, without=tuple(args.without))
+            written = pipeline.write(result, folder, progress=say, without=without_groups(
+                tuple(args.without), tuple(args.only)))
     interrupts.checkpoint()
     if not args.quiet:
         if args.command == "build":

@@ -103,7 +103,24 @@ PAGE_FILES = ("report.json", "report.html")
 HEAVY_PICTURES = {"assembly/exploded.png", "assembly/step_4.png", "assembly/step_5.png", "views/base.png"}
 
 
-GROUPS = {"step": "step/"}  # files a build may leave out (`omniwheel build --without`), by folder
+# the groups of files a build may leave out (`omniwheel build --without G`, or keep alone with
+# `--only G`), by the start of their paths; what is in no group (the layout and assembly JSON,
+# the parts' STL and list, the assembly instructions, the folder's guide) is always written
+GROUPS: dict[str, tuple[str, ...]] = {
+    "step": ("step/",),
+    "drawings": ("drawings/",),
+    "laser": ("laser/",),
+    "turning": ("turning/",),
+    "print": ("print/",),
+    "pictures": ("views/", "assembly/exploded.png", "assembly/step_", "report_"),
+    "report": ("report.json", "report.html"),
+    "sim": ("sim/",),
+}
+
+
+def without_groups(without: tuple[str, ...] = (), only: tuple[str, ...] = ()) -> tuple[str, ...]:
+    """The groups to leave out: `without`'s, or every group but `only`'s."""
+    return tuple(g for g in GROUPS if g not in only) if only else tuple(without)
 
 
 def write_outputs(result: BuildResult, folder: OutputFolder,
@@ -113,7 +130,7 @@ def write_outputs(result: BuildResult, folder: OutputFolder,
     and sound (which removes the left-out groups' files an earlier run wrote)."""
     say = progress or (lambda _msg: None)
     stage = folder.stage()
-    skip = tuple(GROUPS[g] for g in without)
+    skip = tuple(prefix for g in without for prefix in GROUPS[g])
     chosen = [(name, make) for name, make in all_files(result, skip) if folder.scope(name)]
     # pictures are drawn in two forked workers while this process writes the
     # other files: drawing is most of the time a build spends writing

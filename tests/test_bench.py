@@ -21,7 +21,7 @@ from omniwheel.bench import (
 
 
 def test_a_budget_scales_with_this_machine_s_floor():
-    build, step, _, fast, _ = BUDGET_LIST
+    build, step, _, fast, *_ = BUDGET_LIST
     ref = dict(FLOOR_REFERENCE_S)
     # on the reference machine a budget is its limit, unless the floor multiple is less
     assert allowed(step, ref) == pytest.approx(step.limit)

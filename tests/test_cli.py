@@ -183,3 +183,29 @@ def test_check_exits_2_on_bad_input(tmp_path):
         r = run("check", "--out", str(tmp_path / "r"), *args)
         assert r.returncode == 2 and "Traceback" not in r.stderr, args
         assert not (tmp_path / "r").exists()
+
+
+def test_the_file_groups_the_command_offers_are_the_outputs_groups():
+    from omniwheel.cli import FILE_GROUPS
+    from omniwheel.outputs import GROUPS
+
+    assert FILE_GROUPS == tuple(GROUPS)
+
+
+@pytest.mark.slow
+def test_only_writes_the_groups_named_and_the_files_in_none(built, tmp_path):
+    """--only step --only laser: a shop's CAD and cut files beside the parts list, the STL and the
+    assembly instructions, and no pictures, drawings, report or simulator files; the same
+    bytes as the whole build's; --only with --without is refused before any work."""
+    _, out = built
+    shop = tmp_path / "shop"
+    assert main(["build", "--quiet", "--only", "step", "--only", "laser", "--out", str(shop)]) == 0
+    made = {p.relative_to(shop) for p in shop.rglob("*") if p.is_file() and ".omniwheel" not in p.parts}
+    tops = {p.parts[0] for p in made}
+    assert {"step", "laser", "parts", "parts.csv", "assembly", "layout.json", "README.md"} <= tops
+    assert not tops & {"views", "drawings", "sim", "print", "turning", "report.json", "report.html"}
+    assert not any(p.name.endswith(".png") for p in made)
+    for p in made - {Path("README.md")}:
+        assert (shop / p).read_bytes() == (out / p).read_bytes(), p
+    r = run("build", "--only", "step", "--without", "sim", "--out", str(tmp_path / "x"))
+    assert r.returncode == 2 and "--only" in r.stderr and not (tmp_path / "x").exists()
