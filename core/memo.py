@@ -15,8 +15,10 @@ The results live in the user's cache folder (`$OMNIWHEEL_CACHE_DIR`, else
 whole and renamed into place (a concurrent run or an interrupt leaves no half-written
 entry), the oldest dropped past `$OMNIWHEEL_CACHE_MB` (default 1024).  `--no-cache` or
 `OMNIWHEEL_NO_CACHE=1` turns it off; `omniwheel cache clear` deletes the entries and
-nothing else.  With `OMNIWHEEL_CACHE=verify` every result found is also made again and
-compared, so that a key missing an input shows as an error (the tests run this way).
+nothing else.  Kept results are loaded back as Python objects, so the folder is made for
+its user alone (mode 0700): point `OMNIWHEEL_CACHE_DIR` at no folder others may write.
+With `OMNIWHEEL_CACHE=verify` every result found is also made again and compared, so
+that a key missing an input shows as an error (tests/test_memo.py builds this way).
 """
 
 from __future__ import annotations
@@ -196,8 +198,9 @@ def _keep(path: Path, result: Any) -> None:
     data = pickle.dumps(result, protocol=pickle.HIGHEST_PROTOCOL)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
         root = cache_dir()
+        root.mkdir(mode=0o700, parents=True, exist_ok=True)  # results are loaded back: only the user writes here
+        path.parent.mkdir(mode=0o700, exist_ok=True)
         if not (root / TAG).exists():
             (root / TAG).write_text(TAG_TEXT)
         tmp.write_bytes(data)
