@@ -150,34 +150,52 @@ def _path(kind: str, key: str) -> Path:
 def remember(kind: str, key: tuple, make: Callable[[], T]) -> T:
     """make(), or the result a call with the same `key` (the content of every input of
     `make`) kept; `kind` names the function, a folder of the cache."""
-    if not enabled():
+    path = entry_path(kind, key)
+    if path is None:
         return make()
-    try:
-        path = _path(kind, fingerprint(kind, source_fingerprint(), *key))
-    except TypeError:
-        if os.environ.get("OMNIWHEEL_CACHE") == "verify":
-            raise
-        return make()  # a key this module cannot read: made, not kept
-    try:
-        kept = pickle.loads(path.read_bytes())
-    except (OSError, EOFError, pickle.UnpicklingError, AttributeError, ImportError, IndexError, TypeError):
-        kept = _MISSING
-    if kept is not _MISSING:
-        try:
-            os.utime(path)  # the least recently used go first when the cache is trimmed
-        except OSError:
-            pass
-        if os.environ.get("OMNIWHEEL_CACHE") == "verify":
+    kept = lookup(path)
+    if kept is not MISSING:
+        if verifying():
             fresh = make()
-            if not _same(fresh, kept):
+            if not same(fresh, kept):
                 raise StaleResult(f"the kept {kind} result differs from the one made again: its key misses an input")
         return kept
     result = make()
-    _keep(path, result)
+    keep(path, result)
     return result
 
 
-def _same(a: Any, b: Any) -> bool:
+def verifying() -> bool:
+    return os.environ.get("OMNIWHEEL_CACHE") == "verify"
+
+
+def entry_path(kind: str, key: tuple) -> Path | None:
+    """Where the result of `kind` for `key` is kept; None with the cache off, or for a key
+    this module cannot read (then the result is made and not kept; the verify mode fails)."""
+    if not enabled():
+        return None
+    try:
+        return _path(kind, fingerprint(kind, source_fingerprint(), *key))
+    except TypeError:
+        if verifying():
+            raise
+        return None
+
+
+def lookup(path: Path) -> Any:
+    """The result kept at `path`, or MISSING."""
+    try:
+        kept = pickle.loads(path.read_bytes())
+    except (OSError, EOFError, pickle.UnpicklingError, AttributeError, ImportError, IndexError, TypeError):
+        return MISSING
+    try:
+        os.utime(path)  # the least recently used go first when the cache is trimmed
+    except OSError:
+        pass
+    return kept
+
+
+def same(a: Any, b: Any) -> bool:
     """Equal content (pickles of equal values may differ in which objects they share)."""
     try:
         return fingerprint(a) == fingerprint(b)
@@ -189,10 +207,10 @@ class _Missing:
     pass
 
 
-_MISSING = _Missing()
+MISSING: Any = _Missing()
 
 
-def _keep(path: Path, result: Any) -> None:
+def keep(path: Path, result: Any) -> None:
     """Written whole to a file of its own, then renamed into place; a full disk or a
     read-only cache only means the result is not kept."""
     data = pickle.dumps(result, protocol=pickle.HIGHEST_PROTOCOL)

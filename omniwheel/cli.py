@@ -8,10 +8,12 @@ import os
 import signal
 import sys
 import warnings
+from dataclasses import dataclass
 from pathlib import Path
 
 from omniwheel.core import interrupts, parallel
 from omniwheel.core.errors import OmniwheelError, SpecError, printable
+from omniwheel.core.outdir import Entry
 
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 # `build --without/--only`: omniwheel.outputs.GROUPS's names, here so that --help imports no exporter
@@ -389,20 +391,73 @@ def _run(args: argparse.Namespace, state: _State) -> int:
         if args.command == "check":
             result = pipeline.build(spec, progress=say, strict=False, scheduler=scheduler)
             written = pipeline.write_report(result, folder, progress=say)
+            outcome = _outcome(result, written, with_summary=False)
         else:
-            result = pipeline.build(spec, progress=say, scheduler=scheduler)
-            written = pipeline.write(result, folder, progress=say, without=without_groups(
-                tuple(args.without), tuple(args.only)))
+            written, outcome = _build_command(spec, folder, say, without_groups(tuple(args.without),
+                                                                              tuple(args.only)), scheduler)
+    return _told(args, written, outcome)
+
+
+@dataclass(frozen=True)
+class _Outcome:
+    """What a build or check prints and how it exits: all a kept build needs of its result."""
+
+    summary: str  # the parts table and gaps, less the line naming the folder
+    table: str
+    failures: tuple[str, ...]
+    passed: bool
+
+
+def _outcome(result, written: Path, with_summary: bool) -> _Outcome:
+    fails = tuple(f"omniwheel: check failed: {c.name} = {c.value:g} {c.unit} (limit {c.limit})"
+                  for c in result.report.failures)
+    body = summary(result, written).rsplit("\n", 1)[0] if with_summary else ""
+    return _Outcome(body, check_table(result.report), fails, result.report.passed)
+
+
+def _told(args: argparse.Namespace, written: Path, outcome: _Outcome) -> int:
     interrupts.checkpoint()
     if not args.quiet:
-        if args.command == "build":
-            print(summary(result, written))
+        if outcome.summary:
+            print(f"{outcome.summary}\nwritten to  {written}")
             print()
-        print(check_table(result.report))
+        print(outcome.table)
         print(f"report in   {written / 'report.html'}")
-    for c in result.report.failures:
-        print(f"omniwheel: check failed: {c.name} = {c.value:g} {c.unit} (limit {c.limit})", file=sys.stderr)
-    return EXIT_OK if result.report.passed else EXIT_CHECK_FAILED
+    for line in outcome.failures:
+        print(line, file=sys.stderr)
+    return EXIT_OK if outcome.passed else EXIT_CHECK_FAILED
+
+
+def _build_command(spec, folder, say, without: tuple[str, ...], scheduler) -> tuple[Path, _Outcome]:
+    """`omniwheel build`: its files and what it prints are kept whole by the spec and the
+    groups left out (`omniwheel.core.memo`), so that the same spec again writes the kept
+    files without building; under OMNIWHEEL_CACHE=verify it builds and compares."""
+    from omniwheel import pipeline
+    from omniwheel.core import memo
+    from omniwheel.outputs import write_files
+    from omniwheel.wheel.spec import spec_to_toml
+
+    path = memo.entry_path("build-command", (spec_to_toml(spec), without, scheduler))
+    kept = memo.lookup(path) if path is not None else memo.MISSING
+    if kept is not memo.MISSING and not memo.verifying():
+        say(f"every file kept from a build of the same spec ({len(kept[0])} files)")
+        return write_files([(n, (lambda b=b: b)) for n, b in kept[0].items()], folder, say), kept[1]
+    result = pipeline.build(spec, progress=say, scheduler=scheduler)
+    written = pipeline.write(result, folder, progress=say, without=without)
+    outcome = _outcome(result, written, with_summary=True)
+    if path is not None:
+        files = {}
+        for rel, entry in folder.manifest.files.items():  # what this build wrote, read back as it stands
+            if not folder.scope(rel):
+                continue
+            data = (written / rel).read_bytes()
+            if Entry.of(data) != entry:
+                return written, outcome  # changed since: not kept
+            files[rel] = data
+        if kept is not memo.MISSING and not memo.same((files, outcome), kept):
+            raise memo.StaleResult("the kept build's files differ from the ones made again")
+        memo.keep(path, (files, outcome))
+    return written, outcome
 
 
 def _parse_speed(text: str, spec) -> float:

@@ -154,3 +154,27 @@ def test_a_rebuild_with_any_key_changed_takes_nothing_kept_that_it_would_make_ot
     assert names == sorted(p.relative_to(fresh) for p in fresh.rglob("*")
                            if p.is_file() and ".omniwheel" not in p.parts)
     assert [n for n in names if (kept / n).read_bytes() != (fresh / n).read_bytes()] == []
+
+
+@pytest.mark.slow
+def test_the_same_spec_again_writes_the_kept_files_and_says_the_same(tmp_path):
+    """A second `omniwheel build` of the same spec writes every file the first wrote, byte for
+    byte, prints the same report and exits the same; a file a user changed in the first
+    folder after it was written is not what the second one writes."""
+    env = {k: v for k, v in os.environ.items() if k != "OMNIWHEEL_NO_CACHE"}
+    env["OMNIWHEEL_CACHE_DIR"] = str(tmp_path / "cache")
+    runs = []
+    for name in ("first", "second"):
+        out = tmp_path / name
+        runs.append(subprocess.run([_omniwheel(), "build", "--out", str(out), *COARSE], capture_output=True,
+                                   text=True, env=env))
+        if name == "first":
+            (out / "parts.csv").write_text("changed by hand")  # after the build kept its files
+    first, second = runs
+    assert first.returncode == second.returncode == 0
+    assert first.stdout.replace("first", "second") == second.stdout
+    a, b = tmp_path / "first", tmp_path / "second"
+    names = sorted(p.relative_to(a) for p in a.rglob("*") if p.is_file() and ".omniwheel" not in p.parts)
+    assert names == sorted(p.relative_to(b) for p in b.rglob("*") if p.is_file() and ".omniwheel" not in p.parts)
+    assert [n for n in names if (a / n).read_bytes() != (b / n).read_bytes()] == [Path("parts.csv")]
+    assert (b / "parts.csv").read_text().startswith("part_number,")
