@@ -289,7 +289,7 @@ BUDGET_LIST = (
     Budget("interference over all pairs, with the exact clearance", 0.2, "s", "mesh", recorded=5.47),
     Budget("fast path, designs per second per core", 50.0, "/s", "mesh", recorded=21.7),
     Budget("tolerance Monte Carlo, samples per second per core", 300_000.0, "/s", "mesh"),
-    Budget("the same spec again, its results kept (command, wall)", 1.0, "s", "mesh", recorded=5.9),
+    Budget("the same spec again, its results kept (command, wall)", 1.0, "s", "mesh", recorded=1.4),
     Budget("one check's limit changed, results kept (command, wall)", 1.5, "s", "mesh", recorded=4.1),
 )
 FLOOR_REFERENCE_S = {"mesh": 0.765, "step": 0.713}  # the floors on the reference machine (omniwheel bench --budgets)
@@ -351,9 +351,10 @@ def run_budgets(spec_path: str | None, overrides: tuple[str, ...], repeat: int =
         say("omniwheel build again, its results kept; then with a check's limit changed")
         _command_wall(given, out / "fill", 1, cache=out / "cache")
         again = _command_wall(given, out / "again", repeat, cache=out / "cache")
-        limit = spec.checks.max_rim_gap + 0.01
-        changed = _command_wall([*given, "--set", f"checks.max_rim_gap={limit!r}"], out / "limit", repeat,
-                                cache=out / "cache")
+        # a new limit each time: the same changed spec again would be the row above
+        limits = [spec.checks.max_rim_gap + 0.01 * (k + 1) for k in range(repeat)]
+        changed = min(_command_wall([*given, "--set", f"checks.max_rim_gap={v!r}"], out / f"limit{k}", 1,
+                                    cache=out / "cache") for k, v in enumerate(limits))
     finally:
         shutil.rmtree(out, ignore_errors=True)
     say("interference and the exact clearance, in process")
