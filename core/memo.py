@@ -186,7 +186,7 @@ def lookup(path: Path) -> Any:
     """The result kept at `path`, or MISSING."""
     try:
         kept = pickle.loads(path.read_bytes())
-    except (OSError, EOFError, pickle.UnpicklingError, AttributeError, ImportError, IndexError, TypeError):
+    except Exception:  # missing, unreadable or damaged (a pickle of garbage may raise almost anything)
         return MISSING
     try:
         os.utime(path)  # the least recently used go first when the cache is trimmed
