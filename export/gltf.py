@@ -15,6 +15,7 @@ import numpy as np
 import trimesh
 
 from omniwheel.assembly.wheel import Assembly
+from omniwheel.core.memo import remember
 
 Z_UP_MM_TO_Y_UP_M = np.array([[1e-3, 0, 0, 0], [0, 0, 1e-3, 0], [0, -1e-3, 0, 0], [0, 0, 0, 1]], dtype=float)
 
@@ -49,7 +50,14 @@ def group_of(part_name: str) -> str:
 
 def glb_bytes(assembly: Assembly, meshes: dict[str, trimesh.Trimesh] | None = None) -> bytes:
     """The assembly as GLB; `meshes` (part name -> mesh in the part's frame) stand in for
-    parts' own, e.g. the coarser rollers the report page shows."""
+    parts' own, e.g. the coarser rollers the report page shows.  Kept by the parts' meshes and
+    materials and the placements (`omniwheel.core.memo`)."""
+    key = ([(p.name, p.material, p.mesh) for p in assembly.parts], meshes or {},
+           [(pl.name, pl.part.name, pl.pose) for pl in assembly.placements])
+    return remember("assembly-glb", key, lambda: _glb_bytes(assembly, meshes))
+
+
+def _glb_bytes(assembly: Assembly, meshes: dict[str, trimesh.Trimesh] | None) -> bytes:
     meshes = meshes or {}
     shown = {}
     scene = trimesh.Scene()

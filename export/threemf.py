@@ -14,6 +14,7 @@ import zipfile
 import numpy as np
 
 from omniwheel.assembly.wheel import Assembly
+from omniwheel.core.memo import remember
 
 _CONTENT_TYPES = (
     '<?xml version="1.0" encoding="UTF-8"?>\n'
@@ -44,6 +45,14 @@ def transform_3mf(pose: np.ndarray) -> str:
 
 
 def threemf_bytes(assembly: Assembly) -> bytes:
+    """The assembled wheel as 3MF: each part's mesh once, each placement a component of it.
+    Kept by the parts' meshes and the placements (`omniwheel.core.memo`)."""
+    key = ([(p.name, p.part_number, p.mesh) for p in assembly.parts],
+           [(pl.name, pl.part.name, pl.pose) for pl in assembly.placements])
+    return remember("assembly-3mf", key, lambda: _threemf_bytes(assembly))
+
+
+def _threemf_bytes(assembly: Assembly) -> bytes:
     objects = []
     ids = {}
     for i, part in enumerate(assembly.parts, start=1):
