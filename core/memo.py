@@ -29,6 +29,7 @@ import hashlib
 import importlib.util
 import os
 import pickle
+import stat
 import struct
 from collections.abc import Callable
 from pathlib import Path
@@ -185,7 +186,16 @@ def entry_path(kind: str, key: tuple) -> Path | None:
 def lookup(path: Path) -> Any:
     """The result kept at `path`, or MISSING."""
     try:
-        kept = pickle.loads(path.read_bytes())
+        # a regular file only, opened without following a link or waiting on a pipe
+        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK | os.O_CLOEXEC)
+        try:
+            if not stat.S_ISREG(os.fstat(fd).st_mode):
+                return MISSING
+            with os.fdopen(fd, "rb", closefd=False) as f:
+                data = f.read()
+        finally:
+            os.close(fd)
+        kept = pickle.loads(data)
     except Exception:  # missing, unreadable or damaged (a pickle of garbage may raise almost anything)
         return MISSING
     try:
@@ -215,16 +225,21 @@ def keep(path: Path, result: Any) -> None:
     read-only cache only means the result is not kept."""
     data = pickle.dumps(result, protocol=pickle.HIGHEST_PROTOCOL)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    made = False
     try:
         root = cache_dir()
         root.mkdir(mode=0o700, parents=True, exist_ok=True)  # results are loaded back: only the user writes here
         path.parent.mkdir(mode=0o700, exist_ok=True)
-        if not (root / TAG).exists():
-            (root / TAG).write_text(TAG_TEXT)
-        tmp.write_bytes(data)
+        _new_file(root / TAG, TAG_TEXT.encode())
+        # a new file of its own (never through a link someone left at its name), then renamed
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | os.O_CLOEXEC, 0o600)
+        made = True
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
         os.replace(tmp, path)
     except OSError:
-        tmp.unlink(missing_ok=True)
+        if made:  # only the file this call made
+            tmp.unlink(missing_ok=True)
         return
     global _WRITES
     _WRITES += 1
@@ -234,6 +249,16 @@ def keep(path: Path, result: Any) -> None:
 
 _WRITES = 0
 TRIM_EVERY = 64  # writes between two looks at the cache's size
+
+
+def _new_file(path: Path, data: bytes) -> None:
+    """`data` into a file that did not exist (nothing done if anything is at `path`)."""
+    try:
+        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | os.O_CLOEXEC, 0o600)
+    except FileExistsError:
+        return
+    with os.fdopen(fd, "wb") as f:
+        f.write(data)
 
 
 def entries() -> list[Path]:

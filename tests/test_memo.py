@@ -178,3 +178,21 @@ def test_the_same_spec_again_writes_the_kept_files_and_says_the_same(tmp_path):
     assert names == sorted(p.relative_to(b) for p in b.rglob("*") if p.is_file() and ".omniwheel" not in p.parts)
     assert [n for n in names if (a / n).read_bytes() != (b / n).read_bytes()] == [Path("parts.csv")]
     assert (b / "parts.csv").read_text().startswith("part_number,")
+
+
+def test_a_pipe_or_a_link_at_an_entry_is_neither_read_nor_written_through(cache, tmp_path):
+    """A FIFO where a result would be is passed over (no read that waits for ever), and a link
+    left at the name a result is written under does not carry the write outside the cache."""
+    memo.remember("test", ("fifo",), lambda: 1)
+    (entry,) = memo.entries()
+    entry.unlink()
+    os.mkfifo(entry)
+    assert memo.remember("test", ("fifo",), lambda: 2) == 2  # made again, the pipe not read
+    outside = tmp_path / "outside.txt"
+    outside.write_text("mine")
+    path = memo.entry_path("test", ("link",))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.symlink_to(outside)
+    memo.remember("test", ("link",), lambda: 3)
+    assert outside.read_text() == "mine" and tmp.is_symlink()  # not written through, not removed
