@@ -291,7 +291,10 @@ BUDGET_LIST = (
     Budget("tolerance Monte Carlo, samples per second per core", 300_000.0, "/s", "mesh"),
     Budget("the same spec again, its results kept (command, wall)", 1.0, "s", "mesh", recorded=1.4),
     Budget("one check's limit changed, results kept (command, wall)", 1.5, "s", "mesh", recorded=4.1),
+    Budget("a small roller's length changed, results kept (command, wall)", 4.0, "s", "mesh", recorded=2.6),
+    Budget("the shop's files alone, cold (command, wall)", 3.0, "s", "mesh", recorded=2.6),
 )
+SHOP = ("step", "drawings", "laser", "turning", "print")  # `build --only` these: what a shop makes the wheel from
 FLOOR_REFERENCE_S = {"mesh": 0.765, "step": 0.713}  # the floors on the reference machine (omniwheel bench --budgets)
 SLACK = 1.2  # `bench --check` fails a budget missed by more than this
 GROSS = 2.0  # `bench --check --quick` (CI) fails only a budget missed by more than this
@@ -355,6 +358,11 @@ def run_budgets(spec_path: str | None, overrides: tuple[str, ...], repeat: int =
         limits = [spec.checks.max_rim_gap + 0.01 * (k + 1) for k in range(repeat)]
         changed = min(_command_wall([*given, "--set", f"checks.max_rim_gap={v!r}"], out / f"limit{k}", 1,
                                     cache=out / "cache") for k, v in enumerate(limits))
+        say("with a small roller's length changed, results kept; the shop's files alone, none kept")
+        lengths = [spec.rollers.small.length + 0.01 * (k + 1) for k in range(repeat)]  # the APR has little room
+        resized = min(_command_wall([*given, "--set", f"rollers.small.length={v!r}"], out / f"len{k}", 1,
+                                    cache=out / "cache") for k, v in enumerate(lengths))
+        shop = _command_wall([*given, *(a for g in SHOP for a in ("--only", g))], out / "shop", repeat)
     finally:
         shutil.rmtree(out, ignore_errors=True)
     say("interference and the exact clearance, in process")
@@ -368,7 +376,7 @@ def run_budgets(spec_path: str | None, overrides: tuple[str, ...], repeat: int =
     trace = contact_trace(model, spec.checks.trace_step_deg)
     samples = 100_000
     t_mc, _, _ = _measure(lambda: tolerance_ripple(model, trace, 0.02, 0.02, 0.05, samples, 1), repeat, memory=False)
-    measured = [without, whole - without, t_int, rate, samples / t_mc, again, changed]
+    measured = [without, whole - without, t_int, rate, samples / t_mc, again, changed, resized, shop]
     return floors, [BudgetResult(b, m, allowed(b, floors)) for b, m in zip(BUDGET_LIST, measured)]
 
 
