@@ -9,6 +9,8 @@ import tomllib
 from collections import defaultdict
 from pathlib import Path
 
+from omniwheel.wheel.registry import BUILT_IN
+
 ROOT = Path(__file__).resolve().parent.parent
 # The stages in the order data flows through them; a folder may import those before it.
 ORDER = ("omniwheel.core", "omniwheel.wheel", "omniwheel.rollers", "omniwheel.bracket", "omniwheel.assembly",
@@ -111,7 +113,7 @@ def test_the_reading_finds_an_import_against_the_order_and_a_cycle():
 
 # --- no stage asks which type a wheel is --------------------------------------------
 
-BUILT_IN_TYPES = {"alternating", "single-row", "double-row", "mecanum"}
+BUILT_IN_TYPES = BUILT_IN  # the registry's own names of the four types
 TYPES_PACKAGE = "omniwheel.wheeltypes"
 
 
