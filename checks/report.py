@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
@@ -30,6 +30,14 @@ class Check:
     limit: str | None  # e.g. "<= 2.5"; None for a measurement without a verdict
     passed: bool
     note: str = ""
+    judged_by: str | None = None  # the spec key of its limit, where that limit only judges (`Spec.measured`)
+
+    def judged(self, spec) -> Check:
+        """The check against `spec`'s value of its limit (itself, if its limit is no such key)."""
+        if self.judged_by is None:
+            return self
+        rule = _at_most if (self.limit or "").startswith("<=") else _at_least
+        return rule(self.name, self.value, self.unit, spec.get(self.judged_by), self.note, self.judged_by)
 
 
 class Verdicts:
@@ -61,13 +69,17 @@ class CheckReport(Verdicts):
     vibration: Vibration
     tolerance: ToleranceResult | None  # None until a caller that runs the samples elsewhere adds them
 
+    def judged(self, spec) -> CheckReport:
+        """The same measurements judged against `spec`'s limits (`Check.judged`)."""
+        return replace(self, checks=tuple(c.judged(spec) for c in self.checks))
 
-def _at_most(name, value, unit, limit, note=""):
-    return Check(name, float(value), unit, f"<= {limit:g}", bool(value <= limit + 1e-12), note)
+
+def _at_most(name, value, unit, limit, note="", key=None):
+    return Check(name, float(value), unit, f"<= {limit:g}", bool(value <= limit + 1e-12), note, key)
 
 
-def _at_least(name, value, unit, limit, note=""):
-    return Check(name, float(value), unit, f">= {limit:g}", bool(value >= limit - 1e-12), note)
+def _at_least(name, value, unit, limit, note="", key=None):
+    return Check(name, float(value), unit, f">= {limit:g}", bool(value >= limit - 1e-12), note, key)
 
 
 def _info(name, value, unit, note=""):
@@ -166,9 +178,10 @@ def gap_checks(layout: Layout) -> list[Check]:
     rows = layout.wheel_type.gap_note
     return [
         _at_most("rim_gap", layout.rim_gap_mm, "mm", c.max_rim_gap,
-                 "metal end edges, chord on the metal envelope (the paper's 2.5 mm)" + rows),
+                 "metal end edges, chord on the metal envelope (the paper's 2.5 mm)" + rows, "checks.max_rim_gap"),
         _at_most("running_gap", layout.running_gap_mm, "mm", c.max_running_gap,
-                 "where the covered surfaces leave the running circle, fillets included" + rows),
+                 "where the covered surfaces leave the running circle, fillets included" + rows,
+                 "checks.max_running_gap"),
     ]
 
 
@@ -200,9 +213,9 @@ def trace_checks(layout: Layout, trace: ContactTrace, sharp: ContactTrace, later
     return [
         Check("transitions_per_rev", float(len(trace.transitions)), "", f"= {n}",
               len(trace.transitions) == n, "contact passes from roller to roller"),
-        _at_most("lateral_offset", lateral, "mm", c.max_lateral_offset, plane),
+        _at_most("lateral_offset", lateral, "mm", c.max_lateral_offset, plane, "checks.max_lateral_offset"),
         _at_most("ripple", trace.ripple_mm * 1000, "um", c.max_ripple_um,
-                 "peak-to-peak wheel-centre height, exact geometry with fillets"),
+                 "peak-to-peak wheel-centre height, exact geometry with fillets", "checks.max_ripple_um"),
         _info("ripple_sharp_edges", sharp.ripple_mm * 1000, "um",
               f"the same wheel with sharp edges; closed form R(1 - cos(g/2)) = "
               f"{layout.running_radius_mm * (1 - math.cos(max(layout.running_gap_sharp_rad, 0) / 2)) * 1000:.4f} um"),
@@ -227,7 +240,7 @@ def rolling_checks(layout: Layout, vib: Vibration, tol: ToleranceResult) -> list
         _info("ripple_p50", tol.percentile(50), "um", f"{t.samples} samples, seed {t.seed}, "
               f"radial sigma {tol.sigma_um:.2f} um per roller"),
         _info("ripple_p95", tol.percentile(95), "um"),
-        _at_most("ripple_p99", tol.percentile(99), "um", c.max_ripple_p99_um),
+        _at_most("ripple_p99", tol.percentile(99), "um", c.max_ripple_p99_um, key="checks.max_ripple_p99_um"),
     ]
 
 

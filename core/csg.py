@@ -12,6 +12,7 @@ same call and may triangulate faces differently, so outputs agree within
 
 from __future__ import annotations
 
+import copyreg
 from collections.abc import Iterable, Sequence
 
 import manifold3d as _m3
@@ -94,6 +95,29 @@ def from_trimesh(mesh: trimesh.Trimesh) -> Manifold:
     `Mesh` keeps them (the slicing and cutting it is used for are far coarser)."""
     return Manifold(_m3.Mesh(vert_properties=np.asarray(mesh.vertices, dtype=np.float32),
                              tri_verts=np.asarray(mesh.faces, dtype=np.uint32)))
+
+
+def _manifold(vertices: np.ndarray, triangles: np.ndarray):
+    return Manifold(_m3.Mesh64(vert_properties=np.array(vertices, dtype=np.float64),
+                               tri_verts=np.array(triangles, dtype=np.uint64)))
+
+
+def _reduce_manifold(solid):
+    mesh = solid.to_mesh64()  # double precision: the same solid again, to the bit
+    return _manifold, (np.array(mesh.vert_properties), np.array(mesh.tri_verts))
+
+
+def _cross_section(loops: list):
+    return CrossSection(loops)
+
+
+def _reduce_cross_section(section):
+    return _cross_section, ([np.array(p) for p in section.to_polygons()],)
+
+
+# kept results (omniwheel.core.memo) are pickles: solids and regions go by their meshes and loops
+copyreg.pickle(Manifold, _reduce_manifold)
+copyreg.pickle(CrossSection, _reduce_cross_section)
 
 
 def to_trimesh(solid: Manifold) -> trimesh.Trimesh:

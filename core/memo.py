@@ -27,6 +27,7 @@ import dataclasses
 import enum
 import hashlib
 import importlib.util
+import io
 import os
 import pickle
 import stat
@@ -223,7 +224,9 @@ MISSING: Any = _Missing()
 def keep(path: Path, result: Any) -> None:
     """Written whole to a file of its own, then renamed into place; a full disk or a
     read-only cache only means the result is not kept."""
-    data = pickle.dumps(result, protocol=pickle.HIGHEST_PROTOCOL)
+    buf = io.BytesIO()
+    _Pickler(buf, protocol=pickle.HIGHEST_PROTOCOL).dump(result)
+    data = buf.getvalue()
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     made = False
     try:
@@ -249,6 +252,22 @@ def keep(path: Path, result: Any) -> None:
 
 _WRITES = 0
 TRIM_EVERY = 64  # writes between two looks at the cache's size
+
+
+class _Pickler(pickle.Pickler):
+    """A trimesh kept by its vertices, faces and metadata: what it caches (edges, normals,
+    the triangles' corners) is made again when asked for, and is most of its pickle."""
+
+    def reducer_override(self, obj):
+        if type(obj).__name__ == "Trimesh" and not obj.visual.defined:
+            return _trimesh, (np.asarray(obj.vertices), np.asarray(obj.faces), obj.metadata)
+        return NotImplemented
+
+
+def _trimesh(vertices: np.ndarray, faces: np.ndarray, metadata: dict):
+    import trimesh
+
+    return trimesh.Trimesh(vertices=vertices, faces=faces, metadata=metadata, process=False, validate=False)
 
 
 def _new_file(path: Path, data: bytes) -> None:

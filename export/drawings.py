@@ -42,8 +42,9 @@ GENERAL_TOLERANCE = "ISO 2768-mK"
 
 
 def spec_revision(result: BuildResult) -> str:
-    """Eight hex digits of the spec's digest: changes whenever the spec does."""
-    text = json.dumps(result.spec.to_dict(), sort_keys=True)
+    """Eight hex digits of the spec's digest: changes whenever the spec does, but for the
+    limits that only judge a build (`Spec.measured`), which change no part."""
+    text = json.dumps(result.spec.measured().to_dict(), sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:8]
 
 

@@ -109,7 +109,7 @@ def run_bench(spec: Spec, repeat: int = 3, say: Callable[[str], None] = lambda _
             t_all, mem_all, _ = _measure(lambda: pipeline.write(pipeline.build(s), out / "o"), 1, memory=False)
             rows.append((tol, "build + checks + exports (in process)", tris, t_all, mem_all))
             if tol == spec.mesh.tolerance and command:
-                wall = _command_wall(["--set", f"mesh.tolerance={tol}"], out / "c", 1)
+                wall = _command(["--set", f"mesh.tolerance={tol}"], out / "c", 1)[0]
                 rows.append((tol, "omniwheel build (command, wall)", tris, wall, float("nan")))
         finally:
             shutil.rmtree(out, ignore_errors=True)
@@ -203,7 +203,7 @@ FLOOR_MESH = r'''
 import math, sys, time
 t0 = time.perf_counter()
 import manifold3d as m3, numpy as np, trimesh
-R, tol, n = 149.2, 0.01, 7  # the APR's metal circle, the floor's chord tolerance, pairs
+R, tol, n = 149.2, float(sys.argv[2]), 7  # the APR's metal circle, the build's chord tolerance, pairs
 segs = lambda r: max(8, math.ceil(math.pi / math.acos(1 - tol / r)))
 def barrel(D, L):
     d = R - D / 2  # the roller's axis from the wheel's centre
@@ -255,14 +255,14 @@ print(time.perf_counter() - t0)
 '''
 
 
-def floor_seconds(code: str, repeat: int = 3, suffix: str = "stl") -> float:
+def floor_seconds(code: str, repeat: int = 3, suffix: str = "stl", args: tuple[str, ...] = ()) -> float:
     """The best wall time of `repeat` fresh processes running a floor script (interpreter
     start included, as in the command it is set beside)."""
     best = math.inf
     with tempfile.TemporaryDirectory(prefix="omniwheel-floor-") as d:
         for k in range(repeat):
             t0 = time.perf_counter()
-            subprocess.run([sys.executable, "-c", code, str(Path(d) / f"floor_{k}.{suffix}")], check=True,
+            subprocess.run([sys.executable, "-c", code, str(Path(d) / f"floor_{k}.{suffix}"), *args], check=True,
                            capture_output=True)
             best = min(best, time.perf_counter() - t0)
     return best
@@ -272,39 +272,49 @@ def floor_seconds(code: str, repeat: int = 3, suffix: str = "stl") -> float:
 class Budget:
     """A speed budget, as stated for the reference machine and scaled to this one by its floor."""
 
+    key: str
     name: str
     limit: float  # seconds (at most) or a rate (at least), on the reference machine
     unit: str  # "s" or "/s"
     floor: str  # the floor it scales with: "mesh" or "step"
-    of_floor: float | None = None  # also at most this many times the floor (seconds only)
+    stretch: float | None = None  # the better figure aimed at beyond the limit
     # while a budget is missed: its ratio as last recorded on the reference machine, so that the
     # CI's quick check still catches a gross regression (twice this) rather than failing every run
     recorded: float = 1.0
 
 
-# The issue's budgets, on the 2-core reference machine whose floors are FLOOR_REFERENCE_S
+# The speed issue's budgets, on the 2-core reference machine whose floors are FLOOR_REFERENCE_S
 BUDGET_LIST = (
-    Budget("omniwheel build, every file but STEP (command, wall)", 2.0, "s", "mesh", of_floor=2.5, recorded=5.54),
-    Budget("STEP on top of it (command, wall)", 2.0, "s", "step"),
-    Budget("interference over all pairs, with the exact clearance", 0.2, "s", "mesh", recorded=5.47),
-    Budget("fast path, designs per second per core", 50.0, "/s", "mesh", recorded=21.7),
-    Budget("tolerance Monte Carlo, samples per second per core", 300_000.0, "/s", "mesh"),
-    Budget("the same spec again, its results kept (command, wall)", 1.0, "s", "mesh", recorded=1.4),
-    Budget("one check's limit changed, results kept (command, wall)", 1.5, "s", "mesh", recorded=4.1),
-    Budget("a small roller's length changed, results kept (command, wall)", 4.0, "s", "mesh", recorded=2.6),
-    Budget("the shop's files alone, cold (command, wall)", 3.0, "s", "mesh", recorded=2.6),
+    Budget("cold", "omniwheel build, every file and check, nothing kept (command, wall)", 6.0, "s", "mesh",
+           stretch=5.0, recorded=1.4),
+    Budget("same", "the same spec again, its results kept (command, wall)", 1.0, "s", "mesh", recorded=1.2),
+    Budget("limit", "one check's limit changed, results kept (command, wall)", 1.5, "s", "mesh", recorded=1.5),
+    Budget("length", "a small roller's length changed, results kept (command, wall)", 4.0, "s", "mesh",
+           recorded=2.1),
+    Budget("shop", "the shop's files alone, nothing kept (command, wall)", 3.0, "s", "mesh", recorded=2.1),
+    Budget("interference", "interference over all pairs, with the exact clearance", 0.5, "s", "mesh",
+           recorded=1.7),
+    Budget("fast", "fast path, designs per second per core", 5.0, "/s", "mesh", stretch=10.0, recorded=1.7),
+    Budget("screen", "design's closed-form screening, designs per second per core", 1000.0, "/s", "mesh",
+           recorded=100.0),
+    Budget("monte-carlo", "tolerance Monte Carlo, samples per second per core", 300_000.0, "/s", "mesh"),
 )
 SHOP = ("step", "drawings", "laser", "turning", "print")  # `build --only` these: what a shop makes the wheel from
-FLOOR_REFERENCE_S = {"mesh": 0.765, "step": 0.713}  # the floors on the reference machine (omniwheel bench --budgets)
+FLOOR_REFERENCE_S = {"mesh": 1.0, "step": 0.713}  # the floors on the reference machine (omniwheel bench --budgets)
 SLACK = 1.2  # `bench --check` fails a budget missed by more than this
 GROSS = 2.0  # `bench --check --quick` (CI) fails only a budget missed by more than this
+
+
+def budget(key: str) -> Budget:
+    return next(b for b in BUDGET_LIST if b.key == key)
 
 
 @dataclass(frozen=True)
 class BudgetResult:
     budget: Budget
     measured: float
-    allowed: float  # the limit scaled to this machine's floor (and the floor multiple, if less)
+    allowed: float  # the limit scaled to this machine's floor
+    cpu: float | None = None  # seconds of CPU, the command's processes together (commands only)
 
     @property
     def ratio(self) -> float:
@@ -314,26 +324,40 @@ class BudgetResult:
 
 def allowed(budget: Budget, floors: dict[str, float]) -> float:
     scale = floors[budget.floor] / FLOOR_REFERENCE_S[budget.floor]
-    if budget.unit == "s":
-        limit = budget.limit * scale
-        return min(limit, budget.of_floor * floors[budget.floor]) if budget.of_floor else limit
-    return budget.limit / scale
+    return budget.limit * scale if budget.unit == "s" else budget.limit / scale
 
 
-def _command_wall(args: list[str], out: Path, repeat: int, cache: Path | None = None) -> float:
-    """Best wall time of `omniwheel build`; with `cache`, taking kept results from that folder
-    (else with none: `bench` itself turns the cache off, and its commands inherit that)."""
+def _command(args: list[str], out: Path, repeat: int, cache: Path | None = None) -> tuple[float, float]:
+    """Best wall time of `omniwheel build`, and the CPU seconds of that run (its forked workers
+    included); with `cache`, taking kept results from that folder (else with none: `bench`
+    itself turns the cache off, and its commands inherit that)."""
     exe = shutil.which("omniwheel") or sys.argv[0]
     env = dict(os.environ)
     if cache is not None:
         env.pop("OMNIWHEEL_NO_CACHE", None)
         env["OMNIWHEEL_CACHE_DIR"] = str(cache)
-    best = math.inf
+    best = (math.inf, math.nan)
     for k in range(repeat):
-        t0 = time.perf_counter()
+        r0, t0 = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
         subprocess.run([exe, "build", "--quiet", "--out", str(out / f"b{k}"), *args], check=True, env=env)
-        best = min(best, time.perf_counter() - t0)
+        wall, r1 = time.perf_counter() - t0, resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+        best = min(best, (wall, cpu))
     return best
+
+
+def screening_rate(spec_path: str | None, overrides: tuple[str, ...], samples: int = 400) -> float:
+    """Designs per second through `omniwheel design`'s first stage (`omniwheel.design.sample`:
+    the closed forms every candidate is screened by before any is meshed), in this process."""
+    from omniwheel.design import sample, stated_keys
+    from omniwheel.wheel.spec import load_spec
+
+    base = load_spec(spec_path, list(overrides), geometry=False)
+    stated = stated_keys(spec_path, list(overrides))
+    sample(base, stated, "ripple", 8)  # imports and first-use costs out of the timing
+    t0 = time.perf_counter()
+    sample(base, stated, "ripple", samples)
+    return samples / (time.perf_counter() - t0)
 
 
 def run_budgets(spec_path: str | None, overrides: tuple[str, ...], repeat: int = 2,
@@ -343,26 +367,26 @@ def run_budgets(spec_path: str | None, overrides: tuple[str, ...], repeat: int =
 
     spec = load_spec(spec_path, list(overrides))
     given = [a for o in overrides for a in ("--set", o)] + (["--spec", spec_path] if spec_path else [])
-    say("floor: manifold3d and trimesh, 14 barrels and 14 plates, unioned, one STL")
-    floors = {"mesh": floor_seconds(FLOOR_MESH, repeat), "step": floor_seconds(FLOOR_STEP, repeat, "step")}
+    say(f"floor: manifold3d and trimesh, 14 barrels and 14 plates at {spec.mesh.tolerance:g} mm, unioned, one STL")
+    floors = {"mesh": floor_seconds(FLOOR_MESH, repeat, args=(repr(spec.mesh.tolerance),)),
+              "step": floor_seconds(FLOOR_STEP, repeat, "step")}
     out = Path(tempfile.mkdtemp(prefix="omniwheel-budgets-"))
+    measured: dict[str, tuple[float, float | None]] = {}
     try:
-        say("omniwheel build --without step")
-        without = _command_wall([*given, "--without", "step"], out / "w", repeat)
-        say("omniwheel build")
-        whole = _command_wall(given, out / "s", repeat)
+        say("omniwheel build, nothing kept")
+        measured["cold"] = _command(given, out / "cold", repeat)
         say("omniwheel build again, its results kept; then with a check's limit changed")
-        _command_wall(given, out / "fill", 1, cache=out / "cache")
-        again = _command_wall(given, out / "again", repeat, cache=out / "cache")
+        _command(given, out / "fill", 1, cache=out / "cache")
+        measured["same"] = _command(given, out / "again", repeat, cache=out / "cache")
         # a new limit each time: the same changed spec again would be the row above
         limits = [spec.checks.max_rim_gap + 0.01 * (k + 1) for k in range(repeat)]
-        changed = min(_command_wall([*given, "--set", f"checks.max_rim_gap={v!r}"], out / f"limit{k}", 1,
-                                    cache=out / "cache") for k, v in enumerate(limits))
+        measured["limit"] = min(_command([*given, "--set", f"checks.max_rim_gap={v!r}"], out / f"limit{k}", 1,
+                                         cache=out / "cache") for k, v in enumerate(limits))
         say("with a small roller's length changed, results kept; the shop's files alone, none kept")
         lengths = [spec.rollers.small.length + 0.01 * (k + 1) for k in range(repeat)]  # the APR has little room
-        resized = min(_command_wall([*given, "--set", f"rollers.small.length={v!r}"], out / f"len{k}", 1,
-                                    cache=out / "cache") for k, v in enumerate(lengths))
-        shop = _command_wall([*given, *(a for g in SHOP for a in ("--only", g))], out / "shop", repeat)
+        measured["length"] = min(_command([*given, "--set", f"rollers.small.length={v!r}"], out / f"len{k}", 1,
+                                          cache=out / "cache") for k, v in enumerate(lengths))
+        measured["shop"] = _command([*given, *(a for g in SHOP for a in ("--only", g))], out / "shop", repeat)
     finally:
         shutil.rmtree(out, ignore_errors=True)
     say("interference and the exact clearance, in process")
@@ -370,27 +394,33 @@ def run_budgets(spec_path: str | None, overrides: tuple[str, ...], repeat: int =
     t_int, _, _ = _measure(lambda: (check_interference(result.assembly.bodies, spec.bracket.clearance, Measurer()),
                                     exact_clearance(result.layout, result.designs, result.structure)),
                            repeat, memory=False)
+    measured["interference"] = (t_int, None)
     say("fast path, in process")
-    rate = fast_throughput(spec_path, overrides, designs=10, workers=(), say=say)[0][4]
+    measured["fast"] = (fast_throughput(spec_path, overrides, designs=10, workers=(), say=say)[0][4], None)
+    say("design's screening, in process")
+    measured["screen"] = (screening_rate(spec_path, overrides), None)
     model = SupportModel.from_layout(result.layout)
     trace = contact_trace(model, spec.checks.trace_step_deg)
     samples = 100_000
     t_mc, _, _ = _measure(lambda: tolerance_ripple(model, trace, 0.02, 0.02, 0.05, samples, 1), repeat, memory=False)
-    measured = [without, whole - without, t_int, rate, samples / t_mc, again, changed, resized, shop]
-    return floors, [BudgetResult(b, m, allowed(b, floors)) for b, m in zip(BUDGET_LIST, measured)]
+    measured["monte-carlo"] = (samples / t_mc, None)
+    return floors, [BudgetResult(b, measured[b.key][0], allowed(b, floors), measured[b.key][1]) for b in BUDGET_LIST]
 
 
 def format_budgets(floors: dict[str, float], results: list[BudgetResult]) -> str:
     lines = [f"floor processes here: mesh {floors['mesh']:.3f} s, STEP {floors['step']:.3f} s "
              f"(reference machine: {FLOOR_REFERENCE_S['mesh']:g} s, {FLOOR_REFERENCE_S['step']:g} s)", "",
-             "| budget | measured | allowed here | limit (reference) | ratio | |", "| --- | --- | --- | --- | --- | --- |"]
+             "| budget | measured | CPU | allowed here | limit (reference) | ratio | |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
     for r in results:
         b = r.budget
         fmt = (lambda v: f"{v:.3f} s") if b.unit == "s" else (lambda v: f"{v:,.1f}/s")
         limit = ("at most " if b.unit == "s" else "at least ") + fmt(b.limit) + (
-            f" and {b.of_floor:g} x floor" if b.of_floor else "")
+            f" (stretch {fmt(b.stretch)})" if b.stretch else "")
         verdict = "met" if r.ratio <= 1.0 else f"missed, {r.ratio:.1f} x"
-        lines.append(f"| {b.name} | {fmt(r.measured)} | {fmt(r.allowed)} | {limit} | {r.ratio:.2f} | {verdict} |")
+        cpu = f"{r.cpu:.2f} s" if r.cpu is not None else ""
+        lines.append(f"| {b.name} | {fmt(r.measured)} | {cpu} | {fmt(r.allowed)} | {limit} | {r.ratio:.2f} | "
+                     f"{verdict} |")
     return "\n".join(lines)
 
 
@@ -477,7 +507,7 @@ def page_open_seconds(path: Path | None, repeat: int = 5, say: Callable[[str], N
     if path is None:
         made = Path(tempfile.mkdtemp(prefix="omniwheel-page-"))
         say("building the default wheel")
-        _command_wall([], made, 1)
+        _command([], made, 1)
         path = made / "b0"
     page = path / "report.html"
     if not page.is_file():

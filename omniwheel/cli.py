@@ -431,32 +431,48 @@ def _told(args: argparse.Namespace, written: Path, outcome: _Outcome) -> int:
 def _build_command(spec, folder, say, without: tuple[str, ...], scheduler) -> tuple[Path, _Outcome]:
     """`omniwheel build`: its files and what it prints are kept whole by the spec and the
     groups left out (`omniwheel.core.memo`), so that the same spec again writes the kept
-    files without building; under OMNIWHEEL_CACHE=verify it builds and compares."""
+    files without building; the files that show no verdict (all but `outputs.JUDGED`) are
+    kept by the spec less its judging limits too, so that a new limit makes only those
+    again.  Under OMNIWHEEL_CACHE=verify it builds and compares."""
     from omniwheel import pipeline
     from omniwheel.core import memo
-    from omniwheel.outputs import write_files
+    from omniwheel.outputs import JUDGED, write_files
     from omniwheel.wheel.spec import spec_to_toml
 
     path = memo.entry_path("build-command", (spec_to_toml(spec), without, scheduler))
+    unjudged_path = memo.entry_path("build-files", (spec_to_toml(spec.measured()), without, scheduler))
     kept = memo.lookup(path) if path is not None else memo.MISSING
-    if kept is not memo.MISSING and not memo.verifying():
-        say(f"every file kept from a build of the same spec ({len(kept[0])} files)")
-        return write_files([(n, (lambda b=b: b)) for n, b in kept[0].items()], folder, say), kept[1]
+    unjudged = memo.lookup(unjudged_path) if unjudged_path is not None else memo.MISSING
+    if kept is not memo.MISSING and unjudged is not memo.MISSING and not memo.verifying():
+        files = {**unjudged, **kept[0]}
+        say(f"every file kept from a build of the same spec ({len(files)} files)")
+        return write_files([(n, (lambda b=b: b)) for n, b in files.items()], folder, say), kept[1]
     result = pipeline.build(spec, progress=say, scheduler=scheduler)
-    written = pipeline.write(result, folder, progress=say, without=without)
+    reuse = unjudged if unjudged is not memo.MISSING and not memo.verifying() else None
+    if reuse:
+        say(f"{len(reuse)} files kept from a build that differs in its judging limits alone")
+    written = pipeline.write(result, folder, progress=say, without=without, kept=reuse)
     outcome = _outcome(result, written, with_summary=True)
-    if path is not None:
-        files = {}
-        for rel, entry in folder.manifest.files.items():  # what this build wrote, read back as it stands
-            if not folder.scope(rel):
-                continue
-            data = (written / rel).read_bytes()
-            if Entry.of(data) != entry:
-                return written, outcome  # changed since: not kept
-            files[rel] = data
-        if kept is not memo.MISSING and not memo.same((files, outcome), kept):
-            raise memo.StaleResult("the kept build's files differ from the ones made again")
-        memo.keep(path, (files, outcome))
+    if path is None or unjudged_path is None:
+        return written, outcome
+    files = {}
+    for rel, entry in folder.manifest.files.items():  # what this build wrote, read back as it stands
+        if not folder.scope(rel):
+            continue
+        data = (written / rel).read_bytes()
+        if Entry.of(data) != entry:
+            return written, outcome  # changed since: not kept
+        files[rel] = data
+    # the files that show no verdict kept once for every value of the judging limits, the rest by the spec
+    alike = {n: b for n, b in files.items() if not n.startswith(JUDGED)}
+    judged_files = {n: b for n, b in files.items() if n.startswith(JUDGED)}
+    if unjudged is not memo.MISSING and not memo.same(alike, unjudged):
+        raise memo.StaleResult("the kept files differ from the ones made again with other judging limits")
+    if kept is not memo.MISSING and not memo.same((judged_files, outcome), kept):
+        raise memo.StaleResult("the kept build's files differ from the ones made again")
+    if reuse is None:
+        memo.keep(unjudged_path, alike)
+    memo.keep(path, (judged_files, outcome))
     return written, outcome
 
 

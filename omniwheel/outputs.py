@@ -118,31 +118,41 @@ GROUPS: dict[str, tuple[str, ...]] = {
 }
 
 
+# the files that show the verdicts or the limits that only judge (`Spec.measured`): the rest of a
+# build's files are the same for every value of those limits (tests/test_memo.py holds this)
+JUDGED = ("layout.json", "report.json", "report.html", "report_tolerance.png")
+
+
 def without_groups(without: tuple[str, ...] = (), only: tuple[str, ...] = ()) -> tuple[str, ...]:
     """The groups to leave out: `without`'s, or every group but `only`'s."""
     return tuple(g for g in GROUPS if g not in only) if only else tuple(without)
 
 
 def write_outputs(result: BuildResult, folder: OutputFolder,
-                  progress: Callable[[str], None] | None = None, without: tuple[str, ...] = ()) -> Path:
+                  progress: Callable[[str], None] | None = None, without: tuple[str, ...] = (),
+                  kept: dict[str, bytes] | None = None) -> Path:
     """Write the files of a build that the folder was opened for (its scope), less the
     groups `without` names, and put them in place only once every one of them is made
-    and sound (which removes the left-out groups' files an earlier run wrote)."""
+    and sound (which removes the left-out groups' files an earlier run wrote); a file
+    in `kept` is written from the bytes given there."""
     say = progress or (lambda _msg: None)
     stage = folder.stage()
     skip = tuple(prefix for g in without for prefix in GROUPS[g])
-    chosen = [(name, make) for name, make in all_files(result, skip) if folder.scope(name)]
+    kept = kept or {}
+    chosen = [(name, (lambda b=kept[name]: b) if name in kept else make)
+              for name, make in all_files(result, skip) if folder.scope(name)]
+    made = [(name, make) for name, make in chosen if name not in kept]
     # pictures are drawn in two forked workers while this process writes the
     # other files: drawing is most of the time a build spends writing
-    parts_pics = [f for f in chosen if f[0] in PART_PICTURES]
-    plots = [f for f in chosen if f[0].endswith(".png") and f[0] not in PART_PICTURES]
-    pages = [f for f in chosen if f[0] in PAGE_FILES]
-    for _, make in chosen:
+    parts_pics = [f for f in made if f[0] in PART_PICTURES]
+    plots = [f for f in made if f[0].endswith(".png") and f[0] not in PART_PICTURES]
+    pages = [f for f in made if f[0] in PAGE_FILES]
+    for _, make in made:
         if isinstance(make, Prepared):
             make.prepare()  # the geometry here (manifold3d may not run in a forked worker); the rest there
     # two workers with about the same drawing to do: the plots are quick, the wheel-sized pictures not
     # the drawings' PDF and SVG (matplotlib too) go with the lighter pictures, a page's two together
-    rendered = [f for f in chosen if f[0].startswith("drawings/") and f[0].endswith((".pdf", ".svg"))]
+    rendered = [f for f in made if f[0].startswith("drawings/") and f[0].endswith((".pdf", ".svg"))]
     first = [f for f in parts_pics if f[0] not in HEAVY_PICTURES] + rendered
     # the page after the exploded view, whose layout it shares
     second = plots + [f for f in parts_pics if f[0] in HEAVY_PICTURES] + pages

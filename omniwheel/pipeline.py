@@ -10,20 +10,10 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from omniwheel.assembly.wheel import build_assembly, ring_assembly, roller_bodies
-from omniwheel.bracket.parts import design_structure, structure_parts
-from omniwheel.checks.axial import axial_checks
-from omniwheel.checks.clearance import exact_clearance
-from omniwheel.checks.integrity import assert_sound_parts
-from omniwheel.checks.interference import Measurer, check_interference
-from omniwheel.checks.manufacture import manufacturability_checks
-from omniwheel.checks.report import analyse_contact, run_checks
-from omniwheel.checks.result import BuildResult
-from omniwheel.checks.sequence import plan, sequence_check, sequenced, split_plan, sweep_steps
-from omniwheel.checks.strength import strength_checks
 from omniwheel.core.errors import DesignError
 from omniwheel.core.interrupts import checkpoint
 from omniwheel.core.outdir import OutputFolder, Scope
@@ -39,10 +29,11 @@ from omniwheel.export.scopes import (
     simulation_scope,
     sweep_scope,
 )
-from omniwheel.rollers.parts import roller_parts
-from omniwheel.rollers.solids import roller_solids
-from omniwheel.wheel.layout import Layout, compute_layout
 from omniwheel.wheel.spec import Spec
+
+if TYPE_CHECKING:
+    from omniwheel.checks.result import BuildResult
+    from omniwheel.wheel.layout import Layout
 
 Progress = Callable[[str], None]
 
@@ -63,6 +54,47 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True, sim
     With a Dask `scheduler` (`omniwheel.distributed`: local, local:N or an address)
     the tolerance Monte Carlo's chunks run on its workers, with the same samples."""
     say = _progress(progress)
+    measured = spec.measured()
+    if scheduler is not None:  # the samples run elsewhere: nothing to keep
+        return judged(_measure(measured, say, strict, simulated, scheduler), spec)
+    from omniwheel.core import memo
+
+    path = memo.entry_path("build", (measured, bool(strict), bool(simulated)))
+    kept = memo.lookup(path) if path is not None else memo.MISSING
+    if kept is not memo.MISSING and not memo.verifying():
+        say("the parts, assembly and measurements kept from a build of the same spec, its limits aside")
+        return judged(kept, spec)
+    made = _measure(measured, say, strict, simulated, None)
+    if path is not None:
+        if kept is not memo.MISSING and not memo.same(made, kept):
+            raise memo.StaleResult("the kept build differs from the one made again: its key misses an input")
+        memo.keep(path, made)
+    return judged(made, spec)
+
+
+def judged(result: BuildResult, spec: Spec) -> BuildResult:
+    """A build made from `spec.measured()`, judged against `spec`'s own limits."""
+    return replace(result, spec=spec, layout=replace(result.layout, spec=spec), report=result.report.judged(spec))
+
+
+def _measure(spec: Spec, say: Progress, strict: bool, simulated: bool, scheduler: str | None) -> BuildResult:
+    """Everything `build` makes, from a spec whose judging limits are at their defaults (its
+    libraries imported here: a build taken from the cache needs none of them)."""
+    from omniwheel.assembly.wheel import build_assembly, ring_assembly, roller_bodies
+    from omniwheel.bracket.parts import design_structure, structure_parts
+    from omniwheel.checks.axial import axial_checks
+    from omniwheel.checks.clearance import exact_clearance
+    from omniwheel.checks.integrity import assert_sound_parts
+    from omniwheel.checks.interference import Measurer, check_interference
+    from omniwheel.checks.manufacture import manufacturability_checks
+    from omniwheel.checks.report import analyse_contact, run_checks
+    from omniwheel.checks.result import BuildResult
+    from omniwheel.checks.sequence import plan, sequence_check, sequenced, split_plan, sweep_steps
+    from omniwheel.checks.strength import strength_checks
+    from omniwheel.rollers.parts import roller_parts
+    from omniwheel.rollers.solids import roller_solids
+    from omniwheel.wheel.layout import compute_layout
+
     say("layout")
     layout = compute_layout(spec)
     # the contact trace, vibration and tolerance analysis need the layout alone
@@ -210,15 +242,17 @@ def output_folder(out_dir: str | Path | OutputFolder, scope: Scope = build_scope
 
 
 def write(result: BuildResult, out_dir: str | Path | OutputFolder, progress: Progress | None = None,
-          without: tuple[str, ...] = ()) -> Path:
+          without: tuple[str, ...] = (), kept: dict[str, bytes] | None = None) -> Path:
     """Write every output into out_dir, replacing only omniwheel's own files there,
     and those only once all the new ones are made.  `without` leaves groups of files
-    out (`omniwheel.outputs.GROUPS`); their files from an earlier build are removed."""
+    out (`omniwheel.outputs.GROUPS`); their files from an earlier build are removed.  `kept`
+    gives the bytes of files made already (by a build of the same measured spec)."""
     from omniwheel.outputs import write_outputs
 
     if result.structure is None:
         raise DesignError("structure", result.report.check("structure").note)
-    return _into(out_dir, build_scope, lambda folder: write_outputs(result, folder, _progress(progress), without))
+    return _into(out_dir, build_scope, lambda folder: write_outputs(result, folder, _progress(progress), without,
+                                                                    kept))
 
 
 def write_report(result: BuildResult, out_dir: str | Path | OutputFolder, progress: Progress | None = None) -> Path:

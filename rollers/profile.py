@@ -8,6 +8,7 @@ plane and to that arc.  A lathe turns it as one arc and two fillets.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -16,6 +17,14 @@ import numpy as np
 from omniwheel.core.arcs import bulge
 from omniwheel.core.meshing import arc_points
 from omniwheel.wheel import geometry as g
+
+
+@functools.cache
+def _gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Nodes and weights (made once: numpy finds them as a matrix's eigenvalues each call)."""
+    x, w = np.polynomial.legendre.leggauss(n)
+    x.flags.writeable = w.flags.writeable = False
+    return x, w
 
 
 @dataclass(frozen=True)
@@ -87,7 +96,7 @@ class BarrelCurve:
     def swept_volume(self) -> float:
         """Volume of the solid of revolution under the profile, to machine precision
         (Gauss-Legendre over each smooth piece)."""
-        xg, wg = np.polynomial.legendre.leggauss(64)
+        xg, wg = _gauss_legendre(64)
         h, xt = self.half_length, self.tangent_x
         pieces = [(-xt, xt)] if self.fillet == 0 else [(-h, -xt), (-xt, xt), (xt, h)]
         total = 0.0

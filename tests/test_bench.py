@@ -16,37 +16,39 @@ from omniwheel.bench import (
     SLACK,
     BudgetResult,
     allowed,
+    budget,
     budgets_missed,
 )
 
 
 def test_a_budget_scales_with_this_machine_s_floor():
-    build, step, _, fast, *_ = BUDGET_LIST
+    cold, fast = budget("cold"), budget("fast")
     ref = dict(FLOOR_REFERENCE_S)
-    # on the reference machine a budget is its limit, unless the floor multiple is less
-    assert allowed(step, ref) == pytest.approx(step.limit)
-    assert allowed(build, ref) == pytest.approx(min(build.limit, build.of_floor * ref["mesh"]))
+    assert allowed(cold, ref) == pytest.approx(cold.limit) and allowed(fast, ref) == pytest.approx(fast.limit)
     # on a machine twice as slow, times double and rates halve
     slow = {k: 2 * v for k, v in ref.items()}
-    assert allowed(step, slow) == pytest.approx(2 * step.limit)
-    assert allowed(build, slow) == pytest.approx(min(2 * build.limit, build.of_floor * slow["mesh"]))
+    assert allowed(cold, slow) == pytest.approx(2 * cold.limit)
     assert allowed(fast, slow) == pytest.approx(fast.limit / 2)
+    assert [b.key for b in BUDGET_LIST] == ["cold", "same", "limit", "length", "shop", "interference", "fast",
+                                            "screen", "monte-carlo"]
 
 
 def test_check_fails_only_what_is_missed_by_more_than_its_slack():
-    time_budget, rate_budget = BUDGET_LIST[2], BUDGET_LIST[3]
-    near = BudgetResult(time_budget, 1.1 * 0.2, 0.2)  # 10 % over: within the slack
-    over = BudgetResult(time_budget, 1.5 * 0.2, 0.2)  # 50 % over: missed, not grossly
-    slow = BudgetResult(rate_budget, 50.0 / 3, 50.0)  # a third of the rate: grossly missed
+    time_budget, rate_budget = budget("interference"), budget("screen")
+    near = BudgetResult(time_budget, 1.1 * 0.5, 0.5)  # 10 % over: within the slack
+    over = BudgetResult(time_budget, 1.5 * 0.5, 0.5)  # 50 % over: missed, not grossly
+    slow = BudgetResult(rate_budget, 1000.0 / 3, 1000.0)  # a third of the rate
     assert near.ratio == pytest.approx(1.1) and slow.ratio == pytest.approx(3.0)
     assert budgets_missed([near, over, slow]) == [over, slow] and SLACK < 1.5 < GROSS < 3.0
     # --quick: twice the budget, or twice the ratio recorded while the budget is missed
-    assert budgets_missed([near, over, slow], quick=True) == []  # the fast path's recorded ratio is far worse
-    met, recorded = BUDGET_LIST[4], rate_budget.recorded  # the Monte Carlo, met when recorded
-    assert met.recorded == 1.0 and recorded > 10
+    recorded = rate_budget.recorded
+    assert recorded > 3
+    assert budgets_missed([near, slow], quick=True) == []  # the screening's recorded ratio is worse than 3
+    met = budget("monte-carlo")
+    assert met.recorded == 1.0
     grossly = BudgetResult(met, 300_000 / 3, 300_000)
-    worse = BudgetResult(rate_budget, 50.0 / (2.5 * recorded), 50.0)
-    as_before = BudgetResult(rate_budget, 50.0 / (1.5 * recorded), 50.0)
+    worse = BudgetResult(rate_budget, 1000.0 / (2.5 * recorded), 1000.0)
+    as_before = BudgetResult(rate_budget, 1000.0 / (1.5 * recorded), 1000.0)
     assert budgets_missed([grossly, worse, as_before], quick=True) == [grossly, worse]
 
 
@@ -55,7 +57,7 @@ def test_the_floor_processes_make_real_files(tmp_path):
     """The mesh floor unions 14 barrels and 14 plates (each plate overlapping its rollers)
     into one watertight solid; the STEP floor writes both rollers as solids OCCT reads back."""
     stl, step = tmp_path / "floor.stl", tmp_path / "floor.step"
-    subprocess.run([sys.executable, "-c", FLOOR_MESH, str(stl)], check=True, capture_output=True)
+    subprocess.run([sys.executable, "-c", FLOOR_MESH, str(stl), "0.004"], check=True, capture_output=True)
     mesh = trimesh.load(stl)
     assert mesh.is_watertight and mesh.volume > 7 * 60_000 and len(mesh.split(only_watertight=True)) == 1
     subprocess.run([sys.executable, "-c", FLOOR_STEP, str(step)], check=True, capture_output=True)

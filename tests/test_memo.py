@@ -14,6 +14,7 @@ import pytest
 import trimesh
 
 from omniwheel.core import memo
+from omniwheel.wheel.spec import JUDGING, Spec
 
 
 @pytest.fixture
@@ -122,6 +123,54 @@ def test_bad_cache_settings_are_refused_naming_them(tmp_path):
         assert not (tmp_path / "o").exists()
 
 
+def _other(value):
+    """A value unlike `value`, of its type."""
+    if isinstance(value, bool):
+        return not value
+    if isinstance(value, (int, float)):
+        return value * 1.25 + 1
+    return value + "x"
+
+
+def test_the_measured_spec_keeps_every_key_but_the_judging_limits():
+    """A build is made from `Spec.measured()` and kept by it: a change of any key but a judging
+    limit must reach it (else the kept build would be used across the change), and a change of
+    a judging limit must not (else nothing is gained)."""
+    from omniwheel.wheel.spec import JUDGING, Spec
+
+    base = Spec()
+    keys = [f"{sec.name}.{f.name}" for sec in dataclasses.fields(Spec)
+            for f in dataclasses.fields(getattr(base, sec.name))]
+    assert len(keys) > 60 and set(JUDGING) < set(keys)
+    def with_value(section, name, value):
+        return dataclasses.replace(base, **{section: dataclasses.replace(getattr(base, section), **{name: value})})
+
+    for key in keys:
+        section, name = key.split(".")
+        value = getattr(getattr(base, section), name)
+        if dataclasses.is_dataclass(value):  # rollers.big, rollers.small: each of their keys
+            changed = [with_value(section, name, dataclasses.replace(value, **{f.name: _other(getattr(value, f.name))}))
+                       for f in dataclasses.fields(value)]
+        else:
+            changed = [with_value(section, name, _other(value))]
+        for spec in changed:
+            assert (spec.measured() == base.measured()) == (key in JUDGING), key
+
+
+def test_a_judged_check_follows_the_spec_it_is_judged_against():
+    from omniwheel.checks.report import Check, _at_least, _at_most
+    from omniwheel.wheel.spec import Spec
+
+    spec = Spec().replace(checks__max_rim_gap=2.0)
+    c = _at_most("rim_gap", 2.45, "mm", 2.5, "note", "checks.max_rim_gap")
+    assert c.passed and not c.judged(spec).passed and c.judged(spec).limit == "<= 2"
+    assert c.judged(spec).note == "note" and c.judged(Spec()) == c
+    low = _at_least("x", 1.0, "mm", 0.5, key="checks.max_running_gap")
+    assert not low.judged(Spec()).passed and low.judged(Spec()).limit == ">= 4"
+    plain = Check("y", 1.0, "mm", "<= 2", True)
+    assert plain.judged(spec) is plain
+
+
 COARSE = ["--set", "mesh.tolerance=0.05", "--set", "tolerances.samples=300"]
 # one key of each kind: a roller's size, the wheel's, the bracket's outline, a check's limit, the loads,
 # a density, the print bed, the simulator
@@ -150,6 +199,15 @@ def test_a_rebuild_with_any_key_changed_takes_nothing_kept_that_it_would_make_ot
         build(tmp_path / f"c{k}", "--set", change)
     kept = build(tmp_path / "kept", "--set", LIMIT)
     fresh = build(tmp_path / "fresh", "--set", LIMIT, cached=False)
+    _same_files(kept, fresh)
+    # every judging limit changed at once, outside the verify mode: the build and every file that
+    # shows no verdict come from the cache, and must be what a build that took nothing makes
+    del env["OMNIWHEEL_CACHE"]
+    limits = [a for key in JUDGING for a in ("--set", f"{key}={Spec().get(key) * 0.9 + 0.001!r}")]
+    _same_files(build(tmp_path / "limits-kept", *limits), build(tmp_path / "limits-fresh", *limits, cached=False))
+
+
+def _same_files(kept: Path, fresh: Path) -> None:
     names = sorted(p.relative_to(kept) for p in kept.rglob("*") if p.is_file() and ".omniwheel" not in p.parts)
     assert names == sorted(p.relative_to(fresh) for p in fresh.rglob("*")
                            if p.is_file() and ".omniwheel" not in p.parts)

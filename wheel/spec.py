@@ -74,8 +74,11 @@ SPEED_RPM = Bound(lo=0.01, hi=1e4)
 
 
 def param(default: Any, doc: str, unit: str = "mm", bound: Bound | None = POSITIVE,
-          choices: Sequence[str] = ()) -> Any:
-    return field(default=default, metadata={"doc": doc, "unit": unit, "bound": bound, "choices": choices})
+          choices: Sequence[str] = (), judges: bool = False) -> Any:
+    """A spec key; `judges` marks a limit that only judges a value measured without it (a
+    build need not be made again when it changes: `Spec.measured`)."""
+    return field(default=default, metadata={"doc": doc, "unit": unit, "bound": bound, "choices": choices,
+                                            "judges": judges})
 
 
 @dataclass(frozen=True)
@@ -205,12 +208,14 @@ class MaterialsSpec:
 
 @dataclass(frozen=True)
 class ChecksSpec:
-    max_rim_gap: float = param(2.5, "largest metal rim gap (the paper's 2.5 mm)")
-    max_running_gap: float = param(4.0, "largest gap of the covered running surfaces, fillets included")
-    max_ripple_um: float = param(15.0, "largest peak-to-peak ripple of the wheel centre, nominal", unit="um")
-    max_ripple_p99_um: float = param(150.0, "largest 99th-percentile ripple over the tolerances", unit="um")
+    max_rim_gap: float = param(2.5, "largest metal rim gap (the paper's 2.5 mm)", judges=True)
+    max_running_gap: float = param(4.0, "largest gap of the covered running surfaces, fillets included", judges=True)
+    max_ripple_um: float = param(15.0, "largest peak-to-peak ripple of the wheel centre, nominal", unit="um",
+                                 judges=True)
+    max_ripple_p99_um: float = param(150.0, "largest 99th-percentile ripple over the tolerances", unit="um",
+                                     judges=True)
     max_lateral_offset: float = param(0.01, "largest sideways excursion of the contact from the mid-plane",
-                                      bound=NON_NEGATIVE)
+                                      bound=NON_NEGATIVE, judges=True)
     wheel_speed_rpm: float = param(45.0, "wheel speed the vibration is reported at (the paper's 62 % PWM)",
                                    unit="rpm", bound=SPEED_RPM)
     trace_step_deg: float = param(0.01, "angular step of the contact trace", unit="deg", bound=Bound(lo=1e-4, hi=1.0))
@@ -305,12 +310,38 @@ class Spec:
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
 
+    def measured(self) -> Spec:
+        """This spec with every limit that only judges (`JUDGING`) at its default: what
+        everything a build measures and makes is made from, so that a change of such a limit
+        takes the build from the cache and judges it again (`CheckReport.judged`)."""
+        sections: dict[str, dict[str, Any]] = {}
+        for key in JUDGING:
+            section, name = key.split(".")
+            sections.setdefault(section, {})[name] = _DEFAULTS[key]
+        return dataclasses.replace(self, **{sec: dataclasses.replace(getattr(self, sec), **vals)
+                                            for sec, vals in sections.items()})
+
     def replace(self, **dotted: Any) -> Spec:
         """A new, validated spec with some dotted keys changed (use '__' for '.')."""
         data = self.to_dict()
         for key, value in dotted.items():
             _assign(data, key.replace("__", "."), value)
         return spec_from_dict(data)
+
+
+def _judging() -> dict[str, Any]:
+    """Dotted key -> default of every limit that only judges."""
+    out = {}
+    base = Spec()
+    for sec in fields(base):
+        for f in fields(getattr(base, sec.name)):
+            if f.metadata.get("judges"):
+                out[f"{sec.name}.{f.name}"] = f.default
+    return out
+
+
+_DEFAULTS = _judging()
+JUDGING: tuple[str, ...] = tuple(_DEFAULTS)  # the limits that only judge: `Spec.measured` leaves them out
 
 
 # --- loading ---------------------------------------------------------------
