@@ -142,13 +142,18 @@ def sweep(move: Move, bodies: dict[str, Body], measurer: Measurer, cache: dict |
 
     def distance(m: Body, p: Body, t: float) -> float:
         """A lower bound of the pair's distance with m moved back by t: their
-        bounding spheres' gap while that is wide (it does not depend on where in
-        the wheel the pair is, so congruent steps measure alike), the meshes'
-        distance once they are near."""
+        bounding spheres' gap while that is wide, else the gap of their slabs along
+        the wheel's axis (a plate's sphere holds the wheel, its slab is thin), the
+        meshes' distance once both are near.  Neither bound depends on where round
+        the wheel the pair is, so congruent steps stop alike and measure alike."""
         (cm, rm), (cp, rp) = spheres[m.name], spheres[p.name]
         gap = float(np.linalg.norm(cm - t * u - cp)) - rm - rp
         if gap > BOX_BOUND_MM:
             return gap
+        lo, hi = boxes[m.name][:, 2] - t * u[2]  # the slabs along the wheel's axis: theirs is the same
+        gap = max(lo - boxes[p.name][1, 2], boxes[p.name][0, 2] - hi)  # gap wherever in the wheel the pair is
+        if gap > BOX_BOUND_MM:
+            return float(gap)
         pose = start[m.name].copy()
         pose[:3, 3] -= t * u
         return measurer.distance(replace(m, pose=pose), p)[0]

@@ -45,7 +45,7 @@ class Scene:
         return render_png(self.items, **self.options)
 
 
-def rollers_scene(result: BuildResult, preview: dict) -> Scene:
+def rollers_scene(result: BuildResult, preview: Preview) -> Scene:
     """Both roller kinds, covered, cut open a quarter, standing on their axes."""
     items, labels = [], []
     offset = 0.0
@@ -67,16 +67,40 @@ def rollers_scene(result: BuildResult, preview: dict) -> Scene:
 PREVIEW_TOLERANCE = 0.1  # mm: pictures do not need the shop's tessellation
 
 
-def preview_solids(result: BuildResult) -> dict:
-    """The rollers again at the preview tolerance (revolving is cheap; drawing is not)."""
+class Preview:
+    """The parts again at the preview tolerance (revolving and extruding are cheap; drawing
+    and laying out an exploded view are not): the rollers' solids by kind, and for every
+    shop mesh of the fixed parts the same part's coarser one."""
+
+    def __init__(self, rollers: dict, meshes: dict[int, trimesh.Trimesh]) -> None:
+        self.rollers, self._meshes = rollers, meshes
+
+    def __getitem__(self, kind: str):
+        return self.rollers[kind]
+
+    def items(self):
+        return self.rollers.items()
+
+    def mesh(self, shop: trimesh.Trimesh) -> trimesh.Trimesh:
+        """The preview of a part's shop mesh (itself where the part has none)."""
+        return self._meshes.get(id(shop), shop)
+
+
+def preview_solids(result: BuildResult) -> Preview:
+    from omniwheel.bracket.parts import structure_parts
     from omniwheel.rollers.solids import roller_solids
     from omniwheel.wheel.layout import compute_layout
 
-    coarse = compute_layout(result.spec.replace(mesh__tolerance=max(PREVIEW_TOLERANCE, result.spec.mesh.tolerance)))
-    return {k: roller_solids(coarse, k) for k in coarse.kinds}
+    tol = max(PREVIEW_TOLERANCE, result.spec.mesh.tolerance)
+    coarse = compute_layout(result.spec.measured().replace(mesh__tolerance=tol))
+    meshes = {}
+    if result.structure is not None:
+        by_name = {p.name: p.mesh for p in structure_parts(coarse, result.structure)}
+        meshes = {id(p.mesh): by_name[p.name] for p in result.parts if p.name in by_name}
+    return Preview({k: roller_solids(coarse, k) for k in coarse.kinds}, meshes)
 
 
-def display_meshes(preview: dict) -> dict[str, trimesh.Trimesh]:
+def display_meshes(preview: Preview) -> dict[str, trimesh.Trimesh]:
     """Part name -> the rollers' barrels and covers at the preview tolerance: what the
     report page shows in 3D in place of the shop's tessellation."""
     out = {}
@@ -87,7 +111,7 @@ def display_meshes(preview: dict) -> dict[str, trimesh.Trimesh]:
     return out
 
 
-def _bodies(preview: dict) -> dict[str, trimesh.Trimesh]:
+def _bodies(preview: Preview) -> dict[str, trimesh.Trimesh]:
     return {k: to_trimesh(s.body) for k, s in preview.items()}
 
 
@@ -97,20 +121,20 @@ def _placed(mesh: trimesh.Trimesh, pose: np.ndarray) -> trimesh.Trimesh:
     return m
 
 
-def wheel_scene(result: BuildResult, preview: dict) -> Scene:
+def wheel_scene(result: BuildResult, preview: Preview) -> Scene:
     """The assembled wheel: covered rollers, brackets, hub plates."""
     rollers = _bodies(preview)
     items = [(_placed(rollers[r.kind], r.pose()), COVER) for r in result.layout.rollers]
     for pl in result.assembly.placements:
         if pl.part.name in ("bracket", "hub_plate", "side_plate"):
-            items.append((_placed(pl.part.mesh, pl.pose), ALUMINIUM))
+            items.append((_placed(preview.mesh(pl.part.mesh), pl.pose), ALUMINIUM))
     lay = result.layout
     return Scene(items, dict(title=f"omniwheel: {2 * lay.running_radius_mm:g} mm wheel, {len(lay.rollers)} "
                              f"rollers, mass {result.assembly.mass_properties().mass_kg:.2f} kg",
                              elev=35, azim=-60, size_px=(900, 800), zoom=1.25))
 
 
-def bracket_scene(result: BuildResult, preview: dict) -> Scene:
+def bracket_scene(result: BuildResult, preview: Preview) -> Scene:
     """Junction 0 seen from above the wheel: the bracket between the lower halves
     of its two rollers, the axles in their seats."""
     j = result.layout.junctions[0]
@@ -125,14 +149,14 @@ def bracket_scene(result: BuildResult, preview: dict) -> Scene:
     for b in result.assembly.bodies:  # what turns the rollers: axles or pins, bearings, spacers
         if b.kind in ("axle", "pin", "bearing", "spacer") and any(b.name.startswith(f"{b.kind}_{i:02d}")
                                                                    for i in j.rollers):
-            items.append((_placed(b.mesh, to_j @ b.pose), STEEL))
-    items.append((result.part("bracket").mesh, ALUMINIUM))
+            items.append((_placed(preview.mesh(b.mesh), to_j @ b.pose), STEEL))
+    items.append((preview.mesh(result.part("bracket").mesh), ALUMINIUM))
     return Scene(items, dict(title="roller bracket in its place (junction 0, rollers cut at the mid-plane; "
                                    "bearings, spacers and axles in grey)",
                              elev=60, azim=-100, size_px=(900, 800), zoom=1.1))
 
 
-def side_plate_scene(result: BuildResult, preview: dict) -> Scene:
+def side_plate_scene(result: BuildResult, preview: Preview) -> Scene:
     """A mecanum roller between its two tabs: the side plates cut round it, its axle,
     bearings, spacers and nut, the neighbours on either side."""
     rollers = _bodies(preview)
@@ -147,10 +171,10 @@ def side_plate_scene(result: BuildResult, preview: dict) -> Scene:
     turning = {"axle_00", "axle_nut_00", *(f"{k}_00_{e}" for k in ("bearing", "spacer") for e in "ab")}
     for b in result.assembly.bodies:
         if b.name in turning:
-            items.append((_placed(b.mesh, b.pose), STEEL))
+            items.append((_placed(preview.mesh(b.mesh), b.pose), STEEL))
     for name in ("side_plate_a", "side_plate_b"):
         b = result.assembly.body(name)
-        m = _placed(b.mesh, b.pose)
+        m = _placed(preview.mesh(b.mesh), b.pose)
         solid = csg.from_trimesh(m)
         items.append((to_trimesh(solid ^ box), ALUMINIUM))
     return Scene(items, dict(title="a mecanum roller between its side plates' bent tabs (plates cut round it)",
@@ -162,7 +186,7 @@ def picture(make_scene: Callable[[], Any]) -> Prepared:
     return Prepared(make_scene, lambda scene: scene.png())
 
 
-def _preview_meshes(result: BuildResult, preview: dict) -> dict[str, tuple[trimesh.Trimesh, tuple]]:
+def _preview_meshes(result: BuildResult, preview: Preview) -> dict[str, tuple[trimesh.Trimesh, tuple]]:
     """Per body: the mesh to draw (rollers at the preview tolerance) and its colour."""
     rollers = _bodies(preview)
     kinds = {r.body: r.kind for r in result.layout.rollers}
@@ -171,11 +195,12 @@ def _preview_meshes(result: BuildResult, preview: dict) -> dict[str, tuple[trime
         if b.kind == "roller":
             out[b.name] = (rollers[kinds[b.name]], COVER)
         else:
-            out[b.name] = (b.mesh, ALUMINIUM if b.kind in ("bracket", "hub_plate", "side_plate") else STEEL)
+            out[b.name] = (preview.mesh(b.mesh), ALUMINIUM if b.kind in ("bracket", "hub_plate", "side_plate")
+                           else STEEL)
     return out
 
 
-def exploded_scene(result: BuildResult, preview: dict, offsets=None) -> ExplodedScene:
+def exploded_scene(result: BuildResult, preview: Preview, offsets=None) -> ExplodedScene:
     """Every part drawn where the exploded view puts it (the paper's Fig. 7); `offsets`
     (a function giving them) shares the layout with the report page."""
     return ExplodedScene(result, _preview_meshes(result, preview), offsets)
@@ -208,7 +233,7 @@ class ExplodedScene:
         return self.scene().png()
 
 
-def group_scene(result: BuildResult, preview: dict, group: str) -> Scene:
+def group_scene(result: BuildResult, preview: Preview, group: str) -> Scene:
     """The parts in place once a group of steps is done, one example of the group's
     moves drawn at its start (a sub-assembly on the bench, a module, a roller)."""
     seq = result.sequence

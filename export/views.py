@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from omniwheel.core import csg
-from omniwheel.export.pictures import ALUMINIUM, COVER, STEEL, Scene, _bodies, _placed
+from omniwheel.export.pictures import ALUMINIUM, COVER, STEEL, Preview, Scene, _bodies, _placed
 
 if TYPE_CHECKING:
     from omniwheel.checks.result import BuildResult
@@ -112,7 +112,7 @@ class SectionPicture:
         return section_png(self.result, self.loops)
 
 
-def base_scene(result: BuildResult, preview: dict) -> Scene:
+def base_scene(result: BuildResult, preview: Preview) -> Scene:
     """Three wheels where the kinematics puts them (wheel 1 at +60 deg, 2 at -60, 3 at 180), each
     axis radial, under a plate for the chassis."""
     from omniwheel.kinematics.base import WHEEL_ANGLES_DEG
@@ -120,7 +120,7 @@ def base_scene(result: BuildResult, preview: dict) -> Scene:
     rollers = _bodies(preview)
     lay = result.layout
     wheel_items = [(_placed(rollers[r.kind], r.pose()), COVER) for r in lay.rollers]
-    wheel_items += [(_placed(pl.part.mesh, pl.pose), ALUMINIUM) for pl in result.assembly.placements
+    wheel_items += [(_placed(preview.mesh(pl.part.mesh), pl.pose), ALUMINIUM) for pl in result.assembly.placements
                     if pl.part.name == "hub_plate"]
     items = []
     Rw = lay.running_radius_mm

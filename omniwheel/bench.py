@@ -300,7 +300,7 @@ BUDGET_LIST = (
     Budget("monte-carlo", "tolerance Monte Carlo, samples per second per core", 300_000.0, "/s", "mesh"),
 )
 SHOP = ("step", "drawings", "laser", "turning", "print")  # `build --only` these: what a shop makes the wheel from
-FLOOR_REFERENCE_S = {"mesh": 1.0, "step": 0.713}  # the floors on the reference machine (omniwheel bench --budgets)
+FLOOR_REFERENCE_S = {"mesh": 0.73, "step": 0.61}  # the floors on the reference machine (omniwheel bench --budgets)
 SLACK = 1.2  # `bench --check` fails a budget missed by more than this
 GROSS = 2.0  # `bench --check --quick` (CI) fails only a budget missed by more than this
 

@@ -32,6 +32,7 @@ from omniwheel.export.pictures import (
     wheel_scene,
 )
 from omniwheel.export.plots import contact_png, height_png, spectrum_png, tolerance_png
+from omniwheel.export.render import pyplot
 from omniwheel.export.prepared import Prepared
 from omniwheel.export.printing import plan_plates, plate_3mf
 from omniwheel.export.report import PLOTS, ReportPage
@@ -156,6 +157,8 @@ def write_outputs(result: BuildResult, folder: OutputFolder,
     first = [f for f in parts_pics if f[0] not in HEAVY_PICTURES] + rendered
     # the page after the exploded view, whose layout it shares
     second = plots + [f for f in parts_pics if f[0] in HEAVY_PICTURES] + pages
+    if parts_pics or plots or rendered:
+        pyplot()  # imported once here, before the workers are forked, rather than once in each of them
     workers = [beside(_write, files, stage, None) for files in (first, second) if files]
     try:
         here = {n for n, _ in (*first, *second)}

@@ -171,7 +171,7 @@ class InPlane:
 
         return bracket_pages(result, parts)
 
-    def carrier_scene(self, result: Any, preview: dict) -> Any:
+    def carrier_scene(self, result: Any, preview: Any) -> Any:
         from omniwheel.export.pictures import bracket_scene
 
         return bracket_scene(result, preview)

@@ -167,7 +167,7 @@ class Mecanum:
 
         return side_plate_pages(result, parts)
 
-    def carrier_scene(self, result: Any, preview: dict) -> Any:
+    def carrier_scene(self, result: Any, preview: Any) -> Any:
         from omniwheel.export.pictures import side_plate_scene
 
         return side_plate_scene(result, preview)
