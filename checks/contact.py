@@ -92,6 +92,22 @@ class SupportModel:
         """The contact's offset from the mid-plane: its roller's row plane."""
         return self.z[roller]
 
+    def closed_ripple_mm(self) -> float | None:
+        """The trace's ripple in closed form.  A roller carries the contact at height R over
+        |alpha| <= beta; past it its end's fillet, a circle of radius f whose centre lies R - f
+        from the wheel's centre at angle beta, carries it at (R - f) cos(psi - centre) + f.  So
+        where no barrel carries the floor, the two fillets either side of the gap meet at its
+        middle, and the centre sinks by (R - f)(1 - cos(gap / 2)) in the widest gap (none where
+        the barrels' spans overlap all round)."""
+        lo = np.mod(self.theta - self.beta, 2 * math.pi)
+        order = np.argsort(lo)
+        lo = lo[order]
+        hi = lo + 2 * self.beta[order]
+        reach = np.maximum.accumulate(hi)  # the farthest any span so far reaches
+        gaps = np.append(lo[1:] - reach[:-1], lo[0] + 2 * math.pi - reach[-1])
+        widest = float(max(gaps.max(), 0.0))
+        return (self.R - self.f) * (1 - math.cos(widest / 2))
+
 
 @dataclass(frozen=True)
 class MecanumSupport(SupportModel):
@@ -123,6 +139,10 @@ class MecanumSupport(SupportModel):
         return cls(R=R, theta=np.array([r.angle_rad for r in layout.rollers]), d=d * full, half=half * full, f=0.0,
                    xc=half * full, rc=r_end * full, beta=g.mecanum_reach(d, gamma, station) * full,
                    z=np.zeros(n), gamma=gamma, r_end=r_end, station=station)
+
+    def closed_ripple_mm(self) -> float | None:
+        """None: a leaning roller's end rim is no circle in the floor's plane; the trace measures it."""
+        return None
 
     def support_of(self, alpha: np.ndarray, roller: np.ndarray) -> np.ndarray:
         sa = np.sin(alpha)

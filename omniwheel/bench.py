@@ -295,8 +295,7 @@ BUDGET_LIST = (
     Budget("interference", "interference over all pairs, with the exact clearance", 0.5, "s", "mesh",
            recorded=1.7),
     Budget("fast", "fast path, designs per second per core", 5.0, "/s", "mesh", stretch=10.0, recorded=1.7),
-    Budget("screen", "design's closed-form screening, designs per second per core", 1000.0, "/s", "mesh",
-           recorded=100.0),
+    Budget("screen", "design's closed-form screening, designs per second per core", 1000.0, "/s", "mesh"),
     Budget("monte-carlo", "tolerance Monte Carlo, samples per second per core", 300_000.0, "/s", "mesh"),
 )
 SHOP = ("step", "drawings", "laser", "turning", "print")  # `build --only` these: what a shop makes the wheel from
@@ -346,7 +345,7 @@ def _command(args: list[str], out: Path, repeat: int, cache: Path | None = None)
     return best
 
 
-def screening_rate(spec_path: str | None, overrides: tuple[str, ...], samples: int = 400) -> float:
+def screening_rate(spec_path: str | None, overrides: tuple[str, ...], samples: int = 512) -> float:
     """Designs per second through `omniwheel design`'s first stage (`omniwheel.design.sample`:
     the closed forms every candidate is screened by before any is meshed), in this process."""
     from omniwheel.design import sample, stated_keys
@@ -354,7 +353,7 @@ def screening_rate(spec_path: str | None, overrides: tuple[str, ...], samples: i
 
     base = load_spec(spec_path, list(overrides), geometry=False)
     stated = stated_keys(spec_path, list(overrides))
-    sample(base, stated, "ripple", 8)  # imports and first-use costs out of the timing
+    sample(base, stated, "ripple", 8)  # imports and first-use costs out of the timing (8: a power of 2, as Sobol wants)
     t0 = time.perf_counter()
     sample(base, stated, "ripple", samples)
     return samples / (time.perf_counter() - t0)

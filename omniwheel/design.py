@@ -9,9 +9,9 @@ search has four stages, each dearer than the one before:
 1. closed forms: a Sobol sample of the free keys' box, each point judged by the
    spec's own rules (walls round every seat and cup, the lengths a pitch leaves,
    the bearing's seat), the small roller smaller than the big, the rim and
-   running gaps in closed form and the ripple on the exact two-dimensional
-   contact trace, and ranked by the goal (the ripple, the rim gap, or the
-   rollers' mass);
+   running gaps and the ripple in closed form (the support model's: the
+   fillets either side of the widest gap meet at its middle), and ranked by the
+   goal (the ripple, the rim gap, or the rollers' mass);
 2. in that order, the fast path (`omniwheel.checks.fast`, a second or so): the
    brackets and hub plates derived in the plane from the rollers' exact
    profiles, the exact running clearance, walls, webs, strength, the axial
@@ -116,8 +116,10 @@ def decode(u: np.ndarray, base, stated: frozenset[str]) -> dict[str, float]:
     return {k: v for k, v in out.items() if k not in stated}
 
 
-def fast_check(spec) -> tuple[float, float, float, dict[str, float]]:
-    """(ripple um, rim gap mm, rollers' mass kg, margins) of a valid spec, without meshing."""
+def fast_check(spec, weigh: bool = True) -> tuple[float, float, float, dict[str, float]]:
+    """(ripple um, rim gap mm, rollers' mass kg, margins) of a valid spec, without meshing: the
+    ripple in closed form where the support model has one, else on the exact trace; the mass
+    only if `weigh` (else NaN: only the mass goal ranks by it)."""
     from omniwheel.checks.contact import SupportModel, contact_trace
     from omniwheel.checks.fast import masses
     from omniwheel.rollers.solids import roller_design
@@ -125,10 +127,12 @@ def fast_check(spec) -> tuple[float, float, float, dict[str, float]]:
 
     layout = compute_layout(spec)
     c = spec.checks
-    trace = contact_trace(SupportModel.from_layout(layout), max(c.trace_step_deg, 0.05))
-    ripple = trace.ripple_mm * 1000
+    model = SupportModel.from_layout(layout)
+    closed = model.closed_ripple_mm()
+    ripple = (closed if closed is not None else contact_trace(model, max(c.trace_step_deg, 0.05)).ripple_mm) * 1000
     # the rollers' and covers' exact masses, as the fast path weighs them
-    mass = sum(kg for _, kg in masses(layout, {k: roller_design(layout, k) for k in layout.kinds}, None))
+    mass = sum(kg for _, kg in masses(layout, {k: roller_design(layout, k) for k in layout.kinds}, None)) \
+        if weigh else math.nan
     margins = {"rim_gap": c.max_rim_gap - layout.rim_gap_mm, "running_gap": c.max_running_gap - layout.running_gap_mm,
                "ripple": c.max_ripple_um - ripple,
                "small roller under the big": spec.rollers.big.diameter - SMALLER_MM - spec.rollers.small.diameter}
@@ -192,7 +196,7 @@ def sample(base, stated: frozenset[str], goal: str, samples: int, seed: int = 1
         except SpecError as exc:
             fail(exc.key, math.inf, str(exc))
             continue
-        ripple, gap, mass, margins = fast_check(spec)
+        ripple, gap, mass, margins = fast_check(spec, weigh=goal == "mass")
         missed = {k: -m for k, m in margins.items() if m < 0}
         if missed:
             key = max(missed, key=missed.get)
@@ -215,7 +219,7 @@ def widest_gap(base, stated: frozenset[str], steps: int = 10) -> float:
             spec = base.replace(**{k.replace(".", "__"): v for k, v in decode(u, base, stated).items()})
         except (SpecError, ValueError):
             return None
-        return fast_check(spec)[3]["ripple"] >= 0
+        return fast_check(spec, weigh=False)[3]["ripple"] >= 0
 
     if ripple_ok(GAP_TOP) in (True, None):
         return GAP_TOP
@@ -233,7 +237,7 @@ def judge(base, stated: frozenset[str], goal: str, u: np.ndarray) -> tuple[Candi
         spec = base.replace(**{k.replace(".", "__"): v for k, v in values.items()})
     except (SpecError, ValueError) as exc:
         return None, str(exc)
-    ripple, gap, mass, margins = fast_check(spec)
+    ripple, gap, mass, margins = fast_check(spec, weigh=goal == "mass")
     missed = {k: -m for k, m in margins.items() if m < 0}
     if missed:
         key = max(missed, key=missed.get)

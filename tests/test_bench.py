@@ -34,21 +34,21 @@ def test_a_budget_scales_with_this_machine_s_floor():
 
 
 def test_check_fails_only_what_is_missed_by_more_than_its_slack():
-    time_budget, rate_budget = budget("interference"), budget("screen")
+    time_budget, rate_budget = budget("interference"), budget("fast")
     near = BudgetResult(time_budget, 1.1 * 0.5, 0.5)  # 10 % over: within the slack
     over = BudgetResult(time_budget, 1.5 * 0.5, 0.5)  # 50 % over: missed, not grossly
-    slow = BudgetResult(rate_budget, 1000.0 / 3, 1000.0)  # a third of the rate
+    slow = BudgetResult(rate_budget, rate_budget.limit / 3, rate_budget.limit)  # a third of the rate
     assert near.ratio == pytest.approx(1.1) and slow.ratio == pytest.approx(3.0)
     assert budgets_missed([near, over, slow]) == [over, slow] and SLACK < 1.5 < GROSS < 3.0
     # --quick: twice the budget, or twice the ratio recorded while the budget is missed
     recorded = rate_budget.recorded
-    assert recorded > 3
-    assert budgets_missed([near, slow], quick=True) == []  # the screening's recorded ratio is worse than 3
+    assert recorded > 1.5
+    assert budgets_missed([near, slow], quick=True) == []  # the fast path's recorded ratio is over 1.5
     met = budget("monte-carlo")
     assert met.recorded == 1.0
     grossly = BudgetResult(met, 300_000 / 3, 300_000)
-    worse = BudgetResult(rate_budget, 1000.0 / (2.5 * recorded), 1000.0)
-    as_before = BudgetResult(rate_budget, 1000.0 / (1.5 * recorded), 1000.0)
+    worse = BudgetResult(rate_budget, rate_budget.limit / (2.5 * recorded), rate_budget.limit)
+    as_before = BudgetResult(rate_budget, rate_budget.limit / (1.5 * recorded), rate_budget.limit)
     assert budgets_missed([grossly, worse, as_before], quick=True) == [grossly, worse]
 
 

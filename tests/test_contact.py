@@ -47,6 +47,28 @@ def test_filleted_dip_is_the_closed_form(layout):
     assert tr.ripple_mm == pytest.approx(R - (R - f) * math.cos(G / 2) - f, rel=1e-6)
 
 
+def test_the_support_model_s_closed_ripple_is_the_trace_s(layout):
+    """`design` screens by the support model's closed form: it is the test's own and the trace's."""
+    f = layout.spec.rollers.edge_fillet
+    R = layout.spec.wheel.diameter / 2
+    model = SupportModel.from_layout(layout)
+    assert model.closed_ripple_mm() == pytest.approx(R - (R - f) * math.cos(_gap_angle(layout.spec, f) / 2) - f,
+                                                     rel=1e-12, abs=1e-15)
+    assert model.closed_ripple_mm() == pytest.approx(contact_trace(model, 0.01).ripple_mm, rel=1e-6, abs=1e-12)
+
+
+@pytest.mark.parametrize("kind", ["single-row", "double-row", "mecanum"])
+def test_the_closed_ripple_of_the_other_types(kind):
+    """Rows of rollers in the wheel's planes have the closed form (the double row's spans overlap: none);
+    a mecanum roller's end is no circle in the floor's plane, and has none."""
+    model = SupportModel.from_layout(compute_layout(load_spec(overrides=[f"wheel.type={kind}"])))
+    closed = model.closed_ripple_mm()
+    if kind == "mecanum":
+        assert closed is None
+    else:
+        assert closed == pytest.approx(contact_trace(model, 0.01).ripple_mm, rel=1e-6, abs=1e-9)
+
+
 def test_transitions_and_contact_positions(layout):
     tr = contact_trace(SupportModel.from_layout(layout), 0.01)
     n = 2 * layout.spec.wheel.pairs
