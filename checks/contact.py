@@ -213,28 +213,27 @@ def contact_trace(model: SupportModel, step_deg: float = 0.01) -> ContactTrace:
     part = np.partition(h_all, -2, axis=1)
     shared = (part[:, -1] - part[:, -2]) < 1e-3 * 1e-3  # 1 um in mm
     changes = np.nonzero(winner != np.roll(winner, 1))[0]
-    transitions = tuple(_refine(model, psi[(i - 1) % n], psi[i], int(winner[(i - 1) % n]), int(winner[i]), n)
-                        for i in changes)
+    transitions = _refine(model, psi[(changes - 1) % n], psi[changes], winner[(changes - 1) % n], winner[changes])
     return ContactTrace(psi_rad=psi, height_mm=h, roller=winner, contact_x_mm=x,
                         lateral_mm=model.lateral(a[rows, winner], winner), transitions=transitions,
                         shared_deg=float(shared.sum() * step_deg))
 
 
-def _refine(model: SupportModel, p0: float, p1: float, i: int, j: int, n: int) -> Transition:
-    """Bisect h_i = h_j between two grid points (the crossing is the bottom of the dip)."""
-    if p1 < p0:
-        p1 += 2 * math.pi
-    lo, hi = p0, p1
+def _refine(model: SupportModel, p0: np.ndarray, p1: np.ndarray, i: np.ndarray, j: np.ndarray
+            ) -> tuple[Transition, ...]:
+    """Bisect h_i = h_j between two grid points (the crossing is the bottom of the dip), every
+    transition at once."""
+    lo, hi = p0, np.where(p1 < p0, p1 + 2 * math.pi, p1)
+    k = np.arange(len(lo))
     for _ in range(60):
         mid = 0.5 * (lo + hi)
-        hs = model.roller_support(model.alpha(np.array([mid])))[0]
-        if hs[i] >= hs[j]:
-            lo = mid
-        else:
-            hi = mid
+        hs = model.roller_support(model.alpha(mid))
+        first = hs[k, i] >= hs[k, j]
+        lo, hi = np.where(first, mid, lo), np.where(first, hi, mid)
     psi = 0.5 * (lo + hi)
-    hs = model.roller_support(model.alpha(np.array([psi])))[0]
-    return Transition(psi_rad=psi % (2 * math.pi), rollers=(i, j), height_mm=float(max(hs[i], hs[j])))
+    hs = model.roller_support(model.alpha(psi))
+    return tuple(Transition(psi_rad=float(p % (2 * math.pi)), rollers=(int(a), int(b)), height_mm=float(max(ha, hb)))
+                 for p, a, b, ha, hb in zip(psi, i, j, hs[k, i], hs[k, j]))
 
 
 def mesh_trace(points: np.ndarray, psi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -57,13 +57,16 @@ class StaleResult(AssertionError):
 def fingerprint(*parts: Any) -> str:
     """A hex digest of the parts' content: equal exactly when the content is."""
     h = hashlib.blake2b(digest_size=20)
-    seen: dict[int, bytes] = {}  # an array or mesh met again (shared by many bodies) is hashed once
+    # an array or mesh met again (shared by many bodies) is hashed once; each is held here with its
+    # digest, so that no object made and dropped during the walk (a manifold's mesh) leaves its id
+    # to another that would then be taken for it
+    seen: dict[int, tuple[Any, bytes]] = {}
     for p in parts:
         _feed(h, p, seen)
     return h.hexdigest()
 
 
-def _feed(h, x: Any, seen: dict[int, bytes]) -> None:
+def _feed(h, x: Any, seen: dict[int, tuple[Any, bytes]]) -> None:
     if x is None or isinstance(x, (bool, int, str)):
         h.update(f"{type(x).__name__}:{x!r};".encode())
     elif isinstance(x, float):
@@ -73,10 +76,11 @@ def _feed(h, x: Any, seen: dict[int, bytes]) -> None:
     elif isinstance(x, enum.Enum):
         h.update(f"enum:{type(x).__qualname__}.{x.name};".encode())
     elif isinstance(x, np.ndarray) or isinstance(x, np.generic):
-        a = np.ascontiguousarray(x)
-        if id(x) not in seen or isinstance(x, np.generic):
-            seen[id(x)] = hashlib.blake2b(f"{a.dtype.str}{a.shape}".encode() + a.tobytes(), digest_size=20).digest()
-        h.update(b"a" + seen[id(x)])
+        if id(x) not in seen:
+            a = np.ascontiguousarray(x)
+            digest = hashlib.blake2b(f"{a.dtype.str}{a.shape}".encode() + a.tobytes(), digest_size=20).digest()
+            seen[id(x)] = (x, digest)
+        h.update(b"a" + seen[id(x)][1])
     elif isinstance(x, (tuple, list)):
         h.update(b"(%d" % len(x))
         for v in x:
@@ -102,8 +106,8 @@ def _feed(h, x: Any, seen: dict[int, bytes]) -> None:
         _feed(h, ("manifold", np.asarray(m.vert_properties), np.asarray(m.tri_verts)), seen)
     elif hasattr(x, "vertices") and hasattr(x, "faces") and hasattr(x, "face_normals"):  # a trimesh
         if id(x) not in seen:
-            seen[id(x)] = bytes.fromhex(fingerprint(np.asarray(x.vertices), np.asarray(x.faces)))
-        h.update(b"mesh" + seen[id(x)])
+            seen[id(x)] = (x, bytes.fromhex(fingerprint(np.asarray(x.vertices), np.asarray(x.faces))))
+        h.update(b"mesh" + seen[id(x)][1])
     else:
         raise TypeError(f"no fingerprint for a {type(x).__name__}: give its content in the key")
 
@@ -160,7 +164,8 @@ def remember(kind: str, key: tuple, make: Callable[[], T]) -> T:
         if verifying():
             fresh = make()
             if not same(fresh, kept):
-                raise StaleResult(f"the kept {kind} result differs from the one made again: its key misses an input")
+                raise StaleResult(f"the kept {kind} result differs from the one made again at "
+                                  f"{difference(fresh, kept)}: its key misses an input")
         return kept
     result = make()
     keep(path, result)
@@ -212,6 +217,26 @@ def same(a: Any, b: Any) -> bool:
         return fingerprint(a) == fingerprint(b)
     except TypeError:
         return pickle.dumps(a) == pickle.dumps(b)
+
+
+def difference(a: Any, b: Any, where: str = "result", depth: int = 8) -> str:
+    """Where two results first differ in content (a field, an item, a key), for the message
+    of a StaleResult: the input its key misses is found from there."""
+    if same(a, b) or depth == 0:
+        return "" if depth else where
+    if dataclasses.is_dataclass(a) and type(a) is type(b):
+        parts = [(f.name, getattr(a, f.name), getattr(b, f.name)) for f in dataclasses.fields(a)]
+    elif isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)) and len(a) == len(b):
+        parts = [(f"[{i}]", x, y) for i, (x, y) in enumerate(zip(a, b))]
+    elif isinstance(a, dict) and isinstance(b, dict) and a.keys() == b.keys():
+        parts = [(f"[{k!r}]", a[k], b[k]) for k in a]
+    else:
+        return f"{where} ({str(a)[:60]!r} against {str(b)[:60]!r})"
+    for name, x, y in parts:
+        found = difference(x, y, f"{where}.{name}" if not name.startswith("[") else where + name, depth - 1)
+        if found:
+            return found
+    return where
 
 
 class _Missing:

@@ -436,7 +436,7 @@ def _build_command(spec, folder, say, without: tuple[str, ...], scheduler) -> tu
     again.  Under OMNIWHEEL_CACHE=verify it builds and compares."""
     from omniwheel import pipeline
     from omniwheel.core import memo
-    from omniwheel.outputs import JUDGED, write_files
+    from omniwheel.outputs import JUDGED, Kept, write_files
     from omniwheel.wheel.spec import spec_to_toml
 
     path = memo.entry_path("build-command", (spec_to_toml(spec), without, scheduler))
@@ -446,7 +446,7 @@ def _build_command(spec, folder, say, without: tuple[str, ...], scheduler) -> tu
     if kept is not memo.MISSING and unjudged is not memo.MISSING and not memo.verifying():
         files = {**unjudged, **kept[0]}
         say(f"every file kept from a build of the same spec ({len(files)} files)")
-        return write_files([(n, (lambda b=b: b)) for n, b in files.items()], folder, say), kept[1]
+        return write_files([(n, Kept(b)) for n, b in files.items()], folder, say), kept[1]
     result = pipeline.build(spec, progress=say, scheduler=scheduler)
     reuse = unjudged if unjudged is not memo.MISSING and not memo.verifying() else None
     if reuse:
@@ -466,7 +466,7 @@ def _build_command(spec, folder, say, without: tuple[str, ...], scheduler) -> tu
     # the files that show no verdict kept once for every value of the judging limits, the rest by the spec
     alike = {n: b for n, b in files.items() if not n.startswith(JUDGED)}
     judged_files = {n: b for n, b in files.items() if n.startswith(JUDGED)}
-    if unjudged is not memo.MISSING and not memo.same(alike, unjudged):
+    if reuse is None and unjudged is not memo.MISSING and not memo.same(alike, unjudged):  # verifying
         raise memo.StaleResult("the kept files differ from the ones made again with other judging limits")
     if kept is not memo.MISSING and not memo.same((judged_files, outcome), kept):
         raise memo.StaleResult("the kept build's files differ from the ones made again")

@@ -16,32 +16,9 @@ from omniwheel.core.errors import OutputError
 from omniwheel.core.interrupts import checkpoint
 from omniwheel.core.outdir import Entry, OutputFolder
 from omniwheel.core.parallel import beside
-from omniwheel.export.assembly_doc import assembly_md, exploded_offsets, steps_json
-from omniwheel.export.drawings import drawing_files
-from omniwheel.export.dxf import laser_dxf, turning_profile_dxf
-from omniwheel.export.gltf import glb_bytes
 from omniwheel.export.guide import output_readme
-from omniwheel.export.pictures import (
-    _preview_meshes,
-    display_meshes,
-    exploded_scene,
-    group_scene,
-    picture,
-    preview_solids,
-    rollers_scene,
-    wheel_scene,
-)
-from omniwheel.export.plots import contact_png, height_png, spectrum_png, tolerance_png
-from omniwheel.export.render import pyplot
 from omniwheel.export.prepared import Prepared
-from omniwheel.export.printing import plan_plates, plate_3mf
-from omniwheel.export.report import PLOTS, ReportPage
-from omniwheel.export.step import step_files
-from omniwheel.export.stl import stl_bytes
-from omniwheel.export.tables import bom_csv, cutlist_csv
-from omniwheel.export.threemf import threemf_bytes
-from omniwheel.export.views import SectionPicture, base_scene
-from omniwheel.sim.files import sim_files
+from omniwheel.export.render import pyplot
 
 if TYPE_CHECKING:
     from omniwheel.checks.result import BuildResult
@@ -139,10 +116,8 @@ def write_outputs(result: BuildResult, folder: OutputFolder,
     say = progress or (lambda _msg: None)
     stage = folder.stage()
     skip = tuple(prefix for g in without for prefix in GROUPS[g])
-    kept = kept or {}
-    chosen = [(name, (lambda b=kept[name]: b) if name in kept else make)
-              for name, make in all_files(result, skip) if folder.scope(name)]
-    made = [(name, make) for name, make in chosen if name not in kept]
+    chosen = [(name, make) for name, make in all_files(result, skip, kept) if folder.scope(name)]
+    made = [(name, make) for name, make in chosen if not isinstance(make, Kept)]
     # pictures are drawn in two forked workers while this process writes the
     # other files: drawing is most of the time a build spends writing
     parts_pics = [f for f in made if f[0] in PART_PICTURES]
@@ -185,6 +160,16 @@ def write_files(files, folder: OutputFolder, progress: Callable[[str], None] | N
     return folder.path
 
 
+class Kept:
+    """A file's bytes as an earlier build made them, sound then (`assert_sound_file`)."""
+
+    def __init__(self, data: bytes) -> None:
+        self.data = data
+
+    def __call__(self) -> bytes:
+        return self.data
+
+
 def _write(files, stage: Path, say) -> dict[str, Entry]:
     written = {}
     for name, make in files:
@@ -194,7 +179,8 @@ def _write(files, stage: Path, say) -> dict[str, Entry]:
         path.parent.mkdir(parents=True, exist_ok=True)
         data = make()
         data = data if isinstance(data, bytes) else data.encode("utf-8")
-        assert_sound_file(name, data)
+        if not isinstance(make, Kept):
+            assert_sound_file(name, data)
         try:
             path.write_bytes(data)
         except OSError as exc:
@@ -204,16 +190,69 @@ def _write(files, stage: Path, say) -> dict[str, Entry]:
     return written
 
 
-def all_files(result: BuildResult, skip: tuple[str, ...] = ()) -> list[tuple[str, Callable[[], bytes | str]]]:
+def all_files(result: BuildResult, skip: tuple[str, ...] = (),
+              kept: dict[str, bytes] | None = None) -> list[tuple[str, Callable[[], bytes | str]]]:
     """(relative path, function making its bytes) of every file a build writes, in order,
-    less those under the folders in `skip`."""
+    less those under the folders in `skip`; with `kept` (every file but the JUDGED ones, as a
+    build of the same measured spec and `skip` made them), those and the judged ones made anew."""
+    if kept:
+        return [(n, Kept(b)) for n, b in kept.items()] + [(n, make) for n, make in judged_files(result)
+                                                            if not n.startswith(skip)]
     files = [(n, make) for n, make in _files(result) if not n.startswith(skip)]
     names = [n for n, _ in files] + ["README.md"]
     return files + [("README.md", lambda: output_readme(names))]
 
 
+def _page(result: BuildResult) -> tuple[Callable, Callable | None, Callable | None, object]:
+    """What the report page shares with the pictures: the preview meshes, the section, the
+    exploded view's layout (python-fcl, made once for its picture and the page by the worker
+    drawing both), and the page itself."""
+    from omniwheel.export.assembly_doc import exploded_offsets
+    from omniwheel.export.pictures import _preview_meshes, display_meshes, preview_solids
+    from omniwheel.export.report import ReportPage
+    from omniwheel.export.views import SectionPicture
+
+    preview = functools.cache(lambda: preview_solids(result))
+    section = functools.cache(lambda: SectionPicture(result)) if result.structure is not None else None
+    exploded = (functools.cache(lambda: exploded_offsets(result, scale=1.0, meshes={
+        n: m for n, (m, _) in _preview_meshes(result, preview()).items()})) if result.sequence is not None else None)
+    page = ReportPage(result, lambda: display_meshes(preview()), section and (lambda: section().loops), exploded)
+    return preview, section, exploded, page
+
+
+def _plots(result: BuildResult) -> list[tuple[str, Callable[[], bytes]]]:
+    from omniwheel.export.plots import contact_png, height_png, spectrum_png, tolerance_png
+    from omniwheel.export.report import PLOTS
+
+    return [(name, (lambda make=make: make(result)))
+            for (name, _), make in zip(PLOTS, (height_png, contact_png, spectrum_png, tolerance_png))]
+
+
+def judged_files(result: BuildResult):
+    """The files that show the verdicts (JUDGED): all a build makes when it keeps the rest."""
+    _, _, _, page = _page(result)
+    yield "layout.json", lambda: layout_json(result)
+    yield "report.json", page.json_file
+    yield "report.html", page.html_file
+    yield from ((n, make) for n, make in _plots(result) if n.startswith(JUDGED))
+
+
 def _files(result: BuildResult):
-    """(relative path, function making its bytes), in the order they are written."""
+    """(relative path, function making its bytes), in the order they are written (each
+    exporter imported here: a build whose files are kept needs few of them)."""
+    from omniwheel.export.assembly_doc import assembly_md, steps_json
+    from omniwheel.export.drawings import drawing_files
+    from omniwheel.export.dxf import laser_dxf, turning_profile_dxf
+    from omniwheel.export.gltf import glb_bytes
+    from omniwheel.export.pictures import exploded_scene, group_scene, picture, rollers_scene, wheel_scene
+    from omniwheel.export.printing import plan_plates, plate_3mf
+    from omniwheel.export.step import step_files
+    from omniwheel.export.stl import stl_bytes
+    from omniwheel.export.tables import bom_csv, cutlist_csv
+    from omniwheel.export.threemf import threemf_bytes
+    from omniwheel.export.views import base_scene
+    from omniwheel.sim.files import sim_files
+
     asm = result.assembly
     st = result.structure
     wtype = result.layout.wheel_type
@@ -239,16 +278,10 @@ def _files(result: BuildResult):
         yield f"turning/roller_{kind}_profile.dxf", (lambda rs=rs, k=kind: turning_profile_dxf(rs.design,
                                                                                                num[f"roller_{k}"]))
     yield "parts.csv", lambda: bom_csv(result)
-    preview = functools.cache(lambda: preview_solids(result))
-    section = functools.cache(lambda: SectionPicture(result)) if st is not None else None
-    # the exploded view's layout (python-fcl), made once for its picture and the page by the worker drawing both
-    exploded = (functools.cache(lambda: exploded_offsets(result, scale=1.0, meshes={
-        n: m for n, (m, _) in _preview_meshes(result, preview()).items()})) if result.sequence is not None else None)
-    page = ReportPage(result, lambda: display_meshes(preview()), section and (lambda: section().loops), exploded)
+    preview, section, exploded, page = _page(result)
     yield "report.json", page.json_file
     yield "report.html", page.html_file
-    for (name, _), make in zip(PLOTS, (height_png, contact_png, spectrum_png, tolerance_png)):
-        yield name, (lambda make=make: make(result))
+    yield from _plots(result)
     yield from sim_files(result)
     yield "views/rollers.png", picture(lambda: rollers_scene(result, preview()))
     yield "views/wheel.png", picture(lambda: wheel_scene(result, preview()))
@@ -263,4 +296,3 @@ def _files(result: BuildResult):
         groups = list(dict.fromkeys(s.move.group for s in result.sequence.steps))
         for k, g in enumerate(groups, start=1):
             yield f"assembly/step_{k}.png", picture(lambda g=g: group_scene(result, preview(), g))
-

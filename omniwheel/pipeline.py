@@ -67,7 +67,8 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True, sim
     made = _measure(measured, say, strict, simulated, None)
     if path is not None:
         if kept is not memo.MISSING and not memo.same(made, kept):
-            raise memo.StaleResult("the kept build differs from the one made again: its key misses an input")
+            raise memo.StaleResult(f"the kept build differs from the one made again at {memo.difference(made, kept)}: "
+                                   "its key misses an input")
         memo.keep(path, made)
     return judged(made, spec)
 

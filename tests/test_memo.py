@@ -55,6 +55,18 @@ def test_the_fingerprint_tells_every_change_of_content():
         memo.fingerprint(object())
 
 
+def test_objects_made_during_the_walk_are_told_apart():
+    """A manifold or a region is read through meshes and loops made for the walk and dropped
+    after; another made later may get the same id, and must not be taken for the first."""
+    from omniwheel.core import csg
+
+    one, two = csg.CrossSection.square([1.0, 1.0]), csg.CrossSection.square([1.0, 2.0])
+    cube, box = csg.Manifold.cube([1.0, 1.0, 1.0]), csg.Manifold.cube([1.0, 1.0, 2.0])
+    assert memo.fingerprint((one, two)) != memo.fingerprint((one, one))
+    assert memo.fingerprint((cube, box)) != memo.fingerprint((cube, cube))
+    assert memo.fingerprint((one, two, cube, box)) == memo.fingerprint((one, two, cube, box))
+
+
 def test_a_kept_result_comes_back_for_the_same_content_only(cache):
     made = []
 
