@@ -1,10 +1,20 @@
-"""Proof of the design: interference (python-fcl), contact trace, vibration, tolerances, the report."""
+"""Proof of the design: interference (python-fcl), contact trace, vibration, tolerances, the report.
 
-from omniwheel.checks.contact import ContactTrace, SupportModel, contact_trace
-from omniwheel.checks.interference import InterferenceReport, Measurer, check_interference
-from omniwheel.checks.report import Check, CheckReport, analyse_contact, run_checks
-from omniwheel.checks.tolerance import tolerance_ripple
-from omniwheel.checks.vibration import Vibration, vibration
+The names below are loaded when first asked for: a module of this package that needs
+neither python-fcl nor trimesh (the contact trace, the tolerances) imports neither."""
 
-__all__ = ["Check", "CheckReport", "ContactTrace", "InterferenceReport", "Measurer", "SupportModel", "Vibration",
-           "analyse_contact", "check_interference", "contact_trace", "run_checks", "tolerance_ripple", "vibration"]
+from importlib import import_module
+from typing import Any
+
+_WHERE = {"ContactTrace": "contact", "SupportModel": "contact", "contact_trace": "contact",
+          "InterferenceReport": "interference", "Measurer": "interference", "check_interference": "interference",
+          "Check": "report", "CheckReport": "report", "analyse_contact": "report", "run_checks": "report",
+          "tolerance_ripple": "tolerance", "Vibration": "vibration", "vibration": "vibration"}
+
+__all__ = sorted(_WHERE)
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _WHERE:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(import_module(f"{__name__}.{_WHERE[name]}"), name)

@@ -10,16 +10,19 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from omniwheel.assembly.wheel import Assembly
-from omniwheel.checks.clearance import ExactClearance
 from omniwheel.checks.contact import ContactTrace, SupportModel, contact_trace, mesh_trace
-from omniwheel.checks.interference import InterferenceReport
 from omniwheel.checks.tolerance import ToleranceResult, tolerance_ripple
 from omniwheel.checks.vibration import Vibration, vibration
 from omniwheel.wheel.layout import Layout
+
+if TYPE_CHECKING:  # the contact analysis needs neither python-fcl nor trimesh: a worker forks before them
+    from omniwheel.assembly.wheel import Assembly
+    from omniwheel.checks.clearance import ExactClearance
+    from omniwheel.checks.interference import InterferenceReport
 
 
 @dataclass(frozen=True)

@@ -436,7 +436,6 @@ def _build_command(spec, folder, say, without: tuple[str, ...], scheduler) -> tu
     again.  Under OMNIWHEEL_CACHE=verify it builds and compares."""
     from omniwheel import pipeline
     from omniwheel.core import memo
-    from omniwheel.outputs import JUDGED, Kept, write_files
     from omniwheel.wheel.spec import spec_to_toml
 
     path = memo.entry_path("build-command", (spec_to_toml(spec), without, scheduler))
@@ -444,6 +443,8 @@ def _build_command(spec, folder, say, without: tuple[str, ...], scheduler) -> tu
     kept = memo.lookup(path) if path is not None else memo.MISSING
     unjudged = memo.lookup(unjudged_path) if unjudged_path is not None else memo.MISSING
     if kept is not memo.MISSING and unjudged is not memo.MISSING and not memo.verifying():
+        from omniwheel.outputs import Kept, write_files
+
         files = {**unjudged, **kept[0]}
         say(f"every file kept from a build of the same spec ({len(files)} files)")
         return write_files([(n, Kept(b)) for n, b in files.items()], folder, say), kept[1]
@@ -464,6 +465,8 @@ def _build_command(spec, folder, say, without: tuple[str, ...], scheduler) -> tu
             return written, outcome  # changed since: not kept
         files[rel] = data
     # the files that show no verdict kept once for every value of the judging limits, the rest by the spec
+    from omniwheel.outputs import JUDGED
+
     alike = {n: b for n, b in files.items() if not n.startswith(JUDGED)}
     judged_files = {n: b for n, b in files.items() if n.startswith(JUDGED)}
     if reuse is None and unjudged is not memo.MISSING and not memo.same(alike, unjudged):  # verifying

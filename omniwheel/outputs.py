@@ -118,25 +118,27 @@ def write_outputs(result: BuildResult, folder: OutputFolder,
     skip = tuple(prefix for g in without for prefix in GROUPS[g])
     chosen = [(name, make) for name, make in all_files(result, skip, kept) if folder.scope(name)]
     made = [(name, make) for name, make in chosen if not isinstance(make, Kept)]
-    # pictures are drawn in two forked workers while this process writes the
-    # other files: drawing is most of the time a build spends writing
+    # forked workers make what takes longest while this process writes the other files: first
+    # those that need nothing made here (the STEP files, OCCT imported there; the drawings'
+    # PDF and SVG), so that they start at once; then, once the pictures' geometry is made here
+    # (manifold3d may not run in a forked worker), two that draw them (matplotlib imported here
+    # first, once for both), the page after the exploded view, whose layout it shares
+    step = [f for f in made if f[0].startswith("step/")]
+    rendered = [f for f in made if f[0].startswith("drawings/") and f[0].endswith((".pdf", ".svg"))]
     parts_pics = [f for f in made if f[0] in PART_PICTURES]
     plots = [f for f in made if f[0].endswith(".png") and f[0] not in PART_PICTURES]
     pages = [f for f in made if f[0] in PAGE_FILES]
-    for _, make in made:
-        if isinstance(make, Prepared):
-            make.prepare()  # the geometry here (manifold3d may not run in a forked worker); the rest there
-    # two workers with about the same drawing to do: the plots are quick, the wheel-sized pictures not
-    # the drawings' PDF and SVG (matplotlib too) go with the lighter pictures, a page's two together
-    rendered = [f for f in made if f[0].startswith("drawings/") and f[0].endswith((".pdf", ".svg"))]
-    first = [f for f in parts_pics if f[0] not in HEAVY_PICTURES] + rendered
-    # the page after the exploded view, whose layout it shares
+    first = [f for f in parts_pics if f[0] not in HEAVY_PICTURES]
     second = plots + [f for f in parts_pics if f[0] in HEAVY_PICTURES] + pages
-    if parts_pics or plots or rendered:
-        pyplot()  # imported once here, before the workers are forked, rather than once in each of them
-    workers = [beside(_write, files, stage, None) for files in (first, second) if files]
+    workers = [beside(_write, files, stage, None) for files in (step, rendered) if files]
     try:
-        here = {n for n, _ in (*first, *second)}
+        for _, make in made:
+            if isinstance(make, Prepared):
+                make.prepare()
+        if first or second:
+            pyplot()
+        workers += [beside(_write, files, stage, None) for files in (first, second) if files]
+        here = {n for n, _ in (*step, *rendered, *first, *second)}
         written = _write([f for f in chosen if f[0] not in here], stage, say)
         if parts_pics or plots:
             say(f"drawing {len(parts_pics) + len(plots)} pictures")

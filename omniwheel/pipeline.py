@@ -81,6 +81,14 @@ def judged(result: BuildResult, spec: Spec) -> BuildResult:
 def _measure(spec: Spec, say: Progress, strict: bool, simulated: bool, scheduler: str | None) -> BuildResult:
     """Everything `build` makes, from a spec whose judging limits are at their defaults (its
     libraries imported here: a build taken from the cache needs none of them)."""
+    from omniwheel.checks.report import analyse_contact
+    from omniwheel.wheel.layout import compute_layout
+
+    say("layout")
+    layout = compute_layout(spec)
+    # the contact trace, vibration and tolerance analysis need the layout alone: forked before
+    # trimesh, manifold3d and python-fcl are imported, they run while this process imports them
+    contact = beside(analyse_contact, layout, False if scheduler else None)
     from omniwheel.assembly.wheel import build_assembly, ring_assembly, roller_bodies
     from omniwheel.bracket.parts import design_structure, structure_parts
     from omniwheel.checks.axial import axial_checks
@@ -88,18 +96,13 @@ def _measure(spec: Spec, say: Progress, strict: bool, simulated: bool, scheduler
     from omniwheel.checks.integrity import assert_sound_parts
     from omniwheel.checks.interference import Measurer, check_interference
     from omniwheel.checks.manufacture import manufacturability_checks
-    from omniwheel.checks.report import analyse_contact, run_checks
+    from omniwheel.checks.report import run_checks
     from omniwheel.checks.result import BuildResult
     from omniwheel.checks.sequence import plan, sequence_check, sequenced, split_plan, sweep_steps
     from omniwheel.checks.strength import strength_checks
     from omniwheel.rollers.parts import roller_parts
     from omniwheel.rollers.solids import roller_solids
-    from omniwheel.wheel.layout import compute_layout
 
-    say("layout")
-    layout = compute_layout(spec)
-    # the contact trace, vibration and tolerance analysis need the layout alone
-    contact = beside(analyse_contact, layout, False if scheduler else None)
     workers = [contact]
     proof = None
     try:
