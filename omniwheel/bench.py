@@ -298,7 +298,6 @@ BUDGET_LIST = (
     Budget("screen", "design's closed-form screening, designs per second per core", 1000.0, "/s", "mesh"),
     Budget("monte-carlo", "tolerance Monte Carlo, samples per second per core", 300_000.0, "/s", "mesh"),
 )
-SHOP = ("step", "drawings", "laser", "turning", "print")  # `build --only` these: what a shop makes the wheel from
 FLOOR_REFERENCE_S = {"mesh": 0.73, "step": 0.61}  # the floors on the reference machine (omniwheel bench --budgets)
 SLACK = 1.2  # `bench --check` fails a budget missed by more than this
 GROSS = 2.0  # `bench --check --quick` (CI) fails only a budget missed by more than this
@@ -385,7 +384,7 @@ def run_budgets(spec_path: str | None, overrides: tuple[str, ...], repeat: int =
         lengths = [spec.rollers.small.length + 0.01 * (k + 1) for k in range(repeat)]  # the APR has little room
         measured["length"] = min(_command([*given, "--set", f"rollers.small.length={v!r}"], out / f"len{k}", 1,
                                           cache=out / "cache") for k, v in enumerate(lengths))
-        measured["shop"] = _command([*given, *(a for g in SHOP for a in ("--only", g))], out / "shop", repeat)
+        measured["shop"] = _command([*given, "--only", "shop"], out / "shop", repeat)
     finally:
         shutil.rmtree(out, ignore_errors=True)
     say("interference and the exact clearance, in process")

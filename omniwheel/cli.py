@@ -18,6 +18,8 @@ from omniwheel.core.outdir import Entry
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 # `build --without/--only`: omniwheel.outputs.GROUPS's names, here so that --help imports no exporter
 FILE_GROUPS = ("step", "drawings", "laser", "turning", "print", "pictures", "report", "sim")
+# `build --only` also takes these bundles of groups (omniwheel.outputs.BUNDLES)
+FILE_BUNDLES = ("shop", "proofs")
 
 
 def _command(sub, name: str, help: str, out: str | None = None, out_help: str = "") -> argparse.ArgumentParser:
@@ -84,9 +86,9 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--without", choices=groups, action="append", default=[], metavar="GROUP",
                    help="leave a group of files out (repeatable): " + ", ".join(groups) + "; its files an "
                         "earlier build wrote in DIR are removed, so none is left stale (docs/shop-files.md)")
-    p.add_argument("--only", choices=groups, action="append", default=[], metavar="GROUP",
-                   help="write only these groups (repeatable), besides the files in none: e.g. --only step "
-                        "--only drawings --only laser for the shop")
+    p.add_argument("--only", choices=groups + FILE_BUNDLES, action="append", default=[], metavar="GROUP",
+                   help="write only these groups (repeatable), besides the files in none; or a bundle: shop "
+                        "(step, drawings, laser, turning, print), proofs (report, pictures)")
     p = _command(sub, "bench", "time every stage, check and export at three mesh tolerances; print the "
                  "table and the speed budgets")
     p.add_argument("--repeat", type=int, default=3, metavar="N", help="best of N runs for the fast stages")

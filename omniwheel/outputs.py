@@ -101,9 +101,15 @@ GROUPS: dict[str, tuple[str, ...]] = {
 JUDGED = ("layout.json", "report.json", "report.html", "report_tolerance.png")
 
 
+# what `--only` may also name: the files a shop makes the wheel from, and those that show the proofs
+BUNDLES: dict[str, tuple[str, ...]] = {"shop": ("step", "drawings", "laser", "turning", "print"),
+                                       "proofs": ("report", "pictures")}
+
+
 def without_groups(without: tuple[str, ...] = (), only: tuple[str, ...] = ()) -> tuple[str, ...]:
-    """The groups to leave out: `without`'s, or every group but `only`'s."""
-    return tuple(g for g in GROUPS if g not in only) if only else tuple(without)
+    """The groups to leave out: `without`'s, or every group but `only`'s (a bundle its groups)."""
+    named = {g for name in only for g in BUNDLES.get(name, (name,))}
+    return tuple(g for g in GROUPS if g not in named) if only else tuple(without)
 
 
 def write_outputs(result: BuildResult, folder: OutputFolder,

@@ -186,10 +186,14 @@ def test_check_exits_2_on_bad_input(tmp_path):
 
 
 def test_the_file_groups_the_command_offers_are_the_outputs_groups():
-    from omniwheel.cli import FILE_GROUPS
-    from omniwheel.outputs import GROUPS
+    from omniwheel.cli import FILE_BUNDLES, FILE_GROUPS
+    from omniwheel.outputs import BUNDLES, GROUPS, without_groups
 
-    assert FILE_GROUPS == tuple(GROUPS)
+    assert FILE_GROUPS == tuple(GROUPS) and FILE_BUNDLES == tuple(BUNDLES)
+    assert all(set(groups) <= set(GROUPS) for groups in BUNDLES.values())
+    # a bundle leaves out what its groups named one by one leave out
+    assert without_groups(only=("shop",)) == without_groups(only=("step", "drawings", "laser", "turning", "print"))
+    assert without_groups(only=("proofs", "sim")) == ("step", "drawings", "laser", "turning", "print")
 
 
 @pytest.mark.slow
