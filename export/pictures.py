@@ -9,7 +9,7 @@ pool must not be touched after a fork).
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -93,11 +93,19 @@ def preview_solids(result: BuildResult) -> Preview:
 
     tol = max(PREVIEW_TOLERANCE, result.spec.mesh.tolerance)
     coarse = compute_layout(result.spec.measured().replace(mesh__tolerance=tol))
+    rollers = {k: roller_solids(coarse, k) for k in coarse.kinds}
     meshes = {}
     if result.structure is not None:
-        by_name = {p.name: p.mesh for p in structure_parts(coarse, result.structure)}
+        # the axles, pins, spacers and bearings faceted as their preview rollers are
+        st = result.structure
+        st = replace(st, axles={k: replace(a, segments=rollers[k].design.segments) for k, a in st.axles.items()})
+        if st.bracket is not None:  # its seats too, drilled with their rollers' facets
+            coarser = {result.designs[k].segments: rollers[k].design.segments for k in rollers}
+            st = replace(st, bracket=replace(st.bracket, seats=tuple(
+                replace(seat, segments=coarser.get(seat.segments, seat.segments)) for seat in st.bracket.seats)))
+        by_name = {p.name: p.mesh for p in structure_parts(coarse, st)}
         meshes = {id(p.mesh): by_name[p.name] for p in result.parts if p.name in by_name}
-    return Preview({k: roller_solids(coarse, k) for k in coarse.kinds}, meshes)
+    return Preview(rollers, meshes)
 
 
 def display_meshes(preview: Preview) -> dict[str, trimesh.Trimesh]:
