@@ -156,7 +156,7 @@ def sweep(move: Move, bodies: dict[str, Body], measurer: Measurer, cache: dict |
             return float(gap)
         pose = start[m.name].copy()
         pose[:3, 3] -= t * u
-        return measurer.distance(replace(m, pose=pose), p)[0]
+        return measurer.gap(replace(m, pose=pose), p)
 
     least, nearest, where, stops, closest = far, "", math.nan, 0, far
     for m, p in pairs:  # each pair advances on its own: far pairs take long strides

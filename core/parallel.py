@@ -19,6 +19,7 @@ import os
 import pickle
 import select
 import signal
+import struct
 import sys
 import time
 from collections.abc import Callable
@@ -140,6 +141,29 @@ def _die_with_parent(parent: int) -> None:
             pass
     if os.getppid() != parent:  # the parent died before the line above
         os._exit(1)
+
+
+class Tasks:
+    """Task numbers 0..n-1, each taken once by whichever process asks first: a pipe filled
+    with them before the workers are forked, read two bytes at a time (a read that small
+    is whole), so that there is no lock a killed worker could leave held."""
+
+    def __init__(self, n: int) -> None:
+        read, write = os.pipe()
+        try:
+            os.write(write, b"".join(struct.pack("<H", i) for i in range(n)))  # well under a pipe's 64 KiB
+        finally:
+            os.close(write)
+        self._fd = read
+
+    def take(self) -> int | None:
+        data = os.read(self._fd, 2)
+        return struct.unpack("<H", data)[0] if len(data) == 2 else None
+
+    def close(self) -> None:
+        if self._fd >= 0:
+            os.close(self._fd)
+            self._fd = -1
 
 
 def beside(fn: Callable[..., Any], *args: Any) -> Worker:

@@ -15,7 +15,7 @@ from omniwheel.checks.report import PAPER_MASS_KG
 from omniwheel.core.errors import OutputError
 from omniwheel.core.interrupts import checkpoint
 from omniwheel.core.outdir import Entry, OutputFolder
-from omniwheel.core.parallel import beside
+from omniwheel.core.parallel import Tasks, beside
 from omniwheel.export.guide import output_readme
 from omniwheel.export.prepared import Prepared
 from omniwheel.export.render import pyplot
@@ -124,40 +124,78 @@ def write_outputs(result: BuildResult, folder: OutputFolder,
     skip = tuple(prefix for g in without for prefix in GROUPS[g])
     chosen = [(name, make) for name, make in all_files(result, skip, kept) if folder.scope(name)]
     made = [(name, make) for name, make in chosen if not isinstance(make, Kept)]
-    # forked workers make what takes longest while this process writes the other files: first
-    # those that need nothing made here (the STEP files, OCCT imported there; the drawings'
-    # PDF and SVG), so that they start at once; then, once the pictures' geometry is made here
-    # (manifold3d may not run in a forked worker), two that draw them (matplotlib imported here
-    # first, once for both), the page after the exploded view, whose layout it shares
-    step = [f for f in made if f[0].startswith("step/")]
-    rendered = [f for f in made if f[0].startswith("drawings/") and f[0].endswith((".pdf", ".svg"))]
-    parts_pics = [f for f in made if f[0] in PART_PICTURES]
-    plots = [f for f in made if f[0].endswith(".png") and f[0] not in PART_PICTURES]
-    pages = [f for f in made if f[0] in PAGE_FILES]
-    first = [f for f in parts_pics if f[0] not in HEAVY_PICTURES]
-    second = plots + [f for f in parts_pics if f[0] in HEAVY_PICTURES] + pages
-    workers = [beside(_write, files, stage, None) for files in (step, rendered) if files]
+    # forked workers make what takes longest while this process writes the other files, each
+    # taking the next task of a list when it is free: first those that need nothing made here
+    # (the STEP files, OCCT imported there; the drawings' PDF and SVG; the assembly's 3MF and
+    # GLB), so that they start at once; then, once the pictures' geometry is made here
+    # (manifold3d may not run in a forked worker) and matplotlib imported for all, the
+    # pictures, the plots and the page (with the exploded view, whose layout it shares).
+    # This process takes tasks of both lists once its own files are written; a task a
+    # failed worker took is made here at the end.
+    early, late = _tasks(made)
+    pooled = {n for task in (*early, *late) for n, _ in task}
+    lists: list[tuple[Tasks, list]] = []
+    workers: list = []
     try:
-        for _, make in made:
-            if isinstance(make, Prepared):
-                make.prepare()
-        if first or second:
-            pyplot()
-        workers += [beside(_write, files, stage, None) for files in (first, second) if files]
-        here = {n for n, _ in (*step, *rendered, *first, *second)}
-        written = _write([f for f in chosen if f[0] not in here], stage, say)
-        if parts_pics or plots:
-            say(f"drawing {len(parts_pics) + len(plots)} pictures")
+        for tasks, prepared in ((early, False), (late, True)):
+            if prepared:
+                for _, make in made:
+                    if isinstance(make, Prepared):
+                        make.prepare()
+                if late:
+                    pyplot()
+            queue = Tasks(len(tasks))
+            lists.append((queue, tasks))
+            workers += [beside(_drain, queue, tasks, stage) for _ in range(min(WORKERS, len(tasks)))]
+        written = _write([f for f in chosen if f[0] not in pooled], stage, say)
+        if late:
+            say(f"drawing {sum(len(t) for t in late)} pictures and pages")
+        for queue, tasks in reversed(lists):
+            written.update(_drain(queue, tasks, stage))
         for w in workers:
             written.update(w.result())
+        missing = [f for task in (*early, *late) for f in task if f[0] not in written]
+        written.update(_write(missing, stage, say))
     except BaseException:
         for w in workers:
             w.kill()  # before the staging folder goes: no worker may write into it after
         raise
+    finally:
+        for queue, _ in lists:
+            queue.close()
     checkpoint()
     say(f"putting {len(written)} files in place")
     folder.commit(written)
     return folder.path
+
+
+WORKERS = 2  # forked per list of tasks: with this process, one more than the cores of the machine measured
+
+
+def _tasks(made: list) -> tuple[list[list], list[list]]:
+    """The files made by whichever process is free, as tasks (files made together), dearest
+    first: those that need nothing prepared here, and those that do."""
+    named = dict(made)
+
+    def task(*names: str) -> list:
+        return [(n, named[n]) for n in names if n in named]
+
+    step = task(*(n for n in named if n.startswith("step/")))
+    rendered = task(*(n for n in named if n.startswith("drawings/") and n.endswith((".pdf", ".svg"))))
+    early = [t for t in (step, rendered, task("assembly/wheel.3mf"), task("assembly/wheel.glb")) if t]
+    pictures = [n for n in PART_PICTURES if n in named and n != "assembly/exploded.png"]
+    pictures.sort(key=lambda n: n not in HEAVY_PICTURES)  # the wheel-sized first
+    plots = task(*(n for n in named if n.endswith(".png") and n not in PART_PICTURES))
+    late = [t for t in (task("assembly/exploded.png", *PAGE_FILES), plots, *(task(n) for n in pictures)) if t]
+    return early, late
+
+
+def _drain(queue: Tasks, tasks: list, stage: Path) -> dict[str, Entry]:
+    """Tasks of `tasks` taken from `queue` until none is left, written into `stage`."""
+    written: dict[str, Entry] = {}
+    while (k := queue.take()) is not None:
+        written.update(_write(tasks[k], stage, None))
+    return written
 
 
 def write_files(files, folder: OutputFolder, progress: Callable[[str], None] | None = None) -> Path:
