@@ -8,7 +8,7 @@ import functools
 import json
 from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from omniwheel.checks.integrity import assert_sound_file
 from omniwheel.checks.report import PAPER_MASS_KG
@@ -22,6 +22,7 @@ from omniwheel.export.render import pyplot
 
 if TYPE_CHECKING:
     from omniwheel.checks.result import BuildResult
+    from omniwheel.export.report import ReportPage
 
 
 def layout_json(result: BuildResult) -> str:
@@ -249,7 +250,7 @@ def all_files(result: BuildResult, skip: tuple[str, ...] = (),
     return files + [("README.md", lambda: output_readme(names))]
 
 
-def _page(result: BuildResult) -> tuple[Callable, Callable | None, Callable | None, object]:
+def _page(result: BuildResult) -> tuple[Any, Any, Any, ReportPage]:
     """What the report page shares with the pictures: the preview meshes, the section, the
     exploded view's layout (python-fcl, made once for its picture and the page by the worker
     drawing both), and the page itself."""
@@ -270,8 +271,8 @@ def _plots(result: BuildResult) -> list[tuple[str, Callable[[], bytes]]]:
     from omniwheel.export.plots import contact_png, height_png, spectrum_png, tolerance_png
     from omniwheel.export.report import PLOTS
 
-    return [(name, (lambda make=make: make(result)))
-            for (name, _), make in zip(PLOTS, (height_png, contact_png, spectrum_png, tolerance_png))]
+    makers: tuple[Callable[[BuildResult], bytes], ...] = (height_png, contact_png, spectrum_png, tolerance_png)
+    return [(name, functools.partial(make, result)) for (name, _), make in zip(PLOTS, makers)]
 
 
 def judged_files(result: BuildResult):
