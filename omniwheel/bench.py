@@ -286,15 +286,15 @@ class Budget:
 # The speed issue's budgets, on the 2-core reference machine whose floors are FLOOR_REFERENCE_S
 BUDGET_LIST = (
     Budget("cold", "omniwheel build, every file and check, nothing kept (command, wall)", 6.0, "s", "mesh",
-           stretch=5.0, recorded=1.4),
-    Budget("same", "the same spec again, its results kept (command, wall)", 1.0, "s", "mesh", recorded=1.2),
-    Budget("limit", "one check's limit changed, results kept (command, wall)", 1.5, "s", "mesh", recorded=1.5),
+           stretch=5.0, recorded=1.1),
+    Budget("same", "the same spec again, its results kept (command, wall)", 1.0, "s", "mesh"),
+    Budget("limit", "one check's limit changed, results kept (command, wall)", 1.5, "s", "mesh"),
     Budget("length", "a small roller's length changed, results kept (command, wall)", 4.0, "s", "mesh",
-           recorded=2.1),
-    Budget("shop", "the shop's files alone, nothing kept (command, wall)", 3.0, "s", "mesh", recorded=2.1),
-    Budget("interference", "interference over all pairs, with the exact clearance", 0.5, "s", "mesh",
            recorded=1.7),
-    Budget("fast", "fast path, designs per second per core", 5.0, "/s", "mesh", stretch=10.0, recorded=1.7),
+    Budget("shop", "the shop's files alone, nothing kept (command, wall)", 3.0, "s", "mesh", recorded=1.6),
+    Budget("interference", "interference over all pairs, with the exact clearance", 0.5, "s", "mesh",
+           recorded=1.6),
+    Budget("fast", "fast path, designs per second per core", 5.0, "/s", "mesh", stretch=10.0, recorded=1.4),
     Budget("screen", "design's closed-form screening, designs per second per core", 1000.0, "/s", "mesh"),
     Budget("monte-carlo", "tolerance Monte Carlo, samples per second per core", 300_000.0, "/s", "mesh"),
 )

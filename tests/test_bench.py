@@ -42,14 +42,14 @@ def test_check_fails_only_what_is_missed_by_more_than_its_slack():
     assert budgets_missed([near, over, slow]) == [over, slow] and SLACK < 1.5 < GROSS < 3.0
     # --quick: twice the budget, or twice the ratio recorded while the budget is missed
     recorded = rate_budget.recorded
-    assert recorded > 1.5
-    assert budgets_missed([near, slow], quick=True) == []  # the fast path's recorded ratio is over 1.5
+    assert recorded > 1.0
+    worse = BudgetResult(rate_budget, rate_budget.limit / (1.1 * GROSS * recorded), rate_budget.limit)
+    as_before = BudgetResult(rate_budget, rate_budget.limit / (0.9 * GROSS * recorded), rate_budget.limit)
     met = budget("monte-carlo")
     assert met.recorded == 1.0
     grossly = BudgetResult(met, 300_000 / 3, 300_000)
-    worse = BudgetResult(rate_budget, rate_budget.limit / (2.5 * recorded), rate_budget.limit)
-    as_before = BudgetResult(rate_budget, rate_budget.limit / (1.5 * recorded), rate_budget.limit)
-    assert budgets_missed([grossly, worse, as_before], quick=True) == [grossly, worse]
+    within = BudgetResult(met, 300_000 / 1.5, 300_000)
+    assert budgets_missed([near, grossly, within, worse, as_before], quick=True) == [grossly, worse]
 
 
 @pytest.mark.slow
