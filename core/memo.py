@@ -222,8 +222,10 @@ def same(a: Any, b: Any) -> bool:
 def difference(a: Any, b: Any, where: str = "result", depth: int = 8) -> str:
     """Where two results first differ in content (a field, an item, a key), for the message
     of a StaleResult: the input its key misses is found from there."""
-    if same(a, b) or depth == 0:
-        return "" if depth else where
+    if same(a, b):
+        return ""
+    if depth == 0:
+        return where
     if dataclasses.is_dataclass(a) and type(a) is type(b):
         parts = [(f.name, getattr(a, f.name), getattr(b, f.name)) for f in dataclasses.fields(a)]
     elif isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)) and len(a) == len(b):

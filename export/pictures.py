@@ -9,6 +9,7 @@ pool must not be touched after a fork).
 from __future__ import annotations
 
 from collections.abc import Callable
+import dataclasses
 from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
@@ -96,16 +97,33 @@ def preview_solids(result: BuildResult) -> Preview:
     rollers = {k: roller_solids(coarse, k) for k in coarse.kinds}
     meshes = {}
     if result.structure is not None:
-        # the axles, pins, spacers and bearings faceted as their preview rollers are
-        st = result.structure
-        st = replace(st, axles={k: replace(a, segments=rollers[k].design.segments) for k, a in st.axles.items()})
-        if st.bracket is not None:  # its seats too, drilled with their rollers' facets
-            coarser = {result.designs[k].segments: rollers[k].design.segments for k in rollers}
-            st = replace(st, bracket=replace(st.bracket, seats=tuple(
-                replace(seat, segments=coarser.get(seat.segments, seat.segments)) for seat in st.bracket.seats)))
+        # the axles, pins, spacers, bearings and seats faceted as their preview rollers are
+        st = _refaceted(result.structure, {result.designs[k].segments: rollers[k].design.segments for k in rollers})
         by_name = {p.name: p.mesh for p in structure_parts(coarse, st)}
         meshes = {id(p.mesh): by_name[p.name] for p in result.parts if p.name in by_name}
     return Preview(rollers, meshes)
+
+
+def _refaceted(x: Any, coarser: dict[int, int]) -> Any:
+    """`x` with every `segments` count of its designs (an axle's, a seat's: its roller's
+    facets) replaced by the preview's for the same roller, wherever in the design it is."""
+    if dataclasses.is_dataclass(x) and not isinstance(x, type):
+        changes = {}
+        for f in dataclasses.fields(x):
+            if not f.init:
+                continue
+            v = getattr(x, f.name)
+            new = coarser.get(v, v) if f.name == "segments" and isinstance(v, int) else _refaceted(v, coarser)
+            if new is not v:
+                changes[f.name] = new
+        return replace(x, **changes) if changes else x
+    if isinstance(x, tuple):
+        items = tuple(_refaceted(v, coarser) for v in x)
+        return items if any(a is not b for a, b in zip(items, x)) else x
+    if isinstance(x, dict):
+        out = {k: _refaceted(v, coarser) for k, v in x.items()}
+        return out if any(out[k] is not x[k] for k in x) else x
+    return x
 
 
 def display_meshes(preview: Preview) -> dict[str, trimesh.Trimesh]:

@@ -52,7 +52,12 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True, sim
     cannot be designed, leave a wheel of rollers alone whose report says why.
 
     With a Dask `scheduler` (`omniwheel.distributed`: local, local:N or an address)
-    the tolerance Monte Carlo's chunks run on its workers, with the same samples."""
+    the tolerance Monte Carlo's chunks run on its workers, with the same samples.
+
+    Everything is made from `spec.measured()` (the limits that only judge at their
+    defaults) and kept by it (`omniwheel.core.memo`; not with a scheduler), then judged
+    against `spec`'s own limits: a build that differs in those limits alone is not made
+    again."""
     say = _progress(progress)
     measured = spec.measured()
     if scheduler is not None:  # the samples run elsewhere: nothing to keep

@@ -95,6 +95,10 @@ def test_verify_finds_a_key_that_misses_an_input(cache, monkeypatch):
     hidden["value"] = 2  # an input the key does not hold
     with pytest.raises(memo.StaleResult):
         memo.remember("test", ("k",), lambda: hidden["value"])
+    # the message names where the two differ
+    memo.remember("thing", ("t",), lambda: Thing("a", 1.0, np.zeros(2)))
+    with pytest.raises(memo.StaleResult, match=r"at result\.size \('2\.0' against '1\.0'\)"):
+        memo.remember("thing", ("t",), lambda: Thing("a", 2.0, np.zeros(2)))
 
 
 def test_a_damaged_entry_is_made_again_and_clear_deletes_only_the_results(cache):
