@@ -96,7 +96,7 @@ def _neighbour_clearance(layout, bodies, half_float: dict[str, float],
         fa, fb = half_float[kinds[int(a.name[-2:])]], half_float[kinds[int(b.name[-2:])]]
 
         def at(x: float, y: float) -> float:
-            return measurer.distance(shifted(a, x), shifted(b, y))[0]
+            return measurer.gap(shifted(a, x), shifted(b, y))
 
         centred = at(0.0, 0.0)
         value = _least_over_box(at, fa, fb, centred)
