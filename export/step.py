@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from omniwheel.core.memo import remember
+from omniwheel.core.memo import fingerprint, remember
 
 if TYPE_CHECKING:
     from omniwheel.checks.result import BuildResult
@@ -147,9 +147,12 @@ def step_files(result: BuildResult):
         out = {sp.name: part_step(sp.name, shapes[sp.name], parts[sp.name].part_number) for sp in made}
         return {**out, "assembly": assembly_step(result, shapes)}
 
-    # kept by what the solids are made of (`omniwheel.core.memo`): then OCCT is not even imported
-    key = (result.structure, result.designs, [(pl.name, pl.part.name, pl.pose) for pl in result.assembly.placements],
-           {n: p.part_number for n, p in parts.items()}, [sp.name for sp in made])
+    # kept by what the solids are made of (`omniwheel.core.memo`): then OCCT is not even imported.
+    # The designs' regions are manifold3d's, read here, in the build's process: the files may be
+    # made by a forked worker, which must not call manifold3d
+    key = (fingerprint(result.structure, result.designs,
+                       [(pl.name, pl.part.name, pl.pose) for pl in result.assembly.placements],
+                       {n: p.part_number for n, p in parts.items()}, [sp.name for sp in made]),)
     files = functools.cache(lambda: remember("step", key, make))
     for sp in made:
         yield f"step/{sp.name}.step", (lambda sp=sp: files()[sp.name])
