@@ -29,6 +29,7 @@ from omniwheel.export.scopes import (
     simulation_scope,
     sweep_scope,
 )
+from omniwheel.wheel.layout import compute_layout  # light: the build's heavy libraries come later
 from omniwheel.wheel.spec import Spec
 
 if TYPE_CHECKING:
@@ -87,7 +88,6 @@ def _measure(spec: Spec, say: Progress, strict: bool, simulated: bool, scheduler
     """Everything `build` makes, from a spec whose judging limits are at their defaults (its
     libraries imported here: a build taken from the cache needs none of them)."""
     from omniwheel.checks.report import analyse_contact
-    from omniwheel.wheel.layout import compute_layout
 
     say("layout")
     layout = compute_layout(spec)

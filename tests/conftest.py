@@ -45,7 +45,7 @@ def _quick_tier_builds_nothing(request, monkeypatch):
         def refused(*args, **kwargs):
             raise AssertionError(f"{request.node.nodeid} runs a whole build: mark it @pytest.mark.slow")
 
-        monkeypatch.setattr(omniwheel.pipeline, "_measure", refused)  # what build() makes
+        monkeypatch.setattr(omniwheel.pipeline, "compute_layout", refused)  # build()'s first step
 
 
 @pytest.fixture(scope="session")
