@@ -148,10 +148,14 @@ class Tasks:
     with them before the workers are forked, read two bytes at a time (a read that small
     is whole), so that there is no lock a killed worker could leave held."""
 
+    MOST = 8192  # two bytes each: well inside the 64 KiB a pipe holds before a write would wait
+
     def __init__(self, n: int) -> None:
+        if not 0 <= n <= self.MOST:
+            raise ValueError(f"{n} tasks: a list holds 0 to {self.MOST}")
         read, write = os.pipe()
         try:
-            os.write(write, b"".join(struct.pack("<H", i) for i in range(n)))  # well under a pipe's 64 KiB
+            os.write(write, b"".join(struct.pack("<H", i) for i in range(n)))
         finally:
             os.close(write)
         self._fd = read

@@ -177,3 +177,33 @@ def test_parallel_and_serial_builds_write_the_same_bytes(tmp_path):
 @pytest.mark.slow
 def test_wheels_near_the_apr_default_mostly_build(flat):
     test_random_wheels_build_and_check_or_fail_with_a_named_constraint.hypothesis.inner_test(flat)
+
+
+def test_tasks_are_each_taken_once_by_whichever_process_asks():
+    """The task list the build's workers share: every number once, across forked processes,
+    then None for all; a list too long for a pipe is refused rather than left to hang."""
+    import os
+
+    from omniwheel.core.parallel import Tasks
+
+    tasks = Tasks(500)
+    read, write = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child takes what tasks it can and reports them
+        os.close(read)
+        taken = []
+        while (k := tasks.take()) is not None:
+            taken.append(k)
+        os.write(write, (",".join(map(str, taken)) + "\n").encode())
+        os._exit(0)
+    os.close(write)
+    mine = []
+    while (k := tasks.take()) is not None:
+        mine.append(k)
+    os.waitpid(pid, 0)
+    with os.fdopen(read) as f:
+        theirs = [int(x) for x in f.read().strip().split(",") if x]
+    tasks.close()
+    assert sorted(mine + theirs) == list(range(500))
+    with pytest.raises(ValueError):
+        Tasks(Tasks.MOST + 1)
