@@ -148,19 +148,24 @@ class Measurer:
             self._answers[key] = (bool(res.is_collision),)
         return self._answers[key][0]
 
+    def _fcl_distance(self, a: Body, b: Body, rel: np.ndarray, request) -> tuple[float, fcl.DistanceResult]:
+        """fcl's distance between the two meshes, b at `rel` in a's frame (0 when they touch)."""
+        res = fcl.DistanceResult()
+        d = fcl.distance(fcl.CollisionObject(self.bvh(a.mesh), fcl.Transform()),
+                         fcl.CollisionObject(self.bvh(b.mesh), fcl.Transform(rel[:3, :3], rel[:3, 3])), request, res)
+        return max(float(d), 0.0), res
+
     def gap(self, a: Body, b: Body) -> float:
         """Least distance (0 when touching or overlapping), without the nearest points: what
-        a sweep's stops need, measured a fifth quicker (the same number as `distance`'s)."""
+        a sweep's stops need, each a fifth quicker in fcl (the same number as `distance`'s)."""
         rel = np.linalg.inv(a.pose) @ b.pose
         key = self._key("distance", a, b, rel)
         if key in self._answers:
             return self._answers[key][0]
         gkey = self._key("gap", a, b, rel)
         if gkey not in self._answers:
-            d = fcl.distance(fcl.CollisionObject(self.bvh(a.mesh), fcl.Transform()),
-                             fcl.CollisionObject(self.bvh(b.mesh), fcl.Transform(rel[:3, :3], rel[:3, 3])),
-                             fcl.DistanceRequest(), fcl.DistanceResult())
-            self._answers[gkey] = (max(float(d), 0.0),)
+            d, _ = self._fcl_distance(a, b, rel, fcl.DistanceRequest())
+            self._answers[gkey] = (d,)
         return self._answers[gkey][0]
 
     def distance(self, a: Body, b: Body) -> tuple[float, np.ndarray, np.ndarray]:
@@ -168,12 +173,9 @@ class Measurer:
         rel = np.linalg.inv(a.pose) @ b.pose
         key = self._key("distance", a, b, rel)
         if key not in self._answers:
-            request = fcl.DistanceRequest(enable_nearest_points=True, enable_signed_distance=True)
-            res = fcl.DistanceResult()
-            d = fcl.distance(fcl.CollisionObject(self.bvh(a.mesh), fcl.Transform()),
-                             fcl.CollisionObject(self.bvh(b.mesh), fcl.Transform(rel[:3, :3], rel[:3, 3])),
-                             request, res)
-            self._answers[key] = (max(float(d), 0.0), np.array(res.nearest_points[0]), np.array(res.nearest_points[1]))
+            d, res = self._fcl_distance(a, b, rel, fcl.DistanceRequest(enable_nearest_points=True,
+                                                                       enable_signed_distance=True))
+            self._answers[key] = (d, np.array(res.nearest_points[0]), np.array(res.nearest_points[1]))
         d, pa, pb = self._answers[key]
         R, t = a.pose[:3, :3], a.pose[:3, 3]
         return d, R @ pa + t, R @ pb + t

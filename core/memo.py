@@ -153,9 +153,10 @@ def _path(kind: str, key: str) -> Path:
     return cache_dir() / kind / f"{key}{ENTRY_SUFFIX}"
 
 
-def remember(kind: str, key: tuple, make: Callable[[], T]) -> T:
+def remember(kind: str, key: tuple, make: Callable[[], T], found: Callable[[], None] | None = None) -> T:
     """make(), or the result a call with the same `key` (the content of every input of
-    `make`) kept; `kind` names the function, a folder of the cache."""
+    `make`) kept; `kind` names the function, a folder of the cache; `found` is told when a
+    kept result is used."""
     path = entry_path(kind, key)
     if path is None:
         return make()
@@ -166,6 +167,8 @@ def remember(kind: str, key: tuple, make: Callable[[], T]) -> T:
             if not same(fresh, kept):
                 raise StaleResult(f"the kept {kind} result differs from the one made again at "
                                   f"{difference(fresh, kept)}: its key misses an input")
+        elif found is not None:
+            found()
         return kept
     result = make()
     keep(path, result)

@@ -170,7 +170,7 @@ def write_outputs(result: BuildResult, folder: OutputFolder,
     return folder.path
 
 
-WORKERS = 2  # forked per list of tasks: with this process, one more than the cores of the machine measured
+WORKERS = 2  # forked for each of the two lists of tasks: with this process, more than the cores measured, none idle
 
 
 def _tasks(made: list) -> tuple[list[list], list[list]]:

@@ -63,19 +63,12 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True, sim
     measured = spec.measured()
     if scheduler is not None:  # the samples run elsewhere: nothing to keep
         return judged(_measure(measured, say, strict, simulated, scheduler), spec)
-    from omniwheel.core import memo
+    from omniwheel.core.memo import remember
 
-    path = memo.entry_path("build", (measured, bool(strict), bool(simulated)))
-    kept = memo.lookup(path) if path is not None else memo.MISSING
-    if kept is not memo.MISSING and not memo.verifying():
-        say("the parts, assembly and measurements kept from a build of the same spec, its limits aside")
-        return judged(kept, spec)
-    made = _measure(measured, say, strict, simulated, None)
-    if path is not None:
-        if kept is not memo.MISSING and not memo.same(made, kept):
-            raise memo.StaleResult(f"the kept build differs from the one made again at {memo.difference(made, kept)}: "
-                                   "its key misses an input")
-        memo.keep(path, made)
+    made = remember("build", (measured, bool(strict), bool(simulated)),
+                    lambda: _measure(measured, say, strict, simulated, None),
+                    found=lambda: say("the parts, assembly and measurements kept from a build of the same spec, "
+                                      "its limits aside"))
     return judged(made, spec)
 
 
