@@ -3,46 +3,40 @@ positive play at the worst case, never touches a bracket or its neighbour, and
 its axle (or pins) neither binds nor comes out of its seats.
 
 The chains are worst-case (arithmetic) stacks of the limits the drawings state
-(see `omniwheel.wheel.rotation`); the neighbour check takes the least distance
-between two neighbouring rollers over the box of their floats along their
-axes, bounded from below by branch and bound (the distance moves no faster
-than the rollers do).
+(see `omniwheel.wheel.rotation`); the neighbour check measures two neighbouring
+rollers' bodies swept along their axes over their floats, whose distance is
+the least over every pair of shifts.
 """
 
 from __future__ import annotations
 
-from dataclasses import replace
-
-from omniwheel.assembly.wheel import Body
 from omniwheel.bracket.parts import StructureDesign
 from omniwheel.checks.interference import Measurer
 from omniwheel.checks.report import Check, _at_least
 
-NEIGHBOUR_RESOLUTION = 0.005  # mm: how close the bound comes to the least distance measured
-
-
-def axial_checks(structure: StructureDesign, layout, bodies, measurer: Measurer | None = None) -> list[Check]:
-    """The chains' checks, the neighbours' clearance among them, measured on the rollers' meshes
-    (`bodies`: the assembly's, or the fast path's three rollers); `measurer` (the interference
-    check's) lends its BVHs."""
+def axial_checks(structure: StructureDesign, layout, designs: dict, measurer: Measurer | None = None) -> list[Check]:
+    """The chains' checks, the neighbours' clearance among them, measured on the meshes of
+    the rollers' bodies swept over their floats (`designs`: each kind's `RollerDesign`)."""
     checks = chain_checks(structure, layout.wheel_type.holder)
-    near = neighbour_check(structure, layout, bodies, measurer)
+    near = neighbour_check(structure, layout, designs, measurer)
     if near is not None:
         checks.insert(len(structure.axles) + 1, near)
     return checks
 
 
-def neighbour_check(structure: StructureDesign, layout, bodies, measurer: Measurer | None = None) -> Check | None:
+def neighbour_check(structure: StructureDesign, layout, designs: dict,
+                    measurer: Measurer | None = None) -> Check | None:
     """Neighbouring rollers apart however each floats along its axle."""
     rot = {k: a.rotation for k, a in structure.axles.items()}
-    near = _neighbour_clearance(layout, bodies, {k: max(rot[k].play.most, 0.0) / 2 for k in rot},
-                                measurer or Measurer())
+    reach = {k: max(rot[k].play.most, 0.0) / 2 for k in rot}
+    near = _neighbour_clearance(layout, designs, reach, measurer or Measurer())
     if near is None:
         return None
-    value, pair, nominal = near
+    value, pair = near
+    floats = ", ".join(f"+-{reach[k]:.3f} mm ({k})" for k in reach)
     return _at_least("roller_neighbour_clearance", value, "mm", 0.0,
                      f"least distance between neighbouring rollers ({pair}), each anywhere in its "
-                     f"worst-case float along its axis; {nominal:.3f} mm centred")
+                     f"worst-case float along its axis ({floats}): their bodies swept over it, meshed")
 
 
 def chain_checks(structure: StructureDesign, holder: str) -> list[Check]:
@@ -76,55 +70,19 @@ def chain_checks(structure: StructureDesign, holder: str) -> list[Check]:
     return checks
 
 
-def _neighbour_clearance(layout, bodies, half_float: dict[str, float],
-                         measurer: Measurer) -> tuple[float, str, float] | None:
-    """(least distance, pair, distance with both centred) over both neighbours of
-    one small roller, each roller shifted anywhere within its float along its axis:
-    a lower bound by branch and bound over the box of the two shifts."""
-    rollers = [b for b in bodies if b.kind == "roller"]
-    if len(rollers) < 3:
+def _neighbour_clearance(layout, designs: dict, reach: dict[str, float],
+                         measurer: Measurer) -> tuple[float, str] | None:
+    """(least distance, pair) over both neighbours of the second roller, each roller's body
+    swept along its axis over its float: one distance per pair answers every shift of both."""
+    from omniwheel.assembly.wheel import roller_bodies
+    from omniwheel.rollers.solids import swept_body
+
+    if len(layout.rollers) < 3:
         return None
-    kinds = {r.index: r.kind for r in layout.rollers}
-
-    def shifted(body: Body, shift: float) -> Body:
-        pose = body.pose.copy()
-        pose[:3, 3] += shift * pose[:3, 2]  # along the roller's own axis
-        return replace(body, pose=pose)
-
+    bodies = roller_bodies(layout, {k: swept_body(layout, designs[k], reach[k]) for k in reach})[:3]
     worst = None
-    for a, b in ((rollers[0], rollers[1]), (rollers[1], rollers[2])):
-        fa, fb = half_float[kinds[int(a.name[-2:])]], half_float[kinds[int(b.name[-2:])]]
-
-        def at(x: float, y: float) -> float:
-            return measurer.gap(shifted(a, x), shifted(b, y))
-
-        centred = at(0.0, 0.0)
-        value = _least_over_box(at, fa, fb, centred)
+    for a, b in ((bodies[0], bodies[1]), (bodies[1], bodies[2])):
+        value = measurer.gap(a, b)
         if worst is None or value < worst[0]:
-            worst = (value, f"{a.name} / {b.name}", centred)
+            worst = (value, f"{a.name} / {b.name}")
     return worst
-
-
-def _least_over_box(at, fa: float, fb: float, centre_value: float, budget: int = 400) -> float:
-    """A lower bound of at(x, y) over |x| <= fa, |y| <= fb, for a function that
-    changes by at most |dx| + |dy| (a distance between two bodies each moved along
-    a unit axis): branch and bound on cells, each bounded by its centre's value
-    less its half-widths, until the least bound is within NEIGHBOUR_RESOLUTION of
-    the least value measured."""
-    import heapq
-
-    best = centre_value
-    heap = [(centre_value - fa - fb, 0.0, 0.0, fa, fb)]
-    evaluations = 0
-    while heap:
-        bound, x, y, hx, hy = heap[0]
-        if bound >= best - NEIGHBOUR_RESOLUTION or evaluations >= budget:
-            return float(bound)
-        heapq.heappop(heap)
-        for cx in (x - hx / 2, x + hx / 2):
-            for cy in (y - hy / 2, y + hy / 2):
-                v = at(cx, cy)
-                evaluations += 1
-                best = min(best, v)
-                heapq.heappush(heap, (v - hx / 2 - hy / 2, cx, cy, hx / 2, hy / 2))
-    return float(best)

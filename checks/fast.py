@@ -11,8 +11,8 @@ slots, edge distances, strength and the axial chains read the designs.  The
 mass is the exact volumes of the rollers, covers, brackets and hub plates, with
 the small turned and bought parts (axles, pins, bearings, fasteners, the boss),
 whose solids are quick to make.  One check is measured on meshes, as `build`
-measures it: neighbouring rollers apart over their float (three rollers' meshes,
-a tenth of a second), since two rollers' nearest points need not lie in the
+measures it: neighbouring rollers apart over their float (two bodies swept along
+their axes, meshed), since two rollers' nearest points need not lie in the
 wheel's plane (a tilted end in a cup meets the wall above and below it first).
 
 What needs the whole assembly is left to `build`: interference between every
@@ -89,7 +89,7 @@ def evaluate(spec: Spec) -> FastReport:
         if reach is not None:
             checks.append(contact_margin_check(contact.trace, reach))
         extra = (manufacturability_checks(layout, structure, designs)
-                 + axial_checks(structure, layout, ring_bodies(layout, designs)) + strength_checks(layout, structure))
+                 + axial_checks(structure, layout, designs) + strength_checks(layout, structure))
     lateral = float(np.abs(contact.trace.lateral_mm).max())
     checks += trace_checks(layout, contact.trace, contact.sharp, lateral)
     checks += rolling_checks(layout, contact.vibration, contact.tolerance)
@@ -97,16 +97,6 @@ def evaluate(spec: Spec) -> FastReport:
     total = sum(kg for _, kg in items)
     checks.append(mass_check(total, items))
     return FastReport(layout=layout, structure=structure, checks=tuple(checks + extra), mass_kg=total)
-
-
-def ring_bodies(layout: Layout, designs: dict[str, RollerDesign]) -> tuple:
-    """The first three rollers' bodies, meshed at the spec's tolerance: the one check the
-    fast path measures on meshes, the neighbours' clearance over their float, needs them
-    (two solids of revolution whose nearest points need not lie in the wheel's plane)."""
-    from omniwheel.assembly.wheel import roller_bodies
-    from omniwheel.rollers.solids import body_solid
-
-    return roller_bodies(layout, {k: body_solid(layout, d) for k, d in designs.items()})[:3]
 
 
 def fixed_reach(layout: Layout, structure: StructureDesign) -> float | None:

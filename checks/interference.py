@@ -101,8 +101,8 @@ class Measurer:
     """
 
     def __init__(self) -> None:
-        self._bvh: dict[int, fcl.BVHModel] = {}
-        self._solid: dict[int, csg.Manifold] = {}
+        self._bvh: dict[int, tuple[trimesh.Trimesh, fcl.BVHModel]] = {}
+        self._solid: dict[int, tuple[trimesh.Trimesh, csg.Manifold]] = {}
         self._answers: dict[tuple, tuple] = {}
 
     def copy(self) -> Measurer:
@@ -114,19 +114,21 @@ class Measurer:
     def _key(self, kind: str, a: Body, b: Body, rel: np.ndarray) -> tuple:
         return (kind, id(a.mesh), id(b.mesh), (np.round(rel[:3], 7) + 0.0).tobytes())
 
+    # the meshes are held beside what was made of them: a key is a mesh's id, which a mesh
+    # made later could take once the first was freed (a swept body is a temporary)
     def bvh(self, mesh: trimesh.Trimesh) -> fcl.BVHModel:
         if id(mesh) not in self._bvh:
             model = fcl.BVHModel()
             model.beginModel(len(mesh.vertices), len(mesh.faces))
             model.addSubModel(np.asarray(mesh.vertices, dtype=np.float64), np.asarray(mesh.faces, dtype=np.int32))
             model.endModel()
-            self._bvh[id(mesh)] = model
-        return self._bvh[id(mesh)]
+            self._bvh[id(mesh)] = (mesh, model)
+        return self._bvh[id(mesh)][1]
 
     def solid(self, mesh: trimesh.Trimesh) -> csg.Manifold:
         if id(mesh) not in self._solid:
-            self._solid[id(mesh)] = csg.from_trimesh(mesh)
-        return self._solid[id(mesh)]
+            self._solid[id(mesh)] = (mesh, csg.from_trimesh(mesh))
+        return self._solid[id(mesh)][1]
 
     def overlap(self, a: Body, b: Body) -> float:
         """Volume the two bodies share (manifold boolean)."""

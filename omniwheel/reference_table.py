@@ -61,6 +61,7 @@ COUNT = Tolerance(why="counts and exact integers: equal")
 
 BY_NAME = {
     "contact_margin": MESH_MM,
+    "roller_neighbour_clearance": MESH_MM,
     "running_clearance_mesh": TRACE_UM,
     "wheel_mass": MASS,
     "bracket_least_slot": SLOT_MM,

@@ -199,6 +199,29 @@ class RollerSolids:
         return self.design.segments
 
 
+def swept_section(outline_xr: np.ndarray, reach: float) -> csg.CrossSection:
+    """An (x, r) half-section swept `reach` both ways along the axis, in manifold's (r, x)
+    plane: its copies at -reach and +reach and every edge's parallelogram, read by the
+    positive rule (their union).  That is the whole Minkowski sum: a point whose segment
+    of +-reach meets the section either has an end in it or crosses an edge."""
+    pts = np.asarray(outline_xr, dtype=float)[:, ::-1]  # (r, x): manifold revolves about Y
+    if polygon_area(pts) < 0:
+        pts = pts[::-1]
+    shift = np.array([0.0, reach])
+    loops = [pts - shift, pts + shift]
+    for p, q in zip(pts, np.roll(pts, -1, axis=0)):
+        if abs(q[0] - p[0]) > 1e-12:  # an edge along the axis sweeps no area
+            quad = np.array([p - shift, q - shift, q + shift, p + shift])
+            loops.append(quad if polygon_area(quad) > 0 else quad[::-1])
+    return csg.positive([np.ascontiguousarray(loop) for loop in loops])
+
+
+def swept_body(layout: Layout, design: RollerDesign, reach: float) -> csg.Manifold:
+    """The covered body wherever along its axis it may float (+-`reach`): two neighbours'
+    swept bodies are apart exactly when the rollers are, however each floats."""
+    return csg.revolve(swept_section(design.body_outline(layout.spec.mesh.tolerance / 2), reach), design.segments)
+
+
 def body_solid(layout: Layout, design: RollerDesign) -> csg.Manifold:
     """A roller's covered body alone, revolved as `roller_solids` revolves it: what the
     checks that need no barrel or cover of their own measure (the neighbours' clearance)."""

@@ -150,3 +150,54 @@ def test_tessellation_follows_the_tolerance():
     err_c = abs(coarse.part("roller_big").volume_error)
     err_f = abs(fine.part("roller_big").volume_error)
     assert 3.0 < err_c / err_f < 5.0  # inscribed mesh: volume error proportional to tolerance
+
+
+def test_a_section_swept_along_its_axis_is_its_minkowski_sum_with_the_segment():
+    """A rectangle and a triangle swept +-f along x: areas in closed form (a rectangle grows by
+    2f times its height; a triangle with one side along r becomes a trapezoid-and-triangle
+    whose area is its own plus 2f times its extent in r)."""
+    from omniwheel.rollers.solids import swept_section
+
+    f = 0.3
+    rect = np.array([[-5.0, 2.0], [5.0, 2.0], [5.0, 6.0], [-5.0, 6.0]])  # (x, r)
+    assert swept_section(rect, f).area() == pytest.approx(10 * 4 + 2 * f * 4, rel=1e-12)
+    tri = np.array([[0.0, 1.0], [4.0, 1.0], [0.0, 4.0]])
+    assert swept_section(tri, f).area() == pytest.approx(0.5 * 4 * 3 + 2 * f * 3, rel=1e-12)
+    # a cup (a notch cut into an end, 1 mm deep in r): its rows swept each by their own extent
+    notch = np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 1.0], [1.0, 1.0], [1.0, 2.0], [4.0, 2.0], [4.0, 3.0],
+                      [0.0, 3.0]])
+    assert swept_section(notch, 2.0).area() == pytest.approx(8 + (1 + 4) + 8, rel=1e-12)
+
+
+def test_the_neighbours_swept_bodies_are_as_near_as_the_nearest_shift_of_the_rollers():
+    """Second method: the two rollers' unswept meshes shifted along their axes over a grid of
+    the floats (fcl at each point).  The swept bodies' distance is no more than the least found
+    on the grid (plus both meshes' tolerance) and no less than it less the grid's half step."""
+    from dataclasses import replace as dc_replace
+
+    from omniwheel.assembly.wheel import roller_bodies
+    from omniwheel.checks.interference import Measurer
+    from omniwheel.rollers.solids import body_solid, roller_design, swept_body
+
+    spec = load_spec(None, ["mesh.tolerance=0.01"])
+    layout = compute_layout(spec)
+    designs = {k: roller_design(layout, k) for k in layout.kinds}
+    reach = 0.3
+    swept = roller_bodies(layout, {k: swept_body(layout, d, reach) for k, d in designs.items()})
+    plain = roller_bodies(layout, {k: body_solid(layout, d) for k, d in designs.items()})
+    m = Measurer()
+    n = 5
+    shifts = np.linspace(-reach, reach, n)
+    half_step = reach / (n - 1)
+
+    def shifted(body, s):
+        pose = body.pose.copy()
+        pose[:3, 3] += s * pose[:3, 2]
+        return dc_replace(body, pose=pose)
+
+    for i, j in ((0, 1), (1, 2)):
+        on_grid = min(m.gap(shifted(plain[i], x), shifted(plain[j], y)) for x in shifts for y in shifts)
+        d = m.gap(swept[i], swept[j])
+        assert d <= on_grid + 4 * spec.mesh.tolerance
+        assert d >= on_grid - 2 * half_step - 4 * spec.mesh.tolerance
+        assert d < m.gap(plain[i], plain[j])  # floating brings them nearer than centred
