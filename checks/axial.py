@@ -14,6 +14,7 @@ from omniwheel.bracket.parts import StructureDesign
 from omniwheel.checks.interference import Measurer
 from omniwheel.checks.report import Check, _at_least
 
+
 def axial_checks(structure: StructureDesign, layout, designs: dict, measurer: Measurer | None = None) -> list[Check]:
     """The chains' checks, the neighbours' clearance among them, measured on the meshes of
     the rollers' bodies swept over their floats (`designs`: each kind's `RollerDesign`)."""
