@@ -1,13 +1,12 @@
-"""Proof of the design: interference (python-fcl), contact trace, vibration, tolerances, the report.
+"""Proof of the design: interference (python-fcl), the contact trace on the meshes, vibration, tolerances, the report.
 
 The names below are loaded when first asked for: a module of this package that needs
-neither python-fcl nor trimesh (the contact trace, the tolerances) imports neither."""
+neither python-fcl nor trimesh (the tolerances, vibration) imports neither."""
 
 from importlib import import_module
 from typing import Any
 
-_WHERE = {"ContactTrace": "contact", "SupportModel": "contact", "contact_trace": "contact",
-          "InterferenceReport": "interference", "Measurer": "interference", "check_interference": "interference",
+_WHERE = {"InterferenceReport": "interference", "Measurer": "interference", "check_interference": "interference",
           "Check": "report", "CheckReport": "report", "analyse_contact": "report", "run_checks": "report",
           "tolerance_ripple": "tolerance", "Vibration": "vibration", "vibration": "vibration"}
 

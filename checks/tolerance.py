@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from omniwheel.checks.contact import ContactTrace, SupportModel
+from omniwheel.wheel.contact import ContactTrace, SupportModel
 
 CHUNK = 10_000  # samples drawn from one seeded stream: the unit a worker takes
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from omniwheel.checks.contact import ContactTrace, SupportModel
+from omniwheel.wheel.contact import ContactTrace, SupportModel
 
 
 @dataclass(frozen=True)

@@ -29,7 +29,8 @@ import numpy as np
 from omniwheel import pipeline
 from omniwheel.bracket.parts import design_structure
 from omniwheel.checks.clearance import exact_clearance
-from omniwheel.checks.contact import SupportModel, contact_trace, mesh_trace
+from omniwheel.checks.contact import mesh_trace
+from omniwheel.wheel.contact import SupportModel, contact_trace
 from omniwheel.checks.interference import Measurer, check_interference
 from omniwheel.checks.manufacture import manufacturability_checks
 from omniwheel.checks.report import analyse_contact, cover_points_near_floor

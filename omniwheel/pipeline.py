@@ -180,7 +180,7 @@ def _measure(spec: Spec, say: Progress, strict: bool, simulated: bool, scheduler
 def _distributed_tolerance(layout, analysis, scheduler: str, say: Progress):
     from dataclasses import replace
 
-    from omniwheel.checks.contact import SupportModel
+    from omniwheel.wheel.contact import SupportModel
     from omniwheel.checks.report import layout_tolerance
     from omniwheel.checks.tolerance import CHUNK
     from omniwheel.distributed import dask_map

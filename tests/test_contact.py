@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from reference import OTHER_SPECS
 
-from omniwheel.checks.contact import SupportModel, contact_trace
+from omniwheel.wheel.contact import SupportModel, contact_trace
 from omniwheel.checks.tolerance import ripple_for_offsets, tolerance_ripple
 from omniwheel.checks.vibration import vibration
 from omniwheel.wheel import compute_layout, load_spec

@@ -55,7 +55,7 @@ def test_the_double_row_alternates_between_its_planes_at_half_the_spacing():
     R, n, L = 150.0, spec.double_row.count, spec.double_row.length
     assert math.pi / n < 2 * math.asin((L / 2 - spec.rollers.edge_fillet) / R)
     # exact on the layout's solids of revolution; the 3-D trace's profiles (vertices on them) within 1 nm
-    from omniwheel.checks.contact import SupportModel, contact_trace
+    from omniwheel.wheel.contact import SupportModel, contact_trace
     from omniwheel.wheel.layout import compute_layout
 
     exact = contact_trace(SupportModel.from_layout(compute_layout(spec)), STEP)
@@ -84,7 +84,7 @@ def test_mecanum_silhouette_is_the_circle_and_its_contact_runs_along_the_roller(
     centre (d, s sin g) meets it, at the wheel angle phi = atan(s sin g / d) and the
     lateral z = s cos g: z = d tan(phi) cot(g).  Both traces: the exact one (the
     spheres in closed form) and the 3-D one on the built rollers' profiles."""
-    from omniwheel.checks.contact import SupportModel, contact_trace
+    from omniwheel.wheel.contact import SupportModel, contact_trace
     from omniwheel.wheel.layout import compute_layout
 
     spec, R, d, s_e, n = _mecanum(diameter, width, angle)
@@ -116,7 +116,7 @@ def test_the_mecanum_count_is_the_least_that_keeps_a_roller_under_the_wheel():
         load_spec(overrides=["wheel.type=mecanum", f"mecanum.count={n - 1}"])
     assert refused.value.key == "mecanum.count" and f">= {n}" in str(refused.value)
     # and on the exact trace, the spec's check passed by: with one roller fewer the wheel drops between them
-    from omniwheel.checks.contact import SupportModel, contact_trace
+    from omniwheel.wheel.contact import SupportModel, contact_trace
     from omniwheel.wheel.layout import compute_layout
 
     fewer = replace(spec, mecanum=replace(spec.mecanum, count=n - 1))
@@ -169,7 +169,7 @@ def test_neighbouring_mecanum_rollers_keep_clear_at_the_default_size(diameter, a
 
 
 def test_the_alternating_wheel_s_3d_trace_is_its_2d_trace_and_stays_in_the_mid_plane(default_build):
-    from omniwheel.checks.contact import SupportModel, contact_trace
+    from omniwheel.wheel.contact import SupportModel, contact_trace
 
     lay = default_build.layout
     w = ring_surfaces(lay, {k: v.design for k, v in default_build.rollers.items()})
@@ -264,7 +264,7 @@ def test_a_single_row_builds_checks_and_exports(size, tmp_path):
     their walls, a proved assembly sequence and no interference; every part watertight;
     its trace is the 3-D one of the same running surfaces; the gap and ripple checks fail
     the APR's limits (Fig. 1a's point) and every other check passes."""
-    from omniwheel.checks.contact import SupportModel, contact_trace
+    from omniwheel.wheel.contact import SupportModel, contact_trace
     from omniwheel.pipeline import build, write
 
     spec = load_spec(overrides=["wheel.type=single-row", *size, "mesh.tolerance=0.02", "tolerances.samples=200",

@@ -131,7 +131,7 @@ class InPlane:
         return bracket_summary(assembly)
 
     def support_model(self, layout: Layout, fillet: float | None) -> Any:
-        from omniwheel.checks.contact import SupportModel
+        from omniwheel.wheel.contact import SupportModel
 
         return SupportModel.in_plane(layout, fillet)
 

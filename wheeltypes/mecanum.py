@@ -131,7 +131,7 @@ class Mecanum:
         return SIDE_PLATE_SUMMARY
 
     def support_model(self, layout: Layout, fillet: float | None) -> Any:
-        from omniwheel.checks.contact import MecanumSupport
+        from omniwheel.wheel.contact import MecanumSupport
 
         return MecanumSupport.of(layout)
 
