@@ -15,6 +15,7 @@ from functools import cached_property
 import numpy as np
 import trimesh
 
+from omniwheel.bracket.parts import bearing_part_name
 from omniwheel.bracket.plate import TURN_OVER
 from omniwheel.core import csg
 from omniwheel.core.csg import to_trimesh
@@ -123,7 +124,7 @@ def _turning_bodies(layout: Layout, i: int, kind: str, pose: np.ndarray, by_name
     'b' (towards bracket i - 1, or side plate b)."""
     roller = layout.rollers[i].body
     ends = layout.wheel_type.roller_ends(layout, i)
-    bearing = by_name.get("bearing")
+    bearing = by_name.get(bearing_part_name(layout, kind))
     spacer = by_name["spacer"]
     placements, bodies = [], []
     pin = by_name.get(f"pin_{kind}")

@@ -16,7 +16,7 @@ from omniwheel.core.part import Part
 from omniwheel.rollers.solids import RollerDesign
 from omniwheel.wheel.fasteners import MEAN_MAJOR, NUTS, fasteners
 from omniwheel.wheel.layout import Layout
-from omniwheel.wheel.materials import BRACKET_MATERIALS
+from omniwheel.wheel.materials import AXLE_STEEL, BRACKET_MATERIALS, STAINLESS_1_4305
 
 if TYPE_CHECKING:
     from omniwheel.bracket.side_plate import SidePlateDesign
@@ -215,8 +215,8 @@ def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
     r = axle.rotation
     pairs = layout.ring.per_kind
     first = kind == layout.kinds[0]
-    last = kind == layout.kinds[-1]  # one spacer and one bearing part serve every kind: listed with the last
-    steel = "stainless steel 1.4305"
+    last = kind == layout.kinds[-1]  # one spacer serves every kind, and a bearing part every kind on it
+    steel = AXLE_STEEL.name
     out = []
     mesh = to_trimesh(axle.solid())
     if r.shoulder is not None:
@@ -247,23 +247,41 @@ def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
             density_g_cm3=s.materials.axle_density, quantity=2 * pairs, mesh=mesh, exact_volume_mm3=volume,
             stock=f"stainless rod D{p.collar_diameter + 1:g}, turned"))
     sp = r.spacer
-    if last:  # one spacer for both kinds: the same bearing and the same chain give the same one
+    if last:  # one spacer for both kinds: the same chain, and no larger than the least bearing's inner ring
         out.append(Part(
             name="spacer", part_number=PART_NUMBERS["spacer"],
-            title=f"spacer D{sp.bore:g} x D{sp.outside:g} x {sp.thickness:.2f} mm", material=steel,
+            title=f"spacer D{sp.bore:g} x D{sp.outside:g} x {sp.thickness:.2f} mm",
+            material=STAINLESS_1_4305.name,
             density_g_cm3=s.materials.axle_density, quantity=2 * len(layout.rollers), mesh=to_trimesh(axle.spacer_solid()),
             exact_volume_mm3=math.pi * ((sp.outside / 2) ** 2 - (sp.bore / 2) ** 2) * sp.thickness,
             stock=f"stainless shim, ground to {sp.thickness:.2f} +/-0.01 mm"))
     b = r.bearing
-    if b is not None and last:  # one bearing part serves both kinds of roller
-        ring = to_trimesh(axle.bearing_solid())
-        out.append(Part(
-            name="bearing", part_number=PART_NUMBERS["bearing"],
-            title=f"deep groove ball bearing {b.name} ({b.designation}), {b.d:g} x {b.D:g} x {b.B:g} mm",
-            material="bearing steel", density_g_cm3=7.8, quantity=2 * len(layout.rollers), mesh=ring,
-            exact_volume_mm3=math.pi * ((b.D / 2) ** 2 - (b.d / 2) ** 2) * b.B, stock="purchased",
-            catalogue_mass_kg=b.mass_kg))
+    if b is not None:
+        name = bearing_part_name(layout, kind)
+        kinds = [k for k in layout.kinds if bearing_part_name(layout, k) == name]
+        if kind == kinds[-1]:  # one part for every kind that runs on the same bearing
+            ring = to_trimesh(axle.bearing_solid())
+            count = sum(1 for roller in layout.rollers if roller.kind in kinds)
+            out.append(Part(
+                name=name, part_number=BEARING_NUMBERS[layout.kinds.index(kinds[0])],
+                title=f"deep groove ball bearing {b.name} ({b.designation}), {b.d:g} x {b.D:g} x {b.B:g} mm",
+                material="bearing steel", density_g_cm3=7.8, quantity=2 * count, mesh=ring,
+                exact_volume_mm3=math.pi * ((b.D / 2) ** 2 - (b.d / 2) ** 2) * b.B, stock="purchased",
+                catalogue_mass_kg=b.mass_kg))
     return out
+
+
+BEARING_NUMBERS = (PART_NUMBERS["bearing"], "OW-502")  # the first kind's bearing, the second's where it differs
+
+
+def bearing_part_name(layout: Layout, kind: str) -> str:
+    """The part a `kind` of roller's bearings are: "bearing" while every kind runs on the
+    same one, else "bearing_<kind>"."""
+    from omniwheel.wheel.rotation import rotation_design
+
+    names = {rotation_design(layout, k).bearing.name for k in layout.kinds
+             if rotation_design(layout, k).bearing is not None}
+    return "bearing" if len(names) <= 1 else f"bearing_{kind}"
 
 
 def structure_prisms(layout: Layout, design: StructureDesign) -> dict[str, Prism]:

@@ -194,10 +194,24 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerDesign], junction: i
     need = least_feature(s.bracket.thickness)
     pads = [_seat_rectangle(seat, s.bracket.wall + reserve) for seat in seats]
 
+    # each bracket keeps to its junction's sector of the wheel, its edges half the clearance in from
+    # the lines halfway to the neighbouring junctions: grown for strength, neighbours would meet
+    half = math.pi / len(layout.junctions)
+    reach = 2 * layout.metal_radius_mm
+    corners = [w] + [w + reach * np.array([math.cos(a), math.sin(a)])
+                     for a in np.linspace(math.atan2(u[1], u[0]) - half, math.atan2(u[1], u[0]) + half, 9)]
+    sector = csg.CrossSection([np.ascontiguousarray(corners, dtype=float)])
+    sector = sector.offset(-s.bracket.clearance / 2, csg.JoinType.Miter)
+    base_outside = (csg.even_odd([np.array([base[0], base[1], base[3], base[2]], dtype=float)]) - sector).area()
+    if base_outside > 1e-6:
+        raise DesignError("bracket base", f"the {s.bracket.base_width:g} mm base at radius {r_in:.1f} mm reaches "
+                          f"past the line halfway to the next junction ({base_outside:.2f} mm2 of it): make "
+                          f"bracket.base_width narrower or the hub plates larger")
+
     def trial(margin: float):
         # round offsets in chords within the mesh tolerance, so that the cut outline's arcs restore them
         envelope = csg.offset_round(hull, margin, circle_segments(margin, arc_chord(s.mesh.tolerance))) if margin else hull
-        free = (envelope - blocked) ^ rim
+        free = ((envelope ^ sector) - blocked) ^ rim
         pieces = [p for p in free.decompose() if _contains(p, base_centre)]
         if not pieces:
             raise DesignError("bracket base", f"the rollers leave no room for the {s.bracket.base_width:g} mm base "

@@ -41,7 +41,7 @@ from omniwheel.core.meshing import circle_segments
 from omniwheel.rollers.solids import roller_design
 from omniwheel.wheel.keys import din6885_key
 from omniwheel.wheel.layout import Layout, design_clearance
-from omniwheel.wheel.loads import design_torque, wheel_loads
+from omniwheel.wheel.loads import design_torque, roller_loads, wheel_loads
 from omniwheel.wheel.materials import ALUMINIUM_5754_H22
 from omniwheel.wheel.rotation import rotation_design
 
@@ -131,13 +131,13 @@ class SidePlateDesign:
 
 
 def tab_stress(tab: Tab, thickness: float, load: float, axial: float) -> float:
-    """Von Mises stress (MPa) at a tab's bend line, its weakest section (w x t): half the
-    roller's load `load` (N) in the tab's plane, along the bend line, at the hole e from
-    it (in-plane bending and shear), and `axial` along the roller's axis, square to the
-    tab, all on this one (bending of the sheet about the bend line)."""
+    """Von Mises stress (MPa) at a tab's bend line, its weakest section (w x t): the tab's
+    share `load` (N) of its roller's load in the tab's plane, along the bend line, at the
+    hole e from it (in-plane bending and shear), and `axial` along the roller's axis,
+    square to the tab, all on this one (bending of the sheet about the bend line)."""
     w, t, e = tab.rho[1] - tab.rho[0], thickness, tab.hole_e
-    in_plane = 6 * (load / 2) * e / (t * w * w)
-    shear = 1.5 * (load / 2) / (t * w)
+    in_plane = 6 * load * e / (t * w * w)
+    shear = 1.5 * load / (t * w)
     across = 6 * axial * e / (w * t * t)
     return math.hypot(in_plane + across, math.sqrt(3) * shear)
 
@@ -181,8 +181,9 @@ def side_plate_design(layout: Layout) -> SidePlateDesign:
     # as wide as its bend must be to carry the dynamic load at the safety factor: grown inwards,
     # towards the wheel's axis, where nothing turns (outwards it would reach the floor)
     W, F, mu = wheel_loads(s)
+    near = roller_loads(layout)[r.kind].near * F  # the tab by the contact, the contact at its worst
     need = s.checks.safety_factor
-    while ALUMINIUM_5754_H22.yield_mpa / tab_stress(tab, t, F, mu * F * sg) < need:
+    while ALUMINIUM_5754_H22.yield_mpa / tab_stress(tab, t, near, mu * F * sg) < need:
         if tab.rho[0] - WIDTH_STEP_MM < r.axis_distance_mm / 2:
             raise DesignError("side plate tab", f"no tab {t:g} mm thick carries the dynamic load at safety factor "
                               f"{need:g} within half the axis distance; make the plates thicker (hub.plate_thickness)")

@@ -23,14 +23,20 @@ CUT_STEP_MM = 0.5
 
 
 def seat_loads(layout: Layout, junction, seats, load: float, mu: float) -> list[np.ndarray]:
-    """Per seat, the force (junction frame, N) its axle puts on it: half the roller's
-    load towards the wheel centre, and half its traction along the roller's axis."""
+    """Per seat, the force (junction frame, N) its axle puts on it with the contact at its
+    worst for this seat (`omniwheel.wheel.loads`): the near support's share of the roller's
+    load towards the wheel centre, and the whole traction along the roller's axis, into
+    this bracket."""
+    from omniwheel.wheel.loads import roller_loads
+
+    cases = roller_loads(layout)
     to_j = np.linalg.inv(junction.pose())
     out = []
     for seat in seats:
         T = to_j @ layout.rollers[seat.roller].pose()
         radial, axis = T[:2, 0], T[:2, 2]
-        out.append(-(load / 2) * radial + mu * (load / 2) * axis * np.sign(axis @ np.asarray(seat.direction)))
+        case = cases[layout.rollers[seat.roller].kind]
+        out.append(-case.near * load * radial + mu * load * axis * np.sign(axis @ np.asarray(seat.direction)))
     return out
 
 

@@ -3,22 +3,25 @@ shaft, each as a safety factor against its material (`omniwheel.wheel.materials`
 
 The load: the wheel's share of the robot's weight, W = m g / 3, times
 `checks.dynamic_factor` (2.5 by default: a kerb or a door sill met at walking
-speed), all of it on the one roller at the contact, half at each end; with it
-the floor's traction mu F along the roller's axis (mu = `sim.friction`).
-Static checks take that dynamic load against yield; fatigue checks take the
-rolling load W, applied and removed each time a roller passes the contact
-(a pulsating stress, Goodman), against the fatigue strength.  Stresses are
-nominal (no notch factors): the safety factor asked for holds the notches.
+speed), all of it on the one roller at the contact, wherever over a revolution the
+contact loads the roller's supports most (`omniwheel.wheel.loads`: out at the end,
+the near support carries more than the load), with the floor's traction mu F along
+the roller's axis (mu = `sim.friction`), which one support and one bracket take
+whole.  Static checks take that dynamic load against yield; fatigue checks take the
+rolling load W, applied and removed each time a roller passes the contact (a
+pulsating stress, Goodman), against the fatigue strength.  Stresses are nominal (no
+notch factors): the safety factor asked for holds the notches.
 
-- axle (or pin): bending and shear at the seat's mouth, the bearing's load at
+- axle (or pin): bending and shear at the seat's mouth, the near bearing's load at
   its middle (a cantilever from the seat, arm = gap + half the bearing);
-- bearing: static rating C0 against the dynamic load (s0), L10 life;
+- bearing: static rating C0 against the static equivalent load (ISO 76, the near
+  bearing's radial load with the traction), L10 life at the rolling load;
 - bracket finger: the plate as a cantilever from each seat to its clamped
   base, cut across every 0.5 mm along the way; each cut's chord carries the
   moment, the normal and the shear force (von Mises), the worst cut reported;
   and the axle's bearing pressure in the seat;
-- bracket base fasteners (dowel and bolt, double shear) carrying the roller's
-  load and its moment about the base;
+- bracket base fasteners (dowel and bolt, double shear) carrying the near seat's
+  load, the whole traction and its moment about the base;
 - hub plates at the fasteners: hole bearing pressure and tear-out to the rim;
 - the drive (a key, or a D-flat) in the boss: bearing pressure at the design torque.
 """
@@ -31,12 +34,12 @@ from omniwheel.bracket.parts import StructureDesign
 from omniwheel.bracket.strength import finger_stress
 from omniwheel.checks.report import Check, _at_least, _info
 from omniwheel.wheel.layout import Layout
-from omniwheel.wheel.loads import design_torque, wheel_loads
+from omniwheel.wheel.loads import design_torque, roller_loads, static_equivalent, wheel_loads
 from omniwheel.wheel.materials import (
     ALUMINIUM_5754_H22,
     ALUMINIUM_6082_T6,
+    AXLE_STEEL,
     BRACKET_MATERIALS,
-    STAINLESS_1_4305,
     STEEL_8_8,
 )
 
@@ -47,36 +50,49 @@ def strength_checks(layout: Layout, structure: StructureDesign) -> list[Check]:
     W, F, mu = wheel_loads(s)
     checks = []
 
-    # axles and pins: a cantilever from the seat's mouth, the bearing's load at its middle
+    loads = roller_loads(layout)
+    # axles and pins: a cantilever from the seat's mouth, the near bearing's load at its middle
     worst = None
     for kind, axle in structure.axles.items():
         r = axle.rotation
         d = axle.diameter
         arm = r.face_gap + r.seat_depth / 2
-        bend = 32 * (F / 2) * arm / (math.pi * d**3)
-        shear = 4 / 3 * (F / 2) / (math.pi * d * d / 4)
+        load = loads[kind].near * F
+        bend = 32 * load * arm / (math.pi * d**3)
+        shear = 4 / 3 * load / (math.pi * d * d / 4)
         vm = math.hypot(bend, math.sqrt(3) * shear)
-        sf = STAINLESS_1_4305.yield_mpa / vm
+        sf = AXLE_STEEL.yield_mpa / vm
         if worst is None or sf < worst[0]:
-            worst = (sf, kind, bend, shear, arm)
-    sf, kind, bend, shear, arm = worst
+            worst = (sf, kind, bend, shear, arm, load)
+    sf, kind, bend, shear, arm, load = worst
     checks.append(_at_least("axle_strength", sf, "", need,
                             f"{'pins' if structure.axles[kind].split else 'axle'} of the {kind} roller: bending "
                             f"{bend:.1f} MPa, shear {shear:.1f} MPa at the seat's mouth ({arm:.2f} mm arm, "
-                            f"{F / 2:.0f} N); {STAINLESS_1_4305.name}, yield {STAINLESS_1_4305.yield_mpa:g} MPa"))
+                            f"{load:.0f} N: {loads[kind].where()}); {AXLE_STEEL.name}, yield "
+                            f"{AXLE_STEEL.yield_mpa:g} MPa"))
 
-    bearing = structure.axles[layout.kinds[0]].rotation.bearing
-    if bearing is not None:
-        s0 = bearing.C0_kN * 1000 / (F / 2)
+    bearings = [(kind, a.rotation.bearing) for kind, a in structure.axles.items() if a.rotation.bearing is not None]
+    if bearings:
+        def static(kind, b):
+            fr, fa = loads[kind].near * F, loads[kind].axial * F
+            return b.C0_kN * 1000 / static_equivalent(fr, fa), kind, b, fr, fa
+
+        s0, kind, b, fr, fa = min(static(k, b) for k, b in bearings)
         checks.append(_at_least("bearing_static", s0, "", 1.0,
-                                f"{bearing.name}: C0 {bearing.C0_kN * 1000:.0f} N against {F / 2:.0f} N "
-                                f"(the dynamic load, half on each bearing)"))
-        life = (bearing.C_kN * 1000 / (W / 2)) ** 3  # million revolutions at the rolling load
+                                f"{b.name} in the {kind} roller: C0 {b.C0_kN * 1000:.0f} N against P0 "
+                                f"{static_equivalent(fr, fa):.0f} N (ISO 76: {fr:.0f} N radial, {fa:.0f} N axial "
+                                f"traction) at the dynamic load, {loads[kind].where()}"))
+
+        def life(kind, b):  # million revolutions, the rolling load at the worst position, no traction
+            return (b.C_kN * 1000 / (loads[kind].near * W)) ** 3, kind, b
+
+        mrev, kind, b = min(life(k, b) for k, b in bearings)
         small_r = min(r.running_diameter_mm for r in layout.rollers) / 2000
-        hours = life * 1e6 / (0.7 / small_r / (2 * math.pi) * 3600)
-        checks.append(_info("bearing_life_L10", life, "Mrev",
-                            f"at {W / 2:.0f} N; {hours:.3g} h of a small roller turning under the robot moving "
-                            f"sideways at 0.7 m/s"))
+        hours = mrev * 1e6 / (0.7 / small_r / (2 * math.pi) * 3600)
+        checks.append(_info("bearing_life_L10", mrev, "Mrev",
+                            f"{b.name} in the {kind} roller at {loads[kind].near * W:.0f} N (the rolling load, the "
+                            f"contact where it loads the bearing most); {hours:.3g} h of a small roller turning "
+                            f"under the robot moving sideways at 0.7 m/s"))
 
     return checks + layout.wheel_type.carrier_strength_checks(layout, structure, F, W, mu, need)
 
@@ -94,7 +110,8 @@ def bracket_strength_checks(layout: Layout, structure: StructureDesign, F: float
     rolling = (sigma * W / F, where, seat)  # the stresses are linear in the load
     checks.append(_at_least("bracket_finger_static", material.yield_mpa / sigma, "", need,
                             f"{material.name}: {sigma:.1f} MPa at the {seat} seat's finger, {where:.1f} mm from "
-                            f"the seat, under {F / 2:.0f} N; yield {material.yield_mpa:g} MPa"))
+                            f"the seat, its roller's near support's load and the whole traction at the dynamic "
+                            f"load; yield {material.yield_mpa:g} MPa"))
     peak, where_f, seat_f = rolling
     goodman = 1 / ((peak / 2) / material.fatigue_mpa + (peak / 2) / material.tensile_mpa)
     fails = "" if goodman >= need else (" - it breaks there in fatigue, where the paper's printed brackets broke"
@@ -104,9 +121,11 @@ def bracket_strength_checks(layout: Layout, structure: StructureDesign, F: float
                             f"the {seat_f} seat's finger {where_f:.1f} mm from the seat; fatigue strength "
                             f"{material.fatigue_mpa:g} MPa (Goodman){fails}"))
     e = s.bracket.engagement
-    p_seat = (F / 2) / (s.axle.diameter * e)
+    near = max(roller_loads(layout).values(), key=lambda r: r.near)
+    p_seat = near.near * F / (s.axle.diameter * e)
     checks.append(_at_least("bracket_seat_pressure", material.yield_mpa / p_seat, "", need,
-                            f"the axle on its seat: {p_seat:.1f} MPa over {s.axle.diameter:g} x {e:g} mm"))
+                            f"the axle on its seat: {p_seat:.1f} MPa over {s.axle.diameter:g} x {e:g} mm "
+                            f"({near.near * F:.0f} N: {near.where()})"))
 
     # fasteners of the bracket base, and the hub plates round them
     f_each, moment = _base_fastener_force(layout, structure, F, mu)
@@ -163,9 +182,9 @@ def side_plate_strength_checks(layout: Layout, structure: StructureDesign, F: fl
 
 def _tab_checks(layout: Layout, structure: StructureDesign, F: float, W: float, mu: float,
                 need: float) -> list[Check]:
-    """A mecanum side plate's tab at its bend line: half the roller's load in the tab's plane,
-    along the bend line, e from it (in-plane bending of the w x t section), and the
-    traction along the roller's axis, mu F sin(gamma) on one tab, square to it (bending
+    """A mecanum side plate's tab at its bend line: its roller's near support's load in the
+    tab's plane, along the bend line, e from it (in-plane bending of the w x t section), and
+    the traction along the roller's axis, mu F sin(gamma) on one tab, square to it (bending
     of the sheet about the bend line)."""
     from omniwheel.bracket.side_plate import tab_stress
 
@@ -173,8 +192,10 @@ def _tab_checks(layout: Layout, structure: StructureDesign, F: float, W: float, 
     w = tab.rho[1] - tab.rho[0]
     e = tab.hole_e
 
+    loads = roller_loads(layout)[layout.kinds[0]]
+
     def stress(load: float, axial: float) -> float:
-        return tab_stress(tab, t, load, axial)
+        return tab_stress(tab, t, loads.near * load, axial)
 
     sin_g = math.sin(tab.angle)
     peak, rolling = stress(F, mu * F * sin_g), stress(W, mu * W * sin_g)
@@ -183,23 +204,25 @@ def _tab_checks(layout: Layout, structure: StructureDesign, F: float, W: float, 
     section = f"{w:g} x {t:g} mm at the bend, the hole {e:.2f} mm from it; {m.name}"
     return [
         _at_least("tab_static", m.yield_mpa / peak, "", need,
-                  f"{peak:.1f} MPa under {F / 2:.0f} N along the bend line and {mu * F * sin_g:.0f} N along the "
-                  f"roller's axis; {section}, yield {m.yield_mpa:g} MPa"),
+                  f"{peak:.1f} MPa under {loads.near * F:.0f} N along the bend line and {mu * F * sin_g:.0f} N "
+                  f"along the roller's axis ({loads.where()}); {section}, yield {m.yield_mpa:g} MPa"),
         _at_least("tab_fatigue", goodman, "", need,
-                  f"Goodman, the rolling load {W / 2:.0f} N applied and removed at each pass ({rolling:.1f} MPa "
-                  f"peak); fatigue {m.fatigue_mpa:g} MPa"),
+                  f"Goodman, the rolling load's {loads.near * W:.0f} N applied and removed at each pass "
+                  f"({rolling:.1f} MPa peak); fatigue {m.fatigue_mpa:g} MPa"),
     ]
 
 
 def _base_fastener_force(layout: Layout, structure: StructureDesign, F: float, mu: float) -> tuple[float, float]:
-    """(force on each of a base's two fasteners N, the moment about the base N mm):
-    half the roller's load at the contact, carried by one bracket, as a force and
-    a couple on its two holes."""
+    """(force on each of a base's two fasteners N, the moment about the base N mm): the
+    near support's load of the roller whose end the contact is at, and the whole traction
+    (which one bracket takes), carried by that bracket as a force and a couple on its two
+    holes."""
     hub = structure.hub
     R = layout.running_radius_mm
     base = sum(hub.bolt_radii) / 2
     spacing = abs(hub.bolt_radii[0] - hub.bolt_radii[1])
-    force = math.hypot(F / 2, mu * F / 2)
-    moment = mu * (F / 2) * (R - base)  # traction, tangential, at the rim; the radial load passes the base
+    near = max(r.near for r in roller_loads(layout).values())
+    force = math.hypot(near * F, mu * F)
+    moment = mu * F * (R - base)  # traction, tangential, at the rim; the radial load passes the base
     each = math.hypot(force / 2, moment / spacing)
     return each, moment

@@ -27,6 +27,7 @@ from ezdxf import units
 from omniwheel.core.arcs import Contour, arc_geometry
 from omniwheel.core.memo import remember
 from omniwheel.export.dxf import _fixed_metadata
+from omniwheel.wheel.materials import AXLE_STEEL
 
 if TYPE_CHECKING:
     from omniwheel.checks.result import BuildResult
@@ -372,7 +373,7 @@ def _turned_part_page(result: BuildResult, name: str, page: Page) -> None:
     prof = axle.profile()
     nominal = {round(axle.diameter, 6): result.spec.axle.diameter}
     fits = {round(result.spec.axle.diameter, 6): "g6"}
-    notes = ("stainless steel 1.4305, ground",)
+    notes = (f"{AXLE_STEEL.name}, ground",)
     turned_page(page, Turned([(x, r, 0.0) for x, r in prof], fits, nominal, notes))
 
 

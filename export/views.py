@@ -50,7 +50,7 @@ def section_loops(result: BuildResult) -> list[tuple[str, str, list[np.ndarray]]
 def _colour(part: str) -> tuple[float, float, float]:
     if part.endswith("_cover"):
         return COVER
-    if part == "bearing":
+    if part.startswith("bearing"):
         return BEARING
     if part == "bracket":
         return BRACKET

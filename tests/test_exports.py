@@ -286,10 +286,12 @@ def test_bill_of_materials(out, default_build):
     qty = {r["name"]: int(r["quantity"]) for r in rows}
     assert qty == {"roller_big": 7, "roller_big_cover": 7, "roller_small": 7, "roller_small_cover": 7,
                    "bracket": 14, "hub_plate": 2, "axle_big": 7, "pin_small": 14, "pin_spring": 7,
-                   "spacer": 28, "bearing": 28, "bolt": 14, "nut": 14 + 4, "dowel": 14,
+                   "spacer": 28, "bearing_big": 14, "bearing_small": 14, "bolt": 14, "nut": 14 + 4, "dowel": 14,
                    "boss": 1, "boss_bolt": 4, "boss_spacer": 4, "key": 1}
-    bearing = next(r for r in rows if r["name"] == "bearing")
+    bearing = next(r for r in rows if r["name"] == "bearing_small")
     assert "625" in bearing["description"] and float(bearing["mass_each_g"]) == pytest.approx(5.0)  # SKF's 5 g
+    bearing = next(r for r in rows if r["name"] == "bearing_big")
+    assert "635" in bearing["description"] and float(bearing["mass_each_g"]) == pytest.approx(9.0)  # SKF's 9 g
     key = next(r for r in rows if r["name"] == "key")
     assert "DIN 6885 A 4 x 4 x 25" in key["description"]  # the 12 mm shaft's key, as long as the boss
     assert len({r["part_number"] for r in rows}) == len(rows)

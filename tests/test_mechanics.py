@@ -16,10 +16,12 @@ from omniwheel.wheel.layout import design_clearance
 from omniwheel.wheel.rotation import rotation_design, seat_face_gap
 
 
-def test_the_default_bearing_is_the_625_and_its_seat_keeps_its_wall():
+def test_the_default_bearings_are_the_largest_each_roller_s_end_takes():
     lay = compute_layout(load_spec())
     r = rotation_design(lay, "small")
     assert r.bearing.name == "625" and (r.bearing.d, r.bearing.D, r.bearing.B) == (5, 16, 5)
+    big = rotation_design(lay, "big")  # the cup floor, D 33.5, takes the catalogue's largest
+    assert big.bearing.name == "635" and 33.5 / 2 - big.bearing.D / 2 >= 1.0
     # the small roller's end face: the barrel R 149.2 about the wheel centre, 136.94 from its axis, at 30.25
     end_r = math.sqrt(149.2**2 - 30.25**2) - (149.2 - 13.26)
     assert end_r - 8.0 >= 1.0  # 1.75 mm of metal round the seat; a 635 (D 19) would leave 0.25
@@ -56,10 +58,14 @@ def test_axial_play_by_hand():
 
 def test_fits_are_the_iso_286_ones():
     lay = compute_layout(load_spec())
-    fits = {f.what: f for f in rotation_design(lay, "big").fits}
-    housing = fits["bearing 625 in the big roller"]
+    small = {f.what: f for f in rotation_design(lay, "small").fits}
+    housing = small["bearing 625 in the small roller"]
     assert housing.designation == "16 N7/bearing outside"
     assert (housing.min_clearance, housing.max_clearance) == pytest.approx((-0.023, 0.003))
+    fits = {f.what: f for f in rotation_design(lay, "big").fits}
+    housing = fits["bearing 635 in the big roller"]  # ISO 286 N7 over 18-30 mm: -28/-7 um; ISO 492 D: 0/-9 um
+    assert housing.designation == "19 N7/bearing outside"
+    assert (housing.min_clearance, housing.max_clearance) == pytest.approx((-0.028, 0.002))
     seat = fits["axle in the bracket's seat"]
     assert (seat.min_clearance, seat.max_clearance) == pytest.approx((0.004, 0.024))  # 5 H7/g6
 
@@ -144,20 +150,80 @@ def test_a_plan_whose_last_group_is_most_of_it_is_not_split():
     assert split_plan(moves("aaaa")) == (moves("aaaa"), [])
 
 
-def test_axle_bending_by_hand(default_build):
-    """35 kg robot, a third on each wheel, 2.5 times for kerbs: 286 N on one roller, 143 N on each
-    bearing, 0.55 mm of gap and half the 625's 5 mm from the seat's mouth."""
+def _worst_contacts(layout, mu, step_deg=0.01):
+    """Second method for the load cases: each roller's running profile sampled as points in
+    the wheel's plane, the floor's contact the farthest point in its direction (a grid of
+    floor directions over a revolution), and per kind the contact that loads the near support
+    most, |x| + mu rho (x along the roller from its middle, rho from its axis)."""
+    from omniwheel.rollers.solids import roller_design
+
+    pts, kinds, xr = [], [], []
+    for r in layout.rollers:
+        prof = roller_design(layout, r.kind).running.points(1e-4)  # (x, rho)
+        er = np.array([math.cos(r.angle_rad), math.sin(r.angle_rad)])
+        et = np.array([-er[1], er[0]])
+        pts.append((r.axis_distance_mm + prof[:, 1])[:, None] * er + prof[:, :1] * et)
+        kinds += [r.kind] * len(prof)
+        xr.append(prof)
+    pts, xr, kinds = np.vstack(pts), np.vstack(xr), np.array(kinds)
+    worst = {}
+    for psi in np.radians(np.arange(0, 360, step_deg)):
+        k = int(np.argmax(pts @ [math.cos(psi), math.sin(psi)]))
+        g = abs(xr[k, 0]) + mu * xr[k, 1]
+        worst[kinds[k]] = max(worst.get(kinds[k], 0.0), g)
+    return worst
+
+
+def test_the_load_cases_are_the_worst_contact_over_a_revolution():
+    """The closed-form trace's worst contact per kind against the profile's points, and each
+    support's share against the statics of a beam on two supports (solved, not the formula)."""
+    from omniwheel.wheel.loads import roller_loads
+
+    layout = compute_layout(load_spec())
+    loads = roller_loads(layout)
+    seen = _worst_contacts(layout, 1.0)
+    for kind, case in loads.items():
+        assert case.x + case.mu * case.radius == pytest.approx(seen[kind], abs=0.02)
+        assert case.end  # the APR's worst contact is out on the end's fillet
+        # the supports at +-span, the load 1 N at x with the traction's moment mu rho: R1 + R2 = 1,
+        # span (R2 - R1) = x + mu rho
+        a = np.array([[1.0, 1.0], [-case.span, case.span]])
+        r1, r2 = np.linalg.solve(a, [1.0, case.x + case.mu * case.radius])
+        assert (case.near, case.far) == pytest.approx((r2, r1), rel=1e-12)
+    # the review's numbers: the big roller's contact reaches 33.36 mm, the small's 29.85 mm
+    assert loads["big"].x == pytest.approx(33.36, abs=0.01) and loads["small"].x == pytest.approx(29.85, abs=0.01)
+    assert loads["big"].near > 2.0  # its cups put the bearings 15.25 mm out: the near one takes twice the load
+
+
+def test_axle_and_bearing_by_hand(default_build):
+    """35 kg robot, a third on each wheel, 2.5 times for kerbs: 286 N on one roller, out at its
+    end; the near bearing takes F (s + x + mu rho) / 2s, and the traction mu F along the axis
+    (ISO 76: P0 = max(Fr, 0.6 Fr + 0.5 Fa)).  The axle: a cantilever from the seat's mouth,
+    the gap and half the bearing; 17-4PH P930, 720 MPa."""
+    from omniwheel.wheel.rotation import rotation_design
+
     W = 35 * 9.81 / 3
     F = 2.5 * W
-    arm = seat_face_gap(default_build.layout) + 2.5
-    d = default_build.structure.axles["big"].diameter
-    sigma = 32 * (F / 2) * arm / (math.pi * d**3)
-    tau = 4 / 3 * (F / 2) / (math.pi * d**2 / 4)
+    layout = default_build.layout
+    seen = _worst_contacts(layout, 1.0)
+    best_axle, best_s0 = math.inf, math.inf
+    for kind, c0 in (("big", 950.0), ("small", 380.0)):  # SKF 635 and 625
+        rot = rotation_design(layout, kind)
+        span = rot.face_x - rot.seat_depth / 2
+        fr = F * (span + seen[kind]) / (2 * span)
+        p0 = max(fr, 0.6 * fr + 0.5 * F)
+        best_s0 = min(best_s0, c0 / p0)
+        arm = seat_face_gap(layout) + rot.seat_depth / 2
+        d = default_build.structure.axles[kind].diameter
+        sigma = 32 * fr * arm / (math.pi * d**3)
+        tau = 4 / 3 * fr / (math.pi * d**2 / 4)
+        best_axle = min(best_axle, 720 / math.hypot(sigma, math.sqrt(3) * tau))
     check = default_build.report.check("axle_strength")
-    assert check.value == pytest.approx(190 / math.hypot(sigma, math.sqrt(3) * tau), rel=1e-9)
-    assert check.passed
+    assert check.value == pytest.approx(best_axle, rel=2e-3) and check.passed
     s0 = default_build.report.check("bearing_static")
-    assert s0.value == pytest.approx(380 / (F / 2), rel=1e-9)  # SKF 625: C0 = 0.38 kN
+    assert s0.value == pytest.approx(best_s0, rel=2e-3) and s0.passed
+    assert s0.value < 380 / (F / 2) / 2  # the old case, half the load on each bearing, was 2.5 times too kind
+    assert "end" in s0.note and "axial" in s0.note
 
 
 def test_aluminium_brackets_hold_and_abs_ones_break_at_the_finger(default_build):

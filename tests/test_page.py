@@ -94,7 +94,7 @@ def test_each_part_carries_the_parts_list_and_its_checks(default_out, page):
         assert p["mass_g"] == pytest.approx(float(row["mass_each_g"]), abs=0.05)
     by = {p["name"]: set(p["checks"]) for p in data["parts"]}
     assert {"bracket_least_web", "bracket_finger_static", "running_clearance"} <= by["bracket"]
-    assert {"bearing_static", "bearing_life_L10"} <= by["bearing"]
+    assert {"bearing_static", "bearing_life_L10"} <= by["bearing_big"] & by["bearing_small"]
     assert "wheel_mass" not in by["bracket"]
 
 

@@ -88,6 +88,13 @@ class SupportModel:
         on_fillet = np.sign(alpha) * (self.xc[roller] + self.f * np.abs(np.sin(alpha)))
         return np.where(np.abs(alpha) <= self.beta[roller], on_barrel, on_fillet)
 
+    def contact_radius(self, alpha: np.ndarray, roller: np.ndarray) -> np.ndarray:
+        """The contact point's distance from its roller's axis: R cos(alpha) - d on the barrel,
+        rc + f cos(alpha) on the fillet (the point the support is reached at, centre + f u)."""
+        on_barrel = self.R * np.cos(alpha) - self.d[roller]
+        on_fillet = self.rc[roller] + self.f * np.cos(alpha)
+        return np.where(np.abs(alpha) <= self.beta[roller], on_barrel, on_fillet)
+
     def lateral(self, alpha: np.ndarray, roller: np.ndarray) -> np.ndarray:
         """The contact's offset from the mid-plane: its roller's row plane."""
         return self.z[roller]
@@ -165,6 +172,11 @@ class MecanumSupport(SupportModel):
 
         s = self._station(alpha, roller)
         return canal_point(self.R, float(self.d[0]), self.gamma, s)[0]
+
+    def contact_radius(self, alpha: np.ndarray, roller: np.ndarray) -> np.ndarray:
+        from omniwheel.wheel.geometry import canal_point
+
+        return canal_point(self.R, float(self.d[0]), self.gamma, self._station(alpha, roller))[1]
 
     def lateral(self, alpha: np.ndarray, roller: np.ndarray) -> np.ndarray:
         return self._station(alpha, roller) * math.cos(self.gamma)

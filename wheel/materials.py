@@ -3,7 +3,10 @@
 Aluminium 6082-T6 plate and bar: the minimum proof and tensile strengths EN
 485-2 / EN 755-2 give for these thicknesses; its fatigue strength is a
 handbook value for 6082-T6 at 10^7 cycles, reversed.  Stainless 1.4305 bar:
-EN 10088-3, annealed (the lowest state a supplier sends).  Bolts of property
+EN 10088-3, annealed (the lowest state a supplier sends): the spacers.
+The axles and pins, stainless 1.4542 (17-4PH) precipitation hardened to P930:
+EN 10088-3's minimum proof and tensile strengths; its fatigue strength taken at
+0.4 of the tensile strength.  Bolts of property
 class 8.8: ISO 898-1.  FDM-printed ABS: typical values for parts printed with
 the load along the rasters (across the layers they are lower still); its
 fatigue strength at 10^6 to 10^7 cycles is about a quarter of its tensile
@@ -30,6 +33,9 @@ class Material:
 
 ALUMINIUM_6082_T6 = Material("aluminium 6082-T6", 255.0, 300.0, 90.0, 2.70)
 STAINLESS_1_4305 = Material("stainless steel 1.4305", 190.0, 500.0, 200.0, 7.90)
+STAINLESS_1_4542_P930 = Material("stainless steel 1.4542 (17-4PH), precipitation hardened P930", 720.0, 930.0,
+                                 370.0, 7.80)
+AXLE_STEEL = STAINLESS_1_4542_P930  # the axles and pins: with the contact at a roller's end they carry twice its load
 STEEL_8_8 = Material("steel, property class 8.8", 640.0, 800.0, 240.0, 7.85)
 ABS_FDM = Material("ABS, printed (FDM)", 28.0, 28.0, 7.0, 1.05)
 ALUMINIUM_5754_H22 = Material("aluminium 5754-H22", 130.0, 220.0, 80.0, 2.67)

@@ -18,10 +18,12 @@ back, the pins lie inside the spacers, and the small roller goes in last,
 radially between its two big neighbours; released, they snap into their
 seats.  That is how the ring closes (see `omniwheel.checks.sequence`).
 
-The default ("auto") bearing is the one with the largest static rating whose
-seat leaves 1 mm of metal round it; for the APR that is the 625 (5 x 16 x 5),
-1.75 mm of metal in the small roller's 19.5 mm end (the 635's 19 mm would leave
-0.25 mm).
+The default ("auto") bearing is, for each kind of roller, the one with the largest
+static rating whose seat leaves 1 mm of metal round it: for the APR the 635
+(5 x 19 x 6) in the big roller's 33.5 mm cup floor, where the contact out at the
+roller's end loads the bearing nearest it with twice the floor's load (see
+`omniwheel.wheel.loads`), and the 625 (5 x 16 x 5) in the small roller's 19.5 mm
+end, 1.75 mm of metal round it (the 635's 19 mm would leave 0.25 mm).
 
 Roller-local coordinates: x along the axis from the roller's middle, as in
 `omniwheel.rollers.profile`.  Every length is mm.
@@ -202,14 +204,17 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     face = r.length_mm / 2 - layout.kind(kind).cup_depth
     gap = seat_face_gap(layout)
     engagement = s.bracket.engagement
-    bearing = resolve_bearing(s)
+    bearing = resolve_bearing(s, kind)
 
     shaft = fit("axle in the bracket's seat", d, SEAT_FIT, SHAFT_FIT)
     fits = [shaft]
     if bearing is not None:
         seat_r, depth = bearing.D / 2, bearing.B
         relief = math.floor(bearing.D1 - 1.0) / 2  # under the outer ring's shoulder, clear of its shield
-        spacer_out = math.floor(2 * bearing.d1) / 2  # on the inner ring only: a half-millimetre size under d1
+        # on the inner rings only: a half-millimetre size under the least d1 of every kind's bearing,
+        # so that one spacer serves every roller
+        d1 = min(b.d1 for b in (resolve_bearing(s, k) for k in layout.kinds) if b is not None)
+        spacer_out = math.floor(2 * d1) / 2
         fits += [fit(f"bearing {bearing.name} in the {kind} roller", bearing.D, HOUSING_FIT, "bearing outside"),
                  fit(f"bearing {bearing.name} on the axle", d, "bearing bore", SHAFT_FIT)]
         width_dev = BEARING_WIDTH

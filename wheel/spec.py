@@ -656,26 +656,28 @@ def check_mecanum_ring(s: Spec, ring: Ring) -> None:
                         f"between two rollers at {s.wheel.diameter:g} mm, {s.wheel.width:g} mm wide")
 
 
-def seat_room(s: Spec) -> tuple[float, str]:
-    """The largest radius a bearing seat may have, and where that is decided:
-    every seat keeps MIN_RIM of metal round it in its roller's end face (the big
-    roller's cup floor when it has cups)."""
+def seat_room(s: Spec, kind: str | None = None) -> tuple[float, str]:
+    """The largest radius a bearing seat may have in the `kind` of roller (every kind: the
+    least), and where that is decided: every seat keeps MIN_RIM of metal round it in its
+    roller's end face (the big roller's cup floor when it has cups)."""
     rooms = []
     for k in reversed(ring_of(s).kinds):
-        rooms.append(((k.cup_radius if k.has_cup else k.end_radius) - MIN_RIM,
-                      f"the {k.title}'s {'cup floor' if k.has_cup else 'end face'}"))
+        if kind is None or k.name == kind:
+            rooms.append(((k.cup_radius if k.has_cup else k.end_radius) - MIN_RIM,
+                          f"the {k.title}'s {'cup floor' if k.has_cup else 'end face'}"))
     return min(rooms)
 
 
-def resolve_bearing(s: Spec):
-    """The catalogue bearing the spec asks for; for "auto" the one with the largest
-    static rating that fits the axle and its seats; None for a plain bore (and for
-    "auto" when no catalogued bearing fits)."""
+def resolve_bearing(s: Spec, kind: str):
+    """The catalogue bearing the spec asks for in the `kind` of roller; for "auto" the one
+    with the largest static rating that fits the axle and that roller's seats (a cupped
+    big roller takes a larger one than the small roller's end leaves room for); None for
+    a plain bore (and for "auto" when no catalogued bearing fits)."""
     if s.bearings.type == "plain":
         return None
-    room, _ = seat_room(s)
     if s.bearings.type != "auto":
         return CATALOGUE[s.bearings.type]
+    room, _ = seat_room(s, kind)
     fitting = [b for b in CATALOGUE.values() if b.d == s.axle.diameter and b.D / 2 <= room]
     return max(fitting, key=lambda b: (b.C0_kN, -b.D), default=None)
 
