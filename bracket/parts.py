@@ -279,8 +279,8 @@ def bearing_part_name(layout: Layout, kind: str) -> str:
     same one, else "bearing_<kind>"."""
     from omniwheel.wheel.rotation import rotation_design
 
-    names = {rotation_design(layout, k).bearing.name for k in layout.kinds
-             if rotation_design(layout, k).bearing is not None}
+    bearings = (rotation_design(layout, k).bearing for k in layout.kinds)
+    names = {b.name for b in bearings if b is not None}
     return "bearing" if len(names) <= 1 else f"bearing_{kind}"
 
 

@@ -15,9 +15,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from omniwheel.checks.contact import mesh_trace
-from omniwheel.wheel.contact import ContactTrace, SupportModel, contact_trace
 from omniwheel.checks.tolerance import ToleranceResult, tolerance_ripple
 from omniwheel.checks.vibration import Vibration, vibration
+from omniwheel.wheel.contact import ContactTrace, SupportModel, contact_trace
 from omniwheel.wheel.layout import Layout
 
 if TYPE_CHECKING:  # the contact analysis needs neither python-fcl nor trimesh: a worker forks before them

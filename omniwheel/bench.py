@@ -30,13 +30,13 @@ from omniwheel import pipeline
 from omniwheel.bracket.parts import design_structure
 from omniwheel.checks.clearance import exact_clearance
 from omniwheel.checks.contact import mesh_trace
-from omniwheel.wheel.contact import SupportModel, contact_trace
 from omniwheel.checks.interference import Measurer, check_interference
 from omniwheel.checks.manufacture import manufacturability_checks
 from omniwheel.checks.report import analyse_contact, cover_points_near_floor
 from omniwheel.checks.sequence import prove
 from omniwheel.checks.strength import strength_checks
 from omniwheel.checks.tolerance import tolerance_ripple
+from omniwheel.wheel.contact import SupportModel, contact_trace
 from omniwheel.wheel.spec import Spec
 
 TOLERANCES = (0.01, 0.004, 0.002)

@@ -120,9 +120,9 @@ def fast_check(spec, weigh: bool = True) -> tuple[float, float, float, dict[str,
     """(ripple um, rim gap mm, rollers' mass kg, margins) of a valid spec, without meshing: the
     ripple in closed form where the support model has one, else on the exact trace; the mass
     only if `weigh` (else NaN: only the mass goal ranks by it)."""
-    from omniwheel.wheel.contact import SupportModel, contact_trace
     from omniwheel.checks.fast import masses
     from omniwheel.rollers.solids import roller_design
+    from omniwheel.wheel.contact import SupportModel, contact_trace
     from omniwheel.wheel.layout import compute_layout
 
     layout = compute_layout(spec)

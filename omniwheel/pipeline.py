@@ -180,10 +180,10 @@ def _measure(spec: Spec, say: Progress, strict: bool, simulated: bool, scheduler
 def _distributed_tolerance(layout, analysis, scheduler: str, say: Progress):
     from dataclasses import replace
 
-    from omniwheel.wheel.contact import SupportModel
     from omniwheel.checks.report import layout_tolerance
     from omniwheel.checks.tolerance import CHUNK
     from omniwheel.distributed import dask_map
+    from omniwheel.wheel.contact import SupportModel
 
     with dask_map(scheduler, say, what=f"tolerance chunks of {CHUNK} samples") as mapper:
         tol = layout_tolerance(layout, SupportModel.from_layout(layout), analysis.trace, mapper)

@@ -42,8 +42,8 @@ def test_build_writes_layout_and_parts(built):
     assert [x["type"] for x in lay["rollers"][:3]] == ["big", "small", "big"]
     assert doc["spec"]["wheel"]["diameter"] == 300.0
     names = sorted(p.name for p in (out / "parts").iterdir())
-    assert names == ["axle_big.stl", "bearing_big.stl", "bearing_small.stl", "bolt.stl", "boss.stl", "boss_bolt.stl", "boss_spacer.stl",
-                     "bracket.stl", "dowel.stl", "hub_plate.stl",
+    assert names == ["axle_big.stl", "bearing_big.stl", "bearing_small.stl", "bolt.stl", "boss.stl", "boss_bolt.stl",
+                     "boss_spacer.stl", "bracket.stl", "dowel.stl", "hub_plate.stl",
                      "nut.stl", "pin_small.stl", "roller_big.stl", "roller_big_cover.stl", "roller_small.stl",
                      "roller_small_cover.stl", "spacer.stl"]
     for f in ("assembly/wheel.3mf", "assembly/wheel.glb", "assembly.json", "parts.csv", "laser/cutlist.csv",

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 from reference import OTHER_SPECS
 
-from omniwheel.wheel.contact import SupportModel, contact_trace
 from omniwheel.checks.tolerance import ripple_for_offsets, tolerance_ripple
 from omniwheel.checks.vibration import vibration
 from omniwheel.wheel import compute_layout, load_spec
+from omniwheel.wheel.contact import SupportModel, contact_trace
 
 CASES = {"default": [], "w250_p6": OTHER_SPECS["w250_p6"], "w300_p8_sharp": OTHER_SPECS["w300_p8_sharp"],
          "w200_p5": OTHER_SPECS["w200_p5"]}

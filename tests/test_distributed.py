@@ -4,9 +4,9 @@ bisection, and the same samples in one process and on a real Dask cluster."""
 import numpy as np
 import pytest
 
-from omniwheel.wheel.contact import SupportModel, contact_trace
 from omniwheel.checks.tolerance import CHUNK, _dips_by_bisection, chunks, ripple_for_offsets, tolerance_ripple
 from omniwheel.wheel import load_spec
+from omniwheel.wheel.contact import SupportModel, contact_trace
 from omniwheel.wheel.layout import compute_layout
 
 

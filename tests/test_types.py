@@ -264,8 +264,8 @@ def test_a_single_row_builds_checks_and_exports(size, tmp_path):
     their walls, a proved assembly sequence and no interference; every part watertight;
     its trace is the 3-D one of the same running surfaces; the gap and ripple checks fail
     the APR's limits (Fig. 1a's point) and every other check passes."""
-    from omniwheel.wheel.contact import SupportModel, contact_trace
     from omniwheel.pipeline import build, write
+    from omniwheel.wheel.contact import SupportModel, contact_trace
 
     spec = load_spec(overrides=["wheel.type=single-row", *size, "mesh.tolerance=0.02", "tolerances.samples=200",
                                 "checks.trace_step_deg=0.05"])

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -43,7 +44,7 @@ class SupportModel:
 
     # the pairs of (on its barrel?, on its barrel?) two neighbours may cross on, in the
     # order the tolerance Monte Carlo tries them (`omniwheel.checks.tolerance`)
-    pairings = ((False, False), (True, False), (False, True), (True, True))
+    pairings: ClassVar[tuple[tuple[bool, bool], ...]] = ((False, False), (True, False), (False, True), (True, True))
 
     @classmethod
     def from_layout(cls, layout: Layout, fillet: float | None = None) -> SupportModel:
