@@ -198,8 +198,8 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerDesign], junction: i
     # the lines halfway to the neighbouring junctions: grown for strength, neighbours would meet
     half = math.pi / len(layout.junctions)
     reach = 2 * layout.metal_radius_mm
-    corners = [w] + [w + reach * np.array([math.cos(a), math.sin(a)])
-                     for a in np.linspace(math.atan2(u[1], u[0]) - half, math.atan2(u[1], u[0]) + half, 9)]
+    mid = math.atan2(u[1], u[0])
+    corners = [w] + [w + reach * np.array([math.cos(a), math.sin(a)]) for a in np.linspace(mid - half, mid + half, 9)]
     sector = csg.CrossSection([np.ascontiguousarray(corners, dtype=float)])
     sector = sector.offset(-s.bracket.clearance / 2, csg.JoinType.Miter)
     base_outside = (csg.even_odd([np.array([base[0], base[1], base[3], base[2]], dtype=float)]) - sector).area()

@@ -34,7 +34,7 @@ from omniwheel.bracket.parts import StructureDesign
 from omniwheel.bracket.strength import finger_stress
 from omniwheel.checks.report import Check, _at_least, _info
 from omniwheel.wheel.layout import Layout
-from omniwheel.wheel.loads import design_torque, roller_loads, static_equivalent, wheel_loads
+from omniwheel.wheel.loads import design_torque, heaviest, roller_loads, static_equivalent, wheel_loads
 from omniwheel.wheel.materials import (
     ALUMINIUM_5754_H22,
     ALUMINIUM_6082_T6,
@@ -75,12 +75,13 @@ def strength_checks(layout: Layout, structure: StructureDesign) -> list[Check]:
     if bearings:
         def static(kind, b):
             fr, fa = loads[kind].near * F, loads[kind].axial * F
-            return b.C0_kN * 1000 / static_equivalent(fr, fa), kind, b, fr, fa
+            p0 = static_equivalent(fr, fa)
+            return b.C0_kN * 1000 / p0, kind, b, p0, fr, fa
 
-        s0, kind, b, fr, fa = min(static(k, b) for k, b in bearings)
+        s0, kind, b, p0, fr, fa = min(static(k, b) for k, b in bearings)
         checks.append(_at_least("bearing_static", s0, "", 1.0,
                                 f"{b.name} in the {kind} roller: C0 {b.C0_kN * 1000:.0f} N against P0 "
-                                f"{static_equivalent(fr, fa):.0f} N (ISO 76: {fr:.0f} N radial, {fa:.0f} N axial "
+                                f"{p0:.0f} N (ISO 76: {fr:.0f} N radial, {fa:.0f} N axial "
                                 f"traction) at the dynamic load, {loads[kind].where()}"))
 
         def life(kind, b):  # million revolutions, the rolling load at the worst position, no traction
@@ -121,7 +122,7 @@ def bracket_strength_checks(layout: Layout, structure: StructureDesign, F: float
                             f"the {seat_f} seat's finger {where_f:.1f} mm from the seat; fatigue strength "
                             f"{material.fatigue_mpa:g} MPa (Goodman){fails}"))
     e = s.bracket.engagement
-    near = max(roller_loads(layout).values(), key=lambda r: r.near)
+    near = heaviest(layout)
     p_seat = near.near * F / (s.axle.diameter * e)
     checks.append(_at_least("bracket_seat_pressure", material.yield_mpa / p_seat, "", need,
                             f"the axle on its seat: {p_seat:.1f} MPa over {s.axle.diameter:g} x {e:g} mm "
@@ -221,8 +222,7 @@ def _base_fastener_force(layout: Layout, structure: StructureDesign, F: float, m
     R = layout.running_radius_mm
     base = sum(hub.bolt_radii) / 2
     spacing = abs(hub.bolt_radii[0] - hub.bolt_radii[1])
-    near = max(r.near for r in roller_loads(layout).values())
-    force = math.hypot(near * F, mu * F)
+    force = math.hypot(heaviest(layout).near * F, mu * F)
     moment = mu * F * (R - base)  # traction, tangential, at the rim; the radial load passes the base
     each = math.hypot(force / 2, moment / spacing)
     return each, moment

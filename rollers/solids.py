@@ -178,12 +178,16 @@ def roller_design(layout: Layout, kind: str) -> RollerDesign:
     )
 
 
+def _revolving_plane(outline_xr: np.ndarray) -> np.ndarray:
+    """An (x, r) half-section as manifold revolves it: (r, x) points (X = r, Y = the axis),
+    anticlockwise."""
+    pts = np.ascontiguousarray(np.asarray(outline_xr, dtype=float)[:, ::-1])
+    return pts[::-1].copy() if polygon_area(pts) < 0 else pts
+
+
 def revolve(outline_xr: np.ndarray, segments: int) -> csg.Manifold:
     """Revolve an (x, r) half-section about the x axis into a solid along local z."""
-    pts = np.ascontiguousarray(outline_xr[:, ::-1])  # manifold revolves (X=r, Y=axis)
-    if polygon_area(pts) < 0:
-        pts = pts[::-1].copy()
-    return csg.revolve(csg.CrossSection([pts]), segments)
+    return csg.revolve(csg.CrossSection([_revolving_plane(outline_xr)]), segments)
 
 
 @dataclass(frozen=True)
@@ -204,9 +208,7 @@ def swept_section(outline_xr: np.ndarray, reach: float) -> csg.CrossSection:
     plane: its copies at -reach and +reach and every edge's parallelogram, read by the
     positive rule (their union).  That is the whole Minkowski sum: a point whose segment
     of +-reach meets the section either has an end in it or crosses an edge."""
-    pts = np.asarray(outline_xr, dtype=float)[:, ::-1]  # (r, x): manifold revolves about Y
-    if polygon_area(pts) < 0:
-        pts = pts[::-1]
+    pts = _revolving_plane(outline_xr)
     shift = np.array([0.0, reach])
     loops = [pts - shift, pts + shift]
     for p, q in zip(pts, np.roll(pts, -1, axis=0)):

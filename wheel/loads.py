@@ -106,6 +106,12 @@ def roller_loads(layout: Layout) -> dict[str, RollerLoads]:
     return out
 
 
+def heaviest(layout: Layout) -> RollerLoads:
+    """The kind of roller whose near support the floor loads most: what a part holding
+    either kind (a bracket's seat, its base) is sized for."""
+    return max(roller_loads(layout).values(), key=lambda r: r.near)
+
+
 def static_equivalent(radial: float, axial: float) -> float:
     """A deep groove ball bearing's static equivalent load (ISO 76): 0.6 Fr + 0.5 Fa, at least Fr."""
     return max(radial, 0.6 * radial + 0.5 * axial)
