@@ -254,14 +254,17 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerDesign], junction: i
     # aluminium (the material it is drawn for; the strength checks measure the spec's material)
     allowed = _allowed_finger_stress(layout)
     W, _, mu = wheel_loads(s)
-    for _ in range(MAX_NECK_STEPS):
-        sigma, _, _ = finger_stress(layout, plate, seats, j, hub, s.bracket.thickness, W, mu, step=STRENGTH_GRID_MM)
-        if sigma <= allowed:
-            break
-        margin += MARGIN_STEP
-        wider, _, ok = trial(margin)
-        if ok:
-            plate = wider
+    plates = {0: plate}
+
+    def strength(k: int) -> float:
+        if k not in plates:
+            wider, _, ok = trial(margin + k * MARGIN_STEP)
+            if not ok:
+                return math.inf
+            plates[k] = wider
+        return finger_stress(layout, plates[k], seats, j, hub, s.bracket.thickness, W, mu, step=STRENGTH_GRID_MM)[0]
+
+    plate = plates[least_step(strength, allowed, MAX_NECK_STEPS)]
     web = least_web(plate, need)
     if web < need:
         raise DesignError("bracket web", f"grown to hold its load, the plate leaves a web of {web:.2f} mm, "
@@ -297,6 +300,39 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerDesign], junction: i
                          label_angle_deg=math.degrees(math.atan2(v[1], v[0])), seats=seats, bolt_holes=bolts,
                          hole_diameters=hub.hole_diameters, bolt_diameter=s.hub.bolt_diameter,
                          thickness=s.bracket.thickness, walls_mm=walls, blocked=blocked)
+
+
+def least_step(stress, allowed: float, most: int) -> int:
+    """The least k in 0..most with stress(k) <= allowed (`most` if none), for a stress that
+    falls as k grows the outline: a finger's nominal stress goes as 1 / width**2 and its width
+    grows about linearly with k, so 1 / sqrt(stress) is interpolated (or, with no passing k
+    yet, extrapolated) to the next k tried.  The same k as trying 0, 1, 2, ... in turn, in
+    about three trials instead of ten."""
+    grow = {}  # k -> 1 / sqrt(stress(k)), which rises with k
+    need = 1 / math.sqrt(allowed)
+    fail, ok = -1, None  # the largest k known to fail, the least known to pass
+    k = 0
+    while True:
+        sigma = stress(k)
+        grow[k] = 1 / math.sqrt(sigma) if sigma > 0 else math.inf
+        if grow[k] >= need:
+            ok = k
+        else:
+            fail = k
+        if ok == fail + 1 or (ok is None and fail >= most):
+            return ok if ok is not None else most
+        top = ok if ok is not None else most + 1
+        lower = [i for i in grow if i <= fail]
+        if ok is not None:  # interpolate between the nearest failing and passing k
+            a, b = fail, ok
+        elif len(lower) >= 2:  # extrapolate from the two largest failing k
+            a, b = sorted(lower)[-2:]
+        else:
+            k = fail + 1
+            continue
+        ga, gb = grow[a], grow[b]
+        guess = a + (need - ga) * (b - a) / (gb - ga) if math.isfinite(gb) and gb > ga else fail + 1
+        k = min(max(math.ceil(guess), fail + 1), top - 1)
 
 
 def _allowed_finger_stress(layout: Layout) -> float:

@@ -63,25 +63,23 @@ def finger_stress(layout: Layout, plate, seats, junction, hub, thickness: float,
             continue
         along = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
         tangent = np.gradient(path, axis=0)
-        for q, s_along, tan in zip(path, along, tangent):
-            if s_along < seat.diameter:  # round the hole itself the seat wall check holds
-                continue
-            n = tan / max(float(np.linalg.norm(tan)), 1e-12)
-            c = np.array([-n[1], n[0]])
-            chord = _chord(polys, q, c)
-            if chord is None:
-                continue
-            a, b = chord
-            width = b - a
-            centre = q + (a + b) / 2 * c
-            arm = p - centre
-            moment = abs(arm[0] * force[1] - arm[1] * force[0])
-            normal, shear = abs(force @ n), abs(force @ c)
+        keep = along >= seat.diameter  # round the hole itself the seat wall check holds
+        q, s_along = path[keep], along[keep]
+        n = tangent[keep] / np.maximum(np.linalg.norm(tangent[keep], axis=1), 1e-12)[:, None]
+        c = np.column_stack([-n[:, 1], n[:, 0]])
+        a, b, found = _chords(polys, q, c)
+        width = b - a
+        centre = q + ((a + b) / 2)[:, None] * c
+        arm = p - centre
+        moment = np.abs(arm[:, 0] * force[1] - arm[:, 1] * force[0])
+        normal, shear = np.abs(n @ force), np.abs(c @ force)
+        with np.errstate(divide="ignore", invalid="ignore"):
             sigma = moment / (thickness * width**2 / 6) + normal / (thickness * width)
             tau = 1.5 * shear / (thickness * width)
-            vm = math.hypot(sigma, math.sqrt(3) * tau)
-            if vm > worst[0]:
-                worst = (vm, float(s_along), seat.kind)
+            vm = np.where(found, np.hypot(sigma, math.sqrt(3) * tau), 0.0)
+        if len(vm) and vm.max() > worst[0]:
+            i = int(np.argmax(vm))
+            worst = (float(vm[i]), float(s_along[i]), seat.kind)
     return worst
 
 
@@ -90,7 +88,8 @@ def _medial_path(polys: list[np.ndarray], start: np.ndarray, end: np.ndarray,
     """The way through the plate from `start` to `end` that keeps to its middle:
     a shortest path on a grid of points inside the plate, each step costed by
     its length over the square of its distance from the edges; smoothed."""
-    import heapq
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import dijkstra
 
     from omniwheel.core.meshing import inside_loops, segment_distances
 
@@ -114,35 +113,24 @@ def _medial_path(polys: list[np.ndarray], start: np.ndarray, end: np.ndarray,
     # relaxes them, and each step's length; a step costs its length over the square of the
     # clearance where it lands
     steps = [(di, dj) for di in (-1, 0, 1) for dj in (-1, 0, 1) if (di, dj) != (0, 0)]
-    length = [h * math.hypot(di, dj) for di, dj in steps]
-    near = np.full((len(pts), 8), -1, dtype=np.int64)
-    for n, (di, dj) in enumerate(steps):
+    rows, cols, costs = [], [], []
+    weight = np.maximum(clear, 0.05) ** 2
+    for di, dj in steps:
         i2, j2 = gi + di, gj + dj
         ok = (i2 >= 0) & (i2 < nx) & (j2 >= 0) & (j2 < ny)
-        near[ok, n] = index[i2[ok] * ny + j2[ok]]
-    near = near.tolist()
-    weight = (np.maximum(clear, 0.05) ** 2).tolist()
-    cost = {src: 0.0}
-    back = {}
-    heap = [(0.0, src)]
-    while heap:
-        c0, k = heapq.heappop(heap)
-        if k == dst:
-            break
-        if c0 > cost.get(k, math.inf):
-            continue
-        for k2, step in zip(near[k], length):
-            if k2 < 0:
-                continue
-            c2 = c0 + step / weight[k2]
-            if c2 < cost.get(k2, math.inf):
-                cost[k2], back[k2] = c2, k
-                heapq.heappush(heap, (c2, k2))
-    if dst not in back and dst != src:
+        k2 = index[i2[ok] * ny + j2[ok]]
+        inner = k2 >= 0
+        rows.append(np.flatnonzero(ok)[inner])
+        cols.append(k2[inner])
+        costs.append(h * math.hypot(di, dj) / weight[k2[inner]])
+    n = len(pts)
+    graph = csr_matrix((np.concatenate(costs), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n))
+    _, back = dijkstra(graph, directed=True, indices=src, return_predecessors=True)
+    if back[dst] < 0 and dst != src:
         return None
     way = [dst]
     while way[-1] != src:
-        way.append(back[way[-1]])
+        way.append(int(back[way[-1]]))
     path = pts[way[::-1]]
     if len(path) >= 5:  # a running mean of five takes the grid's staircase out
         kernel = np.ones(5) / 5
@@ -151,24 +139,30 @@ def _medial_path(polys: list[np.ndarray], start: np.ndarray, end: np.ndarray,
     return path
 
 
-def _chord(polys: list[np.ndarray], q: np.ndarray, c: np.ndarray) -> tuple[float, float] | None:
-    """The stretch (a, b) along the line q + s c, s in [a, b], that lies in the plate
-    and holds q (or the nearest such stretch), from the even-odd crossings."""
+def _chords(polys: list[np.ndarray], q: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per point q[i] and direction c[i], the stretch (a, b) along the line q + s c,
+    s in [a, b], that lies in the plate and holds q (or the nearest such stretch),
+    from the even-odd crossings; and whether the line crosses the plate at all."""
     p0 = np.vstack(polys)
-    p1 = np.vstack([np.roll(p, -1, axis=0) for p in polys])
-    e = p1 - p0
-    den = c[0] * e[:, 1] - c[1] * e[:, 0]
+    e = np.vstack([np.roll(p, -1, axis=0) for p in polys]) - p0
+    cx, cy = c[:, 0:1], c[:, 1:2]
+    den = cx * e[None, :, 1] - cy * e[None, :, 0]
     ok = np.abs(den) > 1e-12
-    rel = p0[ok] - q
-    s = (rel[:, 0] * e[ok, 1] - rel[:, 1] * e[ok, 0]) / den[ok]
-    v = (rel[:, 0] * c[1] - rel[:, 1] * c[0]) / den[ok]
-    hits = np.sort(s[(v >= 0.0) & (v < 1.0)])
-    if len(hits) < 2:
-        return None
-    spans = hits[: len(hits) // 2 * 2].reshape(-1, 2)
-    holding = (spans[:, 0] <= 0.0) & (spans[:, 1] >= 0.0)
-    if holding.any():
-        a, b = spans[np.argmax(holding)]
-    else:
-        a, b = spans[np.argmin(np.minimum(np.abs(spans[:, 0]), np.abs(spans[:, 1])))]
-    return float(a), float(b)
+    rx, ry = p0[None, :, 0] - q[:, 0:1], p0[None, :, 1] - q[:, 1:2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = (rx * e[None, :, 1] - ry * e[None, :, 0]) / den
+        v = (rx * cy - ry * cx) / den
+    hit = ok & (v >= 0.0) & (v < 1.0)
+    s = np.sort(np.where(hit, s, np.inf), axis=1)
+    count = hit.sum(axis=1) // 2 * 2
+    a_out, b_out = np.zeros(len(q)), np.zeros(len(q))
+    for i, m in enumerate(count):  # spans: even-odd pairs of the sorted crossings
+        if m < 2:
+            continue
+        spans = s[i, :m].reshape(-1, 2)
+        holding = (spans[:, 0] <= 0.0) & (spans[:, 1] >= 0.0)
+        if holding.any():
+            a_out[i], b_out[i] = spans[np.argmax(holding)]
+        else:
+            a_out[i], b_out[i] = spans[np.argmin(np.minimum(np.abs(spans[:, 0]), np.abs(spans[:, 1])))]
+    return a_out, b_out, count >= 2

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from omniwheel.bracket.parts import StructureDesign, structure_prisms
-from omniwheel.rollers.clearance import Meridian, Prism, plate_clearance
+from omniwheel.rollers.clearance import Meridian, Prism, plate_clearance, plate_clearances
 from omniwheel.rollers.solids import RollerDesign
 from omniwheel.wheel.layout import Layout
 
@@ -63,8 +63,9 @@ def bracket_clearance(layout: Layout, rollers: dict[str, RollerDesign], structur
     prisms = structure_prisms(layout, structure)
     meridians = {kind: Meridian.of(d) for kind, d in rollers.items()}
     spheres = {name: _sphere(p) for name, p in prisms.items()}
-    seen: dict[tuple, tuple[float, np.ndarray]] = {}
-    pairs = []
+    near: list[tuple] = []  # (row, roller, part, key, far bound, pose, prism) of the pairs measured
+    pairs: list[ExactPair | None] = []
+    first: dict[tuple, tuple] = {}  # each key's first pair: (kind, pose, prism)
     for r in layout.rollers:
         pose = r.pose()
         centre = np.array(r.centre_mm)
@@ -72,22 +73,34 @@ def bracket_clearance(layout: Layout, rollers: dict[str, RollerDesign], structur
         for name, prism in prisms.items():
             pc, pr = spheres[name]
             gap = float(np.linalg.norm(centre - pc)) - radius - pr
-            body = r.body
             if gap > REACH_MM:
-                pairs.append(ExactPair(body, name, gap, None, "bound"))
+                pairs.append(ExactPair(r.body, name, gap, None, "bound"))
                 continue
             # loops far from this roller (a hub plate's bore) are left out of the key;
             # an answer found for a pair alike in every near loop holds if it is nearer
             # than the far loops can be
             near_loops, far_bound = _near_loops(prism, centre, radius)
             key = (r.kind, prism.z, _relative(np.linalg.inv(pose) @ prism.pose, near_loops))
-            if key not in seen or seen[key][0] > far_bound:
-                found = plate_clearance(meridians[r.kind], pose, prism)
-                seen[key] = (found.distance_mm, np.linalg.inv(pose) @ np.append(found.point, 1.0))
-            d, local = seen[key]
-            point = (pose @ local)[:3]
-            pairs.append(ExactPair(body, name, d, tuple(float(c) for c in point), "exact"))
-    return ExactClearance(tuple(sorted(pairs, key=lambda p: p.distance_mm)))
+            first.setdefault(key, (r.kind, pose, prism))
+            near.append((len(pairs), r, name, key, far_bound, pose, prism))
+            pairs.append(None)
+    # every key's first pair measured at once, a kind of roller at a time
+    seen: dict[tuple, tuple[float, np.ndarray]] = {}
+    for kind in meridians:
+        keys = [k for k, (kd, _, _) in first.items() if kd == kind]
+        found = plate_clearances(meridians[kind], [first[k][1:] for k in keys])
+        for k, f in zip(keys, found):
+            seen[k] = (f.distance_mm, np.linalg.inv(first[k][1]) @ np.append(f.point, 1.0))
+    done = set()
+    for row, r, name, key, far_bound, pose, prism in near:
+        if key in done and seen[key][0] > far_bound:  # a far loop of this plate may be nearer
+            found = plate_clearance(meridians[r.kind], pose, prism)
+            seen[key] = (found.distance_mm, np.linalg.inv(pose) @ np.append(found.point, 1.0))
+        done.add(key)
+        d, local = seen[key]
+        point = (pose @ local)[:3]
+        pairs[row] = ExactPair(r.body, name, d, tuple(float(c) for c in point), "exact")
+    return ExactClearance(tuple(sorted((p for p in pairs if p is not None), key=lambda p: p.distance_mm)))
 
 
 def _near_loops(prism: Prism, centre: np.ndarray, radius: float) -> tuple[Prism, float]:

@@ -112,68 +112,112 @@ def to_meridian(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return points[..., 2], np.hypot(points[..., 0], points[..., 1])
 
 
+@dataclass(frozen=True)
+class Curves:
+    """Curves of constant speed in the roller's frame, each p(t) = centre + t lin +
+    radius (cos u e1 + sin u e2), u = start + t sweep, t in [0, 1]: a segment has no
+    radius, an arc no lin.  `group` says whose least each curve counts towards, so
+    many pairs' curves are searched together."""
+
+    centre: np.ndarray  # (n, 3)
+    lin: np.ndarray  # (n, 3)
+    radius: np.ndarray  # (n,)
+    e1: np.ndarray  # (n, 3)
+    e2: np.ndarray  # (n, 3)
+    start: np.ndarray  # (n,)
+    sweep: np.ndarray  # (n,)
+    group: np.ndarray  # (n,) int
+
+    @classmethod
+    def segments(cls, a: np.ndarray, b: np.ndarray, group: int = 0) -> Curves:
+        n = len(a)
+        zero = np.zeros((n, 3))
+        return cls(np.asarray(a, float), np.asarray(b, float) - a, np.zeros(n), zero, zero, np.zeros(n), np.zeros(n),
+                   np.full(n, group))
+
+    @classmethod
+    def arcs(cls, centre: np.ndarray, e1: np.ndarray, e2: np.ndarray, radius: np.ndarray, start: np.ndarray,
+             sweep: np.ndarray, group: int = 0) -> Curves:
+        n = len(centre)
+        return cls(np.asarray(centre, float), np.zeros((n, 3)), np.asarray(radius, float), np.asarray(e1, float),
+                   np.asarray(e2, float), np.asarray(start, float), np.asarray(sweep, float), np.full(n, group))
+
+    @classmethod
+    def join(cls, parts: list[Curves]) -> Curves:
+        return cls(*(np.concatenate([getattr(c, f) for c in parts]) for f in
+                     ("centre", "lin", "radius", "e1", "e2", "start", "sweep", "group")))
+
+    @property
+    def length(self) -> np.ndarray:
+        return np.linalg.norm(self.lin, axis=1) + np.abs(self.sweep) * self.radius
+
+    def at(self, i: np.ndarray, t: np.ndarray) -> np.ndarray:
+        u = self.start[i] + t * self.sweep[i]
+        return (self.centre[i] + t[:, None] * self.lin[i]
+                + self.radius[i][:, None] * (np.cos(u)[:, None] * self.e1[i] + np.sin(u)[:, None] * self.e2[i]))
+
+
 def least_on_segments(meridian: Meridian, a: np.ndarray, b: np.ndarray) -> Nearest:
     """Global least distance from the roller to straight 3D segments a[i] -> b[i] (roller frame)."""
-    length = np.linalg.norm(b - a, axis=1)
-
-    def at(i: np.ndarray, t: np.ndarray) -> np.ndarray:
-        return a[i] + t[:, None] * (b[i] - a[i])
-
-    return _branch_and_bound(meridian, at, length)
+    return least_by_group(meridian, Curves.segments(a, b), 1)[0]
 
 
-def least_on_arcs(meridian: Meridian, centre: np.ndarray, e1: np.ndarray, e2: np.ndarray, radius: np.ndarray,
-                  start: np.ndarray, sweep: np.ndarray) -> Nearest:
-    """Global least distance to circular arcs centre + r (cos u e1 + sin u e2), u from start over sweep."""
-    length = np.abs(sweep) * radius
-
-    def at(i: np.ndarray, t: np.ndarray) -> np.ndarray:
-        u = start[i] + t * sweep[i]
-        return centre[i] + radius[i][:, None] * (np.cos(u)[:, None] * e1[i] + np.sin(u)[:, None] * e2[i])
-
-    return _branch_and_bound(meridian, at, length)
-
-
-def _branch_and_bound(meridian: Meridian, at, length: np.ndarray) -> Nearest:
-    """Global minimum over curves of constant speed (length[i] per unit of t) of the
-    distance to the roller.  An interval of length l whose ends lie at distances
-    d0 and d1 holds nothing nearer than (d0 + d1 - l) / 2 (distance is
-    1-Lipschitz); intervals that could hold something nearer than the best found
-    are halved until they are shorter than the tolerance."""
-    curves = np.flatnonzero(length > 0)
-    if curves.size == 0:
-        return Nearest(math.inf, np.zeros(3))
-    n = np.maximum(1, np.ceil(length[curves] / SAMPLE_MM).astype(int))
-    cur = np.repeat(curves, n)
-    k = np.arange(cur.size) - np.repeat(np.concatenate([[0], np.cumsum(n)[:-1]]), n)
-    t0, t1 = k / np.repeat(n, n), (k + 1) / np.repeat(n, n)
+def least_by_group(meridian: Meridian, curves: Curves, groups: int) -> list[Nearest]:
+    """Global minimum, per group, over curves of constant speed of the distance to the
+    roller.  An interval of length l whose ends lie at distances d0 and d1 holds nothing
+    nearer than (d0 + d1 - l) / 2 (distance is 1-Lipschitz); intervals that could hold
+    something nearer than their group's best found are halved until they are shorter
+    than the tolerance.  Each group's search is the one it would be alone: its intervals
+    live or die by its own best, so searching many groups at once only shares the calls."""
+    best = np.full(groups, math.inf)
+    where = np.zeros((groups, 3))
+    length = curves.length
+    curves_live = np.flatnonzero(length > 0)
+    if curves_live.size == 0:
+        return [Nearest(math.inf, np.zeros(3)) for _ in range(groups)]
+    group = curves.group
 
     def dist(i, t):
-        p = at(i, t)
+        p = curves.at(i, t)
         return meridian.distance(*to_meridian(p)), p
 
+    def improve(d: np.ndarray, i: np.ndarray, p: np.ndarray) -> None:
+        # per group, the first of its least (as argmin takes it), where it beats the best
+        g = group[i]
+        order = np.lexsort((np.arange(len(d)), d, g))
+        head = order[np.r_[True, g[order][1:] != g[order][:-1]]]
+        better = head[d[head] < best[g[head]]]
+        best[g[better]] = d[better]
+        where[g[better]] = p[better]
+
+    curves_n = np.maximum(1, np.ceil(length[curves_live] / SAMPLE_MM).astype(int))
+    cur = np.repeat(curves_live, curves_n)
+    k = np.arange(cur.size) - np.repeat(np.concatenate([[0], np.cumsum(curves_n)[:-1]]), curves_n)
+    t0, t1 = k / np.repeat(curves_n, curves_n), (k + 1) / np.repeat(curves_n, curves_n)
     # each curve's n + 1 samples measured once: an interval's end is the next one's start
-    ends = np.repeat(curves, n + 1)
-    m = np.arange(ends.size) - np.repeat(np.concatenate([[0], np.cumsum(n + 1)[:-1]]), n + 1)
-    d, p = dist(ends, m / np.repeat(n, n + 1))
-    first = np.arange(cur.size) + np.repeat(np.arange(len(n)), n)  # sample k of each curve's n + 1
+    ends = np.repeat(curves_live, curves_n + 1)
+    m = np.arange(ends.size) - np.repeat(np.concatenate([[0], np.cumsum(curves_n + 1)[:-1]]), curves_n + 1)
+    d, p = dist(ends, m / np.repeat(curves_n, curves_n + 1))
+    first = np.arange(cur.size) + np.repeat(np.arange(len(curves_n)), curves_n)  # sample k of each curve's n + 1
     d0, p0, d1 = d[first], p[first], d[first + 1]
-    j = int(np.argmin(d0))
-    best, where = float(d0[j]), p0[j]
-    j = int(np.argmin(d1))
-    if d1[j] < best:
-        best, where = float(d1[j]), at(cur[j:j + 1], t1[j:j + 1])[0]
+    improve(d0, cur, p0)
+    # the interval ends' far samples, where they beat the near ones' best (as the search alone takes them)
+    g = group[cur]
+    order = np.lexsort((np.arange(len(d1)), d1, g))
+    head = order[np.r_[True, g[order][1:] != g[order][:-1]]]
+    better = head[d1[head] < best[g[head]]]
+    if better.size:
+        best[g[better]] = d1[better]
+        where[g[better]] = curves.at(cur[better], t1[better])
     while True:
         span = (t1 - t0) * length[cur]
-        live = ((d0 + d1 - span) / 2 < best - TOLERANCE_MM) & (span > TOLERANCE_MM)
+        live = ((d0 + d1 - span) / 2 < best[group[cur]] - TOLERANCE_MM) & (span > TOLERANCE_MM)
         if not live.any():
-            return Nearest(best, where)
+            return [Nearest(float(best[i]), where[i]) for i in range(groups)]
         cur, t0, t1, d0, d1 = cur[live], t0[live], t1[live], d0[live], d1[live]
         tm = (t0 + t1) / 2
         dm, pm = dist(cur, tm)
-        j = int(np.argmin(dm))
-        if dm[j] < best:
-            best, where = float(dm[j]), pm[j]
+        improve(dm, cur, pm)
         cur = np.concatenate([cur, cur])
         t0, t1 = np.concatenate([t0, tm]), np.concatenate([tm, t1])
         d0, d1 = np.concatenate([d0, dm]), np.concatenate([dm, d1])
@@ -214,6 +258,24 @@ class Prism:
 def plate_clearance(meridian: Meridian, roller_pose: np.ndarray, plate: Prism) -> Nearest:
     """Least distance between a spinning roller (its pose: roller frame -> wheel frame) and a plate;
     the nearest point is returned in the wheel frame."""
+    return plate_clearances(meridian, [(roller_pose, plate)])[0]
+
+
+def plate_clearances(meridian: Meridian, pairs: list[tuple[np.ndarray, Prism]]) -> list[Nearest]:
+    """`plate_clearance` for many (roller pose, plate) pairs of one roller, searched together."""
+    curves = Curves.join([_plate_curves(meridian, pose, plate, 2 * i) for i, (pose, plate) in enumerate(pairs)])
+    found = least_by_group(meridian, curves, 2 * len(pairs))
+    out = []
+    for i, (pose, _) in enumerate(pairs):
+        on_lines, on_arcs = found[2 * i], found[2 * i + 1]
+        best = on_lines if on_lines.distance_mm <= on_arcs.distance_mm else on_arcs
+        out.append(Nearest(best.distance_mm, (pose @ np.append(best.point, 1.0))[:3]))
+    return out
+
+
+def _plate_curves(meridian: Meridian, roller_pose: np.ndarray, plate: Prism, group: int) -> Curves:
+    """The curves the plate's image in the roller's meridian half-plane is bounded by (roller
+    frame): its straight edges in group `group`, its arcs and circles in the next."""
     flip = 1.0 if plate.pose[2, 2] > 0 else -1.0
     to_roller = np.linalg.inv(roller_pose) @ plate.pose
     z0, z1 = plate.z
@@ -225,7 +287,7 @@ def plate_clearance(meridian: Meridian, roller_pose: np.ndarray, plate: Prism) -
         p = np.column_stack([xy, w, np.ones(len(xy))])
         return (p @ to_roller.T)[:, :3]
 
-    found: list[Nearest] = []
+    parts = [Curves.segments(np.zeros((0, 3)), np.zeros((0, 3)), group)]
     starts, ends = [], []
     arcs = []  # (centre, radius, start, sweep) in the plate's plane
     for contour in plate.loops:
@@ -248,23 +310,16 @@ def plate_clearance(meridian: Meridian, roller_pose: np.ndarray, plate: Prism) -
             starts.append(roller_frame(np.array([a2 + lo * u2]), z))
             ends.append(roller_frame(np.array([a2 + hi * u2]), z))
     if starts:
-        found.append(least_on_segments(meridian, np.vstack(starts), np.vstack(ends)))
+        parts.append(Curves.segments(np.vstack(starts), np.vstack(ends), group))
     arcs += [((cx, cy), rad, 0.0, 2 * math.pi) for cx, cy, rad in plate.circles]
-    if arcs:
-        c, e1, e2, r, t0, sw = [], [], [], [], [], []
-        for (cx, cy), rad, start, sweep in arcs:
-            for z in levels:
-                c.append(roller_frame(np.array([[cx, cy]]), z)[0])
-                e1.append(to_roller[:3, 0])
-                e2.append(to_roller[:3, 1])
-                r.append(rad)
-                t0.append(start)
-                sw.append(sweep)
-        found.append(least_on_arcs(meridian, np.array(c), np.array(e1), np.array(e2), np.array(r),
-                                   np.array(t0), np.array(sw)))
-    best = min(found, key=lambda f: f.distance_mm)
-    wheel = roller_pose @ np.append(best.point, 1.0)
-    return Nearest(best.distance_mm, wheel[:3])
+    if arcs:  # each arc at every level, arc by arc
+        n, k = len(arcs), len(levels)
+        centres = np.array([c for c, _, _, _ in arcs], dtype=float)
+        c = np.stack([roller_frame(centres, z) for z in levels], axis=1).reshape(-1, 3)
+        r, t0, sw = (np.repeat([a[i] for a in arcs], k) for i in (1, 2, 3))
+        parts.append(Curves.arcs(c, np.tile(to_roller[:3, 0], (n * k, 1)), np.tile(to_roller[:3, 1], (n * k, 1)),
+                                 r, t0, sw, group + 1))
+    return Curves.join(parts)
 
 
 def _axis_in_plate(roller_pose: np.ndarray, plate_pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -242,7 +242,10 @@ def _refine(model: SupportModel, p0: np.ndarray, p1: np.ndarray, i: np.ndarray, 
         mid = 0.5 * (lo + hi)
         hs = model.roller_support(model.alpha(mid))
         first = hs[k, i] >= hs[k, j]
-        lo, hi = np.where(first, mid, lo), np.where(first, hi, mid)
+        lo2, hi2 = np.where(first, mid, lo), np.where(first, hi, mid)
+        if np.array_equal(lo2, lo) and np.array_equal(hi2, hi):
+            break  # every bracket as narrow as doubles go: the steps left would change nothing
+        lo, hi = lo2, hi2
     psi = 0.5 * (lo + hi)
     hs = model.roller_support(model.alpha(psi))
     return tuple(Transition(psi_rad=float(p % (2 * math.pi)), rollers=(int(a), int(b)), height_mm=float(max(ha, hb)))
