@@ -10,6 +10,10 @@ the least over every pair of shifts.
 
 from __future__ import annotations
 
+import math
+
+import numpy as np
+
 from omniwheel.bracket.parts import StructureDesign
 from omniwheel.checks.interference import Measurer
 from omniwheel.checks.report import Check, _at_least
@@ -71,19 +75,46 @@ def chain_checks(structure: StructureDesign, holder: str) -> list[Check]:
     return checks
 
 
+NEAR_MM = 5.0  # how far round a neighbour its roller's swept body is kept for the first, quick distance
+
+
 def _neighbour_clearance(layout, designs: dict, reach: dict[str, float],
                          measurer: Measurer) -> tuple[float, str] | None:
     """(least distance, pair) over both neighbours of the second roller, each roller's body
-    swept along its axis over its float: one distance per pair answers every shift of both."""
-    from omniwheel.assembly.wheel import roller_bodies
-    from omniwheel.rollers.solids import swept_body
+    swept along its axis over its float: one distance per pair answers every shift of both.
+
+    Each body is first cut to the stretch of its axis that its neighbour's box, grown by
+    NEAR_MM, spans: every point cut away lies farther than NEAR_MM from the neighbour, so a
+    distance of the cut bodies no larger than NEAR_MM is the whole bodies' distance (their
+    nearest points lie in what is kept).  Only a larger one is measured again, whole."""
+    from omniwheel.assembly.wheel import Body
+    from omniwheel.core.csg import to_trimesh
+    from omniwheel.rollers.solids import swept_body, swept_extent
 
     if len(layout.rollers) < 3:
         return None
-    bodies = roller_bodies(layout, {k: swept_body(layout, designs[k], reach[k]) for k in reach})[:3]
+    extent = {k: swept_extent(layout, designs[k], reach[k]) for k in reach}
+
+    def body(r, along=None) -> Body:
+        return Body(r.body, "roller", True, to_trimesh(swept_body(layout, designs[r.kind], reach[r.kind], along)),
+                    r.pose(), frozenset())
+
+    rollers = layout.rollers[:3]
     worst = None
-    for a, b in ((bodies[0], bodies[1]), (bodies[1], bodies[2])):
-        value = measurer.gap(a, b)
+    for a, b in ((rollers[0], rollers[1]), (rollers[1], rollers[2])):
+        rel = np.linalg.inv(a.pose()) @ b.pose()
+        near = []
+        for me, other, to_me in ((a, b, rel), (b, a, np.linalg.inv(rel))):
+            x0, x1, r = extent[other.kind]
+            m = NEAR_MM
+            box = np.array([[u, v, w, 1.0] for u in (-r - m, r + m) for v in (-r - m, r + m)
+                            for w in (x0 - m, x1 + m)])
+            along = (box @ to_me.T)[:, 2]  # the grown box's corners on my axis
+            near.append(body(me, (float(along.min()), float(along.max()))))
+        # nothing kept of a body: all of it is farther than NEAR_MM from the other
+        value = measurer.gap(*near) if all(len(b.mesh.faces) for b in near) else math.inf
+        if value > NEAR_MM:
+            value = measurer.gap(body(a), body(b))
         if worst is None or value < worst[0]:
-            worst = (value, f"{a.name} / {b.name}")
+            worst = (value, f"{a.body} / {b.body}")
     return worst

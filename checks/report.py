@@ -17,7 +17,7 @@ import numpy as np
 from omniwheel.checks.contact import mesh_trace
 from omniwheel.checks.tolerance import ToleranceResult, tolerance_ripple
 from omniwheel.checks.vibration import Vibration, vibration
-from omniwheel.wheel.contact import ContactTrace, SupportModel, contact_trace
+from omniwheel.wheel.contact import ContactTrace, SupportModel, contact_trace, floor_angles
 from omniwheel.wheel.layout import Layout
 
 if TYPE_CHECKING:  # the contact analysis needs neither python-fcl nor trimesh: a worker forks before them
@@ -164,8 +164,9 @@ def analyse_contact(layout: Layout, map_chunks=None) -> ContactAnalysis:
     False leaves them out (tolerance None), for a caller that runs them itself."""
     c = layout.spec.checks
     model = SupportModel.from_layout(layout)
-    trace = contact_trace(model, c.trace_step_deg)
-    sharp = contact_trace(SupportModel.from_layout(layout, fillet=0.0), c.trace_step_deg)
+    angles = floor_angles(model, c.trace_step_deg)  # the sharp reference is the same ring: the same angles
+    trace = contact_trace(model, c.trace_step_deg, angles)
+    sharp = contact_trace(SupportModel.from_layout(layout, fillet=0.0), c.trace_step_deg, angles)
     vib = vibration(model, trace, c.wheel_speed_rpm)
     tol = None if map_chunks is False else layout_tolerance(layout, model, trace, map_chunks or map)
     return ContactAnalysis(trace=trace, sharp=sharp, vibration=vib, tolerance=tol)

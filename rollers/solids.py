@@ -218,10 +218,22 @@ def swept_section(outline_xr: np.ndarray, reach: float) -> csg.CrossSection:
     return csg.positive([np.ascontiguousarray(loop) for loop in loops])
 
 
-def swept_body(layout: Layout, design: RollerDesign, reach: float) -> csg.Manifold:
+def swept_body(layout: Layout, design: RollerDesign, reach: float,
+               along: tuple[float, float] | None = None) -> csg.Manifold:
     """The covered body wherever along its axis it may float (+-`reach`): two neighbours'
-    swept bodies are apart exactly when the rollers are, however each floats."""
-    return csg.revolve(swept_section(design.body_outline(layout.spec.mesh.tolerance / 2), reach), design.segments)
+    swept bodies are apart exactly when the rollers are, however each floats.  `along`
+    keeps only the stretch of the axis between those two x (the same facets there)."""
+    section = swept_section(design.body_outline(layout.spec.mesh.tolerance / 2), reach)
+    if along is not None:
+        lo, hi = along
+        section = section ^ csg.CrossSection([np.array([[0.0, lo], [1e4, lo], [1e4, hi], [0.0, hi]])])
+    return csg.revolve(section, design.segments)
+
+
+def swept_extent(layout: Layout, design: RollerDesign, reach: float) -> tuple[float, float, float]:
+    """The swept body's least and most x along its axis and its largest radius."""
+    pts = np.vstack(swept_section(design.body_outline(layout.spec.mesh.tolerance / 2), reach).to_polygons())
+    return float(pts[:, 1].min()), float(pts[:, 1].max()), float(pts[:, 0].max())
 
 
 def body_solid(layout: Layout, design: RollerDesign) -> csg.Manifold:

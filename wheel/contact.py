@@ -19,6 +19,7 @@ motion, a double row's contact steps between its rows' planes.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import ClassVar
@@ -26,6 +27,31 @@ from typing import ClassVar
 import numpy as np
 
 from omniwheel.wheel.layout import Layout
+
+
+class Angles:
+    """Floor directions from each roller's radial direction (alpha), with the sines and
+    cosines the support functions take of them made once: two models of one ring (the
+    filleted and the sharp reference) read the same ones."""
+
+    def __init__(self, alpha: np.ndarray) -> None:
+        self.alpha = np.asarray(alpha)
+
+    @functools.cached_property
+    def sin(self) -> np.ndarray:
+        return np.sin(self.alpha)
+
+    @functools.cached_property
+    def abs_sin(self) -> np.ndarray:
+        return np.abs(self.sin)
+
+    @functools.cached_property
+    def cos(self) -> np.ndarray:
+        return np.cos(self.alpha)
+
+    @functools.cached_property
+    def abs(self) -> np.ndarray:
+        return np.abs(self.alpha)
 
 
 @dataclass(frozen=True)
@@ -70,11 +96,12 @@ class SupportModel:
         a = np.asarray(psi)[..., None] - self.theta
         return (a + math.pi) % (2 * math.pi) - math.pi
 
-    def roller_support(self, alpha: np.ndarray) -> np.ndarray:
+    def roller_support(self, alpha: np.ndarray | Angles) -> np.ndarray:
         """Each roller's support in direction alpha (same shape as alpha, rollers last)."""
-        s, c = np.abs(np.sin(alpha)), np.cos(alpha)
+        a = alpha if isinstance(alpha, Angles) else Angles(alpha)
+        s, c = a.abs_sin, a.cos
         edge = self.xc * s + (self.rc + self.d) * c + self.f
-        h = np.where(np.abs(alpha) <= self.beta, self.R, edge)
+        h = np.where(a.abs <= self.beta, self.R, edge)
         return np.where(c > 0, h, -np.inf)
 
     def support_of(self, alpha: np.ndarray, roller: np.ndarray) -> np.ndarray:
@@ -159,10 +186,11 @@ class MecanumSupport(SupportModel):
                + self.r_end * np.sqrt(1 - (sg * sa) ** 2))
         return np.where(np.abs(alpha) <= self.beta[roller], self.R, rim)
 
-    def roller_support(self, alpha: np.ndarray) -> np.ndarray:
-        cols = np.broadcast_to(np.arange(len(self.theta)), np.shape(alpha))
-        h = self.support_of(alpha, cols)
-        return np.where(np.cos(alpha) > 0, h, -np.inf)
+    def roller_support(self, alpha: np.ndarray | Angles) -> np.ndarray:
+        a = alpha if isinstance(alpha, Angles) else Angles(alpha)
+        cols = np.broadcast_to(np.arange(len(self.theta)), np.shape(a.alpha))
+        h = self.support_of(a.alpha, cols)
+        return np.where(a.cos > 0, h, -np.inf)
 
     def _station(self, alpha: np.ndarray, roller: np.ndarray) -> np.ndarray:
         s = self.d[roller] * np.tan(np.clip(alpha, -self.beta[roller], self.beta[roller])) / math.sin(self.gamma)
@@ -214,11 +242,19 @@ class ContactTrace:
         return self.h_max - self.h_min
 
 
-def contact_trace(model: SupportModel, step_deg: float = 0.01) -> ContactTrace:
+def floor_angles(model: SupportModel, step_deg: float) -> Angles:
+    """The trace's floor directions from each roller, every `step_deg` round a revolution."""
+    n = int(round(360.0 / step_deg))
+    return Angles(model.alpha(np.arange(n) * (2 * math.pi / n)))
+
+
+def contact_trace(model: SupportModel, step_deg: float = 0.01, angles: Angles | None = None) -> ContactTrace:
+    """`angles`: `floor_angles` of a model of the same ring at the same step, made once for both."""
     n = int(round(360.0 / step_deg))
     psi = np.arange(n) * (2 * math.pi / n)
-    a = model.alpha(psi)
-    h_all = model.roller_support(a)
+    angles = angles or floor_angles(model, step_deg)
+    a = angles.alpha
+    h_all = model.roller_support(angles)
     winner = np.argmax(h_all, axis=1)
     rows = np.arange(n)
     h = h_all[rows, winner]
