@@ -18,7 +18,7 @@ with fcl: the box distance is a lower bound and is reported as such.
 
 from __future__ import annotations
 
-import itertools
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import fcl
@@ -170,17 +170,69 @@ class Measurer:
             self._answers[gkey] = (d,)
         return self._answers[gkey][0]
 
+    def _measured(self, a: Body, b: Body, rel: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
+        d, res = self._fcl_distance(a, b, rel, fcl.DistanceRequest(enable_nearest_points=True,
+                                                                   enable_signed_distance=True))
+        return d, np.array(res.nearest_points[0]), np.array(res.nearest_points[1])
+
     def distance(self, a: Body, b: Body) -> tuple[float, np.ndarray, np.ndarray]:
         """Least distance (0 when touching or overlapping) and nearest points, wheel frame."""
         rel = np.linalg.inv(a.pose) @ b.pose
         key = self._key("distance", a, b, rel)
         if key not in self._answers:
-            d, res = self._fcl_distance(a, b, rel, fcl.DistanceRequest(enable_nearest_points=True,
-                                                                       enable_signed_distance=True))
-            self._answers[key] = (d, np.array(res.nearest_points[0]), np.array(res.nearest_points[1]))
+            self._answers[key] = self._measured(a, b, rel)
         d, pa, pb = self._answers[key]
         R, t = a.pose[:3, :3], a.pose[:3, 3]
         return d, R @ pa + t, R @ pb + t
+
+
+    def measure_beside(self, pairs: list[tuple[Body, Body]]) -> Callable[[], None]:
+        """Start learning the distances of these pairs on the other core, and return what
+        finishes it: this process takes its share of what is left once the caller has done its
+        own work between, then gathers the other's answers.  The questions go in small tasks,
+        those of the largest meshes first (each BVH then mostly built in one process), to
+        whichever process is free.  The same answers as asking them all here."""
+        from omniwheel.core.parallel import Tasks, beside, can_fork
+
+        todo: dict[tuple, tuple[Body, Body, np.ndarray]] = {}
+        for a, b in pairs:
+            rel = np.linalg.inv(a.pose) @ b.pose
+            key = self._key("distance", a, b, rel)
+            if key not in self._answers:
+                todo.setdefault(key, (a, b, rel))
+        if len(todo) < 2 * TASK_QUERIES or not can_fork():
+            return lambda: self._answers.update((k, self._measured(*q)) for k, q in todo.items())
+        faces = {id(m): len(m.faces) for a, b, _ in todo.values() for m in (a.mesh, b.mesh)}
+        keys = sorted(todo, key=lambda k: (-max(faces[id(todo[k][0].mesh)], faces[id(todo[k][1].mesh)]),
+                                           -min(faces[id(todo[k][0].mesh)], faces[id(todo[k][1].mesh)])))
+        tasks = [keys[n:n + TASK_QUERIES] for n in range(0, len(keys), TASK_QUERIES)]
+        queue = Tasks(len(tasks))
+
+        def drain() -> dict[int, list]:
+            done = {}
+            while (n := queue.take()) is not None:
+                done[n] = [self._measured(*todo[k]) for k in tasks[n]]
+            return done
+
+        other = beside(drain)
+
+        def finish() -> None:
+            try:
+                found = drain()
+                found.update(other.result())
+            except BaseException:
+                other.kill()
+                raise
+            finally:
+                queue.close()
+            for n, chunk in enumerate(tasks):
+                answers = found.get(n) or [self._measured(*todo[k]) for k in chunk]  # a failed worker's task
+                self._answers.update(zip(chunk, answers))
+
+        return finish
+
+
+TASK_QUERIES = 4  # distances a task holds: small enough for both processes to finish together
 
 
 def _aabb(mesh: trimesh.Trimesh, pose: np.ndarray) -> np.ndarray:
@@ -200,25 +252,44 @@ def check_interference(bodies: tuple[Body, ...], clearance: float,
 def _check_interference(bodies: tuple[Body, ...], clearance: float, measurer: Measurer | None,
                         slack: float) -> InterferenceReport:
     m = measurer or Measurer()
-    boxes = {b.name: _aabb(b.mesh, b.pose) for b in bodies}
-    results = []
-    for a, b in itertools.combinations(bodies, 2):
-        lo = np.maximum(boxes[a.name][0], boxes[b.name][0])
-        hi = np.minimum(boxes[a.name][1], boxes[b.name][1])
-        if b.name in a.fits or a.name in b.fits:
-            results.append(_fit(m, a, b, hi - lo))
-            continue
-        rule, limit = ("clearance", clearance) if a.moving != b.moving else ("apart", 0.0)
-        box_distance = float(np.linalg.norm(np.maximum(0.0, lo - hi)))
-        if box_distance > max(FAR_MM, limit + 1.0):
-            results.append(PairResult(a.name, b.name, rule, box_distance, limit, 0.0, None, None, "aabb", True))
-            continue
+    box = np.array([_aabb(b.mesh, b.pose) for b in bodies]).reshape(-1, 2, 3)
+    i, j = np.triu_indices(len(bodies), 1)  # every pair, in the order of itertools.combinations
+    lo, hi = np.maximum(box[i, 0], box[j, 0]), np.minimum(box[i, 1], box[j, 1])
+    box_distance = np.linalg.norm(np.maximum(0.0, lo - hi), axis=1)
+    moving = np.array([b.moving for b in bodies], dtype=bool)
+    limit = np.where(moving[i] != moving[j], clearance, 0.0)
+    index = {b.name: k for k, b in enumerate(bodies)}
+    joined = np.zeros((len(bodies), len(bodies)), dtype=bool)  # joined by design, either way round
+    for k, body in enumerate(bodies):
+        for name in body.fits:
+            if name in index:
+                joined[k, index[name]] = joined[index[name], k] = True
+    fits = joined[i, j]
+    near = ~fits & (box_distance <= np.maximum(FAR_MM, limit + 1.0))
+    # the fits' booleans here while the other core starts on the distances
+    finish = m.measure_beside([(bodies[x], bodies[y]) for x, y in zip(i[near], j[near])])
+    results: list[PairResult | None] = [None] * len(i)
+    try:
+        for k in np.flatnonzero(fits | ~near).tolist():
+            a, b = bodies[i[k]], bodies[j[k]]
+            if fits[k]:
+                results[k] = _fit(m, a, b, hi[k] - lo[k])
+            else:
+                rule = "clearance" if a.moving != b.moving else "apart"
+                results[k] = PairResult(a.name, b.name, rule, float(box_distance[k]), float(limit[k]), 0.0, None,
+                                        None, "aabb", True)
+    finally:
+        finish()
+    for k in np.flatnonzero(near).tolist():
+        a, b = bodies[i[k]], bodies[j[k]]
+        rule = "clearance" if a.moving != b.moving else "apart"
         d, pa, pb = m.distance(a, b)
         overlap = m.overlap(a, b) if d <= 0 else 0.0
-        results.append(PairResult(a.name, b.name, rule, d, limit, float(overlap),
-                                  tuple(float(x) for x in pa), tuple(float(x) for x in pb), "fcl",
-                                  bool(d > 0 and d >= limit - slack - 1e-9)))
-    return InterferenceReport(tuple(sorted(results, key=lambda p: (p.passed, p.distance_mm))))
+        results[k] = PairResult(a.name, b.name, rule, d, float(limit[k]), float(overlap),
+                                tuple(float(v) for v in pa), tuple(float(v) for v in pb), "fcl",
+                                bool(d > 0 and d >= limit[k] - slack - 1e-9))
+    done = [r for r in results if r is not None]
+    return InterferenceReport(tuple(sorted(done, key=lambda p: (p.passed, p.distance_mm))))
 
 
 def _fit(m: Measurer, a: Body, b: Body, box_overlap: np.ndarray) -> PairResult:

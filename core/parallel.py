@@ -4,7 +4,9 @@ A worker is a forked child: it shares the parent's memory as it was at the
 fork, so nothing is pickled but its result, which comes back through a pipe.
 Where fork is not available, or OMNIWHEEL_SERIAL is set, everything runs in
 order in this process: the results are the same either way.  Workers must not
-use manifold3d or python-fcl: their thread pools do not survive a fork.
+use manifold3d: its thread pool does not survive a fork (python-fcl, which has
+none, may be used: the assembly sequence and the interference check's
+distances are measured in workers).
 
 A worker never outlives its parent and never answers a signal meant for it:
 it ignores SIGINT and SIGHUP (the parent stops it), dies on SIGTERM, and the
