@@ -91,9 +91,11 @@ def package_3mf(resources: str, items: str, thumbnail: bytes | None = None, titl
         types = types.replace("</Types>", '<Default Extension="png" ContentType="image/png"/></Types>')
         files.append(("Metadata/thumbnail.png", thumbnail))
     buf = io.BytesIO()
-    with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED, compresslevel=1) as z:
+    with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as z:
         for name, data in (("[Content_Types].xml", types), ("_rels/.rels", rels), *files):
             info = zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0))
             info.compress_type = zipfile.ZIP_DEFLATED
-            z.writestr(info, data)
+            # the quickest deflate: the mesh XML shrinks 4.4 x at level 1, 5.6 x at 6 in four times the time
+            # (a ZipInfo takes the level given here, not the ZipFile's)
+            z.writestr(info, data, compresslevel=1)
     return buf.getvalue()

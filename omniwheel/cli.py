@@ -424,7 +424,8 @@ def _told(args: argparse.Namespace, written: Path, outcome: _Outcome) -> int:
             print(f"{outcome.summary}\nwritten to  {written}")
             print()
         print(outcome.table)
-        print(f"report in   {written / 'report.html'}")
+        if (written / "report.html").is_file():  # not with --only shop, say
+            print(f"report in   {written / 'report.html'}")
     for line in outcome.failures:
         print(line, file=sys.stderr)
     return EXIT_OK if outcome.passed else EXIT_CHECK_FAILED
@@ -450,7 +451,12 @@ def _build_command(spec, folder, say, without: tuple[str, ...], scheduler) -> tu
         files = {**unjudged, **kept[0]}
         say(f"every file kept from a build of the same spec ({len(files)} files)")
         return write_files([(n, Kept(b)) for n, b in files.items()], folder, say), kept[1]
-    result = pipeline.build(spec, progress=say, scheduler=scheduler)
+    # the chassis ripple in MuJoCo judges the simulator files' own model: a build that writes neither
+    # them nor the report (`--only shop`) leaves it out, as `export sim` and `simulate` do
+    simulated = not {"sim", "report"} <= set(without)
+    if not simulated:
+        say("the chassis ripple in MuJoCo left out: neither the simulator files nor the report are written")
+    result = pipeline.build(spec, progress=say, scheduler=scheduler, simulated=simulated)
     reuse = unjudged if unjudged is not memo.MISSING and not memo.verifying() else None
     if reuse:
         say(f"{len(reuse)} files kept from a build that differs in its judging limits alone")

@@ -211,5 +211,10 @@ def test_only_writes_the_groups_named_and_the_files_in_none(built, tmp_path):
     assert not any(p.name.endswith(".png") for p in made)
     for p in made - {Path("README.md")}:
         assert (shop / p).read_bytes() == (out / p).read_bytes(), p
+    # the shop's files alone: MuJoCo's ripple judges the simulator files' model, and is left out, saying so
+    r = run("build", "--only", "shop", "--out", str(tmp_path / "alone"))
+    assert r.returncode == 0, r.stderr
+    assert "MuJoCo left out" in r.stderr and "sim_ripple" not in r.stdout and "report in" not in r.stdout
+    assert "sim_ripple" in run("build", "--only", "sim", "--out", str(tmp_path / "sim")).stdout
     r = run("build", "--only", "step", "--without", "sim", "--out", str(tmp_path / "x"))
     assert r.returncode == 2 and "--only" in r.stderr and not (tmp_path / "x").exists()
