@@ -17,7 +17,7 @@ import io
 import json
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
 import ezdxf
@@ -57,6 +57,7 @@ class Page:
     scale: float
     revision: str
     doc: ezdxf.document.Drawing = field(init=False)
+    general: str = GENERAL_TOLERANCE  # what holds the dimensions that state no limit of their own
 
     def __post_init__(self):
         doc = ezdxf.new("R2010", setup=False)
@@ -156,7 +157,7 @@ def title_block(page: Page, result: BuildResult) -> None:
     rows = [(("PART NO", p.part_number), ("REV", page.revision)), (("NAME", p.name), ("SCALE", _scale_text(page.scale))),
             (("TITLE", p.title),), (("MATERIAL", p.material), ("UNITS", "mm")),
             (("QTY / WHEEL", str(p.quantity)), ("MASS", f"{1000 * p.mass_kg:.1f} g")),
-            (("GENERAL TOL", GENERAL_TOLERANCE), ("", "first angle"))]
+            (("GENERAL TOL", page.general), ("", "first angle"))]
     for i, row in enumerate(rows):
         y = y0 + TITLE[1] - (i + 1) * step + 2.5
         for col, (k, v) in enumerate(row):
@@ -187,6 +188,25 @@ def _first_angle_symbol(page: Page, at: tuple[float, float]) -> None:
 # --- turned parts --------------------------------------------------------------
 
 @dataclass(frozen=True)
+class Limits:
+    """The +/- limits a turned page states on its dimensions (the spec's `tolerances.*`, which
+    the axial chains and the ripple's Monte Carlo assume); the others are the general tolerance's."""
+
+    length: float | None = None  # end face to end face
+    faces: tuple[tuple[float, float], ...] = ()  # (x of an inner face, +/-): its depth from the right end face
+    steps: tuple[tuple[float, float, float], ...] = ()  # (x, x, +/-): between two faces, dimensioned on its own
+    largest: float | None = None  # the barrel's largest diameter
+
+    def face(self, x: float) -> float | None:
+        return next((t for fx, t in self.faces if abs(fx - x) < 1e-6), None)
+
+
+def toleranced(tol: float | None, text: str = "<>") -> str:
+    """A dimension's text with its +/- limit, where it has one (DXF's %%p is the sign)."""
+    return text if tol is None else f"{text} %%p{tol:g}"
+
+
+@dataclass(frozen=True)
 class Turned:
     """A turned part as drawn: its closed (x, r, bulge) half-section, and the fit of each
     diameter that has one (nominal diameter -> "N7", "g6" ...)."""
@@ -195,6 +215,7 @@ class Turned:
     fits: dict[float, str]
     nominal: dict[float, float]  # a modelled diameter (middle of its fit) -> its nominal size
     notes: tuple[str, ...] = ()
+    limits: Limits = Limits()
 
 
 def turned_page(page: Page, t: Turned) -> None:
@@ -217,13 +238,19 @@ def turned_page(page: Page, t: Turned) -> None:
         page.contour(t.contour, mirror=mirror)
     page.line((x0 - 3 / sc, 0.0), (x1 + 3 / sc, 0.0), layer="CENTER")
     oy = page.origin[1]
+    lim = t.limits
     # the length, below the section
-    page.linear((x0, -_r_at(t.contour, x0)), (x1, -_r_at(t.contour, x1)), (0.0, oy - sc * rmax - 14))
-    # every inner face's depth from the right end face, above it
+    page.linear((x0, -_r_at(t.contour, x0)), (x1, -_r_at(t.contour, x1)), (0.0, oy - sc * rmax - 14),
+                text=toleranced(lim.length))
+    # every inner face's depth from the right end face, above it; then the steps dimensioned on their own
     faces = sorted({round(x, 9) for (x, r, b), (nx, nr, _) in _edges(t.contour) if abs(x - nx) < 1e-9
                     and b == 0.0 and 0 < x < x1 - 1e-6}, reverse=True)
     for i, x in enumerate(faces):
-        page.linear((x, _r_at(t.contour, x)), (x1, _r_at(t.contour, x1)), (0.0, oy + sc * rmax + 10 + 9 * i))
+        page.linear((x, _r_at(t.contour, x)), (x1, _r_at(t.contour, x1)), (0.0, oy + sc * rmax + 10 + 9 * i),
+                    text=toleranced(lim.face(x)))
+    for i, (xa, xb, tol) in enumerate(lim.steps):
+        page.linear((xa, _r_at(t.contour, xa)), (xb, _r_at(t.contour, xb)),
+                    (0.0, oy + sc * rmax + 10 + 9 * (len(faces) + i)), text=toleranced(tol))
     # diameters: the largest at the middle, the end faces' at the right, every cylinder once, spread along it
     def label(r: float) -> str:  # a diameter with its fit, where it has one
         nominal = t.nominal.get(round(2 * r, 6), round(2 * r, 6))
@@ -235,7 +262,8 @@ def turned_page(page: Page, t: Turned) -> None:
     cylinders = _cylinders(t.contour)
     if not any(abs(r - rmax) < 1e-9 for r in cylinders):  # a barrel's largest diameter, where it is largest
         xm = float(pts[np.argmax(pts[:, 1]), 0])
-        page.linear((xm, -rmax), (xm, rmax), (page.origin[0] + sc * xm - 6, 0.0), angle=90.0, text="%%c<>")
+        page.linear((xm, -rmax), (xm, rmax), (page.origin[0] + sc * xm - 6, 0.0), angle=90.0,
+                    text=toleranced(lim.largest, "%%c<>"))
     runs = sorted(((r, xa, xb) for r, (xa, xb) in cylinders.items() if r > 1e-9
                    and abs(r - ends) > 1e-9), key=lambda v: v[0])
     used = [x1]  # where diameters already stand: the next keeps 6 mm of paper from each
@@ -332,27 +360,43 @@ def _seat_fits(result: BuildResult, kind: str) -> tuple[dict, dict]:
     return fits, nominal
 
 
+COVER_TOLERANCE = "ISO 3302-1 M3"  # moulded or cast rubber: ISO 2768 is for metal
+
+
 def _roller_page(result: BuildResult, kind: str, cover: bool, page: Page) -> None:
     d = result.rollers[kind].design
+    tol = result.spec.tolerances
     if cover:
-        notes = (f"cover sleeve over the {result.layout.kind(kind).title}'s barrel: {result.spec.wheel.cover:g} mm polyurethane "
-                 "(or TPU printed), bonded over the barrel only",)
+        page.general = COVER_TOLERANCE
+        notes = (f"cover sleeve over the {result.layout.kind(kind).title}'s barrel: {result.spec.wheel.cover:g} "
+                 f"%%p{tol.cover_thickness:g} mm polyurethane (or TPU printed), bonded over the barrel only",
+                 "thickness as the ripple's tolerance analysis takes it; other sizes to the general tolerance")
         turned_page(page, Turned(d.cover_contour(), {}, {}, notes))
         return
     fits, nominal = _seat_fits(result, kind)
-    notes = (f"turned from bar; the barrel is one arc R{d.metal.envelope_radius:g} centred on the wheel axis, "
-             f"{d.metal.axis_distance:.3f} below the roller axis",
-             "bearing seats N7 (ISO 286) for the bearings' ISO 492 outer rings, faces square to the axis",
-             "break sharp edges 0.2 unless dimensioned")
-    turned_page(page, Turned(d.metal_contour(), fits, nominal, notes))
+    rot = result.structure.axles[kind].rotation if result.structure else None
+    limits = Limits(length=tol.roller_length, largest=tol.roller_diameter)
+    notes = [f"turned from bar; the barrel is one arc R{d.metal.envelope_radius:g} centred on the wheel axis, "
+             f"{d.metal.axis_distance:.3f} below the roller axis"]
+    if rot is not None:
+        shoulder, floor = rot.face_x - rot.seat_depth, rot.face_x
+        h = d.length / 2
+        steps = ((shoulder, floor, tol.seat_depth),) if h - floor > 1e-6 else ()  # a cup: the seat's own depth
+        limits = replace(limits, faces=((shoulder, tol.seat_depth),), steps=steps)
+        seat = "bearing seats N7 (ISO 286) for the bearings' ISO 492 outer rings" if rot.bearing else "the bore"
+        notes += [f"{seat}, both ends alike, each from its own end face;",
+                  "seats coaxial within %%c0.01, their shoulders square to the axis within 0.01, Ra 0.8"]
+    notes.append("break sharp edges 0.2 unless dimensioned")
+    turned_page(page, Turned(d.metal_contour(), fits, nominal, tuple(notes), limits))
 
 
 def _turned_part_page(result: BuildResult, name: str, page: Page) -> None:
     st = result.structure
+    tol = result.spec.tolerances
     if name == "spacer":
         first = st.axles[result.layout.kinds[0]]
         c = [(x, r, 0.0) for x, r in first.spacer_profile()]
-        turned_page(page, Turned(c, {}, {}, (f"ground to {first.rotation.spacer.thickness:.2f} +/-0.01",)))
+        turned_page(page, Turned(c, {}, {}, ("faces ground parallel",), Limits(length=tol.spacer_thickness)))
         return
     if name == "boss":
         hub, boss = st.hub, st.hub.boss
@@ -373,8 +417,15 @@ def _turned_part_page(result: BuildResult, name: str, page: Page) -> None:
     prof = axle.profile()
     nominal = {round(axle.diameter, 6): result.spec.axle.diameter}
     fits = {round(result.spec.axle.diameter, 6): "g6"}
-    notes = (f"{AXLE_STEEL.name}, ground",)
-    turned_page(page, Turned([(x, r, 0.0) for x, r in prof], fits, nominal, notes))
+    notes = [f"{AXLE_STEEL.name}, ground"]
+    pin = axle.rotation.pin
+    if pin is not None:  # a split axle's pin: its collar to its tip is in the chain
+        limits = Limits(faces=((pin.collar_length, tol.axle_length),))
+    elif axle.rotation.axle_length is not None:
+        limits = Limits(length=tol.axle_length)
+    else:
+        limits = Limits()
+    turned_page(page, Turned([(x, r, 0.0) for x, r in prof], fits, nominal, tuple(notes), limits))
 
 
 def _bracket_page(result: BuildResult, page: Page) -> None:
@@ -383,6 +434,7 @@ def _bracket_page(result: BuildResult, page: Page) -> None:
     dimensioned); the holes, the seats' mouths, their angles to B, their depths
     and the thickness are dimensioned here."""
     b = result.structure.bracket
+    tol = result.spec.tolerances
     dowel, bolt = np.array(b.bolt_holes[0]), np.array(b.bolt_holes[1])
     u = (bolt - dowel) / np.linalg.norm(bolt - dowel)
     v = np.array([-u[1], u[0]])
@@ -424,12 +476,12 @@ def _bracket_page(result: BuildResult, page: Page) -> None:
         d2 = np.array(datum(seat.tip)) - np.array((mx, my))
         ang = math.degrees(math.atan2(-d2[1], -d2[0]))
         rows.append((f"E{k}", f"{mx:.3f}", f"{my:.3f}", f"{ang:.3f} deg", f"%%c{seat.diameter:g} H7 (axle seat)",
-                     f"{seat.depth:g}"))
+                     f"{seat.depth:g} %%p{tol.blind_depth:g}"))
         page.note((page.at((mx, my))[0] + 3, page.at((mx, my))[1] + 3), f"E{k}", height=3.0)
     page.note((page.at((bx, 0.0))[0] + 3, page.at((bx, 0.0))[1] - 6), "B1", height=3.0)
     page.note((page.origin[0] - 6, page.origin[1] - 6), "A", height=3.0)
     tx, ty = w - MARGIN - TITLE[0], MARGIN + TITLE[1] + 8 + 6 * len(rows)
-    widths = (14, 24, 24, 26, 64, 16)
+    widths = (12, 22, 22, 30, 52, 24)
     for i, row in enumerate(rows):
         x = tx
         for cell, cw in zip(row, widths):
@@ -452,7 +504,8 @@ def _bracket_page(result: BuildResult, page: Page) -> None:
                  f"{page.part.part_number}, profile tolerance 0.1 to datums A, B",
                  "datum A: the dowel hole's centre; datum B: from A through the bolt hole's centre",
                  f"edge holes along the roller axes in the plate's mid-plane ({b.thickness / 2:g} from each face), "
-                 f"faces spot-faced %%c{b.seats[0].spot_face:g} at the mouth, +/-0.02 to A",
+                 f"faces spot-faced %%c{b.seats[0].spot_face:g} at the mouth, %%p{tol.seat_face:g} to A",
+                 f"E1, E2: each mouth's place from A %%p{tol.axis_position:g} (where the roller's axis lies)",
                  "odd junctions take the plate turned over"):
         page.note((MARGIN + 5, y), text)
         y -= 6
@@ -500,7 +553,8 @@ def _hub_page(result: BuildResult, page: Page) -> None:
              f"{page.part.part_number}",
              f"bracket bases every {360 / n:.4f} deg, the first at {math.degrees(hub.bracket_angles[0]):.4f} deg "
              "from the keyway's right angle",
-             "dowel holes: laser pilot, drill and ream H7; keyway broached"]
+             f"dowel holes: laser pilot, drill and ream H7, each centre %%p{result.spec.tolerances.dowel_position:g} "
+             "from its place (along and across its radius from the bore's centre); keyway broached"]
     if hub.windows is not None:
         inner, outer, k, width = hub.windows
         notes.append(f"lightening: {k} windows from R{inner:.2f} to R{outer:.2f}, spokes {width:g} wide, "
@@ -550,7 +604,8 @@ def _side_plate_page(result: BuildResult, page: Page) -> None:
              f"{side.count} tabs every {360 / side.count:.4f} deg, the first's bend line parallel to +x, "
              f"{t0:.3f} from it",
              f"bend each tab {math.degrees(tab.angle):g} deg about its line (dash-dot), towards the wheel's mid-plane;",
-             "lengths on the mid-surface (K = 0.5): check the hole's place after bending, +/-0.2",
+             f"lengths on the mid-surface (K = 0.5): check the hole's place after bending, "
+             f"%%p{result.spec.tolerances.tab_face:g}",
              f"axle holes %%c{tab.hole_diameter:.3f}: laser pilot, ream H7 after bending"]
     y = h - MARGIN - 8
     for text in notes:

@@ -33,7 +33,7 @@ MADE = ("roller_big", "roller_small", "roller_big_cover", "roller_small_cover", 
 
 
 def test_every_made_part_has_a_page_in_dxf_pdf_and_svg_with_its_title_block(default_out, default_build):
-    from omniwheel.export.drawings import GENERAL_TOLERANCE, spec_revision
+    from omniwheel.export.drawings import COVER_TOLERANCE, GENERAL_TOLERANCE, spec_revision
 
     rev = spec_revision(default_build)
     for name in MADE:
@@ -46,7 +46,8 @@ def test_every_made_part_has_a_page_in_dxf_pdf_and_svg_with_its_title_block(defa
         text = _texts(doc)
         for field in (f"PART NO: {part.part_number}", f"NAME: {part.name}", f"MATERIAL: {part.material}",
                       f"QTY / WHEEL: {part.quantity}", f"MASS: {1000 * part.mass_kg:.1f} g", "UNITS: mm",
-                      f"GENERAL TOL: {GENERAL_TOLERANCE}", f"REV: {rev}", "first angle", "SCALE: "):
+                      f"GENERAL TOL: {COVER_TOLERANCE if name.endswith('_cover') else GENERAL_TOLERANCE}",
+                      f"REV: {rev}", "first angle", "SCALE: "):
             assert field in text, (name, field)
 
 

@@ -38,7 +38,7 @@ from dataclasses import dataclass
 from omniwheel.wheel.bearings import Bearing
 from omniwheel.wheel.fits import Fit, fit
 from omniwheel.wheel.layout import Layout, design_clearance
-from omniwheel.wheel.spec import resolve_bearing
+from omniwheel.wheel.spec import TolerancesSpec, resolve_bearing
 
 HOUSING_FIT = "N7"  # the bearing's seat in the roller: rotating outer-ring load
 SHAFT_FIT = "g6"  # the axle and the pins: the inner ring slides on, the seats take them without force
@@ -46,15 +46,9 @@ SEAT_FIT = "H7"  # the bracket's seat, drilled and reamed
 PLAIN_BORE_FIT = "H8"  # a plain roller bore running on the g6 axle
 DOWEL_HOLE_FIT, DOWEL_FIT = "H7", "m6"
 
-# Limits the drawings state for the lengths in the axial chain (mm, +/-)
-TURNED_LENGTH = 0.02  # a turned face-to-face length, faced on the lathe
-SEAT_DEPTH = 0.01  # a bearing seat's depth, turned in the same set-up
-SPACER_THICKNESS = 0.01  # a ground spacer
-SEAT_FACE = 0.02  # a bracket's seat face from its dowel hole, spot-faced on the mill with the seats
-TAB_FACE = 0.2  # a side plate's bent tab from the plate's datum: press-brake bending
-DOWEL_POSITION = 0.01  # a reamed dowel hole's position, in the hub plate and in the bracket
-AXLE_LENGTH = 0.05  # an axle or pin cut and faced to length
-BLIND_DEPTH = 0.05  # a blind seat's drilled depth
+# The limits the drawings state for the lengths in the axial chains are the spec's (`tolerances.*`:
+# the roller's length and seats, the spacer, the bracket's seat faces and blind seats, the dowel
+# holes, the axles and pins, the side plates' tabs): the chains read them there, the drawings print them
 BEARING_WIDTH = (0.0, -0.12)  # ISO 492 normal class, inner and outer ring width, bore up to 10 mm
 INTERNAL_AXIAL_PLAY = 0.10  # a 5 mm deep groove ball bearing's axial internal play, upper bound
 
@@ -175,19 +169,20 @@ class RotationDesign:
         return self.pin is not None
 
 
-def tab_holders(face: float, gap: float) -> tuple[Link, ...]:
+def tab_holders(face: float, gap: float, tol: TolerancesSpec) -> tuple[Link, ...]:
     """The side plates' tabs, bent: their faces as the press brake leaves them."""
-    return (Link("tab faces apart (2 x end face + gap)", 2 * (face + gap), 2 * TAB_FACE, -2 * TAB_FACE,
-                 f"bent tabs, +/-{TAB_FACE:g} each from the plate"),)
+    return (Link("tab faces apart (2 x end face + gap)", 2 * (face + gap), 2 * tol.tab_face, -2 * tol.tab_face,
+                 f"bent tabs, +/-{tol.tab_face:g} each from the plate"),)
 
 
-def bracket_holders(face: float, gap: float, radial_play: float, dowel: Fit, shaft: Fit) -> tuple[Link, ...]:
+def bracket_holders(face: float, gap: float, radial_play: float, dowel: Fit, shaft: Fit,
+                    tol: TolerancesSpec) -> tuple[Link, ...]:
     """Two brackets' seat faces, each bracket located on the hub plates by a dowel."""
     return (
-        Link("seat faces apart (2 x end face + gap)", 2 * (face + gap), 2 * SEAT_FACE, -2 * SEAT_FACE,
-             f"spot-faced seat faces, +/-{SEAT_FACE:g} each from the bracket's dowel hole"),
-        Link("dowel holes in the hub plate", 0.0, 2 * DOWEL_POSITION, -2 * DOWEL_POSITION,
-             f"reamed, +/-{DOWEL_POSITION:g} each"),
+        Link("seat faces apart (2 x end face + gap)", 2 * (face + gap), 2 * tol.seat_face, -2 * tol.seat_face,
+             f"spot-faced seat faces, +/-{tol.seat_face:g} each from the bracket's dowel hole"),
+        Link("dowel holes in the hub plate", 0.0, 2 * tol.dowel_position, -2 * tol.dowel_position,
+             f"reamed, +/-{tol.dowel_position:g} each"),
         Link("dowels and seats in their holes", 0.0, 2 * radial_play, -2 * radial_play,
              f"{dowel.designation} and {shaft.designation}: half their largest clearance, each bracket"))
 
@@ -201,6 +196,7 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     s = layout.spec
     r = layout.roller(kind)
     d = s.axle.diameter
+    tol = s.tolerances
     face = r.length_mm / 2 - layout.kind(kind).cup_depth
     gap = seat_face_gap(layout)
     engagement = s.bracket.engagement
@@ -237,13 +233,14 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
 
     def play_chain(thickness: float) -> Chain:
         return Chain(f"{kind} roller: axial play between its {carrier.holder_faces}", (
-            *carrier.holder_links(face, gap, radial_play, dowel, shaft),
-            Link("roller seat shoulders apart", -2 * (face - depth), 2 * SEAT_DEPTH + TURNED_LENGTH,
-                 -2 * SEAT_DEPTH - TURNED_LENGTH, f"turned: length +/-{TURNED_LENGTH:g}, seats +/-{SEAT_DEPTH:g}"),
+            *carrier.holder_links(face, gap, radial_play, dowel, shaft, tol),
+            Link("roller seat shoulders apart", -2 * (face - depth), 2 * tol.seat_depth + tol.roller_length,
+                 -2 * tol.seat_depth - tol.roller_length,
+                 f"turned: length +/-{tol.roller_length:g}, each shoulder from its end face +/-{tol.seat_depth:g}"),
             Link("bearing widths" if bearing else "plain lands", -2 * depth, -2 * width_dev[1], -2 * width_dev[0],
                  "ISO 492 normal class" if bearing else "part of the roller"),
-            Link("spacers", -2 * thickness, 2 * SPACER_THICKNESS, -2 * SPACER_THICKNESS,
-                 f"ground, +/-{SPACER_THICKNESS:g}"),
+            Link("spacers", -2 * thickness, 2 * tol.spacer_thickness, -2 * tol.spacer_thickness,
+                 f"ground, +/-{tol.spacer_thickness:g}"),
         ))
 
     # the thickest spacer, in 0.01 mm steps, that leaves the spec's least play at the worst case
@@ -261,8 +258,8 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     preloaded = split  # the pins' spring pushes the inner rings apart
     internal = INTERNAL_AXIAL_PLAY if bearing is not None and not preloaded else 0.0
     face_clearance = Chain(f"{kind} roller: least gap from its end face to a bracket face", (
-        Link("spacer", thickness, SPACER_THICKNESS, -SPACER_THICKNESS, f"ground, +/-{SPACER_THICKNESS:g}"),
-        Link("inner ring standing out of the face", 0.0, SEAT_DEPTH + width_dev[0], width_dev[1] - SEAT_DEPTH,
+        Link("spacer", thickness, tol.spacer_thickness, -tol.spacer_thickness, f"ground, +/-{tol.spacer_thickness:g}"),
+        Link("inner ring standing out of the face", 0.0, tol.seat_depth + width_dev[0], width_dev[1] - tol.seat_depth,
              "bearing width (ISO 492) less the seat's depth" if bearing else "none: the land is the face"),
         Link("bearing's internal axial play", 0.0, 0.0, -internal,
              "deep groove ball bearing, upper bound" if internal else
@@ -291,16 +288,17 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
             Link("pin tip past the seat face, the roller centred", tip - mouth, PIN_END_GAP, 0.0,
                  "it may go on to the seat's bottom"),
             Link("the roller floated away from this seat", 0.0, 0.0, -max(play.most, 0.0) / 2, "half the most play"),
-            Link("pin, collar to tip", 0.0, AXLE_LENGTH, -AXLE_LENGTH, f"faced, +/-{AXLE_LENGTH:g}"),
+            Link("pin, collar to tip", 0.0, tol.axle_length, -tol.axle_length, f"faced, +/-{tol.axle_length:g}"),
             Link("bearing width under the collar", 0.0, -width_dev[0], width_dev[1], "ISO 492 normal class"),
         ))
     else:
         axle_length = math.floor((2 * bottom - AXLE_FLOAT) * 100) / 100
         axle_float = Chain(f"{kind} axle: free length between its blind seats' bottoms", (
-            Link("seat faces apart", 2 * (face + gap), 2 * (SEAT_FACE + DOWEL_POSITION + radial_play),
-                 -2 * (SEAT_FACE + DOWEL_POSITION + radial_play), "as in the play chain"),
-            Link("seat depths", 2 * engagement, 2 * BLIND_DEPTH, -2 * BLIND_DEPTH, f"drilled flat, +/-{BLIND_DEPTH:g}"),
-            Link("axle", -axle_length, AXLE_LENGTH, -AXLE_LENGTH, f"faced, +/-{AXLE_LENGTH:g}"),
+            Link("seat faces apart", 2 * (face + gap), 2 * (tol.seat_face + tol.dowel_position + radial_play),
+                 -2 * (tol.seat_face + tol.dowel_position + radial_play), "as in the play chain"),
+            Link("seat depths", 2 * engagement, 2 * tol.blind_depth, -2 * tol.blind_depth,
+                 f"drilled flat, +/-{tol.blind_depth:g}"),
+            Link("axle", -axle_length, tol.axle_length, -tol.axle_length, f"faced, +/-{tol.axle_length:g}"),
         ))
     return RotationDesign(
         kind=kind, bearing=bearing, face_x=face, seat_radius=seat_r, seat_depth=depth, relief_radius=relief,

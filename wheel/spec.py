@@ -227,11 +227,30 @@ class ChecksSpec:
                                  bound=Bound(lo=1.0, hi=10.0))
 
 
+SHOP_LIMIT = Bound(lo=0.0, hi=1.0)  # a +/- limit a drawing states
+
+
 @dataclass(frozen=True)
 class TolerancesSpec:
-    roller_diameter: float = param(0.02, "turned diameter of a roller, +/- (3 sigma)", bound=NON_NEGATIVE)
-    axis_position: float = param(0.02, "radial position of a roller's axis, +/- (3 sigma)", bound=NON_NEGATIVE)
+    """The limits the drawings state and the checks assume: one set of numbers.  The ripple's
+    Monte Carlo takes the first three as 3 sigma; the axial chains stack the rest at their
+    worst (`omniwheel.wheel.rotation`).  Each is printed on the drawing of its part."""
+
+    roller_diameter: float = param(0.02, "turned diameter of a roller's barrel, +/- (3 sigma)", bound=NON_NEGATIVE)
+    axis_position: float = param(0.02, "radial position of a roller's axis: its bracket seats' place from the "
+                                 "bracket's dowel hole, +/- (3 sigma)", bound=NON_NEGATIVE)
     cover_thickness: float = param(0.05, "cover thickness, +/- (3 sigma)", bound=NON_NEGATIVE)
+    roller_length: float = param(0.02, "a roller's turned length, end face to end face, +/-", bound=SHOP_LIMIT)
+    seat_depth: float = param(0.01, "a roller's bearing seat: its shoulder from the end face and its depth, "
+                              "turned in the same set-up, +/-", bound=SHOP_LIMIT)
+    spacer_thickness: float = param(0.01, "a spacer's ground thickness, +/-", bound=SHOP_LIMIT)
+    seat_face: float = param(0.02, "a bracket's spot-faced seat face from its dowel hole, +/-", bound=SHOP_LIMIT)
+    dowel_position: float = param(0.01, "a reamed dowel hole's position, in the hub plates and the bracket, +/-",
+                                  bound=SHOP_LIMIT)
+    axle_length: float = param(0.05, "an axle's length, or a pin's from its collar to its tip, faced, +/-",
+                               bound=SHOP_LIMIT)
+    blind_depth: float = param(0.05, "a bracket's blind axle seat, its drilled depth, +/-", bound=SHOP_LIMIT)
+    tab_face: float = param(0.2, "a mecanum side plate's bent tab from the plate's datum, +/-", bound=SHOP_LIMIT)
     samples: int = param(10000, "Monte Carlo samples (drawn in seeded chunks of 10000: past a million or so, "
                          "--scheduler spreads them over Dask workers)", unit="", bound=Bound(lo=10, hi=20_000_000))
     seed: int = param(1, "random seed: the same seed gives the same samples", unit="", bound=Bound(lo=0, hi=2**32 - 1))

@@ -38,7 +38,8 @@ class WheelType(Protocol):
     # --- each roller's ends (omniwheel.wheel.rotation) --------------------------------
     holder_faces: str  # what holds each roller's ends, in the axial chains' titles
     holder: str  # one of them, in the face clearance's note
-    def holder_links(self, face: float, gap: float, radial_play: float, dowel: Any, shaft: Any) -> tuple[Link, ...]: ...
+    def holder_links(self, face: float, gap: float, radial_play: float, dowel: Any, shaft: Any,
+                     tol: Any) -> tuple[Link, ...]: ...
     def axle_style(self, layout: Layout, kind: str) -> str:
         """"solid", "split" (two pins) or "through" (a headed axle through both holders)."""
 

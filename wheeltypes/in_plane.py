@@ -61,8 +61,9 @@ class InPlane:
 
     # --- each roller's ends (omniwheel.wheel.rotation) ----------------------------
 
-    def holder_links(self, face: float, gap: float, radial_play: float, dowel: Any, shaft: Any) -> tuple[Link, ...]:
-        return bracket_holders(face, gap, radial_play, dowel, shaft)
+    def holder_links(self, face: float, gap: float, radial_play: float, dowel: Any, shaft: Any,
+                     tol: Any) -> tuple[Link, ...]:
+        return bracket_holders(face, gap, radial_play, dowel, shaft, tol)
 
     def axle_style(self, layout: Layout, kind: str) -> str:
         """The module's rollers on solid axles; the inserts' on split pins if the spec asks."""

@@ -66,8 +66,9 @@ class Mecanum:
 
     # --- each roller's ends (omniwheel.wheel.rotation) ----------------------------
 
-    def holder_links(self, face: float, gap: float, radial_play: float, dowel: Any, shaft: Any) -> tuple[Link, ...]:
-        return tab_holders(face, gap)
+    def holder_links(self, face: float, gap: float, radial_play: float, dowel: Any, shaft: Any,
+                     tol: Any) -> tuple[Link, ...]:
+        return tab_holders(face, gap, tol)
 
     def axle_style(self, layout: Layout, kind: str) -> str:
         """A headed axle through both tabs, nutted past tab b."""
