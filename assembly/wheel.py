@@ -19,7 +19,7 @@ from omniwheel.bracket.parts import bearing_part_name
 from omniwheel.bracket.plate import TURN_OVER
 from omniwheel.core import csg
 from omniwheel.core.csg import to_trimesh
-from omniwheel.core.part import Part
+from omniwheel.core.part import FIT_PROBE_MM, Part
 from omniwheel.wheel.layout import Layout
 
 
@@ -98,9 +98,6 @@ class Assembly:
         return self.mass_properties((placement,))
 
 
-FIT_PROBE_MM = 1e-3
-
-
 def _shrunk(mesh: trimesh.Trimesh, by: float) -> trimesh.Trimesh:
     """The part with every vertex moved `by` inwards along its normal: each
     face, an end or a collar's shoulder as much as a round side, lies at least
@@ -111,9 +108,9 @@ def _shrunk(mesh: trimesh.Trimesh, by: float) -> trimesh.Trimesh:
 
 
 def _probe(probes: dict[str, trimesh.Trimesh], part: Part) -> trimesh.Trimesh:
-    """A part's shrunk stand-in, made once per part."""
+    """A part's shrunk stand-in, made once per part (the part's own where it has one)."""
     if part.name not in probes:
-        probes[part.name] = _shrunk(part.mesh, FIT_PROBE_MM)
+        probes[part.name] = part.probe if part.probe is not None else _shrunk(part.mesh, FIT_PROBE_MM)
     return probes[part.name]
 
 
@@ -153,7 +150,8 @@ def _turning_bodies(layout: Layout, i: int, kind: str, pose: np.ndarray, by_name
         if bearing is not None:
             bname = f"bearing_{i:02d}_{end}"
             placements.append(Placement(bname, bearing, at, bname))
-            bodies.append(Body(bname, "bearing", True, bearing.mesh, at, frozenset({roller, holders[end], sname})))
+            bodies.append(Body(bname, "bearing", True, bearing.mesh, at, frozenset({roller, holders[end], sname}),
+                               probe=_probe(probes, bearing)))
             bodies.append(Body(sname, "spacer", False, spacer.mesh, at, frozenset({bname})))
         else:
             bodies.append(Body(sname, "spacer", False, spacer.mesh, at, frozenset({roller})))

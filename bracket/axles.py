@@ -82,10 +82,21 @@ class AxleDesign:
 
     def bearing_solid(self) -> csg.Manifold | None:
         """A bearing as its envelope ring, in its own frame: its outer face at z = 0, the rest in z < 0."""
-        b = self.rotation.bearing
-        if b is None:
+        return self._bearing_ring(0.0, 0.0)
+
+    def bearing_probe(self, by: float) -> csg.Manifold | None:
+        """The bearing shrunk `by` on every face, and its outside by its interference in the
+        seat as well (both modelled at their middles): touching nothing, it proves its fits."""
+        housing = self.rotation.fits[1]
+        interference = max(housing.shaft_middle - housing.hole_middle, 0.0) / 2
+        return self._bearing_ring(by, by + interference)
+
+    def _bearing_ring(self, by: float, outside_by: float) -> csg.Manifold | None:
+        b, rings = self.rotation.bearing, self.rotation.bearing_rings
+        if b is None or rings is None:
             return None
-        return revolve(np.array([(-b.B, b.d / 2), (-b.B, b.D / 2), (0.0, b.D / 2), (0.0, b.d / 2)]), self.segments)
+        ri, ro = rings[0] / 2 + by, rings[1] / 2 - outside_by
+        return revolve(np.array([(-b.B + by, ri), (-b.B + by, ro), (-by, ro), (-by, ri)]), self.segments)
 
     def end_poses(self) -> tuple[np.ndarray, np.ndarray]:
         """Roller-local frames of the two ends: origin on the end face the bearing

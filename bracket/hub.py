@@ -28,9 +28,12 @@ from omniwheel.core.errors import DesignError
 from omniwheel.core.meshing import chord_step, circle_segments
 from omniwheel.wheel.keys import Key, din6885_key
 from omniwheel.wheel.layout import Layout
+from omniwheel.wheel.fits import Fit, fit, limits
 from omniwheel.wheel.loads import design_torque
+from omniwheel.wheel.rotation import DOWEL_FIT, DOWEL_HOLE_FIT, bolt_fit
 
 EDGE_DISTANCE = 1.5  # a bolt hole's centre keeps this many hole diameters from every edge
+BORE_FIT = "H7"  # the motor shaft's bore in the hub plates and the boss
 
 @dataclass(frozen=True)
 class HubDesign:
@@ -65,17 +68,23 @@ class HubDesign:
         r = self.boss.bolt_circle
         return [(r * math.cos(a), r * math.sin(a)) for a in plate_hole_angles(self.boss.bolt_angles, self.turns)]
 
+    @property
+    def bore_radius(self) -> float:
+        """The bore as it is modelled and cut: the middle of its H7 limits."""
+        return (self.bore_diameter + sum(limits(BORE_FIT, self.bore_diameter)) / 2) / 2
+
     def bore_arc(self) -> tuple[float, float, list[tuple[float, float]]]:
         """The bore's circular part, counter-clockwise from angle a0 to a1 (round
         the bottom), and the straight sides that close it from its end to its start:
-        the keyway's walls and top, or nothing (a flat closes along its chord)."""
-        r = self.bore_diameter / 2
+        the keyway's walls and top (its depth from the nominal bore), or nothing (a
+        flat closes along its chord)."""
+        r = self.bore_radius
         if self.drive == "key":
-            half, top = self.key.width / 2, r + self.key.hub_depth
+            half, top = self.key.width / 2, self.bore_diameter / 2 + self.key.hub_depth
             start = math.atan2(math.sqrt(r * r - half * half), half)  # where the keyway's walls meet the circle
             straight = [(half, top), (-half, top)]
         else:
-            y = r - self.flat_depth
+            y = self.bore_diameter / 2 - self.flat_depth
             start = math.atan2(y, math.sqrt(r * r - y * y))  # the flat's ends
             straight = []
         return math.pi - start, 2 * math.pi + start, straight
@@ -83,7 +92,7 @@ class HubDesign:
     def bore_outline(self, tolerance: float) -> np.ndarray:
         """The bore as a counter-clockwise polygon, its keyway or flat towards +y:
         the arc in chords within tolerance (vertices on it), the straight sides exact."""
-        r = self.bore_diameter / 2
+        r = self.bore_radius
         a0, a1, straight = self.bore_arc()
         n = max(8, math.ceil((a1 - a0) / chord_step(r, tolerance)))
         arc = np.linspace(a0, a1, n + 1)
@@ -91,32 +100,43 @@ class HubDesign:
 
     def bore_area(self) -> float:
         """The bore's exact area: the circle and, for a key, the keyway beyond it; for a flat, less the cap."""
-        r = self.bore_diameter / 2
+        r = self.bore_radius
         if self.drive == "key":
             a = self.key.width / 2
             under = a * math.sqrt(r * r - a * a) + r * r * math.asin(a / r)  # the circle's part of the keyway
-            return math.pi * r * r + 2 * a * (r + self.key.hub_depth) - under
-        y = r - self.flat_depth
+            return math.pi * r * r + 2 * a * (self.bore_diameter / 2 + self.key.hub_depth) - under
+        y = self.bore_diameter / 2 - self.flat_depth
         return math.pi * r * r - (r * r * math.acos(y / r) - y * math.sqrt(r * r - y * y))
 
     @property
     def hole_diameters(self) -> tuple[float, float]:
-        """The two holes of a bracket base, as `bolt_radii`: the dowel's (reamed H7), the bolt's."""
-        return (self.dowel_diameter, self.bolt_diameter)
+        """The two holes of a bracket base, as `bolt_radii`, as they are modelled and cut: the
+        dowel's at the middle of its H7, the bolt's of its H13 (ISO 273's clearance holes)."""
+        return tuple(f.hole_middle for f in self.hole_fits)  # type: ignore[return-value]
+
+    @property
+    def hole_fits(self) -> tuple[Fit, Fit]:
+        """The dowel in its hole (H7/m6) and the bolt in its clearance hole: their nominal sizes
+        are what the drawings state."""
+        return (fit("dowel in a bracket base and the hub plates", self.dowel_diameter, DOWEL_HOLE_FIT, DOWEL_FIT),
+                bolt_fit(self.bolt_diameter))
 
     def bolt_centres(self) -> np.ndarray:
         """(n, 2) centres of every hole through the plate round the bracket bases, wheel frame,
         in the order of `hole_diameters` for each base."""
         return np.array([(r * math.cos(a), r * math.sin(a)) for a in self.bracket_angles for r in self.bolt_radii])
 
-    def hole_circles(self) -> list[tuple[float, float, float]]:
-        """(x, y, diameter) of every base hole."""
-        ds = self.hole_diameters * len(self.bracket_angles)
+    def hole_circles(self, nominal: bool = False) -> list[tuple[float, float, float]]:
+        """(x, y, diameter) of every base hole, as modelled (or at its nominal size)."""
+        sizes = (self.dowel_diameter, self.bolt_diameter) if nominal else self.hole_diameters
+        ds = sizes * len(self.bracket_angles)
         return [(float(x), float(y), d) for (x, y), d in zip(self.bolt_centres(), ds)]
 
-    def all_holes(self) -> list[tuple[float, float, float]]:
-        """(x, y, diameter) of every round hole through a plate: the bases' and the boss's bolts."""
-        return self.hole_circles() + [(x, y, self.bolt_diameter) for x, y in self.boss_holes()]
+    def all_holes(self, nominal: bool = False) -> list[tuple[float, float, float]]:
+        """(x, y, diameter) of every round hole through a plate: the bases' and the boss's bolts,
+        as modelled (or at their nominal sizes: what a hole's edge distance is counted in)."""
+        bolt = self.bolt_diameter if nominal else self.hole_diameters[1]
+        return self.hole_circles(nominal) + [(x, y, bolt) for x, y in self.boss_holes()]
 
 
 @functools.lru_cache(maxsize=16)  # read by the brackets, the parts and the assembly: made once
@@ -232,7 +252,7 @@ def window_outline(hub: HubDesign, tolerance: float) -> csg.CrossSection | None:
 
 def bore_contour(hub: HubDesign) -> Contour:
     """The keyed (or flat) bore as it is cut: one true arc round the bottom, straight sides."""
-    r = hub.bore_diameter / 2
+    r = hub.bore_radius
     a0, a1, straight = hub.bore_arc()
     start, end = (r * math.cos(a0), r * math.sin(a0)), (r * math.cos(a1), r * math.sin(a1))
     return [(start[0], start[1], math.tan((a1 - a0) / 4)), (end[0], end[1], 0.0)] + [(x, y, 0.0) for x, y in straight]

@@ -12,7 +12,7 @@ from omniwheel.bracket.axles import AxleDesign, axle_design
 from omniwheel.bracket.hub import HubDesign, hub_contours, hub_design, hub_plate_solid, hub_plate_volume
 from omniwheel.bracket.plate import TURN_OVER, BracketDesign, bracket_solid, design_bracket
 from omniwheel.core.csg import to_trimesh
-from omniwheel.core.part import Part
+from omniwheel.core.part import FIT_PROBE_MM, Part
 from omniwheel.rollers.solids import RollerDesign
 from omniwheel.wheel.fasteners import MEAN_MAJOR, NUTS, fasteners
 from omniwheel.wheel.layout import Layout
@@ -261,13 +261,14 @@ def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
         kinds = [k for k in layout.kinds if bearing_part_name(layout, k) == name]
         if kind == kinds[-1]:  # one part for every kind that runs on the same bearing
             ring = to_trimesh(axle.bearing_solid())
+            bore, outside = r.bearing_rings  # their ISO 492 means: the envelope as it is modelled
             count = sum(1 for roller in layout.rollers if roller.kind in kinds)
             out.append(Part(
                 name=name, part_number=BEARING_NUMBERS[layout.kinds.index(kinds[0])],
                 title=f"deep groove ball bearing {b.name} ({b.designation}), {b.d:g} x {b.D:g} x {b.B:g} mm",
                 material="bearing steel", density_g_cm3=7.8, quantity=2 * count, mesh=ring,
-                exact_volume_mm3=math.pi * ((b.D / 2) ** 2 - (b.d / 2) ** 2) * b.B, stock="purchased",
-                catalogue_mass_kg=b.mass_kg))
+                exact_volume_mm3=math.pi * ((outside / 2) ** 2 - (bore / 2) ** 2) * b.B, stock="purchased",
+                catalogue_mass_kg=b.mass_kg, probe=to_trimesh(axle.bearing_probe(FIT_PROBE_MM))))
     return out
 
 

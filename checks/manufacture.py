@@ -70,7 +70,7 @@ def side_plate_manufacturability(structure: StructureDesign, rollers: dict[str, 
     r = tab.hole_diameter / 2
     rim = min(tab.length - tab.hole_e, tab.hole_rho - tab.rho[0], tab.rho[1] - tab.hole_rho)
     ratios = [rim / tab.hole_diameter] + [min(hub.plate_radius - math.hypot(x, y), math.hypot(x, y) - hub.bore_diameter / 2) / d
-                                          for x, y, d in hub.all_holes()]
+                                          for x, y, d in hub.all_holes(nominal=True)]
     window = side.window()
     edges = [float(np.linalg.norm(np.roll(window, -1, axis=0) - window, axis=1).min())]
     edges += [float(edge_lengths(c).min()) for c in hub_contours(hub)]
@@ -92,9 +92,10 @@ def bolt_edge_ratio(structure: StructureDesign) -> float:
     b, hub = structure.bracket, structure.hub
     outer = [np.asarray(p, dtype=float) for p in b.plate.to_polygons()]
     ratios = []
-    for c, d in zip(b.bolt_holes, b.hole_diameters):
+    # in the holes' nominal diameters (the d0 of EN 1993-1-8's edge distances), not their modelled middles
+    for c, d in zip(b.bolt_holes, (f.nominal for f in hub.hole_fits)):
         ratios.append(round(min(_distance_to_polygon(np.array(c), p) for p in outer), GRID_DIGITS) / d)
-    for x, y, d in hub.all_holes():
+    for x, y, d in hub.all_holes(nominal=True):
         r = math.hypot(x, y)
         ratios.append(min(hub.plate_radius - r, r - hub.bore_diameter / 2) / d)
     return min(ratios)

@@ -131,7 +131,7 @@ def bracket_strength_checks(layout: Layout, structure: StructureDesign, F: float
     # fasteners of the bracket base, and the hub plates round them
     f_each, moment = _base_fastener_force(layout, structure, F, mu)
     hub = structure.hub
-    dowel_d, bolt_d = hub.hole_diameters
+    dowel_d, bolt_d = (f.nominal for f in hub.hole_fits)
     shank = min(dowel_d, 0.868 * bolt_d)  # the bolt's stress area diameter, M4: 3.34 mm
     tau = f_each / (2 * math.pi * shank**2 / 4)  # double shear: two plates
     sf_fast = 0.577 * STEEL_8_8.yield_mpa / tau

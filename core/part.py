@@ -6,6 +6,8 @@ from dataclasses import dataclass
 
 import trimesh
 
+FIT_PROBE_MM = 1e-3  # how far a fitted part's probe lies inside it
+
 
 @dataclass(frozen=True)
 class Part:
@@ -19,6 +21,10 @@ class Part:
     exact_volume_mm3: float  # from the exact geometry where there is one, else the mesh's
     stock: str = ""  # what the shop starts from
     catalogue_mass_kg: float | None = None  # a bought part's mass from its maker (its mesh is an envelope)
+    # the part shrunk FIT_PROBE_MM on every face, and its press fits' interference more where it has them:
+    # touching nothing it is joined to, it proves those joints share no volume (None: the assembly
+    # shrinks the mesh along its normals where it needs a probe)
+    probe: trimesh.Trimesh | None = None
 
     @property
     def volume_mm3(self) -> float:

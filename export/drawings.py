@@ -456,11 +456,12 @@ def _bracket_page(result: BuildResult, page: Page) -> None:
     left, below = page.origin[0] + sc * lo[0], page.origin[1] + sc * lo[1]
     page.contour(outline)
     page.line((-6 / sc, 0.0), (hi[0] + 3 / sc, 0.0), layer="CENTER")  # datum B
+    nominal = [f.nominal for f in result.structure.hub.hole_fits]  # the holes are modelled at their middles
     for i, ((x, y), d) in enumerate(zip(b.bolt_holes, b.hole_diameters)):
         c = datum((x, y))
         page.circle(c, d / 2)
         page.diameter(c, d / 2, 250.0 if i == 0 else 20.0,
-                      text=f"%%c{d:g} H7 (A)" if i == 0 else f"%%c{d:g} thru")
+                      text=f"%%c{nominal[i]:g} H7 (A)" if i == 0 else f"%%c{nominal[i]:g} thru")
     # the extents from A, and the bolt hole along B; every hole's position in the table
     bx, _ = datum(bolt)
     page.linear((0.0, 0.0), (bx, 0.0), (0.0, below - 8))
@@ -469,8 +470,8 @@ def _bracket_page(result: BuildResult, page: Page) -> None:
     page.linear((float(pts[np.argmin(pts[:, 1]), 0]), lo[1]), (0.0, 0.0), (left - 10, 0.0), angle=90.0)
     page.linear((0.0, 0.0), (float(pts[np.argmax(pts[:, 1]), 0]), hi[1]), (left - 10, 0.0), angle=90.0)
     rows = [("HOLE", "X", "Y", "TO B", "SIZE", "DEPTH")]
-    rows.append(("A", "0", "0", "", f"%%c{b.hole_diameters[0]:g} H7 (dowel)", "thru"))
-    rows.append(("B1", f"{bx:.3f}", "0", "", f"%%c{b.hole_diameters[1]:g} (bolt)", "thru"))
+    rows.append(("A", "0", "0", "", f"%%c{nominal[0]:g} H7 (dowel)", "thru"))
+    rows.append(("B1", f"{bx:.3f}", "0", "", f"%%c{nominal[1]:g} (bolt)", "thru"))
     for k, seat in enumerate(b.seats, start=1):
         mx, my = datum(seat.mouth)
         d2 = np.array(datum(seat.tip)) - np.array((mx, my))
@@ -534,10 +535,10 @@ def _hub_page(result: BuildResult, page: Page) -> None:
     (x, y) = hub.bolt_centres()[0]
     page.diameter((0.0, 0.0), R, 188.0)
     page.diameter((0.0, 0.0), hub.bolt_radii[0], math.degrees(math.atan2(y, x)) + 180,
-                  text=f"<> ({n} x %%c{hub.hole_diameters[0]:g} H7)")
+                  text=f"<> ({n} x %%c{hub.dowel_diameter:g} H7)")
     (x, y) = hub.bolt_centres()[3]  # the next base's bolt hole: clear of the first's dowel
     page.diameter((0.0, 0.0), hub.bolt_radii[1], math.degrees(math.atan2(y, x)) + 180,
-                  text=f"<> ({n} x %%c{hub.hole_diameters[1]:g} thru)")
+                  text=f"<> ({n} x %%c{hub.bolt_diameter:g} thru)")
     if hub.boss is not None:
         bx, by = hub.boss.bolt_centres()[0]
         page.diameter((0.0, 0.0), hub.boss.bolt_circle, math.degrees(math.atan2(by, bx)) + 180,

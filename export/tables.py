@@ -46,6 +46,8 @@ def drilling_csv(result: BuildResult) -> bytes:
     edge holes along the roller axes, whose axes both pass through the origin,
     and the bolt holes through the plate."""
     d = result.structure.bracket
+    hub_fits = result.structure.hub.hole_fits
+    tol = result.spec.tolerances
     rows = [["hole", "holds", "x_mm", "y_mm", "z_mm", "dir_x", "dir_y", "dir_z", "angle_deg",
              "diameter_mm", "fit", "depth_mm", "kind"]]
     for i, seat in enumerate(d.seats, start=1):
@@ -53,16 +55,18 @@ def drilling_csv(result: BuildResult) -> bytes:
         rows.append([f"E{i}", f"{seat.kind} roller axle", f"{seat.mouth[0]:.3f}", f"{seat.mouth[1]:.3f}", "0.000",
                      f"{seat.direction[0]:.6f}", f"{seat.direction[1]:.6f}", "0.000000", f"{ang:.3f}",
                      f"{seat.diameter:g}", "H7", f"{seat.depth:g}",
-                     f"blind, into the plate edge, flat bottom; seat face spot-faced D{seat.spot_face:g} at the mouth, "
-                     "+/-0.02 from the dowel hole"])
-    for i, ((x, y), dia) in enumerate(zip(d.bolt_holes, d.hole_diameters), start=1):
-        dowel = i == 1
+                     f"blind, into the plate edge, flat bottom, depth +/-{tol.blind_depth:g}; seat face spot-faced "
+                     f"D{seat.spot_face:g} at the mouth, +/-{tol.seat_face:g} from the dowel hole"])
+    # named as the bracket's drawing names them: A the dowel hole (its datum), B1 the bolt's; sizes nominal
+    for i, ((x, y), fitted) in enumerate(zip(d.bolt_holes, hub_fits)):
+        dowel = i == 0
+        dia = fitted.nominal
         if dowel:
             cut = f"through: laser pilot, drill and ream {dia:g} H7"
         else:
             cut = "through (laser cut)" if laser_cuts(dia, d.thickness) else \
                 "through: laser pilot, drill/ream to size (under the plate thickness)"
-        rows.append([f"B{i}", "locating dowel" if dowel else "hub bolt", f"{x:.3f}", f"{y:.3f}",
+        rows.append(["A" if dowel else f"B{i}", "locating dowel" if dowel else "hub bolt", f"{x:.3f}", f"{y:.3f}",
                      f"{d.thickness / 2:.3f}", "0", "0", "-1", "", f"{dia:g}", "H7" if dowel else "",
                      f"{d.thickness:g}", cut])
     return _csv(rows)

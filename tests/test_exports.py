@@ -203,17 +203,19 @@ def test_hub_plate_dxf(out, default_build):
     hub = default_build.structure.hub
     assert radii[-1] == pytest.approx(hub.plate_radius)
     # per bracket base a bolt hole and a dowel hole, the dowels' reamed: drilled, not cut
-    # and the boss's 4 bolts
-    assert radii.count(hub.bolt_diameter / 2) == 14 + 4 and radii.count(hub.dowel_diameter / 2) == 14
+    # and the boss's 4 bolts; each at the middle of its limits (4 H7: 0 / +12 um; 4.5 H13: 0 / +180 um)
+    bolt, dowel = (4.5 + 0.09) / 2, (4 + 0.006) / 2
+    assert radii.count(pytest.approx(bolt, abs=1e-12)) == 14 + 4 and radii.count(pytest.approx(dowel, abs=1e-12)) == 14
     assert len(radii) == 33
     drilled = [c for c in doc.modelspace().query("CIRCLE") if c.dxf.layer == "DRILL"]
-    assert sorted(c.dxf.radius for c in drilled) == [hub.dowel_diameter / 2] * 14
+    assert [c.dxf.radius for c in drilled] == [pytest.approx(dowel, abs=1e-12)] * 14
     cut = [e for e in doc.modelspace().query("LWPOLYLINE") if e.dxf.layer == "CUT"]
     # the keyed bore: one closed contour, its round part one true arc; its area by hand:
-    # the circle, and the 4 mm keyway reaching 1.8 mm past it (DIN 6885 for a 12 mm shaft)
+    # the circle at the middle of 12 H7 (0 / +18 um), and the 4 mm keyway reaching 1.8 mm past the
+    # nominal bore (DIN 6885 for a 12 mm shaft)
     (bore,) = [e for e in cut if max(math.hypot(x, y) for x, y, *_ in e.get_points("xyb")) < 10]
-    r, a, t2 = 6.0, 2.0, 1.8
-    by_hand = math.pi * r * r + 2 * a * (r + t2) - (a * math.sqrt(r * r - a * a) + r * r * math.asin(a / r))
+    r, a, t2 = 6.0045, 2.0, 1.8
+    by_hand = math.pi * r * r + 2 * a * (6.0 + t2) - (a * math.sqrt(r * r - a * a) + r * r * math.asin(a / r))
     assert bore.closed and abs(_lwpolyline_area(bore.get_points("xyb"))) == pytest.approx(by_hand, rel=1e-12)
     # the 7 lightening windows: each two arcs of the annulus, two straight spoke sides, four rounded corners
     windows = [e for e in cut if e is not bore]
@@ -312,7 +314,8 @@ def test_drilling_table(out, default_build):
         assert float(r["diameter_mm"]) == default_build.spec.axle.diameter
         assert float(r["depth_mm"]) == default_build.spec.bracket.engagement
     assert all(r["fit"] == "H7" for r in edge)
-    dowel, bolt = [r for r in rows if r["hole"].startswith("B")]
+    dowel, bolt = [r for r in rows if not r["hole"].startswith("E")]
+    assert (dowel["hole"], bolt["hole"]) == ("A", "B1")  # as the bracket's drawing names them
     assert "ream 4 H7" in dowel["kind"] and dowel["fit"] == "H7"  # the locating dowel's hole
     assert "drill/ream to size" in bolt["kind"]  # 4.5 mm in 8 mm plate
     # the two edge holes meet at the pitch angle (alternate roller axes)

@@ -167,3 +167,56 @@ def test_the_assembly_has_a_named_placed_instance_of_every_made_part(default_out
         assert shape_name == f"{pl.part.part_number} {pl.part.name}"
         moved = trsf.TranslationPart()
         assert np.allclose([moved.X(), moved.Y(), moved.Z()], pl.pose[:3, 3], atol=1e-6), name
+
+
+# ISO 286-2 limits (um) of the fitted sizes the default wheel uses, from the standard's tables: each
+# is modelled at the middle of its limits (the size CAM cuts to), and its drawing states the class
+ISO_286 = {("19", "N7"): (-7, -28), ("16", "N7"): (-5, -23), ("5", "g6"): (-4, -12), ("5", "H7"): (12, 0),
+           ("4", "H7"): (12, 0), ("12", "H7"): (18, 0)}
+
+
+def _middle(size: str, cls: str) -> float:
+    up, lo = ISO_286[size, cls]
+    return float(size) + (up + lo) / 2000
+
+
+def _cylinders(path) -> list[float]:
+    import re
+
+    return [2 * float(m) for m in re.findall(r"CYLINDRICAL_SURFACE\('',#\d+,([-\d.eE+]+)\)", path.read_text())]
+
+
+@pytest.mark.parametrize("part, fitted", [
+    ("roller_big", [("19", "N7")]), ("roller_small", [("16", "N7")]), ("axle_big", [("5", "g6")]),
+    ("pin_small", [("5", "g6")]), ("bracket", [("5", "H7"), ("4", "H7")]), ("hub_plate", [("4", "H7")]),
+    ("boss", [("12", "H7")])])
+def test_every_fitted_size_is_modelled_at_the_middle_of_its_limits(default_out, part, fitted):
+    diameters = _cylinders(default_out / "step" / f"{part}.step")
+    for size, cls in fitted:
+        assert any(abs(d - _middle(size, cls)) < 1e-9 for d in diameters), (part, size, cls, sorted(set(diameters)))
+        if part != "bracket":  # whose outline's rounded corners are cylinders of any radius, 2 mm among them
+            assert not any(abs(d - float(size)) < 1e-9 for d in diameters), (part, size, "at its nominal size")
+
+
+def test_the_hub_plates_bore_and_the_bearings_are_modelled_at_their_middles(default_out, default_build):
+    """The hub plate's keyed bore is cut in arcs (a circle of the H7 middle's radius in the laser
+    DXF); a bearing, bought, is its ISO 492 rings' mean bore and outside (0 / -8 and 0 / -9 um):
+    the meshes' vertices lie on those circles."""
+    import ezdxf
+    import trimesh
+
+    doc = ezdxf.readfile(next((default_out / "laser").glob("OW-202_hub_plate_*.dxf")))
+    arcs = [2 * e.dxf.radius for e in doc.modelspace().query("ARC")]
+    bulges = []
+    for pl in doc.modelspace().query("LWPOLYLINE"):
+        pts = list(pl.get_points("xyb"))
+        for (x, y, b), (nx, ny, _) in zip(pts, pts[1:] + pts[:1]):
+            if b:
+                chord = math.hypot(nx - x, ny - y)
+                bulges.append(chord * (1 + b * b) / (2 * abs(b)))  # the arc's diameter from its chord and bulge
+    assert any(abs(d - _middle("12", "H7")) < 1e-6 for d in arcs + bulges), sorted(set(arcs + bulges))
+    for kind, (D, bore_lo, out_lo) in {"big": (19, -8, -9), "small": (16, -8, -8)}.items():
+        name = "bearing_" + kind
+        mesh = trimesh.load(default_out / "parts" / f"{name}.stl")
+        r = np.round(np.hypot(mesh.vertices[:, 0], mesh.vertices[:, 1]), 5)
+        assert {round((5 + bore_lo / 2000) / 2, 5), round((D + out_lo / 2000) / 2, 5)} <= set(r), (name, sorted(set(r)))

@@ -62,11 +62,15 @@ class Fasteners:
         return (hexagon - hole).extrude(m).translate([0, 0, -m])
 
     def dowel_solid(self, tolerance: float) -> csg.Manifold:
-        """Centred on its frame, along z.  Its facets' corners lie on the circle that
-        the holes' facets touch (the holes are polygons inscribed in the true
-        circle, at whatever angle their plate lies): it fills its holes without
-        overlapping them however they are turned, within the mesh tolerance."""
-        r = self.dowel_diameter / 2
+        """Centred on its frame, along z, at the middle of its m6 limits.  Its facets' corners
+        lie on the circle that facets of that radius touch (the holes are polygons inscribed
+        in their true circle, at the middle of their H7, at whatever angle their plate
+        lies): it meets its holes with no more than the fit's own interference at the
+        middles (a micrometre for 4 m6 in H7), however they are turned."""
+        from omniwheel.wheel.fits import limits
+        from omniwheel.wheel.rotation import DOWEL_FIT
+
+        r = (self.dowel_diameter + sum(limits(DOWEL_FIT, self.dowel_diameter)) / 2) / 2
         n = circle_segments(r, tolerance)
         inner = r * math.cos(math.pi / n)
         return csg.Manifold.cylinder(self.dowel_length, inner, inner, n, center=True)

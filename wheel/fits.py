@@ -110,6 +110,15 @@ class Fit:
     shaft_limits: tuple[float, float]
 
     @property
+    def hole_middle(self) -> float:
+        """The hole at the middle of its limits: the size it is modelled at, the size CAM cuts to."""
+        return self.nominal + (self.hole_limits[0] + self.hole_limits[1]) / 2
+
+    @property
+    def shaft_middle(self) -> float:
+        return self.nominal + (self.shaft_limits[0] + self.shaft_limits[1]) / 2
+
+    @property
     def max_clearance(self) -> float:
         """Largest hole less smallest shaft (negative: an interference at best)."""
         return self.hole_limits[0] - self.shaft_limits[1]

@@ -146,7 +146,7 @@ class RotationDesign:
     kind: str
     bearing: Bearing | None  # None: a plain bore
     face_x: float  # roller-local x of the end face the bearing sits in (the cup floor for a cupped roller)
-    seat_radius: float  # the bearing's housing (or the plain land's) radius
+    seat_radius: float  # the bearing's housing (or the plain land's) radius: the N7 (H8) mean
     seat_depth: float
     relief_radius: float  # the bore between the seats
     face_gap: float  # end face to the bracket's seat face, nominal
@@ -157,6 +157,7 @@ class RotationDesign:
     pin: Pin | None  # a split axle's pins
     axle_diameter: float  # modelled size: the g6 mean
     seat_diameter: float  # modelled size of the bracket's seat: the H7 mean
+    bearing_rings: tuple[float, float] | None  # modelled bore and outside of the bearing: their ISO 492 means
     fits: tuple[Fit, ...]
     play: Chain  # the roller's axial play between its brackets' seat faces
     face_clearance: Chain  # the least gap from the roller's face to a bracket face, the roller pushed over
@@ -202,23 +203,29 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     engagement = s.bracket.engagement
     bearing = resolve_bearing(s, kind)
 
+    # every fitted size is modelled at the middle of its limits (the size CAM cuts to): the
+    # seats in the roller, the bearing's rings, the axle and the bracket's seats
     shaft = fit("axle in the bracket's seat", d, SEAT_FIT, SHAFT_FIT)
     fits = [shaft]
     if bearing is not None:
-        seat_r, depth = bearing.D / 2, bearing.B
+        housing = fit(f"bearing {bearing.name} in the {kind} roller", bearing.D, HOUSING_FIT, "bearing outside")
+        on_axle = fit(f"bearing {bearing.name} on the axle", d, "bearing bore", SHAFT_FIT)
+        seat_r, depth = housing.hole_middle / 2, bearing.B
+        rings = (on_axle.hole_middle, housing.shaft_middle)
         relief = math.floor(bearing.D1 - 1.0) / 2  # under the outer ring's shoulder, clear of its shield
         # on the inner rings only: a half-millimetre size under the least d1 of every kind's bearing,
         # so that one spacer serves every roller
         d1 = min(b.d1 for b in (resolve_bearing(s, k) for k in layout.kinds) if b is not None)
         spacer_out = math.floor(2 * d1) / 2
-        fits += [fit(f"bearing {bearing.name} in the {kind} roller", bearing.D, HOUSING_FIT, "bearing outside"),
-                 fit(f"bearing {bearing.name} on the axle", d, "bearing bore", SHAFT_FIT)]
+        fits += [housing, on_axle]
         width_dev = BEARING_WIDTH
     else:
-        seat_r, depth = d / 2, PLAIN_LAND * d
+        plain = fit(f"the {kind} roller's plain bore on the axle", d, PLAIN_BORE_FIT, SHAFT_FIT)
+        seat_r, depth = plain.hole_middle / 2, PLAIN_LAND * d
+        rings = None
         relief = d / 2 + 1.0
         spacer_out = 1.6 * d
-        fits.append(fit(f"the {kind} roller's plain bore on the axle", d, PLAIN_BORE_FIT, SHAFT_FIT))
+        fits.append(plain)
         width_dev = (0.0, 0.0)
     fits.append(fit("dowel in a bracket base and the hub plates", s.hub.dowel_diameter, DOWEL_HOLE_FIT, DOWEL_FIT))
     fits.append(bolt_fit(s.hub.bolt_diameter))
@@ -303,7 +310,7 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     return RotationDesign(
         kind=kind, bearing=bearing, face_x=face, seat_radius=seat_r, seat_depth=depth, relief_radius=relief,
         face_gap=gap, seat_mouth=mouth, seat_depth_bracket=engagement, spacer=spacer, axle_length=axle_length,
-        pin=pin, axle_diameter=shaft_mean, seat_diameter=seat_mean, fits=tuple(fits), play=play,
+        pin=pin, axle_diameter=shaft_mean, seat_diameter=seat_mean, bearing_rings=rings, fits=tuple(fits), play=play,
         face_clearance=face_clearance, axle_float=axle_float, shoulder=shoulder)
 
 
