@@ -30,7 +30,8 @@ from omniwheel.wheel.keys import Key, din6885_key
 from omniwheel.wheel.layout import Layout
 from omniwheel.wheel.fits import Fit, fit, limits
 from omniwheel.wheel.loads import design_torque
-from omniwheel.wheel.rotation import DOWEL_FIT, DOWEL_HOLE_FIT, bolt_fit
+from omniwheel.wheel.fasteners import DOWEL_FIT, DOWEL_HOLE_FIT
+from omniwheel.wheel.rotation import bolt_fit
 
 EDGE_DISTANCE = 1.5  # a bolt hole's centre keeps this many hole diameters from every edge
 BORE_FIT = "H7"  # the motor shaft's bore in the hub plates and the boss

@@ -63,7 +63,8 @@ def test_the_hub_plate_is_its_disc_less_its_holes_and_its_driven_bore(drive):
 
     lay = compute_layout(load_spec(overrides=[f"hub.drive={drive}", "mesh.tolerance=0.001", "hub.spokes=0"]))
     hub = hub_design(lay)
-    r, b = hub.bore_diameter / 2, 2.0
+    # the bore cut at the middle of 12 H7 (0 / +18 um); the keyway's depth and the flat from the nominal bore
+    r, r0, b = 6.0045, hub.bore_diameter / 2, 2.0
     if drive == "key":  # DIN 6885: a 12 mm shaft takes a 4 x 4 key, the hub's keyway 1.8 deep
         # as long as the boss needs it: 2 T / (d (h - t1) p) at T = mu 2.5 (35 kg g / 3) 150 mm and p = 0.9 x 355
         # MPa / 1.5, the next DIN length up
@@ -71,13 +72,14 @@ def test_the_hub_plate_is_its_disc_less_its_holes_and_its_driven_bore(drive):
         need = 2 * T / (12 * (4 - 2.5) * 0.9 * 355 / 1.5)
         assert 22 < need < 25
         assert (hub.key.width, hub.key.height, hub.key.hub_depth, hub.key.length) == (4, 4, 1.8, 25)
-        bore = math.pi * r * r + 2 * b * (r + 1.8) - (b * math.sqrt(r * r - b * b) + r * r * math.asin(b / r))
+        bore = math.pi * r * r + 2 * b * (r0 + 1.8) - (b * math.sqrt(r * r - b * b) + r * r * math.asin(b / r))
     else:  # a 1 mm flat: the circle less its cap
-        y = r - hub.flat_depth
+        y = r0 - hub.flat_depth
         bore = math.pi * r * r - (r * r * math.acos(y / r) - y * math.sqrt(r * r - y * y))
-    # per bracket base a 4 mm dowel hole and a 4.5 mm bolt hole; the boss's 4 bolts
-    bolts = 4
-    area = math.pi * hub.plate_radius**2 - 14 * math.pi * (2.0**2 + 2.25**2) - bolts * math.pi * 2.25**2 - bore
+    # per bracket base a 4 H7 dowel hole and a 4.5 H13 bolt hole (0 / +12 and 0 / +180 um: cut at their
+    # middles); the boss's 4 bolts
+    bolts, dowel, bolt = 4, 4.006 / 2, 4.59 / 2
+    area = math.pi * hub.plate_radius**2 - 14 * math.pi * (dowel**2 + bolt**2) - bolts * math.pi * bolt**2 - bore
     mesh = to_trimesh(hub_plate_solid(hub, 0.001))
     # the mesh's circles are inscribed polygons within the tolerance: a little more plate, never less
     assert mesh.volume / hub.plate_thickness == pytest.approx(area, rel=2e-5)

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 from omniwheel.core import csg
 from omniwheel.core.meshing import circle_segments
+from omniwheel.wheel.fits import limits
 from omniwheel.wheel.spec import Spec
 
 # ISO 4762 head (diameter, height) and ISO 4032 nut (width across flats, height), and the
@@ -24,6 +25,7 @@ MEAN_MAJOR = {3: 2.90, 4: 3.905, 5: 4.89, 6: 5.87, 8: 7.86}
 CLEARANCE = {3: (3.2, 3.4, 3.6), 4: (4.3, 4.5, 4.8), 5: (5.3, 5.5, 5.8), 6: (6.4, 6.6, 7.0), 8: (8.4, 9.0, 10.0)}
 STANDARD_LENGTHS = (8, 10, 12, 16, 20, 25, 30, 35, 40, 45, 50)
 DOWEL_LENGTHS = (8, 10, 12, 14, 16, 18, 20, 24, 26, 28, 30)
+DOWEL_HOLE_FIT, DOWEL_FIT = "H7", "m6"  # a bracket base's dowel (ISO 8734) in its reamed holes
 
 
 @dataclass(frozen=True)
@@ -67,9 +69,6 @@ class Fasteners:
         in their true circle, at the middle of their H7, at whatever angle their plate
         lies): it meets its holes with no more than the fit's own interference at the
         middles (a micrometre for 4 m6 in H7), however they are turned."""
-        from omniwheel.wheel.fits import limits
-        from omniwheel.wheel.rotation import DOWEL_FIT
-
         r = (self.dowel_diameter + sum(limits(DOWEL_FIT, self.dowel_diameter)) / 2) / 2
         n = circle_segments(r, tolerance)
         inner = r * math.cos(math.pi / n)

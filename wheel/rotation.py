@@ -36,6 +36,7 @@ import math
 from dataclasses import dataclass
 
 from omniwheel.wheel.bearings import Bearing
+from omniwheel.wheel.fasteners import DOWEL_FIT, DOWEL_HOLE_FIT
 from omniwheel.wheel.fits import Fit, fit
 from omniwheel.wheel.layout import Layout, design_clearance
 from omniwheel.wheel.spec import TolerancesSpec, resolve_bearing
@@ -44,7 +45,6 @@ HOUSING_FIT = "N7"  # the bearing's seat in the roller: rotating outer-ring load
 SHAFT_FIT = "g6"  # the axle and the pins: the inner ring slides on, the seats take them without force
 SEAT_FIT = "H7"  # the bracket's seat, drilled and reamed
 PLAIN_BORE_FIT = "H8"  # a plain roller bore running on the g6 axle
-DOWEL_HOLE_FIT, DOWEL_FIT = "H7", "m6"
 
 # The limits the drawings state for the lengths in the axial chains are the spec's (`tolerances.*`:
 # the roller's length and seats, the spacer, the bracket's seat faces and blind seats, the dowel
