@@ -162,7 +162,8 @@ def title_block(page: Page, result: BuildResult) -> None:
         y = y0 + TITLE[1] - (i + 1) * step + 2.5
         for col, (k, v) in enumerate(row):
             text = f"{k}: {v}" if k else v
-            height = 3.0 if len(row) == 2 else min(3.0, 172 / max(1, len(text)) / 0.72)
+            room = (TITLE[0] - 4) if len(row) == 1 else (99 if col == 0 else TITLE[0] - 107)
+            height = min(3.0, room / max(1, len(text)) / 0.72)  # a long name shrinks to its cell
             page.note((x0 + 2 + col * 105, y), text, height=height, layer="TITLE")
     for i in range(1, 6):
         msp.add_line((x0, y0 + i * step), (x0 + TITLE[0], y0 + i * step), dxfattribs={"layer": "TITLE"})
@@ -260,13 +261,14 @@ def turned_page(page: Page, t: Turned) -> None:
     ends = _r_at(t.contour, x1)
     page.linear((x1, -ends), (x1, ends), (page.origin[0] + sc * x1 + 14, 0.0), angle=90.0, text=label(ends))
     cylinders = _cylinders(t.contour)
+    used = [x1]  # where diameters already stand: the next keeps 6 mm of paper from each
     if not any(abs(r - rmax) < 1e-9 for r in cylinders):  # a barrel's largest diameter, where it is largest
         xm = float(pts[np.argmax(pts[:, 1]), 0])
         page.linear((xm, -rmax), (xm, rmax), (page.origin[0] + sc * xm - 6, 0.0), angle=90.0,
                     text=toleranced(lim.largest, "%%c<>"))
+        used += [xm, xm - 6 / sc]  # its line, and its text 6 mm of paper left of it
     runs = sorted(((r, xa, xb) for r, (xa, xb) in cylinders.items() if r > 1e-9
                    and abs(r - ends) > 1e-9), key=lambda v: v[0])
-    used = [x1]  # where diameters already stand: the next keeps 6 mm of paper from each
     for r, xa, xb in runs:
         xm = next((x for f in (0.5, 0.25, 0.75, 0.1, 0.9, 0.4, 0.6) for x in [xa + (xb - xa) * f]
                    if all(abs(x - u) * sc >= 6.0 for u in used)), xa + (xb - xa) / 2)
@@ -274,6 +276,7 @@ def turned_page(page: Page, t: Turned) -> None:
         page.linear((xm, -r), (xm, r), (page.origin[0] + sc * xm, 0.0), angle=90.0, text=label(r))
     # arcs: each radius once (the fillets; the barrel, whose centre is the wheel's, by a note)
     seen = set()
+    leaders = 0  # the large radii's notes, each a line above the last
     for k, (x, y, b) in enumerate(t.contour):
         if not b:
             continue
@@ -286,8 +289,10 @@ def turned_page(page: Page, t: Turned) -> None:
         mid = (centre[0] + radius * math.cos(am), centre[1] + radius * math.sin(am))
         if radius > 2 * rmax:
             px, py = page.at(mid)
-            page.msp.add_line((px, py), (px - 20, py + 22), dxfattribs={"layer": "DIMS"})
-            page.note((px - 95, py + 23), f"R{radius:g} (the barrel: its centre on the wheel's axis)")
+            rise = 22 + 6 * leaders
+            page.msp.add_line((px, py), (px - 20, py + rise), dxfattribs={"layer": "DIMS"})
+            page.note((px - 95, py + rise + 1), f"R{radius:g} (the barrel: its centre on the wheel's axis)")
+            leaders += 1
         else:
             page.radius((float(centre[0]), float(centre[1])), radius, math.degrees(am))
     for i, text in enumerate(t.notes):
@@ -449,10 +454,14 @@ def _bracket_page(result: BuildResult, page: Page) -> None:
     pts = sample(outline, 1e-4)
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     w, h = SHEET
-    room = (w - 2 * MARGIN - 120, h - 2 * MARGIN - TITLE[1] - 90)
+    # the view between the notes above and the hole table on the right below: its dimensions
+    # under it (to 30 mm of paper) clear of the table's top, its angles over it (12 mm) of the notes
+    table_top = MARGIN + TITLE[1] + 8 + 6 * (3 + len(b.seats)) + 4
+    floor, ceiling = table_top + 30, h - MARGIN - 8 - 6 * 4 - 3 - 12
+    room = (w - 2 * MARGIN - 120, ceiling - floor)
     _set_scale(page, choose_scale(tuple(hi - lo), room))
     sc = page.scale
-    page.origin = (MARGIN + 70 - sc * lo[0], MARGIN + TITLE[1] + 45 - sc * lo[1])
+    page.origin = (MARGIN + 70 - sc * lo[0], floor - sc * lo[1])
     left, below = page.origin[0] + sc * lo[0], page.origin[1] + sc * lo[1]
     page.contour(outline)
     page.line((-6 / sc, 0.0), (hi[0] + 3 / sc, 0.0), layer="CENTER")  # datum B
@@ -464,9 +473,9 @@ def _bracket_page(result: BuildResult, page: Page) -> None:
                       text=f"%%c{nominal[i]:g} H7 (A)" if i == 0 else f"%%c{nominal[i]:g} thru")
     # the extents from A, and the bolt hole along B; every hole's position in the table
     bx, _ = datum(bolt)
-    page.linear((0.0, 0.0), (bx, 0.0), (0.0, below - 8))
-    page.linear((lo[0], float(pts[np.argmin(pts[:, 0]), 1])), (0.0, 0.0), (0.0, below - 16))
-    page.linear((0.0, 0.0), (hi[0], float(pts[np.argmax(pts[:, 0]), 1])), (0.0, below - 16))
+    page.linear((0.0, 0.0), (bx, 0.0), (0.0, below - 12))
+    page.linear((lo[0], float(pts[np.argmin(pts[:, 0]), 1])), (0.0, 0.0), (0.0, below - 22))
+    page.linear((0.0, 0.0), (hi[0], float(pts[np.argmax(pts[:, 0]), 1])), (0.0, below - 22))
     page.linear((float(pts[np.argmin(pts[:, 1]), 0]), lo[1]), (0.0, 0.0), (left - 10, 0.0), angle=90.0)
     page.linear((0.0, 0.0), (float(pts[np.argmax(pts[:, 1]), 0]), hi[1]), (left - 10, 0.0), angle=90.0)
     rows = [("HOLE", "X", "Y", "TO B", "SIZE", "DEPTH")]
@@ -478,9 +487,12 @@ def _bracket_page(result: BuildResult, page: Page) -> None:
         ang = math.degrees(math.atan2(-d2[1], -d2[0]))
         rows.append((f"E{k}", f"{mx:.3f}", f"{my:.3f}", f"{ang:.3f} deg", f"%%c{seat.diameter:g} H7 (axle seat)",
                      f"{seat.depth:g} %%p{tol.blind_depth:g}"))
-        page.note((page.at((mx, my))[0] + 3, page.at((mx, my))[1] + 3), f"E{k}", height=3.0)
+        # the label inside the plate, opposite the angle dimensioned at the mouth
+        away = math.radians(ang / 2 + 180.0)
+        lx, ly = page.at((mx, my))
+        page.note((lx + 7 * math.cos(away) - 1.5, ly + 7 * math.sin(away) - 1.5), f"E{k}", height=3.0)
     page.note((page.at((bx, 0.0))[0] + 3, page.at((bx, 0.0))[1] - 6), "B1", height=3.0)
-    page.note((page.origin[0] - 6, page.origin[1] - 6), "A", height=3.0)
+    page.note((page.origin[0] - 7, page.origin[1] + 2.5), "A", height=3.0)
     tx, ty = w - MARGIN - TITLE[0], MARGIN + TITLE[1] + 8 + 6 * len(rows)
     widths = (12, 22, 22, 30, 52, 24)
     for i, row in enumerate(rows):
@@ -531,14 +543,11 @@ def _hub_page(result: BuildResult, page: Page) -> None:
     for r in hub.bolt_radii:
         page.circle((0.0, 0.0), r, layer="CENTER")
     n = len(hub.bracket_angles)
-    # diameters towards the free space on the right, each once
-    (x, y) = hub.bolt_centres()[0]
-    page.diameter((0.0, 0.0), R, 188.0)
-    page.diameter((0.0, 0.0), hub.bolt_radii[0], math.degrees(math.atan2(y, x)) + 180,
-                  text=f"<> ({n} x %%c{hub.dowel_diameter:g} H7)")
-    (x, y) = hub.bolt_centres()[3]  # the next base's bolt hole: clear of the first's dowel
-    page.diameter((0.0, 0.0), hub.bolt_radii[1], math.degrees(math.atan2(y, x)) + 180,
-                  text=f"<> ({n} x %%c{hub.bolt_diameter:g} thru)")
+    # diameters towards the free space on the right, each once, their texts a fan apart (a diameter's
+    # text stands at the end opposite the angle it is given)
+    page.diameter((0.0, 0.0), R, 182.0)
+    page.diameter((0.0, 0.0), hub.bolt_radii[0], 196.0, text=f"<> ({n} x %%c{hub.dowel_diameter:g} H7)")
+    page.diameter((0.0, 0.0), hub.bolt_radii[1], 212.0, text=f"<> ({n} x %%c{hub.bolt_diameter:g} thru)")
     if hub.boss is not None:
         bx, by = hub.boss.bolt_centres()[0]
         page.diameter((0.0, 0.0), hub.boss.bolt_circle, math.degrees(math.atan2(by, bx)) + 180,
@@ -562,10 +571,19 @@ def _hub_page(result: BuildResult, page: Page) -> None:
                      f"corners R{window_corner(hub.windows):g}")
         page.radius((0.0, 0.0), outer, 180.0 / k + 90.0)
         page.radius((0.0, 0.0), inner, 180.0 / k + 90.0 + 360.0 / k)
-    y = h - MARGIN - 8
-    for text in notes:
-        page.note((w - MARGIN - TITLE[0] + 10, y), text, height=2.5)
-        y -= 5
+    x0 = w - MARGIN - TITLE[0] + 10
+    lines = [line for text in notes for line in wrapped(text, w - MARGIN - 3 - x0, 2.5)]
+    y = MARGIN + TITLE[1] + 6 + 4.2 * (len(lines) - 1)  # just above the title block, clear of the diameters
+    for line in lines:
+        page.note((x0, y), line, height=2.5)
+        y -= 4.2
+
+
+def wrapped(text: str, width: float, height: float) -> list[str]:
+    """A note in lines that fit `width` mm of paper at `height` (DejaVu Sans: under 0.62 h a character)."""
+    import textwrap
+
+    return textwrap.wrap(text, max(20, int(width / (0.62 * height))))
 
 
 # --- writing -----------------------------------------------------------------------
@@ -588,11 +606,11 @@ def _side_plate_page(result: BuildResult, page: Page) -> None:
         page.contour(c)
     for p, q in flat.bends:
         page.line(p, q, layer="CENTER")
-    page.diameter((0.0, 0.0), R, 188.0)
+    # the diameters' texts clear of tab 0's dimensions on +x (a text stands opposite the angle given)
+    page.diameter((0.0, 0.0), R, 140.0)
     page.diameter((0.0, 0.0), hub.bore_diameter / 2, 150.0, text="<> H7")
     if hub.boss is not None:
-        bx, by = hub.boss.bolt_centres()[0]
-        page.diameter((0.0, 0.0), hub.boss.bolt_circle, math.degrees(math.atan2(by, bx)) + 180,
+        page.diameter((0.0, 0.0), hub.boss.bolt_circle, 240.0,
                       text=f"<> ({len(hub.boss.bolt_centres())} x %%c{hub.bolt_diameter:g} thru, boss)")
     lo, hi = tab.rho  # tab 0, on +x: its bend line, its far edge and its hole
     t0 = tab.bend_t
@@ -608,10 +626,19 @@ def _side_plate_page(result: BuildResult, page: Page) -> None:
              f"lengths on the mid-surface (K = 0.5): check the hole's place after bending, "
              f"%%p{result.spec.tolerances.tab_face:g}",
              f"axle holes %%c{tab.hole_diameter:.3f}: laser pilot, ream H7 after bending"]
-    y = h - MARGIN - 8
-    for text in notes:
-        page.note((w - MARGIN - TITLE[0] + 10, y), text, height=2.5)
-        y -= 5
+    x0 = w - MARGIN - TITLE[0] + 10
+    lines = [line for text in notes for line in wrapped(text, w - MARGIN - 3 - x0, 2.5)]
+    y = MARGIN + TITLE[1] + 6 + 4.2 * (len(lines) - 1)  # just above the title block, clear of the diameters
+    for line in lines:
+        page.note((x0, y), line, height=2.5)
+        y -= 4.2
+
+
+def wrapped(text: str, width: float, height: float) -> list[str]:
+    """A note in lines that fit `width` mm of paper at `height` (DejaVu Sans: under 0.62 h a character)."""
+    import textwrap
+
+    return textwrap.wrap(text, max(20, int(width / (0.62 * height))))
 
 
 def make_page(result: BuildResult, part: Part, draw: Callable[[Page], None]) -> Page:

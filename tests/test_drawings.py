@@ -118,3 +118,63 @@ def test_the_axle_page_says_its_fit(default_out, default_build):
     texts = [d.dxf.text for d in doc.modelspace().query("DIMENSION")]
     assert f"%%c{s.axle.diameter:g} g6" in texts
     assert _has(_measures(doc), default_build.structure.axles["big"].length)
+
+
+def _text_boxes(doc):
+    """(text, x0, y0, x1, y1) on paper of every note and every dimension's text: a note by
+    its glyphs' outlines (ezdxf's bounding box), a dimension's one-line text by the font's
+    width of it at its height, turned with it about its middle (where it is attached)."""
+    from ezdxf import bbox
+    from ezdxf.fonts import fonts
+
+    out = []
+    for e in doc.modelspace():
+        if e.dxftype() == "TEXT" and e.dxf.text.strip():
+            b = bbox.extents([e], fast=False)
+            out.append((e.dxf.text, b.extmin.x, b.extmin.y, b.extmax.x, b.extmax.y))
+        elif e.dxftype() == "DIMENSION":
+            for v in e.virtual_entities():
+                if v.dxftype() != "MTEXT":
+                    continue
+                assert v.dxf.get("attachment_point", 5) == 5  # middle centre
+                text = v.plain_text().replace("%%p", "±").replace("%%c", "Ø")
+                h = v.dxf.char_height
+                w = fonts.make_font("DejaVuSans.ttf", h).text_width(text)
+                a = math.radians(v.dxf.get("rotation", 0.0))
+                c = v.dxf.insert
+                xs = [c.x + sx * w / 2 * math.cos(a) - sy * h / 2 * math.sin(a) for sx in (-1, 1) for sy in (-1, 1)]
+                ys = [c.y + sx * w / 2 * math.sin(a) + sy * h / 2 * math.cos(a) for sx in (-1, 1) for sy in (-1, 1)]
+                out.append((text, min(xs), min(ys), max(xs), max(ys)))
+    return out
+
+
+def _clashes(out) -> list[tuple[str, str, str]]:
+    import itertools
+
+    from omniwheel.export.drawings import MARGIN, SHEET
+
+    found = []
+    for path in sorted((out / "drawings").glob("*.dxf")):
+        boxes = _text_boxes(ezdxf.readfile(path))
+        for a, b in itertools.combinations(boxes, 2):
+            if min(a[3], b[3]) - max(a[1], b[1]) > 0.2 and min(a[4], b[4]) - max(a[2], b[2]) > 0.2:
+                found.append((path.stem, a[0], b[0]))
+        found += [(path.stem, t[0], "the frame") for t in boxes
+                  if t[1] < MARGIN or t[2] < MARGIN or t[3] > SHEET[0] - MARGIN or t[4] > SHEET[1] - MARGIN]
+    return found
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("wheel_type", ["alternating", "single-row", "double-row", "mecanum"])
+def test_no_text_on_a_page_overlaps_another_or_leaves_the_frame(default_out, tmp_path, wheel_type):
+    """Every page of every wheel type: each note, title-block entry and dimension text clear of
+    every other by 0.2 mm of paper, inside the frame (the covers' two barrel radii once
+    shared their leader's place; the hub plate's diameters ran through its notes)."""
+    if wheel_type == "alternating":
+        out = default_out
+    else:
+        from omniwheel.pipeline import build, write
+        from omniwheel.wheel.spec import load_spec
+
+        out = write(build(load_spec(overrides=[f"wheel.type='{wheel_type}'"]), strict=False), tmp_path / "out")
+    assert _clashes(out) == []
