@@ -26,11 +26,11 @@ from omniwheel.core import csg
 from omniwheel.core.arcs import Contour, bulge, contour_area, sample
 from omniwheel.core.errors import DesignError
 from omniwheel.core.meshing import chord_step, circle_segments
+from omniwheel.wheel.fasteners import DOWEL_FIT, DOWEL_HOLE_FIT
+from omniwheel.wheel.fits import Fit, fit, limits
 from omniwheel.wheel.keys import Key, din6885_key
 from omniwheel.wheel.layout import Layout
-from omniwheel.wheel.fits import Fit, fit, limits
 from omniwheel.wheel.loads import design_torque
-from omniwheel.wheel.fasteners import DOWEL_FIT, DOWEL_HOLE_FIT
 from omniwheel.wheel.rotation import bolt_fit
 
 EDGE_DISTANCE = 1.5  # a bolt hole's centre keeps this many hole diameters from every edge

@@ -261,7 +261,8 @@ def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
         kinds = [k for k in layout.kinds if bearing_part_name(layout, k) == name]
         if kind == kinds[-1]:  # one part for every kind that runs on the same bearing
             ring = to_trimesh(axle.bearing_solid())
-            bore, outside = r.bearing_rings  # their ISO 492 means: the envelope as it is modelled
+            assert r.bearing_rings is not None  # a bearing's rings, at their ISO 492 means: its modelled envelope
+            bore, outside = r.bearing_rings
             count = sum(1 for roller in layout.rollers if roller.kind in kinds)
             out.append(Part(
                 name=name, part_number=BEARING_NUMBERS[layout.kinds.index(kinds[0])],

@@ -88,8 +88,8 @@ def bracket_clearance(layout: Layout, rollers: dict[str, RollerDesign], structur
     seen: dict[tuple, tuple[float, np.ndarray]] = {}
     for kind in meridians:
         keys = [k for k, (kd, _, _) in first.items() if kd == kind]
-        found = plate_clearances(meridians[kind], [first[k][1:] for k in keys])
-        for k, f in zip(keys, found):
+        answers = plate_clearances(meridians[kind], [first[k][1:] for k in keys])
+        for k, f in zip(keys, answers):
             seen[k] = (f.distance_mm, np.linalg.inv(first[k][1]) @ np.append(f.point, 1.0))
     done = set()
     for row, r, name, key, far_bound, pose, prism in near:

@@ -109,7 +109,12 @@ class Page:
                                 dxfattribs={"layer": "DIMS"}).render()
 
     def aligned(self, p1, p2, offset: float, text: str = "<>") -> None:
-        self.msp.add_aligned_dim(p1=self.at(p1), p2=self.at(p2), distance=offset, dimstyle="OMNI", text=text,
+        """A dimension along p1 -> p2, its line `offset` to the left of it; drawn from whichever
+        end keeps its text readable from the bottom or the right of the sheet (ISO 129-1)."""
+        a, b = self.at(p1), self.at(p2)
+        if not -90.0 < math.degrees(math.atan2(b[1] - a[1], b[0] - a[0])) <= 90.0:
+            a, b, offset = b, a, -offset  # the same line, on the same side
+        self.msp.add_aligned_dim(p1=a, p2=b, distance=offset, dimstyle="OMNI", text=text,
                                  dxfattribs={"layer": "DIMS"}).render()
 
     def radius(self, centre, r: float, angle: float, text: str = "<>") -> None:
@@ -373,16 +378,16 @@ def _roller_page(result: BuildResult, kind: str, cover: bool, page: Page) -> Non
     tol = result.spec.tolerances
     if cover:
         page.general = COVER_TOLERANCE
-        notes = (f"cover sleeve over the {result.layout.kind(kind).title}'s barrel: {result.spec.wheel.cover:g} "
-                 f"%%p{tol.cover_thickness:g} mm polyurethane (or TPU printed), bonded over the barrel only",
-                 "thickness as the ripple's tolerance analysis takes it; other sizes to the general tolerance")
-        turned_page(page, Turned(d.cover_contour(), {}, {}, notes))
+        sleeve = (f"cover sleeve over the {result.layout.kind(kind).title}'s barrel: {result.spec.wheel.cover:g} "
+                  f"%%p{tol.cover_thickness:g} mm polyurethane (or TPU printed), bonded over the barrel only",
+                  "thickness as the ripple's tolerance analysis takes it; other sizes to the general tolerance")
+        turned_page(page, Turned(d.cover_contour(), {}, {}, sleeve))
         return
     fits, nominal = _seat_fits(result, kind)
     rot = result.structure.axles[kind].rotation if result.structure else None
     limits = Limits(length=tol.roller_length, largest=tol.roller_diameter)
-    notes = [f"turned from bar; the barrel is one arc R{d.metal.envelope_radius:g} centred on the wheel axis, "
-             f"{d.metal.axis_distance:.3f} below the roller axis"]
+    notes: list[str] = [f"turned from bar; the barrel is one arc R{d.metal.envelope_radius:g} centred on the wheel "
+                        f"axis, {d.metal.axis_distance:.3f} below the roller axis"]
     if rot is not None:
         shoulder, floor = rot.face_x - rot.seat_depth, rot.face_x
         h = d.length / 2
@@ -422,7 +427,7 @@ def _turned_part_page(result: BuildResult, name: str, page: Page) -> None:
     prof = axle.profile()
     nominal = {round(axle.diameter, 6): result.spec.axle.diameter}
     fits = {round(result.spec.axle.diameter, 6): "g6"}
-    notes = [f"{AXLE_STEEL.name}, ground"]
+    axle_notes = [f"{AXLE_STEEL.name}, ground"]
     pin = axle.rotation.pin
     if pin is not None:  # a split axle's pin: its collar to its tip is in the chain
         limits = Limits(faces=((pin.collar_length, tol.axle_length),))
@@ -430,7 +435,7 @@ def _turned_part_page(result: BuildResult, name: str, page: Page) -> None:
         limits = Limits(length=tol.axle_length)
     else:
         limits = Limits()
-    turned_page(page, Turned([(x, r, 0.0) for x, r in prof], fits, nominal, tuple(notes), limits))
+    turned_page(page, Turned([(x, r, 0.0) for x, r in prof], fits, nominal, tuple(axle_notes), limits))
 
 
 def _bracket_page(result: BuildResult, page: Page) -> None:
@@ -438,7 +443,9 @@ def _bracket_page(result: BuildResult, page: Page) -> None:
     the bolt hole.  The outline is the laser DXF's (profile within 0.1, its extents
     dimensioned); the holes, the seats' mouths, their angles to B, their depths
     and the thickness are dimensioned here."""
-    b = result.structure.bracket
+    st = result.structure
+    assert st is not None and st.bracket is not None
+    b = st.bracket
     tol = result.spec.tolerances
     dowel, bolt = np.array(b.bolt_holes[0]), np.array(b.bolt_holes[1])
     u = (bolt - dowel) / np.linalg.norm(bolt - dowel)
@@ -465,7 +472,7 @@ def _bracket_page(result: BuildResult, page: Page) -> None:
     left, below = page.origin[0] + sc * lo[0], page.origin[1] + sc * lo[1]
     page.contour(outline)
     page.line((-6 / sc, 0.0), (hi[0] + 3 / sc, 0.0), layer="CENTER")  # datum B
-    nominal = [f.nominal for f in result.structure.hub.hole_fits]  # the holes are modelled at their middles
+    nominal = [f.nominal for f in st.hub.hole_fits]  # the holes are modelled at their middles
     for i, ((x, y), d) in enumerate(zip(b.bolt_holes, b.hole_diameters)):
         c = datum((x, y))
         page.circle(c, d / 2)
@@ -632,13 +639,6 @@ def _side_plate_page(result: BuildResult, page: Page) -> None:
     for line in lines:
         page.note((x0, y), line, height=2.5)
         y -= 4.2
-
-
-def wrapped(text: str, width: float, height: float) -> list[str]:
-    """A note in lines that fit `width` mm of paper at `height` (DejaVu Sans: under 0.62 h a character)."""
-    import textwrap
-
-    return textwrap.wrap(text, max(20, int(width / (0.62 * height))))
 
 
 def make_page(result: BuildResult, part: Part, draw: Callable[[Page], None]) -> Page:

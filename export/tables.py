@@ -45,8 +45,10 @@ def drilling_csv(result: BuildResult) -> bytes:
     """Every hole of the bracket in its own frame (the frame of its DXF): the two
     edge holes along the roller axes, whose axes both pass through the origin,
     and the bolt holes through the plate."""
-    d = result.structure.bracket
-    hub_fits = result.structure.hub.hole_fits
+    st = result.structure
+    assert st is not None and st.bracket is not None
+    d = st.bracket
+    hub_fits = st.hub.hole_fits
     tol = result.spec.tolerances
     rows = [["hole", "holds", "x_mm", "y_mm", "z_mm", "dir_x", "dir_y", "dir_z", "angle_deg",
              "diameter_mm", "fit", "depth_mm", "kind"]]

@@ -178,3 +178,13 @@ def test_no_text_on_a_page_overlaps_another_or_leaves_the_frame(default_out, tmp
 
         out = write(build(load_spec(overrides=[f"wheel.type='{wheel_type}'"]), strict=False), tmp_path / "out")
     assert _clashes(out) == []
+    # ISO 129-1: every text reads from the bottom or the right of the sheet (the seats' depths once
+    # stood at 257 and 103 deg on the bracket's page)
+    turned = []
+    for path in sorted((out / "drawings").glob("*.dxf")):
+        for e in ezdxf.readfile(path).modelspace():
+            texts = [v for v in e.virtual_entities() if v.dxftype() == "MTEXT"] if e.dxftype() == "DIMENSION" else \
+                [e] if e.dxftype() == "TEXT" else []
+            turned += [(path.stem, t.dxf.get("rotation", 0.0)) for t in texts
+                       if 90.0 + 1e-6 < t.dxf.get("rotation", 0.0) % 360.0 < 270.0 - 1e-6]
+    assert turned == []
