@@ -181,14 +181,16 @@ def least_by_group(meridian: Meridian, curves: Curves, groups: int) -> list[Near
         p = curves.at(i, t)
         return meridian.distance(*to_meridian(p)), p
 
-    def improve(d: np.ndarray, i: np.ndarray, p: np.ndarray) -> None:
-        # per group, the first of its least (as argmin takes it), where it beats the best
+    def improve(d: np.ndarray, i: np.ndarray, points) -> None:
+        # per group, the first of its least (as argmin takes it), where it beats the best;
+        # points(rows) places those rows' points (made only for them)
         g = group[i]
         order = np.lexsort((np.arange(len(d)), d, g))
         head = order[np.r_[True, g[order][1:] != g[order][:-1]]]
         better = head[d[head] < best[g[head]]]
-        best[g[better]] = d[better]
-        where[g[better]] = p[better]
+        if better.size:
+            best[g[better]] = d[better]
+            where[g[better]] = points(better)
 
     curves_n = np.maximum(1, np.ceil(length[curves_live] / SAMPLE_MM).astype(int))
     cur = np.repeat(curves_live, curves_n)
@@ -200,15 +202,9 @@ def least_by_group(meridian: Meridian, curves: Curves, groups: int) -> list[Near
     d, p = dist(ends, m / np.repeat(curves_n, curves_n + 1))
     first = np.arange(cur.size) + np.repeat(np.arange(len(curves_n)), curves_n)  # sample k of each curve's n + 1
     d0, p0, d1 = d[first], p[first], d[first + 1]
-    improve(d0, cur, p0)
-    # the interval ends' far samples, where they beat the near ones' best (as the search alone takes them)
-    g = group[cur]
-    order = np.lexsort((np.arange(len(d1)), d1, g))
-    head = order[np.r_[True, g[order][1:] != g[order][:-1]]]
-    better = head[d1[head] < best[g[head]]]
-    if better.size:
-        best[g[better]] = d1[better]
-        where[g[better]] = curves.at(cur[better], t1[better])
+    improve(d0, cur, lambda rows: p0[rows])
+    # the intervals' far ends, where they beat the near ones' best (as the search alone takes them)
+    improve(d1, cur, lambda rows: curves.at(cur[rows], t1[rows]))
     while True:
         span = (t1 - t0) * length[cur]
         live = ((d0 + d1 - span) / 2 < best[group[cur]] - TOLERANCE_MM) & (span > TOLERANCE_MM)
@@ -217,7 +213,7 @@ def least_by_group(meridian: Meridian, curves: Curves, groups: int) -> list[Near
         cur, t0, t1, d0, d1 = cur[live], t0[live], t1[live], d0[live], d1[live]
         tm = (t0 + t1) / 2
         dm, pm = dist(cur, tm)
-        improve(dm, cur, pm)
+        improve(dm, cur, lambda rows: pm[rows])
         cur = np.concatenate([cur, cur])
         t0, t1 = np.concatenate([t0, tm]), np.concatenate([tm, t1])
         d0, d1 = np.concatenate([d0, dm]), np.concatenate([dm, d1])
