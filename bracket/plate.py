@@ -264,7 +264,8 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerDesign], junction: i
             plates[k] = wider
         return finger_stress(layout, plates[k], seats, j, hub, s.bracket.thickness, W, mu, step=STRENGTH_GRID_MM)[0]
 
-    plate = plates[least_step(strength, allowed, MAX_NECK_STEPS)]
+    chosen = least_step(strength, allowed, MAX_NECK_STEPS)
+    plate = plates[max(k for k in plates if k <= chosen)]  # an envelope that reached no seat is not taken
     web = least_web(plate, need)
     if web < need:
         raise DesignError("bracket web", f"grown to hold its load, the plate leaves a web of {web:.2f} mm, "
@@ -306,8 +307,8 @@ def least_step(stress, allowed: float, most: int) -> int:
     """The least k in 0..most with stress(k) <= allowed (`most` if none), for a stress that
     falls as k grows the outline: a finger's nominal stress goes as 1 / width**2 and its width
     grows about linearly with k, so 1 / sqrt(stress) is interpolated (or, with no passing k
-    yet, extrapolated) to the next k tried.  The same k as trying 0, 1, 2, ... in turn, in
-    about three trials instead of ten."""
+    yet, extrapolated) to the next k tried.  While the stress falls with k, the same k as
+    trying 0, 1, 2, ... in turn, in about four trials instead of ten."""
     grow = {}  # k -> 1 / sqrt(stress(k)), which rises with k
     need = 1 / math.sqrt(allowed)
     fail, ok = -1, None  # the largest k known to fail, the least known to pass

@@ -213,7 +213,7 @@ def least_by_group(meridian: Meridian, curves: Curves, groups: int) -> list[Near
         cur, t0, t1, d0, d1 = cur[live], t0[live], t1[live], d0[live], d1[live]
         tm = (t0 + t1) / 2
         dm, pm = dist(cur, tm)
-        improve(dm, cur, lambda rows: pm[rows])
+        improve(dm, cur, lambda rows, pm=pm: pm[rows])
         cur = np.concatenate([cur, cur])
         t0, t1 = np.concatenate([t0, tm]), np.concatenate([tm, t1])
         d0, d1 = np.concatenate([d0, dm]), np.concatenate([dm, d1])

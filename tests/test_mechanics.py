@@ -6,6 +6,8 @@ import math
 import numpy as np
 import pytest
 import trimesh
+from hypothesis import given
+from hypothesis import strategies as st
 
 from omniwheel.assembly.wheel import Body
 from omniwheel.checks.interference import Measurer
@@ -262,3 +264,24 @@ def test_a_d_flat_gets_a_boss_as_long_as_its_flat_needs():
     need = 6 * T / (0.9 * 355 / 1.5 * b * b)
     assert hub.key is None and hub.boss.length == 5 * math.ceil(need / 5)
     assert drive_pressure(hub, hub.boss, T) == pytest.approx(6 * T / (hub.boss.length * b * b))
+
+
+@given(st.lists(st.floats(0.5, 40.0), min_size=1, max_size=30), st.floats(1.0, 400.0), st.integers(0, 30))
+def test_the_brackets_strength_search_finds_the_first_step_that_holds(drops, allowed, most):
+    """Against trying every step in turn, on any stress that falls step by step (the bracket's
+    outline grown in MARGIN_STEPs: omniwheel.bracket.plate.least_step)."""
+    from omniwheel.bracket.plate import least_step
+
+    stresses = [allowed * 3 + sum(drops)]
+    for d in drops:
+        stresses.append(stresses[-1] - d)
+    stresses = [max(x, 1e-3) for x in stresses] + [1e-3] * max(0, most + 1 - len(stresses) - 1)
+    asked = []
+
+    def stress(k):
+        asked.append(k)
+        return stresses[min(k, len(stresses) - 1)]
+
+    first = next((k for k in range(most + 1) if stress(k) <= allowed), most)
+    asked.clear()
+    assert least_step(stress, allowed, most) == first
