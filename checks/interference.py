@@ -186,10 +186,11 @@ class Measurer:
         return d, R @ pa + t, R @ pb + t
 
 
-    def measure_beside(self, pairs: list[tuple[Body, Body]]) -> Callable[[], None]:
+    def measure_beside(self, pairs: list[tuple[Body, Body]]) -> Callable[[bool], None]:
         """Start learning the distances of these pairs on the other core, and return what
         finishes it: this process takes its share of what is left once the caller has done its
-        own work between, then gathers the other's answers.  The questions go in small tasks,
+        own work between, then gathers the other's answers (finish(True) stops the other core
+        instead, for a caller whose work failed).  The questions go in small tasks,
         those of the largest meshes first (each BVH then mostly built in one process), to
         whichever process is free.  The same answers as asking them all here."""
         from omniwheel.core.parallel import Tasks, beside, can_fork
@@ -201,7 +202,11 @@ class Measurer:
             if key not in self._answers:
                 todo.setdefault(key, (a, b, rel))
         if len(todo) < 2 * TASK_QUERIES or not can_fork():
-            return lambda: self._answers.update((k, self._measured(*q)) for k, q in todo.items())
+            def here(cancel: bool = False) -> None:  # too few to share, or nothing to share them with
+                if not cancel:
+                    self._answers.update((k, self._measured(*q)) for k, q in todo.items())
+
+            return here
         faces = {id(m): len(m.faces) for a, b, _ in todo.values() for m in (a.mesh, b.mesh)}
         keys = sorted(todo, key=lambda k: (-max(faces[id(todo[k][0].mesh)], faces[id(todo[k][1].mesh)]),
                                            -min(faces[id(todo[k][0].mesh)], faces[id(todo[k][1].mesh)])))
@@ -216,7 +221,11 @@ class Measurer:
 
         other = beside(drain)
 
-        def finish() -> None:
+        def finish(cancel: bool = False) -> None:
+            if cancel:
+                other.kill()
+                queue.close()
+                return
             try:
                 found = drain()
                 found.update(other.result())
@@ -278,8 +287,10 @@ def _check_interference(bodies: tuple[Body, ...], clearance: float, measurer: Me
                 rule = "clearance" if a.moving != b.moving else "apart"
                 results[k] = PairResult(a.name, b.name, rule, float(box_distance[k]), float(limit[k]), 0.0, None,
                                         None, "aabb", True)
-    finally:
-        finish()
+    except BaseException:
+        finish(True)
+        raise
+    finish(False)
     for k in np.flatnonzero(near).tolist():
         a, b = bodies[i[k]], bodies[j[k]]
         rule = "clearance" if a.moving != b.moving else "apart"
