@@ -18,7 +18,7 @@ import json
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 import ezdxf
 import numpy as np
@@ -30,6 +30,7 @@ from omniwheel.export.dxf import _fixed_metadata
 from omniwheel.wheel.materials import AXLE_STEEL
 
 if TYPE_CHECKING:
+    from omniwheel.bracket.plate import BracketDesign
     from omniwheel.checks.result import BuildResult
     from omniwheel.core.part import Part
 
@@ -444,8 +445,8 @@ def _bracket_page(result: BuildResult, page: Page) -> None:
     dimensioned); the holes, the seats' mouths, their angles to B, their depths
     and the thickness are dimensioned here."""
     st = result.structure
-    assert st is not None and st.bracket is not None
-    b = st.bracket
+    assert st is not None
+    b = cast("BracketDesign", st.bracket)  # an in-plane wheel's page: it has its brackets
     tol = result.spec.tolerances
     dowel, bolt = np.array(b.bolt_holes[0]), np.array(b.bolt_holes[1])
     u = (bolt - dowel) / np.linalg.norm(bolt - dowel)

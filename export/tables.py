@@ -5,11 +5,12 @@ from __future__ import annotations
 import csv
 import io
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 from omniwheel.bracket.outline import laser_cuts
 
 if TYPE_CHECKING:
+    from omniwheel.bracket.plate import BracketDesign
     from omniwheel.checks.result import BuildResult
     from omniwheel.export.dxf import LaserPart
 
@@ -46,8 +47,8 @@ def drilling_csv(result: BuildResult) -> bytes:
     edge holes along the roller axes, whose axes both pass through the origin,
     and the bolt holes through the plate."""
     st = result.structure
-    assert st is not None and st.bracket is not None
-    d = st.bracket
+    assert st is not None
+    d = cast("BracketDesign", st.bracket)  # an in-plane wheel's table: it has its brackets
     hub_fits = st.hub.hole_fits
     tol = result.spec.tolerances
     rows = [["hole", "holds", "x_mm", "y_mm", "z_mm", "dir_x", "dir_y", "dir_z", "angle_deg",
