@@ -15,7 +15,7 @@ import functools
 import io
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import ezdxf
 import numpy as np
@@ -33,6 +33,7 @@ if TYPE_CHECKING:
 LAYERS = {"CUT": 1, "ENGRAVE": 5, "DRILL": 4, "PROFILE": 7, "CENTER": 3, "NOTES": 8}
 BEND_LAYER = ("BEND", 6)  # a bent plate's bend lines, in its DXF only
 PILOT_MARK_MM = 1.0  # half the length of each arm of a drilled hole's centre cross
+ENGRAVE_CLEAR_MM = 1.0  # the engraved part number keeps this much metal from every cut and drilled edge
 
 
 @contextlib.contextmanager
@@ -153,6 +154,47 @@ def side_plate_laser(design, part: Part) -> LaserPart:
                      flat.circles, reamed, (0.0, design.hub.bore_diameter / 2 + 8.0), 5.0, 0.0, flat.bends, note)
 
 
+def engraving_place(part: LaserPart) -> tuple[float, float]:
+    """Where the part number is engraved: its place as designed where its outlines keep
+    ENGRAVE_CLEAR_MM of metal from every cut and drilled edge, else the nearest place on a
+    grid of half its height that does (same height and angle)."""
+    from omniwheel.core import csg
+
+    loops = [sample(c, 0.001) for c in part.contours]
+    # circles in 180 chords: within 0.02 mm of the true circle at the hub plate's rim, in reserve of the clearance
+    loops += [np.column_stack([x + r * np.cos(t), y + r * np.sin(t)])
+              for x, y, r in part.circles for t in [np.linspace(0, 2 * math.pi, 180, endpoint=False)]]
+    metal = csg.even_odd([np.ascontiguousarray(lp) for lp in loops])
+    glyphs = np.vstack(text_outlines(part.part_number, (0.0, 0.0), part.label_height, part.label_angle_deg))
+    box = csg.CrossSection.hull_points(glyphs)
+    grown: Any = csg.offset_round(box, ENGRAVE_CLEAR_MM, 32)  # manifold3d's class: no stubs to read
+    keep = np.vstack([np.asarray(p, dtype=float) for p in grown.to_polygons()])
+
+    def clear(at) -> bool:  # the glyphs' hull grown by the clearance, all of it metal
+        return (csg.CrossSection([np.ascontiguousarray(keep + at)]) - metal).area() < 1e-9
+
+    at = np.asarray(part.label_at, dtype=float)
+    if clear(at):
+        return part.label_at
+    from omniwheel.core.meshing import inside_loops
+
+    pts = np.vstack(loops)
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    step = part.label_height / 2
+    xs, ys = np.arange(lo[0], hi[0] + step, step), np.arange(lo[1], hi[1] + step, step)
+    grid = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
+    # only places whose grown box's corners are all metal need the boolean
+    corners = np.array([keep.min(axis=0), keep.max(axis=0), [keep[:, 0].min(), keep[:, 1].max()],
+                        [keep[:, 0].max(), keep[:, 1].min()]])
+    shapes = [sample(c, 0.001) for c in part.contours]
+    candidates = np.flatnonzero(np.all([inside_loops(grid + c, polygons=shapes, circles=part.circles)
+                                        for c in corners], axis=0))
+    for k in candidates[np.argsort(np.hypot(*(grid[candidates] - at).T), kind="stable")]:
+        if clear(grid[k]):
+            return float(grid[k][0]), float(grid[k][1])
+    return part.label_at  # no room anywhere: the engraving test names the file
+
+
 def laser_dxf(part: LaserPart) -> bytes:
     """The plate's DXF: outlines (lines and true arcs) and cut holes (circles) on
     CUT; holes under the plate's thickness, and reamed ones, on DRILL with a
@@ -170,7 +212,7 @@ def laser_dxf(part: LaserPart) -> bytes:
             m = PILOT_MARK_MM
             msp.add_line((x - m, y), (x + m, y), dxfattribs={"layer": "ENGRAVE"})
             msp.add_line((x, y - m), (x, y + m), dxfattribs={"layer": "ENGRAVE"})
-        for loop in text_outlines(part.part_number, part.label_at, part.label_height, part.label_angle_deg):
+        for loop in text_outlines(part.part_number, engraving_place(part), part.label_height, part.label_angle_deg):
             msp.add_lwpolyline(loop, close=True, dxfattribs={"layer": "ENGRAVE"})
         if part.bends:
             doc.layers.add(BEND_LAYER[0], color=BEND_LAYER[1])

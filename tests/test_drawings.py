@@ -188,3 +188,8 @@ def test_no_text_on_a_page_overlaps_another_or_leaves_the_frame(default_out, tmp
             turned += [(path.stem, t.dxf.get("rotation", 0.0)) for t in texts
                        if 90.0 + 1e-6 < t.dxf.get("rotation", 0.0) % 360.0 < 270.0 - 1e-6]
     assert turned == []
+    # and the laser files' engraved part numbers clear of every cut (the hub plate's once 3 um from
+    # a boss hole, the single-row bracket's 0.77 mm from its dowel hole)
+    from test_exports import _engraving_clashes
+
+    assert _engraving_clashes(out) == []

@@ -359,3 +359,33 @@ def test_the_exploded_view_has_no_two_parts_overlapping(default_build):
     # and it is still an exploded view of the sequence: nothing moved that the sequence does not move
     moved = {n for s in default_build.sequence.steps for n in s.move.moving}
     assert set(offsets) <= moved
+
+
+def _engraving_clashes(out) -> list[tuple[str, float]]:
+    """(file, least clearance mm) of every laser file whose engraved part number comes nearer
+    than ENGRAVE_CLEAR_MM - 0.05 to a cut or drilled edge, or leaves the plate: read back from
+    the DXF alone (its ENGRAVE outlines against its CUT and DRILL circles and loops)."""
+    from omniwheel.core.arcs import sample
+    from omniwheel.core.meshing import inside_loops, segment_distances
+    from omniwheel.export.dxf import ENGRAVE_CLEAR_MM
+
+    found = []
+    for path in sorted((out / "laser").glob("*.dxf")):
+        msp = ezdxf.readfile(path).modelspace()
+        loops = [sample([tuple(p) for p in e.get_points("xyb")], 0.001) for e in msp.query("LWPOLYLINE")
+                 if e.dxf.layer == "CUT"]
+        circles = [(c.dxf.center.x, c.dxf.center.y, c.dxf.radius) for c in msp.query("CIRCLE")
+                   if c.dxf.layer in ("CUT", "DRILL")]
+        text = np.vstack([np.array([(x, y) for x, y, *_ in e.get_points("xyb")]) for e in msp.query("LWPOLYLINE")
+                          if e.dxf.layer == "ENGRAVE"])
+        edges = [np.column_stack([lp, np.roll(lp, -1, axis=0)]) for lp in loops]
+        near = min([float(segment_distances(text, e[:, :2], e[:, 2:]).min()) for e in edges] +
+                   [float(np.abs(np.hypot(text[:, 0] - cx, text[:, 1] - cy) - r).min()) for cx, cy, r in circles])
+        material = inside_loops(text, polygons=loops, circles=circles)
+        if near < ENGRAVE_CLEAR_MM - 0.05 or not material.all():
+            found.append((path.name, round(near, 3)))
+    return found
+
+
+def test_the_part_numbers_are_engraved_clear_of_every_cut(out):
+    assert _engraving_clashes(out) == []
