@@ -27,7 +27,7 @@ from omniwheel.core.arcs import Contour, bulge, contour_area, sample
 from omniwheel.core.errors import DesignError
 from omniwheel.core.meshing import chord_step, circle_segments
 from omniwheel.wheel.fasteners import DOWEL_FIT, DOWEL_HOLE_FIT
-from omniwheel.wheel.fits import Fit, fit, limits
+from omniwheel.wheel.fits import Fit, fit, middle
 from omniwheel.wheel.keys import Key, din6885_key
 from omniwheel.wheel.layout import Layout
 from omniwheel.wheel.loads import design_torque
@@ -72,7 +72,7 @@ class HubDesign:
     @property
     def bore_radius(self) -> float:
         """The bore as it is modelled and cut: the middle of its H7 limits."""
-        return (self.bore_diameter + sum(limits(BORE_FIT, self.bore_diameter)) / 2) / 2
+        return middle(BORE_FIT, self.bore_diameter) / 2
 
     def bore_arc(self) -> tuple[float, float, list[tuple[float, float]]]:
         """The bore's circular part, counter-clockwise from angle a0 to a1 (round

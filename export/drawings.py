@@ -579,9 +579,15 @@ def _hub_page(result: BuildResult, page: Page) -> None:
                      f"corners R{window_corner(hub.windows):g}")
         page.radius((0.0, 0.0), outer, 180.0 / k + 90.0)
         page.radius((0.0, 0.0), inner, 180.0 / k + 90.0 + 360.0 / k)
+    _notes_over_title(page, notes)
+
+
+def _notes_over_title(page: Page, notes: list[str]) -> None:
+    """A plate's notes wrapped to the frame just above the title block, clear of its diameters."""
+    w = SHEET[0]
     x0 = w - MARGIN - TITLE[0] + 10
     lines = [line for text in notes for line in wrapped(text, w - MARGIN - 3 - x0, 2.5)]
-    y = MARGIN + TITLE[1] + 6 + 4.2 * (len(lines) - 1)  # just above the title block, clear of the diameters
+    y = MARGIN + TITLE[1] + 6 + 4.2 * (len(lines) - 1)
     for line in lines:
         page.note((x0, y), line, height=2.5)
         y -= 4.2
@@ -634,12 +640,7 @@ def _side_plate_page(result: BuildResult, page: Page) -> None:
              f"lengths on the mid-surface (K = 0.5): check the hole's place after bending, "
              f"%%p{result.spec.tolerances.tab_face:g}",
              f"axle holes %%c{tab.hole_diameter:.3f}: laser pilot, ream H7 after bending"]
-    x0 = w - MARGIN - TITLE[0] + 10
-    lines = [line for text in notes for line in wrapped(text, w - MARGIN - 3 - x0, 2.5)]
-    y = MARGIN + TITLE[1] + 6 + 4.2 * (len(lines) - 1)  # just above the title block, clear of the diameters
-    for line in lines:
-        page.note((x0, y), line, height=2.5)
-        y -= 4.2
+    _notes_over_title(page, notes)
 
 
 def make_page(result: BuildResult, part: Part, draw: Callable[[Page], None]) -> Page:

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 from omniwheel.core import csg
 from omniwheel.core.meshing import circle_segments
-from omniwheel.wheel.fits import limits
+from omniwheel.wheel.fits import middle
 from omniwheel.wheel.spec import Spec
 
 # ISO 4762 head (diameter, height) and ISO 4032 nut (width across flats, height), and the
@@ -69,7 +69,7 @@ class Fasteners:
         in their true circle, at the middle of their H7, at whatever angle their plate
         lies): it meets its holes with no more than the fit's own interference at the
         middles (a micrometre for 4 m6 in H7), however they are turned."""
-        r = (self.dowel_diameter + sum(limits(DOWEL_FIT, self.dowel_diameter)) / 2) / 2
+        r = middle(DOWEL_FIT, self.dowel_diameter) / 2
         n = circle_segments(r, tolerance)
         inner = r * math.cos(math.pi / n)
         return csg.Manifold.cylinder(self.dowel_length, inner, inner, n, center=True)

@@ -86,6 +86,12 @@ def limits(tolerance_class: str, size: float) -> tuple[float, float]:
     return up / 1000.0, lo / 1000.0
 
 
+def middle(tolerance_class: str, size: float) -> float:
+    """The size at the middle of a class's limits: what a fitted feature is modelled at."""
+    up, lo = limits(tolerance_class, size)
+    return size + (up + lo) / 2
+
+
 def bearing_bore(d: float) -> tuple[float, float]:
     """ISO 492 normal class: the mean bore deviation (upper, lower), mm."""
     t = next(t for bound, t in _BORE if d <= bound)

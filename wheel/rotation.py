@@ -188,10 +188,6 @@ def bracket_holders(face: float, gap: float, radial_play: float, dowel: Fit, sha
              f"{dowel.designation} and {shaft.designation}: half their largest clearance, each bracket"))
 
 
-def _mean(limits: tuple[float, float]) -> float:
-    return (limits[0] + limits[1]) / 2
-
-
 @functools.lru_cache(maxsize=16)  # read by the rollers, the brackets, the axles and the assembly: made once
 def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     s = layout.spec
@@ -233,8 +229,7 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     mouth = face + gap
     carrier = layout.wheel_type
     style = carrier.axle_style(layout, kind)
-    shaft_mean = d + _mean(limits_of(shaft, "shaft"))
-    seat_mean = d + _mean(limits_of(shaft, "hole"))
+    shaft_mean, seat_mean = shaft.shaft_middle, shaft.hole_middle
     dowel = fits[-2]
     radial_play = max(shaft.max_clearance, 0.0) / 2 + max(dowel.max_clearance, 0.0) / 2
 
@@ -333,6 +328,3 @@ def bolt_fit(hole: float) -> Fit:
     return Fit(f"M{size} bolt in its {hole:g} mm hole", hole, "H13", (h13, 0.0), f"M{size} 6g",
                (size - hole - 0.019, size - hole - 0.169))
 
-
-def limits_of(f: Fit, which: str) -> tuple[float, float]:
-    return f.hole_limits if which == "hole" else f.shaft_limits
