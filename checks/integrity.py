@@ -22,6 +22,22 @@ _PAGE_CODE = re.compile(rb"<script(?![^>]*application/json)[^>]*>.*?</script>", 
 _TEXT = (".json", ".xml", ".urdf", ".sdf", ".yaml", ".csv", ".md", ".html", ".dxf", ".obj", ".toml")
 
 
+def _first_not_a_number(data: bytes) -> re.Match | None:
+    """`_NOT_A_NUMBER`'s first match: the pattern tried only where its letters are (a scan
+    of every byte by the pattern took most of the check's time on the build's 10 MB)."""
+    low = data.lower()
+    at = {tok: low.find(tok) for tok in (b"nan", b"inf")}
+    while (live := [p for p in at.values() if p >= 0]):
+        p = min(live)
+        found = _NOT_A_NUMBER.search(data, max(0, p - 1), p + 16)  # a sign before, "infinity" and one after
+        if found and found.start() <= p:  # one further on is judged at its own letters
+            return found
+        for tok, q in at.items():
+            if q == p:
+                at[tok] = low.find(tok, p + 1)
+    return None
+
+
 def assert_sound_parts(assembly: Assembly) -> None:
     """Every part non-empty, closed and of positive volume; every mass property finite."""
     for p in assembly.parts:
@@ -60,7 +76,7 @@ def assert_sound_file(name: str, data: bytes) -> None:
     elif name.endswith(_TEXT):
         if name.endswith(".html"):
             data = _PAGE_CODE.sub(lambda m: b"\n" * m.group().count(b"\n"), data)  # lines kept for the message
-        bad = _NOT_A_NUMBER.search(data)
+        bad = _first_not_a_number(data)
         if bad:
             line = data.count(b"\n", 0, bad.start()) + 1
             raise DesignError(f"file {name}", f"would hold {bad.group().decode()!r} on line {line} "

@@ -6,7 +6,8 @@ typed; the fits come from `omniwheel.wheel.rotation`.
 Pages are drawn at their scale in millimetres of paper; each page's dimension
 style carries the inverse of the scale (DIMLFAC), so a dimension reads the
 part's true size.  First-angle projection (ISO 128), general tolerances ISO
-2768-mK, a revision that is a digest of the spec.
+2768-mK, a revision that is a digest of the page itself: it changes when what the
+page shows does, and only then.
 """
 
 from __future__ import annotations
@@ -14,7 +15,6 @@ from __future__ import annotations
 import functools
 import hashlib
 import io
-import json
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
@@ -43,11 +43,23 @@ LAYERS = {"OUTLINE": 7, "HIDDEN": 8, "CENTER": 8, "DIMS": 7, "HATCH": 254, "TITL
 GENERAL_TOLERANCE = "ISO 2768-mK"
 
 
-def spec_revision(result: BuildResult) -> str:
-    """Eight hex digits of the spec's digest: changes whenever the spec does, but for the
-    limits that only judge a build (`Spec.measured`), which change no part."""
-    text = json.dumps(result.spec.measured().to_dict(), sort_keys=True)
-    return hashlib.sha256(text.encode()).hexdigest()[:8]
+UNREVISED = "########"  # the revision's cell while the page is drawn: its digest takes the place
+
+
+def revised(page: Page) -> bytes:
+    """The page's DXF with its revision: the first eight hex digits of the SHA-256 of the
+    page as drawn with UNREVISED in that cell (a drawing whose part, sizes and notes stay
+    keeps its revision, whatever else of the spec changes), written into the page too,
+    so that its PDF and SVG show it."""
+    text = page_dxf(page)
+    mark = f"REV: {UNREVISED}"
+    assert text.count(mark.encode()) == 1, "the revision's cell is drawn once"
+    rev = hashlib.sha256(text).hexdigest()[:8]
+    for e in page.msp.query("TEXT"):
+        if e.dxf.text == mark:
+            e.dxf.text = f"REV: {rev}"
+    page.revision = rev
+    return text.replace(mark.encode(), f"REV: {rev}".encode())
 
 
 @dataclass
@@ -645,7 +657,7 @@ def _side_plate_page(result: BuildResult, page: Page) -> None:
 
 def make_page(result: BuildResult, part: Part, draw: Callable[[Page], None]) -> Page:
     with _fixed_metadata():  # rendering a dimension stamps the time into the drawing otherwise
-        page = Page(part, 1.0, spec_revision(result))
+        page = Page(part, 1.0, UNREVISED)
         draw(page)
         title_block(page, result)
     return page
@@ -655,7 +667,7 @@ def page_dxf(page: Page) -> bytes:
     from omniwheel.export.dxf import _to_bytes
 
     with _fixed_metadata():
-        return _to_bytes(page.doc)
+        return _to_bytes(page.doc, ((MARGIN, MARGIN), (SHEET[0] - MARGIN, SHEET[1] - MARGIN)))
 
 
 def page_pdf_svg(page: Page) -> tuple[bytes, bytes]:
@@ -715,7 +727,7 @@ def drawing_files(result: BuildResult):
                 pages[part.name] = make_page(result, part, draw)
             return pages[part.name]
 
-        dxf = functools.cache(lambda page=page: page_dxf(page()))
+        dxf = functools.cache(lambda page=page: revised(page()))
         # the PDF and SVG are the DXF drawn: kept by its bytes (omniwheel.core.memo)
         rendered = functools.cache(lambda page=page, dxf=dxf: remember("drawing", (dxf(),),
                                                                        lambda: page_pdf_svg(page())))

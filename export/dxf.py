@@ -59,13 +59,19 @@ def _new_doc() -> ezdxf.document.Drawing:
     return doc
 
 
-def _to_bytes(doc: ezdxf.document.Drawing) -> bytes:
+def _to_bytes(doc: ezdxf.document.Drawing, frame: tuple[tuple[float, float], tuple[float, float]] | None = None
+              ) -> bytes:
     """Audited DXF text.  ezdxf orders the CLASSES section by a set of names:
-    registering them sorted first makes that order the same on every run."""
+    registering them sorted first makes that order the same on every run.  A page
+    whose `frame` holds all it draws has that frame as its extents (measuring every
+    text by its font took a drawing most of its time)."""
     msp = doc.modelspace()
-    extents = bbox.extents(msp, fast=False)
-    if extents.has_data:  # ezdxf writes the header's extents from the layout's
-        msp.dxf.extmin, msp.dxf.extmax = extents.extmin, extents.extmax
+    if frame is not None:
+        msp.dxf.extmin, msp.dxf.extmax = (*frame[0], 0.0), (*frame[1], 0.0)
+    else:
+        extents = bbox.extents(msp, fast=False)
+        if extents.has_data:  # ezdxf writes the header's extents from the layout's
+            msp.dxf.extmin, msp.dxf.extmax = extents.extmin, extents.extmax
     auditor = doc.audit()
     if auditor.has_errors:
         raise RuntimeError(f"DXF audit found {len(auditor.errors)} errors")

@@ -17,7 +17,7 @@ from omniwheel.core.outdir import Entry
 
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 # `build --without/--only`: omniwheel.outputs.GROUPS's names, here so that --help imports no exporter
-FILE_GROUPS = ("step", "drawings", "laser", "turning", "print", "pictures", "report", "sim")
+FILE_GROUPS = ("step", "drawings", "laser", "turning", "print", "pictures", "report", "sim", "sequence")
 # `build --only` also takes these bundles of groups (omniwheel.outputs.BUNDLES)
 FILE_BUNDLES = ("shop", "proofs")
 
@@ -456,7 +456,12 @@ def _build_command(spec, folder, say, without: tuple[str, ...], scheduler) -> tu
     simulated = not {"sim", "report"} <= set(without)
     if not simulated:
         say("the chassis ripple in MuJoCo left out: neither the simulator files nor the report are written")
-    result = pipeline.build(spec, progress=say, scheduler=scheduler, simulated=simulated)
+    # the assembly sequence's sweep proves its instructions and the report's check: a build that
+    # writes neither (`--only shop`) plans no sequence, and says so
+    swept = not {"sequence", "report"} <= set(without)
+    if not swept:
+        say("the assembly sequence left out: neither its instructions nor the report are written")
+    result = pipeline.build(spec, progress=say, scheduler=scheduler, simulated=simulated, swept=swept)
     reuse = unjudged if unjudged is not memo.MISSING and not memo.verifying() else None
     if reuse:
         say(f"{len(reuse)} files kept from a build that differs in its judging limits alone")

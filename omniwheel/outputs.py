@@ -83,8 +83,9 @@ HEAVY_PICTURES = {"assembly/exploded.png", "assembly/step_4.png", "assembly/step
 
 
 # the groups of files a build may leave out (`omniwheel build --without G`, or keep alone with
-# `--only G`), by the start of their paths; what is in no group (the layout and assembly JSON,
-# the parts' STL and list, the assembly instructions, the folder's guide) is always written
+# `--only G`), by the start of their paths (a file in two groups is left out with either); what
+# is in no group (the layout and assembly JSON, the parts' STL and list, the assembly's 3MF and
+# GLB, the folder's guide) is always written
 GROUPS: dict[str, tuple[str, ...]] = {
     "step": ("step/",),
     "drawings": ("drawings/",),
@@ -94,6 +95,7 @@ GROUPS: dict[str, tuple[str, ...]] = {
     "pictures": ("views/", "assembly/exploded.png", "assembly/step_", "report_"),
     "report": ("report.json", "report.html"),
     "sim": ("sim/",),
+    "sequence": ("assembly/assembly.md", "assembly/steps.json", "assembly/exploded.png", "assembly/step_"),
 }
 
 
@@ -104,7 +106,7 @@ JUDGED = ("layout.json", "report.json", "report.html", "report_tolerance.png")
 
 # what `--only` may also name: the files a shop makes the wheel from, and those that show the proofs
 BUNDLES: dict[str, tuple[str, ...]] = {"shop": ("step", "drawings", "laser", "turning", "print"),
-                                       "proofs": ("report", "pictures")}
+                                       "proofs": ("report", "pictures", "sequence")}
 
 
 def without_groups(without: tuple[str, ...] = (), only: tuple[str, ...] = ()) -> tuple[str, ...]:

@@ -40,12 +40,15 @@ Progress = Callable[[str], None]
 
 
 def build(spec: Spec, progress: Progress | None = None, strict: bool = True, simulated: bool = True,
-          scheduler: str | None = None) -> BuildResult:
+          scheduler: str | None = None, swept: bool = True) -> BuildResult:
     """Build and check the whole wheel; a `DesignError` names what cannot be built.
 
     With simulated=True the chassis ripple is also measured in MuJoCo on the
     simulator files' own model and checked against the contact trace's (about a
-    second and a half; studies of many designs may leave it out).
+    second and a half; studies of many designs may leave it out).  With swept=False
+    the assembly sequence is planned but not swept (about two seconds of CPU): the
+    build then has no sequence, its instructions nor its check (a build that writes
+    neither, `build --only shop`).
 
     With strict=False (what `omniwheel check` runs) a design that cannot be
     built is reported rather than raised: interference between any parts is a
@@ -62,11 +65,11 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True, sim
     say = _progress(progress)
     measured = spec.measured()
     if scheduler is not None:  # the samples run elsewhere: nothing to keep
-        return judged(_measure(measured, say, strict, simulated, scheduler), spec)
+        return judged(_measure(measured, say, strict, simulated, scheduler, swept), spec)
     from omniwheel.core.memo import remember
 
-    made = remember("build", (measured, bool(strict), bool(simulated)),
-                    lambda: _measure(measured, say, strict, simulated, None),
+    made = remember("build", (measured, bool(strict), bool(simulated), bool(swept)),
+                    lambda: _measure(measured, say, strict, simulated, None, swept),
                     found=lambda: say("the parts, assembly and measurements kept from a build of the same spec, "
                                       "its limits aside"))
     return judged(made, spec)
@@ -77,7 +80,8 @@ def judged(result: BuildResult, spec: Spec) -> BuildResult:
     return replace(result, spec=spec, layout=replace(result.layout, spec=spec), report=result.report.judged(spec))
 
 
-def _measure(spec: Spec, say: Progress, strict: bool, simulated: bool, scheduler: str | None) -> BuildResult:
+def _measure(spec: Spec, say: Progress, strict: bool, simulated: bool, scheduler: str | None,
+             swept: bool = True) -> BuildResult:
     """Everything `build` makes, from a spec whose judging limits are at their defaults (its
     libraries imported here: a build taken from the cache needs none of them)."""
     from omniwheel.checks.report import analyse_contact
@@ -136,10 +140,11 @@ def _measure(spec: Spec, say: Progress, strict: bool, simulated: bool, scheduler
                 interference.raise_if_failed()
             # the assembly sequence is swept on the other core while this one does the rest; its
             # last group here once the rest is done, each part from the answers known now
-            head, tail = split_plan(plan(assembly))
-            proof = beside(sweep_steps, assembly, head, 1, measurer.copy())
-            tail_measurer = measurer.copy()
-            workers.append(proof)
+            if swept:
+                head, tail = split_plan(plan(assembly))
+                proof = beside(sweep_steps, assembly, head, 1, measurer.copy())
+                tail_measurer = measurer.copy()
+                workers.append(proof)
             say("running clearance on the exact geometry")
             exact = exact_clearance(layout, designs, structure)
             say("manufacturability, axial play, strength")

@@ -199,8 +199,8 @@ def test_the_file_groups_the_command_offers_are_the_outputs_groups():
 @pytest.mark.slow
 def test_only_writes_the_groups_named_and_the_files_in_none(built, tmp_path):
     """--only step --only laser: a shop's CAD and cut files beside the parts list, the STL and the
-    assembly instructions, and no pictures, drawings, report or simulator files; the same
-    bytes as the whole build's; --only with --without is refused before any work."""
+    assembly's 3MF, and no pictures, drawings, report, assembly instructions or simulator files;
+    the same bytes as the whole build's; --only with --without is refused before any work."""
     _, out = built
     shop = tmp_path / "shop"
     assert main(["build", "--quiet", "--only", "step", "--only", "laser", "--out", str(shop)]) == 0
@@ -209,12 +209,18 @@ def test_only_writes_the_groups_named_and_the_files_in_none(built, tmp_path):
     assert {"step", "laser", "parts", "parts.csv", "assembly", "layout.json", "README.md"} <= tops
     assert not tops & {"views", "drawings", "sim", "print", "turning", "report.json", "report.html"}
     assert not any(p.name.endswith(".png") for p in made)
+    assert Path("assembly/wheel.3mf") in made and Path("assembly/assembly.md") not in made
     for p in made - {Path("README.md")}:
         assert (shop / p).read_bytes() == (out / p).read_bytes(), p
     # the shop's files alone: MuJoCo's ripple judges the simulator files' model, and is left out, saying so
     r = run("build", "--only", "shop", "--out", str(tmp_path / "alone"))
     assert r.returncode == 0, r.stderr
     assert "MuJoCo left out" in r.stderr and "sim_ripple" not in r.stdout and "report in" not in r.stdout
+    # nor is the assembly sequence swept: neither its instructions nor the report's check are written
+    assert "assembly sequence left out" in r.stderr and "assembly_sequence" not in r.stdout
+    r = run("build", "--only", "sequence", "--out", str(tmp_path / "seq"))
+    assert "assembly_sequence" in r.stdout and (tmp_path / "seq" / "assembly" / "assembly.md").is_file()
+    assert not (tmp_path / "seq" / "assembly" / "step_1.png").exists()  # a picture: left out with `pictures`
     assert "sim_ripple" in run("build", "--only", "sim", "--out", str(tmp_path / "sim")).stdout
     r = run("build", "--only", "step", "--without", "sim", "--out", str(tmp_path / "x"))
     assert r.returncode == 2 and "--only" in r.stderr and not (tmp_path / "x").exists()

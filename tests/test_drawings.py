@@ -33,9 +33,8 @@ MADE = ("roller_big", "roller_small", "roller_big_cover", "roller_small_cover", 
 
 
 def test_every_made_part_has_a_page_in_dxf_pdf_and_svg_with_its_title_block(default_out, default_build):
-    from omniwheel.export.drawings import COVER_TOLERANCE, GENERAL_TOLERANCE, spec_revision
+    from omniwheel.export.drawings import COVER_TOLERANCE, GENERAL_TOLERANCE
 
-    rev = spec_revision(default_build)
     for name in MADE:
         part = default_build.part(name)
         stem = default_out / "drawings" / f"{part.part_number}_{part.name}"
@@ -44,6 +43,7 @@ def test_every_made_part_has_a_page_in_dxf_pdf_and_svg_with_its_title_block(defa
         doc = _page(default_out, part)
         assert not doc.audit().has_errors
         text = _texts(doc)
+        rev = _revision(stem.with_suffix(".dxf").read_bytes())
         for field in (f"PART NO: {part.part_number}", f"NAME: {part.name}", f"MATERIAL: {part.material}",
                       f"QTY / WHEEL: {part.quantity}", f"MASS: {1000 * part.mass_kg:.1f} g", "UNITS: mm",
                       f"GENERAL TOL: {COVER_TOLERANCE if name.endswith('_cover') else GENERAL_TOLERANCE}",
@@ -51,13 +51,25 @@ def test_every_made_part_has_a_page_in_dxf_pdf_and_svg_with_its_title_block(defa
             assert field in text, (name, field)
 
 
-def test_the_revision_changes_with_the_spec(default_build):
-    from omniwheel.export.drawings import spec_revision
+def _revision(dxf: bytes) -> str:
+    """A page's revision, checked to be the SHA-256 of the page with its cell blank: a page
+    keeps its revision while what it shows stays, whatever else of the spec changes."""
+    import hashlib
+    import re
 
-    class Other:  # the revision reads the spec alone
-        spec = default_build.spec.replace(wheel__cover=0.9)
+    (rev,) = re.findall(rb"REV: ([0-9a-f]{8})", dxf)
+    assert hashlib.sha256(dxf.replace(b"REV: " + rev, b"REV: ########")).hexdigest()[:8] == rev.decode()
+    return rev.decode()
 
-    assert spec_revision(Other) != spec_revision(default_build)
+
+def test_the_revision_changes_with_the_page_and_only_with_it(default_build):
+    from omniwheel.export.drawings import drawing_parts, make_page, revised
+
+    (part, draw), *_ = drawing_parts(default_build)
+    revs = {revised(make_page(default_build, part, draw)) for _ in range(2)}
+    assert len(revs) == 1
+    moved = revised(make_page(default_build, part, lambda page: (draw(page), page.note((30, 30), "one more note"))))
+    assert _revision(moved) != _revision(revs.pop())
 
 
 @pytest.mark.parametrize("kind", ["big", "small"])
@@ -151,6 +163,8 @@ def _text_boxes(doc):
 def _clashes(out) -> list[tuple[str, str, str]]:
     import itertools
 
+    from ezdxf import bbox
+
     from omniwheel.export.drawings import MARGIN, SHEET
 
     found = []
@@ -161,6 +175,13 @@ def _clashes(out) -> list[tuple[str, str, str]]:
                 found.append((path.stem, a[0], b[0]))
         found += [(path.stem, t[0], "the frame") for t in boxes
                   if t[1] < MARGIN or t[2] < MARGIN or t[3] > SHEET[0] - MARGIN or t[4] > SHEET[1] - MARGIN]
+        # the header's extents (the frame, as written) hold everything drawn, each text by its glyphs
+        doc = ezdxf.readfile(path)
+        drawn = bbox.extents(doc.modelspace(), fast=False)
+        lo, hi = doc.header["$EXTMIN"], doc.header["$EXTMAX"]
+        if not (lo[0] <= drawn.extmin.x + 1e-9 and lo[1] <= drawn.extmin.y + 1e-9
+                and drawn.extmax.x <= hi[0] + 1e-9 and drawn.extmax.y <= hi[1] + 1e-9):
+            found.append((path.stem, f"drawn {drawn.extmin}..{drawn.extmax}", f"extents {lo}..{hi}"))
     return found
 
 

@@ -14,6 +14,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from omniwheel.core import interrupts
@@ -555,6 +556,20 @@ def test_the_file_gate_refuses_empty_meshes_and_non_numbers():
     with pytest.raises(DesignError, match="-Infinity"):
         assert_sound_file("assembly.json", b'{"x": -Infinity, "y": -inf}')
     assert_sound_file("sim/README.md", b"information about infinite and nano things: 1e-9")
+
+
+def test_the_gate_finds_the_first_non_number_the_whole_pattern_finds():
+    """The gate tries its pattern only where the letters are: on random text of signs,
+    letters and separators it finds what a scan of every byte finds, first match first."""
+    from omniwheel.checks.integrity import _NOT_A_NUMBER, _first_not_a_number
+
+    rng = np.random.default_rng(7)
+    words = [b"nan", b"NaN", b"inf", b"-inf", b"+Infinity", b"infinity", b"info", b"nano", b"_nan", b"inf_",
+             b"x", b"1.5", b" ", b"\n", b"-", b"+", b"i", b"n", b"a", b"f", b"_", b"e3"]
+    for _ in range(3000):
+        text = b"".join(words[k] for k in rng.integers(0, len(words), rng.integers(0, 12)))
+        full, fast = _NOT_A_NUMBER.search(text), _first_not_a_number(text)
+        assert (full and full.span()) == (fast and fast.span()), text
 
 
 @pytest.mark.parametrize("make, words", [
