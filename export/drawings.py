@@ -715,7 +715,17 @@ def _fonts() -> None:
     from ezdxf.fonts import fonts
     from matplotlib import get_data_path
 
-    fonts.font_manager.scan_folder(Path(get_data_path()) / "fonts" / "ttf")
+    folder = Path(get_data_path()) / "fonts" / "ttf"
+    try:  # DejaVu Sans's faces alone: parsing all 40 of the folder's fonts took 0.8 s a process
+        from ezdxf.fonts.fonts import get_ttf_font_face
+
+        add = fonts.font_manager._font_cache.add_entry
+    except (ImportError, AttributeError):  # an ezdxf that keeps its cache otherwise: the whole folder
+        fonts.font_manager.scan_folder(folder)
+        return
+    for path in sorted(folder.glob("DejaVuSans*.ttf")):
+        if not path.name.startswith("DejaVuSansMono"):
+            add(path, get_ttf_font_face(path))
 
 
 def drawing_files(result: BuildResult):
