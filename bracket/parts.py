@@ -225,14 +225,14 @@ def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
                             + (MEAN_MAJOR[sh.thread] / 2) ** 2 * sh.thread_length)
         out.append(Part(
             name=f"axle_{kind}", part_number=PART_NUMBERS["axle_big"],
-            title=f"roller axle: head D{sh.head_diameter:g} x {sh.head_length:g}, shank D{s.axle.diameter:g} g6 x "
-                  f"{2 * sh.face:.2f} mm through both tabs, M{sh.thread} end", material=steel,
+            title=f"roller axle: head D{sh.head_diameter:g} x {sh.head_length:g}, shank D{s.axle.diameter:g} "
+                  f"{r.shaft_class} x {2 * sh.face:.2f} mm through both tabs, M{sh.thread} end", material=steel,
             density_g_cm3=s.materials.axle_density, quantity=pairs, mesh=mesh, exact_volume_mm3=volume,
             stock=f"stainless rod D{sh.head_diameter + 1:g}, turned, the end threaded M{sh.thread}"))
     elif r.pin is None:
         out.append(Part(
             name=f"axle_{kind}", part_number=PART_NUMBERS["axle_big" if first else "axle_small"],
-            title=f"{kind} roller axle D{s.axle.diameter:g} g6 x {r.axle_length:.2f} mm", material=steel,
+            title=f"{kind} roller axle D{s.axle.diameter:g} {r.shaft_class} x {r.axle_length:.2f} mm", material=steel,
             density_g_cm3=s.materials.axle_density, quantity=pairs, mesh=mesh,
             exact_volume_mm3=math.pi * (axle.diameter / 2) ** 2 * r.axle_length,
             stock=f"stainless rod D{s.axle.diameter:g} h8, cut to {r.axle_length:.2f} +/-0.05 mm, ends faced"))
@@ -242,12 +242,12 @@ def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
                             + (axle.diameter / 2) ** 2 * (p.length - p.collar_length))
         out.append(Part(
             name=f"pin_{kind}", part_number=PART_NUMBERS["pin_small"],
-            title=f"{kind} roller axle pin D{s.axle.diameter:g} g6 x {p.length:.2f} mm, collar "
+            title=f"{kind} roller axle pin D{s.axle.diameter:g} {r.shaft_class} x {p.length:.2f} mm, collar "
                   f"D{p.collar_diameter:g} x {p.collar_length:g}", material=steel,
             density_g_cm3=s.materials.axle_density, quantity=2 * pairs, mesh=mesh, exact_volume_mm3=volume,
             stock=f"stainless rod D{p.collar_diameter + 1:g}, turned"))
     sp = r.spacer
-    if last:  # one spacer for both kinds: the same chain, and no larger than the least bearing's inner ring
+    if last:  # one spacer for every kind: the thinnest their chains allow, no larger than the least inner ring
         out.append(Part(
             name="spacer", part_number=PART_NUMBERS["spacer"],
             title=f"spacer D{sp.bore:g} x D{sp.outside:g} x {sp.thickness:.2f} mm",

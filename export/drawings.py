@@ -439,7 +439,7 @@ def _turned_part_page(result: BuildResult, name: str, page: Page) -> None:
     axle = st.axles[name.split("_", 1)[1]]
     prof = axle.profile()
     nominal = {round(axle.diameter, 6): result.spec.axle.diameter}
-    fits = {round(result.spec.axle.diameter, 6): "g6"}
+    fits = {round(result.spec.axle.diameter, 6): axle.rotation.shaft_class}
     axle_notes = [f"{AXLE_STEEL.name}, ground"]
     pin = axle.rotation.pin
     if pin is not None:  # a split axle's pin: its collar to its tip is in the chain
@@ -715,17 +715,7 @@ def _fonts() -> None:
     from ezdxf.fonts import fonts
     from matplotlib import get_data_path
 
-    folder = Path(get_data_path()) / "fonts" / "ttf"
-    try:  # DejaVu Sans's faces alone: parsing all 40 of the folder's fonts took 0.8 s a process
-        from ezdxf.fonts.fonts import get_ttf_font_face
-
-        add = fonts.font_manager._font_cache.add_entry
-    except (ImportError, AttributeError):  # an ezdxf that keeps its cache otherwise: the whole folder
-        fonts.font_manager.scan_folder(folder)
-        return
-    for path in sorted(folder.glob("DejaVuSans*.ttf")):
-        if not path.name.startswith("DejaVuSansMono"):
-            add(path, get_ttf_font_face(path))
+    fonts.font_manager.scan_folder(Path(get_data_path()) / "fonts" / "ttf")
 
 
 def drawing_files(result: BuildResult):

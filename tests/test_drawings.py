@@ -130,6 +130,9 @@ def test_the_axle_page_says_its_fit(default_out, default_build):
     texts = [d.dxf.text for d in doc.modelspace().query("DIMENSION")]
     assert f"%%c{s.axle.diameter:g} g6" in texts
     assert _has(_measures(doc), default_build.structure.axles["big"].length)
+    # the split pins slide under their spring: f6, a clearance fit in the bearing's bore
+    pin = [d.dxf.text for d in _page(default_out, default_build.part("pin_small")).modelspace().query("DIMENSION")]
+    assert f"%%c{s.axle.diameter:g} f6" in pin and f"%%c{s.axle.diameter:g} g6" not in pin
 
 
 def _text_boxes(doc):

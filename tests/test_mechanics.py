@@ -46,13 +46,16 @@ def test_axial_play_by_hand():
     assert r.play.nominal == pytest.approx(nominal, abs=1e-12)
     assert nominal == pytest.approx(2 * (c - s))
     # worst case closed: seat faces 2 x 0.02, dowel holes 2 x 0.01, each bracket shifting by half the H7/m6
-    # dowel's (8 um) and the H7/g6 seat's (24 um) largest clearance, the roller's length and seats
-    # (0.02 + 2 x 0.01), the spacers (2 x 0.01); the bearings' widths only open it (ISO 492: 0 / -0.12)
-    closing = 2 * 0.02 + 2 * 0.01 + 2 * (0.024 / 2 + 0.008 / 2) + (0.02 + 2 * 0.01) + 2 * 0.01
+    # dowel's (8 um) and the H7/f6 pin seat's (ISO 286: +12/0 against -10/-18, 30 um) largest clearance, the
+    # roller's length and seats (0.02 + 2 x 0.01), the spacers (2 x 0.01); the bearings' widths only open it
+    # (ISO 492: 0 / -0.12)
+    closing = 2 * 0.02 + 2 * 0.01 + 2 * (0.030 / 2 + 0.008 / 2) + (0.02 + 2 * 0.01) + 2 * 0.01
     assert r.play.least == pytest.approx(nominal - closing, abs=1e-12)
     assert r.play.most == pytest.approx(nominal + closing + 2 * 0.12, abs=1e-12)
-    # the spacer is the thickest in 0.01 mm that keeps the spec's least play (0.02 mm)
-    assert r.play.least >= 0.02 and r.play.least - 0.02 < 2 * 0.01
+    # one spacer for both kinds: the thickest in 0.01 mm that keeps the spec's least play (0.02 mm) in each
+    big = rotation_design(lay, "big")
+    assert big.spacer.thickness == r.spacer.thickness
+    assert min(r.play.least, big.play.least) >= 0.02 and min(r.play.least, big.play.least) - 0.02 < 2 * 0.01
     # pushed against one bracket, the roller's face stands off it by the spacer, less a bearing ring
     # that may sit 0.12 + 0.01 mm inside the face; the split axle's spring preloads the bearings
     assert r.face_clearance.least == pytest.approx(s - 0.01 - 0.13, abs=1e-12)
@@ -70,6 +73,12 @@ def test_fits_are_the_iso_286_ones():
     assert (housing.min_clearance, housing.max_clearance) == pytest.approx((-0.028, 0.002))
     seat = fits["axle in the bracket's seat"]
     assert (seat.min_clearance, seat.max_clearance) == pytest.approx((0.004, 0.024))  # 5 H7/g6
+    # the small roller's pins slide under their spring: a clearance fit in the bracket's seat and in the
+    # bearing's bore at every size (ISO 286 f6: -10/-18 um; ISO 492 normal bore up to 10 mm: 0/-8 um), where
+    # g6 (-4/-12) would be a transition fit, up to 4 um tight
+    pin_seat, in_bore = small["pin in the bracket's seat"], small["bearing 625 on the pin"]
+    assert (pin_seat.min_clearance, pin_seat.max_clearance) == pytest.approx((0.010, 0.030))
+    assert (in_bore.min_clearance, in_bore.max_clearance) == pytest.approx((0.002, 0.018))
 
 
 def _box(lo, hi) -> trimesh.Trimesh:

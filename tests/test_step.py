@@ -171,8 +171,8 @@ def test_the_assembly_has_a_named_placed_instance_of_every_made_part(default_out
 
 # ISO 286-2 limits (um) of the fitted sizes the default wheel uses, from the standard's tables: each
 # is modelled at the middle of its limits (the size CAM cuts to), and its drawing states the class
-ISO_286 = {("19", "N7"): (-7, -28), ("16", "N7"): (-5, -23), ("5", "g6"): (-4, -12), ("5", "H7"): (12, 0),
-           ("4", "H7"): (12, 0), ("12", "H7"): (18, 0)}
+ISO_286 = {("19", "N7"): (-7, -28), ("16", "N7"): (-5, -23), ("5", "g6"): (-4, -12), ("5", "f6"): (-10, -18),
+           ("5", "H7"): (12, 0), ("4", "H7"): (12, 0), ("12", "H7"): (18, 0)}
 
 
 def _middle(size: str, cls: str) -> float:
@@ -188,7 +188,7 @@ def _cylinders(path) -> list[float]:
 
 @pytest.mark.parametrize("part, fitted", [
     ("roller_big", [("19", "N7")]), ("roller_small", [("16", "N7")]), ("axle_big", [("5", "g6")]),
-    ("pin_small", [("5", "g6")]), ("bracket", [("5", "H7"), ("4", "H7")]), ("hub_plate", [("4", "H7")]),
+    ("pin_small", [("5", "f6")]), ("bracket", [("5", "H7"), ("4", "H7")]), ("hub_plate", [("4", "H7")]),
     ("boss", [("12", "H7")])])
 def test_every_fitted_size_is_modelled_at_the_middle_of_its_limits(default_out, part, fitted):
     diameters = _cylinders(default_out / "step" / f"{part}.step")

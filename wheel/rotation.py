@@ -6,7 +6,9 @@ end faces (the big roller's at its cup floors), their outer faces flush with
 the face; between the seats the bore is relieved.  The outer ring turns with
 the roller against a load that stays put on the axle (the floor pushes the
 roller towards the wheel centre), so the housing is a light press fit (N7)
-and the inner ring slides on the fixed axle (g6).  A spacer on the axle
+and the inner ring slides on the fixed axle (g6; a split axle's pins, which must
+slide under their spring through the inner rings and into their seats, f6: a
+clearance fit with the bearing's bore at every size).  A spacer on the axle
 between each inner ring and the bracket's seat face takes the roller's
 thrust, so that the inner ring, not the roller, bears on the bracket; the
 roller floats between the two seat faces with a small axial play.
@@ -42,7 +44,8 @@ from omniwheel.wheel.layout import Layout, design_clearance
 from omniwheel.wheel.spec import TolerancesSpec, resolve_bearing
 
 HOUSING_FIT = "N7"  # the bearing's seat in the roller: rotating outer-ring load
-SHAFT_FIT = "g6"  # the axle and the pins: the inner ring slides on, the seats take them without force
+SHAFT_FIT = "g6"  # a solid axle: the inner ring slides on, the seats take it without force
+PIN_FIT = "f6"  # a split axle's pins: they slide under their spring (a 5 mm f6 pin: 2 to 18 um in the bore)
 SEAT_FIT = "H7"  # the bracket's seat, drilled and reamed
 PLAIN_BORE_FIT = "H8"  # a plain roller bore running on the g6 axle
 
@@ -169,6 +172,11 @@ class RotationDesign:
     def split(self) -> bool:
         return self.pin is not None
 
+    @property
+    def shaft_class(self) -> str:
+        """The axle's (or pins') tolerance class, as its drawing and title state it."""
+        return self.fits[0].shaft
+
 
 def tab_holders(face: float, gap: float, tol: TolerancesSpec) -> tuple[Link, ...]:
     """The side plates' tabs, bent: their faces as the press brake leaves them."""
@@ -190,6 +198,14 @@ def bracket_holders(face: float, gap: float, radial_play: float, dowel: Fit, sha
 
 @functools.lru_cache(maxsize=16)  # read by the rollers, the brackets, the axles and the assembly: made once
 def rotation_design(layout: Layout, kind: str) -> RotationDesign:
+    """One spacer serves every kind of roller: the thinnest of the spacers each kind's own
+    chain allows (their seats' fits differ: a split axle's pins are f6, a solid axle g6)."""
+    return _designed(layout, kind, min(_designed(layout, k, None).spacer.thickness for k in layout.kinds))
+
+
+@functools.lru_cache(maxsize=32)
+def _designed(layout: Layout, kind: str, spacer_thickness: float | None) -> RotationDesign:
+    """The kind's design with the spacer given, or (None) the thickest its own chain allows."""
     s = layout.spec
     r = layout.roller(kind)
     d = s.axle.diameter
@@ -199,13 +215,17 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     engagement = s.bracket.engagement
     bearing = resolve_bearing(s, kind)
 
+    carrier = layout.wheel_type
+    style = carrier.axle_style(layout, kind)
+    split = style == "split"
+    shaft_class = PIN_FIT if split else SHAFT_FIT
     # every fitted size is modelled at the middle of its limits (the size CAM cuts to): the
     # seats in the roller, the bearing's rings, the axle and the bracket's seats
-    shaft = fit("axle in the bracket's seat", d, SEAT_FIT, SHAFT_FIT)
+    shaft = fit("pin in the bracket's seat" if split else "axle in the bracket's seat", d, SEAT_FIT, shaft_class)
     fits = [shaft]
     if bearing is not None:
         housing = fit(f"bearing {bearing.name} in the {kind} roller", bearing.D, HOUSING_FIT, "bearing outside")
-        on_axle = fit(f"bearing {bearing.name} on the axle", d, "bearing bore", SHAFT_FIT)
+        on_axle = fit(f"bearing {bearing.name} on the {'pin' if split else 'axle'}", d, "bearing bore", shaft_class)
         seat_r, depth = housing.hole_middle / 2, bearing.B
         rings = (on_axle.hole_middle, housing.shaft_middle)
         relief = math.floor(bearing.D1 - 1.0) / 2  # under the outer ring's shoulder, clear of its shield
@@ -216,7 +236,7 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
         fits += [housing, on_axle]
         width_dev = BEARING_WIDTH
     else:
-        plain = fit(f"the {kind} roller's plain bore on the axle", d, PLAIN_BORE_FIT, SHAFT_FIT)
+        plain = fit(f"the {kind} roller's plain bore on the axle", d, PLAIN_BORE_FIT, shaft_class)
         seat_r, depth = plain.hole_middle / 2, PLAIN_LAND * d
         rings = None
         relief = d / 2 + 1.0
@@ -227,8 +247,6 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     fits.append(bolt_fit(s.hub.bolt_diameter))
 
     mouth = face + gap
-    carrier = layout.wheel_type
-    style = carrier.axle_style(layout, kind)
     shaft_mean, seat_mean = shaft.shaft_middle, shaft.hole_middle
     dowel = fits[-2]
     radial_play = max(shaft.max_clearance, 0.0) / 2 + max(dowel.max_clearance, 0.0) / 2
@@ -248,7 +266,9 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     # the thickest spacer, in 0.01 mm steps, that leaves the spec's least play at the worst case
     bare = play_chain(0.0)
     thickness = math.floor((bare.least - s.bearings.axial_play) / 2 * 100 + 1e-9) / 100
-    if thickness < 0.05:
+    if spacer_thickness is not None:
+        thickness = spacer_thickness
+    elif thickness < 0.05:
         from omniwheel.core.errors import DesignError  # late: errors import nothing of the wheel
         raise DesignError("spacer", f"the {gap:.3f} mm gap to the bracket leaves {thickness:.2f} mm for a spacer "
                           f"at {s.bearings.axial_play:g} mm least axial play; it needs at least 0.05 mm")
@@ -256,7 +276,6 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
     play = play_chain(thickness)
     # the roller pushed against one side: its face is the spacer (and the inner
     # ring's stand-out beyond the face) from the bracket, less the bearing's own play
-    split = style == "split"
     preloaded = split  # the pins' spring pushes the inner rings apart
     internal = INTERNAL_AXIAL_PLAY if bearing is not None and not preloaded else 0.0
     face_clearance = Chain(f"{kind} roller: least gap from its end face to a bracket face", (
