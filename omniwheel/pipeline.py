@@ -46,9 +46,9 @@ def build(spec: Spec, progress: Progress | None = None, strict: bool = True, sim
     With simulated=True the chassis ripple is also measured in MuJoCo on the
     simulator files' own model and checked against the contact trace's (about a
     second and a half; studies of many designs may leave it out).  With swept=False
-    the assembly sequence is planned but not swept (about two seconds of CPU): the
-    build then has no sequence, its instructions nor its check (a build that writes
-    neither, `build --only shop`).
+    the assembly sequence is neither planned nor swept (about two seconds of CPU):
+    the build then has no sequence, no instructions and no check of it (for a build
+    that writes neither them nor the report, `build --only shop`).
 
     With strict=False (what `omniwheel check` runs) a design that cannot be
     built is reported rather than raised: interference between any parts is a
