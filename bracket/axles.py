@@ -6,6 +6,7 @@ seat, an axle and its bore, coincide facet for facet."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -14,6 +15,17 @@ from omniwheel.core import csg
 from omniwheel.rollers.solids import revolve
 from omniwheel.wheel.layout import Layout
 from omniwheel.wheel.rotation import RotationDesign, rotation_design
+
+LEAD_CHAMFER = 0.3  # mm at 45 deg: where an axle or a pin enters a bearing's bore or a seat
+
+
+def _distinct(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
+    """The half-section without the repeated points a zero chamfer leaves."""
+    out = [points[0]]
+    for p in points[1:]:
+        if abs(p[0] - out[-1][0]) > 1e-12 or abs(p[1] - out[-1][1]) > 1e-12:
+            out.append(p)
+    return out
 
 
 @dataclass(frozen=True)
@@ -41,29 +53,37 @@ class AxleDesign:
     def solid(self) -> csg.Manifold:
         """A solid axle centred on its frame, or a pin in its own frame: the
         collar's inner face at z = 0, the tip at +length."""
-        r = self.rotation
-        rad = self.diameter / 2
-        if r.pin is None and r.shoulder is None:
-            return csg.Manifold.cylinder(self.length, rad, rad, self.segments, center=True)
         return revolve(np.array(self.profile()), self.segments)
 
-    def profile(self) -> list[tuple[float, float]]:
-        """The (x, r) half-section `solid` is revolved from (x along its axis, in its frame)."""
+    def profile(self, chamfered: bool = True) -> list[tuple[float, float]]:
+        """The (x, r) half-section `solid` is revolved from (x along its axis, in its frame):
+        with its lead chamfers (LEAD_CHAMFER at 45 deg) where it enters a bore or a seat: both
+        ends of a solid axle, a pin's tip, a through axle's shank behind its thread; the drawing
+        states them in a note and draws the section without them."""
         r = self.rotation
         rad = self.diameter / 2
+        c = LEAD_CHAMFER if chamfered else 0.0
         if r.shoulder is not None:  # in the roller's frame: the head outside tab a (+z), the thread past tab b
             from omniwheel.wheel.fasteners import MEAN_MAJOR
 
             sh = r.shoulder
             rh, rt, F = sh.head_diameter / 2, MEAN_MAJOR[sh.thread] / 2, sh.face
-            return [(-F - sh.thread_length, 0.0), (-F - sh.thread_length, rt), (-F, rt), (-F, rad), (F, rad), (F, rh),
-                    (F + sh.head_length, rh), (F + sh.head_length, 0.0)]
+            return _distinct([(-F - sh.thread_length, 0.0), (-F - sh.thread_length, rt), (-F, rt), (-F, rad - c),
+                              (-F + c, rad), (F, rad), (F, rh), (F + sh.head_length, rh), (F + sh.head_length, 0.0)])
         if r.pin is None:
             h = self.length / 2
-            return [(-h, 0.0), (-h, rad), (h, rad), (h, 0.0)]
+            return _distinct([(-h, 0.0), (-h, rad - c), (-h + c, rad), (h - c, rad), (h, rad - c), (h, 0.0)])
         p = r.pin
-        return [(0.0, 0.0), (0.0, p.collar_diameter / 2), (p.collar_length, p.collar_diameter / 2),
-                (p.collar_length, rad), (p.length, rad), (p.length, 0.0)]
+        return _distinct([(0.0, 0.0), (0.0, p.collar_diameter / 2), (p.collar_length, p.collar_diameter / 2),
+                          (p.collar_length, rad), (p.length - c, rad), (p.length, rad - c), (p.length, 0.0)])
+
+    @property
+    def volume(self) -> float:
+        """The solid's exact volume, mm3: each edge of its half-section swept round the axis
+        (a frustum, pi dx (r1^2 + r1 r2 + r2^2) / 3)."""
+        pts = self.profile()
+        return abs(sum(math.pi * (x2 - x1) * (r1 * r1 + r1 * r2 + r2 * r2) / 3
+                       for (x1, r1), (x2, r2) in zip(pts, pts[1:] + pts[:1])))
 
     def pin_placements(self) -> tuple[tuple[float, int], ...]:
         """(roller-local z of the pin's frame origin, +1 or -1 along the roller's axis) of both pins."""

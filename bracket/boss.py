@@ -8,6 +8,12 @@ method for a key, p = 2 T / (d (h - t1) L), against 0.9 of the yield), and hands
 torque to the plates through four bolts that pass both plates with a spacer
 tube between them, so that the plates are not pulled together where nothing
 holds them apart.
+
+A set screw (ISO 4029, cup point) in a radial tapped hole over the keyway (or
+the flat), half way along the sleeve, holds the wheel on its shaft: tightened on
+the key (or the flat) with threadlocker when the wheel goes on its motor.  Its
+size follows the key's width (DIN 6885's 4 mm key: M4), or a third of the bore
+for a flat; the sleeve is long enough to keep a millimetre round its hole.
 """
 
 from __future__ import annotations
@@ -21,6 +27,7 @@ import numpy as np
 from omniwheel.bracket.outline import least_feature
 from omniwheel.core import csg
 from omniwheel.core.meshing import circle_segments
+from omniwheel.wheel.fasteners import SET_SCREW_LENGTHS, TAP_DRILL
 from omniwheel.wheel.keys import KEY_LENGTHS, Key
 
 BOSS_YIELD_MPA = 355.0  # S355 (EN 10025-2), turned
@@ -87,6 +94,18 @@ class BossDesign:
     spacer_length: float
     rows: int = 1  # of rollers, each with its hub (two plates round its brackets)
     tube_length: float = 0.0  # the tubes between two rows' hubs round each boss bolt
+    set_screw: int = 4  # metric size of the set screw over the keyway (or the flat), along +y
+    set_screw_length: float = 4.0  # ISO 4029's shortest that reaches the key's top (or the flat) from outside
+    set_screw_reach: float = 0.0  # from the axis to where its cup point bears: the key's top, or the flat
+
+    @property
+    def set_screw_z(self) -> float:
+        """The set screw's axis: half way along the sleeve."""
+        return (self.flange + self.length) / 2
+
+    @property
+    def set_screw_designation(self) -> str:
+        return f"ISO 4029 M{self.set_screw} x {self.set_screw_length:g}"
 
     def bolt_centres(self) -> list[tuple[float, float]]:
         return [(self.bolt_circle * math.cos(a), self.bolt_circle * math.sin(a)) for a in self.bolt_angles]
@@ -113,7 +132,10 @@ class BossDesign:
         r = self.bolt_diameter / 2
         holes = [csg.Manifold.cylinder(self.flange + 2, r, r, circle_segments(r, tolerance)).translate([x, y, -1])
                  for x, y in self.bolt_centres()]
-        return (flange + sleeve) - bore - csg.Manifold.batch_boolean(holes, csg.OpType.Add)
+        t = TAP_DRILL[self.set_screw] / 2  # the tapped hole modelled at its tap drill, as CAD draws one
+        tapped = csg.Manifold.cylinder(rs + 1, t, t, circle_segments(t, tolerance)).rotate([-90, 0, 0]).translate(
+            [0, 0, self.set_screw_z])
+        return (flange + sleeve) - bore - csg.Manifold.batch_boolean([*holes, tapped], csg.OpType.Add)
 
     def spacer_solid(self, tolerance: float, length: float | None = None) -> csg.Manifold:
         """A tube (`spacer_length` long, or `length`), its own frame: centred on z = 0, along z."""
@@ -145,16 +167,21 @@ def boss_design(hub: BoredHub, torque_nmm: float, safety: float, tolerance: floa
     the flat's) bearing pressure needs, in the next standard key length (or 5 mm)."""
     d = hub.bore_diameter
     allowed = KEY_PRESSURE_FRACTION * BOSS_YIELD_MPA / safety
+    screw = set_screw_size(hub)
+    least = FLANGE_MM + max(5.0, TAP_DRILL[screw] + 2.0)  # a millimetre of sleeve either side of the tapped hole
     if hub.key is not None:
         k = hub.key
         need = 2 * torque_nmm / (d * (k.height - k.shaft_depth) * allowed)
-        length = float(next((L for L in KEY_LENGTHS if L >= max(need, FLANGE_MM + 5)), KEY_LENGTHS[-1]))
+        length = float(next((L for L in KEY_LENGTHS if L >= max(need, least)), KEY_LENGTHS[-1]))
         over = k.hub_depth
+        reach = d / 2 - k.shaft_depth + k.height  # the key's top
     else:
         need = 6 * torque_nmm / (allowed * flat_width(hub) ** 2)
-        length = float(5 * math.ceil(max(need, FLANGE_MM + 5) / 5))
+        length = float(5 * math.ceil(max(need, least) / 5))
         over = 0.0
+        reach = d / 2 - hub.flat_depth  # the flat
     sleeve = d + 2 * (over + WALL_OVER_KEYWAY_MM)
+    screw_length = float(next((L for L in SET_SCREW_LENGTHS if L >= sleeve / 2 - reach), SET_SCREW_LENGTHS[-1]))
     bolt_r = sleeve / 2 + 1.5 * hub.bolt_diameter / 2 + 1.0
     bolt_r = max(bolt_r, d / 2 + 1.5 * hub.bolt_diameter)  # 1.5 hole diameters from the plates' bore
     angles = tuple(math.pi / 4 + i * math.pi / 2 for i in range(BOLTS))
@@ -169,7 +196,15 @@ def boss_design(hub: BoredHub, torque_nmm: float, safety: float, tolerance: floa
                       bolt_diameter=hub.bolt_diameter, z0=hub.rows_z[0] + bracket_thickness / 2 + hub.plate_thickness,
                       spacer_outside=hub.bolt_diameter + 3.0, spacer_length=bracket_thickness, rows=len(hub.rows_z),
                       tube_length=(hub.rows_z[0] - hub.rows_z[-1]) - bracket_thickness - 2 * hub.plate_thickness
-                      if len(hub.rows_z) > 1 else 0.0)
+                      if len(hub.rows_z) > 1 else 0.0,
+                      set_screw=screw, set_screw_length=screw_length, set_screw_reach=reach)
+
+
+def set_screw_size(hub: BoredHub) -> int:
+    """The set screw's metric size: the key's width (DIN 6885's 4 mm key: M4), or a third of
+    the bore for a flat, within the tap drills' table."""
+    want = hub.key.width if hub.key is not None else hub.bore_diameter / 3
+    return max((m for m in TAP_DRILL if m <= want + 1e-9), default=min(TAP_DRILL))
 
 
 def _least_apart(angles: list[float]) -> float:

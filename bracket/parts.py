@@ -14,7 +14,7 @@ from omniwheel.bracket.plate import TURN_OVER, BracketDesign, bracket_solid, des
 from omniwheel.core.csg import to_trimesh
 from omniwheel.core.part import FIT_PROBE_MM, Part
 from omniwheel.rollers.solids import RollerDesign
-from omniwheel.wheel.fasteners import MEAN_MAJOR, NUTS, fasteners
+from omniwheel.wheel.fasteners import NUTS, fasteners
 from omniwheel.wheel.layout import Layout
 from omniwheel.wheel.materials import AXLE_STEEL, BRACKET_MATERIALS, STAINLESS_1_4305
 
@@ -26,7 +26,7 @@ PART_NUMBERS = {"bracket": "OW-201", "hub_plate": "OW-202", "axle_big": "OW-301"
                 "pin_small": "OW-303", "spacer": "OW-401", "bearing": "OW-501",
                 "bolt": "OW-901", "dowel": "OW-903", "nut": "OW-905", "boss": "OW-203", "boss_bolt": "OW-906",
                 "boss_spacer": "OW-404", "boss_tube": "OW-405", "side_plate": "OW-204", "axle_mecanum": "OW-301",
-                "axle_nut": "OW-907"}
+                "axle_nut": "OW-907", "set_screw": "OW-908", "threadlocker": "OW-909"}
 
 
 @dataclass(frozen=True)
@@ -221,30 +221,27 @@ def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
     mesh = to_trimesh(axle.solid())
     if r.shoulder is not None:
         sh = r.shoulder
-        volume = math.pi * ((sh.head_diameter / 2) ** 2 * sh.head_length + (axle.diameter / 2) ** 2 * 2 * sh.face
-                            + (MEAN_MAJOR[sh.thread] / 2) ** 2 * sh.thread_length)
         out.append(Part(
             name=f"axle_{kind}", part_number=PART_NUMBERS["axle_big"],
             title=f"roller axle: head D{sh.head_diameter:g} x {sh.head_length:g}, shank D{s.axle.diameter:g} "
                   f"{r.shaft_class} x {2 * sh.face:.2f} mm through both tabs, M{sh.thread} end", material=steel,
-            density_g_cm3=s.materials.axle_density, quantity=pairs, mesh=mesh, exact_volume_mm3=volume,
+            density_g_cm3=s.materials.axle_density, quantity=pairs, mesh=mesh, exact_volume_mm3=axle.volume,
             stock=f"stainless rod D{sh.head_diameter + 1:g}, turned, the end threaded M{sh.thread}"))
     elif r.pin is None:
         out.append(Part(
             name=f"axle_{kind}", part_number=PART_NUMBERS["axle_big" if first else "axle_small"],
             title=f"{kind} roller axle D{s.axle.diameter:g} {r.shaft_class} x {r.axle_length:.2f} mm", material=steel,
             density_g_cm3=s.materials.axle_density, quantity=pairs, mesh=mesh,
-            exact_volume_mm3=math.pi * (axle.diameter / 2) ** 2 * r.axle_length,
-            stock=f"stainless rod D{s.axle.diameter:g} h8, cut to {r.axle_length:.2f} +/-0.05 mm, ends faced"))
+            exact_volume_mm3=axle.volume,
+            stock=f"stainless rod D{s.axle.diameter:g} h8, cut to {r.axle_length:.2f} +/-0.05 mm, ends faced and "
+                  "chamfered"))
     else:
         p = r.pin
-        volume = math.pi * ((p.collar_diameter / 2) ** 2 * p.collar_length
-                            + (axle.diameter / 2) ** 2 * (p.length - p.collar_length))
         out.append(Part(
             name=f"pin_{kind}", part_number=PART_NUMBERS["pin_small"],
             title=f"{kind} roller axle pin D{s.axle.diameter:g} {r.shaft_class} x {p.length:.2f} mm, collar "
                   f"D{p.collar_diameter:g} x {p.collar_length:g}", material=steel,
-            density_g_cm3=s.materials.axle_density, quantity=2 * pairs, mesh=mesh, exact_volume_mm3=volume,
+            density_g_cm3=s.materials.axle_density, quantity=2 * pairs, mesh=mesh, exact_volume_mm3=axle.volume,
             stock=f"stainless rod D{p.collar_diameter + 1:g}, turned"))
     sp = r.spacer
     if last:  # one spacer for every kind: the thinnest their chains allow, no larger than the least inner ring

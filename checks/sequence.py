@@ -30,8 +30,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from omniwheel.assembly.wheel import Assembly, Body, boss_spacer_name, boss_tube_name
+from omniwheel.bracket.parts import PART_NUMBERS
 from omniwheel.checks.interference import Measurer, _aabb
 from omniwheel.core.memo import remember
+
+# every nut goes on locked: the parts list's threadlocker (`omniwheel.wheel.fasteners.THREADLOCKER`)
+LOCKED = f"a drop of threadlocker ({PART_NUMBERS['threadlocker']}) on the thread"
 
 if TYPE_CHECKING:
     from omniwheel.checks.report import Check
@@ -349,7 +353,7 @@ def bracket_plan(assembly: Assembly) -> list[Move]:
             placed.append(bolt)
             moves.append(Move(group, f"nut up onto boss bolt {k} against plate {bottom}", (nut,), (0.0, 0.0, 1.0),
                               length, tuple(placed), guided={bolt: length, last.plates[1]: REST_MM},
-                              tools=f"spanner 7 mm; torque {bolt_torque(f.bolt_diameter):.1f} N m"))
+                              tools=f"{LOCKED}; spanner 7 mm; torque {bolt_torque(f.bolt_diameter):.1f} N m"))
             placed.append(nut)
     return moves
 
@@ -399,7 +403,7 @@ def side_plate_plan(assembly: Assembly) -> list[Move]:
         placed.append(bolt)
         moves.append(Move("2 side plates", f"nut up onto boss bolt {k} against plate b", (nut,), up, length,
                           tuple(placed), guided={bolt: length, "side_plate_b": REST_MM},
-                          tools=f"spanner 7 mm; torque {torque:.1f} N m"))
+                          tools=f"{LOCKED}; spanner 7 mm; torque {torque:.1f} N m"))
         placed.append(nut)
     # 3. the rollers, each radially between its tabs, then its axle and its nut
     for r in layout.rollers:
@@ -421,7 +425,7 @@ def side_plate_plan(assembly: Assembly) -> list[Move]:
         height = bodies[nut].mesh.extents[2]
         moves.append(Move("3 rollers", f"nut {i:02d} onto the axle's end against tab b", (nut,), tuple(ax),
                           height + 10.0, tuple(placed), guided={axle: height + 10.0, "side_plate_b": REST_MM},
-                          tools="spanner, a hex key in the axle's head"))
+                          tools=f"{LOCKED}; spanner, a hex key in the axle's head"))
         placed.append(nut)
     return moves
 
@@ -518,7 +522,7 @@ def _row_moves(assembly: Assembly, row, bodies: dict, unit, moves: list[Move], s
         placed.append(bolt)
         moves.append(Move(f"5 hub{of}", f"nut {j.index:02d} up onto the bolt against plate {low}", (nut,),
                           (0.0, 0.0, 1.0), length, tuple(placed), guided={bolt: length, lower: REST_MM},
-                          tools=f"spanner 7 mm; torque {bolt_torque(f.bolt_diameter):.1f} N m"))
+                          tools=f"{LOCKED}; spanner 7 mm; torque {bolt_torque(f.bolt_diameter):.1f} N m"))
         placed.append(nut)
     return placed
 

@@ -9,8 +9,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from omniwheel.bracket.parts import PART_NUMBERS
 from omniwheel.checks.sequence import bolt_torque
 from omniwheel.core.memo import remember
+from omniwheel.wheel.fasteners import SET_SCREW_KEY
 
 if TYPE_CHECKING:
     from omniwheel.checks.result import BuildResult
@@ -182,4 +184,14 @@ def assembly_md(result: BuildResult) -> str:
               f"Tighten the {len(result.layout.junctions)} bolts crosswise to {bolt_torque(s.hub.bolt_diameter):.1f} "
               "N m, turn every roller by hand (it must spin freely, with a little end play) and fit the key "
               "into the motor shaft before the wheel goes on.", ""]
+    hub = result.structure.hub if result.structure is not None else None
+    if hub is not None and hub.boss is not None:
+        boss, drive = hub.boss, "key" if hub.key is not None else "flat"
+        onto = " over the key" if drive == "key" else ", its flat under the tapped hole,"
+        lines += ["## On the motor", "",
+                  f"Slide the wheel onto its shaft{onto} and hold it there with the set screw "
+                  f"{boss.set_screw_designation} ({PART_NUMBERS['set_screw']}) in the boss's tapped hole over the "
+                  f"{drive}, a drop of threadlocker ({PART_NUMBERS['threadlocker']}) on its thread, tightened with a "
+                  f"{SET_SCREW_KEY[boss.set_screw]:g} mm hex key down onto the {drive}: it keeps the wheel from "
+                  "walking along the shaft.", ""]
     return "\n".join(lines)

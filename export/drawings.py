@@ -24,6 +24,7 @@ import ezdxf
 import numpy as np
 from ezdxf import units
 
+from omniwheel.bracket.axles import LEAD_CHAMFER
 from omniwheel.core.arcs import Contour, arc_geometry
 from omniwheel.core.memo import remember
 from omniwheel.export.dxf import _fixed_metadata
@@ -423,12 +424,16 @@ def _turned_part_page(result: BuildResult, name: str, page: Page) -> None:
         return
     if name == "boss":
         hub, boss = st.hub, st.hub.boss
+        assert boss is not None  # the page of a part the wheel has
         c = [(x, r, 0.0) for x, r in boss.profile(hub.bore_diameter / 2)]
         drive = (f"keyway {hub.key.width:g} JS9 x {hub.key.hub_depth:g} deep (DIN 6885) through"
                  if hub.key else f"a {hub.flat_depth:g} mm flat through")
         notes = (f"bore %%c{hub.bore_diameter:g} H7 with the {drive}",
                  f"{len(boss.bolt_centres())} holes %%c{boss.bolt_diameter:g} thru the flange on %%c{2 * boss.bolt_circle:g}"
-                 ", in line with the hub plates' boss holes", "steel S355, turned")
+                 ", in line with the hub plates' boss holes",
+                 f"M{boss.set_screw} tapped radially thru the sleeve over the {'keyway' if hub.key else 'flat'}, "
+                 f"{boss.set_screw_z:g} from the flange's face: set screw {boss.set_screw_designation}",
+                 "steel S355, turned")
         turned_page(page, Turned(c, {round(hub.bore_diameter, 6): "H7"}, {}, notes))
         return
     if name in ("boss_spacer", "boss_tube"):
@@ -437,10 +442,12 @@ def _turned_part_page(result: BuildResult, name: str, page: Page) -> None:
         turned_page(page, Turned(c, {}, {}, ("aluminium tube, cut and faced to length",)))
         return
     axle = st.axles[name.split("_", 1)[1]]
-    prof = axle.profile()
+    prof = axle.profile(chamfered=False)  # the lead chamfers by a note: drawn, they would read as diameters
     nominal = {round(axle.diameter, 6): result.spec.axle.diameter}
     fits = {round(result.spec.axle.diameter, 6): axle.rotation.shaft_class}
-    axle_notes = [f"{AXLE_STEEL.name}, ground"]
+    where = ("the shank's end behind the thread" if axle.rotation.shoulder is not None else
+             "the tip" if axle.rotation.pin is not None else "both ends")
+    axle_notes = [f"{AXLE_STEEL.name}, ground", f"lead chamfer {LEAD_CHAMFER:g} x 45%%d at {where}"]
     pin = axle.rotation.pin
     if pin is not None:  # a split axle's pin: its collar to its tip is in the chain
         limits = Limits(faces=((pin.collar_length, tol.axle_length),))

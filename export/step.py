@@ -77,14 +77,19 @@ def _roller(result: BuildResult, kind: str, cover: bool):
 def _boss(result: BuildResult):
     from omniwheel.bracket.hub import bore_contour
     from omniwheel.export.occ import cut, cylinder, prism, rings
+    from omniwheel.wheel.fasteners import TAP_DRILL
 
     hub = result.structure.hub
     boss = hub.boss
+    assert boss is not None  # the STEP of a part the wheel has
     body = rings(boss.profile(0.0))
     bore = prism([bore_contour(hub)], -1.0, boss.length + 2.0)
     holes = [cylinder(boss.bolt_diameter / 2, boss.flange + 2, np.array([x, y, -1.0]), np.array([0, 0, 1.0]))
              for x, y in boss.bolt_centres()]
-    return cut(body, [bore, *holes])
+    # the set screw's tapped hole at its tap drill, from the axis out
+    tapped = cylinder(TAP_DRILL[boss.set_screw] / 2, boss.sleeve_diameter / 2 + 1,
+                      np.array([0.0, 0.0, boss.set_screw_z]), np.array([0.0, 1.0, 0.0]))
+    return cut(body, [bore, *holes, tapped])
 
 
 @dataclass(frozen=True)

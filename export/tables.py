@@ -8,6 +8,8 @@ import math
 from typing import TYPE_CHECKING, cast
 
 from omniwheel.bracket.outline import laser_cuts
+from omniwheel.bracket.parts import PART_NUMBERS
+from omniwheel.wheel.fasteners import THREADLOCKER
 
 if TYPE_CHECKING:
     from omniwheel.bracket.plate import BracketDesign
@@ -22,23 +24,32 @@ def _csv(rows: list[list]) -> bytes:
 
 
 def bom_csv(result: BuildResult) -> bytes:
-    s = result.spec
+    s, st = result.spec, result.structure
+    assert st is not None  # the parts list of a wheel that was built
     rows = [["part_number", "name", "description", "quantity", "material", "stock", "mass_each_g", "mass_total_g"]]
     for p in result.parts:
         rows.append([p.part_number, p.name, p.title, p.quantity, p.material, p.stock,
                      f"{1000 * p.mass_kg:.1f}", f"{1000 * p.mass_kg * p.quantity:.1f}"])
-    small = result.structure.axles[result.layout.kinds[-1]].rotation
+    small = st.axles[result.layout.kinds[-1]].rotation
     if small.pin is not None:
-        p = small.pin
-        free = 2 * (p.inner - p.collar_length) + 2 * p.travel + 4
+        pin = small.pin
+        free = 2 * (pin.inner - pin.collar_length) + 2 * pin.travel + 4
         rows.append(["OW-904", "pin_spring", f"compression spring, stainless, outside D{2 * small.relief_radius - 1:g} "
                      f"or less, free length {free:.0f} mm or more: pushes a {result.layout.ring.insert.title}'s two axle "
                      f"pins apart into their seats", result.layout.ring.per_kind, "stainless spring steel 1.4310", "purchased", "", ""])
-    key = result.structure.hub.key
+    key = st.hub.key
     if key is not None:
         rows.append(["OW-902", "key", f"parallel key {key.designation}, for the D{s.hub.bore_diameter:g} motor shaft "
                      f"(shaft keyway {key.shaft_depth:g} deep, hub keyway {key.hub_depth:g})", 1, "steel C45+C",
                      "purchased", "", ""])  # purchased, like the bolts: not in the modelled mass
+    boss = st.hub.boss
+    if boss is not None:  # what holds the wheel on its shaft, fitted when it goes on its motor
+        rows.append([PART_NUMBERS["set_screw"], "set_screw", f"socket set screw, cup point, "
+                     f"{boss.set_screw_designation}: in the boss over the {'key' if key is not None else 'flat'}, "
+                     "holds the wheel on its shaft", "1", "steel 45H", "purchased", "", ""])
+    rows.append([PART_NUMBERS["threadlocker"], "threadlocker",
+                 f"{THREADLOCKER}: a drop on every bolt, nut and set screw as it goes on", "1",
+                 "anaerobic adhesive, 10 ml", "purchased", "", ""])
     return _csv(rows)
 
 

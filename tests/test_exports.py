@@ -3,6 +3,7 @@
 import csv
 import io
 import math
+import re
 import zipfile
 
 import ezdxf
@@ -289,7 +290,7 @@ def test_bill_of_materials(out, default_build):
     assert qty == {"roller_big": 7, "roller_big_cover": 7, "roller_small": 7, "roller_small_cover": 7,
                    "bracket": 14, "hub_plate": 2, "axle_big": 7, "pin_small": 14, "pin_spring": 7,
                    "spacer": 28, "bearing_big": 14, "bearing_small": 14, "bolt": 14, "nut": 14 + 4, "dowel": 14,
-                   "boss": 1, "boss_bolt": 4, "boss_spacer": 4, "key": 1}
+                   "boss": 1, "boss_bolt": 4, "boss_spacer": 4, "key": 1, "set_screw": 1, "threadlocker": 1}
     bearing = next(r for r in rows if r["name"] == "bearing_small")
     assert "625" in bearing["description"] and float(bearing["mass_each_g"]) == pytest.approx(5.0)  # SKF's 5 g
     bearing = next(r for r in rows if r["name"] == "bearing_big")
@@ -299,6 +300,36 @@ def test_bill_of_materials(out, default_build):
     assert len({r["part_number"] for r in rows}) == len(rows)
     total = sum(float(r["mass_total_g"]) for r in rows if r["mass_total_g"])
     assert total / 1000 == pytest.approx(default_build.assembly.mass_properties().mass_kg, rel=1e-3)
+
+
+def test_the_wheel_is_held_on_its_shaft_and_every_nut_is_locked(out, default_build):
+    """The wheel had no axial retention and its nuts no locking: a set screw over the key, in a
+    tapped hole the boss's STL and STEP both have and its drawing states, reaching the key's top
+    (DIN 6885's 4 x 4 key in a 12 mm shaft: 2.5 deep, so its top 7.5 mm from the axis); every nut
+    goes on with the parts list's threadlocker, as the instructions say."""
+    rows = {r["name"]: r for r in csv.DictReader(io.StringIO((out / "parts.csv").read_text()))}
+    assert "ISO 4029 M4 x 4" in rows["set_screw"]["description"]
+    assert "Loctite 243" in rows["threadlocker"]["description"]
+    boss = trimesh.load(out / "parts" / "boss.stl")
+    sleeve = np.linalg.norm(boss.vertices[:, :2], axis=1).max(where=boss.vertices[:, 2] > 6.0, initial=0.0)
+    top = 12 / 2 - 2.5 + 4
+    assert 4 >= sleeve - top > 3  # ISO 4029's lengths go 3, 4, 5: the shortest that reaches the key
+    # the tapped hole (at its 3.3 mm tap drill, ISO 2306), radial over the keyway (+y), half way along the sleeve
+    z = (5 + 25) / 2
+    ys = np.linspace(7.9, sleeve - 0.05, 12)
+    assert not boss.contains(np.column_stack([np.zeros(12), ys, np.full(12, z)])).any()
+    beside = np.linspace(7.9, math.sqrt(sleeve**2 - 1.75**2) - 0.05, 12)  # metal just outside the hole's 1.65
+    assert boss.contains(np.column_stack([np.full(12, 1.75), beside, np.full(12, z)])).all()
+    assert boss.contains(np.column_stack([np.zeros(12), beside, np.full(12, z + 1.75)])).all()
+    step = (out / "step" / "boss.step").read_text()
+    assert any(abs(float(r) - 1.65) < 1e-9 for r in re.findall(r"CYLINDRICAL_SURFACE\('',#\d+,([-\d.eE+]+)\)", step))
+    page = " ".join(e.dxf.text for e in ezdxf.readfile(next((out / "drawings").glob("*_boss.dxf"))).modelspace()
+                    .query("TEXT"))
+    assert "M4 tapped radially" in page and "15 from the flange's face" in page
+    doc = (out / "assembly" / "assembly.md").read_text()
+    nuts = [line for line in doc.splitlines() if " nut " in line and "onto" in line]
+    assert nuts and all("threadlocker (OW-909)" in line for line in nuts)
+    assert "set screw ISO 4029 M4 x 4 (OW-908)" in doc
 
 
 def test_drilling_table(out, default_build):

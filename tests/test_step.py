@@ -92,7 +92,21 @@ def _exact_volumes(build) -> dict[str, float]:
     """Each made part's volume from its design, without OCCT."""
     st, parts = build.structure, {p.name: p for p in build.parts}
     out = {n: parts[n].exact_volume_mm3 for n in ("roller_big", "roller_small", "roller_big_cover",
-                                                   "roller_small_cover", "axle_big", "pin_small", "spacer")}
+                                                   "roller_small_cover", "spacer")}
+    # the axle and the pins with their 0.3 x 45 deg lead chamfers (both ends; the tip): a cylinder less a
+    # ring of triangle section each, pi c (r^2 - (r^2 + r (r - c) + (r - c)^2) / 3)
+    c = 0.3
+
+    def chamfer(r: float) -> float:
+        return math.pi * c * (r * r - (r * r + r * (r - c) + (r - c) ** 2) / 3)
+
+    axle = st.axles["big"]
+    r = _middle("5", "g6") / 2
+    out["axle_big"] = math.pi * r * r * axle.rotation.axle_length - 2 * chamfer(r)
+    pin = st.axles["small"].rotation.pin
+    r = _middle("5", "f6") / 2
+    out["pin_small"] = (math.pi * (pin.collar_diameter / 2) ** 2 * pin.collar_length
+                        + math.pi * r * r * (pin.length - pin.collar_length) - chamfer(r))
     hub = st.hub
     windows = sum(abs(contour_area(c)) for c in __import__("omniwheel.bracket.hub", fromlist=["x"])
                   .window_contours(hub))
@@ -104,8 +118,16 @@ def _exact_volumes(build) -> dict[str, float]:
                       - sum(math.pi * (s.bore / 2) ** 2 * s.depth for s in b.seats) - _spot_face_removal(b))
     boss = hub.boss
     rf, rs, rb = boss.flange_diameter / 2, boss.sleeve_diameter / 2, boss.bolt_diameter / 2
+    # the set screw's radial tapped hole (its 3.3 mm tap drill) from the keyway's flat top out through
+    # the sleeve's cylinder, by quadrature across its width
+    from scipy.integrate import quad
+
+    a, top = 3.3 / 2, hub.bore_diameter / 2 + hub.key.hub_depth
+    tapped = quad(lambda x: 2 * math.sqrt(a * a - x * x) * (math.sqrt(rs * rs - x * x) - top), -a, a,
+                  epsabs=1e-12, epsrel=1e-12)[0]
     out["boss"] = (math.pi * rf**2 * boss.flange + math.pi * rs**2 * (boss.length - boss.flange)
-                   - hub.bore_area() * boss.length - len(boss.bolt_centres()) * math.pi * rb**2 * boss.flange)
+                   - hub.bore_area() * boss.length - len(boss.bolt_centres()) * math.pi * rb**2 * boss.flange
+                   - tapped)
     out["boss_spacer"] = math.pi * ((boss.spacer_outside / 2) ** 2 - rb**2) * boss.spacer_length
     return out
 
@@ -220,3 +242,25 @@ def test_the_hub_plates_bore_and_the_bearings_are_modelled_at_their_middles(defa
         mesh = trimesh.load(default_out / "parts" / f"{name}.stl")
         r = np.round(np.hypot(mesh.vertices[:, 0], mesh.vertices[:, 1]), 5)
         assert {round((5 + bore_lo / 2000) / 2, 5), round((D + out_lo / 2000) / 2, 5)} <= set(r), (name, sorted(set(r)))
+
+
+def test_the_axle_and_the_pins_have_lead_chamfers(default_out, default_build):
+    """The pins had no lead chamfer into the bearings' bores and the seats: a 45 deg cone at both
+    ends of the solid axle and at a pin's tip, in the STEP as in the mesh, stated on the drawings."""
+    import re
+
+    import ezdxf
+
+    for name, cones, cls in (("axle_big", 2, "g6"), ("pin_small", 1, "f6")):
+        text = (default_out / "step" / f"{name}.step").read_text()
+        angles = [float(m) for m in re.findall(r"CONICAL_SURFACE\('',#\d+,[-\d.eE+]+,([-\d.eE+]+)\)", text)]
+        assert len(angles) == cones and all(abs(a - math.pi / 4) < 1e-9 for a in angles), (name, angles)
+        mesh = default_build.part(name).mesh
+        r = np.linalg.norm(mesh.vertices[:, :2], axis=1)
+        z = mesh.vertices[:, 2]
+        ends = [z.min(), z.max()] if cones == 2 else [z.max()]
+        for e in ends:  # the end face's rim is 0.3 mm inside the shank's radius (the middle of its class)
+            assert r[np.abs(z - e) < 1e-9].max() == pytest.approx(_middle("5", cls) / 2 - 0.3, abs=1e-6), (name, e)
+        page = next((default_out / "drawings").glob(f"*_{name}.dxf"))
+        notes = " ".join(t.dxf.text for t in ezdxf.readfile(page).modelspace().query("TEXT"))
+        assert "lead chamfer 0.3 x 45%%d" in notes, name

@@ -24,6 +24,13 @@ MEAN_MAJOR = {3: 2.90, 4: 3.905, 5: 4.89, 6: 5.87, 8: 7.86}
 # ISO 273 clearance holes (fine, medium, coarse) by metric size
 CLEARANCE = {3: (3.2, 3.4, 3.6), 4: (4.3, 4.5, 4.8), 5: (5.3, 5.5, 5.8), 6: (6.4, 6.6, 7.0), 8: (8.4, 9.0, 10.0)}
 STANDARD_LENGTHS = (8, 10, 12, 16, 20, 25, 30, 35, 40, 45, 50)
+# ISO 2306's tap drills for the coarse threads, and ISO 4029's (socket set screw, cup point) lengths
+TAP_DRILL = {3: 2.5, 4: 3.3, 5: 4.2, 6: 5.0, 8: 6.8}
+SET_SCREW_LENGTHS = (3, 4, 5, 6, 8, 10, 12, 16, 20)
+SET_SCREW_KEY = {3: 1.5, 4: 2.0, 5: 2.5, 6: 3.0, 8: 4.0}  # ISO 4029: the hex socket's size s
+# what locks every threaded joint of the wheel (VDI 2230: an adhesive stops self-loosening), applied
+# as each bolt, nut or set screw goes on
+THREADLOCKER = "anaerobic threadlocker, medium strength, removable with hand tools (such as Loctite 243)"
 DOWEL_LENGTHS = (8, 10, 12, 14, 16, 18, 20, 24, 26, 28, 30)
 DOWEL_HOLE_FIT, DOWEL_FIT = "H7", "m6"  # a bracket base's dowel (ISO 8734) in its reamed holes
 
