@@ -95,6 +95,17 @@ def strength_checks(layout: Layout, structure: StructureDesign) -> list[Check]:
                             f"contact where it loads the bearing most); {hours:.3g} h of a small roller turning "
                             f"under the robot moving sideways at 0.7 m/s"))
 
+    for kind, a in structure.axles.items():  # a split axle's spring: every rule of EN 13906-1 it must keep
+        sp = a.rotation.spring
+        if sp is None:
+            continue
+        margins = sp.margins()
+        rule = min(margins, key=margins.__getitem__)
+        checks.append(_at_least(f"pin_spring_{kind}", margins[rule], "", 1.0,
+                                f"{sp.describe()}; least margin {rule} (stress against {sp.allowed_stress:.0f} MPa, "
+                                f"buckling at {sp.buckling_deflection:.2f} mm against {sp.free - sp.working:.2f} "
+                                f"working, outside {sp.grown_outside:.2f} at solid in the {sp.bore:g} bore)"))
+
     return checks + layout.wheel_type.carrier_strength_checks(layout, structure, F, W, mu, need)
 
 

@@ -12,6 +12,7 @@ import numpy as np
 from omniwheel.bracket.parts import PART_NUMBERS
 from omniwheel.checks.sequence import bolt_torque
 from omniwheel.core.memo import remember
+from omniwheel.export.tables import purchased_extras
 from omniwheel.wheel.fasteners import SET_SCREW_KEY
 
 if TYPE_CHECKING:
@@ -146,6 +147,8 @@ def assembly_md(result: BuildResult) -> str:
              "## Parts", ""]
     for p in result.parts:
         lines.append(f"- {p.quantity} x {p.part_number} {p.title}")
+    for e in purchased_extras(result):  # bought, not modelled: the springs, the key, the set screw, threadlocker
+        lines.append(f"- {e.quantity} x {e.part_number} {e.description}")
     lines += ["", "## Fits", "", "| joint | fit | kind | clearance (mm) |", "|---|---|---|---|"]
     seen = set()
     for r in rot.values():

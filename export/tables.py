@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, cast
 
 from omniwheel.bracket.outline import laser_cuts
@@ -24,33 +25,52 @@ def _csv(rows: list[list]) -> bytes:
 
 
 def bom_csv(result: BuildResult) -> bytes:
-    s, st = result.spec, result.structure
-    assert st is not None  # the parts list of a wheel that was built
     rows = [["part_number", "name", "description", "quantity", "material", "stock", "mass_each_g", "mass_total_g"]]
     for p in result.parts:
         rows.append([p.part_number, p.name, p.title, p.quantity, p.material, p.stock,
                      f"{1000 * p.mass_kg:.1f}", f"{1000 * p.mass_kg * p.quantity:.1f}"])
+    # purchased, like the bolts, but not modelled: not in the modelled mass
+    rows += [[e.part_number, e.name, e.description, e.quantity, e.material, "purchased", "", ""]
+             for e in purchased_extras(result)]
+    return _csv(rows)
+
+
+@dataclass(frozen=True)
+class Extra:
+    """A bought item the assembly does not model: in the parts list and the fitter's list."""
+
+    part_number: str
+    name: str
+    description: str
+    quantity: int
+    material: str
+
+
+def purchased_extras(result: BuildResult) -> list[Extra]:
+    """The split axles' springs, the drive's key, the set screw that holds the wheel on its
+    shaft and the threadlocker every nut goes on with."""
+    s, st = result.spec, result.structure
+    assert st is not None  # the parts list of a wheel that was built
+    out = []
     small = st.axles[result.layout.kinds[-1]].rotation
-    if small.pin is not None:
-        pin = small.pin
-        free = 2 * (pin.inner - pin.collar_length) + 2 * pin.travel + 4
-        rows.append(["OW-904", "pin_spring", f"compression spring, stainless, outside D{2 * small.relief_radius - 1:g} "
-                     f"or less, free length {free:.0f} mm or more: pushes a {result.layout.ring.insert.title}'s two axle "
-                     f"pins apart into their seats", result.layout.ring.per_kind, "stainless spring steel 1.4310", "purchased", "", ""])
+    if small.spring is not None:
+        out.append(Extra("OW-904", "pin_spring", f"compression spring EN 13906-1, {small.spring.describe()}: between "
+                         f"the collars of a {result.layout.ring.insert.title}'s two axle pins, pushing them into their "
+                         "seats", result.layout.ring.per_kind, "stainless spring steel 1.4310 NS (EN 10270-3)"))
     key = st.hub.key
     if key is not None:
-        rows.append(["OW-902", "key", f"parallel key {key.designation}, for the D{s.hub.bore_diameter:g} motor shaft "
-                     f"(shaft keyway {key.shaft_depth:g} deep, hub keyway {key.hub_depth:g})", 1, "steel C45+C",
-                     "purchased", "", ""])  # purchased, like the bolts: not in the modelled mass
+        out.append(Extra("OW-902", "key", f"parallel key {key.designation}, for the D{s.hub.bore_diameter:g} motor "
+                         f"shaft (shaft keyway {key.shaft_depth:g} deep, hub keyway {key.hub_depth:g})", 1,
+                         "steel C45+C"))
     boss = st.hub.boss
     if boss is not None:  # what holds the wheel on its shaft, fitted when it goes on its motor
-        rows.append([PART_NUMBERS["set_screw"], "set_screw", f"socket set screw, cup point, "
-                     f"{boss.set_screw_designation}: in the boss over the {'key' if key is not None else 'flat'}, "
-                     "holds the wheel on its shaft", "1", "steel 45H", "purchased", "", ""])
-    rows.append([PART_NUMBERS["threadlocker"], "threadlocker",
-                 f"{THREADLOCKER}: a drop on every bolt, nut and set screw as it goes on", "1",
-                 "anaerobic adhesive, 10 ml", "purchased", "", ""])
-    return _csv(rows)
+        out.append(Extra(PART_NUMBERS["set_screw"], "set_screw", f"socket set screw, cup point, "
+                         f"{boss.set_screw_designation}: in the boss over the {'key' if key is not None else 'flat'}, "
+                         "holds the wheel on its shaft", 1, "steel 45H"))
+    out.append(Extra(PART_NUMBERS["threadlocker"], "threadlocker",
+                     f"{THREADLOCKER}: a drop on every bolt, nut and set screw as it goes on", 1,
+                     "anaerobic adhesive, 10 ml"))
+    return out
 
 
 def drilling_csv(result: BuildResult) -> bytes:

@@ -294,3 +294,37 @@ def test_the_brackets_strength_search_finds_the_first_step_that_holds(drops, all
     first = next((k for k in range(most + 1) if stress(k) <= allowed), most)
     asked.clear()
     assert least_step(stress, allowed, most) == first
+
+
+def test_the_split_axle_s_spring_is_specified_and_keeps_en_13906(default_build):
+    """The spring OW-904 had no wire, rate, force or solid length and might bear on a bearing's
+    shield.  Worked again by hand from EN 13906-1 (G 70 kN/mm2 for 1.4310; EN 10270-3 gives wire
+    of 0.65 to 0.8 mm at least 1950 MPa): its working length is the two pins' collars apart as
+    they are placed in the assembly, its held length that less both pins' travel; it bears on the
+    collars alone (its outside under theirs, theirs under the 625's inner-ring shoulder), keeps
+    clear of the relief bore, is stable where it works and stays under half of Rm."""
+    rot = default_build.structure.axles["small"].rotation
+    sp, pin = rot.spring, rot.pin
+    a, b = (p for p in default_build.assembly.placements if p.name in ("pin_01_a", "pin_01_b"))
+    working = float(np.linalg.norm(a.pose[:3, 3] - b.pose[:3, 3]))
+    assert sp.working == pytest.approx(working, abs=1e-9)
+    held = working - 2 * pin.travel
+    d, De, n, L0 = sp.wire, sp.outside, sp.active, sp.free
+    D = De - d
+    rate = 70_000 * d**4 / (8 * D**3 * n)
+    f1, f2 = rate * (L0 - working), rate * (L0 - held)
+    assert f1 == pytest.approx(3.0, rel=1e-9) and f2 <= 20.0
+    w = D / d
+    tau2 = (w + 0.5) / (w - 0.75) * 8 * D * f2 / (math.pi * d**3)
+    tau_solid = (w + 0.5) / (w - 0.75) * 8 * D * rate * (L0 - (n + 2) * d) / (math.pi * d**3)
+    assert d <= 0.8 and max(tau2, tau_solid) <= 0.5 * 1950
+    g = 70_000 / 185_000
+    arg = 1 - (1 - g) / (0.5 + g) * (math.pi * D / (0.5 * L0)) ** 2
+    s_k = math.inf if arg <= 0 else L0 * 0.5 / (1 - g) * (1 - math.sqrt(arg))
+    assert s_k >= L0 - working  # no buckling against the bore that turns round it
+    assert (n + 2) * d + (0.0015 * D**2 / d + 0.1 * d) * n <= held  # coils apart when held back
+    assert De < pin.collar_diameter < rot.bearing.d1 and De < 2 * rot.relief_radius - 0.5
+    # the parts list states what was worked out here
+    text = sp.describe()
+    assert f"rate {rate:.3f} N/mm" in text and f"{f1:.1f} N at its working length" in text
+    assert f"{f2:.1f} N held back" in text and f"solid {(n + 2) * d:.2f} mm" in text

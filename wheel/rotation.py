@@ -42,6 +42,7 @@ from omniwheel.wheel.fasteners import DOWEL_FIT, DOWEL_HOLE_FIT
 from omniwheel.wheel.fits import Fit, fit
 from omniwheel.wheel.layout import Layout, design_clearance
 from omniwheel.wheel.spec import TolerancesSpec, resolve_bearing
+from omniwheel.wheel.springs import Spring, design_spring
 
 HOUSING_FIT = "N7"  # the bearing's seat in the roller: rotating outer-ring load
 SHAFT_FIT = "g6"  # a solid axle: the inner ring slides on, the seats take it without force
@@ -59,6 +60,7 @@ AXLE_FLOAT = 0.3  # a solid axle's nominal free length between the bottoms of it
 PIN_END_GAP = 0.15  # a split pin's tip short of its seat's bottom
 PIN_HELD_INSIDE = 0.05  # a held-back pin's tip inside its spacer's outer face
 COLLAR_LENGTH = 1.0
+SPRING_SEAT_MARGIN = 0.5  # the spring's outside this much inside its collar's: it bears on the collar alone
 PLAIN_LAND = 1.0  # a plain bore's running land, in axle diameters
 
 
@@ -167,6 +169,7 @@ class RotationDesign:
     axle_float: Chain | None  # a solid axle's free length between its seats' bottoms, or a pin's gap at its
     # seat's bottom (None: a mecanum roller's axle passes through its tabs)
     shoulder: Shoulder | None = None  # a mecanum roller's axle
+    spring: Spring | None = None  # a split axle's, between its pins' collars (`omniwheel.wheel.springs`)
 
     @property
     def split(self) -> bool:
@@ -291,6 +294,7 @@ def _designed(layout: Layout, kind: str, spacer_thickness: float | None) -> Rota
     pin = None
     axle_length = None
     shoulder = None
+    spring = None
     if style == "through":
         from omniwheel.wheel.fasteners import HEADS, NUTS  # late: the fasteners read the spec
 
@@ -305,6 +309,11 @@ def _designed(layout: Layout, kind: str, spacer_thickness: float | None) -> Rota
         held = face + thickness - PIN_HELD_INSIDE
         pin = Pin(diameter=shaft_mean, collar_diameter=d + 1.5, collar_length=COLLAR_LENGTH, inner=inner,
                   tip=tip, travel=tip - held)
+        # between the collars' backs, its outside inside theirs (smaller than the inner ring's shoulder, so
+        # that it bears on the collar and the collar on the inner ring alone, never on a shield)
+        working = 2 * (inner - COLLAR_LENGTH)
+        spring = design_spring(working, working - 2 * pin.travel, 2 * relief,
+                               pin.collar_diameter - SPRING_SEAT_MARGIN)
         axle_float = Chain(f"{kind} pin: depth in its seat, the roller floated away", (
             Link("pin tip past the seat face, the roller centred", tip - mouth, PIN_END_GAP, 0.0,
                  "it may go on to the seat's bottom"),
@@ -325,7 +334,7 @@ def _designed(layout: Layout, kind: str, spacer_thickness: float | None) -> Rota
         kind=kind, bearing=bearing, face_x=face, seat_radius=seat_r, seat_depth=depth, relief_radius=relief,
         face_gap=gap, seat_mouth=mouth, seat_depth_bracket=engagement, spacer=spacer, axle_length=axle_length,
         pin=pin, axle_diameter=shaft_mean, seat_diameter=seat_mean, bearing_rings=rings, fits=tuple(fits), play=play,
-        face_clearance=face_clearance, axle_float=axle_float, shoulder=shoulder)
+        face_clearance=face_clearance, axle_float=axle_float, shoulder=shoulder, spring=spring)
 
 
 SEAT_FACE_STEP_MM = 0.05
