@@ -162,8 +162,11 @@ def _scale_text(s: float) -> str:
 
 
 def title_block(page: Page, result: BuildResult) -> None:
-    """The frame and the title block: part number, name, material, quantity, mass, scale,
-    units, general tolerance, revision, projection."""
+    """The frame and the title block (after ISO 7200): who drew it and the cells a checker
+    and an approver sign and date, the sheet; part number, revision, name, scale, title,
+    material, units, quantity, mass, general tolerance and projection."""
+    from omniwheel import __version__
+
     msp = page.msp
     w, h = SHEET
     msp.add_lwpolyline([(MARGIN, MARGIN), (w - MARGIN, MARGIN), (w - MARGIN, h - MARGIN), (MARGIN, h - MARGIN)],
@@ -172,31 +175,35 @@ def title_block(page: Page, result: BuildResult) -> None:
     msp.add_lwpolyline([(x0, y0), (x0 + TITLE[0], y0), (x0 + TITLE[0], y0 + TITLE[1]), (x0, y0 + TITLE[1])],
                        close=True, dxfattribs={"layer": "TITLE"})
     p = page.part
-    step = TITLE[1] / 6
-    rows = [(("PART NO", p.part_number), ("REV", page.revision)), (("NAME", p.name), ("SCALE", _scale_text(page.scale))),
+    rows = [(("DRAWN", f"omniwheel {__version__}"), ("SHEET", "1 / 1")), (("CHECKED", ""), ("DATE", "")),
+            (("APPROVED", ""), ("DATE", "")),
+            (("PART NO", p.part_number), ("REV", page.revision)), (("NAME", p.name), ("SCALE", _scale_text(page.scale))),
             (("TITLE", p.title),), (("MATERIAL", p.material), ("UNITS", "mm")),
             (("QTY / WHEEL", str(p.quantity)), ("MASS", f"{1000 * p.mass_kg:.1f} g")),
             (("GENERAL TOL", page.general), ("", "first angle"))]
+    step = TITLE[1] / len(rows)
     for i, row in enumerate(rows):
-        y = y0 + TITLE[1] - (i + 1) * step + 2.5
+        y = y0 + TITLE[1] - (i + 1) * step + (step - 2.5) / 2
         for col, (k, v) in enumerate(row):
             text = f"{k}: {v}" if k else v
             room = (TITLE[0] - 4) if len(row) == 1 else (99 if col == 0 else TITLE[0] - 107)
-            height = min(3.0, room / max(1, len(text)) / 0.72)  # a long name shrinks to its cell
+            height = min(2.5, room / max(1, len(text)) / 0.72)  # a long name shrinks to its cell
             page.note((x0 + 2 + col * 105, y), text, height=height, layer="TITLE")
-    for i in range(1, 6):
+    for i in range(1, len(rows)):
         msp.add_line((x0, y0 + i * step), (x0 + TITLE[0], y0 + i * step), dxfattribs={"layer": "TITLE"})
-    for i in (0, 1, 3, 4, 5):
-        yy = y0 + TITLE[1] - (i + 1) * step
-        msp.add_line((x0 + 103, yy), (x0 + 103, yy + step), dxfattribs={"layer": "TITLE"})
-    _first_angle_symbol(page, (x0 + TITLE[0] - 20, y0 + 1.5))
+    for i, row in enumerate(rows):
+        if len(row) == 2:
+            yy = y0 + TITLE[1] - (i + 1) * step
+            msp.add_line((x0 + 103, yy), (x0 + 103, yy + step), dxfattribs={"layer": "TITLE"})
+    _first_angle_symbol(page, (x0 + TITLE[0] - 20, y0 + (step - 4.0) / 2), 4.0)
 
 
-def _first_angle_symbol(page: Page, at: tuple[float, float]) -> None:
-    """ISO 5456-2's first-angle symbol: a truncated cone's side view and, to its right, its end view."""
+def _first_angle_symbol(page: Page, at: tuple[float, float], d1: float = 5.0) -> None:
+    """ISO 5456-2's first-angle symbol: a truncated cone's side view and, to its right, its end view
+    (`d1` its larger diameter; the rest in ISO's proportions)."""
     x, y = at
     msp = page.msp
-    d1, d2, length = 5.0, 2.5, 6.0
+    d2, length = d1 / 2, 1.2 * d1
     cy = y + d1 / 2
     msp.add_lwpolyline([(x, cy - d2 / 2), (x + length, cy - d1 / 2), (x + length, cy + d1 / 2), (x, cy + d2 / 2)],
                        close=True, dxfattribs={"layer": "TITLE"})

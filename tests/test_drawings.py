@@ -47,7 +47,9 @@ def test_every_made_part_has_a_page_in_dxf_pdf_and_svg_with_its_title_block(defa
         for field in (f"PART NO: {part.part_number}", f"NAME: {part.name}", f"MATERIAL: {part.material}",
                       f"QTY / WHEEL: {part.quantity}", f"MASS: {1000 * part.mass_kg:.1f} g", "UNITS: mm",
                       f"GENERAL TOL: {COVER_TOLERANCE if name.endswith('_cover') else GENERAL_TOLERANCE}",
-                      f"REV: {rev}", "first angle", "SCALE: "):
+                      f"REV: {rev}", "first angle", "SCALE: ",
+                      # after ISO 7200: who drew it, the cells a checker and an approver sign and date, the sheet
+                      "DRAWN: omniwheel ", "CHECKED: ", "APPROVED: ", "DATE: ", "SHEET: 1 / 1"):
             assert field in text, (name, field)
 
 
