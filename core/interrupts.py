@@ -69,12 +69,33 @@ def _handler(signum: int, _frame) -> None:
         raise Interrupted(signum)
 
 
+_early: int | None = None  # a SIGINT that came before `install`, while the command line was imported
+
+
+def _early_handler(signum: int, frame) -> None:
+    """Python's own SIGINT handling, remembered: the interpreter swallows a KeyboardInterrupt
+    raised in a weak reference's callback (one of its import locks', say), and a signal there,
+    in the command line's first tenth of a second, once let a whole build run on."""
+    global _early
+    _early = signum
+    signal.default_int_handler(signum, frame)
+
+
+_MAIN_AS_PYTHON_LEFT_IT = threading.current_thread() is threading.main_thread() and \
+    signal.getsignal(signal.SIGINT) is signal.default_int_handler
+if _MAIN_AS_PYTHON_LEFT_IT:
+    signal.signal(signal.SIGINT, _early_handler)
+
+
 def install() -> dict:
     """Route the three signals through `_handler` (main thread only; the command
-    line does this first) and return the handlers they had, for `restore`."""
-    global _installed, _import
+    line does this first) and return the handlers they had, for `restore`; a SIGINT
+    that came while the command line was imported is remembered, for `checkpoint`."""
+    global _installed, _import, _received, _early
     if threading.current_thread() is not threading.main_thread():
         return {}
+    if _early is not None:
+        _received, _early = _received or _early, None
     previous = {s: signal.signal(s, _handler) for s in SIGNALS}
     _installed = True
     if _import is None:

@@ -165,7 +165,7 @@ def title_block(page: Page, result: BuildResult) -> None:
     """The frame and the title block (after ISO 7200): who drew it and the cells a checker
     and an approver sign and date, the sheet; part number, revision, name, scale, title,
     material, units, quantity, mass, general tolerance and projection."""
-    from omniwheel import __version__
+    from omniwheel.core.versions import OMNIWHEEL as __version__
 
     msp = page.msp
     w, h = SHEET
@@ -254,7 +254,9 @@ def turned_page(page: Page, t: Turned) -> None:
     pts = sample(t.contour, 1e-6)
     x0, x1, rmax = float(pts[:, 0].min()), float(pts[:, 0].max()), float(pts[:, 1].max())
     w, h = SHEET
-    top, bottom = h - MARGIN - 30, MARGIN + TITLE[1] + 8  # the view's band, between the notes and the title
+    # the notes at the top, each wrapped to the sheet; the view's band between them and the title block
+    lines = [line for text in t.notes for line in wrapped(text, w - 2 * MARGIN - 50, TEXT)]
+    top, bottom = min(h - MARGIN - 30, h - MARGIN - 12 - 6 * (len(lines) - 1)), MARGIN + TITLE[1] + 8
     room = (w - 2 * MARGIN - 140, top - bottom - 70)
     _set_scale(page, choose_scale((x1 - x0, 2 * rmax), room))
     sc = page.scale
@@ -321,7 +323,7 @@ def turned_page(page: Page, t: Turned) -> None:
             leaders += 1
         else:
             page.radius((float(centre[0]), float(centre[1])), radius, math.degrees(am))
-    for i, text in enumerate(t.notes):
+    for i, text in enumerate(lines):
         page.note((MARGIN + 5, h - MARGIN - 8 - 6 * i), text)
 
 
@@ -407,8 +409,7 @@ def _roller_page(result: BuildResult, kind: str, cover: bool, page: Page) -> Non
     fits, nominal = _seat_fits(result, kind)
     rot = result.structure.axles[kind].rotation if result.structure else None
     limits = Limits(length=tol.roller_length, largest=tol.roller_diameter)
-    notes: list[str] = [f"turned from bar; the barrel is one arc R{d.metal.envelope_radius:g} centred on the wheel "
-                        f"axis, {d.metal.axis_distance:.3f} below the roller axis"]
+    notes: list[str] = d.metal.drawing_notes()
     if rot is not None:
         shoulder, floor = rot.face_x - rot.seat_depth, rot.face_x
         h = d.length / 2

@@ -24,6 +24,7 @@ from OCP.BRepCheck import BRepCheck_Analyzer
 from OCP.BRepGProp import BRepGProp
 from OCP.BRepPrimAPI import BRepPrimAPI_MakeCylinder, BRepPrimAPI_MakePrism, BRepPrimAPI_MakeRevol
 from OCP.GC import GC_MakeArcOfCircle
+from OCP.GeomAPI import GeomAPI_Interpolate
 from OCP.gp import gp_Ax1, gp_Ax2, gp_Circ, gp_Dir, gp_Pnt, gp_Trsf, gp_Vec
 from OCP.GProp import GProp_GProps
 from OCP.IFSelect import IFSelect_RetDone
@@ -41,16 +42,36 @@ from OCP.XCAFDoc import XCAFDoc_DocumentTool
 
 from omniwheel.core.arcs import Contour, arc_geometry
 
+try:  # OCCT 7.8's binding; OCP 8 keeps its collections in one module
+    from OCP.TColgp import TColgp_HArray1OfPnt as PointArray
+except ImportError:
+    from OCP.collections import HArray1_gp_Pnt as PointArray
+
 Point3 = Callable[[float, float], gp_Pnt]
 
 
-def _wire(contour: Contour, at: Point3):
-    """A closed wire of lines and arcs; `at` maps a contour point into space."""
+def _wire(contour: Contour, at: Point3, smooth: tuple[tuple[int, int], ...] = ()):
+    """A closed wire of lines and arcs; `at` maps a contour point into space.  Each span
+    (first, last) of `smooth` is one cubic B-spline through those vertices instead
+    (a curve given by points on it, not by its chords)."""
     w = BRepBuilderAPI_MakeWire()
     k = len(contour)
-    for n in range(k):
+    spans = {first: last for first, last in smooth}
+    n = 0
+    while n < k:
+        if n in spans:  # one spline to the span's last vertex; the edge on from there as any other
+            last = spans[n]
+            pts = PointArray(1, last - n + 1)
+            for i in range(n, last + 1):
+                pts.SetValue(i - n + 1, at(contour[i][0], contour[i][1]))
+            spline = GeomAPI_Interpolate(pts, False, 1e-9)
+            spline.Perform()
+            w.Add(BRepBuilderAPI_MakeEdge(spline.Curve()).Edge())
+            n = last
+            continue
         x, y, b = contour[n]
         nx, ny, _ = contour[(n + 1) % k]
+        n += 1
         if b == 0.0:
             edge = BRepBuilderAPI_MakeEdge(at(x, y), at(nx, ny)).Edge()
         else:
@@ -64,9 +85,10 @@ def _wire(contour: Contour, at: Point3):
     return w.Wire()
 
 
-def revolved(contour: Contour) -> TopoDS_Shape:
-    """An (x, r) half-section revolved about z (x along z, r along the part's x)."""
-    face = BRepBuilderAPI_MakeFace(_wire(contour, lambda x, r: gp_Pnt(r, 0.0, x)), True).Face()
+def revolved(contour: Contour, smooth: tuple[tuple[int, int], ...] = ()) -> TopoDS_Shape:
+    """An (x, r) half-section revolved about z (x along z, r along the part's x); `smooth`
+    as `_wire`'s."""
+    face = BRepBuilderAPI_MakeFace(_wire(contour, lambda x, r: gp_Pnt(r, 0.0, x), smooth), True).Face()
     return BRepPrimAPI_MakeRevol(face, gp_Ax1(gp_Pnt(0, 0, 0), gp_Dir(0, 0, 1)), 2 * math.pi).Shape()
 
 

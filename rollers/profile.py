@@ -54,6 +54,11 @@ class BarrelCurve:
     def max_radius(self) -> float:
         return self.envelope_radius - self.axis_distance
 
+    def drawing_notes(self) -> list[str]:
+        """What the drawing says of the barrel, beside its dimensioned radius."""
+        return [f"turned from bar; the barrel is one arc R{self.envelope_radius:g} centred on the wheel axis, "
+                f"{self.axis_distance:.3f} below the roller axis"]
+
     def radius(self, x: np.ndarray | float) -> np.ndarray:
         """Exact profile radius r(x) for |x| <= L/2."""
         x = np.abs(np.asarray(x, dtype=float))
@@ -78,7 +83,9 @@ class BarrelCurve:
         rf = arc_points((xc, rc), f, right, 0.0, tolerance)
         return np.vstack([lf, barrel[1:], rf[1:]])
 
-    def path(self) -> list[tuple[float, float, float]]:
+    chords = False  # its path is the curve itself: true arcs
+
+    def path(self, tolerance: float = 1e-3) -> list[tuple[float, float, float]]:  # noqa: ARG002
         """The exact profile from x = -L/2 to +L/2 as (x, r, bulge) vertices: the
         left fillet, the barrel arc and the right fillet, each one true arc
         (`omniwheel.core.arcs`); the last vertex's bulge is 0 (the path goes on from it)."""

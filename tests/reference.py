@@ -75,6 +75,36 @@ def swept_volume(R: float, d: float, h: float, f: float) -> float:
     return v
 
 
+def mecanum_radius(R: float, d: float, gamma: float, x: float) -> float:
+    """A mecanum roller's radius at x along its axis, as the largest circle about the axis at x
+    inside the cylinder x^2 + y^2 = R^2 (the wheel's axis z; the roller's axis through (d, 0, 0),
+    gamma from z in the plane tangent there): in the plane square to the axis, the least distance
+    from the axis to where the plane meets the cylinder, a quadratic along each direction, on a
+    grid of 20,000 directions refined round the least."""
+    u = np.array([0.0, math.sin(gamma), math.cos(gamma)])
+    e1 = np.array([1.0, 0.0, 0.0])
+    e2 = np.cross(u, e1)
+    c = np.array([d, 0.0, 0.0]) + x * u
+
+    def reach(theta: np.ndarray) -> np.ndarray:
+        v = np.cos(theta)[:, None] * e1 + np.sin(theta)[:, None] * e2
+        a = v[:, 0] ** 2 + v[:, 1] ** 2
+        b = 2 * (c[0] * v[:, 0] + c[1] * v[:, 1])
+        k = c[0] ** 2 + c[1] ** 2 - R * R
+        return (-b + np.sqrt(b * b - 4 * a * k)) / (2 * a)
+
+    theta = np.linspace(0, 2 * math.pi, 20_000)
+    t0 = theta[np.argmin(reach(theta))]
+    return float(reach(np.linspace(t0 - 1e-3, t0 + 1e-3, 20_001)).min())
+
+
+def mecanum_swept_volume(R: float, d: float, gamma: float, half: float) -> float:
+    """pi times the integral of `mecanum_radius` squared over the length (Gauss-Legendre, 48 nodes a half)."""
+    nodes, weights = np.polynomial.legendre.leggauss(48)
+    xs = half / 2 * (nodes + 1)
+    return float(2 * math.pi * half / 2 * sum(w * mecanum_radius(R, d, gamma, x) ** 2 for x, w in zip(xs, weights)))
+
+
 def winding_number(vertices: np.ndarray, faces: np.ndarray, points: np.ndarray) -> np.ndarray:
     """Generalised winding number (Jacobson et al.): 1 inside a closed mesh, 0 outside."""
     out = []

@@ -219,3 +219,33 @@ def test_no_text_on_a_page_overlaps_another_or_leaves_the_frame(default_out, tmp
     from test_exports import _engraving_clashes
 
     assert _engraving_clashes(out) == []
+
+
+@pytest.mark.slow
+def test_the_mecanum_roller_page_states_its_true_profile(tmp_path):
+    """The mecanum roller's page stated the APR's one-arc barrel, up to 1.9 mm off its real profile,
+    and did not dimension it.  It now says the barrel is no arc and tabulates its radius; each
+    tabulated radius is worked out again here as the largest circle about the roller's axis, at
+    that station, inside the cylinder its spheres touch: in the plane square to the axis, the least
+    distance from the axis to where that plane meets the cylinder (a quadratic along each of 20,000
+    directions, refined round the least)."""
+    import re
+
+    from omniwheel.export.drawings import drawing_parts, make_page, revised
+    from omniwheel.pipeline import build
+    from omniwheel.wheel.spec import load_spec
+
+    result = build(load_spec(overrides=["wheel.type='mecanum'"]), strict=False, simulated=False)
+    curve = result.rollers["mecanum"].design.metal
+    (part, draw), = [(p, d) for p, d in drawing_parts(result) if p.name == "roller_mecanum"]
+    path = tmp_path / "roller.dxf"
+    path.write_bytes(revised(make_page(result, part, draw)))
+    text = " ".join(e.dxf.text for e in ezdxf.readfile(path).modelspace().query("TEXT"))
+    assert "no arc" in text and f"R{curve.envelope_radius:g} centred" not in text
+    table = [(float(x), float(r)) for x, r in re.findall(r"x (\d+\.\d+): r (\d+\.\d+)", text)]
+    assert len(table) == 9 and table[0][0] == 0.0 and table[-1][0] == pytest.approx(curve.half_length, abs=1e-3)
+    from reference import mecanum_radius
+
+    R, d, g = curve.envelope_radius, curve.axis_distance, curve.angle
+    for x, r in table:
+        assert r == pytest.approx(mecanum_radius(R, d, g, x), abs=1e-4), (x, r)

@@ -264,3 +264,30 @@ def test_the_axle_and_the_pins_have_lead_chamfers(default_out, default_build):
         page = next((default_out / "drawings").glob(f"*_{name}.dxf"))
         notes = " ".join(t.dxf.text for t in ezdxf.readfile(page).modelspace().query("TEXT"))
         assert "lead chamfer 0.3 x 45%%d" in notes, name
+
+
+@pytest.mark.slow
+def test_the_mecanum_roller_s_step_is_its_true_barrel(tmp_path):
+    """The mecanum rollers' STEP were chords of their barrel, 1.4e-4 of the volume off. Now one
+    spline through points on it: the solid's volume (OCCT) against the barrel's worked out again
+    by quadrature of the largest inscribed circle, less the straight bores, to 1e-8."""
+    from reference import mecanum_swept_volume
+
+    from omniwheel.export.step import step_files
+    from omniwheel.pipeline import build
+    from omniwheel.wheel.spec import load_spec
+
+    result = build(load_spec(overrides=["wheel.type='mecanum'"]), strict=False, simulated=False)
+    files = dict(step_files(result))
+    path = tmp_path / "roller.step"
+    path.write_bytes(files["step/roller_mecanum.step"]())
+    shape = _read(path)
+    assert _solids(shape) == 1 and BRepCheck_Analyzer(shape).IsValid()
+    assert "B_SPLINE_CURVE" in path.read_text() or "B_SPLINE_SURFACE" in path.read_text()
+    d = result.rollers["mecanum"].design
+    c = d.metal
+    barrel = mecanum_swept_volume(c.envelope_radius, c.axis_distance, c.angle, c.half_length)
+    # the cups, seats and relief bore: cylinders of the design's sizes
+    bores = (2 * math.pi * d.cup_radius**2 * d.cup_depth + 2 * math.pi * d.seat_radius**2 * d.seat_depth
+             + math.pi * d.relief_radius**2 * 2 * (d.seat_x - d.seat_depth))
+    assert _volume(shape) == pytest.approx(barrel - bores, rel=1e-8)

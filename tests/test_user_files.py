@@ -360,6 +360,25 @@ def test_an_interrupt_in_the_first_second_never_becomes_a_build(tmp_path):
         assert not out.exists(), delay
 
 
+def test_an_interrupt_the_interpreter_swallows_while_importing_is_not_lost(tmp_path):
+    """Python ignores an exception raised in a weak reference's callback (its import locks have
+    them): a SIGINT landing there, before the command line had installed its handlers, once let a
+    build run on to exit 0.  Here the signal is sent inside such a callback, then the command runs."""
+    code = (
+        "import os, signal, sys, weakref\n"
+        "import omniwheel.core.interrupts\n"
+        "class T: pass\n"
+        "t = T()\n"
+        "r = weakref.ref(t, lambda _: os.kill(os.getpid(), signal.SIGINT))\n"
+        "del t\n"  # the callback runs, the KeyboardInterrupt is printed and ignored
+        "from omniwheel.cli import main\n"
+        f"sys.exit(main(['build', '--quiet', '--out', {str(tmp_path / 'o')!r}]))\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert "KeyboardInterrupt" in r.stderr  # the interpreter did swallow it
+    assert r.returncode == 130, (r.returncode, r.stderr[-500:])
+    assert not (tmp_path / "o").exists()
+
+
 def test_a_signal_during_the_commit_waits_for_it_to_finish(tmp_path, monkeypatch):
     """The renames that put a build in place are never cut: the signal is raised after them."""
     out = tmp_path / "o"
