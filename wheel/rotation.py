@@ -311,9 +311,10 @@ def _designed(layout: Layout, kind: str, spacer_thickness: float | None) -> Rota
                   tip=tip, travel=tip - held)
         # between the collars' backs, its outside inside theirs (smaller than the inner ring's shoulder, so
         # that it bears on the collar and the collar on the inner ring alone, never on a shield)
-        working = 2 * (inner - COLLAR_LENGTH)
-        spring = design_spring(working, working - 2 * pin.travel, 2 * relief,
-                               pin.collar_diameter - SPRING_SEAT_MARGIN)
+        if spacer_thickness is not None:  # the design itself, not the pass that sizes its own spacer
+            working = 2 * (inner - COLLAR_LENGTH)
+            spring = design_spring(working, working - 2 * pin.travel, 2 * relief,
+                                   pin.collar_diameter - SPRING_SEAT_MARGIN)
         axle_float = Chain(f"{kind} pin: depth in its seat, the roller floated away", (
             Link("pin tip past the seat face, the roller centred", tip - mouth, PIN_END_GAP, 0.0,
                  "it may go on to the seat's bottom"),

@@ -18,6 +18,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 G_MPA = 70_000.0  # EN 13906-1: shear modulus of 1.4310
 E_MPA = 185_000.0  # and its Young's modulus
 # EN 10270-3, 1.4310 NS: the least tensile strength for wire up to each diameter
@@ -87,21 +89,22 @@ class Spring:
 
     @property
     def buckling_deflection(self) -> float:
-        """EN 13906-1's s_K; infinite where the spring cannot buckle."""
+        """EN 13906-1's s_K; infinite where the spring cannot buckle (for arrays of springs too)."""
         g = G_MPA / E_MPA
         a = 1 - (1 - g) / (0.5 + g) * (math.pi * self.mean / (SEATING * self.free)) ** 2
-        if a <= 0:
-            return math.inf
-        return self.free * 0.5 / (1 - g) * (1 - math.sqrt(a))
+        s_k = self.free * 0.5 / (1 - g) * (1 - np.sqrt(np.maximum(a, 0.0)))
+        out = np.where(a <= 0, np.inf, s_k)
+        return float(out) if out.ndim == 0 else out  # type: ignore[return-value]
 
     def margins(self) -> dict[str, float]:
-        """Each rule's margin, 1 or more where it holds."""
-        return {"stress held": self.allowed_stress / self.stress(self.held),
+        """Each rule's margin, 1 or more where it holds (arrays of them for arrays of springs)."""
+        out = {"stress held": self.allowed_stress / self.stress(self.held),
                 "stress solid": self.allowed_stress / self.stress(self.solid),
                 "stable working": self.buckling_deflection / (self.free - self.working),
-                "coils apart held": (self.held - self.solid) / max(self.least_gaps, 1e-9),
+                "coils apart held": (self.held - self.solid) / np.maximum(self.least_gaps, 1e-9),
                 "held by hand": HELD_FORCE_N / self.force(self.held),
                 "clear of the bore": (self.bore / 2 - BORE_CLEARANCE) / (self.grown_outside / 2)}
+        return {k: float(v) if np.ndim(v) == 0 else v for k, v in out.items()}
 
     @property
     def sound(self) -> bool:
@@ -124,19 +127,21 @@ def design_spring(working: float, held: float, bore: float, seat: float) -> Spri
     wires and coil counts, the one whose least margin is largest (the check says which
     rule binds, and fails where one does not hold)."""
     outside = min(seat, bore - 2 * BORE_CLEARANCE)
+    coils = np.arange(6, 121) / 2  # 3 to 60 active coils in half coils
     best: tuple[float, Spring] | None = None
     for d in WIRES:
         mean = outside - d
         if not INDEX[0] <= mean / d <= INDEX[1]:
             continue
-        per_coil = G_MPA * d**4 / (8 * mean**3)
-        for twice in range(6, 121):  # 3 to 60 active coils in half coils
-            n = twice / 2
-            s = Spring(wire=d, mean=mean, active=n, free=working + WORKING_FORCE_N * n / per_coil, working=working,
-                       held=held, bore=bore)
-            least = min(s.margins().values())
-            if best is None or least > best[0]:
-                best = (least, s)
+        # every coil count's least margin at once (the rules of `Spring.margins`), the best then made a Spring
+        free = working + WORKING_FORCE_N * coils * 8 * mean**3 / (G_MPA * d**4)
+        springs = Spring(wire=d, mean=mean, active=coils, free=free, working=working, held=held,  # type: ignore[arg-type]
+                         bore=bore)
+        least = np.min(np.vstack(list(springs.margins().values())), axis=0)
+        k = int(np.argmax(least))
+        if best is None or least[k] > best[0]:
+            best = (float(least[k]), Spring(wire=d, mean=mean, active=float(coils[k]), free=float(free[k]),
+                                            working=working, held=held, bore=bore))
     if best is None:
         raise ValueError(f"no spring wire fits a {outside:.2f} mm outside diameter")
     return best[1]
