@@ -328,3 +328,15 @@ def test_the_split_axle_s_spring_is_specified_and_keeps_en_13906(default_build):
     text = sp.describe()
     assert f"rate {rate:.3f} N/mm" in text and f"{f1:.1f} N at its working length" in text
     assert f"{f2:.1f} N held back" in text and f"solid {(n + 2) * d:.2f} mm" in text
+
+
+def test_a_spring_solid_at_its_free_length_is_judged_not_divided_by_zero():
+    """A coil count whose free length is its solid length has no stress there: the margin is
+    unbounded, not a division by zero (a fast-path design once stopped `bench` on it), and the
+    spring still fails, its coils not apart when held back."""
+    from omniwheel.wheel.springs import Spring
+
+    s = Spring(wire=0.8, mean=5.2, active=10.0, free=9.6, working=9.0, held=8.0, bore=12.0)
+    assert s.free == pytest.approx(s.solid)
+    m = s.margins()
+    assert m["stress solid"] == math.inf and m["coils apart held"] < 0 and not s.sound

@@ -34,6 +34,15 @@ BORE_CLEARANCE = 0.25  # radial, between its outside (grown to solid) and the re
 INDEX = (4.0, 20.0)  # EN 13906-1's range of the spring index D / d
 
 
+def _over(have, need):
+    """have / need as a margin: unbounded where nothing is needed (a spring solid at its
+    free length has no stress there), none where what it has is not positive."""
+    have, need = np.asarray(have, dtype=float), np.asarray(need, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = np.where(need > 0, have / np.where(need > 0, need, 1.0), np.where(have > 0, np.inf, 0.0))
+    return out
+
+
 @dataclass(frozen=True)
 class Spring:
     wire: float  # d
@@ -98,12 +107,12 @@ class Spring:
 
     def margins(self) -> dict[str, float]:
         """Each rule's margin, 1 or more where it holds (arrays of them for arrays of springs)."""
-        out = {"stress held": self.allowed_stress / self.stress(self.held),
-                "stress solid": self.allowed_stress / self.stress(self.solid),
-                "stable working": self.buckling_deflection / (self.free - self.working),
-                "coils apart held": (self.held - self.solid) / np.maximum(self.least_gaps, 1e-9),
-                "held by hand": HELD_FORCE_N / self.force(self.held),
-                "clear of the bore": (self.bore / 2 - BORE_CLEARANCE) / (self.grown_outside / 2)}
+        out = {"stress held": _over(self.allowed_stress, self.stress(self.held)),
+               "stress solid": _over(self.allowed_stress, self.stress(self.solid)),
+               "stable working": _over(self.buckling_deflection, self.free - self.working),
+               "coils apart held": _over(self.held - self.solid, self.least_gaps),
+               "held by hand": _over(HELD_FORCE_N, self.force(self.held)),
+               "clear of the bore": _over(self.bore / 2 - BORE_CLEARANCE, self.grown_outside / 2)}
         return {k: float(v) if np.ndim(v) == 0 else v for k, v in out.items()}
 
     @property
