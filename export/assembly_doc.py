@@ -162,18 +162,24 @@ def assembly_md(result: BuildResult) -> str:
         lines.append(f"- {result.layout.kind(kind).title}: spacers {r.spacer.thickness:.2f} mm; play {r.play.nominal:.3f} mm nominal, "
                      f"{r.play.least:.3f} to {r.play.most:.3f} mm at the worst case")
     if any(p.endswith("_cover") for p in parts):
+        stretch = ", ".join(f"{100 * rs.design.sleeve_stretch:.0f} % ({result.layout.kind(k).title})"
+                            for k, rs in result.rollers.items())
         lines += ["", "## Before you start: the covers", "",
-                  f"Bond each {s.wheel.cover:g} mm polyurethane cover (OW-111, OW-112) to its turned barrel over the "
-                  "barrel only, never on the end faces or in the cups and seats: cast it on, or bond a sleeve with a "
-                  "polyurethane adhesive, and let it cure before the bearings are pressed in."]
+                  f"Have each {s.wheel.cover:g} mm polyurethane cover (OW-111, OW-112) cast in place on its turned "
+                  "barrel (moulded on, bonded by the casting), over the barrel only, never on the end faces or in the "
+                  "cups and seats, and let it cure before the bearings are pressed in. A cover made as a sleeve and "
+                  f"slid on from an end would have to stretch {stretch} to pass the barrel's largest diameter: a "
+                  "printed TPU sleeve goes on only if its material takes that."]
     group = None
     pictures = {g: k for k, g in enumerate(dict.fromkeys(st.move.group for st in seq.steps), start=1)}
     lines += ["", "![The wheel exploded along its assembly moves](exploded.png)"]
     for st in seq.steps:
         m = st.move
         if m.group != group:
+            if group is not None:  # each group's picture after its steps: it shows where they end
+                lines += ["", f"![{group}: when its steps are done](step_{pictures[group]}.png)"]
             group = m.group
-            lines += ["", f"## {group}", "", f"![{group}](step_{pictures[group]}.png)", ""]
+            lines += ["", f"## {group}", ""]
         d = ", ".join(f"{c:+.3f}" for c in m.direction)
         if not st.passed:
             verdict = f"CANNOT BE DONE: meets {st.nearest} with {st.at_travel_mm:.2f} mm to go"
@@ -183,6 +189,8 @@ def assembly_md(result: BuildResult) -> str:
             verdict = "nothing in its way"
         tools = f"; {m.tools}" if m.tools else ""
         lines.append(f"{st.number}. {m.action}: {m.travel:.1f} mm along ({d}); {verdict}{tools}")
+    if group is not None:
+        lines += ["", f"![{group}: when its steps are done](step_{pictures[group]}.png)"]
     lines += ["", "## Finally", "",
               f"Tighten the {len(result.layout.junctions)} bolts crosswise to {bolt_torque(s.hub.bolt_diameter):.1f} "
               "N m, turn every roller by hand (it must spin freely, with a little end play) and fit the key "

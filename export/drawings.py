@@ -401,8 +401,10 @@ def _roller_page(result: BuildResult, kind: str, cover: bool, page: Page) -> Non
     tol = result.spec.tolerances
     if cover:
         page.general = COVER_TOLERANCE
-        sleeve = (f"cover sleeve over the {result.layout.kind(kind).title}'s barrel: {result.spec.wheel.cover:g} "
-                  f"%%p{tol.cover_thickness:g} mm polyurethane (or TPU printed), bonded over the barrel only",
+        sleeve = (f"cover over the {result.layout.kind(kind).title}'s barrel: {result.spec.wheel.cover:g} "
+                  f"%%p{tol.cover_thickness:g} mm polyurethane, cast in place on the barrel, over the barrel only "
+                  f"(a sleeve slid on from an end would stretch {100 * d.sleeve_stretch:.0f} % to pass its largest "
+                  "diameter)",
                   "thickness as the ripple's tolerance analysis takes it; other sizes to the general tolerance")
         turned_page(page, Turned(d.cover_contour(), {}, {}, sleeve))
         return

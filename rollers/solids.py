@@ -144,6 +144,13 @@ class RollerDesign:
     def cover_volume(self) -> float:
         return self.running.swept_volume() - self.metal.swept_volume()
 
+    @property
+    def sleeve_stretch(self) -> float:
+        """How far a cover made as a sleeve would have to stretch round (its bore's hoop strain)
+        to be slid on from an end past the barrel's largest diameter: why the covers are cast
+        in place."""
+        return self.metal.max_radius / self.metal.end_radius - 1
+
 
 def reversed_path(path: list[tuple[float, float, float]]) -> list[tuple[float, float, float]]:
     """An open (x, r, bulge) path run backwards: each edge's bulge moves to its

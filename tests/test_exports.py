@@ -420,3 +420,28 @@ def _engraving_clashes(out) -> list[tuple[str, float]]:
 
 def test_the_part_numbers_are_engraved_clear_of_every_cut(out):
     assert _engraving_clashes(out) == []
+
+
+def test_the_covers_are_cast_in_place_and_say_what_a_sleeve_would_stretch(out, default_build):
+    """The covers were to be 'bonded on' as sleeves that must stretch 24 % (big) and 36 % (small) to
+    pass the barrel's largest diameter.  Their drawings and the fitter's page now say they are cast in
+    place, with that stretch measured off the metal meshes: the barrel's largest radius against its
+    end face's rim.  And each group's picture, which shows where its steps end, stands after them."""
+    stretch = {}
+    for kind, number in (("big", "OW-111"), ("small", "OW-112")):
+        mesh = default_build.part(f"roller_{kind}").mesh
+        r = np.linalg.norm(mesh.vertices[:, :2], axis=1)
+        z = mesh.vertices[:, 2]
+        rim = r[np.abs(np.abs(z) - z.max()) < 1e-9].max()
+        stretch[kind] = round(100 * (r.max() / rim - 1))
+        page = next((out / "drawings").glob(f"{number}_*.dxf"))
+        text = " ".join(e.dxf.text for e in ezdxf.readfile(page).modelspace().query("TEXT"))
+        assert "cast in place on the barrel" in text and f"stretch {stretch[kind]} %" in text, (kind, stretch)
+    doc = (out / "assembly" / "assembly.md").read_text()
+    assert "cast in place on its turned barrel" in doc
+    assert f"stretch {stretch['big']} % (big roller), {stretch['small']} % (small roller)" in doc
+    lines = doc.splitlines()
+    for k in range(1, 6):  # the picture after the group's last step, before the next heading
+        at = next(i for i, line in enumerate(lines) if f"(step_{k}.png)" in line)
+        before = [line for line in lines[:at] if line.strip()]
+        assert before[-1][0].isdigit(), (k, before[-1])
