@@ -96,7 +96,6 @@ class BossDesign:
     tube_length: float = 0.0  # the tubes between two rows' hubs round each boss bolt
     set_screw: int = 4  # metric size of the set screw over the keyway (or the flat), along +y
     set_screw_length: float = 4.0  # ISO 4029's shortest that reaches the key's top (or the flat) from outside
-    set_screw_reach: float = 0.0  # from the axis to where its cup point bears: the key's top, or the flat
 
     @property
     def set_screw_z(self) -> float:
@@ -197,7 +196,7 @@ def boss_design(hub: BoredHub, torque_nmm: float, safety: float, tolerance: floa
                       spacer_outside=hub.bolt_diameter + 3.0, spacer_length=bracket_thickness, rows=len(hub.rows_z),
                       tube_length=(hub.rows_z[0] - hub.rows_z[-1]) - bracket_thickness - 2 * hub.plate_thickness
                       if len(hub.rows_z) > 1 else 0.0,
-                      set_screw=screw, set_screw_length=screw_length, set_screw_reach=reach)
+                      set_screw=screw, set_screw_length=screw_length)
 
 
 def set_screw_size(hub: BoredHub) -> int:

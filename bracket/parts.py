@@ -26,7 +26,8 @@ PART_NUMBERS = {"bracket": "OW-201", "hub_plate": "OW-202", "axle_big": "OW-301"
                 "pin_small": "OW-303", "spacer": "OW-401", "bearing": "OW-501",
                 "bolt": "OW-901", "dowel": "OW-903", "nut": "OW-905", "boss": "OW-203", "boss_bolt": "OW-906",
                 "boss_spacer": "OW-404", "boss_tube": "OW-405", "side_plate": "OW-204", "axle_mecanum": "OW-301",
-                "axle_nut": "OW-907", "set_screw": "OW-908", "threadlocker": "OW-909"}
+                "axle_nut": "OW-907", "set_screw": "OW-908", "threadlocker": "OW-909",
+                "pin_spring": "OW-904", "key": "OW-902"}  # the last four bought and not modelled
 
 
 @dataclass(frozen=True)

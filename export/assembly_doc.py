@@ -164,8 +164,9 @@ def assembly_md(result: BuildResult) -> str:
     if any(p.endswith("_cover") for p in parts):
         stretch = ", ".join(f"{100 * rs.design.sleeve_stretch:.0f} % ({result.layout.kind(k).title})"
                             for k, rs in result.rollers.items())
+        covers = ", ".join(p.part_number for name, p in parts.items() if name.endswith("_cover"))
         lines += ["", "## Before you start: the covers", "",
-                  f"Have each {s.wheel.cover:g} mm polyurethane cover (OW-111, OW-112) cast in place on its turned "
+                  f"Have each {s.wheel.cover:g} mm polyurethane cover ({covers}) cast in place on its turned "
                   "barrel (moulded on, bonded by the casting), over the barrel only, never on the end faces or in the "
                   "cups and seats, and let it cure before the bearings are pressed in. A cover made as a sleeve and "
                   f"slid on from an end would have to stretch {stretch} to pass the barrel's largest diameter: a "

@@ -39,11 +39,14 @@ def bom_csv(result: BuildResult) -> bytes:
 class Extra:
     """A bought item the assembly does not model: in the parts list and the fitter's list."""
 
-    part_number: str
     name: str
     description: str
     quantity: int
     material: str
+
+    @property
+    def part_number(self) -> str:
+        return PART_NUMBERS[self.name]
 
 
 def purchased_extras(result: BuildResult) -> list[Extra]:
@@ -54,20 +57,20 @@ def purchased_extras(result: BuildResult) -> list[Extra]:
     out = []
     small = st.axles[result.layout.kinds[-1]].rotation
     if small.spring is not None:
-        out.append(Extra("OW-904", "pin_spring", f"compression spring EN 13906-1, {small.spring.describe()}: between "
+        out.append(Extra("pin_spring", f"compression spring EN 13906-1, {small.spring.describe()}: between "
                          f"the collars of a {result.layout.ring.insert.title}'s two axle pins, pushing them into their "
                          "seats", result.layout.ring.per_kind, "stainless spring steel 1.4310 NS (EN 10270-3)"))
     key = st.hub.key
     if key is not None:
-        out.append(Extra("OW-902", "key", f"parallel key {key.designation}, for the D{s.hub.bore_diameter:g} motor "
+        out.append(Extra("key", f"parallel key {key.designation}, for the D{s.hub.bore_diameter:g} motor "
                          f"shaft (shaft keyway {key.shaft_depth:g} deep, hub keyway {key.hub_depth:g})", 1,
                          "steel C45+C"))
     boss = st.hub.boss
     if boss is not None:  # what holds the wheel on its shaft, fitted when it goes on its motor
-        out.append(Extra(PART_NUMBERS["set_screw"], "set_screw", f"socket set screw, cup point, "
+        out.append(Extra("set_screw", f"socket set screw, cup point, "
                          f"{boss.set_screw_designation}: in the boss over the {'key' if key is not None else 'flat'}, "
                          "holds the wheel on its shaft", 1, "steel 45H"))
-    out.append(Extra(PART_NUMBERS["threadlocker"], "threadlocker",
+    out.append(Extra("threadlocker",
                      f"{THREADLOCKER}: a drop on every bolt, nut and set screw as it goes on", 1,
                      "anaerobic adhesive, 10 ml"))
     return out

@@ -58,10 +58,6 @@ class Spring:
         return self.mean + self.wire
 
     @property
-    def inside(self) -> float:
-        return self.mean - self.wire
-
-    @property
     def rate(self) -> float:
         """R = G d^4 / (8 D^3 n), N/mm."""
         return G_MPA * self.wire**4 / (8 * self.mean**3 * self.active)
