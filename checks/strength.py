@@ -34,7 +34,14 @@ from omniwheel.bracket.parts import StructureDesign
 from omniwheel.bracket.strength import finger_stress
 from omniwheel.checks.report import Check, _at_least, _info
 from omniwheel.wheel.layout import Layout
-from omniwheel.wheel.loads import design_torque, heaviest, roller_loads, static_equivalent, wheel_loads
+from omniwheel.wheel.loads import (
+    design_torque,
+    dynamic_equivalent,
+    heaviest,
+    roller_loads,
+    static_equivalent,
+    wheel_loads,
+)
 from omniwheel.wheel.materials import (
     ALUMINIUM_5754_H22,
     ALUMINIUM_6082_T6,
@@ -84,16 +91,19 @@ def strength_checks(layout: Layout, structure: StructureDesign) -> list[Check]:
                                 f"{p0:.0f} N (ISO 76: {fr:.0f} N radial, {fa:.0f} N axial "
                                 f"traction) at the dynamic load, {loads[kind].where()}"))
 
-        def life(kind, b):  # million revolutions, the rolling load at the worst position, no traction
-            return (b.C_kN * 1000 / (loads[kind].near * W)) ** 3, kind, b
+        def life(kind, b):  # million revolutions: the rolling load at the worst position, with its traction
+            fr, fa = loads[kind].near * W, loads[kind].axial * W
+            p = dynamic_equivalent(fr, fa)
+            return (b.C_kN * 1000 / p) ** 3, kind, b, p, fr, fa
 
-        mrev, kind, b = min(life(k, b) for k, b in bearings)
+        mrev, kind, b, p, fr, fa = min(life(k, b) for k, b in bearings)
         small_r = min(r.running_diameter_mm for r in layout.rollers) / 2000
         hours = mrev * 1e6 / (0.7 / small_r / (2 * math.pi) * 3600)
         checks.append(_info("bearing_life_L10", mrev, "Mrev",
-                            f"{b.name} in the {kind} roller at {loads[kind].near * W:.0f} N (the rolling load, the "
-                            f"contact where it loads the bearing most); {hours:.3g} h of a small roller turning "
-                            f"under the robot moving sideways at 0.7 m/s"))
+                            f"{b.name} in the {kind} roller at P {p:.0f} N (ISO 281, Y at its largest: {fr:.0f} N "
+                            f"radial, the rolling load where it loads the bearing most, and {fa:.0f} N axial "
+                            f"traction); {hours:.3g} h of a small roller turning under the robot moving sideways "
+                            f"at 0.7 m/s"))
 
     for kind, a in structure.axles.items():  # a split axle's spring: every rule of EN 13906-1 it must keep
         sp = a.rotation.spring

@@ -237,6 +237,29 @@ def test_axle_and_bearing_by_hand(default_build):
     assert "end" in s0.note and "axial" in s0.note
 
 
+def test_bearing_life_counts_the_traction_at_the_largest_y_of_iso_281(default_build):
+    """L10 = (C / P)**3 at the rolling load W and its traction mu W (mu = 1), P from ISO 281's
+    table for deep groove ball bearings, at whatever relative axial load f0 Fa / C0 the bearing
+    has: the check's P is the largest of them (the code takes no f0), so its life is the least."""
+    table = ((0.172, 0.19, 2.30), (0.345, 0.22, 1.99), (0.689, 0.26, 1.71), (1.03, 0.28, 1.55),
+             (1.38, 0.30, 1.45), (2.07, 0.34, 1.31), (3.45, 0.38, 1.15), (5.17, 0.42, 1.04), (6.89, 0.44, 1.00))
+    W = 35 * 9.81 / 3
+    layout = default_build.layout
+    seen = _worst_contacts(layout, 1.0)
+    least = radial_only = math.inf
+    for kind, c in (("big", 2210.0), ("small", 1140.0)):  # SKF 635-2Z and 625-2Z
+        rot = rotation_design(layout, kind)
+        span = rot.face_x - rot.seat_depth / 2
+        fr, fa = W * (span + seen[kind]) / (2 * span), W
+        worst = max(fr if fa / fr <= e else 0.56 * fr + y * fa for _, e, y in table)
+        least = min(least, (c / worst) ** 3)
+        radial_only = min(radial_only, (c / fr) ** 3)
+    life = default_build.report.check("bearing_life_L10")
+    assert life.value == pytest.approx(least, rel=2e-3)
+    assert life.value < radial_only / 5  # the radial load alone gave a life many times too long
+    assert "axial" in life.note
+
+
 def test_aluminium_brackets_hold_and_abs_ones_break_at_the_finger(default_build):
     for name in ("bracket_finger_static", "bracket_finger_fatigue", "drive_pressure", "hub_spokes",
                  "base_fastener_shear", "hub_plate_at_bolts"):

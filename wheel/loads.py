@@ -115,3 +115,16 @@ def heaviest(layout: Layout) -> RollerLoads:
 def static_equivalent(radial: float, axial: float) -> float:
     """A deep groove ball bearing's static equivalent load (ISO 76): 0.6 Fr + 0.5 Fa, at least Fr."""
     return max(radial, 0.6 * radial + 0.5 * axial)
+
+
+# ISO 281 for single row deep groove ball bearings, Fa / Fr > e: P = 0.56 Fr + Y Fa, where Y
+# falls from 2.30 (e = 0.19, at the least relative axial load f0 Fa / C0 = 0.172 of its table) to
+# 1.00 (e = 0.44); below e, P = Fr
+LIFE_X, LIFE_Y_MOST = 0.56, 2.30
+
+
+def dynamic_equivalent(radial: float, axial: float) -> float:
+    """A deep groove ball bearing's dynamic equivalent load (ISO 281), bounded from above without
+    the bearing's factor f0: the table's largest Y with its X where the axial load counts, Fr
+    where it does not.  Whatever f0 is, the true P is either Fr or 0.56 Fr + Y Fa with Y <= 2.30."""
+    return max(radial, LIFE_X * radial + LIFE_Y_MOST * axial)
