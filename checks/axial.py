@@ -16,7 +16,7 @@ import numpy as np
 
 from omniwheel.bracket.parts import StructureDesign
 from omniwheel.checks.interference import Measurer
-from omniwheel.checks.report import Check, _at_least
+from omniwheel.checks.report import Check, _above, _at_least
 
 
 def axial_checks(structure: StructureDesign, layout, designs: dict, measurer: Measurer | None = None) -> list[Check]:
@@ -39,9 +39,9 @@ def neighbour_check(structure: StructureDesign, layout, designs: dict,
         return None
     value, pair = near
     floats = ", ".join(f"+-{reach[k]:.3f} mm ({k})" for k in reach)
-    return _at_least("roller_neighbour_clearance", value, "mm", 0.0,
-                     f"least distance between neighbouring rollers ({pair}), each anywhere in its "
-                     f"worst-case float along its axis ({floats}): their bodies swept over it, meshed")
+    return _above("roller_neighbour_clearance", value, "mm", 0.0,
+                  f"least distance between neighbouring rollers ({pair}), each anywhere in its "
+                  f"worst-case float along its axis ({floats}): their bodies swept over it, meshed")
 
 
 def chain_checks(structure: StructureDesign, holder: str) -> list[Check]:

@@ -86,6 +86,11 @@ def _at_least(name, value, unit, limit, note="", key=None):
     return Check(name, float(value), unit, f">= {limit:g}", bool(value >= limit - 1e-12), note, key)
 
 
+def _above(name, value, unit, limit, note=""):
+    """A distance that must stay open: a mesh distance reads 0 when the bodies touch or overlap."""
+    return Check(name, float(value), unit, f"> {limit:g}", bool(value > limit), note)
+
+
 def _info(name, value, unit, note=""):
     return Check(name, float(value), unit, None, True, note)
 

@@ -201,3 +201,25 @@ def test_the_neighbours_swept_bodies_are_as_near_as_the_nearest_shift_of_the_rol
         assert d <= on_grid + 4 * spec.mesh.tolerance
         assert d >= on_grid - 2 * half_step - 4 * spec.mesh.tolerance
         assert d < m.gap(plain[i], plain[j])  # floating brings them nearer than centred
+
+
+def test_neighbours_that_touch_fail_their_clearance(monkeypatch):
+    """A mesh distance reads 0 when two bodies touch or overlap: the neighbours' check must fail
+    there, where a limit of '>= 0' passed it.  The rollers are floated over twice the axial
+    room they have (a float no chain allows), so that their swept bodies overlap."""
+    from types import SimpleNamespace
+
+    import omniwheel.checks.axial as axial
+    from omniwheel.checks.axial import _neighbour_clearance, neighbour_check
+    from omniwheel.checks.interference import Measurer
+    from omniwheel.rollers.solids import roller_design
+    from omniwheel.wheel.rotation import rotation_design
+
+    layout = compute_layout(load_spec(None, ["mesh.tolerance=0.01"]))
+    designs = {k: roller_design(layout, k) for k in layout.kinds}
+    value, _ = _neighbour_clearance(layout, designs, {k: 3.0 for k in designs}, Measurer())
+    assert value == 0.0  # they overlap, and fcl says 0
+    monkeypatch.setattr(axial, "_neighbour_clearance", lambda *a: (value, "roller_00 / roller_01"))
+    structure = SimpleNamespace(axles={k: SimpleNamespace(rotation=rotation_design(layout, k)) for k in designs})
+    check = neighbour_check(structure, layout, designs)
+    assert check.limit == "> 0" and not check.passed
