@@ -135,6 +135,11 @@ def _turning_bodies(layout: Layout, i: int, kind: str, pose: np.ndarray, by_name
         axle_fits = set(ends.values()) | ({roller} if bearing is None else set())
         bodies.append(Body(name, "axle", False, axle.mesh, pose, frozenset(axle_fits),
                            probe=_probe(probes, axle)))
+    spring = by_name.get("pin_spring") if pin is not None else None
+    if spring is not None:  # between the pins' collars, which it bears on
+        name = f"spring_{i:02d}"
+        placements.append(Placement(name, spring, pose, name))
+        bodies.append(Body(name, "spring", False, spring.mesh, pose, frozenset({f"pin_{i:02d}_a", f"pin_{i:02d}_b"})))
     for end, frame in (("a", right), ("b", left)):
         at = pose @ frame
         if pin is not None:
@@ -159,13 +164,16 @@ def _turning_bodies(layout: Layout, i: int, kind: str, pose: np.ndarray, by_name
 
 
 def _fastener_bodies(layout: Layout, by_name: dict[str, Part], placements: list[Placement]) -> list[Body]:
-    """Per bracket base: its dowel through both plates, its bolt from the upper plate's side, the nut on the
-    lower; the boss on the first row's upper plate, its bolts through every row's plates and tubes."""
+    """Per bracket base: its dowel from the lower plate's outer face up into the bracket (short of the
+    upper plate), its bolt from the upper plate's side, the nut on the lower; the boss on the first
+    row's upper plate, its bolts through every row's plates and tubes."""
     from omniwheel.bracket.hub import hub_design
+    from omniwheel.wheel.fasteners import dowel_length
 
     s = layout.spec
     face = s.bracket.thickness / 2 + s.hub.plate_thickness
     centres = hub_design(layout).bolt_centres()
+    dowel_z = dowel_length(s) / 2 - face  # its end flush with the lower plate's outer face
     bodies = []
 
     def add(name: str, part: Part, pose: np.ndarray, fits: set[str], kind: str | None = None) -> None:
@@ -179,7 +187,7 @@ def _fastener_bodies(layout: Layout, by_name: dict[str, Part], placements: list[
         k = j.index - row.first
         (dx, dy), (bx, by) = centres[2 * k], centres[2 * k + 1]
         at = row.pose()
-        add(f"dowel_{j.index:02d}", by_name["dowel"], at @ _at(dx, dy, 0.0), {bracket, upper, lower})
+        add(f"dowel_{j.index:02d}", by_name["dowel"], at @ _at(dx, dy, dowel_z), {bracket, lower})
         add(f"bolt_{j.index:02d}", by_name["bolt"], at @ _at(bx, by, face), {upper, f"nut_{j.index:02d}"})
         add(f"nut_{j.index:02d}", by_name["nut"], at @ _at(bx, by, -face), {lower, f"bolt_{j.index:02d}"})
     boss = hub_design(layout).boss

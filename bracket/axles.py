@@ -118,6 +118,15 @@ class AxleDesign:
         ri, ro = rings[0] / 2 + by, rings[1] / 2 - outside_by
         return revolve(np.array([(-b.B + by, ri), (-b.B + by, ro), (-by, ro), (-by, ri)]), self.segments)
 
+    def spring_solid(self) -> csg.Manifold | None:
+        """A split axle's spring as its envelope, a tube from its inside to its outside over its
+        working length, between the pins' collars, centred on the roller's middle (None: no spring)."""
+        sp = self.rotation.spring
+        if sp is None:
+            return None
+        ri, ro, h = sp.mean / 2 - sp.wire / 2, sp.outside / 2, sp.working / 2
+        return revolve(np.array([(-h, ri), (-h, ro), (h, ro), (h, ri)]), self.segments)
+
     def end_poses(self) -> tuple[np.ndarray, np.ndarray]:
         """Roller-local frames of the two ends: origin on the end face the bearing
         sits in, z pointing out of the roller (the left end turned over)."""

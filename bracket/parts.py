@@ -17,6 +17,8 @@ from omniwheel.rollers.solids import RollerDesign
 from omniwheel.wheel.fasteners import NUTS, fasteners
 from omniwheel.wheel.layout import Layout
 from omniwheel.wheel.materials import AXLE_STEEL, BRACKET_MATERIALS, STAINLESS_1_4305
+from omniwheel.wheel.springs import DENSITY_G_CM3 as SPRING_DENSITY
+from omniwheel.wheel.springs import MATERIAL as SPRING_MATERIAL
 
 if TYPE_CHECKING:
     from omniwheel.bracket.side_plate import SidePlateDesign
@@ -27,7 +29,7 @@ PART_NUMBERS = {"bracket": "OW-201", "hub_plate": "OW-202", "axle_big": "OW-301"
                 "bolt": "OW-901", "dowel": "OW-903", "nut": "OW-905", "boss": "OW-203", "boss_bolt": "OW-906",
                 "boss_spacer": "OW-404", "boss_tube": "OW-405", "side_plate": "OW-204", "axle_mecanum": "OW-301",
                 "axle_nut": "OW-907", "set_screw": "OW-908", "threadlocker": "OW-909",
-                "pin_spring": "OW-904", "key": "OW-902"}  # the last four bought and not modelled
+                "pin_spring": "OW-904", "key": "OW-902"}  # the set screw, threadlocker and key: bought, not modelled
 
 
 @dataclass(frozen=True)
@@ -201,8 +203,9 @@ def _fastener_parts(layout: Layout) -> list[Part]:
             ("bolt", f.bolt_solid(tol), f"socket head cap screw {f.bolt_designation}, clamps a bracket base",
              "steel 8.8"),
             ("nut", f.nut_solid(tol), f"hexagon nut ISO 4032 M{f.size}", "steel 8"),
-            ("dowel", f.dowel_solid(tol), f"dowel pin {f.dowel_designation}: locates a bracket base in both hub "
-             f"plates (holes reamed {f.dowel_diameter:g} H7)", "steel, hardened")):
+            ("dowel", f.dowel_solid(tol), f"dowel pin {f.dowel_designation}: locates a bracket base on the lower "
+             f"hub plate, pressed in flush with its outer face, short of the upper (holes reamed "
+             f"{f.dowel_diameter:g} H7)", "steel, hardened")):
         mesh = to_trimesh(solid)
         out.append(Part(name=name, part_number=PART_NUMBERS[name], title=title, material=material,
                         density_g_cm3=7.85, quantity=n + (boss_bolts if name == "nut" else 0), mesh=mesh,
@@ -244,6 +247,15 @@ def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
                   f"D{p.collar_diameter:g} x {p.collar_length:g}", material=steel,
             density_g_cm3=s.materials.axle_density, quantity=2 * pairs, mesh=mesh, exact_volume_mm3=axle.volume,
             stock=f"stainless rod D{p.collar_diameter + 1:g}, turned"))
+        spring, envelope = r.spring, axle.spring_solid()
+        if spring is not None and envelope is not None:  # bought: modelled as its envelope, its mass the wire's
+            mesh = to_trimesh(envelope)
+            out.append(Part(
+                name="pin_spring", part_number=PART_NUMBERS["pin_spring"],
+                title=f"compression spring EN 13906-1, {spring.describe()}: between the collars of a {kind} "
+                      f"roller's two axle pins, pushing them into their seats", material=SPRING_MATERIAL,
+                density_g_cm3=SPRING_DENSITY, quantity=pairs, mesh=mesh, exact_volume_mm3=float(mesh.volume),
+                stock="purchased", catalogue_mass_kg=spring.wire_volume * SPRING_DENSITY * 1e-6))
     sp = r.spacer
     if last:  # one spacer for every kind: the thinnest their chains allow, no larger than the least inner ring
         out.append(Part(

@@ -240,8 +240,7 @@ def bracket_plan(assembly: Assembly) -> list[Move]:
         for end in ("a", "b"):
             names += [x for x in (f"bearing_{i:02d}_{end}", f"spacer_{i:02d}_{end}", f"pin_{i:02d}_{end}")
                       if x in bodies]
-        if f"axle_{i:02d}" in bodies:
-            names.append(f"axle_{i:02d}")
+        names += [x for x in (f"axle_{i:02d}", f"spring_{i:02d}") if x in bodies]
         return names
 
     # 1. roller units, on the bench (each checked against its own parts only)
@@ -269,9 +268,17 @@ def bracket_plan(assembly: Assembly) -> list[Move]:
                                   "collar meets bearing a", (pin,), tuple(ax), r.length_mm + length,
                                   tuple(bench), guided={f"bearing_{i:02d}_a": length}))
                 bench.append(pin)
-                pin_b = f"pin_{i:02d}_b"
-                moves.append(Move("1 roller units (bench)", "drop the spring and pin b in behind it, collar first",
-                                  (pin_b,), tuple(ax), length + 10.0, tuple(bench)))
+                spring, pin_b = f"spring_{i:02d}", f"pin_{i:02d}_b"
+                rest = {}
+                if spring in bodies:
+                    reach = bodies[spring].mesh.extents[2]
+                    moves.append(Move("1 roller units (bench)", "drop the spring in behind it onto its collar",
+                                      (spring,), tuple(ax), r.length_mm / 2 + reach, tuple(bench),
+                                      guided={pin: REST_MM}))
+                    bench.append(spring)
+                    rest = {spring: REST_MM}
+                moves.append(Move("1 roller units (bench)", "pin b in behind the spring, collar first",
+                                  (pin_b,), tuple(ax), length + 10.0, tuple(bench), guided=rest))
                 bench.append(pin_b)
         if f"axle_{i:02d}" in bodies:
             axle = f"axle_{i:02d}"
@@ -464,9 +471,10 @@ def _row_moves(assembly: Assembly, row, bodies: dict, unit, moves: list[Move], s
         dowel = f"dowel_{j.index:02d}"
         length = bodies[dowel].mesh.extents[2]
         moves.append(Move(f"3 modules on the hub{of}", f"tap dowel {j.index:02d} through the bracket base into hub "
-                          f"plate {low}", (dowel,), tuple(down), length + 5.0, tuple(placed),
-                          guided={f"bracket_{j.index:02d}": length + 5.0, lower: length + 5.0},
-                          tools="soft hammer"))
+                          f"plate {low}, flush with its outer face", (dowel,), tuple(down), length + 5.0,
+                          tuple(placed), guided={f"bracket_{j.index:02d}": length + 5.0, lower: length + 5.0},
+                          tools=f"soft hammer; a pin punch under {spec.hub.dowel_diameter:g} mm to sink it past "
+                                f"the bracket's face"))
         placed.append(dowel)
 
     # 4. the inserts, radially from outside, pins held back; then the pins snap home
@@ -494,7 +502,10 @@ def _row_moves(assembly: Assembly, row, bodies: dict, unit, moves: list[Move], s
             bracket = f"bracket_{i:02d}" if end == "a" else f"bracket_{layout.junction_before(i):02d}"
             travel = _pin_travel(assembly, r.kind)
             moves.append(Move(f"4 {insert.plural}{of}", f"release pin {end}: the spring pushes it into {bracket}'s seat",
-                              (pin,), tuple(_axis(pose)), travel, tuple(x for x in placed if x != pin),
+                              # the spring bears on its collar all the way (it is modelled at its working
+                              # length, the pin held back inside it): what the pin is checked against is the rest
+                              (pin,), tuple(_axis(pose)), travel,
+                              tuple(x for x in placed if x not in (pin, f"spring_{i:02d}")),
                               guided={bracket: travel, f"bearing_{i:02d}_{end}": travel,
                                       f"spacer_{i:02d}_{end}": travel}))
 
@@ -504,11 +515,10 @@ def _row_moves(assembly: Assembly, row, bodies: dict, unit, moves: list[Move], s
         moves.append(Move(f"5 hub{of}", f"stand spacer tube {_tube_bolt(tube)} on plate {low} over its hole", (tube,),
                           tuple(down), 20.0, tuple(placed), guided={lower: REST_MM}))
         placed.append(tube)
-    dowels = [f"dowel_{j.index:02d}" for j in junctions]
-    moves.append(Move(f"5 hub{of}", f"lower hub plate {up} over the dowels onto the brackets", (upper,),
-                      tuple(down), 30.0, tuple(placed),
-                      guided={d: spec.hub.plate_thickness + 1.0 for d in dowels} |
-                      {f"bracket_{j.index:02d}": REST_MM for j in junctions} | {t: REST_MM for t in tubes}))
+    moves.append(Move(f"5 hub{of}", f"lower hub plate {up} onto the brackets (the dowels stop short of it: "
+                      f"plate {low} locates the brackets, plate {up} clamps them)", (upper,), tuple(down), 30.0,
+                      tuple(placed),
+                      guided={f"bracket_{j.index:02d}": REST_MM for j in junctions} | {t: REST_MM for t in tubes}))
     placed.append(upper)
     f = spec.hub
     for j in junctions:

@@ -20,9 +20,10 @@ notch factors): the safety factor asked for holds the notches.
   base, cut across every 0.5 mm along the way; each cut's chord carries the
   moment, the normal and the shear force (von Mises), the worst cut reported;
   and the axle's bearing pressure in the seat;
-- bracket base fasteners (dowel and bolt, double shear) carrying the near seat's
-  load, the whole traction and its moment about the base;
-- hub plates at the fasteners: hole bearing pressure and tear-out to the rim;
+- bracket base fasteners (dowel and bolt, single shear: the dowel is pressed into the
+  lower plate and stops short of the upper) carrying the near seat's load, the
+  whole traction and its moment about the base;
+- the lower hub plate at the fasteners: hole bearing pressure and tear-out to the rim;
 - the drive (a key, or a D-flat) in the boss: bearing pressure at the design torque.
 """
 
@@ -154,19 +155,21 @@ def bracket_strength_checks(layout: Layout, structure: StructureDesign, F: float
     hub = structure.hub
     dowel_d, bolt_d = (f.nominal for f in hub.hole_fits)
     shank = min(dowel_d, 0.868 * bolt_d)  # the bolt's stress area diameter, M4: 3.34 mm
-    tau = f_each / (2 * math.pi * shank**2 / 4)  # double shear: two plates
+    # single shear: the dowel is in the lower plate alone, and so the bolt is taken
+    tau = f_each / (math.pi * shank**2 / 4)
     sf_fast = 0.577 * STEEL_8_8.yield_mpa / tau
     checks.append(_at_least("base_fastener_shear", sf_fast, "", need,
                             f"dowel and bolt of a bracket base: {f_each:.0f} N each ({moment / 1000:.1f} N m about "
-                            f"the base), {tau:.1f} MPa in double shear; 8.8 / hardened pins"))
+                            f"the base), {tau:.1f} MPa in single shear (the dowel is in the lower plate alone); "
+                            f"8.8 / hardened pins"))
     t = hub.plate_thickness
-    bearing_p = (f_each / 2) / (dowel_d * t)
+    bearing_p = f_each / (dowel_d * t)
     edge = hub.plate_radius - hub.bolt_radii[0]
-    tear = (f_each / 2) / (2 * (edge - dowel_d / 2) * t)
+    tear = f_each / (2 * (edge - dowel_d / 2) * t)
     sf_plate = min(ALUMINIUM_6082_T6.yield_mpa / bearing_p, 0.577 * ALUMINIUM_6082_T6.yield_mpa / tear)
     checks.append(_at_least("hub_plate_at_bolts", sf_plate, "", need,
-                            f"each {t:g} mm plate: hole bearing {bearing_p:.1f} MPa, tear-out to the rim "
-                            f"{tear:.1f} MPa ({edge:.2f} mm edge distance)"))
+                            f"the lower {t:g} mm plate, which the dowels are pressed in, all of it: hole bearing "
+                            f"{bearing_p:.1f} MPa, tear-out to the rim {tear:.1f} MPa ({edge:.2f} mm edge distance)"))
 
     if hub.windows is not None:
         inner, outer, n, width = hub.windows

@@ -601,7 +601,8 @@ def _hub_page(result: BuildResult, page: Page) -> None:
              f"bracket bases every {360 / n:.4f} deg, the first at {math.degrees(hub.bracket_angles[0]):.4f} deg "
              "from the keyway's right angle",
              f"dowel holes: laser pilot, drill and ream H7, each centre %%p{result.spec.tolerances.dowel_position:g} "
-             "from its place (along and across its radius from the bore's centre); keyway broached"]
+             "from its place (along and across its radius from the bore's centre); keyway broached",
+             "the dowels are pressed into plate b; plate a (the same part) clamps, its dowel holes empty"]
     if hub.windows is not None:
         inner, outer, k, width = hub.windows
         notes.append(f"lightening: {k} windows from R{inner:.2f} to R{outer:.2f}, spokes {width:g} wide, "

@@ -50,16 +50,11 @@ class Extra:
 
 
 def purchased_extras(result: BuildResult) -> list[Extra]:
-    """The split axles' springs, the drive's key, the set screw that holds the wheel on its
-    shaft and the threadlocker every nut goes on with."""
+    """The drive's key, the set screw that holds the wheel on its shaft and the threadlocker
+    every nut goes on with."""
     s, st = result.spec, result.structure
     assert st is not None  # the parts list of a wheel that was built
     out = []
-    small = st.axles[result.layout.kinds[-1]].rotation
-    if small.spring is not None:
-        out.append(Extra("pin_spring", f"compression spring EN 13906-1, {small.spring.describe()}: between "
-                         f"the collars of a {result.layout.ring.insert.title}'s two axle pins, pushing them into their "
-                         "seats", result.layout.ring.per_kind, "stainless spring steel 1.4310 NS (EN 10270-3)"))
     key = st.hub.key
     if key is not None:
         out.append(Extra("key", f"parallel key {key.designation}, for the D{s.hub.bore_diameter:g} motor "

@@ -99,6 +99,27 @@ def test_alternate_junctions_use_the_same_plate_turned_over(default_build):
         assert np.linalg.norm(off) < 1e-9
 
 
+def test_the_dowels_locate_on_the_lower_plate_and_stop_short_of_the_upper(default_build):
+    """Fourteen H7/m6 dowels entered at once by the upper plate would over-constrain it (each up
+    to 8 um tight): each dowel is pressed into the lower plate, flush with its outer face, and
+    reaches into the bracket but not the upper plate.  The default: 3 mm plates, an 8 mm bracket
+    between them at |z| <= 4, an ISO 8734 dowel of 10 mm (the next, 12, would reach 1 mm in)."""
+    asm = default_build.assembly
+
+    def z_range(name):
+        b = asm.body(name)
+        z = (b.mesh.vertices @ b.pose[:3, :3].T + b.pose[:3, 3])[:, 2]
+        return z.min(), z.max()
+
+    for j in range(len(default_build.layout.junctions)):
+        low, high = z_range(f"dowel_{j:02d}")
+        assert low == pytest.approx(-7.0, abs=1e-6) and high == pytest.approx(3.0, abs=1e-6)
+        assert high < z_range("hub_plate_a")[0] - 0.5 + 1e-9  # short of the upper plate's face (at z = 4)
+        assert "hub_plate_a" not in asm.body(f"dowel_{j:02d}").fits
+    assert z_range("hub_plate_a")[0] == pytest.approx(4.0, abs=1e-6)
+    assert "x 10" in next(p.title for p in default_build.parts if p.name == "dowel")
+
+
 def test_seats_lie_on_the_roller_axes_and_axes_meet_at_the_origin(default_build):
     lay = default_build.layout
     j = lay.junctions[0]

@@ -353,6 +353,38 @@ def test_the_split_axle_s_spring_is_specified_and_keeps_en_13906(default_build):
     assert f"{f2:.1f} N held back" in text and f"solid {(n + 2) * d:.2f} mm" in text
 
 
+def test_the_spring_is_a_body_between_the_collars_with_its_wire_s_mass(default_build):
+    """The spring was in the parts list only.  Now each small roller's spring is a body: its
+    envelope spans the gap between its two pins' collars, measured on the pins' meshes as
+    placed (a second way to the working length), stands inside the spinning roller's relief
+    bore with room (its outside against the bore, in the roller's frame), is in the sequence
+    before pin b and weighs what its wire weighs: pi D (n + 2) of d = 0.8 mm wire, 7.9 g/cm3."""
+    asm = default_build.assembly
+    layout = default_build.layout
+    r = next(x for x in layout.rollers if x.kind == "small")
+    to_roller = np.linalg.inv(asm.body(r.body).pose)
+
+    def local(name):
+        b = asm.body(name)
+        return b.mesh.vertices @ (to_roller @ b.pose)[:3, :3].T + (to_roller @ b.pose)[:3, 3]
+
+    spring = local(f"spring_{r.index:02d}")
+    a, b = local(f"pin_{r.index:02d}_a"), local(f"pin_{r.index:02d}_b")
+    assert spring[:, 2].max() == pytest.approx(a[:, 2].min(), abs=1e-6)  # on pin a's collar
+    assert spring[:, 2].min() == pytest.approx(b[:, 2].max(), abs=1e-6)  # and on pin b's
+    rho = np.hypot(spring[:, 0], spring[:, 1])
+    relief = default_build.structure.axles["small"].rotation.relief_radius
+    assert rho.max() == pytest.approx(3.0, abs=1e-6) and relief - rho.max() >= 2.0  # De 6.0 in the 12 mm bore
+    sp = default_build.structure.axles["small"].rotation.spring
+    part = next(p for p in default_build.parts if p.name == "pin_spring")
+    wire = math.pi * (sp.outside - 0.8) * (sp.active + 2) * math.pi * 0.8**2 / 4
+    assert sp.wire == 0.8 and part.mass_kg == pytest.approx(wire * 7.9e-6, rel=1e-12)
+    assert part.quantity == 7 and 2.0e-3 < part.mass_kg < 2.6e-3
+    steps = [s.move for s in default_build.sequence.steps]
+    k = next(n for n, m in enumerate(steps) if m.moving == (f"spring_{r.index:02d}",))
+    assert steps[k + 1].moving == (f"pin_{r.index:02d}_b",)
+
+
 def test_a_spring_solid_at_its_free_length_is_judged_not_divided_by_zero():
     """A coil count whose free length is its solid length has no stress there: the margin is
     unbounded, not a division by zero (a fast-path design once stopped `bench` on it), and the

@@ -1,7 +1,9 @@
 """The hub's bought fasteners, modelled for their mass and for the assembly
-proof: per bracket base one dowel pin (ISO 8734) that locates it in both hub
-plates, and one socket head cap screw (ISO 4762) with its nut (ISO 4032) that
-clamps it.  Sizes are the standards' nominal ones for the metric size the
+proof: per bracket base one dowel pin (ISO 8734) pressed into the lower hub
+plate through the base, which it locates, short of the upper plate (which would
+otherwise have to enter every base's dowel at once, each up to its fit's
+interference: an over-constrained lid); and one socket head cap screw (ISO 4762)
+with its nut (ISO 4032) that clamps it.  Sizes are the standards' nominal ones for the metric size the
 spec's clearance hole implies (4.5 mm: M4); the thread is modelled as a plain
 shank at its mean major diameter, so that it sits in its hole with the real
 clearance."""
@@ -89,6 +91,18 @@ def fasteners(spec: Spec) -> Fasteners:
     nut = NUTS[size]
     need = grip + nut[1] + 2 * 1.0  # two threads' pitch past the nut, roughly
     length = next((L for L in STANDARD_LENGTHS if L >= need), math.ceil(need / 5) * 5)
-    dowel = next((L for L in DOWEL_LENGTHS if L >= grip - 1e-9), math.ceil(grip))
     return Fasteners(size=size, bolt_length=float(length), head=HEADS[size], nut=nut, shank=MEAN_MAJOR[size],
-                     dowel_diameter=spec.hub.dowel_diameter, dowel_length=float(min(dowel, grip)), grip=grip)
+                     dowel_diameter=spec.hub.dowel_diameter, dowel_length=dowel_length(spec), grip=grip)
+
+
+DOWEL_SHORT = 0.5  # the least a dowel stops short of the upper plate
+
+
+def dowel_length(spec: Spec) -> float:
+    """The longest standard dowel that, flush with the lower plate's outer face, stops DOWEL_SHORT
+    short of the upper plate; if none reaches half into the bracket, one ground to that length."""
+    room = spec.hub.plate_thickness + spec.bracket.thickness - DOWEL_SHORT
+    fits = [L for L in DOWEL_LENGTHS if L <= room + 1e-9]
+    if fits and fits[-1] >= spec.hub.plate_thickness + spec.bracket.thickness / 2:
+        return float(fits[-1])
+    return float(room)

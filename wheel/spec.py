@@ -187,7 +187,7 @@ class HubSpec:
     bolt_diameter: float = param(4.5, "clearance hole of the bolts through hub plates and bracket bases (M4)",
                                  bound=Bound(lo=3.2, hi=1e5))  # ISO 273's fine hole for M3, the least bolt modelled
     dowel_diameter: float = param(4.0, "dowel pin (ISO 8734, m6 in reamed H7 holes) that locates each bracket "
-                                  "base in both hub plates", bound=SIZE)
+                                  "base on the lower hub plate", bound=SIZE)
     drive: str = param("key", "how the motor shaft drives the hub: a DIN 6885 parallel key, or a D-flat",
                        unit="", bound=None, choices=("key", "flat"))
     flat_depth: float = param(1.0, "depth of the shaft's flat (hub.drive = flat)", bound=FEATURE)

@@ -21,6 +21,8 @@ from dataclasses import dataclass
 import numpy as np
 
 G_MPA = 70_000.0  # EN 13906-1: shear modulus of 1.4310
+DENSITY_G_CM3 = 7.9  # EN 10270-3, 1.4310
+MATERIAL = "stainless spring steel 1.4310 NS (EN 10270-3)"
 E_MPA = 185_000.0  # and its Young's modulus
 # EN 10270-3, 1.4310 NS: the least tensile strength for wire up to each diameter
 RM_MIN = ((0.2, 2200.0), (0.3, 2150.0), (0.4, 2100.0), (0.5, 2050.0), (0.65, 2000.0), (0.8, 1950.0),
@@ -119,6 +121,11 @@ class Spring:
     def designation(self) -> str:
         return (f"d {self.wire:g} x De {self.outside:.1f} x L0 {self.free:.1f}, {self.active:g} active coils, "
                 f"ends closed and ground, 1.4310 NS (EN 10270-3)")
+
+    @property
+    def wire_volume(self) -> float:
+        """mm3: the wire's length, pi D (n + 2) with the two closed ends, times its section."""
+        return math.pi * self.mean * (self.active + 2) * math.pi * self.wire**2 / 4
 
     def describe(self) -> str:
         return (f"{self.designation}: rate {self.rate:.3f} N/mm; {self.force(self.working):.1f} N at its working "
