@@ -119,7 +119,7 @@ class HubDesign:
     def hole_fits(self) -> tuple[Fit, Fit]:
         """The dowel in its hole (H7/m6) and the bolt in its clearance hole: their nominal sizes
         are what the drawings state."""
-        return (fit("dowel in a bracket base and the hub plates", self.dowel_diameter, DOWEL_HOLE_FIT, DOWEL_FIT),
+        return (fit("dowel in a bracket base and the lower hub plate", self.dowel_diameter, DOWEL_HOLE_FIT, DOWEL_FIT),
                 bolt_fit(self.bolt_diameter))
 
     def bolt_centres(self) -> np.ndarray:

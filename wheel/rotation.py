@@ -189,11 +189,11 @@ def tab_holders(face: float, gap: float, tol: TolerancesSpec) -> tuple[Link, ...
 
 def bracket_holders(face: float, gap: float, radial_play: float, dowel: Fit, shaft: Fit,
                     tol: TolerancesSpec) -> tuple[Link, ...]:
-    """Two brackets' seat faces, each bracket located on the hub plates by a dowel."""
+    """Two brackets' seat faces, each bracket located on the lower hub plate by a dowel."""
     return (
         Link("seat faces apart (2 x end face + gap)", 2 * (face + gap), 2 * tol.seat_face, -2 * tol.seat_face,
              f"spot-faced seat faces, +/-{tol.seat_face:g} each from the bracket's dowel hole"),
-        Link("dowel holes in the hub plate", 0.0, 2 * tol.dowel_position, -2 * tol.dowel_position,
+        Link("dowel holes in the lower hub plate", 0.0, 2 * tol.dowel_position, -2 * tol.dowel_position,
              f"reamed, +/-{tol.dowel_position:g} each"),
         Link("dowels and seats in their holes", 0.0, 2 * radial_play, -2 * radial_play,
              f"{dowel.designation} and {shaft.designation}: half their largest clearance, each bracket"))
@@ -246,7 +246,7 @@ def _designed(layout: Layout, kind: str, spacer_thickness: float | None) -> Rota
         spacer_out = 1.6 * d
         fits.append(plain)
         width_dev = (0.0, 0.0)
-    fits.append(fit("dowel in a bracket base and the hub plates", s.hub.dowel_diameter, DOWEL_HOLE_FIT, DOWEL_FIT))
+    fits.append(fit("dowel in a bracket base and the lower hub plate", s.hub.dowel_diameter, DOWEL_HOLE_FIT, DOWEL_FIT))
     fits.append(bolt_fit(s.hub.bolt_diameter))
 
     mouth = face + gap
