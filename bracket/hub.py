@@ -157,12 +157,14 @@ def hub_design(layout: Layout) -> HubDesign:
     least = s.hub.bolt_diameter + least_feature(s.bracket.thickness)  # centre to centre: a hole and a web
     if bolts[0] - bolts[1] < least - 1e-9:
         raise DesignError("bracket base", f"two {s.hub.bolt_diameter:g} mm bolts {EDGE_DISTANCE:g} diameters from "
-                          f"its ends need bracket.base_length >= {2 * edge + least:.2f} mm, it is {base:g} mm")
+                          f"its ends need bracket.base_length >= {2 * edge + least:.2f} mm, it is {base:g} mm",
+                          ("bracket.base_length", "hub.bolt_diameter"))
     inner = bolts[1] - s.hub.bolt_diameter / 2 - s.bracket.wall
     if inner <= s.hub.bore_diameter / 2 + s.bracket.wall:
         raise DesignError("hub plate", f"the plates must stay inside radius {radius:.1f} mm to clear the rollers, "
                           f"which leaves no room for a {base:g} mm bracket base round a "
-                          f"{s.hub.bore_diameter:g} mm bore")
+                          f"{s.hub.bore_diameter:g} mm bore",
+                          ("bracket.base_length", "hub.bore_diameter", "hub.bolt_diameter", "bracket.wall"))
     n = layout.ring.count
     angles = tuple((2 * j + 1) * math.pi / n for j in range(n))
     key = None

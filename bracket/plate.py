@@ -206,7 +206,8 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerDesign], junction: i
     if base_outside > 1e-6:
         raise DesignError("bracket base", f"the {s.bracket.base_width:g} mm base at radius {r_in:.1f} mm reaches "
                           f"past the line halfway to the next junction ({base_outside:.2f} mm2 of it): make "
-                          f"bracket.base_width narrower or the hub plates larger")
+                          f"bracket.base_width narrower or the hub plates larger",
+                          ("bracket.base_width", "bracket.base_length", "bracket.clearance"))
 
     def trial(margin: float):
         # round offsets in chords within the mesh tolerance, so that the cut outline's arcs restore them
@@ -215,7 +216,8 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerDesign], junction: i
         pieces = [p for p in free.decompose() if _contains(p, base_centre)]
         if not pieces:
             raise DesignError("bracket base", f"the rollers leave no room for the {s.bracket.base_width:g} mm base "
-                              f"at radius {r_in:.1f}-{r_out:.1f} mm")
+                              f"at radius {r_in:.1f}-{r_out:.1f} mm",
+                              ("bracket.base_width", "bracket.base_length", "bracket.clearance"))
         plate = _open(pieces[0], need / 2, base_centre, pads, arc_chord(s.mesh.tolerance))
         outside = [(hole - plate).area() for hole in holes] if plate is not None else [h.area() for h in holes]
         return plate, outside, all(o <= 1e-6 * hole.area() for o, hole in zip(outside, holes))
@@ -232,7 +234,9 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerDesign], junction: i
         raise DesignError(f"{seat.kind}-axle seat",
                           f"no path from the hub reaches the seat: {outside[worst]:.2f} mm2 of the "
                           f"{seat.diameter:g} x {seat.depth:g} mm hole lies outside the free space the rollers "
-                          f"leave at {s.bracket.clearance:g} mm clearance")
+                          f"leave at {s.bracket.clearance:g} mm clearance",
+                          ("bracket.clearance", "bracket.engagement", "axle.diameter",
+                           f"{layout.kind(seat.kind).key}.length"))
     if below is not None:
         lo, hi = below, margin
         while hi - lo > MARGIN_STEP / 2:
@@ -249,7 +253,8 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerDesign], junction: i
         plate = wider if ok else plate
     else:
         raise DesignError("bracket web", f"the free space between the rollers leaves a web of {web:.2f} mm, "
-                          f"narrower than the {need:g} mm a laser cuts cleanly in {s.bracket.thickness:g} mm plate")
+                          f"narrower than the {need:g} mm a laser cuts cleanly in {s.bracket.thickness:g} mm plate",
+                          ("bracket.thickness", "bracket.clearance"))
     # then on until the plate, as a cantilever from each seat to its base, is strong enough in
     # aluminium (the material it is drawn for; the strength checks measure the spec's material)
     allowed = _allowed_finger_stress(layout)
@@ -269,7 +274,8 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerDesign], junction: i
     web = least_web(plate, need)
     if web < need:
         raise DesignError("bracket web", f"grown to hold its load, the plate leaves a web of {web:.2f} mm, "
-                          f"narrower than the {need:g} mm a laser cuts cleanly in {s.bracket.thickness:g} mm plate")
+                          f"narrower than the {need:g} mm a laser cuts cleanly in {s.bracket.thickness:g} mm plate",
+                          ("bracket.thickness", "materials.bracket", "bracket.clearance"))
 
     # booleans of offset outlines leave vertices nanometres apart, which float32
     # files (STL, 3MF) would fold together: drop what deviates less than 0.1 um,
@@ -284,13 +290,16 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerDesign], junction: i
     for name, wall in walls.items():
         if wall < s.bracket.wall - 1e-9:
             label = "seat wall to the plate faces" if name == "plate faces" else f"{name}-axle seat"
-            raise DesignError(label, f"needs {s.bracket.wall:g} mm wall, has {wall:.2f} mm")
+            keys = (("bracket.thickness", "axle.diameter", "bracket.wall") if name == "plate faces" else
+                    ("bracket.wall", "axle.diameter", "bracket.clearance", f"{layout.kind(name).key}.length"))
+            raise DesignError(label, f"needs {s.bracket.wall:g} mm wall, has {wall:.2f} mm", keys)
 
     bolts = tuple((float(p[0]), float(p[1])) for p in (w + r * u for r in hub.bolt_radii))
     bd = max(hub.hole_diameters)
     if bd + 2 * s.bracket.wall > s.bracket.base_width:
         raise DesignError("bracket base", f"a {bd:g} mm bolt hole needs a base {bd + 2 * s.bracket.wall:g} mm wide, "
-                          f"bracket.base_width is {s.bracket.base_width:g} mm")
+                          f"bracket.base_width is {s.bracket.base_width:g} mm",
+                          ("bracket.base_width", "hub.bolt_diameter", "bracket.wall"))
     bolt_holes = csg.CrossSection.batch_boolean(
         [csg.CrossSection.circle(d / 2, circle_segments(d / 2, s.mesh.tolerance)).translate(p)
          for p, d in zip(bolts, hub.hole_diameters)], csg.OpType.Add)

@@ -172,7 +172,7 @@ def side_plate_design(layout: Layout) -> SidePlateDesign:
     if hole_e < bend_zone:
         raise DesignError("side plate tab", f"the axle's hole would lie {hole_e:.2f} mm from the bend, under the "
                           f"{bend_zone:.2f} mm a bent hole keeps its shape in; lean the rollers less or make the "
-                          f"plates thinner (hub.plate_thickness)")
+                          f"plates thinner (hub.plate_thickness)", ("mecanum.angle", "hub.plate_thickness"))
     margin = max(1.5 * hole, rot.spacer.outside / 2 + least_feature(t))
     segments = circle_segments(run.max_radius, s.mesh.tolerance / 2)  # as `omniwheel.rollers.solids.roller_solids`
     tab = Tab(bend_t=bend_t, rho=(r.axis_distance_mm - margin, r.axis_distance_mm + margin),
@@ -186,7 +186,8 @@ def side_plate_design(layout: Layout) -> SidePlateDesign:
     while ALUMINIUM_5754_H22.yield_mpa / tab_stress(tab, t, near, mu * F * sg) < need:
         if tab.rho[0] - WIDTH_STEP_MM < r.axis_distance_mm / 2:
             raise DesignError("side plate tab", f"no tab {t:g} mm thick carries the dynamic load at safety factor "
-                              f"{need:g} within half the axis distance; make the plates thicker (hub.plate_thickness)")
+                              f"{need:g} within half the axis distance; make the plates thicker (hub.plate_thickness)",
+                              ("hub.plate_thickness", "checks.safety_factor"))
         tab = replace(tab, rho=(tab.rho[0] - WIDTH_STEP_MM, tab.rho[1]))
     slot = max(least_feature(t), 1.0)
     # the axle's line crosses the plate at t = z tan(gamma); its head, radius r, spans r / cos(gamma) along t there
@@ -196,10 +197,12 @@ def side_plate_design(layout: Layout) -> SidePlateDesign:
     # flat, reaches past it: bent, the tab comes in over the rollers' ends and the plate keeps off the floor
     radius = math.floor(math.hypot(tab.rho[1] + slot / 2, tab.bend_t) * 10) / 10
     if math.sqrt(radius**2 - tab.bend_t**2) < tab.rho[1]:
-        raise DesignError("side plate", f"the rim, R{radius:g}, does not reach the tabs' bend lines")
+        raise DesignError("side plate", f"the rim, R{radius:g}, does not reach the tabs' bend lines",
+                          ("mecanum.angle", "hub.plate_thickness"))
     if window_end >= radius or math.sqrt(radius**2 - window_end**2) <= tab.rho[0] - slot:
         raise DesignError("side plate", f"the opening a tab leaves, {window_end:.2f} mm past its roller's radial "
-                          f"line, does not reach the rim R{radius:g}: make the rollers lean less (mecanum.angle)")
+                          f"line, does not reach the rim R{radius:g}: make the rollers lean less (mecanum.angle)",
+                          ("mecanum.angle",))
     key = din6885_key(s.hub.bore_diameter, 2 * t) if s.hub.drive == "key" else None
     hub = HubDesign(plate_radius=radius, plate_thickness=t, bore_diameter=s.hub.bore_diameter,
                     bolt_diameter=s.hub.bolt_diameter, dowel_diameter=s.hub.dowel_diameter, bolt_radii=(0.0, 0.0),

@@ -28,12 +28,15 @@ class SpecError(OmniwheelError, ValueError):
 
 
 class DesignError(OmniwheelError):
-    """A spec that is valid value by value but gives a part that cannot be built."""
+    """A spec that is valid value by value but gives a part that cannot be built; `keys`
+    are the spec keys that move the constraint, the first the one most likely to free it."""
 
-    def __init__(self, constraint: str, detail: str):
+    def __init__(self, constraint: str, detail: str, keys: tuple[str, ...] = ()):
         self.constraint = constraint
         self.detail = detail
-        super().__init__(f"design error: {constraint}: {detail}")
+        self.keys = tuple(keys)
+        moves = f" (spec keys that move it: {', '.join(self.keys)})" if self.keys else ""
+        super().__init__(f"design error: {constraint}: {detail}{moves}")
 
 
 class OutputError(OmniwheelError):

@@ -121,7 +121,7 @@ def plan_plates(result: BuildResult) -> list[Plate]:
                 else:
                     raise DesignError("print bed", f"{part.name} lies {size[0]:.1f} x {size[1]:.1f} mm on the bed and "
                                       f"needs {s.spacing:g} mm round it: print.bed_x x print.bed_y is "
-                                      f"{s.bed_x:g} x {s.bed_y:g} mm")
+                                      f"{s.bed_x:g} x {s.bed_y:g} mm", ("print.bed_x", "print.bed_y", "print.spacing"))
             for k in range(1, part.quantity + 1):
                 items.append((part, k, pose, size))
         items.sort(key=lambda it: (-it[3][1], -it[3][0], it[0].name, it[1]))

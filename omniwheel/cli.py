@@ -20,6 +20,7 @@ EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 FILE_GROUPS = ("step", "drawings", "laser", "turning", "print", "pictures", "report", "sim", "sequence")
 # `build --only` also takes these bundles of groups (omniwheel.outputs.BUNDLES)
 FILE_BUNDLES = ("shop", "proofs")
+NOTE_CHARS = 240  # of a failed check's note on its line: what failed and where
 
 
 def _command(sub, name: str, help: str, out: str | None = None, out_help: str = "") -> argparse.ArgumentParser:
@@ -412,7 +413,7 @@ class _Outcome:
 
 def _outcome(result, written: Path, with_summary: bool) -> _Outcome:
     fails = tuple(f"omniwheel: check failed: {c.name} = {c.value:g} {c.unit} (limit {c.limit})"
-                  for c in result.report.failures)
+                  + (f": {printable(c.note, NOTE_CHARS)}" if c.note else "") for c in result.report.failures)
     body = summary(result, written).rsplit("\n", 1)[0] if with_summary else ""
     return _Outcome(body, check_table(result.report), fails, result.report.passed)
 

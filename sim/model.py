@@ -91,7 +91,7 @@ def base_description(result: BuildResult, collision: CollisionModel) -> BaseDesc
     body_mass = s.base.robot_mass - 3 * collision.wheel_mass_kg
     if body_mass <= 0:
         raise DesignError("base mass", f"base.robot_mass {s.base.robot_mass:g} kg is not more than its three "
-                          f"wheels ({3 * collision.wheel_mass_kg:.2f} kg)")
+                          f"wheels ({3 * collision.wheel_mass_kg:.2f} kg)", ("base.robot_mass",))
     # the body as a solid cylinder of the base's footprint, its centre at the spec's height
     radius = R + lay.running_radius_mm * 1e-3 * 0.2
     height = 2 * s.base.com_height * 1e-3

@@ -9,7 +9,7 @@ from reference import OTHER_SPECS, profile
 from omniwheel import DesignError
 from omniwheel.bracket.plate import design_bracket
 from omniwheel.pipeline import build
-from omniwheel.wheel import load_spec
+from omniwheel.wheel import compute_layout, load_spec
 
 
 def test_default_assembly_has_no_interference(default_build):
@@ -193,6 +193,26 @@ def test_smaller_wheel_fails_with_the_constraint_named():
         build(load_spec(overrides=OTHER_SPECS["w200_p5"]))
     assert e.value.constraint in ("small-axle seat", "big-axle seat", "bracket base", "hub plate")
     assert "mm" in e.value.detail
+
+
+@pytest.mark.parametrize("override, key", [("bracket.wall=2.5", "bracket.wall"),
+                                           ("bracket.clearance=3", "bracket.clearance"),
+                                           ("bracket.base_length=20", "bracket.base_length")])
+def test_a_refusal_names_the_spec_keys_that_move_it(override, key):
+    """A seat, wall or base that cannot be made named no spec key to change.  Now each refusal
+    lists the keys that move its constraint, every one a key of the spec, the one changed among
+    them, in the one line the user reads."""
+    from omniwheel.bracket.parts import design_structure
+    from omniwheel.rollers.solids import roller_design
+
+    spec = load_spec(overrides=[override])
+    lay = compute_layout(spec)
+    with pytest.raises(DesignError) as e:
+        design_structure(lay, {k: roller_design(lay, k) for k in lay.kinds})
+    assert key in e.value.keys
+    for k in e.value.keys:
+        spec.get(k)  # a key of the spec: it reads
+    assert str(e.value).endswith(f"(spec keys that move it: {', '.join(e.value.keys)})")
 
 
 @pytest.mark.parametrize("name, junctions", [("w250_p6", 12), ("w300_p8_sharp", 16)])

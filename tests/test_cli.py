@@ -176,6 +176,10 @@ def test_check_exits_1_naming_the_broken_limit(tmp_path):
     assert "check failed: ripple" in r.stderr
     doc = json.loads((tmp_path / "r" / "report.json").read_text())
     assert [c["name"] for c in doc["checks"] if not c["passed"]] == ["ripple"]
+    # the line says what the check measured, from its note (a failed sequence names its step there)
+    note = next(c["note"] for c in doc["checks"] if c["name"] == "ripple")
+    line = next(x for x in r.stderr.splitlines() if "check failed: ripple" in x)
+    assert line.endswith(": " + note[:240]) or line.endswith(": " + note[:240] + f"... ({len(note)} characters)")
 
 
 def test_check_exits_2_on_bad_input(tmp_path):
