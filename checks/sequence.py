@@ -16,7 +16,14 @@ so nothing can touch before the parts have moved d, and the pair's next stop
 is 0.9 d on (far pairs take long strides, near ones short).
 Between two stops d_k and d_k+1 a step h apart the distance is at least
 (d_k + d_k+1 - h) / 2, and the least of those is the step's proven
-clearance (about half the least distance measured at a stop, also reported).  Pairs that slide along a fit (an axle entering its seat, a pin in
+clearance (about half the least distance measured at a stop, also reported).
+A pair that has taken HULL_AFTER stops (one sliding past another, closely) has
+the rest of its move proved at once: every point of the moving body at t lies
+between the same point at the range's two ends, so the body anywhere over the
+range lies inside the convex hull of its two end copies, and the hull's
+distance to the placed body bounds the pair's over the whole range (for a
+convex body it is that least distance; where the hull comes within
+TOUCH_MM, the pair goes on stepping).  Pairs that slide along a fit (an axle entering its seat, a pin in
 its bearing's bore, a bracket base coming to rest on a hub plate) are left out
 over the last part of the move that the step names, and the fit says why.
 """
@@ -28,6 +35,7 @@ from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
+import trimesh
 
 from omniwheel.assembly.wheel import Assembly, Body, boss_spacer_name, boss_tube_name
 from omniwheel.bracket.parts import PART_NUMBERS
@@ -48,6 +56,8 @@ MAX_STOPS = 20000  # over all pairs of one move
 STRIDE = 0.9  # of the distance at a stop: how far the pair moves on to the next
 NEAR_BOX_MM = 1.0  # pairs whose swept boxes stay farther apart are bounded by their boxes
 BOX_BOUND_MM = 2.0  # while two bounding spheres are farther apart than this, their gap bounds the pair
+HULL_AFTER = 5  # stops of one pair, after which all of its range is proved by the moving body's swept hull
+LOCATE_STOPS = 12  # golden-section stops that find where a hull-proved least lies (for the report)
 
 
 @dataclass(frozen=True)
@@ -162,18 +172,49 @@ def sweep(move: Move, bodies: dict[str, Body], measurer: Measurer, cache: dict |
         pose[:3, 3] -= t * u
         return measurer.gap(replace(m, pose=pose), p)
 
+    def hull_gap(m: Body, p: Body, hi: float, lo: float) -> float:
+        """A lower bound of the pair's distance with m anywhere from moved back by hi to by lo:
+        the distance of the convex hull of m's two end copies (kept by the moving mesh, the range
+        and the direction in m's frame, so that congruent moves share it and its answers)."""
+        pose = start[m.name]
+        local = pose[:3, :3].T @ u
+        key = ("hull", id(m.mesh), tuple(np.round(local, 9)), round(hi, 9), round(lo, 9))
+        if key not in cache:
+            from scipy.spatial import ConvexHull
+
+            v = np.asarray(m.mesh.vertices, dtype=float)
+            pts = np.vstack([v - hi * local, v - lo * local])
+            try:
+                cache[key] = (m.mesh, trimesh.Trimesh(pts, ConvexHull(pts).simplices, process=False))
+            except RuntimeError:  # qhull's error (a flat part): no hull, the pair goes on stepping
+                cache[key] = (m.mesh, None)
+        if cache[key][1] is None:
+            return 0.0
+        return measurer.gap(replace(m, mesh=cache[key][1], pose=pose), p)
+
     least, nearest, where, stops, closest = far, "", math.nan, 0, far
+    hulled = None  # the pair and the range whose hull bound is the least, if one is
     for m, p in pairs:  # each pair advances on its own: far pairs take long strides
         stop = move.guided.get(p.name, 0.0)  # past here the pair slides along its fit
         t = move.travel
         d = distance(m, p, t)
         stops += 1
+        # this pair's proven least, where, and the hull's range that proved it (if one did)
+        own = 0
+        mine: tuple[float, float, tuple | None] = (math.inf, math.nan, None)
         while True:
             if d <= TOUCH_MM:
                 return Sweep(0.0, 0.0, p.name, t, stops)
             closest = min(closest, d)
             if t <= stop:
                 break
+            own += 1
+            if own == HULL_AFTER:  # near and long: all of its range at once, by one hull of m's for its range
+                bound = hull_gap(m, p, move.travel, stop)
+                stops += 1
+                if bound > TOUCH_MM:  # it bounds the whole range: the stepped part's weaker bounds give way
+                    mine = (bound, t, (m, p, move.travel, stop))
+                    break
             h = min(t - stop, max(STRIDE * d, LEAST_STEP_MM))
             t_next = t - h
             d_next = distance(m, p, t_next)
@@ -181,10 +222,37 @@ def sweep(move: Move, bodies: dict[str, Body], measurer: Measurer, cache: dict |
             if d_next <= TOUCH_MM or h >= d + d_next or stops >= MAX_STOPS:
                 return Sweep(0.0, min(closest, d_next), p.name, t_next, stops)  # touches, or cannot be seen across
             bound = (d + d_next - h) / 2
-            if bound < least:
-                least, nearest, where = bound, p.name, t_next
+            if bound < mine[0]:
+                mine = (bound, t_next, None)
             t, d = t_next, d_next
+        if mine[0] < least:
+            least, nearest, (where, hulled) = mine[0], p.name, mine[1:]
+    if hulled is not None:  # where over the hull's range the pair comes nearest, for the report
+        m, p, hi, lo = hulled
+        where, d = _nearest_along(lambda t: distance(m, p, t), lo, hi, LOCATE_STOPS)
+        closest, stops = min(closest, d), stops + LOCATE_STOPS
     return Sweep(float(least), float(closest), nearest, float(where), stops)
+
+
+def _nearest_along(f, lo: float, hi: float, n: int) -> tuple[float, float]:
+    """(t, f(t)) at the least of f over [lo, hi] by golden section in n evaluations (f is a
+    distance along a straight move: one dip where the parts pass, as a rule)."""
+    g = (math.sqrt(5) - 1) / 2
+    a, b = lo, hi
+    c, d = b - g * (b - a), a + g * (b - a)
+    fc, fd = f(c), f(d)
+    best = min((fc, c), (fd, d))
+    for _ in range(n - 2):
+        if fc <= fd:
+            b, d, fd = d, c, fc
+            c = b - g * (b - a)
+            fc = f(c)
+        else:
+            a, c, fc = c, d, fd
+            d = a + g * (b - a)
+            fd = f(d)
+        best = min(best, (fc, c), (fd, d))
+    return best[1], best[0]
 
 
 @dataclass(frozen=True)

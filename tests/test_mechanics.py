@@ -105,6 +105,33 @@ def test_the_sweep_bounds_a_pass_by_from_below_and_stops_at_a_collision():
     assert 10.0 - 1.0 - 0.01 < hit.at_mm < 10.0 + 1.0  # where the cubes' x ranges meet: 9 to 11 mm to go
 
 
+def test_a_long_close_pass_is_proved_whole_by_the_swept_hull():
+    """A 1 mm cube sliding 40 mm past another at 0.05 mm: conservative advancement alone proves
+    about half of 0.05 mm in hundreds of stops.  The moving cube anywhere over the move lies in the
+    convex hull of its two end copies (a 41 x 1 x 1 box), whose distance is the closed form, 0.05:
+    proved whole after a few stops, and located where the cubes overlap along x.  A U-shaped part
+    passing round a post (its hull swallows the post) goes on stepping and proves its 0.2 mm gap."""
+    from omniwheel.checks.sequence import HULL_AFTER
+
+    still = Body("still", "x", False, _box([0, 0, 0], [1, 1, 1]), np.eye(4), frozenset())
+    pose = np.eye(4)
+    pose[:3, 3] = (20.0, 1.05, 0.0)
+    moving = Body("moving", "x", False, _box([0, 0, 0], [1, 1, 1]), pose, frozenset())
+    past = sweep(Move("t", "pass", ("moving",), (1.0, 0.0, 0.0), 40.0, ("still",)),
+                 {"still": still, "moving": moving}, Measurer())
+    assert past.proven_mm == pytest.approx(0.05, abs=1e-9)
+    assert past.stops < HULL_AFTER + 20 and 19.0 <= past.at_mm <= 21.0
+    # a U (its arms 0.4 mm apart, open towards +x) sliding 8 mm along +x onto a 1 um thin post between its
+    # arms: its hull holds the post, so the pair goes on stepping; the arms stay 0.1995 mm off the post
+    # and the U's bottom stops 0.2 mm short of its end
+    u = trimesh.util.concatenate([_box([0, -1.2, 0], [2.4, -0.2, 1]), _box([0, 0.2, 0], [2.4, 1.2, 1]),
+                                  _box([-1.0, -1.2, 0], [0, 1.2, 1])])
+    post = Body("post", "x", False, _box([0.2, -0.0005, 0.0], [5.0, 0.0005, 1.0]), np.eye(4), frozenset())
+    ring = Body("u", "x", False, u, np.eye(4), frozenset())
+    out = sweep(Move("t", "on", ("u",), (1.0, 0.0, 0.0), 8.0, ("post",)), {"post": post, "u": ring}, Measurer())
+    assert 0 < out.proven_mm <= 0.2 + 1e-9 and out.closest_mm == pytest.approx(0.1995, abs=1e-4)
+
+
 @pytest.fixture(scope="module")
 def solid_axle():
     return build(load_spec(overrides=["axle.small=solid", "mesh.tolerance=0.02", "tolerances.samples=200",
