@@ -23,9 +23,10 @@ between the same point at the range's two ends, so the body anywhere over the
 range lies inside the convex hull of its two end copies, and the hull's
 distance to the placed body bounds the pair's over the whole range (for a
 convex body it is that least distance; where the hull comes within
-TOUCH_MM, the pair goes on stepping).  Pairs that slide along a fit (an axle entering its seat, a pin in
-its bearing's bore, a bracket base coming to rest on a hub plate) are left out
-over the last part of the move that the step names, and the fit says why.
+TOUCH_MM, the pair goes on stepping).  Pairs that slide along a fit (an axle
+entering its seat, a pin in its bearing's bore, a bracket base coming to rest
+on a hub plate) are left out over the last part of the move that the step
+names, and the fit says why.
 """
 
 from __future__ import annotations

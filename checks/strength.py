@@ -155,7 +155,7 @@ def bracket_strength_checks(layout: Layout, structure: StructureDesign, F: float
     hub = structure.hub
     dowel_d, bolt_d = (f.nominal for f in hub.hole_fits)
     shank = min(dowel_d, 0.868 * bolt_d)  # the bolt's stress area diameter, M4: 3.34 mm
-    # single shear: the dowel is in the lower plate alone, and so the bolt is taken
+    # single shear: the dowel reaches into the lower plate alone (the bolt is taken alike)
     tau = f_each / (math.pi * shank**2 / 4)
     sf_fast = 0.577 * STEEL_8_8.yield_mpa / tau
     checks.append(_at_least("base_fastener_shear", sf_fast, "", need,

@@ -3,10 +3,10 @@ proof: per bracket base one dowel pin (ISO 8734) pressed into the lower hub
 plate through the base, which it locates, short of the upper plate (which would
 otherwise have to enter every base's dowel at once, each up to its fit's
 interference: an over-constrained lid); and one socket head cap screw (ISO 4762)
-with its nut (ISO 4032) that clamps it.  Sizes are the standards' nominal ones for the metric size the
-spec's clearance hole implies (4.5 mm: M4); the thread is modelled as a plain
-shank at its mean major diameter, so that it sits in its hole with the real
-clearance."""
+with its nut (ISO 4032) that clamps it.  Sizes are the standards' nominal ones
+for the metric size the spec's clearance hole implies (4.5 mm: M4); the thread
+is modelled as a plain shank at its mean major diameter, so that it sits in its
+hole with the real clearance."""
 
 from __future__ import annotations
 
