@@ -38,7 +38,8 @@ class Tolerance:
 
 # Every tolerance, stated once.  The moves seen beside them are the largest between the
 # default builds on the lock (manifold3d 4.0.0, MuJoCo 4.2.0), the lowest declared
-# versions (manifold3d 3.5.0, MuJoCo 3.13.0) and manifold3d 3.5.5 with MuJoCo 4.1.0.
+# versions (manifold3d 3.5.0, MuJoCo 3.13.0 until MuJoCo's floor rose to 4.0.0) and
+# manifold3d 3.5.5 with MuJoCo 4.1.0.
 EXACT_MM = Tolerance(absolute=0.5e-3, why="lengths and clearances from the exact geometry: 0.5 um "
                                           "(seen: 7e-9 mm)")
 MESH_MM = Tolerance(absolute=2e-3, why="lengths read off meshes whose vertices lie on the exact surface: half the "
