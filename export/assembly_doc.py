@@ -147,7 +147,7 @@ def assembly_md(result: BuildResult) -> str:
              "## Parts", ""]
     for p in result.parts:
         lines.append(f"- {p.quantity} x {p.part_number} {p.title}")
-    for e in purchased_extras(result):  # bought, not modelled: the springs, the key, the set screw, threadlocker
+    for e in purchased_extras(result):  # bought, not modelled: the key, the set screw, the threadlocker
         lines.append(f"- {e.quantity} x {e.part_number} {e.description}")
     lines += ["", "## Fits", "", "| joint | fit | kind | clearance (mm) |", "|---|---|---|---|"]
     seen = set()

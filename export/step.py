@@ -76,9 +76,7 @@ def _roller(result: BuildResult, kind: str, cover: bool):
     # a barrel that is no arc: one cubic spline through points on it, close enough that it is the
     # curve (the chords the meshes and the lathe's program take stand 1 um off it)
     fine = SPLINE_POINTS_TOLERANCE
-    if cover:
-        return revolved(design.cover_contour(fine), design.cover_curves(fine))
-    return revolved(design.metal_contour(fine), (design.metal_barrel(fine),))
+    return revolved(*(design.cover_section(fine) if cover else design.metal_section(fine)))
 
 
 SPLINE_POINTS_TOLERANCE = 1e-5  # a spline's points: chords of the curve within this, mm

@@ -119,21 +119,24 @@ class RollerDesign:
         """The metal's half-section as it is turned: (x, r, bulge), closed, the barrel
         and fillets true arcs (or, for a barrel that is no arc, chords within `tolerance`
         whose vertices lie on it), the cups, seats and bore straight."""
-        inner = self.inner_points()
-        return [(*inner[-1], 0.0), *self.metal.path(tolerance), *((x, r, 0.0) for x, r in inner[:-1])]
+        return self.metal_section(tolerance)[0]
 
-    def metal_barrel(self, tolerance: float = 1e-3) -> tuple[int, int]:
-        """Where the barrel's vertices lie in `metal_contour(tolerance)`: first and last index."""
-        return 1, len(self.metal.path(tolerance))
+    def metal_section(self, tolerance: float = 1e-3) -> tuple[list[tuple[float, float, float]], tuple[tuple[int, int]]]:
+        """`metal_contour(tolerance)` and where the barrel's vertices lie in it (first, last index)."""
+        inner = self.inner_points()
+        barrel = self.metal.path(tolerance)
+        return [(*inner[-1], 0.0), *barrel, *((x, r, 0.0) for x, r in inner[:-1])], ((1, len(barrel)),)
 
     def cover_contour(self, tolerance: float = 1e-3) -> list[tuple[float, float, float]]:
         """The cover sleeve's half-section: the running surface out, the barrel back."""
-        return [*self.running.path(tolerance), *reversed_path(self.metal.path(tolerance))]
+        return self.cover_section(tolerance)[0]
 
-    def cover_curves(self, tolerance: float = 1e-3) -> tuple[tuple[int, int], tuple[int, int]]:
-        """Where the running surface's and the barrel's vertices lie in `cover_contour(tolerance)`."""
-        n = len(self.running.path(tolerance))
-        return (0, n - 1), (n, n + len(self.metal.path(tolerance)) - 1)
+    def cover_section(self, tolerance: float = 1e-3
+                      ) -> tuple[list[tuple[float, float, float]], tuple[tuple[int, int], tuple[int, int]]]:
+        """`cover_contour(tolerance)` and where the running surface's and the barrel's vertices lie in it."""
+        running, barrel = self.running.path(tolerance), self.metal.path(tolerance)
+        n = len(running)
+        return [*running, *reversed_path(barrel)], ((0, n - 1), (n, n + len(barrel) - 1))
 
     def metal_volume(self) -> float:
         """Exact volume of the aluminium part (swept profile less bore and cups)."""
