@@ -211,11 +211,21 @@ def design_bracket(layout: Layout, rollers: dict[str, RollerDesign], junction: i
     sector = sector.offset(-s.bracket.clearance / 2, csg.JoinType.Miter)
     base_outside = (csg.even_odd([np.array([base[0], base[1], base[3], base[2]], dtype=float)]) - sector).area()
     if base_outside > 1e-6 and root is None:
-        raise DesignError("bracket base", f"the {s.bracket.base_width:g} mm base at radius {r_in:.1f} mm reaches "
-                          f"past the line halfway to the next junction ({base_outside:.2f} mm2 of it): make "
-                          f"bracket.base_width narrower or the hub plates larger",
-                          ("bracket.base_width", "bracket.base_length", "bracket.clearance"),
-                          shortfall=base_outside / (s.bracket.base_width * s.bracket.base_length))
+        # the sector cuts the base's inner corners off (the plate is cut to it below), which the
+        # base may lose while each hole keeps its edge distance from the sector's sides
+        from omniwheel.bracket.hub import EDGE_DISTANCE
+
+        for r_hole, fitted in zip(hub.bolt_radii, hub.hole_fits):
+            room = r_hole * math.sin(half) - s.bracket.clearance / 2 - reserve
+            need_room = EDGE_DISTANCE * fitted.nominal
+            if room < need_room - 1e-9:
+                raise DesignError("bracket base", f"the {fitted.nominal:g} mm hole at radius {r_hole:.1f} mm keeps "
+                                  f"{room:.2f} mm from the line halfway to the next junction, "
+                                  f"{EDGE_DISTANCE:g} diameters are {need_room:.2f} mm: fewer rollers or larger "
+                                  f"hub plates give it room",
+                                  (layout.ring.key, "bracket.base_length", "hub.bolt_diameter",
+                                   "hub.dowel_diameter", "bracket.clearance"),
+                                  shortfall=(need_room - room) / need_room)
 
     def trial(margin: float):
         # round offsets in chords within the mesh tolerance, so that the cut outline's arcs restore them

@@ -119,7 +119,8 @@ def test_the_default_wheel_keeps_its_clearance_exactly_and_the_meshes_agree(defa
 
 @pytest.mark.slow
 def test_at_the_finest_mesh_the_exact_clearance_holds_and_the_mesh_agrees():
-    """mesh.tolerance = 1e-4 mm: the meshes' error no longer hides a design that misses the limit."""
+    """mesh.tolerance = 5e-4 mm, the finest allowed: the meshes' error no longer hides a design that
+    misses the limit."""
     import fcl
     import trimesh
 
@@ -128,7 +129,7 @@ def test_at_the_finest_mesh_the_exact_clearance_holds_and_the_mesh_agrees():
     from omniwheel.checks.clearance import exact_clearance
     from omniwheel.core.csg import to_trimesh
 
-    lay = compute_layout(load_spec(overrides=["mesh.tolerance=0.0001"]))
+    lay = compute_layout(load_spec(overrides=["mesh.tolerance=0.0005"]))
     rollers = {k: roller_solids(lay, k) for k in ("big", "small")}
     designs = {k: rs.design for k, rs in rollers.items()}
     structure = design_structure(lay, designs)

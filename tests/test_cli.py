@@ -235,3 +235,12 @@ def test_only_writes_the_groups_named_and_the_files_in_none(built, tmp_path):
     assert "sim_ripple" in run("build", "--only", "sim", "--out", str(tmp_path / "sim")).stdout
     r = run("build", "--only", "step", "--without", "sim", "--out", str(tmp_path / "x"))
     assert r.returncode == 2 and "--only" in r.stderr and not (tmp_path / "x").exists()
+
+
+def test_a_mesh_finer_than_bounded_memory_allows_is_refused_before_any_work(tmp_path):
+    """mesh.tolerance = 0.0001 once took more than 5.4 GB before a cap stopped it; the finest
+    allowed, 0.0005, builds the APR in under 2 GB. Finer is refused by name, nothing written."""
+    r = run("build", "--set", "mesh.tolerance=0.0001", "--out", str(tmp_path / "out"))
+    assert r.returncode == 2, r.stderr
+    assert "mesh.tolerance = 0.0001" in r.stderr and ">= 0.0005" in r.stderr
+    assert not (tmp_path / "out").exists()

@@ -201,14 +201,16 @@ def test_a_250_mm_wheel_takes_hardware_for_its_size_and_builds(tmp_path):
 
 @pytest.mark.slow
 def test_a_refusal_names_the_step_of_a_key_it_names_that_would_pass(tmp_path):
-    """The APR's requirements with a 40 mm bracket base: it reaches past the line halfway to the
-    next junction (34 mm2 of it, by any roller sizes); the answer names the key's step that
-    passes (34 mm, 15 % narrower), found by the same stages, and writes nothing."""
-    run = _run(*APR, "--set", "bracket.base_width=40", "--samples", "32", "--tries", "3", "--out", "d.toml",
+    """The APR's requirements with a 25 mm bracket base: a 4 mm dowel and a 6.6 mm clearance hole,
+    each 1.5 diameters from its end, with 4 mm of web between them, need 1.5 * (4 + 6.6) + 5.3 + 4
+    = 25.2 mm, by any roller sizes; the answer names the key's step that passes (28.75 mm, 15 %
+    longer), found by the same stages, and writes nothing."""
+    assert 1.5 * (4 + 6.6) + (4 + 6.6) / 2 + 4 == pytest.approx(25.2)
+    run = _run(*APR, "--set", "bracket.base_length=25", "--samples", "32", "--tries", "3", "--out", "d.toml",
                cwd=tmp_path)
     assert run.returncode == 1 and not (tmp_path / "d.toml").exists(), run.stderr
-    assert "reaches past the line halfway" in run.stderr and "bracket.base_width" in run.stderr
-    assert "the nearest that passes has bracket.base_width = 34" in run.stderr
+    assert "need bracket.base_length >= 25.20 mm" in run.stderr
+    assert "the nearest that passes has bracket.base_length = 28.75" in run.stderr
 
 
 @pytest.mark.slow

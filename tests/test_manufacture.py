@@ -3,8 +3,10 @@
 import math
 
 import manifold3d as m3
+import numpy as np
 import pytest
 
+from omniwheel import DesignError
 from omniwheel.bracket.outline import least_slot, least_web
 
 
@@ -163,3 +165,61 @@ def test_no_cover_no_stretch():
 
     layout = compute_layout(load_spec(None, ["wheel.cover=0"]))
     assert cover_checks(layout, {k: roller_design(layout, k) for k in layout.kinds}) == []
+
+
+def _segment_distance(p: np.ndarray, loop: np.ndarray) -> float:
+    """Least distance from a point to a closed polygon's edges."""
+    a, b = loop, np.roll(loop, -1, axis=0)
+    ab = b - a
+    t = np.clip(np.einsum("ij,ij->i", p - a, ab) / np.einsum("ij,ij->i", ab, ab), 0.0, 1.0)
+    return float(np.linalg.norm(a + t[:, None] * ab - p, axis=1).min())
+
+
+def test_a_base_wider_than_its_sector_is_cut_to_it_and_keeps_its_holes_edge_distance():
+    """The APR's bracket with a 40 mm base: at its inner end (radius ~76 mm) the 14 junctions'
+    sectors are 2 * 76 * tan(pi / 14) = 34.7 mm wide, so the rectangle reaches past the lines
+    halfway to the neighbours. The plate is cut to its sector, half the clearance in from each
+    line, and each hole keeps 1.5 diameters (nominal) to every edge, both measured here on the
+    outline in the wheel's frame."""
+    from omniwheel.bracket.hub import EDGE_DISTANCE
+    from omniwheel.bracket.parts import design_structure
+    from omniwheel.rollers.solids import roller_design
+    from omniwheel.wheel import compute_layout, load_spec
+
+    spec = load_spec(None, ["bracket.base_width=40"])
+    layout = compute_layout(spec)
+    structure = design_structure(layout, {k: roller_design(layout, k) for k in layout.kinds})
+    b, hub = structure.bracket, structure.hub
+    T = np.linalg.inv(b.junction.pose())  # wheel frame in the junction's
+    w = T[:2, 3]
+    bis = hub.bracket_angle(0)
+    u = T[:2, :2] @ [math.cos(bis), math.sin(bis)]
+    half = math.pi / layout.ring.count
+    r_in = hub.plate_radius - spec.bracket.base_length
+    assert 40 / 2 > r_in * math.tan(half)  # the rectangle would reach past its sector
+    for loop in (np.asarray(p, dtype=float) for p in b.plate.to_polygons()):
+        rel = loop - w
+        along = rel @ u
+        across = rel @ [-u[1], u[0]]
+        # distance to each sector line (through w at +-half from the bisector), inside it positive
+        inside = np.minimum(along * math.sin(half) - across * math.cos(half),
+                            along * math.sin(half) + across * math.cos(half))
+        assert inside.min() >= spec.bracket.clearance / 2 - 1e-6
+    loops = [np.asarray(p, dtype=float) for p in b.plate.to_polygons()]
+    for centre, fitted in zip(b.bolt_holes, hub.hole_fits):
+        edge = min(_segment_distance(np.asarray(centre), loop) for loop in loops)
+        assert edge >= EDGE_DISTANCE * fitted.nominal - 1e-6, (centre, edge)
+
+
+def test_a_base_whose_holes_lack_room_in_their_sector_names_the_roller_count():
+    """A 75 mm base puts the APR's bolt hole at radius 104 - 75 + 1.5 * 6.6 = 38.9 mm or so, where
+    the sector's side is 38.9 * sin(pi / 14) - 0.25 = 8.4 mm away: less than 1.5 * 6.6 = 9.9."""
+    from omniwheel.bracket.parts import design_structure
+    from omniwheel.rollers.solids import roller_design
+    from omniwheel.wheel import compute_layout, load_spec
+
+    layout = compute_layout(load_spec(None, ["bracket.base_length=75"]))
+    with pytest.raises(DesignError) as err:
+        design_structure(layout, {k: roller_design(layout, k) for k in layout.kinds})
+    assert "from the line halfway to the next junction" in str(err.value)
+    assert "wheel.pairs" in err.value.keys

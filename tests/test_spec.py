@@ -119,7 +119,7 @@ def test_printed_toml_loads_back_to_the_same_spec():
 
 @settings(max_examples=60, deadline=None)
 @given(cover=st.floats(0.0, 2.0), big_len=st.floats(40.0, 68.0), small_len=st.floats(30.0, 60.0),
-       tol=st.floats(1e-4, 1.0), fillet=st.floats(0.0, 0.9))
+       tol=st.floats(5e-4, 1.0), fillet=st.floats(0.0, 0.9))
 def test_round_trip_of_random_valid_specs(cover, big_len, small_len, tol, fillet):
     import tomllib
 

@@ -329,8 +329,9 @@ class PrintSpec:
 
 @dataclass(frozen=True)
 class MeshSpec:
-    tolerance: float = param(0.004, "largest deviation of a tessellated surface from the exact one (vertices on it)",
-                             bound=Bound(lo=1e-4, hi=1.0))
+    tolerance: float = param(0.004, "largest deviation of a tessellated surface from the exact one (vertices on "
+                             "it); the build's memory grows as it shrinks (the APR: 1.1 GB at 0.001, 1.75 GB at "
+                             "0.0005, more than 5.4 GB at 0.0001)", bound=Bound(lo=5e-4, hi=1.0))
 
 
 @dataclass(frozen=True)
