@@ -20,6 +20,7 @@ from omniwheel.kinematics.base import wheel_speeds_from_body_twist
 from omniwheel.sim.experiments import Simulator
 from omniwheel.sim.model import base_description, yaw
 from omniwheel.sim.ripple import timed_chassis_ripple
+from omniwheel.sim.windup import clamp_integrals, integrals
 
 if TYPE_CHECKING:
     from omniwheel.checks.result import BuildResult
@@ -60,12 +61,15 @@ def _drift(sim: Simulator, speed: float) -> tuple[float, float, float, float]:
     T = DRIFT_DISTANCE_M / speed
     target = d.joint_velocity(wheel_speeds_from_body_twist(d.geometry, speed, 0.0, 0.0))
     wall = time.perf_counter()
+    pi = integrals(model)
     data.ctrl[:] = target
     while data.time < T:
         mujoco.mj_step(model, data)
+        clamp_integrals(data, pi)
     data.ctrl[:] = 0.0
     while data.time < T + 6.0 and (data.time < T + 1.0 or math.hypot(*data.qvel[:2]) > 1e-3):
         mujoco.mj_step(model, data)
+        clamp_integrals(data, pi)
     wall = time.perf_counter() - wall
     drift = math.hypot(data.qpos[0] - DRIFT_DISTANCE_M, data.qpos[1]) * 1e3
     return drift, math.degrees(yaw(data.qpos[3:7])), float(data.time), wall

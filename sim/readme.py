@@ -100,6 +100,12 @@ paper's inverse model (counter-clockwise positive) map to joint velocities as
   (KI' = {d.drive.integral_gain:.3f} N m/rad), held at {d.drive.max_torque:.1f} N m. It reaches 80 %
   of a step in about 1 s, as the paper's loop does, so that the wheels do not spin
   on the floor, which takes {d.drive.traction_torque:.1f} N m per wheel.
+  MJCF cannot clamp the integral: a wheel held still winds it up without end and
+  lurches when let go. Gazebo's JointController clamps it at the torque limit
+  (`i_max`); to match it, call `clamp_integrals(data, integrals(model))` from
+  `omniwheel.sim.windup` after each `mj_step`, as omniwheel's own runs do: a held
+  wheel then keeps at most {d.drive.max_torque:.1f} N m of integral, so it turns at most
+  {d.drive.max_torque / d.drive.integral_gain:.2f} rad when let go with a zero target.
 - Sensors: `imu_accel`, `imu_gyro`, `imu_quat` (site `imu` at the centre of
   mass), `base_pos`, `base_quat`, `base_linvel`, `base_angvel`, and per wheel
   `wheel_N_angle` and `wheel_N_speed`. Keyframe `rest`: the robot standing on

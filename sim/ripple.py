@@ -31,6 +31,7 @@ from omniwheel.core.memo import remember
 from omniwheel.sim.experiments import Simulator
 from omniwheel.sim.mjcf import base_mjcf, scene_mjcf
 from omniwheel.sim.model import yaw
+from omniwheel.sim.windup import clamp_integrals, integrals
 
 REST_S = 0.5  # s standing still first, for the contacts' static penetration
 SETTLE_S = 3.0  # s: the PI loops' rise and overshoot are over by then
@@ -99,6 +100,7 @@ def timed_chassis_ripple(sim: Simulator, speed_rpm: float) -> SimulatedRipple:
     timeconst = contact_solref(model, roller, model.geom("floor").id)[0]
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key("rest").id)
+    pi = integrals(model)
     z0 = float(data.qpos[2])
     wall = time.perf_counter()
     for _ in range(int(REST_S / model.opt.timestep)):  # standing: the contacts' static compliance
@@ -108,12 +110,14 @@ def timed_chassis_ripple(sim: Simulator, speed_rpm: float) -> SimulatedRipple:
     data.ctrl[:] = w  # every wheel the same way: a turn in place
     for _ in range(int(SETTLE_S / model.opt.timestep)):
         mujoco.mj_step(model, data)
+        clamp_integrals(data, pi)
     q = model.joint(f"{sim.description.wheels[0].name}_joint").qposadr[0]
     a0 = data.qpos[q]
     angle, z, turned = [0.0], [float(data.qpos[2])], 0.0
     while angle[-1] < REVOLUTIONS * 2 * math.pi:
         before = yaw(data.qpos[3:7])
         mujoco.mj_step(model, data)
+        clamp_integrals(data, pi)
         turned += (yaw(data.qpos[3:7]) - before + math.pi) % (2 * math.pi) - math.pi
         angle.append(float(data.qpos[q] - a0))
         z.append(float(data.qpos[2]))

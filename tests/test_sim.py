@@ -483,3 +483,56 @@ def test_contact_solref_is_what_mujoco_gives_the_contact(floor, ball):
     assert data.ncon == 1
     got = contact_solref(model, model.geom("ball").id, model.geom("floor").id)
     assert got == pytest.approx(tuple(data.contact[0].solref), abs=1e-12)
+
+
+def _held_then_let_go(clamp: bool, hold_s: float = 2.0):
+    """The paper's drive on one wheel (its back-EMF as damping, its gearbox as frictionloss, the
+    robot's share of inertia) under base.xml's PI at full target speed, held still for hold_s,
+    then let go with a zero target: (the activation's lead over the joint at release, the
+    farthest the wheel turns after it)."""
+    import types
+
+    from omniwheel.sim.mjcf import motor
+    from omniwheel.sim.motor import fitted_drive
+    from omniwheel.sim.windup import clamp_integrals, integrals
+
+    m = fitted_drive()
+    xml = (f'<mujoco><option timestep="0.001"/><worldbody><body><joint name="j" type="hinge" axis="0 0 1" '
+           f'damping="{m.back_emf_damping:.9g}" frictionloss="{m.friction_torque:.9g}"/>'
+           f'<inertial pos="0 0 0" mass="1" diaginertia="{m.inertia:.9g} {m.inertia:.9g} {m.inertia:.9g}"/>'
+           f'</body></worldbody><actuator>{motor(types.SimpleNamespace(drive=m), "pi", "j", "speed")}'
+           f'</actuator></mujoco>')
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    pi = integrals(model)
+    assert len(pi.act) == 1
+    data.ctrl[:] = m.top_speed
+    for _ in range(int(hold_s / model.opt.timestep)):
+        mujoco.mj_step(model, data)
+        data.qpos[0] = data.qvel[0] = 0.0  # held: a wall
+        if clamp:
+            clamp_integrals(data, pi)
+    lead = float(data.act[0] - data.qpos[0])
+    data.ctrl[:] = 0.0
+    travel = 0.0
+    for _ in range(5000):
+        mujoco.mj_step(model, data)
+        if clamp:
+            clamp_integrals(data, pi)
+        travel = max(travel, abs(float(data.qpos[0])))
+    return m, lead, travel
+
+
+def test_a_held_wheels_integral_is_clamped_at_the_torque_limit_as_gazebos_is():
+    """MuJoCo's integrator winds up while a wheel is held: its lead grows as the target speed
+    times the hold (7.56 rad/s for 2 s). Clamped as Gazebo's i_max is, it holds the torque limit's
+    worth, T / KI', and the wheel, an overdamped spring KI' on its inertia (damping ratio from
+    the drive's own numbers), turns no farther than that when let go."""
+    m, lead, travel = _held_then_let_go(clamp=False)
+    assert lead == pytest.approx(m.top_speed * 2.0, rel=1e-3)
+    assert travel > m.top_speed * 2.0 - m.max_torque / m.integral_gain
+    m, lead, travel = _held_then_let_go(clamp=True)
+    bound = m.max_torque / m.integral_gain
+    assert lead == pytest.approx(bound, rel=1e-6)
+    assert m.back_emf_damping / (2 * math.sqrt(m.integral_gain * m.inertia)) > 1  # overdamped: no overshoot
+    assert travel <= bound
