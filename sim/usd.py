@@ -1,5 +1,6 @@
 """OpenUSD of the base for Isaac Sim and other UsdPhysics readers (written with
-usd-core): DIR/sim/usd/base.usda, the robot, and scene.usda, it on a floor.
+usd-core): DIR/sim/usd/base.usda, the robot, and scene.usda, it on a floor; each
+wheel's hub, brackets and axles are drawn from wheel_hub_visual.usdc beside them.
 
 Metres, kilograms, Z up.  Every link is a rigid body with explicit mass, centre
 of mass and principal inertia, side by side under the robot's prim (UsdPhysics
@@ -97,6 +98,36 @@ def _joint(stage, path: str, body0: str, body1: str, pos, R):
     return j
 
 
+HUB_VISUAL = "wheel_hub_visual.usdc"  # beside base.usda: the wheel's fixed parts, drawn, not colliding
+
+
+def hub_visual_usdc(d: BaseDescription) -> bytes:
+    """The wheel's hub, brackets, axles and pins as one mesh (the MJCF's `wheel_hub`), in the
+    wheel's frame, metres: a binary layer each wheel of base.usda references, so that the text
+    file stays small."""
+    import os
+    import tempfile
+
+    from pxr import Usd, UsdGeom, Vt
+
+    m = d.collision.hub_visual_m
+    stage = Usd.Stage.CreateInMemory()
+    UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.z)
+    UsdGeom.SetStageMetersPerUnit(stage, 1.0)
+    mesh = UsdGeom.Mesh.Define(stage, "/wheel_hub")
+    mesh.CreatePointsAttr(Vt.Vec3fArray.FromNumpy(np.asarray(m.vertices, dtype=np.float32)))
+    mesh.CreateFaceVertexCountsAttr(Vt.IntArray([3] * len(m.faces)))
+    mesh.CreateFaceVertexIndicesAttr(Vt.IntArray.FromNumpy(np.asarray(m.faces, dtype=np.int32).ravel()))
+    mesh.CreateSubdivisionSchemeAttr(UsdGeom.Tokens.none)  # flat triangles, not a subdivision cage
+    mesh.CreateDisplayColorAttr([(0.75, 0.76, 0.78)])
+    stage.SetDefaultPrim(mesh.GetPrim())
+    with tempfile.TemporaryDirectory() as tmp:  # a crate layer is written to a file only
+        path = os.path.join(tmp, HUB_VISUAL)
+        stage.GetRootLayer().Export(path)
+        with open(path, "rb") as f:
+            return f.read()
+
+
 PHYSX_HULL_VERTICES_MOST = 255  # PhysX cooks a convex hull of at most this many vertices (its GPU pipeline: 64)
 
 
@@ -162,6 +193,7 @@ def base_stage(d: BaseDescription):
     for w in d.wheels:
         wheel = f"{root}/{w.name}"
         _body(stage, wheel, w.pos_m, w.rotation, d.collision.hub_inertia)
+        stage.DefinePrim(f"{wheel}/hub_visual").GetReferences().AddReference(f"./{HUB_VISUAL}")
         j = _joint(stage, f"{root}/joints/{w.name}_joint", base, wheel, w.pos_m, w.rotation)
         drive = UsdPhysics.DriveAPI.Apply(j.GetPrim(), "angular")
         drive.CreateTypeAttr("force")

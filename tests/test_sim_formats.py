@@ -243,6 +243,29 @@ def test_the_usd_stage_is_in_metres_z_up_with_every_body_and_joint(usd):
     assert all(UsdPhysics.MeshCollisionAPI(p).GetApproximationAttr().Get() == "convexHull" for p in hulls)
 
 
+def test_every_usd_wheel_draws_its_hub_brackets_and_axles_as_the_mjcf_does(usd, sim):
+    """Each wheel references the binary layer beside base.usda: one mesh, no collider, whose
+    points are the MJCF's wheel_hub mesh (the STL's extent and faces), in the wheel's own frame
+    (whose pose the next tests hold to MuJoCo's)."""
+    (pxr, stage) = usd
+    import trimesh
+    from pxr import Usd, UsdGeom, UsdPhysics
+
+    stl = trimesh.load(sim / "meshes" / "wheel_hub_visual.stl", force="mesh", process=False)
+    for name in ("wheel_1", "wheel_2", "wheel_3"):
+        prim = stage.GetPrimAtPath(f"/{NAME}/{name}/hub_visual")
+        assert prim.IsValid() and prim.GetTypeName() == "Mesh"
+        assert not prim.HasAPI(UsdPhysics.CollisionAPI)
+        points = np.array(prim.GetAttribute("points").Get(), dtype=float)
+        assert len(points) and np.allclose(points.min(axis=0), stl.vertices.min(axis=0), atol=1e-6)
+        assert np.allclose(points.max(axis=0), stl.vertices.max(axis=0), atol=1e-6)
+        counts = np.array(prim.GetAttribute("faceVertexCounts").Get())
+        assert len(counts) == len(stl.faces) and (counts == 3).all()
+        # in the wheel's frame: the local transform is the identity
+        xf = UsdGeom.Xformable(prim).GetLocalTransformation(Usd.TimeCode.Default())
+        assert np.allclose(np.array(xf), np.eye(4))
+
+
 def test_the_usd_hulls_ask_physx_for_as_many_vertices_as_it_cooks(usd):
     """PhysX keeps 64 of a hull's vertices unless its PhysxConvexHullCollisionAPI asks for
     more, and cooks at most 255: each written hull (every roller references one) asks for 255."""
