@@ -103,8 +103,8 @@ HUB_VISUAL = "wheel_hub_visual.usdc"  # beside base.usda: the wheel's fixed part
 
 def hub_visual_usdc(d: BaseDescription) -> bytes:
     """The wheel's hub, brackets, axles and pins as one mesh (the MJCF's `wheel_hub`), in the
-    wheel's frame, metres: a binary layer each wheel of base.usda references, so that the text
-    file stays small."""
+    wheel's frame, metres: a binary layer each wheel of base.usda loads as a payload, so that
+    the text file stays small."""
     import os
     import tempfile
 
@@ -149,7 +149,8 @@ def drive_gain(d: BaseDescription) -> float:
 def base_stage(d: BaseDescription):
     from pxr import Sdf, Usd, UsdGeom, UsdPhysics, UsdShade, Vt
 
-    stage = Usd.Stage.CreateInMemory()
+    # the hub's drawing is a payload, left unloaded here: resolved beside base.usda by its reader
+    stage = Usd.Stage.CreateInMemory(load=Usd.Stage.LoadNone)
     UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.z)
     UsdGeom.SetStageMetersPerUnit(stage, 1.0)
     UsdPhysics.SetStageKilogramsPerUnit(stage, 1.0)
@@ -193,7 +194,7 @@ def base_stage(d: BaseDescription):
     for w in d.wheels:
         wheel = f"{root}/{w.name}"
         _body(stage, wheel, w.pos_m, w.rotation, d.collision.hub_inertia)
-        stage.DefinePrim(f"{wheel}/hub_visual").GetReferences().AddReference(f"./{HUB_VISUAL}")
+        stage.DefinePrim(f"{wheel}/hub_visual").GetPayloads().AddPayload(f"./{HUB_VISUAL}")
         j = _joint(stage, f"{root}/joints/{w.name}_joint", base, wheel, w.pos_m, w.rotation)
         drive = UsdPhysics.DriveAPI.Apply(j.GetPrim(), "angular")
         drive.CreateTypeAttr("force")
