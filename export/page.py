@@ -32,18 +32,22 @@ def _json_block(element_id: str, value) -> str:
 
 
 def page_html(title: str, data: dict, subtitle: str = "", glb: bytes | None = None, geometry: dict | None = None,
-              pictures: list[tuple[str, str]] = (), provenance: dict | None = None) -> str:
+              pictures: list[tuple[str, bytes]] = (), provenance: dict | None = None) -> str:
     """The page: `data` drawn as its sections, `glb` the wheel to show in 3D (with
-    `geometry`: what the view draws beside it), `pictures` (relative path, caption)
-    the PNGs beside the page to show under it, `provenance` what the page was made from
-    (its spec, the spec's hash, the files beside it) for its header.
+    `geometry`: what the view draws beside it), `pictures` (caption, PNG bytes) to show
+    under it, inline (a page copied on its own keeps them), `provenance` what the page
+    was made from (its spec, the spec's hash, the files beside it) for its header.
 
     What needs neither JavaScript nor WebGL is in the HTML itself: the wheel's mid-plane
     section as an SVG (the 3D view replaces it where WebGL draws) and, for a browser
     without JavaScript, the checks as a plain table."""
-    page = {"title": title, "subtitle": subtitle, "pictures": [list(p) for p in pictures],
+    page = {"title": title, "subtitle": subtitle,
+            "pictures": [[f"omniwheel-picture-{k}", caption] for k, (caption, _) in enumerate(pictures)],
             "provenance": provenance or {}}
     blocks = _json_block("omniwheel-page", page) + _json_block("omniwheel-data", data)
+    for k, (_, png) in enumerate(pictures):  # as the wheel's GLB is: bytes, not numbers
+        blocks += (f'<script type="application/octet-stream" id="omniwheel-picture-{k}">'
+                   f'{base64.b64encode(png).decode("ascii")}</script>\n')
     if glb is not None:
         blocks += _json_block("omniwheel-geometry", geometry or {})
         blocks += (f'<script type="application/octet-stream" id="omniwheel-glb">'

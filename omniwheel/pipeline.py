@@ -428,6 +428,7 @@ def write_compare(results: list, spec: Spec, out_dir: str | Path | OutputFolder,
                   progress: Progress | None = None) -> Path:
     """Write DIR/compare (compare.md, compare.json, compare.html, traces.png, wheels.png, and mujoco/<type>/ with
     the scene each type's base ran in), leaving every other file as it is."""
+    import functools
     import json
 
     from omniwheel.checks.compare import compare_md
@@ -441,12 +442,14 @@ def write_compare(results: list, spec: Spec, out_dir: str | Path | OutputFolder,
            "types": [{**r.to_dict(), "trace": type_trace(r)} for r in results]}
     page = (f"{spec.wheel.diameter:g} mm wheels, {spec.wheel.width:g} mm wide: " + ", ".join(r.type for r in results)
             + "; the numbers are compare.json's, the method compare.md's")
+    traces = functools.cache(lambda: wheel_types_png({r.type: (r.wheel, r.trace) for r in results}))
+    wheels = functools.cache(lambda: wheel_types_picture({r.type: r.wheel for r in results}))
     files = [("compare/compare.json", lambda: json.dumps(doc, indent=1) + "\n"),
              ("compare/compare.md", lambda: compare_md(results, spec)),
              ("compare/compare.html", lambda: page_html("omniwheel: the wheel types compared", doc, page, pictures=[
-                 ("traces.png", "each type's contact trace, height and spectrum"), ("wheels.png", "the wheels")])),
-             ("compare/traces.png", lambda: wheel_types_png({r.type: (r.wheel, r.trace) for r in results})),
-             ("compare/wheels.png", lambda: wheel_types_picture({r.type: r.wheel for r in results}))]
+                 ("each type's contact trace, height and spectrum", traces()), ("the wheels", wheels())])),
+             ("compare/traces.png", traces),
+             ("compare/wheels.png", wheels)]
     for r in results:  # the bases MuJoCo ran, to open in its viewer or drive from one's own code
         if r.scene is not None:
             xml, meshes = r.scene

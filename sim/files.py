@@ -81,17 +81,15 @@ def simulation_files(sim) -> list[tuple[str, Callable[[], bytes | str]]]:
 
     doc = functools.cache(lambda: validation_dict(sim.description, sim.runs, sim.settings, sim.fidelity,
                                                   sim.build.report.vibration.ripple_pp_um))
+    pictures = [("trajectories.png", "the paths", lambda: trajectories_png(sim.runs)),
+                ("errors.png", "the errors against the paper's bounds", lambda: errors_png(sim.runs)),
+                ("wheels.png", "the wheels' speeds", lambda: wheels_png(sim.runs[0]))] if sim.runs else []
+    pictures.append(("drive.png", "the drive", lambda: drive_png(sim.description.drive)))
+    made = [(name, caption, functools.cache(make)) for name, caption, make in pictures]  # page and file alike
     files = [("simulation/validation.json", lambda: json.dumps(doc(), indent=1) + "\n"),
              ("simulation/README.md", lambda: validation_md(doc())),
-             ("simulation/drive.png", lambda: drive_png(sim.description.drive))]
-    files.append(("simulation/validation.html", lambda: page_html(
-        f"{sim.description.name}: the paper's experiments in MuJoCo", doc(),
-        "each run driven through the paper's firmware; the numbers are validation.json's, the method README.md's",
-        pictures=[(n, t) for n, t in (("trajectories.png", "the paths"), ("errors.png", "the errors against the "
-                  "paper's bounds"), ("wheels.png", "the wheels' speeds"), ("drive.png", "the drive")) if sim.runs
-                  or n == "drive.png"])))
-    if sim.runs:
-        files += [("simulation/trajectories.png", lambda: trajectories_png(sim.runs)),
-                  ("simulation/errors.png", lambda: errors_png(sim.runs)),
-                  ("simulation/wheels.png", lambda: wheels_png(sim.runs[0]))]
-    return files
+             ("simulation/validation.html", lambda: page_html(
+                 f"{sim.description.name}: the paper's experiments in MuJoCo", doc(),
+                 "each run driven through the paper's firmware; the numbers are validation.json's, the method "
+                 "README.md's", pictures=[(caption, make()) for _, caption, make in made]))]
+    return files + [(f"simulation/{name}", make) for name, _, make in made]

@@ -52,3 +52,21 @@ def check_page(path: Path, charts: set[str]) -> dict[str, int]:
         return rows
     finally:
         driver.quit()
+
+
+def pictures_alone(path: Path, folder: Path) -> list[tuple[int, int]]:
+    """Copy the page alone into `folder`, open it there, and give each picture's drawn size
+    (natural width and height: 0 where an image did not load)."""
+    import shutil
+
+    folder.mkdir(parents=True, exist_ok=True)
+    alone = folder / path.name
+    shutil.copyfile(path, alone)
+    driver = browser()
+    try:
+        open_page(driver, alone)
+        wait(driver, "return [...document.querySelectorAll('#pictures img')].every(i => i.complete)")
+        return [tuple(s) for s in driver.execute_script(
+            "return [...document.querySelectorAll('#pictures img')].map(i => [i.naturalWidth, i.naturalHeight])")]
+    finally:
+        driver.quit()

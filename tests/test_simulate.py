@@ -9,7 +9,7 @@ import sys
 
 import numpy as np
 import pytest
-from browser import check_page
+from browser import check_page, pictures_alone
 
 from omniwheel.pipeline import simulate, write_simulation
 from omniwheel.sim.experiments import MAX_STOP_S
@@ -102,7 +102,7 @@ def test_the_loops_rise_in_mujoco_as_the_model_says(sim):
                                                                               rel=0.1)
 
 
-def test_validation_json_readme_and_pictures(sim, written):
+def test_validation_json_readme_and_pictures(sim, written, tmp_path):
     doc = json.loads((written / "validation.json").read_text())
     assert doc["passed"] is True and len(doc["runs"]) == len(sim.runs) == 17
     assert doc["paper_bounds"]["validation"] == {"position_mm": 60.0, "odometry_mm": 30.0, "heading_deg": 5.0}
@@ -131,6 +131,12 @@ def test_validation_json_readme_and_pictures(sim, written):
     assert json.loads(re.search(r'id="omniwheel-data">(.*?)</script>', page, re.DOTALL).group(1)) == doc
     drawn = check_page(written / "validation.html", {"paths-validation", "paths-curve", "paths-rotation", "run-errors"})
     assert drawn["run-errors"] == 2 * len(sim.runs)
+    # copied on its own, the page keeps its pictures: the PNGs beside it, inline at their sizes
+    from PIL import Image
+
+    names = ("trajectories.png", "errors.png", "wheels.png", "drive.png")
+    assert pictures_alone(written / "validation.html", tmp_path / "alone") == [
+        Image.open(written / n).size for n in names]
 
 
 @pytest.mark.slow

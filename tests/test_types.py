@@ -8,7 +8,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from browser import check_page
+from browser import check_page, pictures_alone
 
 from omniwheel.checks.compare import type_surfaces
 from omniwheel.checks.trace3d import trace3d
@@ -193,14 +193,14 @@ def test_compare_writes_the_table_and_refuses_an_unknown_type(tmp_path):
                          text=True)
     assert bad.returncode == 2 and "--types" in bad.stderr and "tricycle" in bad.stderr
     assert not (tmp_path / "x").exists()
-    # a valid spec whose alternating wheel cannot be designed (its bracket base past the halfway line) is
+    # a valid spec whose alternating wheel cannot be designed (its base's bolt hole too near its sector's side) is
     # refused by name, as `build` refuses it, not compared as its rollers alone
     unbuilt = subprocess.run([exe, "compare", "--types", "alternating", "--out", str(tmp_path / "u"), "--no-mujoco",
-                              "--set", "bracket.base_width=40", "--set", "checks.trace_step_deg=0.05",
+                              "--set", "bracket.base_length=75", "--set", "checks.trace_step_deg=0.05",
                               "--set", "mesh.tolerance=0.05", "--set", "tolerances.samples=200"],
                              capture_output=True, text=True)
     assert unbuilt.returncode == 2, unbuilt.stderr
-    assert "the alternating wheel" in unbuilt.stderr and "bracket.base_width" in unbuilt.stderr
+    assert "the alternating wheel" in unbuilt.stderr and "wheel.pairs" in unbuilt.stderr
     assert not (tmp_path / "u").exists()
     run = subprocess.run([exe, "compare", "--types", "single-row,mecanum", "--out", str(tmp_path / "o"),
                           "--set", "checks.trace_step_deg=0.05", "--set", "rollers.edge_fillet=0", "--set", "mesh.tolerance=0.02",
@@ -223,6 +223,11 @@ def test_compare_writes_the_table_and_refuses_an_unknown_type(tmp_path):
     assert check_page(out / "compare.html", {"type-height", "type-lateral-trace", "type-ripple", "type-lateral",
                                              "type-roll"}) == {"type-height": 1440, "type-lateral-trace": 1440,
                                                                "type-ripple": 2, "type-lateral": 2, "type-roll": 2}
+    # copied on its own, the page keeps its pictures: the PNGs beside it, inline at their sizes
+    from PIL import Image
+
+    assert pictures_alone(out / "compare.html", tmp_path / "alone") == [
+        Image.open(out / n).size for n in ("traces.png", "wheels.png")]
     # the drawn traces keep each type's extremes: the ripple and the lateral excursion
     for t in (single, mecanum):
         tr = t["trace"]

@@ -656,7 +656,8 @@
 
   function pictures() {
     if (!page.pictures || !page.pictures.length) return;
-    section("pictures", "Pictures", ...page.pictures.map(([src, alt]) => $("figure", {}, $("img", { src, alt, loading: "lazy" }), $("figcaption", {}, alt))));
+    const src = (id) => "data:image/png;base64," + document.getElementById(id).textContent.trim();
+    section("pictures", "Pictures", ...page.pictures.map(([id, alt]) => $("figure", {}, $("img", { src: src(id), alt }), $("figcaption", {}, alt))));
   }
 
   // the wheel's section first, holding the still picture; the 3D view is drawn into it last, after the
