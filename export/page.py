@@ -4,8 +4,9 @@ with no network.  The page draws its sections from what its data holds:
 `build` and `check` give report.json (checks, series, parts, the 3D view),
 `compare` its types, `sweep` its rows.
 
-The libraries (three.js, Vega-Lite) are bundled from the npm registry into
-web/libs.min.js by web/vendor/build.sh; their licences are in web/LICENSES.txt.
+The libraries are bundled from the npm registry by web/vendor/build.sh: Vega-Lite into
+web/libs-charts.min.js, which every page holds, and three.js into web/libs-3d.min.js, which
+only a page that draws the wheel in 3D holds; their licences are in web/LICENSES.txt.
 """
 
 from __future__ import annotations
@@ -57,7 +58,8 @@ def page_html(title: str, data: dict, subtitle: str = "", glb: bytes | None = No
 <title>{html.escape(title)}</title>
 <style>{_asset("page.css")}</style></head>
 <body><header id="head"></header><main id="main">{_noscript(title, subtitle, data)}{_still(geometry, _failing(data))}</main>
-{blocks}<script>{_asset("libs.min.js")}</script>
+{blocks}<script>{_asset("libs-charts.min.js")}</script>
+{f'<script>{_asset("libs-3d.min.js")}</script>' if glb is not None else ""}
 <script>{_asset("page.js")}</script>
 </body></html>
 """

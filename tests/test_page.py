@@ -40,7 +40,20 @@ def test_the_page_needs_no_network_and_is_a_few_mb(page):
     # no element of the page loads anything: no script, stylesheet, image or frame from a file or elsewhere
     markup = re.sub(r"(<script[^>]*>).*?</script>", r"\1", page, flags=re.DOTALL)
     assert not re.search(r"<(script|link|img|iframe)[^>]+(src|href)=", markup)
-    assert markup.count("<script") == 6  # the page, its data, its geometry, the GLB, the libraries, its code
+    # the page, its data, its geometry, the GLB, the charts' and the 3D view's libraries, its code
+    assert markup.count("<script") == 7
+
+
+def test_a_page_that_draws_no_wheel_in_3d_holds_no_three_js():
+    """three.js is 0.68 MB of the 1.56 MB of libraries: the compare, sweep and validation pages,
+    which have no GLB, leave it out (their charts are drawn in Chromium by their own tests)."""
+    from omniwheel.export.page import _asset, page_html
+
+    three, charts = _asset("libs-3d.min.js"), _asset("libs-charts.min.js")
+    plain, wheel = page_html("t", {"checks": []}), page_html("t", {"checks": []}, glb=b"glTF")
+    assert charts in plain and charts in wheel
+    assert three not in plain and three in wheel
+    assert len(plain) < len(wheel) - len(three) + 1000
 
 
 def test_the_display_glb_is_the_assembly_decimated(default_out, default_build, page):
