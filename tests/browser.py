@@ -20,7 +20,9 @@ def browser():
 
 
 def errors(driver) -> list[dict]:
-    return [e for e in driver.get_log("browser") if e["level"] == "SEVERE"]
+    """What the browser logged as an error or a warning (a GPU driver's own performance notes aside)."""
+    return [e for e in driver.get_log("browser") if e["level"] in ("SEVERE", "WARNING")
+            and "GL Driver Message" not in e["message"]]
 
 
 def wait(driver, script: str, seconds: float = 20) -> None:

@@ -323,12 +323,6 @@ def _other_browser(**options):
     return chromium.start(**options)
 
 
-def _complaints(driver) -> list[dict]:
-    """What the browser logged as an error or a warning (a GPU driver's own performance notes aside)."""
-    return [e for e in driver.get_log("browser") if e["level"] in ("SEVERE", "WARNING")
-            and "GL Driver Message" not in e["message"]]
-
-
 def test_without_webgl_the_page_shows_its_checks_charts_and_the_wheel_as_a_picture(default_out, tmp_path):
     doc = json.loads((default_out / "report.json").read_text())
     driver = _other_browser(extra=("--disable-webgl", "--disable-3d-apis"))
@@ -346,7 +340,7 @@ def test_without_webgl_the_page_shows_its_checks_charts_and_the_wheel_as_a_pictu
         cut = {p.get_attribute("data-placement") for p in still.find_elements("css selector", "path")}
         section = json.loads(blocks((default_out / "report.html").read_text())["omniwheel-geometry"])["section"]
         assert cut == {item["placement"] for item in section} and len(cut) > 14
-        assert _complaints(driver) == []
+        assert errors(driver) == []
         _screenshot(driver, tmp_path, "report_page_no_webgl.png")
     finally:
         driver.quit()
@@ -413,7 +407,7 @@ def test_a_failing_design_shows_what_was_not_evaluated_and_where_it_fails(tmp_pa
         # every roller an overlap names is tinted on load, and none other
         assert driver.execute_script("return omniwheel.state.failing") == [f"roller_{i:02d}" for i in range(14)]
         assert "roller" in driver.title or "report" in driver.title
-        assert _complaints(driver) == []
+        assert errors(driver) == []
         _screenshot(driver, tmp_path, "report_page_failing.png")
     finally:
         driver.quit()
@@ -496,6 +490,6 @@ def test_the_page_is_usable_by_keyboard_and_reads_as_an_engineer_writes(default_
         before = driver.execute_script(domain)
         ActionChains(driver).scroll_from_origin(ScrollOrigin.from_element(chart), 0, 200).perform()
         assert driver.execute_script(domain) == before
-        assert _complaints(driver) == []
+        assert errors(driver) == []
     finally:
         driver.quit()

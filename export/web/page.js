@@ -599,7 +599,7 @@
         mark: { type: "point", filled: true, size: 70, stroke: "#d0021b" },
         encoding: { x: q("mass", "wheel mass [kg]", { scale: { zero: false } }), y: q("ripple", "ripple [µm]", { scale: { zero: false } }),
           color: q("gap", "rim gap [mm]", { scale: { scheme: "viridis" } }),
-          strokeWidth: { field: "front", type: "nominal", title: null, scale: { domain: ["on the front", "behind it"], range: [2, 0] } },
+          strokeWidth: { field: "front", type: "ordinal", sort: ["on the front", "behind it"], title: null, scale: { domain: ["on the front", "behind it"], range: [2, 0] } },
           tooltip: [{ field: "design" }].concat(keys.map((k) => ({ field: f(k), title: k })), [q("ripple", "µm"), q("mass", "kg"), q("gap", "rim gap mm"), { field: "front" }]) },
       }));
     }
