@@ -104,9 +104,9 @@ def section_png(result: BuildResult, loops) -> bytes:
 class SectionPicture:
     """The section as a picture to write: sliced here (manifold), drawn by a worker (matplotlib)."""
 
-    def __init__(self, result: BuildResult) -> None:
+    def __init__(self, result: BuildResult, loops: list | None = None) -> None:
         self.result = result
-        self.loops = section_loops(result)
+        self.loops = section_loops(result) if loops is None else loops
 
     def png(self) -> bytes:
         return section_png(self.result, self.loops)

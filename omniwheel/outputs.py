@@ -262,13 +262,16 @@ def _page(result: BuildResult) -> tuple[Any, Any, Any, ReportPage]:
     from omniwheel.export.assembly_doc import exploded_offsets
     from omniwheel.export.pictures import _preview_meshes, display_meshes, preview_solids
     from omniwheel.export.report import ReportPage
-    from omniwheel.export.views import SectionPicture
+    from omniwheel.export.views import SectionPicture, section_loops
 
     preview = functools.cache(lambda: preview_solids(result))
-    section = functools.cache(lambda: SectionPicture(result)) if result.structure is not None else None
+    # the page draws the mid-plane's cut of whatever was built (the rollers alone, where no carrier
+    # could be designed); the section picture, a close-up of a junction's carrier, needs one
+    loops = functools.cache(lambda: section_loops(result))
+    section = functools.cache(lambda: SectionPicture(result, loops())) if result.structure is not None else None
     exploded = (functools.cache(lambda: exploded_offsets(result, scale=1.0, meshes={
         n: m for n, (m, _) in _preview_meshes(result, preview()).items()})) if result.sequence is not None else None)
-    page = ReportPage(result, lambda: display_meshes(preview()), section and (lambda: section().loops), exploded)
+    page = ReportPage(result, lambda: display_meshes(preview()), loops, exploded)
     return preview, section, exploded, page
 
 

@@ -396,6 +396,12 @@ def test_a_failing_design_shows_what_was_not_evaluated_and_where_it_fails(tmp_pa
     pairs = {tuple(sorted(p)) for p in re.findall(r"(roller_\d\d) / (roller_\d\d)", doc["checks"][
         [c["name"] for c in doc["checks"]].index("interference")]["note"])}
     assert pairs == {tuple(sorted((f"roller_{i:02d}", f"roller_{(i + 1) % 14:02d}"))) for i in range(14)}
+    # with no WebGL the page still shows what was built, the rollers alone, each one red
+    still = re.search(r'<figure id="still">.*?</figure>', (out / "report.html").read_text(), re.DOTALL).group()
+    drawn = set(re.findall(r'data-placement="([^"]+)"', still))
+    red = set(re.findall(r'class="failing" data-placement="([^"]+)"', still))
+    bodies = {name: p["body"] for name, p in doc["viewer"]["placements"].items()}
+    assert drawn and red == drawn and {bodies[n] for n in red} == {f"roller_{i:02d}" for i in range(14)}
     driver = _other_browser()
     try:
         open_page(driver, out / "report.html")
