@@ -35,6 +35,9 @@ class Machined:
     def tolerances(self, spec: Spec) -> TolerancesSpec:
         return spec.tolerances
 
+    def tolerance_key(self, name: str) -> str:
+        return f"tolerances.{name}"
+
     def general_tolerance(self, spec: Spec, part: str) -> str | None:
         return None
 

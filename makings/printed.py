@@ -59,6 +59,9 @@ class Printed:
         printed: dict[str, Any] = dict.fromkeys(PRINTED_DIMENSIONS, t)
         return dataclasses.replace(spec.tolerances, **printed)
 
+    def tolerance_key(self, name: str) -> str:
+        return "print.tolerance" if name in PRINTED_DIMENSIONS else f"tolerances.{name}"
+
     def general_tolerance(self, spec: Spec, part: str) -> str | None:
         return f"%%p{spec.print.tolerance:g} as printed"
 

@@ -476,8 +476,8 @@ def _search_free(base, stated, goal, samples, tries, seed, say, space) -> Design
         except (SpecError, DesignError, ValueError) as exc:
             _record(failures, getattr(exc, "key", "layout"), math.inf, str(exc))
             continue
-        designs = {k: roller_design(layout, k) for k in layout.kinds}
-        try:
+        try:  # a roller's own chain (its spacer) may fail as its carrier may: both a candidate's miss
+            designs = {k: roller_design(layout, k) for k in layout.kinds}
             structure = design_structure(layout, designs)
         except DesignError as exc:
             miss = exc.shortfall if exc.shortfall is not None else math.inf

@@ -204,3 +204,27 @@ def test_slice_writes_the_slicers_own_figures_and_its_gcode(tmp_path):
     assert plate["time_s"] > 600
     gcode = (out / "slicing" / plate["gcode"]).read_text()
     assert "; layer_height = 0.3" in gcode and "; perimeters = 3" in gcode
+
+
+def test_a_spacer_the_printed_tolerances_leave_no_room_for_names_the_keys_that_set_them():
+    """A 60 mm double row printed: print.tolerance's 0.1 mm on the roller's length, its seats and the
+    spider's seat faces eat the 0.25 mm gap (0.2 mm clearance rounded up), leaving less than the
+    0.05 mm least spacer (at 0.3 mm clearance, 0.35 mm, it leaves 0.06). The refusal names print.tolerance, which sets those tolerances here, and
+    bracket.clearance, which sets the gap; machined, the same stack names tolerances.*."""
+    from omniwheel.core.errors import DesignError
+
+    sizes = ["wheel.type=double-row", "wheel.diameter=60", "wheel.width=15", "double_row.count=6",
+             "double_row.diameter=13", "double_row.length=16", "double_row.spacing=13", "axle.diameter=3",
+             "bracket.clearance=0.2", "bracket.thickness=6", "bracket.engagement=3.5", "hub.carrier=spider"]
+    layout = compute_layout(load_spec(None, [*sizes, "wheel.making=printed"], geometry=False))
+    with pytest.raises(DesignError) as err:
+        rotation_design(layout, layout.ring.kinds[0].name)
+    assert err.value.constraint == "spacer"
+    assert "print.tolerance" in err.value.keys and "bracket.clearance" in err.value.keys
+    assert not any(k.startswith("tolerances.") for k in err.value.keys)
+    machined = compute_layout(load_spec(None, [*sizes, "print.tolerance=0.1", "tolerances.roller_length=0.1",
+                                                 "tolerances.seat_face=0.1", "tolerances.seat_depth=0.1"],
+                                        geometry=False))
+    with pytest.raises(DesignError) as err:
+        rotation_design(machined, machined.ring.kinds[0].name)
+    assert "tolerances.roller_length" in err.value.keys and "print.tolerance" not in err.value.keys

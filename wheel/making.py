@@ -42,6 +42,8 @@ class Making(Protocol):
         a plate: thickness, blank width, blank depth)."""
     def tolerances(self, spec: Spec) -> TolerancesSpec:
         """The limits its drawings state, which the axial chains and the Monte Carlo assume."""
+    def tolerance_key(self, name: str) -> str:
+        """The spec key that sets `tolerances()`'s field `name`, for a refusal to name."""
     def general_tolerance(self, spec: Spec, part: str) -> str | None:
         """What holds a drawing's sizes that state no limit of their own (None: ISO 2768-mK)."""
     def drawing_note(self, spec: Spec, part: str, what: str, number: str) -> str:

@@ -285,10 +285,13 @@ def _designed(layout: Layout, kind: str, spacer_thickness: float | None) -> Rota
         thickness = spacer_thickness
     elif thickness < 0.05:
         from omniwheel.core.errors import DesignError  # late: errors import nothing of the wheel
+        # the gap is the design clearance rounded up (seat_face_gap); the tolerances, as this way of
+        # making sets them
+        keys = ("bearings.axial_play", "bracket.clearance",
+                *dict.fromkeys(layout.making.tolerance_key(n) for n in ("roller_length", "seat_face", "seat_depth")))
         raise DesignError("spacer", f"the {gap:.3f} mm gap to the bracket leaves {thickness:.2f} mm for a spacer "
-                          f"at {s.bearings.axial_play:g} mm least axial play; it needs at least 0.05 mm",
-                          ("bearings.axial_play", "tolerances.roller_length", "tolerances.seat_face",
-                           "tolerances.seat_depth"))
+                          f"at {s.bearings.axial_play:g} mm least axial play; it needs at least 0.05 mm", keys,
+                          shortfall=(0.05 - thickness) / 0.05)
     spacer = Spacer(bore=d + 0.1, outside=spacer_out, thickness=thickness, x=face)
     play = play_chain(thickness)
     # the roller pushed against one side: its face is the spacer (and the inner
