@@ -14,6 +14,7 @@ from __future__ import annotations
 import base64
 import html
 import json
+from collections.abc import Sequence
 from functools import cache
 from importlib import resources
 
@@ -33,7 +34,7 @@ def _json_block(element_id: str, value) -> str:
 
 
 def page_html(title: str, data: dict, subtitle: str = "", glb: bytes | None = None, geometry: dict | None = None,
-              pictures: list[tuple[str, bytes]] = (), provenance: dict | None = None) -> str:
+              pictures: Sequence[tuple[str, bytes]] = (), provenance: dict | None = None) -> str:
     """The page: `data` drawn as its sections, `glb` the wheel to show in 3D (with
     `geometry`: what the view draws beside it), `pictures` (caption, PNG bytes) to show
     under it, inline (a page copied on its own keeps them), `provenance` what the page

@@ -209,8 +209,9 @@ def test_slice_writes_the_slicers_own_figures_and_its_gcode(tmp_path):
 def test_a_spacer_the_printed_tolerances_leave_no_room_for_names_the_keys_that_set_them():
     """A 60 mm double row printed: print.tolerance's 0.1 mm on the roller's length, its seats and the
     spider's seat faces eat the 0.25 mm gap (0.2 mm clearance rounded up), leaving less than the
-    0.05 mm least spacer (at 0.3 mm clearance, 0.35 mm, it leaves 0.06). The refusal names print.tolerance, which sets those tolerances here, and
-    bracket.clearance, which sets the gap; machined, the same stack names tolerances.*."""
+    0.05 mm least spacer (at 0.3 mm clearance, 0.35 mm, it leaves 0.06). The refusal names
+    print.tolerance, which sets those tolerances here, and bracket.clearance, which sets the gap;
+    machined, the same stack names tolerances.*."""
     from omniwheel.core.errors import DesignError
 
     sizes = ["wheel.type=double-row", "wheel.diameter=60", "wheel.width=15", "double_row.count=6",
