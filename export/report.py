@@ -284,7 +284,8 @@ LINKS = (("README.md", "every file of the build"), ("report.json", "report.json"
 
 def provenance(spec, beside: tuple[str, ...]) -> dict:
     """The page's header facts: the spec's text and its SHA-256 (the hash of that text, so
-    that two pages of one spec carry one hash), and links to the files written with it."""
+    that two pages of one spec carry one hash), when it was written, the command that builds
+    the spec again, and links to the files written with it."""
     import hashlib
 
     from omniwheel.wheel.spec import spec_to_toml
@@ -292,4 +293,19 @@ def provenance(spec, beside: tuple[str, ...]) -> dict:
     text = spec_to_toml(spec)
     files = [[path, label] for path, label in LINKS
              if any(n == path or (path.endswith("/") and n.startswith(path)) for n in beside)]
-    return {"spec_sha256": hashlib.sha256(text.encode()).hexdigest(), "spec_toml": text, "files": files}
+    return {"spec_sha256": hashlib.sha256(text.encode()).hexdigest(), "spec_toml": text, "files": files,
+            "written_utc": written_utc(), "command": f"omniwheel build --spec {SPEC_FILE}", "spec_file": SPEC_FILE}
+
+
+SPEC_FILE = "spec.toml"  # what the page saves its spec as, for the command that builds it again
+
+
+def written_utc() -> str:
+    """The minute a page is written, UTC; SOURCE_DATE_EPOCH's where it is set, as reproducible
+    builds set it, so that two builds of one spec can write the same bytes."""
+    import os
+    import time
+
+    epoch = os.environ.get("SOURCE_DATE_EPOCH", "")
+    when = int(epoch) if epoch.isdigit() else time.time()
+    return time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime(when))

@@ -8,6 +8,9 @@ from omniwheel.wheel import load_spec
 # The tests measure what the code makes: no result is taken from the cache of kept results
 # (omniwheel.core.memo), in this process or a command it starts; tests/test_memo.py turns it on.
 os.environ["OMNIWHEEL_NO_CACHE"] = "1"
+# The report pages say when they were written: fixed, as reproducible builds fix it, so that two
+# builds of one spec write the same bytes however far apart they run
+os.environ.setdefault("SOURCE_DATE_EPOCH", "1798761600")  # 2027-01-01 00:00 UTC
 
 # The fixtures that make a whole build; a test using one is marked `slow`.
 BUILD_FIXTURES = {"default_build", "default_out", "built"}

@@ -437,6 +437,31 @@ def test_the_page_says_what_it_was_built_from(default_out, default_build):
     assert "alternating wheel, 300 mm" in re.search(r"<title>(.*?)</title>", page).group(1)
 
 
+def test_the_header_says_when_the_page_was_written_and_how_to_build_it_again(default_out, default_build):
+    """The minute it was written (SOURCE_DATE_EPOCH's where set: the tests set 2027-01-01), and a link
+    that saves the spec shown as spec.toml beside the command that builds it: the saved text loads
+    back as the build's spec."""
+    import tomllib
+    from urllib.parse import unquote
+
+    from omniwheel.wheel.spec import spec_from_dict
+
+    driver = _other_browser()
+    try:
+        open_page(driver, default_out / "report.html")
+        assert driver.find_element("id", "written").text == "written 2027-01-01 00:00 UTC"
+        link = driver.find_element("id", "save-spec")
+        assert link.get_attribute("download") == "spec.toml"
+        href = link.get_attribute("href")
+        assert href.startswith("data:application/toml;charset=utf-8,")
+        saved = unquote(href.split(",", 1)[1])
+        assert spec_from_dict(tomllib.loads(saved)) == default_build.spec
+        assert driver.find_element("id", "command").text == "omniwheel build --spec spec.toml"
+        assert errors(driver) == []
+    finally:
+        driver.quit()
+
+
 def _sig_digits(text: str) -> int:
     digits = re.sub(r"[^0-9]", "", text.split("e")[0]).lstrip("0")
     return len(digits.rstrip("0")) if "." not in text else len(digits)

@@ -206,26 +206,77 @@ def test_slice_writes_the_slicers_own_figures_and_its_gcode(tmp_path):
     assert "; layer_height = 0.3" in gcode and "; perimeters = 3" in gcode
 
 
-def test_a_spacer_the_printed_tolerances_leave_no_room_for_names_the_keys_that_set_them():
+def test_the_seat_face_gap_widens_as_far_as_the_printed_tolerances_need():
     """A 60 mm double row printed: print.tolerance's 0.1 mm on the roller's length, its seats and the
-    spider's seat faces eat the 0.25 mm gap (0.2 mm clearance rounded up), leaving less than the
-    0.05 mm least spacer (at 0.3 mm clearance, 0.35 mm, it leaves 0.06). The refusal names
-    print.tolerance, which sets those tolerances here, and bracket.clearance, which sets the gap;
-    machined, the same stack names tolerances.*."""
-    from omniwheel.core.errors import DesignError
+    spider's seat faces would eat the 0.25 mm gap (0.2 mm clearance rounded up to 0.05), leaving no
+    0.05 mm spacer. The gap widens in 0.05 mm steps to the least that leaves the spacer and 0.01 mm
+    at the end face's worst case: one step less fails, and its chains hold at it. Machined, the same
+    sizes keep 0.25 mm."""
+    from omniwheel.wheel.rotation import _designed, seat_face_gap
 
     sizes = ["wheel.type=double-row", "wheel.diameter=60", "wheel.width=15", "double_row.count=6",
              "double_row.diameter=13", "double_row.length=16", "double_row.spacing=13", "axle.diameter=3",
              "bracket.clearance=0.2", "bracket.thickness=6", "bracket.engagement=3.5", "hub.carrier=spider"]
-    layout = compute_layout(load_spec(None, [*sizes, "wheel.making=printed"], geometry=False))
-    with pytest.raises(DesignError) as err:
-        rotation_design(layout, layout.ring.kinds[0].name)
-    assert err.value.constraint == "spacer"
-    assert "print.tolerance" in err.value.keys and "bracket.clearance" in err.value.keys
-    assert not any(k.startswith("tolerances.") for k in err.value.keys)
-    machined = compute_layout(load_spec(None, [*sizes, "print.tolerance=0.1", "tolerances.roller_length=0.1",
-                                                 "tolerances.seat_face=0.1", "tolerances.seat_depth=0.1"],
-                                        geometry=False))
-    with pytest.raises(DesignError) as err:
-        rotation_design(machined, machined.ring.kinds[0].name)
-    assert "tolerances.roller_length" in err.value.keys and "print.tolerance" not in err.value.keys
+
+    def holds(layout, gap: float) -> bool:
+        return all(d.spacer.thickness >= 0.05 - 1e-9 and d.face_clearance.least >= 0.01 - 1e-9 and
+                   d.play.least >= layout.spec.bearings.axial_play - 1e-9
+                   for d in (_designed(layout, k, None, gap) for k in layout.kinds))
+
+    machined = compute_layout(load_spec(None, sizes, geometry=False))
+    assert seat_face_gap(machined) == pytest.approx(0.25) and holds(machined, 0.25)
+    printed = compute_layout(load_spec(None, [*sizes, "wheel.making=printed"], geometry=False))
+    gap = seat_face_gap(printed)
+    assert gap > 0.25 + 1e-9 and round(gap / 0.05, 9).is_integer()
+    assert holds(printed, gap) and not holds(printed, gap - 0.05)
+    for kind in printed.kinds:  # the design itself, at that gap, keeps them too
+        d = rotation_design(printed, kind)
+        assert d.face_gap == gap and d.spacer.thickness >= 0.05 and d.face_clearance.least >= 0.01 - 1e-9
+
+
+def test_a_refusal_names_the_key_that_sets_a_tolerance_as_the_way_of_making_sets_it():
+    """Printed, a printed part's dimensions are held to print.tolerance (the drawings say so) and a
+    bought or ground part's to its tolerances.* key; machined, every one to its tolerances.* key."""
+    from omniwheel.makings.printed import PRINTED_DIMENSIONS
+    from omniwheel.wheel.registry import making
+    from omniwheel.wheel.spec import Spec
+
+    spec = load_spec(None, ["wheel.making=printed"])
+    printed, machined = making("printed"), making("machined")
+    for name in Spec().tolerances.__dataclass_fields__:
+        assert machined.tolerance_key(name) == f"tolerances.{name}"
+        held = printed.tolerances(spec).__getattribute__(name) == spec.print.tolerance and name in PRINTED_DIMENSIONS
+        assert printed.tolerance_key(name) == ("print.tolerance" if held else f"tolerances.{name}")
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(SLICER is None, reason="PrusaSlicer is not installed (Debian package prusa-slicer)")
+def test_design_writes_a_printed_60_mm_double_row_that_builds_and_whose_plates_slice(tmp_path):
+    """From the diameter, type, width and printing alone (on a spider, two perimeters, a ripple over
+    the tolerances of up to 300 um at the 99th percentile, which print.tolerance's 0.1 mm on every
+    printed diameter needs): `design` finds the rollers, `build` passes every check, and PrusaSlicer
+    slices both plates: the TPU treads and the PETG spider halves and roller halves."""
+    import json
+
+    asked = ["wheel.type=double-row", "wheel.diameter=60", "wheel.width=15", "wheel.making=printed",
+             "hub.carrier=spider", "print.perimeters=2", "checks.max_ripple_p99_um=300"]
+    given = [a for kv in asked for a in ("--set", kv)]
+    spec = tmp_path / "d.toml"
+    r = subprocess.run([SCRIPT, "design", *given, "--samples", "64", "--tries", "2", "--out", str(spec)],
+                       capture_output=True, text=True, timeout=1800)
+    assert r.returncode == 0, r.stderr[-2000:]
+    out = tmp_path / "out"
+    r = subprocess.run([SCRIPT, "build", "--quiet", "--spec", str(spec), "--out", str(out)],
+                       capture_output=True, text=True, timeout=1800)
+    assert r.returncode == 0, r.stderr[-2000:]
+    doc = json.loads((out / "report.json").read_text())
+    assert doc["passed"] and not doc.get("not_evaluated")
+    r = subprocess.run([SCRIPT, "slice", "--quiet", "--spec", str(spec), "--out", str(out)],
+                       capture_output=True, text=True, timeout=1800)
+    assert r.returncode == 0, r.stderr[-2000:]
+    plates = {p["filament"]: p for p in json.loads((out / "slicing" / "slicing.json").read_text())["plates"]}
+    n = load_spec(spec).double_row.count
+    assert plates["TPU"]["objects"] == 2 * n  # a tread on every roller of both rows
+    assert plates["PETG"]["objects"] == 4 + 2 * 2 * n  # two spider halves a row, two halves a roller
+    for p in plates.values():  # the slicer's extrusion comes near the plate's own volume
+        assert p["filament_cm3"] == pytest.approx(p["mesh_cm3"], rel=0.15) and p["time_s"] > 600

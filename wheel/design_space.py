@@ -29,4 +29,5 @@ class Free:
                 or list(self.choices[:1])
             return top[min(int(u * len(top)), len(top) - 1)]
         scale = float(spec.get(self.of)) if self.of else 1.0
-        return round((self.lo + (self.hi - self.lo) * u) * scale / self.step) * self.step
+        # to the step and no finer: 16.4, not the 16.400000000000002 that 82 * 0.2 gives
+        return round(round((self.lo + (self.hi - self.lo) * u) * scale / self.step) * self.step, 9)

@@ -56,7 +56,10 @@ PLAIN_BORE_FIT = "H8"  # a plain roller bore running on the g6 axle
 BEARING_WIDTH = (0.0, -0.12)  # ISO 492 normal class, inner and outer ring width, bore up to 10 mm
 INTERNAL_AXIAL_PLAY = 0.10  # a 5 mm deep groove ball bearing's axial internal play, upper bound
 
-AXLE_FLOAT = 0.3  # a solid axle's nominal free length between the bottoms of its blind seats
+LEAST_SPACER = 0.05  # mm: the thinnest spacer ground
+LEAST_FACE_GAP = 0.01  # mm a seat face gap widened for the tolerances leaves at the end face's worst case
+AXLE_FLOAT = 0.3  # a solid axle's nominal free length between the bottoms of its blind seats, at least
+AXLE_FLOAT_LEAST = 0.05  # and at its worst case, where the tolerances' stack takes more than AXLE_FLOAT
 PIN_END_GAP = 0.15  # a split pin's tip short of its seat's bottom
 PIN_HELD_INSIDE = 0.05  # a held-back pin's tip inside its spacer's outer face
 COLLAR_LENGTH = 1.0
@@ -219,14 +222,16 @@ def rotation_design(layout: Layout, kind: str) -> RotationDesign:
 
 
 @functools.lru_cache(maxsize=32)
-def _designed(layout: Layout, kind: str, spacer_thickness: float | None) -> RotationDesign:
-    """The kind's design with the spacer given, or (None) the thickest its own chain allows."""
+def _designed(layout: Layout, kind: str, spacer_thickness: float | None, trial_gap: float | None = None
+              ) -> RotationDesign:
+    """The kind's design with the spacer given, or (None) the thickest its own chain allows; at
+    the layout's seat face gap, or (`trial_gap`) at another, where no spacer is refused."""
     s = layout.spec
     r = layout.roller(kind)
     d = s.axle.diameter
     tol = layout.tolerances
     face = r.length_mm / 2 - layout.kind(kind).cup_depth
-    gap = seat_face_gap(layout)
+    gap = seat_face_gap(layout) if trial_gap is None else trial_gap
     engagement = s.bracket.engagement
     bearing = resolve_bearing(s, kind)
 
@@ -283,15 +288,15 @@ def _designed(layout: Layout, kind: str, spacer_thickness: float | None) -> Rota
     thickness = math.floor((bare.least - s.bearings.axial_play) / 2 * 100 + 1e-9) / 100
     if spacer_thickness is not None:
         thickness = spacer_thickness
-    elif thickness < 0.05:
+    elif thickness < LEAST_SPACER and trial_gap is None:
         from omniwheel.core.errors import DesignError  # late: errors import nothing of the wheel
         # the gap is the design clearance rounded up (seat_face_gap); the tolerances, as this way of
         # making sets them
         keys = ("bearings.axial_play", "bracket.clearance",
                 *dict.fromkeys(layout.making.tolerance_key(n) for n in ("roller_length", "seat_face", "seat_depth")))
         raise DesignError("spacer", f"the {gap:.3f} mm gap to the bracket leaves {thickness:.2f} mm for a spacer "
-                          f"at {s.bearings.axial_play:g} mm least axial play; it needs at least 0.05 mm", keys,
-                          shortfall=(0.05 - thickness) / 0.05)
+                          f"at {s.bearings.axial_play:g} mm least axial play; it needs at least {LEAST_SPACER:g} mm",
+                          keys, shortfall=(LEAST_SPACER - thickness) / LEAST_SPACER)
     spacer = Spacer(bore=d + 0.1, outside=spacer_out, thickness=thickness, x=face)
     play = play_chain(thickness)
     # the roller pushed against one side: its face is the spacer (and the inner
@@ -341,14 +346,20 @@ def _designed(layout: Layout, kind: str, spacer_thickness: float | None) -> Rota
             Link("bearing width under the collar", 0.0, -width_dev[0], width_dev[1], "ISO 492 normal class"),
         ))
     else:
-        axle_length = math.floor((2 * bottom - AXLE_FLOAT) * 100) / 100
-        axle_float = Chain(f"{kind} axle: free length between its blind seats' bottoms", (
-            Link("seat faces apart", 2 * (face + gap), 2 * (tol.seat_face + tol.dowel_position + radial_play),
-                 -2 * (tol.seat_face + tol.dowel_position + radial_play), "as in the play chain"),
-            Link("seat depths", 2 * engagement, 2 * tol.blind_depth, -2 * tol.blind_depth,
-                 f"drilled flat, +/-{tol.blind_depth:g}"),
-            Link("axle", -axle_length, tol.axle_length, -tol.axle_length, f"faced, +/-{tol.axle_length:g}"),
-        ))
+        def float_chain(length: float) -> Chain:
+            return Chain(f"{kind} axle: free length between its blind seats' bottoms", (
+                Link("seat faces apart", 2 * (face + gap), 2 * (tol.seat_face + tol.dowel_position + radial_play),
+                     -2 * (tol.seat_face + tol.dowel_position + radial_play), "as in the play chain"),
+                Link("seat depths", 2 * engagement, 2 * tol.blind_depth, -2 * tol.blind_depth,
+                     f"drilled flat, +/-{tol.blind_depth:g}"),
+                Link("axle", -length, tol.axle_length, -tol.axle_length, f"faced, +/-{tol.axle_length:g}"),
+            ))
+
+        # AXLE_FLOAT nominal, or more where the stack's worst case would leave less than AXLE_FLOAT_LEAST
+        stack = float_chain(0.0).nominal - float_chain(0.0).least
+        free = max(AXLE_FLOAT, stack + AXLE_FLOAT_LEAST)
+        axle_length = math.floor((2 * bottom - free) * 100) / 100
+        axle_float = float_chain(axle_length)
     return RotationDesign(
         kind=kind, bearing=bearing, face_x=face, seat_radius=seat_r, seat_depth=depth, relief_radius=relief,
         face_gap=gap, seat_mouth=mouth, seat_depth_bracket=engagement, spacer=spacer, axle_length=axle_length,
@@ -359,12 +370,26 @@ def _designed(layout: Layout, kind: str, spacer_thickness: float | None) -> Rota
 SEAT_FACE_STEP_MM = 0.05
 
 
+@functools.lru_cache(maxsize=16)
 def seat_face_gap(layout: Layout) -> float:
     """From a roller's end face to its bracket's seat face: the design clearance
     rounded up to 0.05 mm, a dimension the drawing can state and that does not move
     with the mesh tolerance (0.55 mm for every tolerance up to 0.013 mm).  The plate's
-    cut edge stays at the design clearance; the seat face is spot-faced back to this."""
-    return math.ceil(design_clearance(layout) / SEAT_FACE_STEP_MM - 1e-9) * SEAT_FACE_STEP_MM
+    cut edge stays at the design clearance; the seat face is spot-faced back to this.
+
+    Wider, in the same steps, where the tolerances' worst case (a printed part's, say) would
+    leave a roller's spacer thinner than LEAST_SPACER or its end face nearer the seat face than
+    LEAST_FACE_GAP:
+    each step of the gap makes the spacer that much thicker (the play chain holds the gap twice
+    and the two spacers), and the face's clearance with it."""
+    gap = math.ceil(design_clearance(layout) / SEAT_FACE_STEP_MM - 1e-9) * SEAT_FACE_STEP_MM
+    short = 0.0
+    for kind in layout.kinds:
+        trial = _designed(layout, kind, None, gap)
+        short = max(short, LEAST_SPACER - trial.spacer.thickness, LEAST_FACE_GAP - trial.face_clearance.least)
+    if short > 1e-9:
+        gap += math.ceil(short / SEAT_FACE_STEP_MM - 1e-9) * SEAT_FACE_STEP_MM
+    return gap
 
 
 def bolt_fit(hole: float) -> Fit:

@@ -66,13 +66,19 @@
     const facts = [];
     if (p.spec_sha256) facts.push($("span", { id: "spec-hash", title: p.spec_sha256 }, `spec ${p.spec_sha256.slice(0, 12)}`));
     if (version) facts.push($("span", { id: "omniwheel-version" }, `omniwheel ${version}`));
+    if (p.written_utc) facts.push($("span", { id: "written" }, `written ${p.written_utc}`));
     if (facts.length) head.append($("p", { class: "sub", id: "provenance" }, ...facts.flatMap((f, i) => (i ? [" · ", f] : [f]))));
     if (p.files && p.files.length) {
       head.append($("p", { class: "sub", id: "beside" }, "Beside this page: ",
         ...p.files.flatMap(([href, label], i) => [i ? " · " : "", $("a", { href }, label)])));
     }
-    if (p.spec_toml) head.append($("details", { id: "spec" }, $("summary", {}, "The spec it was built from (TOML)"),
-      $("pre", {}, p.spec_toml)));
+    if (p.spec_toml) {
+      head.append($("details", { id: "spec" }, $("summary", {}, "The spec it was built from (TOML)"),
+        $("pre", {}, p.spec_toml)));
+      // the spec saved beside the command that builds it again
+      const save = $("a", { id: "save-spec", download: p.spec_file, href: "data:application/toml;charset=utf-8," + encodeURIComponent(p.spec_toml) }, `save it as ${p.spec_file}`);
+      head.append($("p", { class: "sub", id: "rebuild" }, "To build it again: ", save, ", then run ", $("code", { id: "command" }, p.command), "."));
+    }
   }
 
   function checksTable() {
