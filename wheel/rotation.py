@@ -388,7 +388,7 @@ def seat_face_gap(layout: Layout) -> float:
         trial = _designed(layout, kind, None, gap)
         short = max(short, LEAST_SPACER - trial.spacer.thickness, LEAST_FACE_GAP - trial.face_clearance.least)
     if short > 1e-9:
-        gap += math.ceil(short / SEAT_FACE_STEP_MM - 1e-9) * SEAT_FACE_STEP_MM
+        gap = round(gap + math.ceil(short / SEAT_FACE_STEP_MM - 1e-9) * SEAT_FACE_STEP_MM, 9)
     return gap
 
 
