@@ -462,6 +462,46 @@ def test_the_header_says_when_the_page_was_written_and_how_to_build_it_again(def
         driver.quit()
 
 
+def test_standard_views_and_parts_shown_alone(default_out):
+    """Along the axis the wheel's silhouette is round (its drawn box as wide as high, within 8 %);
+    edge-on it is a band of the diameter against the width (the APR's 300 against 46: wider than 3
+    to 1 in perspective). A part shown alone leaves every placement of it drawn and no other, as
+    report.json lists them; hidden parts are not picked; every part comes back."""
+    doc = json.loads((default_out / "report.json").read_text())
+    placements = doc["viewer"]["placements"]
+    driver = _other_browser()
+    try:
+        open_page(driver, default_out / "report.html")
+        wait(driver, "return omniwheel.state.view === '3d'")
+        driver.execute_script("omniwheel.viewer.setLeast(false)")  # its marker and label are drawn over all
+
+        def silhouette() -> float:
+            px = _canvas_pixels(driver)[6:-6, 6:-6]  # inside the canvas's border
+            drawn = np.abs(px - np.array([0xf4, 0xf5, 0xf7])).sum(axis=2) > 30
+            rows, cols = np.flatnonzero(drawn.any(axis=1)), np.flatnonzero(drawn.any(axis=0))
+            return (cols[-1] - cols[0] + 1) / (rows[-1] - rows[0] + 1)
+
+        driver.find_element("id", "view-axis").click()
+        assert abs(driver.execute_script("return omniwheel.viewer.cameraDirection()")[1]) > 0.999
+        assert silhouette() == pytest.approx(1.0, rel=0.08)
+        driver.find_element("id", "view-edge").click()
+        assert abs(driver.execute_script("return omniwheel.viewer.cameraDirection()")[1]) < 1e-3
+        assert silhouette() > 3.0
+        driver.find_element("id", "part-tree").click()  # open it
+        driver.find_element("id", "alone-bracket").click()
+        brackets = sorted(n for n, p in placements.items() if p["part"] == "bracket")
+        assert len(brackets) == 14
+        assert driver.execute_script("return omniwheel.viewer.shown()") == brackets
+        assert driver.execute_script("return omniwheel.state.hidden") == sorted(
+            {p["part"] for p in placements.values()} - {"bracket"})
+        assert not driver.find_element("id", "shown-hub_plate").is_selected()
+        driver.find_element("id", "show-all").click()
+        assert driver.execute_script("return omniwheel.viewer.shown()") == sorted(placements)
+        assert errors(driver) == []
+    finally:
+        driver.quit()
+
+
 def _sig_digits(text: str) -> int:
     digits = re.sub(r"[^0-9]", "", text.split("e")[0]).lstrip("0")
     return len(digits.rstrip("0")) if "." not in text else len(digits)

@@ -160,12 +160,25 @@
       button("toggle-least", "Least clearance", () => api.setLeast(!ow.state.least),
         info.least_clearance ? null : "no plates: no running clearance"),
       button("reset-view", "Reset view", () => api.resetView()));
+    // standard views: along the wheel's axis, edge-on (the floor's view of the contact), and the default
+    const views = $("div", { class: "toolbar", id: "views", role: "group", "aria-label": "standard views" },
+      $("span", { class: "hint" }, "View: "),
+      ...[["axis", "Along the axis"], ["edge", "Edge-on"], ["iso", "Oblique"]].map(([v, label]) =>
+        $("button", { id: `view-${v}`, type: "button", onclick: () => api.view(v) }, label)));
+    // every part of the view by its part list row: shown or hidden, or shown alone
+    const kinds = [...new Set(Object.values(info.placements).map((p) => p.part))].sort();
+    const tree = $("details", { id: "part-tree" }, $("summary", {}, "Parts in the view: hide or show alone"),
+      $("p", {}, $("button", { id: "show-all", type: "button", onclick: () => api.showAll() }, "Show every part")),
+      $("ul", {}, ...kinds.map((k) => $("li", { "data-part": k },
+        $("label", {}, $("input", { type: "checkbox", checked: "", id: `shown-${k}`,
+          onchange: (e) => api.setShown(k, e.target.checked) }), ` ${k} `),
+        $("button", { type: "button", id: `alone-${k}`, onclick: () => api.isolate(k) }, "alone")))));
     const box = $("div", { class: "viewer" }, canvas, panel);
     const hint = $("p", { class: "hint" }, "Drag to orbit, scroll to zoom, right-drag to pan; click a part to name it, click again for the part under it. " +
       "Display meshes are decimated; " +
       "the STL and STEP files are exact.");
-    sec.append(bar, box, hint);
-    const undo = () => { bar.remove(); box.remove(); hint.remove(); };
+    sec.append(bar, views, box, hint, tree);
+    const undo = () => { for (const el of [bar, views, box, hint, tree]) el.remove(); };
 
     // a software renderer (a machine without a GPU, a headless browser) draws without multisampling, the
     // environment map and PBR shading: together they cost it seconds (omniwheel bench --page)
@@ -273,7 +286,7 @@
       const r = canvas.getBoundingClientRect();
       const ray = new THREE.Raycaster();
       ray.setFromCamera(new THREE.Vector2(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1), camera);
-      const hits = ray.intersectObjects(Object.values(nodes).map((n) => n.obj), false)
+      const hits = ray.intersectObjects(Object.values(nodes).filter((n) => n.obj.visible).map((n) => n.obj), false)
         .filter((h) => !ow.state.section || cut.distanceToPoint(h.point) >= 0);
       const along = [...new Set(hits.map((h) => h.object.name))];
       const again = lastPick && Math.hypot(e.clientX - lastPick.x, e.clientY - lastPick.y) <= 4;
@@ -282,6 +295,8 @@
       if (along.length) showPart(along[k]);
     });
 
+    // the camera's direction from the wheel's centre for a standard view (glTF: y is the wheel's axis)
+    const STANDARD = { axis: [0, 1, 1e-3], edge: [1, 0, 0] };
     function frame(view) {
       const box = new THREE.Box3().setFromObject(wheel);
       const c = box.getCenter(new THREE.Vector3()), size = box.getSize(new THREE.Vector3()).length();
@@ -291,8 +306,14 @@
       // from above for the section; else from the side the least clearance is on, looking down on it
       const lc = info.least_clearance && info.least_clearance.points_mm;
       const side = lc ? new THREE.Vector3(lc.part[0], 0, -lc.part[1]).normalize() : new THREE.Vector3(0.6, 0, 0.8);
-      const dir = view === "section" ? new THREE.Vector3(0.05, 1, 0.25) : side.add(new THREE.Vector3(0, 0.8, 0));
-      camera.position.copy(c).add(dir.normalize().multiplyScalar(size * (ow.state.exploded ? 1.15 : view === "section" ? 1.1 : 0.9)));
+      const dir = STANDARD[view] ? new THREE.Vector3(...STANDARD[view]) : view === "section" ? new THREE.Vector3(0.05, 1, 0.25)
+        : side.add(new THREE.Vector3(0, 0.8, 0));
+      if (STANDARD[view]) controls.target.copy(box.getCenter(new THREE.Vector3())); // the wheel's own centre, square on
+      ow.state.standardView = STANDARD[view] ? view : null;
+      // a standard view from far enough that the wheel's bounding sphere fits the picture's height
+      const fit = (size / 2) / Math.sin((camera.fov * Math.PI) / 360);
+      camera.position.copy(c).add(dir.normalize().multiplyScalar(STANDARD[view] ? fit
+        : size * (ow.state.exploded ? 1.15 : view === "section" ? 1.1 : 0.9)));
       camera.near = size / 100;
       camera.far = size * 20;
       controls.minDistance = size / 20; // zoom stops at a twentieth of the wheel and at five times it
@@ -397,6 +418,20 @@
         render();
       },
       resetView() { frame(ow.state.section ? "section" : "iso"); },
+      view(v) { frame(v === "iso" ? (ow.state.section ? "section" : "iso") : v); },
+      setShown(part, on) {
+        for (const [name, n] of Object.entries(nodes)) if (info.placements[name].part === part) n.obj.visible = on;
+        const box = document.getElementById(`shown-${part}`);
+        if (box) box.checked = on;
+        ow.state.hidden = [...new Set(Object.entries(nodes).filter(([, n]) => !n.obj.visible)
+          .map(([name]) => info.placements[name].part))].sort();
+        render();
+      },
+      isolate(part) { for (const k of kinds) api.setShown(k, k === part); },
+      showAll() { for (const k of kinds) api.setShown(k, true); },
+      // the placed parts the view draws now
+      shown() { return Object.entries(nodes).filter(([, n]) => n.obj.visible).map(([name]) => name).sort(); },
+      cameraDirection() { return camera.position.clone().sub(controls.target).normalize().toArray(); },
       showCheck(c) {
         const named = Object.keys(info.placements).filter((p) => names(c.note, info.placements[p].body));
         if (named.length) highlight(named);
