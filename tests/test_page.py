@@ -502,6 +502,36 @@ def test_standard_views_and_parts_shown_alone(default_out):
         driver.quit()
 
 
+def test_a_thin_line_of_a_chart_shows_its_tooltip_a_few_pixels_off(default_out):
+    """The spectrum's lines are 2 px wide and the tolerance chart's percentile rules 2 px: the pointer
+    5 px beside one (past the line itself) still shows what it is."""
+    from selenium.webdriver.common.action_chains import ActionChains
+
+    driver = _other_browser()
+    try:
+        open_page(driver, default_out / "report.html")
+        # the drawn layer's marks: the spectrum's bars, the tolerance chart's rules (over its bins)
+        for chart, drawn, words in (("spectrum", ".layer_0_marks path", "order per revolution"),
+                                    ("tolerance", ".layer_1_marks line", "p50 =")):
+            el = driver.find_element("id", f"chart-{chart}")
+            driver.execute_script("arguments[0].scrollIntoView({block: 'center'})", el)
+            x, y, width = driver.execute_script(  # the tallest of them (of the rules, all as tall: the first, p50)
+                f"const ms = [...arguments[0].querySelectorAll('{drawn}')].map(m => m.getBoundingClientRect());"
+                "const m = ms.reduce((a, b) => (b.height > a.height ? b : a));"
+                "return [m.left + m.width / 2, m.top + m.height / 2, m.width]", el)
+            assert width <= 3
+            centre = driver.execute_script("const r = arguments[0].getBoundingClientRect(); "
+                                           "return [r.left + r.width / 2, r.top + r.height / 2]", el)
+            ActionChains(driver).move_to_element_with_offset(el, int(x + 5 - centre[0]), int(y - centre[1])).perform()
+            wait(driver, "const t = document.getElementById('vg-tooltip-element');"
+                         "return !!t && t.classList.contains('visible')", seconds=5)
+            assert words in driver.find_element("id", "vg-tooltip-element").text, chart
+            ActionChains(driver).move_to_element_with_offset(el, 0, -int(centre[1]) + 5).perform()  # away
+        assert errors(driver) == []
+    finally:
+        driver.quit()
+
+
 def _sig_digits(text: str) -> int:
     digits = re.sub(r"[^0-9]", "", text.split("e")[0]).lstrip("0")
     return len(digits.rstrip("0")) if "." not in text else len(digits)

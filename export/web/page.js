@@ -551,11 +551,13 @@
         tooltip: [q("psi", "deg"), q("x", "mm"), { field: "roller", title: "roller" }, { field: "kind" }] },
     }));
     const sp = s.spectrum;
+    // each line drawn 2 px wide, and hovered over 12 px: an invisible bar under the pointer that far off
+    const lineTip = [q("order", "order per revolution"), q("f", "Hz"), q("a", "µm")];
     out.push(chart("spectrum", "Spectrum of the wheel-centre height", `At ${sp.speed_rpm} rpm; hover a line for its order.`, {
       data: { values: sp.order.map((o, i) => ({ order: o, f: sp.frequency_hz[i], a: sp.amplitude_um[i] })) },
-      params: [zoomable], mark: { type: "bar", width: 2 },
-      encoding: { x: q("f", "frequency [Hz]"), y: q("a", "amplitude [µm]"),
-        tooltip: [q("order", "order per revolution"), q("f", "Hz"), q("a", "µm")] },
+      encoding: { x: q("f", "frequency [Hz]"), y: q("a", "amplitude [µm]") },
+      layer: [{ params: [zoomable], mark: { type: "bar", width: 2 } },
+        { mark: { type: "bar", width: 12, opacity: 0 }, encoding: { tooltip: lineTip } }],
     }));
     const t = s.tolerance;
     if (t) {
@@ -568,7 +570,9 @@
             encoding: { x: q("lo", "peak-to-peak ripple [µm]"), x2: { field: "hi" }, y: q("n", "samples"), y2: { datum: 0 },
               tooltip: [q("lo", "from µm"), q("hi", "to µm"), q("n", "samples")] } },
           { data: { values: rules }, mark: { type: "rule", strokeWidth: 2 },
-            encoding: { x: q("v"), color: { field: "what", type: "nominal", title: null }, tooltip: [{ field: "what" }] } },
+            encoding: { x: q("v"), color: { field: "what", type: "nominal", title: null } } },
+          { data: { values: rules }, mark: { type: "rule", strokeWidth: 12, opacity: 0 },
+            encoding: { x: q("v"), tooltip: [{ field: "what" }] } },
         ],
       }));
     }
