@@ -532,6 +532,49 @@ def test_a_thin_line_of_a_chart_shows_its_tooltip_a_few_pixels_off(default_out):
         driver.quit()
 
 
+def test_the_measure_tool_reads_points_off_the_parts_surfaces(default_out):
+    """The boss alone, seen along the axis: two clicks 20 px either side of its centre land on its
+    surface where a ray down the axis meets parts/boss.stl, placed as assembly.json places it, at
+    the same x and y (an independent reading, on the exact mesh); the distance shown is the points'
+    own."""
+    from trimesh.ray.ray_triangle import RayMeshIntersector
+
+    from selenium.webdriver.common.action_chains import ActionChains
+
+    asm = json.loads((default_out / "assembly.json").read_text())
+    pose = np.array(next(p for p in asm["placements"] if p["name"] == "boss")["pose"])
+    boss = trimesh.load(default_out / "parts" / "boss.stl", force="mesh").apply_transform(pose)
+    rays = RayMeshIntersector(boss)
+
+    def top(p) -> float:  # the highest face over (x, y): what a view from above sees first
+        hits, _, _ = rays.intersects_location([[p[0], p[1], 1000.0]], [[0.0, 0.0, -1.0]])
+        return float(hits[:, 2].max())
+    driver = _other_browser()
+    try:
+        open_page(driver, default_out / "report.html")
+        wait(driver, "return omniwheel.state.view === '3d'")
+        driver.execute_script("omniwheel.viewer.setLeast(false); omniwheel.viewer.isolate('boss'); "
+                              "omniwheel.viewer.view('axis')")
+        driver.find_element("id", "toggle-measure").click()
+        assert driver.find_element("id", "toggle-measure").get_attribute("aria-pressed") == "true"
+        canvas = driver.find_element("id", "wheel3d")
+        x, y, _ = driver.execute_script("return omniwheel.viewer.screenPoint('boss')")
+        left, top_px, w, h = driver.execute_script(
+            "const r = arguments[0].getBoundingClientRect(); return [r.left, r.top, r.width, r.height]", canvas)
+        for dx in (-20, 20):
+            ActionChains(driver).move_to_element_with_offset(canvas, int(x + dx - left - w / 2),
+                                                             int(y - top_px - h / 2)).click().perform()
+        m = driver.execute_script("return omniwheel.state.measure")
+        a, b = (np.array(p) for p in m["points"])
+        assert a[2] == pytest.approx(top(a), abs=0.01) and b[2] == pytest.approx(top(b), abs=0.01)
+        assert m["distance_mm"] == pytest.approx(float(np.linalg.norm(a - b)), rel=1e-9) and m["distance_mm"] > 5
+        shown = repr(float("%.5g" % m["distance_mm"]))  # as the page prints 5 significant digits
+        assert driver.find_element("id", "measure-distance").text == f"{shown} mm"
+        assert errors(driver) == []
+    finally:
+        driver.quit()
+
+
 def _sig_digits(text: str) -> int:
     digits = re.sub(r"[^0-9]", "", text.split("e")[0]).lstrip("0")
     return len(digits.rstrip("0")) if "." not in text else len(digits)

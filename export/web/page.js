@@ -11,7 +11,8 @@
   const page = block("omniwheel-page");
   const data = block("omniwheel-data");
   const geometry = block("omniwheel-geometry");
-  const ow = (window.omniwheel = { page, data, charts: {}, timing: {}, state: { picked: null, exploded: false, section: false } });
+  const ow = (window.omniwheel = { page, data, charts: {}, timing: {}, state: { picked: null, exploded: false, section: false,
+    measuring: false, measure: { points: [], distance_mm: null }, hidden: [] } });
   const mark = (what) => { ow.timing[what] = Math.round(performance.now()); };
   mark("start");
   const $ = (tag, attrs, ...kids) => {
@@ -159,6 +160,7 @@
       button("toggle-section", "Section (mid-plane)", () => api.setSection(!ow.state.section)),
       button("toggle-least", "Least clearance", () => api.setLeast(!ow.state.least),
         info.least_clearance ? null : "no plates: no running clearance"),
+      button("toggle-measure", "Measure", () => api.setMeasure(!ow.state.measuring)),
       button("reset-view", "Reset view", () => api.resetView()));
     // standard views: along the wheel's axis, edge-on (the floor's view of the contact), and the default
     const views = $("div", { class: "toolbar", id: "views", role: "group", "aria-label": "standard views" },
@@ -288,12 +290,49 @@
       ray.setFromCamera(new THREE.Vector2(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1), camera);
       const hits = ray.intersectObjects(Object.values(nodes).filter((n) => n.obj.visible).map((n) => n.obj), false)
         .filter((h) => !ow.state.section || cut.distanceToPoint(h.point) >= 0);
+      if (ow.state.measuring) {
+        if (hits.length) measurePoint(hits[0].point);
+        return;
+      }
       const along = [...new Set(hits.map((h) => h.object.name))];
       const again = lastPick && Math.hypot(e.clientX - lastPick.x, e.clientY - lastPick.y) <= 4;
       const k = again ? (lastPick.k + 1) % Math.max(along.length, 1) : 0;
       lastPick = { x: e.clientX, y: e.clientY, k };
       if (along.length) showPart(along[k]);
     });
+
+    // measuring: each click a point on the surface under it, in the wheel's frame (mm); two, their distance
+    let ruler = null;
+    function measurePoint(world) {
+      const holder = wheel.getObjectByName("wheel") || wheel;
+      const p = holder.worldToLocal(world.clone());
+      const m = ow.state.measure;
+      const points = m.points.length === 2 ? [] : m.points;
+      points.push(p.toArray());
+      const distance = points.length === 2 ? new THREE.Vector3(...points[0]).distanceTo(new THREE.Vector3(...points[1])) : null;
+      ow.state.measure = { points, distance_mm: distance };
+      if (ruler) holder.remove(ruler);
+      ruler = new THREE.Group();
+      const mat = new THREE.MeshBasicMaterial({ color: 0x0b7a3e, depthTest: false, toneMapped: false });
+      for (const q of points) {
+        const dot = new THREE.Mesh(new THREE.SphereGeometry(2, 12, 8), mat);
+        dot.position.set(...q);
+        dot.renderOrder = 12;
+        ruler.add(dot);
+      }
+      if (points.length === 2) {
+        const line = new THREE.Line(new THREE.BufferGeometry().setFromPoints(points.map((q) => new THREE.Vector3(...q))),
+          new THREE.LineBasicMaterial({ color: 0x0b7a3e, depthTest: false, toneMapped: false }));
+        line.renderOrder = 12;
+        ruler.add(line);
+      }
+      holder.add(ruler);
+      const at = (q) => q.map((v) => fmt(v, 4)).join(", ");
+      panel.replaceChildren($("h3", {}, "Measure"), $("p", { class: "hint" }, "Click two points on the parts; a third starts again."),
+        $("dl", {}, ...points.flatMap((q, i) => [$("dt", {}, `point ${i + 1} (mm, wheel frame)`), $("dd", { id: `measure-point-${i + 1}` }, at(q))]),
+          ...(distance != null ? [$("dt", {}, "distance"), $("dd", { id: "measure-distance" }, `${fmt(distance, 5)} mm`)] : [])));
+      render();
+    }
 
     // the camera's direction from the wheel's centre for a standard view (glTF: y is the wheel's axis)
     const STANDARD = { axis: [0, 1, 1e-3], edge: [1, 0, 0] };
@@ -419,6 +458,15 @@
       },
       resetView() { frame(ow.state.section ? "section" : "iso"); },
       view(v) { frame(v === "iso" ? (ow.state.section ? "section" : "iso") : v); },
+      setMeasure(on) {
+        ow.state.measuring = on;
+        ow.state.measure = { points: [], distance_mm: null };
+        pressed("toggle-measure", on);
+        if (ruler) { (wheel.getObjectByName("wheel") || wheel).remove(ruler); ruler = null; }
+        panel.replaceChildren($("p", { class: "hint" }, on ? "Click two points on the parts to measure between them."
+          : "Click a part to see what it is and the checks about it."));
+        render();
+      },
       setShown(part, on) {
         for (const [name, n] of Object.entries(nodes)) if (info.placements[name].part === part) n.obj.visible = on;
         const box = document.getElementById(`shown-${part}`);
