@@ -575,6 +575,37 @@ def test_the_measure_tool_reads_points_off_the_parts_surfaces(default_out):
         driver.quit()
 
 
+def test_each_check_shows_how_far_inside_its_limit_it_stands(default_out):
+    """The margin column: (value - limit) / |limit| for a lower limit, (limit - value) / |limit| for
+    an upper one, as a percentage; in the check's unit where the limit is nought; every check of a
+    passing wheel inside its limit (>= 0), worked out here from report.json, shown to 3 significant digits."""
+    import re as regex
+
+    doc = json.loads((default_out / "report.json").read_text())
+    driver = _other_browser()
+    try:
+        open_page(driver, default_out / "report.html")
+        rows = {r.get_attribute("data-check"): r for r in driver.find_elements("css selector", "#checks tr[data-check]")}
+        seen = 0
+        for c in doc["checks"]:
+            m = regex.match(r"^(<=|>=|<|>|=) (-?[\d.eE+-]+)$", c["limit"] or "")
+            cell = rows[c["name"]].find_element("css selector", "td.margin") if m else None
+            if m is None:
+                continue
+            op, limit = m.group(1), float(m.group(2))
+            d = c["value"] - limit if op[0] == ">" else limit - c["value"] if op[0] == "<" else -abs(c["value"] - limit)
+            expected = 100 * d / abs(limit) if limit else d
+            shown = float(regex.match(r"^(-?[\d.eE+-]+)", cell.text).group(1))
+            assert shown == pytest.approx(float(f"{expected:.3g}"), rel=1e-9, abs=1e-12), (c["name"], cell.text)
+            assert cell.text.endswith("%") == (limit != 0)
+            assert shown >= 0  # a wheel whose every check passes
+            seen += 1
+        assert seen >= 30
+        assert errors(driver) == []
+    finally:
+        driver.quit()
+
+
 def _sig_digits(text: str) -> int:
     digits = re.sub(r"[^0-9]", "", text.split("e")[0]).lstrip("0")
     return len(digits.rstrip("0")) if "." not in text else len(digits)

@@ -82,6 +82,18 @@
     }
   }
 
+  // how far a value stands inside its limit (negative: outside): a share of the limit, or in the
+  // check's unit where the limit is nought
+  function margin(c) {
+    const m = /^\s*(<=|>=|<|>|=)\s*(-?[\d.eE+-]+)\s*$/.exec(c.limit || "");
+    if (!m || typeof c.value !== "number") return null;
+    const limit = Number(m[2]);
+    let d = m[1].startsWith(">") ? c.value - limit : m[1].startsWith("<") ? limit - c.value : -Math.abs(c.value - limit);
+    if (Math.abs(d) <= 1e-9 * Math.max(1, Math.abs(limit))) d = 0; // at the limit, to the last bits of a float
+    return limit !== 0 ? { share: d / Math.abs(limit), text: `${fmt(100 * d / Math.abs(limit), 3)} %` }
+      : { share: d, text: `${fmt(d, 3)} ${unit(c.unit)}`.trim() };
+  }
+
   function checksTable() {
     const checks = (data && data.checks) || [];
     if (!checks.length) return;
@@ -91,18 +103,24 @@
       const verdict = c.limit == null ? "" : c.passed ? "pass" : "FAIL";
       const tr = $("tr", { class: c.limit == null ? "info" : c.passed ? "pass" : "fail", "data-check": c.name },
         $("td", {}, c.name), $("td", { class: "num", title: String(c.value) }, fmt(c.value, 4)), $("td", {}, unit(c.unit)),
-        $("td", {}, c.limit || ""), $("td", { class: "verdict" }, verdict), $("td", { class: "note" }, c.note));
+        $("td", {}, c.limit || ""), marginCell(c), $("td", { class: "verdict" }, verdict), $("td", { class: "note" }, c.note));
       tr.addEventListener("click", () => viewerApi && viewerApi.showCheck(c));
       keyboard(tr);
       body.append(tr);
     }
     for (const c of (data && data.not_evaluated) || []) {
       body.append($("tr", { class: "skipped", "data-not-evaluated": c.checks }, $("td", {}, c.checks), $("td", {}), $("td", {}),
-        $("td", {}), $("td", { class: "verdict" }, "not evaluated"), $("td", { class: "note" }, c.why)));
+        $("td", {}), $("td", {}), $("td", { class: "verdict" }, "not evaluated"), $("td", { class: "note" }, c.why)));
     }
     section("checks", "Checks (failing first, then those not evaluated)",
-      $("table", {}, $("thead", {}, $("tr", {}, ...["check", "value", "unit", "limit", "", "what it is"]
+      $("table", {}, $("thead", {}, $("tr", {}, ...["check", "value", "unit", "limit", "margin", "", "what it is"]
         .map((h) => $("th", {}, h)))), body));
+  }
+
+  function marginCell(c) {
+    const m = margin(c);
+    return $("td", { class: m ? `num margin ${m.share < 0 ? "outside" : ""}` : "", title: m ? "how far inside its limit" : "" },
+      m ? m.text : "");
   }
 
   // a clickable row is reached by Tab and taken by Enter or Space, as a button is
