@@ -606,6 +606,39 @@ def test_each_check_shows_how_far_inside_its_limit_it_stands(default_out):
         driver.quit()
 
 
+def test_the_section_plane_moves_along_the_axis_and_turns_through_a_rollers_axis(default_out):
+    """Turned through roller_00, the plane holds that roller's axis (its centre and a point 10 mm
+    along it, from assembly.json's pose) and the wheel's axis; moved to z = 10 it is square to the
+    axis there, and the mid-plane's filled cut faces show only at the mid-plane."""
+    from selenium.webdriver.support.ui import Select
+
+    asm = json.loads((default_out / "assembly.json").read_text())
+    pose = np.array(next(p for p in asm["placements"] if p["body"] == "roller_00" and p["part"] == "roller_big")["pose"])
+    centre, axis = pose[:3, 3], pose[:3, 2]
+    driver = _other_browser()
+    try:
+        open_page(driver, default_out / "report.html")
+        wait(driver, "return omniwheel.state.view === '3d'")
+        Select(driver.find_element("id", "section-roller")).select_by_value("roller_00")
+        plane = driver.execute_script("return omniwheel.state.sectionPlane")
+        n, q = np.array(plane["normal"]), np.array(plane["point_mm"])
+        assert abs(np.linalg.norm(n) - 1) < 1e-9 and abs(n[2]) < 1e-9  # it holds the wheel's axis
+        for p in (centre, centre + 10 * axis):
+            assert abs(n @ (p - q)) < 1e-6
+        assert driver.execute_script("return omniwheel.state.section") is True
+        assert not driver.execute_script("return omniwheel.viewer.capsShown()")
+        driver.execute_script("omniwheel.viewer.setSectionPlane({z_mm: 10})")
+        plane = driver.execute_script("return omniwheel.state.sectionPlane")
+        assert np.allclose(np.abs(plane["normal"]), [0, 0, 1]) and plane["point_mm"][2] == 10
+        assert not driver.execute_script("return omniwheel.viewer.capsShown()")
+        mid = doc_mid = json.loads((default_out / "report.json").read_text())["viewer"]["section_z_mm"]
+        driver.execute_script(f"omniwheel.viewer.setSectionPlane({{z_mm: {doc_mid}}})")
+        assert driver.execute_script("return omniwheel.viewer.capsShown()") and mid == doc_mid
+        assert errors(driver) == []
+    finally:
+        driver.quit()
+
+
 def _sig_digits(text: str) -> int:
     digits = re.sub(r"[^0-9]", "", text.split("e")[0]).lstrip("0")
     return len(digits.rstrip("0")) if "." not in text else len(digits)

@@ -185,6 +185,16 @@
       $("span", { class: "hint" }, "View: "),
       ...[["axis", "Along the axis"], ["edge", "Edge-on"], ["iso", "Oblique"]].map(([v, label]) =>
         $("button", { id: `view-${v}`, type: "button", onclick: () => api.view(v) }, label)));
+    // the section plane: its height along the axis, or turned to hold a roller's axis and the wheel's
+    const rollerBodies = [...new Set(Object.values(info.placements).map((p) => p.body).filter((b) => /^roller_\d+$/.test(b)))].sort();
+    const halfWidth = 30; // till the wheel is loaded: then its own extent along the axis
+    const plane = $("div", { class: "toolbar", id: "section-plane", role: "group", "aria-label": "the section plane" },
+      $("label", {}, "Cut at z = ", $("input", { id: "section-z", type: "range", min: String(-halfWidth), max: String(halfWidth), step: "0.5",
+        value: String(info.section_z_mm), oninput: (e) => api.setSectionPlane({ z_mm: Number(e.target.value) }) }),
+        $("output", { id: "section-z-value" }, `${fmt(info.section_z_mm, 3)} mm`)),
+      $("label", {}, " or through the axis of ", $("select", { id: "section-roller",
+        onchange: (e) => api.setSectionPlane(e.target.value ? { roller: e.target.value } : { z_mm: info.section_z_mm }) },
+        $("option", { value: "" }, "no roller (across the axis)"), ...rollerBodies.map((b) => $("option", { value: b }, b)))));
     // every part of the view by its part list row: shown or hidden, or shown alone
     const kinds = [...new Set(Object.values(info.placements).map((p) => p.part))].sort();
     const tree = $("details", { id: "part-tree" }, $("summary", {}, "Parts in the view: hide or show alone"),
@@ -197,8 +207,8 @@
     const hint = $("p", { class: "hint" }, "Drag to orbit, scroll to zoom, right-drag to pan; click a part to name it, click again for the part under it. " +
       "Display meshes are decimated; " +
       "the STL and STEP files are exact.");
-    sec.append(bar, views, box, hint, tree);
-    const undo = () => { for (const el of [bar, views, box, hint, tree]) el.remove(); };
+    sec.append(bar, views, plane, box, hint, tree);
+    const undo = () => { for (const el of [bar, views, plane, box, hint, tree]) el.remove(); };
 
     // a software renderer (a machine without a GPU, a headless browser) draws without multisampling, the
     // environment map and PBR shading: together they cost it seconds (omniwheel bench --page)
@@ -466,6 +476,43 @@
         if (caps) caps.visible = on && !ow.state.exploded;
         frame(on ? "section" : "iso");
       },
+      // the plane the section cuts along: at a height z (mm, the wheel's frame; the section's caps are
+      // the mid-plane's, shown there only), or through a roller's axis and the wheel's axis
+      setSectionPlane(where) {
+        const holder = wheel.getObjectByName("wheel") || wheel;
+        holder.updateMatrixWorld(true);
+        let normal, point;
+        if (where.roller) {
+          const name = Object.keys(nodes).find((n) => info.placements[n].body === where.roller && info.placements[n].part.startsWith("roller_") && !info.placements[n].part.endsWith("_cover"));
+          const obj = nodes[name].obj; // its own z is the roller's axis: two of its points into the wheel's frame
+          const at = (z) => holder.worldToLocal(obj.localToWorld(new THREE.Vector3(0, 0, z)));
+          point = at(0);
+          const axis = at(1).sub(point).normalize();
+          normal = axis.clone().cross(new THREE.Vector3(0, 0, 1)).normalize();
+          if (normal.dot(point) > 0) normal.negate(); // the wheel's centre kept: the roller cut open towards it
+        } else {
+          normal = new THREE.Vector3(0, 0, -1);
+          point = new THREE.Vector3(0, 0, where.z_mm);
+          document.getElementById("section-z-value").textContent = `${fmt(where.z_mm, 3)} mm`;
+          document.getElementById("section-roller").value = "";
+        }
+        // into the view's frame: what lies on the normal's side is kept
+        const worldPoint = holder.localToWorld(point.clone());
+        const worldNormal = normal.clone().transformDirection(holder.matrixWorld);
+        cut.setFromNormalAndCoplanarPoint(worldNormal, worldPoint).translate(worldNormal.clone().multiplyScalar(1e-6));
+        ow.state.sectionPlane = { normal: normal.toArray(), point_mm: point.toArray(), roller: where.roller || null };
+        const mid = !where.roller && Math.abs(where.z_mm - info.section_z_mm) < 1e-9;
+        if (!ow.state.section) api.setSection(true);
+        if (caps) caps.visible = mid && !ow.state.exploded;
+        if (where.roller) { // look square onto the cut roller, from the side cut away
+          const size = new THREE.Box3().setFromObject(wheel).getSize(new THREE.Vector3()).length();
+          controls.target.copy(worldPoint);
+          camera.position.copy(worldPoint).addScaledVector(worldNormal, -0.45 * size)
+            .add(new THREE.Vector3(0, 0.12 * size, 0));
+          controls.update();
+        }
+        render();
+      },
       setLeast(on) {
         ow.state.least = on && !!least;
         pressed("toggle-least", ow.state.least);
@@ -543,6 +590,10 @@
         if (least) holder.add(least);
         caps = sectionCaps();
         if (caps) holder.add(caps);
+        const extent = new THREE.Box3().setFromObject(wheel); // glTF y is the wheel's axis, in metres
+        const slider = document.getElementById("section-z");
+        slider.min = String(Math.floor(extent.min.y * 2000) / 2);
+        slider.max = String(Math.ceil(extent.max.y * 2000) / 2);
         ow.state.parts = Object.keys(nodes).length;
         for (const name of Object.keys(nodes)) tint(name, false);
         frame("iso");
