@@ -161,6 +161,11 @@ def viewer(result: BuildResult, exploded: Callable[[], dict] | None) -> dict:
                       "part": _r(least.point, 4)}
         out["least_clearance"] = {"roller": least.roller, "part": least.part, "distance_mm": least.distance_mm,
                                   "method": least.method, "points_mm": points}
+    # every pair the interference check fails, where it found them to meet or come nearest (the
+    # view marks each, and frames the one that overlaps most)
+    out["interference"] = [{"a": p.a, "b": p.b, "overlap_mm3": round(p.overlap_mm3, 3),
+                            "distance_mm": round(p.distance_mm, 4), "point_mm": _r(p.point_a, 3)}
+                           for p in result.interference.failures if p.point_a is not None]
     return out
 
 

@@ -412,6 +412,24 @@ def test_a_failing_design_shows_what_was_not_evaluated_and_where_it_fails(tmp_pa
         assert all("not evaluated" in r.text for r in skipped)
         # every roller an overlap names is tinted on load, and none other
         assert driver.execute_script("return omniwheel.state.failing") == [f"roller_{i:02d}" for i in range(14)]
+        # each failing pair marked where the check found it; the view framed on the one overlapping most,
+        # its point inside both rollers' boxes (their meshes where the assembly places them)
+        clashes = doc["viewer"]["interference"]
+        assert {tuple(sorted((c["a"], c["b"]))) for c in clashes} == pairs
+        assert driver.execute_script("return omniwheel.state.interferenceMarks") == 14
+        framed = driver.execute_script("return omniwheel.state.framed")
+        worst = max(clashes, key=lambda c: c["overlap_mm3"])
+        assert set(framed["pair"]) == {worst["a"], worst["b"]} and framed["point_mm"] == worst["point_mm"]
+        for body in framed["pair"]:
+            for pl in (p for p in result.assembly.placements if p.body == body):
+                if pl.part.name.startswith("roller") and not pl.part.name.endswith("cover"):
+                    lo, hi = pl.part.mesh.copy().apply_transform(pl.pose).bounds
+                    assert np.all(np.array(worst["point_mm"]) >= lo - 0.5) and np.all(
+                        np.array(worst["point_mm"]) <= hi + 0.5), (body, lo, hi)
+        x, y = driver.execute_script(f"return omniwheel.viewer.screenOf({worst['point_mm']})")
+        cx, cy = driver.execute_script("const r = document.getElementById('wheel3d').getBoundingClientRect(); "
+                                       "return [r.left + r.width / 2, r.top + r.height / 2]")
+        assert abs(x - cx) < 2 and abs(y - cy) < 2
         assert "roller" in driver.title or "report" in driver.title
         assert errors(driver) == []
         _screenshot(driver, tmp_path, "report_page_failing.png")

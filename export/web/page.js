@@ -425,6 +425,22 @@
       return g;
     }
 
+    // every failing interference pair: a red ring where the check found them to meet
+    function interferenceMarkers() {
+      const pairs = info.interference || [];
+      if (!pairs.length) return null;
+      const g = new THREE.Group();
+      const red = new THREE.MeshBasicMaterial({ color: 0xd0021b, depthTest: false, toneMapped: false, transparent: true, opacity: 0.8 });
+      for (const p of pairs) {
+        const s = new THREE.Mesh(new THREE.SphereGeometry(2.5, 16, 12), red);
+        s.position.set(...p.point_mm);
+        s.renderOrder = 10;
+        s.userData.pair = `${p.a} / ${p.b}`;
+        g.add(s);
+      }
+      return g;
+    }
+
     // the section's cut faces: the mid-plane's loops of every part, filled, where the plane cuts
     function sectionCaps() {
       if (!geometry || !geometry.section) return null;
@@ -523,6 +539,28 @@
       },
       resetView() { frame(ow.state.section ? "section" : "iso"); },
       view(v) { frame(v === "iso" ? (ow.state.section ? "section" : "iso") : v); },
+      // the view on the failing pair that overlaps most: its point at the centre, both parts tinted
+      frameWorst() {
+        const pairs = info.interference || [];
+        if (!pairs.length) return;
+        const worst = pairs.reduce((a, b) => (b.overlap_mm3 > a.overlap_mm3 ? b : a));
+        const holder = wheel.getObjectByName("wheel") || wheel;
+        const at = holder.localToWorld(new THREE.Vector3(...worst.point_mm));
+        const size = new THREE.Box3().setFromObject(wheel).getSize(new THREE.Vector3()).length();
+        const out = at.clone().normalize().add(new THREE.Vector3(0, 0.8, 0)).normalize();
+        controls.target.copy(at);
+        camera.position.copy(at).addScaledVector(out, 0.4 * size);
+        controls.update();
+        highlight([...bodyPlacements(worst.a), ...bodyPlacements(worst.b)]);
+        ow.state.framed = { pair: [worst.a, worst.b], point_mm: worst.point_mm };
+      },
+      // where a point of the wheel's frame (mm) shows on the page (CSS pixels), for a test
+      screenOf(point) {
+        const holder = wheel.getObjectByName("wheel") || wheel;
+        const p = holder.localToWorld(new THREE.Vector3(...point)).project(camera);
+        const r = canvas.getBoundingClientRect();
+        return [r.left + ((p.x + 1) / 2) * r.width, r.top + ((1 - p.y) / 2) * r.height];
+      },
       setMeasure(on) {
         ow.state.measuring = on;
         ow.state.measure = { points: [], distance_mm: null };
@@ -588,6 +626,9 @@
         const holder = wheel.getObjectByName("wheel") || wheel; // the node in the wheel frame, millimetres
         least = leastMarker();
         if (least) holder.add(least);
+        const clashes = interferenceMarkers();
+        if (clashes) holder.add(clashes);
+        ow.state.interferenceMarks = clashes ? clashes.children.length : 0;
         caps = sectionCaps();
         if (caps) holder.add(caps);
         const extent = new THREE.Box3().setFromObject(wheel); // glTF y is the wheel's axis, in metres
@@ -598,6 +639,7 @@
         for (const name of Object.keys(nodes)) tint(name, false);
         frame("iso");
         api.setLeast(true);
+        if (clashes) api.frameWorst();
         mark("wheel drawn");
         const still = document.getElementById("still");
         if (still) still.hidden = true;
