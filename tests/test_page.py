@@ -657,6 +657,37 @@ def test_the_section_plane_moves_along_the_axis_and_turns_through_a_rollers_axis
         driver.quit()
 
 
+def test_the_page_paints_before_webgl_starts_follows_a_dark_setting_and_prints_without_its_controls(default_out):
+    """The browser's first contentful paint comes before the page makes its WebGL renderer (the text,
+    checks and parts are there without it); under prefers-color-scheme: dark the page is dark (its
+    background's luminance under 0.2), and as print media the view's controls are not laid out."""
+    driver = _other_browser()
+    try:
+        open_page(driver, default_out / "report.html")
+        wait(driver, "return omniwheel.state.view === '3d'")
+        fcp = driver.execute_script("const p = performance.getEntriesByName('first-contentful-paint')[0]; "
+                                    "return p ? p.startTime : null")
+        timing = driver.execute_script("return omniwheel.timing")
+        assert fcp is not None and fcp < timing["renderer"] <= timing["wheel drawn"], (fcp, timing)
+
+        def luminance() -> float:
+            rgb = driver.execute_script("return getComputedStyle(document.body).backgroundColor")
+            r, g, b = (int(v) / 255 for v in re.findall(r"\d+", rgb)[:3])
+            return 0.2126 * r + 0.7152 * g + 0.0722 * b
+
+        assert luminance() > 0.8
+        driver.execute_cdp_cmd("Emulation.setEmulatedMedia",
+                               {"features": [{"name": "prefers-color-scheme", "value": "dark"}]})
+        assert luminance() < 0.2
+        driver.execute_cdp_cmd("Emulation.setEmulatedMedia", {"media": "print", "features": []})
+        shown = driver.execute_script("return [...document.querySelectorAll('.toolbar, #part-panel, #part-tree')]"
+                                      ".map(e => getComputedStyle(e).display)")
+        assert shown and all(d == "none" for d in shown), shown
+        assert errors(driver) == []
+    finally:
+        driver.quit()
+
+
 def _sig_digits(text: str) -> int:
     digits = re.sub(r"[^0-9]", "", text.split("e")[0]).lstrip("0")
     return len(digits.rstrip("0")) if "." not in text else len(digits)
