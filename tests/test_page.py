@@ -688,6 +688,26 @@ def test_the_page_paints_before_webgl_starts_follows_a_dark_setting_and_prints_w
         driver.quit()
 
 
+def test_the_section_view_shows_the_whole_wheel_on_a_wide_low_canvas(default_out):
+    """At 1440 x 900 the view's canvas is wide and low: toggled to the section, the wheel seen from above
+    keeps off every edge of it (no part drawn within 4 px of the border)."""
+    driver = _other_browser(size=(1440, 900))
+    try:
+        open_page(driver, default_out / "report.html")
+        wait(driver, "return omniwheel.state.view === '3d'")
+        driver.execute_script("omniwheel.viewer.setLeast(false)")
+        driver.find_element("id", "toggle-section").click()
+        driver.execute_script("document.getElementById('wheel3d').scrollIntoView({block: 'center'})")
+        px = _canvas_pixels(driver)[3:-3, 3:-3]  # inside the canvas's own border
+        drawn = np.abs(px - np.array([0xf4, 0xf5, 0xf7])).sum(axis=2) > 30
+        assert drawn.mean() > 0.1
+        edge = np.concatenate([drawn[:4].ravel(), drawn[-4:].ravel(), drawn[:, :4].ravel(), drawn[:, -4:].ravel()])
+        assert not edge.any(), edge.mean()
+        assert errors(driver) == []
+    finally:
+        driver.quit()
+
+
 def _sig_digits(text: str) -> int:
     digits = re.sub(r"[^0-9]", "", text.split("e")[0]).lstrip("0")
     return len(digits.rstrip("0")) if "." not in text else len(digits)

@@ -368,19 +368,22 @@
       const box = new THREE.Box3().setFromObject(wheel);
       const c = box.getCenter(new THREE.Vector3()), size = box.getSize(new THREE.Vector3()).length();
       // the least clearance drawn nearer the middle of the view than the rim it is on
-      if (view !== "section" && least && least.visible) c.lerp(least.children[0].getWorldPosition(new THREE.Vector3()), 0.4);
+      if (view !== "section" && !STANDARD[view] && least && least.visible) c.lerp(least.children[0].getWorldPosition(new THREE.Vector3()), 0.4);
       controls.target.copy(c);
       // from above for the section; else from the side the least clearance is on, looking down on it
       const lc = info.least_clearance && info.least_clearance.points_mm;
       const side = lc ? new THREE.Vector3(lc.part[0], 0, -lc.part[1]).normalize() : new THREE.Vector3(0.6, 0, 0.8);
       const dir = STANDARD[view] ? new THREE.Vector3(...STANDARD[view]) : view === "section" ? new THREE.Vector3(0.05, 1, 0.25)
         : side.add(new THREE.Vector3(0, 0.8, 0));
-      if (STANDARD[view]) controls.target.copy(box.getCenter(new THREE.Vector3())); // the wheel's own centre, square on
+      const whole = STANDARD[view] || view === "section"; // the whole wheel, about its own centre
       ow.state.standardView = STANDARD[view] ? view : null;
-      // a standard view from far enough that the wheel's bounding sphere fits the picture's height
-      const fit = (size / 2) / Math.sin((camera.fov * Math.PI) / 360);
-      camera.position.copy(c).add(dir.normalize().multiplyScalar(STANDARD[view] ? fit
-        : size * (ow.state.exploded ? 1.15 : view === "section" ? 1.1 : 0.9)));
+      // a standard view or the section from far enough that the wheel's bounding sphere fits the
+      // picture both ways (a wide, low canvas: its height; a phone's: its width)
+      resize();
+      const half = (camera.fov * Math.PI) / 360, across = Math.atan(Math.tan(half) * camera.aspect);
+      const fit = (size / 2) / Math.sin(Math.min(half, across));
+      camera.position.copy(c).add(dir.normalize().multiplyScalar(whole ? fit
+        : size * (ow.state.exploded ? 1.15 : 0.9)));
       camera.near = size / 100;
       camera.far = size * 20;
       controls.minDistance = size / 20; // zoom stops at a twentieth of the wheel and at five times it
