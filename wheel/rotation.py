@@ -383,10 +383,10 @@ def seat_face_gap(layout: Layout) -> float:
     each step of the gap makes the spacer that much thicker (the play chain holds the gap twice
     and the two spacers), and the face's clearance with it."""
     gap = math.ceil(design_clearance(layout) / SEAT_FACE_STEP_MM - 1e-9) * SEAT_FACE_STEP_MM
-    short = 0.0
-    for kind in layout.kinds:
-        trial = _designed(layout, kind, None, gap)
-        short = max(short, LEAST_SPACER - trial.spacer.thickness, LEAST_FACE_GAP - trial.face_clearance.least)
+    trials = [_designed(layout, kind, None, gap) for kind in layout.kinds]
+    shared = min(t.spacer.thickness for t in trials)  # one spacer serves every kind (rotation_design)
+    short = max(LEAST_SPACER - shared, *(LEAST_FACE_GAP - (t.face_clearance.least - (t.spacer.thickness - shared))
+                                         for t in trials))
     if short > 1e-9:
         gap = round(gap + math.ceil(short / SEAT_FACE_STEP_MM - 1e-9) * SEAT_FACE_STEP_MM, 9)
     return gap
