@@ -10,6 +10,7 @@ import json
 import os
 import re
 import shutil
+import time
 from pathlib import Path
 
 import numpy as np
@@ -703,6 +704,30 @@ def test_the_section_view_shows_the_whole_wheel_on_a_wide_low_canvas(default_out
         assert drawn.mean() > 0.1
         edge = np.concatenate([drawn[:4].ravel(), drawn[-4:].ravel(), drawn[:, :4].ravel(), drawn[:, -4:].ravel()])
         assert not edge.any(), edge.mean()
+        assert errors(driver) == []
+    finally:
+        driver.quit()
+
+
+def test_zooming_a_chart_out_stops_at_its_data(default_out):
+    """Shift and scroll zoom a chart's scales; out as far as it goes, the spectrum's frequency scale
+    stays within the frequencies report.json holds."""
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.actions.wheel_input import ScrollOrigin
+    from selenium.webdriver.common.keys import Keys
+
+    f = json.loads((default_out / "report.json").read_text())["series"]["spectrum"]["frequency_hz"]
+    driver = _other_browser()
+    try:
+        open_page(driver, default_out / "report.html")
+        chart = driver.find_element("id", "chart-spectrum")
+        driver.execute_script("arguments[0].scrollIntoView({block: 'center'})", chart)
+        for _ in range(12):
+            ActionChains(driver).key_down(Keys.SHIFT).scroll_from_origin(
+                ScrollOrigin.from_element(chart), 0, 400).key_up(Keys.SHIFT).perform()
+        time.sleep(0.3)
+        lo, hi = driver.execute_script("return omniwheel.charts.spectrum.view.scale('x').domain()")
+        assert min(f) - 1e-9 <= lo < hi <= max(f) + 1e-9, (lo, hi, min(f), max(f))
         assert errors(driver) == []
     finally:
         driver.quit()

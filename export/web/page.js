@@ -662,8 +662,26 @@
       config: chartConfig, ...spec };
     return window.OW.vegaEmbed(el, full, { renderer: "svg", actions: false, tooltip: true }).then((r) => {
       ow.charts[id] = { view: r.view, rows: countRows(full) };
+      keepToData(r.view, full);
       mark(`chart ${id}`);
     });
+  }
+  // a zoomed or panned scale stays within the data's own extent: zooming out stops at all of it
+  function keepToData(view, spec) {
+    const signals = Object.keys(view.getState({ signals: (name) => /^zoom_/.test(name), data: () => false }).signals || {});
+    for (const name of signals) {
+      const field = name.slice("zoom_".length);
+      const values = [spec.data, ...(spec.layer || []).map((l) => l.data)].filter((d) => d && d.values)
+        .flatMap((d) => d.values.map((v) => v[field])).filter((v) => typeof v === "number" && Number.isFinite(v));
+      if (!values.length) continue;
+      const lo = Math.min(...values), hi = Math.max(...values);
+      view.addSignalListener(name, (_, d) => {
+        if (!Array.isArray(d) || (d[0] >= lo && d[1] <= hi)) return;
+        const width = Math.min(d[1] - d[0], hi - lo);
+        const start = Math.min(Math.max(d[0], lo), hi - width);
+        view.signal(name, [start, start + width]).runAsync();
+      });
+    }
   }
   function countRows(spec) {
     if (spec.data && spec.data.values) return spec.data.values.length;
