@@ -552,10 +552,11 @@ def test_a_thin_line_of_a_chart_shows_its_tooltip_a_few_pixels_off(default_out):
 
 
 def test_the_measure_tool_reads_points_off_the_parts_surfaces(default_out):
-    """The boss alone, seen along the axis: two clicks 20 px either side of its centre land on its
-    surface where a ray down the axis meets parts/boss.stl, placed as assembly.json places it, at
-    the same x and y (an independent reading, on the exact mesh); the distance shown is the points'
-    own."""
+    """The boss alone, seen along the axis: clicks 20 px either side of its centre and 20 px above it
+    land on its surface where a ray down the axis meets parts/boss.stl, placed as assembly.json places
+    it, at the same x and y (an independent reading, on the exact mesh); the distance shown is the
+    first two points' own, and the circle through all three, seen square on, has half that for its
+    radius (the first two span its diameter)."""
     from trimesh.ray.ray_triangle import RayMeshIntersector
 
     from selenium.webdriver.common.action_chains import ActionChains
@@ -580,11 +581,15 @@ def test_the_measure_tool_reads_points_off_the_parts_surfaces(default_out):
         x, y, _ = driver.execute_script("return omniwheel.viewer.screenPoint('boss')")
         left, top_px, w, h = driver.execute_script(
             "const r = arguments[0].getBoundingClientRect(); return [r.left, r.top, r.width, r.height]", canvas)
-        for dx in (-20, 20):
+        for dx, dy in ((-20, 0), (20, 0), (0, -20)):
             ActionChains(driver).move_to_element_with_offset(canvas, int(x + dx - left - w / 2),
-                                                             int(y - top_px - h / 2)).click().perform()
+                                                             int(y + dy - top_px - h / 2)).click().perform()
         m = driver.execute_script("return omniwheel.state.measure")
-        a, b = (np.array(p) for p in m["points"])
+        a, b, c = (np.array(p) for p in m["points"])
+        assert c[2] == pytest.approx(top(c), abs=0.01)
+        # the third click on the circle whose diameter the first two span, seen square on: its radius
+        assert m["radius_mm"] == pytest.approx(m["distance_mm"] / 2, rel=0.02)
+        assert driver.find_element("id", "measure-radius").text == f'{repr(float("%.5g" % m["radius_mm"]))} mm'
         assert a[2] == pytest.approx(top(a), abs=0.01) and b[2] == pytest.approx(top(b), abs=0.01)
         assert m["distance_mm"] == pytest.approx(float(np.linalg.norm(a - b)), rel=1e-9) and m["distance_mm"] > 5
         shown = repr(float("%.5g" % m["distance_mm"]))  # as the page prints 5 significant digits

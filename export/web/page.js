@@ -12,7 +12,7 @@
   const data = block("omniwheel-data");
   const geometry = block("omniwheel-geometry");
   const ow = (window.omniwheel = { page, data, charts: {}, timing: {}, state: { picked: null, exploded: false, section: false,
-    measuring: false, measure: { points: [], distance_mm: null }, hidden: [] } });
+    measuring: false, measure: { points: [], distance_mm: null, radius_mm: null }, hidden: [] } });
   const mark = (what) => { ow.timing[what] = Math.round(performance.now()); };
   mark("start");
   const $ = (tag, attrs, ...kids) => {
@@ -335,10 +335,18 @@
       const holder = wheel.getObjectByName("wheel") || wheel;
       const p = holder.worldToLocal(world.clone());
       const m = ow.state.measure;
-      const points = m.points.length === 2 ? [] : m.points;
+      const points = m.points.length === 3 ? [] : m.points;
       points.push(p.toArray());
-      const distance = points.length === 2 ? new THREE.Vector3(...points[0]).distanceTo(new THREE.Vector3(...points[1])) : null;
-      ow.state.measure = { points, distance_mm: distance };
+      const v = points.map((q) => new THREE.Vector3(...q));
+      const distance = points.length >= 2 ? v[0].distanceTo(v[1]) : null;
+      // three points: the circle through them (an edge's or a bore's radius): abc / 4 area
+      let radius = null;
+      if (points.length === 3) {
+        const a = v[1].distanceTo(v[2]), b = v[0].distanceTo(v[2]), c = distance;
+        const area = new THREE.Vector3().subVectors(v[1], v[0]).cross(new THREE.Vector3().subVectors(v[2], v[0])).length() / 2;
+        radius = area > 1e-9 ? (a * b * c) / (4 * area) : null;
+      }
+      ow.state.measure = { points, distance_mm: distance, radius_mm: radius };
       if (ruler) holder.remove(ruler);
       ruler = new THREE.Group();
       const mat = new THREE.MeshBasicMaterial({ color: 0x0b7a3e, depthTest: false, toneMapped: false });
@@ -348,7 +356,7 @@
         dot.renderOrder = 12;
         ruler.add(dot);
       }
-      if (points.length === 2) {
+      if (points.length >= 2) {
         const line = new THREE.Line(new THREE.BufferGeometry().setFromPoints(points.map((q) => new THREE.Vector3(...q))),
           new THREE.LineBasicMaterial({ color: 0x0b7a3e, depthTest: false, toneMapped: false }));
         line.renderOrder = 12;
@@ -356,9 +364,11 @@
       }
       holder.add(ruler);
       const at = (q) => q.map((v) => fmt(v, 4)).join(", ");
-      panel.replaceChildren($("h3", {}, "Measure"), $("p", { class: "hint" }, "Click two points on the parts; a third starts again."),
+      panel.replaceChildren($("h3", {}, "Measure"), $("p", { class: "hint" },
+        "Click two points on the parts for their distance, a third for the radius of the circle through all three (an edge's); a fourth starts again."),
         $("dl", {}, ...points.flatMap((q, i) => [$("dt", {}, `point ${i + 1} (mm, wheel frame)`), $("dd", { id: `measure-point-${i + 1}` }, at(q))]),
-          ...(distance != null ? [$("dt", {}, "distance"), $("dd", { id: "measure-distance" }, `${fmt(distance, 5)} mm`)] : [])));
+          ...(distance != null ? [$("dt", {}, "distance 1–2"), $("dd", { id: "measure-distance" }, `${fmt(distance, 5)} mm`)] : []),
+          ...(radius != null ? [$("dt", {}, "radius through 1, 2, 3"), $("dd", { id: "measure-radius" }, `${fmt(radius, 5)} mm`)] : [])));
       render();
     }
 
@@ -566,7 +576,7 @@
       },
       setMeasure(on) {
         ow.state.measuring = on;
-        ow.state.measure = { points: [], distance_mm: null };
+        ow.state.measure = { points: [], distance_mm: null, radius_mm: null };
         pressed("toggle-measure", on);
         if (ruler) { (wheel.getObjectByName("wheel") || wheel).remove(ruler); ruler = null; }
         panel.replaceChildren($("p", { class: "hint" }, on ? "Click two points on the parts to measure between them."
