@@ -163,12 +163,26 @@ def fast_throughput(spec_path: str | None, overrides: tuple[str, ...], designs: 
     (a warm-up task per worker).  Rows (where, workers, designs, seconds, designs/s, per core)."""
     import functools
 
-    from omniwheel.distributed import dask_map
     from omniwheel.sweep import evaluate, parse_grid
 
     points = parse_grid(list(NEIGHBOURS)).points(designs, seed=1)
     base = (spec_path, tuple(overrides))
     task = functools.partial(evaluate, base)
+    # every design made, none taken from the rows an earlier sweep or run kept (here and in the workers)
+    was = os.environ.get("OMNIWHEEL_NO_CACHE")
+    os.environ["OMNIWHEEL_NO_CACHE"] = "1"
+    try:
+        return _throughput(task, points, workers, say)
+    finally:
+        if was is None:
+            del os.environ["OMNIWHEEL_NO_CACHE"]
+        else:
+            os.environ["OMNIWHEEL_NO_CACHE"] = was
+
+
+def _throughput(task, points: list, workers: tuple[int, ...], say: Callable[[str], None]) -> list[tuple]:
+    from omniwheel.distributed import dask_map
+
     task(points[0])  # imports and first-use costs out of the timing
     say(f"fast path: {len(points)} designs in this process")
     t0 = time.perf_counter()

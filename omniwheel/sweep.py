@@ -106,16 +106,44 @@ METHODS = ("fast", "build")
 def evaluate(base: tuple[str | None, tuple[str, ...]], point: dict[str, Any], method: str = "fast") -> dict[str, Any]:
     """One design's row (run on a worker, or here): the fast path's verdicts, or the whole
     build's (`method="build"`, without the MuJoCo ripple)."""
-    from omniwheel.wheel.spec import _toml_value, load_spec
-
     os.environ.setdefault("OMNIWHEEL_SERIAL", "1")  # no forking inside a worker's threads
-    path, overrides = base
     row: dict[str, Any] = dict(point)
     try:
-        spec = load_spec(path, [*overrides, *(f"{k}={_toml_value(v)}" for k, v in point.items())])
+        spec = _spec_of(base, point)
     except SpecError as exc:
         return row | {"status": "invalid spec", "method": method, "passed": False, "active": exc.key,
                       "reason": str(exc)}
+    # kept by the design's content: a sweep run again after an interruption takes the rows it finished
+    from omniwheel.core.memo import remember
+
+    return row | remember(ROW_KIND, (spec, method), lambda: _row(spec, method))
+
+
+ROW_KIND = "sweep-row"
+
+
+def _spec_of(base: tuple[str | None, tuple[str, ...]], point: dict[str, Any]):
+    """The spec of a grid point: the base spec (file, overrides) with the point's values set."""
+    from omniwheel.wheel.spec import _toml_value, load_spec
+
+    path, overrides = base
+    return load_spec(path, [*overrides, *(f"{k}={_toml_value(v)}" for k, v in point.items())])
+
+
+def row_kept(base: tuple[str | None, tuple[str, ...]], point: dict[str, Any], method: str = "fast") -> bool:
+    """Whether a design's row is kept from an earlier sweep (an invalid spec: made again, at once)."""
+    from omniwheel.core.memo import entry_path
+
+    try:
+        spec = _spec_of(base, point)
+    except SpecError:
+        return False
+    kept = entry_path(ROW_KIND, (spec, method))
+    return kept is not None and kept.exists()
+
+
+def _row(spec, method: str) -> dict[str, Any]:
+    """A valid design's verdicts, without its grid point."""
     try:
         if method == "build":
             from omniwheel.pipeline import build
@@ -126,13 +154,13 @@ def evaluate(base: tuple[str | None, tuple[str, ...]], point: dict[str, Any], me
 
             checks = fast(spec).checks
     except DesignError as exc:
-        return row | {"status": "cannot be built", "method": method, "passed": False, "active": exc.constraint,
-                      "reason": exc.detail}
+        return {"status": "cannot be built", "method": method, "passed": False, "active": exc.constraint,
+                "reason": exc.detail}
     failing = [c for c in checks if not c.passed]
-    row |= {"status": "checked", "method": method, "passed": not failing,
-            "active": failing[0].name if failing else "",
-            "reason": "; ".join(c.note if c.name == "structure" else f"{c.name} = {c.value:.6g} {c.unit} ({c.limit})"
-                                + (f": {c.note}" if c.note and c.name != "structure" else "") for c in failing)}
+    row = {"status": "checked", "method": method, "passed": not failing,
+           "active": failing[0].name if failing else "",
+           "reason": "; ".join(c.note if c.name == "structure" else f"{c.name} = {c.value:.6g} {c.unit} ({c.limit})"
+                               + (f": {c.note}" if c.note and c.name != "structure" else "") for c in failing)}
     return row | {f"check.{c.name}": float(c.value) for c in checks}
 
 
@@ -145,6 +173,9 @@ def run_sweep(grid: Grid, base: tuple[str | None, tuple[str, ...]], scheduler: s
     say = progress or (lambda _m: None)
     how = "the fast path" if method == "fast" else "whole builds"
     say(f"{len(points)} designs of {grid.size} by {how} on Dask ({scheduler})")
+    kept = sum(row_kept(base, p, method) for p in points)
+    if kept:
+        say(f"{kept} of the {len(points)} designs' rows kept from an earlier sweep (omniwheel cache info)")
     with dask_map(scheduler, say, what="designs") as mapper:
         rows = mapper(functools.partial(evaluate, base, method=method), points)
     return [{"design": k, **row} for k, row in enumerate(rows)]

@@ -551,15 +551,19 @@ def test_a_thin_line_of_a_chart_shows_its_tooltip_a_few_pixels_off(default_out):
         driver.quit()
 
 
+def _five(value: float) -> str:
+    """As the page prints a length: 5 significant digits, no trailing zeros."""
+    return repr(float(f"{value:.5g}"))
+
+
 def test_the_measure_tool_reads_points_off_the_parts_surfaces(default_out):
     """The boss alone, seen along the axis: clicks 20 px either side of its centre and 20 px above it
     land on its surface where a ray down the axis meets parts/boss.stl, placed as assembly.json places
     it, at the same x and y (an independent reading, on the exact mesh); the distance shown is the
     first two points' own, and the circle through all three, seen square on, has half that for its
     radius (the first two span its diameter)."""
-    from trimesh.ray.ray_triangle import RayMeshIntersector
-
     from selenium.webdriver.common.action_chains import ActionChains
+    from trimesh.ray.ray_triangle import RayMeshIntersector
 
     asm = json.loads((default_out / "assembly.json").read_text())
     pose = np.array(next(p for p in asm["placements"] if p["name"] == "boss")["pose"])
@@ -589,11 +593,10 @@ def test_the_measure_tool_reads_points_off_the_parts_surfaces(default_out):
         assert c[2] == pytest.approx(top(c), abs=0.01)
         # the third click on the circle whose diameter the first two span, seen square on: its radius
         assert m["radius_mm"] == pytest.approx(m["distance_mm"] / 2, rel=0.02)
-        assert driver.find_element("id", "measure-radius").text == f'{repr(float("%.5g" % m["radius_mm"]))} mm'
+        assert driver.find_element("id", "measure-radius").text == f"{_five(m['radius_mm'])} mm"
         assert a[2] == pytest.approx(top(a), abs=0.01) and b[2] == pytest.approx(top(b), abs=0.01)
         assert m["distance_mm"] == pytest.approx(float(np.linalg.norm(a - b)), rel=1e-9) and m["distance_mm"] > 5
-        shown = repr(float("%.5g" % m["distance_mm"]))  # as the page prints 5 significant digits
-        assert driver.find_element("id", "measure-distance").text == f"{shown} mm"
+        assert driver.find_element("id", "measure-distance").text == f"{_five(m['distance_mm'])} mm"
         assert errors(driver) == []
     finally:
         driver.quit()
@@ -609,7 +612,8 @@ def test_each_check_shows_how_far_inside_its_limit_it_stands(default_out):
     driver = _other_browser()
     try:
         open_page(driver, default_out / "report.html")
-        rows = {r.get_attribute("data-check"): r for r in driver.find_elements("css selector", "#checks tr[data-check]")}
+        rows = {r.get_attribute("data-check"): r
+                for r in driver.find_elements("css selector", "#checks tr[data-check]")}
         seen = 0
         for c in doc["checks"]:
             m = regex.match(r"^(<=|>=|<|>|=) (-?[\d.eE+-]+)$", c["limit"] or "")
@@ -637,7 +641,8 @@ def test_the_section_plane_moves_along_the_axis_and_turns_through_a_rollers_axis
     from selenium.webdriver.support.ui import Select
 
     asm = json.loads((default_out / "assembly.json").read_text())
-    pose = np.array(next(p for p in asm["placements"] if p["body"] == "roller_00" and p["part"] == "roller_big")["pose"])
+    pose = np.array(next(p for p in asm["placements"]
+                         if p["body"] == "roller_00" and p["part"] == "roller_big")["pose"])
     centre, axis = pose[:3, 3], pose[:3, 2]
     driver = _other_browser()
     try:

@@ -128,3 +128,25 @@ def test_a_sweep_runs_on_a_cluster_started_apart_from_it(tmp_path):
             if p is not None:
                 p.terminate()
                 p.wait(timeout=30)
+
+
+def test_a_sweep_run_again_takes_the_rows_an_earlier_run_finished(tmp_path, monkeypatch):
+    """Each design's row is kept by its content: after a sweep (or one stopped part way), the same
+    sweep says how many rows it takes from the earlier run and gives the same table (the grid's two
+    1 mm brackets are invalid specs, refused at once and never kept); a design changed in any key is
+    made again."""
+    monkeypatch.setenv("OMNIWHEEL_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.delenv("OMNIWHEEL_NO_CACHE", raising=False)
+    said: list[str] = []
+    grid = parse_grid(GRID)
+    first = run_sweep(grid, BASE, "local:1", progress=said.append)
+    assert not any("kept from an earlier sweep" in m for m in said)
+    said.clear()
+    again = run_sweep(grid, BASE, "local:1", progress=said.append)
+    assert again == first
+    assert "2 of the 4 designs' rows kept from an earlier sweep (omniwheel cache info)" in said
+    assert sum(r["status"] == "invalid spec" for r in again) == 2
+    said.clear()
+    moved = (BASE[0], (*BASE[1], "rollers.edge_fillet=0.4"))
+    run_sweep(grid, moved, "local:1", progress=said.append)
+    assert not any("kept from an earlier sweep" in m for m in said)
