@@ -551,6 +551,36 @@ def test_a_thin_line_of_a_chart_shows_its_tooltip_a_few_pixels_off(default_out):
         driver.quit()
 
 
+def test_a_second_click_on_a_cover_picks_the_barrel_under_it(default_out):
+    """The nearest roller's cover, clicked, names the cover; clicked again at the same spot, the
+    part under it along the ray: its barrel, a different part of the same roller."""
+    from selenium.webdriver.common.action_chains import ActionChains
+
+    driver = _other_browser()
+    try:
+        open_page(driver, default_out / "report.html")
+        wait(driver, "return omniwheel.state.view === '3d'")
+        driver.execute_script("omniwheel.viewer.setLeast(false)")
+        covers = [f"roller_{k}_cover_{i:02d}" for i, k in ((i, ("big", "small")[i % 2]) for i in range(14))]
+        points = {c: driver.execute_script(f"return omniwheel.viewer.screenPoint('{c}')") for c in covers}
+        name = min(points, key=lambda c: points[c][2])
+        x, y, _ = points[name]
+        canvas = driver.find_element("id", "wheel3d")
+        left, top, w, h = driver.execute_script(
+            "const r = arguments[0].getBoundingClientRect(); return [r.left, r.top, r.width, r.height]", canvas)
+        picks = []
+        for _ in range(2):
+            ActionChains(driver).move_to_element_with_offset(canvas, int(x - left - w / 2), int(y - top - h / 2)
+                                                             ).click().perform()
+            picks.append(driver.execute_script("return omniwheel.state.picked"))
+        first, second = picks
+        assert first["part"].endswith("_cover"), first
+        assert second["part"] == first["part"].removesuffix("_cover"), second
+        assert errors(driver) == []
+    finally:
+        driver.quit()
+
+
 def _five(value: float) -> str:
     """As the page prints a length: 5 significant digits, no trailing zeros."""
     return repr(float(f"{value:.5g}"))
