@@ -473,6 +473,9 @@
       return g;
     }
 
+    // the section's filled faces are the mid-plane's: shown only while the plane is there
+    const atMid = () => { const p = ow.state.sectionPlane;
+      return !p || (!p.roller && Math.abs(p.point_mm[2] - info.section_z_mm) < 1e-9); };
     const pressed = (id, on) => {
       const b = document.getElementById(id);
       b.classList.toggle("on", !!on);
@@ -489,7 +492,7 @@
         const step = (now) => {
           const u = Math.min(1, (now - t0) / ms), e = u * u * (3 - 2 * u);
           for (const [k, n] of Object.entries(nodes)) n.obj.position.lerpVectors(from[k], on ? n.exploded : n.home, e);
-          if (caps) caps.visible = ow.state.section && !on;
+          if (caps) caps.visible = ow.state.section && !on && atMid();
           if (least) least.visible = ow.state.least && !on;
           render();
           if (u < 1) animation = requestAnimationFrame(step);
@@ -502,7 +505,7 @@
         ow.state.section = on;
         pressed("toggle-section", on);
         for (const n of Object.values(nodes)) for (const m of n.materials) { m.clippingPlanes = on ? [cut] : []; m.needsUpdate = true; }
-        if (caps) caps.visible = on && !ow.state.exploded;
+        if (caps) caps.visible = on && !ow.state.exploded && atMid();
         frame(on ? "section" : "iso");
       },
       // the plane the section cuts along: at a height z (mm, the wheel's frame; the section's caps are
@@ -530,9 +533,8 @@
         const worldNormal = normal.clone().transformDirection(holder.matrixWorld);
         cut.setFromNormalAndCoplanarPoint(worldNormal, worldPoint).translate(worldNormal.clone().multiplyScalar(1e-6));
         ow.state.sectionPlane = { normal: normal.toArray(), point_mm: point.toArray(), roller: where.roller || null };
-        const mid = !where.roller && Math.abs(where.z_mm - info.section_z_mm) < 1e-9;
         if (!ow.state.section) api.setSection(true);
-        if (caps) caps.visible = mid && !ow.state.exploded;
+        if (caps) caps.visible = atMid() && !ow.state.exploded;
         if (where.roller) { // look square onto the cut roller, from the side cut away
           const size = new THREE.Box3().setFromObject(wheel).getSize(new THREE.Vector3()).length();
           controls.target.copy(worldPoint);
