@@ -438,7 +438,7 @@
       return g;
     }
 
-    // every failing interference pair: a red ring where the check found them to meet
+    // every failing interference pair: a red dot where the check found them to meet
     function interferenceMarkers() {
       const pairs = info.interference || [];
       if (!pairs.length) return null;
