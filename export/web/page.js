@@ -242,6 +242,7 @@
     const cut = new THREE.Plane(new THREE.Vector3(0, -1, 0), info.section_z_mm / 1000 + 1e-6);
     const nodes = {}; // placement name -> { obj, home, exploded, materials }
     let wheel = null;
+    let holder = null; // the GLB's node in the wheel frame, millimetres: where the markers go
     let least = null;
     let caps = null;
     const picked = new Set();
@@ -332,7 +333,6 @@
     // measuring: each click a point on the surface under it, in the wheel's frame (mm); two, their distance
     let ruler = null;
     function measurePoint(world) {
-      const holder = wheel.getObjectByName("wheel") || wheel;
       const p = holder.worldToLocal(world.clone());
       const m = ow.state.measure;
       const points = m.points.length === 3 ? [] : m.points;
@@ -511,7 +511,6 @@
       // the plane the section cuts along: at a height z (mm, the wheel's frame; the section's caps are
       // the mid-plane's, shown there only), or through a roller's axis and the wheel's axis
       setSectionPlane(where) {
-        const holder = wheel.getObjectByName("wheel") || wheel;
         holder.updateMatrixWorld(true);
         let normal, point;
         if (where.roller) {
@@ -559,7 +558,6 @@
         const pairs = info.interference || [];
         if (!pairs.length) return;
         const worst = pairs.reduce((a, b) => (b.overlap_mm3 > a.overlap_mm3 ? b : a));
-        const holder = wheel.getObjectByName("wheel") || wheel;
         const at = holder.localToWorld(new THREE.Vector3(...worst.point_mm));
         const size = new THREE.Box3().setFromObject(wheel).getSize(new THREE.Vector3()).length();
         const out = at.clone().normalize().add(new THREE.Vector3(0, 0.8, 0)).normalize();
@@ -571,7 +569,6 @@
       },
       // where a point of the wheel's frame (mm) shows on the page (CSS pixels), for a test
       screenOf(point) {
-        const holder = wheel.getObjectByName("wheel") || wheel;
         const p = holder.localToWorld(new THREE.Vector3(...point)).project(camera);
         const r = canvas.getBoundingClientRect();
         return [r.left + ((p.x + 1) / 2) * r.width, r.top + ((1 - p.y) / 2) * r.height];
@@ -580,7 +577,7 @@
         ow.state.measuring = on;
         ow.state.measure = { points: [], distance_mm: null, radius_mm: null };
         pressed("toggle-measure", on);
-        if (ruler) { (wheel.getObjectByName("wheel") || wheel).remove(ruler); ruler = null; }
+        if (ruler) { holder.remove(ruler); ruler = null; }
         panel.replaceChildren($("p", { class: "hint" }, on ? "Click two points on the parts to measure between them."
           : "Click a part to see what it is and the checks about it."));
         render();
@@ -638,7 +635,7 @@
           nodes[o.name] = { obj: o, home: o.position.clone(), exploded: o.position.clone().add(new THREE.Vector3(...off)),
             materials: [o.material] };
         });
-        const holder = wheel.getObjectByName("wheel") || wheel; // the node in the wheel frame, millimetres
+        holder = wheel.getObjectByName("wheel") || wheel;
         least = leastMarker();
         if (least) holder.add(least);
         const clashes = interferenceMarkers();
