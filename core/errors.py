@@ -17,14 +17,30 @@ class OmniwheelError(Exception):
     """Base of every error the command line turns into one line and exit code 2."""
 
 
+class _NotShown:
+    """The value of a key no spec has: a file given as a spec by mistake (a credentials
+    file, say) must not have its secrets echoed, so the message names the key alone."""
+
+    def __repr__(self) -> str:
+        return "NOT_SHOWN"
+
+    def __reduce__(self):
+        return "NOT_SHOWN"
+
+
+NOT_SHOWN = _NotShown()
+
+
 class SpecError(OmniwheelError, ValueError):
-    """A spec value that is not allowed: names the key, the value and what is allowed."""
+    """A spec value that is not allowed: names the key, the value (unless NOT_SHOWN) and
+    what is allowed."""
 
     def __init__(self, key: str, value: Any, allowed: str):
         self.key = key
         self.value = value
         self.allowed = allowed
-        super().__init__(f"spec error: {printable(key)} = {show(value)}: {allowed}")
+        shown = " (its value not shown)" if value is NOT_SHOWN else f" = {show(value)}"
+        super().__init__(f"spec error: {printable(key)}{shown}: {allowed}")
 
     def __reduce__(self):  # across processes (a worker's refusal) with its fields, not its message
         return type(self), (self.key, self.value, self.allowed)

@@ -180,6 +180,11 @@ def console() -> None:
     os._exit(code)
 
 
+# Dask's loggers at ERROR (distributed.config's defaults set "distributed.client" and
+# "distributed.gc" apart from "distributed"; a dotted name can only be given as a literal)
+DASK_QUIET = {"DASK_LOGGING": repr({"distributed": "error", "distributed.client": "error", "distributed.gc": "error"})}
+
+
 def main(argv: list[str] | None = None) -> int:
     previous = interrupts.install()  # first: an interrupt from here on is never lost
     state = _State()
@@ -187,6 +192,9 @@ def main(argv: list[str] | None = None) -> int:
         args = parser().parse_args(argv)
         if getattr(args, "quiet", False):
             warnings.simplefilter("ignore")  # numerical warnings are not results
+            # nor are Dask's own log lines, here or in its workers (which read the
+            # environment when they import it)
+            os.environ.update(DASK_QUIET)
         return _run(args, state)
     except KeyboardInterrupt as exc:
         return _interrupted(getattr(exc, "signum", signal.SIGINT), state)
@@ -223,8 +231,17 @@ def _design(args: argparse.Namespace, spec, say) -> int:
     for key in result.free:
         print(f"{key} = {result.spec.get(key):g}")
     print(f"{result.goal}: {result.goal_value:.4g}; active: {'; '.join(result.active) or 'none'}")
-    print(f"design in  {path}")
+    print(f"design in  {_shown(path)}")
     return EXIT_OK
+
+
+def _shown(path: object) -> str:
+    """A path as a message or a summary shows it: its control and bidirectional characters
+    escaped, so that a folder's name cannot drive the terminal or forge a line."""
+    return printable(str(path), PATH_CHARS)
+
+
+PATH_CHARS = 300  # longest path a message shows whole
 
 
 def _interrupted(signum: int, state: _State) -> int:
@@ -244,10 +261,10 @@ class _State:
         if f is None:
             return "nothing written"
         if f.committed:
-            return f"{f.given} holds the complete new files (they were in place before it stopped)"
+            return f"{_shown(f.given)} holds the complete new files (they were in place before it stopped)"
         if f.partial:
-            return f"{f.given} holds some new files beside old ones, all listed in its manifest: run again"
-        return f"nothing written: {f.given} is as it was"
+            return f"{_shown(f.given)} holds some new files beside old ones, all listed in its manifest: run again"
+        return f"nothing written: {_shown(f.given)} is as it was"
 
 
 def _cache(action: str) -> int:
@@ -255,11 +272,11 @@ def _cache(action: str) -> int:
 
     if action == "clear":
         n, size = memo.clear()
-        print(f"{n} kept results deleted ({size / 1e6:.1f} MB) from {memo.cache_dir()}")
+        print(f"{n} kept results deleted ({size / 1e6:.1f} MB) from {_shown(memo.cache_dir())}")
     else:
         found = memo.entries()
         size = sum(p.stat().st_size for p in found)
-        print(f"{len(found)} kept results, {size / 1e6:.1f} MB, in {memo.cache_dir()} (at most "
+        print(f"{len(found)} kept results, {size / 1e6:.1f} MB, in {_shown(memo.cache_dir())} (at most "
               f"{memo.cap_mb():g} MB; {'off' if not memo.enabled() else 'on'})")
     return EXIT_OK
 
@@ -379,7 +396,7 @@ def _run(args: argparse.Namespace, state: _State) -> int:
             interrupts.checkpoint()
             if not args.quiet:
                 passed = sum(bool(r.get("passed")) for r in rows)
-                print(f"{len(rows)} designs, {passed} pass; table in {written / 'sweep.csv'}")
+                print(f"{len(rows)} designs, {passed} pass; table in {_shown(written / 'sweep.csv')}")
             return EXIT_OK
         if args.command == "compare":
             results = pipeline.compare(spec, types, progress=say, mujoco=not args.no_mujoco)
@@ -389,7 +406,7 @@ def _run(args: argparse.Namespace, state: _State) -> int:
                 from omniwheel.checks.compare import compare_md
 
                 print(compare_md(results, spec).split("\n\n")[2])
-                print(f"results in  {written / 'compare.md'}")
+                print(f"results in  {_shown(written / 'compare.md')}")
             return EXIT_OK
         if args.command == "simulate":
             result = pipeline.build(spec, progress=say, simulated=False)
@@ -399,7 +416,7 @@ def _run(args: argparse.Namespace, state: _State) -> int:
             interrupts.checkpoint()
             if not args.quiet:
                 print(simulation_table(sim))
-                print(f"results in  {written / 'validation.json'}")
+                print(f"results in  {_shown(written / 'validation.json')}")
             for r in sim.runs:
                 if not r.within_bounds:
                     print(f"omniwheel: {r.plan.name} misses the paper's bounds", file=sys.stderr)
@@ -415,14 +432,14 @@ def _run(args: argparse.Namespace, state: _State) -> int:
 
                 text = slicing_md([s for s, _ in sliced[1]], spec, sliced[0])
                 print(text[text.index("| plate"):].rstrip())
-                print(f"G-code in  {written}")
+                print(f"G-code in  {_shown(written)}")
             return EXIT_OK
         if args.command == "export":
             result = pipeline.build(spec, progress=say, simulated=False)
             written = pipeline.write_sim(result, folder, progress=say)
             interrupts.checkpoint()
             if not args.quiet:
-                print(f"simulator descriptions in {written}")
+                print(f"simulator descriptions in {_shown(written)}")
             return EXIT_OK
         if args.command == "check":
             result = pipeline.build(spec, progress=say, strict=False, scheduler=scheduler)
@@ -455,11 +472,11 @@ def _told(args: argparse.Namespace, written: Path, outcome: _Outcome) -> int:
     interrupts.checkpoint()
     if not args.quiet:
         if outcome.summary:
-            print(f"{outcome.summary}\nwritten to  {written}")
+            print(f"{outcome.summary}\nwritten to  {_shown(written)}")
             print()
         print(outcome.table)
         if (written / "report.html").is_file():  # not with --only shop, say
-            print(f"report in   {written / 'report.html'}")
+            print(f"report in   {_shown(written / 'report.html')}")
     for line in outcome.failures:
         print(line, file=sys.stderr)
     return EXIT_OK if outcome.passed else EXIT_CHECK_FAILED

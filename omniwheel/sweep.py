@@ -78,9 +78,11 @@ def parse_grid(items: list[str]) -> Grid:
                 raise SpecError("--grid", item, "must be KEY=START:STOP:STEP with numbers, or KEY=a,b,c") from None
             if not (math.isfinite(start) and math.isfinite(stop) and math.isfinite(step)) or step <= 0 or stop < start:
                 raise SpecError("--grid", item, "needs a positive STEP and STOP >= START")
-            count = math.floor((stop - start) / step + 1e-9) + 1
-            if count > MAX_DESIGNS:
-                raise SpecError("--grid", item, f"gives {count} values; a sweep has at most {MAX_DESIGNS} designs")
+            steps = (stop - start) / step  # inf where the range overflows a float
+            if not steps < MAX_DESIGNS:
+                raise SpecError("--grid", item, f"gives more than {MAX_DESIGNS} values; a sweep has at most "
+                                                f"{MAX_DESIGNS} designs")
+            count = math.floor(steps + 1e-9) + 1
             vals = [round(start + k * step, 12) for k in range(count)]
             if isinstance(default, int) and not isinstance(default, bool):
                 if any(v != int(v) for v in vals):
@@ -90,6 +92,8 @@ def parse_grid(items: list[str]) -> Grid:
             vals = [parse_override(f"{key}={part}")[1] for part in text.split(",")]
         else:  # one value, or a TOML array of them
             vals = list(raw) if isinstance(raw, list) else [raw]
+        if any(isinstance(v, float) and not math.isfinite(v) for v in vals):  # no spec key takes one
+            raise SpecError("--grid", item, "every value must be a finite number")
         if key in keys:
             raise SpecError("--grid", item, f"{key} is swept twice")
         keys.append(key)

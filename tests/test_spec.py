@@ -66,7 +66,6 @@ def test_toml_file_and_overrides(tmp_path):
     (["rollers.big.cup_radius=2"], "rollers.big.cup_radius", "bore radius"),
     (["axle.diameter=30"], "axle.diameter", "end face"),
     (["rollers.edge_fillet=5"], "rollers.edge_fillet", "flat end face"),
-    (["rollers.big.colour=1"], "rollers.big.colour", "unknown key"),
     (["wheel=3"], "wheel", "table"),
     (["wheel.diameter.x=3"], "wheel.diameter", "must be a number"),
     (["wheel.diameter=3", "wheel.diameter.x=3"], "wheel.diameter", "not a table"),
@@ -79,6 +78,26 @@ def test_each_refusal_names_key_value_and_what_is_allowed(overrides, key, words)
     msg = str(e.value)
     assert msg.startswith(f"spec error: {key} = ")
     assert words in msg
+
+
+@pytest.mark.parametrize("text, key", [
+    ('password = "hunter2-secret"\n', "password"),
+    ('[aws]\nsecret_access_key = "hunter2-secret"\n', "aws"),
+    ('[rollers.big]\ntoken = "hunter2-secret"\n', "rollers.big.token"),
+])
+def test_an_unknown_key_is_named_without_its_value(tmp_path, text, key):
+    """A file given as the spec by mistake (a credentials file) must not have its secrets
+    echoed: an unknown key's value is not shown."""
+    f = tmp_path / "credentials.toml"
+    f.write_text(text)
+    with pytest.raises(SpecError) as e:
+        load_spec(str(f))
+    assert e.value.key == key
+    assert str(e.value).startswith(f"spec error: {key} (its value not shown): unknown key")
+    assert "hunter2" not in str(e.value)
+    with pytest.raises(SpecError) as e:
+        load_spec(overrides=["rollers.big.colour='hunter2-secret'"])
+    assert "hunter2" not in str(e.value) and "unknown key" in str(e.value)
 
 
 def test_longest_allowed_big_roller_is_the_closed_form():

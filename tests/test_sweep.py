@@ -34,7 +34,12 @@ def test_a_grid_of_ranges_and_lists():
 
 
 @pytest.mark.parametrize("item, says", [("wheel.colour=1,2", "not a key"), ("wheel.pairs=5:8:0", "positive STEP"),
-                                        ("wheel.pairs=5:8:0.5", "whole"), ("rollers.big.length=1:9:x", "numbers")])
+                                        ("wheel.pairs=5:8:0.5", "whole"), ("rollers.big.length=1:9:x", "numbers"),
+                                        # a value no key takes, or a range past a float's reach, before any work
+                                        ("wheel.diameter=nan", "finite"), ("wheel.diameter=300,inf", "finite"),
+                                        ("wheel.diameter=[300.0, nan]", "finite"),
+                                        ("wheel.diameter=0:1e308:1e-308", "at most 100000"),
+                                        ("wheel.diameter=300:310:1e-300", "at most 100000")])
 def test_a_bad_grid_names_itself(item, says):
     with pytest.raises(SpecError) as e:
         parse_grid([item])
@@ -150,3 +155,20 @@ def test_a_sweep_run_again_takes_the_rows_an_earlier_run_finished(tmp_path, monk
     moved = (BASE[0], (*BASE[1], "rollers.edge_fillet=0.4"))
     run_sweep(grid, moved, "local:1", progress=said.append)
     assert not any("kept from an earlier sweep" in m for m in said)
+
+
+@pytest.mark.slow
+def test_quiet_silences_dasks_own_log_lines_here_and_in_its_workers(tmp_path):
+    """A worker's memory warning, forced by a spill threshold no process can keep under,
+    is printed by the worker's own logger: --quiet leaves stderr empty all the same."""
+    import os
+
+    exe = shutil.which("omniwheel", path=str(Path(sys.executable).parent)) or "omniwheel"
+    env = {**os.environ, "DASK_DISTRIBUTED__WORKER__MEMORY__SPILL": "0.001",
+           "DASK_DISTRIBUTED__WORKER__MEMORY__TARGET": "0.0005"}
+    args = [exe, "sweep", "--no-cache", "--grid", "wheel.pairs=6,7,8", "--set", BASE[1][0], "--set", BASE[1][1]]
+    loud = subprocess.run([*args, "--out", str(tmp_path / "loud")], capture_output=True, text=True, env=env)
+    assert loud.returncode == 0 and "distributed.worker.memory - WARNING" in loud.stderr  # the test can fail
+    quiet = subprocess.run([*args, "--quiet", "--out", str(tmp_path / "quiet")], capture_output=True, text=True,
+                           env=env)
+    assert quiet.returncode == 0 and quiet.stderr == "" and quiet.stdout == ""

@@ -336,6 +336,22 @@ def test_an_interrupted_rebuild_leaves_the_old_folder_and_no_leftovers(built, tm
 
 
 @pytest.mark.slow
+def test_a_hostile_folder_name_is_echoed_escaped(tmp_path):
+    """ESC, a newline and U+202E (right-to-left override) in --out: the interrupt's message
+    stays one line that cannot drive the terminal or forge a second line."""
+    out = tmp_path / "x\x1b[31mred\nforged line\u202e"
+    proc = _start(["build"], out)
+    _wait_for(proc, "rollers")
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 130
+    last = err.rstrip("\n").split("\n")[-1]
+    assert last.startswith("omniwheel: interrupted by SIGINT; nothing written: ") and last.isprintable()
+    assert "x\\x1b[31mred\\nforged line\\u202e is as it was" in last
+    assert "\x1b" not in err and "\u202e" not in err
+
+
+@pytest.mark.slow
 def test_an_interrupted_first_build_leaves_no_folder(tmp_path):
     for phase in ("layout", "contact trace", "drawing"):
         proc = _start(["build"], tmp_path / "new" / "out")

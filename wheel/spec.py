@@ -22,7 +22,7 @@ from dataclasses import dataclass, field, fields, is_dataclass
 from pathlib import Path
 from typing import Any
 
-from omniwheel.core.errors import SpecError
+from omniwheel.core.errors import NOT_SHOWN, SpecError
 from omniwheel.wheel import geometry as g
 from omniwheel.wheel.bearings import CATALOGUE
 from omniwheel.wheel.bolting import CLASS_12_LEAST, CLEARANCE, GRADES, metric_size
@@ -597,7 +597,7 @@ def _build(cls: type, data: Any, prefix: str) -> Any:
     for key in data:
         if key not in known:
             allowed = ", ".join(prefix + k for k in known)
-            raise SpecError(prefix + str(key), data[key], f"unknown key; allowed here: {allowed}")
+            raise SpecError(prefix + str(key), NOT_SHOWN, f"unknown key; allowed here: {allowed}")
     values = {}
     for f in fields(cls):
         key = prefix + f.name
