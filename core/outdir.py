@@ -203,18 +203,29 @@ class OutputFolder:
             target = Path(os.path.realpath(text))
         except (OSError, ValueError) as exc:
             raise OutputError(text, _why(exc)) from None
-        created = _make_folders(text, target)
-        folder = cls(text, target, scope, created)
-        try:
-            folder._open()
-        except BaseException:
-            folder._release(remove_created=True)
-            raise
-        return folder
+        for _ in range(RACE_TRIES):
+            try:
+                created = _make_folders(text, target)
+            except _Vanished:
+                time.sleep(0.005)
+                continue
+            folder = cls(text, target, scope, created)
+            try:
+                folder._open()
+                return folder
+            except _Vanished:  # another run made or removed a folder on the way: look again
+                folder._release(remove_created=True)
+            except BaseException:
+                folder._release(remove_created=True)
+                raise
+            time.sleep(0.005)
+        raise OutputError(text, "is made and removed again by other runs as this one opens it; try again")
 
     def _open(self) -> None:
         try:
             self._fd = os.open(self.path, os.O_RDONLY | os.O_DIRECTORY | os.O_CLOEXEC)
+        except FileNotFoundError:
+            raise _Vanished from None
         except OSError as exc:
             raise OutputError(self.given, _why(exc)) from None
         self._dev = os.fstat(self._fd).st_dev
@@ -232,6 +243,8 @@ class OutputFolder:
             self.manifest = self._read_manifest()
             self._refuse_foreign(self.manifest)
             self._remove_stale_stages()
+        except FileNotFoundError:  # the folder or its META removed by a run that gave up on it
+            raise _Vanished from None
         except OSError as exc:
             raise OutputError(self.given, _why(exc)) from None
 
@@ -279,9 +292,9 @@ class OutputFolder:
             except FileNotFoundError:
                 same = False
             if same:
+                self._lock_fd = fd  # held from here: a failure below (a full disk) still removes it
                 os.ftruncate(fd, 0)
                 os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
-                self._lock_fd = fd
                 return
             os.close(fd)
         raise OutputError(self.given, "its lock keeps changing hands; try again")
@@ -516,6 +529,14 @@ def _why(exc: OSError | ValueError) -> str:
     return str(exc)
 
 
+RACE_TRIES = 50  # how often open() looks again at a folder other runs make and remove meanwhile
+
+
+class _Vanished(Exception):
+    """A folder on the way is missing: another run made it after this one looked, or
+    removed it (one it had made and gave up on) after."""
+
+
 def _make_folders(text: str, target: Path) -> list[Path]:
     """Create the missing folders up to target; name the first problem on the way."""
     missing: list[Path] = []
@@ -541,10 +562,12 @@ def _make_folders(text: str, target: Path) -> list[Path]:
             os.mkdir(q, 0o777)
             created.append(q)
     except FileExistsError:
-        pass  # made meanwhile by someone else: the checks that follow decide
+        pass  # made meanwhile by another run: the checks that follow decide, or open() looks again
     except OSError as exc:
         for q in reversed(created):
             _ignore(os.rmdir, q)
+        if isinstance(exc, FileNotFoundError):  # a folder above removed meanwhile by another run
+            raise _Vanished from None
         raise OutputError(text, _why(exc)) from None
     return created
 

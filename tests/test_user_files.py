@@ -4,6 +4,7 @@ temporary folders and compares them byte for byte before and after."""
 
 from __future__ import annotations
 
+import errno
 import hashlib
 import json
 import os
@@ -232,6 +233,23 @@ def test_a_full_disk_is_one_line_and_leaves_the_folder_as_it_was(built, tmp_path
     assert snapshot(out) == before
 
 
+def test_a_disk_full_before_the_lock_is_written_leaves_nothing_behind(tmp_path, mount):
+    """The lock's pid cannot be written: the refusal removes the lock, omniwheel's folder
+    and the folders the run made, and leaves a user's empty folder as it was."""
+    disk = mount(tmp_path / "full", "size=64k")
+    (disk / "mine").mkdir()
+    with open(disk / "fill", "wb", buffering=0) as f:  # to the last block
+        try:
+            while True:
+                f.write(b"\0" * 4096)
+        except OSError as exc:
+            assert exc.errno == errno.ENOSPC
+    before = snapshot(disk)
+    for out in (disk / "new" / "out", disk / "mine"):
+        one_line_refusal(run("build", "--quiet", "--out", str(out), *FAST), "file system is full")
+        assert snapshot(disk) == before, out
+
+
 @pytest.mark.slow
 def test_an_empty_mount_point_is_an_output_folder_like_any_other(tmp_path, mount):
     where = mount(tmp_path / "stick")
@@ -300,6 +318,40 @@ def test_every_command_refuses_a_folder_another_run_holds(built, tmp_path):
             one_line_refusal(run(*args, "--out", str(out), *FAST), "another omniwheel run", f"pid {os.getpid()}")
         assert snapshot(out) == before
     manifest_is_true(out)
+
+
+def _open_briefly(path: str, answers) -> None:
+    try:
+        with OutputFolder.open(path):
+            time.sleep(0.001)
+        answers.put("opened")
+    except OutputError as exc:
+        answers.put(exc.reason)
+
+
+def test_runs_racing_to_make_one_new_folder_either_open_it_or_are_told_another_holds_it(tmp_path):
+    """Three processes open the same new folder at once, 150 times: a run that made a
+    folder and gave it up removes it again, which a run that looked a moment before once
+    met as "No such file or directory" (98 of 900 opens here)."""
+    import collections
+    import multiprocessing
+
+    ctx = multiprocessing.get_context("fork")
+    answers, seen = ctx.Queue(), collections.Counter()
+    for k in range(150):
+        procs = [ctx.Process(target=_open_briefly, args=(str(tmp_path / f"r{k}" / "out"), answers)) for _ in range(3)]
+        for p in procs:
+            p.start()
+        for p in procs:
+            p.join()
+        seen.update(answers.get(timeout=10) for _ in procs)
+    assert seen["opened"] >= 150  # at least one run of each round
+    others = {r for r in seen if r != "opened"}
+    assert all(r.startswith("another omniwheel run") for r in others), seen
+    # nothing written: at most the empty folder a run made while another held it (neither may remove
+    # what the other may still use)
+    assert [p for p in tmp_path.rglob("*") if p.name != "out" and not p.name.startswith("r")] == []
+    assert all(not any(p.iterdir()) for p in tmp_path.rglob("out"))
 
 
 @pytest.mark.slow
