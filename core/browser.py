@@ -5,7 +5,9 @@ on the PATH) and the selenium package (the test extra)."""
 
 from __future__ import annotations
 
+import os
 import shutil
+import tempfile
 import time
 from pathlib import Path
 
@@ -48,7 +50,25 @@ def start(extra: tuple[str, ...] = (), size: tuple[int, int] | None = None, mobi
         options.add_experimental_option("mobileEmulation", {"deviceMetrics": {
             "width": size[0], "height": size[1], "pixelRatio": 2, "touch": True}})
     options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-    return webdriver.Chrome(options=options, service=Service(shutil.which("chromedriver")))
+    # the browser's profile, settings and caches (Chromium's, dconf's) in a folder of its own,
+    # removed when the session quits: nothing is left in the user's home
+    home = tempfile.mkdtemp(prefix="omniwheel-chromium-")
+    options.add_argument(f"--user-data-dir={home}/profile")
+    env = {**os.environ, "HOME": home, "XDG_CONFIG_HOME": f"{home}/config", "XDG_CACHE_HOME": f"{home}/cache",
+           "XDG_DATA_HOME": f"{home}/data"}
+
+    class Session(webdriver.Chrome):
+        def quit(self) -> None:
+            try:
+                super().quit()
+            finally:
+                shutil.rmtree(home, ignore_errors=True)
+
+    try:
+        return Session(options=options, service=Service(shutil.which("chromedriver"), env=env))
+    except BaseException:
+        shutil.rmtree(home, ignore_errors=True)
+        raise
 
 
 def open_page(driver, path: Path, seconds: float = 60) -> float:

@@ -135,6 +135,13 @@ def _child(fn: Callable[..., Any], args: tuple, write: int, parent: int, held) -
         os._exit(code)  # no parent's atexit, finaliser or cleanup may run here
 
 
+def dies_with_this_process() -> Callable[[], None]:
+    """A `preexec_fn` for subprocess: the child is killed when this process dies, even by
+    SIGKILL, so that no command it started (a benchmark's build) runs on without it."""
+    parent = os.getpid()
+    return lambda: _die_with_parent(parent)
+
+
 def _die_with_parent(parent: int) -> None:
     if sys.platform.startswith("linux"):
         try:

@@ -37,6 +37,7 @@ from omniwheel.checks.report import analyse_contact, cover_points_near_floor
 from omniwheel.checks.sequence import prove
 from omniwheel.checks.strength import strength_checks
 from omniwheel.checks.tolerance import tolerance_ripple
+from omniwheel.core.parallel import dies_with_this_process
 from omniwheel.wheel.contact import SupportModel, contact_trace
 from omniwheel.wheel.spec import Spec
 
@@ -125,7 +126,7 @@ def occt_import_seconds(repeat: int = 3) -> float:
         times = []
         for _ in range(repeat):
             t0 = time.perf_counter()
-            subprocess.run([sys.executable, "-c", code], check=True)
+            subprocess.run([sys.executable, "-c", code], check=True, preexec_fn=dies_with_this_process())
             times.append(time.perf_counter() - t0)
         return min(times)
 
@@ -279,7 +280,7 @@ def floor_seconds(code: str, repeat: int = 3, suffix: str = "stl", args: tuple[s
         for k in range(repeat):
             t0 = time.perf_counter()
             subprocess.run([sys.executable, "-c", code, str(Path(d) / f"floor_{k}.{suffix}"), *args], check=True,
-                           capture_output=True)
+                           capture_output=True, preexec_fn=dies_with_this_process())
             best = min(best, time.perf_counter() - t0)
     return best
 
@@ -353,7 +354,8 @@ def _command(args: list[str], out: Path, repeat: int, cache: Path | None = None)
     best = (math.inf, math.nan)
     for k in range(repeat):
         r0, t0 = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
-        subprocess.run([exe, "build", "--quiet", "--out", str(out / f"b{k}"), *args], check=True, env=env)
+        subprocess.run([exe, "build", "--quiet", "--out", str(out / f"b{k}"), *args], check=True, env=env,
+                       preexec_fn=dies_with_this_process())
         wall, r1 = time.perf_counter() - t0, resource.getrusage(resource.RUSAGE_CHILDREN)
         cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
         best = min(best, (wall, cpu))
@@ -484,7 +486,7 @@ def run_scaling(say: Callable[[str], None] = lambda _m: None) -> list[tuple]:
         for k, (what, overrides) in enumerate(scaling_points()):
             say(f"scaling: {what}")
             run = subprocess.run([sys.executable, "-c", SCALING_RUN, str(Path(d) / f"o{k}"), json.dumps(overrides)],
-                                 check=True, capture_output=True, text=True)
+                                 check=True, capture_output=True, text=True, preexec_fn=dies_with_this_process())
             r = json.loads(run.stdout.strip().splitlines()[-1])
             rows.append((what, r["triangles"], r["build"], r["seconds"], r["rss_mib"], r["passed"]))
     return rows

@@ -2,6 +2,8 @@
 is asserted: speed is the benchmark's to measure, not a test's)."""
 
 import subprocess
+import tempfile
+from pathlib import Path
 import sys
 
 import pytest
@@ -89,3 +91,79 @@ def test_the_growth_exponent_and_the_scaling_family():
     assert len(points) == 9
     for what, overrides in points[3::5]:  # 7 pairs and 12 pairs
         assert evaluate(load_spec(overrides=[*overrides, "mesh.tolerance=0.05"])).structure is not None, what
+
+
+@pytest.mark.slow
+def test_a_browser_session_leaves_nothing_in_the_users_home(tmp_path, monkeypatch):
+    """`bench --page` and the page tests start Chromium: its profile, its settings and
+    dconf's cache go to a folder of the session's own, removed when it quits."""
+    from omniwheel.core import browser
+
+    why = browser.missing()
+    if why:
+        pytest.skip(why + " (.ci/run installs them)")
+    home = tmp_path / "home"
+    home.mkdir()
+    monkeypatch.setenv("HOME", str(home))
+    for key in ("XDG_CONFIG_HOME", "XDG_CACHE_HOME", "XDG_DATA_HOME"):
+        monkeypatch.delenv(key, raising=False)
+    page = tmp_path / "page.html"
+    page.write_text("<html><body><script>document.body.dataset.ready = 'yes';</script></body></html>")
+    before = set(Path(tempfile.gettempdir()).glob("omniwheel-chromium-*"))
+    driver = browser.start()
+    try:
+        browser.open_page(driver, page)
+        assert set(Path(tempfile.gettempdir()).glob("omniwheel-chromium-*")) - before  # where it went instead
+    finally:
+        driver.quit()
+    assert list(home.rglob("*")) == []
+    assert set(Path(tempfile.gettempdir()).glob("omniwheel-chromium-*")) == before
+
+
+def _children(pid: int) -> set[int]:
+    found = set()
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            found.add(int(stat.parent.name))
+    return found
+
+
+def _cmdline(pid: int) -> bytes:
+    try:
+        return Path(f"/proc/{pid}/cmdline").read_bytes()
+    except OSError:
+        return b""
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="PR_SET_PDEATHSIG is Linux's")
+def test_the_commands_a_benchmark_starts_die_with_it(tmp_path):
+    """`bench --budgets` killed by SIGKILL (no handler runs) leaves no build running on."""
+    import os
+    import shutil
+    import signal
+    import time
+
+    exe = shutil.which("omniwheel", path=str(Path(sys.executable).parent)) or "omniwheel"
+    bench = subprocess.Popen([exe, "bench", "--budgets", "--quiet"], stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL, env={**os.environ, "TMPDIR": str(tmp_path)})
+    deadline = time.monotonic() + 120
+
+    def builds() -> set[int]:  # its first commands (the floor's) take a second; a build ten
+        return {p for p in _children(bench.pid) if b"\0build\0--quiet\0--out\0" in _cmdline(p)}
+
+    while not (started := builds()):
+        assert time.monotonic() < deadline and bench.poll() is None, "the benchmark started no build"
+        time.sleep(0.05)
+    time.sleep(0.5)
+    bench.kill()
+    bench.wait()
+    deadline = time.monotonic() + 3
+    while alive := {p for p in started if Path(f"/proc/{p}").exists()
+                    and Path(f"/proc/{p}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"}:
+        assert time.monotonic() < deadline, f"still running after the benchmark died: {alive}"
+        time.sleep(0.05)
