@@ -2,9 +2,9 @@
 is asserted: speed is the benchmark's to measure, not a test's)."""
 
 import subprocess
+import sys
 import tempfile
 from pathlib import Path
-import sys
 
 import pytest
 import trimesh
@@ -145,7 +145,6 @@ def test_the_commands_a_benchmark_starts_die_with_it(tmp_path):
     """`bench --budgets` killed by SIGKILL (no handler runs) leaves no build running on."""
     import os
     import shutil
-    import signal
     import time
 
     exe = shutil.which("omniwheel", path=str(Path(sys.executable).parent)) or "omniwheel"
