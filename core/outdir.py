@@ -384,6 +384,7 @@ class OutputFolder:
             self._refuse_foreign(self.manifest)
             old = self.manifest
             dropped = [rel for rel in old.files if self.scope(rel) and rel not in written]
+            self._refuse_short_of_room(old, written)
             self._write_manifest(Manifest(files=dict(old.files), pending=dict(written)))
             self.partial = True  # until the moves are done or undone: the manifest lists old and new
             stage_fd = _open_dir(self._meta_fd, self._stage, self._dev)
@@ -462,6 +463,25 @@ class OutputFolder:
             os.close(self._stage_fd)
             self._stage_fd = -1
 
+    def _refuse_short_of_room(self, old: Manifest, written: dict[str, Entry]) -> None:
+        """Refuse, before anything is moved, a commit its file system has no room for: the
+        moves need none, but the folders made for new files, the stage's folder for the old
+        ones and the manifest written twice over need blocks and inodes (a commit that ran
+        out half-way would be undone; this one never starts)."""
+        folders = {rel.rsplit("/", 1)[0] for rel in written if "/" in rel}
+        missing = {f for f in folders if not _exists_below(self._fd, f)}
+        parents = {"/".join(f.split("/")[: i + 1]) for f in missing for i in range(f.count("/") + 1)}
+        new = {f for f in parents if not _exists_below(self._fd, f)}
+        manifest = len(Manifest(files=dict(old.files), pending=dict(written)).to_json())
+        need_bytes = 2 * manifest + COMMIT_SLACK_BYTES * (len(new) + 2)
+        need_inodes = len(new) + 2  # the new folders, the aside folder and the manifest's temporary
+        room = os.fstatvfs(self._fd)
+        free_bytes, free_inodes = room.f_bavail * room.f_frsize, room.f_favail
+        if free_bytes < need_bytes or (room.f_files and free_inodes < need_inodes):  # f_files 0: none counted
+            raise OutputError(self.given, f"its file system has too little room left to put the new files in place "
+                              f"({free_bytes:,} bytes and {free_inodes:,} inodes free, {need_bytes:,} and "
+                              f"{need_inodes} needed); nothing was changed")
+
     def _write_manifest(self, manifest: Manifest) -> None:
         tmp = f"{MANIFEST}.tmp"
         _ignore(os.unlink, tmp, dir_fd=self._meta_fd)  # a killed run's, checked ours by the scan: never written through
@@ -529,6 +549,7 @@ def _why(exc: OSError | ValueError) -> str:
     return str(exc)
 
 
+COMMIT_SLACK_BYTES = 4096  # a block for each folder a commit makes, and for the manifest's growth
 RACE_TRIES = 50  # how often open() looks again at a folder other runs make and remove meanwhile
 
 
@@ -610,6 +631,14 @@ def _open_parent(root_fd: int, rel: str, dev: int, made: list[str] | None = None
             os.close(fd)
         fd = child
     return fd
+
+
+def _exists_below(root_fd: int, rel: str) -> bool:
+    try:
+        os.stat(rel, dir_fd=root_fd, follow_symlinks=False)
+        return True
+    except FileNotFoundError:
+        return False
 
 
 def _is_file(parent: int, name: str) -> bool:

@@ -533,6 +533,38 @@ def test_a_commit_that_fails_part_way_is_undone_whole(tmp_path, monkeypatch, at,
     assert manifest_is_true(out).keys() == {"a.txt", "b.txt", "c.txt", "sub/d.txt"}
 
 
+@pytest.mark.parametrize("short", ["inodes", "bytes"])
+def test_a_commit_its_file_system_has_no_room_for_is_refused_before_any_move(tmp_path, mount, short):
+    """The staged files are written; then the file system's last inodes (or blocks) go to
+    another process: the commit, which needs a new folder, the stage's aside folder and
+    the manifest's temporary, is refused in one line and the folder is the old one."""
+    disk = mount(tmp_path / "d", "size=4m", "nr_inodes=400")
+    out = _old_folder(disk)
+    before = snapshot(out)
+    folder = OutputFolder.open(out)
+    written = _stage_new(folder)
+    (disk / "other").mkdir()
+    k = 0
+    try:
+        while True:  # another process takes what is left
+            with open(disk / "other" / str(k), "wb") as f:
+                k += 1
+                if short == "bytes":
+                    while True:
+                        f.write(b"\0" * 65536)
+    except OSError as exc:
+        assert exc.errno == errno.ENOSPC
+    if short == "bytes":  # each file took an inode: give back some, none of the blocks
+        for n in range(1, min(k, 20)):
+            (disk / "other" / str(n)).unlink()
+    with pytest.raises(OutputError) as e:
+        folder.commit(written)
+    assert "too little room left" in str(e.value) and "nothing was changed" in str(e.value)
+    folder.close()
+    assert snapshot(out) == before
+    assert manifest_is_true(out).keys() == {"a.txt", "b.txt", "c.txt", "sub/d.txt"}
+
+
 def test_a_commit_killed_half_way_leaves_a_folder_the_next_run_owns(tmp_path, monkeypatch):
     """A commit stopped after some moves with no chance to undo them (kill -9): old and new
     files side by side, every one listed in the manifest, and the next run takes it."""
