@@ -18,6 +18,7 @@ links and is confined to the folder's own file system.
 
 from __future__ import annotations
 
+import dataclasses
 import errno
 import fcntl
 import hashlib
@@ -58,10 +59,14 @@ def everything(_rel: str) -> bool:
 class Entry:
     size: int
     sha256: str
+    spec: str = ""  # the digest of the spec the file was made from ("" where none was stated)
 
     @classmethod
     def of(cls, data: bytes) -> Entry:
         return cls(len(data), hashlib.sha256(data).hexdigest())
+
+    def to_dict(self) -> dict:
+        return {"size": self.size, "sha256": self.sha256, **({"spec": self.spec} if self.spec else {})}
 
 
 @dataclass
@@ -82,9 +87,9 @@ class Manifest:
     def to_json(self) -> bytes:
         doc = {"program": "omniwheel", "format": FORMAT,
                "note": "the files omniwheel wrote in this folder; it replaces or deletes nothing else",
-               "files": {k: vars(v) for k, v in sorted(self.files.items())}}
+               "files": {k: v.to_dict() for k, v in sorted(self.files.items())}}
         if self.pending:
-            doc["pending"] = {k: vars(v) for k, v in sorted(self.pending.items())}
+            doc["pending"] = {k: v.to_dict() for k, v in sorted(self.pending.items())}
         doc["mac"] = _mac(doc)
         return (json.dumps(doc, indent=1) + "\n").encode()
 
@@ -100,7 +105,8 @@ class Manifest:
             mac = doc.pop("mac", None)
             if not isinstance(mac, str) or not hmac.compare_digest(mac, _mac(doc)):
                 return None
-            tables = [{_checked_rel(k): Entry(int(v["size"]), str(v["sha256"])) for k, v in doc.get(t, {}).items()}
+            tables = [{_checked_rel(k): Entry(int(v["size"]), str(v["sha256"]), str(v.get("spec", "")))
+                       for k, v in doc.get(t, {}).items()}
                       for t in ("files", "pending")]
         except (ValueError, TypeError, KeyError, AttributeError):
             return None
@@ -186,6 +192,7 @@ class OutputFolder:
         self.committed = False
         self.partial = False  # a commit that failed half-way: old and new files side by side
         self.manifest = Manifest()
+        self.spec = ""  # the digest of the spec this run's files are made from (made_from)
 
     # --- opening -----------------------------------------------------------
 
@@ -346,6 +353,21 @@ class OutputFolder:
             if OWN_STAGE.fullmatch(entry.name) and entry.is_dir(follow_symlinks=False) and entry.name != self._stage:
                 _remove_tree(self._meta_fd, entry.name, self._dev)
 
+    def made_from(self, spec: str) -> None:
+        """This run's files are made from the spec of this digest: refuse, before any work, a
+        folder whose other files (another command's) were made from another, which the new
+        files would sit beside as if they belonged together (a report of one wheel beside the
+        parts of another).  The files this run writes are marked with it."""
+        other = sorted(rel for rel, e in self.manifest.files.items()
+                       if e.spec and e.spec != spec and not self.scope(rel))
+        if other:
+            shown = ", ".join(printable(r, 40) for r in other[:SHOWN_ENTRIES])
+            more = f" and {len(other) - SHOWN_ENTRIES} more" if len(other) > SHOWN_ENTRIES else ""
+            raise OutputError(self.given, f"holds files made from another spec ({shown}{more}), which this run's "
+                              "would sit beside as if from one; nothing was changed. Give the spec they were "
+                              "made from, make them again with this one first, or give another folder")
+        self.spec = spec
+
     # --- staging and commit ----------------------------------------------------
 
     def stage(self) -> Path:
@@ -378,6 +400,7 @@ class OutputFolder:
             _checked_rel(rel)
             if not self.scope(rel):
                 raise RuntimeError(f"{rel} is outside this command's files")
+        written = {rel: dataclasses.replace(e, spec=self.spec) for rel, e in written.items()}
         with deferred():
             # whatever appeared while the build ran is the user's, and stops the commit
             self.manifest = self._read_manifest()

@@ -451,7 +451,7 @@ def budgets_missed(results: list[BudgetResult], quick: bool = False) -> list[Bud
 # pairs no bracket fits the APR's rollers on the smaller wheel)
 SCALING_PAIRS = range(7, 13)
 SCALING_RUN = r'''
-import json, resource, sys, time
+import json, sys, time
 from omniwheel import pipeline
 from omniwheel.wheel.spec import load_spec
 spec = load_spec(None, json.loads(sys.argv[2]))
@@ -461,9 +461,7 @@ t_build = time.perf_counter() - t0
 pipeline.write(result, sys.argv[1])
 seconds = time.perf_counter() - t0
 placed = sum(len(pl.part.mesh.faces) for pl in result.assembly.placements)
-peak = max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
-print(json.dumps({"triangles": placed, "build": t_build, "seconds": seconds, "rss_mib": peak / 1024,
-                  "passed": result.report.passed}))
+print(json.dumps({"triangles": placed, "build": t_build, "seconds": seconds, "passed": result.report.passed}))
 '''
 
 
@@ -477,18 +475,30 @@ def scaling_points() -> list[tuple[str, list[str]]]:
 
 
 def run_scaling(say: Callable[[str], None] = lambda _m: None) -> list[tuple]:
-    """(what, triangles placed, build s, build and write s, peak RSS MiB, passes) per point, each
-    measured in a fresh process (its pictures' forked workers' peak included)."""
+    """(what, triangles placed, build s, build and write s, peak memory MiB of all its processes
+    by their proportional share, peak resident MiB of the largest, passes) per point, each
+    measured in a fresh process, its forked workers sampled with it every 20 ms."""
     import json
+
+    from omniwheel.workload import tree_memory_mb
 
     rows = []
     with tempfile.TemporaryDirectory(prefix="omniwheel-scaling-") as d:
         for k, (what, overrides) in enumerate(scaling_points()):
             say(f"scaling: {what}")
-            run = subprocess.run([sys.executable, "-c", SCALING_RUN, str(Path(d) / f"o{k}"), json.dumps(overrides)],
-                                 check=True, capture_output=True, text=True, preexec_fn=dies_with_this_process())
-            r = json.loads(run.stdout.strip().splitlines()[-1])
-            rows.append((what, r["triangles"], r["build"], r["seconds"], r["rss_mib"], r["passed"]))
+            proc = subprocess.Popen([sys.executable, "-c", SCALING_RUN, str(Path(d) / f"o{k}"), json.dumps(overrides)],
+                                    stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
+                                    preexec_fn=dies_with_this_process())
+            together = largest = 0.0
+            while proc.poll() is None:
+                now = tree_memory_mb(proc.pid)
+                together, largest = max(together, now[0]), max(largest, now[1])
+                time.sleep(0.02)
+            out = proc.stdout.read() if proc.stdout else ""
+            if proc.returncode:
+                raise subprocess.CalledProcessError(proc.returncode, "scaling run")
+            r = json.loads(out.strip().splitlines()[-1])
+            rows.append((what, r["triangles"], r["build"], r["seconds"], together, largest, r["passed"]))
     return rows
 
 
@@ -498,14 +508,16 @@ def exponent(n: list[float], y: list[float]) -> float:
 
 
 def format_scaling(rows: list[tuple]) -> str:
-    lines = ["| wheel | triangles placed | build s | build and write s | peak RSS MiB | all checks pass |",
-             "| --- | --- | --- | --- | --- | --- |"]
-    for what, tris, b, s, rss, ok in rows:
-        lines.append(f"| {what} | {tris:,} | {b:.2f} | {s:.2f} | {rss:.0f} | {'yes' if ok else 'no'} |")
+    lines = ["| wheel | triangles placed | build s | build and write s | memory MiB, all processes (PSS) | "
+             "largest process MiB (RSS) | all checks pass |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
+    for what, tris, b, s, together, largest, ok in rows:
+        lines.append(f"| {what} | {tris:,} | {b:.2f} | {s:.2f} | {together:.0f} | {largest:.0f} | "
+                     f"{'yes' if ok else 'no'} |")
     for label, sel in (("the tolerances", rows[:len(TOLERANCES)]), ("the pairs", rows[len(TOLERANCES):])):
         n = [r[1] for r in sel]
         lines.append(f"\nover {label}: time ~ triangles^{exponent(n, [r[3] for r in sel]):.2f}, "
-                     f"peak RSS ~ triangles^{exponent(n, [r[4] for r in sel]):.2f}")
+                     f"memory ~ triangles^{exponent(n, [r[4] for r in sel]):.2f}")
     return "\n".join(lines)
 
 

@@ -283,7 +283,7 @@ def _cache(action: str) -> int:
 
 def _run(args: argparse.Namespace, state: _State) -> int:
     from omniwheel.core import memo
-    from omniwheel.wheel.spec import load_spec, spec_to_toml
+    from omniwheel.wheel.spec import load_spec, spec_digest, spec_to_toml
 
     memo.check_settings()
     if args.command == "cache":
@@ -387,6 +387,7 @@ def _run(args: argparse.Namespace, state: _State) -> int:
              "slice": pipeline.slicing_scope}.get(args.command, pipeline.build_scope)
     with pipeline.output_folder(args.out, scope) as folder:  # refused here, before any work
         state.folder = folder
+        folder.made_from(spec_digest(spec))
         if args.command == "sweep":
             from omniwheel.sweep import run_sweep
 

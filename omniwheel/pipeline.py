@@ -32,6 +32,7 @@ from omniwheel.export.scopes import (
     slicing_scope,
     sweep_scope,
 )
+from omniwheel.workload import refuse_oversized
 from omniwheel.wheel.layout import compute_layout  # light: the build's heavy libraries come later
 from omniwheel.wheel.spec import Spec
 
@@ -91,6 +92,7 @@ def _measure(spec: Spec, say: Progress, strict: bool, simulated: bool, scheduler
 
     say("layout")
     layout = compute_layout(spec)
+    say(f"expected: {refuse_oversized(layout).describe()} (omniwheel.workload)")  # refused here if it cannot fit
     # the contact trace, vibration and tolerance analysis need the layout alone: forked before
     # trimesh, manifold3d and python-fcl are imported, they run while this process imports them
     contact = beside(analyse_contact, layout, False if scheduler else None)

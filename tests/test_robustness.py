@@ -62,7 +62,9 @@ def test_any_spec_values_load_or_name_the_key(flat):
     try:
         spec_from_dict(_nested(flat))
     except SpecError as e:
-        assert str(e).startswith(f"spec error: {e.key} = ")
+        # an unknown key is named without its value (it may be a secret of a file given by mistake)
+        assert str(e).startswith(f"spec error: {e.key} = " if e.key in SPEC_KEYS else
+                                 f"spec error: {e.key} (its value not shown): unknown key")
         # the key named is a real key of the spec, or one the input gave
         assert e.key in SPEC_KEYS or any(k == e.key or k.startswith(e.key + ".") for k in flat)
 
@@ -86,7 +88,9 @@ def test_random_wheels_build_and_check_or_fail_with_a_named_constraint(flat):
     try:
         spec = spec_from_dict(_nested(flat))
     except SpecError as e:
-        assert str(e).startswith(f"spec error: {e.key} = ")
+        # an unknown key is named without its value (it may be a secret of a file given by mistake)
+        assert str(e).startswith(f"spec error: {e.key} = " if e.key in SPEC_KEYS else
+                                 f"spec error: {e.key} (its value not shown): unknown key")
         event(f"spec error: {e.key}")
         return
     try:

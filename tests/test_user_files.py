@@ -270,12 +270,41 @@ def test_check_and_export_replace_only_their_own_files(built, tmp_path):
     changed = {k for k in before if before[k] != after.get(k)} - {f"{META}/manifest.json"}
     assert changed and all(k.startswith("report") for k in changed), changed
     assert manifest_is_true(out).keys() == files.keys()
-    r = run("export", "sim", "--quiet", "--out", str(out), *FAST, "--set", "sim.friction=0.8")
+    (out / "sim" / "base.xml").unlink()  # omniwheel's own file, gone: export makes it again
+    del after["sim/base.xml"]
+    r = run("export", "sim", "--quiet", "--out", str(out), *FAST, "--set", "checks.max_ripple_um=5")
     assert r.returncode == 0, r.stderr
     again = snapshot(out)
-    changed = {k for k in after if after[k] != again.get(k)} - {f"{META}/manifest.json"}
-    assert changed and all(k.startswith("sim/") for k in changed), changed
+    changed = {k for k in again if after.get(k) != again[k]} - {f"{META}/manifest.json"}
+    assert changed == {"sim/base.xml"}, changed
     manifest_is_true(out)
+
+
+def test_a_command_refuses_to_write_beside_files_made_from_another_spec(built, tmp_path):
+    """check or export sim with another wheel (or a rebuild beside another spec's results)
+    would leave one spec's report or simulator files beside another's parts: refused
+    before any work, with the folder as it was.  A limit that only judges is not another
+    wheel: its check belongs with the parts."""
+    out = copy_of(built, tmp_path)
+    before = snapshot(out)
+    for args in (["check", "--set", "wheel.cover=0.7"], ["export", "sim", "--set", "sim.friction=0.8"]):
+        one_line_refusal(run(*args, "--out", str(out), *FAST), "made from another spec", "nothing was changed")
+        assert snapshot(out) == before, args
+    r = run("check", "--quiet", "--out", str(out), *FAST, "--set", "checks.max_rim_gap=3")
+    assert r.returncode == 0, r.stderr
+    doc = json.loads((out / META / "manifest.json").read_text())
+    assert len({e["spec"] for e in doc["files"].values()}) == 1  # every file marked, all with one spec
+    # a folder an older omniwheel marked with no spec is taken as it is
+    one = json.loads((out / META / "manifest.json").read_text())
+    for e in one["files"].values():
+        del e["spec"]
+    one.pop("mac")
+    from omniwheel.core.outdir import _mac
+
+    one["mac"] = _mac(one)
+    (out / META / "manifest.json").write_text(json.dumps(one, indent=1) + "\n")
+    r = run("check", "--quiet", "--out", str(out), *FAST, "--set", "wheel.cover=0.7")
+    assert r.returncode in (0, 1), r.stderr
 
 
 def test_a_commit_drops_the_commands_old_files_and_only_those(tmp_path):

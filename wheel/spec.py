@@ -13,6 +13,7 @@ where it gives a number, and a feasible design choice where it does not.
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import math
 import os
 import stat
@@ -814,6 +815,13 @@ def _check_bearings(s: Spec) -> None:
 
 
 # --- writing ---------------------------------------------------------------
+
+def spec_digest(spec: Spec) -> str:
+    """What a folder's files are marked with as made from this spec: the digest of its
+    TOML with the limits that only judge at their defaults (`Spec.measured`), so that a
+    check with another limit still belongs with the parts it judges."""
+    return hashlib.sha256(spec_to_toml(spec.measured()).encode()).hexdigest()
+
 
 def spec_to_toml(spec: Spec) -> str:
     """TOML text of the whole spec, with each key's meaning and unit as a comment."""
