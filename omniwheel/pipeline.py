@@ -32,9 +32,9 @@ from omniwheel.export.scopes import (
     slicing_scope,
     sweep_scope,
 )
-from omniwheel.workload import refuse_oversized
 from omniwheel.wheel.layout import compute_layout  # light: the build's heavy libraries come later
 from omniwheel.wheel.spec import Spec
+from omniwheel.workload import refuse_oversized
 
 if TYPE_CHECKING:
     from omniwheel.checks.result import BuildResult
