@@ -26,54 +26,84 @@ def ros2_control(d: BaseDescription, plugin: str, parameters: str) -> list[str]:
     """The ros2_control block: velocity commands on the wheels, states of every joint
     (so that joint_state_broadcaster gives robot_state_publisher every roller too),
     and the Gazebo plugin that runs the controller manager on `parameters`."""
-    top = d.drive.top_speed
     out = ['  <ros2_control name="GazeboSimSystem" type="system">',
            f"    <hardware><plugin>{plugin}</plugin></hardware>"]
     for w in d.wheels:
-        out += [f'    <joint name="{w.name}_joint">',
-                f'      <command_interface name="velocity"><param name="min">{-top:.9g}</param>'
-                f'<param name="max">{top:.9g}</param></command_interface>',
-                '      <state_interface name="position"/><state_interface name="velocity"/>',
-                "    </joint>"]
+        out += wheel_command(d, w.name)
     for w in d.wheels:
-        for r in d.rollers:
-            out.append(f'    <joint name="{w.name}_{r.name}_joint"><state_interface name="position"/>'
-                       '<state_interface name="velocity"/></joint>')
-    out += ["  </ros2_control>",
-            '  <gazebo><plugin filename="gz_ros2_control-system" name="gz_ros2_control::GazeboSimROS2ControlPlugin">'
-            f"<parameters>{parameters}</parameters></plugin></gazebo>"]
+        out += roller_states(d, w.name)
+    out += ["  </ros2_control>", gazebo_control(parameters)]
     return out
 
 
-def base_urdf(d: BaseDescription, meshes: str = "meshes/", control: list[str] | None = None) -> str:
-    eye = np.eye(3)
+def wheel_command(d: BaseDescription, name: str) -> list[str]:
+    """A wheel joint's interfaces in a ros2_control block: velocity in, position and velocity out."""
+    top = d.drive.top_speed
+    return [f'    <joint name="{name}_joint">',
+            f'      <command_interface name="velocity"><param name="min">{-top:.9g}</param>'
+            f'<param name="max">{top:.9g}</param></command_interface>',
+            '      <state_interface name="position"/><state_interface name="velocity"/>',
+            "    </joint>"]
+
+
+def roller_states(d: BaseDescription, name: str) -> list[str]:
+    """A wheel's roller joints in a ros2_control block: their states, for joint_state_broadcaster."""
+    return [f'    <joint name="{name}_{r.name}_joint"><state_interface name="position"/>'
+            '<state_interface name="velocity"/></joint>' for r in d.rollers]
+
+
+def gazebo_control(parameters: str) -> str:
+    return ('  <gazebo><plugin filename="gz_ros2_control-system" name="gz_ros2_control::GazeboSimROS2ControlPlugin">'
+            f"<parameters>{parameters}</parameters></plugin></gazebo>")
+
+
+def wheel_links(d: BaseDescription, name: str, parent: str, origin: str, meshes: str) -> list[str]:
+    """One wheel: its hub link, the continuous joint that drives it from `parent` at `origin`
+    (an <origin> element), and its rollers' links and joints.  The base writes it with names;
+    the xacro macro (`omniwheel.sim.xacro`) with the macro's parameters in their place."""
     m = d.drive
+    out = [f'  <link name="{name}">{_inertial(d.collision.hub_inertia)}',
+           f'    <visual><geometry><mesh filename="{meshes}wheel_hub_visual.stl"/></geometry>'
+           '<material name="aluminium"/></visual>',
+           "  </link>",
+           f'  <joint name="{name}_joint" type="continuous"><parent link="{parent}"/>'
+           f'<child link="{name}"/>{origin}<axis xyz="0 0 1"/>'
+           f'<dynamics damping="{m.back_emf_damping:.9g}" friction="{m.friction_torque:.9g}"/>'
+           f'<limit effort="{m.max_torque:.9g}" velocity="{m.top_speed:.9g}"/></joint>']
+    for r in d.rollers:
+        mesh = f'<geometry><mesh filename="{meshes}roller_{r.kind}_hull.stl"/></geometry>'
+        roller = f"{name}_{r.name}"
+        out += [f'  <link name="{roller}">{_inertial(d.collision.rollers[r.kind].inertia)}',
+                f'    <visual>{mesh}<material name="cover"/></visual><collision>{mesh}</collision>',
+                "  </link>",
+                f'  <joint name="{roller}_joint" type="continuous"><parent link="{name}"/>'
+                f'<child link="{roller}"/>{_origin(r.pos_m, r.rotation)}<axis xyz="0 0 1"/></joint>',
+                f'  <gazebo reference="{roller}"><mu1>{d.friction:g}</mu1><mu2>{d.friction:g}</mu2></gazebo>']
+    return out
+
+
+MATERIALS = ['  <material name="cover"><color rgba="0.85 0.45 0.2 1"/></material>',
+             '  <material name="aluminium"><color rgba="0.72 0.75 0.8 1"/></material>']
+
+
+def base_link(d: BaseDescription) -> list[str]:
+    eye = np.eye(3)
     top = d.chassis_z_m
     chassis = f'<geometry><cylinder radius="{d.body_radius_m:.6g}" length="0.02"/></geometry>'
-    out = ['<?xml version="1.0"?>', f'<robot name="{d.name}">',
-           '  <material name="cover"><color rgba="0.85 0.45 0.2 1"/></material>',
-           '  <material name="aluminium"><color rgba="0.72 0.75 0.8 1"/></material>',
-           f'  <link name="base_link">{_inertial(d.body)}',
-           f"    <visual>{_origin((0, 0, top), eye)}{chassis}</visual>",
-           f"    <collision>{_origin((0, 0, top), eye)}{chassis}</collision>",
-           "  </link>"]
+    return [f'  <link name="base_link">{_inertial(d.body)}',
+            f"    <visual>{_origin((0, 0, top), eye)}{chassis}</visual>",
+            f"    <collision>{_origin((0, 0, top), eye)}{chassis}</collision>",
+            "  </link>"]
+
+
+def base_urdf(d: BaseDescription, meshes: str = "meshes/", control: list[str] | None = None) -> str:
+    out = ['<?xml version="1.0"?>', f'<robot name="{d.name}">', *MATERIALS, *base_link(d)]
     for w in d.wheels:
-        out += [f'  <link name="{w.name}">{_inertial(d.collision.hub_inertia)}',
-                f'    <visual><geometry><mesh filename="{meshes}wheel_hub_visual.stl"/></geometry>'
-                '<material name="aluminium"/></visual>',
-                "  </link>",
-                f'  <joint name="{w.name}_joint" type="continuous"><parent link="base_link"/>'
-                f'<child link="{w.name}"/>{_origin(w.pos_m, w.rotation)}<axis xyz="0 0 1"/>'
-                f'<dynamics damping="{m.back_emf_damping:.9g}" friction="{m.friction_torque:.9g}"/>'
-                f'<limit effort="{m.max_torque:.9g}" velocity="{m.top_speed:.9g}"/></joint>']
-        for r in d.rollers:
-            mesh = f'<geometry><mesh filename="{meshes}roller_{r.kind}_hull.stl"/></geometry>'
-            name = f"{w.name}_{r.name}"
-            out += [f'  <link name="{name}">{_inertial(d.collision.rollers[r.kind].inertia)}',
-                    f'    <visual>{mesh}<material name="cover"/></visual><collision>{mesh}</collision>',
-                    "  </link>",
-                    f'  <joint name="{name}_joint" type="continuous"><parent link="{w.name}"/>'
-                    f'<child link="{name}"/>{_origin(r.pos_m, r.rotation)}<axis xyz="0 0 1"/></joint>',
-                    f'  <gazebo reference="{name}"><mu1>{d.friction:g}</mu1><mu2>{d.friction:g}</mu2></gazebo>']
+        out += wheel_links(d, w.name, "base_link", origin(w.pos_m, w.rotation), meshes)
     out += (control or []) + ["</robot>", ""]
     return "\n".join(out)
+
+
+def origin(pos, R) -> str:
+    """An <origin> element: a position in m and a rotation as URDF's roll, pitch, yaw."""
+    return _origin(pos, R)
