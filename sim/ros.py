@@ -21,6 +21,7 @@ import math
 
 from omniwheel.sim.model import BaseDescription
 from omniwheel.sim.urdf import base_urdf, ros2_control
+from omniwheel.sim.xacro import EXAMPLE, WHEEL_MACROS, xacro_files, xacro_paths
 
 
 def mesh_names(kinds: tuple[str, ...]) -> tuple[str, ...]:
@@ -38,7 +39,7 @@ def package_name(d: BaseDescription | str) -> str:
 
 def package_paths(name: str) -> tuple[str, ...]:
     """The package's text files, by path inside it, for a robot of this name."""
-    return ("package.xml", "CMakeLists.txt", f"urdf/{name}.urdf", "config/controllers.yaml",
+    return ("package.xml", "CMakeLists.txt", f"urdf/{name}.urdf", *xacro_paths(name), "config/controllers.yaml",
             "launch/display.launch.py", "launch/gazebo.launch.py", "README.md", f"hooks/{package_name(name)}.dsv.in")
 
 
@@ -50,6 +51,7 @@ def package_files(d: BaseDescription) -> dict[str, str]:
         "package.xml": package_xml(d),
         "CMakeLists.txt": cmakelists(d),
         f"urdf/{d.name}.urdf": base_urdf(d, meshes=f"package://{pkg}/meshes/", control=control),
+        **xacro_files(d, pkg),
         "config/controllers.yaml": controllers_yaml(d),
         "launch/display.launch.py": display_launch(d),
         "launch/gazebo.launch.py": gazebo_launch(d),
@@ -197,4 +199,27 @@ and drive it with a `geometry_msgs/msg/TwistStamped` on `/{CONTROLLER}/cmd_vel`
 ros2_controllers from 4.30.0 (Jazzy) and 5.5.0 (Kilted, Rolling). The wheel
 joints take velocity commands (rad/s) through gz_ros2_control; every joint,
 rollers included, is published by joint_state_broadcaster.
+
+## The wheel on a robot of your own
+
+`urdf/{WHEEL_MACROS}` holds the wheel as two xacro macros:
+
+- `omniwheel_wheel` (`name`, `parent`, `mesh_dir`, and an `<origin>` block): the
+  hub link `name`, the continuous joint `name_joint` that drives it from
+  `parent`, and its {len(d.rollers)} rollers' links and joints. The joint turns about the
+  wheel's local z; put that axis where your wheel's axle points.
+- `omniwheel_wheel_ros2_control` (`name`): that wheel's joints inside your
+  `<ros2_control>` block (velocity in; every joint's state out).
+
+`urdf/{d.name}.urdf.xacro` is this base made from them, with a
+`use_mock_hardware` argument as the ros2_control demos have
+(`mock_components/GenericSystem` in place of Gazebo's system, and no Gazebo
+plugin): `xacro urdf/{d.name}.urdf.xacro use_mock_hardware:=true`.
+`urdf/{EXAMPLE}` is a robot of four of these wheels on a
+chassis of its own, every 90 degrees from 45:
+
+    <xacro:include filename="$(find {pkg})/urdf/{WHEEL_MACROS}"/>
+    <xacro:omniwheel_wheel name="wheel_1" parent="base_link">
+      <origin xyz="..." rpy="..."/>
+    </xacro:omniwheel_wheel>
 """

@@ -117,10 +117,16 @@ def test_the_controllers_yaml_runs_the_drive_and_the_broadcaster_on_sim_time(pac
     assert p["wheel_names"] == ["wheel_1_joint", "wheel_3_joint", "wheel_2_joint"]  # anticlockwise from +60 deg
 
 
-def test_xacro_expands_the_urdf_as_the_launch_files_do(package, tmp_path):
-    """The launch files read the URDF through xacro; here xacro's $(find) is answered
-    by an ament index laid out as colcon installs one (ament_index_python is ROS's)."""
+@pytest.fixture(scope="module")
+def xacro(package, tmp_path_factory):
+    """xacro as the launch files run it: $(find) answered by an ament index laid out as colcon
+    installs one (ament_index_python is ROS's; a stub of its one function here).  Returns
+    run(file, *args) -> the expanded XML text, and the install prefix."""
     pytest.importorskip("xacro")
+    exe = shutil.which("xacro", path=str(Path(sys.executable).parent)) or shutil.which("xacro")
+    if exe is None:
+        pytest.skip("the xacro command is not installed")
+    tmp_path = tmp_path_factory.mktemp("xacro")
     prefix = tmp_path / "install"
     (prefix / "share" / "ament_index" / "resource_index" / "packages").mkdir(parents=True)
     (prefix / "share" / "ament_index" / "resource_index" / "packages" / PKG).write_text("")
@@ -141,15 +147,97 @@ def test_xacro_expands_the_urdf_as_the_launch_files_do(package, tmp_path):
             raise PackageNotFoundError(name)
     '''))
     env = {**os.environ, "AMENT_PREFIX_PATH": str(prefix), "PYTHONPATH": str(stub.parent)}
-    exe = shutil.which("xacro", path=str(Path(sys.executable).parent)) or shutil.which("xacro")
-    if exe is None:
-        pytest.skip("the xacro command is not installed")
-    run = subprocess.run([exe, str(package / "urdf" / f"{NAME}.urdf")], capture_output=True, text=True, env=env)
-    assert run.returncode == 0, run.stderr
-    expanded = ET.fromstring(run.stdout)
+
+    def expand(path: Path, *args: str) -> str:
+        run = subprocess.run([exe, str(path), *args], capture_output=True, text=True, env=env)
+        assert run.returncode == 0, run.stderr
+        return run.stdout
+
+    return expand, prefix
+
+
+def test_xacro_expands_the_urdf_as_the_launch_files_do(package, xacro):
+    expand, prefix = xacro
+    expanded = ET.fromstring(expand(package / "urdf" / f"{NAME}.urdf"))
     params = expanded.find("gazebo/plugin/parameters").text
     assert params == str(prefix / "share" / PKG / "config" / "controllers.yaml") and os.path.isfile(params)
     assert len(expanded.findall("link")) == 46 and len(expanded.findall("joint")) == 45
+
+
+def _described(root: ET.Element) -> dict:
+    """Every link and joint of a URDF, and its ros2_control joints' interfaces, as comparable values."""
+    def numbers(text):
+        return tuple(round(float(v), 9) for v in text.split())
+
+    links = {}
+    for link in root.findall("link"):
+        inertial = link.find("inertial")
+        links[link.get("name")] = None if inertial is None else (
+            numbers(inertial.find("origin").get("xyz")), float(inertial.find("mass").get("value")),
+            tuple(sorted(inertial.find("inertia").attrib.items())),
+            tuple(m.get("filename") for m in link.iter("mesh")))
+    joints = {}
+    for j in root.findall("joint"):
+        o = j.find("origin")
+        dyn = j.find("dynamics")
+        joints[j.get("name")] = (j.get("type"), j.find("parent").get("link"), j.find("child").get("link"),
+                                 numbers(o.get("xyz")), numbers(o.get("rpy")), j.find("axis").get("xyz"),
+                                 None if dyn is None else tuple(sorted(dyn.attrib.items())))
+    control = {j.get("name"): tuple((i.tag, i.get("name"), tuple((q.get("name"), float(q.text)) for q in i))
+                                    for i in j)
+               for b in root.findall("ros2_control") for j in b.findall("joint")}
+    friction = {g.get("reference"): (g.findtext("mu1"), g.findtext("mu2")) for g in root.findall("gazebo")
+                if g.get("reference")}
+    return {"links": links, "joints": joints, "control": control, "friction": friction}
+
+
+def test_the_base_through_the_wheel_macro_is_the_base(package, xacro):
+    """urdf/<robot>.urdf.xacro builds the base from omniwheel_wheel.xacro's macros: expanded,
+    every link, joint, inertia, mesh, dynamics, friction and ros2_control interface is the
+    shipped URDF's; `use_mock_hardware:=true` swaps Gazebo's system for ros2_control's mock
+    and drops the Gazebo plugin, as the ros2_control demos do."""
+    expand, _ = xacro
+    shipped = ET.parse(package / "urdf" / f"{NAME}.urdf").getroot()
+    made = ET.fromstring(expand(package / "urdf" / f"{NAME}.urdf.xacro"))
+    assert _described(made) == _described(shipped)
+    assert made.find("ros2_control/hardware/plugin").text == "gz_ros2_control/GazeboSimSystem"
+    assert made.find("gazebo/plugin").get("filename") == "gz_ros2_control-system"
+    mock = ET.fromstring(expand(package / "urdf" / f"{NAME}.urdf.xacro", "use_mock_hardware:=true"))
+    assert mock.find("ros2_control/hardware/plugin").text == "mock_components/GenericSystem"
+    assert mock.find("gazebo/plugin") is None
+    assert _described(mock)["joints"] == _described(shipped)["joints"]
+
+
+@pytest.fixture(scope="module")
+def four_wheels(package, xacro, tmp_path_factory):
+    """The example robot of the user's own, four of the wheels on a box, expanded with its
+    meshes from the package's folder (a path MuJoCo and libsdformat read without ROS)."""
+    expand, _ = xacro
+    path = tmp_path_factory.mktemp("four") / "four_omniwheel_robot.urdf"
+    path.write_text(expand(package / "urdf" / "example_four_wheel_robot.urdf.xacro",
+                           f"mesh_dir:={package / 'meshes'}/"))
+    return path
+
+
+def test_a_four_wheel_robot_of_the_users_own_passes_check_urdf_and_loads_in_mujoco(four_wheels):
+    out = _check_urdf(four_wheels)
+    assert "root Link: base_link has 4 child(ren)" in out
+    model = mujoco.MjModel.from_xml_path(str(four_wheels))
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    assert model.njnt == 4 + 4 * 14
+    for k in range(4):  # each wheel's axis points out from the chassis's centre, at 45 deg and every 90 after
+        j = model.joint(f"wheel_{k + 1}_joint")
+        body = model.jnt_bodyid[j.id]
+        axis = data.xmat[body].reshape(3, 3) @ model.jnt_axis[j.id]
+        centre = data.xpos[body]
+        a = math.radians(45 + 90 * k)
+        np.testing.assert_allclose(axis, [math.cos(a), math.sin(a), 0], atol=1e-9)
+        np.testing.assert_allclose(centre[:2] / np.linalg.norm(centre[:2]), [math.cos(a), math.sin(a)], atol=1e-9)
+    for k in range(4):  # a wheel's rollers are the base's: same hulls, same places round the hub
+        hub = model.body(f"wheel_{k + 1}").id
+        rollers = [b for b in range(model.nbody) if model.body_parentid[b] == hub]
+        assert len(rollers) == 14
 
 
 @pytest.fixture(scope="module")
@@ -186,6 +274,12 @@ def test_libsdformat_loads_the_sdf_without_errors(sim, sdf_checker, which):
     run = subprocess.run([str(sdf_checker), str(sim / which)], capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     assert run.stdout.split() == [NAME, "46", "45"]
+
+
+def test_libsdformat_loads_the_four_wheel_robot_of_the_users_own(four_wheels, sdf_checker):
+    run = subprocess.run([str(sdf_checker), str(four_wheels)], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.split() == ["four_omniwheel_robot", str(1 + 4 * 15), str(4 * 15)]
 
 
 def test_the_gazebo_model_folder_and_its_drive_plugins(sim, mj):
