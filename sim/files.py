@@ -37,7 +37,16 @@ def sim_files(result: BuildResult) -> Iterator[tuple[str, Callable[[], bytes | s
     from omniwheel.sim.ros import mesh_names, package_files, package_name, package_paths
     from omniwheel.sim.sdf import base_sdf, model_config
     from omniwheel.sim.urdf import base_urdf
-    from omniwheel.sim.usd import HUB_VISUAL, base_usda, hub_visual_usdc, scene_usda
+    from omniwheel.sim.usd import (
+        EXAMPLE_USD,
+        HUB_VISUAL,
+        WHEEL_ASSET,
+        base_usda,
+        example_usda,
+        hub_visual_usdc,
+        scene_usda,
+        wheel_usda,
+    )
 
     # made on first use, so that listing the files costs nothing
     model = functools.cache(lambda: result.collision or collision_model(result))
@@ -70,6 +79,8 @@ def sim_files(result: BuildResult) -> Iterator[tuple[str, Callable[[], bytes | s
     yield "sim/usd/base.usda", lambda: base_usda(desc())
     yield "sim/usd/scene.usda", lambda: scene_usda(desc())
     yield f"sim/usd/{HUB_VISUAL}", lambda: hub_visual_usdc(desc())
+    yield f"sim/usd/{WHEEL_ASSET}", lambda: wheel_usda(desc())
+    yield f"sim/usd/{EXAMPLE_USD}", lambda: example_usda(desc())
     yield "sim/README.md", lambda: sim_readme(desc(), result)
 
 

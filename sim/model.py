@@ -76,18 +76,33 @@ class BaseDescription:
         return -np.asarray(rim_speed_m_s) / self.wheel_radius_m
 
 
+def wheel_mounts(angles_deg, radius_m: float, height_m: float) -> list[WheelMount]:
+    """Wheels round a robot's centre at these angles, `radius_m` out and `height_m` up, each
+    axle pointing out from the centre (its local z) and its local x up."""
+    wheels = []
+    for i, deg in enumerate(angles_deg, start=1):
+        p = math.radians(deg)
+        z = np.array([math.cos(p), math.sin(p), 0.0])
+        x = np.array([0.0, 0.0, 1.0])
+        wheels.append(WheelMount(f"wheel_{i}", p, (radius_m * math.cos(p), radius_m * math.sin(p), height_m),
+                                 np.column_stack([x, np.cross(z, x), z])))
+    return wheels
+
+
+EXAMPLE_ANGLES_DEG = (45.0, 135.0, 225.0, 315.0)  # the four wheels of the example robot of a user's own
+
+
+def example_mounts(d: BaseDescription) -> list[WheelMount]:
+    """The example robot's four wheels: the base's radius and height, every 90 degrees from 45."""
+    return wheel_mounts(EXAMPLE_ANGLES_DEG, d.geometry.radius_m, d.wheels[0].pos_m[2])
+
+
 def base_description(result: BuildResult, collision: CollisionModel) -> BaseDescription:
     s = result.spec
     lay = result.layout
     R = s.base.radius * 1e-3
     r_roll = result.report.vibration.rolling_radius_mean_mm * 1e-3
-    wheels = []
-    for i, deg in enumerate(WHEEL_ANGLES_DEG, start=1):
-        p = math.radians(deg)
-        z = np.array([math.cos(p), math.sin(p), 0.0])
-        x = np.array([0.0, 0.0, 1.0])
-        wheels.append(WheelMount(f"wheel_{i}", p, (R * math.cos(p), R * math.sin(p), r_roll),
-                                 np.column_stack([x, np.cross(z, x), z])))
+    wheels = wheel_mounts(WHEEL_ANGLES_DEG, R, r_roll)
     rollers = tuple(RollerJoint(r.body, r.kind, tuple(c * 1e-3 for c in r.centre_mm), r.rotation())
                     for r in lay.rollers)
     body_mass = s.base.robot_mass - 3 * collision.wheel_mass_kg

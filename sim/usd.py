@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from omniwheel.sim.model import BaseDescription
+from omniwheel.sim.model import BaseDescription, example_mounts
 
 PI_RISE_S = 0.9  # s to 80 %: the fitted drive under the paper's PI (omniwheel.sim.motor)
 
@@ -146,18 +146,11 @@ def drive_gain(d: BaseDescription) -> float:
     return d.drive.inertia * math.log(5) / PI_RISE_S
 
 
-def base_stage(d: BaseDescription):
-    from pxr import Sdf, Usd, UsdGeom, UsdPhysics, UsdShade, Vt
-
-    # the hub's drawing is a payload, left unloaded here: resolved beside base.usda by its reader
-    stage = Usd.Stage.CreateInMemory(load=Usd.Stage.LoadNone)
-    UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.z)
-    UsdGeom.SetStageMetersPerUnit(stage, 1.0)
-    UsdPhysics.SetStageKilogramsPerUnit(stage, 1.0)
-    root = f"/{d.name}"
-    robot = UsdGeom.Xform.Define(stage, root)
-    stage.SetDefaultPrim(robot.GetPrim())
-    UsdPhysics.ArticulationRootAPI.Apply(robot.GetPrim())
+def _roller_kit(stage, root: str, d: BaseDescription):
+    """What every roller of a stage shares: each kind's hull once, in a class prim the rollers
+    reference; the covers' physics material; the collision group that keeps one wheel's
+    rollers from colliding with each other.  Returns (material, the group's includes)."""
+    from pxr import UsdGeom, UsdPhysics, UsdShade, Vt
 
     # each roller hull once, in a class prim the rollers reference
     for kind, c in d.collision.rollers.items():
@@ -179,6 +172,23 @@ def base_stage(d: BaseDescription):
     rollers_group = UsdPhysics.CollisionGroup.Define(stage, f"{root}/collision_groups/rollers")
     rollers_group.CreateFilteredGroupsRel().SetTargets([rollers_group.GetPath()])  # not with each other
     members = rollers_group.GetCollidersCollectionAPI().CreateIncludesRel()
+    return cover, members
+
+
+def base_stage(d: BaseDescription):
+    from pxr import Sdf, Usd, UsdGeom, UsdPhysics, UsdShade
+
+    # the hub's drawing is a payload, left unloaded here: resolved beside base.usda by its reader
+    stage = Usd.Stage.CreateInMemory(load=Usd.Stage.LoadNone)
+    UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.z)
+    UsdGeom.SetStageMetersPerUnit(stage, 1.0)
+    UsdPhysics.SetStageKilogramsPerUnit(stage, 1.0)
+    root = f"/{d.name}"
+    robot = UsdGeom.Xform.Define(stage, root)
+    stage.SetDefaultPrim(robot.GetPrim())
+    UsdPhysics.ArticulationRootAPI.Apply(robot.GetPrim())
+
+    cover, members = _roller_kit(stage, root, d)
 
     eye = np.eye(3)
     base = f"{root}/base_link"
@@ -214,6 +224,91 @@ def base_stage(d: BaseDescription):
             members.AddTarget(hull.GetPath())
             _joint(stage, f"{root}/joints/{name}_joint", wheel, prim.GetPath().pathString, r.pos_m, r.rotation)
     return stage
+
+
+def _new_stage():
+    from pxr import Usd, UsdGeom, UsdPhysics
+
+    stage = Usd.Stage.CreateInMemory(load=Usd.Stage.LoadNone)
+    UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.z)
+    UsdGeom.SetStageMetersPerUnit(stage, 1.0)
+    UsdPhysics.SetStageKilogramsPerUnit(stage, 1.0)
+    return stage
+
+
+WHEEL_ASSET = "wheel.usda"  # one wheel, to be referenced: its prim is the layer's default
+WHEEL_PRIM = "omniwheel_wheel"
+
+
+def wheel_usda(d: BaseDescription) -> str:
+    """One wheel as an asset to reference under a robot's prim, placed by that prim's
+    transform: the hub's rigid body (`hub`, its drawing a payload as the base's), every
+    roller's body and its revolute joint to the hub, the covers' material and the group
+    that keeps the wheel's rollers from colliding with each other.  The drive joint is the
+    robot's to author, from its chassis to `<prim>/hub` (the example robot does)."""
+    from pxr import Sdf, UsdGeom, UsdShade
+
+    stage = _new_stage()
+    root = f"/{WHEEL_PRIM}"
+    wheel = UsdGeom.Xform.Define(stage, root)
+    stage.SetDefaultPrim(wheel.GetPrim())
+    cover, members = _roller_kit(stage, root, d)
+    eye = np.eye(3)
+    hub = f"{root}/hub"
+    _body(stage, hub, (0, 0, 0), eye, d.collision.hub_inertia)
+    stage.DefinePrim(f"{hub}/hub_visual").GetPayloads().AddPayload(f"./{HUB_VISUAL}")
+    for r in d.rollers:
+        prim = _body(stage, f"{root}/{r.name}", r.pos_m, r.rotation, d.collision.rollers[r.kind].inertia)
+        hull = stage.DefinePrim(prim.GetPath().AppendChild("hull"))
+        hull.GetReferences().AddInternalReference(Sdf.Path(f"/_hulls/roller_{r.kind}/hull"))
+        UsdShade.MaterialBindingAPI.Apply(hull).Bind(cover, UsdShade.Tokens.weakerThanDescendants, "physics")
+        members.AddTarget(hull.GetPath())
+        _joint(stage, f"{root}/joints/{r.name}_joint", hub, prim.GetPath().pathString, r.pos_m, r.rotation)
+    return stage.GetRootLayer().ExportToString()
+
+
+EXAMPLE_USD = "example_four_wheel_robot.usda"
+
+
+def example_usda(d: BaseDescription) -> str:
+    """A robot of the user's own: a box chassis and four wheels that reference `wheel.usda`,
+    each placed by its prim's transform and driven by a joint of the robot's from the chassis
+    to the wheel's hub (`omniwheel.sim.model.example_mounts`, as the example URDF places them)."""
+    from pxr import Gf, Sdf, UsdGeom, UsdPhysics
+
+    stage = _new_stage()
+    root = "/four_omniwheel_robot"
+    robot = UsdGeom.Xform.Define(stage, root)
+    stage.SetDefaultPrim(robot.GetPrim())
+    UsdPhysics.ArticulationRootAPI.Apply(robot.GetPrim())
+    base = f"{root}/base_link"
+    mass, side = 8.0, 1.2 * d.geometry.radius_m
+    z = d.wheels[0].pos_m[2] + d.wheel_radius_m * 0.5
+    prim = _xform(stage, base, (0, 0, 0), np.eye(3)).GetPrim()
+    UsdPhysics.RigidBodyAPI.Apply(prim)
+    UsdPhysics.MassAPI.Apply(prim).CreateMassAttr(mass)
+    box = UsdGeom.Cube.Define(stage, f"{base}/chassis")
+    box.CreateSizeAttr(1.0)
+    box.AddTranslateOp().Set(Gf.Vec3d(0.0, 0.0, float(z)))
+    box.AddScaleOp().Set(Gf.Vec3f(float(side), float(side), 0.06))
+    UsdPhysics.CollisionAPI.Apply(box.GetPrim())
+    gain = drive_gain(d) * math.pi / 180  # per degree
+    for w in example_mounts(d):
+        _xform(stage, f"{root}/{w.name}", w.pos_m, w.rotation)
+        j = _joint(stage, f"{root}/joints/{w.name}_joint", base, f"{root}/{w.name}/hub", w.pos_m, w.rotation)
+        drive = UsdPhysics.DriveAPI.Apply(j.GetPrim(), "angular")
+        drive.CreateTypeAttr("force")
+        drive.CreateStiffnessAttr(0.0)
+        drive.CreateDampingAttr(float(gain))
+        drive.CreateTargetVelocityAttr(0.0)
+        drive.CreateMaxForceAttr(float(d.drive.max_torque))
+    # the references go on a copy of the layer that no stage composes: the asset is resolved
+    # beside the file by its reader, not here
+    layer = Sdf.Layer.CreateAnonymous(".usda")
+    layer.ImportFromString(stage.GetRootLayer().ExportToString())
+    for w in example_mounts(d):
+        layer.GetPrimAtPath(f"{root}/{w.name}").referenceList.Prepend(Sdf.Reference(f"./{WHEEL_ASSET}"))
+    return layer.ExportToString()
 
 
 def base_usda(d: BaseDescription) -> str:

@@ -16,11 +16,7 @@ inertias and dynamics are written by the same functions as the base's URDF
 
 from __future__ import annotations
 
-import math
-
-import numpy as np
-
-from omniwheel.sim.model import BaseDescription
+from omniwheel.sim.model import BaseDescription, example_mounts
 from omniwheel.sim.urdf import MATERIALS, base_link, gazebo_control, origin, roller_states, wheel_command, wheel_links
 
 XMLNS = 'xmlns:xacro="http://www.ros.org/wiki/xacro"'
@@ -77,9 +73,9 @@ def base_xacro(d: BaseDescription, package: str) -> str:
     return "\n".join(out)
 
 
-def example_xacro(d: BaseDescription, package: str, wheels: int = 4) -> str:
-    """A robot of the user's own: a box chassis and `wheels` of these wheels round it, at
-    45 degrees and every 360 / wheels after, their axles pointing out from its centre."""
+def example_xacro(d: BaseDescription, package: str) -> str:
+    """A robot of the user's own: a box chassis and four of these wheels round it
+    (`omniwheel.sim.model.example_mounts`), their axles pointing out from its centre."""
     radius = d.geometry.radius_m
     height = d.wheels[0].pos_m[2]
     side = 1.2 * radius
@@ -103,14 +99,10 @@ def example_xacro(d: BaseDescription, package: str, wheels: int = 4) -> str:
            f'{box[1]:.6g} {box[2]:.6g}"/></geometry></collision>',
            "  </link>"]
     names = []
-    for k in range(wheels):
-        a = math.pi / 4 + 2 * math.pi * k / wheels
-        # the wheel's axis (local z) radially out, its local x up, as the base's wheels have them
-        R = np.array([[0.0, math.sin(a), math.cos(a)], [0.0, -math.cos(a), math.sin(a)], [1.0, 0.0, 0.0]])
-        name = f"wheel_{k + 1}"
-        names.append(name)
-        out += [f'  <xacro:omniwheel_wheel name="{name}" parent="base_link" mesh_dir="$(arg mesh_dir)">',
-                f"    {origin((radius * math.cos(a), radius * math.sin(a), height), R)}",
+    for w in example_mounts(d):
+        names.append(w.name)
+        out += [f'  <xacro:omniwheel_wheel name="{w.name}" parent="base_link" mesh_dir="$(arg mesh_dir)">',
+                f"    {origin(w.pos_m, w.rotation)}",
                 "  </xacro:omniwheel_wheel>"]
     out += ['  <ros2_control name="four_wheels" type="system">',
             '    <hardware><xacro:if value="$(arg use_mock_hardware)"><plugin>mock_components/GenericSystem</plugin>'

@@ -433,3 +433,42 @@ def test_the_usd_scene_puts_the_robot_on_a_floor_under_gravity(sim):
     bodies = [p for p in stage.Traverse() if p.HasAPI(UsdPhysics.RigidBodyAPI)]
     assert len(bodies) == 46  # the payload is loaded
     assert stage.GetPrimAtPath("/World/floor").HasAPI(UsdPhysics.CollisionAPI)
+
+
+def test_a_four_wheel_usd_robot_of_the_users_own_references_the_wheel_asset(sim, four_wheels):
+    """usd/example_four_wheel_robot.usda places four references to usd/wheel.usda (a wheel
+    asset, its prim the layer's default) by their prims' transforms and drives each hub
+    from its chassis.  Composed by pxr, every body and joint is there, each joint's bodies
+    resolve, and every roller stands where MuJoCo puts the same robot's URDF roller (the
+    xacro example), a second composition of the same placements."""
+    pytest.importorskip("pxr")
+    from pxr import Gf, Usd, UsdGeom, UsdPhysics
+
+    stage = Usd.Stage.Open(str(sim / "usd" / "example_four_wheel_robot.usda"))
+    bodies = {p.GetPath().pathString: p for p in stage.Traverse() if p.HasAPI(UsdPhysics.RigidBodyAPI)}
+    joints = [UsdPhysics.RevoluteJoint(p) for p in stage.Traverse() if p.IsA(UsdPhysics.RevoluteJoint)]
+    assert len(bodies) == 1 + 4 * 15 and len(joints) == 4 + 4 * 14
+
+    def world(path: str):
+        return UsdGeom.Xformable(stage.GetPrimAtPath(path)).ComputeLocalToWorldTransform(Usd.TimeCode.Default())
+
+    for j in joints:  # each joint's frame is the same point seen from both its bodies
+        (b0,), (b1,) = j.GetBody0Rel().GetTargets(), j.GetBody1Rel().GetTargets()
+        assert b0.pathString in bodies and b1.pathString in bodies, j.GetPath()
+        p0 = world(b0.pathString).Transform(Gf.Vec3d(j.GetLocalPos0Attr().Get()))
+        p1 = world(b1.pathString).Transform(Gf.Vec3d(j.GetLocalPos1Attr().Get()))
+        assert (p0 - p1).GetLength() < 1e-6, j.GetPath()
+    model = mujoco.MjModel.from_xml_path(str(four_wheels))
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    compared = 0
+    for k in range(1, 5):
+        for b in range(model.nbody):
+            name = model.body(b).name
+            if not name.startswith(f"wheel_{k}_roller_"):
+                continue
+            path = f"/four_omniwheel_robot/wheel_{k}/{name.removeprefix(f'wheel_{k}_')}"
+            at = world(path).ExtractTranslation()
+            np.testing.assert_allclose(list(at), data.xpos[b], atol=1e-6)
+            compared += 1
+    assert compared == 4 * 14
