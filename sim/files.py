@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 import trimesh
 
 from omniwheel.export.collision import collision_model, wheel_json
-from omniwheel.sim.mjcf import base_mjcf, scene_mjcf, wheel_test_rig_mjcf
+from omniwheel.sim.mjcf import base_mjcf, example_mjcf, scene_mjcf, wheel_mjcf, wheel_test_rig_mjcf
 from omniwheel.sim.model import ROBOT_NAME, base_description
 
 if TYPE_CHECKING:
@@ -62,6 +62,8 @@ def sim_files(result: BuildResult) -> Iterator[tuple[str, Callable[[], bytes | s
     yield "sim/base.xml", lambda: base_mjcf(desc())
     yield "sim/scene.xml", lambda: scene_mjcf(desc())
     yield "sim/wheel_rig.xml", lambda: wheel_test_rig_mjcf(desc(), load)
+    yield "sim/wheel.xml", lambda: wheel_mjcf(desc())
+    yield "sim/example_four_wheel_robot.xml", lambda: example_mjcf(desc())
     yield "sim/base.urdf", lambda: base_urdf(desc())
     yield "sim/base.sdf", lambda: base_sdf(desc())
     # the ROS 2 description package and the Gazebo model, named after the robot

@@ -47,29 +47,32 @@ def _inertial(b) -> str:
 CONTACT_SOLIMP = "0.945 0.97 0.001"
 
 
-def defaults(d: BaseDescription) -> list[str]:
-    """The roller, wheel and visual default classes: contacts, friction, the drive's joint terms."""
+def defaults(d: BaseDescription, classes: str = "", bits: tuple[int, int] = (2, 1)) -> list[str]:
+    """The roller, wheel and visual default classes: contacts, friction, the drive's joint terms;
+    their names after `classes` (a prefix), the rollers' (contype, conaffinity) `bits`."""
     m = d.drive
     return ["  <default>",
-             '    <default class="roller">',
+             f'    <default class="{classes}roller">',
              '      <joint type="hinge" axis="0 0 1" damping="1e-4" armature="1e-6"/>',
-             f'      <geom type="mesh" contype="2" conaffinity="1" condim="3" friction="{d.friction:g} 0.005 0.0001" '
+             f'      <geom type="mesh" contype="{bits[0]}" conaffinity="{bits[1]}" condim="3" '
+             f'friction="{d.friction:g} 0.005 0.0001" '
              f'solref="{d.contact.solref}" solimp="{CONTACT_SOLIMP}" priority="1" group="0"/>',
              "    </default>",
-             '    <default class="wheel">',
+             f'    <default class="{classes}wheel">',
              f'      <joint type="hinge" axis="0 0 1" damping="{m.back_emf_damping:.9g}" '
              f'frictionloss="{m.friction_torque:.9g}"/>',
              "    </default>",
-             '    <default class="visual"><geom contype="0" conaffinity="0" group="1" density="0"/></default>',
+             f'    <default class="{classes}visual"><geom contype="0" conaffinity="0" group="1" density="0"/>'
+             "</default>",
              "  </default>"]
 
 
-def _header(d: BaseDescription, model: str) -> list[str]:
+def _header(d: BaseDescription, model: str, classes: str = "", bits: tuple[int, int] = (2, 1)) -> list[str]:
     """Compiler, options, the default classes and the mesh assets."""
     lines = [f'<mujoco model="{model}">',
              '  <compiler angle="radian" meshdir="meshes"/>',
              f'  <option timestep="{d.contact.timestep_s:g}" integrator="implicitfast"/>',
-             *defaults(d),
+             *defaults(d, classes, bits),
              "  <asset>"]
     lines += [f'    <mesh name="roller_{kind}" file="roller_{kind}_hull.stl"/>' for kind in d.collision.rollers]
     lines += ['    <mesh name="wheel_hub" file="wheel_hub_visual.stl"/>',
@@ -82,34 +85,35 @@ def _header(d: BaseDescription, model: str) -> list[str]:
 COLLISIONS = ("hull", "capsule", "spheres")
 
 
-def _roller_geoms(d: BaseDescription, kind: str, indent: str) -> list[str]:
+def _roller_geoms(d: BaseDescription, kind: str, indent: str, classes: str = "") -> list[str]:
     """What a roller collides by (`sim.collision`): its hull, a capsule, or a row of spheres;
     the primitives show the hull as a visual beside them."""
     c = d.collision.rollers[kind]
-    hull = f'{indent}<geom class="roller" mesh="roller_{kind}" material="cover"'
+    hull = f'{indent}<geom class="{classes}roller" mesh="roller_{kind}" material="cover"'
     if d.roller_geoms == "hull":
         return [hull + "/>"]
-    out = [f'{indent}<geom class="visual" type="mesh" mesh="roller_{kind}" material="cover"/>']
+    out = [f'{indent}<geom class="{classes}visual" type="mesh" mesh="roller_{kind}" material="cover"/>']
     if d.roller_geoms == "capsule":
-        return out + [f'{indent}<geom class="roller" type="capsule" size="{c.capsule["radius_m"]:.9g} '
+        return out + [f'{indent}<geom class="{classes}roller" type="capsule" size="{c.capsule["radius_m"]:.9g} '
                       f'{max(c.capsule["half_length_m"], 1e-6):.9g}" rgba="0.85 0.45 0.2 0.3"/>']
     if d.roller_geoms == "spheres":
-        return out + [f'{indent}<geom class="roller" type="sphere" size="{r:.9g}" pos="0 0 {z:.9g}" '
+        return out + [f'{indent}<geom class="{classes}roller" type="sphere" size="{r:.9g}" pos="0 0 {z:.9g}" '
                       'rgba="0.85 0.45 0.2 0.3"/>' for z, r in c.spheres]
     raise ValueError(f"sim.collision must be one of {COLLISIONS}, not {d.roller_geoms!r}")
 
 
-def _wheel(d: BaseDescription, name: str, placement: str, indent: str) -> list[str]:
+def _wheel(d: BaseDescription, name: str, placement: str, indent: str, classes: str = "") -> list[str]:
     """One wheel body: its hinge, the hub's inertial and visual, and every roller on its hinge."""
-    lines = [f'{indent}<body name="{name}" {placement}>',
-             f'{indent}  <joint name="{name}_joint" class="wheel"/>',
+    attrs = f" {placement}" if placement else ""
+    lines = [f'{indent}<body name="{name}"{attrs}>',
+             f'{indent}  <joint name="{name}_joint" class="{classes}wheel"/>',
              f"{indent}  {_inertial(d.collision.hub_inertia)}",
-             f'{indent}  <geom class="visual" type="mesh" mesh="wheel_hub" material="aluminium"/>']
+             f'{indent}  <geom class="{classes}visual" type="mesh" mesh="wheel_hub" material="aluminium"/>']
     for r in d.rollers:
         lines += [f'{indent}  <body name="{name}_{r.name}" pos="{_v(r.pos_m)}" xyaxes="{_xyaxes(r.rotation)}">',
-                  f'{indent}    <joint name="{name}_{r.name}_joint" class="roller"/>',
+                  f'{indent}    <joint name="{name}_{r.name}_joint" class="{classes}roller"/>',
                   f"{indent}    {_inertial(d.collision.rollers[r.kind].inertia)}",
-                  *_roller_geoms(d, r.kind, f"{indent}    "),
+                  *_roller_geoms(d, r.kind, f"{indent}    ", classes),
                   f"{indent}  </body>"]
     return lines + [f"{indent}</body>"]
 
@@ -199,3 +203,51 @@ def wheel_test_rig_mjcf(d: BaseDescription, load_kg: float) -> str:
     lines += ["    </body>", "  </worldbody>", "  <actuator>", motor(d, "motor", "wheel_joint", "speed"),
               "  </actuator>", "</mujoco>", ""]
     return "\n".join(lines)
+
+
+# A wheel for a model of the user's own: its classes named apart from the user's, and rollers that
+# touch only geoms whose contype holds bit 1 (value 2), which a floor opts into (contype="3"):
+# never each other, the user's chassis or anything else of MuJoCo's default class
+USER_CLASSES = "omniwheel_"
+USER_BITS = (0, 2)
+
+
+def wheel_mjcf(d: BaseDescription) -> str:
+    """One wheel, `wheel`, its hinge `wheel_joint` about its local z, to attach under a body of
+    the user's model (MjSpec.attach, or <attach> in MJCF) with a prefix per wheel."""
+    head = _header(d, "omniwheel_wheel", USER_CLASSES, USER_BITS)
+    option = next(k for k, line in enumerate(head) if line.lstrip().startswith("<option"))
+    # the options are the user's model's (attach keeps the parent's and warns of a child's): what
+    # the rollers' contacts were made for, said instead
+    head[option] = (f"  <!-- the rollers' contacts are made for <option timestep=\"{d.contact.timestep_s:g}\" "
+                    'integrator="implicitfast"/>; they touch only geoms whose contype holds 2 (a floor: '
+                    'contype="3") -->')
+    lines = head + ["  <worldbody>"]
+    lines += _wheel(d, "wheel", "", "    ", USER_CLASSES)
+    return "\n".join(lines + ["  </worldbody>", "</mujoco>", ""])
+
+
+def example_mjcf(d: BaseDescription) -> str:
+    """A robot of the user's own in MJCF: a free box chassis, four wheels
+    (`omniwheel.sim.model.example_mounts`) written out with the meshes once, the PI drive on
+    each, and a floor that opts into the rollers' contacts."""
+    from omniwheel.sim.model import example_mounts
+
+    side = 1.2 * d.geometry.radius_m
+    z = d.wheels[0].pos_m[2] + d.wheel_radius_m * 0.5
+    lines = _header(d, "four_omniwheel_robot", USER_CLASSES, USER_BITS) + [
+        "  <worldbody>",
+        '    <light pos="0 0 3" dir="0 0 -1" directional="true"/>',
+        f'    <geom name="floor" type="plane" size="10 10 0.1" contype="3" conaffinity="1" condim="3" '
+        f'friction="{d.friction:g} 0.005 0.0001" rgba="0.8 0.8 0.8 1"/>',
+        f'    <body name="base_link" pos="0 0 {d.rest_height_m:.9g}">',
+        "      <freejoint/>",
+        f'      <geom name="chassis" type="box" size="{side / 2:.6g} {side / 2:.6g} 0.03" pos="0 0 {z:.6g}" '
+        'mass="8" rgba="0.3 0.3 0.35 1"/>']
+    mounts = example_mounts(d)
+    for w in mounts:
+        lines += _wheel(d, w.name, f'pos="{_v(w.pos_m)}" xyaxes="{_xyaxes(w.rotation)}"', "      ", USER_CLASSES)
+    lines += ["    </body>", "  </worldbody>", "  <actuator>"]
+    lines += [motor(d, f"{w.name}_motor", f"{w.name}_joint", "speed") for w in mounts]
+    lines += ["  </actuator>"]
+    return "\n".join(lines + ["</mujoco>", ""])

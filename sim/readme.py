@@ -12,7 +12,52 @@ if TYPE_CHECKING:
     from omniwheel.checks.result import BuildResult
 
 
+def file_rows(d: BaseDescription) -> tuple[tuple[str, str], ...]:
+    """The sim folder's files and what each is for, as the README's table lists them."""
+    return (
+        ('`scene.xml`',
+         'MuJoCo: the base on a floor (includes `base.xml`)'),
+        ('`base.xml`',
+         'MuJoCo (MJCF): the base alone, a free body'),
+        ('`wheel_rig.xml`',
+         'MuJoCo: one wheel on a carriage, for measuring its rolling radius'),
+        ('`wheel.xml`, `example_four_wheel_robot.xml`',
+         'MuJoCo: one wheel to attach under a body of your model (`MjSpec.attach` with a prefix per '
+         'wheel; classes named `omniwheel_*`; rollers that touch only geoms whose contype holds 2, '
+         'so give your floor `contype="3"`), and a robot of four of them written out with the '
+         'meshes once'),
+        ('`base.urdf`',
+         'URDF (ROS): continuous joints for wheels and rollers'),
+        ('`base.sdf`',
+         'SDF 1.9 (Gazebo): the same bodies and joints'),
+        (f"`ros2/{d.name}_description/`",
+         'ROS 2 description package: URDF with `<ros2_control>` (gz_ros2_control), `package://` '
+         'meshes, `config/controllers.yaml` (omni_wheel_drive_controller, joint_state_broadcaster, '
+         'simulated time), launch files for RViz and Gazebo; the wheel as xacro macros for a robot '
+         'of your own (`urdf/omniwheel_wheel.xacro`), the base made from them '
+         '(`use_mock_hardware`), and a four-wheel example'),
+        (f"`gazebo/{d.name}/`",
+         'Gazebo model folder: `model.config`, `model.sdf` with `model://` meshes and the drive '
+         'plugins (JointController per wheel with the PI as force commands, joint-state and '
+         'odometry publishers)'),
+        ('`usd/base.usda`, `usd/scene.usda`, `usd/wheel_hub_visual.usdc`',
+         'OpenUSD (Isaac Sim): UsdPhysics rigid bodies, revolute joints, velocity drives on the '
+         "wheels, convex-hull colliders, each wheel's hub, brackets and axles drawn from the binary "
+         'layer; the scene adds a floor and gravity'),
+        ('`usd/wheel.usda`, `usd/example_four_wheel_robot.usda`',
+         "one wheel as an OpenUSD asset to reference under a robot's prim (hub, rollers, their "
+         "joints; the drive joint is the robot's), and a robot of four of them on a box chassis"),
+        ('`wheel.json`',
+         'what kinematics code needs of one wheel: rolling radius, width, roller poses, spans, gaps'),
+        ('`meshes/roller_*_hull.stl`, `.obj`',
+         "each roller's convex collision hull, metres"),
+        ('`meshes/wheel_hub_visual.stl`',
+         'brackets, hub plates and axles: visual only'),
+    )
+
+
 def sim_readme(d: BaseDescription, result: BuildResult) -> str:
+    files = "\n".join(f"| {f} | {what} |" for f, what in file_rows(d))
     rows = "\n".join(
         f"| {k} | {len(c.hull_m.vertices)} | {c.deviation_mm:.4f} mm{' (capped)' if c.capped else ''} | "
         f"{c.inertia.mass_kg * 1000:.1f} g | r {c.cylinder['radius_m'] * 1000:.2f}, half-length "
@@ -26,18 +71,7 @@ Made by omniwheel from the same spec as the CAD files. SI units throughout.
 
 | file | for |
 | --- | --- |
-| `scene.xml` | MuJoCo: the base on a floor (includes `base.xml`) |
-| `base.xml` | MuJoCo (MJCF): the base alone, a free body |
-| `wheel_rig.xml` | MuJoCo: one wheel on a carriage, for measuring its rolling radius |
-| `base.urdf` | URDF (ROS): continuous joints for wheels and rollers |
-| `base.sdf` | SDF 1.9 (Gazebo): the same bodies and joints |
-| `ros2/{d.name}_description/` | ROS 2 description package: URDF with `<ros2_control>` (gz_ros2_control), `package://` meshes, `config/controllers.yaml` (omni_wheel_drive_controller, joint_state_broadcaster, simulated time), launch files for RViz and Gazebo; the wheel as xacro macros for a robot of your own (`urdf/omniwheel_wheel.xacro`), the base made from them (`use_mock_hardware`), and a four-wheel example |
-| `gazebo/{d.name}/` | Gazebo model folder: `model.config`, `model.sdf` with `model://` meshes and the drive plugins (JointController per wheel with the PI as force commands, joint-state and odometry publishers) |
-| `usd/base.usda`, `usd/scene.usda`, `usd/wheel_hub_visual.usdc` | OpenUSD (Isaac Sim): UsdPhysics rigid bodies, revolute joints, velocity drives on the wheels, convex-hull colliders, each wheel's hub, brackets and axles drawn from the binary layer; the scene adds a floor and gravity |
-| `usd/wheel.usda`, `usd/example_four_wheel_robot.usda` | one wheel as an OpenUSD asset to reference under a robot's prim (hub, rollers, their joints; the drive joint is the robot's), and a robot of four of them on a box chassis |
-| `wheel.json` | what kinematics code needs of one wheel: rolling radius, width, roller poses, spans, gaps |
-| `meshes/roller_*_hull.stl`, `.obj` | each roller's convex collision hull, metres |
-| `meshes/wheel_hub_visual.stl` | brackets, hub plates and axles: visual only |
+{files}
 
 ## Frames
 

@@ -472,3 +472,61 @@ def test_a_four_wheel_usd_robot_of_the_users_own_references_the_wheel_asset(sim,
             np.testing.assert_allclose(list(at), data.xpos[b], atol=1e-6)
             compared += 1
     assert compared == 4 * 14
+
+
+def _contact_pairs(model, data, steps: int) -> set[tuple[str, str]]:
+    def named(g):
+        return model.geom(g).name or model.body(model.geom_bodyid[g]).name
+
+    seen = set()
+    for _ in range(steps):
+        mujoco.mj_step(model, data)
+        seen |= {tuple(sorted((named(c.geom1), named(c.geom2)))) for c in data.contact[:data.ncon]}
+    return seen
+
+
+def test_the_mjcf_robot_of_the_users_own_stands_on_its_rollers_alone(sim):
+    """sim/example_four_wheel_robot.xml: a free box on four wheels, the meshes once. Over two
+    seconds from rest it stands still, and the only contacts are rollers on the floor (the
+    chassis box, which the wheels' rollers pass close to, is never touched)."""
+    model = mujoco.MjModel.from_xml_path(str(sim / "example_four_wheel_robot.xml"))
+    assert model.nmesh == 3 and model.nu == 4 and model.njnt == 1 + 4 * 15
+    data = mujoco.MjData(model)
+    pairs = _contact_pairs(model, data, int(2.0 / model.opt.timestep))
+    assert pairs and all(a == "floor" and "_roller_" in b for a, b in pairs), pairs
+    assert np.linalg.norm(data.qvel[:3]) < 1e-4 and abs(data.qpos[2] - model.qpos0[2]) < 1e-3
+
+
+def test_the_mjcf_wheel_attaches_under_a_users_body_and_touches_only_an_opted_in_floor(sim):
+    """sim/wheel.xml attached four times (MjSpec.attach, a prefix each) under a chassis of
+    MuJoCo's default class that overlaps every wheel: the rollers touch the floor that opts
+    in (contype 3) and nothing of the user's, and the wheels' classes keep their own names."""
+    spec = mujoco.MjSpec.from_string(textwrap.dedent(f"""
+        <mujoco>
+          <compiler meshdir="{sim / 'meshes'}"/>
+          <worldbody>
+            <geom name="floor" type="plane" size="5 5 0.1" contype="3"/>
+            <body name="chassis" pos="0 0 0.16"><freejoint/>
+              <geom name="box" type="box" size="0.3 0.3 0.05" mass="8"/>
+            </body>
+          </worldbody>
+        </mujoco>"""))
+    wheel = mujoco.MjSpec.from_file(str(sim / "wheel.xml"))
+    spec.copy_during_attach = True
+    chassis = spec.body("chassis")
+    for k, a in enumerate((0, 90, 180, 270)):
+        c, s_ = math.cos(math.radians(a)), math.sin(math.radians(a))
+        frame = chassis.add_frame(pos=[0.2 * c, 0.2 * s_, -0.01], xyaxes=[0, 0, 1, s_, -c, 0])
+        spec.attach(wheel, frame=frame, prefix=f"w{k}_")
+    model = spec.compile()
+    assert model.njnt == 1 + 4 * 15 and model.joint("w0_wheel_joint").type == mujoco.mjtJoint.mjJNT_HINGE
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    box = model.geom("box")
+    # the box reaches into every wheel: some roller geom lies within the box's half-sizes
+    inside = [g for g in range(model.ngeom) if "_roller_" in model.body(model.geom_bodyid[g]).name
+              and np.all(np.abs(data.geom_xmat[box.id].reshape(3, 3).T @ (data.geom_xpos[g] - data.geom_xpos[box.id]))
+                         < model.geom_size[box.id])]
+    assert {model.body(model.geom_bodyid[g]).name.split("_")[0] for g in inside} == {"w0", "w1", "w2", "w3"}
+    pairs = _contact_pairs(model, data, 300)
+    assert pairs and all(p[0] == "floor" and "_roller_" in p[1] for p in pairs), pairs
