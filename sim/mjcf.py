@@ -26,6 +26,7 @@ import numpy as np
 
 from omniwheel.sim.model import BaseDescription
 from omniwheel.sim.motor import MAX_DUTY, V_NOMINAL
+from omniwheel.sim.shapes import collision_shapes
 
 DRIVES = ("speed", "duty")
 
@@ -82,24 +83,22 @@ def _header(d: BaseDescription, model: str, classes: str = "", bits: tuple[int, 
     return lines
 
 
-COLLISIONS = ("hull", "capsule", "spheres")
-
-
 def _roller_geoms(d: BaseDescription, kind: str, indent: str, classes: str = "") -> list[str]:
-    """What a roller collides by (`sim.collision`): its hull, a capsule, or a row of spheres;
-    the primitives show the hull as a visual beside them."""
-    c = d.collision.rollers[kind]
+    """What a roller collides by (`omniwheel.sim.shapes`): its hull, a capsule, or a row of
+    spheres; the primitives show the hull as a visual beside them."""
+    shapes = collision_shapes(d, kind)
     hull = f'{indent}<geom class="{classes}roller" mesh="roller_{kind}" material="cover"'
-    if d.roller_geoms == "hull":
+    if shapes[0].kind == "hull":
         return [hull + "/>"]
     out = [f'{indent}<geom class="{classes}visual" type="mesh" mesh="roller_{kind}" material="cover"/>']
-    if d.roller_geoms == "capsule":
-        return out + [f'{indent}<geom class="{classes}roller" type="capsule" size="{c.capsule["radius_m"]:.9g} '
-                      f'{max(c.capsule["half_length_m"], 1e-6):.9g}" rgba="0.85 0.45 0.2 0.3"/>']
-    if d.roller_geoms == "spheres":
-        return out + [f'{indent}<geom class="{classes}roller" type="sphere" size="{r:.9g}" pos="0 0 {z:.9g}" '
-                      'rgba="0.85 0.45 0.2 0.3"/>' for z, r in c.spheres]
-    raise ValueError(f"sim.collision must be one of {COLLISIONS}, not {d.roller_geoms!r}")
+    for s in shapes:
+        if s.kind == "capsule":
+            out.append(f'{indent}<geom class="{classes}roller" type="capsule" size="{s.radius_m:.9g} '
+                       f'{s.half_length_m:.9g}" rgba="0.85 0.45 0.2 0.3"/>')
+        else:
+            out.append(f'{indent}<geom class="{classes}roller" type="sphere" size="{s.radius_m:.9g}" '
+                       f'pos="0 0 {s.z_m:.9g}" rgba="0.85 0.45 0.2 0.3"/>')
+    return out
 
 
 def _wheel(d: BaseDescription, name: str, placement: str, indent: str, classes: str = "") -> list[str]:

@@ -119,7 +119,9 @@ paper's inverse model (counter-clockwise positive) map to joint velocities as
   (`spheres`), the hull then a visual. The lighter models run faster and roll
   far less true: `omniwheel simulate --experiment collision` measures each on
   this design (chassis ripple, rolling radius, drift over 1000 mm, real-time
-  factor) into `simulation/README.md`. The other formats keep the hulls.
+  factor) into `simulation/README.md`. URDF, SDF and USD collide by the same
+  shapes (URDF, which has no capsule, by its cylinder and a sphere at each end;
+  USD draws the hull with its collision off).
 - Inertials are explicit: rollers (aluminium barrel and cover) and the wheel
   hub (brackets, hub plates, axles) from the parts' exact volumes; the body is
   the rest of the robot's {result.spec.base.robot_mass:g} kg

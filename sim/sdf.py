@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from omniwheel.sim.model import BaseDescription, pose6
+from omniwheel.sim.shapes import collision_shapes
 
 
 def _pose(pos, R, rel: str | None = None) -> str:
@@ -40,6 +41,24 @@ def drive_plugins(d: BaseDescription) -> list[str]:
             "<odom_frame>odom</odom_frame><robot_base_frame>base_link</robot_base_frame><dimensions>2</dimensions>"
             "</plugin>"]
     return out
+
+
+def _collisions(d: BaseDescription, kind: str, mesh: str, friction: str) -> str:
+    """A roller's collision elements (`omniwheel.sim.shapes`), each with the cover's friction."""
+    out = []
+    shapes = collision_shapes(d, kind)
+    for k, s in enumerate(shapes):
+        name = "running_surface" if len(shapes) == 1 else f"running_surface_{k}"
+        if s.kind == "hull":
+            geometry = mesh
+        elif s.kind == "capsule":
+            geometry = (f"<geometry><capsule><radius>{s.radius_m:.9g}</radius><length>{2 * s.half_length_m:.9g}"
+                        "</length></capsule></geometry>")
+        else:
+            geometry = (f"<pose>0 0 {s.z_m:.9g} 0 0 0</pose><geometry><sphere><radius>{s.radius_m:.9g}</radius>"
+                        "</sphere></geometry>")
+        out.append(f'<collision name="{name}">{geometry}{friction}</collision>')
+    return "".join(out)
 
 
 def base_sdf(d: BaseDescription, meshes: str = "meshes/", plugins: bool = False) -> str:
@@ -72,8 +91,7 @@ def base_sdf(d: BaseDescription, meshes: str = "meshes/", plugins: bool = False)
             mesh = f"<geometry><mesh><uri>{meshes}roller_{r.kind}_hull.stl</uri></mesh></geometry>"
             out += [f'    <link name="{name}">{_pose(r.pos_m, r.rotation, w.name)}'
                     f"{_inertial(d.collision.rollers[r.kind].inertia)}",
-                    f'      <visual name="cover">{mesh}</visual><collision name="running_surface">{mesh}'
-                    f"{friction}</collision>",
+                    f'      <visual name="cover">{mesh}</visual>{_collisions(d, r.kind, mesh, friction)}',
                     "    </link>",
                     f'    <joint name="{name}_joint" type="continuous"><parent>{w.name}</parent>'
                     f"<child>{name}</child><axis><xyz>0 0 1</xyz></axis></joint>"]

@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from omniwheel.sim.model import BaseDescription, pose6
+from omniwheel.sim.shapes import collision_shapes
 
 
 def _origin(pos, R) -> str:
@@ -74,12 +75,31 @@ def wheel_links(d: BaseDescription, name: str, parent: str, origin: str, meshes:
         mesh = f'<geometry><mesh filename="{meshes}roller_{r.kind}_hull.stl"/></geometry>'
         roller = f"{name}_{r.name}"
         out += [f'  <link name="{roller}">{_inertial(d.collision.rollers[r.kind].inertia)}',
-                f'    <visual>{mesh}<material name="cover"/></visual><collision>{mesh}</collision>',
+                f'    <visual>{mesh}<material name="cover"/></visual>{_collisions(d, r.kind, mesh)}',
                 "  </link>",
                 f'  <joint name="{roller}_joint" type="continuous"><parent link="{name}"/>'
                 f'<child link="{roller}"/>{_origin(r.pos_m, r.rotation)}<axis xyz="0 0 1"/></joint>',
                 f'  <gazebo reference="{roller}"><mu1>{d.friction:g}</mu1><mu2>{d.friction:g}</mu2></gazebo>']
     return out
+
+
+def _collisions(d: BaseDescription, kind: str, mesh: str) -> str:
+    """A roller's collision elements (`omniwheel.sim.shapes`); URDF has no capsule, so a
+    capsule is its cylinder and a sphere at each end."""
+    eye = np.eye(3)
+    out = []
+    for s in collision_shapes(d, kind):
+        if s.kind == "hull":
+            out.append(f"<collision>{mesh}</collision>")
+        elif s.kind == "capsule":
+            out.append(f'<collision><geometry><cylinder radius="{s.radius_m:.9g}" '
+                       f'length="{2 * s.half_length_m:.9g}"/></geometry></collision>')
+            out += [f'<collision>{_origin((0, 0, z), eye)}<geometry><sphere radius="{s.radius_m:.9g}"/></geometry>'
+                    "</collision>" for z in (-s.half_length_m, s.half_length_m)]
+        else:
+            out.append(f'<collision>{_origin((0, 0, s.z_m), eye)}<geometry><sphere radius="{s.radius_m:.9g}"/>'
+                       "</geometry></collision>")
+    return "".join(out)
 
 
 MATERIALS = ['  <material name="cover"><color rgba="0.85 0.45 0.2 1"/></material>',

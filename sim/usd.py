@@ -28,6 +28,7 @@ import math
 import numpy as np
 
 from omniwheel.sim.model import BaseDescription, example_mounts
+from omniwheel.sim.shapes import collision_shapes
 
 PI_RISE_S = 0.9  # s to 80 %: the fitted drive under the paper's PI (omniwheel.sim.motor)
 
@@ -175,8 +176,41 @@ def _roller_kit(stage, root: str, d: BaseDescription):
     return cover, members
 
 
+def _colliders(stage, prim, d: BaseDescription, kind: str, cover, members) -> None:
+    """A roller's hull (referenced from its class prim) and what it collides by
+    (`omniwheel.sim.shapes`): the hull itself, or a capsule or spheres on its axis with the
+    hull drawn but not colliding; each collider bound to the covers' material and kept in the
+    rollers' collision group."""
+    from pxr import Gf, Sdf, UsdGeom, UsdPhysics, UsdShade
+
+    hull = stage.DefinePrim(prim.GetPath().AppendChild("hull"))
+    hull.GetReferences().AddInternalReference(Sdf.Path(f"/_hulls/roller_{kind}/hull"))
+    colliders = []
+    for k, s in enumerate(collision_shapes(d, kind)):
+        if s.kind == "hull":
+            colliders.append(hull)
+            continue
+        if s.kind == "capsule":
+            shape = UsdGeom.Capsule.Define(stage, prim.GetPath().AppendChild("capsule"))
+            shape.CreateRadiusAttr(float(s.radius_m))
+            shape.CreateHeightAttr(float(2 * s.half_length_m))
+            shape.CreateAxisAttr("Z")
+        else:
+            shape = UsdGeom.Sphere.Define(stage, prim.GetPath().AppendChild(f"sphere_{k}"))
+            shape.CreateRadiusAttr(float(s.radius_m))
+            shape.AddTranslateOp().Set(Gf.Vec3d(0.0, 0.0, float(s.z_m)))
+        UsdGeom.Imageable(shape).CreatePurposeAttr(UsdGeom.Tokens.guide)  # a collider, not drawn
+        UsdPhysics.CollisionAPI.Apply(shape.GetPrim())
+        colliders.append(shape.GetPrim())
+    if hull not in colliders:  # drawn only
+        UsdPhysics.CollisionAPI.Apply(hull).CreateCollisionEnabledAttr(False)
+    for c in colliders:
+        UsdShade.MaterialBindingAPI.Apply(c).Bind(cover, UsdShade.Tokens.weakerThanDescendants, "physics")
+        members.AddTarget(c.GetPath())
+
+
 def base_stage(d: BaseDescription):
-    from pxr import Sdf, Usd, UsdGeom, UsdPhysics, UsdShade
+    from pxr import Usd, UsdGeom, UsdPhysics
 
     # the hub's drawing is a payload, left unloaded here: resolved beside base.usda by its reader
     stage = Usd.Stage.CreateInMemory(load=Usd.Stage.LoadNone)
@@ -217,11 +251,7 @@ def base_stage(d: BaseDescription):
             # the roller's pose in the robot frame
             pos = np.asarray(w.pos_m) + w.rotation @ np.asarray(r.pos_m)
             prim = _body(stage, f"{root}/{name}", pos, w.rotation @ r.rotation, d.collision.rollers[r.kind].inertia)
-            hull = stage.DefinePrim(prim.GetPath().AppendChild("hull"))
-            hull.GetReferences().AddInternalReference(Sdf.Path(f"/_hulls/roller_{r.kind}/hull"))
-            UsdShade.MaterialBindingAPI.Apply(hull).Bind(cover, UsdShade.Tokens.weakerThanDescendants,
-                                                        "physics")
-            members.AddTarget(hull.GetPath())
+            _colliders(stage, prim, d, r.kind, cover, members)
             _joint(stage, f"{root}/joints/{name}_joint", wheel, prim.GetPath().pathString, r.pos_m, r.rotation)
     return stage
 
@@ -246,7 +276,7 @@ def wheel_usda(d: BaseDescription) -> str:
     roller's body and its revolute joint to the hub, the covers' material and the group
     that keeps the wheel's rollers from colliding with each other.  The drive joint is the
     robot's to author, from its chassis to `<prim>/hub` (the example robot does)."""
-    from pxr import Sdf, UsdGeom, UsdShade
+    from pxr import UsdGeom
 
     stage = _new_stage()
     root = f"/{WHEEL_PRIM}"
@@ -259,10 +289,7 @@ def wheel_usda(d: BaseDescription) -> str:
     stage.DefinePrim(f"{hub}/hub_visual").GetPayloads().AddPayload(f"./{HUB_VISUAL}")
     for r in d.rollers:
         prim = _body(stage, f"{root}/{r.name}", r.pos_m, r.rotation, d.collision.rollers[r.kind].inertia)
-        hull = stage.DefinePrim(prim.GetPath().AppendChild("hull"))
-        hull.GetReferences().AddInternalReference(Sdf.Path(f"/_hulls/roller_{r.kind}/hull"))
-        UsdShade.MaterialBindingAPI.Apply(hull).Bind(cover, UsdShade.Tokens.weakerThanDescendants, "physics")
-        members.AddTarget(hull.GetPath())
+        _colliders(stage, prim, d, r.kind, cover, members)
         _joint(stage, f"{root}/joints/{r.name}_joint", hub, prim.GetPath().pathString, r.pos_m, r.rotation)
     return stage.GetRootLayer().ExportToString()
 

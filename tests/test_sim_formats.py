@@ -530,3 +530,86 @@ def test_the_mjcf_wheel_attaches_under_a_users_body_and_touches_only_an_opted_in
     assert {model.body(model.geom_bodyid[g]).name.split("_")[0] for g in inside} == {"w0", "w1", "w2", "w3"}
     pairs = _contact_pairs(model, data, 300)
     assert pairs and all(p[0] == "floor" and "_roller_" in p[1] for p in pairs), pairs
+
+
+def _mujoco_shapes(model, body: str) -> list[tuple]:
+    """A body's colliding geoms as (kind, radius, half-length, z) in its frame, from the compiled model."""
+    b = model.body(body).id
+    out = []
+    for g in range(model.ngeom):
+        if model.geom_bodyid[g] != b or not (model.geom_contype[g] or model.geom_conaffinity[g]):
+            continue
+        kind = {int(mujoco.mjtGeom.mjGEOM_CAPSULE): "capsule", int(mujoco.mjtGeom.mjGEOM_SPHERE): "sphere",
+                int(mujoco.mjtGeom.mjGEOM_MESH): "hull"}[int(model.geom_type[g])]
+        size = model.geom_size[g]
+        out.append((kind, 0.0 if kind == "hull" else size[0], size[1] if kind == "capsule" else 0.0,
+                    model.geom_pos[g][2]))
+    return sorted(out, key=lambda s: s[3])
+
+
+@pytest.mark.parametrize("level", ["capsule", "spheres"])
+def test_every_format_collides_by_the_primitives_mujoco_does(default_build, level, sdf_checker, tmp_path):
+    """sim.collision = capsule or spheres reaches URDF, SDF and USD too (they shipped the hulls
+    whatever it said): each format's colliders of every roller, read back by its own parser,
+    are the shapes MuJoCo compiles from the MJCF, to 1 nm; libsdformat loads the SDF and
+    check_urdf the URDF; USD keeps the hull drawn with its collision off."""
+    pytest.importorskip("pxr")
+    from dataclasses import replace
+
+    from pxr import Usd, UsdGeom, UsdPhysics
+
+    from omniwheel.sim.files import simulator
+    from omniwheel.sim.mjcf import base_mjcf, scene_mjcf
+    from omniwheel.sim.sdf import base_sdf
+    from omniwheel.sim.urdf import base_urdf
+    from omniwheel.sim.usd import base_stage
+
+    sim_ = simulator(default_build, drive="speed")
+    d = replace(sim_.description, roller_geoms=level)
+    model = mujoco.MjModel.from_xml_string(scene_mjcf(d), assets={**sim_.meshes, "base.xml": base_mjcf(d).encode()})
+    urdf = ET.fromstring(base_urdf(d))
+    sdf = ET.fromstring(base_sdf(d))
+    stage = base_stage(d)
+    rollers = [f"wheel_1_{r.name}" for r in d.rollers]
+    for name in rollers:
+        want = _mujoco_shapes(model, name)
+        assert want and all(s[0] != "hull" for s in want)
+        got_urdf = []
+        for c in urdf.find(f"link[@name='{name}']").findall("collision"):
+            geom = c.find("geometry")[0]
+            z = float(c.find("origin").get("xyz").split()[2]) if c.find("origin") is not None else 0.0
+            got_urdf.append((geom.tag, float(geom.get("radius")), float(geom.get("length", 0)) / 2, z))
+        if level == "capsule":  # URDF's capsule: its cylinder and a sphere at each end
+            (cyl,) = [g for g in got_urdf if g[0] == "cylinder"]
+            ends = sorted(g[3] for g in got_urdf if g[0] == "sphere")
+            got_urdf = [("capsule", cyl[1], cyl[2], cyl[3])]
+            np.testing.assert_allclose(ends, [-cyl[2], cyl[2]], atol=1e-9)
+        got_sdf = []
+        for c in sdf.find(f"model/link[@name='{name}']").findall("collision"):
+            geom = c.find("geometry")[0]
+            z = float(c.findtext("pose").split()[2]) if c.find("pose") is not None else 0.0
+            got_sdf.append((geom.tag, float(geom.findtext("radius")), float(geom.findtext("length") or 0) / 2, z))
+        got_usd = []
+        for p in Usd.PrimRange(stage.GetPrimAtPath(f"/{d.name}/{name}")):
+            if not p.HasAPI(UsdPhysics.CollisionAPI):
+                continue
+            enabled = UsdPhysics.CollisionAPI(p).GetCollisionEnabledAttr().Get()
+            if p.GetName() == "hull":
+                assert enabled is False  # drawn, not colliding
+                continue
+            if p.IsA(UsdGeom.Capsule):
+                c = UsdGeom.Capsule(p)
+                got_usd.append(("capsule", c.GetRadiusAttr().Get(), c.GetHeightAttr().Get() / 2, 0.0))
+            else:
+                sph = UsdGeom.Sphere(p)
+                z = UsdGeom.Xformable(p).GetLocalTransformation()[3][2]
+                got_usd.append(("sphere", sph.GetRadiusAttr().Get(), 0.0, z))
+        for got in (got_urdf, got_sdf, got_usd):
+            got = sorted(got, key=lambda s: s[3])
+            assert [g[0] for g in got] == [w[0] for w in want], (name, got, want)
+            np.testing.assert_allclose([g[1:] for g in got], [w[1:] for w in want], atol=1e-9)
+    (tmp_path / "base.sdf").write_text(base_sdf(d))
+    run = subprocess.run([str(sdf_checker), str(tmp_path / "base.sdf")], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    (tmp_path / "base.urdf").write_text(base_urdf(d))
+    assert "Successfully Parsed XML" in _check_urdf(tmp_path / "base.urdf")
