@@ -358,6 +358,7 @@ def _open_briefly(path: str, answers) -> None:
         answers.put(exc.reason)
 
 
+@pytest.mark.slow
 def test_runs_racing_to_make_one_new_folder_either_open_it_or_are_told_another_holds_it(tmp_path):
     """Three processes open the same new folder at once, 150 times: a run that made a
     folder and gave it up removes it again, which a run that looked a moment before once

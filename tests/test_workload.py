@@ -19,6 +19,7 @@ from omniwheel.workload import MEMORY_ENV, available_mb, estimate, refuse_oversi
 SCRIPT = str(Path(sys.executable).parent / "omniwheel")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sets", [
     ["mesh.tolerance=0.01"],
     ["mesh.tolerance=0.01", "wheel.type=mecanum"],
