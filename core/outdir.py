@@ -59,7 +59,9 @@ def everything(_rel: str) -> bool:
 class Entry:
     size: int
     sha256: str
-    spec: str = ""  # the digest of the spec the file was made from ("" where none was stated)
+    # the digest of the spec the file was made from ("" where none was stated): what made the file,
+    # not what it holds, so two entries of the same bytes are equal whatever their specs
+    spec: str = field(default="", compare=False)
 
     @classmethod
     def of(cls, data: bytes) -> Entry:
@@ -193,6 +195,7 @@ class OutputFolder:
         self.partial = False  # a commit that failed half-way: old and new files side by side
         self.manifest = Manifest()
         self.spec = ""  # the digest of the spec this run's files are made from (made_from)
+        self.stale: tuple[str, ...] = ()  # other commands' files of another spec, this commit drops
 
     # --- opening -----------------------------------------------------------
 
@@ -353,20 +356,21 @@ class OutputFolder:
             if OWN_STAGE.fullmatch(entry.name) and entry.is_dir(follow_symlinks=False) and entry.name != self._stage:
                 _remove_tree(self._meta_fd, entry.name, self._dev)
 
-    def made_from(self, spec: str) -> None:
-        """This run's files are made from the spec of this digest: refuse, before any work, a
-        folder whose other files (another command's) were made from another, which the new
-        files would sit beside as if they belonged together (a report of one wheel beside the
-        parts of another).  The files this run writes are marked with it."""
+    def made_from(self, spec: str, replaces_stale: bool = False) -> None:
+        """This run's files are made from the spec of this digest, and are marked with it.
+        Another command's files made from another spec would sit beside them as if they
+        belonged together (a report of one wheel beside the parts of another): a run that
+        `replaces_stale` (a build, which makes the wheel the others describe) drops them in
+        its commit, like its own old files; any other run is refused before any work."""
         other = sorted(rel for rel, e in self.manifest.files.items()
                        if e.spec and e.spec != spec and not self.scope(rel))
-        if other:
+        if other and not replaces_stale:
             shown = ", ".join(printable(r, 40) for r in other[:SHOWN_ENTRIES])
             more = f" and {len(other) - SHOWN_ENTRIES} more" if len(other) > SHOWN_ENTRIES else ""
             raise OutputError(self.given, f"holds files made from another spec ({shown}{more}), which this run's "
                               "would sit beside as if from one; nothing was changed. Give the spec they were "
-                              "made from, make them again with this one first, or give another folder")
-        self.spec = spec
+                              "made from, build the wheel again with this one first, or give another folder")
+        self.spec, self.stale = spec, tuple(other)
 
     # --- staging and commit ----------------------------------------------------
 
@@ -406,7 +410,8 @@ class OutputFolder:
             self.manifest = self._read_manifest()
             self._refuse_foreign(self.manifest)
             old = self.manifest
-            dropped = [rel for rel in old.files if self.scope(rel) and rel not in written]
+            dropped = [rel for rel in old.files if self.scope(rel) and rel not in written
+                       or rel in self.stale]
             self._refuse_short_of_room(old, written)
             self._write_manifest(Manifest(files=dict(old.files), pending=dict(written)))
             self.partial = True  # until the moves are done or undone: the manifest lists old and new
@@ -450,7 +455,7 @@ class OutputFolder:
                     os.close(aside_fd)
             finally:
                 os.close(stage_fd)
-            files = {k: v for k, v in old.files.items() if not self.scope(k)}
+            files = {k: v for k, v in old.files.items() if not self.scope(k) and k not in self.stale}
             files.update(written)
             self._write_manifest(Manifest(files=files))
             self.manifest = Manifest(files=files)

@@ -387,7 +387,10 @@ def _run(args: argparse.Namespace, state: _State) -> int:
              "slice": pipeline.slicing_scope}.get(args.command, pipeline.build_scope)
     with pipeline.output_folder(args.out, scope) as folder:  # refused here, before any work
         state.folder = folder
-        folder.made_from(spec_digest(spec))
+        folder.made_from(spec_digest(spec), replaces_stale=scope is pipeline.build_scope)
+        if folder.stale:
+            say(f"{len(folder.stale)} files of other commands, made from another spec ({_shown(folder.stale[0])}"
+                f"{' and more' if len(folder.stale) > 1 else ''}), go with the old build")
         if args.command == "sweep":
             from omniwheel.sweep import run_sweep
 

@@ -253,6 +253,9 @@ def test_the_same_spec_again_writes_the_kept_files_and_says_the_same(tmp_path):
     first, second = runs
     assert first.returncode == second.returncode == 0
     assert first.stdout.replace("first", "second") == second.stdout
+    # kept, not made again (once, a manifest entry that named its spec no longer equalled the
+    # file read back, and every rebuild made everything: the bench check's 4.9 s against 1.7)
+    assert "every file kept from a build of the same spec" in second.stderr, second.stderr
     a, b = tmp_path / "first", tmp_path / "second"
     names = sorted(p.relative_to(a) for p in a.rglob("*") if p.is_file() and ".omniwheel" not in p.parts)
     assert names == sorted(p.relative_to(b) for p in b.rglob("*") if p.is_file() and ".omniwheel" not in p.parts)

@@ -307,6 +307,25 @@ def test_a_command_refuses_to_write_beside_files_made_from_another_spec(built, t
     assert r.returncode in (0, 1), r.stderr
 
 
+
+@pytest.mark.slow
+def test_a_build_of_another_spec_drops_the_other_commands_files_the_old_one_had(built, tmp_path):
+    """A sweep written beside a build, then the wheel built again from another spec: the
+    sweep's table described the old wheel's neighbourhood, and goes with it (said, and
+    gone from the manifest); a sweep of the same spec stays, as a rebuild leaves it."""
+    out = copy_of(built, tmp_path)
+    sweep = ["sweep", "--quiet", "--no-cache", "--grid", "wheel.pairs=7", "--out", str(out), *FAST]
+    r = run(*sweep)
+    assert r.returncode == 0, r.stderr
+    r = run("build", "--out", str(out), *FAST)  # the same spec: the sweep's files stay
+    assert r.returncode == 0 and (out / "sweep.csv").is_file(), r.stderr
+    r = run("build", "--out", str(out), *FAST, "--set", "wheel.cover=0.7")
+    assert "files of other commands, made from another spec (sweep.csv and more), go with the old build" \
+        in r.stderr, r.stderr
+    assert not (out / "sweep.csv").exists() and not (out / "sweep.html").exists()
+    assert "sweep.csv" not in manifest_is_true(out)
+
+
 def test_a_commit_drops_the_commands_old_files_and_only_those(tmp_path):
     out = tmp_path / "o"
     everything = lambda rel: True  # noqa: E731
