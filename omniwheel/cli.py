@@ -389,8 +389,8 @@ def _run(args: argparse.Namespace, state: _State) -> int:
         state.folder = folder
         folder.made_from(spec_digest(spec), replaces_stale=scope is pipeline.build_scope)
         if folder.stale:
-            say(f"{len(folder.stale)} files of other commands, made from another spec ({_shown(folder.stale[0])}"
-                f"{' and more' if len(folder.stale) > 1 else ''}), go with the old build")
+            say(f"{len(folder.stale)} files of other commands made from another spec ({_shown(folder.stale[0])}"
+                f"{' and more' if len(folder.stale) > 1 else ''}) are dropped with the old build")
         if args.command == "sweep":
             from omniwheel.sweep import run_sweep
 

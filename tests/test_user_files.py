@@ -320,7 +320,7 @@ def test_a_build_of_another_spec_drops_the_other_commands_files_the_old_one_had(
     r = run("build", "--out", str(out), *FAST)  # the same spec: the sweep's files stay
     assert r.returncode == 0 and (out / "sweep.csv").is_file(), r.stderr
     r = run("build", "--out", str(out), *FAST, "--set", "wheel.cover=0.7")
-    assert "files of other commands, made from another spec (sweep.csv and more), go with the old build" \
+    assert "files of other commands made from another spec (sweep.csv and more) are dropped with the old build" \
         in r.stderr, r.stderr
     assert not (out / "sweep.csv").exists() and not (out / "sweep.html").exists()
     assert "sweep.csv" not in manifest_is_true(out)
