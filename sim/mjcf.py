@@ -230,10 +230,10 @@ def example_mjcf(d: BaseDescription) -> str:
     """A robot of the user's own in MJCF: a free box chassis, four wheels
     (`omniwheel.sim.model.example_mounts`) written out with the meshes once, the PI drive on
     each, and a floor that opts into the rollers' contacts."""
-    from omniwheel.sim.model import example_mounts
+    from omniwheel.sim.model import example_chassis, example_mounts
 
-    side = 1.2 * d.geometry.radius_m
-    z = d.wheels[0].pos_m[2] + d.wheel_radius_m * 0.5
+    box = example_chassis(d)
+    side, z = box.size_m[0], box.centre_z_m
     lines = _header(d, "four_omniwheel_robot", USER_CLASSES, USER_BITS) + [
         "  <worldbody>",
         '    <light pos="0 0 3" dir="0 0 -1" directional="true"/>',
@@ -241,8 +241,8 @@ def example_mjcf(d: BaseDescription) -> str:
         f'friction="{d.friction:g} 0.005 0.0001" rgba="0.8 0.8 0.8 1"/>',
         f'    <body name="base_link" pos="0 0 {d.rest_height_m:.9g}">',
         "      <freejoint/>",
-        f'      <geom name="chassis" type="box" size="{side / 2:.6g} {side / 2:.6g} 0.03" pos="0 0 {z:.6g}" '
-        'mass="8" rgba="0.3 0.3 0.35 1"/>']
+        f'      <geom name="chassis" type="box" size="{side / 2:.6g} {side / 2:.6g} {box.size_m[2] / 2:g}" '
+        f'pos="0 0 {z:.6g}" mass="{box.mass_kg:g}" rgba="0.3 0.3 0.35 1"/>']
     mounts = example_mounts(d)
     for w in mounts:
         lines += _wheel(d, w.name, f'pos="{_v(w.pos_m)}" xyaxes="{_xyaxes(w.rotation)}"', "      ", USER_CLASSES)

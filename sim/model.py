@@ -92,6 +92,20 @@ def wheel_mounts(angles_deg, radius_m: float, height_m: float) -> list[WheelMoun
 EXAMPLE_ANGLES_DEG = (45.0, 135.0, 225.0, 315.0)  # the four wheels of the example robot of a user's own
 
 
+@dataclass(frozen=True)
+class ExampleChassis:
+    """The example robot's chassis: a box over the wheels' centres, of a stated mass."""
+
+    mass_kg: float
+    size_m: tuple[float, float, float]
+    centre_z_m: float
+
+
+def example_chassis(d: BaseDescription) -> ExampleChassis:
+    side = 1.2 * d.geometry.radius_m
+    return ExampleChassis(8.0, (side, side, 0.06), d.wheels[0].pos_m[2] + d.wheel_radius_m * 0.5)
+
+
 def example_mounts(d: BaseDescription) -> list[WheelMount]:
     """The example robot's four wheels: the base's radius and height, every 90 degrees from 45."""
     return wheel_mounts(EXAMPLE_ANGLES_DEG, d.geometry.radius_m, d.wheels[0].pos_m[2])

@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from omniwheel.sim.model import BaseDescription, example_mounts
+from omniwheel.sim.model import BaseDescription, example_chassis, example_mounts
 from omniwheel.sim.shapes import collision_shapes
 
 PI_RISE_S = 0.9  # s to 80 %: the fitted drive under the paper's PI (omniwheel.sim.motor)
@@ -309,15 +309,15 @@ def example_usda(d: BaseDescription) -> str:
     stage.SetDefaultPrim(robot.GetPrim())
     UsdPhysics.ArticulationRootAPI.Apply(robot.GetPrim())
     base = f"{root}/base_link"
-    mass, side = 8.0, 1.2 * d.geometry.radius_m
-    z = d.wheels[0].pos_m[2] + d.wheel_radius_m * 0.5
+    chassis = example_chassis(d)
+    mass, side, z = chassis.mass_kg, chassis.size_m[0], chassis.centre_z_m
     prim = _xform(stage, base, (0, 0, 0), np.eye(3)).GetPrim()
     UsdPhysics.RigidBodyAPI.Apply(prim)
     UsdPhysics.MassAPI.Apply(prim).CreateMassAttr(mass)
     box = UsdGeom.Cube.Define(stage, f"{base}/chassis")
     box.CreateSizeAttr(1.0)
     box.AddTranslateOp().Set(Gf.Vec3d(0.0, 0.0, float(z)))
-    box.AddScaleOp().Set(Gf.Vec3f(float(side), float(side), 0.06))
+    box.AddScaleOp().Set(Gf.Vec3f(float(side), float(side), float(chassis.size_m[2])))
     UsdPhysics.CollisionAPI.Apply(box.GetPrim())
     gain = drive_gain(d) * math.pi / 180  # per degree
     for w in example_mounts(d):

@@ -16,7 +16,7 @@ inertias and dynamics are written by the same functions as the base's URDF
 
 from __future__ import annotations
 
-from omniwheel.sim.model import BaseDescription, example_mounts
+from omniwheel.sim.model import BaseDescription, example_chassis, example_mounts
 from omniwheel.sim.urdf import MATERIALS, base_link, gazebo_control, origin, roller_states, wheel_command, wheel_links
 
 XMLNS = 'xmlns:xacro="http://www.ros.org/wiki/xacro"'
@@ -76,13 +76,10 @@ def base_xacro(d: BaseDescription, package: str) -> str:
 def example_xacro(d: BaseDescription, package: str) -> str:
     """A robot of the user's own: a box chassis and four of these wheels round it
     (`omniwheel.sim.model.example_mounts`), their axles pointing out from its centre."""
-    radius = d.geometry.radius_m
-    height = d.wheels[0].pos_m[2]
-    side = 1.2 * radius
-    mass, box = 8.0, (side, side, 0.06)
+    chassis = example_chassis(d)
+    mass, box, z = chassis.mass_kg, chassis.size_m, chassis.centre_z_m
     ixx, iyy, izz = (mass / 12 * (box[1] ** 2 + box[2] ** 2), mass / 12 * (box[0] ** 2 + box[2] ** 2),
                      mass / 12 * (box[0] ** 2 + box[1] ** 2))
-    z = height + d.wheel_radius_m * 0.5
     out = ['<?xml version="1.0"?>',
            f"<!-- a robot of four {d.name} wheels on a chassis of its own: what a user's URDF takes",
            f"     from omniwheel's macros (urdf/{WHEEL_MACROS}) -->",
