@@ -147,6 +147,20 @@ def drive_gain(d: BaseDescription) -> float:
     return d.drive.inertia * math.log(5) / PI_RISE_S
 
 
+def _wheel_drive(stage, path: str, chassis: str, hub: str, pos, R, d: BaseDescription) -> None:
+    """A wheel's revolute joint from the chassis to its hub, with its velocity drive (targets
+    in deg/s and the gain per degree, as UsdPhysics states angles)."""
+    from pxr import UsdPhysics
+
+    j = _joint(stage, path, chassis, hub, pos, R)
+    drive = UsdPhysics.DriveAPI.Apply(j.GetPrim(), "angular")
+    drive.CreateTypeAttr("force")
+    drive.CreateStiffnessAttr(0.0)
+    drive.CreateDampingAttr(float(drive_gain(d) * math.pi / 180))
+    drive.CreateTargetVelocityAttr(0.0)
+    drive.CreateMaxForceAttr(float(d.drive.max_torque))
+
+
 def _roller_kit(stage, root: str, d: BaseDescription):
     """What every roller of a stage shares: each kind's hull once, in a class prim the rollers
     reference; the covers' physics material; the collision group that keeps one wheel's
@@ -234,18 +248,11 @@ def base_stage(d: BaseDescription):
     chassis.AddTranslateOp().Set((0.0, 0.0, d.chassis_z_m))
     UsdPhysics.CollisionAPI.Apply(chassis.GetPrim())
 
-    gain = drive_gain(d) * math.pi / 180  # per degree
     for w in d.wheels:
         wheel = f"{root}/{w.name}"
         _body(stage, wheel, w.pos_m, w.rotation, d.collision.hub_inertia)
         stage.DefinePrim(f"{wheel}/hub_visual").GetPayloads().AddPayload(f"./{HUB_VISUAL}")
-        j = _joint(stage, f"{root}/joints/{w.name}_joint", base, wheel, w.pos_m, w.rotation)
-        drive = UsdPhysics.DriveAPI.Apply(j.GetPrim(), "angular")
-        drive.CreateTypeAttr("force")
-        drive.CreateStiffnessAttr(0.0)
-        drive.CreateDampingAttr(float(gain))
-        drive.CreateTargetVelocityAttr(0.0)
-        drive.CreateMaxForceAttr(float(d.drive.max_torque))
+        _wheel_drive(stage, f"{root}/joints/{w.name}_joint", base, wheel, w.pos_m, w.rotation, d)
         for r in d.rollers:
             name = f"{w.name}_{r.name}"
             # the roller's pose in the robot frame
@@ -319,16 +326,9 @@ def example_usda(d: BaseDescription) -> str:
     box.AddTranslateOp().Set(Gf.Vec3d(0.0, 0.0, float(z)))
     box.AddScaleOp().Set(Gf.Vec3f(float(side), float(side), float(chassis.size_m[2])))
     UsdPhysics.CollisionAPI.Apply(box.GetPrim())
-    gain = drive_gain(d) * math.pi / 180  # per degree
     for w in example_mounts(d):
         _xform(stage, f"{root}/{w.name}", w.pos_m, w.rotation)
-        j = _joint(stage, f"{root}/joints/{w.name}_joint", base, f"{root}/{w.name}/hub", w.pos_m, w.rotation)
-        drive = UsdPhysics.DriveAPI.Apply(j.GetPrim(), "angular")
-        drive.CreateTypeAttr("force")
-        drive.CreateStiffnessAttr(0.0)
-        drive.CreateDampingAttr(float(gain))
-        drive.CreateTargetVelocityAttr(0.0)
-        drive.CreateMaxForceAttr(float(d.drive.max_torque))
+        _wheel_drive(stage, f"{root}/joints/{w.name}_joint", base, f"{root}/{w.name}/hub", w.pos_m, w.rotation, d)
     # the references go on a copy of the layer that no stage composes: the asset is resolved
     # beside the file by its reader, not here
     layer = Sdf.Layer.CreateAnonymous(".usda")

@@ -47,14 +47,18 @@ def wheel_macros(d: BaseDescription, package: str) -> str:
         "</robot>", ""])
 
 
-def _control_block(names: list[str], parameters: str) -> list[str]:
-    out = ['  <ros2_control name="GazeboSimSystem" type="system">',
+def _control_block(names: list[str], block: str = "GazeboSimSystem", parameters: str | None = None) -> list[str]:
+    """A ros2_control block of these wheels, its hardware Gazebo's or, with use_mock_hardware,
+    ros2_control's mock; with `parameters`, Gazebo's plugin that runs the controller manager."""
+    out = [f'  <ros2_control name="{block}" type="system">',
            '    <hardware><xacro:if value="$(arg use_mock_hardware)"><plugin>mock_components/GenericSystem</plugin>'
            '</xacro:if><xacro:unless value="$(arg use_mock_hardware)"><plugin>gz_ros2_control/GazeboSimSystem'
            '</plugin></xacro:unless></hardware>']
     out += [f'    <xacro:omniwheel_wheel_ros2_control name="{n}"/>' for n in names]
-    out += ["  </ros2_control>", '  <xacro:unless value="$(arg use_mock_hardware)">',
-            "  " + gazebo_control(parameters), "  </xacro:unless>"]
+    out.append("  </ros2_control>")
+    if parameters is not None:
+        out += ['  <xacro:unless value="$(arg use_mock_hardware)">', "  " + gazebo_control(parameters),
+                "  </xacro:unless>"]
     return out
 
 
@@ -68,7 +72,7 @@ def base_xacro(d: BaseDescription, package: str) -> str:
         out += [f'  <xacro:omniwheel_wheel name="{w.name}" parent="base_link">',
                 f"    {origin(w.pos_m, w.rotation)}",
                 "  </xacro:omniwheel_wheel>"]
-    out += _control_block([w.name for w in d.wheels], parameters)
+    out += _control_block([w.name for w in d.wheels], parameters=parameters)
     out += ["</robot>", ""]
     return "\n".join(out)
 
@@ -101,12 +105,7 @@ def example_xacro(d: BaseDescription, package: str) -> str:
         out += [f'  <xacro:omniwheel_wheel name="{w.name}" parent="base_link" mesh_dir="$(arg mesh_dir)">',
                 f"    {origin(w.pos_m, w.rotation)}",
                 "  </xacro:omniwheel_wheel>"]
-    out += ['  <ros2_control name="four_wheels" type="system">',
-            '    <hardware><xacro:if value="$(arg use_mock_hardware)"><plugin>mock_components/GenericSystem</plugin>'
-            '</xacro:if><xacro:unless value="$(arg use_mock_hardware)"><plugin>gz_ros2_control/GazeboSimSystem'
-            '</plugin></xacro:unless></hardware>',
-            *(f'    <xacro:omniwheel_wheel_ros2_control name="{n}"/>' for n in names),
-            "  </ros2_control>", "</robot>", ""]
+    out += [*_control_block(names, "four_wheels"), "</robot>", ""]
     return "\n".join(out)
 
 

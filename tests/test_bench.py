@@ -120,18 +120,6 @@ def test_a_browser_session_leaves_nothing_in_the_users_home(tmp_path, monkeypatc
     assert set(Path(tempfile.gettempdir()).glob("omniwheel-chromium-*")) == before
 
 
-def _children(pid: int) -> set[int]:
-    found = set()
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        try:
-            fields = stat.read_text().rsplit(")", 1)[1].split()
-        except OSError:
-            continue
-        if int(fields[1]) == pid:
-            found.add(int(stat.parent.name))
-    return found
-
-
 def _cmdline(pid: int) -> bytes:
     try:
         return Path(f"/proc/{pid}/cmdline").read_bytes()
@@ -147,13 +135,15 @@ def test_the_commands_a_benchmark_starts_die_with_it(tmp_path):
     import shutil
     import time
 
+    from omniwheel.workload import process_tree
+
     exe = shutil.which("omniwheel", path=str(Path(sys.executable).parent)) or "omniwheel"
     bench = subprocess.Popen([exe, "bench", "--budgets", "--quiet"], stdout=subprocess.DEVNULL,
                              stderr=subprocess.DEVNULL, env={**os.environ, "TMPDIR": str(tmp_path)})
     deadline = time.monotonic() + 120
 
     def builds() -> set[int]:  # its first commands (the floor's) take a second; a build ten
-        return {p for p in _children(bench.pid) if b"\0build\0--quiet\0--out\0" in _cmdline(p)}
+        return {p for p in process_tree(bench.pid) if b"\0build\0--quiet\0--out\0" in _cmdline(p)}
 
     while not (started := builds()):
         assert time.monotonic() < deadline and bench.poll() is None, "the benchmark started no build"
