@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import trimesh
 
 from omniwheel.bracket.parts import StructureDesign
 from omniwheel.checks.interference import Measurer
@@ -75,7 +76,15 @@ def chain_checks(structure: StructureDesign, holder: str) -> list[Check]:
     return checks
 
 
-NEAR_MM = 5.0  # how far round a neighbour its roller's swept body is kept for the first, quick distance
+NEAR_MM = 1.0  # how near its neighbour a roller's swept body is kept for the first, quick distance
+BOUND_SLACK = 2.0  # a swept body's mesh lies within this many mesh.tolerance of the exact swept solid
+
+
+def _longest_edges(mesh: trimesh.Trimesh) -> np.ndarray:
+    """Each triangle's longest edge."""
+    a, b, c = (mesh.vertices[mesh.faces[:, k]] for k in range(3))
+    return np.sqrt(np.maximum.reduce([((a - b) ** 2).sum(axis=1), ((b - c) ** 2).sum(axis=1),
+                                      ((c - a) ** 2).sum(axis=1)]))
 
 
 def _neighbour_clearance(layout, designs: dict, reach: dict[str, float],
@@ -83,38 +92,54 @@ def _neighbour_clearance(layout, designs: dict, reach: dict[str, float],
     """(least distance, pair) over both neighbours of the second roller, each roller's body
     swept along its axis over its float: one distance per pair answers every shift of both.
 
-    Each body is first cut to the stretch of its axis that its neighbour's box, grown by
-    NEAR_MM, spans: every point cut away lies farther than NEAR_MM from the neighbour, so a
-    distance of the cut bodies no larger than NEAR_MM is the whole bodies' distance (their
-    nearest points lie in what is kept).  Only a larger one is measured again, whole."""
+    Each kind's swept body is meshed once; of it, a pair measures only the triangles that
+    could lie within NEAR_MM of the neighbour.  No point of the neighbour's mesh is nearer a
+    vertex than its exact distance to the neighbour's unswept body (`Meridian`), less the
+    float and the mesh's deviation (BOUND_SLACK tolerances), and no point of a triangle is
+    farther than its longest edge from a vertex: a triangle left out holds no point within
+    NEAR_MM of the neighbour.  So a distance of the kept triangles no larger than NEAR_MM is
+    the whole meshes' (their nearest points lie in what is kept); only a larger one is
+    measured again, whole."""
     from omniwheel.assembly.wheel import Body
     from omniwheel.core.csg import to_trimesh
-    from omniwheel.rollers.solids import swept_body, swept_extent
+    from omniwheel.rollers.clearance import Meridian
+    from omniwheel.rollers.solids import swept_body
 
     if len(layout.rollers) < 3:
         return None
-    extent = {k: swept_extent(layout, designs[k], reach[k]) for k in reach}
-
-    def body(r, along=None) -> Body:
-        return Body(r.body, "roller", True, to_trimesh(swept_body(layout, designs[r.kind], reach[r.kind], along)),
-                    r.pose(), frozenset())
-
     rollers = layout.rollers[:3]
+    kinds = {r.kind for r in rollers}
+    meshes = {k: to_trimesh(swept_body(layout, designs[k], reach[k])) for k in kinds}
+    meridians = {k: Meridian.of(designs[k]) for k in kinds}
+    slack = BOUND_SLACK * layout.spec.mesh.tolerance
+    boxes = {k: float(np.hypot(m.vertices[:, 0], m.vertices[:, 1]).max()) for k, m in meshes.items()}
+    longest = {k: _longest_edges(m) for k, m in meshes.items()}
+
+    def body(r, mesh) -> Body:
+        return Body(r.body, "roller", True, mesh, r.pose(), frozenset())
+
+    def near_part(me, other, to_other: np.ndarray):
+        mesh = meshes[me.kind]
+        v = mesh.vertices @ to_other[:3, :3].T + to_other[:3, 3]
+        x, rho = v[:, 2], np.hypot(v[:, 0], v[:, 1])
+        # first the other's bounding cylinder (a bound too), then the exact distance where it is near
+        h, top = designs[other.kind].length / 2 + reach[other.kind], boxes[other.kind]
+        bound = np.hypot(np.maximum(np.abs(x) - h, 0.0), np.maximum(rho - top, 0.0)) - slack
+        room = NEAR_MM + longest[me.kind].max()
+        close = np.flatnonzero(bound <= room)
+        bound[close] = meridians[other.kind].distance(x[close], rho[close]) - reach[other.kind] - slack
+        faces = mesh.faces[bound[mesh.faces].min(axis=1) <= NEAR_MM + longest[me.kind]]
+        used, local = np.unique(faces, return_inverse=True)
+        return trimesh.Trimesh(mesh.vertices[used], local.reshape(-1, 3), process=False)
+
     worst = None
     for a, b in ((rollers[0], rollers[1]), (rollers[1], rollers[2])):
         rel = np.linalg.inv(a.pose()) @ b.pose()
-        near = []
-        for me, other, to_me in ((a, b, rel), (b, a, np.linalg.inv(rel))):
-            x0, x1, r = extent[other.kind]
-            m = NEAR_MM
-            box = np.array([[u, v, w, 1.0] for u in (-r - m, r + m) for v in (-r - m, r + m)
-                            for w in (x0 - m, x1 + m)])
-            along = (box @ to_me.T)[:, 2]  # the grown box's corners on my axis
-            near.append(body(me, (float(along.min()), float(along.max()))))
+        near = [near_part(a, b, np.linalg.inv(rel)), near_part(b, a, rel)]
         # nothing kept of a body: all of it is farther than NEAR_MM from the other
-        value = measurer.gap(*near) if all(len(b.mesh.faces) for b in near) else math.inf
+        value = measurer.gap(body(a, near[0]), body(b, near[1])) if all(len(m.faces) for m in near) else math.inf
         if value > NEAR_MM:
-            value = measurer.gap(body(a), body(b))
+            value = measurer.gap(body(a, meshes[a.kind]), body(b, meshes[b.kind]))
         if worst is None or value < worst[0]:
             worst = (value, f"{a.body} / {b.body}")
     return worst

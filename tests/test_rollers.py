@@ -223,3 +223,45 @@ def test_neighbours_that_touch_fail_their_clearance(monkeypatch):
     structure = SimpleNamespace(axles={k: SimpleNamespace(rotation=rotation_design(layout, k)) for k in designs})
     check = neighbour_check(structure, layout, designs)
     assert check.limit == "> 0" and not check.passed
+
+
+@pytest.mark.parametrize("overrides", [[], ["rollers.small.length=60.9", "rollers.big.cup_radius=16.55"],
+                                       ["wheel.pairs=8", "wheel.diameter=340"]])
+def test_the_neighbours_kept_triangles_give_the_whole_meshes_distance(overrides):
+    """The neighbour check measures only the triangles of each swept body that its bound keeps
+    (`checks.axial._neighbour_clearance`).  Second method: fcl on the whole swept meshes, with
+    a Measurer of its own.  And the bound itself: at every vertex of one body it is no more than
+    that vertex's distance to the other body's mesh, by trimesh's closest points."""
+    import trimesh
+
+    from omniwheel.checks import axial
+    from omniwheel.checks.interference import Measurer
+    from omniwheel.core.csg import to_trimesh
+    from omniwheel.rollers.clearance import Meridian
+    from omniwheel.rollers.solids import roller_design, swept_body
+
+    spec = load_spec(None, ["mesh.tolerance=0.01", *overrides])
+    layout = compute_layout(spec)
+    designs = {k: roller_design(layout, k) for k in layout.kinds}
+    reach = {"big": 0.29, "small": 0.29}
+    kept, pair = axial._neighbour_clearance(layout, designs, reach, Measurer())
+    assert kept < axial.NEAR_MM  # else the whole meshes were measured, and the test shows nothing
+    meshes = {k: to_trimesh(swept_body(layout, designs[k], reach[k])) for k in designs}
+    whole = Measurer()
+    from omniwheel.assembly.wheel import Body
+
+    def body(r) -> Body:
+        return Body(r.body, "roller", True, meshes[r.kind], r.pose(), frozenset())
+
+    a, b, c = layout.rollers[:3]
+    assert kept == min(whole.gap(body(a), body(b)), whole.gap(body(b), body(c)))
+    # the bound at a's vertices in b's frame, against the distance to b's mesh
+    rel = np.linalg.inv(b.pose()) @ a.pose()
+    v = trimesh.transform_points(meshes[a.kind].vertices, rel)
+    near = np.flatnonzero(np.abs(v[:, 2]) < designs[b.kind].length / 2 + 5)[::7]
+    bound = (Meridian.of(designs[b.kind]).distance(v[near, 2], np.hypot(v[near, 0], v[near, 1]))
+             - reach[b.kind] - axial.BOUND_SLACK * spec.mesh.tolerance)
+    _, dist, _ = trimesh.proximity.closest_point(meshes[b.kind], v[near])
+    inside = meshes[b.kind].contains(v[near])
+    assert not inside.any() or kept == 0.0
+    assert np.all(bound <= dist + 1e-9), float((bound - dist).max())
