@@ -33,7 +33,7 @@ from omniwheel.rollers.solids import RollerDesign
 
 TOLERANCE_MM = 1e-5  # the minimum found is within this (10 nm) of the true one
 SAMPLE_MM = 2.0  # first sampling step along a curve
-SEGMENT_BLOCK = 4096  # points measured against all segments at once
+SEGMENT_BLOCK = 1024  # points measured against all segments at once
 
 
 @dataclass(frozen=True)
@@ -67,7 +67,9 @@ class Meridian:
         for s in (1.0, -1.0):
             segs.append((s * h, inner[0][1], s * h, end_r))  # the end face's flat ring
         segs += [(x0, r0, x1, r1) for (x0, r0), (x1, r1) in zip(inner, inner[1:])]
-        return cls(design, np.array(arcs, dtype=float).reshape(-1, 5), np.array(segs, dtype=float))
+        arcs_ = np.array(arcs, dtype=float).reshape(-1, 5)
+        assert np.all(arcs_[:, 4] - arcs_[:, 3] < math.pi), "an arc's sweep under a half turn (`distance`)"
+        return cls(design, arcs_, np.array(segs, dtype=float))
 
     def inside(self, x: np.ndarray, rho: np.ndarray) -> np.ndarray:
         d = self.design
@@ -77,28 +79,38 @@ class Meridian:
         return (ax <= h) & (rho >= inner) & (rho <= d.running.radius(np.minimum(ax, h)))
 
     def distance(self, x: np.ndarray, rho: np.ndarray) -> np.ndarray:
-        """Distance from points (x, rho) to the region (0 inside it)."""
+        """Distance from points (x, rho) to the region (0 inside it).  Squared distances are
+        compared and one root taken at the end; a point is on an arc's sweep (every sweep
+        is under a half turn) when it lies on the inner side of both of its end rays."""
         x, rho = np.asarray(x, dtype=float), np.asarray(rho, dtype=float)
-        best = np.full(x.shape, np.inf)
+        shape = x.shape
+        x, rho = x.reshape(-1), rho.reshape(-1)
+        best = np.full(x.shape, np.inf)  # squared
         for cx, cy, r, a0, a1 in self.arcs:
             vx, vy = x - cx, rho - cy
-            ang = np.arctan2(vy, vx)
-            on = (ang >= a0) & (ang <= a1)
-            radial = np.abs(np.hypot(vx, vy) - r)
-            ends = np.minimum(np.hypot(vx - r * math.cos(a0), vy - r * math.sin(a0)),
-                              np.hypot(vx - r * math.cos(a1), vy - r * math.sin(a1)))
-            best = np.minimum(best, np.where(on, radial, ends))
+            c0, s0, c1, s1 = math.cos(a0), math.sin(a0), math.cos(a1), math.sin(a1)
+            on = (c0 * vy - s0 * vx >= 0.0) & (vx * s1 - vy * c1 >= 0.0)
+            radial = np.sqrt(vx * vx + vy * vy) - r
+            ends = np.minimum((vx - r * c0) ** 2 + (vy - r * s0) ** 2, (vx - r * c1) ** 2 + (vy - r * s1) ** 2)
+            best = np.minimum(best, np.where(on, radial * radial, ends))
         x0, y0, x1, y1 = (self.segments[:, k] for k in range(4))
         ex, ey = x1 - x0, y1 - y0
         den = ex * ex + ey * ey
+        inv = np.divide(1.0, den, out=np.zeros_like(den), where=den > 0)  # a point of a segment: its start
         for i in range(0, x.size, SEGMENT_BLOCK):  # every segment at once, a block of points at a time
-            dx = x.reshape(-1)[i:i + SEGMENT_BLOCK, None] - x0
-            dy = rho.reshape(-1)[i:i + SEGMENT_BLOCK, None] - y0
-            t = np.clip((dx * ex + dy * ey) / den, 0.0, 1.0)
-            near = np.hypot(dx - t * ex, dy - t * ey).min(axis=1)
-            flat = best.reshape(-1)
-            flat[i:i + SEGMENT_BLOCK] = np.minimum(flat[i:i + SEGMENT_BLOCK], near)
-        return np.where(self.inside(x, rho), 0.0, best)
+            dx = x[i:i + SEGMENT_BLOCK, None] - x0
+            dy = rho[i:i + SEGMENT_BLOCK, None] - y0
+            t = np.clip((dx * ex + dy * ey) * inv, 0.0, 1.0)
+            dx -= t * ex
+            dy -= t * ey
+            dx *= dx
+            dy *= dy
+            dx += dy
+            block = best[i:i + SEGMENT_BLOCK]
+            np.minimum(block, dx.min(axis=1), out=block)
+        out = np.sqrt(best)
+        out[self.inside(x, rho)] = 0.0
+        return out.reshape(shape)
 
 
 @dataclass(frozen=True)
