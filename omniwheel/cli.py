@@ -424,6 +424,10 @@ def _run(args: argparse.Namespace, state: _State) -> int:
             for r in sim.runs:
                 if not r.within_bounds:
                     print(f"omniwheel: {r.plan.name} misses the paper's bounds", file=sys.stderr)
+            for r in sim.real_runs:
+                if not r.within_bounds:
+                    print(f"omniwheel: {r.plan.name}, with a real robot's errors, misses the paper's bounds",
+                          file=sys.stderr)
             return EXIT_OK if sim.passed else EXIT_CHECK_FAILED
         if args.command == "slice":  # the plates need the parts, not the sequence's sweep or MuJoCo
             result = pipeline.build(spec, progress=say, simulated=False, swept=False)
@@ -571,12 +575,17 @@ def _parse_speed(text: str, spec) -> float:
 
 
 def simulation_table(sim) -> str:
-    rows = [f"{'run':<18} {'true-plan':>10} {'odo-true':>9} {'heading':>8} {'odo head':>9}  within"]
-    for r in sim.runs:
-        rows.append(f"{r.plan.name:<18} {r.position_error_mm:7.1f} mm {r.odometry_error_mm:6.1f} mm "
-                    f"{r.heading_error_deg:+6.2f}° {r.odometry_heading_error_deg:+7.2f}°  "
-                    f"{'yes' if r.within_bounds else 'NO'}")
-    return "\n".join(rows)
+    """The runs, and those again with a real robot's errors where they were run."""
+    def rows(runs) -> list[str]:
+        return [f"{r.plan.name:<18} {r.position_error_mm:7.1f} mm {r.odometry_error_mm:6.1f} mm "
+                f"{r.heading_error_deg:+6.2f}° {r.odometry_heading_error_deg:+7.2f}°  "
+                f"{'yes' if r.within_bounds else 'NO'}" for r in runs]
+
+    out = [f"{'run':<18} {'true-plan':>10} {'odo-true':>9} {'heading':>8} {'odo head':>9}  within", *rows(sim.runs)]
+    if sim.real_runs:
+        out += ["with a real robot's errors (the encoders' noise, the rolling radii the tolerances allow, "
+                "a rough floor: sim.robot_errors):", *rows(sim.real_runs)]
+    return "\n".join(out)
 
 
 def check_table(report) -> str:

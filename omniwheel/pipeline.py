@@ -8,7 +8,7 @@ The command line is a thin layer over these.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -315,6 +315,15 @@ def simulate(result: BuildResult, experiments: tuple[str, ...] | None = None,
     chosen = tuple(experiments or (*EXPERIMENTS, "collision"))
     runs = run_experiments(sim, plans(sim.description, s.run_speed, s.run_distance, s.curve_rate,
                                       tuple(e for e in chosen if e in EXPERIMENTS)), say)
+    errors, real = None, []
+    odometry = tuple(e for e in chosen if e in EXPERIMENTS and e != "rotation")  # the runs whose odometry is judged
+    if s.robot_errors == "on" and odometry:
+        from omniwheel.sim.errors import RobotErrors
+
+        errors = RobotErrors.of(result.spec, len(sim.description.wheels))
+        say("the runs again with a real robot's errors")
+        real = run_experiments(replace(sim, errors=errors),
+                               plans(sim.description, s.run_speed, s.run_distance, s.curve_rate, odometry), say)
     fidelity = []
     if "collision" in chosen:
         from omniwheel.sim.fidelity import measure
@@ -322,7 +331,7 @@ def simulate(result: BuildResult, experiments: tuple[str, ...] | None = None,
         fidelity = measure(result, say)
     settings = {"experiments": list(chosen), "run_speed_m_s": s.run_speed, "run_distance_mm": s.run_distance,
                 "curve_rate": s.curve_rate}
-    return SimulationResult(result, sim.description, runs, settings, fidelity)
+    return SimulationResult(result, sim.description, runs, settings, fidelity, errors, real)
 
 
 @dataclass(frozen=True)
@@ -332,10 +341,13 @@ class SimulationResult:
     runs: list
     settings: dict
     fidelity: list  # omniwheel.sim.fidelity.Fidelity of each collision model, when measured
+    errors: object = None  # omniwheel.sim.errors.RobotErrors of the runs again, when run
+    real_runs: list = field(default_factory=list)  # the straight and curved runs with those errors
 
     @property
     def passed(self) -> bool:
-        return all(r.within_bounds for r in self.runs)
+        """Every run within the paper's bounds, the model's and those with a real robot's errors."""
+        return all(r.within_bounds for r in self.runs + self.real_runs)
 
 
 def write_simulation(sim: SimulationResult, out_dir: str | Path | OutputFolder,

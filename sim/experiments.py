@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from omniwheel.kinematics.base import body_twist_from_wheel_speeds, integrate_odometry, wheel_speeds_from_body_twist
+from omniwheel.sim.errors import RobotErrors
 from omniwheel.sim.mjcf import base_mjcf, scene_mjcf
 from omniwheel.sim.model import BaseDescription, yaw
 from omniwheel.sim.motor import PERIOD, SpeedLoop
@@ -152,6 +153,7 @@ class Simulator:
     description: BaseDescription
     meshes: dict[str, bytes]  # file name -> STL bytes, as DIR/sim/meshes holds them
     drive: str = "duty"
+    errors: RobotErrors | None = None  # a built robot's (`omniwheel.sim.errors`); None: the model's exact one
     _model: object = field(default=None, init=False, repr=False)
 
     def model(self):
@@ -160,7 +162,8 @@ class Simulator:
         if self._model is None:
             d = self.description
             assets = {**self.meshes, "base.xml": base_mjcf(d, drive=self.drive).encode()}
-            self._model = mujoco.MjModel.from_xml_string(scene_mjcf(d), assets=assets)
+            floor = self.errors.floor_mjcf(d.friction) if self.errors else None
+            self._model = mujoco.MjModel.from_xml_string(scene_mjcf(d, floor=floor), assets=assets)
         return self._model
 
     def run(self, plan: Plan) -> RunResult:
@@ -177,7 +180,8 @@ class Simulator:
         joints = [model.joint(f"{w.name}_joint") for w in d.wheels]
         qadr = np.array([j.qposadr[0] for j in joints])
         vadr = np.array([j.dofadr[0] for j in joints])
-        loops = [SpeedLoop.new() for _ in joints]
+        e = self.errors
+        loops = [SpeedLoop.new(e.jitter_s, e.encoder_rng(i)) if e else SpeedLoop.new() for i in range(len(joints))]
         setpoint = d.joint_velocity(wheel_speeds_from_body_twist(g, *plan.twist))
         substeps = int(round(PERIOD / model.opt.timestep))
         wall = time.perf_counter()
@@ -217,6 +221,8 @@ class Simulator:
         # odometry: the pulses counted each period, as rim travel, through the direct kinematics
         angles = np.vstack([np.zeros(3), np.array(counts) - np.array(count0)]) * step
         rims = -np.diff(angles, axis=0) * r / PERIOD
+        if e is not None:  # the radii the odometry assumes, over the simulated wheels'
+            rims = rims * np.array(e.odometry_scale)
         twists = np.array([body_twist_from_wheel_speeds(g, v) for v in rims])
         odo = integrate_odometry(twists, PERIOD)[1:]
         return RunResult(plan=plan, t=np.array(t_log), truth=truth, odometry=odo,

@@ -93,7 +93,8 @@ def simulation_files(sim) -> list[tuple[str, Callable[[], bytes | str]]]:
     from omniwheel.sim.validation import validation_dict, validation_md
 
     doc = functools.cache(lambda: validation_dict(sim.description, sim.runs, sim.settings, sim.fidelity,
-                                                  sim.build.report.vibration.ripple_pp_um))
+                                                  sim.build.report.vibration.ripple_pp_um, sim.errors,
+                                                  sim.real_runs))
     pictures = [("trajectories.png", "the paths", lambda: trajectories_png(sim.runs)),
                 ("errors.png", "the errors against the paper's bounds", lambda: errors_png(sim.runs)),
                 ("wheels.png", "the wheels' speeds", lambda: wheels_png(sim.runs[0]))] if sim.runs else []

@@ -173,14 +173,16 @@ def base_mjcf(d: BaseDescription, drive: str = "speed") -> str:
     return "\n".join(lines + ["</mujoco>", ""])
 
 
-def scene_mjcf(d: BaseDescription, base: str = "base.xml") -> str:
+def scene_mjcf(d: BaseDescription, base: str = "base.xml", floor: tuple[str, str] | None = None) -> str:
+    """The base on a plane, or on another floor: (its asset, its geom)."""
     return "\n".join([
         f'<mujoco model="{d.name}_scene">',
         f'  <include file="{base}"/>',
         '  <visual><headlight diffuse="0.6 0.6 0.6" ambient="0.3 0.3 0.3"/></visual>',
+        *([floor[0]] if floor else []),
         "  <worldbody>",
         '    <light pos="0 0 3" dir="0 0 -1" directional="true"/>',
-        _floor(d, "10 10 0.1"),
+        floor[1] if floor else _floor(d, "10 10 0.1"),
         "  </worldbody>",
         "</mujoco>", ""])
 

@@ -145,6 +145,8 @@ class Encoder:
     interval: float = math.inf  # time between the last two pulses
     direction: int = 0  # of the last pulse: +1, -1, or 0 before the first
     speed: float = 0.0  # the last estimate, rad/s at the wheel
+    jitter_s: float = 0.0  # each pulse's capture time off by a normal draw of this 3 sigma (`omniwheel.sim.errors`)
+    rng: np.random.Generator | None = None  # the draws, where jitter_s is not 0
 
     @property
     def step(self) -> float:
@@ -162,6 +164,8 @@ class Encoder:
         if now != before:
             edge = (now if now > before else now + 1) * self.step  # the last edge crossed
             at = t if t0 is None or angle == a0 else t0 + (edge - a0) / (angle - a0) * (t - t0)
+            if self.jitter_s and self.rng is not None:
+                at += float(self.rng.normal(0.0, self.jitter_s / 3))
             sign = 1 if now > before else -1
             if sign != self.direction:  # the first pulse, or the wheel turned back: no interval yet
                 self.interval, self.speed = math.inf, 0.0
@@ -197,8 +201,8 @@ class SpeedLoop:
     pi: PI
 
     @classmethod
-    def new(cls) -> SpeedLoop:
-        return cls(Encoder(), PI())
+    def new(cls, jitter_s: float = 0.0, rng: np.random.Generator | None = None) -> SpeedLoop:
+        return cls(Encoder(jitter_s=jitter_s, rng=rng), PI())
 
     def duty(self, target: float, angle: float, t: float) -> float:
         """Duty (%) for a target wheel speed (rad/s), given the wheel's true angle now."""

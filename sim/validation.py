@@ -4,6 +4,7 @@ the drive model against the paper's measured step responses."""
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -100,8 +101,9 @@ def drive_dict(d: Drive, runs: list[RunResult]) -> dict:
 
 
 def validation_dict(d: BaseDescription, runs: list[RunResult], settings: dict, fidelity: list = (),
-                    geometric_ripple_um: float | None = None) -> dict:
+                    geometric_ripple_um: float | None = None, errors=None, real_runs: Sequence = ()) -> dict:
     rows = [run_dict(r) for r in runs]
+    real = [run_dict(r) for r in real_runs]
     return {
         "units": "mm, deg, s; poses (x mm, y mm, heading deg) in the world frame, which the robot frame "
                  "starts on",
@@ -115,11 +117,28 @@ def validation_dict(d: BaseDescription, runs: list[RunResult], settings: dict, f
         "passed": all(r["within_bounds"] for r in rows),
         "drive": drive_dict(d.drive, [r for r in runs if r.plan.experiment == "validation"]),
         "runs": rows,
+        "with_robot_errors": {**errors.to_dict(), "passed": all(r["within_bounds"] for r in real), "runs": real}
+        if errors is not None else None,
         "collision_models": {"note": "the base turning in place at checks.wheel_speed_rpm (chassis ripple, rolling "
                                      "radius) and running 1000 mm forward (drift), on the PI actuators of base.xml",
                              "contact_trace_ripple_um": geometric_ripple_um,
                              "models": [f.to_dict() for f in fidelity]} if fidelity else None,
     }
+
+
+def _run_table(runs: list[dict]) -> list[str]:
+    lines = ["| run | planned | true - planned | odometry - true | heading true - planned | odometry heading "
+             "- true | bounds | within |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for r in runs:
+        bounds = ", ".join(f"{k} < {v:g}" for k, v in r["paper_bounds"].items()) or "none stated"
+        planned = (f"{r['planned_distance_mm']:.0f} mm" if r["planned_distance_mm"] else "") + \
+                  (f" {r['planned_turn_deg']:.0f} deg" if abs(r["planned_turn_deg"]) > 0.5 else "")
+        lines.append(f"| {r['name']} | {planned.strip()} | {r['position_error_mm']:.1f} mm | "
+                     f"{r['odometry_error_mm']:.1f} mm | {r['heading_error_deg']:+.2f} deg | "
+                     f"{r['odometry_heading_error_deg']:+.2f} deg | {bounds} | "
+                     f"{'yes' if r['within_bounds'] else 'NO'} |")
+    return lines
 
 
 def validation_md(doc: dict) -> str:
@@ -129,17 +148,19 @@ def validation_md(doc: dict) -> str:
              f"{doc['drive']['pi']['period_s'] * 1000:g} ms, PWM); odometry from the encoders, truth "
              "from the simulator. Numbers in `validation.json`, pictures beside this file.", "",
              f"All runs within the paper's bounds: **{'yes' if doc['passed'] else 'NO'}**.", "",
-             "| run | planned | true - planned | odometry - true | heading true - planned | odometry heading "
-             "- true | bounds | within |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
-    for r in doc["runs"]:
-        bounds = ", ".join(f"{k} < {v:g}" for k, v in r["paper_bounds"].items()) or "none stated"
-        planned = (f"{r['planned_distance_mm']:.0f} mm" if r["planned_distance_mm"] else "") + \
-                  (f" {r['planned_turn_deg']:.0f} deg" if abs(r["planned_turn_deg"]) > 0.5 else "")
-        lines.append(f"| {r['name']} | {planned.strip()} | {r['position_error_mm']:.1f} mm | "
-                     f"{r['odometry_error_mm']:.1f} mm | {r['heading_error_deg']:+.2f} deg | "
-                     f"{r['odometry_heading_error_deg']:+.2f} deg | {bounds} | "
-                     f"{'yes' if r['within_bounds'] else 'NO'} |")
+             *_run_table(doc["runs"])]
+    real = doc.get("with_robot_errors")
+    if real:
+        lines += ["", "## With a real robot's errors", "",
+                  f"The straight and curved runs again, as a built robot would run them: each encoder pulse timed "
+                  f"+-{real['encoder_jitter_3sigma_us']:g} us (3 sigma) off, the wheels' rolling radii off their "
+                  f"{real['nominal_rolling_radius_mm']:g} mm by "
+                  + ", ".join(f"{e:+.3f}" for e in real["rolling_radius_error_mm"])
+                  + " mm (the tolerances' worst; the odometry assumes the nominal), on a floor of "
+                  f"{real['floor_roughness_rms_mm']:g} mm RMS every {real['floor_cell_mm']:g} mm "
+                  "(`sim.encoder_jitter_us`, `tolerances.*`, `sim.floor_roughness`, `sim.floor_cell`).", "",
+                  f"All within the paper's bounds: **{'yes' if real['passed'] else 'NO'}**.", "",
+                  *_run_table(real["runs"])]
     dr = doc["drive"]
     lines += ["", "## The drive against the paper", "",
               f"Stall torque {dr['stall_torque_N_m']:.1f} N m and free speed {dr['free_speed_rpm']:.1f} rpm at "

@@ -185,3 +185,102 @@ def test_the_collision_models_are_measured_against_the_contact_trace(default_bui
     doc = json.loads((out / "validation.json").read_text())
     assert [m["label"] for m in doc["collision_models"]["models"]] == [hull.label, capsule.label]
     assert "## Collision models" in (out / "README.md").read_text()
+
+
+def test_the_runs_again_with_a_real_robot_s_errors(sim, written):
+    """The straight and curved runs are run again with the errors a built robot has
+    (`omniwheel.sim.errors`), and reported beside the model's, with their own verdict."""
+    spec = sim.build.spec
+    assert [r.plan.name for r in sim.real_runs] == [r.plan.name for r in sim.runs if r.plan.experiment != "rotation"]
+    t = spec.tolerances
+    worst = t.roller_diameter / 2 + t.cover_thickness + t.axis_position  # every tolerance on the radius one way
+    assert [abs(e) for e in sim.errors.radius_mm] == pytest.approx([worst] * 3, abs=1e-12)
+    assert sim.errors.jitter_s == pytest.approx(spec.sim.encoder_jitter_us * 1e-6)
+    doc = json.loads((written / "validation.json").read_text())
+    real = doc["with_robot_errors"]
+    assert len(real["runs"]) == 16 and real["passed"] == all(r.within_bounds for r in sim.real_runs)
+    assert sim.passed == (doc["passed"] and real["passed"])
+    for row, r in zip(real["runs"], sim.real_runs):
+        assert row["odometry_error_mm"] == pytest.approx(r.odometry_error_mm, abs=1e-3)
+    assert "With a real robot's errors" in (written / "README.md").read_text()
+    # the errors change the runs: no run is the model's again
+    assert all(a.odometry_error_mm != b.odometry_error_mm for a, b in zip(sim.real_runs, sim.runs))
+
+
+def test_the_rough_floor_is_the_height_field_the_spec_states(default_build):
+    """Second method: rays cast down on MuJoCo's compiled floor hit it at the drawn heights,
+    and those heights have the stated RMS about a zero mean."""
+    import mujoco
+
+    from omniwheel.sim.errors import RobotErrors
+    from omniwheel.sim.files import simulator
+
+    spec = default_build.spec
+    errors = RobotErrors.of(spec, 3)
+    h = errors.floor_heights()
+    assert float(np.sqrt(np.mean(h * h))) == pytest.approx(spec.sim.floor_roughness / 1000, rel=1e-12)
+    assert abs(float(h.mean())) < 1e-15
+    assert (len(h) - 1) * errors.floor_cell_m >= 2 * (spec.sim.run_distance / 1000 + spec.base.radius / 1000)
+    from dataclasses import replace
+
+    sim = replace(simulator(default_build), errors=errors)
+    model = sim.model()
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    floor = model.geom("floor").id
+    half = (len(h) - 1) * errors.floor_cell_m / 2
+    rng = np.random.default_rng(4)
+    for i, j in rng.integers(1, len(h) - 1, size=(40, 2)):
+        x, y = -half + j * errors.floor_cell_m, -half + i * errors.floor_cell_m
+        hit = np.array([-1], dtype=np.int32)
+        top = 2.0
+        dist = mujoco.mj_ray(model, data, np.array([x, y, top]), np.array([0.0, 0.0, -1.0]), None, 1, -1, hit)
+        if hit[0] != floor:  # a ray that met the robot first
+            continue
+        assert top - dist == pytest.approx(h[i, j], abs=1e-6 * spec.sim.floor_roughness)
+
+
+def test_an_encoder_s_jitter_is_the_stated_spread():
+    """An encoder turned at a steady speed times its pulses off by normal draws of the stated
+    3 sigma; without jitter every interval is the exact one."""
+    from omniwheel.sim.motor import Encoder
+
+    def intervals(jitter: float) -> np.ndarray:
+        enc = Encoder(jitter_s=jitter, rng=np.random.default_rng(1))
+        w, dt, out = 5.0, 1e-4, []
+        for k in range(200_000):
+            enc.update(w * k * dt, k * dt)
+            if enc.interval != math.inf and (not out or enc.interval != out[-1]):
+                out.append(enc.interval)
+        return np.array(out)
+
+    exact = Encoder().step / 5.0
+    assert intervals(0.0) == pytest.approx(exact, rel=1e-9)
+    jittered = intervals(300e-6)
+    # an interval is the difference of two captures, each off by sigma: its spread sigma * sqrt(2)
+    assert float(np.std(jittered)) == pytest.approx(100e-6 * math.sqrt(2), rel=0.1)
+    assert float(np.mean(jittered)) == pytest.approx(exact, rel=1e-3)
+
+
+def test_a_wheel_larger_than_the_odometry_assumes_shortens_its_odometry(default_build):
+    """Only the rolling radii wrong (no jitter, a flat floor): the physics is the model's, so the
+    true path is the same to the bit, and the odometry, which takes every wheel 1 mm smaller than
+    it is, reads the run short by R / (R + 1 mm), the closed form of counts times radius."""
+    from dataclasses import replace
+
+    from omniwheel.sim.errors import RobotErrors
+    from omniwheel.sim.experiments import plans
+    from omniwheel.sim.files import simulator
+
+    base = simulator(default_build)
+    R = default_build.spec.wheel.diameter / 2
+    errors = RobotErrors(jitter_s=0.0, radius_mm=(1.0, 1.0, 1.0), nominal_radius_mm=R, floor_rms_m=0.0,
+                         floor_cell_m=0.02, floor_half_m=2.0, seed=1)
+    plan = plans(base.description, 0.3, 1000.0, 0.05, ("validation",))[1]  # 45 deg
+    ideal, wrong = base.run(plan), replace(base, errors=errors).run(plan)
+    assert np.array_equal(ideal.truth, wrong.truth)
+    k = R / (R + 1.0)
+    # the heading is scaled with the rest of the twist, which turns the path a little: 1 mm of the
+    # 6.6 mm the scale gives over 1000 mm (taken the wrong way round it would be 13 mm off)
+    assert np.linalg.norm(wrong.odometry[-1, :2] - k * ideal.odometry[-1, :2]) * 1e3 < 1.0
+    assert abs(np.linalg.norm(wrong.odometry[-1, :2]) - np.linalg.norm(ideal.odometry[-1, :2])) * 1e3 > 6.0

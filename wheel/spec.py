@@ -304,6 +304,16 @@ class SimSpec:
                                 "paper's 1000 mm)", bound=Bound(lo=10.0, hi=100000.0))
     curve_rate: float = param(0.05, "turning rate of the curved runs, in parts of the robot's greatest "
                               "(the paper's 5 %)", unit="", bound=Bound(lo=0.0, hi=1.0))
+    robot_errors: str = param("on", "whether `omniwheel simulate` runs the straight and curved runs again with a "
+                              "real robot's errors (omniwheel.sim.errors: the encoders' noise, the rolling radii "
+                              "the tolerances allow, a rough floor), reported beside the model's exact ones",
+                              unit="", bound=None, choices=("on", "off"))
+    encoder_jitter_us: float = param(50.0, "each encoder pulse's capture time off by this, +/- (3 sigma), in the "
+                                     "runs with a real robot's errors (the pulses' quantisation is the model's "
+                                     "already)", unit="us", bound=Bound(lo=0.0, hi=1e4))
+    floor_roughness: float = param(0.2, "RMS height of the floor's irregularities in the runs with a real robot's "
+                                   "errors (0: flat)", bound=Bound(lo=0.0, hi=10.0))
+    floor_cell: float = param(20.0, "spacing of the rough floor's heights", bound=Bound(lo=2.0, hi=1000.0))
 
 
 @dataclass(frozen=True)
