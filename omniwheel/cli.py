@@ -422,12 +422,19 @@ def _run(args: argparse.Namespace, state: _State) -> int:
                 print(simulation_table(sim))
                 print(f"results in  {_shown(written / 'validation.json')}")
             for r in sim.runs:
-                if not r.within_bounds:
-                    print(f"omniwheel: {r.plan.name} misses the paper's bounds", file=sys.stderr)
-            for r in sim.real_runs:
-                if not r.within_bounds:
-                    print(f"omniwheel: {r.plan.name}, with a real robot's errors, misses the paper's bounds",
+                if r.misses:
+                    print(f"omniwheel: {r.plan.name} misses the paper's bounds: {', '.join(r.misses)}",
                           file=sys.stderr)
+            for r in sim.real_runs:
+                if r.misses:
+                    print(f"omniwheel: {r.plan.name}, with a real robot's errors, misses the paper's bounds: "
+                          f"{', '.join(r.misses)}", file=sys.stderr)
+            if not sim.passed:
+                m = sim.description.drive
+                print(f"omniwheel: the wheels come to rest within the drive's dead band of their set travel, "
+                      f"T_c / KI' = {m.dead_band:.3f} rad ({m.dead_band * sim.description.wheel_radius_m * 1e3:.0f}"
+                      f" mm at the rim): the gearbox's friction against the paper's PI (validation.json, "
+                      f"\"stopping\")", file=sys.stderr)
             return EXIT_OK if sim.passed else EXIT_CHECK_FAILED
         if args.command == "slice":  # the plates need the parts, not the sequence's sweep or MuJoCo
             result = pipeline.build(spec, progress=say, simulated=False, swept=False)

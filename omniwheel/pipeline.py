@@ -38,6 +38,7 @@ from omniwheel.workload import refuse_oversized
 
 if TYPE_CHECKING:
     from omniwheel.checks.result import BuildResult
+    from omniwheel.sim.model import BaseDescription
     from omniwheel.wheel.layout import Layout
 
 Progress = Callable[[str], None]
@@ -337,7 +338,7 @@ def simulate(result: BuildResult, experiments: tuple[str, ...] | None = None,
 @dataclass(frozen=True)
 class SimulationResult:
     build: BuildResult
-    description: object  # omniwheel.sim.model.BaseDescription
+    description: BaseDescription
     runs: list
     settings: dict
     fidelity: list  # omniwheel.sim.fidelity.Fidelity of each collision model, when measured

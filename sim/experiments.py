@@ -102,6 +102,7 @@ class RunResult:
     largest_slip_m_s: float  # the worst rim speed against the floor seen at a wheel
     sim_seconds: float
     wall_seconds: float
+    wheel_shortfall_rad: np.ndarray  # (3,) each wheel's set travel less its true travel, at rest
 
     @property
     def planned(self) -> np.ndarray:
@@ -137,7 +138,12 @@ class RunResult:
 
     @property
     def within_bounds(self) -> bool:
-        return all(self.errors[k] < v for k, v in self.bounds.items())
+        return not self.misses
+
+    @property
+    def misses(self) -> list[str]:
+        """Each bound the run misses, with its value: "position_mm 60.4 (< 60)"."""
+        return [f"{k} {self.errors[k]:.1f} (< {v:g})" for k, v in self.bounds.items() if not self.errors[k] < v]
 
 
 def _wrap_deg(rad: float) -> float:
@@ -191,12 +197,14 @@ class Simulator:
         for i, loop in enumerate(loops):
             loop.encoder.update(data.qpos[qadr[i]], data.time)
         count0 = [loop.encoder.count for loop in loops]
+        start, travel = data.qpos[qadr].copy(), np.zeros(len(joints))
         limit = plan.duration_s + MAX_STOP_S
         while True:
             t = data.time
             target = setpoint if t < plan.duration_s - 1e-9 else np.zeros(3)
             duty = [loop.duty(target[i], data.qpos[qadr[i]], t) for i, loop in enumerate(loops)]
             data.ctrl[:] = np.array(duty) / 100
+            travel += target * PERIOD  # what the loops are told to turn, as their integrals sum it
             for _ in range(substeps):
                 mujoco.mj_step(model, data)
                 for i, loop in enumerate(loops):  # each pulse timed within the physics step
@@ -228,7 +236,8 @@ class Simulator:
         return RunResult(plan=plan, t=np.array(t_log), truth=truth, odometry=odo,
                          wheel_rpm=np.array(w_log), measured_rpm=np.array(m_log), target_rpm=np.array(s_log),
                          duty=np.array(u_log), largest_slip_m_s=slip, sim_seconds=float(data.time),
-                         wall_seconds=time.perf_counter() - wall)
+                         wall_seconds=time.perf_counter() - wall,
+                         wheel_shortfall_rad=travel - (data.qpos[qadr] - start))
 
 
 def run_experiments(sim: Simulator, plan_list: list[Plan],

@@ -13,7 +13,8 @@ the rollers' priority 1 makes every contact's, whatever floor a scene gives
 them (at equal priority MuJoCo would mix the two geoms' values); hub and
 brackets are visuals; every body has explicit inertials.  The wheel hinges
 carry the paper's drive (`omniwheel.sim.motor`): back-EMF as joint damping,
-the gearbox's friction as frictionloss, and an actuator that is either the PI
+the gearbox's friction as frictionloss that holds (a friction constraint as stiff
+as the step allows, so a torque under it does not creep), and an actuator that is either the PI
 speed loop (`speed`, what base.xml ships: ctrl is the wheel's target speed in
 rad/s) or the bare H-bridge (`duty`, ctrl the signed duty -0.95..0.95, for a
 controller of one's own such as `omniwheel simulate`'s firmware model).
@@ -46,6 +47,17 @@ def _inertial(b) -> str:
 
 
 CONTACT_SOLIMP = "0.945 0.97 0.001"
+# The gearbox's friction holds: a wheel driven under T_c stays put, as Coulomb friction does.  MuJoCo's
+# friction constraint is soft by default (0.02 s, impedance 0.9), and a torque under T_c then creeps
+# through it: the base crept on for seconds after a stop, the loops' friction dead band
+# (`omniwheel.sim.motor.Drive.dead_band`) closing.  Here it is as stiff as the step allows (refsafe
+# holds solreffriction at two steps or more) with an impedance of 0.99.
+FRICTION_SOLIMP = "0.99 0.99 0.001"
+FRICTION_STEPS = 2  # solreffriction's time constant, in model steps
+
+
+def friction_solref(timestep_s: float) -> str:
+    return f"{FRICTION_STEPS * timestep_s:.9g} 1"
 
 
 def defaults(d: BaseDescription, classes: str = "", bits: tuple[int, int] = (2, 1)) -> list[str]:
@@ -61,7 +73,8 @@ def defaults(d: BaseDescription, classes: str = "", bits: tuple[int, int] = (2, 
              "    </default>",
              f'    <default class="{classes}wheel">',
              f'      <joint type="hinge" axis="0 0 1" damping="{m.back_emf_damping:.9g}" '
-             f'frictionloss="{m.friction_torque:.9g}"/>',
+             f'frictionloss="{m.friction_torque:.9g}" solreffriction="{friction_solref(d.contact.timestep_s)}" '
+             f'solimpfriction="{FRICTION_SOLIMP}"/>',
              "    </default>",
              f'    <default class="{classes}visual"><geom contype="0" conaffinity="0" group="1" density="0"/>'
              "</default>",

@@ -30,7 +30,8 @@ reaches 80 % in "more than 1 s"), and the duty is 1.42 %/rpm * c, held in
 
 In MJCF the same drive is an actuator MuJoCo integrates itself (`omniwheel.sim.mjcf`):
 the back-EMF is joint damping T_s / w_0, the gearbox friction is the joint's
-frictionloss, and the PI is an integrator actuator whose force is
+frictionloss, which holds the wheel under any torque below T_c (stiction equal to
+the sliding friction; no creep), and the PI is an integrator actuator whose force is
 T_s 1.42 % KI (integral of the speed error), held at 95 % of T_s.  Its
 proportional part (KP 0.01, 1 % of the back-EMF damping) is left out.
 """
@@ -106,6 +107,13 @@ class Drive:
     def integral_gain(self) -> float:
         """N m per rad of integrated wheel-speed error: the PI's KI through 1.42 %/rpm."""
         return self.stall_torque * self.volts / V_NOMINAL * PWM_PER_RPM / 100 * KI / RPM
+
+    @property
+    def dead_band(self) -> float:
+        """rad: how far short of its set travel (or past it) a wheel may come to rest.  The PI's
+        integral is the wheel's set angle less its measured one, and at rest its torque KI' times
+        that is all that acts on the wheel; the gearbox holds it wherever that is under T_c."""
+        return self.friction_torque / self.integral_gain
 
 
 def wheel_inertia(robot_mass: float, wheel_radius: float, wheel_spin_inertia: float = 0.0) -> float:

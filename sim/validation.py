@@ -41,6 +41,7 @@ def run_dict(r: RunResult) -> dict:
         "largest_slip_mm_s": round(r.largest_slip_m_s * 1e3, 3),
         "largest_duty_pct": round(float(np.abs(r.duty).max()), 2),
         "seconds_to_rest": round(r.sim_seconds, 3),
+        "wheel_shortfall_rad": [round(float(x), 5) for x in r.wheel_shortfall_rad],
         "paper_bounds": r.bounds,
         "within_bounds": r.within_bounds,
         "path_mm": _path(r),
@@ -91,6 +92,7 @@ def drive_dict(d: Drive, runs: list[RunResult]) -> dict:
         "model": "geared DC motor on PWM, T = T_s (u V / V_n - w / w_0) - T_c sgn w, at the wheel shaft",
         "stall_torque_N_m": round(d.stall_torque, 4), "free_speed_rpm": round(d.free_speed / RPM, 4),
         "friction_torque_N_m": round(d.friction_torque, 4), "inertia_kg_m2": round(d.inertia, 5),
+        "friction_dead_band_rad": round(d.dead_band, 5),
         "top_speed_rpm": round(d.top_speed / RPM, 4), "traction_torque_N_m": round(d.traction_torque, 4),
         "volts": d.volts,
         "pi": {"kp": KP, "ki_per_s": KI, "pwm_pct_per_rpm": PWM_PER_RPM, "period_s": PERIOD},
@@ -115,6 +117,14 @@ def validation_dict(d: BaseDescription, runs: list[RunResult], settings: dict, f
                                  "runs, odometry against true under 30 mm and 5 deg; the rotation is not "
                                  "reported there"},
         "passed": all(r["within_bounds"] for r in rows),
+        "stopping": {"dead_band_rad": round(d.drive.dead_band, 5),
+                     "dead_band_rim_mm": round(d.drive.dead_band * d.wheel_radius_m * 1e3, 3),
+                     "note": "the gearbox's friction holds a wheel at rest under any torque below it, and the "
+                             "paper's PI (its integral the set angle less the measured one) pushes with KI' "
+                             "times the angle left: a wheel comes to rest anywhere within the dead band "
+                             "T_c / KI' of its set travel (each run's wheel_shortfall_rad). Three wheels "
+                             "that far short end a straight run up to 4/3 of it (at the rim) from its end, "
+                             "before the bend of the heading they leave"},
         "drive": drive_dict(d.drive, [r for r in runs if r.plan.experiment == "validation"]),
         "runs": rows,
         "with_robot_errors": {**errors.to_dict(), "passed": all(r["within_bounds"] for r in real), "runs": real}

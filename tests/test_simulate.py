@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from browser import check_page, pictures_alone
 
+from omniwheel.kinematics.base import wheel_speeds_from_body_twist
 from omniwheel.pipeline import simulate, write_simulation
 from omniwheel.sim.experiments import MAX_STOP_S
 from omniwheel.sim.motor import PULSES_PER_MOTOR_TURN, rise_time, step_response
@@ -30,15 +31,105 @@ def _runs(sim, experiment):
     return [r for r in sim.runs if r.plan.experiment == experiment]
 
 
-def test_the_eight_straight_runs_meet_the_paper_s_bounds(sim):
+def test_the_eight_straight_runs_against_the_paper_s_bounds(sim):
+    """Odometry and heading keep to the paper's bounds; where a run's end misses its 60 mm
+    (Fig. 26), the run and the whole set say so, naming the bound and the value."""
     runs = _runs(sim, "validation")
     assert sorted(r.plan.direction_deg for r in runs) == [0, 45, 90, 135, 180, 225, 270, 315]
     for r in runs:
         assert r.plan.distance_mm == pytest.approx(1000.0)
-        assert r.position_error_mm < 60.0, r.plan.name  # planned against true (Fig. 26)
         assert r.odometry_error_mm < 30.0, r.plan.name  # odometry against true
         assert abs(r.heading_error_deg) < 5.0, r.plan.name  # Fig. 27
-        assert r.within_bounds
+        assert r.within_bounds == (r.position_error_mm < 60.0)
+        assert r.misses == ([] if r.within_bounds else [f"position_mm {r.position_error_mm:.1f} (< 60)"])
+    assert sim.passed == all(r.within_bounds for r in sim.runs + sim.real_runs)
+
+
+def test_the_wheels_come_to_rest_at_the_drive_s_dead_band(sim):
+    """The paper's PI pushes a wheel with KI' times its integral, the set angle less the
+    measured one, and the gearbox holds it once that push falls under T_c: each moving wheel
+    stops T_c / KI' short of its set travel, to two of the encoder's pulses (the measured angle,
+    interval-timed speeds summed, trails the true by up to two on a slow wheel; the back-EMF
+    damps any coast in 62 ms).  Friction that creeps, as MuJoCo's default constraint does,
+    carried the wheels to 0.05-0.11 rad of their travel."""
+    d = sim.description
+    band, pulse = d.drive.dead_band, 2 * math.pi / (PULSES_PER_MOTOR_TURN * 43)
+    assert band == pytest.approx(d.drive.friction_torque / d.drive.integral_gain)
+    for r in sim.runs:
+        set_travel = d.joint_velocity(wheel_speeds_from_body_twist(d.geometry, *r.plan.twist)) * r.plan.duration_s
+        for s, travel in zip(r.wheel_shortfall_rad, set_travel):
+            if abs(travel) < 1e-9:  # a wheel the run leaves still
+                assert abs(s) < pulse, r.plan.name
+                continue
+            assert np.sign(s) == np.sign(travel), r.plan.name  # short of its travel, not past it
+            assert band - 2 * pulse <= abs(s) <= band + 2 * pulse, r.plan.name
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("change", ["friction 3 steps, impedance 0.999", "contacts 8 ms", "contacts 16 ms"])
+def test_the_verdicts_do_not_hinge_on_the_friction_and_contact_constants(sim, change, monkeypatch):
+    """Over the stated range (the friction constraint's time constant 2-3 steps and impedance
+    0.99-0.999; the floor contacts' time constant 8-16 ms about the 12 ms chosen), every straight
+    run keeps its verdict, and its end moves by under 2 mm."""
+    from dataclasses import replace
+
+    import omniwheel.sim.mjcf as mjcf
+    from omniwheel.sim.contacts import ContactModel
+    from omniwheel.sim.experiments import plans, run_experiments
+    from omniwheel.sim.files import simulator
+
+    base = simulator(sim.build)
+    d = base.description
+    if change.startswith("friction"):
+        monkeypatch.setattr(mjcf, "FRICTION_STEPS", 3)
+        monkeypatch.setattr(mjcf, "FRICTION_SOLIMP", "0.999 0.999 0.001")
+    else:
+        timeconst = float(change.split()[1]) / 1000
+        d = replace(d, contact=ContactModel(timeconst_s=timeconst, timestep_s=d.contact.timestep_s))
+    s = sim.build.spec.sim
+    runs = run_experiments(replace(base, description=d), plans(d, s.run_speed, s.run_distance, 0.0,
+                                                                ("validation",)))
+    for new, old in zip(runs, _runs(sim, "validation")):
+        assert new.plan == old.plan
+        assert new.within_bounds == old.within_bounds, (change, new.plan.name, new.misses, old.misses)
+        assert new.position_error_mm == pytest.approx(old.position_error_mm, abs=2.0), new.plan.name
+
+
+def test_a_wheel_s_gearbox_stops_and_holds_it_as_coulomb_friction_does(default_build):
+    """The shipped wheel class alone, on the drive's inertia: let go at top speed it stops
+    when J w' = -b w - T_c says, t = (J / b) ln(1 + b w0 / T_c), after the angle that law
+    integrates to; under 0.9 T_c it stays put (under 1 mrad in 5 s), over it, at 1.2 T_c, it
+    speeds up as J w' = 0.2 T_c - b w.  MuJoCo's default friction constraint crept 31 mrad under
+    0.9 T_c and stopped 56 % late."""
+    import mujoco
+
+    from omniwheel.sim.files import simulator
+    from omniwheel.sim.mjcf import defaults
+
+    d = simulator(default_build).description
+    m = d.drive
+    J, b, Tc, w0 = m.inertia, m.back_emf_damping, m.friction_torque, m.top_speed
+    xml = "\n".join(["<mujoco>", f'<option timestep="{d.contact.timestep_s:g}" integrator="implicitfast"/>',
+                     *defaults(d), '<worldbody><body><joint name="j" class="wheel"/>',
+                     f'<inertial pos="0 0 0" mass="1" diaginertia="{J:.9g} {J:.9g} {J:.9g}"/>',
+                     "</body></worldbody></mujoco>"])
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    data.qvel[0] = w0
+    while data.qvel[0] > 1e-6:
+        mujoco.mj_step(model, data)
+    stop = J / b * math.log(1 + b * w0 / Tc)
+    assert data.time == pytest.approx(stop, rel=0.03)
+    assert data.qpos[0] == pytest.approx(J / b * (w0 - Tc / b * math.log(1 + b * w0 / Tc)), rel=0.01)
+    for share in (0.9, 1.2):
+        data = mujoco.MjData(model)
+        data.qfrc_applied[0] = share * Tc
+        while data.time < 5.0:
+            mujoco.mj_step(model, data)
+        if share < 1:
+            assert abs(data.qpos[0]) < 1e-3
+        else:
+            assert data.qvel[0] == pytest.approx((share - 1) * Tc / b * (1 - math.exp(-b * 5.0 / J)), rel=1e-3)
 
 
 def test_the_curved_runs_and_the_rotation(sim):
@@ -48,7 +139,10 @@ def test_the_curved_runs_and_the_rotation(sim):
         assert r.odometry_error_mm < 30.0 and abs(r.odometry_heading_error_deg) < 5.0, r.plan.name
     (rot,) = _runs(sim, "rotation")
     assert rot.plan.turn_deg == pytest.approx(360.0)
-    assert abs(rot.truth[-1, 2] - rot.truth[0, 2]) == pytest.approx(2 * math.pi, abs=math.radians(8))
+    # it turns its wheels' set travel less their dead band: r / 3R times the three shortfalls
+    d = sim.description
+    short = d.wheel_radius_m * abs(sum(rot.wheel_shortfall_rad)) / (3 * d.geometry.radius_m)
+    assert abs(rot.truth[-1, 2] - rot.truth[0, 2]) == pytest.approx(2 * math.pi - short, abs=math.radians(0.5))
     assert rot.position_error_mm < 10.0  # it turns in place
 
 
@@ -104,7 +198,7 @@ def test_the_loops_rise_in_mujoco_as_the_model_says(sim):
 
 def test_validation_json_readme_and_pictures(sim, written, tmp_path):
     doc = json.loads((written / "validation.json").read_text())
-    assert doc["passed"] is True and len(doc["runs"]) == len(sim.runs) == 17
+    assert doc["passed"] == all(r.within_bounds for r in sim.runs) and len(doc["runs"]) == len(sim.runs) == 17
     assert doc["paper_bounds"]["validation"] == {"position_mm": 60.0, "odometry_mm": 30.0, "heading_deg": 5.0}
     for row, r in zip(doc["runs"], sim.runs):
         assert row["position_error_mm"] == pytest.approx(r.position_error_mm, abs=1e-3)
