@@ -1,7 +1,8 @@
 """Strength by hand calculation: every load path from the floor to the motor
 shaft, each as a safety factor against its material (`omniwheel.wheel.materials`).
 
-The load: the wheel's share of the robot's weight, W = m g / 3, times
+The load: the wheel's share of the robot's weight, W = m g / 3 (a base of four
+wheels or more: m g / 2, `omniwheel.wheel.loads`), times
 `checks.dynamic_factor` (2.5 by default: a kerb or a door sill met at walking
 speed), all of it on the one roller at the contact, wherever over a revolution the
 contact loads the roller's supports most (`omniwheel.wheel.loads`: out at the end,

@@ -113,9 +113,9 @@ class SectionPicture:
 
 
 def base_scene(result: BuildResult, preview: Preview) -> Scene:
-    """Three wheels where the kinematics puts them (wheel 1 at +60 deg, 2 at -60, 3 at 180), each
-    axis radial, under a plate for the chassis."""
-    from omniwheel.kinematics.base import WHEEL_ANGLES_DEG
+    """The base's wheels where the kinematics puts them (the paper's three: wheel 1 at +60 deg, 2 at
+    -60, 3 at 180), each axis radial, under a plate for the chassis."""
+    from omniwheel.kinematics.base import wheel_angles_deg
 
     rollers = _bodies(preview)
     lay = result.layout
@@ -125,7 +125,8 @@ def base_scene(result: BuildResult, preview: Preview) -> Scene:
     items = []
     Rw = lay.running_radius_mm
     Rb = result.spec.base.radius
-    for deg in WHEEL_ANGLES_DEG:
+    angles = wheel_angles_deg(result.spec.base.wheels)
+    for deg in angles:
         p = math.radians(deg)
         axis = np.array([math.cos(p), math.sin(p), 0.0])  # the wheel's z: radial
         up = np.array([0.0, 0.0, 1.0])
@@ -139,6 +140,7 @@ def base_scene(result: BuildResult, preview: Preview) -> Scene:
     plate = trimesh.creation.cylinder(radius=Rb + 20, height=8, sections=6)
     plate.apply_translation([0, 0, 2 * Rw + 20])
     items.append((plate, (0.3, 0.3, 0.32)))
-    return Scene(items, dict(title=f"the three-wheel base: wheels at {', '.join(f'{a:+g}' for a in WHEEL_ANGLES_DEG)}"
+    count = {3: "three", 4: "four"}.get(len(angles), str(len(angles)))
+    return Scene(items, dict(title=f"the {count}-wheel base: wheels at {', '.join(f'{a:+g}' for a in angles)}"
                                    f" deg, {Rb:g} mm from the centre", elev=12, azim=-60, size_px=(1000, 800),
                              zoom=1.2))

@@ -1,11 +1,14 @@
-"""Wheel speeds and body motion of the three-wheel base.
+"""Wheel speeds and body motion of a base of omni wheels, the paper's three or more.
 
 Robot frame (REP 103): x forward, y left, z up; positive rotation is
-counter-clockwise seen from above.  Wheel 1 is front-left at +60 deg, wheel 2
-front-right at -60 deg, wheel 3 at the back at 180 deg, each `radius` from the
-centre.  A wheel's speed v_i is its rim speed along the counter-clockwise
-tangent t_i at its position, so that a positive rotation of the base turns all
-three wheels forward:
+counter-clockwise seen from above.  The paper's base has three wheels: wheel 1
+front-left at +60 deg, wheel 2 front-right at -60 deg, wheel 3 at the back at
+180 deg, each `radius` from the centre.  A base of n wheels (`base.wheels`) has
+them evenly spaced the same way: wheel 1 at 180/n deg, the rest clockwise
+(`wheel_angles_deg`), so four sit at the corners, 45, -45, -135 and 135 deg.
+A wheel's speed v_i is its rim speed along the counter-clockwise tangent t_i at
+its position, so that a positive rotation of the base turns every wheel
+forward:
 
     v_i = t_i . (vx, vy) + R w,   t_i = (-sin p_i, cos p_i)
 
@@ -28,13 +31,25 @@ from dataclasses import dataclass
 
 import numpy as np
 
-WHEEL_ANGLES_DEG = (60.0, -60.0, 180.0)  # wheels 1, 2, 3
+
+def wheel_angles_deg(n: int) -> tuple[float, ...]:
+    """n wheels evenly round the centre: wheel 1 at 180/n deg, the rest clockwise, in (-180, 180]."""
+    if n < 3:
+        raise ValueError(f"a base of omni wheels needs three wheels or more, not {n}")
+    return tuple(a + 360.0 if a <= -180.0 else a for a in (180.0 / n - 360.0 * k / n for k in range(n)))
+
+
+WHEEL_ANGLES_DEG = wheel_angles_deg(3)  # the paper's: wheels 1, 2, 3 at 60, -60, 180
 
 
 @dataclass(frozen=True)
 class BaseGeometry:
     radius_m: float  # wheel centre to robot centre (the paper's R)
-    angles_rad: tuple[float, float, float] = tuple(math.radians(a) for a in WHEEL_ANGLES_DEG)
+    angles_rad: tuple[float, ...] = tuple(math.radians(a) for a in WHEEL_ANGLES_DEG)
+
+    @classmethod
+    def even(cls, radius_m: float, wheels: int) -> BaseGeometry:
+        return cls(radius_m, tuple(math.radians(a) for a in wheel_angles_deg(wheels)))
 
     @property
     def matrix(self) -> np.ndarray:
@@ -48,11 +63,17 @@ def wheel_speeds_from_body_twist(geometry: BaseGeometry, vx: float, vy: float, w
 
 
 def body_twist_from_wheel_speeds(geometry: BaseGeometry, v: np.ndarray) -> np.ndarray:
-    """(vx, vy, w) from rim speeds: the exact inverse of Eq. 2,
-    diag(2/3, 2/3, 1/(3 R^2)) M^T (M^T M is that diagonal's inverse for 120 deg spacing)."""
+    """(vx, vy, w) from rim speeds: the least-squares inverse of Eq. 2, (M^T M)^-1 M^T, exact
+    where the rims agree (three wheels: the inverse itself).  For n wheels evenly spaced M^T M
+    is diag(n/2, n/2, n R^2), so this is diag(2/n, 2/n, 1/(n R^2)) M^T (for the paper's three,
+    diag(2/3, 2/3, 1/(3 R^2)) M^T)."""
     M = geometry.matrix
     R = geometry.radius_m
-    return np.diag([2 / 3, 2 / 3, 1 / (3 * R * R)]) @ M.T @ np.asarray(v, dtype=float)
+    n = len(M)
+    gram = np.diag([n / 2, n / 2, n * R * R])
+    if np.allclose(M.T @ M, gram, rtol=0.0, atol=1e-12 * max(1.0, n * R * R)):
+        return np.diag([2 / n, 2 / n, 1 / (n * R * R)]) @ M.T @ np.asarray(v, dtype=float)
+    return np.linalg.solve(M.T @ M, M.T @ np.asarray(v, dtype=float))
 
 
 def paper_direct(geometry: BaseGeometry, v: np.ndarray) -> tuple[float, float, float]:

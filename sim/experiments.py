@@ -2,8 +2,9 @@
 
 Each run is what the robot's firmware did: a constant body twist is turned into
 wheel speeds by the inverse kinematics (Eq. 2), those are the setpoints of the
-three PI loops for the ideal time distance / speed, then the setpoints go to
-zero and the loops bring the robot to rest.  The loops see the wheels only
+wheels' PI loops (the paper's three, or `base.wheels`) for the ideal time
+distance / speed, then the setpoints go to zero and the loops bring the robot
+to rest.  The loops see the wheels only
 through the 3-pulse encoders (`omniwheel.sim.motor`) and drive the H-bridges'
 duty; MuJoCo does the rest.  Odometry integrates the encoders' counts through
 the direct kinematics; the truth is MuJoCo's pose of the robot.
@@ -201,7 +202,7 @@ class Simulator:
         limit = plan.duration_s + MAX_STOP_S
         while True:
             t = data.time
-            target = setpoint if t < plan.duration_s - 1e-9 else np.zeros(3)
+            target = setpoint if t < plan.duration_s - 1e-9 else np.zeros(len(joints))
             duty = [loop.duty(target[i], data.qpos[qadr[i]], t) for i, loop in enumerate(loops)]
             data.ctrl[:] = np.array(duty) / 100
             travel += target * PERIOD  # what the loops are told to turn, as their integrals sum it
@@ -227,7 +228,7 @@ class Simulator:
         truth = np.array(truth)
         truth[:, 2] = np.unwrap(truth[:, 2])
         # odometry: the pulses counted each period, as rim travel, through the direct kinematics
-        angles = np.vstack([np.zeros(3), np.array(counts) - np.array(count0)]) * step
+        angles = np.vstack([np.zeros(len(joints)), np.array(counts) - np.array(count0)]) * step
         rims = -np.diff(angles, axis=0) * r / PERIOD
         if e is not None:  # the radii the odometry assumes, over the simulated wheels'
             rims = rims * np.array(e.odometry_scale)

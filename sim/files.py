@@ -53,7 +53,7 @@ def sim_files(result: BuildResult) -> Iterator[tuple[str, Callable[[], bytes | s
     desc = functools.cache(lambda: base_description(result, model()))
     MESHES = mesh_names(result.layout.kinds)
     meshes = {name: (lambda name=name: model().stl_files[name]) for name in MESHES}  # sim/meshes, ROS 2, Gazebo
-    load = result.spec.base.robot_mass / 3
+    load = result.spec.base.robot_mass / result.spec.base.wheels  # a wheel's mean share, for its rolling radius
     for name in MESHES:
         yield f"sim/meshes/{name}", meshes[name]
     for kind in result.layout.kinds:

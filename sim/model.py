@@ -1,9 +1,10 @@
-"""The three-wheel base as simulators see it: bodies, joints and frames in SI units.
+"""The base as simulators see it: bodies, joints and frames in SI units.
 
 Robot frame (REP 103): x forward, y left, z up, origin on the floor below the
-robot's centre.  Wheel i sits at angle p_i (wheel 1 +60 deg front-left,
-wheel 2 -60 deg front-right, wheel 3 180 deg back), `base.radius` from the
-centre, its centre at the wheel's running radius above the floor.  Each
+robot's centre.  Wheel i sits at angle p_i (the paper's three: wheel 1 +60 deg
+front-left, wheel 2 -60 deg front-right, wheel 3 180 deg back; `base.wheels`
+evenly spaced the same way, `omniwheel.kinematics.base.wheel_angles_deg`),
+`base.radius` from the centre, its centre at the wheel's running radius above the floor.  Each
 wheel's own frame is the wheel frame of the CAD (z its axis): here z points
 radially outward, as ROS 2's omni_wheel_drive_controller expects, and x
 points up, so roller 0 starts on top.  A positive wheel-joint velocity then
@@ -22,7 +23,7 @@ import numpy as np
 
 from omniwheel.core.errors import DesignError
 from omniwheel.export.collision import BodyInertia, CollisionModel
-from omniwheel.kinematics.base import WHEEL_ANGLES_DEG, BaseGeometry
+from omniwheel.kinematics.base import BaseGeometry, wheel_angles_deg
 from omniwheel.sim.contacts import ONE_AT_A_TIME, ContactModel, contact_model
 from omniwheel.sim.motor import Drive, fitted_drive
 
@@ -116,13 +117,14 @@ def base_description(result: BuildResult, collision: CollisionModel) -> BaseDesc
     lay = result.layout
     R = s.base.radius * 1e-3
     r_roll = result.report.vibration.rolling_radius_mean_mm * 1e-3
-    wheels = wheel_mounts(WHEEL_ANGLES_DEG, R, r_roll)
+    n = s.base.wheels
+    wheels = wheel_mounts(wheel_angles_deg(n), R, r_roll)
     rollers = tuple(RollerJoint(r.body, r.kind, tuple(c * 1e-3 for c in r.centre_mm), r.rotation())
                     for r in lay.rollers)
-    body_mass = s.base.robot_mass - 3 * collision.wheel_mass_kg
+    body_mass = s.base.robot_mass - n * collision.wheel_mass_kg
     if body_mass <= 0:
-        raise DesignError("base mass", f"base.robot_mass {s.base.robot_mass:g} kg is not more than its three "
-                          f"wheels ({3 * collision.wheel_mass_kg:.2f} kg)", ("base.robot_mass",))
+        raise DesignError("base mass", f"base.robot_mass {s.base.robot_mass:g} kg is not more than its {n} "
+                          f"wheels ({n * collision.wheel_mass_kg:.2f} kg)", ("base.robot_mass", "base.wheels"))
     # the body as a solid cylinder of the base's footprint, its centre at the spec's height
     radius = R + lay.running_radius_mm * 1e-3 * 0.2
     height = 2 * s.base.com_height * 1e-3
@@ -131,8 +133,8 @@ def base_description(result: BuildResult, collision: CollisionModel) -> BaseDesc
     body = BodyInertia(body_mass, (0.0, 0.0, s.base.com_height * 1e-3),
                        ((ixx, 0.0, 0.0), (0.0, ixx, 0.0), (0.0, 0.0, izz)))
     spin = result.assembly.mass_properties().inertia_kg_m2[2][2]  # the wheel about its axis
-    drive = fitted_drive(s.base.robot_mass, r_roll, s.sim.friction, wheel_spin_inertia=float(spin))
-    return BaseDescription(name=ROBOT_NAME, geometry=BaseGeometry(R), wheel_radius_m=r_roll,
+    drive = fitted_drive(s.base.robot_mass, r_roll, s.sim.friction, wheel_spin_inertia=float(spin), wheels=n)
+    return BaseDescription(name=ROBOT_NAME, geometry=BaseGeometry.even(R, n), wheel_radius_m=r_roll,
                            running_radius_m=lay.running_radius_mm * 1e-3, wheels=tuple(wheels),
                            rollers=rollers, body=body, body_radius_m=radius, collision=collision,
                            friction=s.sim.friction, drive=drive,

@@ -12,9 +12,9 @@ T_c / T_s by least squares, and its 80 % rise in 0.1 s fixes the mechanical
 time constant J w_0 / T_s, hence T_s once J is known.
 
 J is what one wheel drives when the robot translates (`wheel_inertia`): with
-rim speeds v_i = t_i . v, sum v_i^2 = 3/2 |v|^2 for wheels 120 deg apart, so the
-robot's kinetic energy m |v|^2 / 2 is that of 2 m / 3 at each rim, plus the
-wheel's own spin.
+rim speeds v_i = t_i . v, sum v_i^2 = n/2 |v|^2 for n wheels evenly spaced (3/2
+for the paper's three, 120 deg apart), so the robot's kinetic energy m |v|^2 / 2
+is that of 2 m / n at each rim, plus the wheel's own spin.
 
 Traction: the floor takes at most mu N r at the rim (N the wheel's share of the
 weight); more torque spins the wheel, which the model reports.
@@ -116,13 +116,13 @@ class Drive:
         return self.friction_torque / self.integral_gain
 
 
-def wheel_inertia(robot_mass: float, wheel_radius: float, wheel_spin_inertia: float = 0.0) -> float:
-    """kg m^2 one of three wheels 120 deg apart drives as the robot translates."""
-    return 2 / 3 * robot_mass * wheel_radius**2 + wheel_spin_inertia
+def wheel_inertia(robot_mass: float, wheel_radius: float, wheel_spin_inertia: float = 0.0, wheels: int = 3) -> float:
+    """kg m^2 one of `wheels` wheels evenly spaced drives as the robot translates."""
+    return 2 / wheels * robot_mass * wheel_radius**2 + wheel_spin_inertia
 
 
 def fitted_drive(robot_mass: float = 35.0, wheel_radius: float = 0.150, friction: float = 1.0,
-                 wheel_spin_inertia: float = 0.0, volts: float = V_NOMINAL) -> Drive:
+                 wheel_spin_inertia: float = 0.0, volts: float = V_NOMINAL, wheels: int = 3) -> Drive:
     """The drive whose steady speeds fit the paper's open-loop run and whose rise
     (80 % in 0.1 s, a first-order response: t80 = ln 5 tau) fits its Fig. 18."""
     duty = np.array([d for d, _ in PAPER_OPEN_LOOP]) / 100
@@ -131,10 +131,10 @@ def fitted_drive(robot_mass: float = 35.0, wheel_radius: float = 0.150, friction
     slope, intercept = np.polyfit(duty, rpm * RPM, 1)
     w0 = float(slope)
     friction_ratio = float(-intercept / slope)
-    inertia = wheel_inertia(robot_mass, wheel_radius, wheel_spin_inertia)
+    inertia = wheel_inertia(robot_mass, wheel_radius, wheel_spin_inertia, wheels)
     tau = PAPER_RISE_S / math.log(5)
     stall = inertia * w0 / tau
-    traction = friction * robot_mass / 3 * G * wheel_radius
+    traction = friction * robot_mass / wheels * G * wheel_radius
     return Drive(free_speed=w0, stall_torque=stall, friction_torque=friction_ratio * stall, inertia=inertia,
                  traction_torque=traction, volts=volts)
 

@@ -131,9 +131,10 @@ paper's inverse model (counter-clockwise positive) map to joint velocities as
   (`omniwheel.sim.motor`): a 12 V geared DC motor of {d.drive.stall_torque:.1f} N m stall
   torque and {d.drive.free_speed / RPM:.1f} rpm free speed at the wheel, its back-EMF as joint
   damping ({d.drive.back_emf_damping:.3f} N m s/rad) and its gearbox's friction as
-  frictionloss ({d.drive.friction_torque:.2f} N m), a friction constraint as stiff as the step
-  allows (solreffriction two steps, solimpfriction 0.99), so that a torque under it holds the
-  wheel: MuJoCo's softer default lets it creep. The actuator is the paper's PI speed
+  frictionloss ({d.drive.friction_torque:.2f} N m), a friction constraint as stiff
+  as the step allows (solreffriction two steps, solimpfriction 0.99), so that a
+  torque under it holds the wheel where MuJoCo's softer default lets it creep.
+  The actuator is the paper's PI speed
   loop: ctrl is the wheel's target speed in rad/s (up to {d.drive.top_speed:.3f}, what
   {MAX_DUTY:g} % duty gives), the force KI' times the integrated speed error
   (KI' = {d.drive.integral_gain:.3f} N m/rad), held at {d.drive.max_torque:.1f} N m. It reaches 80 %

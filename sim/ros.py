@@ -95,6 +95,7 @@ ament_package()
 def controllers_yaml(d: BaseDescription) -> str:
     order = sorted(d.wheels, key=lambda w: (w.angle_rad - d.wheels[0].angle_rad) % (2 * math.pi))
     names = ", ".join(f"{w.name}_joint" for w in order)
+    first = math.degrees(d.wheels[0].angle_rad)
     return f"""# ros2_control for {d.name}; SI units
 controller_manager:
   ros__parameters:
@@ -113,7 +114,7 @@ joint_state_broadcaster:
   ros__parameters:
     use_sim_time: true
     wheel_names: [{names}]
-    wheel_offset: {d.wheels[0].angle_rad % (2 * math.pi):.12g}  # rad: wheel 1 at +60 deg, the rest anticlockwise
+    wheel_offset: {d.wheels[0].angle_rad % (2 * math.pi):.12g}  # rad: wheel 1 at {first:+g} deg, the rest anticlockwise
     robot_radius: {d.geometry.radius_m:.12g}  # m, robot centre to wheel centre
     wheel_radius: {d.wheel_radius_m:.12g}  # m, the rolling radius of the contact trace (mean height)
     base_frame_id: base_link

@@ -84,7 +84,7 @@ def drive_dict(d: Drive, runs: list[RunResult]) -> dict:
     if runs:
         r = runs[0]
         moving = r.t < r.plan.duration_s
-        for i in range(3):
+        for i in range(r.target_rpm.shape[1]):
             if abs(r.target_rpm[0, i]) > 1.0:
                 mujoco_rise.append({"wheel": i + 1, "target_rpm": round(float(r.target_rpm[0, i]), 3),
                                     "rise_80_s": round(rise_time(r.t[moving], r.wheel_rpm[moving, i]), 4)})

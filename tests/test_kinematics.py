@@ -75,3 +75,38 @@ def test_odometry_integrates_the_exact_arc():
     T = 2 * math.pi / 0.4
     home = integrate_odometry([[0.3, 0.1, 0.4]], T)[-1]
     assert home[:2] == pytest.approx([0, 0], abs=1e-12)
+
+
+@pytest.mark.parametrize("n", range(3, 13))
+def test_a_base_of_n_wheels_is_evenly_spaced_and_its_direct_model_inverts_its_inverse(n):
+    """Wheel 1 at 180/n deg, the rest clockwise 360/n apart; the direct model, diag(2/n, 2/n,
+    1/(n R^2)) M^T, gives back any twist, as numpy's pseudo-inverse of M does; and rims that
+    disagree by a slip on one wheel give pinv's least-squares twist."""
+    from omniwheel.kinematics.base import wheel_angles_deg
+
+    angles = wheel_angles_deg(n)
+    assert angles[0] == pytest.approx(180 / n) and all(-180 < a <= 180 for a in angles)
+    steps = [(angles[k] - angles[k + 1]) % 360 for k in range(n - 1)]
+    assert steps == pytest.approx([360 / n] * (n - 1))
+    g = BaseGeometry.even(0.3, n)
+    M = g.matrix
+    assert M.shape == (n, 3) and np.allclose(M[:, 2], 0.3)
+    for twist in ([0.3, -0.2, 0.7], [0.0, 0.5, 0.0], [-0.4, 0.1, -1.2]):
+        v = wheel_speeds_from_body_twist(g, *twist)
+        assert body_twist_from_wheel_speeds(g, v) == pytest.approx(twist, abs=1e-12)
+        v[0] += 0.05  # one wheel slips
+        assert body_twist_from_wheel_speeds(g, v) == pytest.approx(np.linalg.pinv(M) @ v, abs=1e-12)
+
+
+def test_uneven_wheels_take_the_least_squares_inverse():
+    g = BaseGeometry(0.25, tuple(math.radians(a) for a in (90.0, -20.0, -160.0, 170.0)))
+    v = np.array([0.3, -0.1, 0.25, 0.05])
+    assert body_twist_from_wheel_speeds(g, v) == pytest.approx(np.linalg.pinv(g.matrix) @ v, abs=1e-12)
+
+
+def test_the_paper_s_three_wheels_are_wheel_angles_of_three():
+    from omniwheel.kinematics.base import WHEEL_ANGLES_DEG, wheel_angles_deg
+
+    assert WHEEL_ANGLES_DEG == (60.0, -60.0, 180.0) == wheel_angles_deg(3)
+    with pytest.raises(ValueError):
+        wheel_angles_deg(2)

@@ -378,3 +378,53 @@ def test_a_wheel_larger_than_the_odometry_assumes_shortens_its_odometry(default_
     # 6.6 mm the scale gives over 1000 mm (taken the wrong way round it would be 13 mm off)
     assert np.linalg.norm(wrong.odometry[-1, :2] - k * ideal.odometry[-1, :2]) * 1e3 < 1.0
     assert abs(np.linalg.norm(wrong.odometry[-1, :2]) - np.linalg.norm(ideal.odometry[-1, :2])) * 1e3 > 6.0
+
+
+@pytest.mark.slow
+def test_a_four_wheel_base_runs_and_is_written_as_its_kinematics_say(tmp_path):
+    """`base.wheels = 4`: four wheels at the corners (read back off MuJoCo's compiled bodies and
+    the URDF), a drive fitted to a quarter of the robot (J = m r^2 / 2 + the wheel's spin), each
+    wheel designed for half its weight (a rigid base on three of four wheels), and straight runs
+    whose odometry, through the four-wheel direct model, keeps to the paper's bounds, each wheel
+    at rest within the drive's dead band."""
+    import mujoco
+
+    from omniwheel.pipeline import build, write_sim
+    from omniwheel.sim.experiments import plans, run_experiments
+    from omniwheel.sim.files import simulator
+    from omniwheel.wheel.loads import G, wheel_loads
+    from omniwheel.wheel.spec import load_spec
+
+    spec = load_spec(overrides=["base.wheels=4", "base.robot_mass=22"])
+    assert wheel_loads(spec)[0] == pytest.approx(22 * G / 2)
+    result = build(spec, simulated=False, strict=False)
+    sim = simulator(result)
+    d = sim.description
+    r, m = d.wheel_radius_m, d.drive
+    spin = result.assembly.mass_properties().inertia_kg_m2[2][2]
+    assert m.inertia == pytest.approx(22 * r * r / 2 + spin, rel=1e-12)
+    assert m.traction_torque == pytest.approx(spec.sim.friction * 22 / 4 * G * r, rel=1e-12)
+    model = sim.model()
+    assert model.nu == 4
+    centres = [model.body(f"wheel_{k}").pos for k in range(1, 5)]
+    angles = [math.degrees(math.atan2(c[1], c[0])) for c in centres]
+    assert angles == pytest.approx([45.0, -45.0, -135.0, 135.0], abs=1e-6)
+    assert all(math.hypot(c[0], c[1]) == pytest.approx(spec.base.radius / 1000, abs=1e-9) for c in centres)
+    band, pulse = d.drive.dead_band, 2 * math.pi / (PULSES_PER_MOTOR_TURN * 43)
+    s = spec.sim
+    for run in run_experiments(sim, plans(d, s.run_speed, s.run_distance, s.curve_rate, ("validation",))[::3]):
+        assert run.odometry_error_mm < 30.0 and abs(run.heading_error_deg) < 5.0, run.plan.name
+        for short in run.wheel_shortfall_rad:
+            assert abs(short) < pulse or band - 2 * pulse <= abs(short) <= band + 2 * pulse, run.plan.name
+    folder = write_sim(result, tmp_path / "out")
+    urdf = (folder / "base.urdf").read_text()
+    assert len(re.findall(r'<joint name="wheel_\d_joint" type="continuous">', urdf)) == 4
+    yaml = next((folder / "ros2").glob("*/config/controllers.yaml")).read_text()
+    assert "wheel_names: [wheel_1_joint, wheel_4_joint, wheel_3_joint, wheel_2_joint]" in yaml  # anticlockwise
+    scene = mujoco.MjModel.from_xml_path(str(folder / "scene.xml"))
+    assert scene.nu == 4
+    import shutil
+
+    if shutil.which("check_urdf"):  # the URDF's own client, where it is installed
+        run = subprocess.run(["check_urdf", str(folder / "base.urdf")], capture_output=True, text=True)
+        assert run.returncode == 0 and "wheel_4_roller_13" in run.stdout, run.stdout + run.stderr

@@ -29,8 +29,13 @@ G = 9.81  # m/s^2
 
 def wheel_loads(spec: Spec) -> tuple[float, float, float]:
     """(W, F, mu): the wheel's share of the robot's weight and its dynamic load
-    (`checks.dynamic_factor` times W), N; the floor's friction (`sim.friction`)."""
-    W = spec.base.robot_mass * G / 3
+    (`checks.dynamic_factor` times W), N; the floor's friction (`sim.friction`).
+
+    Three wheels share the weight in thirds whatever the floor.  More are statically
+    indeterminate: a rigid base on a floor that is not flat stands on three of them, and
+    one wheel may then carry up to half the weight (two opposite wheels, the base tipping
+    between them), so that is the share a base of four or more is designed for."""
+    W = spec.base.robot_mass * G / (3 if spec.base.wheels == 3 else 2)
     return W, spec.checks.dynamic_factor * W, spec.sim.friction
 
 

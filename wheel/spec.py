@@ -279,7 +279,10 @@ class TolerancesSpec:
 @dataclass(frozen=True)
 class BaseSpec:
     radius: float = param(220.0, "robot centre to each wheel centre (the paper's R)")
-    robot_mass: float = param(35.0, "mass of the whole robot, three wheels included", unit="kg",
+    wheels: int = param(3, "omni wheels on the base, evenly round its centre: wheel 1 at 180/n deg, the rest "
+                        "clockwise (the paper's three at 60, -60 and 180 deg; four at the corners)", unit="",
+                        bound=Bound(lo=3, hi=12))
+    robot_mass: float = param(35.0, "mass of the whole robot, its wheels included", unit="kg",
                               bound=Bound(lo=0.1, hi=1e4))
     com_height: float = param(150.0, "height of the robot's centre of mass above the floor", bound=SIZE)
 
