@@ -40,6 +40,8 @@ class Body:
     pose: np.ndarray
     fits: frozenset[str]  # bodies it touches by design
     probe: trimesh.Trimesh | None = None  # the body shrunk by FIT_PROBE_MM: touching nothing proves its fits
+    profile: tuple[tuple[float, float], ...] | None = None  # a solid of revolution's half-section (`Part.profile`)
+    probe_profile: tuple[tuple[float, float], ...] | None = None  # its probe's, where that is one
 
 
 @dataclass(frozen=True)
@@ -134,12 +136,13 @@ def _turning_bodies(layout: Layout, i: int, kind: str, pose: np.ndarray, by_name
         holders = {"a": name, "b": name}
         axle_fits = set(ends.values()) | ({roller} if bearing is None else set())
         bodies.append(Body(name, "axle", False, axle.mesh, pose, frozenset(axle_fits),
-                           probe=_probe(probes, axle)))
+                           probe=_probe(probes, axle), profile=axle.profile))
     spring = by_name.get("pin_spring") if pin is not None else None
     if spring is not None:  # between the pins' collars, which it bears on
         name = f"spring_{i:02d}"
         placements.append(Placement(name, spring, pose, name))
-        bodies.append(Body(name, "spring", False, spring.mesh, pose, frozenset({f"pin_{i:02d}_a", f"pin_{i:02d}_b"})))
+        bodies.append(Body(name, "spring", False, spring.mesh, pose, frozenset({f"pin_{i:02d}_a", f"pin_{i:02d}_b"}),
+                           profile=spring.profile))
     for end, frame in (("a", right), ("b", left)):
         at = pose @ frame
         if pin is not None:
@@ -149,17 +152,18 @@ def _turning_bodies(layout: Layout, i: int, kind: str, pose: np.ndarray, by_name
             holders[end] = name
             bodies.append(Body(name, "pin", False, pin.mesh, pin_pose,
                                frozenset({ends[end]} | ({roller} if bearing is None else set())),
-                               probe=_probe(probes, pin)))
+                               probe=_probe(probes, pin), profile=pin.profile))
         sname = f"spacer_{i:02d}_{end}"
         placements.append(Placement(sname, spacer, at, sname))
         if bearing is not None:
             bname = f"bearing_{i:02d}_{end}"
             placements.append(Placement(bname, bearing, at, bname))
             bodies.append(Body(bname, "bearing", True, bearing.mesh, at, frozenset({roller, holders[end], sname}),
-                               probe=_probe(probes, bearing)))
-            bodies.append(Body(sname, "spacer", False, spacer.mesh, at, frozenset({bname})))
+                               probe=_probe(probes, bearing), profile=bearing.profile,
+                               probe_profile=bearing.probe_profile))
+            bodies.append(Body(sname, "spacer", False, spacer.mesh, at, frozenset({bname}), profile=spacer.profile))
         else:
-            bodies.append(Body(sname, "spacer", False, spacer.mesh, at, frozenset({roller})))
+            bodies.append(Body(sname, "spacer", False, spacer.mesh, at, frozenset({roller}), profile=spacer.profile))
     return placements, bodies
 
 
@@ -293,11 +297,13 @@ def _translate(z: float) -> np.ndarray:
     return T
 
 
-def roller_bodies(layout: Layout, bodies: dict[str, csg.Manifold]) -> tuple[Body, ...]:
-    """The ring of spinning rollers, each measured by its covered body (`bodies`: each kind's solid)."""
+def roller_bodies(layout: Layout, bodies: dict[str, csg.Manifold],
+                  profiles: dict[str, tuple[tuple[float, float], ...]] | None = None) -> tuple[Body, ...]:
+    """The ring of spinning rollers, each measured by its covered body (`bodies`: each kind's solid,
+    revolved from `profiles`' half-section where given)."""
     mesh = {k: to_trimesh(body) for k, body in bodies.items()}
-    return tuple(Body(r.body, "roller", True, mesh[r.kind], r.pose(), frozenset())
-                 for r in layout.rollers)
+    return tuple(Body(r.body, "roller", True, mesh[r.kind], r.pose(), frozenset(),
+                      profile=(profiles or {}).get(r.kind)) for r in layout.rollers)
 
 
 def ring_assembly(layout: Layout, parts: list[Part], rollers: tuple[Body, ...]) -> Assembly:

@@ -107,25 +107,40 @@ class AxleDesign:
     def bearing_probe(self, by: float) -> csg.Manifold | None:
         """The bearing shrunk `by` on every face, and its outside by its interference in the
         seat as well (both modelled at their middles): touching nothing, it proves its fits."""
-        housing = self.rotation.fits[1]
-        interference = max(housing.shaft_middle - housing.hole_middle, 0.0) / 2
-        return self._bearing_ring(by, by + interference)
+        profile = self.bearing_probe_profile(by)
+        return None if profile is None else revolve(np.array(profile), self.segments)
 
     def _bearing_ring(self, by: float, outside_by: float) -> csg.Manifold | None:
+        profile = self.bearing_profile(by, outside_by)
+        return None if profile is None else revolve(np.array(profile), self.segments)
+
+    def bearing_profile(self, by: float = 0.0, outside_by: float = 0.0) -> list[tuple[float, float]] | None:
+        """The bearing's envelope ring as an (x, r) half-section in its frame, shrunk `by` on every
+        face and `outside_by` on its outside (its probe's); None: no bearing."""
         b, rings = self.rotation.bearing, self.rotation.bearing_rings
         if b is None or rings is None:
             return None
         ri, ro = rings[0] / 2 + by, rings[1] / 2 - outside_by
-        return revolve(np.array([(-b.B + by, ri), (-b.B + by, ro), (-by, ro), (-by, ri)]), self.segments)
+        return [(-b.B + by, ri), (-b.B + by, ro), (-by, ro), (-by, ri)]
+
+    def bearing_probe_profile(self, by: float) -> list[tuple[float, float]] | None:
+        """`bearing_probe`'s half-section."""
+        housing = self.rotation.fits[1]
+        return self.bearing_profile(by, by + max(housing.shaft_middle - housing.hole_middle, 0.0) / 2)
 
     def spring_solid(self) -> csg.Manifold | None:
         """A split axle's spring as its envelope, a tube from its inside to its outside over its
         working length, between the pins' collars, centred on the roller's middle (None: no spring)."""
+        profile = self.spring_profile()
+        return None if profile is None else revolve(np.array(profile), self.segments)
+
+    def spring_profile(self) -> list[tuple[float, float]] | None:
+        """`spring_solid`'s (x, r) half-section."""
         sp = self.rotation.spring
         if sp is None:
             return None
         ri, ro, h = sp.mean / 2 - sp.wire / 2, sp.outside / 2, sp.working / 2
-        return revolve(np.array([(-h, ri), (-h, ro), (h, ro), (h, ri)]), self.segments)
+        return [(-h, ri), (-h, ro), (h, ro), (h, ri)]
 
     def end_poses(self) -> tuple[np.ndarray, np.ndarray]:
         """Roller-local frames of the two ends: origin on the end face the bearing

@@ -342,7 +342,8 @@ def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
             title=f"roller axle: head D{sh.head_diameter:g} x {sh.head_length:g}, shank D{s.axle.diameter:g} "
                   f"{r.shaft_class} x {2 * sh.face:.2f} mm through both tabs, M{sh.thread} end", material=steel,
             density_g_cm3=s.materials.axle_density, quantity=pairs, mesh=mesh, exact_volume_mm3=axle.volume,
-            stock=f"stainless rod D{sh.head_diameter + 1:g}, turned, the end threaded M{sh.thread}"))
+            stock=f"stainless rod D{sh.head_diameter + 1:g}, turned, the end threaded M{sh.thread}",
+            profile=_section(axle.profile())))
     elif r.pin is None:
         out.append(Part(
             name=f"axle_{kind}", part_number=PART_NUMBERS["axle_big" if first else "axle_small"],
@@ -350,7 +351,7 @@ def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
             density_g_cm3=s.materials.axle_density, quantity=pairs, mesh=mesh,
             exact_volume_mm3=axle.volume,
             stock=f"stainless rod D{s.axle.diameter:g} h8, cut to {r.axle_length:.2f} +/-0.05 mm, ends faced and "
-                  "chamfered"))
+                  "chamfered", profile=_section(axle.profile())))
     else:
         p = r.pin
         out.append(Part(
@@ -358,7 +359,7 @@ def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
             title=f"{kind} roller axle pin D{s.axle.diameter:g} {r.shaft_class} x {p.length:.2f} mm, collar "
                   f"D{p.collar_diameter:g} x {p.collar_length:g}", material=steel,
             density_g_cm3=s.materials.axle_density, quantity=2 * pairs, mesh=mesh, exact_volume_mm3=axle.volume,
-            stock=f"stainless rod D{p.collar_diameter + 1:g}, turned"))
+            stock=f"stainless rod D{p.collar_diameter + 1:g}, turned", profile=_section(axle.profile())))
         spring, envelope = r.spring, axle.spring_solid()
         if spring is not None and envelope is not None:  # bought: modelled as its envelope, its mass the wire's
             mesh = to_trimesh(envelope)
@@ -367,7 +368,8 @@ def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
                 title=f"compression spring EN 13906-1, {spring.describe()}: between the collars of a {kind} "
                       f"roller's two axle pins, pushing them into their seats", material=SPRING_MATERIAL,
                 density_g_cm3=SPRING_DENSITY, quantity=pairs, mesh=mesh, exact_volume_mm3=float(mesh.volume),
-                stock="purchased", catalogue_mass_kg=spring.wire_volume * SPRING_DENSITY * 1e-6))
+                stock="purchased", catalogue_mass_kg=spring.wire_volume * SPRING_DENSITY * 1e-6,
+                profile=_section(axle.spring_profile())))
     sp = r.spacer
     if last:  # one spacer for every kind: the thinnest their chains allow, no larger than the least inner ring
         out.append(Part(
@@ -376,7 +378,7 @@ def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
             material=STAINLESS_1_4305.name,
             density_g_cm3=s.materials.axle_density, quantity=2 * len(layout.rollers), mesh=to_trimesh(axle.spacer_solid()),
             exact_volume_mm3=math.pi * ((sp.outside / 2) ** 2 - (sp.bore / 2) ** 2) * sp.thickness,
-            stock=f"stainless shim, ground to {sp.thickness:.2f} +/-0.01 mm"))
+            stock=f"stainless shim, ground to {sp.thickness:.2f} +/-0.01 mm", profile=_section(axle.spacer_profile())))
     b = r.bearing
     if b is not None:
         name = bearing_part_name(layout, kind)
@@ -391,8 +393,14 @@ def _turning_parts(layout: Layout, kind: str, axle: AxleDesign) -> list[Part]:
                 title=f"deep groove ball bearing {b.name} ({b.designation}), {b.d:g} x {b.D:g} x {b.B:g} mm",
                 material="bearing steel", density_g_cm3=7.8, quantity=2 * count, mesh=ring,
                 exact_volume_mm3=math.pi * ((outside / 2) ** 2 - (bore / 2) ** 2) * b.B, stock="purchased",
-                catalogue_mass_kg=b.mass_kg, probe=to_trimesh(axle.bearing_probe(FIT_PROBE_MM))))
+                catalogue_mass_kg=b.mass_kg, probe=to_trimesh(axle.bearing_probe(FIT_PROBE_MM)),
+                profile=_section(axle.bearing_profile()),
+                probe_profile=_section(axle.bearing_probe_profile(FIT_PROBE_MM))))
     return out
+
+
+def _section(profile) -> tuple[tuple[float, float], ...] | None:
+    return None if profile is None else tuple((float(x), float(r)) for x, r in profile)
 
 
 BEARING_NUMBERS = (PART_NUMBERS["bearing"], "OW-502")  # the first kind's bearing, the second's where it differs

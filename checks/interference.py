@@ -26,6 +26,7 @@ import numpy as np
 import trimesh
 
 from omniwheel.assembly.wheel import Body
+from omniwheel.checks import coaxial
 from omniwheel.core import csg
 from omniwheel.core.errors import DesignError
 from omniwheel.core.memo import remember
@@ -44,7 +45,8 @@ class PairResult:
     overlap_mm3: float  # fits and touching pairs: volume shared
     point_a: tuple[float, float, float] | None  # nearest points, wheel frame, mm
     point_b: tuple[float, float, float] | None
-    method: str  # "fcl", "aabb" (lower bound), "boolean"
+    method: str  # "fcl", "meridian" (two solids of revolution on one axis, `omniwheel.checks.coaxial`),
+    # "aabb" (lower bound), "boolean", "probe"
     passed: bool
 
     def describe(self) -> str:
@@ -143,6 +145,10 @@ class Measurer:
         rel = np.linalg.inv(a.pose) @ b.pose
         key = ("touch", id(probe), id(b.mesh), (np.round(rel[:3], 7) + 0.0).tobytes())
         if key not in self._answers:
+            exact = coaxial.probe_touches(a, b, rel)  # solids of revolution on one axis: their half-sections
+            if exact is not None:
+                self._answers[key] = (exact,)
+                return exact
             res = fcl.CollisionResult()
             fcl.collide(fcl.CollisionObject(self.bvh(probe), fcl.Transform()),
                         fcl.CollisionObject(self.bvh(b.mesh), fcl.Transform(rel[:3, :3], rel[:3, 3])),
@@ -166,11 +172,15 @@ class Measurer:
             return self._answers[key][0]
         gkey = self._key("gap", a, b, rel)
         if gkey not in self._answers:
-            d, _ = self._fcl_distance(a, b, rel, fcl.DistanceRequest())
+            exact = coaxial.distance(a, b, rel)
+            d = exact[0] if exact is not None else self._fcl_distance(a, b, rel, fcl.DistanceRequest())[0]
             self._answers[gkey] = (d,)
         return self._answers[gkey][0]
 
     def _measured(self, a: Body, b: Body, rel: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
+        exact = coaxial.distance(a, b, rel)  # solids of revolution on one axis: their half-sections
+        if exact is not None:
+            return exact
         d, res = self._fcl_distance(a, b, rel, fcl.DistanceRequest(enable_nearest_points=True,
                                                                    enable_signed_distance=True))
         return d, np.array(res.nearest_points[0]), np.array(res.nearest_points[1])
@@ -297,7 +307,8 @@ def _check_interference(bodies: tuple[Body, ...], clearance: float, measurer: Me
         d, pa, pb = m.distance(a, b)
         overlap = m.overlap(a, b) if d <= 0 else 0.0
         results[k] = PairResult(a.name, b.name, rule, d, float(limit[k]), float(overlap),
-                                tuple(float(v) for v in pa), tuple(float(v) for v in pb), "fcl",
+                                tuple(float(v) for v in pa), tuple(float(v) for v in pb),
+                                "meridian" if coaxial.on_one_axis(a, b, np.linalg.inv(a.pose) @ b.pose) else "fcl",
                                 bool(d > 0 and d >= limit[k] - slack - 1e-9))
     done = [r for r in results if r is not None]
     return InterferenceReport(tuple(sorted(done, key=lambda p: (p.passed, p.distance_mm))))

@@ -25,6 +25,11 @@ class Part:
     # touching nothing it is joined to, it proves those joints share no volume (None: the assembly
     # shrinks the mesh along its normals where it needs a probe)
     probe: trimesh.Trimesh | None = None
+    # a solid of revolution's (x along its z, r) half-section, the one its mesh is revolved from: a pair of
+    # such parts on one axis is measured in their meridian plane (`omniwheel.checks.coaxial`), its probe's
+    # too where the probe is one (None: the half-section shrunk by FIT_PROBE_MM)
+    profile: tuple[tuple[float, float], ...] | None = None
+    probe_profile: tuple[tuple[float, float], ...] | None = None
 
     @property
     def volume_mm3(self) -> float:

@@ -118,7 +118,8 @@ def _measure(spec: Spec, say: Progress, strict: bool, simulated: bool, scheduler
         rollers = {kind: roller_solids(layout, kind) for kind in layout.kinds}
         designs = {kind: rs.design for kind, rs in rollers.items()}
         parts = roller_parts(layout, rollers)
-        ring = roller_bodies(layout, {kind: rs.body for kind, rs in rollers.items()})
+        ring = roller_bodies(layout, {kind: rs.body for kind, rs in rollers.items()},
+                             {kind: rs.body_profile for kind, rs in rollers.items()})
         say("interference between the rollers")
         measurer = Measurer()  # the ring's answers serve the whole assembly's check again
         interference = check_interference(ring, spec.bracket.clearance, measurer, spec.mesh.tolerance)

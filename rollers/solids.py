@@ -217,6 +217,7 @@ class RollerSolids:
     cover: csg.Manifold | None
     body: csg.Manifold  # metal and cover as one: what the spinning roller occupies
     envelope: csg.Manifold  # the body with its bore filled: where no bracket may go
+    body_profile: tuple[tuple[float, float], ...]  # the (x, r) half-section `body` is revolved from
 
     @property
     def segments(self) -> int:
@@ -268,6 +269,8 @@ def roller_solids(layout: Layout, kind: str) -> RollerSolids:
     segments = design.segments
     metal = revolve(design.metal_outline(tol), segments)
     cover = revolve(design.cover_outline(tol), segments) if design.has_cover else None
-    body = revolve(design.body_outline(tol), segments)
+    outline = design.body_outline(tol)
+    body = revolve(outline, segments)
     envelope = revolve(design.envelope_outline(tol), segments)
-    return RollerSolids(design=design, metal=metal, cover=cover, body=body, envelope=envelope)
+    return RollerSolids(design=design, metal=metal, cover=cover, body=body, envelope=envelope,
+                        body_profile=tuple((float(x), float(r)) for x, r in outline))
