@@ -165,7 +165,9 @@ def test_quiet_silences_dasks_own_log_lines_here_and_in_its_workers(tmp_path):
 
     exe = shutil.which("omniwheel", path=str(Path(sys.executable).parent)) or "omniwheel"
     env = {**os.environ, "DASK_DISTRIBUTED__WORKER__MEMORY__SPILL": "0.001",
-           "DASK_DISTRIBUTED__WORKER__MEMORY__TARGET": "0.0005"}
+           "DASK_DISTRIBUTED__WORKER__MEMORY__TARGET": "0.0005",
+           # the monitor looks every 100 ms by default: a quick sweep could end before it had warned
+           "DASK_DISTRIBUTED__WORKER__MEMORY__MONITOR_INTERVAL": "5ms"}
     args = [exe, "sweep", "--no-cache", "--grid", "wheel.pairs=6,7,8", "--set", BASE[1][0], "--set", BASE[1][1]]
     loud = subprocess.run([*args, "--out", str(tmp_path / "loud")], capture_output=True, text=True, env=env)
     assert loud.returncode == 0 and "distributed.worker.memory - WARNING" in loud.stderr  # the test can fail
