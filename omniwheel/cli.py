@@ -429,12 +429,12 @@ def _run(args: argparse.Namespace, state: _State) -> int:
                 if r.misses:
                     print(f"omniwheel: {r.plan.name}, with a real robot's errors, misses the paper's bounds: "
                           f"{', '.join(r.misses)}", file=sys.stderr)
-            if not sim.passed:
+            if any(m.startswith("position_mm") for r in sim.runs + sim.real_runs for m in r.misses):
                 m = sim.description.drive
-                print(f"omniwheel: the wheels come to rest within the drive's dead band of their set travel, "
-                      f"T_c / KI' = {m.dead_band:.3f} rad ({m.dead_band * sim.description.wheel_radius_m * 1e3:.0f}"
-                      f" mm at the rim): the gearbox's friction against the paper's PI (validation.json, "
-                      f"\"stopping\")", file=sys.stderr)
+                print(f"omniwheel: where a run ends: the gearbox's friction holds each wheel up to the paper's "
+                      f"PI's dead band, T_c / KI' = {m.dead_band:.3f} rad "
+                      f"({m.dead_band * sim.description.wheel_radius_m * 1e3:.0f} mm at the rim), short of its set "
+                      f"travel (validation.json: \"stopping\", each run's wheel_shortfall_rad)", file=sys.stderr)
             return EXIT_OK if sim.passed else EXIT_CHECK_FAILED
         if args.command == "slice":  # the plates need the parts, not the sequence's sweep or MuJoCo
             result = pipeline.build(spec, progress=say, simulated=False, swept=False)

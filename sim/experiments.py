@@ -103,7 +103,7 @@ class RunResult:
     largest_slip_m_s: float  # the worst rim speed against the floor seen at a wheel
     sim_seconds: float
     wall_seconds: float
-    wheel_shortfall_rad: np.ndarray  # (3,) each wheel's set travel less its true travel, at rest
+    wheel_shortfall_rad: np.ndarray  # (wheels,) each wheel's set travel less its true travel, at rest
 
     @property
     def planned(self) -> np.ndarray:
