@@ -15,7 +15,9 @@ wheel drives are velocity drives whose gain gives the paper's PI rise (80 % in
 about 0.9 s on the inertia a wheel drives), held at the drive's torque; angular
 drive gains and targets are per degree (deg/s), as UsdPhysics states them.
 
-PhysX cooks a hull of at most 255 vertices and keeps 64 unless told
+The scene asks PhysX for MuJoCo's step (1 kHz where rollers take the floor one
+at a time, `omniwheel.sim.contacts`; PhysX steps at 60 Hz unless told) and its
+TGS solver.  PhysX cooks a hull of at most 255 vertices and keeps 64 unless told
 (`physxConvexHullCollision:hullVertexLimit`): each hull asks for 255, and what a
 hull cut to 255 vertices costs is measured in MuJoCo (`omniwheel simulate
 --experiment collision`, the row "hull, 255 vertices").
@@ -140,6 +142,19 @@ def _physx_hull_limit(prim, vertices: int) -> None:
     prim.AddAppliedSchema("PhysxConvexHullCollisionAPI")
     prim.CreateAttribute("physxConvexHullCollision:hullVertexLimit", Sdf.ValueTypeNames.Int).Set(
         int(min(vertices, PHYSX_HULL_VERTICES_MOST)))
+
+
+def _physx_scene(prim, d: BaseDescription) -> None:
+    """PhysX's solver as the model was made for (PhysxSceneAPI, by name): MuJoCo's step, so that
+    a roller hands over in as many steps (PhysX steps 60 times a second unless told), and the
+    TGS solver, PhysX's for jointed bodies of very different masses (rollers of grams on a
+    robot of tens of kilograms)."""
+    from pxr import Sdf
+
+    prim.AddAppliedSchema("PhysxSceneAPI")
+    prim.CreateAttribute("physxScene:timeStepsPerSecond", Sdf.ValueTypeNames.UInt).Set(
+        int(round(1.0 / d.contact.timestep_s)))
+    prim.CreateAttribute("physxScene:solverType", Sdf.ValueTypeNames.Token).Set("TGS")
 
 
 def drive_gain(d: BaseDescription) -> float:
@@ -356,6 +371,7 @@ def scene_usda(d: BaseDescription) -> str:
     scene = UsdPhysics.Scene.Define(stage, "/World/physics")
     scene.CreateGravityDirectionAttr(Gf.Vec3f(0, 0, -1))
     scene.CreateGravityMagnitudeAttr(9.81)
+    _physx_scene(scene.GetPrim(), d)
     floor = UsdGeom.Plane.Define(stage, "/World/floor")
     floor.CreateAxisAttr("Z")
     floor.CreateWidthAttr(20.0)

@@ -433,6 +433,14 @@ def test_the_usd_scene_puts_the_robot_on_a_floor_under_gravity(sim):
     bodies = [p for p in stage.Traverse() if p.HasAPI(UsdPhysics.RigidBodyAPI)]
     assert len(bodies) == 46  # the payload is loaded
     assert stage.GetPrimAtPath("/World/floor").HasAPI(UsdPhysics.CollisionAPI)
+    # PhysX steps as MuJoCo's model does (its contacts were made for that step), with its TGS solver
+    import mujoco
+
+    step = mujoco.MjModel.from_xml_path(str(sim / "scene.xml")).opt.timestep
+    prim = scenes[0]
+    assert "PhysxSceneAPI" in prim.GetMetadata("apiSchemas").GetAddedOrExplicitItems()
+    assert prim.GetAttribute("physxScene:timeStepsPerSecond").Get() == round(1 / step)
+    assert prim.GetAttribute("physxScene:solverType").Get() == "TGS"
 
 
 def test_a_four_wheel_usd_robot_of_the_users_own_references_the_wheel_asset(sim, four_wheels):
