@@ -20,6 +20,7 @@ import math
 import numpy as np
 
 from omniwheel.core import csg
+from omniwheel.core.meshing import inside_loops, polygon_area
 from omniwheel.core.part import FIT_PROBE_MM
 
 AXIS_TOL = 1e-9  # mm and radians: how close to one axis two bodies' axes must lie
@@ -57,17 +58,6 @@ def _point_segment(q: np.ndarray, start: np.ndarray, d: np.ndarray) -> tuple[np.
     return np.einsum("kij,kij->ki", diff, diff), near
 
 
-def _inside(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
-    """Each point strictly inside the polygon or on it (even-odd rule, ray along +z)."""
-    start, d = _segments(poly)
-    end = start + d
-    y = points[:, 1][:, None]
-    crosses = (start[None, :, 1] > y) != (end[None, :, 1] > y)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        x_at = start[None, :, 0] + (y - start[None, :, 1]) * d[None, :, 0] / d[None, :, 1]
-    return (np.count_nonzero(crosses & (x_at > points[:, 0][:, None]), axis=1) % 2) == 1
-
-
 def _crossing(p: np.ndarray, q: np.ndarray) -> bool:
     """Whether an edge of p properly crosses an edge of q."""
     ps, pd = _segments(p)
@@ -87,8 +77,8 @@ def _crossing(p: np.ndarray, q: np.ndarray) -> bool:
 def section_distance(p: np.ndarray, q: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
     """Least distance between two polygon regions (0 where they touch or overlap) and a
     nearest point of each, (z, r)."""
-    if _crossing(p, q) or _inside(q[:1], p)[0] or _inside(p[:1], q)[0]:
-        return 0.0, _centroid(p), _centroid(p)
+    if _crossing(p, q) or inside_loops(q[:1], polygons=[p])[0] or inside_loops(p[:1], polygons=[q])[0]:
+        return 0.0, p.mean(axis=0), p.mean(axis=0)
     best, near_p, near_q = math.inf, p[0], q[0]
     for pts, poly, flip in ((q, p, False), (p, q, True)):
         start, d = _segments(poly)
@@ -98,10 +88,6 @@ def section_distance(p: np.ndarray, q: np.ndarray) -> tuple[float, np.ndarray, n
             best = float(sq[k, j])
             near_p, near_q = (pts[k], near[k, j]) if flip else (near[k, j], pts[k])
     return math.sqrt(best), near_p, near_q
-
-
-def _centroid(p: np.ndarray) -> np.ndarray:
-    return p.mean(axis=0)
 
 
 def distance(a, b, rel: np.ndarray) -> tuple[float, np.ndarray, np.ndarray] | None:
@@ -117,15 +103,10 @@ def distance(a, b, rel: np.ndarray) -> tuple[float, np.ndarray, np.ndarray] | No
 def shrunk(section: Section, by: float = FIT_PROBE_MM) -> tuple[Section, ...]:
     """The half-section shrunk `by` all round (its round offset): a probe's, as loops."""
     plane = np.ascontiguousarray(np.asarray(section, dtype=float)[:, ::-1])  # (r, z), as manifold offsets it
-    if _signed_area(plane) < 0:
+    if polygon_area(plane) < 0:
         plane = plane[::-1].copy()
     loops = csg.offset_round(csg.CrossSection([plane]), -by, 64).to_polygons()  # type: ignore[attr-defined]
     return tuple(tuple((float(z), float(r)) for r, z in loop) for loop in loops)
-
-
-def _signed_area(p: np.ndarray) -> float:
-    x, y = p[:, 0], p[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
 
 
 def probe_touches(probe_body, other, rel: np.ndarray) -> bool | None:

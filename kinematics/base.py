@@ -26,6 +26,7 @@ which way each goes.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -56,6 +57,18 @@ class BaseGeometry:
         """M with v = M @ (vx, vy, w): rows are (t_ix, t_iy, R)."""
         return np.array([[-math.sin(p), math.cos(p), self.radius_m] for p in self.angles_rad])
 
+    @functools.cached_property
+    def direct(self) -> np.ndarray:
+        """(3, n): the least-squares inverse of M, (M^T M)^-1 M^T, made once per geometry (the
+        odometry asks it every control period).  For n wheels evenly spaced M^T M is
+        diag(n/2, n/2, n R^2), so it is diag(2/n, 2/n, 1/(n R^2)) M^T (for the paper's three,
+        diag(2/3, 2/3, 1/(3 R^2)) M^T)."""
+        M, R = self.matrix, self.radius_m
+        n = len(M)
+        if np.allclose(M.T @ M, np.diag([n / 2, n / 2, n * R * R]), rtol=0.0, atol=1e-12 * max(1.0, n * R * R)):
+            return np.diag([2 / n, 2 / n, 1 / (n * R * R)]) @ M.T
+        return np.linalg.solve(M.T @ M, M.T)
+
 
 def wheel_speeds_from_body_twist(geometry: BaseGeometry, vx: float, vy: float, w: float) -> np.ndarray:
     """Rim speeds (m/s) of wheels 1, 2, 3 for a body twist (m/s, m/s, rad/s): Eq. 2."""
@@ -63,17 +76,9 @@ def wheel_speeds_from_body_twist(geometry: BaseGeometry, vx: float, vy: float, w
 
 
 def body_twist_from_wheel_speeds(geometry: BaseGeometry, v: np.ndarray) -> np.ndarray:
-    """(vx, vy, w) from rim speeds: the least-squares inverse of Eq. 2, (M^T M)^-1 M^T, exact
-    where the rims agree (three wheels: the inverse itself).  For n wheels evenly spaced M^T M
-    is diag(n/2, n/2, n R^2), so this is diag(2/n, 2/n, 1/(n R^2)) M^T (for the paper's three,
-    diag(2/3, 2/3, 1/(3 R^2)) M^T)."""
-    M = geometry.matrix
-    R = geometry.radius_m
-    n = len(M)
-    gram = np.diag([n / 2, n / 2, n * R * R])
-    if np.allclose(M.T @ M, gram, rtol=0.0, atol=1e-12 * max(1.0, n * R * R)):
-        return np.diag([2 / n, 2 / n, 1 / (n * R * R)]) @ M.T @ np.asarray(v, dtype=float)
-    return np.linalg.solve(M.T @ M, M.T @ np.asarray(v, dtype=float))
+    """(vx, vy, w) from rim speeds: the least-squares inverse of Eq. 2 (`BaseGeometry.direct`),
+    exact where the rims agree (three wheels: the inverse itself)."""
+    return geometry.direct @ np.asarray(v, dtype=float)
 
 
 def paper_direct(geometry: BaseGeometry, v: np.ndarray) -> tuple[float, float, float]:
